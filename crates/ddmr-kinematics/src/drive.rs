@@ -98,13 +98,7 @@ impl Default for DiffDrive {
 }
 
 fn positive_finite(name: &'static str, value: f64, hint: &'static str) -> Result<f64, KinematicsError> {
-    if !value.is_finite() {
-        return Err(KinematicsError::NonFinite { name, value });
-    }
-    if value <= 0.0 {
-        return Err(KinematicsError::NotPositive { name, value, hint });
-    }
-    Ok(value)
+    Ok(crate::validate::positive(name, value, hint)?)
 }
 
 impl DiffDrive {
@@ -117,7 +111,7 @@ impl DiffDrive {
     /// `track_width`, both in metres; no wheel-speed limit, exact integration.
     ///
     /// # Errors
-    /// [`KinematicsError::NonFinite`] or [`KinematicsError::NotPositive`]
+    /// [`KinematicsError::Param`]
     /// naming the bad field.
     pub fn new(wheel_radius: f64, track_width: f64) -> Result<Self, KinematicsError> {
         Ok(Self {
@@ -139,7 +133,7 @@ impl DiffDrive {
     /// Limits each wheel's angular speed to `limit` rad/s (see [`DiffDrive::saturate`]).
     ///
     /// # Errors
-    /// [`KinematicsError::NonFinite`] or [`KinematicsError::NotPositive`]
+    /// [`KinematicsError::Param`]
     /// for a limit that is not a finite positive number.
     pub fn with_max_wheel_speed(mut self, limit: f64) -> Result<Self, KinematicsError> {
         self.max_wheel_speed = Some(positive_finite(
@@ -363,91 +357,103 @@ mod tests {
 
     #[test]
     fn constructor_rejects_each_bad_value() {
-        use KinematicsError::{NonFinite, NotPositive};
+        use crate::validate::{Expected, ParamError};
         assert!(matches!(
             DiffDrive::new(f64::NAN, 0.1),
-            Err(NonFinite {
+            Err(KinematicsError::Param(ParamError {
                 name: "wheel_radius",
+                expected: Expected::Finite,
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             DiffDrive::new(f64::INFINITY, 0.1),
-            Err(NonFinite {
+            Err(KinematicsError::Param(ParamError {
                 name: "wheel_radius",
+                expected: Expected::Finite,
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             DiffDrive::new(0.0, 0.1),
-            Err(NotPositive {
+            Err(KinematicsError::Param(ParamError {
                 name: "wheel_radius",
+                expected: Expected::Positive,
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             DiffDrive::new(-0.1, 0.1),
-            Err(NotPositive {
+            Err(KinematicsError::Param(ParamError {
                 name: "wheel_radius",
+                expected: Expected::Positive,
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             DiffDrive::new(0.1, f64::NAN),
-            Err(NonFinite {
+            Err(KinematicsError::Param(ParamError {
                 name: "track_width",
+                expected: Expected::Finite,
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             DiffDrive::new(0.1, f64::NEG_INFINITY),
-            Err(NonFinite {
+            Err(KinematicsError::Param(ParamError {
                 name: "track_width",
+                expected: Expected::Finite,
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             DiffDrive::new(0.1, 0.0),
-            Err(NotPositive {
+            Err(KinematicsError::Param(ParamError {
                 name: "track_width",
+                expected: Expected::Positive,
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             DiffDrive::new(0.1, -3.0),
-            Err(NotPositive {
+            Err(KinematicsError::Param(ParamError {
                 name: "track_width",
+                expected: Expected::Positive,
                 ..
-            })
+            }))
         ));
         let d = DiffDrive::default();
         assert!(matches!(
             d.with_max_wheel_speed(0.0),
-            Err(NotPositive {
+            Err(KinematicsError::Param(ParamError {
                 name: "max_wheel_speed",
+                expected: Expected::Positive,
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             d.with_max_wheel_speed(-1.0),
-            Err(NotPositive {
+            Err(KinematicsError::Param(ParamError {
                 name: "max_wheel_speed",
+                expected: Expected::Positive,
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             d.with_max_wheel_speed(f64::NAN),
-            Err(NonFinite {
+            Err(KinematicsError::Param(ParamError {
                 name: "max_wheel_speed",
+                expected: Expected::Finite,
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             d.with_max_wheel_speed(f64::INFINITY),
-            Err(NonFinite {
+            Err(KinematicsError::Param(ParamError {
                 name: "max_wheel_speed",
+                expected: Expected::Finite,
                 ..
-            })
+            }))
         ));
     }
 

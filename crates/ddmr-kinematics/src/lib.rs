@@ -30,14 +30,21 @@
 //! # Ok(()) }
 //! ```
 
+mod direction;
 mod drive;
 mod error;
 mod integrate;
 mod plant;
 mod pose;
+pub mod validate;
 
+pub use direction::Direction;
 pub use drive::{DiffDrive, Twist, WheelSpeeds, WheelVelocities};
 pub use error::KinematicsError;
 pub use integrate::{Integrator, integrate_euler, integrate_exact, integrate_rk4, nonholonomic_residual};
 pub use plant::Plant;
 pub use pose::{Pose2, angle_diff, normalize_angle};
+pub use validate::ParamError;
+
+/// A position in the plane, metres (world coordinates).
+pub type Point = nalgebra::Point2<f64>;

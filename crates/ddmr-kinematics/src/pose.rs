@@ -2,7 +2,7 @@
 
 use core::f64::consts::{PI, TAU};
 
-use crate::KinematicsError;
+use crate::{KinematicsError, Point, validate};
 
 /// Wraps an angle into the half-open interval (-pi, pi].
 ///
@@ -71,14 +71,18 @@ impl Pose2 {
     /// A validated pose: every component must be finite.
     ///
     /// # Errors
-    /// [`KinematicsError::NonFinite`] naming the first non-finite component.
+    /// [`KinematicsError::Param`] naming the first non-finite component.
     pub fn try_new(x: f64, y: f64, theta: f64) -> Result<Self, KinematicsError> {
-        for (name, value) in [("x", x), ("y", y), ("theta", theta)] {
-            if !value.is_finite() {
-                return Err(KinematicsError::NonFinite { name, value });
-            }
-        }
+        let x = validate::finite("x", x)?;
+        let y = validate::finite("y", y)?;
+        let theta = validate::finite("theta", theta)?;
         Ok(Self::new(x, y, theta))
+    }
+
+    /// The position `(x, y)` as a [`Point`].
+    #[must_use]
+    pub fn position(&self) -> Point {
+        Point::new(self.x, self.y)
     }
 
     /// True when every component is finite.
@@ -152,6 +156,7 @@ impl From<nalgebra::Isometry2<f64>> for Pose2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::validate::{Expected, ParamError};
     use approx::assert_abs_diff_eq;
 
     #[test]
@@ -190,15 +195,27 @@ mod tests {
     fn try_new_rejects_non_finite() {
         assert!(matches!(
             Pose2::try_new(f64::NAN, 0.0, 0.0),
-            Err(KinematicsError::NonFinite { name: "x", .. })
+            Err(KinematicsError::Param(ParamError {
+                name: "x",
+                expected: Expected::Finite,
+                ..
+            }))
         ));
         assert!(matches!(
             Pose2::try_new(0.0, f64::INFINITY, 0.0),
-            Err(KinematicsError::NonFinite { name: "y", .. })
+            Err(KinematicsError::Param(ParamError {
+                name: "y",
+                expected: Expected::Finite,
+                ..
+            }))
         ));
         assert!(matches!(
             Pose2::try_new(0.0, 0.0, f64::NEG_INFINITY),
-            Err(KinematicsError::NonFinite { name: "theta", .. })
+            Err(KinematicsError::Param(ParamError {
+                name: "theta",
+                expected: Expected::Finite,
+                ..
+            }))
         ));
     }
 

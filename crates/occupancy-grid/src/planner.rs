@@ -3,7 +3,7 @@
 
 use std::time::Duration;
 
-use ddmr_kinematics::{Pose2, angle_diff};
+use ddmr_kinematics::{Direction, Pose2, angle_diff};
 
 use crate::Point;
 use crate::error::PlanError;
@@ -300,16 +300,6 @@ impl<'a> PlanRequest<'a> {
         }
         Ok(())
     }
-}
-
-/// Driving direction along a path segment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
-pub enum Direction {
-    /// Driving forward (along the heading).
-    #[default]
-    Forward,
-    /// Reversing (against the heading).
-    Reverse,
 }
 
 /// A planned path: poses, a driving direction per segment and an arrival

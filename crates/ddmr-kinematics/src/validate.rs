@@ -1,0 +1,238 @@
+//! Parameter validation shared by every ddmr crate.
+//!
+//! Each check returns the value on success and a [`ParamError`] that names
+//! the parameter, the rejected value, what was expected and how to fix it.
+//! Crate errors wrap it with `#[from]` (for example
+//! `GridError::Param(ParamError)`), so "must be finite and positive" is
+//! written once for the whole workspace.
+//!
+//! ```
+//! use ddmr_kinematics::validate::{self, Expected};
+//! assert_eq!(validate::positive("speed", 2.0, "pass metres per second")?, 2.0);
+//! let err = validate::positive("speed", -1.0, "pass metres per second").unwrap_err();
+//! assert_eq!(err.name, "speed");
+//! assert_eq!(err.expected, Expected::Positive);
+//! assert_eq!(err.to_string(), "speed must be greater than zero, got -1; pass metres per second");
+//! # Ok::<(), ddmr_kinematics::ParamError>(())
+//! ```
+
+use std::fmt;
+
+/// What a parameter was expected to be.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Expected {
+    /// A finite number (not NaN, not infinite).
+    Finite,
+    /// A finite number greater than zero.
+    Positive,
+    /// A finite number greater than or equal to zero.
+    NonNegative,
+    /// A finite number in the closed interval `[low, high]`.
+    InRange {
+        /// Smallest accepted value.
+        low: f64,
+        /// Largest accepted value.
+        high: f64,
+    },
+    /// A finite number at least `min`.
+    AtLeast {
+        /// Smallest accepted value.
+        min: f64,
+    },
+    /// A finite number at most `max`.
+    AtMost {
+        /// Largest accepted value.
+        max: f64,
+    },
+}
+
+impl fmt::Display for Expected {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::Finite => f.write_str("a finite number"),
+            Self::Positive => f.write_str("greater than zero"),
+            Self::NonNegative => f.write_str("zero or positive"),
+            Self::InRange { low, high } => write!(f, "in [{low}, {high}]"),
+            Self::AtLeast { min } => write!(f, "at least {min}"),
+            Self::AtMost { max } => write!(f, "at most {max}"),
+        }
+    }
+}
+
+/// A rejected parameter: its name, the value, what was expected and how to
+/// fix it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{name} must be {expected}, got {value}; {hint}")]
+#[non_exhaustive]
+pub struct ParamError {
+    /// The parameter's name as the caller knows it (a field or argument).
+    pub name: &'static str,
+    /// The rejected value (counts are converted to `f64` for the message).
+    pub value: f64,
+    /// What the parameter must be.
+    pub expected: Expected,
+    /// How to fix it.
+    pub hint: &'static str,
+}
+
+impl ParamError {
+    /// A rejection of `value` for `name`.
+    pub fn new(name: &'static str, value: f64, expected: Expected, hint: &'static str) -> Self {
+        Self {
+            name,
+            value,
+            expected,
+            hint,
+        }
+    }
+}
+
+/// The hint used by [`finite`].
+pub const FINITE_HINT: &str = "pass a finite value (not NaN or infinity)";
+
+/// `value` if it is finite.
+///
+/// # Errors
+/// [`Expected::Finite`] for NaN and infinities.
+pub fn finite(name: &'static str, value: f64) -> Result<f64, ParamError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ParamError::new(name, value, Expected::Finite, FINITE_HINT))
+    }
+}
+
+/// `value` if it is finite and greater than zero.
+///
+/// # Errors
+/// [`Expected::Finite`] for NaN and infinities, [`Expected::Positive`] for
+/// zero and negative values.
+pub fn positive(name: &'static str, value: f64, hint: &'static str) -> Result<f64, ParamError> {
+    finite(name, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError::new(name, value, Expected::Positive, hint))
+    }
+}
+
+/// `value` if it is finite and not negative (`-0.0` is accepted).
+///
+/// # Errors
+/// [`Expected::Finite`] for NaN and infinities, [`Expected::NonNegative`]
+/// for negative values.
+pub fn non_negative(name: &'static str, value: f64, hint: &'static str) -> Result<f64, ParamError> {
+    finite(name, value)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError::new(name, value, Expected::NonNegative, hint))
+    }
+}
+
+/// `value` if it is finite and in `[low, high]`.
+///
+/// # Errors
+/// [`Expected::Finite`] for NaN and infinities, [`Expected::InRange`]
+/// outside the interval.
+pub fn in_range(name: &'static str, value: f64, low: f64, high: f64, hint: &'static str) -> Result<f64, ParamError> {
+    finite(name, value)?;
+    if (low..=high).contains(&value) {
+        Ok(value)
+    } else {
+        Err(ParamError::new(name, value, Expected::InRange { low, high }, hint))
+    }
+}
+
+/// `value` if it is finite and at least `min`.
+///
+/// # Errors
+/// [`Expected::Finite`] for NaN and infinities, [`Expected::AtLeast`] below
+/// `min`.
+pub fn at_least(name: &'static str, value: f64, min: f64, hint: &'static str) -> Result<f64, ParamError> {
+    finite(name, value)?;
+    if value >= min {
+        Ok(value)
+    } else {
+        Err(ParamError::new(name, value, Expected::AtLeast { min }, hint))
+    }
+}
+
+/// A count of at least `min` (for sizes, iterations and populations).
+///
+/// # Errors
+/// [`Expected::AtLeast`] below `min`.
+pub fn count_at_least(name: &'static str, value: usize, min: usize, hint: &'static str) -> Result<usize, ParamError> {
+    if value >= min {
+        Ok(value)
+    } else {
+        #[allow(clippy::cast_precision_loss)] // counts below 2^53 print exactly; the message is all that uses it
+        Err(ParamError::new(
+            name,
+            value as f64,
+            Expected::AtLeast { min: min as f64 },
+            hint,
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finite_rejects_nan_and_infinities_only() {
+        assert_eq!(finite("x", -0.0), Ok(-0.0));
+        assert_eq!(finite("x", f64::MAX), Ok(f64::MAX));
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let e = finite("x", v).unwrap_err();
+            assert_eq!(e.expected, Expected::Finite);
+            assert_eq!(e.name, "x");
+        }
+    }
+
+    #[test]
+    fn positive_boundaries() {
+        assert_eq!(positive("x", f64::MIN_POSITIVE, "h"), Ok(f64::MIN_POSITIVE));
+        assert_eq!(positive("x", 0.0, "h").unwrap_err().expected, Expected::Positive);
+        assert_eq!(positive("x", -0.0, "h").unwrap_err().expected, Expected::Positive);
+        assert_eq!(
+            positive("x", f64::INFINITY, "h").unwrap_err().expected,
+            Expected::Finite
+        );
+        assert_eq!(positive("x", f64::NAN, "h").unwrap_err().expected, Expected::Finite);
+    }
+
+    #[test]
+    fn non_negative_boundaries() {
+        assert_eq!(non_negative("x", 0.0, "h"), Ok(0.0));
+        assert!(non_negative("x", -0.0, "h").is_ok());
+        assert_eq!(
+            non_negative("x", -1e-300, "h").unwrap_err().expected,
+            Expected::NonNegative
+        );
+    }
+
+    #[test]
+    fn ranges_are_closed() {
+        assert_eq!(in_range("p", 0.0, 0.0, 1.0, "h"), Ok(0.0));
+        assert_eq!(in_range("p", 1.0, 0.0, 1.0, "h"), Ok(1.0));
+        let e = in_range("p", 1.5, 0.0, 1.0, "a probability").unwrap_err();
+        assert_eq!(e.to_string(), "p must be in [0, 1], got 1.5; a probability");
+        assert_eq!(at_least("k", 2.0, 2.0, "h"), Ok(2.0));
+        assert!(at_least("k", 1.999, 2.0, "h").is_err());
+        assert_eq!(count_at_least("n", 1, 1, "h"), Ok(1));
+        let e = count_at_least("n", 0, 1, "the paper uses 30").unwrap_err();
+        assert_eq!(e.to_string(), "n must be at least 1, got 0; the paper uses 30");
+    }
+
+    #[test]
+    fn message_names_value_and_fix() {
+        let e = finite("wheel_radius", f64::NAN).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "wheel_radius must be a finite number, got NaN; pass a finite value (not NaN or infinity)"
+        );
+    }
+}
