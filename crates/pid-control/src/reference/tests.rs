@@ -1,0 +1,217 @@
+use super::*;
+use crate::ControlError;
+use approx::assert_abs_diff_eq;
+use core::f64::consts::{FRAC_PI_2, PI};
+
+#[test]
+fn paper_circle_matches_eq_25() {
+    let c = Circle::paper();
+    for t in [0.0, 1.0, 10.0, 31.4, 62.0] {
+        let r = c.sample(t);
+        assert_abs_diff_eq!(r.pose.x, 1.0 + (t / 10.0).cos(), epsilon = 1e-14);
+        assert_abs_diff_eq!(r.pose.y, (t / 10.0).sin(), epsilon = 1e-14);
+        assert_abs_diff_eq!(r.v, 0.1, epsilon = 1e-15);
+        assert_abs_diff_eq!(r.omega, 0.1, epsilon = 1e-15);
+    }
+    assert_abs_diff_eq!(c.sample(0.0).pose.theta, FRAC_PI_2, epsilon = 1e-15);
+    assert_abs_diff_eq!(c.duration().unwrap(), 20.0 * PI, epsilon = 1e-12);
+}
+
+#[test]
+fn paper_infinity_matches_eq_26() {
+    let r = Infinity::paper();
+    for t in [0.0, 3.0, 12.5, 25.0, 49.0] {
+        let s = r.sample(t);
+        assert_abs_diff_eq!(s.pose.x, 1.75 + 1.75 * (PI * t / 25.0).sin(), epsilon = 1e-14);
+        assert_abs_diff_eq!(s.pose.y, (2.0 * PI * t / 25.0).sin(), epsilon = 1e-14);
+    }
+    assert_abs_diff_eq!(r.duration().unwrap(), 50.0, epsilon = 1e-12);
+    // At t = 0: velocity (1.75 pi/25, 2 pi/25).
+    let s = r.sample(0.0);
+    assert_abs_diff_eq!(s.v, (1.75f64.powi(2) + 4.0).sqrt() * PI / 25.0, epsilon = 1e-14);
+    assert_abs_diff_eq!(s.pose.theta, 2.0f64.atan2(1.75), epsilon = 1e-14);
+}
+
+#[test]
+fn clockwise_circle_heading() {
+    let c = Circle::new(0.0, 0.0, 2.0, -0.5).unwrap();
+    let r = c.sample(0.0);
+    assert_abs_diff_eq!(r.pose.theta, -FRAC_PI_2, epsilon = 1e-15);
+    assert_abs_diff_eq!(r.v, 1.0, epsilon = 1e-15);
+    assert_abs_diff_eq!(r.omega, -0.5, epsilon = 1e-15);
+}
+
+#[test]
+fn step_jumps_at_step_time() {
+    let s = Step::new(0.5, 2.0, -0.3, 5.0).unwrap().with_start(1.0, 2.0).unwrap();
+    assert_eq!(s.sample(1.999).pose.y, 2.0);
+    assert_abs_diff_eq!(s.sample(2.0).pose.y, 1.7, epsilon = 1e-15);
+    assert_abs_diff_eq!(s.sample(4.0).pose.x, 3.0, epsilon = 1e-15);
+    assert_eq!(s.sample(3.0).v, 0.5);
+    let (t, y) = s.response([(1.0, Pose2::new(0.0, 2.5, 0.0)), (2.5, Pose2::new(0.0, 1.9, 0.0))]);
+    assert_eq!(t, vec![0.5]);
+    assert_abs_diff_eq!(y[0], -0.1, epsilon = 1e-15);
+}
+
+#[test]
+fn path_reference_walks_an_l() {
+    let poses = [
+        Pose2::new(0.0, 0.0, 0.0),
+        Pose2::new(1.0, 0.0, FRAC_PI_2),
+        Pose2::new(1.0, 2.0, FRAC_PI_2),
+    ];
+    let p = PathReference::new(&poses, 0.5, 10.0).unwrap();
+    assert_abs_diff_eq!(p.length(), 3.0, epsilon = 1e-15);
+    assert_abs_diff_eq!(p.travel_time(), 6.0, epsilon = 1e-15);
+    assert_abs_diff_eq!(p.end_time(), 16.0, epsilon = 1e-15);
+    let before = p.sample(0.0);
+    assert_eq!((before.pose.x, before.pose.y, before.v), (0.0, 0.0, 0.0));
+    let mid = p.sample(11.0); // 0.5 m along the first segment
+    assert_abs_diff_eq!(mid.pose.x, 0.5, epsilon = 1e-15);
+    assert_abs_diff_eq!(mid.pose.theta, FRAC_PI_2 / 2.0, epsilon = 1e-15);
+    assert_abs_diff_eq!(mid.v, 0.5, epsilon = 1e-15);
+    assert_abs_diff_eq!(mid.omega, FRAC_PI_2 * 0.5, epsilon = 1e-15);
+    let second = p.sample(14.0); // 2 m along: (1, 1)
+    assert_abs_diff_eq!(second.pose.x, 1.0, epsilon = 1e-15);
+    assert_abs_diff_eq!(second.pose.y, 1.0, epsilon = 1e-15);
+    assert_abs_diff_eq!(second.omega, 0.0, epsilon = 1e-15);
+    let end = p.sample(100.0);
+    assert_eq!((end.pose.x, end.pose.y, end.v), (1.0, 2.0, 0.0));
+    let tangent = p.clone().with_tangent_headings();
+    assert_abs_diff_eq!(tangent.sample(11.0).pose.theta, 0.0, epsilon = 1e-15);
+    assert_abs_diff_eq!(tangent.sample(11.0).omega, 0.0, epsilon = 1e-15);
+}
+
+#[test]
+fn path_reference_reverse_segment_has_negative_speed() {
+    // Backing up along -x while facing +x.
+    let poses = [Pose2::new(2.0, 0.0, 0.0), Pose2::new(0.0, 0.0, 0.0)];
+    let p = PathReference::new(&poses, 1.0, 0.0).unwrap();
+    let s = p.sample(0.5);
+    assert_abs_diff_eq!(s.pose.x, 1.5, epsilon = 1e-15);
+    assert_eq!(s.v, -1.0);
+    assert_eq!(s.pose.theta, 0.0);
+    // With tangent headings it drives forwards facing -x.
+    let s = p.with_tangent_headings().sample(0.5);
+    assert_eq!(s.v, 1.0);
+    assert_abs_diff_eq!(s.pose.theta, PI, epsilon = 1e-15);
+}
+
+#[test]
+fn trapezoid_profile() {
+    // 4 m at 1 m/s with 0.5 m/s²: 2 s ramps covering 1 m each, 2 s cruise; 6 s total.
+    let poses = [Pose2::new(0.0, 0.0, 0.0), Pose2::new(4.0, 0.0, 0.0)];
+    let p = PathReference::new(&poses, 1.0, 0.0)
+        .unwrap()
+        .with_acceleration(0.5)
+        .unwrap();
+    assert_abs_diff_eq!(p.travel_time(), 6.0, epsilon = 1e-12);
+    let s = p.sample(1.0);
+    assert_abs_diff_eq!(s.pose.x, 0.25, epsilon = 1e-12);
+    assert_abs_diff_eq!(s.v, 0.5, epsilon = 1e-12);
+    assert_abs_diff_eq!(s.accel, 0.5, epsilon = 1e-12);
+    assert_abs_diff_eq!(p.sample(3.0).pose.x, 2.0, epsilon = 1e-12);
+    assert_abs_diff_eq!(p.sample(5.0).pose.x, 3.75, epsilon = 1e-12);
+    assert_abs_diff_eq!(p.sample(5.0).accel, -0.5, epsilon = 1e-12);
+    // Too short to reach 1 m/s: triangle with peak sqrt(a L) = sqrt(0.5).
+    let short = [Pose2::new(0.0, 0.0, 0.0), Pose2::new(1.0, 0.0, 0.0)];
+    let q = PathReference::new(&short, 1.0, 0.0)
+        .unwrap()
+        .with_acceleration(0.5)
+        .unwrap();
+    assert_abs_diff_eq!(q.travel_time(), 2.0 * 0.5f64.sqrt() / 0.5, epsilon = 1e-12);
+    assert_abs_diff_eq!(q.sample(q.travel_time() / 2.0).v, 0.5f64.sqrt(), epsilon = 1e-12);
+}
+
+#[test]
+fn path_reference_validation() {
+    let a = Pose2::new(0.0, 0.0, 0.0);
+    let b = Pose2::new(1.0, 0.0, 0.0);
+    assert!(matches!(
+        PathReference::new(&[a], 1.0, 0.0),
+        Err(ControlError::TooShort { got: 1, .. })
+    ));
+    assert!(matches!(
+        PathReference::new(&[a, a, a], 1.0, 0.0),
+        Err(ControlError::ZeroLengthPath { .. })
+    ));
+    let nan = Pose2 {
+        x: f64::NAN,
+        y: 0.0,
+        theta: 0.0,
+    };
+    assert!(matches!(
+        PathReference::new(&[a, nan], 1.0, 0.0),
+        Err(ControlError::NonFinite { name: "poses", .. })
+    ));
+    assert!(matches!(
+        PathReference::new(&[a, b], 0.0, 0.0),
+        Err(ControlError::NotPositive { name: "speed", .. })
+    ));
+    assert!(matches!(
+        PathReference::new(&[a, b], -1.0, 0.0),
+        Err(ControlError::NotPositive { name: "speed", .. })
+    ));
+    assert!(matches!(
+        PathReference::new(&[a, b], f64::NAN, 0.0),
+        Err(ControlError::NonFinite { name: "speed", .. })
+    ));
+    assert!(matches!(
+        PathReference::new(&[a, b], 1.0, f64::INFINITY),
+        Err(ControlError::NonFinite { name: "start_time", .. })
+    ));
+    let p = PathReference::new(&[a, b], 1.0, 0.0).unwrap();
+    assert!(matches!(
+        p.with_acceleration(0.0),
+        Err(ControlError::NotPositive {
+            name: "acceleration",
+            ..
+        })
+    ));
+    // Duplicates are merged, not rejected.
+    let q = PathReference::new(&[a, a, b, b], 1.0, 0.0).unwrap();
+    assert_abs_diff_eq!(q.length(), 1.0, epsilon = 1e-15);
+}
+
+#[test]
+fn reference_validation() {
+    assert!(matches!(
+        Circle::new(0.0, 0.0, 0.0, 1.0),
+        Err(ControlError::NotPositive { name: "radius", .. })
+    ));
+    assert!(matches!(
+        Circle::new(0.0, 0.0, 1.0, 0.0),
+        Err(ControlError::NotPositive { name: "rate", .. })
+    ));
+    assert!(matches!(
+        Circle::new(f64::NAN, 0.0, 1.0, 1.0),
+        Err(ControlError::NonFinite { name: "center_x", .. })
+    ));
+    assert!(matches!(
+        Infinity::new(0.0, 0.0, -1.0, 1.0, 1.0),
+        Err(ControlError::NotPositive {
+            name: "amplitude_x",
+            ..
+        })
+    ));
+    assert!(matches!(
+        Infinity::new(0.0, 0.0, 1.0, 1.0, f64::NAN),
+        Err(ControlError::NonFinite { name: "rate", .. })
+    ));
+    assert!(matches!(
+        Step::new(-1.0, 0.0, 1.0, 1.0),
+        Err(ControlError::Negative { name: "speed", .. })
+    ));
+    assert!(matches!(
+        Step::new(1.0, 0.0, 0.0, 1.0),
+        Err(ControlError::ZeroStep { .. })
+    ));
+    assert!(matches!(
+        Step::new(1.0, -1.0, 1.0, 1.0),
+        Err(ControlError::Negative { name: "step_time", .. })
+    ));
+    assert!(matches!(
+        Step::new(1.0, 0.0, 1.0, 0.0),
+        Err(ControlError::NotPositive { name: "duration", .. })
+    ));
+}

@@ -1,0 +1,226 @@
+//! The allocation-free cost functions for optimisers.
+
+use ddmr_kinematics::{Plant, Pose2, Twist, normalize_angle};
+
+use super::SimConfig;
+use crate::controller::paper_errors;
+use crate::{ControlError, Controller, Kanayama, KanayamaGains, Reference, ReferenceSample, TrackingController};
+
+/// The penalty returned by the cost functions for a run that diverges, a
+/// gain vector of the wrong length, or non-finite gains.
+pub const DIVERGED_COST: f64 = f64::INFINITY;
+
+/// The reference sampled once on the simulation grid, so each cost
+/// evaluation reads it instead of recomputing trigonometry.
+#[derive(Debug, Clone, PartialEq)]
+struct Grid {
+    samples: Vec<ReferenceSample>,
+    dt: f64,
+    initial: Pose2,
+    divergence: f64,
+}
+
+impl Grid {
+    fn new<R: Reference + ?Sized>(reference: &R, config: &SimConfig) -> Result<Self, ControlError> {
+        let (t0, n) = config.span(reference)?;
+        let samples = (0..=n).map(|k| reference.sample(t0 + k as f64 * config.dt)).collect();
+        Ok(Self {
+            samples,
+            dt: config.dt,
+            initial: config.initial,
+            divergence: config.divergence_distance,
+        })
+    }
+
+    /// Trapezoidal `∫ (e1² + e2²) dt` of a closed loop whose controller
+    /// step `control` returns the command and its two error signals;
+    /// `final_errors` gives the errors at the last sample. No allocation.
+    #[inline]
+    fn ise<P, F, G>(&self, plant: &P, mut control: F, final_errors: G) -> f64
+    where
+        P: Plant<State = Pose2, Input = Twist> + ?Sized,
+        F: FnMut(&Pose2, &ReferenceSample) -> (Twist, f64, f64),
+        G: Fn(&Pose2, &ReferenceSample) -> (f64, f64),
+    {
+        let dt = self.dt;
+        let n = self.samples.len() - 1;
+        let mut pose = self.initial;
+        let mut sum = 0.0;
+        for (k, r) in self.samples[..n].iter().enumerate() {
+            let (twist, e1, e2) = control(&pose, r);
+            let sq = e1 * e1 + e2 * e2;
+            sum += if k == 0 { 0.5 * sq } else { sq };
+            pose = plant.step(&pose, &twist, dt);
+            let next = &self.samples[k + 1].pose;
+            let dx = pose.x - next.x;
+            let dy = pose.y - next.y;
+            let d2 = dx * dx + dy * dy;
+            if d2.is_nan() || d2 > self.divergence * self.divergence || !pose.theta.is_finite() {
+                return DIVERGED_COST;
+            }
+        }
+        let (e1, e2) = final_errors(&pose, &self.samples[n]);
+        sum += 0.5 * (e1 * e1 + e2 * e2);
+        let cost = sum * dt;
+        if cost.is_finite() { cost } else { DIVERGED_COST }
+    }
+}
+
+/// The paper's tuning objective: the ISE of eq. 24 (`∫e_d² + ∫e_theta²`)
+/// of the [`TrackingController`] with six gains on one reference, ready for
+/// any optimiser.
+///
+/// The reference is sampled once at construction; [`TrackingCost::evaluate`]
+/// then runs the closed loop without allocating. The controller is a copy
+/// of a template ([`TrackingCost::with_template`]; default: plain PIDs,
+/// the configuration's `d_o`, no controller-side wheel limit, so the
+/// plant's own limit applies) with the candidate gains. The ISE is the
+/// trapezoidal sum over the `n + 1` samples, equal (up to rounding) to
+/// `simulate(..).metrics().ise` with the same set-up. Divergence, NaN, or a
+/// malformed gain vector cost [`DIVERGED_COST`] (+infinity); nothing panics.
+///
+/// ```
+/// use pid_control::{Circle, SimConfig, TrackingCost};
+/// use ddmr_kinematics::DiffDrive;
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let robot = DiffDrive::default().with_max_wheel_speed(40.0)?;
+/// let cost = TrackingCost::new(robot, &Circle::paper(), &SimConfig::default())?;
+/// let good = cost.evaluate(&[5.0, 0.0, 0.0, 10.0, 0.0, 0.0]);
+/// let poor = cost.evaluate(&[0.2, 0.0, 0.0, 0.5, 0.0, 0.0]);
+/// assert!(good < poor);
+/// assert_eq!(cost.evaluate(&[f64::NAN; 6]), f64::INFINITY);
+/// let objective = cost.as_fn(); // impl Fn(&[f64]) -> f64
+/// assert_eq!(objective(&[1.0; 5]), f64::INFINITY); // wrong length
+/// # Ok(()) }
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackingCost<P> {
+    plant: P,
+    grid: Grid,
+    template: TrackingController,
+}
+
+impl<P: Plant<State = Pose2, Input = Twist>> TrackingCost<P> {
+    /// The cost of tracking `reference` with `plant`, set up by `config`.
+    ///
+    /// # Errors
+    /// Those of [`SimConfig::span`].
+    pub fn new<R: Reference + ?Sized>(plant: P, reference: &R, config: &SimConfig) -> Result<Self, ControlError> {
+        let template = TrackingController::new(crate::TrackingGains::default())?.with_standoff(config.standoff)?;
+        Ok(Self {
+            plant,
+            grid: Grid::new(reference, config)?,
+            template,
+        })
+    }
+
+    /// Uses `template`'s PID options, stand-off and drive; only its gains
+    /// are replaced at each evaluation.
+    #[must_use]
+    pub fn with_template(mut self, template: TrackingController) -> Self {
+        self.template = template;
+        self
+    }
+
+    /// Number of simulation steps per evaluation.
+    #[must_use]
+    pub fn steps(&self) -> usize {
+        self.grid.samples.len() - 1
+    }
+
+    /// The ISE (eq. 24) of `gains` = `[kp1, ki1, kd1, kp2, ki2, kd2]`;
+    /// [`DIVERGED_COST`] for a wrong length, non-finite gains or divergence.
+    #[must_use]
+    pub fn evaluate(&self, gains: &[f64]) -> f64 {
+        match crate::TrackingGains::try_from(gains) {
+            Ok(g) => self.evaluate_gains(&g),
+            Err(_) => DIVERGED_COST,
+        }
+    }
+
+    /// [`TrackingCost::evaluate`] for typed gains.
+    #[must_use]
+    pub fn evaluate_gains(&self, gains: &crate::TrackingGains) -> f64 {
+        let mut ctrl = self.template;
+        if ctrl.set_gains(*gains).is_err() {
+            return DIVERGED_COST;
+        }
+        let dt = self.grid.dt;
+        let standoff = ctrl.standoff();
+        self.grid.ise(
+            &self.plant,
+            |pose, r| {
+                let out = ctrl.step(pose, &r.pose, dt);
+                (out.twist, out.e_d, out.e_theta)
+            },
+            |pose, r| paper_errors(pose, &r.pose, standoff),
+        )
+    }
+
+    /// The cost as a closure `Fn(&[f64]) -> f64` (borrowing `self`).
+    pub fn as_fn(&self) -> impl Fn(&[f64]) -> f64 + '_ {
+        move |g| self.evaluate(g)
+    }
+}
+
+/// A tuning objective for [`Kanayama`]'s three gains `[kx, ky, ktheta]`:
+/// `∫ |p - p_r|² dt + ∫ wrap(theta_r - theta)² dt`, the ISE of the pose
+/// error (Kanayama tracks the reference pose itself, so the paper's `e_d`
+/// with its stand-off does not apply). Same conventions as
+/// [`TrackingCost`]: allocation-free evaluation, +infinity for divergence,
+/// negative or non-finite gains, or a wrong length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KanayamaCost<P> {
+    plant: P,
+    grid: Grid,
+    template: Kanayama,
+}
+
+impl<P: Plant<State = Pose2, Input = Twist>> KanayamaCost<P> {
+    /// The cost of tracking `reference` with `plant`, set up by `config`.
+    ///
+    /// # Errors
+    /// Those of [`SimConfig::span`].
+    pub fn new<R: Reference + ?Sized>(plant: P, reference: &R, config: &SimConfig) -> Result<Self, ControlError> {
+        Ok(Self {
+            plant,
+            grid: Grid::new(reference, config)?,
+            template: Kanayama::new(KanayamaGains::default())?,
+        })
+    }
+
+    /// Uses `template`'s drive (wheel limit); its gains are replaced.
+    #[must_use]
+    pub fn with_template(mut self, template: Kanayama) -> Self {
+        self.template = template;
+        self
+    }
+
+    /// The pose ISE of `gains` = `[kx, ky, ktheta]`.
+    #[must_use]
+    pub fn evaluate(&self, gains: &[f64]) -> f64 {
+        let Ok(arr) = <[f64; 3]>::try_from(gains) else {
+            return DIVERGED_COST;
+        };
+        let Ok(ctrl) = Kanayama::new(KanayamaGains::from(arr)) else {
+            return DIVERGED_COST;
+        };
+        let mut ctrl = ctrl.with_drive(*self.template.drive());
+        let dt = self.grid.dt;
+        let errors =
+            |pose: &Pose2, r: &ReferenceSample| (pose.distance(&r.pose), normalize_angle(r.pose.theta - pose.theta));
+        self.grid.ise(
+            &self.plant,
+            |pose, r| {
+                let (e1, e2) = errors(pose, r);
+                (ctrl.command(pose, r, dt), e1, e2)
+            },
+            errors,
+        )
+    }
+
+    /// The cost as a closure `Fn(&[f64]) -> f64` (borrowing `self`).
+    pub fn as_fn(&self) -> impl Fn(&[f64]) -> f64 + '_ {
+        move |g| self.evaluate(g)
+    }
+}

@@ -1,0 +1,93 @@
+use super::*;
+use crate::{Circle, Step, TrackingController, TrackingGains};
+use approx::assert_abs_diff_eq;
+
+#[test]
+fn span_counts_steps() {
+    let c = SimConfig::default();
+    assert_eq!(c.span(&Circle::paper()).unwrap(), (0.0, 6283));
+    assert_eq!(c.span(&crate::Infinity::paper()).unwrap(), (0.0, 5000));
+    let c = c.with_duration(1.0).unwrap().with_start_time(2.0).unwrap();
+    assert_eq!(c.span(&Circle::paper()).unwrap(), (2.0, 100));
+}
+
+#[test]
+fn config_validation() {
+    let c = SimConfig::default();
+    assert!(matches!(
+        c.with_dt(0.0),
+        Err(ControlError::NotPositive { name: "dt", .. })
+    ));
+    assert!(matches!(
+        c.with_dt(-0.01),
+        Err(ControlError::NotPositive { name: "dt", .. })
+    ));
+    assert!(matches!(
+        c.with_dt(f64::NAN),
+        Err(ControlError::NonFinite { name: "dt", .. })
+    ));
+    assert!(matches!(
+        c.with_duration(0.0),
+        Err(ControlError::NotPositive { name: "duration", .. })
+    ));
+    assert!(matches!(
+        c.with_start_time(f64::INFINITY),
+        Err(ControlError::NonFinite { name: "start_time", .. })
+    ));
+    assert!(matches!(
+        c.with_initial_pose(Pose2 {
+            x: 0.0,
+            y: f64::NAN,
+            theta: 0.0
+        }),
+        Err(ControlError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        c.with_standoff(-1.0),
+        Err(ControlError::Negative { name: "standoff", .. })
+    ));
+    assert!(matches!(
+        c.with_divergence_distance(0.0),
+        Err(ControlError::NotPositive { .. })
+    ));
+    assert!(matches!(
+        c.with_dt(1e-12).unwrap().span(&Circle::paper()),
+        Err(ControlError::TooManySteps { .. })
+    ));
+    struct Endless;
+    impl Reference for Endless {
+        fn sample(&self, _t: f64) -> ReferenceSample {
+            ReferenceSample::default()
+        }
+    }
+    assert!(matches!(c.span(&Endless), Err(ControlError::NoDuration)));
+}
+
+#[test]
+fn cost_equals_trace_ise() {
+    let robot = DiffDrive::default().with_max_wheel_speed(40.0).unwrap();
+    let gains = TrackingGains::from([3.0, 0.5, 0.1, 8.0, 0.1, 0.2]);
+    let config = SimConfig::default()
+        .with_initial_pose(Pose2::new(1.8, -0.3, 0.5))
+        .unwrap();
+    let cost = TrackingCost::new(robot, &Circle::paper(), &config).unwrap();
+    let mut ctrl = TrackingController::new(gains).unwrap();
+    let trace = simulate(&robot, &mut ctrl, &Circle::paper(), &config).unwrap();
+    let c = cost.evaluate(&gains.to_array());
+    assert_abs_diff_eq!(c, trace.metrics().ise, epsilon = 1e-9 * c.max(1.0));
+    assert_eq!(trace.samples().len(), 6284);
+}
+
+#[test]
+fn divergence_costs_infinity() {
+    // A negative distance gain drives the robot away from the point.
+    let robot = DiffDrive::default();
+    let config = SimConfig::default().with_divergence_distance(5.0).unwrap();
+    let step = Step::default();
+    let cost = TrackingCost::new(robot, &step, &config).unwrap();
+    assert_eq!(cost.evaluate(&[-50.0, 0.0, 0.0, 0.0, 0.0, 0.0]), f64::INFINITY);
+    let mut ctrl = TrackingController::new(TrackingGains::from([-50.0, 0.0, 0.0, 0.0, 0.0, 0.0])).unwrap();
+    let trace = simulate(&robot, &mut ctrl, &step, &config).unwrap();
+    assert!(trace.diverged());
+    assert!(trace.samples().len() < 1001);
+}
