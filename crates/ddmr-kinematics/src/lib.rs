@@ -13,7 +13,10 @@
 //! - the [`Plant`] trait that controllers drive, implemented by
 //!   [`DiffDrive`] with state [`Pose2`] and input [`Twist`];
 //! - integrators: explicit Euler, RK4 and the exact arc ([`Integrator`]);
-//! - the nonholonomic constraint of eq. 2 as [`nonholonomic_residual`].
+//! - the nonholonomic constraint of eq. 2 as [`nonholonomic_residual`];
+//! - the workspace's vocabulary: [`Point`], [`Direction`], the
+//!   time-parameterised [`Path`] (the one arc-length implementation) and the
+//!   parameter checks of [`validate`] with their [`ParamError`].
 //!
 //! ```
 //! use ddmr_kinematics::{DiffDrive, Plant, Pose2, Twist};
@@ -34,6 +37,7 @@ mod direction;
 mod drive;
 mod error;
 mod integrate;
+mod path;
 mod plant;
 mod pose;
 pub mod validate;
@@ -42,6 +46,7 @@ pub use direction::Direction;
 pub use drive::{DiffDrive, Twist, WheelSpeeds, WheelVelocities};
 pub use error::KinematicsError;
 pub use integrate::{Integrator, integrate_euler, integrate_exact, integrate_rk4, nonholonomic_residual};
+pub use path::{MAX_RESAMPLED_POSES, Path};
 pub use plant::Plant;
 pub use pose::{Pose2, angle_diff, normalize_angle};
 pub use validate::ParamError;

@@ -1,40 +1,18 @@
 //! The crate's error types: [`GridError`] for building grids, shapes and
 //! worlds, [`PlanError`] for planning requests and planner failures.
 
-use std::time::Duration;
+use ddmr_kinematics::KinematicsError;
+use ddmr_kinematics::validate::{self, ParamError};
+
+use crate::{PlanStats, StopReason};
 
 /// Why a grid, shape, obstacle, goal or world could not be built or edited.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum GridError {
-    /// A value that must be finite was NaN or infinite.
-    #[error("{name} must be a finite number, got {value}; check the value passed for {name}")]
-    NonFinite {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-    },
-    /// A size, speed or distance that must be strictly positive was zero or negative.
-    #[error("{name} must be greater than zero, got {value}; {hint}")]
-    NotPositive {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// How to fix it.
-        hint: &'static str,
-    },
-    /// A value that must be zero or positive was negative.
-    #[error("{name} must be zero or positive, got {value}; {hint}")]
-    Negative {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// How to fix it.
-        hint: &'static str,
-    },
+    /// A parameter out of its domain (NaN, infinite, zero, negative...).
+    #[error(transparent)]
+    Param(#[from] ParamError),
     /// A grid with zero cells along one axis.
     #[error("a grid needs at least one cell along each axis, got {width} x {height}; pass width >= 1 and height >= 1")]
     EmptyGrid {
@@ -151,65 +129,49 @@ pub enum PlanError {
         /// The world's robot radius, metres.
         robot_radius: f64,
     },
-    /// A parameter outside its valid range.
-    #[error("invalid parameter {name} = {value}: {reason}")]
-    InvalidParameter {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// Why it is invalid and how to fix it.
-        reason: &'static str,
-    },
-    /// A value that must be finite was NaN or infinite.
-    #[error("{name} must be a finite number, got {value}; check the value passed for {name}")]
-    NonFinite {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-    },
-    /// The planner stopped at one of its limits without reaching the goal.
+    /// A request or planner parameter out of its domain.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// A path that breaks [`Path`](ddmr_kinematics::Path)'s invariants.
+    #[error("invalid path: {0}")]
+    Path(#[from] KinematicsError),
+    /// The planner stopped without reaching the goal.
     #[error(
-        "no path found after {iterations} iterations ({nodes} nodes, {wall_time:?}): {reason}; raise the limits, enlarge the goal tolerance, or check that the goal is reachable"
+        "no path found: {reason} after {} iterations ({} nodes, {:?}); raise the limits, enlarge the goal tolerance, or check that the goal is reachable",
+        .stats.iterations, .stats.nodes, .stats.wall_time
     )]
     NoPathFound {
-        /// Iterations performed.
-        iterations: usize,
-        /// Nodes in the search tree(s) when the planner stopped.
-        nodes: usize,
-        /// Wall-clock time spent.
-        wall_time: Duration,
-        /// Which limit stopped the search, or why the search space was exhausted.
-        reason: String,
+        /// Why the search stopped.
+        reason: StopReason,
+        /// The search statistics when it stopped.
+        stats: Box<PlanStats>,
     },
 }
 
+impl PlanError {
+    /// [`PlanError::NoPathFound`] with `reason` and `stats`.
+    pub fn no_path(reason: StopReason, stats: PlanStats) -> Self {
+        Self::NoPathFound {
+            reason,
+            stats: Box::new(stats),
+        }
+    }
+}
+
+// The crate-internal checks return `GridError` so call sites can use `?`
+// directly; the checks themselves live in `ddmr_kinematics::validate`.
+
 /// Checks that `value` is finite, naming it in the error.
 pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, GridError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(GridError::NonFinite { name, value })
-    }
+    Ok(validate::finite(name, value)?)
 }
 
 /// Checks that `value` is finite and strictly positive.
 pub(crate) fn positive(name: &'static str, value: f64, hint: &'static str) -> Result<f64, GridError> {
-    finite(name, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(GridError::NotPositive { name, value, hint })
-    }
+    Ok(validate::positive(name, value, hint)?)
 }
 
 /// Checks that `value` is finite and zero or positive.
 pub(crate) fn non_negative(name: &'static str, value: f64, hint: &'static str) -> Result<f64, GridError> {
-    finite(name, value)?;
-    if value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(GridError::Negative { name, value, hint })
-    }
+    Ok(validate::non_negative(name, value, hint)?)
 }

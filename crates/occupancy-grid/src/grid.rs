@@ -41,9 +41,9 @@ impl OccupancyGrid {
     ///
     /// # Errors
     /// [`GridError::EmptyGrid`] for a zero size, [`GridError::TooLarge`]
-    /// beyond [`MAX_CELLS`], [`GridError::NonFinite`]/[`GridError::NotPositive`]
-    /// for the resolution, [`GridError::NonFinite`] for the origin, and
-    /// [`GridError::NonFinite`] when the map's far corner overflows.
+    /// beyond [`MAX_CELLS`], [`GridError::Param`]
+    /// for the resolution, [`GridError::Param`] for the origin, and
+    /// [`GridError::Param`] when the map's far corner overflows.
     pub fn new(width: usize, height: usize, resolution: f64, origin: Point) -> Result<Self, GridError> {
         if width == 0 || height == 0 {
             return Err(GridError::EmptyGrid { width, height });
@@ -275,7 +275,7 @@ impl OccupancyGrid {
     /// Marks the cell containing `p` occupied or free.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] for a NaN/infinite coordinate; a finite point
+    /// [`GridError::Param`] for a NaN/infinite coordinate; a finite point
     /// outside the map returns `Ok(false)` and changes nothing, a point
     /// inside returns `Ok(true)`.
     pub fn set_point(&mut self, p: Point, occupied: bool) -> Result<bool, GridError> {
@@ -325,7 +325,7 @@ impl OccupancyGrid {
     /// occupied cell's centre marked occupied (the occupied cells included).
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] or [`GridError::Negative`] for a bad radius.
+    /// [`GridError::Param`] for a bad radius.
     pub fn inflate(&self, radius: f64) -> Result<OccupancyGrid, GridError> {
         non_negative(
             "radius",

@@ -60,7 +60,7 @@ pub use paper::{
     PAPER_MAP_SIZE, PaperScenario, PaperWorldConfig, WORLD1_GOALS, WORLD1_OBSTACLES, WORLD1_START, WORLD2_GOAL_TARGET,
     WORLD2_GOALS, WORLD2_OBSTACLES, WORLD2_START, paper_world_1, paper_world_2,
 };
-pub use planner::{Path, Plan, PlanLimits, PlanRequest, PlanStats, Planner, StraightLine};
+pub use planner::{Plan, PlanLimits, PlanRequest, PlanStats, Planner, StopReason, StraightLine};
 pub use shape::ObstacleShape;
 pub use world::World;
 
@@ -69,7 +69,7 @@ pub use world::World;
 pub use ddmr_kinematics::Point;
 
 /// Re-export of the kinematics crate's pose type, used in paths and requests.
-pub use ddmr_kinematics::{Direction, Pose2};
+pub use ddmr_kinematics::{Direction, Path, Pose2};
 /// Re-export of the parry2d-f64 version this crate uses, for
 /// [`ObstacleShape::as_parry`] and custom queries.
 pub use parry2d_f64 as parry;

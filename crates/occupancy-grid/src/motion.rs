@@ -35,8 +35,8 @@ impl LinearMotion {
     /// A motion from `start` toward `target` at `speed` m/s, stopping there.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] for a non-finite coordinate or speed,
-    /// [`GridError::Negative`] for a negative speed.
+    /// [`GridError::Param`] for a non-finite coordinate or speed,
+    /// [`GridError::Param`] for a negative speed.
     pub fn new(start: Point, target: Point, speed: f64) -> Result<Self, GridError> {
         finite("start x", start.x)?;
         finite("start y", start.y)?;
@@ -61,7 +61,7 @@ impl LinearMotion {
     /// A point that never moves.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] for a non-finite coordinate.
+    /// [`GridError::Param`] for a non-finite coordinate.
     pub fn fixed(at: Point) -> Result<Self, GridError> {
         Self::new(at, at, 0.0)
     }
@@ -217,7 +217,7 @@ impl MovingObstacle {
     /// A static obstacle at `at`.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] for a non-finite coordinate.
+    /// [`GridError::Param`] for a non-finite coordinate.
     pub fn fixed(shape: ObstacleShape, at: Point) -> Result<Self, GridError> {
         Ok(Self::with_motion(shape, LinearMotion::fixed(at)?))
     }
@@ -232,7 +232,7 @@ impl MovingObstacle {
     /// The same obstacle rotated by `angle` radians about its reference point.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] for a NaN/infinite angle.
+    /// [`GridError::Param`] for a NaN/infinite angle.
     pub fn with_orientation(mut self, angle: f64) -> Result<Self, GridError> {
         finite("angle", angle)?;
         self.angle = angle;
@@ -329,7 +329,7 @@ impl Goal {
     /// A goal that stays at `at`, reached within `tolerance` metres.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] for a bad coordinate, [`GridError::NotPositive`]
+    /// [`GridError::Param`] for a bad coordinate, [`GridError::Param`]
     /// for a tolerance that is not positive.
     pub fn fixed(at: Point, tolerance: f64) -> Result<Self, GridError> {
         Self::with_motion(LinearMotion::fixed(at)?, tolerance)
@@ -346,7 +346,7 @@ impl Goal {
     /// A goal following an existing motion.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] or [`GridError::NotPositive`] for the tolerance.
+    /// [`GridError::Param`] for the tolerance.
     pub fn with_motion(motion: LinearMotion, tolerance: f64) -> Result<Self, GridError> {
         positive(
             "tolerance",
@@ -394,6 +394,7 @@ impl Goal {
 mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
+    use ddmr_kinematics::validate::{Expected, ParamError};
 
     #[test]
     fn policies() {
@@ -438,7 +439,10 @@ mod tests {
         assert!(!g.is_reached(Point::new(0.0, 1.3), 2.0));
         assert!(matches!(
             Goal::fixed(Point::origin(), 0.0),
-            Err(GridError::NotPositive { .. })
+            Err(GridError::Param(ParamError {
+                expected: Expected::Positive,
+                ..
+            }))
         ));
         assert!(!Goal::fixed(Point::origin(), 1.0).unwrap().is_moving());
     }

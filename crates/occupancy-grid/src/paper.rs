@@ -180,11 +180,16 @@ impl PaperWorldConfig {
         let res = positive("resolution", self.resolution, "the paper's world uses e.g. 0.1 m cells")?;
         let cells = (PAPER_MAP_SIZE / res).round();
         if !(1.0..=1e9).contains(&cells) {
-            return Err(GridError::NotPositive {
-                name: "resolution",
-                value: res,
-                hint: "the resolution must give at least one cell across the 100 m map",
-            });
+            return Err(ddmr_kinematics::ParamError::new(
+                "resolution",
+                res,
+                ddmr_kinematics::validate::Expected::InRange {
+                    low: PAPER_MAP_SIZE / 1e9,
+                    high: 2.0 * PAPER_MAP_SIZE,
+                },
+                "the resolution must give between 1 and 1e9 cells across the 100 m map",
+            )
+            .into());
         }
         let n = cells as usize;
         World::new(

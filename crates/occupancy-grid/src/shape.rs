@@ -39,7 +39,7 @@ impl ObstacleShape {
     /// A disc of the given radius centred on the reference point.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] or [`GridError::NotPositive`] for a bad radius.
+    /// [`GridError::Param`] for a bad radius.
     pub fn disc(radius: f64) -> Result<Self, GridError> {
         positive("radius", radius, "a disc obstacle needs a positive radius in metres")?;
         Ok(Self {
@@ -52,7 +52,7 @@ impl ObstacleShape {
     /// metres centred on the reference point.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] or [`GridError::NotPositive`] for a bad side.
+    /// [`GridError::Param`] for a bad side.
     pub fn rectangle(width: f64, height: f64) -> Result<Self, GridError> {
         positive("width", width, "a rectangle obstacle needs a positive width in metres")?;
         positive(
@@ -70,7 +70,7 @@ impl ObstacleShape {
     /// The convex hull of `vertices`, given relative to the reference point.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] for a non-finite coordinate,
+    /// [`GridError::Param`] for a non-finite coordinate,
     /// [`GridError::InvalidShape`] for fewer than three vertices or a hull
     /// with (almost) zero area.
     pub fn convex_polygon(vertices: &[Point]) -> Result<Self, GridError> {
@@ -237,6 +237,7 @@ pub(crate) fn pose(position: Point, rotation: Rot2) -> Pose {
 mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
+    use ddmr_kinematics::validate::{Expected, ParamError};
 
     #[test]
     fn disc_distance_is_centre_distance_minus_radius() {
@@ -293,15 +294,26 @@ mod tests {
     fn bad_shapes_are_rejected() {
         assert!(matches!(
             ObstacleShape::disc(0.0),
-            Err(GridError::NotPositive { name: "radius", .. })
+            Err(GridError::Param(ParamError {
+                name: "radius",
+                expected: Expected::Positive,
+                ..
+            }))
         ));
         assert!(matches!(
             ObstacleShape::disc(f64::NAN),
-            Err(GridError::NonFinite { .. })
+            Err(GridError::Param(ParamError {
+                expected: Expected::Finite,
+                ..
+            }))
         ));
         assert!(matches!(
             ObstacleShape::rectangle(1.0, -1.0),
-            Err(GridError::NotPositive { name: "height", .. })
+            Err(GridError::Param(ParamError {
+                name: "height",
+                expected: Expected::Positive,
+                ..
+            }))
         ));
         let line = [Point::new(0.0, 0.0), Point::new(1.0, 1.0), Point::new(2.0, 2.0)];
         assert!(matches!(
@@ -323,7 +335,10 @@ mod tests {
         ];
         assert!(matches!(
             ObstacleShape::convex_polygon(&bad),
-            Err(GridError::NonFinite { .. })
+            Err(GridError::Param(ParamError {
+                expected: Expected::Finite,
+                ..
+            }))
         ));
     }
 }

@@ -1,6 +1,8 @@
 //! The world a planner plans in: a static grid, its distance field, moving
 //! obstacles and a disc-shaped robot.
 
+use ddmr_kinematics::Path;
+
 use crate::Point;
 use crate::distance::DistanceField;
 use crate::error::{GridError, non_negative};
@@ -35,7 +37,7 @@ impl World {
     /// A world with no moving obstacles.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] or [`GridError::Negative`] for a bad radius.
+    /// [`GridError::Param`] for a bad radius.
     pub fn new(grid: OccupancyGrid, robot_radius: f64) -> Result<Self, GridError> {
         non_negative(
             "robot_radius",
@@ -152,6 +154,35 @@ impl World {
             c = c.min(o.distance_at(p, t));
         }
         c
+    }
+
+    /// Smallest [`World::clearance_at`] over the path's poses at their
+    /// arrival times. Resample the path first for a figure that covers the
+    /// segments densely.
+    pub fn path_clearance(&self, path: &Path) -> f64 {
+        path.poses()
+            .iter()
+            .zip(path.times())
+            .map(|(p, &t)| self.clearance_at(p.position(), t))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether every segment of `path` passes [`World::segment_is_free_at`]
+    /// at its arrival times (a single pose: whether it is free at its time).
+    pub fn path_is_free(&self, path: &Path, validation_distance: f64) -> bool {
+        let (poses, times) = (path.poses(), path.times());
+        if poses.len() == 1 {
+            return self.is_free_at(poses[0].position(), times[0]);
+        }
+        (0..poses.len() - 1).all(|i| {
+            self.segment_is_free_at(
+                poses[i].position(),
+                times[i],
+                poses[i + 1].position(),
+                times[i + 1],
+                validation_distance,
+            )
+        })
     }
 
     /// Whether the robot can move along the straight segment from `a` at

@@ -1,6 +1,7 @@
 //! Every error variant is produced by some input, and its message names the
 //! bad value so a user can act on it.
 
+use ddmr_kinematics::validate::{Expected, ParamError};
 use occupancy_grid::{
     GridError, MapError, MovingObstacle, ObstacleShape, OccupancyGrid, PgmImage, PlanError, PlanRequest, Planner,
     Point, Pose2, RosMapOptions, RosMapYaml, StraightLine, World,
@@ -17,18 +18,33 @@ fn says(e: &impl std::fmt::Display, parts: &[&str]) {
 fn every_grid_error() {
     let o = Point::origin();
     let e = OccupancyGrid::new(4, 4, f64::NAN, o).unwrap_err();
-    assert!(matches!(e, GridError::NonFinite { name: "resolution", .. }));
+    assert!(matches!(
+        e,
+        GridError::Param(ParamError {
+            name: "resolution",
+            expected: Expected::Finite,
+            ..
+        })
+    ));
     says(&e, &["resolution", "NaN"]);
     let e = OccupancyGrid::new(4, 4, -0.5, o).unwrap_err();
-    assert!(matches!(e, GridError::NotPositive { name: "resolution", .. }));
+    assert!(matches!(
+        e,
+        GridError::Param(ParamError {
+            name: "resolution",
+            expected: Expected::Positive,
+            ..
+        })
+    ));
     says(&e, &["resolution", "-0.5"]);
     let e = World::new(OccupancyGrid::new(4, 4, 1.0, o).unwrap(), -0.2).unwrap_err();
     assert!(matches!(
         e,
-        GridError::Negative {
+        GridError::Param(ParamError {
             name: "robot_radius",
+            expected: Expected::NonNegative,
             ..
-        }
+        })
     ));
     says(&e, &["robot_radius", "-0.2"]);
     let e = OccupancyGrid::new(0, 4, 1.0, o).unwrap_err();
@@ -87,10 +103,10 @@ fn every_plan_error() {
         .unwrap_err();
     assert!(matches!(
         e,
-        PlanError::InvalidParameter {
+        PlanError::Param(ParamError {
             name: "nominal_speed",
             ..
-        }
+        })
     ));
     says(&e, &["nominal_speed", "-1"]);
     let e = req((1.0, 1.0), (2.0, 2.0))
@@ -99,18 +115,19 @@ fn every_plan_error() {
         .unwrap_err();
     assert!(matches!(
         e,
-        PlanError::NonFinite {
+        PlanError::Param(ParamError {
             name: "goal_tolerance",
+            expected: Expected::Finite,
             ..
-        }
+        })
     ));
     says(&e, &["goal_tolerance", "inf"]);
     let e = StraightLine::new(0.1)
         .unwrap()
         .plan(&req((1.0, 1.0), (8.0, 1.0)))
         .unwrap_err();
-    assert!(matches!(e, PlanError::NoPathFound { iterations: 1, .. }));
-    says(&e, &["no path found after 1 iterations", "blocked"]);
+    assert!(matches!(e, PlanError::NoPathFound { ref stats, .. } if stats.iterations == 1));
+    says(&e, &["no path found", "blocked", "after 1 iterations"]);
 }
 
 #[test]
@@ -170,6 +187,12 @@ fn every_map_error() {
     assert!(matches!(e, MapError::Text { line: 2, column: 2, .. }));
     says(&e, &["line 2, column 2", "'?'"]);
     let e = OccupancyGrid::from_text("..\n..\n", 0.0, Point::origin()).unwrap_err();
-    assert!(matches!(e, MapError::Grid(GridError::NotPositive { .. })));
+    assert!(matches!(
+        e,
+        MapError::Grid(GridError::Param(ParamError {
+            expected: Expected::Positive,
+            ..
+        }))
+    ));
     says(&e, &["resolution"]);
 }

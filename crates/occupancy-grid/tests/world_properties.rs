@@ -3,9 +3,10 @@
 
 mod strategies;
 
+use ddmr_kinematics::validate::{Expected, ParamError};
 use occupancy_grid::{
     MotionPolicy, MovingObstacle, OccupancyGrid, PaperWorldConfig, PlanError, PlanRequest, Planner, Point, Pose2,
-    StraightLine, World, paper_world_1, paper_world_2,
+    StopReason, StraightLine, World, paper_world_1, paper_world_2,
 };
 use proptest::prelude::*;
 use strategies::{ShapeSpec, at, brute_distance, fraction_pair, motion, point, shape_spec, small_grid};
@@ -192,17 +193,15 @@ fn straight_line_planner_plans_or_reports_no_path() {
     let req = PlanRequest::new(world, Pose2::new(20.0, 10.0, 0.0), Pose2::new(20.0, 2.0, 0.0));
     let plan = planner.plan(&req).unwrap();
     assert!((plan.path.length() - 8.0).abs() < 1e-12);
-    assert_eq!(plan.path.times, vec![0.0, 8.0]);
-    assert!(plan.path.is_free_in(world, 0.1));
+    assert_eq!(plan.path.times(), &[0.0, 8.0]);
+    assert!(world.path_is_free(&plan.path, 0.1));
     // Straight through obstacle 1's start position at t = 0.
     let req = PlanRequest::new(world, Pose2::new(30.0, 30.0, 0.0), Pose2::new(50.0, 30.0, 0.0));
     match planner.plan(&req) {
-        Err(PlanError::NoPathFound {
-            iterations: 1,
-            nodes: 1,
-            reason,
-            ..
-        }) => assert!(reason.contains("blocked")),
+        Err(PlanError::NoPathFound { reason, stats }) => {
+            assert_eq!(reason, StopReason::Blocked);
+            assert_eq!((stats.iterations, stats.nodes), (1, 1));
+        }
         other => panic!("expected NoPathFound, got {other:?}"),
     }
     // The same segment much later, after obstacle 1 has left: free.
@@ -210,9 +209,15 @@ fn straight_line_planner_plans_or_reports_no_path() {
     assert!(planner.plan(&req).is_ok());
     assert!(matches!(
         StraightLine::new(0.0),
-        Err(PlanError::InvalidParameter { .. })
+        Err(PlanError::Param(ParamError { .. }))
     ));
-    assert!(matches!(StraightLine::new(f64::NAN), Err(PlanError::NonFinite { .. })));
+    assert!(matches!(
+        StraightLine::new(f64::NAN),
+        Err(PlanError::Param(ParamError {
+            expected: Expected::Finite,
+            ..
+        }))
+    ));
 }
 
 #[test]
@@ -224,5 +229,5 @@ fn min_clearance_of_a_path_near_an_obstacle() {
     let c = scen.world.obstacles()[0].position_at(5.0);
     let want =
         ((Point::new(40.0, 35.0) - c).norm() - 3.0).min((Point::new(40.0, 40.0) - Point::new(40.0, 30.0)).norm() - 3.0);
-    assert!((path.min_clearance(&scen.world) - want).abs() < 1e-9);
+    assert!((scen.world.path_clearance(&path) - want).abs() < 1e-9);
 }

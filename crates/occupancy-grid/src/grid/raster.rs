@@ -28,7 +28,7 @@ impl OccupancyGrid {
     /// outside the map are ignored. Returns the number of cells set.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] for a NaN/infinite coordinate.
+    /// [`GridError::Param`] for a NaN/infinite coordinate.
     pub fn fill_rect(&mut self, a: Point, b: Point, occupied: bool) -> Result<usize, GridError> {
         for (name, v) in [
             ("corner a x", a.x),
@@ -57,7 +57,7 @@ impl OccupancyGrid {
     /// use [`crate::DistanceField`]-based inflation for conservative checks.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] for a NaN/infinite position or angle.
+    /// [`GridError::Param`] for a NaN/infinite position or angle.
     pub fn rasterise(
         &mut self,
         shape: &ObstacleShape,
@@ -95,7 +95,7 @@ impl OccupancyGrid {
     /// Returns the number of cells set.
     ///
     /// # Errors
-    /// [`GridError::NonFinite`] for a pose with a NaN/infinite component.
+    /// [`GridError::Param`] for a pose with a NaN/infinite component.
     pub fn rasterise_parry(
         &mut self,
         shape: &dyn parry2d_f64::shape::Shape,

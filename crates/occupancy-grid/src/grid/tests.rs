@@ -1,5 +1,6 @@
 use super::*;
 use crate::shape::ObstacleShape;
+use ddmr_kinematics::validate::{Expected, ParamError};
 
 fn grid() -> OccupancyGrid {
     OccupancyGrid::new(10, 5, 0.5, Point::new(-1.0, 2.0)).unwrap()
@@ -56,19 +57,32 @@ fn constructor_errors() {
     ));
     assert!(matches!(
         OccupancyGrid::new(5, 5, 0.0, o),
-        Err(GridError::NotPositive { .. })
+        Err(GridError::Param(ParamError {
+            expected: Expected::Positive,
+            ..
+        }))
     ));
     assert!(matches!(
         OccupancyGrid::new(5, 5, f64::NAN, o),
-        Err(GridError::NonFinite { .. })
+        Err(GridError::Param(ParamError {
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         OccupancyGrid::new(5, 5, 1e-320, o),
-        Err(GridError::NonFinite { .. })
+        Err(GridError::Param(ParamError {
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         OccupancyGrid::new(5, 5, 1.0, Point::new(f64::INFINITY, 0.0)),
-        Err(GridError::NonFinite { name: "origin x", .. })
+        Err(GridError::Param(ParamError {
+            name: "origin x",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         OccupancyGrid::from_cells(2, 2, 1.0, o, &[true; 3]),

@@ -4,6 +4,8 @@
 use std::fmt::Write as _;
 use std::path::{Path as FsPath, PathBuf};
 
+use ddmr_kinematics::validate;
+
 use super::{MapError, PgmImage};
 use crate::Point;
 use crate::error::GridError;
@@ -155,22 +157,18 @@ impl RosMapYaml {
     }
 
     fn check(&self) -> Result<(), MapError> {
-        if !(self.resolution.is_finite() && self.resolution > 0.0) {
-            return Err(GridError::NotPositive {
-                name: "resolution",
-                value: self.resolution,
-                hint: "the YAML's resolution is metres per pixel, e.g. 0.05",
-            }
-            .into());
-        }
+        validate::positive(
+            "resolution",
+            self.resolution,
+            "the YAML's resolution is metres per pixel, e.g. 0.05",
+        )
+        .map_err(GridError::from)?;
         for (name, v) in [
             ("origin x", self.origin[0]),
             ("origin y", self.origin[1]),
             ("origin yaw", self.origin[2]),
         ] {
-            if !v.is_finite() {
-                return Err(GridError::NonFinite { name, value: v }.into());
-            }
+            validate::finite(name, v).map_err(GridError::from)?;
         }
         for (name, v) in [
             ("occupied_thresh", self.occupied_thresh),
@@ -438,6 +436,7 @@ impl OccupancyGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ddmr_kinematics::validate::{Expected, ParamError};
 
     #[test]
     fn trinary_thresholds_and_row_order() {
@@ -475,7 +474,13 @@ mod tests {
         let e = RosMapYaml::parse("image: a.pgm\nimage: b.pgm\n").unwrap_err();
         assert!(matches!(e, MapError::Yaml { line: 2, .. }));
         let e = RosMapYaml::parse("image: a.pgm\nresolution: -1\norigin: [0,0,0]\n").unwrap_err();
-        assert!(matches!(e, MapError::Grid(GridError::NotPositive { .. })));
+        assert!(matches!(
+            e,
+            MapError::Grid(GridError::Param(ParamError {
+                expected: Expected::Positive,
+                ..
+            }))
+        ));
         let e = RosMapYaml::parse("image: a.pgm\nresolution: 1\norigin: [0,0]\n").unwrap_err();
         assert!(matches!(e, MapError::Yaml { line: 3, .. }));
         let e = RosMapYaml::parse("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nfree_thresh: 0.9\n").unwrap_err();

@@ -1,0 +1,59 @@
+//! The `Planner` trait shared by every planner, with its request
+//! ([`PlanRequest`], [`PlanLimits`]), result ([`Plan`], [`PlanStats`],
+//! [`StopReason`]) and the baseline [`StraightLine`] planner. The path type
+//! is the workspace's one [`Path`](ddmr_kinematics::Path).
+
+mod plan;
+mod request;
+mod straight;
+
+pub use plan::{Plan, PlanStats, StopReason};
+pub use request::{PlanLimits, PlanRequest};
+pub use straight::StraightLine;
+
+use crate::error::PlanError;
+
+/// A path planner: turns a [`PlanRequest`] into a [`Plan`].
+///
+/// Randomised planners own their `rand_chacha::ChaCha8Rng` (seeded by the
+/// caller at construction), so `plan` takes `&mut self` and the same seed
+/// gives the same plan.
+pub trait Planner {
+    /// Plans from `request.start` to `request.goal` in `request.world`.
+    ///
+    /// # Errors
+    /// [`PlanError`]: an invalid request (see [`PlanRequest::validate`]) or
+    /// [`PlanError::NoPathFound`] when the limits are reached.
+    fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError>;
+
+    /// A short name for tables and plots.
+    fn name(&self) -> &str {
+        "planner"
+    }
+}
+
+/// A boxed planner plans like the planner inside, so a navigator or an
+/// experiment can hold `Box<dyn Planner + Send>` chosen at run time.
+impl<P: Planner + ?Sized> Planner for Box<P> {
+    fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
+        (**self).plan(request)
+    }
+
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+}
+
+/// A planner borrowed mutably plans like the planner itself.
+impl<P: Planner + ?Sized> Planner for &mut P {
+    fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
+        (**self).plan(request)
+    }
+
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+}
+
+#[cfg(test)]
+mod tests;
