@@ -39,9 +39,9 @@ use crate::tree::{NodeId, Tree, dist};
 ///
 /// let mut birrt = BiRrt::with_seed(BiRrtConfig::builder().validation_distance(0.05).build()?, 7);
 /// let plan = birrt.plan(&request)?;
-/// let end = plan.path.poses.last().unwrap();
+/// let end = plan.path.last();
 /// assert_eq!((end.x, end.y), (18.0, 2.0)); // the goal tree's root
-/// assert!(plan.path.is_free_in(&world, 0.05));
+/// assert!(world.path_is_free(&plan.path, 0.05));
 /// assert!(plan.stats.nodes_goal_tree > 1);
 /// # Ok(()) }
 /// ```
@@ -209,7 +209,7 @@ impl Planner for BiRrt {
             }
             a_is_start = !a_is_start;
         };
-        Err(s.no_path(&stop, iterations, trees.start.len() + trees.goal.len()))
+        Err(s.no_path(stop, iterations, &trees.start, Some(&trees.goal)))
     }
 
     fn name(&self) -> &str {

@@ -12,6 +12,8 @@
 
 use std::time::Duration;
 
+use ddmr_kinematics::validate;
+
 use crate::ConfigError;
 
 /// Fields shared by the three planners.
@@ -68,29 +70,23 @@ impl Common {
 }
 
 fn positive(field: &'static str, value: f64, hint: &'static str) -> Result<(), ConfigError> {
-    if !value.is_finite() {
-        return Err(ConfigError::NonFinite { field, value });
-    }
-    if value <= 0.0 {
-        return Err(ConfigError::NotPositive { field, value, hint });
-    }
+    validate::positive(field, value, hint)?;
     Ok(())
 }
 
 fn probability(field: &'static str, value: f64) -> Result<(), ConfigError> {
-    if !value.is_finite() {
-        return Err(ConfigError::NonFinite { field, value });
-    }
-    if !(0.0..=1.0).contains(&value) {
-        return Err(ConfigError::NotAProbability { field, value });
-    }
+    validate::in_range(
+        field,
+        value,
+        0.0,
+        1.0,
+        "it is a probability (0.05 is MATLAB's and OMPL's default)",
+    )?;
     Ok(())
 }
 
 fn count(field: &'static str, value: usize, hint: &'static str) -> Result<(), ConfigError> {
-    if value == 0 {
-        return Err(ConfigError::ZeroCount { field, hint });
-    }
+    validate::count_at_least(field, value, 1, hint)?;
     Ok(())
 }
 
@@ -201,7 +197,7 @@ macro_rules! common_getters {
 /// assert_eq!(config.goal_bias(), 0.1);
 /// assert!(matches!(
 ///     RrtConfig::builder().goal_bias(1.5).build(),
-///     Err(ConfigError::NotAProbability { field: "goal_bias", .. })
+///     Err(ConfigError::Param(e)) if e.name == "goal_bias"
 /// ));
 /// # Ok::<(), ConfigError>(())
 /// ```
@@ -282,7 +278,7 @@ impl RrtConfigBuilder {
 /// assert!(!config.connect_heuristic());
 /// assert!(matches!(
 ///     BiRrtConfig::builder().max_connection_distance(-1.0).build(),
-///     Err(ConfigError::NotPositive { field: "max_connection_distance", .. })
+///     Err(ConfigError::Param(e)) if e.name == "max_connection_distance"
 /// ));
 /// # Ok::<(), ConfigError>(())
 /// ```
@@ -364,7 +360,7 @@ impl BiRrtConfigBuilder {
 /// assert!(config.stop_at_first_solution());
 /// assert!(matches!(
 ///     RrtStarConfig::builder().rewire_factor(0.0).build(),
-///     Err(ConfigError::NotPositive { field: "rewire_factor", .. })
+///     Err(ConfigError::Param(e)) if e.name == "rewire_factor"
 /// ));
 /// # Ok::<(), ConfigError>(())
 /// ```
@@ -481,6 +477,7 @@ impl RrtStarConfigBuilder {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ddmr_kinematics::validate::{Expected, ParamError};
 
     #[test]
     fn defaults_are_valid_and_match_the_paper() {
@@ -505,14 +502,15 @@ mod tests {
         }
         assert!(matches!(
             RrtConfig::builder().validation_distance(-0.5).build(),
-            Err(ConfigError::NotPositive { field: "validation_distance", value, .. }) if value == -0.5
+            Err(ConfigError::Param(ParamError { name: "validation_distance", value, expected: Expected::Positive, .. })) if value == -0.5
         ));
         assert!(matches!(
             RrtConfig::builder().max_connection_distance(f64::NAN).build(),
-            Err(ConfigError::NonFinite {
-                field: "max_connection_distance",
+            Err(ConfigError::Param(ParamError {
+                name: "max_connection_distance",
+                expected: Expected::Finite,
                 ..
-            })
+            }))
         ));
     }
 
@@ -534,14 +532,14 @@ mod tests {
     fn zero_counts_and_zero_wall_time_are_rejected() {
         assert!(matches!(
             RrtConfig::builder().max_iterations(0).build(),
-            Err(ConfigError::ZeroCount {
-                field: "max_iterations",
+            Err(ConfigError::Param(ParamError {
+                name: "max_iterations",
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             BiRrtConfig::builder().max_nodes(0).build(),
-            Err(ConfigError::ZeroCount { field: "max_nodes", .. })
+            Err(ConfigError::Param(ParamError { name: "max_nodes", .. }))
         ));
         assert!(matches!(
             RrtStarConfig::builder().max_wall_time(Some(Duration::ZERO)).build(),

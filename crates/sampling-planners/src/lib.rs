@@ -41,14 +41,14 @@
 //!
 //! let config = BiRrtConfig::builder().max_connection_distance(1.0).validation_distance(0.01).build()?;
 //! let plan = BiRrt::with_seed(config, 42).plan(&request)?;
-//! assert!(plan.path.is_free_in(&world, 0.01));
+//! assert!(world.path_is_free(&plan.path, 0.01));
 //! assert!(plan.raw_length > 8.0);
 //!
 //! // RRT* with shortcutting, for a shorter path.
 //! let config = RrtStarConfig::builder().max_iterations(1500).shortcut(true).build()?;
 //! let better = RrtStar::with_seed(config, 42).plan(&request)?;
 //! assert!(better.path.length() <= better.raw_length);
-//! assert!(better.path.is_free_in(&world, 0.01));
+//! assert!(world.path_is_free(&better.path, 0.01));
 //! # Ok(()) }
 //! ```
 

@@ -43,9 +43,9 @@ use crate::tree::{Tree, dist};
 ///
 /// let mut rrt = Rrt::with_seed(RrtConfig::builder().validation_distance(0.05).build()?, 7);
 /// let plan = rrt.plan(&request)?;
-/// let end = plan.path.poses.last().unwrap();
+/// let end = plan.path.last();
 /// assert!(end.distance(&request.goal) <= request.goal_tolerance);
-/// assert!(plan.path.is_free_in(&world, 0.05));
+/// assert!(world.path_is_free(&plan.path, 0.05));
 /// assert!(plan.raw_length > 2.0 * 13.0); // it had to go round the wall
 /// # Ok(()) }
 /// ```
@@ -110,7 +110,7 @@ impl Planner for Rrt {
                 return s.finish(&points, &costs, s.stats(iterations, &tree, None));
             }
         };
-        Err(s.no_path(&stop, iterations, tree.len()))
+        Err(s.no_path(stop, iterations, &tree, None))
     }
 
     fn name(&self) -> &str {

@@ -206,8 +206,10 @@ impl Planner for RrtStar {
                 s.finish(&points, &costs, s.stats(iterations, &tree, None))
             }
             None => {
-                let stop = stop.unwrap_or(crate::search::Stop::Iterations);
-                Err(s.no_path(&stop, iterations, tree.len()))
+                let stop = stop.unwrap_or(occupancy_grid::StopReason::IterationLimit {
+                    limit: s.max_iterations,
+                });
+                Err(s.no_path(stop, iterations, &tree, None))
             }
         }
     }

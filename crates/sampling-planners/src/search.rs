@@ -3,7 +3,7 @@
 
 use std::time::{Duration, Instant};
 
-use occupancy_grid::{Path, Plan, PlanError, PlanRequest, PlanStats, Point};
+use occupancy_grid::{Path, Plan, PlanError, PlanRequest, PlanStats, Point, StopReason};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
@@ -27,23 +27,6 @@ pub(crate) struct Search<'a, 'w> {
     tolerance: f64,
     started: Instant,
     deadline: Option<Instant>,
-}
-
-/// Why a search loop stopped without a path.
-pub(crate) enum Stop {
-    Iterations,
-    Nodes,
-    WallTime,
-}
-
-impl Stop {
-    pub(crate) fn reason(&self, max_iterations: usize, max_nodes: usize) -> String {
-        match self {
-            Stop::Iterations => format!("reached the iteration limit ({max_iterations})"),
-            Stop::Nodes => format!("a tree reached the node limit ({max_nodes})"),
-            Stop::WallTime => "reached the wall-time limit".to_owned(),
-        }
-    }
 }
 
 impl<'a, 'w> Search<'a, 'w> {
@@ -164,13 +147,15 @@ impl<'a, 'w> Search<'a, 'w> {
 
     /// Why the loop must stop now, if it must: checked before each iteration.
     #[inline]
-    pub(crate) fn should_stop(&self, iterations: usize, nodes: usize) -> Option<Stop> {
+    pub(crate) fn should_stop(&self, iterations: usize, nodes: usize) -> Option<StopReason> {
         if iterations >= self.max_iterations {
-            Some(Stop::Iterations)
+            Some(StopReason::IterationLimit {
+                limit: self.max_iterations,
+            })
         } else if nodes >= self.max_nodes {
-            Some(Stop::Nodes)
+            Some(StopReason::NodeLimit { limit: self.max_nodes })
         } else if self.deadline.is_some_and(|d| Instant::now() >= d) {
-            Some(Stop::WallTime)
+            Some(StopReason::TimeLimit)
         } else {
             None
         }
@@ -181,14 +166,21 @@ impl<'a, 'w> Search<'a, 'w> {
         self.started.elapsed()
     }
 
-    /// The error for a search that stopped without a path.
-    pub(crate) fn no_path(&self, stop: &Stop, iterations: usize, nodes: usize) -> PlanError {
-        PlanError::NoPathFound {
-            iterations,
-            nodes,
-            wall_time: self.elapsed(),
-            reason: stop.reason(self.max_iterations, self.max_nodes),
-        }
+    /// The error for a search that stopped without a path: the reason and
+    /// the statistics (without tree edges).
+    pub(crate) fn no_path(
+        &self,
+        reason: StopReason,
+        iterations: usize,
+        start_tree: &Tree,
+        goal_tree: Option<&Tree>,
+    ) -> PlanError {
+        let mut stats = PlanStats::new();
+        stats.iterations = iterations;
+        stats.nodes = start_tree.len();
+        stats.nodes_goal_tree = goal_tree.map_or(0, Tree::len);
+        stats.wall_time = self.elapsed();
+        PlanError::no_path(reason, stats)
     }
 
     /// Statistics with the trees' edges.
@@ -228,9 +220,9 @@ impl<'a, 'w> Search<'a, 'w> {
     /// arrival times the edges were validated at.
     fn timed_path(&self, points: &[[f64; 2]], costs: &[f64]) -> Result<Path, PlanError> {
         let pts: Vec<Point> = points.iter().map(|&p| pt(p)).collect();
-        let mut path = Path::from_points(&pts, self.req.start_time, self.req.nominal_speed)?;
-        path.times = costs.iter().map(|&c| self.time_at(c)).collect();
-        Ok(path)
+        let (poses, directions, _) = Path::from_points(&pts, self.req.start_time, self.req.nominal_speed)?.into_parts();
+        let times = costs.iter().map(|&c| self.time_at(c)).collect();
+        Ok(Path::new(poses, directions, times)?)
     }
 }
 

@@ -3,9 +3,10 @@
 
 mod strategies;
 
+use ddmr_kinematics::validate::{Expected, ParamError};
 use std::time::Duration;
 
-use occupancy_grid::{MotionPolicy, Plan, PlanError, PlanRequest, Planner, Point, Pose2, World};
+use occupancy_grid::{MotionPolicy, Plan, PlanError, PlanRequest, Planner, Point, Pose2, StopReason, World};
 use proptest::prelude::*;
 use sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
 use strategies::{Mover, StaticObstacle, world_with};
@@ -77,9 +78,9 @@ proptest! {
         let limit = 600;
         for mut p in all(seed, limit) {
             match p.plan(&req) {
-                Err(PlanError::NoPathFound { iterations, nodes, .. }) => {
-                    prop_assert!(iterations <= limit, "{}: {} iterations", p.name(), iterations);
-                    prop_assert!(nodes >= 1);
+                Err(PlanError::NoPathFound { stats, .. }) => {
+                    prop_assert!(stats.iterations <= limit, "{}: {} iterations", p.name(), stats.iterations);
+                    prop_assert!(stats.nodes >= 1);
                 }
                 other => prop_assert!(false, "{}: expected NoPathFound, got {:?}", p.name(), other.map(|pl| pl.raw_length)),
             }
@@ -155,7 +156,7 @@ fn rrt_star_approaches_the_straight_line_on_an_empty_map() {
     let req = PlanRequest::new(&world, Pose2::new(1.0, 2.0, 0.0), Pose2::new(10.0, 9.0, 0.0)).with_goal_tolerance(0.1);
     for seed in 0..3 {
         let plan = star(seed, 4000).plan(&req).unwrap();
-        let end = plan.path.poses.last().unwrap();
+        let end = plan.path.poses().last().unwrap();
         let straight = req.start.distance(end);
         let ratio = plan.raw_length / straight;
         assert!(
@@ -217,7 +218,7 @@ fn same_seed_same_plan_different_seed_different_plan() {
         assert!(same_plan(&a, &b), "{name}: same seed, different plans");
         let c = make(43).plan(&req).unwrap();
         assert!(!same_plan(&a, &c), "{name}: different seeds, same plan");
-        assert_ne!(a.path.poses, c.path.poses, "{name}");
+        assert_ne!(a.path.poses(), c.path.poses(), "{name}");
         // A planner's generator advances: planning twice gives a new plan.
         let mut p = make(42);
         let first = p.plan(&req).unwrap();
@@ -271,41 +272,65 @@ fn bad_requests_give_the_matching_error() {
             matches!(e, PlanError::GoalOutsideMap { .. })
         }),
         (PlanRequest::new(&world, Pose2::new(f64::NAN, 1.0, 0.0), ok.goal), |e| {
-            matches!(e, PlanError::NonFinite { name: "start.x", .. })
+            matches!(
+                e,
+                PlanError::Param(ParamError {
+                    name: "start.x",
+                    expected: Expected::Finite,
+                    ..
+                })
+            )
         }),
         (
             PlanRequest::new(&world, ok.start, Pose2::new(1.0, f64::INFINITY, 0.0)),
-            |e| matches!(e, PlanError::NonFinite { name: "goal.y", .. }),
+            |e| {
+                matches!(
+                    e,
+                    PlanError::Param(ParamError {
+                        name: "goal.y",
+                        expected: Expected::Finite,
+                        ..
+                    })
+                )
+            },
         ),
         (ok.clone().with_goal_tolerance(f64::NAN), |e| {
             matches!(
                 e,
-                PlanError::NonFinite {
+                PlanError::Param(ParamError {
                     name: "goal_tolerance",
+                    expected: Expected::Finite,
                     ..
-                }
+                })
             )
         }),
         (ok.clone().with_goal_tolerance(-0.1), |e| {
             matches!(
                 e,
-                PlanError::InvalidParameter {
+                PlanError::Param(ParamError {
                     name: "goal_tolerance",
                     ..
-                }
+                })
             )
         }),
         (ok.clone().with_nominal_speed(0.0), |e| {
             matches!(
                 e,
-                PlanError::InvalidParameter {
+                PlanError::Param(ParamError {
                     name: "nominal_speed",
                     ..
-                }
+                })
             )
         }),
         (ok.clone().with_start_time(f64::NEG_INFINITY), |e| {
-            matches!(e, PlanError::NonFinite { name: "start_time", .. })
+            matches!(
+                e,
+                PlanError::Param(ParamError {
+                    name: "start_time",
+                    expected: Expected::Finite,
+                    ..
+                })
+            )
         }),
     ];
     for (req, is_expected) in &cases {
@@ -328,7 +353,7 @@ fn start_within_tolerance_is_a_one_pose_path() {
     for mut p in all(1, 100) {
         let plan = p.plan(&req).unwrap();
         assert_eq!(plan.path.len(), 1);
-        assert_eq!(plan.path.times, vec![2.0]);
+        assert_eq!(plan.path.times(), vec![2.0]);
         assert_eq!(plan.raw_length, 0.0);
         assert_eq!(plan.stats.iterations, 0);
     }
@@ -341,9 +366,9 @@ fn limits_stop_the_search() {
     // The request's iteration limit wins when it is the smaller.
     for mut p in all(3, 10_000) {
         match p.plan(&req.clone().with_max_iterations(50)) {
-            Err(PlanError::NoPathFound { iterations, reason, .. }) => {
-                assert_eq!(iterations, 50, "{}", p.name());
-                assert!(reason.contains("iteration limit (50)"), "{reason}");
+            Err(PlanError::NoPathFound { stats, reason }) => {
+                assert_eq!(stats.iterations, 50, "{}", p.name());
+                assert_eq!(reason, StopReason::IterationLimit { limit: 50 });
             }
             other => panic!("{other:?}"),
         }
@@ -355,9 +380,9 @@ fn limits_stop_the_search() {
         .build()
         .unwrap();
     match Rrt::with_seed(c, 3).plan(&req) {
-        Err(PlanError::NoPathFound { nodes, reason, .. }) => {
-            assert_eq!(nodes, 40);
-            assert!(reason.contains("node limit (40)"), "{reason}");
+        Err(PlanError::NoPathFound { stats, reason }) => {
+            assert_eq!(stats.nodes, 40);
+            assert_eq!(reason, StopReason::NodeLimit { limit: 40 });
         }
         other => panic!("{other:?}"),
     }
@@ -379,9 +404,9 @@ fn limits_stop_the_search() {
         .unwrap();
     let timed = req.clone().with_max_wall_time(Duration::from_millis(30));
     match Rrt::with_seed(big, 3).plan(&timed) {
-        Err(PlanError::NoPathFound { reason, wall_time, .. }) => {
-            assert!(reason.contains("wall-time"), "{reason}");
-            assert!(wall_time >= Duration::from_millis(30));
+        Err(PlanError::NoPathFound { reason, stats }) => {
+            assert_eq!(reason, StopReason::TimeLimit);
+            assert!(stats.wall_time >= Duration::from_millis(30));
         }
         other => panic!("{other:?}"),
     }
@@ -413,7 +438,7 @@ fn stats_describe_the_trees() {
         assert!(world.contains(*a) && world.contains(*b));
     }
     // Each path point is a tree node.
-    for p in &plan.path.poses {
+    for p in plan.path.poses() {
         let q = Point::new(p.x, p.y);
         assert!(s.tree_edges.iter().any(|(a, b)| *a == q || *b == q));
     }
@@ -446,12 +471,12 @@ fn shortcutting_shortens_and_reports_the_raw_length() {
         );
         // The same end points (headings follow the new segments).
         let ends = |p: &Plan| {
-            let (a, b) = (p.path.poses[0], p.path.poses[p.path.len() - 1]);
+            let (a, b) = (p.path.poses()[0], p.path.poses()[p.path.len() - 1]);
             (a.x, a.y, b.x, b.y)
         };
         assert_eq!(ends(&short), ends(&raw));
         assert!(strategies::dense_free(&world, &short.path, VD));
-        for w in short.path.poses.windows(2) {
+        for w in short.path.poses().windows(2) {
             assert!(w[0].distance(&w[1]) <= 1.0 + 1e-12);
         }
     }

@@ -15,34 +15,34 @@ const VD: f64 = 0.05;
 fn check_plan(sc: &Scenario, req: &PlanRequest<'_>, plan: &Plan, max_connection: f64) -> Result<(), TestCaseError> {
     let path = &plan.path;
     prop_assert!(!path.is_empty());
-    let first = path.poses[0];
+    let first = path.poses()[0];
     prop_assert_eq!(
         (first.x, first.y),
         (sc.start.x, sc.start.y),
         "path must start at the start"
     );
-    let last = path.poses[path.len() - 1];
+    let last = path.poses()[path.len() - 1];
     prop_assert!(
         last.distance(&req.goal) <= req.goal_tolerance + 1e-12,
         "path ends {} m from the goal",
         last.distance(&req.goal)
     );
-    for w in path.poses.windows(2) {
+    for w in path.poses().windows(2) {
         prop_assert!(
             w[0].distance(&w[1]) <= max_connection * (1.0 + 1e-12),
             "segment longer than the connection distance"
         );
     }
-    prop_assert_eq!(path.times.len(), path.len());
-    prop_assert_eq!(path.times[0], req.start_time);
+    prop_assert_eq!(path.times().len(), path.len());
+    prop_assert_eq!(path.times()[0], req.start_time);
     let mut arc = 0.0;
     for i in 1..path.len() {
-        arc += path.poses[i - 1].distance(&path.poses[i]);
-        prop_assert!((path.times[i] - (req.start_time + arc / req.nominal_speed)).abs() < 1e-9);
+        arc += path.poses()[i - 1].distance(&path.poses()[i]);
+        prop_assert!((path.times()[i] - (req.start_time + arc / req.nominal_speed)).abs() < 1e-9);
     }
     prop_assert!(dense_free(&sc.world, path, VD), "the dense check finds a collision");
     prop_assert!(
-        path.is_free_in(&sc.world, VD),
+        sc.world.path_is_free(&path, VD),
         "World::segment_is_free_at finds a collision"
     );
     prop_assert!(plan.path.length() <= plan.raw_length + 1e-9);
@@ -95,7 +95,7 @@ proptest! {
         if let Some(plan) = outcome(BiRrt::with_seed(config, seed).plan(&req))? {
             check_plan(&sc, &req, &plan, 0.7)?;
             // The goal tree's root is the goal itself.
-            let last = plan.path.poses[plan.path.len() - 1];
+            let last = plan.path.poses()[plan.path.len() - 1];
             prop_assert!(last.distance(&req.goal) == 0.0 || plan.path.len() == 1);
         }
     }
@@ -242,7 +242,7 @@ fn no_timed_path_through_an_oncoming_obstacle() {
         .plan(&PlanRequest::new(&frozen_free, req.start, req.goal))
         .unwrap();
     assert!(
-        !static_plan.path.is_free_in(&world, 0.02),
+        !world.path_is_free(&static_plan.path, 0.02),
         "the time-blind plan should hit the disc"
     );
     let limit = 1500;
@@ -277,7 +277,7 @@ fn no_timed_path_through_an_oncoming_obstacle() {
     ];
     for r in results {
         assert!(
-            matches!(r, Err(PlanError::NoPathFound { iterations, .. }) if iterations <= limit),
+            matches!(&r, Err(PlanError::NoPathFound { stats, .. }) if stats.iterations <= limit),
             "{r:?}"
         );
     }
@@ -335,7 +335,7 @@ fn time_aware_plans_dodge_a_crossing_obstacle() {
         for p in &mut planners {
             let plan = p.plan(&req).unwrap_or_else(|e| panic!("{} seed {seed}: {e}", p.name()));
             assert!(dense_free(&world, &plan.path, 0.02), "{} seed {seed}", p.name());
-            assert!(plan.path.is_free_in(&world, 0.02));
+            assert!(world.path_is_free(&plan.path, 0.02));
         }
     }
 }

@@ -165,7 +165,7 @@ pub fn scenario(max_movers: usize) -> impl Strategy<Value = Scenario> {
 /// validator and [`World::segment_is_free_at`] check), each sample at its
 /// linearly interpolated time must pass [`World::is_free_at`].
 pub fn dense_free(world: &World, path: &Path, spacing: f64) -> bool {
-    path.poses.windows(2).zip(path.times.windows(2)).all(|(p, t)| {
+    path.poses().windows(2).zip(path.times().windows(2)).all(|(p, t)| {
         let (a, b) = (Point::new(p[0].x, p[0].y), Point::new(p[1].x, p[1].y));
         let len = (b - a).norm();
         let n = ((len / spacing).ceil() as usize).max(1);
