@@ -1,0 +1,145 @@
+//! Predicting a collision along the remaining path.
+
+use occupancy_grid::{MotionPolicy, MovingObstacle, Point};
+
+use super::check_count;
+use crate::error::{NavError, finite, non_negative, positive};
+use crate::tracked::TrackedPath;
+
+/// The earliest time within `horizon` seconds of `now` at which the robot,
+/// following `path` from arc length `from`, comes within `radius` of one of
+/// `obstacles`; `None` if it does not. The navigator's trigger (b).
+///
+/// Each state, `spacing` metres apart, is checked at two times: the plan's
+/// (the reference's schedule) and the robot's own at the path's speed from
+/// where it is now. After the path's end the robot is assumed to wait at
+/// the end point until the horizon. Obstacles that cannot come near the
+/// checked stretch of path within the horizon (a bounding box of the
+/// stretch against a circle that holds the obstacle over the horizon) are
+/// skipped, which leaves the answer unchanged.
+///
+/// # Errors
+/// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] naming the
+/// argument: `from` and `now` must be finite, `radius` and `horizon` finite
+/// and not negative, `spacing` positive, and the horizon at the path's speed
+/// must hold at most [`MAX_CHECKS`] states.
+pub fn predicted_collision(
+    path: &TrackedPath,
+    from: f64,
+    now: f64,
+    radius: f64,
+    obstacles: &[MovingObstacle],
+    horizon: f64,
+    spacing: f64,
+) -> Result<Option<f64>, NavError> {
+    finite("from", from)?;
+    finite("now", now)?;
+    non_negative("radius", radius, "the robot radius is in metres, zero or positive")?;
+    non_negative("horizon", horizon, "the horizon is in seconds, zero or positive")?;
+    positive(
+        "spacing",
+        spacing,
+        "the spacing of the checked states must be greater than zero (metres)",
+    )?;
+    check_count("spacing", path.speed(), horizon, spacing)?;
+    Ok(collision_within(path, from, now, radius, obstacles, horizon, spacing))
+}
+
+/// Most states one predicted-collision check may visit along the path
+/// (`speed * horizon / spacing`).
+pub const MAX_CHECKS: f64 = 1e7;
+
+fn collision_within(
+    path: &TrackedPath,
+    from: f64,
+    now: f64,
+    radius: f64,
+    obstacles: &[MovingObstacle],
+    horizon: f64,
+    spacing: f64,
+) -> Option<f64> {
+    let speed = path.speed();
+    let until = now + horizon;
+    let len = path.length();
+    let from = from.clamp(0.0, len);
+    // The states checked: arc lengths up to where both schedules pass the horizon.
+    let by_own = from + speed * horizon;
+    let by_plan = (until - path.start_time()) * speed;
+    let reach = by_own.max(by_plan).min(len);
+    // Only the obstacles that can come near that stretch within the horizon.
+    let (lo, hi) = stretch_box(path, from, reach);
+    let near: Vec<&MovingObstacle> = obstacles
+        .iter()
+        .filter(|o| {
+            let (c, r) = reach_circle(o, now, horizon);
+            let dx = (lo.x - c.x).max(c.x - hi.x).max(0.0);
+            let dy = (lo.y - c.y).max(c.y - hi.y).max(0.0);
+            dx.hypot(dy) <= r + radius
+        })
+        .collect();
+    if near.is_empty() {
+        return None;
+    }
+    let hits = |p: Point, t: f64| near.iter().any(|o| o.collides_with_disc(p, radius, t));
+    let mut s = from;
+    let start = s;
+    loop {
+        let own = now + (s - start) / speed;
+        let planned = path.time_at_arc(s).max(now);
+        let (lo, hi) = if own <= planned { (own, planned) } else { (planned, own) };
+        if lo > until {
+            return None;
+        }
+        let p = path.point_at(s);
+        if hits(p, lo) {
+            return Some(lo);
+        }
+        if hi <= until && hi > lo && hits(p, hi) {
+            return Some(hi);
+        }
+        if s >= len {
+            break;
+        }
+        s = (s + spacing).min(len);
+    }
+    let end = path.end();
+    let mut t = (now + (len - start) / speed).min(path.end_time()).max(now);
+    let dt = spacing / speed;
+    while t <= until {
+        if hits(end, t) {
+            return Some(t);
+        }
+        t += dt;
+    }
+    None
+}
+
+/// The axis-aligned bounding box of `path` between arc lengths `from` and `to`.
+fn stretch_box(path: &TrackedPath, from: f64, to: f64) -> (Point, Point) {
+    let (a, b) = (path.point_at(from), path.point_at(to));
+    let mut lo = Point::new(a.x.min(b.x), a.y.min(b.y));
+    let mut hi = Point::new(a.x.max(b.x), a.y.max(b.y));
+    let poses = &path.path().poses;
+    let (first, last) = (path.segment_at(from), path.segment_at(to));
+    for q in poses.iter().take(last + 1).skip(first + 1) {
+        lo = Point::new(lo.x.min(q.x), lo.y.min(q.y));
+        hi = Point::new(hi.x.max(q.x), hi.y.max(q.y));
+    }
+    (lo, hi)
+}
+
+/// A circle that contains the obstacle at every time in `[now, now + horizon]`.
+fn reach_circle(o: &MovingObstacle, now: f64, horizon: f64) -> (Point, f64) {
+    let m = o.motion();
+    let bound = o.shape().bounding_radius();
+    match m.policy() {
+        // Continuous at the motion's speed.
+        MotionPolicy::StopAtTarget | MotionPolicy::PingPong => (o.position_at(now), m.speed() * horizon + bound),
+        // Jumps back to the start: anywhere on the segment.
+        _ => (midpoint(m.start(), m.target()), 0.5 * m.length() + bound),
+    }
+}
+
+fn midpoint(a: Point, b: Point) -> Point {
+    Point::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y))
+}

@@ -1,0 +1,168 @@
+//! The run loop: simulate, follow, monitor, record.
+
+use ddmr_kinematics::{Plant, Pose2, Twist};
+use occupancy_grid::{Goal, Planner, World};
+
+use super::{Event, Navigator, Observer, RunState, StaticWorlds, finite_or_zero, point};
+use crate::config::Prediction;
+use crate::error::NavError;
+use crate::follower::Follower;
+use crate::record::{NavigationRecord, Outcome, ReplanReason, TrajectorySample};
+
+impl<P: Planner, F: Follower> Navigator<P, F> {
+    /// Drives from `start` to `goal`; see [`Navigator`] for the loop.
+    ///
+    /// # Errors
+    /// [`NavError::NonFinite`] for a non-finite start pose,
+    /// [`NavError::StartOutsideMap`], [`NavError::StartInCollision`] (at the
+    /// start time, with the true radius), [`NavError::GoalOutsideMap`] (the
+    /// goal's position at the start time). Everything that happens after the
+    /// start is an [`Outcome`], not an error.
+    pub fn run(&mut self, start: Pose2, goal: &Goal) -> Result<NavigationRecord, NavError> {
+        self.run_observed(start, goal, &mut |_: &Event<'_>| {})
+    }
+
+    /// [`Navigator::run`], reporting every [`Event`] to `observer`.
+    ///
+    /// # Errors
+    /// As [`Navigator::run`].
+    pub fn run_observed<O: Observer + ?Sized>(
+        &mut self,
+        start: Pose2,
+        goal: &Goal,
+        observer: &mut O,
+    ) -> Result<NavigationRecord, NavError> {
+        let cfg = self.config;
+        let t0 = cfg.start_time;
+        let dt = cfg.dt;
+        self.check_start(start, goal, t0)?;
+        if cfg.prediction != Prediction::Exact && self.static_worlds.is_none() {
+            let inflated = World::new(self.world.grid().clone(), self.world.robot_radius() + cfg.safety_margin)?;
+            let exact = inflated.clone().with_robot_radius(self.world.robot_radius())?;
+            self.static_worlds = Some(StaticWorlds { inflated, exact });
+        }
+        self.follower.reset();
+
+        let mut run = RunState::new(self.world.robot_radius() + cfg.safety_margin);
+        let here = point(&start);
+        run.push(
+            TrajectorySample {
+                t: t0,
+                pose: start,
+                twist: Twist::new(0.0, 0.0),
+                clearance: self.world.clearance_at(here, t0),
+            },
+            observer,
+        );
+        if goal.is_reached(here, t0) {
+            return Ok(self.finish(run, Outcome::Reached { t: t0 }, observer));
+        }
+        let mut active = match self.plan(ReplanReason::Initial, start, t0, goal, &mut run, observer) {
+            Ok(path) => path,
+            Err(error) => return Ok(self.finish(run, Outcome::NoPath { t: t0, error }, observer)),
+        };
+        self.follower.new_path(&active, &start, t0);
+
+        let steps = cfg.steps();
+        let monitor = cfg.monitor_steps();
+        let mut pose = start;
+        let mut progress: f64 = 0.0;
+        let mut last_plan = t0;
+        for k in 0..steps {
+            let t = t0 + k as f64 * dt;
+            if cfg.replanning && k > 0 && k % monitor == 0 {
+                let here = point(&pose);
+                let reach = progress.max(active.arc_at_time(t)) + 1.0 + 2.0 * cfg.nominal_speed * cfg.monitor_period;
+                progress = active.project(here, progress, reach).max(progress);
+                if let Some(reason) = self.trigger(&active, progress, t, goal, last_plan, run.plan_radius) {
+                    last_plan = t;
+                    if let Ok(path) = self.plan(reason, pose, t, goal, &mut run, observer) {
+                        active = path;
+                        progress = 0.0;
+                        self.follower.new_path(&active, &pose, t);
+                    }
+                }
+            }
+            let command = self.follower.command(&active, &pose, t, dt);
+            let twist = self
+                .drive
+                .saturate_twist(Twist::new(finite_or_zero(command.v), finite_or_zero(command.omega)));
+            pose = self.drive.step(&pose, &twist, dt);
+            let t1 = t0 + (k + 1) as f64 * dt;
+            let here = point(&pose);
+            let clearance = self.world.clearance_at(here, t1);
+            run.push(
+                TrajectorySample {
+                    t: t1,
+                    pose,
+                    twist,
+                    clearance,
+                },
+                observer,
+            );
+            if !self.world.is_free_at(here, t1) {
+                let outcome = Outcome::Collided {
+                    t: t1,
+                    x: here.x,
+                    y: here.y,
+                    clearance,
+                };
+                return Ok(self.finish(run, outcome, observer));
+            }
+            if goal.is_reached(here, t1) {
+                return Ok(self.finish(run, Outcome::Reached { t: t1 }, observer));
+            }
+        }
+        let t_end = t0 + steps as f64 * dt;
+        Ok(self.finish(run, Outcome::TimedOut { t: t_end }, observer))
+    }
+
+    fn check_start(&self, start: Pose2, goal: &Goal, t0: f64) -> Result<(), NavError> {
+        if let Some(value) = [start.x, start.y, start.theta].into_iter().find(|v| !v.is_finite()) {
+            return Err(NavError::NonFinite { name: "start", value });
+        }
+        let here = point(&start);
+        if !self.world.contains(here) {
+            let (lo, hi) = self.world.bounds();
+            return Err(NavError::StartOutsideMap {
+                x: here.x,
+                y: here.y,
+                min_x: lo.x,
+                min_y: lo.y,
+                max_x: hi.x,
+                max_y: hi.y,
+            });
+        }
+        if !self.world.is_free_at(here, t0) {
+            return Err(NavError::StartInCollision {
+                x: here.x,
+                y: here.y,
+                t: t0,
+                clearance: self.world.clearance_at(here, t0),
+                robot_radius: self.world.robot_radius(),
+            });
+        }
+        let g = goal.position_at(t0);
+        if !self.world.contains(g) {
+            return Err(NavError::GoalOutsideMap { x: g.x, y: g.y });
+        }
+        Ok(())
+    }
+
+    fn finish<O: Observer + ?Sized>(&self, run: RunState, outcome: Outcome, observer: &mut O) -> NavigationRecord {
+        observer.on_event(&Event::Finished(&outcome));
+        NavigationRecord {
+            outcome,
+            start_time: self.config.start_time,
+            trajectory: run.trajectory,
+            plans: run.plans,
+            failed_plans: run.failed,
+            planning_time: run.timing,
+            traveled_length: run.traveled,
+            min_clearance: run.min_clearance,
+            robot_radius: self.world.robot_radius(),
+            planner: self.planner.name().to_owned(),
+            follower: self.follower.name().to_owned(),
+        }
+    }
+}
