@@ -1,7 +1,6 @@
 //! The crate's error types: [`GridError`] for building grids, shapes and
 //! worlds, [`PlanError`] for planning requests and planner failures.
 
-use ddmr_kinematics::KinematicsError;
 use ddmr_kinematics::validate::{self, ParamError};
 
 use crate::{PlanStats, StopReason};
@@ -132,9 +131,10 @@ pub enum PlanError {
     /// A request or planner parameter out of its domain.
     #[error(transparent)]
     Param(#[from] ParamError),
-    /// A path that breaks [`Path`](ddmr_kinematics::Path)'s invariants.
-    #[error("invalid path: {0}")]
-    Path(#[from] KinematicsError),
+    /// A path that breaks [`Path`](ddmr_kinematics::Path)'s invariants, or
+    /// another kinematic quantity rejected by ddmr-kinematics.
+    #[error(transparent)]
+    Kinematics(#[from] ddmr_kinematics::KinematicsError),
     /// The planner stopped without reaching the goal.
     #[error(
         "no path found: {reason} after {} iterations ({} nodes, {:?}); raise the limits, enlarge the goal tolerance, or check that the goal is reachable",

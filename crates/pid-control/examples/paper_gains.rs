@@ -111,12 +111,7 @@ fn main() -> Result<(), ControlError> {
         for (start_name, start) in [("origin", Pose2::default()), ("on reference", on_reference)] {
             for s in &setups {
                 let drive = match s.limit {
-                    Some(l) => DiffDrive::default()
-                        .with_max_wheel_speed(l)
-                        .map_err(|_| ControlError::NonFinite {
-                            name: "limit",
-                            value: l,
-                        })?,
+                    Some(l) => DiffDrive::default().with_max_wheel_speed(l)?,
                     None => DiffDrive::default(),
                 };
                 let mut ctrl = controller(case.gains, drive, s)?;

@@ -214,7 +214,7 @@ impl TrackingController {
     /// no wheel limit.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] naming the first NaN or infinite gain.
+    /// [`ControlError::Param`] naming the first NaN or infinite gain.
     pub fn new(gains: TrackingGains) -> Result<Self, ControlError> {
         let linear = Pid::new(PidGains::from(gains.linear))?;
         let angular = Pid::new(PidGains::from(gains.angular))?.with_angle_input(true);
@@ -237,7 +237,7 @@ impl TrackingController {
     /// Sets the stand-off distance `d_o` of eq. 14 (metres, zero allowed).
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] or [`ControlError::Negative`] naming `standoff`.
+    /// [`ControlError::Param`] naming `standoff`.
     pub fn with_standoff(mut self, standoff: f64) -> Result<Self, ControlError> {
         self.standoff = non_negative(
             "standoff",
@@ -269,7 +269,7 @@ impl TrackingController {
     /// Replaces both loops' gains and resets the PIDs' state.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] naming the first NaN or infinite gain;
+    /// [`ControlError::Param`] naming the first NaN or infinite gain;
     /// the controller is then unchanged.
     pub fn set_gains(&mut self, gains: TrackingGains) -> Result<(), ControlError> {
         for (name, g) in [

@@ -1,37 +1,18 @@
 //! The crate's error type.
 
+use ddmr_kinematics::validate::{self, ParamError};
+
 /// Why a controller, reference, simulation or metric input was rejected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ControlError {
-    /// A value that must be finite was NaN or infinite.
-    #[error("{name} must be a finite number, got {value}; check the value passed for {name}")]
-    NonFinite {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-    },
-    /// A value that must be strictly positive was zero or negative.
-    #[error("{name} must be greater than zero, got {value}; {hint}")]
-    NotPositive {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// How to fix it.
-        hint: &'static str,
-    },
-    /// A value that must be zero or positive was negative.
-    #[error("{name} must not be negative, got {value}; {hint}")]
-    Negative {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// How to fix it.
-        hint: &'static str,
-    },
+    /// A parameter out of its domain (NaN, infinite, zero, negative...).
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// A path that breaks [`Path`](ddmr_kinematics::Path)'s invariants, or
+    /// another kinematic quantity rejected by ddmr-kinematics.
+    #[error(transparent)]
+    Kinematics(#[from] ddmr_kinematics::KinematicsError),
     /// A lower bound was not strictly below its upper bound (or one was NaN).
     #[error("{name}: the lower bound {low} must be below the upper bound {high}; swap them or widen the range")]
     EmptyRange {
@@ -111,58 +92,63 @@ pub enum ControlError {
     NoDuration,
 }
 
-/// `Ok(value)` when finite, otherwise [`ControlError::NonFinite`].
+// The crate-internal checks return `ControlError` so call sites can use
+// `?` directly; the checks themselves live in `ddmr_kinematics::validate`.
+
+/// `Ok(value)` when finite.
 pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, ControlError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(ControlError::NonFinite { name, value })
-    }
+    Ok(validate::finite(name, value)?)
 }
 
 /// `Ok(value)` when finite and strictly positive.
 pub(crate) fn positive(name: &'static str, value: f64, hint: &'static str) -> Result<f64, ControlError> {
-    finite(name, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ControlError::NotPositive { name, value, hint })
-    }
+    Ok(validate::positive(name, value, hint)?)
 }
 
 /// `Ok(value)` when finite and zero or positive.
 pub(crate) fn non_negative(name: &'static str, value: f64, hint: &'static str) -> Result<f64, ControlError> {
-    finite(name, value)?;
-    if value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ControlError::Negative { name, value, hint })
-    }
+    Ok(validate::non_negative(name, value, hint)?)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ddmr_kinematics::validate::Expected;
 
     #[test]
     fn helpers_classify_values() {
         assert_eq!(finite("a", 1.0), Ok(1.0));
         assert!(matches!(
             finite("a", f64::NAN),
-            Err(ControlError::NonFinite { name: "a", .. })
+            Err(ControlError::Param(ParamError {
+                name: "a",
+                expected: Expected::Finite,
+                ..
+            }))
         ));
         assert!(matches!(
             positive("b", 0.0, ""),
-            Err(ControlError::NotPositive { name: "b", .. })
+            Err(ControlError::Param(ParamError {
+                name: "b",
+                expected: Expected::Positive,
+                ..
+            }))
         ));
         assert!(matches!(
             positive("b", f64::INFINITY, ""),
-            Err(ControlError::NonFinite { .. })
+            Err(ControlError::Param(ParamError {
+                expected: Expected::Finite,
+                ..
+            }))
         ));
         assert_eq!(non_negative("c", 0.0, ""), Ok(0.0));
         assert!(matches!(
             non_negative("c", -1e-300, ""),
-            Err(ControlError::Negative { name: "c", .. })
+            Err(ControlError::Param(ParamError {
+                name: "c",
+                expected: Expected::NonNegative,
+                ..
+            }))
         ));
     }
 

@@ -25,7 +25,7 @@ fn trapezoid(values: &[f64], dt: f64, f: impl Fn(usize, f64) -> f64) -> f64 {
 /// taken every `dt` seconds, by the trapezoidal rule.
 ///
 /// # Errors
-/// [`ControlError::NotPositive`]/[`ControlError::NonFinite`] naming `dt`.
+/// [`ControlError::Param`] naming `dt`.
 pub fn ise(values: &[f64], dt: f64) -> Result<f64, ControlError> {
     check_dt(dt)?;
     Ok(trapezoid(values, dt, |_, v| v * v))
@@ -34,7 +34,7 @@ pub fn ise(values: &[f64], dt: f64) -> Result<f64, ControlError> {
 /// Integral of the absolute error `∫ |e(t)| dt` (trapezoidal rule).
 ///
 /// # Errors
-/// [`ControlError::NotPositive`]/[`ControlError::NonFinite`] naming `dt`.
+/// [`ControlError::Param`] naming `dt`.
 pub fn iae(values: &[f64], dt: f64) -> Result<f64, ControlError> {
     check_dt(dt)?;
     Ok(trapezoid(values, dt, |_, v| v.abs()))
@@ -44,7 +44,7 @@ pub fn iae(values: &[f64], dt: f64) -> Result<f64, ControlError> {
 /// measured from the first sample (trapezoidal rule).
 ///
 /// # Errors
-/// [`ControlError::NotPositive`]/[`ControlError::NonFinite`] naming `dt`.
+/// [`ControlError::Param`] naming `dt`.
 pub fn itae(values: &[f64], dt: f64) -> Result<f64, ControlError> {
     check_dt(dt)?;
     Ok(trapezoid(values, dt, |k, v| k as f64 * dt * v.abs()))
@@ -101,7 +101,7 @@ impl TrackingMetrics {
     /// integrals, arithmetic means over samples).
     ///
     /// # Errors
-    /// [`ControlError::NotPositive`]/[`ControlError::NonFinite`] naming `dt`.
+    /// [`ControlError::Param`] naming `dt`.
     pub fn from_signals(samples: &[ErrorSample], dt: f64) -> Result<Self, ControlError> {
         check_dt(dt)?;
         let n = samples.len();
@@ -175,7 +175,7 @@ pub const SETTLING_BAND: f64 = 0.02;
 ///
 /// # Errors
 /// [`ControlError::LengthMismatch`], [`ControlError::TooShort`] (fewer than
-/// two samples), [`ControlError::NonFinite`] (a time, value, `initial` or
+/// two samples), [`ControlError::Param`] (a time, value, `initial` or
 /// `target`), [`ControlError::NotIncreasing`], [`ControlError::ZeroStep`].
 pub fn step_metrics(times: &[f64], values: &[f64], initial: f64, target: f64) -> Result<StepMetrics, ControlError> {
     if times.len() != values.len() {
@@ -260,6 +260,7 @@ pub fn step_metrics(times: &[f64], values: &[f64], initial: f64, target: f64) ->
 mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
+    use ddmr_kinematics::validate::{Expected, ParamError};
 
     #[test]
     fn integrals_of_known_signals() {
@@ -274,11 +275,19 @@ mod tests {
         assert_eq!(ise(&[3.0], 0.1).unwrap(), 0.0);
         assert!(matches!(
             ise(&v, 0.0),
-            Err(ControlError::NotPositive { name: "dt", .. })
+            Err(ControlError::Param(ParamError {
+                name: "dt",
+                expected: Expected::Positive,
+                ..
+            }))
         ));
         assert!(matches!(
             iae(&v, f64::NAN),
-            Err(ControlError::NonFinite { name: "dt", .. })
+            Err(ControlError::Param(ParamError {
+                name: "dt",
+                expected: Expected::Finite,
+                ..
+            }))
         ));
     }
 
@@ -325,11 +334,19 @@ mod tests {
         ));
         assert!(matches!(
             step_metrics(&t, &[0.0, f64::NAN, 1.0], 0.0, 1.0),
-            Err(ControlError::NonFinite { name: "values", .. })
+            Err(ControlError::Param(ParamError {
+                name: "values",
+                expected: Expected::Finite,
+                ..
+            }))
         ));
         assert!(matches!(
             step_metrics(&t, &y, 0.0, f64::INFINITY),
-            Err(ControlError::NonFinite { name: "target", .. })
+            Err(ControlError::Param(ParamError {
+                name: "target",
+                expected: Expected::Finite,
+                ..
+            }))
         ));
     }
 

@@ -29,7 +29,7 @@ impl PidGains {
     /// Checks that every gain is finite.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] naming `kp`, `ki` or `kd`.
+    /// [`ControlError::Param`] naming `kp`, `ki` or `kd`.
     pub fn validate(&self) -> Result<(), ControlError> {
         finite("kp", self.kp)?;
         finite("ki", self.ki)?;
@@ -144,7 +144,7 @@ impl Pid {
     /// derivative on error and no derivative filter.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] naming the first NaN or infinite gain.
+    /// [`ControlError::Param`] naming the first NaN or infinite gain.
     pub fn new(gains: PidGains) -> Result<Self, ControlError> {
         gains.validate()?;
         Ok(Self {
@@ -189,8 +189,7 @@ impl Pid {
     ///
     /// # Errors
     /// For [`AntiWindup::BackCalculation`], a `tracking_gain` that is not
-    /// finite and positive ([`ControlError::NonFinite`] or
-    /// [`ControlError::NotPositive`] naming `tracking_gain`).
+    /// finite and positive ([`ControlError::Param`] naming `tracking_gain`).
     pub fn with_anti_windup(mut self, anti_windup: AntiWindup) -> Result<Self, ControlError> {
         if let AntiWindup::BackCalculation { tracking_gain } = anti_windup {
             positive(
@@ -214,7 +213,7 @@ impl Pid {
     /// seconds; `0` (the default) disables the filter.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] or [`ControlError::Negative`] naming
+    /// [`ControlError::Param`] naming
     /// `filter_time_constant`.
     pub fn with_derivative_filter(mut self, time_constant: f64) -> Result<Self, ControlError> {
         self.filter_time_constant = non_negative(
@@ -238,7 +237,7 @@ impl Pid {
     /// term suits the new gains; call [`Pid::reset`] otherwise).
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] naming the first NaN or infinite gain.
+    /// [`ControlError::Param`] naming the first NaN or infinite gain.
     pub fn set_gains(&mut self, gains: PidGains) -> Result<(), ControlError> {
         gains.validate()?;
         self.gains = gains;
@@ -325,8 +324,8 @@ impl Pid {
     /// [`Pid::update`] that reports a bad input instead of ignoring it.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] naming `error` or `dt`, or
-    /// [`ControlError::NotPositive`] for `dt <= 0`.
+    /// [`ControlError::Param`] naming `error` or `dt`, or
+    /// [`ControlError::Param`] for `dt <= 0`.
     pub fn try_update(&mut self, error: f64, dt: f64) -> Result<f64, ControlError> {
         finite("error", error)?;
         positive(

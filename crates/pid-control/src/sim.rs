@@ -62,7 +62,7 @@ impl SimConfig {
     /// Sets the fixed time step, seconds.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`]/[`ControlError::NotPositive`] naming `dt`.
+    /// [`ControlError::Param`] naming `dt`.
     pub fn with_dt(mut self, dt: f64) -> Result<Self, ControlError> {
         self.dt = positive("dt", dt, "pass the simulation step in seconds, e.g. 0.01")?;
         Ok(self)
@@ -71,7 +71,7 @@ impl SimConfig {
     /// Sets the simulated duration, seconds (instead of the reference's own).
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`]/[`ControlError::NotPositive`] naming `duration`.
+    /// [`ControlError::Param`] naming `duration`.
     pub fn with_duration(mut self, duration: f64) -> Result<Self, ControlError> {
         self.duration = Some(positive("duration", duration, "pass the run's length in seconds")?);
         Ok(self)
@@ -80,7 +80,7 @@ impl SimConfig {
     /// Sets the time of the first sample (instead of the reference's start).
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] naming `start_time`.
+    /// [`ControlError::Param`] naming `start_time`.
     pub fn with_start_time(mut self, start_time: f64) -> Result<Self, ControlError> {
         self.start_time = Some(finite("start_time", start_time)?);
         Ok(self)
@@ -89,14 +89,11 @@ impl SimConfig {
     /// Sets the robot's initial pose.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] naming `initial pose`.
+    /// [`ControlError::Param`] naming `initial pose`.
     pub fn with_initial_pose(mut self, pose: Pose2) -> Result<Self, ControlError> {
-        if let Some(value) = [pose.x, pose.y, pose.theta].into_iter().find(|v| !v.is_finite()) {
-            return Err(ControlError::NonFinite {
-                name: "initial pose",
-                value,
-            });
-        }
+        finite("initial pose x", pose.x)?;
+        finite("initial pose y", pose.y)?;
+        finite("initial pose theta", pose.theta)?;
         self.initial = Pose2::new(pose.x, pose.y, pose.theta);
         Ok(self)
     }
@@ -105,7 +102,7 @@ impl SimConfig {
     /// the controller's.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`]/[`ControlError::Negative`] naming `standoff`.
+    /// [`ControlError::Param`] naming `standoff`.
     pub fn with_standoff(mut self, standoff: f64) -> Result<Self, ControlError> {
         self.standoff = non_negative("standoff", standoff, "pass d_o in metres, e.g. 0.05")?;
         Ok(self)
@@ -123,7 +120,7 @@ impl SimConfig {
     /// stops as diverged.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`]/[`ControlError::NotPositive`] naming
+    /// [`ControlError::Param`] naming
     /// `divergence_distance`.
     pub fn with_divergence_distance(mut self, distance: f64) -> Result<Self, ControlError> {
         self.divergence_distance = positive(
@@ -164,7 +161,7 @@ impl SimConfig {
     ///
     /// # Errors
     /// [`ControlError::NoDuration`] when neither the configuration nor the
-    /// reference gives a duration; [`ControlError::NonFinite`] for a
+    /// reference gives a duration; [`ControlError::Param`] for a
     /// non-finite reference start or duration.
     pub fn span<R: Reference + ?Sized>(&self, reference: &R) -> Result<(f64, usize), ControlError> {
         let duration = match self.duration {

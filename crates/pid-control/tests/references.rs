@@ -131,12 +131,14 @@ fn step_derivatives_between_jumps() {
 #[test]
 fn path_reference_from_planner_style_poses() {
     // A Hybrid-A*-style path: forward, then a reverse segment.
-    let poses = [
-        ddmr_kinematics::Pose2::new(0.0, 0.0, 0.0),
-        ddmr_kinematics::Pose2::new(1.0, 0.0, 0.0),
-        ddmr_kinematics::Pose2::new(0.5, 0.5, -0.5),
+    use ddmr_kinematics::{Direction, Path, Pose2};
+    let poses = vec![
+        Pose2::new(0.0, 0.0, 0.0),
+        Pose2::new(1.0, 0.0, 0.0),
+        Pose2::new(0.5, 0.5, -0.5),
     ];
-    let p = PathReference::new(&poses, 0.5, 0.0).unwrap();
+    let directions = vec![Direction::Forward, Direction::Reverse];
+    let p = PathReference::new(&Path::timed(poses, directions, 0.0, 0.5).unwrap(), 0.5).unwrap();
     assert!(p.sample(1.0).v > 0.0);
     assert!(p.sample(p.travel_time() - 0.1).v < 0.0);
 }

@@ -88,7 +88,7 @@ impl Kanayama {
     /// The controller with `gains` and no wheel limit.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] or [`ControlError::Negative`] naming
+    /// [`ControlError::Param`] naming
     /// `kx`, `ky` or `ktheta`.
     pub fn new(gains: KanayamaGains) -> Result<Self, ControlError> {
         const HINT: &str = "Kanayama's law is stable for positive gains; pass a value >= 0";

@@ -1,6 +1,7 @@
 use super::*;
 use approx::assert_abs_diff_eq;
 use core::f64::consts::{FRAC_PI_2, PI};
+use ddmr_kinematics::validate::{Expected, ParamError};
 
 #[test]
 fn paper_errors_hand_values() {
@@ -74,25 +75,45 @@ fn gains_conversions() {
 fn validation() {
     assert!(matches!(
         TrackingController::new(TrackingGains::new([f64::NAN, 0.0, 0.0], [0.0; 3])),
-        Err(ControlError::NonFinite { name: "kp", .. })
+        Err(ControlError::Param(ParamError {
+            name: "kp",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     let mut c = TrackingController::new(TrackingGains::default()).unwrap();
     assert!(matches!(
         c.with_standoff(-0.1),
-        Err(ControlError::Negative { name: "standoff", .. })
+        Err(ControlError::Param(ParamError {
+            name: "standoff",
+            expected: Expected::NonNegative,
+            ..
+        }))
     ));
     assert!(matches!(
         c.set_gains(TrackingGains::new([0.0; 3], [0.0, 0.0, f64::INFINITY])),
-        Err(ControlError::NonFinite { name: "kd2", .. })
+        Err(ControlError::Param(ParamError {
+            name: "kd2",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert_eq!(c.gains(), TrackingGains::default());
     assert!(matches!(
         Kanayama::new(KanayamaGains::new(-1.0, 1.0, 1.0)),
-        Err(ControlError::Negative { name: "kx", .. })
+        Err(ControlError::Param(ParamError {
+            name: "kx",
+            expected: Expected::NonNegative,
+            ..
+        }))
     ));
     assert!(matches!(
         Kanayama::new(KanayamaGains::new(1.0, f64::NAN, 1.0)),
-        Err(ControlError::NonFinite { name: "ky", .. })
+        Err(ControlError::Param(ParamError {
+            name: "ky",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
 }
 

@@ -1,5 +1,6 @@
 use super::*;
 use approx::assert_abs_diff_eq;
+use ddmr_kinematics::validate::{Expected, ParamError};
 
 fn pid(kp: f64, ki: f64, kd: f64) -> Pid {
     Pid::new(PidGains::new(kp, ki, kd)).unwrap()
@@ -172,15 +173,27 @@ fn bad_inputs_leave_state_alone() {
     assert_eq!(c.update(f64::INFINITY, 0.1), first);
     assert!(matches!(
         c.try_update(1.0, 0.0),
-        Err(ControlError::NotPositive { name: "dt", .. })
+        Err(ControlError::Param(ParamError {
+            name: "dt",
+            expected: Expected::Positive,
+            ..
+        }))
     ));
     assert!(matches!(
         c.try_update(1.0, f64::NAN),
-        Err(ControlError::NonFinite { name: "dt", .. })
+        Err(ControlError::Param(ParamError {
+            name: "dt",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         c.try_update(f64::NAN, 0.1),
-        Err(ControlError::NonFinite { name: "error", .. })
+        Err(ControlError::Param(ParamError {
+            name: "error",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert_eq!(c.integral(), 0.1);
 }
@@ -198,15 +211,27 @@ fn overflowing_gains_never_give_nan() {
 fn configuration_is_validated() {
     assert!(matches!(
         Pid::new(PidGains::new(f64::NAN, 0.0, 0.0)),
-        Err(ControlError::NonFinite { name: "kp", .. })
+        Err(ControlError::Param(ParamError {
+            name: "kp",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         Pid::new(PidGains::new(0.0, f64::INFINITY, 0.0)),
-        Err(ControlError::NonFinite { name: "ki", .. })
+        Err(ControlError::Param(ParamError {
+            name: "ki",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         Pid::new(PidGains::new(0.0, 0.0, f64::NEG_INFINITY)),
-        Err(ControlError::NonFinite { name: "kd", .. })
+        Err(ControlError::Param(ParamError {
+            name: "kd",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     let c = pid(1.0, 0.0, 0.0);
     assert!(matches!(
@@ -224,24 +249,27 @@ fn configuration_is_validated() {
     assert!(c.with_output_limits(f64::NEG_INFINITY, 0.0).is_ok());
     assert!(matches!(
         c.with_derivative_filter(-0.1),
-        Err(ControlError::Negative {
+        Err(ControlError::Param(ParamError {
             name: "filter_time_constant",
+            expected: Expected::NonNegative,
             ..
-        })
+        }))
     ));
     assert!(matches!(
         c.with_derivative_filter(f64::NAN),
-        Err(ControlError::NonFinite {
+        Err(ControlError::Param(ParamError {
             name: "filter_time_constant",
+            expected: Expected::Finite,
             ..
-        })
+        }))
     ));
     assert!(matches!(
         c.with_anti_windup(AntiWindup::BackCalculation { tracking_gain: 0.0 }),
-        Err(ControlError::NotPositive {
+        Err(ControlError::Param(ParamError {
             name: "tracking_gain",
+            expected: Expected::Positive,
             ..
-        })
+        }))
     ));
     let mut c2 = c;
     assert!(c2.set_gains(PidGains::new(1.0, f64::NAN, 0.0)).is_err());

@@ -44,8 +44,8 @@ impl Circle {
     /// `rate` rad/s (positive counter-clockwise, negative clockwise).
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] for a non-finite value;
-    /// [`ControlError::NotPositive`] for a radius `<= 0` or a zero rate
+    /// [`ControlError::Param`] for a non-finite value;
+    /// [`ControlError::Param`] for a radius `<= 0` or a zero rate
     /// (reported with the rate's absolute value).
     pub fn new(center_x: f64, center_y: f64, radius: f64, rate: f64) -> Result<Self, ControlError> {
         finite("center_x", center_x)?;

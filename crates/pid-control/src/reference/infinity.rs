@@ -48,8 +48,8 @@ impl Infinity {
     /// (period `2 pi / |rate|`; a negative rate runs it backwards).
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] for a non-finite value,
-    /// [`ControlError::NotPositive`] for an amplitude `<= 0` or a zero rate.
+    /// [`ControlError::Param`] for a non-finite value,
+    /// [`ControlError::Param`] for an amplitude `<= 0` or a zero rate.
     pub fn new(
         center_x: f64,
         center_y: f64,

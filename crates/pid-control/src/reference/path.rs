@@ -1,10 +1,10 @@
 //! A reference along a polyline path at a speed profile.
 
-use ddmr_kinematics::{Pose2, normalize_angle};
+use ddmr_kinematics::{Path, Pose2, normalize_angle};
 
 use super::{Reference, ReferenceSample};
 use crate::ControlError;
-use crate::error::{finite, positive};
+use crate::error::positive;
 
 /// A reference that moves along a polyline of poses at a speed profile, so
 /// that a planned path can be tracked.
@@ -26,8 +26,8 @@ use crate::error::{finite, positive};
 /// references.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PathReference {
-    points: Vec<(f64, f64)>,
-    cumulative: Vec<f64>,
+    /// The followed path with consecutive poses at one position merged.
+    path: Path,
     /// Per segment: heading at its start, heading change along it, direction sign.
     segments: Vec<Segment>,
     tangent: bool,
@@ -114,42 +114,39 @@ impl Profile {
 }
 
 impl PathReference {
-    /// A reference along `poses` at `speed` m/s, leaving the first pose at
-    /// `start_time` seconds.
+    /// A reference along `path` at `speed` m/s, leaving the first pose at
+    /// the path's first time. Each segment is driven in the path's own
+    /// [`Direction`](ddmr_kinematics::Direction) (reverse segments with
+    /// negative `v`).
     ///
     /// # Errors
-    /// [`ControlError::TooShort`] for fewer than two poses,
-    /// [`ControlError::NonFinite`] naming `poses` for a non-finite pose,
+    /// [`ControlError::TooShort`] for a single pose,
     /// [`ControlError::ZeroLengthPath`] when all poses share one position,
-    /// [`ControlError::NonFinite`]/[`ControlError::NotPositive`] naming
-    /// `speed`, [`ControlError::NonFinite`] naming `start_time`.
-    pub fn new(poses: &[Pose2], speed: f64, start_time: f64) -> Result<Self, ControlError> {
-        if poses.len() < 2 {
+    /// [`ControlError::Param`] naming `speed`.
+    pub fn new(path: &Path, speed: f64) -> Result<Self, ControlError> {
+        if path.len() < 2 {
             return Err(ControlError::TooShort {
                 name: "poses",
                 min: 2,
-                got: poses.len(),
+                got: path.len(),
             });
         }
-        if let Some(bad) = poses.iter().find(|p| !p.is_finite()) {
-            let value = [bad.x, bad.y, bad.theta]
-                .into_iter()
-                .find(|v| !v.is_finite())
-                .unwrap_or(f64::NAN);
-            return Err(ControlError::NonFinite { name: "poses", value });
-        }
         positive("speed", speed, "pass the nominal speed along the path in m/s, e.g. 0.2")?;
-        finite("start_time", start_time)?;
+        let (poses, directions, times) = (path.poses(), path.directions(), path.times());
         let mut kept: Vec<Pose2> = Vec::with_capacity(poses.len());
-        for p in poses {
-            match kept.last() {
-                Some(q) if q.x == p.x && q.y == p.y => {
-                    // Merge: keep the later heading so a final alignment survives.
-                    if let Some(last) = kept.last_mut() {
-                        last.theta = p.theta;
-                    }
-                }
-                _ => kept.push(*p),
+        let mut kept_directions = Vec::with_capacity(directions.len());
+        let mut kept_times = Vec::with_capacity(times.len());
+        kept.push(poses[0]);
+        kept_times.push(times[0]);
+        for (i, p) in poses.iter().enumerate().skip(1) {
+            let last = kept.len() - 1;
+            if kept[last].x == p.x && kept[last].y == p.y {
+                // Merge: keep the later heading so a final alignment survives.
+                kept[last].theta = p.theta;
+            } else {
+                kept.push(*p);
+                kept_directions.push(directions[i - 1]);
+                kept_times.push(times[i]);
             }
         }
         if kept.len() < 2 {
@@ -158,35 +155,37 @@ impl PathReference {
                 y: poses[0].y,
             });
         }
-        let mut cumulative = Vec::with_capacity(kept.len());
-        let mut segments = Vec::with_capacity(kept.len() - 1);
-        let mut s = 0.0;
-        cumulative.push(0.0);
-        for w in kept.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            s += a.distance(&b);
-            cumulative.push(s);
-            let tangent = (b.y - a.y).atan2(b.x - a.x);
-            // Forward when the travel direction agrees with the headings on average.
-            let agreement = (tangent - a.theta).cos() + (tangent - b.theta).cos();
-            segments.push(Segment {
-                theta0: a.theta,
-                dtheta: normalize_angle(b.theta - a.theta),
-                tangent,
-                sign: if agreement >= 0.0 { 1.0 } else { -1.0 },
-            });
-        }
-        let profile = Profile::new(s, speed, None);
+        let segments = kept
+            .windows(2)
+            .zip(&kept_directions)
+            .map(|(w, d)| {
+                let (a, b) = (w[0], w[1]);
+                Segment {
+                    theta0: a.theta,
+                    dtheta: normalize_angle(b.theta - a.theta),
+                    tangent: (b.y - a.y).atan2(b.x - a.x),
+                    sign: d.sign(),
+                }
+            })
+            .collect();
+        let merged = Path::new(kept, kept_directions, kept_times)?;
+        let profile = Profile::new(merged.length(), speed, None);
         Ok(Self {
-            points: kept.iter().map(|p| (p.x, p.y)).collect(),
-            cumulative,
+            start_time: merged.start_time(),
+            path: merged,
             segments,
             tangent: false,
             speed,
             acceleration: None,
-            start_time,
             profile,
         })
+    }
+
+    /// The followed path, with consecutive poses at one position merged (the
+    /// later heading kept); its directions and times are the plan's.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
     }
 
     /// Accelerates from rest at `acceleration` m/s² up to the nominal speed
@@ -194,7 +193,7 @@ impl PathReference {
     /// the path is too short to reach the nominal speed).
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`]/[`ControlError::NotPositive`] naming `acceleration`.
+    /// [`ControlError::Param`] naming `acceleration`.
     pub fn with_acceleration(mut self, acceleration: f64) -> Result<Self, ControlError> {
         positive(
             "acceleration",
@@ -236,13 +235,12 @@ impl PathReference {
 impl Reference for PathReference {
     fn sample(&self, t: f64) -> ReferenceSample {
         let (s, sd, sdd) = self.profile.at(t - self.start_time);
-        // Segment i spans cumulative[i]..cumulative[i + 1].
-        let last = self.segments.len() - 1;
-        let i = self.cumulative.partition_point(|&c| c <= s).saturating_sub(1).min(last);
-        let len = self.cumulative[i + 1] - self.cumulative[i];
-        let lambda = ((s - self.cumulative[i]) / len).clamp(0.0, 1.0);
-        let (ax, ay) = self.points[i];
-        let (bx, by) = self.points[i + 1];
+        let cumulative = self.path.arc_lengths();
+        let i = self.path.segment_at(s);
+        let len = cumulative[i + 1] - cumulative[i];
+        let lambda = ((s - cumulative[i]) / len).clamp(0.0, 1.0);
+        let (a, b) = (self.path.poses()[i], self.path.poses()[i + 1]);
+        let (ax, ay, bx, by) = (a.x, a.y, b.x, b.y);
         let seg = self.segments[i];
         let (theta, sign, dtheta_ds) = if self.tangent {
             (seg.tangent, 1.0, 0.0)

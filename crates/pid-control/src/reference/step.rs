@@ -52,10 +52,10 @@ impl Step {
     /// from the origin; the run lasts `duration` seconds.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] for a non-finite value,
-    /// [`ControlError::Negative`] for a negative speed or step time,
+    /// [`ControlError::Param`] for a non-finite value,
+    /// [`ControlError::Param`] for a negative speed or step time,
     /// [`ControlError::ZeroStep`] for a zero height,
-    /// [`ControlError::NotPositive`] for a duration `<= 0`.
+    /// [`ControlError::Param`] for a duration `<= 0`.
     pub fn new(speed: f64, step_time: f64, height: f64, duration: f64) -> Result<Self, ControlError> {
         non_negative(
             "speed",
@@ -85,7 +85,7 @@ impl Step {
     /// Moves the reference's start to `(x0, y0)`.
     ///
     /// # Errors
-    /// [`ControlError::NonFinite`] naming `x0` or `y0`.
+    /// [`ControlError::Param`] naming `x0` or `y0`.
     pub fn with_start(mut self, x0: f64, y0: f64) -> Result<Self, ControlError> {
         self.x0 = finite("x0", x0)?;
         self.y0 = finite("y0", y0)?;

@@ -2,6 +2,8 @@ use super::*;
 use crate::ControlError;
 use approx::assert_abs_diff_eq;
 use core::f64::consts::{FRAC_PI_2, PI};
+use ddmr_kinematics::validate::{Expected, ParamError};
+use ddmr_kinematics::{Direction, Path};
 
 #[test]
 fn paper_circle_matches_eq_25() {
@@ -60,7 +62,7 @@ fn path_reference_walks_an_l() {
         Pose2::new(1.0, 0.0, FRAC_PI_2),
         Pose2::new(1.0, 2.0, FRAC_PI_2),
     ];
-    let p = PathReference::new(&poses, 0.5, 10.0).unwrap();
+    let p = PathReference::new(&fwd(&poses, 10.0), 0.5).unwrap();
     assert_abs_diff_eq!(p.length(), 3.0, epsilon = 1e-15);
     assert_abs_diff_eq!(p.travel_time(), 6.0, epsilon = 1e-15);
     assert_abs_diff_eq!(p.end_time(), 16.0, epsilon = 1e-15);
@@ -85,8 +87,9 @@ fn path_reference_walks_an_l() {
 #[test]
 fn path_reference_reverse_segment_has_negative_speed() {
     // Backing up along -x while facing +x.
-    let poses = [Pose2::new(2.0, 0.0, 0.0), Pose2::new(0.0, 0.0, 0.0)];
-    let p = PathReference::new(&poses, 1.0, 0.0).unwrap();
+    let poses = vec![Pose2::new(2.0, 0.0, 0.0), Pose2::new(0.0, 0.0, 0.0)];
+    let reverse = Path::timed(poses.clone(), vec![Direction::Reverse], 0.0, 1.0).unwrap();
+    let p = PathReference::new(&reverse, 1.0).unwrap();
     let s = p.sample(0.5);
     assert_abs_diff_eq!(s.pose.x, 1.5, epsilon = 1e-15);
     assert_eq!(s.v, -1.0);
@@ -95,13 +98,34 @@ fn path_reference_reverse_segment_has_negative_speed() {
     let s = p.with_tangent_headings().sample(0.5);
     assert_eq!(s.v, 1.0);
     assert_abs_diff_eq!(s.pose.theta, PI, epsilon = 1e-15);
+    // The plan's direction decides, not the headings: the same poses marked
+    // forward are driven forwards (the heading then disagrees with travel).
+    let p = PathReference::new(&fwd(&poses, 0.0), 1.0).unwrap();
+    assert_eq!(p.sample(0.5).v, 1.0);
+}
+
+#[test]
+fn path_reference_keeps_directions_and_merges_repeated_positions() {
+    let a = Pose2::new(0.0, 0.0, 0.0);
+    let b = Pose2::new(1.0, 0.0, 0.0);
+    let b_turned = Pose2::new(1.0, 0.0, FRAC_PI_2);
+    let c = Pose2::new(0.0, 0.0, FRAC_PI_2);
+    let d = [Direction::Forward, Direction::Forward, Direction::Reverse];
+    let path = Path::timed(vec![a, b, b_turned, c], d.to_vec(), 3.0, 1.0).unwrap();
+    let r = PathReference::new(&path, 1.0).unwrap();
+    assert_eq!(r.path().len(), 3);
+    assert_eq!(r.path().directions(), &[Direction::Forward, Direction::Reverse]);
+    assert_eq!(r.path().times(), &[3.0, 4.0, 5.0]);
+    assert_eq!(r.start_time(), 3.0);
+    assert_eq!(r.sample(3.5).v, 1.0);
+    assert_eq!(r.sample(4.5).v, -1.0);
 }
 
 #[test]
 fn trapezoid_profile() {
     // 4 m at 1 m/s with 0.5 m/s²: 2 s ramps covering 1 m each, 2 s cruise; 6 s total.
     let poses = [Pose2::new(0.0, 0.0, 0.0), Pose2::new(4.0, 0.0, 0.0)];
-    let p = PathReference::new(&poses, 1.0, 0.0)
+    let p = PathReference::new(&fwd(&poses, 0.0), 1.0)
         .unwrap()
         .with_acceleration(0.5)
         .unwrap();
@@ -115,7 +139,7 @@ fn trapezoid_profile() {
     assert_abs_diff_eq!(p.sample(5.0).accel, -0.5, epsilon = 1e-12);
     // Too short to reach 1 m/s: triangle with peak sqrt(a L) = sqrt(0.5).
     let short = [Pose2::new(0.0, 0.0, 0.0), Pose2::new(1.0, 0.0, 0.0)];
-    let q = PathReference::new(&short, 1.0, 0.0)
+    let q = PathReference::new(&fwd(&short, 0.0), 1.0)
         .unwrap()
         .with_acceleration(0.5)
         .unwrap();
@@ -128,48 +152,48 @@ fn path_reference_validation() {
     let a = Pose2::new(0.0, 0.0, 0.0);
     let b = Pose2::new(1.0, 0.0, 0.0);
     assert!(matches!(
-        PathReference::new(&[a], 1.0, 0.0),
+        PathReference::new(&fwd(&[a], 0.0), 1.0),
         Err(ControlError::TooShort { got: 1, .. })
     ));
     assert!(matches!(
-        PathReference::new(&[a, a, a], 1.0, 0.0),
+        PathReference::new(&fwd(&[a, a, a], 0.0), 1.0),
         Err(ControlError::ZeroLengthPath { .. })
     ));
-    let nan = Pose2 {
-        x: f64::NAN,
-        y: 0.0,
-        theta: 0.0,
-    };
     assert!(matches!(
-        PathReference::new(&[a, nan], 1.0, 0.0),
-        Err(ControlError::NonFinite { name: "poses", .. })
+        PathReference::new(&fwd(&[a, b], 0.0), 0.0),
+        Err(ControlError::Param(ParamError {
+            name: "speed",
+            expected: Expected::Positive,
+            ..
+        }))
     ));
     assert!(matches!(
-        PathReference::new(&[a, b], 0.0, 0.0),
-        Err(ControlError::NotPositive { name: "speed", .. })
+        PathReference::new(&fwd(&[a, b], 0.0), -1.0),
+        Err(ControlError::Param(ParamError {
+            name: "speed",
+            expected: Expected::Positive,
+            ..
+        }))
     ));
     assert!(matches!(
-        PathReference::new(&[a, b], -1.0, 0.0),
-        Err(ControlError::NotPositive { name: "speed", .. })
+        PathReference::new(&fwd(&[a, b], 0.0), f64::NAN),
+        Err(ControlError::Param(ParamError {
+            name: "speed",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
-    assert!(matches!(
-        PathReference::new(&[a, b], f64::NAN, 0.0),
-        Err(ControlError::NonFinite { name: "speed", .. })
-    ));
-    assert!(matches!(
-        PathReference::new(&[a, b], 1.0, f64::INFINITY),
-        Err(ControlError::NonFinite { name: "start_time", .. })
-    ));
-    let p = PathReference::new(&[a, b], 1.0, 0.0).unwrap();
+    let p = PathReference::new(&fwd(&[a, b], 0.0), 1.0).unwrap();
     assert!(matches!(
         p.with_acceleration(0.0),
-        Err(ControlError::NotPositive {
+        Err(ControlError::Param(ParamError {
             name: "acceleration",
+            expected: Expected::Positive,
             ..
-        })
+        }))
     ));
     // Duplicates are merged, not rejected.
-    let q = PathReference::new(&[a, a, b, b], 1.0, 0.0).unwrap();
+    let q = PathReference::new(&fwd(&[a, a, b, b], 0.0), 1.0).unwrap();
     assert_abs_diff_eq!(q.length(), 1.0, epsilon = 1e-15);
 }
 
@@ -177,30 +201,51 @@ fn path_reference_validation() {
 fn reference_validation() {
     assert!(matches!(
         Circle::new(0.0, 0.0, 0.0, 1.0),
-        Err(ControlError::NotPositive { name: "radius", .. })
+        Err(ControlError::Param(ParamError {
+            name: "radius",
+            expected: Expected::Positive,
+            ..
+        }))
     ));
     assert!(matches!(
         Circle::new(0.0, 0.0, 1.0, 0.0),
-        Err(ControlError::NotPositive { name: "rate", .. })
+        Err(ControlError::Param(ParamError {
+            name: "rate",
+            expected: Expected::Positive,
+            ..
+        }))
     ));
     assert!(matches!(
         Circle::new(f64::NAN, 0.0, 1.0, 1.0),
-        Err(ControlError::NonFinite { name: "center_x", .. })
+        Err(ControlError::Param(ParamError {
+            name: "center_x",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         Infinity::new(0.0, 0.0, -1.0, 1.0, 1.0),
-        Err(ControlError::NotPositive {
+        Err(ControlError::Param(ParamError {
             name: "amplitude_x",
+            expected: Expected::Positive,
             ..
-        })
+        }))
     ));
     assert!(matches!(
         Infinity::new(0.0, 0.0, 1.0, 1.0, f64::NAN),
-        Err(ControlError::NonFinite { name: "rate", .. })
+        Err(ControlError::Param(ParamError {
+            name: "rate",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         Step::new(-1.0, 0.0, 1.0, 1.0),
-        Err(ControlError::Negative { name: "speed", .. })
+        Err(ControlError::Param(ParamError {
+            name: "speed",
+            expected: Expected::NonNegative,
+            ..
+        }))
     ));
     assert!(matches!(
         Step::new(1.0, 0.0, 0.0, 1.0),
@@ -208,10 +253,23 @@ fn reference_validation() {
     ));
     assert!(matches!(
         Step::new(1.0, -1.0, 1.0, 1.0),
-        Err(ControlError::Negative { name: "step_time", .. })
+        Err(ControlError::Param(ParamError {
+            name: "step_time",
+            expected: Expected::NonNegative,
+            ..
+        }))
     ));
     assert!(matches!(
         Step::new(1.0, 0.0, 1.0, 0.0),
-        Err(ControlError::NotPositive { name: "duration", .. })
+        Err(ControlError::Param(ParamError {
+            name: "duration",
+            expected: Expected::Positive,
+            ..
+        }))
     ));
+}
+
+/// A forward path through `poses`, timed at 1 m/s from `t0`.
+fn fwd(poses: &[Pose2], t0: f64) -> Path {
+    Path::timed(poses.to_vec(), vec![Direction::Forward; poses.len() - 1], t0, 1.0).unwrap()
 }

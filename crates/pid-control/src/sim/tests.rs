@@ -1,6 +1,7 @@
 use super::*;
 use crate::{Circle, Step, TrackingController, TrackingGains};
 use approx::assert_abs_diff_eq;
+use ddmr_kinematics::validate::{Expected, ParamError};
 
 #[test]
 fn span_counts_steps() {
@@ -16,23 +17,43 @@ fn config_validation() {
     let c = SimConfig::default();
     assert!(matches!(
         c.with_dt(0.0),
-        Err(ControlError::NotPositive { name: "dt", .. })
+        Err(ControlError::Param(ParamError {
+            name: "dt",
+            expected: Expected::Positive,
+            ..
+        }))
     ));
     assert!(matches!(
         c.with_dt(-0.01),
-        Err(ControlError::NotPositive { name: "dt", .. })
+        Err(ControlError::Param(ParamError {
+            name: "dt",
+            expected: Expected::Positive,
+            ..
+        }))
     ));
     assert!(matches!(
         c.with_dt(f64::NAN),
-        Err(ControlError::NonFinite { name: "dt", .. })
+        Err(ControlError::Param(ParamError {
+            name: "dt",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         c.with_duration(0.0),
-        Err(ControlError::NotPositive { name: "duration", .. })
+        Err(ControlError::Param(ParamError {
+            name: "duration",
+            expected: Expected::Positive,
+            ..
+        }))
     ));
     assert!(matches!(
         c.with_start_time(f64::INFINITY),
-        Err(ControlError::NonFinite { name: "start_time", .. })
+        Err(ControlError::Param(ParamError {
+            name: "start_time",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         c.with_initial_pose(Pose2 {
@@ -40,15 +61,25 @@ fn config_validation() {
             y: f64::NAN,
             theta: 0.0
         }),
-        Err(ControlError::NonFinite { .. })
+        Err(ControlError::Param(ParamError {
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         c.with_standoff(-1.0),
-        Err(ControlError::Negative { name: "standoff", .. })
+        Err(ControlError::Param(ParamError {
+            name: "standoff",
+            expected: Expected::NonNegative,
+            ..
+        }))
     ));
     assert!(matches!(
         c.with_divergence_distance(0.0),
-        Err(ControlError::NotPositive { .. })
+        Err(ControlError::Param(ParamError {
+            expected: Expected::Positive,
+            ..
+        }))
     ));
     assert!(matches!(
         c.with_dt(1e-12).unwrap().span(&Circle::paper()),

@@ -56,6 +56,8 @@ pub fn path() -> impl Strategy<Value = PathReference> {
                     theta,
                 ));
             }
-            PathReference::new(&poses, speed, t0).expect("valid path")
+            let directions = vec![ddmr_kinematics::Direction::Forward; poses.len() - 1];
+            let path = ddmr_kinematics::Path::timed(poses, directions, t0, speed).expect("valid path");
+            PathReference::new(&path, speed).expect("valid path")
         })
 }
