@@ -17,11 +17,13 @@ use std::path::PathBuf;
 use crate::error::GridError;
 
 mod pgm;
+mod ros;
 mod text;
 mod yaml;
 
 pub use pgm::PgmImage;
-pub use yaml::{MapMode, RosMapOptions, RosMapYaml};
+pub use ros::RosMapOptions;
+pub use yaml::{MapMode, RosMapYaml};
 
 /// Why a map file could not be read or written.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
