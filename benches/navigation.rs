@@ -46,14 +46,14 @@ fn navigator<P: Planner>(s: &PaperScenario, planner: P) -> Navigator<P> {
 
 fn rrt(seed: u64) -> Rrt {
     Rrt::with_seed(
-        RrtConfig::builder().validation_distance(0.01).build().expect("valid"),
+        RrtConfig::default().with_validation_distance(0.01).expect("valid"),
         seed,
     )
 }
 
 fn birrt(seed: u64) -> BiRrt {
     BiRrt::with_seed(
-        BiRrtConfig::builder().validation_distance(0.01).build().expect("valid"),
+        BiRrtConfig::default().with_validation_distance(0.01).expect("valid"),
         seed,
     )
 }

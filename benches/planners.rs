@@ -30,18 +30,12 @@ fn request(world: &World) -> PlanRequest<'_> {
 }
 
 fn rrt_config() -> RrtConfig {
-    RrtConfig::builder()
-        .max_connection_distance(1.0)
-        .validation_distance(0.01)
-        .build()
+    RrtConfig::default().with_max_connection_distance(1.0).and_then(|c| c.with_validation_distance(0.01))
         .expect("valid")
 }
 
 fn birrt_config() -> BiRrtConfig {
-    BiRrtConfig::builder()
-        .max_connection_distance(1.0)
-        .validation_distance(0.01)
-        .build()
+    BiRrtConfig::default().with_max_connection_distance(1.0).and_then(|c| c.with_validation_distance(0.01))
         .expect("valid")
 }
 
@@ -61,18 +55,12 @@ fn planners() -> Vec<(&'static str, MakePlanner)> {
         ("RRT", |seed| Box::new(Rrt::with_seed(rrt_config(), seed))),
         ("BiRRT", |seed| Box::new(BiRrt::with_seed(birrt_config(), seed))),
         ("RRT (shortcut)", |seed| {
-            let c = RrtConfig::builder()
-                .validation_distance(0.01)
-                .shortcut(true)
-                .build()
+            let c = RrtConfig::default().with_validation_distance(0.01).map(|c| c.with_shortcut(true))
                 .expect("valid");
             Box::new(Rrt::with_seed(c, seed))
         }),
         ("BiRRT (shortcut)", |seed| {
-            let c = BiRrtConfig::builder()
-                .validation_distance(0.01)
-                .shortcut(true)
-                .build()
+            let c = BiRrtConfig::default().with_validation_distance(0.01).map(|c| c.with_shortcut(true))
                 .expect("valid");
             Box::new(BiRrt::with_seed(c, seed))
         }),

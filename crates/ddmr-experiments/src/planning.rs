@@ -119,17 +119,11 @@ impl PlanningSetup {
         let vd = Self::validation_distance(world);
         Ok(match kind {
             PlannerKind::Rrt => Box::new(Rrt::with_seed(
-                RrtConfig::builder()
-                    .max_connection_distance(1.0)
-                    .validation_distance(vd)
-                    .build()?,
+                RrtConfig::default().with_max_connection_distance(1.0)?.with_validation_distance(vd)?,
                 seed,
             )),
             PlannerKind::BiRrt => Box::new(BiRrt::with_seed(
-                BiRrtConfig::builder()
-                    .max_connection_distance(1.0)
-                    .validation_distance(vd)
-                    .build()?,
+                BiRrtConfig::default().with_max_connection_distance(1.0)?.with_validation_distance(vd)?,
                 seed,
             )),
             PlannerKind::RrtStar => Box::new(RrtStar::with_seed(

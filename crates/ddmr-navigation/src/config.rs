@@ -1,9 +1,10 @@
 //! The navigator's settings: time step, speed, replanning triggers,
 //! margins, prediction model and planner limits.
 
+use ddmr_kinematics::validate;
 use occupancy_grid::PlanLimits;
 
-use crate::error::{NavError, finite, non_negative, positive};
+use crate::error::{NavError, non_negative, positive};
 
 /// What the navigator believes about the future motion of the moving
 /// obstacles and of the goal, when it plans and when it checks the
@@ -105,7 +106,7 @@ impl NavConfig {
     /// Fixed simulation step in seconds (default 0.01 s).
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a step
+    /// [`NavError::Param`] for a step
     /// that is not positive and finite.
     pub fn with_dt(mut self, dt: f64) -> Result<Self, NavError> {
         self.dt = positive(
@@ -121,7 +122,7 @@ impl NavConfig {
     /// default follower's reference moves at it.
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a speed
+    /// [`NavError::Param`] for a speed
     /// that is not positive and finite.
     pub fn with_nominal_speed(mut self, speed: f64) -> Result<Self, NavError> {
         self.nominal_speed = positive(
@@ -136,7 +137,7 @@ impl NavConfig {
     /// the run ends as timed out when it is reached.
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a limit
+    /// [`NavError::Param`] for a limit
     /// that is not positive and finite.
     pub fn with_time_limit(mut self, limit: f64) -> Result<Self, NavError> {
         self.time_limit = positive(
@@ -151,7 +152,7 @@ impl NavConfig {
     /// start at t = 0).
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a
+    /// [`NavError::Param`] for a
     /// negative or non-finite time.
     pub fn with_start_time(mut self, t: f64) -> Result<Self, NavError> {
         self.start_time = non_negative(
@@ -174,7 +175,7 @@ impl NavConfig {
     /// (default 10 s).
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a
+    /// [`NavError::Param`] for a
     /// period that is not positive and finite.
     pub fn with_replan_period(mut self, period: Option<f64>) -> Result<Self, NavError> {
         self.replan_period = match period {
@@ -192,7 +193,7 @@ impl NavConfig {
     /// predicted obstacles, seconds (default 5 s).
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a
+    /// [`NavError::Param`] for a
     /// horizon that is not positive and finite.
     pub fn with_horizon(mut self, horizon: f64) -> Result<Self, NavError> {
         self.horizon = positive(
@@ -207,7 +208,7 @@ impl NavConfig {
     /// 0.1 s; rounded to a whole number of steps, at least one).
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a
+    /// [`NavError::Param`] for a
     /// period that is not positive and finite.
     pub fn with_monitor_period(mut self, period: f64) -> Result<Self, NavError> {
         self.monitor_period = positive(
@@ -223,7 +224,7 @@ impl NavConfig {
     /// planning effort when the world keeps invalidating plans.
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a
+    /// [`NavError::Param`] for a
     /// negative or non-finite interval.
     pub fn with_min_replan_interval(mut self, interval: f64) -> Result<Self, NavError> {
         self.min_replan_interval = non_negative(
@@ -239,7 +240,7 @@ impl NavConfig {
     /// uses the goal's own tolerance.
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a
+    /// [`NavError::Param`] for a
     /// tolerance that is not positive and finite.
     pub fn with_goal_moved_tolerance(mut self, tolerance: Option<f64>) -> Result<Self, NavError> {
         self.goal_moved_tolerance = match tolerance {
@@ -260,7 +261,7 @@ impl NavConfig {
     /// half the margin.
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a
+    /// [`NavError::Param`] for a
     /// negative or non-finite margin.
     pub fn with_safety_margin(mut self, margin: f64) -> Result<Self, NavError> {
         self.safety_margin = non_negative(
@@ -275,7 +276,7 @@ impl NavConfig {
     /// the predicted-collision trigger (default 0.1 m).
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a
+    /// [`NavError::Param`] for a
     /// spacing that is not positive and finite.
     pub fn with_check_spacing(mut self, spacing: f64) -> Result<Self, NavError> {
         self.check_spacing = positive(
@@ -300,16 +301,20 @@ impl NavConfig {
     /// tracking error.
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] outside (0, 1].
+    /// [`NavError::Param`] outside (0, 1].
     pub fn with_planning_tolerance_fraction(mut self, fraction: f64) -> Result<Self, NavError> {
-        finite("planning_tolerance_fraction", fraction)?;
-        if !(fraction > 0.0 && fraction <= 1.0) {
-            return Err(NavError::InvalidParameter {
-                name: "planning_tolerance_fraction",
-                value: fraction,
-                reason: "must be in (0, 1]: the planner must end within the goal's tolerance",
-            });
-        }
+        positive(
+            "planning_tolerance_fraction",
+            fraction,
+            "must be in (0, 1]: the planner must end within the goal's tolerance",
+        )?;
+        validate::in_range(
+            "planning_tolerance_fraction",
+            fraction,
+            0.0,
+            1.0,
+            "must be in (0, 1]: the planner must end within the goal's tolerance",
+        )?;
         self.planning_tolerance_fraction = fraction;
         Ok(self)
     }
@@ -432,81 +437,57 @@ mod tests {
         let c = NavConfig::default();
         assert!(matches!(
             c.with_dt(0.0),
-            Err(NavError::InvalidParameter { name: "dt", .. })
+            Err(NavError::Param(ParamError { name: "dt", .. }))
         ));
         assert!(matches!(
             c.with_dt(f64::NAN),
-            Err(NavError::NonFinite { name: "dt", .. })
+            Err(NavError::Param(ParamError { name: "dt", expected: Expected::Finite, .. }))
         ));
         assert!(matches!(
             c.with_nominal_speed(-1.0),
-            Err(NavError::InvalidParameter {
-                name: "nominal_speed",
-                ..
-            })
+            Err(NavError::Param(ParamError { name: "nominal_speed", .. }))
         ));
         assert!(matches!(
             c.with_time_limit(f64::INFINITY),
-            Err(NavError::NonFinite { name: "time_limit", .. })
+            Err(NavError::Param(ParamError { name: "time_limit", expected: Expected::Finite, .. }))
         ));
         assert!(matches!(
             c.with_start_time(-1.0),
-            Err(NavError::InvalidParameter { name: "start_time", .. })
+            Err(NavError::Param(ParamError { name: "start_time", .. }))
         ));
         assert!(matches!(
             c.with_replan_period(Some(0.0)),
-            Err(NavError::InvalidParameter {
-                name: "replan_period",
-                ..
-            })
+            Err(NavError::Param(ParamError { name: "replan_period", .. }))
         ));
         assert_eq!(c.with_replan_period(None).unwrap().replan_period(), None);
         assert!(matches!(
             c.with_horizon(-2.0),
-            Err(NavError::InvalidParameter { name: "horizon", .. })
+            Err(NavError::Param(ParamError { name: "horizon", .. }))
         ));
         assert!(matches!(
             c.with_monitor_period(0.0),
-            Err(NavError::InvalidParameter {
-                name: "monitor_period",
-                ..
-            })
+            Err(NavError::Param(ParamError { name: "monitor_period", .. }))
         ));
         assert!(matches!(
             c.with_min_replan_interval(f64::NAN),
-            Err(NavError::NonFinite {
-                name: "min_replan_interval",
-                ..
-            })
+            Err(NavError::Param(ParamError { name: "min_replan_interval", expected: Expected::Finite, .. }))
         ));
         assert!(matches!(
             c.with_goal_moved_tolerance(Some(0.0)),
-            Err(NavError::InvalidParameter {
-                name: "goal_moved_tolerance",
-                ..
-            })
+            Err(NavError::Param(ParamError { name: "goal_moved_tolerance", .. }))
         ));
         assert!(matches!(
             c.with_safety_margin(-0.1),
-            Err(NavError::InvalidParameter {
-                name: "safety_margin",
-                ..
-            })
+            Err(NavError::Param(ParamError { name: "safety_margin", .. }))
         ));
         assert!(matches!(
             c.with_check_spacing(0.0),
-            Err(NavError::InvalidParameter {
-                name: "check_spacing",
-                ..
-            })
+            Err(NavError::Param(ParamError { name: "check_spacing", .. }))
         ));
         for bad in [0.0, 1.5, -0.5] {
             assert!(matches!(
                 c.with_planning_tolerance_fraction(bad),
-                Err(NavError::InvalidParameter {
-                    name: "planning_tolerance_fraction",
-                    ..
-                })
+                Err(NavError::Param(ParamError { name: "planning_tolerance_fraction", .. }))
             ));
         }
         assert!(c.with_planning_tolerance_fraction(1.0).is_ok());

@@ -1,6 +1,7 @@
 //! The crate's error type.
 
-use occupancy_grid::GridError;
+use ddmr_kinematics::validate::{self, ParamError};
+use occupancy_grid::{GridError, PlanError};
 use pid_control::ControlError;
 
 /// Why a navigator could not be configured or a run could not start.
@@ -11,66 +12,14 @@ use pid_control::ControlError;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum NavError {
-    /// A value that must be finite was NaN or infinite.
-    #[error("{name} must be a finite number, got {value}; check the value passed for {name}")]
-    NonFinite {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-    },
-    /// A parameter outside its valid range.
-    #[error("invalid parameter {name} = {value}: {reason}")]
-    InvalidParameter {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// Why it is invalid and how to fix it.
-        reason: &'static str,
-    },
-    /// The start position is outside the world's map.
-    #[error(
-        "start ({x}, {y}) is outside the map [{min_x}, {max_x}] x [{min_y}, {max_y}]; move the start inside the map"
-    )]
-    StartOutsideMap {
-        /// Start x, metres.
-        x: f64,
-        /// Start y, metres.
-        y: f64,
-        /// Map's lower x bound.
-        min_x: f64,
-        /// Map's lower y bound.
-        min_y: f64,
-        /// Map's upper x bound.
-        max_x: f64,
-        /// Map's upper y bound.
-        max_y: f64,
-    },
-    /// The robot at the start already touches a static or moving obstacle.
-    #[error(
-        "start ({x}, {y}) at t = {t} s is in collision (clearance {clearance} m, robot radius {robot_radius} m); move the start or shrink the robot radius"
-    )]
-    StartInCollision {
-        /// Start x, metres.
-        x: f64,
-        /// Start y, metres.
-        y: f64,
-        /// The run's start time, seconds.
-        t: f64,
-        /// Distance from the start to the nearest obstacle, metres.
-        clearance: f64,
-        /// The world's robot radius, metres.
-        robot_radius: f64,
-    },
-    /// The goal's position at the start time is outside the world's map.
-    #[error("goal ({x}, {y}) at the start time is outside the map; move the goal inside the map")]
-    GoalOutsideMap {
-        /// Goal x, metres.
-        x: f64,
-        /// Goal y, metres.
-        y: f64,
-    },
+    /// A parameter out of its domain (NaN, infinite, zero, negative, too
+    /// fine...); the error names it, the value, what was expected and the fix.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The run cannot start: the planning request it implies is invalid
+    /// (start outside the map or in collision, goal outside the map).
+    #[error(transparent)]
+    Plan(#[from] PlanError),
     /// A world could not be derived (e.g. the planning radius was rejected).
     #[error("could not build the planning world: {0}")]
     Grid(#[from] GridError),
@@ -79,31 +28,20 @@ pub enum NavError {
     Control(#[from] ControlError),
 }
 
+// The crate-internal checks return `NavError` so call sites can use `?`
+// directly; the checks themselves live in `ddmr_kinematics::validate`.
+
 /// Checks that `value` is finite.
 pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, NavError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(NavError::NonFinite { name, value })
-    }
+    Ok(validate::finite(name, value)?)
 }
 
 /// Checks that `value` is finite and strictly positive.
-pub(crate) fn positive(name: &'static str, value: f64, reason: &'static str) -> Result<f64, NavError> {
-    finite(name, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(NavError::InvalidParameter { name, value, reason })
-    }
+pub(crate) fn positive(name: &'static str, value: f64, hint: &'static str) -> Result<f64, NavError> {
+    Ok(validate::positive(name, value, hint)?)
 }
 
 /// Checks that `value` is finite and zero or positive.
-pub(crate) fn non_negative(name: &'static str, value: f64, reason: &'static str) -> Result<f64, NavError> {
-    finite(name, value)?;
-    if value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(NavError::InvalidParameter { name, value, reason })
-    }
+pub(crate) fn non_negative(name: &'static str, value: f64, hint: &'static str) -> Result<f64, NavError> {
+    Ok(validate::non_negative(name, value, hint)?)
 }

@@ -142,7 +142,7 @@ impl<C: Controller> ReferenceFollower<C> {
     /// 0 never stops).
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a
+    /// [`NavError::Param`] for a
     /// negative or non-finite distance.
     pub fn with_stop_distance(mut self, distance: f64) -> Result<Self, NavError> {
         self.stop_distance = non_negative(
@@ -162,7 +162,7 @@ impl<C: Controller> ReferenceFollower<C> {
     /// (default 0), to offset the controller's lag.
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a
+    /// [`NavError::Param`] for a
     /// negative or non-finite lead.
     pub fn with_lead_time(mut self, lead: f64) -> Result<Self, NavError> {
         self.lead_time = non_negative("lead_time", lead, "the lead time must be zero or positive (seconds)")?;
@@ -247,7 +247,7 @@ impl PurePursuit {
     /// `drive`'s wheel limit.
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a
+    /// [`NavError::Param`] for a
     /// look-ahead that is not positive and finite.
     pub fn new(lookahead: f64, drive: DiffDrive) -> Result<Self, NavError> {
         Ok(Self {
@@ -266,7 +266,7 @@ impl PurePursuit {
     /// Drives at `speed` m/s instead of the path's nominal speed.
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a speed
+    /// [`NavError::Param`] for a speed
     /// that is not positive and finite.
     pub fn with_speed(mut self, speed: f64) -> Result<Self, NavError> {
         self.speed = Some(positive(
@@ -280,7 +280,7 @@ impl PurePursuit {
     /// The rate of a turn on the spot, rad/s (default 2).
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] for a rate
+    /// [`NavError::Param`] for a rate
     /// that is not positive and finite.
     pub fn with_turn_rate(mut self, rate: f64) -> Result<Self, NavError> {
         self.turn_rate = positive("turn_rate", rate, "the turn rate must be greater than zero (rad/s)")?;
@@ -457,19 +457,19 @@ mod tests {
         let d = DiffDrive::default();
         assert!(matches!(
             PurePursuit::new(0.0, d),
-            Err(NavError::InvalidParameter { name: "lookahead", .. })
+            Err(NavError::Param(ParamError { name: "lookahead", .. }))
         ));
         assert!(matches!(
             PurePursuit::new(0.5, d).unwrap().with_speed(f64::NAN),
-            Err(NavError::NonFinite { name: "speed", .. })
+            Err(NavError::Param(ParamError { name: "speed", expected: Expected::Finite, .. }))
         ));
         assert!(matches!(
             PurePursuit::new(0.5, d).unwrap().with_turn_rate(-1.0),
-            Err(NavError::InvalidParameter { name: "turn_rate", .. })
+            Err(NavError::Param(ParamError { name: "turn_rate", .. }))
         ));
         assert!(matches!(
             ReferenceFollower::paper(d).unwrap().with_lead_time(-1.0),
-            Err(NavError::InvalidParameter { name: "lead_time", .. })
+            Err(NavError::Param(ParamError { name: "lead_time", .. }))
         ));
         assert!(matches!(
             ReferenceFollower::paper_with_gains(d, TrackingGains::from([f64::NAN; 6])),

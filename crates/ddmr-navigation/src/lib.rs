@@ -41,7 +41,7 @@
 //!     fn plan(&mut self, r: &PlanRequest<'_>) -> Result<Plan, PlanError> {
 //!         r.validate()?;
 //!         let path = Path::from_points(&[r.start_point(), r.goal_point()], r.start_time, r.nominal_speed)?;
-//!         if !path.is_free_in(r.world, 0.05) {
+//!         if !r.world.path_is_free(&path, 0.05) {
 //!             let reason = "the straight line is blocked".to_string();
 //!             return Err(PlanError::NoPathFound { iterations: 1, nodes: 1, wall_time: Default::default(), reason });
 //!         }

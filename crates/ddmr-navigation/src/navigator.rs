@@ -1,5 +1,6 @@
 //! The closed loop: plan, follow, monitor, replan.
 
+use ddmr_kinematics::validate::{Expected, ParamError};
 use ddmr_kinematics::{DiffDrive, Pose2};
 use occupancy_grid::{PlanError, Planner, Point, World};
 
@@ -135,7 +136,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
     /// A navigator from all its parts.
     ///
     /// # Errors
-    /// [`NavError::InvalidParameter`] when the nominal speed is not below
+    /// [`NavError::Param`] when the nominal speed is not below
     /// the drive's top speed (wheel radius times wheel-speed limit) or the
     /// time limit holds more than [`MAX_STEPS`] steps, and
     /// [`NavError::Grid`] when the planning radius is rejected.
@@ -286,20 +287,26 @@ fn check_config(drive: &DiffDrive, config: &NavConfig) -> Result<(), NavError> {
         config.check_spacing,
     )?;
     if config.time_limit / config.dt > MAX_STEPS {
-        return Err(NavError::InvalidParameter {
-            name: "time_limit",
-            value: config.time_limit,
-            reason: "time_limit / dt exceeds 1e8 steps (the trajectory records every step); raise dt or lower the time limit",
-        });
+        return Err(ParamError::new(
+            "time_limit",
+            config.time_limit,
+            Expected::AtMost {
+                max: MAX_STEPS * config.dt,
+            },
+            "time_limit / dt exceeds 1e8 steps (the trajectory records every step); raise dt or lower the time limit",
+        )
+        .into());
     }
     if let Some(limit) = drive.max_wheel_speed() {
         let top = limit * drive.wheel_radius();
         if config.nominal_speed >= top {
-            return Err(NavError::InvalidParameter {
-                name: "nominal_speed",
-                value: config.nominal_speed,
-                reason: "must be below the drive's top speed (wheel radius x wheel-speed limit) to leave room for steering; lower it or raise the wheel limit",
-            });
+            return Err(ParamError::new(
+                "nominal_speed",
+                config.nominal_speed,
+                Expected::AtMost { max: top },
+                "it must stay below the drive's top speed (wheel radius x wheel-speed limit) to leave room for steering; lower it or raise the wheel limit",
+            )
+            .into());
         }
     }
     Ok(())
@@ -307,11 +314,15 @@ fn check_config(drive: &DiffDrive, config: &NavConfig) -> Result<(), NavError> {
 
 fn check_count(name: &'static str, speed: f64, horizon: f64, spacing: f64) -> Result<(), NavError> {
     if speed * horizon / spacing > MAX_CHECKS {
-        return Err(NavError::InvalidParameter {
+        return Err(ParamError::new(
             name,
-            value: spacing,
-            reason: "too fine for the horizon: speed x horizon / spacing exceeds 1e7 checked states",
-        });
+            spacing,
+            Expected::AtLeast {
+                min: speed * horizon / MAX_CHECKS,
+            },
+            "too fine for the horizon: speed x horizon / spacing exceeds 1e7 checked states",
+        )
+        .into());
     }
     Ok(())
 }

@@ -3,9 +3,9 @@
 
 use ddmr_kinematics::Pose2;
 use occupancy_grid::{Direction, Path, Point};
-use pid_control::{PathReference, Reference, ReferenceSample};
+use pid_control::{ControlError, PathReference, Reference, ReferenceSample};
 
-use crate::error::{NavError, finite, positive};
+use crate::error::{NavError, positive};
 
 /// A planned [`Path`] with what a follower needs: cumulative arc lengths,
 /// point and direction queries by arc length, projection of the robot onto
@@ -25,7 +25,6 @@ use crate::error::{NavError, finite, positive};
 pub struct TrackedPath {
     path: Path,
     reference: Option<PathReference>,
-    cumulative: Vec<f64>,
     speed: f64,
     start_time: f64,
 }
@@ -35,51 +34,23 @@ impl TrackedPath {
     /// of its first pose.
     ///
     /// # Errors
-    /// [`NavError::InvalidParameter`] for an empty path or a speed that is
-    /// not positive, [`NavError::NonFinite`] for a non-finite speed, time or
-    /// pose, and the reference's errors ([`NavError::Control`]).
+    /// [`NavError::Param`] for a speed that is not positive and finite, and
+    /// the reference's errors ([`NavError::Control`]).
     pub fn new(path: Path, speed: f64) -> Result<Self, NavError> {
         positive(
             "speed",
             speed,
             "the speed along the path must be greater than zero (m/s)",
         )?;
-        let Some(&start_time) = path.times.first() else {
-            return Err(NavError::InvalidParameter {
-                name: "path.len()",
-                value: 0.0,
-                reason: "a path to follow needs at least one pose",
-            });
-        };
-        finite("path.times[0]", start_time)?;
-        for p in &path.poses {
-            if !p.is_finite() {
-                let value = [p.x, p.y, p.theta]
-                    .into_iter()
-                    .find(|v| !v.is_finite())
-                    .unwrap_or(f64::NAN);
-                return Err(NavError::NonFinite {
-                    name: "path.poses",
-                    value,
-                });
-            }
-        }
-        let mut cumulative = Vec::with_capacity(path.poses.len());
-        let mut s = 0.0;
-        cumulative.push(0.0);
-        for w in path.poses.windows(2) {
-            s += w[0].distance(&w[1]);
-            cumulative.push(s);
-        }
-        let reference = if s > 0.0 {
-            Some(PathReference::new(&path.poses, speed, start_time)?)
+        let start_time = path.start_time();
+        let reference = if path.length() > 0.0 {
+            Some(PathReference::new(&path, speed)?)
         } else {
             None
         };
         Ok(Self {
             path,
             reference,
-            cumulative,
             speed,
             start_time,
         })
@@ -88,13 +59,10 @@ impl TrackedPath {
     /// A path that holds `pose` from time `t` on.
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] for a non-finite pose or time.
+    /// [`NavError::Control`] wrapping the path's error for a non-finite
+    /// pose or time.
     pub fn hold(pose: Pose2, t: f64) -> Result<Self, NavError> {
-        let path = Path {
-            poses: vec![pose],
-            directions: Vec::new(),
-            times: vec![t],
-        };
+        let path = Path::stationary(pose, t).map_err(ControlError::from)?;
         Self::new(path, 1.0)
     }
 
@@ -125,19 +93,17 @@ impl TrackedPath {
 
     /// Arc length of the path, metres.
     pub fn length(&self) -> f64 {
-        self.cumulative.last().copied().unwrap_or(0.0)
+        self.path.length()
     }
 
     /// The first position.
     pub fn start(&self) -> Point {
-        let p = self.path.poses[0];
-        Point::new(p.x, p.y)
+        self.path.first().position()
     }
 
     /// The last position.
     pub fn end(&self) -> Point {
-        let p = self.path.poses[self.path.poses.len() - 1];
-        Point::new(p.x, p.y)
+        self.path.last().position()
     }
 
     /// The reference state at time `t` (the first pose before the start,
@@ -146,7 +112,7 @@ impl TrackedPath {
         match &self.reference {
             Some(r) => r.sample(t),
             None => ReferenceSample {
-                pose: self.path.poses[0],
+                pose: self.path.first(),
                 ..ReferenceSample::default()
             },
         }
@@ -164,75 +130,27 @@ impl TrackedPath {
     }
 
     /// Index of the segment containing arc length `s` (clamped to the path;
-    /// 0 for a one-pose path).
+    /// 0 for a one-pose path): [`Path::segment_at`].
     pub fn segment_at(&self, s: f64) -> usize {
-        let segments = self.cumulative.len().saturating_sub(1);
-        if segments == 0 {
-            return 0;
-        }
-        self.cumulative
-            .partition_point(|&c| c <= s)
-            .saturating_sub(1)
-            .min(segments - 1)
+        self.path.segment_at(s)
     }
 
-    /// The position at arc length `s` (clamped to the path).
+    /// The position at arc length `s` (clamped to the path): [`Path::point_at`].
     pub fn point_at(&self, s: f64) -> Point {
-        let poses = &self.path.poses;
-        if poses.len() < 2 {
-            return self.start();
-        }
-        let i = self.segment_at(s);
-        let (a, b) = (poses[i], poses[i + 1]);
-        let len = self.cumulative[i + 1] - self.cumulative[i];
-        let u = if len > 0.0 {
-            ((s - self.cumulative[i]) / len).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        Point::new(a.x + u * (b.x - a.x), a.y + u * (b.y - a.y))
+        self.path.point_at(s)
     }
 
     /// The driving direction of the segment at arc length `s` (forward for a
-    /// one-pose path).
+    /// one-pose path): [`Path::direction_at`].
     pub fn direction_at(&self, s: f64) -> Direction {
-        self.path
-            .directions
-            .get(self.segment_at(s))
-            .copied()
-            .unwrap_or_default()
+        self.path.direction_at(s)
     }
 
     /// The arc length in `[from, to]` (clamped to the path) of the point of
-    /// the path closest to `p`; ties go to the smaller arc length.
+    /// the path closest to `p`; ties go to the smaller arc length:
+    /// [`Path::project`].
     pub fn project(&self, p: Point, from: f64, to: f64) -> f64 {
-        let len = self.length();
-        let lo = if from > 0.0 { from.min(len) } else { 0.0 };
-        let hi = if to < len { to.max(lo) } else { len };
-        let poses = &self.path.poses;
-        if poses.len() < 2 || hi <= lo {
-            return lo;
-        }
-        let (first, last) = (self.segment_at(lo), self.segment_at(hi));
-        let mut best = (f64::INFINITY, lo);
-        for i in first..=last {
-            let (c0, c1) = (self.cumulative[i], self.cumulative[i + 1]);
-            let seg = c1 - c0;
-            let (a, b) = (poses[i], poses[i + 1]);
-            let s = if seg > 0.0 {
-                let (dx, dy) = (b.x - a.x, b.y - a.y);
-                let u = ((p.x - a.x) * dx + (p.y - a.y) * dy) / (seg * seg);
-                (c0 + u.clamp(0.0, 1.0) * seg).clamp(lo, hi)
-            } else {
-                c0.clamp(lo, hi)
-            };
-            let q = self.point_at(s);
-            let d = (q - p).norm_squared();
-            if d < best.0 {
-                best = (d, s);
-            }
-        }
-        best.1
+        self.path.project(p, from, to)
     }
 }
 
@@ -260,7 +178,7 @@ mod tests {
         assert_eq!(p.point_at(99.0), Point::new(4.0, 3.0));
         assert_eq!(p.segment_at(4.0), 1);
         // The reference is at each pose at the planner's time for it.
-        for (pose, &t) in p.path().poses.iter().zip(&p.path().times) {
+        for (pose, &t) in p.path().poses().iter().zip(p.path().times()) {
             let r = p.sample(t);
             assert_abs_diff_eq!(r.pose.x, pose.x, epsilon = 1e-12);
             assert_abs_diff_eq!(r.pose.y, pose.y, epsilon = 1e-12);
@@ -297,29 +215,14 @@ mod tests {
 
     #[test]
     fn rejects_bad_input() {
-        assert!(matches!(
-            TrackedPath::new(Path::default(), 1.0),
-            Err(NavError::InvalidParameter { name: "path.len()", .. })
-        ));
         let ok = Path::from_points(&[Point::new(0.0, 0.0), Point::new(1.0, 0.0)], 0.0, 1.0).unwrap();
-        assert!(matches!(
-            TrackedPath::new(ok.clone(), 0.0),
-            Err(NavError::InvalidParameter { name: "speed", .. })
-        ));
-        let mut bad = ok.clone();
-        bad.poses[1].x = f64::NAN;
-        assert!(matches!(
-            TrackedPath::new(bad, 1.0),
-            Err(NavError::NonFinite { name: "path.poses", .. })
-        ));
-        let mut bad = ok;
-        bad.times[0] = f64::INFINITY;
-        assert!(matches!(
-            TrackedPath::new(bad, 1.0),
-            Err(NavError::NonFinite {
-                name: "path.times[0]",
-                ..
-            })
-        ));
+        for speed in [0.0, -1.0, f64::NAN] {
+            assert!(matches!(
+                TrackedPath::new(ok.clone(), speed),
+                Err(NavError::Param(ref e)) if e.name == "speed"
+            ));
+        }
+        assert!(TrackedPath::hold(Pose2::new(f64::NAN, 0.0, 0.0), 0.0).is_err());
+        assert!(TrackedPath::hold(Pose2::default(), f64::INFINITY).is_err());
     }
 }

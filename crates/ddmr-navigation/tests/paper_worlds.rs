@@ -66,9 +66,7 @@ fn check(label: &str, record: &NavigationRecord) {
 
 #[test]
 fn rrt_reaches_every_paper_goal() {
-    let cfg = RrtConfig::builder()
-        .validation_distance(VALIDATION_DISTANCE)
-        .build()
+    let cfg = RrtConfig::default().with_validation_distance(VALIDATION_DISTANCE)
         .unwrap();
     for (name, scenario) in scenarios() {
         let mut nav = navigator(&scenario, Rrt::with_seed(cfg, 0));
@@ -83,9 +81,7 @@ fn rrt_reaches_every_paper_goal() {
 
 #[test]
 fn birrt_reaches_every_paper_goal() {
-    let cfg = BiRrtConfig::builder()
-        .validation_distance(VALIDATION_DISTANCE)
-        .build()
+    let cfg = BiRrtConfig::default().with_validation_distance(VALIDATION_DISTANCE)
         .unwrap();
     for (name, scenario) in scenarios() {
         let mut nav = navigator(&scenario, BiRrt::with_seed(cfg, 0));
@@ -113,9 +109,7 @@ fn hybrid_astar_reaches_every_paper_goal() {
 #[test]
 fn same_seed_same_run() {
     let [(_, scenario), _] = scenarios();
-    let cfg = RrtConfig::builder()
-        .validation_distance(VALIDATION_DISTANCE)
-        .build()
+    let cfg = RrtConfig::default().with_validation_distance(VALIDATION_DISTANCE)
         .unwrap();
     let mut nav = navigator(&scenario, Rrt::with_seed(cfg, 0));
     let a = run(&mut nav, &scenario, &scenario.goals[0], Rrt::with_seed(cfg, 7));

@@ -60,7 +60,10 @@ pub use paper::{
     PAPER_MAP_SIZE, PaperScenario, PaperWorldConfig, WORLD1_GOALS, WORLD1_OBSTACLES, WORLD1_START, WORLD2_GOAL_TARGET,
     WORLD2_GOALS, WORLD2_OBSTACLES, WORLD2_START, paper_world_1, paper_world_2,
 };
-pub use planner::{Plan, PlanLimits, PlanRequest, PlanStats, Planner, StopReason, StraightLine};
+pub use planner::{
+    BuildPlanner, Plan, PlanLimits, PlanRequest, PlanStats, Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE,
+    StopReason, StraightLine, find_planner,
+};
 pub use shape::ObstacleShape;
 pub use world::World;
 

@@ -37,7 +37,7 @@ use crate::tree::{NodeId, Tree, dist};
 /// let world = World::new(grid, 0.2)?;
 /// let request = PlanRequest::new(&world, Pose2::new(2.0, 2.0, 0.0), Pose2::new(18.0, 2.0, 0.0));
 ///
-/// let mut birrt = BiRrt::with_seed(BiRrtConfig::builder().validation_distance(0.05).build()?, 7);
+/// let mut birrt = BiRrt::with_seed(BiRrtConfig::default().with_validation_distance(0.05)?, 7);
 /// let plan = birrt.plan(&request)?;
 /// let end = plan.path.last();
 /// assert_eq!((end.x, end.y), (18.0, 2.0)); // the goal tree's root

@@ -13,8 +13,10 @@
 //!   heuristic on or off (MATLAB `plannerBiRRT`, OMPL `RRTConnect`);
 //! - [`RrtStar`]: Karaman and Frazzoli's RRT* with choose-parent and rewiring
 //!   in the shrinking radius, which the paper does not have;
-//! - configurations with MATLAB's parameter names, validated by builders
-//!   ([`RrtConfig`], [`BiRrtConfig`], [`RrtStarConfig`], [`ConfigError`]);
+//! - configurations with MATLAB's parameter names, validated field by field
+//!   by fallible `with_*` methods ([`RrtConfig`], [`BiRrtConfig`],
+//!   [`RrtStarConfig`], [`ConfigError`]); iteration and wall-time limits
+//!   come from the request's [`PlanLimits`](occupancy_grid::PlanLimits);
 //! - [`SegmentValidator`]: edge checks that give exactly the answer of
 //!   [`World::segment_is_free_at`](occupancy_grid::World::segment_is_free_at)
 //!   while skipping the states a distance bound proves free.
@@ -39,14 +41,15 @@
 //! let world = World::new(grid, 0.2)?;
 //! let request = PlanRequest::new(&world, Pose2::new(1.0, 5.0, 0.0), Pose2::new(9.0, 5.0, 0.0));
 //!
-//! let config = BiRrtConfig::builder().max_connection_distance(1.0).validation_distance(0.01).build()?;
+//! let config = BiRrtConfig::default().with_max_connection_distance(1.0)?.with_validation_distance(0.01)?;
 //! let plan = BiRrt::with_seed(config, 42).plan(&request)?;
 //! assert!(world.path_is_free(&plan.path, 0.01));
 //! assert!(plan.raw_length > 8.0);
 //!
 //! // RRT* with shortcutting, for a shorter path.
-//! let config = RrtStarConfig::builder().max_iterations(1500).shortcut(true).build()?;
-//! let better = RrtStar::with_seed(config, 42).plan(&request)?;
+//! // Limits belong to the request: 1500 iterations for this query.
+//! let config = RrtStarConfig::default().with_shortcut(true);
+//! let better = RrtStar::with_seed(config, 42).plan(&request.with_max_iterations(1500))?;
 //! assert!(better.path.length() <= better.raw_length);
 //! assert!(world.path_is_free(&better.path, 0.01));
 //! # Ok(()) }
@@ -55,6 +58,7 @@
 mod birrt;
 mod config;
 mod error;
+mod registry;
 mod rrt;
 mod rrt_star;
 mod search;
@@ -62,8 +66,9 @@ mod segment;
 mod tree;
 
 pub use birrt::BiRrt;
-pub use config::{BiRrtConfig, BiRrtConfigBuilder, RrtConfig, RrtConfigBuilder, RrtStarConfig, RrtStarConfigBuilder};
+pub use config::{BiRrtConfig, DEFAULT_MAX_ITERATIONS, RrtConfig, RrtStarConfig};
 pub use error::ConfigError;
+pub use registry::PLANNERS;
 pub use rrt::Rrt;
 pub use rrt_star::RrtStar;
 pub use segment::SegmentValidator;

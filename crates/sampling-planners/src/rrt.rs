@@ -41,7 +41,7 @@ use crate::tree::{Tree, dist};
 /// let world = World::new(grid, 0.2)?;
 /// let request = PlanRequest::new(&world, Pose2::new(2.0, 2.0, 0.0), Pose2::new(18.0, 2.0, 0.0));
 ///
-/// let mut rrt = Rrt::with_seed(RrtConfig::builder().validation_distance(0.05).build()?, 7);
+/// let mut rrt = Rrt::with_seed(RrtConfig::default().with_validation_distance(0.05)?, 7);
 /// let plan = rrt.plan(&request)?;
 /// let end = plan.path.last();
 /// assert!(end.distance(&request.goal) <= request.goal_tolerance);

@@ -43,11 +43,11 @@ use crate::tree::{NodeId, Tree, dist};
 /// let world = World::new(grid, 0.2)?;
 /// let request = PlanRequest::new(&world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(9.0, 9.0, 0.0))
 ///     .with_goal_tolerance(0.1);
-/// let config = RrtStarConfig::builder().max_iterations(3000).validation_distance(0.05).build()?;
-/// let star = RrtStar::with_seed(config, 3).plan(&request)?;
+/// let config = RrtStarConfig::default().with_validation_distance(0.05)?;
+/// let star = RrtStar::with_seed(config, 3).plan(&request.clone().with_max_iterations(3000))?;
 /// let straight = 8.0 * 2f64.sqrt();
 /// assert!(star.raw_length < 1.05 * straight);
-/// let rrt = Rrt::with_seed(RrtConfig::builder().validation_distance(0.05).build()?, 3).plan(&request.clone())?;
+/// let rrt = Rrt::with_seed(RrtConfig::default().with_validation_distance(0.05)?, 3).plan(&request.clone())?;
 /// assert!(star.raw_length <= rrt.raw_length);
 /// # Ok(()) }
 /// ```

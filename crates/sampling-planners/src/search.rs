@@ -30,20 +30,14 @@ pub(crate) struct Search<'a, 'w> {
 }
 
 impl<'a, 'w> Search<'a, 'w> {
-    /// Validates the request and merges its limits with the configuration's
-    /// (the smaller of each wins).
+    /// Validates the request and takes its limits
+    /// ([`DEFAULT_MAX_ITERATIONS`](crate::DEFAULT_MAX_ITERATIONS) when it sets none).
     pub(crate) fn new(req: &'a PlanRequest<'w>, common: &Common) -> Result<Self, PlanError> {
         let started = Instant::now();
         req.validate()?;
         let (lo, hi) = req.world.bounds();
-        let max_iterations = req
-            .limits
-            .max_iterations
-            .map_or(common.max_iterations, |n| n.min(common.max_iterations));
-        let wall = match (req.limits.max_wall_time, common.max_wall_time) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        };
+        let max_iterations = req.limits.max_iterations.unwrap_or(crate::DEFAULT_MAX_ITERATIONS);
+        let wall = req.limits.max_wall_time;
         Ok(Self {
             req,
             validator: SegmentValidator::new(req.world),

@@ -9,41 +9,20 @@ use std::time::Duration;
 use occupancy_grid::{MotionPolicy, Plan, PlanError, PlanRequest, Planner, Point, Pose2, StopReason, World};
 use proptest::prelude::*;
 use sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
-use strategies::{Mover, StaticObstacle, world_with};
+use strategies::{Limited, Mover, StaticObstacle, world_with};
 
 const VD: f64 = 0.05;
 
-fn rrt(seed: u64, iterations: usize) -> Rrt {
-    Rrt::with_seed(
-        RrtConfig::builder()
-            .validation_distance(VD)
-            .max_iterations(iterations)
-            .build()
-            .unwrap(),
-        seed,
-    )
+fn rrt(seed: u64, iterations: usize) -> Limited<Rrt> {
+    Limited::new(Rrt::with_seed(RrtConfig::default().with_validation_distance(VD).unwrap(), seed), iterations)
 }
 
-fn birrt(seed: u64, iterations: usize) -> BiRrt {
-    BiRrt::with_seed(
-        BiRrtConfig::builder()
-            .validation_distance(VD)
-            .max_iterations(iterations)
-            .build()
-            .unwrap(),
-        seed,
-    )
+fn birrt(seed: u64, iterations: usize) -> Limited<BiRrt> {
+    Limited::new(BiRrt::with_seed(BiRrtConfig::default().with_validation_distance(VD).unwrap(), seed), iterations)
 }
 
-fn star(seed: u64, iterations: usize) -> RrtStar {
-    RrtStar::with_seed(
-        RrtStarConfig::builder()
-            .validation_distance(VD)
-            .max_iterations(iterations)
-            .build()
-            .unwrap(),
-        seed,
-    )
+fn star(seed: u64, iterations: usize) -> Limited<RrtStar> {
+    Limited::new(RrtStar::with_seed(RrtStarConfig::default().with_validation_distance(VD).unwrap(), seed), iterations)
 }
 
 fn all(seed: u64, iterations: usize) -> Vec<Box<dyn Planner>> {
@@ -174,11 +153,12 @@ fn rrt_star_approaches_the_straight_line_on_an_empty_map() {
 fn rrt_star_stops_at_the_first_solution_when_asked() {
     let world = cluttered();
     let req = PlanRequest::new(&world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(11.0, 11.0, 0.0));
-    let config = RrtStarConfig::builder().validation_distance(VD).max_iterations(3000);
-    let first = RrtStar::with_seed(config.stop_at_first_solution(true).build().unwrap(), 5)
+    let req = req.with_max_iterations(3000);
+    let config = RrtStarConfig::default().with_validation_distance(VD).unwrap();
+    let first = RrtStar::with_seed(config.with_stop_at_first_solution(true), 5)
         .plan(&req)
         .unwrap();
-    let full = RrtStar::with_seed(config.build().unwrap(), 5).plan(&req).unwrap();
+    let full = RrtStar::with_seed(config, 5).plan(&req).unwrap();
     assert!(first.stats.iterations < full.stats.iterations);
     assert_eq!(full.stats.iterations, 3000);
     assert!(full.raw_length <= first.raw_length);
@@ -233,7 +213,7 @@ fn rng_constructor_and_seed_constructor_agree() {
     use rand::SeedableRng;
     let world = cluttered();
     let req = PlanRequest::new(&world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(11.0, 11.0, 0.0));
-    let config = RrtConfig::builder().validation_distance(VD).build().unwrap();
+    let config = RrtConfig::default().with_validation_distance(VD).unwrap();
     let a = Rrt::new(config, rand_chacha::ChaCha8Rng::seed_from_u64(9))
         .plan(&req)
         .unwrap();
@@ -374,10 +354,7 @@ fn limits_stop_the_search() {
         }
     }
     // The node limit.
-    let c = RrtConfig::builder()
-        .validation_distance(VD)
-        .max_nodes(40)
-        .build()
+    let c = RrtConfig::default().with_validation_distance(VD).and_then(|c| c.with_max_nodes(40))
         .unwrap();
     match Rrt::with_seed(c, 3).plan(&req) {
         Err(PlanError::NoPathFound { stats, reason }) => {
@@ -386,23 +363,22 @@ fn limits_stop_the_search() {
         }
         other => panic!("{other:?}"),
     }
-    let c = BiRrtConfig::builder()
-        .validation_distance(VD)
-        .max_nodes(40)
-        .build()
+    let c = BiRrtConfig::default().with_validation_distance(VD).and_then(|c| c.with_max_nodes(40))
         .unwrap();
     assert!(matches!(
         BiRrt::with_seed(c, 3).plan(&req),
         Err(PlanError::NoPathFound { .. })
     ));
-    // The wall-time limit (from the request or the configuration).
-    let big = RrtConfig::builder()
-        .validation_distance(VD)
-        .max_iterations(usize::MAX)
-        .max_nodes(usize::MAX)
-        .build()
+    // The wall-time limit.
+    let big = RrtConfig::default()
+        .with_validation_distance(VD)
+        .unwrap()
+        .with_max_nodes(usize::MAX)
         .unwrap();
-    let timed = req.clone().with_max_wall_time(Duration::from_millis(30));
+    let timed = req
+        .clone()
+        .with_max_iterations(usize::MAX)
+        .with_max_wall_time(Duration::from_millis(30));
     match Rrt::with_seed(big, 3).plan(&timed) {
         Err(PlanError::NoPathFound { reason, stats }) => {
             assert_eq!(reason, StopReason::TimeLimit);
@@ -410,15 +386,13 @@ fn limits_stop_the_search() {
         }
         other => panic!("{other:?}"),
     }
-    let big_star = RrtStarConfig::builder()
-        .validation_distance(VD)
-        .max_iterations(usize::MAX)
-        .max_nodes(usize::MAX)
-        .max_wall_time(Some(Duration::from_millis(30)))
-        .build()
+    let big_star = RrtStarConfig::default()
+        .with_validation_distance(VD)
+        .unwrap()
+        .with_max_nodes(usize::MAX)
         .unwrap();
     assert!(matches!(
-        RrtStar::with_seed(big_star, 3).plan(&req),
+        RrtStar::with_seed(big_star, 3).plan(&timed),
         Err(PlanError::NoPathFound { .. })
     ));
 }
@@ -454,10 +428,7 @@ fn shortcutting_shortens_and_reports_the_raw_length() {
     let req = PlanRequest::new(&world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(11.0, 11.0, 0.0));
     for seed in 0..5 {
         let raw = rrt(seed, 5000).plan(&req).unwrap();
-        let c = RrtConfig::builder()
-            .validation_distance(VD)
-            .shortcut(true)
-            .build()
+        let c = RrtConfig::default().with_validation_distance(VD).map(|c| c.with_shortcut(true))
             .unwrap();
         let short = Rrt::with_seed(c, seed).plan(&req).unwrap();
         // Same search, so the same raw path; then a shorter one.

@@ -7,7 +7,7 @@ mod strategies;
 use occupancy_grid::{Plan, PlanError, PlanRequest, Planner, Point, Pose2, World};
 use proptest::prelude::*;
 use sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig, SegmentValidator};
-use strategies::{SIDE, Scenario, dense_free, scenario};
+use strategies::{Limited, SIDE, Scenario, dense_free, scenario};
 
 const VD: f64 = 0.05;
 
@@ -74,8 +74,8 @@ proptest! {
 
     #[test]
     fn rrt_paths_are_valid(sc in scenario(3), seed in 0u64..1000, shortcut in any::<bool>()) {
-        let config = RrtConfig::builder().validation_distance(VD).max_iterations(3000).shortcut(shortcut).build().unwrap();
-        let req = request(&sc);
+        let config = RrtConfig::default().with_validation_distance(VD).unwrap().with_shortcut(shortcut);
+        let req = request(&sc).with_max_iterations(3000);
         if let Some(plan) = outcome(Rrt::with_seed(config, seed).plan(&req))? {
             check_plan(&sc, &req, &plan, 1.0)?;
         }
@@ -83,15 +83,14 @@ proptest! {
 
     #[test]
     fn birrt_paths_are_valid(sc in scenario(3), seed in 0u64..1000, connect in any::<bool>(), shortcut in any::<bool>()) {
-        let config = BiRrtConfig::builder()
-            .validation_distance(VD)
-            .max_connection_distance(0.7)
-            .max_iterations(3000)
-            .connect_heuristic(connect)
-            .shortcut(shortcut)
-            .build()
-            .unwrap();
-        let req = request(&sc);
+        let config = BiRrtConfig::default()
+            .with_validation_distance(VD)
+            .unwrap()
+            .with_max_connection_distance(0.7)
+            .unwrap()
+            .with_connect_heuristic(connect)
+            .with_shortcut(shortcut);
+        let req = request(&sc).with_max_iterations(3000);
         if let Some(plan) = outcome(BiRrt::with_seed(config, seed).plan(&req))? {
             check_plan(&sc, &req, &plan, 0.7)?;
             // The goal tree's root is the goal itself.
@@ -102,8 +101,8 @@ proptest! {
 
     #[test]
     fn rrt_star_paths_are_valid(sc in scenario(2), seed in 0u64..1000) {
-        let config = RrtStarConfig::builder().validation_distance(VD).max_iterations(800).build().unwrap();
-        let req = request(&sc);
+        let config = RrtStarConfig::default().with_validation_distance(VD).unwrap();
+        let req = request(&sc).with_max_iterations(800);
         if let Some(plan) = outcome(RrtStar::with_seed(config, seed).plan(&req))? {
             check_plan(&sc, &req, &plan, 1.0)?;
         }
@@ -193,24 +192,13 @@ fn planners_usually_succeed_on_random_worlds() {
     for seed in 0..n {
         let sc = strategy.new_tree(&mut runner).unwrap().current();
         let req = request(&sc);
-        let rrt = RrtConfig::builder()
-            .validation_distance(VD)
-            .max_iterations(4000)
-            .build()
-            .unwrap();
-        let bi = BiRrtConfig::builder()
-            .validation_distance(VD)
-            .max_iterations(4000)
-            .build()
-            .unwrap();
-        let star = RrtStarConfig::builder()
-            .validation_distance(VD)
-            .max_iterations(800)
-            .build()
-            .unwrap();
-        ok[0] += usize::from(Rrt::with_seed(rrt, seed).plan(&req).is_ok());
-        ok[1] += usize::from(BiRrt::with_seed(bi, seed).plan(&req).is_ok());
-        ok[2] += usize::from(RrtStar::with_seed(star, seed).plan(&req).is_ok());
+        let rrt = RrtConfig::default().with_validation_distance(VD).unwrap();
+        let bi = BiRrtConfig::default().with_validation_distance(VD).unwrap();
+        let star = RrtStarConfig::default().with_validation_distance(VD).unwrap();
+        let (req4000, req800) = (req.clone().with_max_iterations(4000), req.clone().with_max_iterations(800));
+        ok[0] += usize::from(Rrt::with_seed(rrt, seed).plan(&req4000).is_ok());
+        ok[1] += usize::from(BiRrt::with_seed(bi, seed).plan(&req4000).is_ok());
+        ok[2] += usize::from(RrtStar::with_seed(star, seed).plan(&req800).is_ok());
     }
     // Some random worlds have the goal sealed off; most do not.
     for (name, k) in ["RRT", "BiRRT", "RRT*"].iter().zip(ok) {
@@ -238,7 +226,7 @@ fn no_timed_path_through_an_oncoming_obstacle() {
     let world = strategies::world_with(&walls, &[disc], 0.2);
     let req = PlanRequest::new(&world, Pose2::new(0.5, 5.0, 0.0), Pose2::new(11.5, 5.0, 0.0));
     let frozen_free = World::new(world.grid().clone(), 0.2).unwrap();
-    let static_plan = BiRrt::with_seed(BiRrtConfig::builder().validation_distance(0.02).build().unwrap(), 1)
+    let static_plan = BiRrt::with_seed(BiRrtConfig::default().with_validation_distance(0.02).unwrap(), 1)
         .plan(&PlanRequest::new(&frozen_free, req.start, req.goal))
         .unwrap();
     assert!(
@@ -247,33 +235,12 @@ fn no_timed_path_through_an_oncoming_obstacle() {
     );
     let limit = 1500;
     let results = [
-        Rrt::with_seed(
-            RrtConfig::builder()
-                .validation_distance(0.02)
-                .max_iterations(limit)
-                .build()
-                .unwrap(),
-            1,
-        )
-        .plan(&req),
-        BiRrt::with_seed(
-            BiRrtConfig::builder()
-                .validation_distance(0.02)
-                .max_iterations(limit)
-                .build()
-                .unwrap(),
-            1,
-        )
-        .plan(&req),
-        RrtStar::with_seed(
-            RrtStarConfig::builder()
-                .validation_distance(0.02)
-                .max_iterations(limit)
-                .build()
-                .unwrap(),
-            1,
-        )
-        .plan(&req),
+        Rrt::with_seed(RrtConfig::default().with_validation_distance(0.02).unwrap(), 1)
+            .plan(&req.clone().with_max_iterations(limit)),
+        BiRrt::with_seed(BiRrtConfig::default().with_validation_distance(0.02).unwrap(), 1)
+            .plan(&req.clone().with_max_iterations(limit)),
+        RrtStar::with_seed(RrtStarConfig::default().with_validation_distance(0.02).unwrap(), 1)
+            .plan(&req.clone().with_max_iterations(limit)),
     ];
     for r in results {
         assert!(
@@ -308,28 +275,18 @@ fn time_aware_plans_dodge_a_crossing_obstacle() {
     for seed in 0..4 {
         let mut planners: Vec<Box<dyn Planner>> = vec![
             Box::new(Rrt::with_seed(
-                RrtConfig::builder()
-                    .validation_distance(0.02)
-                    .shortcut(true)
-                    .build()
+                RrtConfig::default().with_validation_distance(0.02).map(|c| c.with_shortcut(true))
                     .unwrap(),
                 seed,
             )),
             Box::new(BiRrt::with_seed(
-                BiRrtConfig::builder()
-                    .validation_distance(0.02)
-                    .shortcut(true)
-                    .build()
+                BiRrtConfig::default().with_validation_distance(0.02).map(|c| c.with_shortcut(true))
                     .unwrap(),
                 seed,
             )),
-            Box::new(RrtStar::with_seed(
-                RrtStarConfig::builder()
-                    .validation_distance(0.02)
-                    .max_iterations(1500)
-                    .build()
-                    .unwrap(),
-                seed,
+            Box::new(Limited::new(
+                RrtStar::with_seed(RrtStarConfig::default().with_validation_distance(0.02).unwrap(), seed),
+                1500,
             )),
         ];
         for p in &mut planners {

@@ -19,7 +19,7 @@ use crate::tracked::TrackedPath;
 /// skipped, which leaves the answer unchanged.
 ///
 /// # Errors
-/// [`NavError::NonFinite`] or [`NavError::InvalidParameter`] naming the
+/// [`NavError::Param`] naming the
 /// argument: `from` and `now` must be finite, `radius` and `horizon` finite
 /// and not negative, `spacing` positive, and the horizon at the path's speed
 /// must hold at most [`MAX_CHECKS`] states.
@@ -119,7 +119,7 @@ fn stretch_box(path: &TrackedPath, from: f64, to: f64) -> (Point, Point) {
     let (a, b) = (path.point_at(from), path.point_at(to));
     let mut lo = Point::new(a.x.min(b.x), a.y.min(b.y));
     let mut hi = Point::new(a.x.max(b.x), a.y.max(b.y));
-    let poses = &path.path().poses;
+    let poses = &path.path().poses();
     let (first, last) = (path.segment_at(from), path.segment_at(to));
     for q in poses.iter().take(last + 1).skip(first + 1) {
         lo = Point::new(lo.x.min(q.x), lo.y.min(q.y));

@@ -3,6 +3,7 @@
 use std::time::{Duration, Instant};
 
 use ddmr_kinematics::Pose2;
+use ddmr_kinematics::validate::{Expected, ParamError};
 use occupancy_grid::{Goal, MovingObstacle, PlanError, PlanRequest, Planner, Point, World};
 
 use super::{
@@ -153,11 +154,15 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                             return Ok(path);
                         }
                         Err(_) => {
-                            error = Some(PlanError::InvalidParameter {
-                                name: "plan.path",
-                                value: plan.path.len() as f64,
-                                reason: "the planner returned a path that cannot be followed (no pose, or not finite)",
-                            });
+                            error = Some(
+                                ParamError::new(
+                                    "plan.path",
+                                    plan.path.length(),
+                                    Expected::Finite,
+                                    "the planner returned a path that cannot be followed",
+                                )
+                                .into(),
+                            );
                             break 'aims;
                         }
                     },
@@ -169,10 +174,14 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                 }
             }
         }
-        let error = error.unwrap_or(PlanError::InvalidParameter {
-            name: "goal",
-            value: goal.tolerance(),
-            reason: "no aim point to plan to",
+        let error = error.unwrap_or_else(|| {
+            ParamError::new(
+                "goal tolerance",
+                goal.tolerance(),
+                Expected::Positive,
+                "no aim point to plan to",
+            )
+            .into()
         });
         run.failed += 1;
         observer.on_event(&Event::PlanFailed {

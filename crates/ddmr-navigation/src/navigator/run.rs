@@ -1,7 +1,7 @@
 //! The run loop: simulate, follow, monitor, record.
 
-use ddmr_kinematics::{Plant, Pose2, Twist};
-use occupancy_grid::{Goal, Planner, World};
+use ddmr_kinematics::{Plant, Pose2, Twist, validate};
+use occupancy_grid::{Goal, PlanError, Planner, World};
 
 use super::{Event, Navigator, Observer, RunState, StaticWorlds, finite_or_zero, point};
 use crate::config::Prediction;
@@ -13,9 +13,10 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
     /// Drives from `start` to `goal`; see [`Navigator`] for the loop.
     ///
     /// # Errors
-    /// [`NavError::NonFinite`] for a non-finite start pose,
-    /// [`NavError::StartOutsideMap`], [`NavError::StartInCollision`] (at the
-    /// start time, with the true radius), [`NavError::GoalOutsideMap`] (the
+    /// [`NavError::Param`] for a non-finite start pose,
+    /// [`NavError::Plan`] with [`PlanError::StartOutsideMap`],
+    /// [`PlanError::StartInCollision`] (at the start time, with the true
+    /// radius) or [`PlanError::GoalOutsideMap`] (the
     /// goal's position at the start time). Everything that happens after the
     /// start is an [`Outcome`], not an error.
     pub fn run(&mut self, start: Pose2, goal: &Goal) -> Result<NavigationRecord, NavError> {
@@ -118,33 +119,43 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
     }
 
     fn check_start(&self, start: Pose2, goal: &Goal, t0: f64) -> Result<(), NavError> {
-        if let Some(value) = [start.x, start.y, start.theta].into_iter().find(|v| !v.is_finite()) {
-            return Err(NavError::NonFinite { name: "start", value });
+        for (name, value) in [("start.x", start.x), ("start.y", start.y), ("start.theta", start.theta)] {
+            validate::finite(name, value)?;
         }
-        let here = point(&start);
+        let here = start.position();
+        let (lo, hi) = self.world.bounds();
         if !self.world.contains(here) {
-            let (lo, hi) = self.world.bounds();
-            return Err(NavError::StartOutsideMap {
+            return Err(PlanError::StartOutsideMap {
                 x: here.x,
                 y: here.y,
                 min_x: lo.x,
                 min_y: lo.y,
                 max_x: hi.x,
                 max_y: hi.y,
-            });
+            }
+            .into());
         }
         if !self.world.is_free_at(here, t0) {
-            return Err(NavError::StartInCollision {
+            return Err(PlanError::StartInCollision {
                 x: here.x,
                 y: here.y,
                 t: t0,
                 clearance: self.world.clearance_at(here, t0),
                 robot_radius: self.world.robot_radius(),
-            });
+            }
+            .into());
         }
         let g = goal.position_at(t0);
         if !self.world.contains(g) {
-            return Err(NavError::GoalOutsideMap { x: g.x, y: g.y });
+            return Err(PlanError::GoalOutsideMap {
+                x: g.x,
+                y: g.y,
+                min_x: lo.x,
+                min_y: lo.y,
+                max_x: hi.x,
+                max_y: hi.y,
+            }
+            .into());
         }
         Ok(())
     }

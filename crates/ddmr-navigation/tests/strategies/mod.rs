@@ -61,7 +61,7 @@ impl Planner for DetourPlanner {
         let (a, b) = (request.start_point(), request.goal_point());
         let timed = |pts: &[Point]| Path::from_points(pts, request.start_time, request.nominal_speed);
         let direct = timed(&[a, b])?;
-        if direct.is_free_in(request.world, self.validation_distance) {
+        if request.world.path_is_free(&direct, self.validation_distance) {
             return Ok(Plan::new(direct, PlanStats::new()));
         }
         if !self.detours {
@@ -84,7 +84,7 @@ impl Planner for DetourPlanner {
                 if best.as_ref().is_some_and(|p| p.length() <= path.length()) {
                     continue;
                 }
-                if path.is_free_in(request.world, self.validation_distance) {
+                if request.world.path_is_free(&path, self.validation_distance) {
                     best = Some(path);
                 }
             }

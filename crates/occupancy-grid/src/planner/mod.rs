@@ -4,10 +4,12 @@
 //! is the workspace's one [`Path`](ddmr_kinematics::Path).
 
 mod plan;
+mod registry;
 mod request;
 mod straight;
 
 pub use plan::{Plan, PlanStats, StopReason};
+pub use registry::{BuildPlanner, PlannerEntry, PlannerSettings, STRAIGHT_LINE, find_planner};
 pub use request::{PlanLimits, PlanRequest};
 pub use straight::StraightLine;
 

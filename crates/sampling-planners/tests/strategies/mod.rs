@@ -176,3 +176,32 @@ pub fn dense_free(world: &World, path: &Path, spacing: f64) -> bool {
         })
     })
 }
+
+/// A planner with a default iteration limit for requests that set none (or
+/// a larger one): the tests' stand-in for a configured limit, now that limits
+/// live in the request alone.
+pub struct Limited<P> {
+    inner: P,
+    max_iterations: usize,
+}
+
+impl<P> Limited<P> {
+    /// `inner` limited to `max_iterations` per plan.
+    pub fn new(inner: P, max_iterations: usize) -> Self {
+        Self { inner, max_iterations }
+    }
+}
+
+impl<P: occupancy_grid::Planner> occupancy_grid::Planner for Limited<P> {
+    fn plan(&mut self, request: &occupancy_grid::PlanRequest<'_>) -> Result<occupancy_grid::Plan, occupancy_grid::PlanError> {
+        let n = request
+            .limits
+            .max_iterations
+            .map_or(self.max_iterations, |n| n.min(self.max_iterations));
+        self.inner.plan(&request.clone().with_max_iterations(n))
+    }
+
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+}

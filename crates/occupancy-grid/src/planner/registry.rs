@@ -1,0 +1,127 @@
+//! Planner registries: each planner crate lists its planners once, as
+//! [`PlannerEntry`] values, and experiments, benchmarks and bindings build
+//! them by id instead of matching on a closed enum.
+//!
+//! ```
+//! use occupancy_grid::{PlannerEntry, PlannerSettings, STRAIGHT_LINE, find_planner};
+//! # fn main() -> Result<(), occupancy_grid::PlanError> {
+//! let registry: &[&[PlannerEntry]] = &[&[STRAIGHT_LINE]];
+//! let entry = find_planner(registry, "StraightLine").expect("registered");
+//! let planner = (entry.build)(&PlannerSettings::new(0.05, 1.0)?, 7)?;
+//! assert_eq!(planner.name(), "straight-line");
+//! # Ok(()) }
+//! ```
+
+use ddmr_kinematics::validate;
+
+use super::{Planner, StraightLine};
+use crate::error::PlanError;
+
+/// What a caller fixes for every planner it builds from a registry: the
+/// paper's per-world distances. Planner-specific settings are each entry's
+/// documented defaults.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct PlannerSettings {
+    /// Spacing of collision checks along an edge or primitive, metres.
+    pub validation_distance: f64,
+    /// Longest straight edge a sampling planner may grow, metres (planners
+    /// without straight edges ignore it).
+    pub max_connection_distance: f64,
+}
+
+impl PlannerSettings {
+    /// Settings with both distances.
+    ///
+    /// # Errors
+    /// [`PlanError::Param`] unless both are positive and finite.
+    pub fn new(validation_distance: f64, max_connection_distance: f64) -> Result<Self, PlanError> {
+        Ok(Self {
+            validation_distance: validate::positive(
+                "validation_distance",
+                validation_distance,
+                "pass the spacing of collision checks in metres",
+            )?,
+            max_connection_distance: validate::positive(
+                "max_connection_distance",
+                max_connection_distance,
+                "pass the longest edge in metres (the paper uses 1 m)",
+            )?,
+        })
+    }
+}
+
+/// Builds a registered planner for `settings`, seeded with `seed` (a
+/// deterministic planner ignores the seed).
+pub type BuildPlanner = fn(&PlannerSettings, u64) -> Result<Box<dyn Planner + Send>, PlanError>;
+
+/// One registered planner.
+#[derive(Clone, Copy)]
+#[non_exhaustive]
+pub struct PlannerEntry {
+    /// Stable identifier, used as the key in result files (`"Rrt"`,
+    /// `"HybridAStar"`): never change it once published.
+    pub id: &'static str,
+    /// Short name for tables and plots (`"RRT"`, `"HA*"`).
+    pub label: &'static str,
+    /// Whether the planner draws random numbers (a deterministic planner
+    /// needs one run per query, not one per seed).
+    pub randomised: bool,
+    /// The constructor.
+    pub build: BuildPlanner,
+}
+
+impl PlannerEntry {
+    /// An entry; see the fields.
+    pub const fn new(id: &'static str, label: &'static str, randomised: bool, build: BuildPlanner) -> Self {
+        Self {
+            id,
+            label,
+            randomised,
+            build,
+        }
+    }
+
+    /// A file-name-friendly form of the label (`"RRT*"` -> `"rrtstar"`).
+    pub fn slug(&self) -> String {
+        self.label.replace('*', "star").to_lowercase()
+    }
+}
+
+impl std::fmt::Debug for PlannerEntry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PlannerEntry")
+            .field("id", &self.id)
+            .field("label", &self.label)
+            .field("randomised", &self.randomised)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The baseline [`StraightLine`] planner's entry (not part of the paper's
+/// comparisons).
+pub const STRAIGHT_LINE: PlannerEntry = PlannerEntry::new("StraightLine", "straight", false, |s, _| {
+    Ok(Box::new(StraightLine::new(s.validation_distance)?))
+});
+
+/// The entry with `id` in any of `registries`, searched in order.
+pub fn find_planner<'a>(registries: &[&'a [PlannerEntry]], id: &str) -> Option<&'a PlannerEntry> {
+    registries.iter().flat_map(|r| r.iter()).find(|e| e.id == id)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lookup_and_settings() {
+        let reg: &[&[PlannerEntry]] = &[&[STRAIGHT_LINE]];
+        assert!(find_planner(reg, "Nope").is_none());
+        assert_eq!(find_planner(reg, "StraightLine").map(|e| e.label), Some("straight"));
+        assert!(PlannerSettings::new(0.0, 1.0).is_err());
+        assert!(PlannerSettings::new(0.1, f64::NAN).is_err());
+        let rrt_star = PlannerEntry::new("RrtStar", "RRT*", true, STRAIGHT_LINE.build);
+        assert_eq!(rrt_star.slug(), "rrtstar");
+        assert!(format!("{rrt_star:?}").contains("RrtStar"));
+    }
+}
