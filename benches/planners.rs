@@ -30,46 +30,47 @@ fn request(world: &World) -> PlanRequest<'_> {
 }
 
 fn rrt_config() -> RrtConfig {
-    RrtConfig::default().with_max_connection_distance(1.0).and_then(|c| c.with_validation_distance(0.01))
-        .expect("valid")
+    RrtConfig::default().with_validation_distance(0.01).expect("valid")
 }
 
 fn birrt_config() -> BiRrtConfig {
-    BiRrtConfig::default().with_max_connection_distance(1.0).and_then(|c| c.with_validation_distance(0.01))
-        .expect("valid")
+    BiRrtConfig::default().with_validation_distance(0.01).expect("valid")
 }
 
 fn star_config(max_connection_distance: f64) -> RrtStarConfig {
-    RrtStarConfig::builder()
-        .max_connection_distance(max_connection_distance)
-        .validation_distance(0.01)
-        .max_iterations(5000)
-        .build()
+    RrtStarConfig::default()
+        .with_max_connection_distance(max_connection_distance)
+        .and_then(|c| c.with_validation_distance(0.01))
         .expect("valid")
 }
 
 type MakePlanner = fn(u64) -> Box<dyn Planner>;
 
-fn planners() -> Vec<(&'static str, MakePlanner)> {
+/// (name, constructor, iteration limit per plan; `None` = the planner's default).
+fn planners() -> Vec<(&'static str, MakePlanner, Option<usize>)> {
     vec![
-        ("RRT", |seed| Box::new(Rrt::with_seed(rrt_config(), seed))),
-        ("BiRRT", |seed| Box::new(BiRrt::with_seed(birrt_config(), seed))),
-        ("RRT (shortcut)", |seed| {
-            let c = RrtConfig::default().with_validation_distance(0.01).map(|c| c.with_shortcut(true))
-                .expect("valid");
-            Box::new(Rrt::with_seed(c, seed))
-        }),
-        ("BiRRT (shortcut)", |seed| {
-            let c = BiRrtConfig::default().with_validation_distance(0.01).map(|c| c.with_shortcut(true))
-                .expect("valid");
-            Box::new(BiRrt::with_seed(c, seed))
-        }),
-        ("RRT* (1 m, 5000 it.)", |seed| {
-            Box::new(RrtStar::with_seed(star_config(1.0), seed))
-        }),
-        ("RRT* (5 m, 5000 it.)", |seed| {
-            Box::new(RrtStar::with_seed(star_config(5.0), seed))
-        }),
+        ("RRT", |seed| Box::new(Rrt::with_seed(rrt_config(), seed)), None),
+        ("BiRRT", |seed| Box::new(BiRrt::with_seed(birrt_config(), seed)), None),
+        (
+            "RRT (shortcut)",
+            |seed| Box::new(Rrt::with_seed(rrt_config().with_shortcut(true), seed)),
+            None,
+        ),
+        (
+            "BiRRT (shortcut)",
+            |seed| Box::new(BiRrt::with_seed(birrt_config().with_shortcut(true), seed)),
+            None,
+        ),
+        (
+            "RRT* (1 m, 5000 it.)",
+            |seed| Box::new(RrtStar::with_seed(star_config(1.0), seed)),
+            Some(5000),
+        ),
+        (
+            "RRT* (5 m, 5000 it.)",
+            |seed| Box::new(RrtStar::with_seed(star_config(5.0), seed)),
+            Some(5000),
+        ),
     ]
 }
 
@@ -90,10 +91,11 @@ fn summary() {
         "| planner | world 1 | median time | mean time | slowest seed | median raw length | median final length | failures |"
     );
     eprintln!("|---|---|---|---|---|---|---|---|");
-    for (name, make) in planners() {
+    for (name, make, iterations) in planners() {
         let reps = if name.starts_with("RRT*") { 3 } else { 11 };
         for (label, world) in [("frozen", &frozen), ("moving", &moving)] {
-            let req = request(world);
+            let mut req = request(world);
+            req.limits.max_iterations = iterations;
             let (mut times, mut raw, mut fin) = (Vec::new(), Vec::new(), Vec::new());
             let mut failures = 0;
             for seed in 0..SEEDS {
@@ -130,7 +132,7 @@ fn summary() {
 fn bench(c: &mut Criterion) {
     let (frozen, moving) = worlds();
     let mut group = c.benchmark_group("planners_world1");
-    for (name, make) in planners().into_iter().take(2) {
+    for (name, make, _) in planners().into_iter().take(2) {
         for (label, world) in [("frozen", &frozen), ("moving", &moving)] {
             let req = request(world);
             let mut seed = 0;

@@ -16,9 +16,12 @@ pub enum ExperimentError {
     /// A world could not be built.
     #[error("invalid world: {0}")]
     Grid(#[from] occupancy_grid::GridError),
-    /// A planner configuration was rejected.
+    /// A registered planner could not be built for its settings.
     #[error("invalid planner set-up: {0}")]
-    Planner(#[from] sampling_planners::ConfigError),
+    Plan(#[from] occupancy_grid::PlanError),
+    /// A set-up names a planner that no registry has.
+    #[error("no registered planner has the id {0:?}; see ddmr_experiments::planning::all_planner_ids")]
+    UnknownPlanner(String),
     /// The navigator rejected its set-up.
     #[error("navigation: {0}")]
     Navigation(#[from] ddmr_navigation::NavError),

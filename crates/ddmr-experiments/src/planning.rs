@@ -7,53 +7,44 @@ use std::time::Instant;
 
 use ddmr_kinematics::{DiffDrive, Pose2};
 use ddmr_navigation::{NavConfig, NavigationRecord, Navigator};
-use hybrid_astar::{HybridAStar, HybridAStarConfig};
 use occupancy_grid::{
-    Goal, MovingObstacle, PaperScenario, PaperWorldConfig, Plan, Planner, paper_world_1, paper_world_2,
+    Goal, MovingObstacle, PaperScenario, PaperWorldConfig, Plan, PlanLimits, PlannerEntry, PlannerSettings,
+    find_planner, paper_world_1, paper_world_2,
 };
 use rayon::prelude::*;
-use sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
 use serde::{Deserialize, Serialize};
 
 use crate::ExperimentError;
 use crate::tracking::RunObserver;
 
-/// The planners compared.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-pub enum PlannerKind {
-    /// RRT (LaValle 1998).
-    Rrt,
-    /// BiRRT / RRT-Connect (Kuffner and LaValle 2000).
-    BiRrt,
-    /// Hybrid A* (Dolgov et al. 2010).
-    HybridAStar,
-    /// RRT* (Karaman and Frazzoli 2011): our addition, not in the paper.
-    RrtStar,
+/// Every planner the experiments know: each planner crate's registry, in
+/// this order. A planner registered in one of these crates runs in the
+/// experiments and appears in the report with no change here; a new planner
+/// crate adds its registry to this list.
+pub fn registries() -> [&'static [PlannerEntry]; 2] {
+    [sampling_planners::PLANNERS, hybrid_astar::PLANNERS]
 }
 
-impl PlannerKind {
-    /// The paper's three and ours.
-    pub const ALL: [PlannerKind; 4] = [
-        PlannerKind::Rrt,
-        PlannerKind::BiRrt,
-        PlannerKind::HybridAStar,
-        PlannerKind::RrtStar,
-    ];
+/// The registered planner with `id`.
+pub fn planner_entry(id: &str) -> Option<&'static PlannerEntry> {
+    find_planner(&registries(), id)
+}
 
-    /// The name used in tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            PlannerKind::Rrt => "RRT",
-            PlannerKind::BiRrt => "BiRRT",
-            PlannerKind::HybridAStar => "HA*",
-            PlannerKind::RrtStar => "RRT*",
+/// The ids of every registered planner: the paper's three in the paper's
+/// order ([`paper::PLANNERS`]), then the others in registry order.
+pub fn all_planner_ids() -> Vec<String> {
+    let mut ids: Vec<String> = paper::PLANNERS.iter().map(|s| (*s).to_owned()).collect();
+    for e in registries().iter().flat_map(|r| r.iter()) {
+        if !paper::PLANNERS.contains(&e.id) {
+            ids.push(e.id.to_owned());
         }
     }
+    ids
+}
 
-    /// Whether the planner draws random numbers (a deterministic planner runs once per goal).
-    pub fn is_randomised(self) -> bool {
-        self != PlannerKind::HybridAStar
-    }
+/// The table label of planner `id` (the id itself if it is not registered).
+pub fn planner_label(id: &str) -> &str {
+    planner_entry(id).map_or(id, |e| e.label)
 }
 
 /// The set-up of the planning experiments.
@@ -72,8 +63,8 @@ pub struct PlanningSetup {
     pub seeds: usize,
     /// Which worlds (1, 2).
     pub worlds: Vec<u8>,
-    /// Which planners.
-    pub planners: Vec<PlannerKind>,
+    /// Which planners, by registry id ([`all_planner_ids`]).
+    pub planners: Vec<String>,
     /// Per-wheel speed limit, rad/s.
     pub wheel_limit: f64,
     /// Simulated time limit per run, s.
@@ -92,7 +83,7 @@ impl PlanningSetup {
         Self {
             seeds,
             worlds: vec![1, 2],
-            planners: PlannerKind::ALL.to_vec(),
+            planners: all_planner_ids(),
             wheel_limit: 40.0,
             time_limit: 300.0,
             rrt_star_iterations: 3000,
@@ -115,29 +106,32 @@ impl PlanningSetup {
         Ok(if w == 1 { paper_world_1(&c)? } else { paper_world_2(&c)? })
     }
 
-    fn planner(&self, kind: PlannerKind, world: u8, seed: u64) -> Result<Box<dyn Planner + Send>, ExperimentError> {
-        let vd = Self::validation_distance(world);
-        Ok(match kind {
-            PlannerKind::Rrt => Box::new(Rrt::with_seed(
-                RrtConfig::default().with_max_connection_distance(1.0)?.with_validation_distance(vd)?,
-                seed,
-            )),
-            PlannerKind::BiRrt => Box::new(BiRrt::with_seed(
-                BiRrtConfig::default().with_max_connection_distance(1.0)?.with_validation_distance(vd)?,
-                seed,
-            )),
-            PlannerKind::RrtStar => Box::new(RrtStar::with_seed(
-                RrtStarConfig::builder()
-                    .max_connection_distance(self.rrt_star_connection)
-                    .validation_distance(vd)
-                    .max_iterations(self.rrt_star_iterations)
-                    .build()?,
-                seed,
-            )),
-            PlannerKind::HybridAStar => Box::new(HybridAStar::new(HybridAStarConfig::new())),
-        })
+    /// The registry settings in world `w` for planner `id`: the paper's
+    /// 1 m connection distance and its validation distance, except RRT*
+    /// (ours), which connects up to [`PlanningSetup::rrt_star_connection`].
+    ///
+    /// # Errors
+    /// [`ExperimentError::Plan`] for settings the registry rejects.
+    pub fn settings(&self, id: &str, w: u8) -> Result<PlannerSettings, ExperimentError> {
+        let connection = if id == RRT_STAR { self.rrt_star_connection } else { 1.0 };
+        Ok(PlannerSettings::new(Self::validation_distance(w), connection)?)
+    }
+
+    /// Per-plan limits for planner `id`: RRT*'s iteration budget
+    /// ([`PlanningSetup::rrt_star_iterations`]), each planner's own default
+    /// otherwise.
+    pub fn limits(&self, id: &str) -> PlanLimits {
+        if id == RRT_STAR {
+            PlanLimits::new().with_max_iterations(self.rrt_star_iterations)
+        } else {
+            PlanLimits::new()
+        }
     }
 }
+
+/// The registry id of RRT*, whose set-up the experiments choose themselves
+/// (the paper has no RRT*).
+pub const RRT_STAR: &str = "RrtStar";
 
 /// A planned path as recorded: `[x, y, theta, arrival time]` per pose, in
 /// single precision (1e-5 m at 100 m: plenty for re-checking collisions, and
@@ -161,8 +155,8 @@ pub struct PlanningRun {
     pub goal_index: usize,
     /// The goal's initial position.
     pub goal: [f64; 2],
-    /// The planner.
-    pub planner: PlannerKind,
+    /// The planner's registry id.
+    pub planner: String,
     /// The planner's seed.
     pub seed: u64,
     /// "reached", "collided", "timed out" or "no path".
@@ -308,9 +302,9 @@ fn plan_record(t: f64, reason: String, plan: &Plan) -> PathRecord {
         reason,
         poses: plan
             .path
-            .poses
+            .poses()
             .iter()
-            .zip(&plan.path.times)
+            .zip(plan.path.times())
             .map(|(p, &time)| [p.x as f32, p.y as f32, p.theta as f32, time as f32])
             .collect(),
     }
@@ -320,7 +314,7 @@ fn to_run(
     world: u8,
     goal_index: usize,
     goal: &Goal,
-    planner: PlannerKind,
+    planner: &str,
     seed: u64,
     rec: &NavigationRecord,
     wall: f64,
@@ -339,7 +333,7 @@ fn to_run(
         world,
         goal_index,
         goal: [g0.x, g0.y],
-        planner,
+        planner: planner.to_owned(),
         seed,
         outcome: rec.outcome.name().to_string(),
         first_planned_length: first.map_or(f64::NAN, |p| p.plan.path.length()),
@@ -384,10 +378,11 @@ pub fn run_planning(setup: &PlanningSetup, observer: &dyn RunObserver) -> Result
     for &w in &setup.worlds {
         let s = PlanningSetup::scenario(w)?;
         for g in (0..s.goals.len()).filter(|g| setup.goal_indices.is_empty() || setup.goal_indices.contains(g)) {
-            for &p in &setup.planners {
-                let seeds = if p.is_randomised() { setup.seeds } else { 1 };
+            for id in &setup.planners {
+                let entry = planner_entry(id).ok_or_else(|| ExperimentError::UnknownPlanner(id.clone()))?;
+                let seeds = if entry.randomised { setup.seeds } else { 1 };
                 for seed in 0..seeds as u64 {
-                    jobs.push((w, g, p, seed));
+                    jobs.push((w, g, entry, seed));
                 }
             }
         }
@@ -398,16 +393,17 @@ pub fn run_planning(setup: &PlanningSetup, observer: &dyn RunObserver) -> Result
     let total = jobs.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
     jobs.par_iter()
-        .map(|&(w, g, p, seed)| {
+        .map(|&(w, g, entry, seed)| {
             let s = &scenarios[usize::from(w == 2)];
             let goal = &s.goals[g];
-            let planner = setup.planner(p, w, seed)?;
+            let planner = (entry.build)(&setup.settings(entry.id, w)?, seed)?;
+            let config = config.with_plan_limits(setup.limits(entry.id));
             let mut nav = Navigator::new(s.world.clone(), robot, planner)?.with_config(config)?;
             let g0 = goal.position_at(0.0);
             let heading = (g0.y - s.start.y).atan2(g0.x - s.start.x);
             let clock = Instant::now();
             let rec = nav.run(Pose2::new(s.start.x, s.start.y, heading), goal)?;
-            let run = to_run(w, g, goal, p, seed, &rec, clock.elapsed().as_secs_f64());
+            let run = to_run(w, g, goal, entry.id, seed, &rec, clock.elapsed().as_secs_f64());
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             observer.finished(d, total);
             Ok(run)
@@ -418,6 +414,8 @@ pub fn run_planning(setup: &PlanningSetup, observer: &dyn RunObserver) -> Result
 /// The paper's Tables I and II: (path length m, computation time s) per goal
 /// and algorithm (RRT, BiRRT, HA*).
 pub mod paper {
+    /// The registry ids of the paper's planners, in its tables' column order.
+    pub const PLANNERS: [&str; 3] = ["Rrt", "BiRrt", "HybridAStar"];
     /// Table I (world 1): per goal, `[[RRT len, time], [BiRRT len, time], [HA* len, time]]`.
     pub const TABLE_I: [[[f64; 2]; 3]; 5] = [
         [[127.5336, 18.830662], [123.7087, 18.509972], [110.5873, 18.062252]],

@@ -4,12 +4,12 @@
 use std::fmt::Write as _;
 
 use crate::figure::{BarFigure, PathFigure, Series};
-use crate::planning::{PlannerKind, PlanningRun, WorldRecord, paper};
+use crate::planning::{PlanningRun, RRT_STAR, WorldRecord, all_planner_ids, paper, planner_label};
 use crate::summary::Summary;
 use crate::table::{Table, fmt_sig};
 use crate::{ExperimentError, Figure};
 
-fn group(runs: &[PlanningRun], w: u8, g: usize, p: PlannerKind) -> Vec<&PlanningRun> {
+fn group<'a>(runs: &'a [PlanningRun], w: u8, g: usize, p: &str) -> Vec<&'a PlanningRun> {
     runs.iter()
         .filter(|r| r.world == w && r.goal_index == g && r.planner == p)
         .collect()
@@ -31,22 +31,30 @@ fn med_iqr(values: &[f64], sig: usize) -> String {
     )
 }
 
-fn paper_row(w: u8, g: usize, p: PlannerKind) -> Option<[f64; 2]> {
+/// The paper's planners, by registry id.
+const RRT: &str = paper::PLANNERS[0];
+const BIRRT: &str = paper::PLANNERS[1];
+const HYBRID_ASTAR: &str = paper::PLANNERS[2];
+
+fn paper_row(w: u8, g: usize, p: &str) -> Option<[f64; 2]> {
     let table = if w == 1 { &paper::TABLE_I } else { &paper::TABLE_II };
-    let i = match p {
-        PlannerKind::Rrt => 0,
-        PlannerKind::BiRrt => 1,
-        PlannerKind::HybridAStar => 2,
-        PlannerKind::RrtStar => return None,
-    };
+    let i = paper::PLANNERS.iter().position(|q| *q == p)?;
     table.get(g).map(|row| row[i])
 }
 
-fn planners_in(runs: &[PlanningRun]) -> Vec<PlannerKind> {
-    PlannerKind::ALL
+/// The planners with runs, in [`all_planner_ids`] order, then any others
+/// the runs name (a results file from a newer registry).
+fn planners_in(runs: &[PlanningRun]) -> Vec<String> {
+    let mut ids: Vec<String> = all_planner_ids()
         .into_iter()
         .filter(|p| runs.iter().any(|r| r.planner == *p))
-        .collect()
+        .collect();
+    for r in runs {
+        if !ids.contains(&r.planner) {
+            ids.push(r.planner.clone());
+        }
+    }
+    ids
 }
 
 /// Table I (world 1) or II (world 2): per goal and planner, the first
@@ -92,17 +100,17 @@ pub fn world_section(runs: &[PlanningRun], world: &WorldRecord) -> String {
     ]);
     for (g, goal) in world.goals.iter().enumerate() {
         for p in planners_in(runs) {
-            let rs = group(runs, w, g, p);
+            let rs = group(runs, w, g, &p);
             if rs.is_empty() {
                 continue;
             }
             let reached = rs.iter().filter(|r| r.outcome == "reached").count();
             let col = |f: &dyn Fn(&PlanningRun) -> f64| -> Vec<f64> { rs.iter().map(|r| f(r)).collect() };
-            let pr = paper_row(w, g, p);
+            let pr = paper_row(w, g, &p);
             t.push([
                 (g + 1).to_string(),
                 format!("({}, {})", goal.0.start[0], goal.0.start[1]),
-                p.name().to_string(),
+                planner_label(&p).to_string(),
                 format!("{reached}/{}", rs.len()),
                 med_iqr(&col(&|r| r.first_planned_length), 4),
                 pr.map_or("—".into(), |v| fmt_sig(v[0], 7)),
@@ -122,13 +130,7 @@ pub fn world_section(runs: &[PlanningRun], world: &WorldRecord) -> String {
 
 /// Mean over the goals of the per-goal relative reduction of `metric`'s
 /// median by planner `a` against planner `b`, percent (positive: `a` lower).
-fn mean_reduction(
-    runs: &[PlanningRun],
-    w: u8,
-    a: PlannerKind,
-    b: PlannerKind,
-    metric: &dyn Fn(&PlanningRun) -> f64,
-) -> Option<f64> {
+fn mean_reduction(runs: &[PlanningRun], w: u8, a: &str, b: &str, metric: &dyn Fn(&PlanningRun) -> f64) -> Option<f64> {
     let goals: Vec<usize> = {
         let mut g: Vec<usize> = runs.iter().filter(|r| r.world == w).map(|r| r.goal_index).collect();
         g.sort_unstable();
@@ -157,22 +159,19 @@ pub fn verdict(runs: &[PlanningRun]) -> String {
     // Paper, section VI.A: length reduction vs RRT and BiRRT, running time reduction.
     let paper_claims = [(1u8, 16.25, 10.63, 6.82, 1.94), (2u8, 17.91, 10.87, 18.82, 13.57)];
     for (w, len_rrt, len_bi, time_rrt, time_bi) in paper_claims {
-        if !runs
-            .iter()
-            .any(|r| r.world == w && r.planner == PlannerKind::HybridAStar)
-        {
+        if !runs.iter().any(|r| r.world == w && r.planner == HYBRID_ASTAR) {
             continue;
         }
         let len = |r: &PlanningRun| r.first_planned_length;
         let smooth = |r: &PlanningRun| r.first_plan_heading_changes;
         let reach = |r: &PlanningRun| r.time_to_goal.unwrap_or(f64::NAN);
         let f = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.2}%"));
-        let lr = mean_reduction(runs, w, PlannerKind::HybridAStar, PlannerKind::Rrt, &len);
-        let lb = mean_reduction(runs, w, PlannerKind::HybridAStar, PlannerKind::BiRrt, &len);
-        let sr = mean_reduction(runs, w, PlannerKind::HybridAStar, PlannerKind::Rrt, &smooth);
-        let sb = mean_reduction(runs, w, PlannerKind::HybridAStar, PlannerKind::BiRrt, &smooth);
-        let tr = mean_reduction(runs, w, PlannerKind::HybridAStar, PlannerKind::Rrt, &reach);
-        let tb = mean_reduction(runs, w, PlannerKind::HybridAStar, PlannerKind::BiRrt, &reach);
+        let lr = mean_reduction(runs, w, HYBRID_ASTAR, RRT, &len);
+        let lb = mean_reduction(runs, w, HYBRID_ASTAR, BIRRT, &len);
+        let sr = mean_reduction(runs, w, HYBRID_ASTAR, RRT, &smooth);
+        let sb = mean_reduction(runs, w, HYBRID_ASTAR, BIRRT, &smooth);
+        let tr = mean_reduction(runs, w, HYBRID_ASTAR, RRT, &reach);
+        let tb = mean_reduction(runs, w, HYBRID_ASTAR, BIRRT, &reach);
         let shorter = lr.is_some_and(|v| v > 0.0) && lb.is_some_and(|v| v > 0.0);
         let smoother = sr.is_some_and(|v| v > 0.0) && sb.is_some_and(|v| v > 0.0);
         let _ = writeln!(
@@ -207,10 +206,10 @@ pub fn verdict(runs: &[PlanningRun]) -> String {
             f(tb)
         );
     }
-    if runs.iter().any(|r| r.planner == PlannerKind::RrtStar) {
+    if runs.iter().any(|r| r.planner == RRT_STAR) {
         for w in [1u8, 2] {
             let len = |r: &PlanningRun| r.first_planned_length;
-            if let Some(v) = mean_reduction(runs, w, PlannerKind::RrtStar, PlannerKind::HybridAStar, &len) {
+            if let Some(v) = mean_reduction(runs, w, RRT_STAR, HYBRID_ASTAR, &len) {
                 let _ = writeln!(
                     out,
                     "- World {w}, beyond the paper: RRT*'s median planned length is {:.2}% {} than Hybrid A*'s (mean over goals).",
@@ -294,7 +293,7 @@ pub fn world_figures(runs: &[PlanningRun], world: &WorldRecord) -> Result<Vec<Fi
                 "World {w}, goal ({}, {}): {} (seed 0, obstacles at 5 times, darker = later)",
                 goal.0.start[0],
                 goal.0.start[1],
-                p.name()
+                planner_label(&p)
             ),
             bounds: (world.bounds[0], world.bounds[1], world.bounds[2], world.bounds[3]),
             static_rects: Vec::new(),
@@ -307,7 +306,7 @@ pub fn world_figures(runs: &[PlanningRun], world: &WorldRecord) -> Result<Vec<Fi
             paths,
             markers,
         };
-        let slug = p.name().replace('*', "star").to_lowercase();
+        let slug = planner_label(&p).replace('*', "star").to_lowercase(); // as PlannerEntry::slug
         out.push(Figure::new(format!("world{w}_paths_{slug}.svg"), fig.to_svg()?));
     }
     let categories: Vec<String> = world
@@ -330,11 +329,11 @@ pub fn world_figures(runs: &[PlanningRun], world: &WorldRecord) -> Result<Vec<Fi
             let mut values = Vec::new();
             let mut errs = Vec::new();
             for g in 0..world.goals.len() {
-                let s = Summary::of(&group(runs, w, g, p).iter().map(|r| metric(r)).collect::<Vec<_>>());
+                let s = Summary::of(&group(runs, w, g, &p).iter().map(|r| metric(r)).collect::<Vec<_>>());
                 values.push(s.median);
                 errs.push((s.q1, s.q3));
             }
-            series.push((p.name().to_string(), values, errs));
+            series.push((planner_label(&p).to_string(), values, errs));
         }
         let fig = BarFigure {
             title: format!("World {w}: {label} per goal (median, IQR whiskers)"),

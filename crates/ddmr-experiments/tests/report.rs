@@ -2,7 +2,7 @@
 //! the expected series; runs are reproducible.
 
 use ddmr_experiments::figure::count_line_colours;
-use ddmr_experiments::planning::{PlannerKind, PlanningSetup, run_planning, world_record};
+use ddmr_experiments::planning::{PlanningSetup, run_planning, world_record};
 use ddmr_experiments::report;
 use ddmr_experiments::results::Results;
 use ddmr_experiments::table::Table;
@@ -18,7 +18,7 @@ fn tiny_results() -> Results {
     tracking.trajectories = vec![Trajectory::Step];
     let mut planning = PlanningSetup::paper(2);
     planning.worlds = vec![1];
-    planning.planners = vec![PlannerKind::BiRrt, PlannerKind::HybridAStar];
+    planning.planners = vec!["BiRrt".to_owned(), "HybridAStar".to_owned()];
     planning.goal_indices = vec![3];
     Results {
         version: "test".into(),
@@ -119,7 +119,7 @@ fn every_planned_and_driven_path_is_collision_free_in_the_recorded_world() {
     // (the trajectory is recorded in single precision, 1e-5 m here).
     let mut planning = PlanningSetup::paper(1);
     planning.worlds = vec![2];
-    planning.planners = vec![PlannerKind::BiRrt];
+    planning.planners = vec!["BiRrt".to_owned()];
     planning.goal_indices = vec![1];
     let runs = run_planning(&planning, &()).unwrap();
     let world = world_record(2).unwrap();

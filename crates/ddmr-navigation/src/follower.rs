@@ -461,7 +461,11 @@ mod tests {
         ));
         assert!(matches!(
             PurePursuit::new(0.5, d).unwrap().with_speed(f64::NAN),
-            Err(NavError::Param(ParamError { name: "speed", expected: Expected::Finite, .. }))
+            Err(NavError::Param(ParamError {
+                name: "speed",
+                expected: Expected::Finite,
+                ..
+            }))
         ));
         assert!(matches!(
             PurePursuit::new(0.5, d).unwrap().with_turn_rate(-1.0),

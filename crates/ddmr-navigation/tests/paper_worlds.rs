@@ -66,7 +66,8 @@ fn check(label: &str, record: &NavigationRecord) {
 
 #[test]
 fn rrt_reaches_every_paper_goal() {
-    let cfg = RrtConfig::default().with_validation_distance(VALIDATION_DISTANCE)
+    let cfg = RrtConfig::default()
+        .with_validation_distance(VALIDATION_DISTANCE)
         .unwrap();
     for (name, scenario) in scenarios() {
         let mut nav = navigator(&scenario, Rrt::with_seed(cfg, 0));
@@ -81,7 +82,8 @@ fn rrt_reaches_every_paper_goal() {
 
 #[test]
 fn birrt_reaches_every_paper_goal() {
-    let cfg = BiRrtConfig::default().with_validation_distance(VALIDATION_DISTANCE)
+    let cfg = BiRrtConfig::default()
+        .with_validation_distance(VALIDATION_DISTANCE)
         .unwrap();
     for (name, scenario) in scenarios() {
         let mut nav = navigator(&scenario, BiRrt::with_seed(cfg, 0));
@@ -109,7 +111,8 @@ fn hybrid_astar_reaches_every_paper_goal() {
 #[test]
 fn same_seed_same_run() {
     let [(_, scenario), _] = scenarios();
-    let cfg = RrtConfig::default().with_validation_distance(VALIDATION_DISTANCE)
+    let cfg = RrtConfig::default()
+        .with_validation_distance(VALIDATION_DISTANCE)
         .unwrap();
     let mut nav = navigator(&scenario, Rrt::with_seed(cfg, 0));
     let a = run(&mut nav, &scenario, &scenario.goals[0], Rrt::with_seed(cfg, 7));

@@ -250,7 +250,11 @@ fn bad_starts_and_goals_are_errors() {
     let goal = fixed_goal(8.0, 8.0);
     assert!(matches!(
         nav.run(Pose2::new(f64::NAN, 1.0, 0.0), &goal),
-        Err(NavError::Param(ParamError { name: "start", expected: Expected::Finite, .. }))
+        Err(NavError::Param(ParamError {
+            name: "start",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         nav.run(Pose2::new(-1.0, 1.0, 0.0), &goal),
@@ -269,7 +273,10 @@ fn bad_starts_and_goals_are_errors() {
         .unwrap();
     assert!(matches!(
         Navigator::new(empty_world(10.0, 10.0), slow, DetourPlanner::new()),
-        Err(NavError::Param(ParamError { name: "nominal_speed", .. }))
+        Err(NavError::Param(ParamError {
+            name: "nominal_speed",
+            ..
+        }))
     ));
 }
 

@@ -22,10 +22,16 @@ pub const PLANNERS: &[PlannerEntry] = &[
         Ok(Box::new(Rrt::with_seed(with_distances!(RrtConfig::default(), s), seed)))
     }),
     PlannerEntry::new("BiRrt", "BiRRT", true, |s, seed| {
-        Ok(Box::new(BiRrt::with_seed(with_distances!(BiRrtConfig::default(), s), seed)))
+        Ok(Box::new(BiRrt::with_seed(
+            with_distances!(BiRrtConfig::default(), s),
+            seed,
+        )))
     }),
     PlannerEntry::new("RrtStar", "RRT*", true, |s, seed| {
-        Ok(Box::new(RrtStar::with_seed(with_distances!(RrtStarConfig::default(), s), seed)))
+        Ok(Box::new(RrtStar::with_seed(
+            with_distances!(RrtStarConfig::default(), s),
+            seed,
+        )))
     }),
 ];
 

@@ -14,15 +14,24 @@ use strategies::{Limited, Mover, StaticObstacle, world_with};
 const VD: f64 = 0.05;
 
 fn rrt(seed: u64, iterations: usize) -> Limited<Rrt> {
-    Limited::new(Rrt::with_seed(RrtConfig::default().with_validation_distance(VD).unwrap(), seed), iterations)
+    Limited::new(
+        Rrt::with_seed(RrtConfig::default().with_validation_distance(VD).unwrap(), seed),
+        iterations,
+    )
 }
 
 fn birrt(seed: u64, iterations: usize) -> Limited<BiRrt> {
-    Limited::new(BiRrt::with_seed(BiRrtConfig::default().with_validation_distance(VD).unwrap(), seed), iterations)
+    Limited::new(
+        BiRrt::with_seed(BiRrtConfig::default().with_validation_distance(VD).unwrap(), seed),
+        iterations,
+    )
 }
 
 fn star(seed: u64, iterations: usize) -> Limited<RrtStar> {
-    Limited::new(RrtStar::with_seed(RrtStarConfig::default().with_validation_distance(VD).unwrap(), seed), iterations)
+    Limited::new(
+        RrtStar::with_seed(RrtStarConfig::default().with_validation_distance(VD).unwrap(), seed),
+        iterations,
+    )
 }
 
 fn all(seed: u64, iterations: usize) -> Vec<Box<dyn Planner>> {
@@ -354,7 +363,9 @@ fn limits_stop_the_search() {
         }
     }
     // The node limit.
-    let c = RrtConfig::default().with_validation_distance(VD).and_then(|c| c.with_max_nodes(40))
+    let c = RrtConfig::default()
+        .with_validation_distance(VD)
+        .and_then(|c| c.with_max_nodes(40))
         .unwrap();
     match Rrt::with_seed(c, 3).plan(&req) {
         Err(PlanError::NoPathFound { stats, reason }) => {
@@ -363,7 +374,9 @@ fn limits_stop_the_search() {
         }
         other => panic!("{other:?}"),
     }
-    let c = BiRrtConfig::default().with_validation_distance(VD).and_then(|c| c.with_max_nodes(40))
+    let c = BiRrtConfig::default()
+        .with_validation_distance(VD)
+        .and_then(|c| c.with_max_nodes(40))
         .unwrap();
     assert!(matches!(
         BiRrt::with_seed(c, 3).plan(&req),
@@ -428,7 +441,9 @@ fn shortcutting_shortens_and_reports_the_raw_length() {
     let req = PlanRequest::new(&world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(11.0, 11.0, 0.0));
     for seed in 0..5 {
         let raw = rrt(seed, 5000).plan(&req).unwrap();
-        let c = RrtConfig::default().with_validation_distance(VD).map(|c| c.with_shortcut(true))
+        let c = RrtConfig::default()
+            .with_validation_distance(VD)
+            .map(|c| c.with_shortcut(true))
             .unwrap();
         let short = Rrt::with_seed(c, seed).plan(&req).unwrap();
         // Same search, so the same raw path; then a shorter one.

@@ -195,7 +195,10 @@ fn planners_usually_succeed_on_random_worlds() {
         let rrt = RrtConfig::default().with_validation_distance(VD).unwrap();
         let bi = BiRrtConfig::default().with_validation_distance(VD).unwrap();
         let star = RrtStarConfig::default().with_validation_distance(VD).unwrap();
-        let (req4000, req800) = (req.clone().with_max_iterations(4000), req.clone().with_max_iterations(800));
+        let (req4000, req800) = (
+            req.clone().with_max_iterations(4000),
+            req.clone().with_max_iterations(800),
+        );
         ok[0] += usize::from(Rrt::with_seed(rrt, seed).plan(&req4000).is_ok());
         ok[1] += usize::from(BiRrt::with_seed(bi, seed).plan(&req4000).is_ok());
         ok[2] += usize::from(RrtStar::with_seed(star, seed).plan(&req800).is_ok());
@@ -275,12 +278,16 @@ fn time_aware_plans_dodge_a_crossing_obstacle() {
     for seed in 0..4 {
         let mut planners: Vec<Box<dyn Planner>> = vec![
             Box::new(Rrt::with_seed(
-                RrtConfig::default().with_validation_distance(0.02).map(|c| c.with_shortcut(true))
+                RrtConfig::default()
+                    .with_validation_distance(0.02)
+                    .map(|c| c.with_shortcut(true))
                     .unwrap(),
                 seed,
             )),
             Box::new(BiRrt::with_seed(
-                BiRrtConfig::default().with_validation_distance(0.02).map(|c| c.with_shortcut(true))
+                BiRrtConfig::default()
+                    .with_validation_distance(0.02)
+                    .map(|c| c.with_shortcut(true))
                     .unwrap(),
                 seed,
             )),

@@ -53,11 +53,19 @@ fn predicted_collision_sees_an_obstacle_crossing_ahead() {
     }
     assert!(matches!(
         predicted_collision(&path, 0.0, 0.0, 0.2, &obstacles, f64::INFINITY, 0.1),
-        Err(NavError::Param(ParamError { name: "horizon", expected: Expected::Finite, .. }))
+        Err(NavError::Param(ParamError {
+            name: "horizon",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         predicted_collision(&path, f64::NAN, 0.0, 0.2, &obstacles, 1.0, 0.1),
-        Err(NavError::Param(ParamError { name: "from", expected: Expected::Finite, .. }))
+        Err(NavError::Param(ParamError {
+            name: "from",
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         predicted_collision(&path, 0.0, 0.0, -0.2, &obstacles, 1.0, 0.1),
@@ -95,7 +103,10 @@ fn speed_check_against_the_wheel_limit() {
     let planner = NeverPlanner;
     assert!(matches!(
         Navigator::new(w.clone(), slow, planner),
-        Err(NavError::Param(ParamError { name: "nominal_speed", .. }))
+        Err(NavError::Param(ParamError {
+            name: "nominal_speed",
+            ..
+        }))
     ));
     let fast = DiffDrive::default().with_max_wheel_speed(40.0).unwrap();
     let nav = Navigator::new(w, fast, NeverPlanner).unwrap();
@@ -111,7 +122,10 @@ fn speed_check_against_the_wheel_limit() {
     let fine = NavConfig::default().with_check_spacing(1e-9).unwrap();
     assert!(matches!(
         nav.with_config(fine),
-        Err(NavError::Param(ParamError { name: "check_spacing", .. }))
+        Err(NavError::Param(ParamError {
+            name: "check_spacing",
+            ..
+        }))
     ));
 }
 

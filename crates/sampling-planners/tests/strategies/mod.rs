@@ -193,7 +193,10 @@ impl<P> Limited<P> {
 }
 
 impl<P: occupancy_grid::Planner> occupancy_grid::Planner for Limited<P> {
-    fn plan(&mut self, request: &occupancy_grid::PlanRequest<'_>) -> Result<occupancy_grid::Plan, occupancy_grid::PlanError> {
+    fn plan(
+        &mut self,
+        request: &occupancy_grid::PlanRequest<'_>,
+    ) -> Result<occupancy_grid::Plan, occupancy_grid::PlanError> {
         let n = request
             .limits
             .max_iterations
