@@ -5,10 +5,9 @@ use core::f64::consts::PI;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::{
-    Common, Run, check_population, common_builders, distinct_pair, index_except, random_population, unit,
-};
-use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeError, Optimizer, StopReason};
+use crate::Budget;
+use crate::engine::{Common, Run, common_builders, distinct_pair, index_except, unit};
+use crate::step::Step;
 
 const NAME: &str = "BWOA";
 
@@ -87,64 +86,95 @@ impl Bwoa {
         self
     }
 
-    /// Runs `iterations` BWOA iterations on an evaluated population, in place.
-    /// `None` when all iterations ran without a stop.
-    pub(crate) fn run_phase(
-        &self,
-        run: &mut Run<'_>,
-        positions: &mut [f64],
-        fitness: &mut [f64],
-        iterations: usize,
-        phase: &'static str,
-        rng: &mut ChaCha8Rng,
-    ) -> Option<StopReason> {
-        let d = run.dim();
+    /// The spiders at an evaluated population (`positions` row-major, `fitness` per row).
+    pub(crate) fn state_from(&self, dim: usize, positions: Vec<f64>, fitness: Vec<f64>) -> BwoaState {
         let n = fitness.len();
-        let mut cand = vec![0.0; n * d];
-        let mut cand_f = vec![0.0; n];
-        let mut pheromone = vec![0.0; n];
-        let mut best = vec![0.0; d];
-        for _ in 0..iterations {
-            pheromones(fitness, &mut pheromone);
-            let beta = 2.0 * unit(rng) - 1.0;
-            let m = 0.4 + 0.5 * unit(rng);
-            let spiral = (2.0 * PI * beta).cos();
-            best.copy_from_slice(run.best_position());
-            for i in 0..n {
-                let c = &mut cand[i * d..(i + 1) * d];
-                if pheromone[i] <= PHEROMONE_THRESHOLD {
-                    // Eq. 22.
-                    let (r1, r2) = distinct_pair(rng, n);
-                    let sign = if rng.random::<bool>() { -1.0 } else { 1.0 };
-                    for j in 0..d {
-                        c[j] = best[j] + 0.5 * (positions[r1 * d + j] - sign * positions[r2 * d + j]);
-                    }
-                } else if unit(rng) <= LINEAR_PROBABILITY {
-                    // Eq. 20, linear movement.
-                    let r1 = index_except(rng, n, i);
-                    for j in 0..d {
-                        c[j] = best[j] - m * positions[r1 * d + j];
-                    }
-                } else {
-                    // Eq. 20, spiral movement.
-                    for j in 0..d {
-                        c[j] = best[j] - spiral * positions[i * d + j];
-                    }
+        BwoaState {
+            positions,
+            fitness,
+            cand: vec![0.0; n * dim],
+            cand_f: vec![0.0; n],
+            pheromone: vec![0.0; n],
+            best: vec![0.0; dim],
+        }
+    }
+}
+
+/// The spiders between two BWOA iterations.
+pub(crate) struct BwoaState {
+    positions: Vec<f64>,
+    fitness: Vec<f64>,
+    cand: Vec<f64>,
+    cand_f: Vec<f64>,
+    pheromone: Vec<f64>,
+    best: Vec<f64>,
+}
+
+impl BwoaState {
+    /// Moves the current population and its fitness out, for a hybrid's
+    /// next phase (the state is left empty).
+    pub(crate) fn take_population(&mut self) -> (Vec<f64>, Vec<f64>) {
+        (std::mem::take(&mut self.positions), std::mem::take(&mut self.fitness))
+    }
+}
+
+impl Step for Bwoa {
+    const NAME: &'static str = NAME;
+    type State = BwoaState;
+
+    fn common(&self) -> Common {
+        self.common
+    }
+
+    fn min_population(&self, _budget: &Budget) -> usize {
+        2
+    }
+
+    fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> BwoaState {
+        let (positions, fitness) = run.initial_population(rng);
+        self.state_from(run.dim(), positions, fitness)
+    }
+
+    fn step(&self, s: &mut BwoaState, run: &mut Run<'_>, rng: &mut ChaCha8Rng) {
+        let d = run.dim();
+        let n = s.fitness.len();
+        let positions = &mut s.positions;
+        pheromones(&s.fitness, &mut s.pheromone);
+        let beta = 2.0 * unit(rng) - 1.0;
+        let m = 0.4 + 0.5 * unit(rng);
+        let spiral = (2.0 * PI * beta).cos();
+        s.best.copy_from_slice(run.best_position());
+        let best = &s.best;
+        for i in 0..n {
+            let c = &mut s.cand[i * d..(i + 1) * d];
+            if s.pheromone[i] <= PHEROMONE_THRESHOLD {
+                // Eq. 22.
+                let (r1, r2) = distinct_pair(rng, n);
+                let sign = if rng.random::<bool>() { -1.0 } else { 1.0 };
+                for j in 0..d {
+                    c[j] = best[j] + 0.5 * (positions[r1 * d + j] - sign * positions[r2 * d + j]);
                 }
-                run.repair(c, rng);
-            }
-            run.evaluate(&cand, &mut cand_f);
-            for i in 0..n {
-                if !self.greedy || cand_f[i] <= fitness[i] {
-                    fitness[i] = cand_f[i];
-                    positions[i * d..(i + 1) * d].copy_from_slice(&cand[i * d..(i + 1) * d]);
+            } else if unit(rng) <= LINEAR_PROBABILITY {
+                // Eq. 20, linear movement.
+                let r1 = index_except(rng, n, i);
+                for j in 0..d {
+                    c[j] = best[j] - m * positions[r1 * d + j];
+                }
+            } else {
+                // Eq. 20, spiral movement.
+                for j in 0..d {
+                    c[j] = best[j] - spiral * positions[i * d + j];
                 }
             }
-            if let Some(stop) = run.end_iteration(phase) {
-                return Some(stop);
+            run.repair(c, rng);
+        }
+        run.evaluate(&s.cand, &mut s.cand_f);
+        for i in 0..n {
+            if !self.greedy || s.cand_f[i] <= s.fitness[i] {
+                s.fitness[i] = s.cand_f[i];
+                positions[i * d..(i + 1) * d].copy_from_slice(&s.cand[i * d..(i + 1) * d]);
             }
         }
-        None
     }
 }
 
@@ -164,33 +194,6 @@ fn pheromones(fitness: &[f64], out: &mut [f64]) {
         } else {
             1.0
         };
-    }
-}
-
-impl Optimizer for Bwoa {
-    fn name(&self) -> &'static str {
-        NAME
-    }
-
-    fn minimize_observed(
-        &self,
-        objective: &dyn Objective,
-        bounds: &Bounds,
-        budget: &Budget,
-        rng: &mut ChaCha8Rng,
-        observer: &mut dyn Observer,
-    ) -> Result<OptimizationResult, OptimizeError> {
-        check_population(NAME, budget, 2)?;
-        let n = budget.population();
-        let mut run = Run::new(NAME, objective, bounds, budget, self.common, observer);
-        let mut positions = random_population(bounds, n, rng);
-        let mut fitness = vec![0.0; n];
-        run.evaluate(&positions, &mut fitness);
-        if let Some(stop) = run.end_iteration(NAME) {
-            return Ok(run.finish(stop));
-        }
-        let stop = self.run_phase(&mut run, &mut positions, &mut fitness, budget.iterations(), NAME, rng);
-        Ok(run.finish(stop.unwrap_or(StopReason::Iterations)))
     }
 }
 

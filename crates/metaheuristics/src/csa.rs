@@ -2,10 +2,9 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::{
-    Common, Run, check_param, check_population, common_builders, index, random_population, uniform_in, unit,
-};
-use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeError, Optimizer};
+use crate::OptimizeError;
+use crate::engine::{Common, Run, check_param, common_builders, index, uniform_in, unit};
+use crate::step::Step;
 
 const NAME: &str = "CSA";
 
@@ -90,72 +89,76 @@ impl Csa {
     }
 }
 
-impl Optimizer for Csa {
-    fn name(&self) -> &'static str {
-        NAME
+/// The crows between two iterations: positions and memories.
+pub(crate) struct CsaState {
+    positions: Vec<f64>,
+    memory: Vec<f64>,
+    memory_f: Vec<f64>,
+    cand: Vec<f64>,
+    cand_f: Vec<f64>,
+    feasible: Vec<bool>,
+}
+
+impl Step for Csa {
+    const NAME: &'static str = NAME;
+    type State = CsaState;
+
+    fn common(&self) -> Common {
+        self.common
     }
 
-    fn minimize_observed(
-        &self,
-        objective: &dyn Objective,
-        bounds: &Bounds,
-        budget: &Budget,
-        rng: &mut ChaCha8Rng,
-        observer: &mut dyn Observer,
-    ) -> Result<OptimizationResult, OptimizeError> {
-        check_population(NAME, budget, 1)?;
-        let n = budget.population();
-        let d = bounds.dim();
-        let mut run = Run::new(NAME, objective, bounds, budget, self.common, observer);
-        let mut positions = random_population(bounds, n, rng);
-        let mut memory_f = vec![0.0; n];
-        run.evaluate(&positions, &mut memory_f);
-        let mut memory = positions.clone();
-        if let Some(stop) = run.end_iteration(NAME) {
-            return Ok(run.finish(stop));
+    fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> CsaState {
+        let (positions, memory_f) = run.initial_population(rng);
+        let n = memory_f.len();
+        CsaState {
+            memory: positions.clone(),
+            cand: vec![0.0; positions.len()],
+            positions,
+            memory_f,
+            cand_f: vec![0.0; n],
+            feasible: vec![true; n],
         }
-        let mut cand = vec![0.0; n * d];
-        let mut cand_f = vec![0.0; n];
-        let mut feasible = vec![true; n];
-        loop {
-            for i in 0..n {
-                let j = index(rng, n);
-                let c = &mut cand[i * d..(i + 1) * d];
-                if unit(rng) >= self.awareness_probability {
-                    let r = unit(rng);
-                    for k in 0..d {
-                        let x = positions[i * d + k];
-                        c[k] = x + r * self.flight_length * (memory[j * d + k] - x);
-                    }
-                } else {
-                    for (k, ck) in c.iter_mut().enumerate() {
-                        *ck = uniform_in(rng, bounds.lower()[k], bounds.upper()[k]);
-                    }
+    }
+
+    fn step(&self, s: &mut CsaState, run: &mut Run<'_>, rng: &mut ChaCha8Rng) {
+        let bounds = run.bounds();
+        let d = bounds.dim();
+        let n = s.memory_f.len();
+        for i in 0..n {
+            let j = index(rng, n);
+            let c = &mut s.cand[i * d..(i + 1) * d];
+            if unit(rng) >= self.awareness_probability {
+                let r = unit(rng);
+                let x = &s.positions[i * d..(i + 1) * d];
+                let memory = &s.memory[j * d..(j + 1) * d];
+                for ((ck, &xk), &mk) in c.iter_mut().zip(x).zip(memory) {
+                    *ck = xk + r * self.flight_length * (mk - xk);
                 }
-                if self.reject_infeasible {
-                    feasible[i] = bounds.contains(c);
-                } else {
-                    run.repair(c, rng);
+            } else {
+                for (k, ck) in c.iter_mut().enumerate() {
+                    *ck = uniform_in(rng, bounds.lower()[k], bounds.upper()[k]);
                 }
             }
             if self.reject_infeasible {
-                run.evaluate_selected(&cand, &mut cand_f, Some(&feasible));
+                s.feasible[i] = bounds.contains(c);
             } else {
-                run.evaluate(&cand, &mut cand_f);
+                run.repair(c, rng);
             }
-            for i in 0..n {
-                if !feasible[i] {
-                    continue;
-                }
-                let row = i * d..(i + 1) * d;
-                positions[row.clone()].copy_from_slice(&cand[row.clone()]);
-                if cand_f[i] < memory_f[i] {
-                    memory_f[i] = cand_f[i];
-                    memory[row.clone()].copy_from_slice(&cand[row]);
-                }
+        }
+        if self.reject_infeasible {
+            run.evaluate_selected(&s.cand, &mut s.cand_f, Some(&s.feasible));
+        } else {
+            run.evaluate(&s.cand, &mut s.cand_f);
+        }
+        for i in 0..n {
+            if !s.feasible[i] {
+                continue;
             }
-            if let Some(stop) = run.end_iteration(NAME) {
-                return Ok(run.finish(stop));
+            let row = i * d..(i + 1) * d;
+            s.positions[row.clone()].copy_from_slice(&s.cand[row.clone()]);
+            if s.cand_f[i] < s.memory_f[i] {
+                s.memory_f[i] = s.cand_f[i];
+                s.memory[row.clone()].copy_from_slice(&s.cand[row]);
             }
         }
     }

@@ -126,7 +126,7 @@ pub(crate) fn distinct_pair(rng: &mut ChaCha8Rng, n: usize) -> (usize, usize) {
 }
 
 /// `n` points drawn uniformly in the box, row-major (`n * dim` values).
-pub(crate) fn random_population(bounds: &Bounds, n: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
+fn random_population(bounds: &Bounds, n: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
     let d = bounds.dim();
     let mut out = Vec::with_capacity(n * d);
     for _ in 0..n {
@@ -228,6 +228,19 @@ impl<'a> Run<'a> {
 
     pub(crate) fn bounds(&self) -> &'a Bounds {
         self.bounds
+    }
+
+    pub(crate) fn budget(&self) -> &'a Budget {
+        self.budget
+    }
+
+    /// Draws `budget.population()` points uniformly in the box and evaluates
+    /// them: the initial population (row-major positions) and its fitness.
+    pub(crate) fn initial_population(&mut self, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>) {
+        let positions = random_population(self.bounds, self.budget.population(), rng);
+        let mut fitness = vec![0.0; self.budget.population()];
+        self.evaluate(&positions, &mut fitness);
+        (positions, fitness)
     }
 
     pub(crate) fn dim(&self) -> usize {

@@ -5,11 +5,10 @@ use core::f64::consts::PI;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::{
-    Common, Run, check_param, check_population, common_builders, distinct_pair, random_population, unit,
-};
+use crate::engine::{Common, Run, check_param, common_builders, distinct_pair, unit};
 use crate::sampling::{Normal, Power};
-use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeError, Optimizer};
+use crate::step::Step;
+use crate::{Budget, OptimizeError};
 
 const NAME: &str = "FPA";
 
@@ -192,88 +191,100 @@ pub(crate) fn ln_gamma(x: f64) -> f64 {
     0.5 * (2.0 * PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
 }
 
-impl Optimizer for Fpa {
-    fn name(&self) -> &'static str {
-        NAME
+/// The flowers between two iterations, with the scratch buffers of the Levy steps.
+pub(crate) struct FpaState {
+    levy: Mantegna,
+    positions: Vec<f64>,
+    fitness: Vec<f64>,
+    cand: Vec<f64>,
+    cand_f: Vec<f64>,
+    best: Vec<f64>,
+    global: Vec<bool>,
+    words: Vec<u64>,
+    steps: Vec<f64>,
+    vs: Vec<f64>,
+}
+
+impl Step for Fpa {
+    const NAME: &'static str = NAME;
+    type State = FpaState;
+
+    fn common(&self) -> Common {
+        self.common
     }
 
-    fn minimize_observed(
-        &self,
-        objective: &dyn Objective,
-        bounds: &Bounds,
-        budget: &Budget,
-        rng: &mut ChaCha8Rng,
-        observer: &mut dyn Observer,
-    ) -> Result<OptimizationResult, OptimizeError> {
-        check_population(NAME, budget, 2)?;
-        let n = budget.population();
-        let d = bounds.dim();
+    fn min_population(&self, _budget: &Budget) -> usize {
+        2
+    }
+
+    fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> FpaState {
         let levy = Mantegna::new(self.levy_index);
-        let mut run = Run::new(NAME, objective, bounds, budget, self.common, observer);
-        let mut positions = random_population(bounds, n, rng);
-        let mut fitness = vec![0.0; n];
-        run.evaluate(&positions, &mut fitness);
-        if let Some(stop) = run.end_iteration(NAME) {
-            return Ok(run.finish(stop));
+        let (positions, fitness) = run.initial_population(rng);
+        let (n, d) = (fitness.len(), run.dim());
+        FpaState {
+            levy,
+            cand: vec![0.0; n * d],
+            cand_f: vec![0.0; n],
+            best: vec![0.0; d],
+            global: vec![false; n],
+            words: Vec::with_capacity(2 * n * d),
+            steps: Vec::with_capacity(n * d),
+            vs: Vec::with_capacity(n * d),
+            positions,
+            fitness,
         }
-        let mut cand = vec![0.0; n * d];
-        let mut cand_f = vec![0.0; n];
-        let mut best = vec![0.0; d];
-        let mut global = vec![false; n];
+    }
+
+    fn step(&self, s: &mut FpaState, run: &mut Run<'_>, rng: &mut ChaCha8Rng) {
+        let d = run.dim();
+        let n = s.fitness.len();
+        let positions = &mut s.positions;
+        s.best.copy_from_slice(run.best_position());
+        for g in &mut s.global {
+            *g = unit(rng) < self.switch_probability;
+        }
         // The random words of the global steps' normals, drawn in one block;
         // then the normals, then the steps. Computing all powers of an
         // iteration in one loop of independent iterations lets the CPU
         // overlap their polynomial chains.
-        let mut words: Vec<u64> = Vec::with_capacity(2 * n * d);
-        let mut steps: Vec<f64> = Vec::with_capacity(n * d);
-        let mut vs: Vec<f64> = Vec::with_capacity(n * d);
-        loop {
-            best.copy_from_slice(run.best_position());
-            for g in &mut global {
-                *g = unit(rng) < self.switch_probability;
+        let globals = s.global.iter().filter(|g| **g).count();
+        s.words.resize(2 * d * globals, 0);
+        rng.fill(&mut s.words[..]);
+        s.steps.clear();
+        s.vs.clear();
+        for pair in s.words.chunks_exact(2) {
+            let (u, v) = s.levy.draw_from(pair[0], pair[1], rng);
+            s.steps.push(u);
+            s.vs.push(v);
+        }
+        for i in (0..n).filter(|&i| !s.global[i]) {
+            let x = &positions[i * d..(i + 1) * d];
+            let c = &mut s.cand[i * d..(i + 1) * d];
+            let eps = unit(rng);
+            let (a, b) = distinct_pair(rng, n);
+            for j in 0..d {
+                c[j] = x[j] + eps * (positions[a * d + j] - positions[b * d + j]);
             }
-            let globals = global.iter().filter(|g| **g).count();
-            words.resize(2 * d * globals, 0);
-            rng.fill(&mut words[..]);
-            steps.clear();
-            vs.clear();
-            for pair in words.chunks_exact(2) {
-                let (u, v) = levy.draw_from(pair[0], pair[1], rng);
-                steps.push(u);
-                vs.push(v);
+            run.repair(c, rng);
+        }
+        for (st, &v) in s.steps.iter_mut().zip(&s.vs) {
+            *st = s.levy.step(*st, v);
+        }
+        let mut next = s.steps.iter();
+        for i in (0..n).filter(|&i| s.global[i]) {
+            let x = &positions[i * d..(i + 1) * d];
+            let c = &mut s.cand[i * d..(i + 1) * d];
+            for j in 0..d {
+                let st = next.next().copied().unwrap_or(0.0);
+                c[j] = x[j] + self.step_scale * st * (s.best[j] - x[j]);
             }
-            for i in (0..n).filter(|&i| !global[i]) {
-                let x = &positions[i * d..(i + 1) * d];
-                let c = &mut cand[i * d..(i + 1) * d];
-                let eps = unit(rng);
-                let (a, b) = distinct_pair(rng, n);
-                for j in 0..d {
-                    c[j] = x[j] + eps * (positions[a * d + j] - positions[b * d + j]);
-                }
-                run.repair(c, rng);
-            }
-            for (s, &v) in steps.iter_mut().zip(&vs) {
-                *s = levy.step(*s, v);
-            }
-            let mut next = steps.iter();
-            for i in (0..n).filter(|&i| global[i]) {
-                let x = &positions[i * d..(i + 1) * d];
-                let c = &mut cand[i * d..(i + 1) * d];
-                for j in 0..d {
-                    let s = next.next().copied().unwrap_or(0.0);
-                    c[j] = x[j] + self.step_scale * s * (best[j] - x[j]);
-                }
-                run.repair(c, rng);
-            }
-            run.evaluate(&cand, &mut cand_f);
-            for i in 0..n {
-                if cand_f[i] <= fitness[i] {
-                    fitness[i] = cand_f[i];
-                    positions[i * d..(i + 1) * d].copy_from_slice(&cand[i * d..(i + 1) * d]);
-                }
-            }
-            if let Some(stop) = run.end_iteration(NAME) {
-                return Ok(run.finish(stop));
+            run.repair(c, rng);
+        }
+        run.evaluate(&s.cand, &mut s.cand_f);
+        for i in 0..n {
+            if s.cand_f[i] <= s.fitness[i] {
+                s.fitness[i] = s.cand_f[i];
+                positions[i * d..(i + 1) * d].copy_from_slice(&s.cand[i * d..(i + 1) * d]);
             }
         }
     }

@@ -2,8 +2,11 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::{Common, Run, check_param, check_population, common_builders, random_population};
-use crate::{Bounds, Budget, Bwoa, Objective, Observer, OptimizationResult, OptimizeError, Optimizer, Pso, StopReason};
+use crate::bwoa::BwoaState;
+use crate::engine::{Common, Run, check_param, common_builders};
+use crate::pso::PsoState;
+use crate::step::Step;
+use crate::{Budget, Bwoa, OptimizeError, Pso};
 
 const NAME: &str = "HBPO";
 
@@ -95,43 +98,58 @@ impl Hbpo {
     }
 }
 
-impl Optimizer for Hbpo {
-    fn name(&self) -> &'static str {
-        NAME
+/// The hybrid between two iterations: in the BWOA phase or, after the
+/// hand-over, in the PSO phase.
+pub(crate) enum HbpoState {
+    /// BWOA's spiders.
+    Bwoa(BwoaState),
+    /// PSO's swarm, started from BWOA's final population.
+    Pso(PsoState),
+}
+
+impl Step for Hbpo {
+    const NAME: &'static str = NAME;
+    type State = HbpoState;
+
+    fn common(&self) -> Common {
+        self.common
     }
 
-    fn minimize_observed(
-        &self,
-        objective: &dyn Objective,
-        bounds: &Bounds,
-        budget: &Budget,
-        rng: &mut ChaCha8Rng,
-        observer: &mut dyn Observer,
-    ) -> Result<OptimizationResult, OptimizeError> {
-        let bwoa_iterations = self.bwoa_iterations(budget.iterations());
-        let pso_iterations = budget.iterations() - bwoa_iterations;
-        check_population(NAME, budget, if bwoa_iterations > 0 { 2 } else { 1 })?;
-        let mut run = Run::new(NAME, objective, bounds, budget, self.common, observer);
-        let mut positions = random_population(bounds, budget.population(), rng);
-        let mut fitness = vec![0.0; budget.population()];
-        run.evaluate(&positions, &mut fitness);
-        let first = if bwoa_iterations > 0 { "BWOA" } else { "PSO" };
-        if let Some(stop) = run.end_iteration(first) {
-            return Ok(run.finish(stop));
-        }
-        if bwoa_iterations > 0
-            && let Some(stop) =
-                self.bwoa
-                    .run_phase(&mut run, &mut positions, &mut fitness, bwoa_iterations, "BWOA", rng)
-        {
-            return Ok(run.finish(stop));
-        }
-        let stop = if pso_iterations > 0 {
-            self.pso
-                .run_from(&mut run, positions, &fitness, pso_iterations, "PSO", rng)
+    fn min_population(&self, budget: &Budget) -> usize {
+        if self.bwoa_iterations(budget.iterations()) > 0 {
+            2
         } else {
-            None
-        };
-        Ok(run.finish(stop.unwrap_or(StopReason::Iterations)))
+            1
+        }
+    }
+
+    fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> HbpoState {
+        let (positions, fitness) = run.initial_population(rng);
+        if self.bwoa_iterations(run.budget().iterations()) > 0 {
+            HbpoState::Bwoa(self.bwoa.state_from(run.dim(), positions, fitness))
+        } else {
+            HbpoState::Pso(self.pso.state_from(run.bounds(), positions, &fitness))
+        }
+    }
+
+    fn step(&self, state: &mut HbpoState, run: &mut Run<'_>, rng: &mut ChaCha8Rng) {
+        if let HbpoState::Bwoa(bwoa) = state
+            && run.iteration() > self.bwoa_iterations(run.budget().iterations())
+        {
+            // The hand-over (Fig. 9 line 21): PSO starts from BWOA's population.
+            let (positions, fitness) = bwoa.take_population();
+            *state = HbpoState::Pso(self.pso.state_from(run.bounds(), positions, &fitness));
+        }
+        match state {
+            HbpoState::Bwoa(s) => self.bwoa.step(s, run, rng),
+            HbpoState::Pso(s) => self.pso.step(s, run, rng),
+        }
+    }
+
+    fn phase(&self, state: &HbpoState) -> &'static str {
+        match state {
+            HbpoState::Bwoa(_) => Bwoa::NAME,
+            HbpoState::Pso(_) => Pso::NAME,
+        }
     }
 }

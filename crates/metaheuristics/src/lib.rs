@@ -66,6 +66,7 @@ mod pso;
 mod sampling;
 mod ssa;
 mod stats;
+mod step;
 
 pub use bwoa::Bwoa;
 pub use csa::Csa;

@@ -2,8 +2,9 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::{Common, Run, check_param, check_population, common_builders, random_population, unit};
-use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeError, Optimizer, StopReason};
+use crate::engine::{Common, Run, check_param, common_builders, unit};
+use crate::step::Step;
+use crate::{Bounds, OptimizeError};
 
 const NAME: &str = "PSO";
 
@@ -132,97 +133,92 @@ impl Pso {
         Ok(self)
     }
 
-    /// Runs `iterations` PSO iterations from a population that has already been
-    /// evaluated (`positions` row-major, `fitness` per row), which become the
-    /// particles' positions and personal bests. `None` when all iterations ran
-    /// without a stop.
-    pub(crate) fn run_from(
-        &self,
-        run: &mut Run<'_>,
-        mut positions: Vec<f64>,
-        fitness: &[f64],
-        iterations: usize,
-        phase: &'static str,
-        rng: &mut ChaCha8Rng,
-    ) -> Option<StopReason> {
-        let bounds: &Bounds = run.bounds();
-        let d = bounds.dim();
-        let n = fitness.len();
+    /// The swarm that starts at an evaluated population (`positions`
+    /// row-major, `fitness` per row): those positions become the particles'
+    /// positions and personal bests. The velocities are drawn at the first
+    /// step, so a hybrid can hand its population over without drawing.
+    pub(crate) fn state_from(&self, bounds: &Bounds, positions: Vec<f64>, fitness: &[f64]) -> PsoState {
         let widths: Vec<f64> = bounds
             .lower()
             .iter()
             .zip(bounds.upper())
             .map(|(lo, hi)| hi - lo)
             .collect();
-        let mut velocities = Vec::with_capacity(n * d);
-        for _ in 0..n {
-            for w in &widths {
-                velocities.push(self.initial_velocity * w * (2.0 * unit(rng) - 1.0));
-            }
+        PsoState {
+            vmax: self.velocity_clamp.map(|f| widths.iter().map(|w| f * w).collect()),
+            widths,
+            velocities: Vec::new(),
+            pbest: positions.clone(),
+            pbest_f: fitness.to_vec(),
+            new_f: vec![0.0; fitness.len()],
+            gbest: vec![0.0; bounds.dim()],
+            positions,
         }
-        let mut pbest = positions.clone();
-        let mut pbest_f = fitness.to_vec();
-        let mut new_f = vec![0.0; n];
-        let mut gbest = vec![0.0; d];
-        let vmax: Option<Vec<f64>> = self.velocity_clamp.map(|f| widths.iter().map(|w| f * w).collect());
-        for _ in 0..iterations {
-            gbest.copy_from_slice(run.best_position());
-            for i in 0..n {
-                let row = i * d..(i + 1) * d;
-                let x = &mut positions[row.clone()];
-                let v = &mut velocities[row.clone()];
-                let p = &pbest[row];
-                for j in 0..d {
-                    let r1 = unit(rng);
-                    let r2 = unit(rng);
-                    let mut vj = self.inertia * v[j]
-                        + self.cognitive * r1 * (p[j] - x[j])
-                        + self.social * r2 * (gbest[j] - x[j]);
-                    if let Some(vmax) = &vmax {
-                        vj = vj.clamp(-vmax[j], vmax[j]);
-                    }
-                    v[j] = vj;
-                    x[j] += vj;
-                }
-                run.repair(x, rng);
-            }
-            run.evaluate(&positions, &mut new_f);
-            for i in 0..n {
-                if new_f[i] < pbest_f[i] {
-                    pbest_f[i] = new_f[i];
-                    pbest[i * d..(i + 1) * d].copy_from_slice(&positions[i * d..(i + 1) * d]);
-                }
-            }
-            if let Some(stop) = run.end_iteration(phase) {
-                return Some(stop);
-            }
-        }
-        None
     }
 }
 
-impl Optimizer for Pso {
-    fn name(&self) -> &'static str {
-        NAME
+/// The swarm between two PSO iterations.
+pub(crate) struct PsoState {
+    positions: Vec<f64>,
+    /// Empty until the first step draws them.
+    velocities: Vec<f64>,
+    pbest: Vec<f64>,
+    pbest_f: Vec<f64>,
+    new_f: Vec<f64>,
+    gbest: Vec<f64>,
+    widths: Vec<f64>,
+    vmax: Option<Vec<f64>>,
+}
+
+impl Step for Pso {
+    const NAME: &'static str = NAME;
+    type State = PsoState;
+
+    fn common(&self) -> Common {
+        self.common
     }
 
-    fn minimize_observed(
-        &self,
-        objective: &dyn Objective,
-        bounds: &Bounds,
-        budget: &Budget,
-        rng: &mut ChaCha8Rng,
-        observer: &mut dyn Observer,
-    ) -> Result<OptimizationResult, OptimizeError> {
-        check_population(NAME, budget, 1)?;
-        let mut run = Run::new(NAME, objective, bounds, budget, self.common, observer);
-        let positions = random_population(bounds, budget.population(), rng);
-        let mut fitness = vec![0.0; budget.population()];
-        run.evaluate(&positions, &mut fitness);
-        if let Some(stop) = run.end_iteration(NAME) {
-            return Ok(run.finish(stop));
+    fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> PsoState {
+        let (positions, fitness) = run.initial_population(rng);
+        self.state_from(run.bounds(), positions, &fitness)
+    }
+
+    fn step(&self, s: &mut PsoState, run: &mut Run<'_>, rng: &mut ChaCha8Rng) {
+        let d = run.dim();
+        let n = s.pbest_f.len();
+        if s.velocities.is_empty() {
+            s.velocities.reserve(n * d);
+            for _ in 0..n {
+                for w in &s.widths {
+                    s.velocities.push(self.initial_velocity * w * (2.0 * unit(rng) - 1.0));
+                }
+            }
         }
-        let stop = self.run_from(&mut run, positions, &fitness, budget.iterations(), NAME, rng);
-        Ok(run.finish(stop.unwrap_or(StopReason::Iterations)))
+        s.gbest.copy_from_slice(run.best_position());
+        for i in 0..n {
+            let row = i * d..(i + 1) * d;
+            let x = &mut s.positions[row.clone()];
+            let v = &mut s.velocities[row.clone()];
+            let p = &s.pbest[row];
+            for j in 0..d {
+                let r1 = unit(rng);
+                let r2 = unit(rng);
+                let mut vj =
+                    self.inertia * v[j] + self.cognitive * r1 * (p[j] - x[j]) + self.social * r2 * (s.gbest[j] - x[j]);
+                if let Some(vmax) = &s.vmax {
+                    vj = vj.clamp(-vmax[j], vmax[j]);
+                }
+                v[j] = vj;
+                x[j] += vj;
+            }
+            run.repair(x, rng);
+        }
+        run.evaluate(&s.positions, &mut s.new_f);
+        for i in 0..n {
+            if s.new_f[i] < s.pbest_f[i] {
+                s.pbest_f[i] = s.new_f[i];
+                s.pbest[i * d..(i + 1) * d].copy_from_slice(&s.positions[i * d..(i + 1) * d]);
+            }
+        }
     }
 }

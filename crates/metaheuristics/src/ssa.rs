@@ -2,8 +2,9 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::{Common, Run, check_population, common_builders, random_population, unit};
-use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeError, Optimizer};
+use crate::OptimizeError;
+use crate::engine::{Common, Run, common_builders, unit};
+use crate::step::Step;
 
 const NAME: &str = "SSA";
 
@@ -64,58 +65,60 @@ impl Ssa {
     }
 }
 
-impl Optimizer for Ssa {
-    fn name(&self) -> &'static str {
-        NAME
+/// The salp chain between two iterations.
+pub(crate) struct SsaState {
+    positions: Vec<f64>,
+    fitness: Vec<f64>,
+    food: Vec<f64>,
+    leaders: usize,
+}
+
+impl Step for Ssa {
+    const NAME: &'static str = NAME;
+    type State = SsaState;
+
+    fn common(&self) -> Common {
+        self.common
     }
 
-    fn minimize_observed(
-        &self,
-        objective: &dyn Objective,
-        bounds: &Bounds,
-        budget: &Budget,
-        rng: &mut ChaCha8Rng,
-        observer: &mut dyn Observer,
-    ) -> Result<OptimizationResult, OptimizeError> {
-        check_population(NAME, budget, 1)?;
-        let n = budget.population();
-        let d = bounds.dim();
-        let leaders = self.leaders.unwrap_or(n / 2).clamp(1, n);
-        let total = budget.iterations() as f64;
-        let mut run = Run::new(NAME, objective, bounds, budget, self.common, observer);
-        let mut positions = random_population(bounds, n, rng);
-        let mut fitness = vec![0.0; n];
-        run.evaluate(&positions, &mut fitness);
-        if let Some(stop) = run.end_iteration(NAME) {
-            return Ok(run.finish(stop));
+    fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> SsaState {
+        let (positions, fitness) = run.initial_population(rng);
+        let n = fitness.len();
+        SsaState {
+            positions,
+            fitness,
+            food: vec![0.0; run.dim()],
+            leaders: self.leaders.unwrap_or(n / 2).clamp(1, n),
         }
-        let mut food = vec![0.0; d];
-        loop {
-            let l = run.iteration() as f64;
-            let c1 = 2.0 * (-(4.0 * l / total).powi(2)).exp();
-            food.copy_from_slice(run.best_position());
-            for i in 0..n {
-                if i < leaders {
-                    for j in 0..d {
-                        let c2 = unit(rng);
-                        let c3 = unit(rng);
-                        let (lo, hi) = (bounds.lower()[j], bounds.upper()[j]);
-                        let step = c1 * ((hi - lo) * c2 + lo);
-                        positions[i * d + j] = if c3 < 0.5 { food[j] + step } else { food[j] - step };
-                    }
-                } else {
-                    for j in 0..d {
-                        positions[i * d + j] = 0.5 * (positions[i * d + j] + positions[(i - 1) * d + j]);
-                    }
+    }
+
+    fn step(&self, s: &mut SsaState, run: &mut Run<'_>, rng: &mut ChaCha8Rng) {
+        let bounds = run.bounds();
+        let d = bounds.dim();
+        let n = s.fitness.len();
+        let positions = &mut s.positions;
+        let l = run.iteration() as f64;
+        let total = run.budget().iterations() as f64;
+        let c1 = 2.0 * (-(4.0 * l / total).powi(2)).exp();
+        s.food.copy_from_slice(run.best_position());
+        for i in 0..n {
+            if i < s.leaders {
+                for j in 0..d {
+                    let c2 = unit(rng);
+                    let c3 = unit(rng);
+                    let (lo, hi) = (bounds.lower()[j], bounds.upper()[j]);
+                    let step = c1 * ((hi - lo) * c2 + lo);
+                    positions[i * d + j] = if c3 < 0.5 { s.food[j] + step } else { s.food[j] - step };
+                }
+            } else {
+                for j in 0..d {
+                    positions[i * d + j] = 0.5 * (positions[i * d + j] + positions[(i - 1) * d + j]);
                 }
             }
-            for x in positions.chunks_exact_mut(d) {
-                run.repair(x, rng);
-            }
-            run.evaluate(&positions, &mut fitness);
-            if let Some(stop) = run.end_iteration(NAME) {
-                return Ok(run.finish(stop));
-            }
         }
+        for x in positions.chunks_exact_mut(d) {
+            run.repair(x, rng);
+        }
+        run.evaluate(positions, &mut s.fitness);
     }
 }

@@ -48,7 +48,10 @@ fn run(opt: &dyn Optimizer, f: TestFunction, dim: usize, budget: &Budget, seed: 
     .expect("valid run")
 }
 
-fn cases() -> Vec<(&'static str, Box<dyn Optimizer>, TestFunction, usize, Budget, u64)> {
+/// (case name, optimizer, function, dimension, budget, seed).
+type Case = (&'static str, Box<dyn Optimizer>, TestFunction, usize, Budget, u64);
+
+fn cases() -> Vec<Case> {
     let b = |n, i| Budget::new(n, i).expect("valid");
     vec![
         (
