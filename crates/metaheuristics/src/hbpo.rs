@@ -30,6 +30,12 @@ const NAME: &str = "HBPO";
 /// [`Pso`] (same seed, same result). Evaluation limit, target and stall limit
 /// apply to the run as a whole.
 ///
+/// HBPO is composed, not re-implemented: each iteration is delegated to
+/// the step of its [`Bwoa`] or its [`Pso`], the hand-over moves BWOA's
+/// population into PSO's state, and the one generic driver of the crate
+/// does the bookkeeping (evaluation limit, target, stall limit, history,
+/// observer; [`crate::Progress::phase`] says "BWOA" or "PSO").
+///
 /// HBPO's own [`Hbpo::with_boundary`] and [`Hbpo::with_parallel`] apply to
 /// both phases; those of the `Bwoa` and `Pso` given to it are not used.
 #[derive(Debug, Clone, PartialEq)]

@@ -21,6 +21,25 @@
 //! default, and `with_parallel(true)` on the optimizer). An [`Observer`] sees
 //! every iteration; the library prints nothing.
 //!
+//! ## Registry and adding an optimizer
+//!
+//! [`registry()`] lists every optimizer by name ([`OptimizerEntry`]: name, summary,
+//! builder with the paper's parameters); [`by_name`] looks one up and
+//! [`paper_optimizers`] builds them all, in the order of the paper's
+//! abstract. Whatever picks optimizers (the experiments of `ddmr-experiments`,
+//! the benchmarks) goes through it, so a registered optimizer runs there
+//! without further edits.
+//!
+//! Each algorithm implements a crate-internal step interface (`Step`:
+//! `init` builds the state from the evaluated initial population, `step`
+//! advances it by one iteration), and one generic driver implements
+//! [`Optimizer`] for every step: budget and stop rules, evaluation count,
+//! history, [`Observer`] calls, [`StopReason`] and result live there once.
+//! [`Hbpo`] is composed from the BWOA and PSO steps. Adding an optimizer
+//! takes its own file (a `Default` struct with its parameters, a state
+//! struct, `impl Step`, and a `mod`/`pub use` line in `lib.rs`) and one line
+//! in the registry (`entry::<NewAlgorithm>("summary")` in `registry.rs`).
+//!
 //! Every place where a published description or code is ambiguous or
 //! self-contradictory is decided in the doc comment of the algorithm concerned.
 //!
@@ -29,7 +48,7 @@
 //! over many seeds.
 //!
 //! ```
-//! use metaheuristics::{Bounds, Budget, Optimizer, TestFunction, mann_whitney_u, paper_optimizers};
+//! use metaheuristics::{Bounds, Budget, Optimizer, TestFunction, by_name, mann_whitney_u, registry};
 //! use rand::SeedableRng;
 //! use rand_chacha::ChaCha8Rng;
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -37,18 +56,18 @@
 //! let bounds = f.bounds(4)?;
 //! let budget = Budget::new(30, 100)?;
 //! let objective = |x: &[f64]| f.evaluate(x);
-//! let mut finals = Vec::new();
-//! for optimizer in paper_optimizers() {
-//!     let values: Vec<f64> = (0..5)
+//! let finals = |optimizer: &dyn Optimizer| -> Result<Vec<f64>, metaheuristics::OptimizeError> {
+//!     (0..5)
 //!         .map(|seed| optimizer.minimize(&objective, &bounds, &budget, &mut ChaCha8Rng::seed_from_u64(seed)))
 //!         .map(|r| r.map(|r| r.best_value))
-//!         .collect::<Result<_, _>>()?;
-//!     finals.push((optimizer.name(), values));
+//!         .collect()
+//! };
+//! for entry in registry() {
+//!     assert_eq!(finals(entry.optimizer().as_ref())?.len(), 5);
 //! }
-//! assert_eq!(finals.len(), 6);
-//! let pso = &finals[0].1;
-//! let csa = &finals[2].1;
-//! let test = mann_whitney_u(pso, csa)?;
+//! let pso = finals(by_name("PSO").ok_or("no PSO")?.optimizer().as_ref())?;
+//! let csa = finals(by_name("CSA").ok_or("no CSA")?.optimizer().as_ref())?;
+//! let test = mann_whitney_u(&pso, &csa)?;
 //! assert!(test.p_value > 0.0 && test.p_value <= 1.0);
 //! # Ok(()) }
 //! ```
@@ -63,6 +82,7 @@ mod hbpo;
 mod optimizer;
 mod problem;
 mod pso;
+mod registry;
 mod sampling;
 mod ssa;
 mod stats;
@@ -77,19 +97,6 @@ pub use hbpo::Hbpo;
 pub use optimizer::{HistoryPoint, Observer, OptimizationResult, Optimizer, Progress, StopReason};
 pub use problem::{BoundaryHandling, Bounds, Budget, Objective};
 pub use pso::Pso;
+pub use registry::{BoxedOptimizer, OptimizerEntry, by_name, paper_optimizers, registry};
 pub use ssa::Ssa;
 pub use stats::{MannWhitney, MannWhitneyMethod, Summary, mann_whitney_u, mann_whitney_u_with};
-
-/// The paper's six optimizers with its parameters, in the order of its
-/// abstract: PSO, FPA, CSA, SSA, BWOA, HBPO.
-#[must_use]
-pub fn paper_optimizers() -> Vec<Box<dyn Optimizer + Send + Sync>> {
-    vec![
-        Box::new(Pso::default()),
-        Box::new(Fpa::default()),
-        Box::new(Csa::default()),
-        Box::new(Ssa::default()),
-        Box::new(Bwoa::default()),
-        Box::new(Hbpo::default()),
-    ]
-}

@@ -10,7 +10,9 @@ use crate::{Bounds, Budget, Objective, OptimizeError};
 ///
 /// One required method, [`Optimizer::minimize_observed`]; [`Optimizer::minimize`]
 /// runs without an observer. The trait is object safe, so a comparison can
-/// iterate over `Vec<Box<dyn Optimizer>>` (see [`crate::paper_optimizers`]).
+/// iterate over `Vec<Box<dyn Optimizer>>` (see [`crate::registry()`] and
+/// [`crate::paper_optimizers`]). The optimizers of this crate implement it
+/// through one generic driver over their iteration steps (see the crate docs).
 ///
 /// Contract of every implementation in this crate:
 /// - the objective is only evaluated inside `bounds`, and the returned best

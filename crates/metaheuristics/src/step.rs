@@ -65,7 +65,9 @@ pub(crate) trait Step {
     }
 }
 
-/// The generic driver: every [`Step`] is an [`Optimizer`].
+/// The generic driver: every crate-internal `Step` is an [`Optimizer`]. It owns
+/// the population check, the budget and stop rules, the history, the
+/// observer calls and the result; the step only moves the population.
 impl<S: Step> Optimizer for S {
     fn name(&self) -> &'static str {
         S::NAME
