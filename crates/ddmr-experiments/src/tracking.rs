@@ -314,6 +314,9 @@ fn seed_for(trajectory: Trajectory, seed: usize) -> u64 {
 
 /// Runs every (trajectory, controller, optimizer, seed) of `setup`, the runs in parallel
 /// (each optimizer evaluates serially, so results do not depend on the thread count).
+/// The optimizers are every entry of [`metaheuristics::registry()`] with its
+/// default parameters, in registration order: a newly registered optimizer
+/// runs here (and appears in the report) without an edit to this crate.
 ///
 /// # Errors
 /// [`ExperimentError`] if the set-up is invalid.
@@ -328,9 +331,9 @@ pub fn run_tracking(setup: &TrackingSetup, observer: &dyn RunObserver) -> Result
             kinds.push(ControllerKind::Kanayama);
         }
         for kind in kinds {
-            for (alg, _) in metaheuristics::paper_optimizers().iter().enumerate() {
+            for entry in metaheuristics::registry() {
                 for seed in 0..setup.seeds {
-                    jobs.push((t, kind, alg, seed));
+                    jobs.push((t, kind, entry, seed));
                 }
             }
         }
@@ -339,8 +342,8 @@ pub fn run_tracking(setup: &TrackingSetup, observer: &dyn RunObserver) -> Result
     let done = std::sync::atomic::AtomicUsize::new(0);
     let results: Result<Vec<TrackingRun>, ExperimentError> = jobs
         .par_iter()
-        .map(|&(t, kind, alg, seed)| {
-            let optimizer = &metaheuristics::paper_optimizers()[alg];
+        .map(|&(t, kind, entry, seed)| {
+            let optimizer = entry.optimizer();
             let reference = TrackingSetup::reference(t);
             let dim = if kind == ControllerKind::Pid { 6 } else { 3 };
             let bounds = Bounds::uniform(dim, 0.0, setup.gain_upper)?;
@@ -384,8 +387,44 @@ pub fn run_tracking(setup: &TrackingSetup, observer: &dyn RunObserver) -> Result
 pub mod paper {
     use super::Trajectory;
 
-    /// Optimizer names in the paper's table order.
+    /// Optimizer names in the paper's table order: the rows of every table
+    /// below. Published data, keyed by these names; which optimizers run
+    /// comes from [`metaheuristics::registry()`], not from here.
     pub const ALGORITHMS: [&str; 6] = ["BWOA", "SSA", "CSA", "FPA", "PSO", "HBPO"];
+
+    /// The optimizer whose superiority is the paper's hypothesis ("HBPO
+    /// tunes the PIDs better", "HBPO converges faster").
+    pub const HYPOTHESIS: &str = "HBPO";
+
+    /// The row of `algorithm` in the paper's tables, if the paper has one.
+    pub fn row(algorithm: &str) -> Option<usize> {
+        ALGORITHMS.iter().position(|a| *a == algorithm)
+    }
+
+    /// The published gains of `algorithm` on `t` ([`gains`]), if any.
+    pub fn gains_of(t: Trajectory, algorithm: &str) -> Option<[f64; 6]> {
+        row(algorithm).map(|i| gains(t)[i])
+    }
+
+    /// The published ISE of `algorithm` on `t` ([`ise`]), if any.
+    pub fn ise_of(t: Trajectory, algorithm: &str) -> Option<f64> {
+        row(algorithm).map(|i| ise(t)[i])
+    }
+
+    /// The published time per run of `algorithm` on `t` ([`computation_time`]), if any.
+    pub fn computation_time_of(t: Trajectory, algorithm: &str) -> Option<f64> {
+        row(algorithm).map(|i| computation_time(t)[i])
+    }
+
+    /// The published errors of `algorithm` on `t` ([`errors`]), if any.
+    pub fn errors_of(t: Trajectory, algorithm: &str) -> Option<[f64; 4]> {
+        errors(t).zip(row(algorithm)).map(|(e, i)| e[i])
+    }
+
+    /// The published step metrics of `algorithm` ([`STEP_METRICS`]), if any.
+    pub fn step_metrics_of(algorithm: &str) -> Option<[f64; 3]> {
+        row(algorithm).map(|i| STEP_METRICS[i])
+    }
 
     /// Tuned gains `[kp1, ki1, kd1, kp2, ki2, kd2]` per algorithm (paper order).
     pub fn gains(t: Trajectory) -> [[f64; 6]; 6] {

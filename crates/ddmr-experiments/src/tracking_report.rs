@@ -4,15 +4,17 @@
 use std::fmt::Write as _;
 
 use metaheuristics::mann_whitney_u;
-use pid_control::Trace;
 
-use crate::figure::{LineFigure, Series};
+use crate::ExperimentError;
 use crate::summary::{Summary, quantile};
 use crate::table::{Table, fmt_sig};
-use crate::tracking::{
-    ControllerKind, TrackingRun, TrackingSetup, Trajectory, applied_twist, metrics_of, paper, trace_of,
-};
-use crate::{ExperimentError, Figure};
+use crate::tracking::{ControllerKind, TrackingRun, TrackingSetup, Trajectory, metrics_of, paper, trace_of};
+
+mod consistency;
+mod figures;
+
+pub use consistency::paper_consistency;
+pub use figures::{convergence_figure, response_figures};
 
 fn runs_of<'a>(
     runs: &'a [TrackingRun],
@@ -37,6 +39,25 @@ pub fn median_run<'a>(
     group.sort_by(|a, b| a.cost.total_cmp(&b.cost).then(a.seed.cmp(&b.seed)));
     let n = group.len();
     if n == 0 { None } else { Some(group[(n - 1) / 2]) }
+}
+
+/// The algorithms the report shows, in its order: the paper's, in the
+/// order of its tables (they have published numbers to compare with), then
+/// every other algorithm that has runs, in the order of the runs (the
+/// registry's), so that a newly registered optimizer appears without an edit here.
+fn algorithms(runs: &[TrackingRun]) -> Vec<&str> {
+    let mut out: Vec<&str> = paper::ALGORITHMS.to_vec();
+    for r in runs {
+        if !out.contains(&r.algorithm.as_str()) {
+            out.push(&r.algorithm);
+        }
+    }
+    out
+}
+
+/// A published number, or "—" where the paper has none for the algorithm.
+fn paper_cell(v: Option<f64>, sig: usize) -> String {
+    v.map_or_else(|| "—".to_string(), |v| fmt_sig(v, sig))
 }
 
 fn med_iqr(values: &[f64], sig: usize) -> String {
@@ -87,7 +108,8 @@ pub fn trajectory_section(
 ) -> Result<String, ExperimentError> {
     let (gains_table, cost_table, figs) = table_names(t);
     let mut out = String::new();
-    let seeds = runs_of(runs, t, ControllerKind::Pid, "HBPO").count();
+    let seeds = runs_of(runs, t, ControllerKind::Pid, paper::HYPOTHESIS).count();
+    let algorithms = algorithms(runs);
     let _ = writeln!(
         out,
         "### {} trajectory (paper Tables {gains_table} and {cost_table}, Figs. {figs})\n",
@@ -105,14 +127,17 @@ pub fn trajectory_section(
         "**Tuned gains (Table {gains_table}).** Ours: the median-cost run of each optimizer; paper: as published.\n"
     );
     let mut g = Table::new(["Algorithm", "source", "Kp1", "Ki1", "Kd1", "Kp2", "Ki2", "Kd2"]);
-    for (i, alg) in paper::ALGORITHMS.iter().enumerate() {
+    for alg in &algorithms {
         if let Some(r) = median_run(runs, t, ControllerKind::Pid, alg) {
             let mut row = vec![alg.to_string(), "ours".to_string()];
             row.extend(r.gains.iter().map(|v| fmt_sig(*v, 4)));
             g.push(row);
         }
         let mut row = vec![alg.to_string(), "paper".to_string()];
-        row.extend(paper::gains(t)[i].iter().map(|v| fmt_sig(*v, 4)));
+        match paper::gains_of(t, alg) {
+            Some(gains) => row.extend(gains.iter().map(|v| fmt_sig(*v, 4))),
+            None => row.extend(std::iter::repeat_n("—".to_string(), 6)),
+        }
         g.push(row);
     }
     out.push_str(&g.to_markdown());
@@ -120,8 +145,6 @@ pub fn trajectory_section(
 
     // Cost and metrics (Table IV / V / VII)
     let _ = writeln!(out, "**Cost, errors and time (Table {cost_table}).**\n");
-    let paper_ise = paper::ise(t);
-    let paper_time = paper::computation_time(t);
     let mut c = if t == Trajectory::Step {
         Table::new([
             "Algorithm",
@@ -153,38 +176,42 @@ pub fn trajectory_section(
             "time paper",
         ])
     };
-    for (i, alg) in paper::ALGORITHMS.iter().enumerate() {
+    for alg in &algorithms {
         let group: Vec<&TrackingRun> = runs_of(runs, t, ControllerKind::Pid, alg).collect();
         if group.is_empty() {
             continue;
         }
         let col = |f: &dyn Fn(&TrackingRun) -> f64| -> Vec<f64> { group.iter().map(|r| f(r)).collect() };
-        let mut row = vec![alg.to_string(), med_iqr(&col(&|r| r.cost), 4), fmt_sig(paper_ise[i], 7)];
+        let mut row = vec![
+            alg.to_string(),
+            med_iqr(&col(&|r| r.cost), 4),
+            paper_cell(paper::ise_of(t, alg), 7),
+        ];
         if t == Trajectory::Step {
-            let pm = paper::STEP_METRICS[i];
+            let pm = paper::step_metrics_of(alg);
             row.extend([
                 med_iqr(&col(&|r| opt(r.metrics.steady_state_error)), 3),
-                fmt_sig(pm[0], 4),
+                paper_cell(pm.map(|m| m[0]), 4),
                 med_iqr(&col(&|r| opt(r.metrics.overshoot_percent)), 3),
-                fmt_sig(pm[1], 3),
+                paper_cell(pm.map(|m| m[1]), 3),
                 med_iqr(&col(&|r| opt(r.metrics.rise_time)), 4),
-                fmt_sig(pm[2], 5),
+                paper_cell(pm.map(|m| m[2]), 5),
             ]);
-        } else if let Some(pe) = paper::errors(t) {
-            let pe = pe[i];
+        } else {
+            let pe = paper::errors_of(t, alg);
             row.extend([
                 med_iqr(&col(&|r| r.metrics.mean_abs_theta_error), 3),
-                fmt_sig(pe[0], 4),
+                paper_cell(pe.map(|e| e[0]), 4),
                 med_iqr(&col(&|r| r.metrics.rms_theta_error), 3),
-                fmt_sig(pe[1], 4),
+                paper_cell(pe.map(|e| e[1]), 4),
                 med_iqr(&col(&|r| r.metrics.mean_position_error), 3),
-                fmt_sig(pe[2], 4),
+                paper_cell(pe.map(|e| e[2]), 4),
                 med_iqr(&col(&|r| r.metrics.rms_position_error), 3),
-                fmt_sig(pe[3], 4),
+                paper_cell(pe.map(|e| e[3]), 4),
             ]);
         }
         row.push(med_iqr(&col(&|r| r.wall_time_s), 3));
-        row.push(fmt_sig(paper_time[i], 5));
+        row.push(paper_cell(paper::computation_time_of(t, alg), 5));
         c.push(row);
     }
     out.push_str(&c.to_markdown());
@@ -197,8 +224,10 @@ pub fn trajectory_section(
          cost is the higher one, so U below n²/2 means HBPO tends lower).\n"
     );
     let mut mw = Table::new(["vs", "median cost HBPO", "median cost other", "U", "p-value"]);
-    let hb: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, "HBPO").map(|r| r.cost).collect();
-    for alg in paper::ALGORITHMS.iter().filter(|a| **a != "HBPO") {
+    let hb: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, paper::HYPOTHESIS)
+        .map(|r| r.cost)
+        .collect();
+    for alg in algorithms.iter().filter(|a| **a != paper::HYPOTHESIS) {
         let other: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, alg).map(|r| r.cost).collect();
         if let Ok(test) = mann_whitney_u(&hb, &other) {
             mw.push([
@@ -233,7 +262,7 @@ pub fn trajectory_section(
             "RMS pos err (m)",
             "kx, ky, kθ (median run)",
         ]);
-        for alg in paper::ALGORITHMS {
+        for alg in &algorithms {
             let group: Vec<&TrackingRun> = runs_of(runs, t, ControllerKind::Kanayama, alg).collect();
             if group.is_empty() {
                 continue;
@@ -268,12 +297,12 @@ pub fn trajectory_section(
         "mean pos err (m)",
         "RMS pos err (m)",
     ]);
-    for (i, alg) in paper::ALGORITHMS.iter().enumerate() {
-        let trace = trace_of(setup, t, ControllerKind::Pid, &paper::gains(t)[i])?;
+    for (alg, (gains, ise)) in paper::ALGORITHMS.iter().zip(paper::gains(t).iter().zip(paper::ise(t))) {
+        let trace = trace_of(setup, t, ControllerKind::Pid, gains)?;
         let m = metrics_of(&setup.robot()?, t, &trace);
         pg.push([
             alg.to_string(),
-            fmt_sig(paper_ise[i], 7),
+            fmt_sig(ise, 7),
             fmt_sig(m.ise, 5),
             fmt_sig(m.mean_position_error, 3),
             fmt_sig(m.rms_position_error, 3),
@@ -295,14 +324,16 @@ fn capitalise(s: &str) -> String {
 /// reach the lowest cost, significantly, and does it converge fastest?
 pub fn trajectory_verdict(runs: &[TrackingRun], t: Trajectory) -> String {
     let mut out = String::new();
-    let medians: Vec<(&str, f64)> = paper::ALGORITHMS
+    let hypothesis = paper::HYPOTHESIS;
+    let algorithms = algorithms(runs);
+    let medians: Vec<(&str, f64)> = algorithms
         .iter()
         .map(|a| {
             let v: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, a).map(|r| r.cost).collect();
             (*a, Summary::of(&v).median)
         })
         .collect();
-    let Some(&(_, hbpo)) = medians.iter().find(|m| m.0 == "HBPO") else {
+    let Some(&(_, hbpo)) = medians.iter().find(|m| m.0 == hypothesis) else {
         return out;
     };
     if !hbpo.is_finite() {
@@ -312,11 +343,13 @@ pub fn trajectory_verdict(runs: &[TrackingRun], t: Trajectory) -> String {
         .iter()
         .filter(|m| m.1.is_finite())
         .min_by(|a, b| a.1.total_cmp(&b.1));
-    let hb: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, "HBPO").map(|r| r.cost).collect();
+    let hb: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, hypothesis)
+        .map(|r| r.cost)
+        .collect();
     let mut better_sig = Vec::new();
     let mut worse_sig = Vec::new();
     let mut no_diff = Vec::new();
-    for (a, m) in medians.iter().filter(|m| m.0 != "HBPO") {
+    for (a, m) in medians.iter().filter(|m| m.0 != hypothesis) {
         let other: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, a).map(|r| r.cost).collect();
         match mann_whitney_u(&hb, &other) {
             Ok(test) if test.p_value < 0.05 && hbpo < *m => better_sig.push(*a),
@@ -324,7 +357,7 @@ pub fn trajectory_verdict(runs: &[TrackingRun], t: Trajectory) -> String {
             _ => no_diff.push(*a),
         }
     }
-    let hbpo_lowest = best.is_some_and(|b| b.0 == "HBPO");
+    let hbpo_lowest = best.is_some_and(|b| b.0 == hypothesis);
     let verdict = if worse_sig.is_empty() && no_diff.is_empty() {
         "supported"
     } else if !worse_sig.is_empty() {
@@ -366,7 +399,7 @@ pub fn trajectory_verdict(runs: &[TrackingRun], t: Trajectory) -> String {
     let mut lowest_at = Vec::new();
     let mut cells = Vec::new();
     for &k in &checkpoints {
-        let medians: Vec<(&str, f64)> = paper::ALGORITHMS
+        let medians: Vec<(&str, f64)> = algorithms
             .iter()
             .map(|a| {
                 let v: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, a)
@@ -375,10 +408,13 @@ pub fn trajectory_verdict(runs: &[TrackingRun], t: Trajectory) -> String {
                 (*a, quantile(&v, 0.5).unwrap_or(f64::INFINITY))
             })
             .collect();
-        let hb = medians.iter().find(|m| m.0 == "HBPO").map_or(f64::INFINITY, |m| m.1);
+        let hb = medians
+            .iter()
+            .find(|m| m.0 == hypothesis)
+            .map_or(f64::INFINITY, |m| m.1);
         let others_min = medians
             .iter()
-            .filter(|m| m.0 != "HBPO")
+            .filter(|m| m.0 != hypothesis)
             .map(|m| m.1)
             .fold(f64::INFINITY, f64::min);
         let best = medians.iter().min_by(|a, b| a.1.total_cmp(&b.1)).map_or("—", |m| m.0);
@@ -403,263 +439,4 @@ pub fn trajectory_verdict(runs: &[TrackingRun], t: Trajectory) -> String {
 
 fn list(v: &[&str]) -> String {
     if v.is_empty() { "none".to_string() } else { v.join(", ") }
-}
-
-/// Convergence curves of one trajectory: median and interquartile band over seeds per optimizer.
-///
-/// # Errors
-/// [`ExperimentError::Figure`] if nothing can be drawn.
-pub fn convergence_figure(runs: &[TrackingRun], t: Trajectory) -> Result<Figure, ExperimentError> {
-    // The curves of all optimizers end within a fraction of a percent of one
-    // another, so the figure shows the excess over the best cost any run
-    // found (plus 1e-6 of it, so the best run stays on the log axis).
-    let best = runs
-        .iter()
-        .filter(|r| r.trajectory == t && r.controller == ControllerKind::Pid)
-        .map(|r| r.cost)
-        .fold(f64::INFINITY, f64::min);
-    let offset = 1e-6 * best.abs().max(1e-12);
-    let mut fig = LineFigure::new(
-        format!(
-            "Convergence, {}: cost above the best found ({}), median and IQR",
-            t.slug(),
-            fmt_sig(best, 6)
-        ),
-        "iteration",
-        "best-so-far cost - best found",
-    )
-    .log_y();
-    for alg in paper::ALGORITHMS {
-        let curves: Vec<&Vec<f64>> = runs_of(runs, t, ControllerKind::Pid, alg)
-            .map(|r| &r.convergence)
-            .collect();
-        let len = curves.iter().map(|c| c.len()).min().unwrap_or(0);
-        let mut pts = Vec::with_capacity(len);
-        let mut band = Vec::with_capacity(len);
-        for k in 0..len {
-            let col: Vec<f64> = curves.iter().map(|c| c[k] - best + offset).collect();
-            let x = k as f64;
-            pts.push((x, quantile(&col, 0.5).unwrap_or(f64::NAN)));
-            band.push((
-                x,
-                quantile(&col, 0.25).unwrap_or(f64::NAN),
-                quantile(&col, 0.75).unwrap_or(f64::NAN),
-            ));
-        }
-        fig.series.push(Series::new(alg, pts).with_band(band));
-    }
-    Ok(Figure::new(format!("convergence_{}.svg", t.slug()), fig.to_svg()?))
-}
-
-/// The response figures of one trajectory for the HBPO median run (and the
-/// Kanayama median run when present): x-y trajectory, step or theta
-/// response, velocities, wheel speeds and errors.
-///
-/// # Errors
-/// [`ExperimentError`] if a simulation or a figure fails.
-pub fn response_figures(
-    setup: &TrackingSetup,
-    runs: &[TrackingRun],
-    t: Trajectory,
-) -> Result<Vec<Figure>, ExperimentError> {
-    let mut out = Vec::new();
-    let Some(hb) = median_run(runs, t, ControllerKind::Pid, "HBPO") else {
-        return Ok(out);
-    };
-    let trace = trace_of(setup, t, ControllerKind::Pid, &hb.gains)?;
-    let kan = median_run(runs, t, ControllerKind::Kanayama, "HBPO")
-        .map(|r| trace_of(setup, t, ControllerKind::Kanayama, &r.gains))
-        .transpose()?;
-    let s = t.slug();
-    let series = |tr: &Trace, f: &dyn Fn(&pid_control::TraceSample) -> (f64, f64)| -> Vec<(f64, f64)> {
-        tr.samples().iter().map(f).collect()
-    };
-    let mut xy = LineFigure::new(
-        format!("{} trajectory: reference and robot (HBPO gains)", capitalise(s)),
-        "x (m)",
-        "y (m)",
-    )
-    .equal_aspect()
-    .with(
-        Series::new(
-            "reference",
-            series(&trace, &|p| (p.reference.pose.x, p.reference.pose.y)),
-        )
-        .dashed(),
-    )
-    .with(Series::new("PID (HBPO)", series(&trace, &|p| (p.pose.x, p.pose.y))));
-    if let Some(k) = &kan {
-        xy.series
-            .push(Series::new("Kanayama (HBPO)", series(k, &|p| (p.pose.x, p.pose.y))));
-    }
-    out.push(Figure::new(format!("{s}_trajectory.svg"), xy.to_svg()?));
-    if t == Trajectory::Step {
-        let step = TrackingSetup::step_reference();
-        let f = LineFigure::new("Step response: lateral offset (HBPO gains)", "t (s)", "y (m)")
-            .with(Series::new("reference", series(&trace, &|p| (p.t, p.reference.pose.y))).dashed())
-            .with(Series::new("robot", series(&trace, &|p| (p.t, p.pose.y))))
-            .with(Series::new(
-                "target",
-                vec![
-                    (step.step_time(), step.height()),
-                    (trace.last().map_or(10.0, |l| l.t), step.height()),
-                ],
-            ));
-        out.push(Figure::new("step_response.svg".to_string(), f.to_svg()?));
-    }
-    let th = LineFigure::new(format!("Theta response, {s} (HBPO gains)"), "t (s)", "θ (rad)")
-        .with(Series::new("reference θ", series(&trace, &|p| (p.t, p.reference.pose.theta))).dashed())
-        .with(Series::new("robot θ", series(&trace, &|p| (p.t, p.pose.theta))));
-    out.push(Figure::new(format!("{s}_theta.svg"), th.to_svg()?));
-    let robot = setup.robot()?;
-    let vel = LineFigure::new(
-        format!("Linear and angular velocity (applied), {s} (HBPO gains)"),
-        "t (s)",
-        "v (m/s), ω (rad/s)",
-    )
-    .with(Series::new("v", series(&trace, &|p| (p.t, applied_twist(&robot, p).v))))
-    .with(Series::new(
-        "ω",
-        series(&trace, &|p| (p.t, applied_twist(&robot, p).omega)),
-    ));
-    out.push(Figure::new(format!("{s}_velocities.svg"), vel.to_svg()?));
-    let wheels = LineFigure::new(format!("Wheel speeds, {s} (HBPO gains)"), "t (s)", "rad/s")
-        .with(Series::new("right", series(&trace, &|p| (p.t, p.wheels.right))))
-        .with(Series::new("left", series(&trace, &|p| (p.t, p.wheels.left))));
-    out.push(Figure::new(format!("{s}_wheels.svg"), wheels.to_svg()?));
-    let err = LineFigure::new(format!("Position and theta error, {s} (HBPO gains)"), "t (s)", "m, rad")
-        .with(Series::new(
-            "position error (m)",
-            series(&trace, &|p| (p.t, p.position_error())),
-        ))
-        .with(Series::new(
-            "θ error (rad)",
-            series(&trace, &|p| (p.t, p.heading_error())),
-        ));
-    out.push(Figure::new(format!("{s}_errors.svg"), err.to_svg()?));
-    Ok(out)
-}
-
-/// Checks of the paper's tracking tables against each other, computed from
-/// the published numbers alone.
-///
-/// If `e_d` is close to the position error (small `d_o`) and `e_theta` to
-/// the heading error, eq. 24 gives `ISE ≈ T (RMS_pos² + RMS_θ²)` for a run of
-/// `T` seconds, so each row of Tables V and VII implies a duration
-/// `T = ISE / (RMS_pos² + RMS_θ²)`; and `mean / RMS` of the position error
-/// tells how concentrated the error is in time (1 for a constant error).
-/// Also listed: gains that repeat exactly across rows or columns.
-pub fn paper_consistency() -> String {
-    let mut out = String::new();
-    let _ = writeln!(out, "### Internal consistency of the paper's tracking tables\n");
-    let _ = writeln!(
-        out,
-        "Eq. 24 with `e_d` ≈ position error and `e_θ` ≈ heading error gives ISE ≈ T (RMS_pos² + RMS_θ²), so each row \
-         of Tables V and VII implies a run length T. One period of the reference is 62.8 s (circle) and 50 s \
-         (infinity).\n"
-    );
-    let mut t = Table::new([
-        "Trajectory",
-        "Algorithm",
-        "ISE",
-        "RMS pos",
-        "RMS θ",
-        "implied T (s)",
-        "periods",
-        "mean/RMS pos",
-    ]);
-    for traj in [Trajectory::Circle, Trajectory::Infinity] {
-        let period = if traj == Trajectory::Circle {
-            20.0 * std::f64::consts::PI
-        } else {
-            50.0
-        };
-        let Some(errors) = paper::errors(traj) else { continue };
-        for (i, alg) in paper::ALGORITHMS.iter().enumerate() {
-            let ise = paper::ise(traj)[i];
-            let [_, rms_th, mean_pos, rms_pos] = errors[i];
-            let implied = ise / (rms_pos * rms_pos + rms_th * rms_th);
-            t.push([
-                capitalise(traj.slug()),
-                alg.to_string(),
-                fmt_sig(ise, 6),
-                fmt_sig(rms_pos, 4),
-                fmt_sig(rms_th, 4),
-                fmt_sig(implied, 4),
-                fmt_sig(implied / period, 3),
-                fmt_sig(mean_pos / rms_pos, 3),
-            ]);
-        }
-    }
-    out.push_str(&t.to_markdown());
-    out.push('\n');
-    // Repeated gains
-    let mut repeats = Vec::new();
-    for traj in Trajectory::ALL {
-        let g = paper::gains(traj);
-        let names = ["Kp1", "Ki1", "Kd1", "Kp2", "Ki2", "Kd2"];
-        for (i, row) in g.iter().enumerate() {
-            for a in 0..6 {
-                for b in a + 1..6 {
-                    if row[a] == row[b] && row[a] != 0.0 && row[a] != 100.0 {
-                        repeats.push(format!(
-                            "{} {}: {} = {} = {}",
-                            capitalise(traj.slug()),
-                            paper::ALGORITHMS[i],
-                            names[a],
-                            names[b],
-                            row[a]
-                        ));
-                    }
-                }
-            }
-            for (j, other) in g.iter().enumerate().skip(i + 1) {
-                let same: Vec<&str> = (0..6)
-                    .filter(|&k| row[k] == other[k] && row[k] != 0.0 && row[k] != 100.0)
-                    .map(|k| names[k])
-                    .collect();
-                if !same.is_empty() {
-                    repeats.push(format!(
-                        "{} {} and {} share {}",
-                        capitalise(traj.slug()),
-                        paper::ALGORITHMS[i],
-                        paper::ALGORITHMS[j],
-                        same.join(", ")
-                    ));
-                }
-            }
-        }
-    }
-    let _ = writeln!(
-        out,
-        "Gains that repeat exactly (other than the bounds 0 and 100): {}.\n",
-        if repeats.is_empty() {
-            "none".to_string()
-        } else {
-            repeats.join("; ")
-        }
-    );
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn implied_durations_from_published_numbers() {
-        let md = paper_consistency();
-        let t = Table::parse_markdown(&md).unwrap();
-        // Circle, BWOA: 178.3209477 / (0.42023^2 + 0.0392^2) = 1001.07 s (by hand).
-        let row = t.rows.iter().find(|r| r[0] == "Circle" && r[1] == "BWOA").unwrap();
-        let implied: f64 = row[5].parse().unwrap();
-        assert!((implied - 1001.07).abs() < 0.5, "{implied}");
-        // Infinity, HBPO: 110.1002824 / (0.47707^2 + 0.01984^2) = 482.96 s.
-        let row = t.rows.iter().find(|r| r[0] == "Infinity" && r[1] == "HBPO").unwrap();
-        let implied: f64 = row[5].parse().unwrap();
-        assert!((implied - 482.96).abs() < 0.5, "{implied}");
-        // Table VIII's BWOA row has Kd1 = Kd2 = 92.1403; Table III's BWOA and HBPO share Kp2 = 45.6146.
-        assert!(md.contains("Infinity BWOA: Kd1 = Kd2 = 92.1403"), "{md}");
-        assert!(md.contains("Step BWOA and HBPO share Kp2"), "{md}");
-    }
 }
