@@ -440,3 +440,73 @@ pub fn trajectory_verdict(runs: &[TrackingRun], t: Trajectory) -> String {
 fn list(v: &[&str]) -> String {
     if v.is_empty() { "none".to_string() } else { v.join(", ") }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tracking::RunMetrics;
+
+    /// A PID run on the step reference with the given cost (metrics made up).
+    fn run(algorithm: &str, seed: u64, cost: f64) -> TrackingRun {
+        TrackingRun {
+            trajectory: Trajectory::Step,
+            controller: ControllerKind::Pid,
+            algorithm: algorithm.to_string(),
+            seed,
+            cost,
+            gains: vec![1.0; 6],
+            convergence: vec![cost + 2.0, cost + 1.0, cost + 0.5, cost],
+            evaluations: 40,
+            wall_time_s: 0.1,
+            metrics: RunMetrics {
+                ise: cost,
+                mean_abs_theta_error: 0.1,
+                rms_theta_error: 0.2,
+                mean_position_error: 0.3,
+                rms_position_error: 0.4,
+                steady_state_error: Some(0.01),
+                overshoot_percent: Some(1.0),
+                rise_time: Some(1.2),
+                settling_time: Some(2.0),
+                mean_v: 1.0,
+                mean_omega: 0.0,
+            },
+        }
+    }
+
+    #[test]
+    fn an_algorithm_without_paper_values_is_reported_with_dashes() {
+        let mut runs = Vec::new();
+        for (k, alg) in ["PSO", "NEWOPT", "HBPO"].iter().enumerate() {
+            for seed in 0..3 {
+                runs.push(run(alg, seed, 10.0 + k as f64 + seed as f64));
+            }
+        }
+        assert_eq!(
+            algorithms(&runs),
+            ["BWOA", "SSA", "CSA", "FPA", "PSO", "HBPO", "NEWOPT"]
+        );
+        let md = trajectory_section(&TrackingSetup::quick(3), &runs, Trajectory::Step).expect("section");
+        let tables: Vec<Table> = md.split("\n\n").filter_map(Table::parse_markdown).collect();
+        let gains = &tables[0];
+        let paper_row = gains
+            .rows
+            .iter()
+            .find(|r| r[0] == "NEWOPT" && r[1] == "paper")
+            .expect("a paper row for the new optimizer");
+        assert!(paper_row[2..].iter().all(|c| c == "—"), "{paper_row:?}");
+        assert!(gains.rows.iter().any(|r| r[0] == "NEWOPT" && r[1] == "ours"));
+        let cost = &tables[1];
+        let row = cost.rows.iter().find(|r| r[0] == "NEWOPT").expect("a cost row");
+        assert!(row[1].starts_with("12.00 [11.50, 12.50]"), "{row:?}");
+        for column in [2, 4, 6, 8, 10] {
+            assert_eq!(row[column], "—", "column {column} of {row:?}");
+        }
+        // Only algorithms that ran have a cost row; HBPO is compared with the new one.
+        assert_eq!(cost.rows.len(), 3);
+        assert!(tables[2].rows.iter().any(|r| r[0] == "NEWOPT"));
+        // The verdict names it among those HBPO is compared with.
+        let verdict = trajectory_verdict(&runs, Trajectory::Step);
+        assert!(verdict.contains("NEWOPT"), "{verdict}");
+    }
+}

@@ -122,10 +122,6 @@ impl Step for Bwoa {
     const NAME: &'static str = NAME;
     type State = BwoaState;
 
-    fn common(&self) -> Common {
-        self.common
-    }
-
     fn min_population(&self, _budget: &Budget) -> usize {
         2
     }

@@ -103,10 +103,6 @@ impl Step for Csa {
     const NAME: &'static str = NAME;
     type State = CsaState;
 
-    fn common(&self) -> Common {
-        self.common
-    }
-
     fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> CsaState {
         let (positions, memory_f) = run.initial_population(rng);
         let n = memory_f.len();

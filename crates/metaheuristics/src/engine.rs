@@ -25,9 +25,22 @@ pub(crate) struct Common {
     pub parallel: bool,
 }
 
-/// Adds `with_boundary`, `with_parallel` and their getters to an optimizer with a `common: Common` field.
+/// An optimizer's access to its [`Common`] settings (implemented by [`common_builders`]).
+pub(crate) trait HasCommon {
+    /// The boundary handling and parallel evaluation the optimizer's runs use.
+    fn common(&self) -> Common;
+}
+
+/// Adds `with_boundary`, `with_parallel` and their getters to an optimizer
+/// with a `common: Common` field, and implements [`HasCommon`] for it.
 macro_rules! common_builders {
     ($t:ty) => {
+        impl $crate::engine::HasCommon for $t {
+            fn common(&self) -> $crate::engine::Common {
+                self.common
+            }
+        }
+
         impl $t {
             /// How candidates that leave the box are brought back (default: clamp).
             #[must_use]

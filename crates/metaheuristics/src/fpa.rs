@@ -209,10 +209,6 @@ impl Step for Fpa {
     const NAME: &'static str = NAME;
     type State = FpaState;
 
-    fn common(&self) -> Common {
-        self.common
-    }
-
     fn min_population(&self, _budget: &Budget) -> usize {
         2
     }

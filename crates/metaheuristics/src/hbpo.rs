@@ -117,10 +117,6 @@ impl Step for Hbpo {
     const NAME: &'static str = NAME;
     type State = HbpoState;
 
-    fn common(&self) -> Common {
-        self.common
-    }
-
     fn min_population(&self, budget: &Budget) -> usize {
         if self.bwoa_iterations(budget.iterations()) > 0 {
             2

@@ -174,10 +174,6 @@ impl Step for Pso {
     const NAME: &'static str = NAME;
     type State = PsoState;
 
-    fn common(&self) -> Common {
-        self.common
-    }
-
     fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> PsoState {
         let (positions, fitness) = run.initial_population(rng);
         self.state_from(run.bounds(), positions, &fitness)

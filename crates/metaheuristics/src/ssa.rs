@@ -77,10 +77,6 @@ impl Step for Ssa {
     const NAME: &'static str = NAME;
     type State = SsaState;
 
-    fn common(&self) -> Common {
-        self.common
-    }
-
     fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> SsaState {
         let (positions, fitness) = run.initial_population(rng);
         let n = fitness.len();

@@ -23,15 +23,16 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::{Common, Run, check_population};
+use crate::engine::{HasCommon, Run, check_population};
 use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeError, Optimizer};
 
 /// One iteration-based population algorithm, as the generic driver runs it.
 ///
-/// Implementing it (and [`Default`], for the registry) is all a new
-/// optimizer of this crate needs: `Optimizer` comes from the blanket
-/// implementation below. Crate-internal, because [`Run`] is.
-pub(crate) trait Step {
+/// Implementing it (and [`Default`], for the registry; [`HasCommon`] comes
+/// with the `common_builders!` macro) is all a new optimizer of this crate
+/// needs: `Optimizer` comes from the blanket implementation below.
+/// Crate-internal, because [`Run`] is.
+pub(crate) trait Step: HasCommon {
     /// The algorithm's short name ("PSO", ...), [`Optimizer::name`] and
     /// [`crate::Progress::algorithm`].
     const NAME: &'static str;
@@ -39,9 +40,6 @@ pub(crate) trait Step {
     /// What the algorithm carries from one iteration to the next
     /// (population, fitness, memories, scratch buffers).
     type State;
-
-    /// The boundary handling and parallel evaluation the run uses.
-    fn common(&self) -> Common;
 
     /// The smallest population the algorithm works with for `budget`
     /// (checked before anything is drawn).

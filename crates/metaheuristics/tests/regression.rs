@@ -274,13 +274,19 @@ const RECORDED: &[(&str, f64, usize, u64)] = &[
     ("hbpo_one_iter", 9.269876295042991e1, 6, 0x03d18ef90e9cc352),
 ];
 
-#[test]
-fn runs_match_the_pre_refactor_implementation() {
+/// Runs the recorded cases whose name `select` accepts and checks them
+/// against the recorded values; returns how many were checked.
+fn check(select: impl Fn(&str) -> bool) -> usize {
     let cases = cases();
     assert_eq!(RECORDED.len(), cases.len());
     let mut failures = Vec::new();
+    let mut checked = 0;
     for ((name, opt, f, dim, budget, seed), &(recorded, value, evaluations, print)) in cases.iter().zip(RECORDED) {
         assert_eq!(*name, recorded);
+        if !select(name) {
+            continue;
+        }
+        checked += 1;
         let r = run(opt.as_ref(), *f, *dim, budget, *seed);
         let line = format!(
             "(\"{name}\", {:e}, {}, {:#018x}),",
@@ -298,4 +304,18 @@ fn runs_match_the_pre_refactor_implementation() {
         "runs differ from the recorded ones:\n{}",
         failures.join("\n")
     );
+    checked
+}
+
+/// HBPO composed from the BWOA and PSO steps gives the pre-refactor HBPO's
+/// runs: every split, hand-over, stop rule and boundary mode recorded.
+#[test]
+fn hbpo_through_composition_equals_the_pre_refactor_hbpo() {
+    assert_eq!(check(|name| name.starts_with("hbpo")), 11);
+}
+
+/// The five other optimizers through the generic driver give the pre-refactor runs.
+#[test]
+fn the_other_optimizers_equal_the_pre_refactor_ones() {
+    assert_eq!(check(|name| !name.starts_with("hbpo")), 11);
 }
