@@ -401,29 +401,12 @@ pub mod paper {
         ALGORITHMS.iter().position(|a| *a == algorithm)
     }
 
-    /// The published gains of `algorithm` on `t` ([`gains`]), if any.
-    pub fn gains_of(t: Trajectory, algorithm: &str) -> Option<[f64; 6]> {
-        row(algorithm).map(|i| gains(t)[i])
-    }
-
-    /// The published ISE of `algorithm` on `t` ([`ise`]), if any.
-    pub fn ise_of(t: Trajectory, algorithm: &str) -> Option<f64> {
-        row(algorithm).map(|i| ise(t)[i])
-    }
-
-    /// The published time per run of `algorithm` on `t` ([`computation_time`]), if any.
-    pub fn computation_time_of(t: Trajectory, algorithm: &str) -> Option<f64> {
-        row(algorithm).map(|i| computation_time(t)[i])
-    }
-
-    /// The published errors of `algorithm` on `t` ([`errors`]), if any.
-    pub fn errors_of(t: Trajectory, algorithm: &str) -> Option<[f64; 4]> {
-        errors(t).zip(row(algorithm)).map(|(e, i)| e[i])
-    }
-
-    /// The published step metrics of `algorithm` ([`STEP_METRICS`]), if any.
-    pub fn step_metrics_of(algorithm: &str) -> Option<[f64; 3]> {
-        row(algorithm).map(|i| STEP_METRICS[i])
+    /// The entry of `algorithm` in one of the per-algorithm tables below,
+    /// or `None` where the paper has no value for it: for example
+    /// `of(ise(Trajectory::Step), "HBPO")` is `Some(7.793504)`.
+    pub fn of<T>(table: [T; 6], algorithm: &str) -> Option<T> {
+        let i = row(algorithm)?;
+        table.into_iter().nth(i)
     }
 
     /// Tuned gains `[kp1, ki1, kd1, kp2, ki2, kd2]` per algorithm (paper order).

@@ -134,7 +134,7 @@ pub fn trajectory_section(
             g.push(row);
         }
         let mut row = vec![alg.to_string(), "paper".to_string()];
-        match paper::gains_of(t, alg) {
+        match paper::of(paper::gains(t), alg) {
             Some(gains) => row.extend(gains.iter().map(|v| fmt_sig(*v, 4))),
             None => row.extend(std::iter::repeat_n("—".to_string(), 6)),
         }
@@ -185,10 +185,10 @@ pub fn trajectory_section(
         let mut row = vec![
             alg.to_string(),
             med_iqr(&col(&|r| r.cost), 4),
-            paper_cell(paper::ise_of(t, alg), 7),
+            paper_cell(paper::of(paper::ise(t), alg), 7),
         ];
         if t == Trajectory::Step {
-            let pm = paper::step_metrics_of(alg);
+            let pm = paper::of(paper::STEP_METRICS, alg);
             row.extend([
                 med_iqr(&col(&|r| opt(r.metrics.steady_state_error)), 3),
                 paper_cell(pm.map(|m| m[0]), 4),
@@ -198,7 +198,7 @@ pub fn trajectory_section(
                 paper_cell(pm.map(|m| m[2]), 5),
             ]);
         } else {
-            let pe = paper::errors_of(t, alg);
+            let pe = paper::errors(t).and_then(|e| paper::of(e, alg));
             row.extend([
                 med_iqr(&col(&|r| r.metrics.mean_abs_theta_error), 3),
                 paper_cell(pe.map(|e| e[0]), 4),
@@ -211,7 +211,7 @@ pub fn trajectory_section(
             ]);
         }
         row.push(med_iqr(&col(&|r| r.wall_time_s), 3));
-        row.push(paper_cell(paper::computation_time_of(t, alg), 5));
+        row.push(paper_cell(paper::of(paper::computation_time(t), alg), 5));
         c.push(row);
     }
     out.push_str(&c.to_markdown());
