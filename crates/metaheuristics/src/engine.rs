@@ -25,9 +25,22 @@ pub(crate) struct Common {
     pub parallel: bool,
 }
 
-/// Adds `with_boundary`, `with_parallel` and their getters to an optimizer with a `common: Common` field.
+/// An optimizer's access to its [`Common`] settings (implemented by [`common_builders`]).
+pub(crate) trait HasCommon {
+    /// The boundary handling and parallel evaluation the optimizer's runs use.
+    fn common(&self) -> Common;
+}
+
+/// Adds `with_boundary`, `with_parallel` and their getters to an optimizer
+/// with a `common: Common` field, and implements [`HasCommon`] for it.
 macro_rules! common_builders {
     ($t:ty) => {
+        impl $crate::engine::HasCommon for $t {
+            fn common(&self) -> $crate::engine::Common {
+                self.common
+            }
+        }
+
         impl $t {
             /// How candidates that leave the box are brought back (default: clamp).
             #[must_use]
@@ -126,7 +139,7 @@ pub(crate) fn distinct_pair(rng: &mut ChaCha8Rng, n: usize) -> (usize, usize) {
 }
 
 /// `n` points drawn uniformly in the box, row-major (`n * dim` values).
-pub(crate) fn random_population(bounds: &Bounds, n: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
+fn random_population(bounds: &Bounds, n: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
     let d = bounds.dim();
     let mut out = Vec::with_capacity(n * d);
     for _ in 0..n {
@@ -228,6 +241,19 @@ impl<'a> Run<'a> {
 
     pub(crate) fn bounds(&self) -> &'a Bounds {
         self.bounds
+    }
+
+    pub(crate) fn budget(&self) -> &'a Budget {
+        self.budget
+    }
+
+    /// Draws `budget.population()` points uniformly in the box and evaluates
+    /// them: the initial population (row-major positions) and its fitness.
+    pub(crate) fn initial_population(&mut self, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>) {
+        let positions = random_population(self.bounds, self.budget.population(), rng);
+        let mut fitness = vec![0.0; self.budget.population()];
+        self.evaluate(&positions, &mut fitness);
+        (positions, fitness)
     }
 
     pub(crate) fn dim(&self) -> usize {
