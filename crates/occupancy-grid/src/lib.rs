@@ -49,6 +49,8 @@ mod motion;
 mod paper;
 mod planner;
 mod shape;
+#[cfg(feature = "testing")]
+pub mod testing;
 mod world;
 
 pub use distance::DistanceField;
