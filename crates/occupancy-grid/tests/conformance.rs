@@ -242,3 +242,27 @@ fn adversarial_paths_against_what_occupancy_grid_checks() {
         })
     ));
 }
+
+/// `StraightLine` planning for a thinner robot than the world's: its paths
+/// look free to it, but not to the dense check.
+struct ThinRobot(f64);
+
+impl Planner for ThinRobot {
+    fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
+        let thin = request.world.clone().with_robot_radius(self.0).expect("a valid radius");
+        let mut thin_request = request.clone();
+        thin_request.world = &thin;
+        straight().plan(&thin_request)
+    }
+}
+
+#[test]
+fn ignoring_the_robot_radius_is_caught_by_the_dense_check() {
+    let options = ConformanceOptions::default().with_random_worlds(32);
+    let report = run_conformance(|_| ThinRobot(0.0), &options);
+    let collisions = report
+        .failures_in("random-worlds")
+        .filter(|f| f.message.contains("blocked by occupied cell") || f.message.contains("moving obstacle"))
+        .count();
+    assert!(collisions > 0, "{report}");
+}

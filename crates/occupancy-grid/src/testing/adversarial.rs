@@ -6,6 +6,17 @@
 //!
 //! Every path here satisfies [`Path`]'s invariants (non-empty, finite, times
 //! non-decreasing): the type system cannot reject them, so a consumer must.
+//!
+//! ```
+//! use occupancy_grid::testing::{huge_jump_path, open_query, single_pose_path, zero_length_segment_path};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let q = open_query()?;
+//! let request = q.request();
+//! assert_eq!(single_pose_path(&request)?.len(), 1);
+//! assert_eq!(zero_length_segment_path(&request)?.arc_lengths()[1], 0.0);
+//! assert!(!q.world.path_is_free(&huge_jump_path(&request, 1e6)?, 0.05));
+//! # Ok(()) }
+//! ```
 
 use ddmr_kinematics::Path;
 
@@ -15,6 +26,16 @@ use crate::{Plan, PlanError, PlanRequest, PlanStats, Planner, Point, StopReason}
 ///
 /// # Errors
 /// [`PlanError::Path`] for a non-finite start (validate the request first).
+///
+/// ```
+/// use occupancy_grid::testing::{open_query, single_pose_path};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let q = open_query()?;
+/// let request = q.request();
+/// let path = single_pose_path(&request)?;
+/// assert_eq!((path.len(), path.length()), (1, 0.0));
+/// # Ok(()) }
+/// ```
 pub fn single_pose_path(request: &PlanRequest<'_>) -> Result<Path, PlanError> {
     Ok(Path::stationary(request.start, request.start_time)?)
 }
@@ -24,6 +45,16 @@ pub fn single_pose_path(request: &PlanRequest<'_>) -> Result<Path, PlanError> {
 ///
 /// # Errors
 /// As [`single_pose_path`].
+///
+/// ```
+/// use occupancy_grid::testing::{open_query, zero_length_segment_path};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let q = open_query()?;
+/// let request = q.request();
+/// let path = zero_length_segment_path(&request)?;
+/// assert_eq!(path.times()[0], path.times()[1]);
+/// # Ok(()) }
+/// ```
 pub fn zero_length_segment_path(request: &PlanRequest<'_>) -> Result<Path, PlanError> {
     let (s, g) = (request.start_point(), request.goal_point());
     Ok(Path::from_points(
@@ -39,6 +70,16 @@ pub fn zero_length_segment_path(request: &PlanRequest<'_>) -> Result<Path, PlanE
 ///
 /// # Errors
 /// As [`single_pose_path`]; [`PlanError::Path`] if `jump` makes the length overflow.
+///
+/// ```
+/// use occupancy_grid::testing::{open_query, huge_jump_path};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let q = open_query()?;
+/// let request = q.request();
+/// let path = huge_jump_path(&request, 1e6)?;
+/// assert!(path.length() > 2e6);
+/// # Ok(()) }
+/// ```
 pub fn huge_jump_path(request: &PlanRequest<'_>, jump: f64) -> Result<Path, PlanError> {
     let (s, g) = (request.start_point(), request.goal_point());
     let far = Point::new(s.x + jump, s.y + jump);
@@ -54,6 +95,16 @@ pub fn huge_jump_path(request: &PlanRequest<'_>, jump: f64) -> Result<Path, Plan
 ///
 /// # Errors
 /// As [`single_pose_path`].
+///
+/// ```
+/// use occupancy_grid::testing::{open_query, goal_ignoring_path};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let q = open_query()?;
+/// let request = q.request();
+/// let path = goal_ignoring_path(&request)?;
+/// assert!(!request.is_goal_reached(&path.last()));
+/// # Ok(()) }
+/// ```
 pub fn goal_ignoring_path(request: &PlanRequest<'_>) -> Result<Path, PlanError> {
     let (lo, hi) = request.world.bounds();
     let inset = request.world.grid().resolution();
@@ -80,12 +131,36 @@ pub fn goal_ignoring_path(request: &PlanRequest<'_>) -> Result<Path, PlanError> 
 ///
 /// # Errors
 /// As [`single_pose_path`].
+///
+/// ```
+/// use occupancy_grid::testing::{open_query, unchecked_straight_path};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let q = open_query()?;
+/// let request = q.request();
+/// let path = unchecked_straight_path(&request)?;
+/// assert_eq!(path.last().position(), request.goal_point());
+/// # Ok(()) }
+/// ```
 pub fn unchecked_straight_path(request: &PlanRequest<'_>) -> Result<Path, PlanError> {
     let (s, g) = (request.start_point(), request.goal_point());
     Ok(Path::from_points(&[s, g], request.start_time, request.nominal_speed)?)
 }
 
 /// How a [`MisbehavingPlanner`] misbehaves.
+///
+/// ```
+/// use occupancy_grid::testing::{Misbehaviour, MisbehavingPlanner, open_query};
+/// use occupancy_grid::Planner;
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let q = open_query()?;
+/// for m in Misbehaviour::ALL {
+///     // Every misbehaviour still rejects an invalid request properly...
+///     let mut bad = q.request();
+///     bad.start.x = -5.0;
+///     assert!(MisbehavingPlanner::new(m).plan(&bad).is_err());
+/// }
+/// # Ok(()) }
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum Misbehaviour {

@@ -5,7 +5,9 @@
 //! distance field: the static map is tested cell by cell, by the geometry of
 //! each occupied cell's square, and the moving obstacles by their shapes at
 //! the interpolated times. It samples every segment at most
-//! `min(robot radius, resolution) / 4` apart.
+//! `min(robot radius, resolution) / 4` apart (but no closer than
+//! `resolution / 64`, the floor [`World::segment_is_free_at`](crate::World::segment_is_free_at)
+//! uses too, so a point robot does not cost millions of samples per metre).
 
 use std::fmt;
 
@@ -14,13 +16,26 @@ use ddmr_kinematics::{Path, angle_diff};
 use crate::{PlanRequest, Point};
 
 /// How strictly [`check_path`] judges a path.
+///
+/// ```
+/// use occupancy_grid::testing::PathCheck;
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// // For a planner validating states every 0.5 m and ignoring moving obstacles.
+/// let check = PathCheck::default().with_penetration_tolerance(0.25).with_moving_obstacles(false);
+/// assert!(check.arc_length_timing);
+/// assert_eq!(check.penetration_tolerance, 0.25);
+/// # Ok(()) }
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct PathCheck {
-    /// Penetration of the robot disc into an obstacle tolerated on top of
-    /// the world's documented cell quantisation, metres (default 0.05). It
-    /// absorbs the planner's own sampling: a planner validating states every
-    /// `d` metres may graze by about `d / 2` between them.
+    /// How far a sampled state may be from a state the world calls free,
+    /// and how deep the robot disc may overlap a moving obstacle, metres
+    /// (default 0.03). It absorbs the planner's own sampling: a planner
+    /// validating states every `d` metres may graze by about `d / 2`
+    /// between them, more where obstacles move toward it. The default
+    /// suits planners validating every 0.1 m or finer (one cell of the
+    /// suite's worlds); raise it to about half a coarser validation distance.
     pub penetration_tolerance: f64,
     /// Whether moving obstacles are checked (default `true`).
     pub moving_obstacles: bool,
@@ -34,11 +49,34 @@ pub struct PathCheck {
 impl Default for PathCheck {
     fn default() -> Self {
         Self {
-            penetration_tolerance: 0.05,
+            penetration_tolerance: 0.03,
             moving_obstacles: true,
             arc_length_timing: true,
             time_epsilon: 1e-6,
         }
+    }
+}
+
+impl PathCheck {
+    /// With another penetration tolerance, metres.
+    #[must_use]
+    pub fn with_penetration_tolerance(mut self, tolerance: f64) -> Self {
+        self.penetration_tolerance = tolerance;
+        self
+    }
+
+    /// Checking (`true`) or ignoring moving obstacles.
+    #[must_use]
+    pub fn with_moving_obstacles(mut self, check: bool) -> Self {
+        self.moving_obstacles = check;
+        self
+    }
+
+    /// Requiring (`true`) or not that times follow arc length at the nominal speed.
+    #[must_use]
+    pub fn with_arc_length_timing(mut self, check: bool) -> Self {
+        self.arc_length_timing = check;
+        self
     }
 }
 
@@ -87,7 +125,8 @@ pub enum PathViolation {
         /// Its time.
         t: f64,
     },
-    /// The robot disc overlaps an occupied cell beyond the tolerance.
+    /// The robot is blocked by the static map: no cell within the tolerance
+    /// of the state is free by the world's cell-level rule (see [`check_path`]).
     StaticCollision {
         /// The state.
         at: Point,
@@ -95,7 +134,8 @@ pub enum PathViolation {
         t: f64,
         /// The occupied cell `(ix, iy)`.
         cell: (usize, usize),
-        /// Robot radius minus the distance to the cell's square, metres.
+        /// Robot radius minus the distance to the cell's square, metres
+        /// (negative when only the cell-level rule is broken).
         penetration: f64,
     },
     /// The robot disc overlaps a moving obstacle beyond the tolerance.
@@ -138,7 +178,7 @@ impl fmt::Display for PathViolation {
                 penetration,
             } => write!(
                 f,
-                "state ({}, {}) at t = {t} s overlaps occupied cell {cell:?} by {penetration} m",
+                "state ({}, {}) at t = {t} s is blocked by occupied cell {cell:?} (disc penetration {penetration} m)",
                 at.x, at.y
             ),
             Self::MovingCollision {
@@ -163,14 +203,17 @@ impl fmt::Display for PathViolation {
 /// static cells and off the moving obstacles. An empty list means the path
 /// passed.
 ///
-/// The static test is exact cell geometry with a documented allowance:
-/// [`World`](crate::World) resolves its static check at cell level (a state
-/// is free when its cell's centre is more than the robot radius from every
-/// occupied cell's centre), which lets the disc overlap an occupied square
-/// by up to `sqrt(2) * resolution`; that, plus
-/// [`PathCheck::penetration_tolerance`], is tolerated. A state whose centre
-/// lies inside an occupied cell is always a violation. Moving obstacles get
-/// only the tolerance (the world checks them exactly).
+/// The static test follows the contract [`World`](crate::World) documents,
+/// re-implemented from the cells' geometry: a state is free when the centre
+/// of its cell is more than the robot radius from every occupied cell's
+/// centre (so the disc may overlap an occupied square by up to
+/// `sqrt(2) * resolution` on a diagonal; that is the world's cell-level
+/// resolution, not a fault). A sampled state is a violation when no cell
+/// within [`PathCheck::penetration_tolerance`] of it is free by that rule;
+/// the violation reports the disc's penetration into the nearest occupied
+/// square (negative when the disc breaks only the cell-level rule). Moving
+/// obstacles are checked exactly: the disc may overlap one by at most the
+/// tolerance.
 ///
 /// ```
 /// use occupancy_grid::testing::{PathCheck, PathViolation, check_path};
@@ -242,7 +285,8 @@ fn collisions(request: &PlanRequest<'_>, path: &Path, check: &PathCheck, out: &m
     let grid = world.grid();
     let res = grid.resolution();
     let r = world.robot_radius();
-    let step = if r > 0.0 { r.min(res) } else { res } / 4.0;
+    // min(r, res) / 4, but no finer than the world's own floor of res / 64.
+    let step = (r.min(res) / 4.0).max(res / 64.0);
     let (poses, times) = (path.poses(), path.times());
     let (mut found_static, mut found_moving) = (false, false);
     let mut visit = |p: Point, t: f64| -> bool {
@@ -296,40 +340,59 @@ fn collisions(request: &PlanRequest<'_>, path: &Path, check: &PathCheck, out: &m
     }
 }
 
-/// The worst occupied cell the robot disc at `p` overlaps beyond the
-/// allowance, with its penetration.
-fn static_overlap(world: &crate::World, p: Point, tolerance: f64) -> Option<((usize, usize), f64)> {
+/// A static violation at `p`, with the nearest occupied cell and the disc's
+/// penetration into its square: when no cell within `tolerance` of `p` is
+/// free under the world's cell-level contract (its centre more than the
+/// robot radius from every occupied cell's centre), computed here by brute
+/// force over the cells, without the world's distance field.
+pub(super) fn static_overlap(world: &crate::World, p: Point, tolerance: f64) -> Option<((usize, usize), f64)> {
     let grid = world.grid();
     let (res, o) = (grid.resolution(), grid.origin());
     let r = world.robot_radius();
-    let own = (
-        ((p.x - o.x) / res).floor() as usize,
-        ((p.y - o.y) / res).floor() as usize,
-    );
-    if grid.is_occupied_cell(own.0, own.1) {
-        return Some((own, r));
-    }
-    let reach = r - core::f64::consts::SQRT_2 * res - tolerance;
-    if reach <= 0.0 {
+    let (w, h) = (grid.width(), grid.height());
+    // Index range of the cells whose squares come within `reach` of `p`.
+    let span = |reach: f64| {
+        let lo = |v: f64, o: f64| ((v - reach - o) / res).floor().max(0.0) as usize;
+        let hi = |v: f64, o: f64, n: usize| (((v + reach - o) / res).floor().max(0.0) as usize).min(n - 1);
+        (lo(p.x, o.x), hi(p.x, o.x, w), lo(p.y, o.y), hi(p.y, o.y, h))
+    };
+    let square_distance = |ix: usize, iy: usize| {
+        let (x0, y0) = (o.x + ix as f64 * res, o.y + iy as f64 * res);
+        let dx = (x0 - p.x).max(p.x - (x0 + res)).max(0.0);
+        let dy = (y0 - p.y).max(p.y - (y0 + res)).max(0.0);
+        dx.hypot(dy)
+    };
+    // Cell (ix, iy) is free for the robot when no occupied centre is within r
+    // of its centre (lenient by 1e-9 m against rounding).
+    let k = (r / res).ceil() as usize;
+    let contract_free = |ix: usize, iy: usize| {
+        let (x0, x1) = (ix.saturating_sub(k), (ix + k).min(w - 1));
+        let (y0, y1) = (iy.saturating_sub(k), (iy + k).min(h - 1));
+        !(y0..=y1).any(|jy| {
+            (x0..=x1).any(|jx| {
+                let d = res * (ix.abs_diff(jx) as f64).hypot(iy.abs_diff(jy) as f64);
+                grid.is_occupied_cell(jx, jy) && d <= r - 1e-9
+            })
+        })
+    };
+    let (x0, x1, y0, y1) = span(tolerance);
+    let any_free =
+        (y0..=y1).any(|iy| (x0..=x1).any(|ix| square_distance(ix, iy) <= tolerance && contract_free(ix, iy)));
+    if any_free {
         return None;
     }
-    let cell = |v: f64, o: f64| ((v - o) / res).floor().max(0.0) as usize;
-    let (x0, x1) = (cell(p.x - reach, o.x), cell(p.x + reach, o.x).min(grid.width() - 1));
-    let (y0, y1) = (cell(p.y - reach, o.y), cell(p.y + reach, o.y).min(grid.height() - 1));
-    let mut worst: Option<((usize, usize), f64)> = None;
+    // Report the nearest occupied square (within the robot radius plus two
+    // cells, which covers every centre the contract looked at).
+    let (x0, x1, y0, y1) = span(r + 2.0 * res);
+    let mut nearest: Option<((usize, usize), f64)> = None;
     for iy in y0..=y1 {
         for ix in x0..=x1 {
-            if !grid.is_occupied_cell(ix, iy) {
-                continue;
-            }
-            let (cx0, cy0) = (o.x + ix as f64 * res, o.y + iy as f64 * res);
-            let dx = (cx0 - p.x).max(p.x - (cx0 + res)).max(0.0);
-            let dy = (cy0 - p.y).max(p.y - (cy0 + res)).max(0.0);
-            let d = dx.hypot(dy);
-            if d < reach && worst.is_none_or(|(_, w)| r - d > w) {
-                worst = Some(((ix, iy), r - d));
+            let d = square_distance(ix, iy);
+            if grid.is_occupied_cell(ix, iy) && nearest.is_none_or(|(_, best)| d < best) {
+                nearest = Some(((ix, iy), d));
             }
         }
     }
-    worst
+    let (cell, d) = nearest.unwrap_or(((x0, y0), f64::INFINITY));
+    Some((cell, r - d))
 }

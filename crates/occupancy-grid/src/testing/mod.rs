@@ -4,7 +4,10 @@
 //!
 //! Enabled by the `testing` cargo feature. A planner crate adds
 //! `occupancy-grid = { workspace = true, features = ["testing"] }` to its
-//! `[dev-dependencies]`.
+//! `[dev-dependencies]`. Under `cargo test --workspace` that dev-dependency
+//! unifies the feature into the one build of occupancy-grid, so this
+//! crate's own `tests/conformance.rs` runs too; alone, run
+//! `cargo test -p occupancy-grid --features testing`.
 //!
 //! The scenarios (see [`SCENARIOS`]):
 //!
@@ -22,8 +25,11 @@
 //!   numbers, give the matching [`PlanError`] variant;
 //! - `iteration-limit`: with `max_iterations = 1..=n` the reported
 //!   iterations never exceed the limit;
-//! - `time-limit`: with a tiny `max_wall_time` on a hard query the call
-//!   returns within the limit plus [`ConformanceOptions::time_tolerance`];
+//! - `time-limit`: with a tiny `max_wall_time` (and ten million allowed
+//!   iterations) on a large walled-off goal the call returns `NoPathFound`
+//!   within the limit plus [`ConformanceOptions::time_tolerance`] (the stop
+//!   reason is not asserted: a planner finishing its last step just after
+//!   the deadline may rightly conclude `Blocked` or `Exhausted`);
 //! - `determinism`: two planners from the same seed give identical results
 //!   (wall time excepted).
 //!
@@ -63,6 +69,16 @@ pub use worlds::{Query, detour_query, open_query, random_query, walled_goal_quer
 use crate::{PlanError, PlanLimits, Planner};
 
 /// The names of the suite's scenarios, in the order they run.
+///
+/// ```
+/// use occupancy_grid::testing::{ConformanceOptions, SCENARIOS, run_conformance};
+/// use occupancy_grid::StraightLine;
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let report = run_conformance(|_| StraightLine::new(0.05).expect("valid"), &ConformanceOptions::default());
+/// let names: Vec<_> = report.scenarios.iter().map(|s| s.scenario).collect();
+/// assert_eq!(names, SCENARIOS);
+/// # Ok(()) }
+/// ```
 pub const SCENARIOS: [&str; 8] = [
     "random-worlds",
     "open-world",
@@ -75,6 +91,20 @@ pub const SCENARIOS: [&str; 8] = [
 ];
 
 /// What the planner under test supports, and how hard the suite pushes.
+///
+/// ```
+/// use std::time::Duration;
+/// use occupancy_grid::testing::ConformanceOptions;
+/// use occupancy_grid::PlanLimits;
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// // An A*-like planner: complete, deterministic, static obstacles only.
+/// let options = ConformanceOptions::default()
+///     .with_complete(true)
+///     .with_moving_obstacles(false)
+///     .with_limits(PlanLimits::new().with_max_iterations(200_000).with_max_wall_time(Duration::from_secs(5)));
+/// assert!(!options.path_check.moving_obstacles);
+/// # Ok(()) }
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct ConformanceOptions {
@@ -230,7 +260,21 @@ pub struct ScenarioSummary {
     pub failures: usize,
 }
 
-/// The result of [`run_conformance`].
+/// The result of [`run_conformance`]: per-scenario summaries and every
+/// [`Failure`]. Its `Display` is a table followed by one line per failure.
+///
+/// ```
+/// use occupancy_grid::testing::{ConformanceOptions, Misbehaviour, MisbehavingPlanner, run_conformance};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let options = ConformanceOptions::default().with_random_worlds(2);
+/// let report = run_conformance(|_| MisbehavingPlanner::new(Misbehaviour::IgnoresIterationLimit), &options);
+/// let failure = report.failures_in("iteration-limit").next().expect("caught");
+/// assert_eq!(failure.seed, Some(1));
+/// assert!(failure.to_string().contains("reported 2 iterations, limit 1"));
+/// assert!(report.to_string().contains("FAILED"));
+/// assert_eq!(report.scenario("iteration-limit").map(|s| s.calls), Some(16));
+/// # Ok(()) }
+/// ```
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[non_exhaustive]
 pub struct ConformanceReport {

@@ -127,7 +127,9 @@ impl<P: Planner, F: FnMut(u64) -> P> Suite<'_, F> {
 
     /// Dense-checks a returned path.
     pub(super) fn check_plan(&mut self, seed: u64, what: &str, request: &PlanRequest<'_>, plan: &Plan) {
-        for v in check_path(request, &plan.path, &self.options.path_check) {
+        let mut check = self.options.path_check;
+        check.moving_obstacles &= self.options.checks_moving_obstacles;
+        for v in check_path(request, &plan.path, &check) {
             self.fail(Some(seed), format!("{what}: {v}"));
         }
         if !(plan.raw_length.is_finite() && plan.raw_length >= 0.0) {

@@ -101,3 +101,26 @@ fn the_wall_ring_is_closed() {
 fn suite_worlds_use_the_documented_resolution() {
     assert_eq!(open_query().unwrap().world.grid().resolution(), RESOLUTION);
 }
+
+#[test]
+fn the_independent_static_rule_agrees_with_the_world() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    for seed in 0..20 {
+        let q = random_query(seed).unwrap();
+        let (lo, hi) = q.world.bounds();
+        let mut blocked = 0;
+        for _ in 0..2000 {
+            let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
+            let mine = super::check::static_overlap(&q.world, p, 0.0).is_none();
+            // Points on a cell border may see the neighbour's rule: skip them.
+            let (fx, fy) = (p.x / RESOLUTION, p.y / RESOLUTION);
+            if (fx - fx.round()).abs() < 1e-6 || (fy - fy.round()).abs() < 1e-6 {
+                continue;
+            }
+            assert_eq!(mine, q.world.is_free_static(p), "seed {seed} at {p:?}");
+            blocked += usize::from(!mine);
+        }
+        assert!(blocked > 0 || q.world.grid().count_occupied() == 0, "seed {seed}");
+    }
+}

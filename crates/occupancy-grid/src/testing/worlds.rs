@@ -89,6 +89,15 @@ fn random_shape(rng: &mut ChaCha8Rng) -> Result<ObstacleShape, GridError> {
 /// A straight line from start to goal is blocked in some of these worlds and
 /// free in others; the suite does not assume either.
 ///
+/// ```
+/// use occupancy_grid::testing::random_query;
+/// # fn main() -> Result<(), occupancy_grid::GridError> {
+/// let q = random_query(3)?;
+/// assert!(!q.world.obstacles().is_empty());
+/// assert!((q.goal.position() - q.start.position()).norm() >= 4.0);
+/// # Ok(()) }
+/// ```
+///
 /// # Errors
 /// [`GridError`] only if the generator itself is broken (never for valid code).
 pub fn random_query(seed: u64) -> Result<Query, GridError> {
@@ -147,6 +156,15 @@ pub fn random_query(seed: u64) -> Result<Query, GridError> {
 /// the straight line from (1, 1) to (9, 5) is free, so every planner worth
 /// the name solves it.
 ///
+/// ```
+/// use occupancy_grid::testing::open_query;
+/// use occupancy_grid::{Planner, StraightLine};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let q = open_query()?;
+/// assert!(StraightLine::new(0.05)?.plan(&q.request()).is_ok());
+/// # Ok(()) }
+/// ```
+///
 /// # Errors
 /// As [`random_query`].
 pub fn open_query() -> Result<Query, GridError> {
@@ -166,6 +184,16 @@ pub fn open_query() -> Result<Query, GridError> {
 /// A 10 m x 10 m world split by a wall at x = 4.8..5.2 with a 1.6 m gap at
 /// y = 7.2..8.8, start (2, 2) and goal (8, 2) on either side: feasible, but
 /// not by a straight line. A complete planner must solve it.
+///
+/// ```
+/// use occupancy_grid::testing::detour_query;
+/// use occupancy_grid::{PlanError, Planner, StraightLine};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let q = detour_query()?;
+/// let result = StraightLine::new(0.05)?.plan(&q.request());
+/// assert!(matches!(result, Err(PlanError::NoPathFound { .. })));
+/// # Ok(()) }
+/// ```
 ///
 /// # Errors
 /// As [`random_query`].
@@ -189,6 +217,15 @@ pub fn detour_query() -> Result<Query, GridError> {
 /// inner half-side 1 m; the start is (1.5, 1.5). Unsolvable: the goal is
 /// free but unreachable. A few static blocks make the reachable part less
 /// trivial, so a larger `size` is a harder query for exhaustive planners.
+///
+/// ```
+/// use occupancy_grid::testing::walled_goal_query;
+/// # fn main() -> Result<(), occupancy_grid::GridError> {
+/// let q = walled_goal_query(10.0)?;
+/// assert!(q.world.is_free_static(q.goal.position())); // free, yet enclosed
+/// assert!(walled_goal_query(4.0).is_err());
+/// # Ok(()) }
+/// ```
 ///
 /// # Errors
 /// As [`random_query`]; [`GridError::Param`] for a `size` below 6 m.
