@@ -2,7 +2,7 @@
 //! and bindings find them by id. Adding a planner to this crate is its own
 //! file plus one line here.
 
-use occupancy_grid::{PlanError, PlannerEntry, PlannerSettings};
+use occupancy_grid::{PlanError, PlannerEntry};
 
 use crate::{BiRrt, BiRrtConfig, ConfigError, Rrt, RrtConfig, RrtStar, RrtStarConfig};
 
@@ -44,16 +44,14 @@ impl From<ConfigError> for PlanError {
     }
 }
 
-/// Valid registry settings for the tests.
-#[cfg(test)]
-fn settings() -> PlannerSettings {
-    PlannerSettings::new(0.05, 1.0).unwrap()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use occupancy_grid::find_planner;
+    use occupancy_grid::{PlannerSettings, find_planner};
+
+    fn settings() -> PlannerSettings {
+        PlannerSettings::new(0.05, 1.0).unwrap()
+    }
 
     #[test]
     fn ids_are_unique_and_builds_apply_the_distances() {

@@ -6,7 +6,7 @@ use super::{Plan, PlanRequest, PlanStats, Planner, StopReason};
 use crate::error::PlanError;
 
 /// The simplest [`Planner`]: the straight segment from start to goal,
-/// checked with [`World::segment_is_free_at`] at the request's timing. A
+/// checked with [`World::segment_is_free_at`](crate::World::segment_is_free_at) at the request's timing. A
 /// baseline for experiments and a reference implementation of the trait.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StraightLine {
