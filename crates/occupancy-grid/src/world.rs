@@ -5,7 +5,7 @@ use ddmr_kinematics::Path;
 
 use crate::Point;
 use crate::distance::DistanceField;
-use crate::error::{GridError, non_negative};
+use crate::error::{GridError, PlanError, non_negative};
 use crate::grid::OccupancyGrid;
 use crate::motion::MovingObstacle;
 
@@ -154,6 +154,55 @@ impl World {
             c = c.min(o.distance_at(p, t));
         }
         c
+    }
+
+    /// Checks a start at `p` at time `t`: inside the map, and the robot
+    /// there free of static and moving obstacles.
+    ///
+    /// # Errors
+    /// [`PlanError::StartOutsideMap`] or [`PlanError::StartInCollision`]
+    /// (with the clearance and radius).
+    pub fn check_start(&self, p: Point, t: f64) -> Result<(), PlanError> {
+        if !self.contains(p) {
+            let (lo, hi) = self.bounds();
+            return Err(PlanError::StartOutsideMap {
+                x: p.x,
+                y: p.y,
+                min_x: lo.x,
+                min_y: lo.y,
+                max_x: hi.x,
+                max_y: hi.y,
+            });
+        }
+        if !self.is_free_at(p, t) {
+            return Err(PlanError::StartInCollision {
+                x: p.x,
+                y: p.y,
+                t,
+                clearance: self.clearance_at(p, t),
+                robot_radius: self.robot_radius(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Checks that a goal at `p` is inside the map.
+    ///
+    /// # Errors
+    /// [`PlanError::GoalOutsideMap`] with the map's bounds.
+    pub fn check_goal_inside(&self, p: Point) -> Result<(), PlanError> {
+        if self.contains(p) {
+            return Ok(());
+        }
+        let (lo, hi) = self.bounds();
+        Err(PlanError::GoalOutsideMap {
+            x: p.x,
+            y: p.y,
+            min_x: lo.x,
+            min_y: lo.y,
+            max_x: hi.x,
+            max_y: hi.y,
+        })
     }
 
     /// Smallest [`World::clearance_at`] over the path's poses at their

@@ -42,7 +42,7 @@ fn check_plan(sc: &Scenario, req: &PlanRequest<'_>, plan: &Plan, max_connection:
     }
     prop_assert!(dense_free(&sc.world, path, VD), "the dense check finds a collision");
     prop_assert!(
-        sc.world.path_is_free(&path, VD),
+        sc.world.path_is_free(path, VD),
         "World::segment_is_free_at finds a collision"
     );
     prop_assert!(plan.path.length() <= plan.raw_length + 1e-9);

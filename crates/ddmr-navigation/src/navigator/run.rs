@@ -1,7 +1,7 @@
 //! The run loop: simulate, follow, monitor, record.
 
 use ddmr_kinematics::{Plant, Pose2, Twist, validate};
-use occupancy_grid::{Goal, PlanError, Planner, World};
+use occupancy_grid::{Goal, Planner, World};
 
 use super::{Event, Navigator, Observer, RunState, StaticWorlds, finite_or_zero, point};
 use crate::config::Prediction;
@@ -14,9 +14,9 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
     ///
     /// # Errors
     /// [`NavError::Param`] for a non-finite start pose,
-    /// [`NavError::Plan`] with [`PlanError::StartOutsideMap`],
-    /// [`PlanError::StartInCollision`] (at the start time, with the true
-    /// radius) or [`PlanError::GoalOutsideMap`] (the
+    /// [`NavError::Plan`] with [`PlanError::StartOutsideMap`](occupancy_grid::PlanError::StartOutsideMap),
+    /// [`StartInCollision`](occupancy_grid::PlanError::StartInCollision) (at the start time, with the true
+    /// radius) or [`GoalOutsideMap`](occupancy_grid::PlanError::GoalOutsideMap) (the
     /// goal's position at the start time). Everything that happens after the
     /// start is an [`Outcome`], not an error.
     pub fn run(&mut self, start: Pose2, goal: &Goal) -> Result<NavigationRecord, NavError> {
@@ -122,41 +122,8 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         for (name, value) in [("start.x", start.x), ("start.y", start.y), ("start.theta", start.theta)] {
             validate::finite(name, value)?;
         }
-        let here = start.position();
-        let (lo, hi) = self.world.bounds();
-        if !self.world.contains(here) {
-            return Err(PlanError::StartOutsideMap {
-                x: here.x,
-                y: here.y,
-                min_x: lo.x,
-                min_y: lo.y,
-                max_x: hi.x,
-                max_y: hi.y,
-            }
-            .into());
-        }
-        if !self.world.is_free_at(here, t0) {
-            return Err(PlanError::StartInCollision {
-                x: here.x,
-                y: here.y,
-                t: t0,
-                clearance: self.world.clearance_at(here, t0),
-                robot_radius: self.world.robot_radius(),
-            }
-            .into());
-        }
-        let g = goal.position_at(t0);
-        if !self.world.contains(g) {
-            return Err(PlanError::GoalOutsideMap {
-                x: g.x,
-                y: g.y,
-                min_x: lo.x,
-                min_y: lo.y,
-                max_x: hi.x,
-                max_y: hi.y,
-            }
-            .into());
-        }
+        self.world.check_start(start.position(), t0)?;
+        self.world.check_goal_inside(goal.position_at(t0))?;
         Ok(())
     }
 

@@ -167,8 +167,8 @@ impl<'a> PlanRequest<'a> {
     ///
     /// # Errors
     /// [`PlanError::Param`] naming the field,
-    /// [`PlanError::StartOutsideMap`], [`PlanError::GoalOutsideMap`],
-    /// [`PlanError::StartInCollision`], [`PlanError::GoalInCollision`], in
+    /// [`PlanError::StartOutsideMap`], [`PlanError::StartInCollision`],
+    /// [`PlanError::GoalOutsideMap`], [`PlanError::GoalInCollision`], in
     /// that order of checking.
     pub fn validate(&self) -> Result<(), PlanError> {
         let numbers = [
@@ -202,37 +202,9 @@ impl<'a> PlanRequest<'a> {
                 "pass the heading tolerance in radians, or None for a free heading",
             )?;
         }
-        let (lo, hi) = self.world.bounds();
         let (s, g) = (self.start_point(), self.goal_point());
-        if !self.world.contains(s) {
-            return Err(PlanError::StartOutsideMap {
-                x: s.x,
-                y: s.y,
-                min_x: lo.x,
-                min_y: lo.y,
-                max_x: hi.x,
-                max_y: hi.y,
-            });
-        }
-        if !self.world.contains(g) {
-            return Err(PlanError::GoalOutsideMap {
-                x: g.x,
-                y: g.y,
-                min_x: lo.x,
-                min_y: lo.y,
-                max_x: hi.x,
-                max_y: hi.y,
-            });
-        }
-        if !self.world.is_free_at(s, self.start_time) {
-            return Err(PlanError::StartInCollision {
-                x: s.x,
-                y: s.y,
-                t: self.start_time,
-                clearance: self.world.clearance_at(s, self.start_time),
-                robot_radius: self.world.robot_radius(),
-            });
-        }
+        self.world.check_start(s, self.start_time)?;
+        self.world.check_goal_inside(g)?;
         if !self.world.is_free_static(g) {
             return Err(PlanError::GoalInCollision {
                 x: g.x,
