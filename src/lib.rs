@@ -4,15 +4,21 @@
 //! This crate is a thin facade: it re-exports the workspace's crates under
 //! short names and holds no logic of its own.
 //!
-//! | module | crate | what it holds |
-//! |---|---|---|
-//! | [`kinematics`] | `ddmr-kinematics` | poses, wheel/body velocities, integrators, the `Plant` trait |
-//! | [`grid`] | `occupancy-grid` | occupancy grids, distance fields, moving obstacles and goals, `World`, map files, the `Planner` trait |
-//! | [`sampling`] | `sampling-planners` | RRT, BiRRT (RRT-Connect) and RRT*, time-aware against moving obstacles |
-//! | [`hybrid_astar`] | `hybrid-astar` | Reeds-Shepp and Dubins curves, the Hybrid A* planner |
-//! | [`optim`] | `metaheuristics` | PSO, FPA, CSA, SSA, BWOA, HBPO, benchmark functions, statistics, the `Optimizer` trait |
-//! | [`control`] | `pid-control` | PID, the paper's two-loop tracker, Kanayama's controller, references, closed-loop simulation, metrics |
-//! | [`navigation`] | `ddmr-navigation` | the closed loop: plan with any `Planner`, follow with the paper's PID tracker, replan, intercept a moving goal |
+//! | module | crate |
+//! |---|---|
+//! | `ddmr::kinematics` | `ddmr-kinematics` |
+//! | `ddmr::grid` | `occupancy-grid` |
+//! | `ddmr::sampling` | `sampling-planners` |
+//! | `ddmr::hybrid_astar` | `hybrid-astar` |
+//! | `ddmr::optim` | `metaheuristics` |
+//! | `ddmr::control` | `pid-control` |
+//! | `ddmr::navigation` | `ddmr-navigation` |
+//!
+//! What each crate holds is in the crate table of the
+//! [README](https://github.com/ddmr-rs/ddmr#crates); how they fit together
+//! (layers, the shared vocabulary, the configuration style, adding a planner
+//! or an optimizer) is in
+//! [docs/architecture.md](https://github.com/ddmr-rs/ddmr/blob/main/docs/architecture.md).
 //!
 //! The paper's experiments live in `ddmr-experiments`, which only the
 //! examples use (so the facade does not pull in plotting): run
