@@ -22,7 +22,9 @@
 //! - map files: ROS `map_server` PGM (P5 and P2) + YAML, read and written
 //!   ([`OccupancyGrid::load_ros_map`], [`OccupancyGrid::save_ros_map`]),
 //!   and a `.`/`#` text format ([`OccupancyGrid::from_text`]);
-//! - the paper's two worlds, [`paper_world_1`] and [`paper_world_2`].
+//! - the paper's two worlds, [`paper_world_1`] and [`paper_world_2`];
+//! - [`search`]: a generic best-first (A*) search core that planners plug
+//!   their nodes, expansion, heuristic and goal test into.
 //!
 //! ```
 //! use occupancy_grid::{MovingObstacle, ObstacleShape, OccupancyGrid, Point, World};
@@ -48,6 +50,7 @@ mod mapfile;
 mod motion;
 mod paper;
 mod planner;
+pub mod search;
 mod shape;
 mod world;
 
