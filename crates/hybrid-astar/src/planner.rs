@@ -23,14 +23,13 @@
 //! heuristic raises its priority goes back into the queue), since most
 //! generated states are never expanded.
 
-use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
 use std::hash::{BuildHasherDefault, Hasher};
 use std::time::Instant;
 
 use core::f64::consts::{FRAC_PI_2, PI, SQRT_2, TAU};
 
 use ddmr_kinematics::{Pose2, angle_diff, normalize_angle};
+use occupancy_grid::search::{BestFirstSearch, Limits, Node, NodeId, SearchProblem, StopReason, Successors};
 use occupancy_grid::{Direction, Path, Plan, PlanError, PlanRequest, PlanStats, Planner, Point};
 
 use crate::collision::Checker;
@@ -114,10 +113,7 @@ impl HybridAStar {
 
 impl Planner for HybridAStar {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
-        let mut search = Search::new(&self.config, request)?;
-        let result = search.run();
-        self.last_memory = Some(search.bytes(result.as_ref().ok()));
-        result
+        plan(&self.config, request, &mut self.last_memory)
     }
 
     fn name(&self) -> &str {
@@ -281,50 +277,20 @@ impl Hasher for KeyHasher {
     }
 }
 
-type BinMap = HashMap<u64, u32, BuildHasherDefault<KeyHasher>>;
+/// The generic search core over Hybrid A*'s problem, with the bin-key hasher.
+type Search<'c, 'r, 'w> = BestFirstSearch<Problem<'c, 'r, 'w>, BuildHasherDefault<KeyHasher>>;
 
+/// The primitive index of the start state.
 const ROOT: u8 = u8::MAX;
-const NO_PARENT: u32 = u32::MAX;
 
+/// A search state: a pose, the arc length to it and the primitive that reached it.
 #[derive(Debug, Clone, Copy)]
-struct Node {
+struct State {
     pose: Pose2,
-    /// Cost from the start.
-    g: f64,
     /// Arc length from the start, metres.
     s: f64,
-    parent: u32,
+    /// Index into the primitives ([`ROOT`] for the start).
     prim: u8,
-    /// Whether the curve-length part of the heuristic has been evaluated.
-    full_h: bool,
-    closed: bool,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Entry {
-    f: f64,
-    g: f64,
-    idx: u32,
-}
-
-impl Eq for Entry {}
-
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // BinaryHeap is a max-heap: smallest f first, then the deepest (largest g),
-        // then the oldest node, so the order is total and deterministic.
-        other
-            .f
-            .total_cmp(&self.f)
-            .then_with(|| self.g.total_cmp(&other.g))
-            .then_with(|| other.idx.cmp(&self.idx))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
 }
 
 /// An analytic shot that reached the goal: its sample runs.
@@ -334,7 +300,10 @@ struct Shot {
     target: Pose2,
 }
 
-struct Search<'c, 'r, 'w> {
+/// Hybrid A* as a [`SearchProblem`]: states in (position bin, heading bin)
+/// keys, arc primitives as the expansion, the analytic shot as the
+/// analytic expansion.
+struct Problem<'c, 'r, 'w> {
     config: &'c HybridAStarConfig,
     request: &'r PlanRequest<'w>,
     checker: Checker<'w>,
@@ -348,9 +317,6 @@ struct Search<'c, 'r, 'w> {
     /// (subtracted from the curve heuristic to keep it a lower bound).
     curve_slack: f64,
     analytic_radius: f64,
-    nodes: Vec<Node>,
-    bins: BinMap,
-    heap: BinaryHeap<Entry>,
     /// Position bins per row.
     bins_across: u64,
     inv_bin_size: f64,
@@ -360,7 +326,7 @@ struct Search<'c, 'r, 'w> {
     started: Instant,
 }
 
-impl<'c, 'r, 'w> Search<'c, 'r, 'w> {
+impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
     fn new(config: &'c HybridAStarConfig, request: &'r PlanRequest<'w>) -> Result<Self, PlanError> {
         let started = Instant::now();
         request.validate()?;
@@ -407,9 +373,6 @@ impl<'c, 'r, 'w> Search<'c, 'r, 'w> {
             h_scale: config.min_cost_per_metre() * config.heuristic_weight,
             curve_slack,
             analytic_radius: config.analytic_expansion_radius.unwrap_or(5.0 * r),
-            nodes: Vec::with_capacity(1 << 12),
-            bins: BinMap::with_capacity_and_hasher(1 << 12, BuildHasherDefault::default()),
-            heap: BinaryHeap::with_capacity(1 << 12),
             bins_across,
             inv_bin_size: 1.0 / bin_size,
             origin: grid.origin(),
@@ -452,9 +415,6 @@ impl<'c, 'r, 'w> Search<'c, 'r, 'w> {
 
     /// The obstacle-free curve length to the goal pose, less the goal region's slack.
     fn h_curve(&self, p: &Pose2) -> f64 {
-        if self.request.goal_heading_tolerance.is_none() {
-            return 0.0;
-        }
         let r = self.config.turning_radius;
         let (x, y, phi) = normalised_goal(p, &self.request.goal, r);
         let unit = match self.config.motion_model {
@@ -468,155 +428,33 @@ impl<'c, 'r, 'w> Search<'c, 'r, 'w> {
         self.request.start_time + s / self.request.nominal_speed
     }
 
-    fn push(&mut self, node: Node, f: f64) -> u32 {
-        // Node counts are bounded by the expansion limit times the primitives, far below u32::MAX.
-        #[allow(clippy::cast_possible_truncation)]
-        let idx = self.nodes.len() as u32;
-        self.nodes.push(node);
-        self.heap.push(Entry { f, g: node.g, idx });
-        idx
-    }
-
-    fn run(&mut self) -> Result<Plan, PlanError> {
-        let start = self.request.start;
+    /// The search limits: the request's, else the configured expansion limit.
+    fn limits(&self) -> Limits {
         let max_expansions = self.request.limits.max_iterations.unwrap_or(self.config.max_expansions);
-        let max_time = self.request.limits.max_wall_time;
-        if self.obstacle_h.raw(start.x, start.y).is_infinite() {
-            return Err(self.failure(
-                0,
-                "the goal cannot be reached from the start in the inflated static map",
-            ));
+        let mut limits = Limits::new().with_max_expansions(max_expansions);
+        if let Some(deadline) = self
+            .request
+            .limits
+            .max_wall_time
+            .and_then(|d| self.started.checked_add(d))
+        {
+            limits = limits.with_deadline(deadline);
         }
-        let root = Node {
-            pose: start,
-            g: 0.0,
-            s: 0.0,
-            parent: NO_PARENT,
-            prim: ROOT,
-            full_h: false,
-            closed: false,
-        };
-        let h0 = self.h_cheap(&start);
-        let key = self.bin(&start);
-        let idx = self.push(root, h0);
-        self.bins.insert(key, idx);
-
-        let mut expansions = 0usize;
-        while let Some(entry) = self.heap.pop() {
-            let i = entry.idx as usize;
-            let node = self.nodes[i];
-            if node.closed || self.bins.get(&self.bin(&node.pose)) != Some(&entry.idx) {
-                continue;
-            }
-            if !node.full_h {
-                self.nodes[i].full_h = true;
-                let h = self.h_cheap(&node.pose).max(self.h_curve(&node.pose));
-                let f = node.g + h;
-                if f > entry.f + 1e-9 * f.abs().max(1.0) {
-                    self.heap.push(Entry {
-                        f,
-                        g: node.g,
-                        idx: entry.idx,
-                    });
-                    continue;
-                }
-            }
-            if expansions >= max_expansions {
-                return Err(self.failure(expansions, "reached the expansion limit"));
-            }
-            if let Some(limit) = max_time
-                && expansions.is_multiple_of(64)
-                && self.started.elapsed() >= limit
-            {
-                return Err(self.failure(expansions, "reached the wall-time limit"));
-            }
-            expansions += 1;
-            self.nodes[i].closed = true;
-            if self.request.is_goal_reached(&node.pose) {
-                return self.finish(entry.idx, None, expansions);
-            }
-            let interval = self.config.analytic_expansion_interval;
-            if interval > 0 {
-                let near = node.pose.distance(&self.request.goal) <= self.analytic_radius;
-                if (near || (expansions - 1).is_multiple_of(interval))
-                    && let Some(shot) = self.analytic_shot(&node)
-                {
-                    return self.finish(entry.idx, Some(shot), expansions);
-                }
-            }
-            self.expand(entry.idx, &node);
-        }
-        Err(self.failure(expansions, "explored every reachable state without reaching the goal"))
+        limits
     }
 
-    fn expand(&mut self, idx: u32, node: &Node) {
-        let parent_prim = (node.prim != ROOT).then(|| self.prims[usize::from(node.prim)]);
-        let t0 = self.time_at(node.s);
-        for pi in 0..self.prims.len() {
-            let prim = self.prims[pi];
-            let seg = Segment {
-                kind: prim.kind,
-                gear: prim.gear,
-                length: self.length,
-            };
-            let run = Run::new(node.pose, &seg, self.spacing, 0.0, prim.radius);
-            let end = run.end();
-            // Outside the map: no bin (and the collision check would fail).
-            if !self.request.world.contains(Point::new(end.x, end.y)) {
-                continue;
-            }
-            let key = self.bin(&end);
-            let existing = self.bins.get(&key).copied();
-            if let Some(e) = existing
-                && self.nodes[e as usize].closed
-            {
-                continue;
-            }
-            let mut cost = self.length * prim.cost_per_metre;
-            if let Some(pp) = parent_prim {
-                if pp.curvature != prim.curvature {
-                    cost *= 1.0 + self.config.steering_change_penalty;
-                }
-                if pp.gear != prim.gear {
-                    cost += self.config.direction_switch_cost;
-                }
-            }
-            if self.config.clearance_cost > 0.0 {
-                let margin = self.checker.static_margin(Point::new(end.x, end.y)).max(0.0);
-                let d = self.config.clearance_distance;
-                cost += self.length * self.config.clearance_cost * (1.0 - margin / d).max(0.0);
-            }
-            let g = node.g + cost;
-            if let Some(e) = existing
-                && self.nodes[e as usize].g <= g
-            {
-                continue;
-            }
-            let h = self.h_cheap(&end);
-            if !h.is_finite() {
-                continue;
-            }
-            if !self.checker.runs_free(&[run], t0) {
-                continue;
-            }
-            // At most 63 curvatures x 2 gears, so the index fits in u8.
-            #[allow(clippy::cast_possible_truncation)]
-            let child = Node {
-                pose: end,
-                g,
-                s: node.s + self.length,
-                parent: idx,
-                prim: pi as u8,
-                full_h: false,
-                closed: false,
-            };
-            let c = self.push(child, g + h);
-            self.bins.insert(key, c);
-        }
+    /// The run of primitive `prim` from `pose`.
+    fn run_of(&self, pose: Pose2, prim: &Primitive) -> Run {
+        let seg = Segment {
+            kind: prim.kind,
+            gear: prim.gear,
+            length: self.length,
+        };
+        Run::new(pose, &seg, self.spacing, 0.0, prim.radius)
     }
 
     /// The analytic curve from `node` to the goal, if it is collision-free.
-    fn analytic_shot(&self, node: &Node) -> Option<Shot> {
+    fn analytic_shot(&self, node: &State) -> Option<Shot> {
         let goal = self.request.goal;
         let mut targets = [goal, goal];
         let mut n = 1;
@@ -655,54 +493,32 @@ impl<'c, 'r, 'w> Search<'c, 'r, 'w> {
         None
     }
 
-    /// Bytes held by the search's containers (see [`HybridAStar::last_search_memory`]).
-    fn bytes(&self, plan: Option<&Plan>) -> usize {
-        use core::mem::size_of;
-        // hashbrown stores a key-value pair and one control byte per bucket,
-        // with at most 7/8 of the buckets in use.
-        let bin_buckets = self.bins.capacity() * 8 / 7 + 16;
-        let path = plan.map_or(0, |p| {
-            p.path.poses.capacity() * size_of::<Pose2>()
-                + p.path.times.capacity() * size_of::<f64>()
-                + p.path.directions.capacity() * size_of::<Direction>()
-        });
-        self.nodes.capacity() * size_of::<Node>()
-            + bin_buckets * (size_of::<u64>() + size_of::<u32>() + 1)
-            + self.heap.capacity() * size_of::<Entry>()
-            + self.obstacle_h.peak_bytes()
-            + path
-    }
-
-    fn failure(&self, expansions: usize, reason: &str) -> PlanError {
+    fn failure(&self, search: &Search<'_, '_, '_>, expansions: usize, reason: &str) -> PlanError {
         PlanError::NoPathFound {
             iterations: expansions,
-            nodes: self.nodes.len(),
+            nodes: search.nodes().len(),
             wall_time: self.started.elapsed(),
             reason: reason.to_string(),
         }
     }
 
-    fn finish(&self, last: u32, shot: Option<Shot>, expansions: usize) -> Result<Plan, PlanError> {
-        let mut chain = Vec::new();
-        let mut i = last;
-        while i != NO_PARENT {
-            chain.push(i);
-            i = self.nodes[i as usize].parent;
-        }
-        chain.reverse();
+    /// The plan through the search tree to `last`, then along `shot`.
+    fn finish(
+        &self,
+        search: &Search<'_, '_, '_>,
+        last: NodeId,
+        shot: Option<Shot>,
+        expansions: usize,
+    ) -> Result<Plan, PlanError> {
+        let chain = search.path(last);
         let mut poses = vec![self.request.start];
         let mut directions = Vec::new();
         let mut arcs = vec![0.0];
         for w in chain.windows(2) {
-            let parent = self.nodes[w[0] as usize];
-            let child = self.nodes[w[1] as usize];
+            let parent = search.node(w[0]).state();
+            let child = search.node(w[1]).state();
             let prim = self.prims[usize::from(child.prim)];
-            let seg = Segment {
-                kind: prim.kind,
-                gear: prim.gear,
-                length: self.length,
-            };
-            let run = Run::new(parent.pose, &seg, self.spacing, 0.0, prim.radius);
+            let run = self.run_of(parent.pose, &prim);
             for k in 1..=run.count {
                 poses.push(run.pose(k));
                 directions.push(direction(prim.gear));
@@ -710,7 +526,7 @@ impl<'c, 'r, 'w> Search<'c, 'r, 'w> {
             }
         }
         if let Some(shot) = shot {
-            let base = self.nodes[last as usize].s;
+            let base = search.node(last).state().s;
             for run in &shot.runs[..shot.count] {
                 for k in 1..=run.count {
                     poses.push(run.pose(k));
@@ -733,21 +549,144 @@ impl<'c, 'r, 'w> Search<'c, 'r, 'w> {
         };
         let mut stats = PlanStats::new();
         stats.iterations = expansions;
-        stats.nodes = self.nodes.len();
+        stats.nodes = search.nodes().len();
         stats.wall_time = self.started.elapsed();
         if self.config.record_tree {
-            stats.tree_edges = self
-                .nodes
+            let nodes = search.nodes();
+            stats.tree_edges = nodes
                 .iter()
-                .filter(|n| n.parent != NO_PARENT)
-                .map(|n| {
-                    let p = self.nodes[n.parent as usize].pose;
-                    (Point::new(p.x, p.y), Point::new(n.pose.x, n.pose.y))
+                .filter_map(|n| {
+                    let p = nodes[n.parent()?.index()].state().pose;
+                    let q = n.state().pose;
+                    Some((Point::new(p.x, p.y), Point::new(q.x, q.y)))
                 })
                 .collect();
         }
         Ok(Plan::new(path, stats).with_raw_length(raw_length))
     }
+}
+
+impl SearchProblem for Problem<'_, '_, '_> {
+    type State = State;
+    type Key = u64;
+    type Finish = Shot;
+
+    fn key(&self, state: &State) -> u64 {
+        self.bin(&state.pose)
+    }
+
+    fn heuristic(&self, state: &State) -> f64 {
+        self.h_cheap(&state.pose)
+    }
+
+    /// The curve-length part, evaluated lazily (only when the goal heading is constrained).
+    fn refined_heuristic(&self, state: &State) -> Option<f64> {
+        self.request.goal_heading_tolerance?;
+        Some(self.h_cheap(&state.pose).max(self.h_curve(&state.pose)))
+    }
+
+    fn is_goal(&self, state: &State) -> bool {
+        self.request.is_goal_reached(&state.pose)
+    }
+
+    fn expand(&mut self, node: &Node<State>, out: &mut Successors<'_, Self>) {
+        let from = node.state();
+        let parent_prim = (from.prim != ROOT).then(|| self.prims[usize::from(from.prim)]);
+        let t0 = self.time_at(from.s);
+        for (pi, prim) in self.prims.iter().enumerate() {
+            let run = self.run_of(from.pose, prim);
+            let end = run.end();
+            // Outside the map: no bin (and the collision check would fail).
+            if !self.request.world.contains(Point::new(end.x, end.y)) {
+                continue;
+            }
+            let mut cost = self.length * prim.cost_per_metre;
+            if let Some(pp) = parent_prim {
+                if pp.curvature != prim.curvature {
+                    cost *= 1.0 + self.config.steering_change_penalty;
+                }
+                if pp.gear != prim.gear {
+                    cost += self.config.direction_switch_cost;
+                }
+            }
+            if self.config.clearance_cost > 0.0 {
+                let margin = self.checker.static_margin(Point::new(end.x, end.y)).max(0.0);
+                let d = self.config.clearance_distance;
+                cost += self.length * self.config.clearance_cost * (1.0 - margin / d).max(0.0);
+            }
+            if !out.improves(&self.bin(&end), cost) || !self.checker.runs_free(&[run], t0) {
+                continue;
+            }
+            // At most 63 curvatures x 2 gears, so the index fits in u8.
+            #[allow(clippy::cast_possible_truncation)]
+            let prim = pi as u8;
+            out.push(
+                State {
+                    pose: end,
+                    s: from.s + self.length,
+                    prim,
+                },
+                cost,
+            );
+        }
+    }
+
+    fn analytic_expansion(&mut self, node: &Node<State>, expansions: usize) -> Option<Shot> {
+        let interval = self.config.analytic_expansion_interval;
+        if interval == 0 {
+            return None;
+        }
+        let state = node.state();
+        let near = state.pose.distance(&self.request.goal) <= self.analytic_radius;
+        if near || (expansions - 1).is_multiple_of(interval) {
+            self.analytic_shot(state)
+        } else {
+            None
+        }
+    }
+}
+
+/// Runs the search for `request` and, past validation, reports its memory use.
+fn plan(config: &HybridAStarConfig, request: &PlanRequest<'_>, memory: &mut Option<usize>) -> Result<Plan, PlanError> {
+    let mut problem = Problem::new(config, request)?;
+    let mut search: Search<'_, '_, '_> = BestFirstSearch::with_capacity_and_hasher(1 << 12, BuildHasherDefault::default());
+    let start = request.start;
+    let result = if problem.obstacle_h.raw(start.x, start.y).is_infinite() {
+        Err(problem.failure(&search, 0, "the goal cannot be reached from the start in the inflated static map"))
+    } else {
+        let root = State {
+            pose: start,
+            s: 0.0,
+            prim: ROOT,
+        };
+        let limits = problem.limits();
+        let outcome = search.run(&mut problem, root, &limits);
+        let n = outcome.expansions;
+        match outcome.stop {
+            StopReason::Goal { node, finish } => problem.finish(&search, node, finish, n),
+            StopReason::Exhausted => Err(problem.failure(
+                &search,
+                n,
+                "explored every reachable state without reaching the goal",
+            )),
+            StopReason::IterationLimit => Err(problem.failure(&search, n, "reached the expansion limit")),
+            StopReason::TimeLimit => Err(problem.failure(&search, n, "reached the wall-time limit")),
+            StopReason::NodeLimit => Err(problem.failure(&search, n, "reached the node limit")),
+        }
+    };
+    *memory = Some(bytes(&search, &problem, result.as_ref().ok()));
+    result
+}
+
+/// Bytes held by the search's containers (see [`HybridAStar::last_search_memory`]).
+fn bytes(search: &Search<'_, '_, '_>, problem: &Problem<'_, '_, '_>, plan: Option<&Plan>) -> usize {
+    use core::mem::size_of;
+    let path = plan.map_or(0, |p| {
+        p.path.poses.capacity() * size_of::<Pose2>()
+            + p.path.times.capacity() * size_of::<f64>()
+            + p.path.directions.capacity() * size_of::<Direction>()
+    });
+    search.memory_bytes() + problem.obstacle_h.peak_bytes() + path
 }
 
 /// A lower bound on the length of any path of curvature at most `1 / r`

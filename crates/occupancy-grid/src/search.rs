@@ -203,7 +203,9 @@ impl<P: SearchProblem + ?Sized> Successors<'_, P> {
     /// pushed during this expansion are not seen yet.)
     pub fn improves(&self, key: &P::Key, step_cost: f64) -> bool {
         let g = self.parent_g + step_cost;
-        (self.best)(key).is_none_or(|(best_g, closed)| !closed && best_g > g)
+        // Written as filing tests it, so NaN costs are treated alike.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        (self.best)(key).is_none_or(|(best_g, closed)| !closed && !(best_g <= g))
     }
 
     /// The expanded node's cost from the start.
