@@ -193,7 +193,8 @@ fn skip_to(run: &Run, limit: f64, k: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::curve::{Gear, Segment, SegmentKind};
+    use crate::curve::{Segment, SegmentKind};
+    use ddmr_kinematics::Direction;
     use ddmr_kinematics::Pose2;
     use occupancy_grid::{MovingObstacle, ObstacleShape};
 
@@ -202,7 +203,7 @@ mod tests {
             from,
             &Segment {
                 kind: SegmentKind::Straight,
-                gear: Gear::Forward,
+                direction: Direction::Forward,
                 length,
             },
             spacing,

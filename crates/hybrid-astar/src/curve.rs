@@ -2,7 +2,7 @@
 //! line or a right arc, driven forward or in reverse), moving a pose along
 //! them, and sampling a chain of segments.
 
-use ddmr_kinematics::{Pose2, normalize_angle};
+use ddmr_kinematics::{Direction, Pose2, normalize_angle};
 
 use crate::HybridAStarError;
 
@@ -59,60 +59,22 @@ impl SegmentKind {
     }
 }
 
-/// The gear a segment is driven in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Gear {
-    /// Along the heading (+1).
-    Forward,
-    /// Against the heading (-1).
-    Reverse,
-}
-
-impl Gear {
-    /// +1 forward, -1 in reverse.
-    #[must_use]
-    pub fn sign(self) -> f64 {
-        match self {
-            Self::Forward => 1.0,
-            Self::Reverse => -1.0,
-        }
-    }
-
-    /// The sign character used in path words: `+` or `-`.
-    #[must_use]
-    pub fn symbol(self) -> char {
-        match self {
-            Self::Forward => '+',
-            Self::Reverse => '-',
-        }
-    }
-
-    /// The other gear.
-    #[must_use]
-    pub(crate) fn flipped(self) -> Self {
-        match self {
-            Self::Forward => Self::Reverse,
-            Self::Reverse => Self::Forward,
-        }
-    }
-}
-
-/// One piece of a curve: a steering, a gear and a length in metres (never negative).
+/// One piece of a curve: a steering, a direction and a length in metres (never negative).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
     /// Left arc, straight line or right arc.
     pub kind: SegmentKind,
     /// Forward or reverse.
-    pub gear: Gear,
+    pub direction: Direction,
     /// Arc length in metres, at least zero.
     pub length: f64,
 }
 
 impl Segment {
-    /// The distance travelled with its gear's sign: negative in reverse.
+    /// The distance travelled with its direction's sign: negative in reverse.
     #[must_use]
     pub fn signed_length(&self) -> f64 {
-        self.gear.sign() * self.length
+        self.direction.sign() * self.length
     }
 
     /// The signed heading change over the whole segment for a given turning radius (radians).
@@ -125,7 +87,7 @@ impl Segment {
     /// (`s` is clamped into `[0, length]`).
     #[must_use]
     pub fn advance(&self, from: Pose2, s: f64, turning_radius: f64) -> Pose2 {
-        let d = self.gear.sign() * s.clamp(0.0, self.length);
+        let d = self.direction.sign() * s.clamp(0.0, self.length);
         advance_signed(from, self.kind, d, turning_radius)
     }
 }
@@ -166,7 +128,7 @@ pub(crate) fn advance_signed(from: Pose2, kind: SegmentKind, d: f64, turning_rad
 pub(crate) struct Run {
     pub start: Pose2,
     pub kind: SegmentKind,
-    pub gear: Gear,
+    pub direction: Direction,
     pub length: f64,
     pub step: f64,
     pub count: usize,
@@ -187,7 +149,7 @@ impl Run {
         Self {
             start,
             kind: segment.kind,
-            gear: segment.gear,
+            direction: segment.direction,
             length: segment.length,
             step,
             count,
@@ -210,7 +172,12 @@ impl Run {
     /// The pose after `k` steps.
     #[inline]
     pub fn pose(&self, k: usize) -> Pose2 {
-        advance_signed(self.start, self.kind, self.gear.sign() * self.offset(k), self.radius)
+        advance_signed(
+            self.start,
+            self.kind,
+            self.direction.sign() * self.offset(k),
+            self.radius,
+        )
     }
 
     /// The pose at the end of the run.
@@ -227,9 +194,9 @@ pub struct CurveSample {
     pub pose: Pose2,
     /// Arc length from the curve's start to this pose, metres.
     pub distance: f64,
-    /// The gear of the segment that arrives at this pose (for the first
+    /// The direction of the segment that arrives at this pose (for the first
     /// sample: of the first segment).
-    pub gear: Gear,
+    pub direction: Direction,
     /// The steering of that segment.
     pub kind: SegmentKind,
 }
@@ -297,7 +264,7 @@ impl Chain {
             self.start,
             &Segment {
                 kind: SegmentKind::Straight,
-                gear: Gear::Forward,
+                direction: Direction::Forward,
                 length: 0.0,
             },
             step,
@@ -327,16 +294,16 @@ impl Chain {
         let (runs, n) = self.runs(step)?;
         let runs = &runs[..n];
         let total = 1 + runs.iter().map(|r| r.count).sum::<usize>();
-        let (gear, kind) = runs
+        let (direction, kind) = runs
             .first()
-            .map(|r| (r.gear, r.kind))
-            .or_else(|| self.segments().first().map(|s| (s.gear, s.kind)))
-            .unwrap_or((Gear::Forward, SegmentKind::Straight));
+            .map(|r| (r.direction, r.kind))
+            .or_else(|| self.segments().first().map(|s| (s.direction, s.kind)))
+            .unwrap_or((Direction::Forward, SegmentKind::Straight));
         let mut out = Vec::with_capacity(total);
         out.push(CurveSample {
             pose: self.start,
             distance: 0.0,
-            gear,
+            direction,
             kind,
         });
         for run in runs {
@@ -344,7 +311,7 @@ impl Chain {
                 out.push(CurveSample {
                     pose: run.pose(k),
                     distance: run.s0 + run.offset(k),
-                    gear: run.gear,
+                    direction: run.direction,
                     kind: run.kind,
                 });
             }
@@ -404,7 +371,7 @@ mod tests {
     fn left_quarter_circle() {
         let seg = Segment {
             kind: SegmentKind::Left,
-            gear: Gear::Forward,
+            direction: Direction::Forward,
             length: PI, // a quarter of a circle of radius 2
         };
         let p = seg.advance(Pose2::default(), seg.length, 2.0);
@@ -419,7 +386,7 @@ mod tests {
         // ends behind the robot, to its right, heading turned counter-clockwise.
         let seg = Segment {
             kind: SegmentKind::Right,
-            gear: Gear::Reverse,
+            direction: Direction::Reverse,
             length: PI / 2.0,
         };
         let p = seg.advance(Pose2::default(), seg.length, 1.0);
@@ -433,7 +400,7 @@ mod tests {
     fn straight_in_reverse() {
         let seg = Segment {
             kind: SegmentKind::Straight,
-            gear: Gear::Reverse,
+            direction: Direction::Reverse,
             length: 3.0,
         };
         let p = seg.advance(Pose2::new(1.0, 1.0, PI / 2.0), 2.0, 1.0);

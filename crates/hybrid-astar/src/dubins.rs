@@ -10,7 +10,7 @@
 //! tried. The API has the same shape as [`reeds_shepp`](crate::reeds_shepp).
 //!
 //! ```
-//! use ddmr_kinematics::Pose2;
+//! use ddmr_kinematics::{Direction, Pose2};
 //! use hybrid_astar::dubins;
 //! # fn main() -> Result<(), hybrid_astar::HybridAStarError> {
 //! // Turning round to face back: a forward-only car needs a loop.
@@ -24,10 +24,10 @@
 
 use core::f64::consts::TAU;
 
-use ddmr_kinematics::Pose2;
+use ddmr_kinematics::{Direction, Pose2};
 
 use crate::HybridAStarError;
-use crate::curve::{Chain, CurveSample, Gear, SIGN_EPS, Segment, SegmentKind, normalised_goal, polar, valid_inputs};
+use crate::curve::{Chain, CurveSample, SIGN_EPS, Segment, SegmentKind, normalised_goal, polar, valid_inputs};
 
 /// One of the six Dubins words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -117,7 +117,7 @@ impl DubinsPath {
         self.word
     }
 
-    /// The three segments in driving order (all [`Gear::Forward`]); a segment may have length zero.
+    /// The three segments in driving order (all [`Direction::Forward`](ddmr_kinematics::Direction::Forward)); a segment may have length zero.
     #[must_use]
     pub fn segments(&self) -> &[Segment] {
         self.chain.segments()
@@ -158,7 +158,7 @@ impl DubinsPath {
         Ok(self.chain.sample_detailed(step)?.into_iter().map(|s| s.pose).collect())
     }
 
-    /// Like [`sample`](Self::sample), with the arc length, gear and steering of each sample.
+    /// Like [`sample`](Self::sample), with the arc length, direction and steering of each sample.
     ///
     /// # Errors
     /// As [`sample`](Self::sample).
@@ -234,14 +234,14 @@ fn solve(word: DubinsWord, x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
 fn build(word: DubinsWord, p: [f64; 3], start: Pose2, goal: Pose2, radius: f64) -> DubinsPath {
     let filler = Segment {
         kind: SegmentKind::Straight,
-        gear: Gear::Forward,
+        direction: Direction::Forward,
         length: 0.0,
     };
     let mut segments = [filler; 5];
     for (i, kind) in word.pattern().into_iter().enumerate() {
         segments[i] = Segment {
             kind,
-            gear: Gear::Forward,
+            direction: Direction::Forward,
             length: p[i].max(0.0) * radius,
         };
     }

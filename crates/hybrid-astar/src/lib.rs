@@ -43,6 +43,9 @@ pub mod reeds_shepp;
 mod smoother;
 
 pub use config::{HybridAStarConfig, MotionModel, SmootherConfig};
-pub use curve::{CurveSample, Gear, Segment, SegmentKind};
+pub use curve::{CurveSample, Segment, SegmentKind};
+/// Re-export of the workspace's driving direction (forward or reverse), the
+/// direction of every curve segment.
+pub use ddmr_kinematics::Direction;
 pub use error::HybridAStarError;
 pub use planner::HybridAStar;

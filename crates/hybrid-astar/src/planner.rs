@@ -34,7 +34,7 @@ use occupancy_grid::{Direction, Path, Plan, PlanError, PlanRequest, PlanStats, P
 
 use crate::collision::Checker;
 use crate::config::{HybridAStarConfig, MotionModel};
-use crate::curve::{Gear, Run, Segment, SegmentKind, normalised_goal};
+use crate::curve::{Run, Segment, SegmentKind, normalised_goal};
 use crate::heuristic::ObstacleHeuristic;
 use crate::smoother;
 use crate::{dubins, reeds_shepp};
@@ -202,11 +202,11 @@ fn position_bin(config: &HybridAStarConfig, length: f64, resolution: f64) -> Res
     }
 }
 
-/// One motion primitive: steering, gear and curvature.
+/// One motion primitive: steering, direction and curvature.
 #[derive(Debug, Clone, Copy)]
 struct Primitive {
     kind: SegmentKind,
-    gear: Gear,
+    direction: Direction,
     /// Radius of the arc (unused for straight).
     radius: f64,
     /// Signed curvature of the path (1/m), positive to the left.
@@ -218,15 +218,15 @@ struct Primitive {
 fn primitives(config: &HybridAStarConfig) -> Vec<Primitive> {
     let kmax = config.max_curvature();
     let n = config.curvatures;
-    let gears: &[Gear] = match config.motion_model {
-        MotionModel::ReedsShepp => &[Gear::Forward, Gear::Reverse],
-        MotionModel::Dubins => &[Gear::Forward],
+    let directions: &[Direction] = match config.motion_model {
+        MotionModel::ReedsShepp => &[Direction::Forward, Direction::Reverse],
+        MotionModel::Dubins => &[Direction::Forward],
     };
-    let mut out = Vec::with_capacity(n * gears.len());
-    for &gear in gears {
-        let per_metre = match gear {
-            Gear::Forward => config.forward_cost,
-            Gear::Reverse => config.reverse_cost,
+    let mut out = Vec::with_capacity(n * directions.len());
+    for &direction in directions {
+        let per_metre = match direction {
+            Direction::Forward => config.forward_cost,
+            Direction::Reverse => config.reverse_cost,
         };
         for i in 0..n {
             #[allow(clippy::cast_precision_loss)]
@@ -245,7 +245,7 @@ fn primitives(config: &HybridAStarConfig) -> Vec<Primitive> {
             };
             out.push(Primitive {
                 kind,
-                gear,
+                direction,
                 radius: if k == 0.0 { config.turning_radius } else { 1.0 / k.abs() },
                 curvature: k,
                 cost_per_metre: per_metre * (1.0 + config.steering_penalty * k.abs() / kmax),
@@ -447,7 +447,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
     fn run_of(&self, pose: Pose2, prim: &Primitive) -> Run {
         let seg = Segment {
             kind: prim.kind,
-            gear: prim.gear,
+            direction: prim.direction,
             length: self.length,
         };
         Run::new(pose, &seg, self.spacing, 0.0, prim.radius)
@@ -521,7 +521,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             let run = self.run_of(parent.pose, &prim);
             for k in 1..=run.count {
                 poses.push(run.pose(k));
-                directions.push(direction(prim.gear));
+                directions.push(prim.direction);
                 arcs.push(parent.s + run.offset(k));
             }
         }
@@ -530,7 +530,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             for run in &shot.runs[..shot.count] {
                 for k in 1..=run.count {
                     poses.push(run.pose(k));
-                    directions.push(direction(run.gear));
+                    directions.push(run.direction);
                     arcs.push(base + run.s0 + run.offset(k));
                 }
             }
@@ -605,7 +605,7 @@ impl SearchProblem for Problem<'_, '_, '_> {
                 if pp.curvature != prim.curvature {
                     cost *= 1.0 + self.config.steering_change_penalty;
                 }
-                if pp.gear != prim.gear {
+                if pp.direction != prim.direction {
                     cost += self.config.direction_switch_cost;
                 }
             }
@@ -649,10 +649,15 @@ impl SearchProblem for Problem<'_, '_, '_> {
 /// Runs the search for `request` and, past validation, reports its memory use.
 fn plan(config: &HybridAStarConfig, request: &PlanRequest<'_>, memory: &mut Option<usize>) -> Result<Plan, PlanError> {
     let mut problem = Problem::new(config, request)?;
-    let mut search: Search<'_, '_, '_> = BestFirstSearch::with_capacity_and_hasher(1 << 12, BuildHasherDefault::default());
+    let mut search: Search<'_, '_, '_> =
+        BestFirstSearch::with_capacity_and_hasher(1 << 12, BuildHasherDefault::default());
     let start = request.start;
     let result = if problem.obstacle_h.raw(start.x, start.y).is_infinite() {
-        Err(problem.failure(&search, 0, "the goal cannot be reached from the start in the inflated static map"))
+        Err(problem.failure(
+            &search,
+            0,
+            "the goal cannot be reached from the start in the inflated static map",
+        ))
     } else {
         let root = State {
             pose: start,
@@ -664,11 +669,9 @@ fn plan(config: &HybridAStarConfig, request: &PlanRequest<'_>, memory: &mut Opti
         let n = outcome.expansions;
         match outcome.stop {
             StopReason::Goal { node, finish } => problem.finish(&search, node, finish, n),
-            StopReason::Exhausted => Err(problem.failure(
-                &search,
-                n,
-                "explored every reachable state without reaching the goal",
-            )),
+            StopReason::Exhausted => {
+                Err(problem.failure(&search, n, "explored every reachable state without reaching the goal"))
+            }
             StopReason::IterationLimit => Err(problem.failure(&search, n, "reached the expansion limit")),
             StopReason::TimeLimit => Err(problem.failure(&search, n, "reached the wall-time limit")),
             StopReason::NodeLimit => Err(problem.failure(&search, n, "reached the node limit")),
@@ -720,13 +723,6 @@ fn reach_bound(p: &Pose2, gx: f64, gy: f64, tol: f64, r: f64, reverse: bool) -> 
         r * (b - sb) + d
     } else {
         r * (b - (sb - d / r).clamp(-1.0, 1.0).asin())
-    }
-}
-
-fn direction(gear: Gear) -> Direction {
-    match gear {
-        Gear::Forward => Direction::Forward,
-        Gear::Reverse => Direction::Reverse,
     }
 }
 

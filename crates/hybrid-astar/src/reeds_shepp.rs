@@ -43,10 +43,10 @@
 
 use core::f64::consts::{FRAC_PI_2, PI};
 
-use ddmr_kinematics::{Pose2, normalize_angle};
+use ddmr_kinematics::{Direction, Pose2, normalize_angle};
 
 use crate::HybridAStarError;
-use crate::curve::{Chain, CurveSample, Gear, SIGN_EPS, Segment, SegmentKind, normalised_goal, valid_inputs};
+use crate::curve::{Chain, CurveSample, SIGN_EPS, Segment, SegmentKind, normalised_goal, valid_inputs};
 
 /// The five families of Reeds-Shepp words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -101,8 +101,8 @@ impl Base {
         }
     }
 
-    fn gears(self) -> &'static [Gear] {
-        use Gear::{Forward as F, Reverse as B};
+    fn directions(self) -> &'static [Direction] {
+        use Direction::{Forward as F, Reverse as B};
         match self {
             Self::Lsl | Self::Lsr => &[F, F, F],
             Self::LrlCusps => &[F, B, F],
@@ -201,25 +201,29 @@ impl Word {
         self.0 & 2 == 2
     }
 
-    /// The steering and gear of each segment, derived from the base word and
+    /// The steering and direction of each segment, derived from the base word and
     /// the symmetries (not from the name).
     #[must_use]
-    pub fn pattern(self) -> Vec<(SegmentKind, Gear)> {
+    pub fn pattern(self) -> Vec<(SegmentKind, Direction)> {
         let (arr, n) = self.pattern_array();
         arr[..n].to_vec()
     }
 
     /// [`pattern`](Self::pattern) without allocating.
-    fn pattern_array(self) -> ([(SegmentKind, Gear); 5], usize) {
+    fn pattern_array(self) -> ([(SegmentKind, Direction); 5], usize) {
         let spec = spec(usize::from(self.0));
         let kinds = spec.base.pattern();
-        let gears = spec.base.gears();
+        let directions = spec.base.directions();
         let n = kinds.len();
-        let mut out = [(SegmentKind::Straight, Gear::Forward); 5];
+        let mut out = [(SegmentKind::Straight, Direction::Forward); 5];
         for (i, slot) in out.iter_mut().enumerate().take(n) {
             let j = if spec.backwards { n - 1 - i } else { i };
             let k = if self.reflect() { kinds[j].reflected() } else { kinds[j] };
-            let g = if self.flip() { gears[j].flipped() } else { gears[j] };
+            let g = if self.flip() {
+                directions[j].flipped()
+            } else {
+                directions[j]
+            };
             *slot = (k, g);
         }
         (out, n)
@@ -252,7 +256,7 @@ impl ReedsSheppPath {
         self.word
     }
 
-    /// The segments in driving order: steering, gear and length in metres.
+    /// The segments in driving order: steering, direction and length in metres.
     /// A segment may have length zero (a degenerate instance of its word).
     #[must_use]
     pub fn segments(&self) -> &[Segment] {
@@ -283,10 +287,10 @@ impl ReedsSheppPath {
         let mut last = None;
         let mut n = 0;
         for seg in self.segments().iter().filter(|s| s.length > 0.0) {
-            if last.is_some_and(|g| g != seg.gear) {
+            if last.is_some_and(|g| g != seg.direction) {
                 n += 1;
             }
-            last = Some(seg.gear);
+            last = Some(seg.direction);
         }
         n
     }
@@ -311,7 +315,7 @@ impl ReedsSheppPath {
         Ok(self.chain.sample_detailed(step)?.into_iter().map(|s| s.pose).collect())
     }
 
-    /// Like [`sample`](Self::sample), with the arc length, gear and steering of each sample.
+    /// Like [`sample`](Self::sample), with the arc length, direction and steering of each sample.
     ///
     /// # Errors
     /// As [`sample`](Self::sample).
@@ -573,14 +577,22 @@ fn build(word: Word, params: &[f64], start: Pose2, goal: Pose2, radius: f64) -> 
     let (pattern, _) = word.pattern_array();
     let mut segments = [Segment {
         kind: SegmentKind::Straight,
-        gear: Gear::Forward,
+        direction: Direction::Forward,
         length: 0.0,
     }; 5];
-    for (i, (&p, &(kind, gear))) in params.iter().zip(pattern.iter()).enumerate() {
+    for (i, (&p, &(kind, direction))) in params.iter().zip(pattern.iter()).enumerate() {
         // A value of the wrong sign can only be rounding noise around zero
         // (the solvers reject anything larger).
-        let length = if p * gear.sign() >= 0.0 { p.abs() * radius } else { 0.0 };
-        segments[i] = Segment { kind, gear, length };
+        let length = if p * direction.sign() >= 0.0 {
+            p.abs() * radius
+        } else {
+            0.0
+        };
+        segments[i] = Segment {
+            kind,
+            direction,
+            length,
+        };
     }
     ReedsSheppPath {
         word,
@@ -710,7 +722,11 @@ mod tests {
     fn straight_behind_is_a_reverse_line() {
         let p = shortest_path(Pose2::default(), Pose2::new(-3.0, 0.0, 0.0), 2.0).expect("valid");
         assert_abs_diff_eq!(p.length(), 3.0, epsilon = 1e-12);
-        assert!(p.segments().iter().all(|s| s.length == 0.0 || s.gear == Gear::Reverse));
+        assert!(
+            p.segments()
+                .iter()
+                .all(|s| s.length == 0.0 || s.direction == Direction::Reverse)
+        );
     }
 
     #[test]

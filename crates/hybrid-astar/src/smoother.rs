@@ -22,7 +22,7 @@ use occupancy_grid::{Direction, Path, PlanRequest, Point};
 
 use crate::collision::Checker;
 use crate::config::SmootherConfig;
-use crate::curve::{Gear, Run, Segment, SegmentKind};
+use crate::curve::{Run, Segment, SegmentKind};
 
 /// Halvings of a vertex's step tried before it stays put for this sweep.
 const MAX_HALVINGS: usize = 3;
@@ -354,7 +354,7 @@ fn chord_run(a: Point, b: Point, s0: f64) -> Run {
     let length = d.norm();
     let seg = Segment {
         kind: SegmentKind::Straight,
-        gear: Gear::Forward,
+        direction: Direction::Forward,
         length,
     };
     Run::new(Pose2::new(a.x, a.y, d.y.atan2(d.x)), &seg, length.max(1e-12), s0, 1.0)

@@ -5,7 +5,7 @@ mod strategies;
 use std::collections::HashSet;
 
 use ddmr_kinematics::{Pose2, Twist, angle_diff, integrate_exact};
-use hybrid_astar::{Gear, Segment, dubins, reeds_shepp};
+use hybrid_astar::{Direction, Segment, dubins, reeds_shepp};
 use proptest::prelude::*;
 use strategies::{pose, pose_pair, radius, rigid_motion};
 
@@ -13,7 +13,7 @@ use strategies::{pose, pose_pair, radius, rigid_motion};
 /// the curve code's own chord formula.
 fn drive(start: Pose2, segments: &[Segment], r: f64) -> Pose2 {
     segments.iter().fold(start, |p, s| {
-        let v = s.gear.sign();
+        let v = s.direction.sign();
         let omega = s.kind.steer() * v / r;
         integrate_exact(&p, Twist::new(v, omega), s.length)
     })
@@ -96,7 +96,7 @@ fn every_reeds_shepp_word_occurs_and_reaches_its_goal() {
                     assert_eq!(p.segments().len(), p.word().pattern().len());
                     for (s, (k, g)) in p.segments().iter().zip(p.word().pattern()) {
                         assert_eq!(s.kind, k);
-                        assert_eq!(s.gear, g);
+                        assert_eq!(s.direction, g);
                         assert!(s.length >= 0.0);
                     }
                     seen.insert(p.word());
@@ -122,7 +122,7 @@ fn every_dubins_word_occurs() {
                 for p in dubins::all_paths(Pose2::default(), goal, 1.0) {
                     let end = drive(Pose2::default(), p.segments(), 1.0);
                     assert!(pose_err(&end, &goal) < 1e-9, "{} misses {goal:?}", p.word());
-                    assert!(p.segments().iter().all(|s| s.gear == Gear::Forward));
+                    assert!(p.segments().iter().all(|s| s.direction == Direction::Forward));
                     seen.insert(p.word());
                 }
             }
@@ -221,7 +221,7 @@ proptest! {
         for w in s.windows(2) {
             let ds = w[1].distance - w[0].distance;
             prop_assert!(ds <= step + 1e-9);
-            prop_assert!(w[1].gear == Gear::Forward);
+            prop_assert!(w[1].direction == Direction::Forward);
             let dth = angle_diff(w[1].pose.theta, w[0].pose.theta).abs();
             prop_assert!(dth <= ds / r + 1e-9);
         }
