@@ -1,5 +1,8 @@
 //! Settings of the Hybrid A* planner and its smoother, validated by their builders.
 
+use ddmr_kinematics::ParamError;
+use ddmr_kinematics::validate::{self, Expected, non_negative, positive};
+
 use crate::HybridAStarError;
 
 /// Which curves the planner drives: forward and reverse (Reeds-Shepp) or forward only (Dubins).
@@ -12,49 +15,18 @@ pub enum MotionModel {
     Dubins,
 }
 
-fn finite(name: &'static str, value: f64) -> Result<f64, HybridAStarError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(HybridAStarError::NonFinite { name, value })
-    }
-}
-
-fn positive(name: &'static str, value: f64, hint: &'static str) -> Result<f64, HybridAStarError> {
-    finite(name, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(HybridAStarError::NotPositive { name, value, hint })
-    }
-}
-
-fn non_negative(name: &'static str, value: f64, hint: &'static str) -> Result<f64, HybridAStarError> {
-    finite(name, value)?;
-    if value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(HybridAStarError::OutOfRange { name, value, hint })
-    }
-}
-
-#[allow(clippy::cast_precision_loss)]
-fn count(
+/// `value` if it lies in `low..=high` (a count checked with [`validate::in_range`]).
+fn count_in_range(
     name: &'static str,
     value: usize,
-    min: usize,
-    max: usize,
+    low: usize,
+    high: usize,
     hint: &'static str,
-) -> Result<usize, HybridAStarError> {
-    if (min..=max).contains(&value) {
-        Ok(value)
-    } else {
-        Err(HybridAStarError::OutOfRange {
-            name,
-            value: value as f64,
-            hint,
-        })
-    }
+) -> Result<usize, ParamError> {
+    // Counts up to 2^53 convert exactly; larger ones still compare above `high`.
+    #[allow(clippy::cast_precision_loss)]
+    validate::in_range(name, value as f64, low as f64, high as f64, hint)?;
+    Ok(value)
 }
 
 /// Settings of [`HybridAStar`](crate::HybridAStar).
@@ -145,7 +117,7 @@ impl HybridAStarConfig {
     /// Minimum turning radius `R` in metres (default 2). The primitives' curvatures lie in `[-1/R, 1/R]`.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`].
+    /// [`HybridAStarError::Param`] for a value that is not finite and positive.
     pub fn with_turning_radius(mut self, radius: f64) -> Result<Self, HybridAStarError> {
         self.turning_radius = positive(
             "turning_radius",
@@ -158,9 +130,9 @@ impl HybridAStarConfig {
     /// Number of heading bins per full turn (default 72, i.e. 5 degrees).
     ///
     /// # Errors
-    /// [`HybridAStarError::OutOfRange`] outside `1..=65536`.
+    /// [`HybridAStarError::Param`] outside `1..=65536`.
     pub fn with_heading_bins(mut self, bins: usize) -> Result<Self, HybridAStarError> {
-        self.heading_bins = count(
+        self.heading_bins = count_in_range(
             "heading_bins",
             bins,
             1,
@@ -181,7 +153,7 @@ impl HybridAStarConfig {
     /// of the turning radius (MATLAB's bound).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`] for `Some` of a bad length.
+    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive length.
     pub fn with_primitive_length(mut self, length: Option<f64>) -> Result<Self, HybridAStarError> {
         if let Some(l) = length {
             positive("primitive_length", l, "the primitive arc length is in metres, e.g. 0.5")?;
@@ -195,9 +167,9 @@ impl HybridAStarConfig {
     /// An odd count includes driving straight; 1 is straight only.
     ///
     /// # Errors
-    /// [`HybridAStarError::OutOfRange`] outside `1..=63`.
+    /// [`HybridAStarError::Param`] outside `1..=63`.
     pub fn with_curvatures(mut self, curvatures: usize) -> Result<Self, HybridAStarError> {
-        self.curvatures = count(
+        self.curvatures = count_in_range(
             "curvatures",
             curvatures,
             1,
@@ -214,7 +186,7 @@ impl HybridAStarConfig {
     /// larger than that is rejected when planning.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`] for `Some` of a bad size.
+    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive size.
     pub fn with_position_bin_size(mut self, size: Option<f64>) -> Result<Self, HybridAStarError> {
         if let Some(b) = size {
             positive("position_bin_size", b, "the bin side is in metres, e.g. 0.5")?;
@@ -233,7 +205,7 @@ impl HybridAStarConfig {
     /// Cost per metre driven forward (default 1, MATLAB's `ForwardCost`).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`].
+    /// [`HybridAStarError::Param`] for a value that is not finite and positive.
     pub fn with_forward_cost(mut self, cost: f64) -> Result<Self, HybridAStarError> {
         self.forward_cost = positive(
             "forward_cost",
@@ -246,7 +218,7 @@ impl HybridAStarConfig {
     /// Cost per metre driven in reverse (default 3, MATLAB's `ReverseCost`).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`].
+    /// [`HybridAStarError::Param`] for a value that is not finite and positive.
     pub fn with_reverse_cost(mut self, cost: f64) -> Result<Self, HybridAStarError> {
         self.reverse_cost = positive(
             "reverse_cost",
@@ -260,7 +232,7 @@ impl HybridAStarConfig {
     /// MATLAB's `DirectionSwitchingCost`), in cost units (metres at forward cost 1).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for a negative cost.
+    /// [`HybridAStarError::Param`] for a non-finite or negative cost.
     pub fn with_direction_switch_cost(mut self, cost: f64) -> Result<Self, HybridAStarError> {
         self.direction_switch_cost = non_negative("direction_switch_cost", cost, "use a cost of zero or more")?;
         Ok(self)
@@ -271,7 +243,7 @@ impl HybridAStarConfig {
     /// `non_straight_penalty` of 1.2 corresponds to 0.2).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for a negative penalty.
+    /// [`HybridAStarError::Param`] for a non-finite or negative penalty.
     pub fn with_steering_penalty(mut self, penalty: f64) -> Result<Self, HybridAStarError> {
         self.steering_penalty = non_negative("steering_penalty", penalty, "use a penalty of zero or more")?;
         Ok(self)
@@ -282,7 +254,7 @@ impl HybridAStarConfig {
     /// Nav2's `change_penalty`).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for a negative penalty.
+    /// [`HybridAStarError::Param`] for a non-finite or negative penalty.
     pub fn with_steering_change_penalty(mut self, penalty: f64) -> Result<Self, HybridAStarError> {
         self.steering_change_penalty =
             non_negative("steering_change_penalty", penalty, "use a penalty of zero or more")?;
@@ -295,8 +267,8 @@ impl HybridAStarConfig {
     /// metre (default weight 0: off; distance 1 m).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`], [`HybridAStarError::OutOfRange`] for a
-    /// negative weight, [`HybridAStarError::NotPositive`] for the distance.
+    /// [`HybridAStarError::Param`] for a non-finite value, a negative weight
+    /// or a distance that is not positive.
     pub fn with_clearance_cost(mut self, weight: f64, distance: f64) -> Result<Self, HybridAStarError> {
         self.clearance_cost = non_negative("clearance_cost", weight, "use a weight of zero (off) or more")?;
         self.clearance_distance = positive(
@@ -311,7 +283,7 @@ impl HybridAStarConfig {
     /// trade optimality for speed (weighted A*).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for a negative weight.
+    /// [`HybridAStarError::Param`] for a non-finite or negative weight.
     pub fn with_heuristic_weight(mut self, weight: f64) -> Result<Self, HybridAStarError> {
         self.heuristic_weight = non_negative(
             "heuristic_weight",
@@ -326,10 +298,10 @@ impl HybridAStarConfig {
     /// most a quarter of the turning radius.
     ///
     /// # Errors
-    /// [`HybridAStarError::OutOfRange`] for `Some` outside `1..=64`.
+    /// [`HybridAStarError::Param`] for `Some` outside `1..=64`.
     pub fn with_heuristic_downsample(mut self, factor: Option<usize>) -> Result<Self, HybridAStarError> {
         if let Some(f) = factor {
-            count(
+            count_in_range(
                 "heuristic_downsample",
                 f,
                 1,
@@ -353,7 +325,7 @@ impl HybridAStarConfig {
     /// tried at every expansion; `None` (the default) uses five turning radii.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for `Some` of a negative distance.
+    /// [`HybridAStarError::Param`] for `Some` of a non-finite or negative distance.
     pub fn with_analytic_expansion_radius(mut self, radius: Option<f64>) -> Result<Self, HybridAStarError> {
         if let Some(r) = radius {
             non_negative(
@@ -370,7 +342,7 @@ impl HybridAStarConfig {
     /// MATLAB; Nav2 limits it to keep shots out of costly areas).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`] for `Some` of a bad length.
+    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive length.
     pub fn with_analytic_expansion_max_length(mut self, length: Option<f64>) -> Result<Self, HybridAStarError> {
         if let Some(l) = length {
             positive("analytic_expansion_max_length", l, "use a length in metres, e.g. 10")?;
@@ -383,7 +355,7 @@ impl HybridAStarConfig {
     /// default) uses the map's cell size. Collision checks use the same poses.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`] for `Some` of a bad spacing.
+    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive spacing.
     pub fn with_path_spacing(mut self, spacing: Option<f64>) -> Result<Self, HybridAStarError> {
         if let Some(s) = spacing {
             positive(
@@ -400,9 +372,9 @@ impl HybridAStarConfig {
     /// about 50 MB of search state at most).
     ///
     /// # Errors
-    /// [`HybridAStarError::OutOfRange`] for zero.
+    /// [`HybridAStarError::Param`] for zero.
     pub fn with_max_expansions(mut self, n: usize) -> Result<Self, HybridAStarError> {
-        self.max_expansions = count("max_expansions", n, 1, usize::MAX, "allow at least one expansion")?;
+        self.max_expansions = validate::count_at_least("max_expansions", n, 1, "allow at least one expansion")?;
         Ok(self)
     }
 
@@ -575,24 +547,27 @@ impl SmootherConfig {
     /// Number of gradient steps.
     ///
     /// # Errors
-    /// [`HybridAStarError::OutOfRange`] for zero or more than a million.
+    /// [`HybridAStarError::Param`] for zero or more than a million.
     pub fn with_iterations(mut self, n: usize) -> Result<Self, HybridAStarError> {
-        self.iterations = count("iterations", n, 1, 1_000_000, "use between 1 and 1,000,000 iterations")?;
+        self.iterations = count_in_range("iterations", n, 1, 1_000_000, "use between 1 and 1,000,000 iterations")?;
         Ok(self)
     }
 
     /// Gradient step size: the fraction of the (scaled) gradient a vertex moves by per sweep.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`].
+    /// [`HybridAStarError::Param`] for a value that is not finite and
+    /// positive, or above 0.5.
     pub fn with_step(mut self, step: f64) -> Result<Self, HybridAStarError> {
         self.step = positive("step", step, "the gradient step must be positive, e.g. 0.1")?;
         if self.step > 0.5 {
-            return Err(HybridAStarError::OutOfRange {
-                name: "step",
-                value: step,
-                hint: "a step above 0.5 makes the smoothness term unstable; use 0.5 or less",
-            });
+            return Err(ParamError::new(
+                "step",
+                step,
+                Expected::AtMost { max: 0.5 },
+                "a step above 0.5 makes the smoothness term unstable; use 0.5 or less",
+            )
+            .into());
         }
         Ok(self)
     }
@@ -600,7 +575,7 @@ impl SmootherConfig {
     /// The three weights: obstacle, curvature, smoothness.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for a negative weight.
+    /// [`HybridAStarError::Param`] for a non-finite or negative weight.
     pub fn with_weights(mut self, obstacle: f64, curvature: f64, smooth: f64) -> Result<Self, HybridAStarError> {
         self.w_obstacle = non_negative("w_obstacle", obstacle, "use a weight of zero or more")?;
         self.w_curvature = non_negative("w_curvature", curvature, "use a weight of zero or more")?;
@@ -611,7 +586,7 @@ impl SmootherConfig {
     /// Distance from obstacles (beyond the robot radius) within which the obstacle term acts, metres.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`].
+    /// [`HybridAStarError::Param`] for a value that is not finite and positive.
     pub fn with_obstacle_distance(mut self, distance: f64) -> Result<Self, HybridAStarError> {
         self.obstacle_distance = positive("obstacle_distance", distance, "use a distance in metres, e.g. 1.0")?;
         Ok(self)

@@ -2,7 +2,7 @@
 //! line or a right arc, driven forward or in reverse), moving a pose along
 //! them, and sampling a chain of segments.
 
-use ddmr_kinematics::{Direction, Pose2, normalize_angle};
+use ddmr_kinematics::{Direction, Pose2, normalize_angle, validate};
 
 use crate::HybridAStarError;
 
@@ -243,19 +243,7 @@ impl Chain {
 
     /// The non-empty segments as sample runs at most `step` apart.
     pub fn runs(&self, step: f64) -> Result<([Run; 5], usize), HybridAStarError> {
-        if !step.is_finite() {
-            return Err(HybridAStarError::NonFinite {
-                name: "step",
-                value: step,
-            });
-        }
-        if step <= 0.0 {
-            return Err(HybridAStarError::NotPositive {
-                name: "step",
-                value: step,
-                hint: "pass the spacing between samples in metres, e.g. 0.1",
-            });
-        }
+        validate::positive("step", step, "pass the spacing between samples in metres, e.g. 0.1")?;
         #[allow(clippy::cast_precision_loss)]
         if self.length() / step > MAX_SAMPLES as f64 - 6.0 {
             return Err(self.too_many(step));

@@ -151,7 +151,7 @@ impl DubinsPath {
     /// junctions and, last, the goal pose exactly.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`]
+    /// [`HybridAStarError::Param`]
     /// for a bad `step`, [`HybridAStarError::TooManySamples`] for a step far
     /// too small for the path.
     pub fn sample(&self, step: f64) -> Result<Vec<Pose2>, HybridAStarError> {

@@ -7,34 +7,10 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum HybridAStarError {
-    /// A value that must be finite was NaN or infinite.
-    #[error("{name} must be a finite number, got {value}; check the value passed for {name}")]
-    NonFinite {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-    },
-    /// A size or limit that must be strictly positive was zero or negative.
-    #[error("{name} must be greater than zero, got {value}; {hint}")]
-    NotPositive {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// How to fix it.
-        hint: &'static str,
-    },
-    /// A value lies outside the range the setting accepts.
-    #[error("{name} = {value} is out of range: {hint}")]
-    OutOfRange {
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// The accepted range and how to fix it.
-        hint: &'static str,
-    },
+    /// A parameter was rejected: its name, the value, what was expected
+    /// ([`Expected`](ddmr_kinematics::validate::Expected)) and how to fix it.
+    #[error(transparent)]
+    Param(#[from] ddmr_kinematics::ParamError),
     /// Sampling a curve at the requested spacing would produce more poses than the library allows.
     #[error("sampling a {length} m curve every {step} m gives more than {max} poses; use a larger step")]
     TooManySamples {

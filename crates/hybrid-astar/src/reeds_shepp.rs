@@ -307,7 +307,7 @@ impl ReedsSheppPath {
     /// goal pose exactly.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`]
+    /// [`HybridAStarError::Param`]
     /// for a bad `step`, [`HybridAStarError::TooManySamples`] when `step` is
     /// so small that more than [`MAX_SAMPLES`](crate::curve::MAX_SAMPLES)
     /// poses would be returned.
@@ -687,6 +687,7 @@ pub fn all_paths(start: Pose2, goal: Pose2, turning_radius: f64) -> Vec<ReedsShe
 mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
+    use ddmr_kinematics::{ParamError, validate::Expected};
     use std::collections::HashSet;
 
     fn pattern_name(word: Word) -> String {
@@ -757,9 +758,27 @@ mod tests {
         assert!(shortest_length(a, Pose2::new(0.0, 0.0, f64::NAN), 1.0).is_none());
         assert!(all_paths(a, b, -2.0).is_empty());
         let p = shortest_path(a, b, 1.0).expect("valid");
-        assert!(matches!(p.sample(0.0), Err(HybridAStarError::NotPositive { .. })));
-        assert!(matches!(p.sample(-1.0), Err(HybridAStarError::NotPositive { .. })));
-        assert!(matches!(p.sample(f64::NAN), Err(HybridAStarError::NonFinite { .. })));
+        assert!(matches!(
+            p.sample(0.0),
+            Err(HybridAStarError::Param(ParamError {
+                expected: Expected::Positive,
+                ..
+            }))
+        ));
+        assert!(matches!(
+            p.sample(-1.0),
+            Err(HybridAStarError::Param(ParamError {
+                expected: Expected::Positive,
+                ..
+            }))
+        ));
+        assert!(matches!(
+            p.sample(f64::NAN),
+            Err(HybridAStarError::Param(ParamError {
+                expected: Expected::Finite,
+                ..
+            }))
+        ));
         assert!(matches!(p.sample(1e-300), Err(HybridAStarError::TooManySamples { .. })));
     }
 }

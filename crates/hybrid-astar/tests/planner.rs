@@ -7,7 +7,8 @@ mod strategies;
 use core::f64::consts::PI;
 use std::time::Duration;
 
-use ddmr_kinematics::{Pose2, angle_diff};
+use ddmr_kinematics::validate::Expected;
+use ddmr_kinematics::{ParamError, Pose2, angle_diff};
 use hybrid_astar::{HybridAStar, HybridAStarConfig, HybridAStarError, MotionModel, SmootherConfig};
 use occupancy_grid::{
     Direction, MovingObstacle, ObstacleShape, OccupancyGrid, Path, PlanError, PlanRequest, Planner, Point, World,
@@ -414,33 +415,76 @@ fn bad_input_is_an_error() {
     let c = HybridAStarConfig::default();
     assert!(matches!(
         c.clone().with_turning_radius(0.0),
-        Err(HybridAStarError::NotPositive {
+        Err(HybridAStarError::Param(ParamError {
             name: "turning_radius",
+            expected: Expected::Positive,
             ..
-        })
+        }))
     ));
     assert!(c.clone().with_turning_radius(-1.0).is_err());
     assert!(matches!(
         c.clone().with_turning_radius(f64::NAN),
-        Err(HybridAStarError::NonFinite { .. })
+        Err(HybridAStarError::Param(ParamError {
+            expected: Expected::Finite,
+            ..
+        }))
     ));
     assert!(matches!(
         c.clone().with_heading_bins(0),
-        Err(HybridAStarError::OutOfRange {
+        Err(HybridAStarError::Param(ParamError {
             name: "heading_bins",
+            expected: Expected::InRange { .. },
             ..
-        })
+        }))
     ));
     assert!(c.clone().with_curvatures(0).is_err());
     assert!(c.clone().with_primitive_length(Some(0.0)).is_err());
     assert!(c.clone().with_primitive_length(Some(f64::INFINITY)).is_err());
     assert!(c.clone().with_reverse_cost(0.0).is_err());
-    assert!(c.clone().with_steering_penalty(-0.1).is_err());
+    assert!(matches!(
+        c.clone().with_steering_penalty(-0.1),
+        Err(HybridAStarError::Param(ParamError {
+            name: "steering_penalty",
+            expected: Expected::NonNegative,
+            ..
+        }))
+    ));
+    assert!(matches!(
+        c.clone().with_curvatures(64),
+        Err(HybridAStarError::Param(ParamError {
+            expected: Expected::InRange { low: 1.0, high: 63.0 },
+            ..
+        }))
+    ));
+    assert!(c.clone().with_curvatures(63).is_ok() && c.clone().with_heading_bins(1 << 16).is_ok());
+    assert!(c.clone().with_heading_bins(usize::MAX).is_err());
     assert!(c.clone().with_heuristic_weight(f64::NAN).is_err());
     assert!(c.clone().with_path_spacing(Some(-1.0)).is_err());
-    assert!(c.clone().with_max_expansions(0).is_err());
-    assert!(SmootherConfig::default().with_step(0.0).is_err());
-    assert!(SmootherConfig::default().with_step(0.9).is_err());
+    assert!(matches!(
+        c.clone().with_max_expansions(0),
+        Err(HybridAStarError::Param(ParamError {
+            name: "max_expansions",
+            expected: Expected::AtLeast { min: 1.0 },
+            ..
+        }))
+    ));
+    assert!(matches!(
+        SmootherConfig::default().with_step(0.0),
+        Err(HybridAStarError::Param(ParamError {
+            name: "step",
+            expected: Expected::Positive,
+            ..
+        }))
+    ));
+    assert!(matches!(
+        SmootherConfig::default().with_step(0.9),
+        Err(HybridAStarError::Param(ParamError {
+            name: "step",
+            expected: Expected::AtMost { max: 0.5 },
+            ..
+        }))
+    ));
+    assert!(SmootherConfig::default().with_step(0.5).is_ok());
 
     let world = world_with(&[], 0.2);
     // A primitive too short to leave a 0.1 m cell.
