@@ -2,12 +2,15 @@
 //! line or a right arc, driven forward or in reverse), moving a pose along
 //! them, and sampling a chain of segments.
 
-use ddmr_kinematics::{Direction, Pose2, normalize_angle, validate};
+use ddmr_kinematics::{Direction, Pose2, normalize_angle};
 
-use crate::HybridAStarError;
+mod path;
+
+pub(crate) use path::Chain;
+pub use path::CurvePath;
 
 /// The largest number of poses one sampling call returns; a smaller step is
-/// rejected with [`HybridAStarError::TooManySamples`] rather than exhausting
+/// rejected with [`HybridAStarError::TooManySamples`](crate::HybridAStarError::TooManySamples) rather than exhausting
 /// memory.
 pub const MAX_SAMPLES: usize = 10_000_000;
 
@@ -199,131 +202,6 @@ pub struct CurveSample {
     pub direction: Direction,
     /// The steering of that segment.
     pub kind: SegmentKind,
-}
-
-/// A curve of at most five segments from `start` to `goal` with a turning radius.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Chain {
-    pub start: Pose2,
-    pub goal: Pose2,
-    pub radius: f64,
-    pub segments: [Segment; 5],
-    pub count: usize,
-}
-
-impl Chain {
-    pub fn segments(&self) -> &[Segment] {
-        &self.segments[..self.count]
-    }
-
-    pub fn length(&self) -> f64 {
-        self.segments().iter().map(|s| s.length).sum()
-    }
-
-    /// The pose `s` metres along the curve (clamped into `[0, length]`).
-    pub fn pose_at(&self, s: f64) -> Pose2 {
-        let total = self.length();
-        if s.is_nan() || s <= 0.0 {
-            return self.start;
-        }
-        if s >= total {
-            return self.goal;
-        }
-        let mut pose = self.start;
-        let mut left = s;
-        for seg in self.segments() {
-            if left <= seg.length {
-                return seg.advance(pose, left, self.radius);
-            }
-            pose = seg.advance(pose, seg.length, self.radius);
-            left -= seg.length;
-        }
-        self.goal
-    }
-
-    /// The non-empty segments as sample runs at most `step` apart.
-    pub fn runs(&self, step: f64) -> Result<([Run; 5], usize), HybridAStarError> {
-        validate::positive("step", step, "pass the spacing between samples in metres, e.g. 0.1")?;
-        #[allow(clippy::cast_precision_loss)]
-        if self.length() / step > MAX_SAMPLES as f64 - 6.0 {
-            return Err(self.too_many(step));
-        }
-        let filler = Run::new(
-            self.start,
-            &Segment {
-                kind: SegmentKind::Straight,
-                direction: Direction::Forward,
-                length: 0.0,
-            },
-            step,
-            0.0,
-            self.radius,
-        );
-        let mut runs = [filler; 5];
-        let mut n = 0;
-        let mut pose = self.start;
-        let mut s0 = 0.0;
-        for seg in self.segments() {
-            if seg.length <= 0.0 {
-                continue;
-            }
-            let run = Run::new(pose, seg, step, s0, self.radius);
-            pose = run.end();
-            s0 += seg.length;
-            runs[n] = run;
-            n += 1;
-        }
-        Ok((runs, n))
-    }
-
-    /// Samples at most `step` apart along the curve, including every segment
-    /// junction; the last sample is the goal pose exactly.
-    pub fn sample_detailed(&self, step: f64) -> Result<Vec<CurveSample>, HybridAStarError> {
-        let (runs, n) = self.runs(step)?;
-        let runs = &runs[..n];
-        let total = 1 + runs.iter().map(|r| r.count).sum::<usize>();
-        let (direction, kind) = runs
-            .first()
-            .map(|r| (r.direction, r.kind))
-            .or_else(|| self.segments().first().map(|s| (s.direction, s.kind)))
-            .unwrap_or((Direction::Forward, SegmentKind::Straight));
-        let mut out = Vec::with_capacity(total);
-        out.push(CurveSample {
-            pose: self.start,
-            distance: 0.0,
-            direction,
-            kind,
-        });
-        for run in runs {
-            for k in 1..=run.count {
-                out.push(CurveSample {
-                    pose: run.pose(k),
-                    distance: run.s0 + run.offset(k),
-                    direction: run.direction,
-                    kind: run.kind,
-                });
-            }
-        }
-        if let Some(last) = out.last_mut() {
-            last.pose = self.goal;
-        }
-        Ok(out)
-    }
-
-    fn too_many(&self, step: f64) -> HybridAStarError {
-        HybridAStarError::TooManySamples {
-            length: self.length(),
-            step,
-            max: MAX_SAMPLES,
-        }
-    }
-
-    /// Integrates the segments from the start, without snapping to the goal.
-    pub fn integrated_end(&self) -> Pose2 {
-        self.segments()
-            .iter()
-            .fold(self.start, |p, seg| seg.advance(p, seg.length, self.radius))
-    }
 }
 
 /// Checks the common inputs of the curve functions.

@@ -26,8 +26,7 @@ use core::f64::consts::TAU;
 
 use ddmr_kinematics::{Direction, Pose2};
 
-use crate::HybridAStarError;
-use crate::curve::{Chain, CurveSample, SIGN_EPS, Segment, SegmentKind, normalised_goal, polar, valid_inputs};
+use crate::curve::{Chain, CurvePath, SIGN_EPS, Segment, SegmentKind, normalised_goal, polar, valid_inputs};
 
 /// One of the six Dubins words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -97,82 +96,9 @@ impl core::fmt::Display for DubinsWord {
     }
 }
 
-/// A Dubins path between two poses: its word and three forward segments, in metres.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DubinsPath {
-    word: DubinsWord,
-    pub(crate) chain: Chain,
-}
-
-impl DubinsPath {
-    /// Total length in metres.
-    #[must_use]
-    pub fn length(&self) -> f64 {
-        self.chain.length()
-    }
-
-    /// The word this path is an instance of.
-    #[must_use]
-    pub fn word(&self) -> DubinsWord {
-        self.word
-    }
-
-    /// The three segments in driving order (all [`Direction::Forward`](ddmr_kinematics::Direction::Forward)); a segment may have length zero.
-    #[must_use]
-    pub fn segments(&self) -> &[Segment] {
-        self.chain.segments()
-    }
-
-    /// The start pose.
-    #[must_use]
-    pub fn start(&self) -> Pose2 {
-        self.chain.start
-    }
-
-    /// The goal pose.
-    #[must_use]
-    pub fn goal(&self) -> Pose2 {
-        self.chain.goal
-    }
-
-    /// The turning radius in metres.
-    #[must_use]
-    pub fn turning_radius(&self) -> f64 {
-        self.chain.radius
-    }
-
-    /// The pose `s` metres along the path, `s` clamped into `[0, length]`.
-    #[must_use]
-    pub fn pose_at(&self, s: f64) -> Pose2 {
-        self.chain.pose_at(s)
-    }
-
-    /// Poses at most `step` metres apart, including the start, both segment
-    /// junctions and, last, the goal pose exactly.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`]
-    /// for a bad `step`, [`HybridAStarError::TooManySamples`] for a step far
-    /// too small for the path.
-    pub fn sample(&self, step: f64) -> Result<Vec<Pose2>, HybridAStarError> {
-        Ok(self.chain.sample_detailed(step)?.into_iter().map(|s| s.pose).collect())
-    }
-
-    /// Like [`sample`](Self::sample), with the arc length, direction and steering of each sample.
-    ///
-    /// # Errors
-    /// As [`sample`](Self::sample).
-    pub fn sample_detailed(&self, step: f64) -> Result<Vec<CurveSample>, HybridAStarError> {
-        self.chain.sample_detailed(step)
-    }
-
-    /// The end pose obtained by driving the segments from the start (without
-    /// snapping to the goal).
-    #[must_use]
-    pub fn integrated_end(&self) -> Pose2 {
-        self.chain.integrated_end()
-    }
-}
+/// A Dubins path between two poses: its [`DubinsWord`] and three forward
+/// segments, in metres (accessors, evaluation and sampling on [`CurvePath`]).
+pub type DubinsPath = CurvePath<DubinsWord>;
 
 /// An angle wrapped into [0, 2 pi), with values within rounding of a full
 /// turn taken as zero.

@@ -6,7 +6,8 @@
 //! - [`reeds_shepp`]: the 48 Reeds-Shepp words, the shortest path between two
 //!   poses, its length, segments and sampling;
 //! - [`dubins`]: the six forward-only Dubins words with the same API;
-//! - [`curve`]: the segment types both share;
+//! - [`curve`]: the segment types both share, and [`CurvePath`], the path
+//!   type of both with its accessors and sampling;
 //! - [`HybridAStar`]: the Hybrid A* search of Dolgov, Thrun, Montemerlo and
 //!   Diebel (2008, 2010) behind the workspace's
 //!   [`Planner`](occupancy_grid::Planner) trait, configured by
@@ -43,7 +44,7 @@ pub mod reeds_shepp;
 mod smoother;
 
 pub use config::{HybridAStarConfig, MotionModel, SmootherConfig};
-pub use curve::{CurveSample, Segment, SegmentKind};
+pub use curve::{CurvePath, CurveSample, Segment, SegmentKind};
 /// Re-export of the workspace's driving direction (forward or reverse), the
 /// direction of every curve segment.
 pub use ddmr_kinematics::Direction;

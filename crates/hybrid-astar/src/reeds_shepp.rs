@@ -45,8 +45,7 @@ use core::f64::consts::{FRAC_PI_2, PI};
 
 use ddmr_kinematics::{Direction, Pose2, normalize_angle};
 
-use crate::HybridAStarError;
-use crate::curve::{Chain, CurveSample, SIGN_EPS, Segment, SegmentKind, normalised_goal, valid_inputs};
+use crate::curve::{Chain, CurvePath, SIGN_EPS, Segment, SegmentKind, normalised_goal, valid_inputs};
 
 /// The five families of Reeds-Shepp words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -236,100 +235,9 @@ impl core::fmt::Display for Word {
     }
 }
 
-/// A Reeds-Shepp path between two poses: its word and its segments, in metres.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReedsSheppPath {
-    word: Word,
-    pub(crate) chain: Chain,
-}
-
-impl ReedsSheppPath {
-    /// Total length in metres (forward and reverse distances added).
-    #[must_use]
-    pub fn length(&self) -> f64 {
-        self.chain.length()
-    }
-
-    /// The word this path is an instance of.
-    #[must_use]
-    pub fn word(&self) -> Word {
-        self.word
-    }
-
-    /// The segments in driving order: steering, direction and length in metres.
-    /// A segment may have length zero (a degenerate instance of its word).
-    #[must_use]
-    pub fn segments(&self) -> &[Segment] {
-        self.chain.segments()
-    }
-
-    /// The start pose.
-    #[must_use]
-    pub fn start(&self) -> Pose2 {
-        self.chain.start
-    }
-
-    /// The goal pose.
-    #[must_use]
-    pub fn goal(&self) -> Pose2 {
-        self.chain.goal
-    }
-
-    /// The turning radius in metres.
-    #[must_use]
-    pub fn turning_radius(&self) -> f64 {
-        self.chain.radius
-    }
-
-    /// The number of gear changes (cusps) along the path, ignoring zero-length segments.
-    #[must_use]
-    pub fn cusps(&self) -> usize {
-        let mut last = None;
-        let mut n = 0;
-        for seg in self.segments().iter().filter(|s| s.length > 0.0) {
-            if last.is_some_and(|g| g != seg.direction) {
-                n += 1;
-            }
-            last = Some(seg.direction);
-        }
-        n
-    }
-
-    /// The pose `s` metres along the path, `s` clamped into `[0, length]`;
-    /// `pose_at(length)` is the goal exactly.
-    #[must_use]
-    pub fn pose_at(&self, s: f64) -> Pose2 {
-        self.chain.pose_at(s)
-    }
-
-    /// Poses at most `step` metres apart along the path, including the start,
-    /// every segment junction (so cusps are exact) and, as the last pose, the
-    /// goal pose exactly.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`]
-    /// for a bad `step`, [`HybridAStarError::TooManySamples`] when `step` is
-    /// so small that more than [`MAX_SAMPLES`](crate::curve::MAX_SAMPLES)
-    /// poses would be returned.
-    pub fn sample(&self, step: f64) -> Result<Vec<Pose2>, HybridAStarError> {
-        Ok(self.chain.sample_detailed(step)?.into_iter().map(|s| s.pose).collect())
-    }
-
-    /// Like [`sample`](Self::sample), with the arc length, direction and steering of each sample.
-    ///
-    /// # Errors
-    /// As [`sample`](Self::sample).
-    pub fn sample_detailed(&self, step: f64) -> Result<Vec<CurveSample>, HybridAStarError> {
-        self.chain.sample_detailed(step)
-    }
-
-    /// The end pose obtained by driving the segments from the start (without
-    /// snapping to the goal); it agrees with [`goal`](Self::goal) to rounding.
-    #[must_use]
-    pub fn integrated_end(&self) -> Pose2 {
-        self.chain.integrated_end()
-    }
-}
+/// A Reeds-Shepp path between two poses: its [`Word`] and its segments, in
+/// metres (accessors, evaluation and sampling on [`CurvePath`]).
+pub type ReedsSheppPath = CurvePath<Word>;
 
 /// The unit-radius problem, seen through one combination of the symmetries,
 /// with the two circle-centre offsets every base word starts from.
@@ -686,6 +594,7 @@ pub fn all_paths(start: Pose2, goal: Pose2, turning_radius: f64) -> Vec<ReedsShe
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::HybridAStarError;
     use approx::assert_abs_diff_eq;
     use ddmr_kinematics::{ParamError, validate::Expected};
     use std::collections::HashSet;
