@@ -1,0 +1,98 @@
+//! The analytic expansion: the obstacle-free Reeds-Shepp or Dubins curve
+//! from an expanded state to the goal, and the goal region's slack that
+//! keeps the curve-length heuristic a lower bound.
+
+use core::f64::consts::{PI, TAU};
+
+use ddmr_kinematics::{Pose2, angle_diff, normalize_angle};
+
+use super::problem::{Problem, State};
+use crate::config::{HybridAStarConfig, MotionModel};
+use crate::curve::{Chain, Run};
+use crate::{dubins, reeds_shepp};
+
+/// An analytic shot that reached the goal: its sample runs.
+pub(super) struct Shot {
+    pub(super) runs: [Run; 5],
+    pub(super) count: usize,
+    pub(super) target: Pose2,
+}
+
+impl Problem<'_, '_, '_> {
+    /// The analytic curve from `node` to the goal, if it is collision-free.
+    pub(super) fn analytic_shot(&self, node: &State) -> Option<Shot> {
+        let goal = self.request.goal;
+        let mut targets = [goal, goal];
+        let mut n = 1;
+        if self.request.goal_heading_tolerance.is_none() {
+            // Heading free: also aim along the line from the node to the goal.
+            let bearing = (goal.y - node.pose.y).atan2(goal.x - node.pose.x);
+            if angle_diff(bearing, goal.theta).abs() > 1e-9 {
+                targets[1] = Pose2::new(goal.x, goal.y, bearing);
+                n = 2;
+            }
+        }
+        let r = self.config.turning_radius;
+        let mut candidates: Vec<(f64, Chain, Pose2)> = targets[..n]
+            .iter()
+            .filter_map(|&t| {
+                let chain = match self.config.motion_model {
+                    MotionModel::ReedsShepp => reeds_shepp::shortest_path(node.pose, t, r).map(|p| p.chain),
+                    MotionModel::Dubins => dubins::shortest_path(node.pose, t, r).map(|p| p.chain),
+                }?;
+                Some((chain.length(), chain, t))
+            })
+            .collect();
+        candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let t0 = self.time_at(node.s);
+        for (len, chain, target) in candidates {
+            if self.config.analytic_expansion_max_length.is_some_and(|m| len > m) {
+                continue;
+            }
+            let Ok((runs, count)) = chain.runs(self.spacing) else {
+                continue;
+            };
+            if self.checker.runs_free(&runs[..count], t0) {
+                return Some(Shot { runs, count, target });
+            }
+        }
+        None
+    }
+}
+
+/// The largest obstacle-free curve length from a pose of the goal region
+/// (within `tolerance` of the goal position and `heading_tolerance` of its
+/// heading) to the goal, sampled on the region's boundary: any path ending
+/// in the region is at most this much shorter than one ending at the goal.
+pub(super) fn goal_region_slack(
+    config: &HybridAStarConfig,
+    goal: Pose2,
+    tolerance: f64,
+    heading_tolerance: f64,
+) -> f64 {
+    let r = config.turning_radius;
+    let dh = heading_tolerance.min(PI);
+    let len = |q: Pose2| match config.motion_model {
+        MotionModel::ReedsShepp => reeds_shepp::shortest_length(q, goal, r),
+        MotionModel::Dubins => dubins::shortest_length(q, goal, r),
+    };
+    let mut worst: f64 = 0.0;
+    let rings: &[f64] = if tolerance > 0.0 { &[0.0, 0.5, 1.0] } else { &[0.0] };
+    for &ring in rings {
+        let dirs = if ring == 0.0 { 1 } else { 24 };
+        for i in 0..dirs {
+            let a = TAU * f64::from(i) / f64::from(dirs);
+            for dth in [-dh, 0.0, dh] {
+                let q = Pose2::new(
+                    goal.x + ring * tolerance * a.cos(),
+                    goal.y + ring * tolerance * a.sin(),
+                    normalize_angle(goal.theta + dth),
+                );
+                if let Some(l) = len(q) {
+                    worst = worst.max(l);
+                }
+            }
+        }
+    }
+    worst
+}
