@@ -204,9 +204,12 @@ pub struct CurveSample {
     pub kind: SegmentKind,
 }
 
-/// Checks the common inputs of the curve functions.
-pub(crate) fn valid_inputs(start: &Pose2, goal: &Pose2, turning_radius: f64) -> bool {
-    start.is_finite() && goal.is_finite() && turning_radius.is_finite() && turning_radius > 0.0
+/// The unit-radius problem `(x, y, phi)` from `start` to `goal` (see
+/// [`normalised_goal`]); `None` for the input every curve function rejects:
+/// a non-finite pose component, or a radius that is not finite and positive.
+pub(crate) fn unit_problem(start: &Pose2, goal: &Pose2, turning_radius: f64) -> Option<(f64, f64, f64)> {
+    (start.is_finite() && goal.is_finite() && turning_radius.is_finite() && turning_radius > 0.0)
+        .then(|| normalised_goal(start, goal, turning_radius))
 }
 
 /// The goal expressed in the start's frame and divided by the turning radius:

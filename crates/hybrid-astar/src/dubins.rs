@@ -26,7 +26,7 @@ use core::f64::consts::TAU;
 
 use ddmr_kinematics::{Direction, Pose2};
 
-use crate::curve::{Chain, CurvePath, SIGN_EPS, Segment, SegmentKind, normalised_goal, polar, valid_inputs};
+use crate::curve::{CurvePath, SIGN_EPS, Segment, SegmentKind, polar, unit_problem};
 
 /// One of the six Dubins words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -171,16 +171,7 @@ fn build(word: DubinsWord, p: [f64; 3], start: Pose2, goal: Pose2, radius: f64) 
             length: p[i].max(0.0) * radius,
         };
     }
-    DubinsPath {
-        word,
-        chain: Chain {
-            start,
-            goal,
-            radius,
-            segments,
-            count: 3,
-        },
-    }
+    DubinsPath::new(word, start, goal, radius, segments, 3)
 }
 
 /// The shortest Dubins path from `start` to `goal` for a turning radius in metres.
@@ -190,10 +181,7 @@ fn build(word: DubinsWord, p: [f64; 3], start: Pose2, goal: Pose2, radius: f64) 
 /// connects two poses).
 #[must_use]
 pub fn shortest_path(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<DubinsPath> {
-    if !valid_inputs(&start, &goal, turning_radius) {
-        return None;
-    }
-    let (x, y, phi) = normalised_goal(&start, &goal, turning_radius);
+    let (x, y, phi) = unit_problem(&start, &goal, turning_radius)?;
     DubinsWord::ALL
         .iter()
         .filter_map(|&w| solve(w, x, y, phi).map(|p| (w, p)))
@@ -204,11 +192,7 @@ pub fn shortest_path(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<D
 /// The length of the shortest Dubins path in metres, without building it; `None` for invalid input.
 #[must_use]
 pub fn shortest_length(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<f64> {
-    if !valid_inputs(&start, &goal, turning_radius) {
-        return None;
-    }
-    let (x, y, phi) = normalised_goal(&start, &goal, turning_radius);
-    Some(unit_shortest_length(x, y, phi) * turning_radius)
+    unit_problem(&start, &goal, turning_radius).map(|(x, y, phi)| unit_shortest_length(x, y, phi) * turning_radius)
 }
 
 /// The shortest length for the unit-radius problem from the origin to `(x, y, phi)`.
@@ -223,10 +207,7 @@ pub(crate) fn unit_shortest_length(x: f64, y: f64, phi: f64) -> f64 {
 /// The path of one given word, if it connects the two poses (and the input is valid).
 #[must_use]
 pub fn path_for_word(start: Pose2, goal: Pose2, turning_radius: f64, word: DubinsWord) -> Option<DubinsPath> {
-    if !valid_inputs(&start, &goal, turning_radius) {
-        return None;
-    }
-    let (x, y, phi) = normalised_goal(&start, &goal, turning_radius);
+    let (x, y, phi) = unit_problem(&start, &goal, turning_radius)?;
     solve(word, x, y, phi).map(|p| build(word, p, start, goal, turning_radius))
 }
 

@@ -46,7 +46,7 @@ mod words;
 
 use ddmr_kinematics::{Direction, Pose2};
 
-use crate::curve::{Chain, CurvePath, Segment, SegmentKind, normalised_goal, valid_inputs};
+use crate::curve::{CurvePath, Segment, SegmentKind, unit_problem};
 use formulas::search;
 pub use words::{Family, Word};
 
@@ -74,16 +74,7 @@ fn build(word: Word, params: &[f64], start: Pose2, goal: Pose2, radius: f64) -> 
             length,
         };
     }
-    ReedsSheppPath {
-        word,
-        chain: Chain {
-            start,
-            goal,
-            radius,
-            segments,
-            count: params.len(),
-        },
-    }
+    ReedsSheppPath::new(word, start, goal, radius, segments, params.len())
 }
 
 fn total(params: &[f64]) -> f64 {
@@ -97,10 +88,7 @@ fn total(params: &[f64]) -> f64 {
 /// are broken by the word order of [`Word::all`].
 #[must_use]
 pub fn shortest_path(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<ReedsSheppPath> {
-    if !valid_inputs(&start, &goal, turning_radius) {
-        return None;
-    }
-    let (x, y, phi) = normalised_goal(&start, &goal, turning_radius);
+    let (x, y, phi) = unit_problem(&start, &goal, turning_radius)?;
     let mut best: Option<(f64, Word, [f64; 5], usize)> = None;
     search(x, y, phi, |word, p| {
         let len = total(p);
@@ -119,11 +107,7 @@ pub fn shortest_path(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<R
 /// `None` for invalid input, as [`shortest_path`].
 #[must_use]
 pub fn shortest_length(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<f64> {
-    if !valid_inputs(&start, &goal, turning_radius) {
-        return None;
-    }
-    let (x, y, phi) = normalised_goal(&start, &goal, turning_radius);
-    Some(unit_shortest_length(x, y, phi) * turning_radius)
+    unit_problem(&start, &goal, turning_radius).map(|(x, y, phi)| unit_shortest_length(x, y, phi) * turning_radius)
 }
 
 /// The shortest length for the unit-radius problem from the origin to `(x, y, phi)`.
@@ -151,10 +135,9 @@ pub fn path_for_word(start: Pose2, goal: Pose2, turning_radius: f64, word: Word)
 /// [`Word::all`]); empty for invalid input.
 #[must_use]
 pub fn all_paths(start: Pose2, goal: Pose2, turning_radius: f64) -> Vec<ReedsSheppPath> {
-    if !valid_inputs(&start, &goal, turning_radius) {
+    let Some((x, y, phi)) = unit_problem(&start, &goal, turning_radius) else {
         return Vec::new();
-    }
-    let (x, y, phi) = normalised_goal(&start, &goal, turning_radius);
+    };
     let mut out = Vec::new();
     search(x, y, phi, |word, p| {
         out.push(build(word, p, start, goal, turning_radius));

@@ -19,6 +19,20 @@ pub struct CurvePath<W> {
 }
 
 impl<W: Copy> CurvePath<W> {
+    /// The path of `word` through the first `count` of `segments`.
+    pub(crate) fn new(word: W, start: Pose2, goal: Pose2, radius: f64, segments: [Segment; 5], count: usize) -> Self {
+        Self {
+            word,
+            chain: Chain {
+                start,
+                goal,
+                radius,
+                segments,
+                count,
+            },
+        }
+    }
+
     /// Total length in metres (forward and reverse distances added).
     #[must_use]
     pub fn length(&self) -> f64 {

@@ -18,6 +18,32 @@ pub(super) struct Shot {
     pub(super) target: Pose2,
 }
 
+impl MotionModel {
+    /// The segments of the model's shortest curve (Reeds-Shepp or Dubins).
+    pub(super) fn shortest_chain(self, from: Pose2, to: Pose2, r: f64) -> Option<Chain> {
+        match self {
+            Self::ReedsShepp => reeds_shepp::shortest_path(from, to, r).map(|p| p.chain),
+            Self::Dubins => dubins::shortest_path(from, to, r).map(|p| p.chain),
+        }
+    }
+
+    /// The length of the model's shortest curve.
+    pub(super) fn shortest_length(self, from: Pose2, to: Pose2, r: f64) -> Option<f64> {
+        match self {
+            Self::ReedsShepp => reeds_shepp::shortest_length(from, to, r),
+            Self::Dubins => dubins::shortest_length(from, to, r),
+        }
+    }
+
+    /// The length of the model's shortest curve of the unit-radius problem.
+    pub(super) fn unit_shortest_length(self, x: f64, y: f64, phi: f64) -> f64 {
+        match self {
+            Self::ReedsShepp => reeds_shepp::unit_shortest_length(x, y, phi),
+            Self::Dubins => dubins::unit_shortest_length(x, y, phi),
+        }
+    }
+}
+
 impl Problem<'_, '_, '_> {
     /// The analytic curve from `node` to the goal, if it is collision-free.
     pub(super) fn analytic_shot(&self, node: &State) -> Option<Shot> {
@@ -36,10 +62,7 @@ impl Problem<'_, '_, '_> {
         let mut candidates: Vec<(f64, Chain, Pose2)> = targets[..n]
             .iter()
             .filter_map(|&t| {
-                let chain = match self.config.motion_model {
-                    MotionModel::ReedsShepp => reeds_shepp::shortest_path(node.pose, t, r).map(|p| p.chain),
-                    MotionModel::Dubins => dubins::shortest_path(node.pose, t, r).map(|p| p.chain),
-                }?;
+                let chain = self.config.motion_model.shortest_chain(node.pose, t, r)?;
                 Some((chain.length(), chain, t))
             })
             .collect();
@@ -72,10 +95,7 @@ pub(super) fn goal_region_slack(
 ) -> f64 {
     let r = config.turning_radius;
     let dh = heading_tolerance.min(PI);
-    let len = |q: Pose2| match config.motion_model {
-        MotionModel::ReedsShepp => reeds_shepp::shortest_length(q, goal, r),
-        MotionModel::Dubins => dubins::shortest_length(q, goal, r),
-    };
+    let len = |q: Pose2| config.motion_model.shortest_length(q, goal, r);
     let mut worst: f64 = 0.0;
     let rings: &[f64] = if tolerance > 0.0 { &[0.0, 0.5, 1.0] } else { &[0.0] };
     for &ring in rings {

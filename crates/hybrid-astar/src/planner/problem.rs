@@ -17,7 +17,6 @@ use crate::collision::Checker;
 use crate::config::{HybridAStarConfig, MotionModel};
 use crate::curve::{Run, Segment, normalised_goal};
 use crate::heuristic::ObstacleHeuristic;
-use crate::{dubins, reeds_shepp};
 
 /// A multiplicative hasher for the bin keys (they are already well spread
 /// integers; SipHash would cost more than the rest of a lookup).
@@ -174,10 +173,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
     pub(super) fn h_curve(&self, p: &Pose2) -> f64 {
         let r = self.config.turning_radius;
         let (x, y, phi) = normalised_goal(p, &self.request.goal, r);
-        let unit = match self.config.motion_model {
-            MotionModel::ReedsShepp => reeds_shepp::unit_shortest_length(x, y, phi),
-            MotionModel::Dubins => dubins::unit_shortest_length(x, y, phi),
-        };
+        let unit = self.config.motion_model.unit_shortest_length(x, y, phi);
         self.h_scale * (unit * r - self.curve_slack).max(0.0)
     }
 
