@@ -98,34 +98,18 @@ impl<'a> Checker<'a> {
     }
 
     fn static_free(&self, runs: &[Run], first: &Run) -> bool {
-        let p0 = point(first.start);
-        let Some(mut ball) = self.static_ball(p0) else {
+        let Some(ball) = self.static_ball(point(first.start)) else {
             return false;
         };
-        let mut anchor_s = first.s0;
-        for run in runs {
-            let mut k = 1;
-            while k <= run.count {
-                let s = run.s0 + run.offset(k);
-                if s - anchor_s < ball {
-                    // Samples up to arc length anchor_s + ball lie in the free ball.
-                    k = skip_to(run, anchor_s + ball, k);
-                    continue;
-                }
-                let p = point(run.pose(k));
-                let Some(b) = self.static_ball(p) else {
-                    return false;
-                };
-                let prev = point(run.pose(k - 1));
-                if (p - prev).norm() >= b && !self.inflated.segment_is_free_exact(prev, p) {
-                    return false;
-                }
-                anchor_s = s;
-                ball = b;
-                k += 1;
+        walk_balls(runs, first.s0, ball, |run, k, _| {
+            let p = point(run.pose(k));
+            let b = self.static_ball(p)?;
+            let prev = point(run.pose(k - 1));
+            if (p - prev).norm() >= b && !self.inflated.segment_is_free_exact(prev, p) {
+                return None;
             }
-        }
-        true
+            Some(b)
+        })
     }
 
     fn dynamic_free(&self, runs: &[Run], first: &Run, t0: f64) -> bool {
@@ -134,36 +118,49 @@ impl<'a> Checker<'a> {
         if gap0 <= 0.0 {
             return false;
         }
-        let mut anchor_s = first.s0;
-        let mut ball = gap0 / self.closing;
-        for run in runs {
-            let mut k = 1;
-            while k <= run.count {
-                let s = run.s0 + run.offset(k);
-                if s - anchor_s < ball {
-                    k = skip_to(run, anchor_s + ball, k);
-                    continue;
-                }
-                let gap = self.dynamic_gap(point(run.pose(k)), time(s));
-                if gap <= 0.0 {
-                    return false;
-                }
-                let chord = run.offset(k) - run.offset(k - 1);
-                if gap <= chord * self.closing {
-                    // Not covered from this end alone: use both ends of the chord.
-                    let s_prev = run.s0 + run.offset(k - 1);
-                    let gap_prev = self.dynamic_gap(point(run.pose(k - 1)), time(s_prev));
-                    if gap_prev + gap <= chord * self.closing {
-                        return false;
-                    }
-                }
-                anchor_s = s;
-                ball = gap / self.closing;
-                k += 1;
+        walk_balls(runs, first.s0, gap0 / self.closing, |run, k, s| {
+            let gap = self.dynamic_gap(point(run.pose(k)), time(s));
+            if gap <= 0.0 {
+                return None;
             }
-        }
-        true
+            let chord = run.offset(k) - run.offset(k - 1);
+            if gap <= chord * self.closing {
+                // Not covered from this end alone: use both ends of the chord.
+                let s_prev = run.s0 + run.offset(k - 1);
+                let gap_prev = self.dynamic_gap(point(run.pose(k - 1)), time(s_prev));
+                if gap_prev + gap <= chord * self.closing {
+                    return None;
+                }
+            }
+            Some(gap / self.closing)
+        })
     }
+}
+
+/// Walks the samples of `runs` from arc length `s0` with free balls: samples
+/// within `ball` (arc length) of the last checked one are skipped, since
+/// they lie in its free ball; `check(run, k, s)` checks the next one (and
+/// the chord to it), returning its ball or `None` on a collision.
+#[inline]
+fn walk_balls(runs: &[Run], s0: f64, ball: f64, mut check: impl FnMut(&Run, usize, f64) -> Option<f64>) -> bool {
+    let (mut anchor_s, mut ball) = (s0, ball);
+    for run in runs {
+        let mut k = 1;
+        while k <= run.count {
+            let s = run.s0 + run.offset(k);
+            if s - anchor_s < ball {
+                k = skip_to(run, anchor_s + ball, k);
+                continue;
+            }
+            let Some(b) = check(run, k, s) else {
+                return false;
+            };
+            anchor_s = s;
+            ball = b;
+            k += 1;
+        }
+    }
+    true
 }
 
 /// The first step index of `run` after `k` whose arc length is at least
