@@ -5,7 +5,7 @@ mod strategies;
 use std::collections::HashSet;
 
 use ddmr_kinematics::{Pose2, Twist, angle_diff, integrate_exact};
-use hybrid_astar::{Direction, Segment, dubins, reeds_shepp};
+use hybrid_astar::{CurvePath, Direction, Segment, dubins, reeds_shepp};
 use proptest::prelude::*;
 use strategies::{pose, pose_pair, radius, rigid_motion};
 
@@ -38,41 +38,52 @@ fn reference(file: &str) -> Vec<(Pose2, Pose2, f64, f64)> {
         .collect()
 }
 
+/// Every row of an OMPL reference file: `solve` gives OMPL's length and a
+/// path whose segments drive to the goal; returns the paths.
+fn matches_ompl<W: Copy + std::fmt::Display>(
+    file: &str,
+    solve: impl Fn(Pose2, Pose2, f64) -> Option<CurvePath<W>>,
+) -> Vec<(Pose2, Pose2, f64, CurvePath<W>)> {
+    let rows = reference(file);
+    assert_eq!(rows.len(), 300);
+    rows.into_iter()
+        .enumerate()
+        .map(|(i, (a, b, r, expected))| {
+            let p = solve(a, b, r).expect("valid row");
+            let tol = 1e-9 * expected.max(1.0);
+            assert!(
+                (p.length() - expected).abs() <= tol,
+                "{file} row {i}: {} gives {} but OMPL {expected} ({a:?} -> {b:?}, R {r})",
+                p.word(),
+                p.length()
+            );
+            let end = drive(a, p.segments(), r);
+            assert!(pose_err(&end, &b) < 1e-9, "{file} row {i}: ends at {end:?}, goal {b:?}");
+            (a, b, r, p)
+        })
+        .collect()
+}
+
 #[test]
 fn reeds_shepp_matches_ompl_lengths() {
-    let rows = reference("reeds_shepp.csv");
-    assert_eq!(rows.len(), 300);
-    for (i, (a, b, r, expected)) in rows.into_iter().enumerate() {
-        let p = reeds_shepp::shortest_path(a, b, r).expect("valid row");
-        let tol = 1e-9 * expected.max(1.0);
-        assert!(
-            (p.length() - expected).abs() <= tol,
-            "row {i}: {} gives {} but OMPL {expected} ({a:?} -> {b:?}, R {r})",
-            p.word(),
-            p.length()
-        );
-        let end = drive(a, p.segments(), r);
-        assert!(pose_err(&end, &b) < 1e-9, "row {i}: ends at {end:?}, goal {b:?}");
+    for (i, (a, b, r, p)) in matches_ompl("reeds_shepp.csv", reeds_shepp::shortest_path)
+        .into_iter()
+        .enumerate()
+    {
         let fast = reeds_shepp::shortest_length(a, b, r).expect("valid row");
-        assert!((fast - p.length()).abs() <= 1e-12 * expected.max(1.0), "row {i}");
+        assert!((fast - p.length()).abs() <= 1e-12 * p.length().max(1.0), "row {i}");
     }
 }
 
 #[test]
 fn dubins_matches_ompl_lengths() {
-    let rows = reference("dubins.csv");
-    assert_eq!(rows.len(), 300);
-    for (i, (a, b, r, expected)) in rows.into_iter().enumerate() {
-        let p = dubins::shortest_path(a, b, r).expect("valid row");
-        let tol = 1e-9 * expected.max(1.0);
-        assert!(
-            (p.length() - expected).abs() <= tol,
-            "row {i}: {} gives {} but OMPL {expected} ({a:?} -> {b:?}, R {r})",
-            p.word(),
-            p.length()
-        );
-        let end = drive(a, p.segments(), r);
-        assert!(pose_err(&end, &b) < 1e-9, "row {i}: ends at {end:?}, goal {b:?}");
+    for (i, (a, b, r, p)) in matches_ompl("dubins.csv", dubins::shortest_path)
+        .into_iter()
+        .enumerate()
+    {
+        let fast = dubins::shortest_length(a, b, r).expect("valid row");
+        assert!((fast - p.length()).abs() <= 1e-12 * p.length().max(1.0), "row {i}");
+        assert_eq!(p.cusps(), 0, "row {i}");
     }
 }
 
