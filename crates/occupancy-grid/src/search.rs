@@ -23,9 +23,10 @@
 //!
 //! Each key is expanded at most once, so on a finite key space the search
 //! always ends; on an unbounded one, set [`Limits::with_max_expansions`].
-//! With a consistent heuristic and non-negative costs the first goal popped
-//! is optimal; with an admissible one nodes may be re-expanded in other
-//! keys only, so the result is optimal when every state has its own key.
+//! With non-negative costs, one state per key and a consistent heuristic,
+//! the first goal expanded is a cheapest one. Expanded keys are never
+//! reopened, so an admissible but inconsistent heuristic, or several states
+//! sharing a key (as in Hybrid A*), may give a costlier path.
 //!
 //! A 4-connected grid A* with the Manhattan heuristic:
 //!
@@ -803,33 +804,68 @@ mod tests {
         assert_eq!(out.stop, StopReason::Exhausted);
     }
 
-    #[test]
-    fn time_limit_is_checked_inside_the_loop() {
-        // A problem that never ends and sleeps per expansion.
-        struct Line;
-        impl SearchProblem for Line {
-            type State = u64;
-            type Key = u64;
-            type Finish = ();
-            fn key(&self, s: &u64) -> u64 {
-                *s
-            }
-            fn heuristic(&self, _: &u64) -> f64 {
-                0.0
-            }
-            fn is_goal(&self, _: &u64) -> bool {
-                false
-            }
-            fn expand(&mut self, node: &Node<u64>, out: &mut Successors<'_, Self>) {
-                std::thread::sleep(Duration::from_millis(1));
-                out.push(node.state() + 1, 1.0);
+    /// An explicit graph: successors and heuristic by function, a goal,
+    /// an optional sleep per expansion, and the `improves` answers for the
+    /// probes at one state.
+    struct Graph {
+        edges: fn(u64) -> Vec<(u64, f64)>,
+        h: fn(u64) -> f64,
+        goal: u64,
+        sleep: Duration,
+        probe: (u64, Vec<(u64, f64)>),
+        probed: Vec<bool>,
+        order: Vec<(u64, f64)>,
+    }
+
+    impl Graph {
+        fn new(edges: fn(u64) -> Vec<(u64, f64)>, h: fn(u64) -> f64, goal: u64) -> Self {
+            Self {
+                edges,
+                h,
+                goal,
+                sleep: Duration::ZERO,
+                probe: (u64::MAX, Vec::new()),
+                probed: Vec::new(),
+                order: Vec::new(),
             }
         }
+    }
+
+    impl SearchProblem for Graph {
+        type State = u64;
+        type Key = u64;
+        type Finish = ();
+        fn key(&self, s: &u64) -> u64 {
+            *s
+        }
+        fn heuristic(&self, s: &u64) -> f64 {
+            (self.h)(*s)
+        }
+        fn is_goal(&self, s: &u64) -> bool {
+            *s == self.goal
+        }
+        fn expand(&mut self, node: &Node<u64>, out: &mut Successors<'_, Self>) {
+            std::thread::sleep(self.sleep);
+            self.order.push((*node.state(), node.g()));
+            if *node.state() == self.probe.0 {
+                self.probed = self.probe.1.iter().map(|(k, c)| out.improves(k, *c)).collect();
+            }
+            for (t, c) in (self.edges)(*node.state()) {
+                out.push(t, c);
+            }
+        }
+    }
+
+    #[test]
+    fn time_limit_is_checked_inside_the_loop() {
+        // An endless line that sleeps per expansion.
+        let mut line = Graph::new(|s| vec![(s + 1, 1.0)], |_| 0.0, u64::MAX);
+        line.sleep = Duration::from_millis(1);
         let started = Instant::now();
         let limits = Limits::new()
             .with_max_wall_time(Duration::from_millis(30))
             .with_time_check_interval(4);
-        let out = BestFirstSearch::new().run(&mut Line, 0, &limits);
+        let out = BestFirstSearch::new().run(&mut line, 0, &limits);
         assert_eq!(out.stop, StopReason::TimeLimit);
         assert!(
             out.expansions >= 4 && out.expansions.is_multiple_of(4),
@@ -882,86 +918,73 @@ mod tests {
 
     #[test]
     fn ties_go_to_the_deeper_then_the_older_node() {
-        // From 0: a (g 1, h 2) and b (g 2, h 1) tie on f = 3; the deeper b is
-        // expanded first. Then c and d, both g 3, h 0, created in that order.
-        struct Tie(Vec<u8>);
-        impl SearchProblem for Tie {
-            type State = u8;
-            type Key = u8;
-            type Finish = ();
-            fn key(&self, s: &u8) -> u8 {
-                *s
-            }
-            fn heuristic(&self, s: &u8) -> f64 {
-                [3.0, 2.0, 1.0, 0.0, 0.0][usize::from(*s)]
-            }
-            fn is_goal(&self, _: &u8) -> bool {
-                false
-            }
-            fn expand(&mut self, node: &Node<u8>, out: &mut Successors<'_, Self>) {
-                self.0.push(*node.state());
-                match node.state() {
-                    0 => {
-                        out.push(1, 1.0);
-                        out.push(2, 2.0);
-                    }
-                    2 => {
-                        out.push(3, 1.0);
-                        out.push(4, 1.0);
-                    }
-                    _ => {}
-                }
-            }
-        }
-        let mut t = Tie(Vec::new());
+        // From 0: 1 (g 1, h 2) and 2 (g 2, h 1) tie on f = 3; the deeper 2 is
+        // expanded first. Then 3 and 4, both g 3, h 0, created in that order.
+        let edges = |s| match s {
+            0 => vec![(1, 1.0), (2, 2.0)],
+            2 => vec![(3, 1.0), (4, 1.0)],
+            _ => vec![],
+        };
+        let mut t = Graph::new(edges, |s| [3.0, 2.0, 1.0, 0.0, 0.0][s as usize], 9);
         let out = BestFirstSearch::new().run(&mut t, 0, &Limits::new());
         assert_eq!(out.stop, StopReason::Exhausted);
-        assert_eq!(t.0, vec![0, 2, 3, 4, 1]);
+        let order: Vec<u64> = t.order.iter().map(|o| o.0).collect();
+        assert_eq!(order, vec![0, 2, 3, 4, 1]);
+    }
+
+    #[test]
+    fn expanded_keys_are_not_reopened_and_infinite_heuristics_are_dead_ends() {
+        // 0 -> 1 (A) at 3, 0 -> 2 (B) at 1, B -> A at 1, A -> 3 (goal) at 1,
+        // and 0 -> 4 at 0.5 with an infinite heuristic. h(B) = 2 is
+        // admissible but not consistent: A is expanded first at g 3 (tie on
+        // f = 3, deeper first) and the cheaper A through B comes too late.
+        let edges = |s| match s {
+            0 => vec![(1, 3.0), (2, 1.0), (4, 0.5)],
+            2 => vec![(1, 1.0)],
+            1 => vec![(3, 1.0)],
+            _ => vec![],
+        };
+        let h = |s| {
+            if s == 2 {
+                2.0
+            } else if s == 4 {
+                f64::INFINITY
+            } else {
+                0.0
+            }
+        };
+        let mut g = Graph::new(edges, h, 3);
+        g.probe = (2, vec![(1, 1.0)]);
+        let mut search = BestFirstSearch::new();
+        let StopReason::Goal { node, .. } = search.run(&mut g, 0, &Limits::new()).stop else {
+            panic!("the goal is reachable")
+        };
+        assert_eq!(g.order, vec![(0, 0.0), (1, 3.0), (2, 1.0)]);
+        assert_eq!(g.probed, vec![false]);
+        assert_eq!(search.node(node).g(), 4.0);
+        assert!(search.nodes().iter().all(|n| *n.state() != 4));
     }
 
     #[test]
     fn a_cheaper_state_replaces_an_open_one_and_expanded_keys_stay_closed() {
-        // 0 -> 1 at 5 and 0 -> 2 at 1, 2 -> 1 at 1: key 1 is reached at 2.
-        struct Diamond(Vec<(u8, f64)>);
-        impl SearchProblem for Diamond {
-            type State = u8;
-            type Key = u8;
-            type Finish = ();
-            fn key(&self, s: &u8) -> u8 {
-                *s
-            }
-            fn heuristic(&self, _: &u8) -> f64 {
-                0.0
-            }
-            fn is_goal(&self, s: &u8) -> bool {
-                *s == 3
-            }
-            fn expand(&mut self, node: &Node<u8>, out: &mut Successors<'_, Self>) {
-                self.0.push((*node.state(), node.g()));
-                match node.state() {
-                    0 => {
-                        out.push(1, 5.0);
-                        out.push(2, 1.0);
-                    }
-                    2 => {
-                        assert!(out.improves(&1, 1.0) && !out.improves(&1, 4.0) && !out.improves(&0, 0.0));
-                        out.push(1, 1.0);
-                        out.push(0, 0.0); // closed: dropped
-                    }
-                    1 => out.push(3, 1.0),
-                    _ => {}
-                }
-            }
-        }
-        let mut d = Diamond(Vec::new());
+        // 0 -> 1 at 5 and 0 -> 2 at 1, 2 -> 1 at 1 (and back to the closed 0): key 1 is reached at 2.
+        let edges = |s| match s {
+            0 => vec![(1, 5.0), (2, 1.0)],
+            2 => vec![(1, 1.0), (0, 0.0)],
+            1 => vec![(3, 1.0)],
+            _ => vec![],
+        };
+        let mut d = Graph::new(edges, |_| 0.0, 3);
+        d.probe = (2, vec![(1, 1.0), (1, 4.0), (0, 0.0), (7, 100.0)]);
         let mut search = BestFirstSearch::new();
         let out = search.run(&mut d, 0, &Limits::new());
         let StopReason::Goal { node, .. } = out.stop else {
             panic!("{:?}", out.stop)
         };
-        assert_eq!(d.0, vec![(0, 0.0), (2, 1.0), (1, 2.0)]);
+        assert_eq!(d.probed, vec![true, false, false, true]);
+        assert_eq!(d.order, vec![(0, 0.0), (2, 1.0), (1, 2.0)]);
         assert_eq!(search.node(node).g(), 3.0);
-        let states: Vec<u8> = search.path(node).iter().map(|&i| *search.node(i).state()).collect();
+        let states: Vec<u64> = search.path(node).iter().map(|&i| *search.node(i).state()).collect();
         assert_eq!(states, vec![0, 2, 1, 3]);
         assert!(search.path(NodeId(99)).is_empty());
         assert!(search.memory_bytes() > 0);
