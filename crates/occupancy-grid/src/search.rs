@@ -68,8 +68,8 @@
 //! let mut search = BestFirstSearch::new();
 //! let outcome = search.run(&mut grid, (0, 0), &Limits::new());
 //! let StopReason::Goal { node, .. } = outcome.stop else { panic!("the goal is reachable") };
-//! assert_eq!(search.node(node).g(), 6.0);
-//! let cells: Vec<_> = search.path(node).iter().map(|&id| *search.node(id).state()).collect();
+//! assert_eq!(search.node(node).map(Node::g), Some(6.0));
+//! let cells: Vec<_> = search.path(node).iter().map(|n| *n.state()).collect();
 //! assert_eq!(cells.first(), Some(&(0, 0)));
 //! assert_eq!(cells.len(), 7);
 //! ```
@@ -500,12 +500,10 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
         self.best.insert(key, idx);
     }
 
-    /// The node `id` of the last run.
-    ///
-    /// # Panics
-    /// For an id not from the last run of this search.
-    pub fn node(&self, id: NodeId) -> &Node<P::State> {
-        &self.nodes[id.index()]
+    /// The node `id` of the last run (`None` for an id from no run of this
+    /// search, or from an earlier, larger one).
+    pub fn node(&self, id: NodeId) -> Option<&Node<P::State>> {
+        self.nodes.get(id.index())
     }
 
     /// Every node of the last run, in creation order (the start first; a
@@ -516,12 +514,12 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
 
     /// The nodes from the start to `id`, start first (empty for an id not
     /// from the last run).
-    pub fn path(&self, id: NodeId) -> Vec<NodeId> {
+    pub fn path(&self, id: NodeId) -> Vec<&Node<P::State>> {
         let mut out = Vec::new();
         let mut i = id.0;
         // Parents have smaller indices, so this ends.
         while let Some(node) = self.nodes.get(i as usize) {
-            out.push(NodeId(i));
+            out.push(node);
             if node.parent >= i {
                 break;
             }
@@ -688,13 +686,17 @@ mod tests {
         }
     }
 
+    fn at<P: SearchProblem>(search: &BestFirstSearch<P>, id: NodeId) -> &Node<P::State> {
+        search.node(id).expect("an id of the last run")
+    }
+
     fn check_path(search: &BestFirstSearch<Grid>, grid: &Grid, id: NodeId) {
         let path = search.path(id);
-        assert_eq!(*search.node(path[0]).state(), (0, 0));
-        assert!(search.node(path[0]).parent().is_none());
+        assert_eq!(*path[0].state(), (0, 0));
+        assert!(path[0].parent().is_none());
         let mut cost = 0.0;
         for w in path.windows(2) {
-            let (a, b) = (*search.node(w[0]).state(), *search.node(w[1]).state());
+            let (a, b) = (*w[0].state(), *w[1].state());
             assert!(grid.free(b.0, b.1));
             let step = MOVES
                 .iter()
@@ -703,9 +705,9 @@ mod tests {
             cost += step.2;
         }
         assert!(
-            (cost - search.node(id).g()).abs() < 1e-9,
+            (cost - at(search, id).g()).abs() < 1e-9,
             "{cost} vs {}",
-            search.node(id).g()
+            at(search, id).g()
         );
     }
 
@@ -730,7 +732,7 @@ mod tests {
             match outcome.stop {
                 StopReason::Goal { node, finish: None } => {
                     reached += 1;
-                    let g = search.node(node).g();
+                    let g = at(&search, node).g();
                     assert!((g - exact).abs() < 1e-9, "trial {trial}: found {g}, optimum {exact}");
                     check_path(&search, &grid, node);
                 }
@@ -760,7 +762,7 @@ mod tests {
             grid.weight = 2.0;
             let exact = grid.brute_force((0, 0))[143];
             if let StopReason::Goal { node, .. } = search.run(&mut grid, (0, 0), &Limits::new()).stop {
-                let g = search.node(node).g();
+                let g = at(&search, node).g();
                 assert!(g >= exact - 1e-9 && g <= 2.0 * exact + 1e-9, "{g} vs {exact}");
                 worse += usize::from(g > exact + 1e-9);
             }
@@ -887,7 +889,7 @@ mod tests {
         assert_eq!((finish, out.expansions), (Some("shot"), 3));
         // The third expanded node finished the search before being expanded.
         assert_eq!(grid.order.len(), 2);
-        assert!(search.node(node).is_closed() && !grid.order.contains(search.node(node).state()));
+        assert!(at(&search, node).is_closed() && !grid.order.contains(at(&search, node).state()));
         // At the goal the goal test wins.
         let mut grid = Grid::random(&mut Rng(3), 1, 1, 0.0);
         grid.analytic_at = Some(1);
@@ -903,12 +905,12 @@ mod tests {
         let mut search = BestFirstSearch::new();
         let a = search.run(&mut grid, (0, 0), &Limits::new());
         let ga = match a.stop {
-            StopReason::Goal { node, .. } => search.node(node).g(),
+            StopReason::Goal { node, .. } => at(&search, node).g(),
             other => panic!("{other:?}"),
         };
         let b = search.run(&mut plain, (0, 0), &Limits::new());
         let gb = match b.stop {
-            StopReason::Goal { node, .. } => search.node(node).g(),
+            StopReason::Goal { node, .. } => at(&search, node).g(),
             other => panic!("{other:?}"),
         };
         assert!((ga - gb).abs() < 1e-12);
@@ -961,7 +963,7 @@ mod tests {
         };
         assert_eq!(g.order, vec![(0, 0.0), (1, 3.0), (2, 1.0)]);
         assert_eq!(g.probed, vec![false]);
-        assert_eq!(search.node(node).g(), 4.0);
+        assert_eq!(at(&search, node).g(), 4.0);
         assert!(search.nodes().iter().all(|n| *n.state() != 4));
     }
 
@@ -983,10 +985,10 @@ mod tests {
         };
         assert_eq!(d.probed, vec![true, false, false, true]);
         assert_eq!(d.order, vec![(0, 0.0), (2, 1.0), (1, 2.0)]);
-        assert_eq!(search.node(node).g(), 3.0);
-        let states: Vec<u64> = search.path(node).iter().map(|&i| *search.node(i).state()).collect();
+        assert_eq!(at(&search, node).g(), 3.0);
+        let states: Vec<u64> = search.path(node).iter().map(|n| *n.state()).collect();
         assert_eq!(states, vec![0, 2, 1, 3]);
-        assert!(search.path(NodeId(99)).is_empty());
+        assert!(search.path(NodeId(99)).is_empty() && search.node(NodeId(99)).is_none());
         assert!(search.memory_bytes() > 0);
     }
 }

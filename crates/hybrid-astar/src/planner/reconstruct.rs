@@ -22,8 +22,7 @@ impl Problem<'_, '_, '_> {
         let mut directions = Vec::new();
         let mut arcs = vec![0.0];
         for w in chain.windows(2) {
-            let parent = search.node(w[0]).state();
-            let child = search.node(w[1]).state();
+            let (parent, child) = (w[0].state(), w[1].state());
             let prim = self.prims[usize::from(child.prim)];
             let run = self.run_of(parent.pose, &prim);
             for k in 1..=run.count {
@@ -33,7 +32,7 @@ impl Problem<'_, '_, '_> {
             }
         }
         if let Some(shot) = shot {
-            let base = search.node(last).state().s;
+            let base = chain.last().map_or(0.0, |n| n.state().s);
             for run in &shot.runs[..shot.count] {
                 for k in 1..=run.count {
                     poses.push(run.pose(k));
