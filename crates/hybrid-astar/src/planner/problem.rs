@@ -288,7 +288,7 @@ impl SearchProblem for Problem<'_, '_, '_> {
         }
         let state = node.state();
         let near = state.pose.distance(&self.request.goal) <= self.analytic_radius;
-        if near || (expansions - 1).is_multiple_of(interval) {
+        if near || expansions.saturating_sub(1).is_multiple_of(interval) {
             self.analytic_shot(state)
         } else {
             None
