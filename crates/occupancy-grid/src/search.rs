@@ -372,7 +372,8 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
     }
 
     /// Searches from `start` until a [`StopReason`]. The containers are
-    /// cleared first; the tree stays readable until the next run.
+    /// cleared first; the tree stays readable until the next run. The start
+    /// is queued whatever its heuristic (it is the first node, id 0).
     pub fn run(&mut self, problem: &mut P, start: P::State, limits: &Limits) -> SearchOutcome<P::Finish> {
         self.nodes.clear();
         self.best.clear();
