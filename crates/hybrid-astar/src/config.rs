@@ -1,6 +1,14 @@
 //! Settings of the Hybrid A* planner and its smoother, validated by their builders.
 
+use ddmr_kinematics::ParamError;
+use ddmr_kinematics::validate::{self, non_negative, positive};
+
 use crate::HybridAStarError;
+
+mod getters;
+mod smoother;
+
+pub use smoother::SmootherConfig;
 
 /// Which curves the planner drives: forward and reverse (Reeds-Shepp) or forward only (Dubins).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -12,49 +20,18 @@ pub enum MotionModel {
     Dubins,
 }
 
-fn finite(name: &'static str, value: f64) -> Result<f64, HybridAStarError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(HybridAStarError::NonFinite { name, value })
-    }
-}
-
-fn positive(name: &'static str, value: f64, hint: &'static str) -> Result<f64, HybridAStarError> {
-    finite(name, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(HybridAStarError::NotPositive { name, value, hint })
-    }
-}
-
-fn non_negative(name: &'static str, value: f64, hint: &'static str) -> Result<f64, HybridAStarError> {
-    finite(name, value)?;
-    if value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(HybridAStarError::OutOfRange { name, value, hint })
-    }
-}
-
-#[allow(clippy::cast_precision_loss)]
-fn count(
+/// `value` if it lies in `low..=high` (a count checked with [`validate::in_range`]).
+fn count_in_range(
     name: &'static str,
     value: usize,
-    min: usize,
-    max: usize,
+    low: usize,
+    high: usize,
     hint: &'static str,
-) -> Result<usize, HybridAStarError> {
-    if (min..=max).contains(&value) {
-        Ok(value)
-    } else {
-        Err(HybridAStarError::OutOfRange {
-            name,
-            value: value as f64,
-            hint,
-        })
-    }
+) -> Result<usize, ParamError> {
+    // Counts up to 2^53 convert exactly; larger ones still compare above `high`.
+    #[allow(clippy::cast_precision_loss)]
+    validate::in_range(name, value as f64, low as f64, high as f64, hint)?;
+    Ok(value)
 }
 
 /// Settings of [`HybridAStar`](crate::HybridAStar).
@@ -145,7 +122,7 @@ impl HybridAStarConfig {
     /// Minimum turning radius `R` in metres (default 2). The primitives' curvatures lie in `[-1/R, 1/R]`.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`].
+    /// [`HybridAStarError::Param`] for a value that is not finite and positive.
     pub fn with_turning_radius(mut self, radius: f64) -> Result<Self, HybridAStarError> {
         self.turning_radius = positive(
             "turning_radius",
@@ -158,9 +135,9 @@ impl HybridAStarConfig {
     /// Number of heading bins per full turn (default 72, i.e. 5 degrees).
     ///
     /// # Errors
-    /// [`HybridAStarError::OutOfRange`] outside `1..=65536`.
+    /// [`HybridAStarError::Param`] outside `1..=65536`.
     pub fn with_heading_bins(mut self, bins: usize) -> Result<Self, HybridAStarError> {
-        self.heading_bins = count(
+        self.heading_bins = count_in_range(
             "heading_bins",
             bins,
             1,
@@ -181,7 +158,7 @@ impl HybridAStarConfig {
     /// of the turning radius (MATLAB's bound).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`] for `Some` of a bad length.
+    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive length.
     pub fn with_primitive_length(mut self, length: Option<f64>) -> Result<Self, HybridAStarError> {
         if let Some(l) = length {
             positive("primitive_length", l, "the primitive arc length is in metres, e.g. 0.5")?;
@@ -195,9 +172,9 @@ impl HybridAStarConfig {
     /// An odd count includes driving straight; 1 is straight only.
     ///
     /// # Errors
-    /// [`HybridAStarError::OutOfRange`] outside `1..=63`.
+    /// [`HybridAStarError::Param`] outside `1..=63`.
     pub fn with_curvatures(mut self, curvatures: usize) -> Result<Self, HybridAStarError> {
-        self.curvatures = count(
+        self.curvatures = count_in_range(
             "curvatures",
             curvatures,
             1,
@@ -214,7 +191,7 @@ impl HybridAStarConfig {
     /// larger than that is rejected when planning.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`] for `Some` of a bad size.
+    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive size.
     pub fn with_position_bin_size(mut self, size: Option<f64>) -> Result<Self, HybridAStarError> {
         if let Some(b) = size {
             positive("position_bin_size", b, "the bin side is in metres, e.g. 0.5")?;
@@ -233,7 +210,7 @@ impl HybridAStarConfig {
     /// Cost per metre driven forward (default 1, MATLAB's `ForwardCost`).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`].
+    /// [`HybridAStarError::Param`] for a value that is not finite and positive.
     pub fn with_forward_cost(mut self, cost: f64) -> Result<Self, HybridAStarError> {
         self.forward_cost = positive(
             "forward_cost",
@@ -246,7 +223,7 @@ impl HybridAStarConfig {
     /// Cost per metre driven in reverse (default 3, MATLAB's `ReverseCost`).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`].
+    /// [`HybridAStarError::Param`] for a value that is not finite and positive.
     pub fn with_reverse_cost(mut self, cost: f64) -> Result<Self, HybridAStarError> {
         self.reverse_cost = positive(
             "reverse_cost",
@@ -260,7 +237,7 @@ impl HybridAStarConfig {
     /// MATLAB's `DirectionSwitchingCost`), in cost units (metres at forward cost 1).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for a negative cost.
+    /// [`HybridAStarError::Param`] for a non-finite or negative cost.
     pub fn with_direction_switch_cost(mut self, cost: f64) -> Result<Self, HybridAStarError> {
         self.direction_switch_cost = non_negative("direction_switch_cost", cost, "use a cost of zero or more")?;
         Ok(self)
@@ -271,7 +248,7 @@ impl HybridAStarConfig {
     /// `non_straight_penalty` of 1.2 corresponds to 0.2).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for a negative penalty.
+    /// [`HybridAStarError::Param`] for a non-finite or negative penalty.
     pub fn with_steering_penalty(mut self, penalty: f64) -> Result<Self, HybridAStarError> {
         self.steering_penalty = non_negative("steering_penalty", penalty, "use a penalty of zero or more")?;
         Ok(self)
@@ -282,7 +259,7 @@ impl HybridAStarConfig {
     /// Nav2's `change_penalty`).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for a negative penalty.
+    /// [`HybridAStarError::Param`] for a non-finite or negative penalty.
     pub fn with_steering_change_penalty(mut self, penalty: f64) -> Result<Self, HybridAStarError> {
         self.steering_change_penalty =
             non_negative("steering_change_penalty", penalty, "use a penalty of zero or more")?;
@@ -295,8 +272,8 @@ impl HybridAStarConfig {
     /// metre (default weight 0: off; distance 1 m).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`], [`HybridAStarError::OutOfRange`] for a
-    /// negative weight, [`HybridAStarError::NotPositive`] for the distance.
+    /// [`HybridAStarError::Param`] for a non-finite value, a negative weight
+    /// or a distance that is not positive.
     pub fn with_clearance_cost(mut self, weight: f64, distance: f64) -> Result<Self, HybridAStarError> {
         self.clearance_cost = non_negative("clearance_cost", weight, "use a weight of zero (off) or more")?;
         self.clearance_distance = positive(
@@ -311,7 +288,7 @@ impl HybridAStarConfig {
     /// trade optimality for speed (weighted A*).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for a negative weight.
+    /// [`HybridAStarError::Param`] for a non-finite or negative weight.
     pub fn with_heuristic_weight(mut self, weight: f64) -> Result<Self, HybridAStarError> {
         self.heuristic_weight = non_negative(
             "heuristic_weight",
@@ -326,10 +303,10 @@ impl HybridAStarConfig {
     /// most a quarter of the turning radius.
     ///
     /// # Errors
-    /// [`HybridAStarError::OutOfRange`] for `Some` outside `1..=64`.
+    /// [`HybridAStarError::Param`] for `Some` outside `1..=64`.
     pub fn with_heuristic_downsample(mut self, factor: Option<usize>) -> Result<Self, HybridAStarError> {
         if let Some(f) = factor {
-            count(
+            count_in_range(
                 "heuristic_downsample",
                 f,
                 1,
@@ -353,7 +330,7 @@ impl HybridAStarConfig {
     /// tried at every expansion; `None` (the default) uses five turning radii.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for `Some` of a negative distance.
+    /// [`HybridAStarError::Param`] for `Some` of a non-finite or negative distance.
     pub fn with_analytic_expansion_radius(mut self, radius: Option<f64>) -> Result<Self, HybridAStarError> {
         if let Some(r) = radius {
             non_negative(
@@ -370,7 +347,7 @@ impl HybridAStarConfig {
     /// MATLAB; Nav2 limits it to keep shots out of costly areas).
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`] for `Some` of a bad length.
+    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive length.
     pub fn with_analytic_expansion_max_length(mut self, length: Option<f64>) -> Result<Self, HybridAStarError> {
         if let Some(l) = length {
             positive("analytic_expansion_max_length", l, "use a length in metres, e.g. 10")?;
@@ -383,7 +360,7 @@ impl HybridAStarConfig {
     /// default) uses the map's cell size. Collision checks use the same poses.
     ///
     /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`] for `Some` of a bad spacing.
+    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive spacing.
     pub fn with_path_spacing(mut self, spacing: Option<f64>) -> Result<Self, HybridAStarError> {
         if let Some(s) = spacing {
             positive(
@@ -400,9 +377,9 @@ impl HybridAStarConfig {
     /// about 50 MB of search state at most).
     ///
     /// # Errors
-    /// [`HybridAStarError::OutOfRange`] for zero.
+    /// [`HybridAStarError::Param`] for zero.
     pub fn with_max_expansions(mut self, n: usize) -> Result<Self, HybridAStarError> {
-        self.max_expansions = count("max_expansions", n, 1, usize::MAX, "allow at least one expansion")?;
+        self.max_expansions = validate::count_at_least("max_expansions", n, 1, "allow at least one expansion")?;
         Ok(self)
     }
 
@@ -418,222 +395,5 @@ impl HybridAStarConfig {
     pub fn with_smoother(mut self, smoother: Option<SmootherConfig>) -> Self {
         self.smoother = smoother;
         self
-    }
-
-    /// The minimum turning radius, metres.
-    pub fn turning_radius(&self) -> f64 {
-        self.turning_radius
-    }
-
-    /// Heading bins per turn.
-    pub fn heading_bins(&self) -> usize {
-        self.heading_bins
-    }
-
-    /// The primitive length if set (`None`: chosen from the map when planning).
-    pub fn primitive_length(&self) -> Option<f64> {
-        self.primitive_length
-    }
-
-    /// Curvatures per gear.
-    pub fn curvatures(&self) -> usize {
-        self.curvatures
-    }
-
-    /// The position bin side if set (`None`: chosen from the primitives).
-    pub fn position_bin_size(&self) -> Option<f64> {
-        self.position_bin_size
-    }
-
-    /// The motion model.
-    pub fn motion_model(&self) -> MotionModel {
-        self.motion_model
-    }
-
-    /// Cost per metre forward.
-    pub fn forward_cost(&self) -> f64 {
-        self.forward_cost
-    }
-
-    /// Cost per metre in reverse.
-    pub fn reverse_cost(&self) -> f64 {
-        self.reverse_cost
-    }
-
-    /// Cost per change of gear.
-    pub fn direction_switch_cost(&self) -> f64 {
-        self.direction_switch_cost
-    }
-
-    /// Relative extra cost of full-lock steering.
-    pub fn steering_penalty(&self) -> f64 {
-        self.steering_penalty
-    }
-
-    /// Relative extra cost of changing the curvature.
-    pub fn steering_change_penalty(&self) -> f64 {
-        self.steering_change_penalty
-    }
-
-    /// Weight and distance of the clearance cost.
-    pub fn clearance_cost(&self) -> (f64, f64) {
-        (self.clearance_cost, self.clearance_distance)
-    }
-
-    /// The heuristic's multiplier.
-    pub fn heuristic_weight(&self) -> f64 {
-        self.heuristic_weight
-    }
-
-    /// The 2-D heuristic grid's downsampling factor if set.
-    pub fn heuristic_downsample(&self) -> Option<usize> {
-        self.heuristic_downsample
-    }
-
-    /// Expansions between analytic shots (0: never).
-    pub fn analytic_expansion_interval(&self) -> usize {
-        self.analytic_expansion_interval
-    }
-
-    /// The smoother's settings, if smoothing is on.
-    pub fn smoother(&self) -> Option<&SmootherConfig> {
-        self.smoother.as_ref()
-    }
-
-    /// The expansion limit used when the request sets none.
-    pub fn max_expansions(&self) -> usize {
-        self.max_expansions
-    }
-
-    /// The sharpest curvature, `1 / R`.
-    pub(crate) fn max_curvature(&self) -> f64 {
-        1.0 / self.turning_radius
-    }
-
-    /// The cheapest cost per metre of any primitive: the heuristic's scale.
-    pub(crate) fn min_cost_per_metre(&self) -> f64 {
-        match self.motion_model {
-            MotionModel::ReedsShepp => self.forward_cost.min(self.reverse_cost),
-            MotionModel::Dubins => self.forward_cost,
-        }
-    }
-}
-
-/// Settings of the path smoother: gradient descent on the objective of
-/// Dolgov, Thrun, Montemerlo and Diebel, "Path Planning for Autonomous
-/// Vehicles in Unknown Semi-structured Environments" (IJRR 29(5), 2010),
-/// eq. 1 without its Voronoi term:
-///
-/// `w_obs sum (d_max - |x_i - o_i|)^2 [if closer than d_max]
-///  + w_curv sum (kappa_i - kappa_max)^2 [if sharper than kappa_max]
-///  + w_smooth sum |dx_{i+1} - dx_i|^2`.
-///
-/// Endpoints and cusps (with two vertices either side) stay fixed. Vertices
-/// move one at a time; a move that would make a chord collide, turn a pose
-/// pair by more than an arc of radius `R` would, or point a chord against its
-/// gear is halved a few times and otherwise dropped, and with moving
-/// obstacles every sweep is re-checked at the new arrival times. The result
-/// is therefore always at least as valid as its input.
-///
-/// ```
-/// use hybrid_astar::SmootherConfig;
-/// # fn main() -> Result<(), hybrid_astar::HybridAStarError> {
-/// let s = SmootherConfig::default().with_iterations(50)?.with_weights(0.2, 2.0, 1.0)?;
-/// assert_eq!(s.iterations(), 50);
-/// # Ok(()) }
-/// ```
-#[derive(Debug, Clone, PartialEq)]
-pub struct SmootherConfig {
-    pub(crate) iterations: usize,
-    pub(crate) step: f64,
-    pub(crate) w_obstacle: f64,
-    pub(crate) w_curvature: f64,
-    pub(crate) w_smooth: f64,
-    pub(crate) obstacle_distance: f64,
-}
-
-impl Default for SmootherConfig {
-    fn default() -> Self {
-        Self {
-            iterations: 100,
-            step: 0.1,
-            w_obstacle: 0.2,
-            w_curvature: 2.0,
-            w_smooth: 1.0,
-            obstacle_distance: 1.0,
-        }
-    }
-}
-
-impl SmootherConfig {
-    /// The defaults (same as `Default`): 100 iterations of step 0.1, weights
-    /// obstacle 0.2, curvature 2, smoothness 1, obstacle influence 1 m.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// Number of gradient steps.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::OutOfRange`] for zero or more than a million.
-    pub fn with_iterations(mut self, n: usize) -> Result<Self, HybridAStarError> {
-        self.iterations = count("iterations", n, 1, 1_000_000, "use between 1 and 1,000,000 iterations")?;
-        Ok(self)
-    }
-
-    /// Gradient step size: the fraction of the (scaled) gradient a vertex moves by per sweep.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`].
-    pub fn with_step(mut self, step: f64) -> Result<Self, HybridAStarError> {
-        self.step = positive("step", step, "the gradient step must be positive, e.g. 0.1")?;
-        if self.step > 0.5 {
-            return Err(HybridAStarError::OutOfRange {
-                name: "step",
-                value: step,
-                hint: "a step above 0.5 makes the smoothness term unstable; use 0.5 or less",
-            });
-        }
-        Ok(self)
-    }
-
-    /// The three weights: obstacle, curvature, smoothness.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::OutOfRange`] for a negative weight.
-    pub fn with_weights(mut self, obstacle: f64, curvature: f64, smooth: f64) -> Result<Self, HybridAStarError> {
-        self.w_obstacle = non_negative("w_obstacle", obstacle, "use a weight of zero or more")?;
-        self.w_curvature = non_negative("w_curvature", curvature, "use a weight of zero or more")?;
-        self.w_smooth = non_negative("w_smooth", smooth, "use a weight of zero or more")?;
-        Ok(self)
-    }
-
-    /// Distance from obstacles (beyond the robot radius) within which the obstacle term acts, metres.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`].
-    pub fn with_obstacle_distance(mut self, distance: f64) -> Result<Self, HybridAStarError> {
-        self.obstacle_distance = positive("obstacle_distance", distance, "use a distance in metres, e.g. 1.0")?;
-        Ok(self)
-    }
-
-    /// Number of gradient steps.
-    pub fn iterations(&self) -> usize {
-        self.iterations
-    }
-
-    /// Step size.
-    pub fn step(&self) -> f64 {
-        self.step
-    }
-
-    /// Obstacle, curvature and smoothness weights.
-    pub fn weights(&self) -> (f64, f64, f64) {
-        (self.w_obstacle, self.w_curvature, self.w_smooth)
-    }
-
-    /// Obstacle influence distance, metres.
-    pub fn obstacle_distance(&self) -> f64 {
-        self.obstacle_distance
     }
 }

@@ -2,12 +2,15 @@
 //! line or a right arc, driven forward or in reverse), moving a pose along
 //! them, and sampling a chain of segments.
 
-use ddmr_kinematics::{Pose2, normalize_angle};
+use ddmr_kinematics::{Direction, Pose2, normalize_angle};
 
-use crate::HybridAStarError;
+mod path;
+
+pub(crate) use path::Chain;
+pub use path::CurvePath;
 
 /// The largest number of poses one sampling call returns; a smaller step is
-/// rejected with [`HybridAStarError::TooManySamples`] rather than exhausting
+/// rejected with [`HybridAStarError::TooManySamples`](crate::HybridAStarError::TooManySamples) rather than exhausting
 /// memory.
 pub const MAX_SAMPLES: usize = 10_000_000;
 
@@ -59,60 +62,22 @@ impl SegmentKind {
     }
 }
 
-/// The gear a segment is driven in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Gear {
-    /// Along the heading (+1).
-    Forward,
-    /// Against the heading (-1).
-    Reverse,
-}
-
-impl Gear {
-    /// +1 forward, -1 in reverse.
-    #[must_use]
-    pub fn sign(self) -> f64 {
-        match self {
-            Self::Forward => 1.0,
-            Self::Reverse => -1.0,
-        }
-    }
-
-    /// The sign character used in path words: `+` or `-`.
-    #[must_use]
-    pub fn symbol(self) -> char {
-        match self {
-            Self::Forward => '+',
-            Self::Reverse => '-',
-        }
-    }
-
-    /// The other gear.
-    #[must_use]
-    pub(crate) fn flipped(self) -> Self {
-        match self {
-            Self::Forward => Self::Reverse,
-            Self::Reverse => Self::Forward,
-        }
-    }
-}
-
-/// One piece of a curve: a steering, a gear and a length in metres (never negative).
+/// One piece of a curve: a steering, a direction and a length in metres (never negative).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
     /// Left arc, straight line or right arc.
     pub kind: SegmentKind,
     /// Forward or reverse.
-    pub gear: Gear,
+    pub direction: Direction,
     /// Arc length in metres, at least zero.
     pub length: f64,
 }
 
 impl Segment {
-    /// The distance travelled with its gear's sign: negative in reverse.
+    /// The distance travelled with its direction's sign: negative in reverse.
     #[must_use]
     pub fn signed_length(&self) -> f64 {
-        self.gear.sign() * self.length
+        self.direction.sign() * self.length
     }
 
     /// The signed heading change over the whole segment for a given turning radius (radians).
@@ -125,7 +90,7 @@ impl Segment {
     /// (`s` is clamped into `[0, length]`).
     #[must_use]
     pub fn advance(&self, from: Pose2, s: f64, turning_radius: f64) -> Pose2 {
-        let d = self.gear.sign() * s.clamp(0.0, self.length);
+        let d = self.direction.sign() * s.clamp(0.0, self.length);
         advance_signed(from, self.kind, d, turning_radius)
     }
 }
@@ -166,7 +131,7 @@ pub(crate) fn advance_signed(from: Pose2, kind: SegmentKind, d: f64, turning_rad
 pub(crate) struct Run {
     pub start: Pose2,
     pub kind: SegmentKind,
-    pub gear: Gear,
+    pub direction: Direction,
     pub length: f64,
     pub step: f64,
     pub count: usize,
@@ -187,7 +152,7 @@ impl Run {
         Self {
             start,
             kind: segment.kind,
-            gear: segment.gear,
+            direction: segment.direction,
             length: segment.length,
             step,
             count,
@@ -210,7 +175,12 @@ impl Run {
     /// The pose after `k` steps.
     #[inline]
     pub fn pose(&self, k: usize) -> Pose2 {
-        advance_signed(self.start, self.kind, self.gear.sign() * self.offset(k), self.radius)
+        advance_signed(
+            self.start,
+            self.kind,
+            self.direction.sign() * self.offset(k),
+            self.radius,
+        )
     }
 
     /// The pose at the end of the run.
@@ -227,153 +197,19 @@ pub struct CurveSample {
     pub pose: Pose2,
     /// Arc length from the curve's start to this pose, metres.
     pub distance: f64,
-    /// The gear of the segment that arrives at this pose (for the first
+    /// The direction of the segment that arrives at this pose (for the first
     /// sample: of the first segment).
-    pub gear: Gear,
+    pub direction: Direction,
     /// The steering of that segment.
     pub kind: SegmentKind,
 }
 
-/// A curve of at most five segments from `start` to `goal` with a turning radius.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Chain {
-    pub start: Pose2,
-    pub goal: Pose2,
-    pub radius: f64,
-    pub segments: [Segment; 5],
-    pub count: usize,
-}
-
-impl Chain {
-    pub fn segments(&self) -> &[Segment] {
-        &self.segments[..self.count]
-    }
-
-    pub fn length(&self) -> f64 {
-        self.segments().iter().map(|s| s.length).sum()
-    }
-
-    /// The pose `s` metres along the curve (clamped into `[0, length]`).
-    pub fn pose_at(&self, s: f64) -> Pose2 {
-        let total = self.length();
-        if s.is_nan() || s <= 0.0 {
-            return self.start;
-        }
-        if s >= total {
-            return self.goal;
-        }
-        let mut pose = self.start;
-        let mut left = s;
-        for seg in self.segments() {
-            if left <= seg.length {
-                return seg.advance(pose, left, self.radius);
-            }
-            pose = seg.advance(pose, seg.length, self.radius);
-            left -= seg.length;
-        }
-        self.goal
-    }
-
-    /// The non-empty segments as sample runs at most `step` apart.
-    pub fn runs(&self, step: f64) -> Result<([Run; 5], usize), HybridAStarError> {
-        if !step.is_finite() {
-            return Err(HybridAStarError::NonFinite {
-                name: "step",
-                value: step,
-            });
-        }
-        if step <= 0.0 {
-            return Err(HybridAStarError::NotPositive {
-                name: "step",
-                value: step,
-                hint: "pass the spacing between samples in metres, e.g. 0.1",
-            });
-        }
-        #[allow(clippy::cast_precision_loss)]
-        if self.length() / step > MAX_SAMPLES as f64 - 6.0 {
-            return Err(self.too_many(step));
-        }
-        let filler = Run::new(
-            self.start,
-            &Segment {
-                kind: SegmentKind::Straight,
-                gear: Gear::Forward,
-                length: 0.0,
-            },
-            step,
-            0.0,
-            self.radius,
-        );
-        let mut runs = [filler; 5];
-        let mut n = 0;
-        let mut pose = self.start;
-        let mut s0 = 0.0;
-        for seg in self.segments() {
-            if seg.length <= 0.0 {
-                continue;
-            }
-            let run = Run::new(pose, seg, step, s0, self.radius);
-            pose = run.end();
-            s0 += seg.length;
-            runs[n] = run;
-            n += 1;
-        }
-        Ok((runs, n))
-    }
-
-    /// Samples at most `step` apart along the curve, including every segment
-    /// junction; the last sample is the goal pose exactly.
-    pub fn sample_detailed(&self, step: f64) -> Result<Vec<CurveSample>, HybridAStarError> {
-        let (runs, n) = self.runs(step)?;
-        let runs = &runs[..n];
-        let total = 1 + runs.iter().map(|r| r.count).sum::<usize>();
-        let (gear, kind) = runs
-            .first()
-            .map(|r| (r.gear, r.kind))
-            .or_else(|| self.segments().first().map(|s| (s.gear, s.kind)))
-            .unwrap_or((Gear::Forward, SegmentKind::Straight));
-        let mut out = Vec::with_capacity(total);
-        out.push(CurveSample {
-            pose: self.start,
-            distance: 0.0,
-            gear,
-            kind,
-        });
-        for run in runs {
-            for k in 1..=run.count {
-                out.push(CurveSample {
-                    pose: run.pose(k),
-                    distance: run.s0 + run.offset(k),
-                    gear: run.gear,
-                    kind: run.kind,
-                });
-            }
-        }
-        if let Some(last) = out.last_mut() {
-            last.pose = self.goal;
-        }
-        Ok(out)
-    }
-
-    fn too_many(&self, step: f64) -> HybridAStarError {
-        HybridAStarError::TooManySamples {
-            length: self.length(),
-            step,
-            max: MAX_SAMPLES,
-        }
-    }
-
-    /// Integrates the segments from the start, without snapping to the goal.
-    pub fn integrated_end(&self) -> Pose2 {
-        self.segments()
-            .iter()
-            .fold(self.start, |p, seg| seg.advance(p, seg.length, self.radius))
-    }
-}
-
-/// Checks the common inputs of the curve functions.
-pub(crate) fn valid_inputs(start: &Pose2, goal: &Pose2, turning_radius: f64) -> bool {
-    start.is_finite() && goal.is_finite() && turning_radius.is_finite() && turning_radius > 0.0
+/// The unit-radius problem `(x, y, phi)` from `start` to `goal` (see
+/// [`normalised_goal`]); `None` for the input every curve function rejects:
+/// a non-finite pose component, or a radius that is not finite and positive.
+pub(crate) fn unit_problem(start: &Pose2, goal: &Pose2, turning_radius: f64) -> Option<(f64, f64, f64)> {
+    (start.is_finite() && goal.is_finite() && turning_radius.is_finite() && turning_radius > 0.0)
+        .then(|| normalised_goal(start, goal, turning_radius))
 }
 
 /// The goal expressed in the start's frame and divided by the turning radius:
@@ -404,7 +240,7 @@ mod tests {
     fn left_quarter_circle() {
         let seg = Segment {
             kind: SegmentKind::Left,
-            gear: Gear::Forward,
+            direction: Direction::Forward,
             length: PI, // a quarter of a circle of radius 2
         };
         let p = seg.advance(Pose2::default(), seg.length, 2.0);
@@ -419,7 +255,7 @@ mod tests {
         // ends behind the robot, to its right, heading turned counter-clockwise.
         let seg = Segment {
             kind: SegmentKind::Right,
-            gear: Gear::Reverse,
+            direction: Direction::Reverse,
             length: PI / 2.0,
         };
         let p = seg.advance(Pose2::default(), seg.length, 1.0);
@@ -433,7 +269,7 @@ mod tests {
     fn straight_in_reverse() {
         let seg = Segment {
             kind: SegmentKind::Straight,
-            gear: Gear::Reverse,
+            direction: Direction::Reverse,
             length: 3.0,
         };
         let p = seg.advance(Pose2::new(1.0, 1.0, PI / 2.0), 2.0, 1.0);

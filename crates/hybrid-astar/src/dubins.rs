@@ -10,7 +10,7 @@
 //! tried. The API has the same shape as [`reeds_shepp`](crate::reeds_shepp).
 //!
 //! ```
-//! use ddmr_kinematics::Pose2;
+//! use ddmr_kinematics::{Direction, Pose2};
 //! use hybrid_astar::dubins;
 //! # fn main() -> Result<(), hybrid_astar::HybridAStarError> {
 //! // Turning round to face back: a forward-only car needs a loop.
@@ -24,10 +24,9 @@
 
 use core::f64::consts::TAU;
 
-use ddmr_kinematics::Pose2;
+use ddmr_kinematics::{Direction, Pose2};
 
-use crate::HybridAStarError;
-use crate::curve::{Chain, CurveSample, Gear, SIGN_EPS, Segment, SegmentKind, normalised_goal, polar, valid_inputs};
+use crate::curve::{CurvePath, SIGN_EPS, Segment, SegmentKind, polar, unit_problem};
 
 /// One of the six Dubins words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -97,82 +96,9 @@ impl core::fmt::Display for DubinsWord {
     }
 }
 
-/// A Dubins path between two poses: its word and three forward segments, in metres.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DubinsPath {
-    word: DubinsWord,
-    pub(crate) chain: Chain,
-}
-
-impl DubinsPath {
-    /// Total length in metres.
-    #[must_use]
-    pub fn length(&self) -> f64 {
-        self.chain.length()
-    }
-
-    /// The word this path is an instance of.
-    #[must_use]
-    pub fn word(&self) -> DubinsWord {
-        self.word
-    }
-
-    /// The three segments in driving order (all [`Gear::Forward`]); a segment may have length zero.
-    #[must_use]
-    pub fn segments(&self) -> &[Segment] {
-        self.chain.segments()
-    }
-
-    /// The start pose.
-    #[must_use]
-    pub fn start(&self) -> Pose2 {
-        self.chain.start
-    }
-
-    /// The goal pose.
-    #[must_use]
-    pub fn goal(&self) -> Pose2 {
-        self.chain.goal
-    }
-
-    /// The turning radius in metres.
-    #[must_use]
-    pub fn turning_radius(&self) -> f64 {
-        self.chain.radius
-    }
-
-    /// The pose `s` metres along the path, `s` clamped into `[0, length]`.
-    #[must_use]
-    pub fn pose_at(&self, s: f64) -> Pose2 {
-        self.chain.pose_at(s)
-    }
-
-    /// Poses at most `step` metres apart, including the start, both segment
-    /// junctions and, last, the goal pose exactly.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::NonFinite`] or [`HybridAStarError::NotPositive`]
-    /// for a bad `step`, [`HybridAStarError::TooManySamples`] for a step far
-    /// too small for the path.
-    pub fn sample(&self, step: f64) -> Result<Vec<Pose2>, HybridAStarError> {
-        Ok(self.chain.sample_detailed(step)?.into_iter().map(|s| s.pose).collect())
-    }
-
-    /// Like [`sample`](Self::sample), with the arc length, gear and steering of each sample.
-    ///
-    /// # Errors
-    /// As [`sample`](Self::sample).
-    pub fn sample_detailed(&self, step: f64) -> Result<Vec<CurveSample>, HybridAStarError> {
-        self.chain.sample_detailed(step)
-    }
-
-    /// The end pose obtained by driving the segments from the start (without
-    /// snapping to the goal).
-    #[must_use]
-    pub fn integrated_end(&self) -> Pose2 {
-        self.chain.integrated_end()
-    }
-}
+/// A Dubins path between two poses: its [`DubinsWord`] and three forward
+/// segments, in metres (accessors, evaluation and sampling on [`CurvePath`]).
+pub type DubinsPath = CurvePath<DubinsWord>;
 
 /// An angle wrapped into [0, 2 pi), with values within rounding of a full
 /// turn taken as zero.
@@ -234,27 +160,18 @@ fn solve(word: DubinsWord, x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
 fn build(word: DubinsWord, p: [f64; 3], start: Pose2, goal: Pose2, radius: f64) -> DubinsPath {
     let filler = Segment {
         kind: SegmentKind::Straight,
-        gear: Gear::Forward,
+        direction: Direction::Forward,
         length: 0.0,
     };
     let mut segments = [filler; 5];
     for (i, kind) in word.pattern().into_iter().enumerate() {
         segments[i] = Segment {
             kind,
-            gear: Gear::Forward,
+            direction: Direction::Forward,
             length: p[i].max(0.0) * radius,
         };
     }
-    DubinsPath {
-        word,
-        chain: Chain {
-            start,
-            goal,
-            radius,
-            segments,
-            count: 3,
-        },
-    }
+    DubinsPath::new(word, start, goal, radius, segments, 3)
 }
 
 /// The shortest Dubins path from `start` to `goal` for a turning radius in metres.
@@ -264,10 +181,7 @@ fn build(word: DubinsWord, p: [f64; 3], start: Pose2, goal: Pose2, radius: f64) 
 /// connects two poses).
 #[must_use]
 pub fn shortest_path(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<DubinsPath> {
-    if !valid_inputs(&start, &goal, turning_radius) {
-        return None;
-    }
-    let (x, y, phi) = normalised_goal(&start, &goal, turning_radius);
+    let (x, y, phi) = unit_problem(&start, &goal, turning_radius)?;
     DubinsWord::ALL
         .iter()
         .filter_map(|&w| solve(w, x, y, phi).map(|p| (w, p)))
@@ -278,11 +192,7 @@ pub fn shortest_path(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<D
 /// The length of the shortest Dubins path in metres, without building it; `None` for invalid input.
 #[must_use]
 pub fn shortest_length(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<f64> {
-    if !valid_inputs(&start, &goal, turning_radius) {
-        return None;
-    }
-    let (x, y, phi) = normalised_goal(&start, &goal, turning_radius);
-    Some(unit_shortest_length(x, y, phi) * turning_radius)
+    unit_problem(&start, &goal, turning_radius).map(|(x, y, phi)| unit_shortest_length(x, y, phi) * turning_radius)
 }
 
 /// The shortest length for the unit-radius problem from the origin to `(x, y, phi)`.
@@ -297,10 +207,7 @@ pub(crate) fn unit_shortest_length(x: f64, y: f64, phi: f64) -> f64 {
 /// The path of one given word, if it connects the two poses (and the input is valid).
 #[must_use]
 pub fn path_for_word(start: Pose2, goal: Pose2, turning_radius: f64, word: DubinsWord) -> Option<DubinsPath> {
-    if !valid_inputs(&start, &goal, turning_radius) {
-        return None;
-    }
-    let (x, y, phi) = normalised_goal(&start, &goal, turning_radius);
+    let (x, y, phi) = unit_problem(&start, &goal, turning_radius)?;
     solve(word, x, y, phi).map(|p| build(word, p, start, goal, turning_radius))
 }
 

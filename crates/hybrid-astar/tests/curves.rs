@@ -5,7 +5,7 @@ mod strategies;
 use std::collections::HashSet;
 
 use ddmr_kinematics::{Pose2, Twist, angle_diff, integrate_exact};
-use hybrid_astar::{Gear, Segment, dubins, reeds_shepp};
+use hybrid_astar::{CurvePath, Direction, Segment, dubins, reeds_shepp};
 use proptest::prelude::*;
 use strategies::{pose, pose_pair, radius, rigid_motion};
 
@@ -13,7 +13,7 @@ use strategies::{pose, pose_pair, radius, rigid_motion};
 /// the curve code's own chord formula.
 fn drive(start: Pose2, segments: &[Segment], r: f64) -> Pose2 {
     segments.iter().fold(start, |p, s| {
-        let v = s.gear.sign();
+        let v = s.direction.sign();
         let omega = s.kind.steer() * v / r;
         integrate_exact(&p, Twist::new(v, omega), s.length)
     })
@@ -38,41 +38,52 @@ fn reference(file: &str) -> Vec<(Pose2, Pose2, f64, f64)> {
         .collect()
 }
 
+/// Every row of an OMPL reference file: `solve` gives OMPL's length and a
+/// path whose segments drive to the goal; returns the paths.
+fn matches_ompl<W: Copy + std::fmt::Display>(
+    file: &str,
+    solve: impl Fn(Pose2, Pose2, f64) -> Option<CurvePath<W>>,
+) -> Vec<(Pose2, Pose2, f64, CurvePath<W>)> {
+    let rows = reference(file);
+    assert_eq!(rows.len(), 300);
+    rows.into_iter()
+        .enumerate()
+        .map(|(i, (a, b, r, expected))| {
+            let p = solve(a, b, r).expect("valid row");
+            let tol = 1e-9 * expected.max(1.0);
+            assert!(
+                (p.length() - expected).abs() <= tol,
+                "{file} row {i}: {} gives {} but OMPL {expected} ({a:?} -> {b:?}, R {r})",
+                p.word(),
+                p.length()
+            );
+            let end = drive(a, p.segments(), r);
+            assert!(pose_err(&end, &b) < 1e-9, "{file} row {i}: ends at {end:?}, goal {b:?}");
+            (a, b, r, p)
+        })
+        .collect()
+}
+
 #[test]
 fn reeds_shepp_matches_ompl_lengths() {
-    let rows = reference("reeds_shepp.csv");
-    assert_eq!(rows.len(), 300);
-    for (i, (a, b, r, expected)) in rows.into_iter().enumerate() {
-        let p = reeds_shepp::shortest_path(a, b, r).expect("valid row");
-        let tol = 1e-9 * expected.max(1.0);
-        assert!(
-            (p.length() - expected).abs() <= tol,
-            "row {i}: {} gives {} but OMPL {expected} ({a:?} -> {b:?}, R {r})",
-            p.word(),
-            p.length()
-        );
-        let end = drive(a, p.segments(), r);
-        assert!(pose_err(&end, &b) < 1e-9, "row {i}: ends at {end:?}, goal {b:?}");
+    for (i, (a, b, r, p)) in matches_ompl("reeds_shepp.csv", reeds_shepp::shortest_path)
+        .into_iter()
+        .enumerate()
+    {
         let fast = reeds_shepp::shortest_length(a, b, r).expect("valid row");
-        assert!((fast - p.length()).abs() <= 1e-12 * expected.max(1.0), "row {i}");
+        assert!((fast - p.length()).abs() <= 1e-12 * p.length().max(1.0), "row {i}");
     }
 }
 
 #[test]
 fn dubins_matches_ompl_lengths() {
-    let rows = reference("dubins.csv");
-    assert_eq!(rows.len(), 300);
-    for (i, (a, b, r, expected)) in rows.into_iter().enumerate() {
-        let p = dubins::shortest_path(a, b, r).expect("valid row");
-        let tol = 1e-9 * expected.max(1.0);
-        assert!(
-            (p.length() - expected).abs() <= tol,
-            "row {i}: {} gives {} but OMPL {expected} ({a:?} -> {b:?}, R {r})",
-            p.word(),
-            p.length()
-        );
-        let end = drive(a, p.segments(), r);
-        assert!(pose_err(&end, &b) < 1e-9, "row {i}: ends at {end:?}, goal {b:?}");
+    for (i, (a, b, r, p)) in matches_ompl("dubins.csv", dubins::shortest_path)
+        .into_iter()
+        .enumerate()
+    {
+        let fast = dubins::shortest_length(a, b, r).expect("valid row");
+        assert!((fast - p.length()).abs() <= 1e-12 * p.length().max(1.0), "row {i}");
+        assert_eq!(p.cusps(), 0, "row {i}");
     }
 }
 
@@ -96,7 +107,7 @@ fn every_reeds_shepp_word_occurs_and_reaches_its_goal() {
                     assert_eq!(p.segments().len(), p.word().pattern().len());
                     for (s, (k, g)) in p.segments().iter().zip(p.word().pattern()) {
                         assert_eq!(s.kind, k);
-                        assert_eq!(s.gear, g);
+                        assert_eq!(s.direction, g);
                         assert!(s.length >= 0.0);
                     }
                     seen.insert(p.word());
@@ -122,7 +133,7 @@ fn every_dubins_word_occurs() {
                 for p in dubins::all_paths(Pose2::default(), goal, 1.0) {
                     let end = drive(Pose2::default(), p.segments(), 1.0);
                     assert!(pose_err(&end, &goal) < 1e-9, "{} misses {goal:?}", p.word());
-                    assert!(p.segments().iter().all(|s| s.gear == Gear::Forward));
+                    assert!(p.segments().iter().all(|s| s.direction == Direction::Forward));
                     seen.insert(p.word());
                 }
             }
@@ -221,7 +232,7 @@ proptest! {
         for w in s.windows(2) {
             let ds = w[1].distance - w[0].distance;
             prop_assert!(ds <= step + 1e-9);
-            prop_assert!(w[1].gear == Gear::Forward);
+            prop_assert!(w[1].direction == Direction::Forward);
             let dth = angle_diff(w[1].pose.theta, w[0].pose.theta).abs();
             prop_assert!(dth <= ds / r + 1e-9);
         }
