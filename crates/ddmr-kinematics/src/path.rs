@@ -208,6 +208,15 @@ impl Path {
         (self.poses, self.directions, self.times)
     }
 
+    /// Bytes this path holds on the heap (its vectors' capacities), for
+    /// planners' memory accounting.
+    pub fn heap_bytes(&self) -> usize {
+        use core::mem::size_of;
+        self.poses.capacity() * size_of::<Pose2>()
+            + self.directions.capacity() * size_of::<Direction>()
+            + (self.times.capacity() + self.cumulative.capacity()) * size_of::<f64>()
+    }
+
     /// Number of poses (at least 1).
     pub fn len(&self) -> usize {
         self.poses.len()

@@ -431,6 +431,7 @@ impl NavConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ddmr_kinematics::validate::{Expected, ParamError};
 
     #[test]
     fn builders_validate_and_name_the_field() {

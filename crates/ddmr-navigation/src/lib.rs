@@ -33,7 +33,7 @@
 //! use ddmr_navigation::Navigator;
 //! use occupancy_grid::{
 //!     Goal, MovingObstacle, ObstacleShape, OccupancyGrid, Path, Plan, PlanError, PlanRequest, PlanStats, Planner,
-//!     Point, World,
+//!     Point, StopReason, World,
 //! };
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! struct Straight;
@@ -42,8 +42,7 @@
 //!         r.validate()?;
 //!         let path = Path::from_points(&[r.start_point(), r.goal_point()], r.start_time, r.nominal_speed)?;
 //!         if !r.world.path_is_free(&path, 0.05) {
-//!             let reason = "the straight line is blocked".to_string();
-//!             return Err(PlanError::NoPathFound { iterations: 1, nodes: 1, wall_time: Default::default(), reason });
+//!             return Err(PlanError::no_path(StopReason::Blocked, PlanStats::new()));
 //!         }
 //!         Ok(Plan::new(path, PlanStats::new()))
 //!     }

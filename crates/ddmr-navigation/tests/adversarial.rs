@@ -39,7 +39,10 @@ fn every_misbehaviour_ends_with_a_truthful_outcome() {
                 assert!(record.min_gap() >= 0.0, "{m:?} reached through a wall");
             }
             Outcome::Collided { x, y, t, .. } => {
-                assert!(!world.is_free_at(Point::new(*x, *y), *t), "{m:?}: reported collision in free space");
+                assert!(
+                    !world.is_free_at(Point::new(*x, *y), *t),
+                    "{m:?}: reported collision in free space"
+                );
             }
             Outcome::TimedOut { t } => assert!(*t >= 40.0 - 1e-9, "{m:?}"),
             Outcome::NoPath { .. } => assert_eq!(m, Misbehaviour::NoPathFound, "{m:?}"),
@@ -47,7 +50,13 @@ fn every_misbehaviour_ends_with_a_truthful_outcome() {
         }
         // The wall is never crossed without a reported collision.
         if !record.outcome.is_collided() {
-            assert!(record.trajectory.iter().all(|s| world.is_free_at(s.pose.position(), s.t)), "{m:?}");
+            assert!(
+                record
+                    .trajectory
+                    .iter()
+                    .all(|s| world.is_free_at(s.pose.position(), s.t)),
+                "{m:?}"
+            );
         }
     }
 }

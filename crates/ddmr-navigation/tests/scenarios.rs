@@ -9,7 +9,8 @@ use ddmr_kinematics::Pose2;
 use ddmr_navigation::{
     Event, NavConfig, NavError, Navigator, Outcome, Prediction, PurePursuit, ReplanReason, TrackedPath,
 };
-use occupancy_grid::{Goal, MotionPolicy, Point};
+use ddmr_kinematics::validate::{Expected, ParamError};
+use occupancy_grid::{Goal, MotionPolicy, PlanError, Point};
 use strategies::{BlindPlanner, DetourPlanner, FailingPlanner, disc, empty_world, fixed_goal, robot};
 
 fn cv_config(replanning: bool) -> NavConfig {
@@ -251,22 +252,22 @@ fn bad_starts_and_goals_are_errors() {
     assert!(matches!(
         nav.run(Pose2::new(f64::NAN, 1.0, 0.0), &goal),
         Err(NavError::Param(ParamError {
-            name: "start",
+            name: "start.x",
             expected: Expected::Finite,
             ..
         }))
     ));
     assert!(matches!(
         nav.run(Pose2::new(-1.0, 1.0, 0.0), &goal),
-        Err(NavError::StartOutsideMap { .. })
+        Err(NavError::Plan(PlanError::StartOutsideMap { .. }))
     ));
     assert!(matches!(
         nav.run(Pose2::new(5.5, 5.0, 0.0), &goal),
-        Err(NavError::StartInCollision { .. })
+        Err(NavError::Plan(PlanError::StartInCollision { .. }))
     ));
     assert!(matches!(
         nav.run(Pose2::new(1.0, 1.0, 0.0), &fixed_goal(12.0, 1.0)),
-        Err(NavError::GoalOutsideMap { .. })
+        Err(NavError::Plan(PlanError::GoalOutsideMap { .. }))
     ));
     let slow = ddmr_kinematics::DiffDrive::default()
         .with_max_wheel_speed(10.0)

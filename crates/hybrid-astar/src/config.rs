@@ -79,7 +79,6 @@ pub struct HybridAStarConfig {
     pub(crate) analytic_expansion_radius: Option<f64>,
     pub(crate) analytic_expansion_max_length: Option<f64>,
     pub(crate) path_spacing: Option<f64>,
-    pub(crate) max_expansions: usize,
     pub(crate) record_tree: bool,
     pub(crate) smoother: Option<SmootherConfig>,
 }
@@ -106,7 +105,6 @@ impl Default for HybridAStarConfig {
             analytic_expansion_radius: None,
             analytic_expansion_max_length: None,
             path_spacing: None,
-            max_expansions: 200_000,
             record_tree: false,
             smoother: None,
         }
@@ -370,16 +368,6 @@ impl HybridAStarConfig {
             )?;
         }
         self.path_spacing = spacing;
-        Ok(self)
-    }
-
-    /// Expansion limit used when the request sets none (default 200,000,
-    /// about 50 MB of search state at most).
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for zero.
-    pub fn with_max_expansions(mut self, n: usize) -> Result<Self, HybridAStarError> {
-        self.max_expansions = validate::count_at_least("max_expansions", n, 1, "allow at least one expansion")?;
         Ok(self)
     }
 

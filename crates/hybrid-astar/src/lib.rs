@@ -41,6 +41,7 @@ mod error;
 mod heuristic;
 mod planner;
 pub mod reeds_shepp;
+mod registry;
 mod smoother;
 
 pub use config::{HybridAStarConfig, MotionModel, SmootherConfig};
@@ -50,3 +51,9 @@ pub use curve::{CurvePath, CurveSample, Segment, SegmentKind};
 pub use ddmr_kinematics::Direction;
 pub use error::HybridAStarError;
 pub use planner::HybridAStar;
+pub use registry::PLANNERS;
+
+/// Expansions per plan when the request's
+/// [`PlanLimits`](occupancy_grid::PlanLimits) sets none: about 50 MB of
+/// search state at most. Limits belong to the request, not the configuration.
+pub const DEFAULT_MAX_EXPANSIONS: usize = 200_000;

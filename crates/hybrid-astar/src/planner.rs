@@ -31,9 +31,9 @@ mod reconstruct;
 
 use std::hash::BuildHasherDefault;
 
-use ddmr_kinematics::Pose2;
-use occupancy_grid::search::{BestFirstSearch, StopReason};
-use occupancy_grid::{Direction, Plan, PlanError, PlanRequest, Planner};
+use occupancy_grid::StopReason;
+use occupancy_grid::search::{BestFirstSearch, Stop};
+use occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
 
 use crate::config::HybridAStarConfig;
 use primitives::{position_bin, primitive_length};
@@ -42,9 +42,8 @@ use problem::{Problem, ROOT, Search, State};
 /// The Hybrid A* planner.
 ///
 /// ```
-/// use ddmr_kinematics::Pose2;
 /// use hybrid_astar::{HybridAStar, HybridAStarConfig};
-/// use occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, World};
+/// use occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// // A 20 m x 10 m map with a wall in the middle and a gap at the top.
 /// let mut grid = OccupancyGrid::new(200, 100, 0.1, Point::origin())?;
@@ -55,9 +54,8 @@ use problem::{Problem, ROOT, Search, State};
 ///     .with_goal_tolerance(0.2)
 ///     .with_goal_heading_tolerance(Some(0.1));
 /// let plan = planner.plan(&request)?;
-/// let end = plan.path.poses.last().expect("a path has poses");
-/// assert!(request.is_goal_reached(end));
-/// assert!(plan.path.poses.iter().all(|p| p.y < 10.0));
+/// assert!(request.is_goal_reached(&plan.path.last()));
+/// assert!(plan.path.poses().iter().all(|p| p.y < 10.0));
 /// # Ok(()) }
 /// ```
 #[derive(Debug, Clone, Default)]
@@ -128,11 +126,8 @@ fn plan(config: &HybridAStarConfig, request: &PlanRequest<'_>, memory: &mut Opti
         BestFirstSearch::with_capacity_and_hasher(1 << 12, BuildHasherDefault::default());
     let start = request.start;
     let result = if problem.obstacle_h.raw(start.x, start.y).is_infinite() {
-        Err(problem.failure(
-            &search,
-            0,
-            "the goal cannot be reached from the start in the inflated static map",
-        ))
+        // The goal cannot be reached from the start in the inflated static map.
+        Err(problem.failure(&search, 0, StopReason::Exhausted))
     } else {
         let root = State {
             pose: start,
@@ -143,13 +138,23 @@ fn plan(config: &HybridAStarConfig, request: &PlanRequest<'_>, memory: &mut Opti
         let outcome = search.run(&mut problem, root, &limits);
         let n = outcome.expansions;
         match outcome.stop {
-            StopReason::Goal { node, finish } => problem.finish(&search, node, finish, n),
-            StopReason::Exhausted => {
-                Err(problem.failure(&search, n, "explored every reachable state without reaching the goal"))
-            }
-            StopReason::IterationLimit => Err(problem.failure(&search, n, "reached the expansion limit")),
-            StopReason::TimeLimit => Err(problem.failure(&search, n, "reached the wall-time limit")),
-            StopReason::NodeLimit => Err(problem.failure(&search, n, "reached the node limit")),
+            Stop::Goal { node, finish } => problem.finish(&search, node, finish, n),
+            Stop::Exhausted => Err(problem.failure(&search, n, StopReason::Exhausted)),
+            Stop::IterationLimit => Err(problem.failure(
+                &search,
+                n,
+                StopReason::IterationLimit {
+                    limit: limits.max_expansions().unwrap_or(usize::MAX),
+                },
+            )),
+            Stop::TimeLimit => Err(problem.failure(&search, n, StopReason::TimeLimit)),
+            Stop::NodeLimit => Err(problem.failure(
+                &search,
+                n,
+                StopReason::NodeLimit {
+                    limit: limits.max_nodes(),
+                },
+            )),
         }
     };
     *memory = Some(bytes(&search, &problem, result.as_ref().ok()));
@@ -158,11 +163,6 @@ fn plan(config: &HybridAStarConfig, request: &PlanRequest<'_>, memory: &mut Opti
 
 /// Bytes held by the search's containers (see [`HybridAStar::last_search_memory`]).
 fn bytes(search: &Search<'_, '_, '_>, problem: &Problem<'_, '_, '_>, plan: Option<&Plan>) -> usize {
-    use core::mem::size_of;
-    let path = plan.map_or(0, |p| {
-        p.path.poses.capacity() * size_of::<Pose2>()
-            + p.path.times.capacity() * size_of::<f64>()
-            + p.path.directions.capacity() * size_of::<Direction>()
-    });
+    let path = plan.map_or(0, |p| p.path.heap_bytes());
     search.memory_bytes() + problem.obstacle_h.peak_bytes() + path
 }

@@ -58,7 +58,7 @@ pub(crate) fn smooth(
     turning_radius: f64,
     request: &PlanRequest<'_>,
 ) -> Path {
-    let n = path.poses.len();
+    let n = path.poses().len();
     if n < 7 {
         return path.clone();
     }
@@ -66,7 +66,7 @@ pub(crate) fn smooth(
     if fixed.iter().all(|&f| f) {
         return path.clone();
     }
-    let pts: Vec<Point> = path.poses.iter().map(|p| Point::new(p.x, p.y)).collect();
+    let pts: Vec<Point> = path.poses().iter().map(|p| Point::new(p.x, p.y)).collect();
     #[allow(clippy::cast_precision_loss)]
     let spacing = (path.length() / (n - 1) as f64).max(1e-9);
     let bisector0 = (0..n).map(|i| bisector(&pts, i)).collect();
@@ -79,7 +79,7 @@ pub(crate) fn smooth(
         bisector0,
         radius: turning_radius,
         spacing,
-        times: path.times.clone(),
+        times: path.times().to_vec(),
         pts,
     };
     if !s.globally_valid(&s.poses(&s.pts)) {
@@ -97,8 +97,8 @@ pub(crate) fn smooth(
             s.pts = before;
             break;
         }
-        if let Some(p) = timed(&poses, &path.directions, request) {
-            s.times = p.times;
+        if let Some(p) = timed(&poses, path.directions(), request) {
+            s.times = p.times().to_vec();
         }
         if moved < 1e-4 * spacing {
             break;
@@ -107,7 +107,7 @@ pub(crate) fn smooth(
     let poses = s.poses(&s.pts);
     // A last check of everything at once; it cannot fail unless the local
     // checks missed something, and then the search's path is returned.
-    match timed(&poses, &path.directions, request) {
+    match timed(&poses, path.directions(), request) {
         Some(p) if s.globally_valid(&poses) => p,
         _ => path.clone(),
     }
@@ -116,7 +116,7 @@ pub(crate) fn smooth(
 /// Endpoints, cusps and two vertices either side of them keep their poses,
 /// so the end headings and the gear changes are exactly the search's.
 fn fixed_vertices(path: &Path) -> Vec<bool> {
-    let n = path.poses.len();
+    let n = path.poses().len();
     let mut fixed = vec![false; n];
     let pin = |i: usize, fixed: &mut Vec<bool>| {
         for f in fixed.iter_mut().take((i + 2).min(n - 1) + 1).skip(i.saturating_sub(2)) {
@@ -125,8 +125,8 @@ fn fixed_vertices(path: &Path) -> Vec<bool> {
     };
     pin(0, &mut fixed);
     pin(n - 1, &mut fixed);
-    for i in 1..path.directions.len() {
-        if path.directions[i] != path.directions[i - 1] {
+    for i in 1..path.directions().len() {
+        if path.directions()[i] != path.directions()[i - 1] {
             pin(i, &mut fixed);
         }
     }
@@ -173,9 +173,9 @@ fn timed(poses: &[Pose2], directions: &[Direction], request: &PlanRequest<'_>) -
 impl Smoother<'_, '_, '_> {
     fn heading(&self, pts: &[Point], i: usize) -> f64 {
         if self.fixed[i] {
-            return self.original.poses[i].theta;
+            return self.original.poses()[i].theta;
         }
-        normalize_angle(self.original.poses[i].theta + angle_diff(bisector(pts, i), self.bisector0[i]))
+        normalize_angle(self.original.poses()[i].theta + angle_diff(bisector(pts, i), self.bisector0[i]))
     }
 
     fn poses(&self, pts: &[Point]) -> Vec<Pose2> {
@@ -280,7 +280,7 @@ impl Smoother<'_, '_, '_> {
         let poses: Vec<Pose2> = (lo..=hi)
             .map(|k| Pose2::new(self.pts[k].x, self.pts[k].y, self.heading(&self.pts, k)))
             .collect();
-        let dirs = &self.original.directions;
+        let dirs = &self.original.directions();
         if !pairs_ok(&poses, &dirs[lo..hi], self.radius) {
             return false;
         }
@@ -301,7 +301,7 @@ impl Smoother<'_, '_, '_> {
     }
 
     fn globally_valid(&self, poses: &[Pose2]) -> bool {
-        let dirs = &self.original.directions;
+        let dirs = &self.original.directions();
         if !pairs_ok(poses, dirs, self.radius) {
             return false;
         }

@@ -33,19 +33,19 @@ fn world_with(blocks: &[Block], robot_radius: f64) -> World {
 /// The independent check: every chord between consecutive poses passes the
 /// world's own space-time segment test at a tenth of a cell.
 fn dense_free(path: &Path, world: &World) -> Result<(), String> {
-    for i in 0..path.poses.len().saturating_sub(1) {
-        let (a, b) = (path.poses[i], path.poses[i + 1]);
+    for i in 0..path.poses().len().saturating_sub(1) {
+        let (a, b) = (path.poses()[i], path.poses()[i + 1]);
         let ok = world.segment_is_free_at(
             Point::new(a.x, a.y),
-            path.times[i],
+            path.times()[i],
             Point::new(b.x, b.y),
-            path.times[i + 1],
+            path.times()[i + 1],
             RES / 10.0,
         );
         if !ok {
             return Err(format!(
                 "segment {i} from {a:?} to {b:?} at t {} collides",
-                path.times[i]
+                path.times()[i]
             ));
         }
     }
@@ -54,8 +54,8 @@ fn dense_free(path: &Path, world: &World) -> Result<(), String> {
 
 /// Curvature, heading continuity and heading-direction agreement between consecutive poses.
 fn kinematic_errors(path: &Path, turning_radius: f64) -> Result<(), String> {
-    for i in 0..path.poses.len().saturating_sub(1) {
-        let (a, b) = (path.poses[i], path.poses[i + 1]);
+    for i in 0..path.poses().len().saturating_sub(1) {
+        let (a, b) = (path.poses()[i], path.poses()[i + 1]);
         let d = a.distance(&b);
         let dth = angle_diff(b.theta, a.theta).abs();
         // The heading turns by at most as much as on a circle of radius R
@@ -67,7 +67,7 @@ fn kinematic_errors(path: &Path, turning_radius: f64) -> Result<(), String> {
         if d > 1e-9 {
             let chord = (b.y - a.y).atan2(b.x - a.x);
             let mean = a.theta + 0.5 * angle_diff(b.theta, a.theta);
-            let along = match path.directions[i] {
+            let along = match path.directions()[i] {
                 Direction::Forward => mean,
                 Direction::Reverse => mean + PI,
             };
@@ -75,7 +75,7 @@ fn kinematic_errors(path: &Path, turning_radius: f64) -> Result<(), String> {
             if off > (0.5 * d / turning_radius).min(1.0).asin() + 1e-6 {
                 return Err(format!(
                     "pose {i}: chord {chord} but heading {along} ({:?})",
-                    path.directions[i]
+                    path.directions()[i]
                 ));
             }
         }
@@ -129,20 +129,20 @@ proptest! {
         match p.plan(&req) {
             Ok(plan) => {
                 let path = &plan.path;
-                prop_assert_eq!(path.poses[0], start);
-                prop_assert_eq!(path.directions.len(), path.poses.len() - 1);
-                prop_assert!(req.is_goal_reached(path.poses.last().expect("non-empty")));
+                prop_assert_eq!(path.poses()[0], start);
+                prop_assert_eq!(path.directions().len(), path.poses().len() - 1);
+                prop_assert!(req.is_goal_reached(path.poses().last().expect("non-empty")));
                 if let Err(e) = dense_free(path, &world) { return Err(TestCaseError::fail(e)); }
                 if let Err(e) = kinematic_errors(path, r) { return Err(TestCaseError::fail(e)); }
-                for w in path.times.windows(2) {
+                for w in path.times().windows(2) {
                     prop_assert!(w[1] >= w[0]);
                 }
                 if dubins {
-                    prop_assert!(path.directions.iter().all(|&d| d == Direction::Forward));
+                    prop_assert!(path.directions().iter().all(|&d| d == Direction::Forward));
                 }
                 prop_assert!(plan.stats.iterations <= 20_000);
             }
-            Err(PlanError::NoPathFound { iterations, .. }) => prop_assert!(iterations <= 20_000),
+            Err(PlanError::NoPathFound { stats, .. }) => prop_assert!(stats.iterations <= 20_000),
             Err(e) => return Err(TestCaseError::fail(format!("unexpected error {e}"))),
         }
     }
@@ -246,7 +246,7 @@ fn walled_off_goal_fails_within_the_limit() {
     );
     let req = request(&world, Pose2::new(3.0, 3.0, 0.0), Pose2::new(15.0, 15.0, 0.0)).with_max_iterations(500);
     match planner(1.0).plan(&req) {
-        Err(PlanError::NoPathFound { iterations, .. }) => assert!(iterations <= 500),
+        Err(PlanError::NoPathFound { stats, .. }) => assert!(stats.iterations <= 500),
         other => panic!("expected NoPathFound, got {other:?}"),
     }
 }
@@ -287,7 +287,7 @@ fn kinematically_unreachable_goal_stops_at_the_expansion_limit() {
         .with_goal_heading_tolerance(Some(0.2))
         .with_max_iterations(3000);
     match HybridAStar::new(config).plan(&req) {
-        Err(PlanError::NoPathFound { iterations, .. }) => assert!(iterations <= 3000),
+        Err(PlanError::NoPathFound { stats, .. }) => assert!(stats.iterations <= 3000),
         other => panic!("expected NoPathFound, got {other:?}"),
     }
     // The wall-time limit stops it too.
@@ -309,13 +309,13 @@ fn goal_straight_behind_is_reached_in_reverse() {
     let world = world_with(&[], 0.2);
     let req = request(&world, Pose2::new(10.0, 10.0, 0.0), Pose2::new(8.5, 10.0, 0.0));
     let plan = planner(2.0).plan(&req).expect("a path exists");
-    assert!(plan.path.directions.iter().all(|&d| d == Direction::Reverse));
+    assert!(plan.path.directions().iter().all(|&d| d == Direction::Reverse));
     assert!((plan.path.length() - 1.5).abs() < 0.31);
     kinematic_errors(&plan.path, 2.0).expect("drivable");
     // Forward only, the same goal needs a loop.
     let config = HybridAStarConfig::default().with_motion_model(MotionModel::Dubins);
     let plan = HybridAStar::new(config).plan(&req).expect("a path exists");
-    assert!(plan.path.directions.iter().all(|&d| d == Direction::Forward));
+    assert!(plan.path.directions().iter().all(|&d| d == Direction::Forward));
     assert!(plan.path.length() > 2.0 * PI);
     dense_free(&plan.path, &world).expect("collision-free");
 }
@@ -341,18 +341,18 @@ fn moving_obstacle_is_avoided_at_arrival_times() {
     kinematic_errors(&plan.path, 1.5).expect("drivable");
     // The straight line would have collided.
     let straight = Path::timed(vec![start, goal], vec![Direction::Forward], 0.0, 1.0).expect("valid");
-    assert!(!straight.is_free_in(&world, RES / 10.0));
+    assert!(!world.path_is_free(&straight, RES / 10.0));
     // With the obstacle long gone (late start), the straight line is taken.
     let late = request(&world, start, goal).with_start_time(100.0);
     let plan = planner(1.5).plan(&late).expect("a path exists");
     assert!(plan.path.length() < 16.0 + 1e-6);
-    assert!((plan.path.times[0] - 100.0).abs() < 1e-12);
+    assert!((plan.path.times()[0] - 100.0).abs() < 1e-12);
 }
 
 /// Sum of squared second differences of the positions: the smoothness term
 /// of Dolgov et al.'s objective.
 fn roughness(path: &Path) -> f64 {
-    path.poses
+    path.poses()
         .windows(3)
         .map(|w| {
             let (ax, ay) = (w[2].x - 2.0 * w[1].x + w[0].x, w[2].y - 2.0 * w[1].y + w[0].y);
@@ -396,16 +396,16 @@ fn smoother_keeps_validity_and_reports_both_lengths() {
         assert!((raw.raw_length - raw.path.length()).abs() < 1e-9);
         dense_free(&smooth.path, &world).expect("collision-free");
         kinematic_errors(&smooth.path, 1.0).expect("within the curvature bound");
-        assert_eq!(smooth.path.poses.first(), raw.path.poses.first());
-        assert_eq!(smooth.path.poses.last(), raw.path.poses.last());
-        assert_eq!(smooth.path.directions, raw.path.directions);
-        assert_ne!(smooth.path.poses, raw.path.poses, "weights {weights:?}");
+        assert_eq!(smooth.path.poses().first(), raw.path.poses().first());
+        assert_eq!(smooth.path.poses().last(), raw.path.poses().last());
+        assert_eq!(smooth.path.directions(), raw.path.directions());
+        assert_ne!(smooth.path.poses(), raw.path.poses(), "weights {weights:?}");
         if weights.0 == 0.0 {
             // Without the obstacle term the smoother only lowers its smoothness term.
             assert!(roughness(&smooth.path) < roughness(&raw.path), "weights {weights:?}");
         } else if weights.2 == 0.0 {
             // The obstacle term alone only pushes the path away from obstacles.
-            assert!(smooth.path.min_clearance(&world) >= raw.path.min_clearance(&world) - 1e-9);
+            assert!(world.path_clearance(&smooth.path) >= world.path_clearance(&raw.path) - 1e-9);
         }
     }
 }
@@ -461,14 +461,6 @@ fn bad_input_is_an_error() {
     assert!(c.clone().with_heuristic_weight(f64::NAN).is_err());
     assert!(c.clone().with_path_spacing(Some(-1.0)).is_err());
     assert!(matches!(
-        c.clone().with_max_expansions(0),
-        Err(HybridAStarError::Param(ParamError {
-            name: "max_expansions",
-            expected: Expected::AtLeast { min: 1.0 },
-            ..
-        }))
-    ));
-    assert!(matches!(
         SmootherConfig::default().with_step(0.0),
         Err(HybridAStarError::Param(ParamError {
             name: "step",
@@ -494,10 +486,10 @@ fn bad_input_is_an_error() {
     let req = request(&world, Pose2::new(2.0, 2.0, 0.0), Pose2::new(8.0, 8.0, 0.0));
     assert!(matches!(
         HybridAStar::new(short).plan(&req),
-        Err(PlanError::InvalidParameter {
+        Err(PlanError::Param(ParamError {
             name: "primitive_length",
             ..
-        })
+        }))
     ));
     // Longer than a quarter circle.
     let long = HybridAStarConfig::default()
@@ -505,10 +497,10 @@ fn bad_input_is_an_error() {
         .expect("positive");
     assert!(matches!(
         HybridAStar::new(long).plan(&req),
-        Err(PlanError::InvalidParameter {
+        Err(PlanError::Param(ParamError {
             name: "primitive_length",
             ..
-        })
+        }))
     ));
     // A path spacing that would split a primitive into millions of poses.
     let fine = HybridAStarConfig::default()
@@ -516,10 +508,10 @@ fn bad_input_is_an_error() {
         .expect("positive");
     assert!(matches!(
         HybridAStar::new(fine).plan(&req),
-        Err(PlanError::InvalidParameter {
+        Err(PlanError::Param(ParamError {
             name: "path_spacing",
             ..
-        })
+        }))
     ));
     // A turning radius too small for the cells.
     let tiny = HybridAStarConfig::default()
@@ -527,10 +519,10 @@ fn bad_input_is_an_error() {
         .expect("positive");
     assert!(matches!(
         HybridAStar::new(tiny).plan(&req),
-        Err(PlanError::InvalidParameter {
+        Err(PlanError::Param(ParamError {
             name: "turning_radius",
             ..
-        })
+        }))
     ));
     // NaN and out-of-map poses.
     let mut p = planner(1.0);
@@ -543,7 +535,13 @@ fn bad_input_is_an_error() {
         },
         Pose2::new(8.0, 8.0, 0.0),
     );
-    assert!(matches!(p.plan(&nan), Err(PlanError::NonFinite { .. })));
+    assert!(matches!(
+        p.plan(&nan),
+        Err(PlanError::Param(ParamError {
+            expected: Expected::Finite,
+            ..
+        }))
+    ));
     let nan = request(
         &world,
         Pose2::new(2.0, 2.0, 0.0),
@@ -553,7 +551,13 @@ fn bad_input_is_an_error() {
             theta: f64::NAN,
         },
     );
-    assert!(matches!(p.plan(&nan), Err(PlanError::NonFinite { .. })));
+    assert!(matches!(
+        p.plan(&nan),
+        Err(PlanError::Param(ParamError {
+            expected: Expected::Finite,
+            ..
+        }))
+    ));
     let out = request(&world, Pose2::new(-2.0, 2.0, 0.0), Pose2::new(8.0, 8.0, 0.0));
     assert!(matches!(p.plan(&out), Err(PlanError::StartOutsideMap { .. })));
     assert_eq!(p.name(), "Hybrid A*");
@@ -564,9 +568,9 @@ fn start_at_goal_is_a_one_pose_path() {
     let world = world_with(&[], 0.2);
     let s = Pose2::new(5.0, 5.0, 1.0);
     let plan = planner(1.0).plan(&request(&world, s, s)).expect("trivial");
-    assert_eq!(plan.path.poses, vec![s]);
-    assert!(plan.path.directions.is_empty());
-    assert_eq!(plan.path.times, vec![0.0]);
+    assert_eq!(plan.path.poses(), vec![s]);
+    assert!(plan.path.directions().is_empty());
+    assert_eq!(plan.path.times(), vec![0.0]);
 }
 
 #[test]

@@ -1,7 +1,7 @@
 use super::*;
+use ddmr_kinematics::validate::{Expected, ParamError};
 use crate::tracked::TrackedPath;
 use occupancy_grid::{MovingObstacle, ObstacleShape, OccupancyGrid, Path, PlanRequest};
-use std::time::Duration;
 
 #[test]
 fn predicted_collision_sees_an_obstacle_crossing_ahead() {
@@ -47,7 +47,7 @@ fn predicted_collision_sees_an_obstacle_crossing_ahead() {
     ] {
         let r = predicted_collision(&path, 0.0, 0.0, 0.2, &obstacles, horizon, spacing);
         assert!(
-            matches!(r, Err(NavError::InvalidParameter { name: n, .. } | NavError::NonFinite { name: n, .. }) if n == name),
+            matches!(r, Err(NavError::Param(ParamError { name: n, .. })) if n == name),
             "{r:?}"
         );
     }
@@ -134,11 +134,6 @@ struct NeverPlanner;
 
 impl Planner for NeverPlanner {
     fn plan(&mut self, _request: &PlanRequest<'_>) -> Result<occupancy_grid::Plan, PlanError> {
-        Err(PlanError::NoPathFound {
-            iterations: 0,
-            nodes: 0,
-            wall_time: Duration::ZERO,
-            reason: "never".into(),
-        })
+        Err(PlanError::no_path(occupancy_grid::StopReason::Exhausted, occupancy_grid::PlanStats::new()))
     }
 }

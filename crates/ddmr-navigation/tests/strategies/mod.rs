@@ -3,12 +3,12 @@
 //! `paper_worlds.rs`) and proptest strategies.
 #![allow(dead_code)]
 
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use ddmr_kinematics::{DiffDrive, Pose2};
 use occupancy_grid::{
     Goal, MovingObstacle, ObstacleShape, OccupancyGrid, Path, Plan, PlanError, PlanRequest, PlanStats, Planner, Point,
-    World,
+    StopReason, World,
 };
 use proptest::prelude::*;
 
@@ -17,13 +17,12 @@ pub fn robot() -> DiffDrive {
     DiffDrive::default().with_max_wheel_speed(40.0).expect("valid limit")
 }
 
-fn no_path(reason: &str, clock: Instant) -> PlanError {
-    PlanError::NoPathFound {
-        iterations: 1,
-        nodes: 1,
-        wall_time: clock.elapsed(),
-        reason: reason.to_owned(),
-    }
+fn no_path(reason: StopReason, clock: Instant) -> PlanError {
+    let mut stats = PlanStats::new();
+    stats.iterations = 1;
+    stats.nodes = 1;
+    stats.wall_time = clock.elapsed();
+    PlanError::no_path(reason, stats)
 }
 
 /// The straight segment from start to goal if it is free in space-time,
@@ -65,12 +64,12 @@ impl Planner for DetourPlanner {
             return Ok(Plan::new(direct, PlanStats::new()));
         }
         if !self.detours {
-            return Err(no_path("the straight segment is blocked", clock));
+            return Err(no_path(StopReason::Blocked, clock));
         }
         let d = b - a;
         let len = d.norm();
         if len == 0.0 {
-            return Err(no_path("start and goal coincide but the start is blocked", clock));
+            return Err(no_path(StopReason::Blocked, clock));
         }
         let normal = nalgebra::Vector2::new(-d.y, d.x) / len;
         let mut best: Option<Path> = None;
@@ -91,7 +90,7 @@ impl Planner for DetourPlanner {
         }
         match best {
             Some(path) => Ok(Plan::new(path, PlanStats::new())),
-            None => Err(no_path("no straight or one-waypoint path is free", clock)),
+            None => Err(no_path(StopReason::Exhausted, clock)),
         }
     }
 
@@ -126,12 +125,8 @@ pub struct FailingPlanner;
 
 impl Planner for FailingPlanner {
     fn plan(&mut self, _request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
-        Err(PlanError::NoPathFound {
-            iterations: 0,
-            nodes: 0,
-            wall_time: Duration::ZERO,
-            reason: "this planner always fails".into(),
-        })
+        // This planner always fails.
+        Err(PlanError::no_path(StopReason::Exhausted, PlanStats::new()))
     }
 }
 

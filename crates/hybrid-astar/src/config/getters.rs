@@ -84,11 +84,6 @@ impl HybridAStarConfig {
         self.smoother.as_ref()
     }
 
-    /// The expansion limit used when the request sets none.
-    pub fn max_expansions(&self) -> usize {
-        self.max_expansions
-    }
-
     /// The sharpest curvature, `1 / R`.
     pub(crate) fn max_curvature(&self) -> f64 {
         1.0 / self.turning_radius

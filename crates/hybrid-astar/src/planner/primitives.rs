@@ -5,6 +5,7 @@
 use core::f64::consts::{PI, SQRT_2, TAU};
 
 use ddmr_kinematics::Direction;
+use ddmr_kinematics::validate::{Expected, ParamError};
 use occupancy_grid::PlanError;
 
 use crate::config::{HybridAStarConfig, MotionModel};
@@ -25,18 +26,22 @@ pub(super) fn primitive_length(config: &HybridAStarConfig, resolution: f64) -> R
     let quarter = 0.5 * PI * r;
     if let Some(l) = config.primitive_length {
         if l > quarter * (1.0 + 1e-12) {
-            return Err(PlanError::InvalidParameter {
-                name: "primitive_length",
-                value: l,
-                reason: "is longer than a quarter circle of the turning radius (pi R / 2); shorten it or raise R",
-            });
+            return Err(ParamError::new(
+                "primitive_length",
+                l,
+                Expected::AtMost { max: quarter },
+                "it is longer than a quarter circle of the turning radius (pi R / 2); shorten it or raise R",
+            )
+            .into());
         }
         if sharpest_chord(config, l) < min_chord * (1.0 - 1e-12) {
-            return Err(PlanError::InvalidParameter {
-                name: "primitive_length",
-                value: l,
-                reason: "is too short to leave a cell: the sharpest primitive's chord must be at least a cell diagonal (sqrt(2) x resolution)",
-            });
+            return Err(ParamError::new(
+                "primitive_length",
+                l,
+                Expected::AtLeast { min: min_chord },
+                "it is too short to leave a cell: the sharpest primitive's chord must be at least a cell diagonal (sqrt(2) x resolution)",
+            )
+            .into());
         }
         return Ok(l);
     }
@@ -48,11 +53,13 @@ pub(super) fn primitive_length(config: &HybridAStarConfig, resolution: f64) -> R
     loop {
         let l = r * bin * k;
         if l > quarter * (1.0 + 1e-12) {
-            return Err(PlanError::InvalidParameter {
-                name: "turning_radius",
-                value: r,
-                reason: "is too small for the map's cells: no arc up to a quarter circle leaves a cell; raise R or use a finer map",
-            });
+            return Err(ParamError::new(
+                "turning_radius",
+                r,
+                Expected::AtLeast { min: min_chord },
+                "it is too small for the map's cells: no arc up to a quarter circle leaves a cell; raise R or use a finer map",
+            )
+            .into());
         }
         if sharpest_chord(config, l) >= min_chord {
             return Ok(l);
@@ -81,11 +88,13 @@ pub(super) fn sharpest_chord(config: &HybridAStarConfig, length: f64) -> f64 {
 pub(super) fn position_bin(config: &HybridAStarConfig, length: f64, resolution: f64) -> Result<f64, PlanError> {
     let largest = sharpest_chord(config, length) / SQRT_2;
     match config.position_bin_size {
-        Some(b) if b > largest * (1.0 + 1e-9) => Err(PlanError::InvalidParameter {
-            name: "position_bin_size",
-            value: b,
-            reason: "is too large: the sharpest primitive's chord must span a bin diagonal; use a smaller bin or longer primitives",
-        }),
+        Some(b) if b > largest * (1.0 + 1e-9) => Err(ParamError::new(
+            "position_bin_size",
+            b,
+            Expected::AtMost { max: largest },
+            "it is too large: the sharpest primitive's chord must span a bin diagonal; use a smaller bin or longer primitives",
+        )
+        .into()),
         Some(b) => Ok(b),
         None => Ok(largest.max(resolution)),
     }

@@ -7,8 +7,9 @@ use std::time::Instant;
 use core::f64::consts::TAU;
 
 use ddmr_kinematics::Pose2;
+use ddmr_kinematics::validate::{Expected, ParamError};
 use occupancy_grid::search::{BestFirstSearch, Limits, Node, SearchProblem, Successors};
-use occupancy_grid::{PlanError, PlanRequest, Point};
+use occupancy_grid::{PlanError, PlanRequest, PlanStats, Point, StopReason};
 
 use super::analytic::{Shot, goal_region_slack};
 use super::primitives::{MAX_STEPS_PER_PRIMITIVE, Primitive, position_bin, primitive_length, primitives};
@@ -99,11 +100,15 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
         let bins_across = (grid.width() as f64 * res / bin_size).ceil() as u64 + 1;
         let spacing = config.path_spacing.unwrap_or(res);
         if length / spacing > MAX_STEPS_PER_PRIMITIVE {
-            return Err(PlanError::InvalidParameter {
-                name: "path_spacing",
-                value: spacing,
-                reason: "is too small: a primitive would be split into more than 10,000 poses; use a spacing of at least primitive length / 10,000",
-            });
+            return Err(ParamError::new(
+                "path_spacing",
+                spacing,
+                Expected::AtLeast {
+                    min: length / MAX_STEPS_PER_PRIMITIVE,
+                },
+                "a primitive would be split into more than 10,000 poses; use a spacing of at least primitive length / 10,000",
+            )
+            .into());
         }
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let factor = config
@@ -181,9 +186,14 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
         self.request.start_time + s / self.request.nominal_speed
     }
 
-    /// The search limits: the request's, else the configured expansion limit.
+    /// The search limits: the request's, with
+    /// [`DEFAULT_MAX_EXPANSIONS`](crate::DEFAULT_MAX_EXPANSIONS) when it sets none.
     pub(super) fn limits(&self) -> Limits {
-        let max_expansions = self.request.limits.max_iterations.unwrap_or(self.config.max_expansions);
+        let max_expansions = self
+            .request
+            .limits
+            .max_iterations
+            .unwrap_or(crate::DEFAULT_MAX_EXPANSIONS);
         let mut limits = Limits::new().with_max_expansions(max_expansions);
         if let Some(deadline) = self
             .request
@@ -206,13 +216,12 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
         Run::new(pose, &seg, self.spacing, 0.0, prim.radius)
     }
 
-    pub(super) fn failure(&self, search: &Search<'_, '_, '_>, expansions: usize, reason: &str) -> PlanError {
-        PlanError::NoPathFound {
-            iterations: expansions,
-            nodes: search.nodes().len(),
-            wall_time: self.started.elapsed(),
-            reason: reason.to_string(),
-        }
+    pub(super) fn failure(&self, search: &Search<'_, '_, '_>, expansions: usize, reason: StopReason) -> PlanError {
+        let mut stats = PlanStats::new();
+        stats.iterations = expansions;
+        stats.nodes = search.nodes().len();
+        stats.wall_time = self.started.elapsed();
+        PlanError::no_path(reason, stats)
     }
 }
 

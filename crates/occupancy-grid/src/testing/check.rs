@@ -44,6 +44,11 @@ pub struct PathCheck {
     pub arc_length_timing: bool,
     /// Absolute tolerance on times, seconds, scaled by `1 + |t|` (default 1e-6).
     pub time_epsilon: f64,
+    /// How much longer than the polyline through the poses the driven arc
+    /// may be, as a fraction (default 0). A planner that samples curves
+    /// (Hybrid A*'s arcs) times its poses by the curve's length, which
+    /// exceeds the chords' by about `spacing² / (24 R²)`.
+    pub curve_timing_slack: f64,
 }
 
 impl Default for PathCheck {
@@ -53,6 +58,7 @@ impl Default for PathCheck {
             moving_obstacles: true,
             arc_length_timing: true,
             time_epsilon: 1e-6,
+            curve_timing_slack: 0.0,
         }
     }
 }
@@ -69,6 +75,13 @@ impl PathCheck {
     #[must_use]
     pub fn with_moving_obstacles(mut self, check: bool) -> Self {
         self.moving_obstacles = check;
+        self
+    }
+
+    /// How much longer than the polyline the timed arc may be (see the field).
+    #[must_use]
+    pub fn with_curve_timing_slack(mut self, fraction: f64) -> Self {
+        self.curve_timing_slack = fraction;
         self
     }
 
@@ -262,7 +275,9 @@ pub fn check_path(request: &PlanRequest<'_>, path: &Path, check: &PathCheck) -> 
         let arc = path.arc_lengths();
         let bad = (0..times.len()).find_map(|i| {
             let expected = request.time_at(arc[i]);
-            (!close(times[i], expected, check.time_epsilon)).then_some(PathViolation::Timing {
+            let longest = request.time_at(arc[i] * (1.0 + check.curve_timing_slack));
+            let within = times[i] >= expected && times[i] <= longest;
+            (!within && !close(times[i], expected, check.time_epsilon)).then_some(PathViolation::Timing {
                 index: i,
                 expected,
                 got: times[i],
