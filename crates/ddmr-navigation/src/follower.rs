@@ -349,9 +349,9 @@ impl Follower for PurePursuit {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ddmr_kinematics::validate::{Expected, ParamError};
     use approx::assert_abs_diff_eq;
     use ddmr_kinematics::Plant;
+    use ddmr_kinematics::validate::{Expected, ParamError};
     use occupancy_grid::{Path, Point};
 
     fn straight(len: f64) -> TrackedPath {

@@ -6,10 +6,10 @@ mod strategies;
 
 use approx::assert_abs_diff_eq;
 use ddmr_kinematics::Pose2;
+use ddmr_kinematics::validate::{Expected, ParamError};
 use ddmr_navigation::{
     Event, NavConfig, NavError, Navigator, Outcome, Prediction, PurePursuit, ReplanReason, TrackedPath,
 };
-use ddmr_kinematics::validate::{Expected, ParamError};
 use occupancy_grid::{Goal, MotionPolicy, PlanError, Point};
 use strategies::{BlindPlanner, DetourPlanner, FailingPlanner, disc, empty_world, fixed_goal, robot};
 

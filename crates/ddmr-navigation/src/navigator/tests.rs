@@ -1,6 +1,6 @@
 use super::*;
-use ddmr_kinematics::validate::{Expected, ParamError};
 use crate::tracked::TrackedPath;
+use ddmr_kinematics::validate::{Expected, ParamError};
 use occupancy_grid::{MovingObstacle, ObstacleShape, OccupancyGrid, Path, PlanRequest};
 
 #[test]
@@ -134,6 +134,9 @@ struct NeverPlanner;
 
 impl Planner for NeverPlanner {
     fn plan(&mut self, _request: &PlanRequest<'_>) -> Result<occupancy_grid::Plan, PlanError> {
-        Err(PlanError::no_path(occupancy_grid::StopReason::Exhausted, occupancy_grid::PlanStats::new()))
+        Err(PlanError::no_path(
+            occupancy_grid::StopReason::Exhausted,
+            occupancy_grid::PlanStats::new(),
+        ))
     }
 }
