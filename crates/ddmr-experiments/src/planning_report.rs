@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 use crate::figure::{BarFigure, PathFigure, Series};
 use crate::planning::{PlanningRun, RRT_STAR, WorldRecord, all_planner_ids, paper, planner_label};
-use crate::summary::Summary;
+use crate::summary::{Summary, med_iqr, median};
 use crate::table::{Table, fmt_sig};
 use crate::{ExperimentError, Figure};
 
@@ -13,22 +13,6 @@ fn group<'a>(runs: &'a [PlanningRun], w: u8, g: usize, p: &str) -> Vec<&'a Plann
     runs.iter()
         .filter(|r| r.world == w && r.goal_index == g && r.planner == p)
         .collect()
-}
-
-fn med_iqr(values: &[f64], sig: usize) -> String {
-    let s = Summary::of(values);
-    if s.n == 0 {
-        return "—".to_string();
-    }
-    if s.n == 1 {
-        return fmt_sig(s.median, sig);
-    }
-    format!(
-        "{} [{}, {}]",
-        fmt_sig(s.median, sig),
-        fmt_sig(s.q1, sig),
-        fmt_sig(s.q3, sig)
-    )
 }
 
 /// The paper's planners, by registry id.
@@ -112,14 +96,14 @@ pub fn world_section(runs: &[PlanningRun], world: &WorldRecord) -> String {
                 format!("({}, {})", goal.0.start[0], goal.0.start[1]),
                 planner_label(&p).to_string(),
                 format!("{reached}/{}", rs.len()),
-                med_iqr(&col(&|r| r.first_planned_length), 4),
+                med_iqr(&col(&|r| r.first_planned_length), 4, false),
                 pr.map_or("—".into(), |v| fmt_sig(v[0], 7)),
-                med_iqr(&col(&|r| r.traveled_length), 4),
-                med_iqr(&col(&|r| r.time_to_goal.unwrap_or(f64::NAN)), 4),
+                med_iqr(&col(&|r| r.traveled_length), 4, false),
+                med_iqr(&col(&|r| r.time_to_goal.unwrap_or(f64::NAN)), 4, false),
                 pr.map_or("—".into(), |v| fmt_sig(v[1], 6)),
-                med_iqr(&col(&|r| 1e3 * r.planning_time_total_s), 3),
-                med_iqr(&col(&|r| r.replans as f64), 2),
-                med_iqr(&col(&|r| r.min_gap), 3),
+                med_iqr(&col(&|r| 1e3 * r.planning_time_total_s), 3, false),
+                med_iqr(&col(&|r| r.replans as f64), 2, false),
+                med_iqr(&col(&|r| r.min_gap), 3, false),
             ]);
         }
     }
@@ -139,8 +123,8 @@ fn mean_reduction(runs: &[PlanningRun], w: u8, a: &str, b: &str, metric: &dyn Fn
     };
     let mut acc = Vec::new();
     for g in goals {
-        let ma = Summary::of(&group(runs, w, g, a).iter().map(|r| metric(r)).collect::<Vec<_>>()).median;
-        let mb = Summary::of(&group(runs, w, g, b).iter().map(|r| metric(r)).collect::<Vec<_>>()).median;
+        let ma = median(&group(runs, w, g, a).iter().map(|r| metric(r)).collect::<Vec<_>>());
+        let mb = median(&group(runs, w, g, b).iter().map(|r| metric(r)).collect::<Vec<_>>());
         if ma.is_finite() && mb.is_finite() && mb > 0.0 {
             acc.push(100.0 * (mb - ma) / mb);
         }
@@ -329,9 +313,9 @@ pub fn world_figures(runs: &[PlanningRun], world: &WorldRecord) -> Result<Vec<Fi
             let mut values = Vec::new();
             let mut errs = Vec::new();
             for g in 0..world.goals.len() {
-                let s = Summary::of(&group(runs, w, g, &p).iter().map(|r| metric(r)).collect::<Vec<_>>());
-                values.push(s.median);
-                errs.push((s.q1, s.q3));
+                let s = Summary::of_finite(&group(runs, w, g, &p).iter().map(|r| metric(r)).collect::<Vec<_>>());
+                values.push(s.map_or(f64::NAN, |s| s.median));
+                errs.push(s.map_or((f64::NAN, f64::NAN), |s| (s.q1, s.q3)));
             }
             series.push((planner_label(&p).to_string(), values, errs));
         }

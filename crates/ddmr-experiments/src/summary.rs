@@ -1,104 +1,53 @@
-//! Order statistics for reporting results over seeds.
+//! Order statistics for reporting results over seeds: the workspace's one
+//! [`Summary`] (from metaheuristics) and the tables' "median [q1, q3]" cell.
 
-use serde::{Deserialize, Serialize};
+pub use metaheuristics::{Summary, quantile};
 
-/// The `q`-quantile (0 <= q <= 1) of `values` by linear interpolation between
-/// order statistics (type 7 of Hyndman and Fan 1996, the default of R and
-/// NumPy). Non-finite values are ignored; `None` when nothing finite remains.
-pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
-    let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
-    if v.is_empty() || !(0.0..=1.0).contains(&q) {
-        return None;
+use crate::table::fmt_sig;
+
+/// The median of the finite values of `values` (NaN when none is finite).
+pub fn median(values: &[f64]) -> f64 {
+    Summary::of_finite(values).map_or(f64::NAN, |s| s.median)
+}
+
+/// A table cell: the median and interquartile range of the finite values
+/// of `values` to `sig` significant digits (just the median for one value,
+/// "—" for none), followed by " (k failed)" when `show_failures` and `k`
+/// values are not finite.
+pub fn med_iqr(values: &[f64], sig: usize, show_failures: bool) -> String {
+    let Some(s) = Summary::of_finite(values) else {
+        return "—".to_string();
+    };
+    let failures = values.len() - s.n;
+    let fail = if show_failures && failures > 0 {
+        format!(" ({failures} failed)")
+    } else {
+        String::new()
+    };
+    if s.n == 1 {
+        return format!("{}{fail}", fmt_sig(s.median, sig));
     }
-    v.sort_by(f64::total_cmp);
-    Some(quantile_sorted(&v, q))
-}
-
-fn quantile_sorted(v: &[f64], q: f64) -> f64 {
-    let h = q * (v.len() - 1) as f64;
-    let lo = h.floor() as usize;
-    let hi = (lo + 1).min(v.len() - 1);
-    v[lo] + (h - lo as f64) * (v[hi] - v[lo])
-}
-
-/// Median, quartiles and range of a sample, ignoring non-finite values
-/// (their count is kept in `failures`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Summary {
-    /// Number of finite values.
-    pub n: usize,
-    /// Number of non-finite values (failed runs).
-    pub failures: usize,
-    /// Median.
-    pub median: f64,
-    /// First quartile.
-    pub q1: f64,
-    /// Third quartile.
-    pub q3: f64,
-    /// Smallest value.
-    pub min: f64,
-    /// Largest value.
-    pub max: f64,
-    /// Arithmetic mean.
-    pub mean: f64,
-}
-
-impl Summary {
-    /// Summarises `values`; all fields NaN when nothing is finite.
-    pub fn of(values: &[f64]) -> Summary {
-        let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
-        let failures = values.len() - v.len();
-        if v.is_empty() {
-            return Summary {
-                n: 0,
-                failures,
-                median: f64::NAN,
-                q1: f64::NAN,
-                q3: f64::NAN,
-                min: f64::NAN,
-                max: f64::NAN,
-                mean: f64::NAN,
-            };
-        }
-        v.sort_by(f64::total_cmp);
-        Summary {
-            n: v.len(),
-            failures,
-            median: quantile_sorted(&v, 0.5),
-            q1: quantile_sorted(&v, 0.25),
-            q3: quantile_sorted(&v, 0.75),
-            min: v[0],
-            max: v[v.len() - 1],
-            mean: v.iter().sum::<f64>() / v.len() as f64,
-        }
-    }
+    format!(
+        "{} [{}, {}]{fail}",
+        fmt_sig(s.median, sig),
+        fmt_sig(s.q1, sig),
+        fmt_sig(s.q3, sig)
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use approx::assert_abs_diff_eq;
 
     #[test]
-    fn quantiles_match_numpy() {
-        // numpy.quantile([1, 2, 3, 4, 10], [0.25, 0.5, 0.9]) = [2, 3, 7.6]
-        let x = [10.0, 2.0, 3.0, 1.0, 4.0];
-        assert_abs_diff_eq!(quantile(&x, 0.25).unwrap(), 2.0, epsilon = 1e-12);
-        assert_abs_diff_eq!(quantile(&x, 0.5).unwrap(), 3.0, epsilon = 1e-12);
-        assert_abs_diff_eq!(quantile(&x, 0.9).unwrap(), 7.6, epsilon = 1e-12);
-        assert_eq!(quantile(&[], 0.5), None);
-        assert_eq!(quantile(&[1.0], 1.5), None);
-    }
-
-    #[test]
-    fn summary_ignores_failures() {
-        let s = Summary::of(&[1.0, f64::INFINITY, 3.0, f64::NAN, 2.0, 4.0]);
-        assert_eq!((s.n, s.failures), (4, 2));
-        assert_abs_diff_eq!(s.median, 2.5, epsilon = 1e-12);
-        assert_abs_diff_eq!(s.q1, 1.75, epsilon = 1e-12);
-        assert_abs_diff_eq!(s.q3, 3.25, epsilon = 1e-12);
-        assert_abs_diff_eq!(s.mean, 2.5, epsilon = 1e-12);
-        assert_eq!((s.min, s.max), (1.0, 4.0));
-        assert!(Summary::of(&[f64::NAN]).median.is_nan());
+    fn cells_leave_out_failures_and_count_them() {
+        let v = [1.0, f64::INFINITY, 3.0, f64::NAN, 2.0, 4.0];
+        // Finite values 1, 2, 3, 4: median 2.5, quartiles 1.75 and 3.25 (NumPy's).
+        assert_eq!(med_iqr(&v, 3, true), "2.50 [1.75, 3.25] (2 failed)");
+        assert_eq!(med_iqr(&v, 3, false), "2.50 [1.75, 3.25]");
+        assert_eq!(med_iqr(&[7.0], 3, true), "7.00");
+        assert_eq!(med_iqr(&[f64::NAN], 3, true), "—");
+        assert!(median(&[f64::NAN]).is_nan());
+        assert_eq!(median(&v), 2.5);
     }
 }

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use metaheuristics::mann_whitney_u;
 
 use crate::ExperimentError;
-use crate::summary::{Summary, quantile};
+use crate::summary::{med_iqr, median, quantile};
 use crate::table::{Table, fmt_sig};
 use crate::tracking::{ControllerKind, TrackingRun, TrackingSetup, Trajectory, metrics_of, paper, trace_of};
 
@@ -58,27 +58,6 @@ fn algorithms(runs: &[TrackingRun]) -> Vec<&str> {
 /// A published number, or "—" where the paper has none for the algorithm.
 fn paper_cell(v: Option<f64>, sig: usize) -> String {
     v.map_or_else(|| "—".to_string(), |v| fmt_sig(v, sig))
-}
-
-fn med_iqr(values: &[f64], sig: usize) -> String {
-    let s = Summary::of(values);
-    if s.n == 0 {
-        return "—".to_string();
-    }
-    let fail = if s.failures > 0 {
-        format!(" ({} failed)", s.failures)
-    } else {
-        String::new()
-    };
-    if s.n == 1 {
-        return format!("{}{fail}", fmt_sig(s.median, sig));
-    }
-    format!(
-        "{} [{}, {}]{fail}",
-        fmt_sig(s.median, sig),
-        fmt_sig(s.q1, sig),
-        fmt_sig(s.q3, sig)
-    )
 }
 
 fn opt(v: Option<f64>) -> f64 {
@@ -184,33 +163,33 @@ pub fn trajectory_section(
         let col = |f: &dyn Fn(&TrackingRun) -> f64| -> Vec<f64> { group.iter().map(|r| f(r)).collect() };
         let mut row = vec![
             alg.to_string(),
-            med_iqr(&col(&|r| r.cost), 4),
+            med_iqr(&col(&|r| r.cost), 4, true),
             paper_cell(paper::of(paper::ise(t), alg), 7),
         ];
         if t == Trajectory::Step {
             let pm = paper::of(paper::STEP_METRICS, alg);
             row.extend([
-                med_iqr(&col(&|r| opt(r.metrics.steady_state_error)), 3),
+                med_iqr(&col(&|r| opt(r.metrics.steady_state_error)), 3, true),
                 paper_cell(pm.map(|m| m[0]), 4),
-                med_iqr(&col(&|r| opt(r.metrics.overshoot_percent)), 3),
+                med_iqr(&col(&|r| opt(r.metrics.overshoot_percent)), 3, true),
                 paper_cell(pm.map(|m| m[1]), 3),
-                med_iqr(&col(&|r| opt(r.metrics.rise_time)), 4),
+                med_iqr(&col(&|r| opt(r.metrics.rise_time)), 4, true),
                 paper_cell(pm.map(|m| m[2]), 5),
             ]);
         } else {
             let pe = paper::errors(t).and_then(|e| paper::of(e, alg));
             row.extend([
-                med_iqr(&col(&|r| r.metrics.mean_abs_theta_error), 3),
+                med_iqr(&col(&|r| r.metrics.mean_abs_theta_error), 3, true),
                 paper_cell(pe.map(|e| e[0]), 4),
-                med_iqr(&col(&|r| r.metrics.rms_theta_error), 3),
+                med_iqr(&col(&|r| r.metrics.rms_theta_error), 3, true),
                 paper_cell(pe.map(|e| e[1]), 4),
-                med_iqr(&col(&|r| r.metrics.mean_position_error), 3),
+                med_iqr(&col(&|r| r.metrics.mean_position_error), 3, true),
                 paper_cell(pe.map(|e| e[2]), 4),
-                med_iqr(&col(&|r| r.metrics.rms_position_error), 3),
+                med_iqr(&col(&|r| r.metrics.rms_position_error), 3, true),
                 paper_cell(pe.map(|e| e[3]), 4),
             ]);
         }
-        row.push(med_iqr(&col(&|r| r.wall_time_s), 3));
+        row.push(med_iqr(&col(&|r| r.wall_time_s), 3, true));
         row.push(paper_cell(paper::of(paper::computation_time(t), alg), 5));
         c.push(row);
     }
@@ -232,8 +211,8 @@ pub fn trajectory_section(
         if let Ok(test) = mann_whitney_u(&hb, &other) {
             mw.push([
                 alg.to_string(),
-                fmt_sig(Summary::of(&hb).median, 6),
-                fmt_sig(Summary::of(&other).median, 6),
+                fmt_sig(median(&hb), 6),
+                fmt_sig(median(&other), 6),
                 fmt_sig(test.u, 4),
                 fmt_sig(test.p_value, 3),
             ]);
@@ -273,11 +252,11 @@ pub fn trajectory_section(
                 .unwrap_or_default();
             k.push([
                 alg.to_string(),
-                med_iqr(&col(&|r| r.cost), 4),
-                med_iqr(&col(&|r| r.metrics.mean_abs_theta_error), 3),
-                med_iqr(&col(&|r| r.metrics.rms_theta_error), 3),
-                med_iqr(&col(&|r| r.metrics.mean_position_error), 3),
-                med_iqr(&col(&|r| r.metrics.rms_position_error), 3),
+                med_iqr(&col(&|r| r.cost), 4, true),
+                med_iqr(&col(&|r| r.metrics.mean_abs_theta_error), 3, true),
+                med_iqr(&col(&|r| r.metrics.rms_theta_error), 3, true),
+                med_iqr(&col(&|r| r.metrics.mean_position_error), 3, true),
+                med_iqr(&col(&|r| r.metrics.rms_position_error), 3, true),
                 gains,
             ]);
         }
@@ -330,7 +309,7 @@ pub fn trajectory_verdict(runs: &[TrackingRun], t: Trajectory) -> String {
         .iter()
         .map(|a| {
             let v: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, a).map(|r| r.cost).collect();
-            (*a, Summary::of(&v).median)
+            (*a, median(&v))
         })
         .collect();
     let Some(&(_, hbpo)) = medians.iter().find(|m| m.0 == hypothesis) else {

@@ -99,4 +99,4 @@ pub use problem::{BoundaryHandling, Bounds, Budget, Objective};
 pub use pso::Pso;
 pub use registry::{BoxedOptimizer, OptimizerEntry, by_name, paper_optimizers, registry};
 pub use ssa::Ssa;
-pub use stats::{MannWhitney, MannWhitneyMethod, Summary, mann_whitney_u, mann_whitney_u_with};
+pub use stats::{MannWhitney, MannWhitneyMethod, Summary, mann_whitney_u, mann_whitney_u_with, quantile};

@@ -3,14 +3,19 @@
 
 use crate::StatsError;
 
-/// Mean, sample standard deviation, median, best (minimum) and worst
-/// (maximum) of a sample of final objective values.
+/// Mean, sample standard deviation, median, quartiles, best (minimum) and
+/// worst (maximum) of a sample of final objective values: the one summary
+/// type of the workspace (the experiments' tables use it too).
 ///
 /// ```
 /// use metaheuristics::Summary;
 /// # fn main() -> Result<(), metaheuristics::StatsError> {
 /// let s = Summary::of(&[3.0, 1.0, 2.0, 10.0])?;
 /// assert_eq!((s.median, s.best, s.worst), (2.5, 1.0, 10.0));
+/// assert_eq!((s.q1, s.q3), (1.75, 4.75));
+/// // Failed runs (NaN or infinite) left out:
+/// let s = Summary::of_finite(&[f64::NAN, 1.0, f64::INFINITY, 3.0]).expect("two finite values");
+/// assert_eq!((s.n, s.median), (2, 2.0));
 /// # Ok(()) }
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,6 +29,11 @@ pub struct Summary {
     pub sd: f64,
     /// Median (mean of the two middle values for an even count).
     pub median: f64,
+    /// First quartile ([`quantile`] 0.25: linear interpolation, R's and
+    /// NumPy's default).
+    pub q1: f64,
+    /// Third quartile ([`quantile`] 0.75).
+    pub q3: f64,
     /// Smallest value.
     pub best: f64,
     /// Largest value.
@@ -58,10 +68,58 @@ impl Summary {
             mean,
             sd,
             median,
+            q1: quantile_sorted(&sorted, 0.25),
+            q3: quantile_sorted(&sorted, 0.75),
             best: sorted[0],
             worst: sorted[n - 1],
         })
     }
+}
+
+impl Summary {
+    /// Summarises the finite values of `values`, leaving out NaN and
+    /// infinite ones (failed runs); `None` when none is finite.
+    pub fn of_finite(values: &[f64]) -> Option<Self> {
+        let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+        Self::of(&finite).ok()
+    }
+}
+
+/// The `q`-quantile (0 <= q <= 1) of the finite values of `values`, by linear
+/// interpolation between order statistics (type 7 of Hyndman and Fan 1996,
+/// the default of R and NumPy); `None` when nothing finite remains or `q` is
+/// outside [0, 1].
+///
+/// ```
+/// // numpy.quantile([1, 2, 3, 4, 10], [0.25, 0.9]) = [2, 7.6]
+/// let x = [10.0, 1.0, 3.0, 2.0, 4.0];
+/// assert_eq!(metaheuristics::quantile(&x, 0.25), Some(2.0));
+/// assert!((metaheuristics::quantile(&x, 0.9).unwrap() - 7.6).abs() < 1e-12);
+/// assert_eq!(metaheuristics::quantile(&[f64::NAN], 0.5), None);
+/// ```
+pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
+    let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() || !(0.0..=1.0).contains(&q) {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    Some(quantile_sorted(&v, q))
+}
+
+/// Type-7 quantile of a sorted, non-empty slice.
+fn quantile_sorted(v: &[f64], q: f64) -> f64 {
+    #[allow(clippy::cast_precision_loss)] // sample sizes far below 2^53
+    let h = q * (v.len() - 1) as f64;
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // 0 <= h <= len - 1
+    let lo = h.floor() as usize;
+    let hi = (lo + 1).min(v.len() - 1);
+    #[allow(clippy::cast_precision_loss)]
+    let frac = h - lo as f64;
+    if frac == 0.0 {
+        // Exact at an order statistic, also for infinite values.
+        return v[lo];
+    }
+    v[lo] + frac * (v[hi] - v[lo])
 }
 
 fn check_sample(sample: &'static str, values: &[f64]) -> Result<(), StatsError> {
