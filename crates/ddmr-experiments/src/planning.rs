@@ -114,7 +114,9 @@ impl PlanningSetup {
     /// [`ExperimentError::Plan`] for settings the registry rejects.
     pub fn settings(&self, id: &str, w: u8) -> Result<PlannerSettings, ExperimentError> {
         let connection = if id == RRT_STAR { self.rrt_star_connection } else { 1.0 };
-        Ok(PlannerSettings::new(Self::validation_distance(w), connection)?)
+        Ok(PlannerSettings::default()
+            .with_validation_distance(Self::validation_distance(w))?
+            .with_max_connection_distance(connection)?)
     }
 
     /// Per-plan limits for planner `id`: RRT*'s iteration budget

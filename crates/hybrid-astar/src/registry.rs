@@ -22,7 +22,14 @@ mod tests {
     fn the_entry_builds_the_default_planner() {
         let e = &PLANNERS[0];
         assert_eq!((e.id, e.label, e.randomised), ("HybridAStar", "HA*", false));
-        let p = (e.build)(&PlannerSettings::new(0.01, 1.0).unwrap(), 3).unwrap();
+        let p = (e.build)(
+            &PlannerSettings::default()
+                .with_validation_distance(0.01)
+                .and_then(|s| s.with_max_connection_distance(1.0))
+                .unwrap(),
+            3,
+        )
+        .unwrap();
         assert_eq!(p.name(), "Hybrid A*");
     }
 }

@@ -7,7 +7,10 @@ use occupancy_grid::testing::{ConformanceOptions, PathCheck, conformance};
 
 #[test]
 fn every_registered_planner_conforms() {
-    let settings = PlannerSettings::new(0.02, 1.0).expect("valid settings");
+    let settings = PlannerSettings::default()
+        .with_validation_distance(0.02)
+        .and_then(|s| s.with_max_connection_distance(1.0))
+        .expect("valid settings");
     for entry in PLANNERS {
         let report = conformance(
             |seed| (entry.build)(&settings, seed).expect("the registry builds"),

@@ -10,8 +10,8 @@ use crate::{BiRrt, BiRrtConfig, ConfigError, Rrt, RrtConfig, RrtStar, RrtStarCon
 macro_rules! with_distances {
     ($config:expr, $settings:expr) => {
         $config
-            .with_max_connection_distance($settings.max_connection_distance)?
-            .with_validation_distance($settings.validation_distance)?
+            .with_max_connection_distance($settings.max_connection_distance())?
+            .with_validation_distance($settings.validation_distance())?
     };
 }
 
@@ -50,7 +50,10 @@ mod tests {
     use occupancy_grid::{PlannerSettings, find_planner};
 
     fn settings() -> PlannerSettings {
-        PlannerSettings::new(0.05, 1.0).unwrap()
+        PlannerSettings::default()
+            .with_validation_distance(0.05)
+            .and_then(|s| s.with_max_connection_distance(1.0))
+            .unwrap()
     }
 
     #[test]
@@ -63,8 +66,7 @@ mod tests {
         assert_eq!(e.label, "RRT*");
         let p = (e.build)(&settings(), 1).unwrap();
         assert_eq!(p.name(), "RRT*");
-        let mut bad = settings();
-        bad.validation_distance = -1.0;
-        assert!((e.build)(&bad, 1).is_err());
+        // Settings are valid by construction; a bad distance is caught there.
+        assert!(settings().with_validation_distance(-1.0).is_err());
     }
 }

@@ -9,7 +9,10 @@ use sampling_planners::PLANNERS;
 
 #[test]
 fn every_registered_planner_conforms() {
-    let settings = PlannerSettings::new(0.02, 1.0).expect("valid settings");
+    let settings = PlannerSettings::default()
+        .with_validation_distance(0.02)
+        .and_then(|s| s.with_max_connection_distance(1.0))
+        .expect("valid settings");
     for entry in PLANNERS {
         // Sampling planners are probabilistically complete, not complete:
         // the detour world may stay unsolved within the suite's limits.

@@ -7,7 +7,8 @@
 //! # fn main() -> Result<(), occupancy_grid::PlanError> {
 //! let registry: &[&[PlannerEntry]] = &[&[STRAIGHT_LINE]];
 //! let entry = find_planner(registry, "StraightLine").expect("registered");
-//! let planner = (entry.build)(&PlannerSettings::new(0.05, 1.0)?, 7)?;
+//! let settings = PlannerSettings::default().with_validation_distance(0.05)?;
+//! let planner = (entry.build)(&settings, 7)?;
 //! assert_eq!(planner.name(), "straight-line");
 //! # Ok(()) }
 //! ```
@@ -18,36 +19,60 @@ use super::{Planner, StraightLine};
 use crate::error::PlanError;
 
 /// What a caller fixes for every planner it builds from a registry: the
-/// paper's per-world distances. Planner-specific settings are each entry's
-/// documented defaults.
+/// per-world distances. Planner-specific settings are each entry's
+/// documented defaults. The defaults are the paper's world 1 (0.01 m
+/// validation distance, 1 m connection distance).
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[non_exhaustive]
 pub struct PlannerSettings {
-    /// Spacing of collision checks along an edge or primitive, metres.
-    pub validation_distance: f64,
-    /// Longest straight edge a sampling planner may grow, metres (planners
-    /// without straight edges ignore it).
-    pub max_connection_distance: f64,
+    validation_distance: f64,
+    max_connection_distance: f64,
+}
+
+impl Default for PlannerSettings {
+    fn default() -> Self {
+        Self {
+            validation_distance: 0.01,
+            max_connection_distance: 1.0,
+        }
+    }
 }
 
 impl PlannerSettings {
-    /// Settings with both distances.
+    /// Spacing of collision checks along an edge or primitive, metres.
     ///
     /// # Errors
-    /// [`PlanError::Param`] unless both are positive and finite.
-    pub fn new(validation_distance: f64, max_connection_distance: f64) -> Result<Self, PlanError> {
-        Ok(Self {
-            validation_distance: validate::positive(
-                "validation_distance",
-                validation_distance,
-                "pass the spacing of collision checks in metres",
-            )?,
-            max_connection_distance: validate::positive(
-                "max_connection_distance",
-                max_connection_distance,
-                "pass the longest edge in metres (the paper uses 1 m)",
-            )?,
-        })
+    /// [`PlanError::Param`] unless positive and finite.
+    pub fn with_validation_distance(mut self, metres: f64) -> Result<Self, PlanError> {
+        self.validation_distance = validate::positive(
+            "validation_distance",
+            metres,
+            "pass the spacing of collision checks in metres",
+        )?;
+        Ok(self)
+    }
+
+    /// Longest straight edge a sampling planner may grow, metres (planners
+    /// without straight edges ignore it).
+    ///
+    /// # Errors
+    /// [`PlanError::Param`] unless positive and finite.
+    pub fn with_max_connection_distance(mut self, metres: f64) -> Result<Self, PlanError> {
+        self.max_connection_distance = validate::positive(
+            "max_connection_distance",
+            metres,
+            "pass the longest edge in metres (the paper uses 1 m)",
+        )?;
+        Ok(self)
+    }
+
+    /// Spacing of collision checks, metres.
+    pub fn validation_distance(&self) -> f64 {
+        self.validation_distance
+    }
+
+    /// Longest straight edge, metres.
+    pub fn max_connection_distance(&self) -> f64 {
+        self.max_connection_distance
     }
 }
 
@@ -101,7 +126,7 @@ impl std::fmt::Debug for PlannerEntry {
 /// The baseline [`StraightLine`] planner's entry (not part of the paper's
 /// comparisons).
 pub const STRAIGHT_LINE: PlannerEntry = PlannerEntry::new("StraightLine", "straight", false, |s, _| {
-    Ok(Box::new(StraightLine::new(s.validation_distance)?))
+    Ok(Box::new(StraightLine::new(s.validation_distance())?))
 });
 
 /// The entry with `id` in any of `registries`, searched in order.
@@ -118,8 +143,11 @@ mod tests {
         let reg: &[&[PlannerEntry]] = &[&[STRAIGHT_LINE]];
         assert!(find_planner(reg, "Nope").is_none());
         assert_eq!(find_planner(reg, "StraightLine").map(|e| e.label), Some("straight"));
-        assert!(PlannerSettings::new(0.0, 1.0).is_err());
-        assert!(PlannerSettings::new(0.1, f64::NAN).is_err());
+        let d = PlannerSettings::default();
+        assert!(d.with_validation_distance(0.0).is_err());
+        assert!(d.with_max_connection_distance(f64::NAN).is_err());
+        let s = d.with_validation_distance(0.2).unwrap();
+        assert_eq!((s.validation_distance(), s.max_connection_distance()), (0.2, 1.0));
         let rrt_star = PlannerEntry::new("RrtStar", "RRT*", true, STRAIGHT_LINE.build);
         assert_eq!(rrt_star.slug(), "rrtstar");
         assert!(format!("{rrt_star:?}").contains("RrtStar"));
