@@ -69,7 +69,7 @@ pub use planner::{
     BuildPlanner, Plan, PlanLimits, PlanRequest, PlanStats, Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE,
     StopReason, StraightLine, find_planner,
 };
-pub use shape::ObstacleShape;
+pub use shape::{MAX_POLYGON_EXTENT, MAX_POLYGON_SIDES, MIN_POLYGON_EXTENT, ObstacleShape};
 pub use world::World;
 
 /// Re-export of the kinematics crate's point type: a position in world

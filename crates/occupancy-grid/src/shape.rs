@@ -5,8 +5,24 @@ use parry2d_f64::math::{Pose, Rot2, Vector};
 use parry2d_f64::query::PointQuery;
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Shape};
 
+use ddmr_kinematics::validate::{Expected, ParamError};
+
 use crate::Point;
 use crate::error::{GridError, finite, positive};
+
+mod hull;
+
+/// The most sides [`ObstacleShape::regular_polygon`] accepts (more are
+/// indistinguishable from a disc at any map resolution).
+pub const MAX_POLYGON_SIDES: usize = 4096;
+
+/// The smallest extent (largest vertex distance from the reference point),
+/// in metres, of a polygon [`ObstacleShape::convex_polygon`] accepts.
+pub const MIN_POLYGON_EXTENT: f64 = 1e-100;
+
+/// The largest extent, in metres, of a polygon
+/// [`ObstacleShape::convex_polygon`] accepts.
+pub const MAX_POLYGON_EXTENT: f64 = 1e100;
 
 #[derive(Debug, Clone)]
 enum Kind {
@@ -69,10 +85,19 @@ impl ObstacleShape {
 
     /// The convex hull of `vertices`, given relative to the reference point.
     ///
+    /// The hull is computed here (Andrew's monotone chain on the points
+    /// scaled exactly by a power of two to about unit size, so neither tiny
+    /// nor huge coordinates overflow or underflow), vertices closer than
+    /// 1e-9 of the shape's extent to their neighbour are merged, and only
+    /// then is the parry2d-f64 polygon built.
+    ///
     /// # Errors
     /// [`GridError::Param`] for a non-finite coordinate,
-    /// [`GridError::InvalidShape`] for fewer than three vertices or a hull
-    /// with (almost) zero area.
+    /// [`GridError::InvalidShape`] for fewer than three vertices, a hull
+    /// with (almost) zero area relative to its extent (collinear or
+    /// coincident points), or an extent (largest vertex distance from the
+    /// reference point) outside [[`MIN_POLYGON_EXTENT`],
+    /// [`MAX_POLYGON_EXTENT`]] metres, where parry's queries lose precision.
     pub fn convex_polygon(vertices: &[Point]) -> Result<Self, GridError> {
         if vertices.len() < 3 {
             return Err(GridError::InvalidShape {
@@ -83,23 +108,34 @@ impl ObstacleShape {
             finite("vertex x", v.x)?;
             finite("vertex y", v.y)?;
         }
-        let pts: Vec<Vector> = vertices.iter().map(|&p| to_vec(p)).collect();
-        let poly = ConvexPolygon::from_convex_hull(&pts).ok_or(GridError::InvalidShape {
+        let degenerate = GridError::InvalidShape {
             reason: "the vertices are collinear or coincident; give three or more points spanning an area",
-        })?;
-        let hull = poly.points();
-        let mut area2 = 0.0;
-        let mut extent: f64 = 0.0;
-        for (i, a) in hull.iter().enumerate() {
-            let b = hull[(i + 1) % hull.len()];
-            area2 += a.x * b.y - b.x * a.y;
-            extent = extent.max(a.length());
+        };
+        let largest = vertices.iter().fold(0.0f64, |m, v| m.max(v.x.abs()).max(v.y.abs()));
+        if largest == 0.0 {
+            return Err(degenerate);
         }
-        if hull.len() < 3 || area2.abs() <= 1e-12 * extent * extent {
+        // An exact power-of-two scale that brings the largest coordinate into [0.5, 1).
+        let exponent = largest.log2().floor() as i32 + 1;
+        let (down, up) = (2f64.powi(-exponent), 2f64.powi(exponent));
+        let scaled: Vec<Point> = vertices.iter().map(|v| Point::new(v.x * down, v.y * down)).collect();
+        let hull = hull::convex_hull(scaled);
+        let extent_scaled = hull.iter().fold(0.0f64, |m, v| m.max(v.x.hypot(v.y)));
+        if hull.len() < 3 || hull::area2(&hull) <= 1e-12 * extent_scaled * extent_scaled {
+            return Err(degenerate);
+        }
+        let extent = extent_scaled * up;
+        if !(MIN_POLYGON_EXTENT..=MAX_POLYGON_EXTENT).contains(&extent) {
             return Err(GridError::InvalidShape {
-                reason: "the vertices are collinear or coincident; give three or more points spanning an area",
+                reason: "the polygon's extent is outside [MIN_POLYGON_EXTENT, MAX_POLYGON_EXTENT] (1e-100 to 1e100 m); give vertices in metres at a physical scale",
             });
         }
+        let pts: Vec<Vector> = hull.iter().map(|v| Vector::new(v.x * up, v.y * up)).collect();
+        let poly = ConvexPolygon::from_convex_polyline(pts).ok_or(degenerate.clone())?;
+        if poly.points().len() < 3 {
+            return Err(degenerate);
+        }
+        let extent = poly.points().iter().fold(0.0f64, |m, a| m.max(a.length()));
         Ok(Self {
             kind: Kind::Polygon(poly),
             bounding_radius: extent,
@@ -111,8 +147,9 @@ impl ObstacleShape {
     /// local +x axis. `regular_polygon(3, r)` is an equilateral triangle.
     ///
     /// # Errors
-    /// [`GridError::InvalidShape`] for fewer than three sides, and the radius
-    /// errors of [`ObstacleShape::disc`].
+    /// [`GridError::InvalidShape`] for fewer than three sides,
+    /// [`GridError::Param`] for more than [`MAX_POLYGON_SIDES`] sides, and
+    /// the radius errors of [`ObstacleShape::disc`].
     pub fn regular_polygon(sides: usize, circumradius: f64) -> Result<Self, GridError> {
         positive(
             "circumradius",
@@ -123,6 +160,18 @@ impl ObstacleShape {
             return Err(GridError::InvalidShape {
                 reason: "a regular polygon needs at least three sides",
             });
+        }
+        if sides > MAX_POLYGON_SIDES {
+            #[allow(clippy::cast_precision_loss)] // only the message uses it
+            return Err(ParamError::new(
+                "sides",
+                sides as f64,
+                Expected::AtMost {
+                    max: MAX_POLYGON_SIDES as f64,
+                },
+                "a regular polygon has at most MAX_POLYGON_SIDES (4096) sides; use ObstacleShape::disc for a round obstacle",
+            )
+            .into());
         }
         let step = core::f64::consts::TAU / sides as f64;
         let vertices: Vec<Point> = (0..sides)
@@ -237,7 +286,6 @@ pub(crate) fn pose(position: Point, rotation: Rot2) -> Pose {
 mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
-    use ddmr_kinematics::validate::{Expected, ParamError};
 
     #[test]
     fn disc_distance_is_centre_distance_minus_radius() {
