@@ -160,7 +160,8 @@ impl<'a> PlanRequest<'a> {
     }
 
     /// Checks the request: every number finite, tolerances and speed in
-    /// range, start and goal inside the map, the robot at the start free of
+    /// range (the speed large enough that arrival times over the map's
+    /// diagonal are finite), start and goal inside the map, the robot at the start free of
     /// static and moving obstacles at `start_time`, and at the goal free of
     /// the static map (moving obstacles are not checked at the goal, whose
     /// arrival time is unknown before planning).
@@ -195,6 +196,21 @@ impl<'a> PlanRequest<'a> {
             self.nominal_speed,
             "pass the speed in m/s that turns arc length into arrival times",
         )?;
+        // Arrival times along a path as long as the map's diagonal must
+        // stay finite (a path with infinite times is no path).
+        let (lo, hi) = self.world.bounds();
+        let diagonal = (hi - lo).norm();
+        if !self.time_at(diagonal).is_finite() {
+            return Err(validate::ParamError::new(
+                "nominal_speed",
+                self.nominal_speed,
+                validate::Expected::AtLeast {
+                    min: diagonal / (f64::MAX - self.start_time.abs()),
+                },
+                "the speed is so small that arrival times over the map's diagonal overflow; pass a realistic speed in m/s",
+            )
+            .into());
+        }
         if let Some(h) = self.goal_heading_tolerance {
             validate::non_negative(
                 "goal_heading_tolerance",
