@@ -184,15 +184,37 @@ impl DistanceField {
         self.dist.iter().copied().filter(|d| d.is_finite()).fold(0.0, f64::max)
     }
 
-    /// The grid of cells whose value is at most `radius` (an inflation by
-    /// `radius`; a NaN radius marks only the occupied cells' zero values,
-    /// as NaN compares false, so nothing is marked).
+    /// The grid of cells within `radius` by [`DistanceField::touches`]: an
+    /// inflation by `radius` in which a cell centre exactly `radius` from an
+    /// occupied cell's centre is marked (a NaN radius marks nothing).
     pub fn threshold(&self, radius: f64) -> OccupancyGrid {
         let mut g = OccupancyGrid::blank(self.width, self.height, self.resolution, self.origin);
-        g.set_where(|i| self.dist[i] <= radius);
+        g.set_where(|i| Self::touches(self.dist[i], radius));
         g
     }
+
+    /// Whether a distance `value` of this field (a cell-centre distance
+    /// `sqrt(di^2 + dj^2) * resolution`) is within `radius`, touching
+    /// included: `value <= radius` up to a relative [`TOUCH_TOLERANCE`], so
+    /// that a centre exactly one radius away counts as touching although
+    /// rounding may store it a few ulps above (6 x 0.05 m is stored as
+    /// 0.30000000000000004, and touches a 0.3 m radius). Infinite and NaN
+    /// values, and NaN radii, never touch.
+    ///
+    /// Planners that read [`DistanceField::clearance`] directly should use
+    /// this test so they agree with [`crate::World::is_free_static`].
+    #[inline]
+    pub fn touches(value: f64, radius: f64) -> bool {
+        value.is_finite() && value <= radius + radius * TOUCH_TOLERANCE
+    }
 }
+
+/// The relative tolerance of [`DistanceField::touches`]: a cell-centre
+/// distance within `radius * (1 + TOUCH_TOLERANCE)` touches. Far above the
+/// rounding of a distance (a few 1e-16) and far below the gap between
+/// distinct cell distances for radii under 10^4 cells (at least 1 / (2 r^2)
+/// relative, r in cells).
+pub const TOUCH_TOLERANCE: f64 = 1e-9;
 
 #[cfg(test)]
 mod tests {
@@ -222,5 +244,16 @@ mod tests {
         assert!(f.as_slice().iter().all(|d| d.is_infinite()));
         assert_eq!(f.max_finite(), 0.0);
         assert_eq!(f.threshold(10.0).count_occupied(), 0);
+        assert_eq!(f.threshold(f64::MAX).count_occupied(), 0);
+    }
+
+    #[test]
+    fn touching_is_tolerant_only_at_ties() {
+        assert!(DistanceField::touches(6.0 * 0.05, 0.3));
+        assert!(DistanceField::touches(0.0, 0.0));
+        assert!(!DistanceField::touches(0.3 * (1.0 + 1e-8), 0.3));
+        assert!(!DistanceField::touches(f64::INFINITY, f64::MAX));
+        assert!(!DistanceField::touches(0.1, f64::NAN));
+        assert!(!DistanceField::touches(f64::NAN, 1.0));
     }
 }

@@ -322,7 +322,8 @@ impl OccupancyGrid {
     }
 
     /// A copy with every cell whose centre lies within `radius` metres of an
-    /// occupied cell's centre marked occupied (the occupied cells included).
+    /// occupied cell's centre marked occupied (the occupied cells included;
+    /// exactly `radius` away counts, see [`DistanceField::touches`]).
     ///
     /// # Errors
     /// [`GridError::Param`] for a bad radius.

@@ -56,7 +56,7 @@ mod shape;
 pub mod testing;
 mod world;
 
-pub use distance::DistanceField;
+pub use distance::{DistanceField, TOUCH_TOLERANCE};
 pub use error::{GridError, PlanError};
 pub use grid::{MAX_CELLS, OccupancyGrid};
 pub use mapfile::{MapError, MapMode, PgmImage, RosMapOptions, RosMapYaml};

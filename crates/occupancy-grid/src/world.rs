@@ -21,7 +21,9 @@ use crate::motion::MovingObstacle;
 /// The static check is resolved at cell level: the robot at `p` is clear of
 /// the static map when the centre of the cell containing `p` is more than
 /// `robot_radius` from every occupied cell's centre (the inflation that
-/// MATLAB's `inflate` performs). Moving obstacles are checked exactly.
+/// MATLAB's `inflate` performs); a centre exactly `robot_radius` away
+/// touches, which is a collision (see [`DistanceField::touches`] for the
+/// rounding tolerance). Moving obstacles are checked exactly.
 /// Points outside the map are never free; the map's border is not an
 /// obstacle in itself (as in MATLAB).
 #[derive(Debug, Clone)]

@@ -61,14 +61,15 @@ proptest! {
     }
 
     /// Inflation by r marks exactly the cells whose centre is within r of an
-    /// occupied cell's centre.
+    /// occupied cell's centre (touching included, up to the documented
+    /// relative rounding tolerance).
     #[test]
     fn inflation_marks_exactly_the_cells_within_r(grid in small_grid(), k in 0.0f64..4.0) {
         let r = k * grid.resolution();
         let inflated = grid.inflate(r).unwrap();
         for iy in 0..grid.height() {
             for ix in 0..grid.width() {
-                let within = brute_distance(&grid, ix, iy) <= r;
+                let within = brute_distance(&grid, ix, iy) <= r * (1.0 + occupancy_grid::TOUCH_TOLERANCE);
                 prop_assert_eq!(inflated.is_occupied_cell(ix, iy), within, "cell ({}, {}), r = {}", ix, iy, r);
             }
         }

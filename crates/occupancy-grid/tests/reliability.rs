@@ -125,7 +125,7 @@ fn a_cell_exactly_one_radius_away_is_inflated() {
         assert!(!w.is_free_static(c), "cell ({ix}, {iy}) touches the obstacle");
         assert!(!w.is_free_at(c, 0.0));
     }
-    // One cell further is free, and so is the diagonal (4, 4) -> sqrt(32) < 6 ... (9, 9): sqrt(32) * 0.05 = 0.283 < 0.3.
+    // One cell further is free; (9, 9) is sqrt(32) cells = 0.283 m away, inside.
     assert!(w.is_free_static(g.cell_center(12, 5).unwrap()));
     assert!(!w.is_free_static(g.cell_center(9, 9).unwrap()));
     assert!(g.inflate(0.3).unwrap().is_occupied_cell(11, 5));
