@@ -3,6 +3,8 @@
 use nalgebra::Vector2;
 use parry2d_f64::math::Rot2;
 
+use ddmr_kinematics::validate;
+
 use crate::Point;
 use crate::error::{GridError, finite, non_negative, positive};
 use crate::shape::{ObstacleShape, pose};
@@ -35,8 +37,9 @@ impl LinearMotion {
     /// A motion from `start` toward `target` at `speed` m/s, stopping there.
     ///
     /// # Errors
-    /// [`GridError::Param`] for a non-finite coordinate or speed,
-    /// [`GridError::Param`] for a negative speed.
+    /// [`GridError::Param`] for a non-finite coordinate or speed, a
+    /// negative speed, a start-target distance whose double overflows, or a
+    /// speed so large that `length / speed` underflows to zero.
     pub fn new(start: Point, target: Point, speed: f64) -> Result<Self, GridError> {
         finite("start x", start.x)?;
         finite("start y", start.y)?;
@@ -48,7 +51,19 @@ impl LinearMotion {
             "the speed is in metres per second; use 0 for a fixed point",
         )?;
         let length = (target - start).norm();
-        finite("distance from start to target", length)?;
+        // Twice the length is a ping-pong lap; it must be finite too.
+        finite("distance from start to target", 2.0 * length)?;
+        if length > 0.0 && speed > 0.0 && length / speed == 0.0 {
+            return Err(validate::ParamError::new(
+                "speed",
+                speed,
+                validate::Expected::AtMost {
+                    max: length / f64::MIN_POSITIVE,
+                },
+                "the speed is so large that one lap takes no representable time; pass a speed in metres per second",
+            )
+            .into());
+        }
         Ok(Self {
             start,
             target,
@@ -108,29 +123,52 @@ impl LinearMotion {
         }
     }
 
-    /// Distance travelled along the segment at time `t`, in [0, length].
+    /// Distance along the segment at time `t`, in [0, length], and whether
+    /// the motion is heading toward the target; `None` when the position is
+    /// undefined: NaN times of a moving motion, and t = +inf for the
+    /// periodic policies.
     #[inline]
-    fn arc_at(&self, t: f64) -> f64 {
-        let t = if t > 0.0 { t } else { 0.0 };
-        let s = self.speed * t;
+    fn phase(&self, t: f64) -> Option<(f64, bool)> {
         let l = self.length;
-        if l == 0.0 || s == 0.0 {
-            return 0.0;
+        if l == 0.0 || self.speed == 0.0 {
+            return Some((0.0, true));
         }
-        match self.policy {
-            MotionPolicy::StopAtTarget => s.min(l),
-            MotionPolicy::PingPong => {
-                let m = s % (2.0 * l);
-                if m <= l { m } else { 2.0 * l - m }
-            }
-            MotionPolicy::Loop => s % l,
+        if t.is_nan() {
+            return None;
         }
+        if t <= 0.0 {
+            return Some((0.0, true));
+        }
+        let s = self.speed * t;
+        let period = match self.policy {
+            // `s` is infinite when `t` is or the product overflows: arrived.
+            MotionPolicy::StopAtTarget => return Some(if s < l { (s, true) } else { (l, false) }),
+            MotionPolicy::PingPong => 2.0 * l,
+            MotionPolicy::Loop => l,
+        };
+        let m = if s.is_finite() {
+            s % period
+        } else if t.is_finite() {
+            // speed * t overflows: reduce t modulo the lap time (positive,
+            // as the constructor checked) before multiplying.
+            (self.speed * (t % (period / self.speed))).min(period)
+        } else {
+            return None;
+        };
+        Some(match self.policy {
+            MotionPolicy::PingPong if m > l => (2.0 * l - m, false),
+            MotionPolicy::PingPong => (m, m < l),
+            _ => (m, true),
+        })
     }
 
-    /// Position at time `t` seconds.
+    /// Position at time `t` seconds. Never NaN: times before 0 and NaN give
+    /// the start, and a periodic motion at t = +inf (no defined position)
+    /// gives the start too; the collision queries of [`MovingObstacle`]
+    /// treat those undefined times as "anywhere on the track".
     #[inline]
     pub fn position_at(&self, t: f64) -> Point {
-        let u = self.arc_at(t);
+        let u = self.phase(t).map_or(0.0, |(u, _)| u);
         if u == 0.0 {
             self.start
         } else if u >= self.length {
@@ -138,6 +176,18 @@ impl LinearMotion {
         } else {
             self.start + (self.target - self.start) * (u / self.length)
         }
+    }
+
+    /// Distance from `p` to the segment from start to target (every place
+    /// the motion can be).
+    fn track_distance(&self, p: Point) -> f64 {
+        let (ab, ap) = (self.target - self.start, p - self.start);
+        let u = if self.length > 0.0 {
+            (ap.dot(&ab) / (self.length * self.length)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (ap - ab * u).norm()
     }
 
     /// Whether a [`MotionPolicy::Loop`] motion jumps back to its start
@@ -151,29 +201,29 @@ impl LinearMotion {
         lap(lo) != lap(hi)
     }
 
-    /// Velocity at time `t` (zero once stopped, and before t = 0).
+    /// Velocity at time `t` (zero once stopped, before t = 0, and where the
+    /// position is undefined; see [`LinearMotion::position_at`]).
     pub fn velocity_at(&self, t: f64) -> Vector2<f64> {
         if t.is_nan() || t < 0.0 || self.length == 0.0 || self.speed == 0.0 {
             return Vector2::zeros();
         }
         let dir = (self.target - self.start) / self.length * self.speed;
-        let s = self.speed * t;
-        match self.policy {
-            MotionPolicy::StopAtTarget => {
-                if s < self.length {
+        match (self.policy, self.phase(t)) {
+            (MotionPolicy::StopAtTarget, Some((_, toward))) => {
+                if toward {
                     dir
                 } else {
                     Vector2::zeros()
                 }
             }
-            MotionPolicy::PingPong => {
-                if s % (2.0 * self.length) < self.length {
+            (_, Some((_, toward))) => {
+                if toward {
                     dir
                 } else {
                     -dir
                 }
             }
-            MotionPolicy::Loop => dir,
+            (_, None) => Vector2::zeros(),
         }
     }
 }
@@ -261,23 +311,44 @@ impl MovingObstacle {
         self.motion.position_at(t)
     }
 
-    /// Exact distance from `p` to the obstacle at time `t` (0 inside).
+    /// A lower bound of the distance from `p` to the obstacle anywhere on
+    /// its track, for times at which its position is undefined.
+    fn track_gap(&self, p: Point) -> f64 {
+        (self.motion.track_distance(p) - self.bounding_radius).max(0.0)
+    }
+
+    /// Exact distance from `p` to the obstacle at time `t` (0 inside). At a
+    /// time with no defined position (NaN, or +inf for a periodic motion;
+    /// see [`LinearMotion::position_at`]) the obstacle may be anywhere on
+    /// its track, and the result is a lower bound over the track.
     pub fn distance_at(&self, p: Point, t: f64) -> f64 {
+        if self.motion.phase(t).is_none() {
+            return self.track_gap(p);
+        }
         self.shape
             .distance_with_pose(&pose(self.position_at(t), self.rotation), p)
     }
 
-    /// Whether `p` is inside (or on) the obstacle at time `t`.
+    /// Whether `p` is inside (or on) the obstacle at time `t` (at an
+    /// undefined time, whether it may be).
     pub fn contains_at(&self, p: Point, t: f64) -> bool {
+        if self.motion.phase(t).is_none() {
+            return self.track_gap(p) == 0.0;
+        }
         self.shape
             .contains_with_pose(&pose(self.position_at(t), self.rotation), p)
     }
 
     /// Whether a disc of `radius` centred at `p` touches or overlaps the
     /// obstacle at time `t`: bounding-circle rejection, then an exact
-    /// distance query.
+    /// distance query. At a time with no defined position the disc
+    /// collides when it comes within reach of the obstacle's track
+    /// (conservative).
     #[inline]
     pub fn collides_with_disc(&self, p: Point, radius: f64, t: f64) -> bool {
+        if self.motion.phase(t).is_none() {
+            return self.track_gap(p) <= radius;
+        }
         let c = self.position_at(t);
         let reach = self.bounding_radius + radius;
         let (dx, dy) = (p.x - c.x, p.y - c.y);

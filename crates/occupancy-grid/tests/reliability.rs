@@ -158,20 +158,29 @@ fn huge_speeds_and_infinite_times_never_give_nan_positions() {
             }
         }
     }
-    // The obstacle stays visible to the world: at t = inf a ping-pong
-    // obstacle may be anywhere on its track, so its track is blocked.
+    // The obstacle stays visible to the world: at t = inf (or NaN) a
+    // ping-pong obstacle may be anywhere on its track, so its track is blocked.
     let g = OccupancyGrid::new(60, 30, 0.1, Point::origin()).unwrap();
     for speed in [1e308, 1.0] {
         let o = MovingObstacle::new(shape.clone(), Point::new(1.0, 1.0), Point::new(4.0, 1.0), speed)
             .unwrap()
             .with_policy(MotionPolicy::PingPong);
         let w = World::new(g.clone(), 0.1).unwrap().with_obstacle(o.clone());
-        for t in [f64::INFINITY, 1e300] {
+        for t in [f64::INFINITY, f64::NAN] {
             assert!(!w.is_free_at(Point::new(2.5, 1.0), t), "speed {speed}, t = {t}");
         }
         assert!(o.distance_at(Point::new(2.5, 1.0), f64::INFINITY) == 0.0);
         assert!(w.is_free_at(Point::new(2.5, 2.0), f64::INFINITY));
     }
+    // Huge finite times and speeds have a defined phase (reduced modulo
+    // the lap time): 1e308 m/s over a 3 m track is 3e-308 s per lap.
+    let m = LinearMotion::new(Point::new(0.0, 0.0), Point::new(3.0, 0.0), 1e308)
+        .unwrap()
+        .with_policy(MotionPolicy::Loop);
+    let lap = 3.0 / 1e308;
+    assert!(m.position_at(0.5 * lap).x > 0.0 && m.position_at(0.5 * lap).x < 3.0);
+    // A speed whose lap time underflows is refused.
+    assert!(LinearMotion::new(Point::new(0.0, 0.0), Point::new(1e-20, 0.0), f64::MAX).is_err());
     // Stopping motions end at their target.
     let o = MovingObstacle::new(shape, Point::new(1.0, 1.0), Point::new(4.0, 1.0), 1e308).unwrap();
     assert_eq!(o.position_at(f64::INFINITY), Point::new(4.0, 1.0));
