@@ -99,6 +99,45 @@ pub enum MapError {
         /// What is wrong.
         what: String,
     },
+    /// An image name or file stem the writer refuses, so that it never
+    /// writes a map its reader would reject or a file outside the folder.
+    #[error("cannot write a map with image name {name:?}: {what}")]
+    ImageName {
+        /// The refused name or stem.
+        name: String,
+        /// Why it is refused and what to pass instead.
+        what: &'static str,
+    },
+    /// A map file (the YAML or its image) that is not a regular file: a
+    /// FIFO, device or directory, which could block or never end.
+    #[error("{path} is not a regular file (a directory, FIFO or device); a map's YAML and image must be regular files")]
+    NotAFile {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A map file larger than the reader accepts.
+    #[error(
+        "{path} has {bytes} bytes, more than the {max} a map file of at most MAX_CELLS cells may have; the file is probably not a map"
+    )]
+    FileTooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Its size.
+        bytes: u64,
+        /// The limit for this kind of file.
+        max: u64,
+    },
+    /// The YAML names an image outside its own folder, which the loader
+    /// refuses unless [`RosMapOptions::with_allow_image_outside_dir`] is set.
+    #[error(
+        "the map YAML names image {image}, outside the YAML's folder {dir}; move the image next to the YAML, or load with RosMapOptions::with_allow_image_outside_dir(true) if the path is trusted"
+    )]
+    ImageOutsideMapDir {
+        /// The image path as the YAML names it, joined to the YAML's folder.
+        image: PathBuf,
+        /// The YAML's folder, canonicalised.
+        dir: PathBuf,
+    },
     /// The map's geometry is not a valid grid.
     #[error("map geometry: {0}")]
     Grid(#[from] GridError),

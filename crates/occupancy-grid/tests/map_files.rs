@@ -18,7 +18,7 @@ proptest! {
     /// Grid -> PGM (P5 and P2) + YAML -> grid is the identity, geometry included.
     #[test]
     fn ros_map_round_trip(grid in small_grid(), binary in any::<bool>()) {
-        let (yaml, pgm) = grid.to_ros_map_bytes("map.pgm", binary);
+        let (yaml, pgm) = grid.to_ros_map_bytes("map.pgm", binary).unwrap();
         prop_assert_eq!(&pgm[..2], if binary { b"P5" } else { b"P2" });
         let back = OccupancyGrid::from_ros_map_bytes(&yaml, &pgm, RosMapOptions::default()).unwrap();
         prop_assert_eq!(back, grid);
@@ -74,7 +74,7 @@ proptest! {
     /// and a truncation that cuts into the image data is rejected.
     #[test]
     fn corrupted_map_files_never_panic(grid in small_grid(), cut in 0.0f64..1.0, pos in 0.0f64..1.0, byte in any::<u8>(), binary in any::<bool>()) {
-        let (yaml, pgm) = grid.to_ros_map_bytes("map.pgm", binary);
+        let (yaml, pgm) = grid.to_ros_map_bytes("map.pgm", binary).unwrap();
         let keep = (pgm.len() as f64 * cut) as usize;
         let mut corrupted = pgm.clone();
         let i = ((pgm.len() - 1) as f64 * pos) as usize;

@@ -14,18 +14,24 @@ pub struct RosMapOptions {
     /// Whether unknown pixels (between the thresholds) become occupied
     /// (default `true`: a planner must not drive into unexplored space).
     pub unknown_is_occupied: bool,
+    /// Whether [`OccupancyGrid::load_ros_map`] may read an image outside
+    /// the YAML's folder (an absolute path, `..`, or a symbolic link that
+    /// leads out); default `false`, so a map file cannot make the loader
+    /// read arbitrary files.
+    pub allow_image_outside_dir: bool,
 }
 
 impl Default for RosMapOptions {
     fn default() -> Self {
         Self {
             unknown_is_occupied: true,
+            allow_image_outside_dir: false,
         }
     }
 }
 
 impl RosMapOptions {
-    /// Unknown pixels occupied.
+    /// Unknown pixels occupied, images only from the YAML's folder.
     pub fn new() -> Self {
         Self::default()
     }
@@ -36,6 +42,89 @@ impl RosMapOptions {
         self.unknown_is_occupied = occupied;
         self
     }
+
+    /// With images outside the YAML's folder allowed (`true`) or refused
+    /// with [`MapError::ImageOutsideMapDir`] (`false`, the default). Allow
+    /// them only for map files you trust.
+    #[must_use]
+    pub fn with_allow_image_outside_dir(mut self, allow: bool) -> Self {
+        self.allow_image_outside_dir = allow;
+        self
+    }
+}
+
+/// The largest map YAML [`OccupancyGrid::load_ros_map`] reads, bytes.
+const MAX_YAML_BYTES: u64 = 1 << 20;
+
+/// The largest PGM image it reads: [`MAX_CELLS`](crate::MAX_CELLS) pixels
+/// of up to eight bytes each (an ASCII `65535` and its separators), plus
+/// room for the header and comments.
+const MAX_PGM_BYTES: u64 = 8 * crate::MAX_CELLS as u64 + (1 << 20);
+
+/// An I/O error reading `path`.
+fn read_error(path: &FsPath, e: &std::io::Error) -> MapError {
+    MapError::Io {
+        action: "read",
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+/// The bytes of `path`, which must be a regular file of at most `max`
+/// bytes (checked before opening, so a FIFO never blocks, and again on the
+/// open file).
+fn read_regular(path: &FsPath, max: u64) -> Result<Vec<u8>, MapError> {
+    use std::io::Read as _;
+    let check = |meta: &std::fs::Metadata| {
+        if !meta.is_file() {
+            return Err(MapError::NotAFile {
+                path: path.to_path_buf(),
+            });
+        }
+        if meta.len() > max {
+            return Err(MapError::FileTooLarge {
+                path: path.to_path_buf(),
+                bytes: meta.len(),
+                max,
+            });
+        }
+        Ok(())
+    };
+    check(&std::fs::metadata(path).map_err(|e| read_error(path, &e))?)?;
+    let file = std::fs::File::open(path).map_err(|e| read_error(path, &e))?;
+    check(&file.metadata().map_err(|e| read_error(path, &e))?)?;
+    let mut bytes = Vec::new();
+    file.take(max + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| read_error(path, &e))?;
+    if bytes.len() as u64 > max {
+        return Err(MapError::FileTooLarge {
+            path: path.to_path_buf(),
+            bytes: bytes.len() as u64,
+            max,
+        });
+    }
+    Ok(bytes)
+}
+
+/// Checks that `stem` is a plain file name, so `<dir>/<stem>.yaml` and its
+/// image land in `dir`.
+fn check_stem(stem: &str) -> Result<(), MapError> {
+    let what = if stem.is_empty() {
+        "the file stem is empty; pass a name such as \"map\""
+    } else if stem.contains(['/', '\\']) {
+        "the file stem contains a path separator; pass a plain name and choose the folder with `dir`"
+    } else if stem == "." || stem == ".." {
+        "the file stem is `.` or `..`; pass a plain name such as \"map\""
+    } else if stem.contains('\0') {
+        "the file stem contains a NUL character, which no file name may hold"
+    } else {
+        return Ok(());
+    };
+    Err(MapError::ImageName {
+        name: stem.to_string(),
+        what,
+    })
 }
 
 impl OccupancyGrid {
@@ -86,21 +175,18 @@ impl OccupancyGrid {
     }
 
     /// Loads a ROS map from its YAML file, reading the image it names
-    /// (relative to the YAML's directory).
+    /// (relative to the YAML's directory). Only regular files are read (a
+    /// FIFO or device is refused before it is opened), and by default only
+    /// an image inside the YAML's folder once both paths are canonicalised
+    /// (see [`RosMapOptions::with_allow_image_outside_dir`]).
     ///
     /// # Errors
-    /// [`MapError::Io`] naming the file that could not be read, and any
-    /// parse error.
+    /// [`MapError::Io`] naming the file that could not be read,
+    /// [`MapError::NotAFile`], [`MapError::FileTooLarge`],
+    /// [`MapError::ImageOutsideMapDir`], and any parse error.
     pub fn load_ros_map(yaml_path: impl AsRef<FsPath>, options: RosMapOptions) -> Result<Self, MapError> {
         let yaml_path = yaml_path.as_ref();
-        let read = |p: &FsPath| {
-            std::fs::read(p).map_err(|e| MapError::Io {
-                action: "read",
-                path: p.to_path_buf(),
-                message: e.to_string(),
-            })
-        };
-        let text = read(yaml_path)?;
+        let text = read_regular(yaml_path, MAX_YAML_BYTES)?;
         let text = String::from_utf8(text).map_err(|e| MapError::Yaml {
             line: 1 + e.as_bytes()[..e.utf8_error().valid_up_to()]
                 .iter()
@@ -109,8 +195,25 @@ impl OccupancyGrid {
             what: "the file is not valid UTF-8 text".into(),
         })?;
         let meta = RosMapYaml::parse(&text)?;
-        let image_path = yaml_path.parent().unwrap_or(FsPath::new("")).join(&meta.image);
-        let image = PgmImage::parse(&read(&image_path)?)?;
+        let dir = match yaml_path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => FsPath::new("."),
+        };
+        let image_path = dir.join(&meta.image);
+        let image_path = if options.allow_image_outside_dir {
+            image_path
+        } else {
+            let canonical_dir = std::fs::canonicalize(dir).map_err(|e| read_error(dir, &e))?;
+            let canonical = std::fs::canonicalize(&image_path).map_err(|e| read_error(&image_path, &e))?;
+            if !canonical.starts_with(&canonical_dir) {
+                return Err(MapError::ImageOutsideMapDir {
+                    image: image_path,
+                    dir: canonical_dir,
+                });
+            }
+            canonical
+        };
+        let image = PgmImage::parse(&read_regular(&image_path, MAX_PGM_BYTES)?)?;
         Self::from_ros_map(&image, &meta, options)
     }
 
@@ -133,20 +236,28 @@ impl OccupancyGrid {
     }
 
     /// The grid as ROS map files: YAML text naming `image_name`, and the
-    /// PGM bytes (binary P5 when `binary`, else ASCII P2).
-    pub fn to_ros_map_bytes(&self, image_name: &str, binary: bool) -> (String, Vec<u8>) {
-        let meta = RosMapYaml::new(image_name, self.resolution(), self.origin());
-        (meta.to_yaml(), self.to_pgm().encode(binary))
-    }
-
-    /// Writes `<dir>/<stem>.yaml` and `<dir>/<stem>.pgm` (binary P5).
+    /// PGM bytes (binary P5 when `binary`, else ASCII P2). The YAML reads
+    /// back with [`RosMapYaml::parse`] to the same metadata.
     ///
     /// # Errors
-    /// [`MapError::Io`] naming the file that could not be written.
+    /// As [`RosMapYaml::to_yaml`] (an empty image name).
+    pub fn to_ros_map_bytes(&self, image_name: &str, binary: bool) -> Result<(String, Vec<u8>), MapError> {
+        let meta = RosMapYaml::new(image_name, self.resolution(), self.origin());
+        Ok((meta.to_yaml()?, self.to_pgm().encode(binary)))
+    }
+
+    /// Writes `<dir>/<stem>.yaml` and `<dir>/<stem>.pgm` (binary P5), which
+    /// [`OccupancyGrid::load_ros_map`] reads back to this grid.
+    ///
+    /// # Errors
+    /// [`MapError::ImageName`] before writing anything when `stem` is not a
+    /// plain file name (empty, `.`, `..`, or with a path separator or NUL),
+    /// and [`MapError::Io`] naming the file that could not be written.
     pub fn save_ros_map(&self, dir: impl AsRef<FsPath>, stem: &str) -> Result<PathBuf, MapError> {
+        check_stem(stem)?;
         let dir = dir.as_ref();
         let image_name = format!("{stem}.pgm");
-        let (yaml, pgm) = self.to_ros_map_bytes(&image_name, true);
+        let (yaml, pgm) = self.to_ros_map_bytes(&image_name, true)?;
         let write = |p: PathBuf, bytes: &[u8]| {
             std::fs::write(&p, bytes).map_err(|e| MapError::Io {
                 action: "write",

@@ -55,8 +55,10 @@ impl RosMapYaml {
         }
     }
 
-    /// Parses the YAML's flat `key: value` lines. Comments (`#`) and blank
-    /// lines are skipped; values may be plain or quoted scalars or a
+    /// Parses the YAML's flat `key: value` lines. A leading byte-order mark,
+    /// comments (`#`) and blank lines are skipped; values may be plain,
+    /// single-quoted (`''` for a quote) or double-quoted scalars (with the
+    /// escapes `\\ \" \/ \0 \t \n \r \xXX \uXXXX \UXXXXXXXX`) or a
     /// `[a, b, c]` flow list; unknown keys are ignored. `negate`,
     /// `occupied_thresh` and `free_thresh` default to 0, 0.65 and 0.196.
     ///
@@ -73,6 +75,8 @@ impl RosMapYaml {
         let mut mode = None;
         let mut seen: Vec<String> = Vec::new();
         let bad = |line: usize, what: String| MapError::Yaml { line, what };
+        // A leading UTF-8 byte-order mark (as some editors write) is not content.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         for (i, raw) in text.lines().enumerate() {
             let line = i + 1;
             let content = strip_comment(raw).trim_end();
@@ -188,15 +192,24 @@ impl RosMapYaml {
         Ok(())
     }
 
-    /// The YAML text, in the layout ROS's `map_saver` writes.
-    pub fn to_yaml(&self) -> String {
+    /// The YAML text, in the layout ROS's `map_saver` writes; an image
+    /// name that is not a plain YAML scalar is double-quoted with escapes,
+    /// so [`RosMapYaml::parse`] reads back exactly this metadata.
+    ///
+    /// # Errors
+    /// [`MapError::ImageName`] for an empty image name, and the errors of
+    /// the metadata checks (resolution, origin, thresholds) that the reader
+    /// would report.
+    pub fn to_yaml(&self) -> Result<String, MapError> {
+        if self.image.is_empty() {
+            return Err(MapError::ImageName {
+                name: String::new(),
+                what: "the image name is empty; name the PGM file",
+            });
+        }
+        self.check()?;
         let mut s = String::new();
-        let image = if self.image.contains([':', '#', '\'', '"']) || self.image.trim() != self.image {
-            format!("\"{}\"", self.image.replace('\\', "\\\\").replace('"', "\\\""))
-        } else {
-            self.image.clone()
-        };
-        let _ = writeln!(s, "image: {image}");
+        let _ = writeln!(s, "image: {}", scalar(&self.image));
         if self.mode != MapMode::Trinary {
             let _ = writeln!(s, "mode: scale");
         }
@@ -209,8 +222,41 @@ impl RosMapYaml {
         let _ = writeln!(s, "negate: {}", u8::from(self.negate));
         let _ = writeln!(s, "occupied_thresh: {}", self.occupied_thresh);
         let _ = writeln!(s, "free_thresh: {}", self.free_thresh);
-        s
+        Ok(s)
     }
+}
+
+/// `v` as a YAML scalar: plain when that reads back as itself, else
+/// double-quoted with every special or invisible character escaped.
+fn scalar(v: &str) -> String {
+    let special =
+        |c: char| c.is_control() || matches!(c, ':' | '#' | '\'' | '"' | '\\' | '\u{2028}' | '\u{2029}' | '\u{feff}');
+    let plain = !v.is_empty()
+        && v.trim() == v
+        && !v.contains(special)
+        && !v.starts_with([
+            '-', '?', ',', '[', ']', '{', '}', '&', '*', '!', '|', '>', '%', '@', '`',
+        ]);
+    if plain {
+        return v.to_string();
+    }
+    let mut out = String::with_capacity(v.len() + 2);
+    out.push('"');
+    for c in v.chars() {
+        match c {
+            '\\' => out.push_str("\\\\"),
+            '"' => out.push_str("\\\""),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            c if special(c) && c != ':' && c != '#' && c != '\'' => {
+                let _ = write!(out, "\\u{:04X}", u32::from(c));
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
 }
 
 /// Keeps error messages short when a line is garbage.
@@ -222,11 +268,15 @@ fn truncate(s: &str) -> String {
     out
 }
 
-/// Drops a `#` comment that is not inside quotes.
+/// Drops a `#` comment that is not inside quotes (a double-quoted string
+/// may contain `\"`; a single-quoted one `''`, which closes and reopens).
 fn strip_comment(line: &str) -> &str {
     let mut quote = None;
+    let mut escaped = false;
     for (i, c) in line.char_indices() {
         match (quote, c) {
+            (Some('"'), _) if escaped => escaped = false,
+            (Some('"'), '\\') => escaped = true,
             (None, '\'' | '"') => quote = Some(c),
             (Some(q), _) if c == q => quote = None,
             (None, '#') if i == 0 || line[..i].ends_with(char::is_whitespace) => return &line[..i],
@@ -236,21 +286,65 @@ fn strip_comment(line: &str) -> &str {
     line
 }
 
+/// A scalar's value: plain text trimmed, or a quoted string decoded.
 fn unquote(v: &str) -> Result<String, String> {
     let v = v.trim();
-    for q in ['"', '\''] {
-        if let Some(rest) = v.strip_prefix(q) {
-            let Some(inner) = rest.strip_suffix(q) else {
-                return Err(format!("unterminated quoted string `{}`", truncate(v)));
-            };
-            return Ok(if q == '"' {
-                inner.replace("\\\"", "\"").replace("\\\\", "\\")
-            } else {
-                inner.replace("''", "'")
-            });
+    let unterminated = || format!("unterminated quoted string `{}`", truncate(v));
+    let mut chars = v.char_indices();
+    let Some((_, q @ ('"' | '\''))) = chars.next() else {
+        return Ok(v.to_string());
+    };
+    let mut out = String::new();
+    loop {
+        let Some((i, c)) = chars.next() else {
+            return Err(unterminated());
+        };
+        if c == q {
+            if q == '\'' && v[i + 1..].starts_with('\'') {
+                chars.next();
+                out.push('\'');
+                continue;
+            }
+            if !v[i + 1..].is_empty() {
+                return Err(format!("unexpected text after the closing quote in `{}`", truncate(v)));
+            }
+            return Ok(out);
         }
+        if q == '"' && c == '\\' {
+            let Some((_, e)) = chars.next() else {
+                return Err(unterminated());
+            };
+            let digits = match e {
+                'x' => 2,
+                'u' => 4,
+                'U' => 8,
+                _ => 0,
+            };
+            if digits == 0 {
+                out.push(match e {
+                    '\\' => '\\',
+                    '"' => '"',
+                    '/' => '/',
+                    ' ' => ' ',
+                    '0' => '\0',
+                    't' => '\t',
+                    'n' => '\n',
+                    'r' => '\r',
+                    other => return Err(format!("unknown escape `\\{other}` in `{}`", truncate(v))),
+                });
+                continue;
+            }
+            let hex: String = chars.by_ref().take(digits).map(|(_, h)| h).collect();
+            let code = (hex.len() == digits && hex.chars().all(|h| h.is_ascii_hexdigit()))
+                .then(|| u32::from_str_radix(&hex, 16).ok())
+                .flatten()
+                .and_then(char::from_u32)
+                .ok_or_else(|| format!("bad escape `\\{e}{}` in `{}`", truncate(&hex), truncate(v)))?;
+            out.push(code);
+            continue;
+        }
+        out.push(c);
     }
-    Ok(v.to_string())
 }
 
 fn number(v: &str) -> Result<f64, String> {
@@ -290,7 +384,7 @@ mod tests {
         let m = RosMapYaml::parse(y).unwrap();
         assert_eq!(m.image, "my map.pgm");
         assert_eq!(m.origin, [-10.0, -10.0, 0.0]);
-        assert_eq!(RosMapYaml::parse(&m.to_yaml()).unwrap(), m);
+        assert_eq!(RosMapYaml::parse(&m.to_yaml().unwrap()).unwrap(), m);
         let e = RosMapYaml::parse("image: a.pgm\nresolution: abc\norigin: [0,0,0]\n").unwrap_err();
         assert!(matches!(e, MapError::Yaml { line: 2, .. }), "{e}");
         let e = RosMapYaml::parse("image: a.pgm\norigin: [0,0,0]\n").unwrap_err();
@@ -315,5 +409,12 @@ mod tests {
         assert!(matches!(e, MapError::Metadata { .. }));
         let e = RosMapYaml::parse("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nmode: raw\n").unwrap_err();
         assert!(matches!(e, MapError::Yaml { line: 4, .. }));
+        // Quoted scalars: escapes, doubled single quotes, and their errors.
+        assert_eq!(unquote(r#""a\"b\\c\n\u00e9\x41 # x""#).unwrap(), "a\"b\\c\né\u{41} # x");
+        assert_eq!(unquote("'it''s'").unwrap(), "it's");
+        assert_eq!(strip_comment(r#"image: "a\" #b" # c"#), r#"image: "a\" #b" "#);
+        for bad in [r#""a\q""#, r#""a\uD800""#, r#""a\u12""#, r#""a" b"#, "'a", r#""a\""#] {
+            assert!(unquote(bad).is_err(), "{bad}");
+        }
     }
 }
