@@ -25,7 +25,7 @@ use crate::{Plan, PlanError, PlanRequest, PlanStats, Planner, Point, StopReason}
 /// A path holding only the request's start pose at its start time.
 ///
 /// # Errors
-/// [`PlanError::Path`] for a non-finite start (validate the request first).
+/// [`PlanError::Kinematics`] for a non-finite start (validate the request first).
 ///
 /// ```
 /// use occupancy_grid::testing::{open_query, single_pose_path};
@@ -69,7 +69,7 @@ pub fn zero_length_segment_path(request: &PlanRequest<'_>) -> Result<Path, PlanE
 /// absurd.
 ///
 /// # Errors
-/// As [`single_pose_path`]; [`PlanError::Path`] if `jump` makes the length overflow.
+/// As [`single_pose_path`]; [`PlanError::Kinematics`] if `jump` makes the length overflow.
 ///
 /// ```
 /// use occupancy_grid::testing::{open_query, huge_jump_path};
@@ -231,7 +231,7 @@ impl MisbehavingPlanner {
     }
 
     /// The same planner, skipping request validation (then it misbehaves
-    /// on invalid requests too, or returns [`PlanError::Path`] for
+    /// on invalid requests too, or returns [`PlanError::Kinematics`] for
     /// non-finite ones).
     #[must_use]
     pub fn without_validation(mut self) -> Self {
