@@ -51,8 +51,18 @@ impl LinearMotion {
             "the speed is in metres per second; use 0 for a fixed point",
         )?;
         let length = (target - start).norm();
-        // Twice the length is a ping-pong lap; it must be finite too.
-        finite("distance from start to target", 2.0 * length)?;
+        finite("distance from start to target", length)?;
+        // Twice the length is a ping-pong lap; it must be finite too (today
+        // nalgebra's norm overflows first, near 1.3e154, so this is a guard).
+        if !(2.0 * length).is_finite() {
+            return Err(validate::ParamError::new(
+                "distance from start to target",
+                length,
+                validate::Expected::AtMost { max: f64::MAX / 2.0 },
+                "a ping-pong lap is twice the distance and must be finite; give start and target in metres at a physical scale",
+            )
+            .into());
+        }
         if length > 0.0 && speed > 0.0 && length / speed == 0.0 {
             return Err(validate::ParamError::new(
                 "speed",
