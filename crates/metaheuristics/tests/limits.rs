@@ -1,0 +1,123 @@
+//! Sizes at the limits: budgets far beyond what a run can reach, populations
+//! too large to hold, bounds near the float range, Mann-Whitney samples too
+//! large for the exact method. Nothing may panic, abort or hang, and no NaN
+//! or infinite coordinate may reach the objective.
+
+mod strategies;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use metaheuristics::{BoundaryHandling, Bounds, Budget, MannWhitneyMethod, Optimizer, Pso, mann_whitney_u_with};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use strategies::{all_optimizers, optimizer};
+
+fn sphere(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum()
+}
+
+/// An evaluation limit of 100 with 10^12 iterations: the run stops after
+/// 100 evaluations, so it must not reserve a history for 10^12 iterations
+/// (24 TB; the allocation failure aborted the process).
+#[test]
+fn a_huge_iteration_count_with_an_evaluation_limit_runs() {
+    let bounds = Bounds::uniform(2, -5.0, 5.0).expect("valid");
+    for iterations in [1_000_000_000_000, usize::MAX] {
+        let budget = Budget::new(10, iterations)
+            .and_then(|b| b.with_max_evaluations(100))
+            .expect("valid");
+        for opt in all_optimizers() {
+            let r = opt
+                .minimize(&sphere, &bounds, &budget, &mut ChaCha8Rng::seed_from_u64(1))
+                .expect("valid run");
+            assert_eq!(r.evaluations, 100, "{}", opt.name());
+            assert_eq!(r.history.len(), 10, "{}", opt.name());
+        }
+    }
+}
+
+/// A population of 2^40 (or usize::MAX) cannot be held: a typed error, no
+/// abort on a 16 TB allocation, no overflow of population x dimension.
+#[test]
+fn a_population_too_large_to_hold_is_rejected() {
+    let bounds = Bounds::uniform(2, -5.0, 5.0).expect("valid");
+    for population in [1usize << 40, usize::MAX / 2 + 1, usize::MAX] {
+        let r = Budget::new(population, 1).and_then(|b| {
+            Pso::default().minimize(&sphere, &bounds, &b, &mut ChaCha8Rng::seed_from_u64(1))
+        });
+        assert!(r.is_err(), "population {population} accepted");
+    }
+}
+
+/// The full evaluation count saturates instead of overflowing.
+#[test]
+fn full_evaluations_saturate() {
+    let b = Budget::new(1 << 20, usize::MAX).expect("valid");
+    assert_eq!(b.full_evaluations(), usize::MAX);
+    let b = b.with_max_evaluations(usize::MAX).expect("valid");
+    assert_eq!(b.full_evaluations(), usize::MAX);
+    let b = Budget::new(1 << 20, usize::MAX / 2).expect("valid");
+    assert_eq!(b.full_evaluations(), usize::MAX);
+}
+
+/// Bounds near the float range: reflection used to compute `2 (hi - lo)`,
+/// which overflows, and handed NaN to the objective. Every coordinate the
+/// objective sees must be finite and inside, in every boundary mode and
+/// for every optimizer, also with a linear objective that pushes out of the box.
+#[test]
+fn bounds_near_the_float_range_give_finite_coordinates() {
+    let boxes = [
+        Bounds::uniform(3, -5e307, 5e307).expect("valid"),
+        Bounds::uniform(3, -8.9e307, 8.9e307).expect("valid"),
+        Bounds::uniform(3, 1e308, 1.7e308).expect("valid"),
+        Bounds::uniform(3, -f64::MAX, -1e308).expect("valid"),
+    ];
+    for bounds in &boxes {
+        for mode in [
+            BoundaryHandling::Clamp,
+            BoundaryHandling::Reflect,
+            BoundaryHandling::Reinitialize,
+        ] {
+            for kind in 0..6 {
+                for sign in [1.0, -1.0] {
+                    let bad = AtomicUsize::new(0);
+                    // Linear (a quarter of the sum keeps it finite): the minimum is at a corner.
+                    let objective = |x: &[f64]| {
+                        if !x.iter().all(|v| v.is_finite()) || !bounds.contains(x) {
+                            bad.fetch_add(1, Ordering::Relaxed);
+                        }
+                        sign * x.iter().map(|v| v / 4.0).sum::<f64>()
+                    };
+                    let opt = optimizer(kind, mode, false);
+                    let budget = Budget::new(8, 15).expect("valid");
+                    let r = opt
+                        .minimize(&objective, bounds, &budget, &mut ChaCha8Rng::seed_from_u64(kind as u64))
+                        .expect("valid run");
+                    assert_eq!(
+                        bad.load(Ordering::Relaxed),
+                        0,
+                        "{} with {mode:?} on {:?} evaluated a non-finite or outside point",
+                        opt.name(),
+                        bounds.lower()
+                    );
+                    assert!(bounds.contains(&r.best_position));
+                }
+            }
+        }
+    }
+}
+
+/// Untied samples of `n` values each, interleaved so that U is mid-range.
+fn untied(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let a = (0..n).map(|i| (2 * i) as f64).collect();
+    let b = (0..n).map(|i| (2 * i + 1) as f64).collect();
+    (a, b)
+}
+
+/// The exact Mann-Whitney method has a size limit (it took 2.5-3 s at
+/// 1000 + 1000 values in release builds and did not finish at 20,000 + 20,000).
+#[test]
+fn the_exact_mann_whitney_method_has_a_size_limit() {
+    let (a, b) = untied(400);
+    assert!(mann_whitney_u_with(&a, &b, MannWhitneyMethod::Exact).is_err());
+}
