@@ -191,6 +191,29 @@ fn reflect(v: f64, lo: f64, hi: f64) -> f64 {
     (lo + y).clamp(lo, hi)
 }
 
+/// The most history points reserved up front (24 bytes each: 1.5 MiB); a
+/// longer run grows its history as it goes.
+const HISTORY_RESERVE_MAX: usize = 1 << 16;
+
+/// History points reserved before a run: the initial population plus the
+/// iterations that can run, the smaller of the budget's iterations and
+/// what the evaluation limit pays for at a full population per iteration
+/// (`ceil((max_evaluations - population) / population)`), at most
+/// [`HISTORY_RESERVE_MAX`]. Only a reservation: an iteration that spends
+/// fewer evaluations (CSA's rejection rule) may let more iterations run,
+/// and the history then grows. Checked arithmetic throughout.
+fn history_reservation(budget: &Budget) -> usize {
+    let n = budget.population();
+    let by_evaluations = budget
+        .max_evaluations()
+        .map_or(usize::MAX, |m| (m - n.min(m)).div_ceil(n));
+    budget
+        .iterations()
+        .min(by_evaluations)
+        .min(HISTORY_RESERVE_MAX)
+        .saturating_add(1)
+}
+
 /// The state of one run, shared by the phases of a hybrid.
 pub(crate) struct Run<'a> {
     objective: &'a dyn Objective,
@@ -231,7 +254,7 @@ impl<'a> Run<'a> {
             evaluations: 0,
             best_value: f64::INFINITY,
             best_position: Vec::new(),
-            history: Vec::with_capacity(budget.iterations() + 1),
+            history: Vec::with_capacity(history_reservation(budget)),
             iteration: 0,
             since_improvement: 0,
             improved: false,

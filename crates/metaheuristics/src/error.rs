@@ -41,6 +41,21 @@ pub enum OptimizeError {
     /// The population size is zero.
     #[error("the population size must be at least 1, got 0; the paper uses 30")]
     ZeroPopulation,
+    /// The population is too large to hold: `population x dimension`
+    /// coordinates exceed [`crate::Budget::MAX_POPULATION_VALUES`] (or overflow).
+    #[error(
+        "a population of {population} in {dimension} dimension(s) needs {population} x {dimension} coordinates, \
+         above the cap of {cap} (Budget::MAX_POPULATION_VALUES); shrink the population"
+    )]
+    PopulationTooLarge {
+        /// The population size.
+        population: usize,
+        /// The number of dimensions (1 when rejected by [`crate::Budget::new`],
+        /// before the bounds are known).
+        dimension: usize,
+        /// The cap, [`crate::Budget::MAX_POPULATION_VALUES`].
+        cap: usize,
+    },
     /// The number of iterations is zero.
     #[error("the number of iterations must be at least 1, got 0; the paper uses 100")]
     ZeroIterations,

@@ -53,8 +53,10 @@ pub trait Optimizer {
     ///
     /// # Errors
     /// [`OptimizeError::PopulationTooSmall`] when the algorithm needs more
-    /// agents than `budget` has (the budget and bounds themselves are
-    /// validated when they are built).
+    /// agents than `budget` has, [`OptimizeError::PopulationTooLarge`] when
+    /// the population times the dimension of `bounds` exceeds
+    /// [`Budget::MAX_POPULATION_VALUES`] (the budget and bounds themselves
+    /// are validated when they are built).
     fn minimize_observed(
         &self,
         objective: &dyn Objective,

@@ -185,14 +185,29 @@ impl Budget {
         stall_limit: None,
     };
 
+    /// The most coordinates a population may hold: `population x dimension
+    /// <= 2^24` (16,777,216 values, 128 MiB per population-sized buffer; an
+    /// algorithm keeps up to five such buffers). [`Budget::new`] rejects a
+    /// larger population outright, and every optimizer of this crate rejects
+    /// a budget whose population times the bounds' dimension exceeds it,
+    /// with [`OptimizeError::PopulationTooLarge`], before allocating anything.
+    pub const MAX_POPULATION_VALUES: usize = 1 << 24;
+
     /// A budget of `population` agents and `iterations` iterations, without early stops.
     ///
+    /// Any iteration count is accepted (up to `usize::MAX`): nothing is
+    /// allocated by it up front, and an evaluation limit, a target or a stall
+    /// limit may end the run long before.
+    ///
     /// # Errors
-    /// [`OptimizeError::ZeroPopulation`] or [`OptimizeError::ZeroIterations`].
+    /// [`OptimizeError::ZeroPopulation`], [`OptimizeError::ZeroIterations`],
+    /// or [`OptimizeError::PopulationTooLarge`] when `population` exceeds
+    /// [`Budget::MAX_POPULATION_VALUES`] (in one dimension already).
     pub fn new(population: usize, iterations: usize) -> Result<Self, OptimizeError> {
         if population == 0 {
             return Err(OptimizeError::ZeroPopulation);
         }
+        check_population_size(population, 1)?;
         if iterations == 0 {
             return Err(OptimizeError::ZeroIterations);
         }
@@ -280,9 +295,26 @@ impl Budget {
 
     /// Evaluations of a run that is not stopped early:
     /// `population * (iterations + 1)`, capped by the evaluation limit.
+    ///
+    /// The product saturates: a budget whose full run would make more than
+    /// `usize::MAX` evaluations (e.g. `usize::MAX` iterations) reports
+    /// `usize::MAX` (or its evaluation limit, if lower); it never overflows.
     #[must_use]
     pub fn full_evaluations(&self) -> usize {
         let full = self.population.saturating_mul(self.iterations.saturating_add(1));
         self.max_evaluations.map_or(full, |m| m.min(full))
+    }
+}
+
+/// Checks that `population` agents in `dimension` dimensions fit under
+/// [`Budget::MAX_POPULATION_VALUES`], with checked multiplication.
+pub(crate) fn check_population_size(population: usize, dimension: usize) -> Result<(), OptimizeError> {
+    match population.checked_mul(dimension) {
+        Some(values) if values <= Budget::MAX_POPULATION_VALUES => Ok(()),
+        _ => Err(OptimizeError::PopulationTooLarge {
+            population,
+            dimension,
+            cap: Budget::MAX_POPULATION_VALUES,
+        }),
     }
 }

@@ -24,6 +24,7 @@
 use rand_chacha::ChaCha8Rng;
 
 use crate::engine::{HasCommon, Run, check_population};
+use crate::problem::check_population_size;
 use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeError, Optimizer};
 
 /// One iteration-based population algorithm, as the generic driver runs it.
@@ -80,6 +81,7 @@ impl<S: Step> Optimizer for S {
         observer: &mut dyn Observer,
     ) -> Result<OptimizationResult, OptimizeError> {
         check_population(S::NAME, budget, self.min_population(budget))?;
+        check_population_size(budget.population(), bounds.dim())?;
         let mut run = Run::new(S::NAME, objective, bounds, budget, self.common(), observer);
         let mut state = self.init(&mut run, rng);
         loop {

@@ -7,7 +7,9 @@ mod strategies;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use metaheuristics::{BoundaryHandling, Bounds, Budget, MannWhitneyMethod, Optimizer, Pso, mann_whitney_u_with};
+use metaheuristics::{
+    BoundaryHandling, Bounds, Budget, MannWhitneyMethod, OptimizeError, Optimizer, Pso, StatsError, mann_whitney_u_with,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use strategies::{all_optimizers, optimizer};
@@ -42,11 +44,47 @@ fn a_huge_iteration_count_with_an_evaluation_limit_runs() {
 fn a_population_too_large_to_hold_is_rejected() {
     let bounds = Bounds::uniform(2, -5.0, 5.0).expect("valid");
     for population in [1usize << 40, usize::MAX / 2 + 1, usize::MAX] {
-        let r = Budget::new(population, 1).and_then(|b| {
-            Pso::default().minimize(&sphere, &bounds, &b, &mut ChaCha8Rng::seed_from_u64(1))
-        });
+        let r = Budget::new(population, 1)
+            .and_then(|b| Pso::default().minimize(&sphere, &bounds, &b, &mut ChaCha8Rng::seed_from_u64(1)));
         assert!(r.is_err(), "population {population} accepted");
+        let e = r.unwrap_err();
+        assert_eq!(
+            e,
+            OptimizeError::PopulationTooLarge {
+                population,
+                dimension: 1,
+                cap: Budget::MAX_POPULATION_VALUES
+            }
+        );
+        assert!(e.to_string().contains(&population.to_string()), "{e}");
+        assert!(e.to_string().contains("MAX_POPULATION_VALUES"), "{e}");
     }
+    // At the cap in one dimension the budget is valid; the optimizer rejects
+    // it for more dimensions (population x dimension over the cap), for
+    // every optimizer, before allocating or evaluating anything.
+    let population = Budget::MAX_POPULATION_VALUES;
+    let budget = Budget::new(population, 1).expect("at the cap");
+    let calls = AtomicUsize::new(0);
+    let counted = |x: &[f64]| {
+        calls.fetch_add(1, Ordering::Relaxed);
+        sphere(x)
+    };
+    for opt in all_optimizers() {
+        let e = opt
+            .minimize(&counted, &bounds, &budget, &mut ChaCha8Rng::seed_from_u64(1))
+            .unwrap_err();
+        assert_eq!(
+            e,
+            OptimizeError::PopulationTooLarge {
+                population,
+                dimension: 2,
+                cap: Budget::MAX_POPULATION_VALUES
+            },
+            "{}",
+            opt.name()
+        );
+    }
+    assert_eq!(calls.load(Ordering::Relaxed), 0);
 }
 
 /// The full evaluation count saturates instead of overflowing.
