@@ -158,39 +158,6 @@ pub(crate) fn uniform_in(rng: &mut ChaCha8Rng, lo: f64, hi: f64) -> f64 {
     (lo + (hi - lo) * unit(rng)).min(hi)
 }
 
-/// Brings every coordinate of `x` into the box according to `mode`.
-/// Consumes random numbers only in [`BoundaryHandling::Reinitialize`] mode,
-/// and only for coordinates that were outside.
-pub(crate) fn repair(mode: BoundaryHandling, bounds: &Bounds, x: &mut [f64], rng: &mut ChaCha8Rng) {
-    for ((v, &lo), &hi) in x.iter_mut().zip(bounds.lower()).zip(bounds.upper()) {
-        if *v >= lo && *v <= hi {
-            continue;
-        }
-        *v = if v.is_nan() {
-            0.5 * (lo + hi)
-        } else if v.is_infinite() {
-            if *v > 0.0 { hi } else { lo }
-        } else {
-            match mode {
-                BoundaryHandling::Clamp => v.clamp(lo, hi),
-                BoundaryHandling::Reflect => reflect(*v, lo, hi),
-                BoundaryHandling::Reinitialize => uniform_in(rng, lo, hi),
-            }
-        };
-    }
-}
-
-/// Mirrors `v` into `[lo, hi]`: the folding is periodic with period `2 (hi - lo)`.
-fn reflect(v: f64, lo: f64, hi: f64) -> f64 {
-    let w = hi - lo;
-    let mut y = (v - lo).rem_euclid(2.0 * w);
-    if y > w {
-        y = 2.0 * w - y;
-    }
-    // Rounding in the sums above can land one ulp outside.
-    (lo + y).clamp(lo, hi)
-}
-
 /// The most history points reserved up front (24 bytes each: 1.5 MiB); a
 /// longer run grows its history as it goes.
 const HISTORY_RESERVE_MAX: usize = 1 << 16;
@@ -301,7 +268,7 @@ impl<'a> Run<'a> {
             .zip(self.bounds.lower().iter().zip(self.bounds.upper()))
             .fold(true, |acc, (v, (lo, hi))| acc & (lo <= v) & (v <= hi));
         if !inside {
-            repair(self.common.boundary, self.bounds, x, rng);
+            crate::boundary::repair(self.common.boundary, self.bounds, x, rng);
         }
     }
 
@@ -452,51 +419,6 @@ mod tests {
     use rand::SeedableRng;
 
     use super::*;
-
-    #[test]
-    fn reflect_folds_into_the_interval() {
-        assert!((reflect(1.5, 0.0, 1.0) - 0.5).abs() < 1e-15);
-        assert!((reflect(-0.25, 0.0, 1.0) - 0.25).abs() < 1e-15);
-        // 3.25 = 2 * 1 + 1.25 -> folds to 1.25 -> mirrored to 0.75.
-        assert!((reflect(3.25, 0.0, 1.0) - 0.75).abs() < 1e-15);
-        assert!((reflect(-2.5, -1.0, 1.0) - 0.5).abs() < 1e-15);
-    }
-
-    proptest::proptest! {
-        /// Reflection lands inside the interval, is the mirror image for a
-        /// point less than one width outside, and is periodic with period 2 w.
-        #[test]
-        fn reflect_is_a_mirror(lo in -1e3f64..1e3, w in 1e-3f64..1e3, t in -5.0f64..5.0) {
-            let hi = lo + w;
-            let v = lo + t * w;
-            let r = reflect(v, lo, hi);
-            proptest::prop_assert!((lo..=hi).contains(&r));
-            let tol = 1e-9 * (lo.abs() + w);
-            if (-1.0..0.0).contains(&t) {
-                proptest::prop_assert!((r - (2.0 * lo - v)).abs() <= tol, "{r} vs {}", 2.0 * lo - v);
-            }
-            if (1.0..2.0).contains(&t) {
-                proptest::prop_assert!((r - (2.0 * hi - v)).abs() <= tol, "{r} vs {}", 2.0 * hi - v);
-            }
-            let shifted = reflect(v + 2.0 * w, lo, hi);
-            proptest::prop_assert!((shifted - r).abs() <= 10.0 * tol, "{shifted} vs {r}");
-        }
-    }
-
-    #[test]
-    fn repair_handles_non_finite_coordinates() {
-        let b = Bounds::uniform(3, -2.0, 4.0).expect("valid");
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        for mode in [
-            BoundaryHandling::Clamp,
-            BoundaryHandling::Reflect,
-            BoundaryHandling::Reinitialize,
-        ] {
-            let mut x = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
-            repair(mode, &b, &mut x, &mut rng);
-            assert_eq!(x, [1.0, 4.0, -2.0]);
-        }
-    }
 
     #[test]
     fn index_except_is_uniform_over_the_others() {

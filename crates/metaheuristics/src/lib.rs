@@ -72,6 +72,7 @@
 //! # Ok(()) }
 //! ```
 
+mod boundary;
 mod bwoa;
 mod csa;
 mod engine;

@@ -143,7 +143,9 @@ pub enum BoundaryHandling {
     #[default]
     Clamp,
     /// Mirror at the bounds, repeatedly if needed (so a point that overshoots
-    /// by more than the interval's width still lands inside).
+    /// by more than the interval's width still lands inside). Overflow-free:
+    /// for bounds near the float range (where twice the width overflows) it
+    /// works in half units, and the result is always finite and inside.
     Reflect,
     /// Draw the coordinate anew, uniformly in its interval.
     Reinitialize,
