@@ -118,6 +118,20 @@ pub enum StatsError {
         /// Index of the first NaN.
         index: usize,
     },
+    /// The exact Mann-Whitney distribution was requested for samples beyond
+    /// its size limit, `n_a x n_b <= ` [`crate::MANN_WHITNEY_EXACT_MAX`].
+    #[error(
+        "the exact Mann-Whitney p-value is limited to n_a x n_b <= {cap} (MANN_WHITNEY_EXACT_MAX), \
+         got {na} x {nb}; use MannWhitneyMethod::Asymptotic or Auto"
+    )]
+    ExactTooLarge {
+        /// Size of sample a.
+        na: usize,
+        /// Size of sample b.
+        nb: usize,
+        /// The limit, [`crate::MANN_WHITNEY_EXACT_MAX`].
+        cap: usize,
+    },
     /// The exact Mann-Whitney distribution was requested for tied data.
     #[error(
         "the exact Mann-Whitney p-value needs untied data, but the samples hold {ties} tied values; \

@@ -100,4 +100,6 @@ pub use problem::{BoundaryHandling, Bounds, Budget, Objective};
 pub use pso::Pso;
 pub use registry::{BoxedOptimizer, OptimizerEntry, by_name, paper_optimizers, registry};
 pub use ssa::Ssa;
-pub use stats::{MannWhitney, MannWhitneyMethod, Summary, mann_whitney_u, mann_whitney_u_with, quantile};
+pub use stats::{
+    MANN_WHITNEY_EXACT_MAX, MannWhitney, MannWhitneyMethod, Summary, mann_whitney_u, mann_whitney_u_with, quantile,
+};

@@ -132,6 +132,21 @@ fn check_sample(sample: &'static str, values: &[f64]) -> Result<(), StatsError> 
     Ok(())
 }
 
+/// The size limit of the exact Mann-Whitney method: `n_a x n_b <= 10,000`
+/// (e.g. 100 x 100, 50 x 200 or 10 x 1,000).
+///
+/// Counting the null distribution of U costs `O(min(n_a, n_b) n_a n_b)`
+/// operations and `n_a n_b + 1` counts: about 2 ms at 100 x 100 in a release
+/// build, but 50 ms at 250 x 250, 3 s at 1,000 x 1,000, and no answer in
+/// 20 s at 20,000 x 20,000. Beyond 120 values in all the counts are kept in
+/// f64, and their sum, hence the p-value, loses precision with size
+/// (relative error about 6e-14 at 100 x 100, 2e-9 at 200 x 200, 3e-3 at
+/// 250 x 250). [`MannWhitneyMethod::Exact`] beyond this limit is
+/// [`StatsError::ExactTooLarge`]; [`MannWhitneyMethod::Auto`] uses the exact
+/// method only below 50 values per sample (R's `wilcox.test` rule), well
+/// inside the limit.
+pub const MANN_WHITNEY_EXACT_MAX: usize = 10_000;
+
 /// How the Mann-Whitney p-value is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
@@ -140,7 +155,8 @@ pub enum MannWhitneyMethod {
     /// values, asymptotic otherwise (the rule of R's `wilcox.test`).
     #[default]
     Auto,
-    /// The exact null distribution of U (untied data only).
+    /// The exact null distribution of U (untied data with `n_a x n_b <=`
+    /// [`MANN_WHITNEY_EXACT_MAX`] only).
     Exact,
     /// The normal approximation with tie and continuity corrections.
     Asymptotic,
@@ -188,12 +204,21 @@ pub fn mann_whitney_u(a: &[f64], b: &[f64]) -> Result<MannWhitney, StatsError> {
 /// all values are tied.
 ///
 /// # Errors
-/// [`StatsError::EmptySample`], [`StatsError::NanValue`], or
+/// [`StatsError::EmptySample`], [`StatsError::NanValue`],
+/// [`StatsError::ExactTooLarge`] when `Exact` is asked for samples with
+/// `n_a x n_b >` [`MANN_WHITNEY_EXACT_MAX`] (checked before any work), or
 /// [`StatsError::ExactWithTies`] when `Exact` is asked for tied data.
 pub fn mann_whitney_u_with(a: &[f64], b: &[f64], method: MannWhitneyMethod) -> Result<MannWhitney, StatsError> {
     check_sample("a", a)?;
     check_sample("b", b)?;
     let (na, nb) = (a.len(), b.len());
+    if method == MannWhitneyMethod::Exact && na.checked_mul(nb).is_none_or(|p| p > MANN_WHITNEY_EXACT_MAX) {
+        return Err(StatsError::ExactTooLarge {
+            na,
+            nb,
+            cap: MANN_WHITNEY_EXACT_MAX,
+        });
+    }
     let n = na + nb;
     let mut pooled: Vec<(f64, bool)> = a
         .iter()
@@ -220,7 +245,9 @@ pub fn mann_whitney_u_with(a: &[f64], b: &[f64], method: MannWhitneyMethod) -> R
         }
         i = j;
     }
-    let u = rank_sum_a - (na * (na + 1)) as f64 / 2.0;
+    // Sizes in f64 (exact below 2^53), so no product of sizes can overflow.
+    let (naf, nbf) = (na as f64, nb as f64);
+    let u = rank_sum_a - naf * (naf + 1.0) / 2.0;
     let method = match method {
         MannWhitneyMethod::Auto if tied_values == 0 && na < 50 && nb < 50 => MannWhitneyMethod::Exact,
         MannWhitneyMethod::Auto => MannWhitneyMethod::Asymptotic,
@@ -230,9 +257,9 @@ pub fn mann_whitney_u_with(a: &[f64], b: &[f64], method: MannWhitneyMethod) -> R
     let p_value = if method == MannWhitneyMethod::Exact {
         exact_two_sided(u, na, nb)
     } else {
-        let mean = (na * nb) as f64 / 2.0;
+        let mean = naf * nbf / 2.0;
         let nf = n as f64;
-        let var = (na * nb) as f64 / 12.0 * ((nf + 1.0) - tie_term / (nf * (nf - 1.0)));
+        let var = naf * nbf / 12.0 * ((nf + 1.0) - tie_term / (nf * (nf - 1.0)));
         if var <= 0.0 {
             1.0
         } else {

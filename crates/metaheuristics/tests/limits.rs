@@ -8,7 +8,8 @@ mod strategies;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use metaheuristics::{
-    BoundaryHandling, Bounds, Budget, MannWhitneyMethod, OptimizeError, Optimizer, Pso, StatsError, mann_whitney_u_with,
+    BoundaryHandling, Bounds, Budget, MANN_WHITNEY_EXACT_MAX, MannWhitneyMethod, OptimizeError, Optimizer, Pso,
+    StatsError, mann_whitney_u_with,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -157,5 +158,39 @@ fn untied(n: usize) -> (Vec<f64>, Vec<f64>) {
 #[test]
 fn the_exact_mann_whitney_method_has_a_size_limit() {
     let (a, b) = untied(400);
-    assert!(mann_whitney_u_with(&a, &b, MannWhitneyMethod::Exact).is_err());
+    let e = mann_whitney_u_with(&a, &b, MannWhitneyMethod::Exact).unwrap_err();
+    assert_eq!(
+        e,
+        StatsError::ExactTooLarge {
+            na: 400,
+            nb: 400,
+            cap: MANN_WHITNEY_EXACT_MAX
+        }
+    );
+    assert!(
+        e.to_string().contains("400 x 400") && e.to_string().contains("10000"),
+        "{e}"
+    );
+    // Just beyond the limit, either way round, and far beyond it.
+    let (a, b) = untied(101);
+    assert!(mann_whitney_u_with(&a, &b[..100], MannWhitneyMethod::Exact).is_err());
+    assert!(mann_whitney_u_with(&b[..100], &a, MannWhitneyMethod::Exact).is_err());
+    let (a, b) = untied(20_000);
+    assert!(matches!(
+        mann_whitney_u_with(&a, &b, MannWhitneyMethod::Exact),
+        Err(StatsError::ExactTooLarge { .. })
+    ));
+    // The other methods take any size.
+    let t = mann_whitney_u_with(&a, &b, MannWhitneyMethod::Auto).expect("asymptotic");
+    assert_eq!(t.method, MannWhitneyMethod::Asymptotic);
+    // At the limit the exact method answers, and agrees with the normal
+    // approximation to within its error at this size.
+    let (a, b) = untied(100);
+    let exact = mann_whitney_u_with(&a, &b, MannWhitneyMethod::Exact).expect("at the limit");
+    let normal = mann_whitney_u_with(&a, &b, MannWhitneyMethod::Asymptotic).expect("valid");
+    assert_eq!(exact.method, MannWhitneyMethod::Exact);
+    assert!((exact.p_value - normal.p_value).abs() < 2e-3, "{exact:?} vs {normal:?}");
+    let long: Vec<f64> = (0..10_000).map(|i| f64::from(i) + 0.5).collect();
+    assert!(mann_whitney_u_with(&[3.0], &long, MannWhitneyMethod::Exact).is_ok());
+    assert!(mann_whitney_u_with(&[3.0, 4.0], &long, MannWhitneyMethod::Exact).is_err());
 }
