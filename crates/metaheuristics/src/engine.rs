@@ -259,6 +259,11 @@ impl<'a> Run<'a> {
         &self.best_position
     }
 
+    /// The run's boundary handling.
+    pub(crate) fn boundary(&self) -> BoundaryHandling {
+        self.common.boundary
+    }
+
     /// Repairs one candidate with the run's boundary handling.
     #[inline]
     pub(crate) fn repair(&self, x: &mut [f64], rng: &mut ChaCha8Rng) {

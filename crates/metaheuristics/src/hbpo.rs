@@ -37,7 +37,9 @@ const NAME: &str = "HBPO";
 /// observer; [`crate::Progress::phase`] says "BWOA" or "PSO").
 ///
 /// HBPO's own [`Hbpo::with_boundary`] and [`Hbpo::with_parallel`] apply to
-/// both phases; those of the `Bwoa` and `Pso` given to it are not used.
+/// both phases; those of the `Bwoa` and `Pso` given to it are not used. The
+/// PSO phase treats the velocity at the bounds as [`Pso`] does (reversed
+/// and halved when a coordinate is clamped); the BWOA phase has no velocity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hbpo {
     bwoa: Bwoa,

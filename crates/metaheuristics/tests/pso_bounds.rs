@@ -1,6 +1,7 @@
-//! PSO at a clamped bound: the velocity of a particle clamped to a bound is
-//! zeroed, so the particle is not pushed out again and again and the swarm
-//! does not stall at the bound (the reliability issue's item 13).
+//! PSO at a clamped bound: the velocity component of a coordinate clamped to
+//! a bound is reversed and halved (SPSO 2011), so the particle is not pushed
+//! out again and again and the swarm does not stall at the bound (the
+//! reliability issue's item 13).
 
 use metaheuristics::{BoundaryHandling, Bounds, Budget, Hbpo, Optimizer, Pso};
 use rand::SeedableRng;
@@ -24,7 +25,8 @@ fn stuck_runs(opt: &dyn Optimizer) -> usize {
 }
 
 /// Before the fix, 13 of 20 clamped PSO runs ended with a coordinate stuck
-/// at exactly +100 (with reflection: 0 of 20).
+/// at exactly +100 (with reflection: 0 of 20); zeroing the velocity
+/// component instead left 9 of 20; the damped reversal leaves 0.
 #[test]
 fn clamped_pso_does_not_stall_at_the_bound() {
     let clamp = stuck_runs(&Pso::default());

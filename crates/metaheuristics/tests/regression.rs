@@ -2,6 +2,15 @@
 //! pre-refactor implementation (commit a349d5a, before the step interface
 //! and the generic driver), so the refactored optimizers must reproduce the
 //! old ones bit for bit, HBPO composed from the BWOA and PSO steps included.
+//!
+//! One deliberate change since: the case "pso" was re-recorded on
+//! 2026-12-15 when clamped PSO started reversing and halving the velocity
+//! component of a clamped coordinate (SPSO 2011 confinement, the reliability
+//! issue's item 13; see [`Pso`]). It is the only recorded case whose result
+//! changed: every other case, the two other PSO ones and the nine clamped
+//! HBPO ones included (their PSO phase starts from BWOA's population and,
+//! in these runs, no clamped coordinate changed the outcome), still gives
+//! the pre-refactor values, which shows nothing else moved.
 
 use metaheuristics::{
     BoundaryHandling, Budget, Bwoa, Csa, Fpa, Hbpo, OptimizationResult, Optimizer, Pso, Ssa, StopReason, TestFunction,
@@ -248,9 +257,11 @@ fn cases() -> Vec<Case> {
 }
 
 /// (case, best value, evaluations, fingerprint) as printed by the
-/// pre-refactor code at commit a349d5a.
+/// pre-refactor code at commit a349d5a, but for "pso" (see the module docs).
 const RECORDED: &[(&str, f64, usize, u64)] = &[
-    ("pso", 1.746872594427637e2, 372, 0x9b4e1b60c5a49a76),
+    // Re-recorded 2026-12-15 for the velocity reversal at clamped bounds
+    // (item 13); at a349d5a: ("pso", 1.746872594427637e2, 372, 0x9b4e1b60c5a49a76).
+    ("pso", 1.3521216323537353e3, 372, 0xc745d358c8e43d7e),
     ("fpa", 5.023719495799923e3, 372, 0x92565f18bd8b724e),
     ("csa", 3.86962015975587e5, 372, 0xed791a21e15d36c4),
     ("ssa", 1.0517332418959204e3, 372, 0x48a50775f60362a2),
