@@ -19,7 +19,7 @@ fn stuck_runs(opt: &dyn Optimizer) -> usize {
             let r = opt
                 .minimize(&f, &bounds, &budget, &mut ChaCha8Rng::seed_from_u64(seed))
                 .expect("valid run");
-            r.best_position.iter().any(|&v| v == 100.0)
+            r.best_position.contains(&100.0)
         })
         .count()
 }
