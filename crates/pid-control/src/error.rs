@@ -87,6 +87,23 @@ pub enum ControlError {
         /// The number of steps requested.
         steps: f64,
     },
+    /// A run would hold more samples in memory than
+    /// [`MAX_TRACE_SAMPLES`](crate::MAX_TRACE_SAMPLES) allows.
+    #[error(
+        "a run of {samples} samples exceeds the memory cap of {max} recorded samples (MAX_TRACE_SAMPLES); use a larger dt or a shorter duration"
+    )]
+    TooManySamples {
+        /// The number of samples the run needs (steps + 1).
+        samples: usize,
+        /// The cap, [`MAX_TRACE_SAMPLES`](crate::MAX_TRACE_SAMPLES).
+        max: usize,
+    },
+    /// The memory for a run's samples could not be allocated.
+    #[error("could not allocate memory for a run of {samples} samples; use a larger dt or a shorter duration")]
+    OutOfMemory {
+        /// The number of samples the run needs (steps + 1).
+        samples: usize,
+    },
     /// A reference without a natural duration was simulated without one.
     #[error("the reference has no natural duration (period or end time); set one with SimConfig::with_duration")]
     NoDuration,

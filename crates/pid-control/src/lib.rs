@@ -57,6 +57,6 @@ pub use metrics::{ErrorSample, SETTLING_BAND, StepMetrics, TrackingMetrics, iae,
 pub use pid::{AntiWindup, DerivativeOn, Pid, PidGains};
 pub use reference::{Circle, Infinity, PathReference, Reference, ReferenceSample, Step};
 pub use sim::{
-    DEFAULT_DIVERGENCE_DISTANCE, DEFAULT_DT, DIVERGED_COST, KanayamaCost, SimConfig, Trace, TraceSample, TrackingCost,
-    simulate,
+    DEFAULT_DIVERGENCE_DISTANCE, DEFAULT_DT, DIVERGED_COST, KanayamaCost, MAX_TRACE_SAMPLES, STEP_RESOLUTION,
+    SimConfig, Trace, TraceSample, TrackingCost, check_time_interval, max_resolved_time, simulate,
 };

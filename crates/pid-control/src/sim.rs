@@ -9,8 +9,10 @@ use crate::metrics::{ErrorSample, TrackingMetrics};
 use crate::{ControlError, Controller, Reference, ReferenceSample};
 
 mod cost;
+mod limits;
 
 pub use cost::{DIVERGED_COST, KanayamaCost, TrackingCost};
+pub use limits::{MAX_TRACE_SAMPLES, STEP_RESOLUTION, check_time_interval, max_resolved_time};
 
 /// The default simulation step, seconds.
 pub const DEFAULT_DT: f64 = 0.01;
@@ -162,7 +164,11 @@ impl SimConfig {
     /// # Errors
     /// [`ControlError::NoDuration`] when neither the configuration nor the
     /// reference gives a duration; [`ControlError::Param`] for a
-    /// non-finite reference start or duration.
+    /// non-finite reference start or duration, and (see
+    /// [`check_time_interval`]) naming `start_time` or `duration` when a
+    /// sample time `t0 + k dt` lies beyond [`max_resolved_time`]`(dt)`, where
+    /// the clock no longer resolves the step ([`STEP_RESOLUTION`]);
+    /// [`ControlError::TooManySteps`] beyond 1e9 steps.
     pub fn span<R: Reference + ?Sized>(&self, reference: &R) -> Result<(f64, usize), ControlError> {
         let duration = match self.duration {
             Some(d) => d,
@@ -174,7 +180,22 @@ impl SimConfig {
         if steps > 1e9 {
             return Err(ControlError::TooManySteps { steps });
         }
-        Ok((t0, (steps as usize).max(1)))
+        let n = (steps as usize).max(1);
+        check_time_interval("start_time", t0, "duration", n as f64 * self.dt, self.dt)?;
+        Ok((t0, n))
+    }
+
+    /// [`SimConfig::span`] and the number of samples, `n + 1`, of a run
+    /// that records every sample.
+    fn recorded_span<R: Reference + ?Sized>(&self, reference: &R) -> Result<(f64, usize, usize), ControlError> {
+        let (t0, n) = self.span(reference)?;
+        match n.checked_add(1) {
+            Some(samples) if samples <= MAX_TRACE_SAMPLES => Ok((t0, n, samples)),
+            _ => Err(ControlError::TooManySamples {
+                samples: n.saturating_add(1),
+                max: MAX_TRACE_SAMPLES,
+            }),
+        }
     }
 }
 
@@ -281,8 +302,13 @@ impl Trace {
 /// if the pose becomes non-finite or farther from the reference than the
 /// divergence distance.
 ///
+/// The trace grows as it records (a modest reservation up front), so a run
+/// that diverges early never holds memory for the full span.
+///
 /// # Errors
-/// Those of [`SimConfig::span`].
+/// Those of [`SimConfig::span`]; [`ControlError::TooManySamples`] beyond
+/// [`MAX_TRACE_SAMPLES`] samples; [`ControlError::OutOfMemory`] if the
+/// trace cannot grow.
 pub fn simulate<P, C, R>(
     plant: &P,
     controller: &mut C,
@@ -294,9 +320,13 @@ where
     C: Controller + ?Sized,
     R: Reference + ?Sized,
 {
-    let (t0, n) = config.span(reference)?;
+    let (t0, n, total) = config.recorded_span(reference)?;
     let dt = config.dt;
-    let mut samples = Vec::with_capacity(n + 1);
+    let out_of_memory = |_| ControlError::OutOfMemory { samples: total };
+    let mut samples = Vec::new();
+    samples
+        .try_reserve_exact(total.min(limits::INITIAL_RESERVE))
+        .map_err(out_of_memory)?;
     let mut pose = config.initial;
     let mut diverged = false;
     for k in 0..=n {
@@ -305,6 +335,9 @@ where
         let (e_d, e_theta) = paper_errors(&pose, &r.pose, config.standoff);
         let twist = controller.command(&pose, &r, dt);
         let wheels = config.wheel_model.saturate(config.wheel_model.to_wheels(twist));
+        if samples.len() == samples.capacity() {
+            samples.try_reserve(1).map_err(out_of_memory)?;
+        }
         samples.push(TraceSample {
             t,
             pose,

@@ -11,7 +11,8 @@ use crate::{ControlError, Controller, Kanayama, KanayamaGains, Reference, Refere
 pub const DIVERGED_COST: f64 = f64::INFINITY;
 
 /// The reference sampled once on the simulation grid, so each cost
-/// evaluation reads it instead of recomputing trigonometry.
+/// evaluation reads it instead of recomputing trigonometry: `n + 1`
+/// samples of 56 bytes, at most [`MAX_TRACE_SAMPLES`](crate::MAX_TRACE_SAMPLES).
 #[derive(Debug, Clone, PartialEq)]
 struct Grid {
     samples: Vec<ReferenceSample>,
@@ -22,8 +23,12 @@ struct Grid {
 
 impl Grid {
     fn new<R: Reference + ?Sized>(reference: &R, config: &SimConfig) -> Result<Self, ControlError> {
-        let (t0, n) = config.span(reference)?;
-        let samples = (0..=n).map(|k| reference.sample(t0 + k as f64 * config.dt)).collect();
+        let (t0, n, total) = config.recorded_span(reference)?;
+        let mut samples = Vec::new();
+        samples
+            .try_reserve_exact(total)
+            .map_err(|_| ControlError::OutOfMemory { samples: total })?;
+        samples.extend((0..=n).map(|k| reference.sample(t0 + k as f64 * config.dt)));
         Ok(Self {
             samples,
             dt: config.dt,
@@ -102,9 +107,12 @@ pub struct TrackingCost<P> {
 
 impl<P: Plant<State = Pose2, Input = Twist>> TrackingCost<P> {
     /// The cost of tracking `reference` with `plant`, set up by `config`.
+    /// The reference is sampled at all `n + 1` times up front.
     ///
     /// # Errors
-    /// Those of [`SimConfig::span`].
+    /// Those of [`SimConfig::span`]; [`ControlError::TooManySamples`] beyond
+    /// [`MAX_TRACE_SAMPLES`](crate::MAX_TRACE_SAMPLES) samples;
+    /// [`ControlError::OutOfMemory`] if they cannot be allocated.
     pub fn new<R: Reference + ?Sized>(plant: P, reference: &R, config: &SimConfig) -> Result<Self, ControlError> {
         let template = TrackingController::new(crate::TrackingGains::default())?.with_standoff(config.standoff)?;
         Ok(Self {
@@ -178,9 +186,12 @@ pub struct KanayamaCost<P> {
 
 impl<P: Plant<State = Pose2, Input = Twist>> KanayamaCost<P> {
     /// The cost of tracking `reference` with `plant`, set up by `config`.
+    /// The reference is sampled at all `n + 1` times up front.
     ///
     /// # Errors
-    /// Those of [`SimConfig::span`].
+    /// Those of [`SimConfig::span`]; [`ControlError::TooManySamples`] beyond
+    /// [`MAX_TRACE_SAMPLES`](crate::MAX_TRACE_SAMPLES) samples;
+    /// [`ControlError::OutOfMemory`] if they cannot be allocated.
     pub fn new<R: Reference + ?Sized>(plant: P, reference: &R, config: &SimConfig) -> Result<Self, ControlError> {
         Ok(Self {
             plant,
