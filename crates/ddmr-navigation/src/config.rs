@@ -149,7 +149,9 @@ impl NavConfig {
     }
 
     /// Simulated time at the start, seconds (default 0; the world's motions
-    /// start at t = 0).
+    /// start at t = 0). The navigator also requires the clock to resolve its
+    /// steps from here to the end of the run (see
+    /// [`Navigator::with_parts`](crate::Navigator::with_parts)).
     ///
     /// # Errors
     /// [`NavError::Param`] for a

@@ -3,6 +3,7 @@
 use ddmr_kinematics::validate::{Expected, ParamError};
 use ddmr_kinematics::{DiffDrive, Pose2};
 use occupancy_grid::{PlanError, Planner, Point, World};
+use pid_control::check_time_interval;
 
 use crate::config::NavConfig;
 use crate::error::NavError;
@@ -137,8 +138,15 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
     ///
     /// # Errors
     /// [`NavError::Param`] when the nominal speed is not below
-    /// the drive's top speed (wheel radius times wheel-speed limit) or the
-    /// time limit holds more than [`MAX_STEPS`] steps, and
+    /// the drive's top speed (wheel radius times wheel-speed limit), the
+    /// time limit holds more than [`MAX_STEPS`] steps, or the clock stops
+    /// resolving a step somewhere in the run (naming `start_time`,
+    /// `time_limit` or `horizon`; the rule is pid-control's
+    /// [`STEP_RESOLUTION`](pid_control::STEP_RESOLUTION): every time `t`
+    /// from the start to the end of the run, plus the horizon when
+    /// replanning, satisfies `|t| <= `[`max_resolved_time`](pid_control::max_resolved_time)`(dt)`
+    /// for the simulation step `dt` and, when replanning, for the
+    /// predicted-collision check's `check_spacing / nominal_speed`), and
     /// [`NavError::Grid`] when the planning radius is rejected.
     pub fn with_parts(
         world: World,
@@ -286,6 +294,7 @@ fn check_config(drive: &DiffDrive, config: &NavConfig) -> Result<(), NavError> {
         config.horizon,
         config.check_spacing,
     )?;
+    check_clock(config)?;
     if config.time_limit / config.dt > MAX_STEPS {
         return Err(ParamError::new(
             "time_limit",
@@ -308,6 +317,22 @@ fn check_config(drive: &DiffDrive, config: &NavConfig) -> Result<(), NavError> {
             )
             .into());
         }
+    }
+    Ok(())
+}
+
+/// The clock resolves the simulation step over the whole run, and (with
+/// replanning on) the time between the predicted-collision check's states
+/// (`check_spacing / nominal_speed`) up to the horizon past the run's end:
+/// pid-control's [`check_time_interval`].
+fn check_clock(config: &NavConfig) -> Result<(), NavError> {
+    let t0 = config.start_time;
+    let run = config.steps() as f64 * config.dt;
+    check_time_interval("start_time", t0, "time_limit", run, config.dt)?;
+    if config.replanning {
+        let dt = config.check_spacing / config.nominal_speed;
+        check_time_interval("start_time", t0, "time_limit", run, dt)?;
+        check_time_interval("start_time", t0 + run, "horizon", config.horizon, dt)?;
     }
     Ok(())
 }

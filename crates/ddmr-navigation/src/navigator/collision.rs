@@ -1,6 +1,8 @@
 //! Predicting a collision along the remaining path.
 
+use ddmr_kinematics::validate::{Expected, ParamError};
 use occupancy_grid::{MotionPolicy, MovingObstacle, Point};
+use pid_control::{STEP_RESOLUTION, check_time_interval, max_resolved_time};
 
 use super::check_count;
 use crate::error::{NavError, finite, non_negative, positive};
@@ -22,7 +24,14 @@ use crate::tracked::TrackedPath;
 /// [`NavError::Param`] naming the
 /// argument: `from` and `now` must be finite, `radius` and `horizon` finite
 /// and not negative, `spacing` positive, and the horizon at the path's speed
-/// must hold at most [`MAX_CHECKS`] states.
+/// must hold at most [`MAX_CHECKS`] states. The clock must resolve the time
+/// between checked states, `dt = spacing / speed`, over the whole horizon
+/// (pid-control's rule, [`STEP_RESOLUTION`](pid_control::STEP_RESOLUTION):
+/// `|t| <= `[`max_resolved_time`](pid_control::max_resolved_time)`(dt)`
+/// for `t` in `[now, now + horizon]`, else the error names `now` or
+/// `horizon`), and arc length must resolve the spacing along the path
+/// (`length <= max_resolved_time(spacing)`, else it names `spacing`), so
+/// every step of the check advances.
 pub fn predicted_collision(
     path: &TrackedPath,
     from: f64,
@@ -42,12 +51,43 @@ pub fn predicted_collision(
         "the spacing of the checked states must be greater than zero (metres)",
     )?;
     check_count("spacing", path.speed(), horizon, spacing)?;
+    check_resolution(path.speed(), now, horizon, spacing, path.length())?;
     Ok(collision_within(path, from, now, radius, obstacles, horizon, spacing))
 }
 
 /// Most states one predicted-collision check may visit along the path
 /// (`speed * horizon / spacing`).
 pub const MAX_CHECKS: f64 = 1e7;
+
+/// The clock resolves the time between checked states over
+/// `[now, now + horizon]`, and arc length resolves `spacing` up to `length`.
+fn check_resolution(speed: f64, now: f64, horizon: f64, spacing: f64, length: f64) -> Result<(), NavError> {
+    let dt = spacing / speed;
+    if dt == 0.0 {
+        return Err(ParamError::new(
+            "spacing",
+            spacing,
+            Expected::AtLeast {
+                min: speed * f64::MIN_POSITIVE,
+            },
+            "spacing / speed underflows to zero seconds between checked states; use a coarser spacing",
+        )
+        .into());
+    }
+    check_time_interval("now", now, "horizon", horizon, dt)?;
+    if length > max_resolved_time(spacing) {
+        return Err(ParamError::new(
+            "spacing",
+            spacing,
+            Expected::AtLeast {
+                min: length * f64::EPSILON / STEP_RESOLUTION,
+            },
+            "too fine for the path's length: arc length s + spacing would not advance to six digits; use a coarser spacing",
+        )
+        .into());
+    }
+    Ok(())
+}
 
 fn collision_within(
     path: &TrackedPath,
@@ -100,7 +140,12 @@ fn collision_within(
         if s >= len {
             break;
         }
-        s = (s + spacing).min(len);
+        let next = (s + spacing).min(len);
+        if next <= s {
+            // Unreachable: predicted_collision checked that s + spacing advances.
+            break;
+        }
+        s = next;
     }
     let end = path.end();
     let mut t = (now + (len - start) / speed).min(path.end_time()).max(now);
@@ -109,7 +154,12 @@ fn collision_within(
         if hits(end, t) {
             return Some(t);
         }
-        t += dt;
+        let next = t + dt;
+        if next <= t {
+            // Unreachable: predicted_collision checked that t + dt advances.
+            break;
+        }
+        t = next;
     }
     None
 }
