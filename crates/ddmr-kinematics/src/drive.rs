@@ -1,6 +1,7 @@
 //! The differential-drive model: body and wheel velocities (paper eq. 1, 5, 8 to 10)
 //! and curvature-preserving wheel saturation.
 
+use crate::validate::{Expected, ParamError};
 use crate::{Integrator, KinematicsError, Plant, Pose2};
 
 /// Body velocity of the robot: linear speed `v` (m/s, along the heading) and
@@ -264,6 +265,55 @@ impl DiffDrive {
         }
     }
 
+    /// Most steps one rollout computes ([`DiffDrive::try_rollout`],
+    /// [`Plant::rollout`]): 1e7, so the states (24 bytes each) stay within
+    /// 240 MB.
+    pub const MAX_ROLLOUT_STEPS: usize = 10_000_000;
+
+    /// States reserved up front by a rollout; longer ones grow as they go.
+    const ROLLOUT_RESERVE: usize = 1 << 16;
+
+    /// [`Plant::rollout`] with its size checked: the `steps + 1` states
+    /// from `initial` under `input` held for `steps` steps of `dt`.
+    ///
+    /// # Errors
+    /// [`KinematicsError::Param`] naming `steps` when it exceeds
+    /// [`DiffDrive::MAX_ROLLOUT_STEPS`].
+    pub fn try_rollout(
+        &self,
+        initial: &Pose2,
+        input: &Twist,
+        dt: f64,
+        steps: usize,
+    ) -> Result<Vec<Pose2>, KinematicsError> {
+        if steps > Self::MAX_ROLLOUT_STEPS {
+            return Err(ParamError::new(
+                "steps",
+                steps as f64,
+                Expected::AtMost {
+                    max: Self::MAX_ROLLOUT_STEPS as f64,
+                },
+                "a rollout holds every state in memory; roll out in shorter pieces from the last state",
+            )
+            .into());
+        }
+        Ok(self.capped_rollout(initial, input, dt, steps))
+    }
+
+    /// At most [`DiffDrive::MAX_ROLLOUT_STEPS`] steps, reserving at most
+    /// `ROLLOUT_RESERVE` states up front (no `steps + 1` overflow).
+    fn capped_rollout(&self, initial: &Pose2, input: &Twist, dt: f64, steps: usize) -> Vec<Pose2> {
+        let steps = steps.min(Self::MAX_ROLLOUT_STEPS);
+        let mut out = Vec::with_capacity(steps.min(Self::ROLLOUT_RESERVE) + 1);
+        let mut s = *initial;
+        out.push(s);
+        for _ in 0..steps {
+            s = self.step(&s, input, dt);
+            out.push(s);
+        }
+        out
+    }
+
     /// Time derivative of the pose, paper eq. 3/4: `(v cos theta, v sin theta, omega)`.
     #[must_use]
     pub fn pose_derivative(pose: &Pose2, twist: Twist) -> [f64; 3] {
@@ -284,6 +334,15 @@ impl Plant for DiffDrive {
     fn step(&self, state: &Pose2, input: &Twist, dt: f64) -> Pose2 {
         let twist = self.saturate_twist(*input);
         self.integrator.step(state, twist, dt)
+    }
+
+    /// The provided rollout, capped so that no `steps` aborts the process:
+    /// at most [`DiffDrive::MAX_ROLLOUT_STEPS`] steps are computed (so at
+    /// most that many plus one states are returned, fewer than `steps + 1`
+    /// beyond the cap). Use [`DiffDrive::try_rollout`] to get an error
+    /// instead of a shortened rollout.
+    fn rollout(&self, initial: &Pose2, input: &Twist, dt: f64, steps: usize) -> Vec<Pose2> {
+        self.capped_rollout(initial, input, dt, steps)
     }
 }
 
@@ -455,6 +514,58 @@ mod tests {
                 ..
             }))
         ));
+    }
+
+    /// 1e10 steps reserved 240 GB and aborted; `usize::MAX` overflowed
+    /// `steps + 1`. Now the fallible rollout names the cap and the
+    /// infallible one stops at it.
+    #[test]
+    fn huge_rollouts_are_capped_not_aborted() {
+        use crate::validate::{Expected, ParamError};
+        let d = DiffDrive::default();
+        let (p, tw) = (Pose2::default(), Twist::new(0.1, 0.2));
+        for steps in [10_000_000_000, usize::MAX, DiffDrive::MAX_ROLLOUT_STEPS + 1] {
+            let r = d.try_rollout(&p, &tw, 0.01, steps);
+            assert!(
+                matches!(
+                    r,
+                    Err(KinematicsError::Param(ParamError {
+                        name: "steps",
+                        expected: Expected::AtMost { .. },
+                        ..
+                    }))
+                ),
+                "{steps}: {:?}",
+                r.map(|v| v.len())
+            );
+        }
+        let states = d.rollout(&p, &tw, 0.01, usize::MAX);
+        assert_eq!(states.len(), DiffDrive::MAX_ROLLOUT_STEPS + 1);
+        // Within the cap both agree with stepping by hand.
+        let short = d.try_rollout(&p, &tw, 0.01, 3).unwrap();
+        assert_eq!(short, d.rollout(&p, &tw, 0.01, 3));
+        assert_eq!(short[..], states[..4]);
+        assert_eq!(short[3], d.step(&d.step(&d.step(&p, &tw, 0.01), &tw, 0.01), &tw, 0.01));
+    }
+
+    proptest::proptest! {
+        /// Any step count: the rollout is computed (small counts) or
+        /// rejected by name (beyond the cap), never an abort or overflow.
+        #[test]
+        fn any_step_count_is_rolled_out_or_rejected(
+            steps in proptest::prop_oneof![0usize..500, (DiffDrive::MAX_ROLLOUT_STEPS + 1)..=usize::MAX],
+            dt in proptest::prop_oneof![1e-300f64..1e-3, 1e-3f64..1e300],
+        ) {
+            let d = DiffDrive::default();
+            let (p, tw) = (Pose2::default(), Twist::new(0.3, -0.4));
+            match d.try_rollout(&p, &tw, dt, steps) {
+                Ok(states) => {
+                    proptest::prop_assert_eq!(states.len(), steps + 1);
+                    proptest::prop_assert_eq!(states, d.rollout(&p, &tw, dt, steps));
+                }
+                Err(e) => proptest::prop_assert!(steps > DiffDrive::MAX_ROLLOUT_STEPS, "{e}"),
+            }
+        }
     }
 
     #[test]
