@@ -1,7 +1,6 @@
 //! The differential-drive model: body and wheel velocities (paper eq. 1, 5, 8 to 10)
 //! and curvature-preserving wheel saturation.
 
-use crate::validate::{Expected, ParamError};
 use crate::{Integrator, KinematicsError, Plant, Pose2};
 
 /// Body velocity of the robot: linear speed `v` (m/s, along the heading) and
@@ -265,55 +264,6 @@ impl DiffDrive {
         }
     }
 
-    /// Most steps one rollout computes ([`DiffDrive::try_rollout`],
-    /// [`Plant::rollout`]): 1e7, so the states (24 bytes each) stay within
-    /// 240 MB.
-    pub const MAX_ROLLOUT_STEPS: usize = 10_000_000;
-
-    /// States reserved up front by a rollout; longer ones grow as they go.
-    const ROLLOUT_RESERVE: usize = 1 << 16;
-
-    /// [`Plant::rollout`] with its size checked: the `steps + 1` states
-    /// from `initial` under `input` held for `steps` steps of `dt`.
-    ///
-    /// # Errors
-    /// [`KinematicsError::Param`] naming `steps` when it exceeds
-    /// [`DiffDrive::MAX_ROLLOUT_STEPS`].
-    pub fn try_rollout(
-        &self,
-        initial: &Pose2,
-        input: &Twist,
-        dt: f64,
-        steps: usize,
-    ) -> Result<Vec<Pose2>, KinematicsError> {
-        if steps > Self::MAX_ROLLOUT_STEPS {
-            return Err(ParamError::new(
-                "steps",
-                steps as f64,
-                Expected::AtMost {
-                    max: Self::MAX_ROLLOUT_STEPS as f64,
-                },
-                "a rollout holds every state in memory; roll out in shorter pieces from the last state",
-            )
-            .into());
-        }
-        Ok(self.capped_rollout(initial, input, dt, steps))
-    }
-
-    /// At most [`DiffDrive::MAX_ROLLOUT_STEPS`] steps, reserving at most
-    /// `ROLLOUT_RESERVE` states up front (no `steps + 1` overflow).
-    fn capped_rollout(&self, initial: &Pose2, input: &Twist, dt: f64, steps: usize) -> Vec<Pose2> {
-        let steps = steps.min(Self::MAX_ROLLOUT_STEPS);
-        let mut out = Vec::with_capacity(steps.min(Self::ROLLOUT_RESERVE) + 1);
-        let mut s = *initial;
-        out.push(s);
-        for _ in 0..steps {
-            s = self.step(&s, input, dt);
-            out.push(s);
-        }
-        out
-    }
-
     /// Time derivative of the pose, paper eq. 3/4: `(v cos theta, v sin theta, omega)`.
     #[must_use]
     pub fn pose_derivative(pose: &Pose2, twist: Twist) -> [f64; 3] {
@@ -335,20 +285,12 @@ impl Plant for DiffDrive {
         let twist = self.saturate_twist(*input);
         self.integrator.step(state, twist, dt)
     }
-
-    /// The provided rollout, capped so that no `steps` aborts the process:
-    /// at most [`DiffDrive::MAX_ROLLOUT_STEPS`] steps are computed (so at
-    /// most that many plus one states are returned, fewer than `steps + 1`
-    /// beyond the cap). Use [`DiffDrive::try_rollout`] to get an error
-    /// instead of a shortened rollout.
-    fn rollout(&self, initial: &Pose2, input: &Twist, dt: f64, steps: usize) -> Vec<Pose2> {
-        self.capped_rollout(initial, input, dt, steps)
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::validate::{Expected, ParamError};
     use approx::assert_abs_diff_eq;
 
     #[test]
@@ -416,7 +358,6 @@ mod tests {
 
     #[test]
     fn constructor_rejects_each_bad_value() {
-        use crate::validate::{Expected, ParamError};
         assert!(matches!(
             DiffDrive::new(f64::NAN, 0.1),
             Err(KinematicsError::Param(ParamError {
@@ -517,15 +458,14 @@ mod tests {
     }
 
     /// 1e10 steps reserved 240 GB and aborted; `usize::MAX` overflowed
-    /// `steps + 1`. Now the fallible rollout names the cap and the
-    /// infallible one stops at it.
+    /// `steps + 1`. Now the rollout names the cap.
     #[test]
-    fn huge_rollouts_are_capped_not_aborted() {
-        use crate::validate::{Expected, ParamError};
+    fn huge_rollouts_are_an_error_not_an_abort() {
+        use crate::MAX_ROLLOUT_STEPS;
         let d = DiffDrive::default();
         let (p, tw) = (Pose2::default(), Twist::new(0.1, 0.2));
-        for steps in [10_000_000_000, usize::MAX, DiffDrive::MAX_ROLLOUT_STEPS + 1] {
-            let r = d.try_rollout(&p, &tw, 0.01, steps);
+        for steps in [10_000_000_000, usize::MAX, MAX_ROLLOUT_STEPS + 1] {
+            let r = d.rollout(&p, &tw, 0.01, steps);
             assert!(
                 matches!(
                     r,
@@ -539,12 +479,9 @@ mod tests {
                 r.map(|v| v.len())
             );
         }
-        let states = d.rollout(&p, &tw, 0.01, usize::MAX);
-        assert_eq!(states.len(), DiffDrive::MAX_ROLLOUT_STEPS + 1);
-        // Within the cap both agree with stepping by hand.
-        let short = d.try_rollout(&p, &tw, 0.01, 3).unwrap();
-        assert_eq!(short, d.rollout(&p, &tw, 0.01, 3));
-        assert_eq!(short[..], states[..4]);
+        // Within the cap it agrees with stepping by hand.
+        let short = d.rollout(&p, &tw, 0.01, 3).unwrap();
+        assert_eq!(short.len(), 4);
         assert_eq!(short[3], d.step(&d.step(&d.step(&p, &tw, 0.01), &tw, 0.01), &tw, 0.01));
     }
 
@@ -553,17 +490,14 @@ mod tests {
         /// rejected by name (beyond the cap), never an abort or overflow.
         #[test]
         fn any_step_count_is_rolled_out_or_rejected(
-            steps in proptest::prop_oneof![0usize..500, (DiffDrive::MAX_ROLLOUT_STEPS + 1)..=usize::MAX],
+            steps in proptest::prop_oneof![0usize..500, (crate::MAX_ROLLOUT_STEPS + 1)..=usize::MAX],
             dt in proptest::prop_oneof![1e-300f64..1e-3, 1e-3f64..1e300],
         ) {
             let d = DiffDrive::default();
             let (p, tw) = (Pose2::default(), Twist::new(0.3, -0.4));
-            match d.try_rollout(&p, &tw, dt, steps) {
-                Ok(states) => {
-                    proptest::prop_assert_eq!(states.len(), steps + 1);
-                    proptest::prop_assert_eq!(states, d.rollout(&p, &tw, dt, steps));
-                }
-                Err(e) => proptest::prop_assert!(steps > DiffDrive::MAX_ROLLOUT_STEPS, "{e}"),
+            match d.rollout(&p, &tw, dt, steps) {
+                Ok(states) => proptest::prop_assert_eq!(states.len(), steps + 1),
+                Err(e) => proptest::prop_assert!(steps > crate::MAX_ROLLOUT_STEPS, "{e}"),
             }
         }
     }

@@ -27,7 +27,7 @@
 //! let twist = Twist::new(0.5, 0.5);
 //! let period = 2.0 * std::f64::consts::PI / twist.omega;
 //! let steps = 1000;
-//! let path = robot.rollout(&Pose2::default(), &twist, period / steps as f64, steps);
+//! let path = robot.rollout(&Pose2::default(), &twist, period / steps as f64, steps)?;
 //! let end = path.last().unwrap();
 //! assert!(end.distance(&Pose2::default()) < 1e-9);
 //! # Ok(()) }
@@ -47,7 +47,7 @@ pub use drive::{DiffDrive, Twist, WheelSpeeds, WheelVelocities};
 pub use error::KinematicsError;
 pub use integrate::{Integrator, integrate_euler, integrate_exact, integrate_rk4, nonholonomic_residual};
 pub use path::{MAX_RESAMPLED_POSES, Path};
-pub use plant::Plant;
+pub use plant::{MAX_ROLLOUT_STEPS, Plant};
 pub use pose::{Pose2, angle_diff, normalize_angle};
 pub use validate::ParamError;
 

@@ -1,5 +1,8 @@
 //! The [`Plant`] trait: the narrow interface a controller drives.
 
+use crate::KinematicsError;
+use crate::validate::{Expected, ParamError};
+
 /// A discrete-time model that a controller drives: given a state, an input
 /// held constant for `dt` seconds, it returns the next state.
 ///
@@ -24,14 +27,45 @@ pub trait Plant {
 
     /// Applies the same input for `steps` steps of `dt`, returning every
     /// state including the initial one (`steps + 1` states).
-    fn rollout(&self, initial: &Self::State, input: &Self::Input, dt: f64, steps: usize) -> Vec<Self::State> {
-        let mut out = Vec::with_capacity(steps + 1);
+    ///
+    /// # Errors
+    /// [`KinematicsError::Param`] naming `steps` beyond
+    /// [`MAX_ROLLOUT_STEPS`]: a rollout holds every state in memory, so a
+    /// longer one is split by the caller rather than aborting the process.
+    fn rollout(
+        &self,
+        initial: &Self::State,
+        input: &Self::Input,
+        dt: f64,
+        steps: usize,
+    ) -> Result<Vec<Self::State>, KinematicsError> {
+        if steps > MAX_ROLLOUT_STEPS {
+            #[allow(clippy::cast_precision_loss)] // the message only
+            return Err(ParamError::new(
+                "steps",
+                steps as f64,
+                Expected::AtMost {
+                    max: MAX_ROLLOUT_STEPS as f64,
+                },
+                "a rollout holds every state in memory; roll out in shorter pieces from the last state",
+            )
+            .into());
+        }
+        // Reserve a modest amount and grow: `steps` is only an upper bound
+        // of what the caller will keep.
+        let mut out = Vec::with_capacity(steps.min(ROLLOUT_RESERVE) + 1);
         let mut s = initial.clone();
         out.push(s.clone());
         for _ in 0..steps {
             s = self.step(&s, input, dt);
             out.push(s.clone());
         }
-        out
+        Ok(out)
     }
 }
+
+/// The most steps [`Plant::rollout`] takes (1e7: 240 MB of poses).
+pub const MAX_ROLLOUT_STEPS: usize = 10_000_000;
+
+/// States reserved up front by [`Plant::rollout`].
+const ROLLOUT_RESERVE: usize = 1 << 16;

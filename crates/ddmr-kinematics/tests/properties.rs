@@ -95,7 +95,7 @@ proptest! {
     #[test]
     fn rollout_has_steps_plus_one_states(p in pose(), tw in twist(), n in 0usize..20) {
         let robot = DiffDrive::default();
-        let states = robot.rollout(&p, &tw, 0.01, n);
+        let states = robot.rollout(&p, &tw, 0.01, n).expect("n is below the cap");
         prop_assert_eq!(states.len(), n + 1);
         prop_assert_eq!(states[0], p);
     }
