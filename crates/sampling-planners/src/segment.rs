@@ -73,7 +73,14 @@ pub struct SegmentValidator<'w> {
     lo: Point,
     hi: Point,
     min_vd: f64,
+    /// Segments longer than this leave the map (see [`Self::is_free_moving`]).
+    max_len: f64,
 }
+
+/// The most states one segment check may visit: far more than any segment
+/// inside a map of [`occupancy_grid::MAX_CELLS`] cells needs at the finest
+/// validation distance (a 64th of a cell), so it only bounds the loops.
+const MAX_STEPS: f64 = (1u64 << 40) as f64;
 
 impl<'w> SegmentValidator<'w> {
     /// A validator for `world` (cheap: a few numbers per moving obstacle).
@@ -105,6 +112,7 @@ impl<'w> SegmentValidator<'w> {
             lo,
             hi,
             min_vd: res / 64.0,
+            max_len: 2.0 * (hi - lo).norm(),
         }
     }
 
@@ -143,6 +151,12 @@ impl<'w> SegmentValidator<'w> {
 
     /// Whether the segment is free of the moving obstacles alone (static map
     /// ignored), at the states and times [`World::segment_is_free_at`] would check.
+    ///
+    /// A segment longer than twice the map's diagonal cannot lie
+    /// in the map, so [`World::segment_is_free_at`] rejects it for the static
+    /// map; it is answered `false` here too, at once, rather than visiting
+    /// its states (as for a non-finite length). So `is_free_at` is always
+    /// `is_free_static && is_free_moving`.
     pub fn is_free_moving(&self, a: Point, t_a: f64, b: Point, t_b: f64, validation_distance: f64) -> bool {
         let Some((d, n)) = self.discretise(a, b, validation_distance) else {
             return false;
@@ -151,7 +165,9 @@ impl<'w> SegmentValidator<'w> {
         (0..self.obstacles.len()).all(|k| self.obstacle_free(k, a, t_a, d, dt, n))
     }
 
-    /// The displacement and the number of steps, exactly as the world computes them.
+    /// The displacement and the number of steps, exactly as the world
+    /// computes them; `None` (not free) for a non-finite length or a segment
+    /// too long to lie in the map, whose step count would not be bounded.
     #[inline]
     fn discretise(&self, a: Point, b: Point, validation_distance: f64) -> Option<(Disp, usize)> {
         let vd = if validation_distance >= self.min_vd {
@@ -161,10 +177,19 @@ impl<'w> SegmentValidator<'w> {
         };
         let d = b - a;
         let len = d.norm();
-        if !len.is_finite() {
+        if !len.is_finite() || len > self.max_len {
             return None;
         }
-        let n = ((len / vd).ceil() as usize).max(1);
+        let steps = (len / vd).ceil();
+        // At most 128 (width + height) for a segment within `max_len`, so
+        // this cannot fail on a grid of at most MAX_CELLS cells; kept so the
+        // loops below are bounded whatever the map.
+        if !(steps <= MAX_STEPS) {
+            return None;
+        }
+        // Non-negative and at most 2^40: the cast is exact.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let n = (steps as usize).max(1);
         Some((Disp { x: d.x, y: d.y }, n))
     }
 
@@ -188,7 +213,7 @@ impl<'w> SegmentValidator<'w> {
                 .min(p.y - self.lo.y)
                 .min(self.hi.y - p.y);
             let skip = (c - r - self.static_slack).min(border - self.margin);
-            i += advance(skip, step);
+            i = i.saturating_add(advance(skip, step));
         }
         true
     }
@@ -231,11 +256,11 @@ impl<'w> SegmentValidator<'w> {
                 return false;
             }
             if jumps {
-                i += 1;
+                i = i.saturating_add(1);
                 continue;
             }
             let delta = obstacle.distance_at(p, t);
-            i += advance(delta - r - self.margin, per_state);
+            i = i.saturating_add(advance(delta - r - self.margin, per_state));
         }
         true
     }
