@@ -13,7 +13,18 @@
 //! cell centres and for the grid's staircasing. The result is a lower bound
 //! on the collision-free path length up to that discretisation.
 
+use std::time::Instant;
+
 use occupancy_grid::{OccupancyGrid, Point};
+
+/// Map rows of the coarse pass, or cells settled by Dijkstra, between two
+/// looks at the clock.
+const CLOCK_INTERVAL: usize = 1024;
+
+/// Whether `deadline` has passed.
+fn expired(deadline: Option<Instant>) -> bool {
+    deadline.is_some_and(|d| Instant::now() >= d)
+}
 
 /// `sqrt(10 - 4 sqrt(5))`: the largest ratio of a 16-connected grid
 /// distance (moves of length 1, sqrt(2) and sqrt(5)) to the Euclidean one,
@@ -36,12 +47,15 @@ pub(crate) struct ObstacleHeuristic {
 impl ObstacleHeuristic {
     /// Runs Dijkstra from the coarse cell holding `goal` over the coarse
     /// version of `inflated` (`factor` map cells per coarse cell and axis).
-    pub fn new(inflated: &OccupancyGrid, goal: Point, factor: usize) -> Self {
+    ///
+    /// `None` when `deadline` passes first: the coarse pass and Dijkstra
+    /// look at the clock every [`CLOCK_INTERVAL`] rows or settled cells.
+    pub fn new(inflated: &OccupancyGrid, goal: Point, factor: usize, deadline: Option<Instant>) -> Option<Self> {
         let factor = factor.clamp(1, 64);
         let (w, h) = (inflated.width(), inflated.height());
         let cw = w.div_ceil(factor);
         let ch = h.div_ceil(factor);
-        let free = coarse_free(inflated, factor, cw, ch);
+        let free = coarse_free(inflated, factor, cw, ch, deadline)?;
         #[allow(clippy::cast_precision_loss)]
         let cell = inflated.resolution() * factor as f64;
         let origin = inflated.origin();
@@ -56,13 +70,13 @@ impl ObstacleHeuristic {
             #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
             let start = gy as usize * cw + gx as usize;
             if free[start] {
-                queue_bytes = dijkstra(&free, cw, ch, start, &mut dist);
+                queue_bytes = dijkstra(&free, cw, ch, start, &mut dist, deadline)?;
             }
         }
         for d in &mut dist {
             *d *= cell;
         }
-        Self {
+        Some(Self {
             width: cw,
             height: ch,
             inv_cell: 1.0 / cell,
@@ -70,7 +84,7 @@ impl ObstacleHeuristic {
             slack: 2.0 * core::f64::consts::SQRT_2 * cell,
             peak_bytes: dist.len() * (core::mem::size_of::<f64>() + 2) + queue_bytes,
             dist,
-        }
+        })
     }
 
     /// Bytes the construction held at once.
@@ -104,13 +118,23 @@ impl ObstacleHeuristic {
     }
 }
 
-/// `free[cy * cw + cx]`: whether any map cell of the coarse cell is free.
-fn coarse_free(grid: &OccupancyGrid, factor: usize, cw: usize, ch: usize) -> Vec<bool> {
+/// `free[cy * cw + cx]`: whether any map cell of the coarse cell is free;
+/// `None` if `deadline` passes first.
+fn coarse_free(
+    grid: &OccupancyGrid,
+    factor: usize,
+    cw: usize,
+    ch: usize,
+    deadline: Option<Instant>,
+) -> Option<Vec<bool>> {
     debug_assert_eq!(ch, grid.height().div_ceil(factor));
     let (w, h) = (grid.width(), grid.height());
     let words = grid.as_words();
     let mut free = vec![false; cw * ch];
     for iy in 0..h {
+        if iy % CLOCK_INTERVAL == 0 && expired(deadline) {
+            return None;
+        }
         let row = iy * w;
         let crow = (iy / factor) * cw;
         for cx in 0..cw {
@@ -133,7 +157,7 @@ fn coarse_free(grid: &OccupancyGrid, factor: usize, cw: usize, ch: usize) -> Vec
             }
         }
     }
-    free
+    Some(free)
 }
 
 /// One move of the 16-connected neighbourhood: offset, length in cells and
@@ -191,8 +215,16 @@ const MOVES: [Move; 16] = [
 /// move is at least one cell long, so with buckets one unit wide no cell can
 /// improve another of its own bucket and each bucket is final when reached;
 /// a move lands one to three buckets ahead (a ring of four suffices).
-/// Returns the bytes the bucket ring held at most.
-fn dijkstra(free: &[bool], w: usize, h: usize, start: usize, dist: &mut [f64]) -> usize {
+/// Returns the bytes the bucket ring held at most, or `None` if `deadline`
+/// passes first.
+fn dijkstra(
+    free: &[bool],
+    w: usize,
+    h: usize,
+    start: usize,
+    dist: &mut [f64],
+    deadline: Option<Instant>,
+) -> Option<usize> {
     const RING: usize = 4;
     let mut ring: [Vec<u32>; RING] = Default::default();
     let mut settled = vec![false; dist.len()];
@@ -210,6 +242,7 @@ fn dijkstra(free: &[bool], w: usize, h: usize, start: usize, dist: &mut [f64]) -
     };
     let mut bucket = 0usize;
     let mut idle = 0;
+    let mut settled_count = 0usize;
     while idle < RING {
         let slot = bucket % RING;
         let mut cells = core::mem::take(&mut ring[slot]);
@@ -226,6 +259,10 @@ fn dijkstra(free: &[bool], w: usize, h: usize, start: usize, dist: &mut [f64]) -
                 continue;
             }
             settled[i] = true;
+            settled_count += 1;
+            if settled_count % CLOCK_INTERVAL == 0 && expired(deadline) {
+                return None;
+            }
             let d = dist[i];
             #[allow(clippy::cast_possible_wrap)]
             let (x, y) = ((i % w) as isize, (i / w) as isize);
@@ -257,7 +294,7 @@ fn dijkstra(free: &[bool], w: usize, h: usize, start: usize, dist: &mut [f64]) -
         ring[slot] = cells;
         bucket += 1;
     }
-    ring.iter().map(|r| r.capacity() * core::mem::size_of::<u32>()).sum()
+    Some(ring.iter().map(|r| r.capacity() * core::mem::size_of::<u32>()).sum())
 }
 
 #[cfg(test)]
@@ -268,7 +305,7 @@ mod tests {
     #[test]
     fn open_grid_distances_use_knight_moves() {
         let g = OccupancyGrid::new(20, 10, 0.5, Point::origin()).expect("valid grid");
-        let h = ObstacleHeuristic::new(&g, Point::new(0.25, 0.25), 1);
+        let h = ObstacleHeuristic::new(&g, Point::new(0.25, 0.25), 1, None).expect("no deadline");
         // From cell (7, 3): three (2, 1) knight's moves and one straight step of 0.5 m.
         assert_abs_diff_eq!(h.raw(3.75, 1.75), 0.5 * (3.0 * KNIGHT + 1.0), epsilon = 1e-12);
         // From cell (5, 5): five diagonals.
@@ -293,7 +330,7 @@ mod tests {
         let mut g = OccupancyGrid::new(40, 40, 0.25, Point::origin()).expect("valid grid");
         g.fill_rect(Point::new(4.75, 0.0), Point::new(5.25, 8.0), true)
             .expect("in the map");
-        let h = ObstacleHeuristic::new(&g, Point::new(8.0, 1.0), 1);
+        let h = ObstacleHeuristic::new(&g, Point::new(8.0, 1.0), 1, None).expect("no deadline");
         // Going round the wall's top (y = 8) from (2, 1) to (8, 1): about 2 * hypot(3, 7).
         let detour = 2.0 * 3.0f64.hypot(7.0);
         let lb = h.lower_bound(2.0, 1.0);
@@ -302,7 +339,7 @@ mod tests {
         closed
             .fill_rect(Point::new(4.5, 0.0), Point::new(5.5, 10.0), true)
             .expect("in the map");
-        let h = ObstacleHeuristic::new(&closed, Point::new(8.0, 1.0), 2);
+        let h = ObstacleHeuristic::new(&closed, Point::new(8.0, 1.0), 2, None).expect("no deadline");
         assert!(h.lower_bound(2.0, 1.0).is_infinite());
         assert!(h.lower_bound(8.5, 9.0).is_finite());
     }
@@ -367,7 +404,7 @@ mod tests {
             let fine = fine_paths(&g, goal);
             let centre = g.cell_center(goal.0, goal.1).expect("in the map");
             for factor in [1, 2, 3] {
-                let h = ObstacleHeuristic::new(&g, centre, factor);
+                let h = ObstacleHeuristic::new(&g, centre, factor, None).expect("no deadline");
                 for iy in 0..30 {
                     for ix in 0..40 {
                         let d = fine[iy * 40 + ix];
@@ -393,7 +430,7 @@ mod tests {
             .expect("in the map");
         g.set_cell(30, 40, false).expect("in the map");
         for factor in [1, 3, 4, 8] {
-            let h = ObstacleHeuristic::new(&g, Point::new(5.0, 4.0), factor);
+            let h = ObstacleHeuristic::new(&g, Point::new(5.0, 4.0), factor, None).expect("no deadline");
             assert!(h.lower_bound(1.0, 4.0).is_finite(), "factor {factor}");
         }
     }

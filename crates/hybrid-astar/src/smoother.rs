@@ -12,10 +12,17 @@
 //! The result is checked whole once more before it is returned. So it is at
 //! least as valid as the search's path, whatever the weights.
 //!
+//! Smoothing honours the request's wall-time limit: the clock is read
+//! before every sweep and every [`CLOCK_INTERVAL`] vertices within one, and
+//! once the deadline has passed the search's (valid, unsmoothed) path is
+//! returned, rather than failing a plan that was found in time.
+//!
 //! A moved vertex's heading is its original heading turned by the change in
 //! the direction of the bisector of its two chords: zero displacement gives
 //! back the original pose exactly, and on a smoothed polyline the heading
 //! follows the chords.
+
+use std::time::Instant;
 
 use ddmr_kinematics::{Pose2, angle_diff, normalize_angle};
 use occupancy_grid::{Direction, Path, PlanRequest, Point};
@@ -26,6 +33,9 @@ use crate::curve::{Run, Segment, SegmentKind};
 
 /// Halvings of a vertex's step tried before it stays put for this sweep.
 const MAX_HALVINGS: usize = 3;
+
+/// Vertices moved between two looks at the clock within a sweep.
+const CLOCK_INTERVAL: usize = 64;
 
 /// The turn between the ends of a chord of length `d` on a circle of
 /// radius `r`: `2 asin(d / 2r)`, the most a path of curvature at most `1 / r`
@@ -47,19 +57,21 @@ struct Smoother<'a, 'c, 'w> {
     spacing: f64,
     pts: Vec<Point>,
     times: Vec<f64>,
+    deadline: Option<Instant>,
 }
 
 /// Smooths `path` (see [`SmootherConfig`]); returns it unchanged when no
-/// move can be made safely.
+/// move can be made safely or when `deadline` passes before smoothing ends.
 pub(crate) fn smooth(
     path: &Path,
     config: &SmootherConfig,
     checker: &Checker<'_>,
     turning_radius: f64,
     request: &PlanRequest<'_>,
+    deadline: Option<Instant>,
 ) -> Path {
     let n = path.poses().len();
-    if n < 7 {
+    if n < 7 || deadline.is_some_and(|d| Instant::now() >= d) {
         return path.clone();
     }
     let fixed = fixed_vertices(path);
@@ -81,6 +93,7 @@ pub(crate) fn smooth(
         spacing,
         times: path.times().to_vec(),
         pts,
+        deadline,
     };
     if !s.globally_valid(&s.poses(&s.pts)) {
         return path.clone();
@@ -90,8 +103,13 @@ pub(crate) fn smooth(
     // shifts a little, so with moving obstacles each sweep is re-checked whole.
     let dynamic = !request.world.obstacles().is_empty();
     for _ in 0..config.iterations {
+        if s.expired() {
+            return path.clone();
+        }
         let before = s.pts.clone();
-        let moved = s.sweep();
+        let Some(moved) = s.sweep() else {
+            return path.clone();
+        };
         let poses = s.poses(&s.pts);
         if dynamic && !s.globally_valid(&poses) {
             s.pts = before;
@@ -103,6 +121,9 @@ pub(crate) fn smooth(
         if moved < 1e-4 * spacing {
             break;
         }
+    }
+    if s.expired() {
+        return path.clone();
     }
     let poses = s.poses(&s.pts);
     // A last check of everything at once; it cannot fail unless the local
@@ -184,13 +205,22 @@ impl Smoother<'_, '_, '_> {
             .collect()
     }
 
-    /// One Gauss-Seidel pass over the movable vertices; returns the largest move.
-    fn sweep(&mut self) -> f64 {
+    /// Whether the deadline has passed.
+    fn expired(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
+    /// One Gauss-Seidel pass over the movable vertices; returns the largest
+    /// move, or `None` if the deadline passed during the pass.
+    fn sweep(&mut self) -> Option<f64> {
         let n = self.pts.len();
         let mut largest: f64 = 0.0;
         for i in 2..n - 2 {
             if self.fixed[i] {
                 continue;
+            }
+            if i % CLOCK_INTERVAL == 0 && self.expired() {
+                return None;
             }
             let (gx, gy) = self.gradient(i);
             // A move below a nanometre per metre of spacing changes nothing.
@@ -210,7 +240,7 @@ impl Smoother<'_, '_, '_> {
                 step *= 0.5;
             }
         }
-        largest
+        Some(largest)
     }
 
     /// The objective's gradient at vertex `i`, in metres of suggested move.

@@ -81,6 +81,8 @@ pub(super) struct Problem<'c, 'r, 'w> {
     pub(super) bins_per_turn: usize,
     pub(super) inv_bin: f64,
     pub(super) started: Instant,
+    /// `started` plus the request's wall-time limit, if any (and representable).
+    pub(super) deadline: Option<Instant>,
 }
 
 impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
@@ -115,7 +117,12 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             .heuristic_downsample
             .unwrap_or_else(|| ((config.turning_radius / (4.0 * res)).floor().max(1.0) as usize).min(64));
         let goal = request.goal_point();
-        let obstacle_h = ObstacleHeuristic::new(world.inflated_grid(), goal, factor);
+        let deadline = request.limits.max_wall_time.and_then(|d| started.checked_add(d));
+        let Some(obstacle_h) = ObstacleHeuristic::new(world.inflated_grid(), goal, factor, deadline) else {
+            let mut stats = PlanStats::new();
+            stats.wall_time = started.elapsed();
+            return Err(PlanError::no_path(StopReason::TimeLimit, stats));
+        };
         let curve_slack = match request.goal_heading_tolerance {
             Some(h) => goal_region_slack(config, request.goal, request.goal_tolerance, h),
             None => 0.0,
@@ -140,6 +147,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             bins_per_turn: config.heading_bins,
             inv_bin,
             started,
+            deadline,
         })
     }
 
@@ -195,12 +203,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             .max_iterations
             .unwrap_or(crate::DEFAULT_MAX_EXPANSIONS);
         let mut limits = Limits::new().with_max_expansions(max_expansions);
-        if let Some(deadline) = self
-            .request
-            .limits
-            .max_wall_time
-            .and_then(|d| self.started.checked_add(d))
-        {
+        if let Some(deadline) = self.deadline {
             limits = limits.with_deadline(deadline);
         }
         limits

@@ -50,7 +50,14 @@ impl Problem<'_, '_, '_> {
         let raw = Path::new(poses, directions, times)?;
         let raw_length = raw.length();
         let path = match &self.config.smoother {
-            Some(sc) => smoother::smooth(&raw, sc, &self.checker, self.config.turning_radius, self.request),
+            Some(sc) => smoother::smooth(
+                &raw,
+                sc,
+                &self.checker,
+                self.config.turning_radius,
+                self.request,
+                self.deadline,
+            ),
             None => raw,
         };
         let mut stats = PlanStats::new();
