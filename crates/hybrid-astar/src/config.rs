@@ -186,7 +186,8 @@ impl HybridAStarConfig {
     /// the largest bin that every primitive leaves (the sharpest primitive's
     /// chord over `sqrt(2)`), and at least one map cell. Each (position bin,
     /// heading bin) keeps one state, so larger bins prune more. A set size
-    /// larger than that is rejected when planning.
+    /// larger than that is rejected when planning, as is one smaller than
+    /// 1/256 of a map cell (finer bins would overflow the 64-bit bin index).
     ///
     /// # Errors
     /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive size.

@@ -103,7 +103,8 @@ impl HybridAStar {
     ///
     /// # Errors
     /// As [`primitive_length_for`](Self::primitive_length_for), and
-    /// `PlanError::InvalidParameter` for a set bin the primitives cannot leave.
+    /// `PlanError::InvalidParameter` for a set bin the primitives cannot
+    /// leave, or one smaller than 1/256 of a cell (the bin index would overflow).
     pub fn position_bin_for(&self, resolution: f64) -> Result<f64, PlanError> {
         position_bin(&self.config, primitive_length(&self.config, resolution)?, resolution)
     }

@@ -3,7 +3,8 @@
 
 use std::time::{Duration, Instant};
 
-use hybrid_astar::{HybridAStar, HybridAStarConfig, SmootherConfig};
+use ddmr_kinematics::ParamError;
+use hybrid_astar::{HybridAStar, HybridAStarConfig, SmootherConfig, dubins, reeds_shepp};
 use occupancy_grid::{OccupancyGrid, PlanError, PlanRequest, Planner, Point, Pose2, StopReason, World};
 
 /// Slack over a wall-time limit for a loaded CI machine: far below the
@@ -76,4 +77,89 @@ fn smoother_honours_the_time_limit() {
         }) => {}
         Err(e) => panic!("{e}"),
     }
+}
+
+/// The name of the parameter a planning error blames, if it is a parameter error.
+fn blamed(result: &Result<occupancy_grid::Plan, PlanError>) -> Option<&'static str> {
+    match result {
+        Err(PlanError::Param(ParamError { name, .. })) => Some(name),
+        _ => None,
+    }
+}
+
+fn small_world() -> World {
+    let g = OccupancyGrid::new(200, 100, 0.1, Point::origin()).expect("valid grid");
+    World::new(g, 0.2).expect("valid radius")
+}
+
+/// A position bin of 1e-300 m overflowed the bin index (debug) or silently
+/// answered "explored every reachable state" after 12 expansions (release).
+#[test]
+fn tiny_position_bin_is_rejected() {
+    let world = small_world();
+    let request = PlanRequest::new(&world, Pose2::new(3.0, 5.0, 0.0), Pose2::new(17.0, 5.0, 0.0));
+    for bin in [1e-300, 1e-9] {
+        let config = HybridAStarConfig::default()
+            .with_position_bin_size(Some(bin))
+            .expect("positive");
+        let mut planner = HybridAStar::new(config);
+        assert!(planner.position_bin_for(0.1).is_err(), "{bin}");
+        let result = planner.plan(&request);
+        assert_eq!(blamed(&result), Some("position_bin_size"), "{bin}: {result:?}");
+    }
+    // A bin of a few hundredths of a cell still plans.
+    let config = HybridAStarConfig::default()
+        .with_position_bin_size(Some(0.001))
+        .expect("positive");
+    assert!(HybridAStar::new(config).position_bin_for(0.1).is_ok());
+}
+
+/// One heading bin used to blame `turning_radius`.
+#[test]
+fn too_few_heading_bins_are_blamed() {
+    let world = small_world();
+    let request = PlanRequest::new(&world, Pose2::new(3.0, 5.0, 0.0), Pose2::new(17.0, 5.0, 0.0));
+    for bins in [1, 2, 3] {
+        let config = HybridAStarConfig::default().with_heading_bins(bins).expect("in range");
+        let result = HybridAStar::new(config).plan(&request);
+        assert_eq!(blamed(&result), Some("heading_bins"), "{bins}: {result:?}");
+    }
+}
+
+/// A radius of 1e-300 gave `shortest_length = Some(inf)` but `shortest_path
+/// = None`; now both reject it.
+#[test]
+fn curve_functions_agree_on_overflowing_radii() {
+    let a = Pose2::new(0.0, 0.0, 0.0);
+    let b = Pose2::new(3.0, 4.0, 1.0);
+    for r in [1e-300, 1e-200, f64::MIN_POSITIVE, 1e300, f64::MAX] {
+        let (rs_len, rs_path) = (
+            reeds_shepp::shortest_length(a, b, r),
+            reeds_shepp::shortest_path(a, b, r),
+        );
+        assert_eq!(rs_len.is_some(), rs_path.is_some(), "Reeds-Shepp {r}: {rs_len:?}");
+        let (db_len, db_path) = (dubins::shortest_length(a, b, r), dubins::shortest_path(a, b, r));
+        assert_eq!(db_len.is_some(), db_path.is_some(), "Dubins {r}: {db_len:?}");
+        for len in [rs_len, db_len, rs_path.map(|p| p.length()), db_path.map(|p| p.length())]
+            .into_iter()
+            .flatten()
+        {
+            assert!(len.is_finite(), "{r}: {len}");
+        }
+    }
+    assert!(reeds_shepp::shortest_length(a, b, 1e-300).is_none());
+    assert!(dubins::shortest_path(a, b, 1e-300).is_none());
+}
+
+/// Between (-MAX, -MAX) and (MAX, MAX) the distance overflows; Dubins
+/// returned a path of length 0.
+#[test]
+fn overflowing_distance_is_rejected() {
+    let a = Pose2::new(-f64::MAX, -f64::MAX, 0.0);
+    let b = Pose2::new(f64::MAX, f64::MAX, 0.0);
+    assert!(dubins::shortest_path(a, b, 1.0).is_none());
+    assert!(dubins::shortest_length(a, b, 1.0).is_none());
+    assert!(reeds_shepp::shortest_path(a, b, 1.0).is_none());
+    assert!(reeds_shepp::shortest_length(a, b, 1.0).is_none());
+    assert!(reeds_shepp::all_paths(a, b, 1.0).is_empty());
 }

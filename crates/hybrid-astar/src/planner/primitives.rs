@@ -49,6 +49,18 @@ pub(super) fn primitive_length(config: &HybridAStarConfig, resolution: f64) -> R
     // bins, lengthened by whole bins until its chord spans a cell diagonal.
     #[allow(clippy::cast_precision_loss)]
     let bin = TAU / config.heading_bins as f64;
+    if bin > FRAC_PI_2_MAX * (1.0 + 1e-12) {
+        // Even one heading bin of turn at full lock is more than a quarter
+        // circle, whatever the radius: the bins, not the radius, are at fault.
+        #[allow(clippy::cast_precision_loss)]
+        return Err(ParamError::new(
+            "heading_bins",
+            config.heading_bins as f64,
+            Expected::AtLeast { min: 4.0 },
+            "a heading bin wider than a quarter turn leaves no default primitive; use at least 4 heading bins (72 is usual) or set primitive_length",
+        )
+        .into());
+    }
     let mut k = (DEFAULT_TURN / bin).round().max(1.0);
     loop {
         let l = r * bin * k;
@@ -83,6 +95,11 @@ pub(super) fn sharpest_chord(config: &HybridAStarConfig, length: f64) -> f64 {
     }
 }
 
+/// The finest position bin, as a fraction of a map cell: the bin index
+/// `(row * bins_across + column) * heading_bins + heading` of a grid of at
+/// most [`occupancy_grid::MAX_CELLS`] cells then stays below `2^62`.
+pub(super) const MIN_BIN_PER_CELL: f64 = 1.0 / 256.0;
+
 /// The side of a position bin: the set one, or the largest bin every
 /// primitive leaves (its chord spans the bin's diagonal), but at least a cell.
 pub(super) fn position_bin(config: &HybridAStarConfig, length: f64, resolution: f64) -> Result<f64, PlanError> {
@@ -95,8 +112,54 @@ pub(super) fn position_bin(config: &HybridAStarConfig, length: f64, resolution: 
             "it is too large: the sharpest primitive's chord must span a bin diagonal; use a smaller bin or longer primitives",
         )
         .into()),
+        Some(b) if b < resolution * MIN_BIN_PER_CELL => Err(too_small_bin(b, resolution)),
         Some(b) => Ok(b),
         None => Ok(largest.max(resolution)),
+    }
+}
+
+/// The error for a position bin too fine for the bin index.
+fn too_small_bin(bin: f64, resolution: f64) -> PlanError {
+    ParamError::new(
+        "position_bin_size",
+        bin,
+        Expected::AtLeast {
+            min: resolution * MIN_BIN_PER_CELL,
+        },
+        "it is too small: the (position, heading) bin index would overflow; use a bin of at least 1/256 of a map cell (about the primitive's chord is usual)",
+    )
+    .into()
+}
+
+/// Position bins per row of a `width` x `height` cell map of `resolution`
+/// metres per cell with bins of side `bin`, checking that every bin index
+/// (`(row * bins_across + column) * heading_bins + heading`) fits in a `u64`.
+///
+/// # Errors
+/// `PlanError::Param` naming `position_bin_size` when it does not.
+pub(super) fn bins_across(
+    config: &HybridAStarConfig,
+    bin: f64,
+    width: usize,
+    height: usize,
+    resolution: f64,
+) -> Result<u64, PlanError> {
+    // Bins per axis, plus one for a pose on the far edge.
+    #[allow(clippy::cast_precision_loss)]
+    let per_axis = |cells: usize| -> Option<u64> {
+        let n = (cells as f64 * resolution / bin).ceil();
+        // Finite, non-negative and below 2^53: the cast is exact.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        (n >= 0.0 && n < 9_007_199_254_740_992.0).then(|| n as u64 + 1)
+    };
+    let across = per_axis(width);
+    let keys = across
+        .zip(per_axis(height))
+        .and_then(|(a, d)| a.checked_mul(d))
+        .and_then(|k| k.checked_mul(u64::try_from(config.heading_bins).ok()?));
+    match (across, keys) {
+        (Some(a), Some(_)) => Ok(a),
+        _ => Err(too_small_bin(bin, resolution)),
     }
 }
 

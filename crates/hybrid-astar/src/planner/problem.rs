@@ -12,7 +12,7 @@ use occupancy_grid::search::{BestFirstSearch, Limits, Node, SearchProblem, Succe
 use occupancy_grid::{PlanError, PlanRequest, PlanStats, Point, StopReason};
 
 use super::analytic::{Shot, goal_region_slack};
-use super::primitives::{MAX_STEPS_PER_PRIMITIVE, Primitive, position_bin, primitive_length, primitives};
+use super::primitives::{MAX_STEPS_PER_PRIMITIVE, Primitive, bins_across, position_bin, primitive_length, primitives};
 use super::reach::reach_bound;
 use crate::collision::Checker;
 use crate::config::{HybridAStarConfig, MotionModel};
@@ -94,12 +94,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
         let res = grid.resolution();
         let length = primitive_length(config, res)?;
         let bin_size = position_bin(config, length, res)?;
-        #[allow(
-            clippy::cast_precision_loss,
-            clippy::cast_possible_truncation,
-            clippy::cast_sign_loss
-        )]
-        let bins_across = (grid.width() as f64 * res / bin_size).ceil() as u64 + 1;
+        let bins_across = bins_across(config, bin_size, grid.width(), grid.height(), res)?;
         let spacing = config.path_spacing.unwrap_or(res);
         if length / spacing > MAX_STEPS_PER_PRIMITIVE {
             return Err(ParamError::new(
