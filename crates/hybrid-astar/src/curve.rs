@@ -204,12 +204,37 @@ pub struct CurveSample {
     pub kind: SegmentKind,
 }
 
+/// The largest distance between the two poses, in turning radii, that the
+/// curve functions accept: beyond it (a radius like `1e-300`, or poses near
+/// `f64::MAX` apart) the unit-radius formulas would overflow, so the
+/// functions answer `None` (or nothing) as for invalid input.
+pub const MAX_UNIT_DISTANCE: f64 = 1e100;
+
+/// The longest curve, in metres, the curve functions return: a longer one
+/// (a huge radius) is answered `None`, as its length and sampling would
+/// overflow.
+pub const MAX_CURVE_LENGTH: f64 = f64::MAX / 16.0;
+
 /// The unit-radius problem `(x, y, phi)` from `start` to `goal` (see
 /// [`normalised_goal`]); `None` for the input every curve function rejects:
-/// a non-finite pose component, or a radius that is not finite and positive.
+/// a non-finite pose component, a radius that is not finite and positive,
+/// or poses more than [`MAX_UNIT_DISTANCE`] turning radii apart (including
+/// a distance that overflows).
 pub(crate) fn unit_problem(start: &Pose2, goal: &Pose2, turning_radius: f64) -> Option<(f64, f64, f64)> {
-    (start.is_finite() && goal.is_finite() && turning_radius.is_finite() && turning_radius > 0.0)
-        .then(|| normalised_goal(start, goal, turning_radius))
+    if !(start.is_finite() && goal.is_finite() && turning_radius.is_finite() && turning_radius > 0.0) {
+        return None;
+    }
+    let (x, y, phi) = normalised_goal(start, goal, turning_radius);
+    // False for NaN or infinite coordinates.
+    (x.hypot(y) <= MAX_UNIT_DISTANCE).then_some((x, y, phi))
+}
+
+/// The length in metres of a curve of `unit` turning radii, if at most
+/// [`MAX_CURVE_LENGTH`]: the one check the length and path functions share,
+/// so they agree on which input they answer.
+pub(crate) fn scaled_length(unit: f64, turning_radius: f64) -> Option<f64> {
+    let length = unit * turning_radius;
+    (length <= MAX_CURVE_LENGTH).then_some(length)
 }
 
 /// The goal expressed in the start's frame and divided by the turning radius:

@@ -26,7 +26,7 @@ use core::f64::consts::TAU;
 
 use ddmr_kinematics::{Direction, Pose2};
 
-use crate::curve::{CurvePath, SIGN_EPS, Segment, SegmentKind, polar, unit_problem};
+use crate::curve::{CurvePath, SIGN_EPS, Segment, SegmentKind, polar, scaled_length, unit_problem};
 
 /// One of the six Dubins words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -176,9 +176,12 @@ fn build(word: DubinsWord, p: [f64; 3], start: Pose2, goal: Pose2, radius: f64) 
 
 /// The shortest Dubins path from `start` to `goal` for a turning radius in metres.
 ///
-/// Returns `None` only for invalid input: a non-finite pose component, or a
-/// radius that is not a finite number greater than zero (some word always
-/// connects two poses).
+/// Returns `None` only for invalid input: a non-finite pose component, a
+/// radius that is not a finite number greater than zero, poses more than
+/// [`MAX_UNIT_DISTANCE`](crate::curve::MAX_UNIT_DISTANCE) radii apart, or a
+/// path longer than [`MAX_CURVE_LENGTH`](crate::curve::MAX_CURVE_LENGTH)
+/// (exactly when [`shortest_length`] is `None`; some word always connects
+/// two poses).
 #[must_use]
 pub fn shortest_path(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<DubinsPath> {
     let (x, y, phi) = unit_problem(&start, &goal, turning_radius)?;
@@ -186,13 +189,15 @@ pub fn shortest_path(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<D
         .iter()
         .filter_map(|&w| solve(w, x, y, phi).map(|p| (w, p)))
         .min_by(|a, b| a.1.iter().sum::<f64>().total_cmp(&b.1.iter().sum::<f64>()))
+        .filter(|(_, p)| scaled_length(p.iter().sum::<f64>(), turning_radius).is_some())
         .map(|(w, p)| build(w, p, start, goal, turning_radius))
 }
 
 /// The length of the shortest Dubins path in metres, without building it; `None` for invalid input.
 #[must_use]
 pub fn shortest_length(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<f64> {
-    unit_problem(&start, &goal, turning_radius).map(|(x, y, phi)| unit_shortest_length(x, y, phi) * turning_radius)
+    let (x, y, phi) = unit_problem(&start, &goal, turning_radius)?;
+    scaled_length(unit_shortest_length(x, y, phi), turning_radius)
 }
 
 /// The shortest length for the unit-radius problem from the origin to `(x, y, phi)`.
@@ -208,7 +213,9 @@ pub(crate) fn unit_shortest_length(x: f64, y: f64, phi: f64) -> f64 {
 #[must_use]
 pub fn path_for_word(start: Pose2, goal: Pose2, turning_radius: f64, word: DubinsWord) -> Option<DubinsPath> {
     let (x, y, phi) = unit_problem(&start, &goal, turning_radius)?;
-    solve(word, x, y, phi).map(|p| build(word, p, start, goal, turning_radius))
+    solve(word, x, y, phi)
+        .filter(|p| scaled_length(p.iter().sum::<f64>(), turning_radius).is_some())
+        .map(|p| build(word, p, start, goal, turning_radius))
 }
 
 /// Every word that connects the two poses, as paths; empty for invalid input.

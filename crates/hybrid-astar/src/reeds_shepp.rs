@@ -46,7 +46,7 @@ mod words;
 
 use ddmr_kinematics::{Direction, Pose2};
 
-use crate::curve::{CurvePath, Segment, SegmentKind, unit_problem};
+use crate::curve::{CurvePath, Segment, SegmentKind, scaled_length, unit_problem};
 use formulas::search;
 pub use words::{Family, Word};
 
@@ -83,9 +83,12 @@ fn total(params: &[f64]) -> f64 {
 
 /// The shortest Reeds-Shepp path from `start` to `goal` for a turning radius in metres.
 ///
-/// Returns `None` only for invalid input: a non-finite pose component, or a
-/// radius that is not a finite number greater than zero. Ties between words
-/// are broken by the word order of [`Word::all`].
+/// Returns `None` only for invalid input: a non-finite pose component, a
+/// radius that is not a finite number greater than zero, poses more than
+/// [`MAX_UNIT_DISTANCE`](crate::curve::MAX_UNIT_DISTANCE) radii apart, or a
+/// path longer than [`MAX_CURVE_LENGTH`](crate::curve::MAX_CURVE_LENGTH)
+/// (exactly when [`shortest_length`] is `None`). Ties between words are
+/// broken by the word order of [`Word::all`].
 #[must_use]
 pub fn shortest_path(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<ReedsSheppPath> {
     let (x, y, phi) = unit_problem(&start, &goal, turning_radius)?;
@@ -99,7 +102,9 @@ pub fn shortest_path(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<R
         }
         best.map_or(f64::INFINITY, |(b, ..)| b)
     });
-    best.map(|(_, word, p, n)| build(word, &p[..n], start, goal, turning_radius))
+    let (len, word, p, n) = best?;
+    scaled_length(len, turning_radius)?;
+    Some(build(word, &p[..n], start, goal, turning_radius))
 }
 
 /// The length of the shortest Reeds-Shepp path, in metres, without building it.
@@ -107,7 +112,8 @@ pub fn shortest_path(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<R
 /// `None` for invalid input, as [`shortest_path`].
 #[must_use]
 pub fn shortest_length(start: Pose2, goal: Pose2, turning_radius: f64) -> Option<f64> {
-    unit_problem(&start, &goal, turning_radius).map(|(x, y, phi)| unit_shortest_length(x, y, phi) * turning_radius)
+    let (x, y, phi) = unit_problem(&start, &goal, turning_radius)?;
+    scaled_length(unit_shortest_length(x, y, phi), turning_radius)
 }
 
 /// The shortest length for the unit-radius problem from the origin to `(x, y, phi)`.
@@ -140,7 +146,9 @@ pub fn all_paths(start: Pose2, goal: Pose2, turning_radius: f64) -> Vec<ReedsShe
     };
     let mut out = Vec::new();
     search(x, y, phi, |word, p| {
-        out.push(build(word, p, start, goal, turning_radius));
+        if scaled_length(total(p), turning_radius).is_some() {
+            out.push(build(word, p, start, goal, turning_radius));
+        }
         f64::INFINITY
     });
     out
