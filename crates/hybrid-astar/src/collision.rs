@@ -198,11 +198,7 @@ mod tests {
     fn straight(from: Pose2, length: f64, spacing: f64) -> Run {
         Run::new(
             from,
-            &Segment {
-                kind: SegmentKind::Straight,
-                direction: Direction::Forward,
-                length,
-            },
+            &Segment::from_parts(SegmentKind::Straight, Direction::Forward, length),
             spacing,
             0.0,
             1.0,

@@ -62,18 +62,70 @@ impl SegmentKind {
     }
 }
 
-/// One piece of a curve: a steering, a direction and a length in metres (never negative).
+/// One piece of a curve: a steering, a direction and a length in metres
+/// (finite and never negative, checked by [`Segment::new`]; the fields are
+/// private so that every segment keeps it).
+///
+/// ```
+/// use hybrid_astar::{Direction, Segment, SegmentKind};
+/// let seg = Segment::new(SegmentKind::Left, Direction::Reverse, 1.5)?;
+/// assert_eq!(seg.signed_length(), -1.5);
+/// assert!(Segment::new(SegmentKind::Left, Direction::Forward, f64::NAN).is_err());
+/// assert!(Segment::new(SegmentKind::Left, Direction::Forward, -1.0).is_err());
+/// # Ok::<(), hybrid_astar::HybridAStarError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
-    /// Left arc, straight line or right arc.
-    pub kind: SegmentKind,
-    /// Forward or reverse.
-    pub direction: Direction,
-    /// Arc length in metres, at least zero.
-    pub length: f64,
+    kind: SegmentKind,
+    direction: Direction,
+    length: f64,
 }
 
 impl Segment {
+    /// A segment of `length` metres with steering `kind`, driven in `direction`.
+    ///
+    /// # Errors
+    /// [`HybridAStarError::Param`](crate::HybridAStarError::Param) naming
+    /// `length` when it is not finite or is negative.
+    pub fn new(kind: SegmentKind, direction: Direction, length: f64) -> Result<Self, crate::HybridAStarError> {
+        let length = ddmr_kinematics::validate::non_negative(
+            "length",
+            length,
+            "a segment's arc length is a finite number of metres, zero or more",
+        )?;
+        Ok(Self::from_parts(kind, direction, length))
+    }
+
+    /// A segment from parts the caller has already checked: `length` finite
+    /// and non-negative (the curve solvers' scaled lengths, the planner's
+    /// validated primitive length, chords between finite points).
+    #[inline]
+    pub(crate) const fn from_parts(kind: SegmentKind, direction: Direction, length: f64) -> Self {
+        Self {
+            kind,
+            direction,
+            length,
+        }
+    }
+
+    /// Left arc, straight line or right arc.
+    #[must_use]
+    pub fn kind(&self) -> SegmentKind {
+        self.kind
+    }
+
+    /// Forward or reverse.
+    #[must_use]
+    pub fn direction(&self) -> Direction {
+        self.direction
+    }
+
+    /// Arc length in metres, finite and at least zero.
+    #[must_use]
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
     /// The distance travelled with its direction's sign: negative in reverse.
     #[must_use]
     pub fn signed_length(&self) -> f64 {
@@ -263,11 +315,8 @@ mod tests {
 
     #[test]
     fn left_quarter_circle() {
-        let seg = Segment {
-            kind: SegmentKind::Left,
-            direction: Direction::Forward,
-            length: PI, // a quarter of a circle of radius 2
-        };
+        // A quarter of a circle of radius 2.
+        let seg = Segment::new(SegmentKind::Left, Direction::Forward, PI).expect("valid length");
         let p = seg.advance(Pose2::default(), seg.length, 2.0);
         assert_abs_diff_eq!(p.x, 2.0, epsilon = 1e-12);
         assert_abs_diff_eq!(p.y, 2.0, epsilon = 1e-12);
@@ -278,11 +327,7 @@ mod tests {
     fn right_arc_in_reverse() {
         // Backing up on a right arc of radius 1 for a quarter turn from the origin
         // ends behind the robot, to its right, heading turned counter-clockwise.
-        let seg = Segment {
-            kind: SegmentKind::Right,
-            direction: Direction::Reverse,
-            length: PI / 2.0,
-        };
+        let seg = Segment::new(SegmentKind::Right, Direction::Reverse, PI / 2.0).expect("valid length");
         let p = seg.advance(Pose2::default(), seg.length, 1.0);
         assert_abs_diff_eq!(p.x, -1.0, epsilon = 1e-12);
         assert_abs_diff_eq!(p.y, -1.0, epsilon = 1e-12);
@@ -292,11 +337,7 @@ mod tests {
 
     #[test]
     fn straight_in_reverse() {
-        let seg = Segment {
-            kind: SegmentKind::Straight,
-            direction: Direction::Reverse,
-            length: 3.0,
-        };
+        let seg = Segment::new(SegmentKind::Straight, Direction::Reverse, 3.0).expect("valid length");
         let p = seg.advance(Pose2::new(1.0, 1.0, PI / 2.0), 2.0, 1.0);
         assert_abs_diff_eq!(p.x, 1.0, epsilon = 1e-12);
         assert_abs_diff_eq!(p.y, -1.0, epsilon = 1e-12);

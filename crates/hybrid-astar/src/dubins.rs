@@ -158,18 +158,10 @@ fn solve(word: DubinsWord, x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
 }
 
 fn build(word: DubinsWord, p: [f64; 3], start: Pose2, goal: Pose2, radius: f64) -> DubinsPath {
-    let filler = Segment {
-        kind: SegmentKind::Straight,
-        direction: Direction::Forward,
-        length: 0.0,
-    };
+    let filler = Segment::from_parts(SegmentKind::Straight, Direction::Forward, 0.0);
     let mut segments = [filler; 5];
     for (i, kind) in word.pattern().into_iter().enumerate() {
-        segments[i] = Segment {
-            kind,
-            direction: Direction::Forward,
-            length: p[i].max(0.0) * radius,
-        };
+        segments[i] = Segment::from_parts(kind, Direction::Forward, p[i].max(0.0) * radius);
     }
     DubinsPath::new(word, start, goal, radius, segments, 3)
 }

@@ -55,11 +55,7 @@ pub use words::{Family, Word};
 pub type ReedsSheppPath = CurvePath<Word>;
 fn build(word: Word, params: &[f64], start: Pose2, goal: Pose2, radius: f64) -> ReedsSheppPath {
     let (pattern, _) = word.pattern_array();
-    let mut segments = [Segment {
-        kind: SegmentKind::Straight,
-        direction: Direction::Forward,
-        length: 0.0,
-    }; 5];
+    let mut segments = [Segment::from_parts(SegmentKind::Straight, Direction::Forward, 0.0); 5];
     for (i, (&p, &(kind, direction))) in params.iter().zip(pattern.iter()).enumerate() {
         // A value of the wrong sign can only be rounding noise around zero
         // (the solvers reject anything larger).
@@ -68,11 +64,7 @@ fn build(word: Word, params: &[f64], start: Pose2, goal: Pose2, radius: f64) -> 
         } else {
             0.0
         };
-        segments[i] = Segment {
-            kind,
-            direction,
-            length,
-        };
+        segments[i] = Segment::from_parts(kind, direction, length);
     }
     ReedsSheppPath::new(word, start, goal, radius, segments, params.len())
 }
@@ -199,7 +191,7 @@ mod tests {
         assert!(
             p.segments()
                 .iter()
-                .all(|s| s.length == 0.0 || s.direction == Direction::Reverse)
+                .all(|s| s.length() == 0.0 || s.direction() == Direction::Reverse)
         );
     }
 

@@ -382,10 +382,6 @@ fn pairs_ok(poses: &[Pose2], directions: &[Direction], r: f64) -> bool {
 fn chord_run(a: Point, b: Point, s0: f64) -> Run {
     let d = b - a;
     let length = d.norm();
-    let seg = Segment {
-        kind: SegmentKind::Straight,
-        direction: Direction::Forward,
-        length,
-    };
+    let seg = Segment::from_parts(SegmentKind::Straight, Direction::Forward, length);
     Run::new(Pose2::new(a.x, a.y, d.y.atan2(d.x)), &seg, length.max(1e-12), s0, 1.0)
 }

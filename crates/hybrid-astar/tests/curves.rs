@@ -13,9 +13,9 @@ use strategies::{pose, pose_pair, radius, rigid_motion};
 /// the curve code's own chord formula.
 fn drive(start: Pose2, segments: &[Segment], r: f64) -> Pose2 {
     segments.iter().fold(start, |p, s| {
-        let v = s.direction.sign();
-        let omega = s.kind.steer() * v / r;
-        integrate_exact(&p, Twist::new(v, omega), s.length)
+        let v = s.direction().sign();
+        let omega = s.kind().steer() * v / r;
+        integrate_exact(&p, Twist::new(v, omega), s.length())
     })
 }
 
@@ -106,9 +106,9 @@ fn every_reeds_shepp_word_occurs_and_reaches_its_goal() {
                     assert!(pose_err(&end, &goal) < 1e-9, "{} misses {goal:?}: {end:?}", p.word());
                     assert_eq!(p.segments().len(), p.word().pattern().len());
                     for (s, (k, g)) in p.segments().iter().zip(p.word().pattern()) {
-                        assert_eq!(s.kind, k);
-                        assert_eq!(s.direction, g);
-                        assert!(s.length >= 0.0);
+                        assert_eq!(s.kind(), k);
+                        assert_eq!(s.direction(), g);
+                        assert!(s.length() >= 0.0);
                     }
                     seen.insert(p.word());
                 }
@@ -133,7 +133,7 @@ fn every_dubins_word_occurs() {
                 for p in dubins::all_paths(Pose2::default(), goal, 1.0) {
                     let end = drive(Pose2::default(), p.segments(), 1.0);
                     assert!(pose_err(&end, &goal) < 1e-9, "{} misses {goal:?}", p.word());
-                    assert!(p.segments().iter().all(|s| s.direction == Direction::Forward));
+                    assert!(p.segments().iter().all(|s| s.direction() == Direction::Forward));
                     seen.insert(p.word());
                 }
             }

@@ -4,7 +4,10 @@
 use std::time::{Duration, Instant};
 
 use ddmr_kinematics::ParamError;
-use hybrid_astar::{HybridAStar, HybridAStarConfig, SmootherConfig, dubins, reeds_shepp};
+use hybrid_astar::{
+    Direction, HybridAStar, HybridAStarConfig, HybridAStarError, Segment, SegmentKind, SmootherConfig, dubins,
+    reeds_shepp,
+};
 use occupancy_grid::{OccupancyGrid, PlanError, PlanRequest, Planner, Point, Pose2, StopReason, World};
 
 /// Slack over a wall-time limit for a loaded CI machine: far below the
@@ -162,4 +165,25 @@ fn overflowing_distance_is_rejected() {
     assert!(reeds_shepp::shortest_path(a, b, 1.0).is_none());
     assert!(reeds_shepp::shortest_length(a, b, 1.0).is_none());
     assert!(reeds_shepp::all_paths(a, b, 1.0).is_empty());
+}
+
+/// `Segment { length: NAN or -1, .. }.advance(..)` panicked in `f64::clamp`;
+/// the fields are now private and the constructor rejects such lengths.
+#[test]
+fn segment_lengths_are_checked() {
+    for length in [f64::NAN, -1.0, f64::INFINITY, f64::NEG_INFINITY] {
+        let result = Segment::new(SegmentKind::Left, Direction::Forward, length);
+        assert!(
+            matches!(result, Err(HybridAStarError::Param(ParamError { name: "length", .. }))),
+            "{length}: {result:?}"
+        );
+    }
+    let seg = Segment::new(SegmentKind::Right, Direction::Reverse, 2.0).expect("valid");
+    assert_eq!(
+        (seg.kind(), seg.direction(), seg.length()),
+        (SegmentKind::Right, Direction::Reverse, 2.0)
+    );
+    for s in [f64::NAN, -1.0, 1.0, f64::INFINITY] {
+        let _ = seg.advance(Pose2::default(), s, 1.0);
+    }
 }

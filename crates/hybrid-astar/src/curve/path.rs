@@ -171,11 +171,7 @@ impl Chain {
         }
         let filler = Run::new(
             self.start,
-            &Segment {
-                kind: SegmentKind::Straight,
-                direction: Direction::Forward,
-                length: 0.0,
-            },
+            &Segment::from_parts(SegmentKind::Straight, Direction::Forward, 0.0),
             step,
             0.0,
             self.radius,

@@ -206,11 +206,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
 
     /// The run of primitive `prim` from `pose`.
     pub(super) fn run_of(&self, pose: Pose2, prim: &Primitive) -> Run {
-        let seg = Segment {
-            kind: prim.kind,
-            direction: prim.direction,
-            length: self.length,
-        };
+        let seg = Segment::from_parts(prim.kind, prim.direction, self.length);
         Run::new(pose, &seg, self.spacing, 0.0, prim.radius)
     }
 
