@@ -132,7 +132,7 @@ fn coarse_free(
     let words = grid.as_words();
     let mut free = vec![false; cw * ch];
     for iy in 0..h {
-        if iy % CLOCK_INTERVAL == 0 && expired(deadline) {
+        if iy.is_multiple_of(CLOCK_INTERVAL) && expired(deadline) {
             return None;
         }
         let row = iy * w;
@@ -260,7 +260,7 @@ fn dijkstra(
             }
             settled[i] = true;
             settled_count += 1;
-            if settled_count % CLOCK_INTERVAL == 0 && expired(deadline) {
+            if settled_count.is_multiple_of(CLOCK_INTERVAL) && expired(deadline) {
                 return None;
             }
             let d = dist[i];

@@ -219,7 +219,7 @@ impl Smoother<'_, '_, '_> {
             if self.fixed[i] {
                 continue;
             }
-            if i % CLOCK_INTERVAL == 0 && self.expired() {
+            if i.is_multiple_of(CLOCK_INTERVAL) && self.expired() {
                 return None;
             }
             let (gx, gy) = self.gradient(i);

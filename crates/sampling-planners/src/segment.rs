@@ -184,7 +184,7 @@ impl<'w> SegmentValidator<'w> {
         // At most 128 (width + height) for a segment within `max_len`, so
         // this cannot fail on a grid of at most MAX_CELLS cells; kept so the
         // loops below are bounded whatever the map.
-        if !(steps <= MAX_STEPS) {
+        if steps.is_nan() || steps > MAX_STEPS {
             return None;
         }
         // Non-negative and at most 2^40: the cast is exact.

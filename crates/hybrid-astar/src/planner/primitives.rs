@@ -150,7 +150,7 @@ pub(super) fn bins_across(
         let n = (cells as f64 * resolution / bin).ceil();
         // Finite, non-negative and below 2^53: the cast is exact.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        (n >= 0.0 && n < 9_007_199_254_740_992.0).then(|| n as u64 + 1)
+        (0.0..9_007_199_254_740_992.0).contains(&n).then(|| n as u64 + 1)
     };
     let across = per_axis(width);
     let keys = across
