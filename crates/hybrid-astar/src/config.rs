@@ -131,6 +131,10 @@ impl HybridAStarConfig {
     }
 
     /// Number of heading bins per full turn (default 72, i.e. 5 degrees).
+    /// With fewer than 4 a bin is wider than a quarter turn, so the default
+    /// primitive length (whole heading bins, at most a quarter circle) does
+    /// not exist: planning then fails with a parameter error naming
+    /// `heading_bins` unless [`with_primitive_length`](Self::with_primitive_length) sets one.
     ///
     /// # Errors
     /// [`HybridAStarError::Param`] outside `1..=65536`.
