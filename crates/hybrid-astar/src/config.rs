@@ -131,6 +131,10 @@ impl HybridAStarConfig {
     }
 
     /// Number of heading bins per full turn (default 72, i.e. 5 degrees).
+    /// With fewer than 4 a bin is wider than a quarter turn, so the default
+    /// primitive length (whole heading bins, at most a quarter circle) does
+    /// not exist: planning then fails with a parameter error naming
+    /// `heading_bins` unless [`with_primitive_length`](Self::with_primitive_length) sets one.
     ///
     /// # Errors
     /// [`HybridAStarError::Param`] outside `1..=65536`.
@@ -186,7 +190,8 @@ impl HybridAStarConfig {
     /// the largest bin that every primitive leaves (the sharpest primitive's
     /// chord over `sqrt(2)`), and at least one map cell. Each (position bin,
     /// heading bin) keeps one state, so larger bins prune more. A set size
-    /// larger than that is rejected when planning.
+    /// larger than that is rejected when planning, as is one smaller than
+    /// 1/256 of a map cell (finer bins would overflow the 64-bit bin index).
     ///
     /// # Errors
     /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive size.

@@ -62,18 +62,70 @@ impl SegmentKind {
     }
 }
 
-/// One piece of a curve: a steering, a direction and a length in metres (never negative).
+/// One piece of a curve: a steering, a direction and a length in metres
+/// (finite and never negative, checked by [`Segment::new`]; the fields are
+/// private so that every segment keeps it).
+///
+/// ```
+/// use hybrid_astar::{Direction, Segment, SegmentKind};
+/// let seg = Segment::new(SegmentKind::Left, Direction::Reverse, 1.5)?;
+/// assert_eq!(seg.signed_length(), -1.5);
+/// assert!(Segment::new(SegmentKind::Left, Direction::Forward, f64::NAN).is_err());
+/// assert!(Segment::new(SegmentKind::Left, Direction::Forward, -1.0).is_err());
+/// # Ok::<(), hybrid_astar::HybridAStarError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
-    /// Left arc, straight line or right arc.
-    pub kind: SegmentKind,
-    /// Forward or reverse.
-    pub direction: Direction,
-    /// Arc length in metres, at least zero.
-    pub length: f64,
+    kind: SegmentKind,
+    direction: Direction,
+    length: f64,
 }
 
 impl Segment {
+    /// A segment of `length` metres with steering `kind`, driven in `direction`.
+    ///
+    /// # Errors
+    /// [`HybridAStarError::Param`](crate::HybridAStarError::Param) naming
+    /// `length` when it is not finite or is negative.
+    pub fn new(kind: SegmentKind, direction: Direction, length: f64) -> Result<Self, crate::HybridAStarError> {
+        let length = ddmr_kinematics::validate::non_negative(
+            "length",
+            length,
+            "a segment's arc length is a finite number of metres, zero or more",
+        )?;
+        Ok(Self::from_parts(kind, direction, length))
+    }
+
+    /// A segment from parts the caller has already checked: `length` finite
+    /// and non-negative (the curve solvers' scaled lengths, the planner's
+    /// validated primitive length, chords between finite points).
+    #[inline]
+    pub(crate) const fn from_parts(kind: SegmentKind, direction: Direction, length: f64) -> Self {
+        Self {
+            kind,
+            direction,
+            length,
+        }
+    }
+
+    /// Left arc, straight line or right arc.
+    #[must_use]
+    pub fn kind(&self) -> SegmentKind {
+        self.kind
+    }
+
+    /// Forward or reverse.
+    #[must_use]
+    pub fn direction(&self) -> Direction {
+        self.direction
+    }
+
+    /// Arc length in metres, finite and at least zero.
+    #[must_use]
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
     /// The distance travelled with its direction's sign: negative in reverse.
     #[must_use]
     pub fn signed_length(&self) -> f64 {
@@ -204,12 +256,37 @@ pub struct CurveSample {
     pub kind: SegmentKind,
 }
 
+/// The largest distance between the two poses, in turning radii, that the
+/// curve functions accept: beyond it (a radius like `1e-300`, or poses near
+/// `f64::MAX` apart) the unit-radius formulas would overflow, so the
+/// functions answer `None` (or nothing) as for invalid input.
+pub const MAX_UNIT_DISTANCE: f64 = 1e100;
+
+/// The longest curve, in metres, the curve functions return: a longer one
+/// (a huge radius) is answered `None`, as its length and sampling would
+/// overflow.
+pub const MAX_CURVE_LENGTH: f64 = f64::MAX / 16.0;
+
 /// The unit-radius problem `(x, y, phi)` from `start` to `goal` (see
 /// [`normalised_goal`]); `None` for the input every curve function rejects:
-/// a non-finite pose component, or a radius that is not finite and positive.
+/// a non-finite pose component, a radius that is not finite and positive,
+/// or poses more than [`MAX_UNIT_DISTANCE`] turning radii apart (including
+/// a distance that overflows).
 pub(crate) fn unit_problem(start: &Pose2, goal: &Pose2, turning_radius: f64) -> Option<(f64, f64, f64)> {
-    (start.is_finite() && goal.is_finite() && turning_radius.is_finite() && turning_radius > 0.0)
-        .then(|| normalised_goal(start, goal, turning_radius))
+    if !(start.is_finite() && goal.is_finite() && turning_radius.is_finite() && turning_radius > 0.0) {
+        return None;
+    }
+    let (x, y, phi) = normalised_goal(start, goal, turning_radius);
+    // False for NaN or infinite coordinates.
+    (x.hypot(y) <= MAX_UNIT_DISTANCE).then_some((x, y, phi))
+}
+
+/// The length in metres of a curve of `unit` turning radii, if at most
+/// [`MAX_CURVE_LENGTH`]: the one check the length and path functions share,
+/// so they agree on which input they answer.
+pub(crate) fn scaled_length(unit: f64, turning_radius: f64) -> Option<f64> {
+    let length = unit * turning_radius;
+    (length <= MAX_CURVE_LENGTH).then_some(length)
 }
 
 /// The goal expressed in the start's frame and divided by the turning radius:
@@ -238,11 +315,8 @@ mod tests {
 
     #[test]
     fn left_quarter_circle() {
-        let seg = Segment {
-            kind: SegmentKind::Left,
-            direction: Direction::Forward,
-            length: PI, // a quarter of a circle of radius 2
-        };
+        // A quarter of a circle of radius 2.
+        let seg = Segment::new(SegmentKind::Left, Direction::Forward, PI).expect("valid length");
         let p = seg.advance(Pose2::default(), seg.length, 2.0);
         assert_abs_diff_eq!(p.x, 2.0, epsilon = 1e-12);
         assert_abs_diff_eq!(p.y, 2.0, epsilon = 1e-12);
@@ -253,11 +327,7 @@ mod tests {
     fn right_arc_in_reverse() {
         // Backing up on a right arc of radius 1 for a quarter turn from the origin
         // ends behind the robot, to its right, heading turned counter-clockwise.
-        let seg = Segment {
-            kind: SegmentKind::Right,
-            direction: Direction::Reverse,
-            length: PI / 2.0,
-        };
+        let seg = Segment::new(SegmentKind::Right, Direction::Reverse, PI / 2.0).expect("valid length");
         let p = seg.advance(Pose2::default(), seg.length, 1.0);
         assert_abs_diff_eq!(p.x, -1.0, epsilon = 1e-12);
         assert_abs_diff_eq!(p.y, -1.0, epsilon = 1e-12);
@@ -267,11 +337,7 @@ mod tests {
 
     #[test]
     fn straight_in_reverse() {
-        let seg = Segment {
-            kind: SegmentKind::Straight,
-            direction: Direction::Reverse,
-            length: 3.0,
-        };
+        let seg = Segment::new(SegmentKind::Straight, Direction::Reverse, 3.0).expect("valid length");
         let p = seg.advance(Pose2::new(1.0, 1.0, PI / 2.0), 2.0, 1.0);
         assert_abs_diff_eq!(p.x, 1.0, epsilon = 1e-12);
         assert_abs_diff_eq!(p.y, -1.0, epsilon = 1e-12);

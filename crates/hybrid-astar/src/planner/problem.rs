@@ -12,7 +12,7 @@ use occupancy_grid::search::{BestFirstSearch, Limits, Node, SearchProblem, Succe
 use occupancy_grid::{PlanError, PlanRequest, PlanStats, Point, StopReason};
 
 use super::analytic::{Shot, goal_region_slack};
-use super::primitives::{MAX_STEPS_PER_PRIMITIVE, Primitive, position_bin, primitive_length, primitives};
+use super::primitives::{MAX_STEPS_PER_PRIMITIVE, Primitive, bins_across, position_bin, primitive_length, primitives};
 use super::reach::reach_bound;
 use crate::collision::Checker;
 use crate::config::{HybridAStarConfig, MotionModel};
@@ -81,6 +81,8 @@ pub(super) struct Problem<'c, 'r, 'w> {
     pub(super) bins_per_turn: usize,
     pub(super) inv_bin: f64,
     pub(super) started: Instant,
+    /// `started` plus the request's wall-time limit, if any (and representable).
+    pub(super) deadline: Option<Instant>,
 }
 
 impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
@@ -92,12 +94,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
         let res = grid.resolution();
         let length = primitive_length(config, res)?;
         let bin_size = position_bin(config, length, res)?;
-        #[allow(
-            clippy::cast_precision_loss,
-            clippy::cast_possible_truncation,
-            clippy::cast_sign_loss
-        )]
-        let bins_across = (grid.width() as f64 * res / bin_size).ceil() as u64 + 1;
+        let bins_across = bins_across(config, bin_size, grid.width(), grid.height(), res)?;
         let spacing = config.path_spacing.unwrap_or(res);
         if length / spacing > MAX_STEPS_PER_PRIMITIVE {
             return Err(ParamError::new(
@@ -115,7 +112,12 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             .heuristic_downsample
             .unwrap_or_else(|| ((config.turning_radius / (4.0 * res)).floor().max(1.0) as usize).min(64));
         let goal = request.goal_point();
-        let obstacle_h = ObstacleHeuristic::new(world.inflated_grid(), goal, factor);
+        let deadline = request.limits.max_wall_time.and_then(|d| started.checked_add(d));
+        let Some(obstacle_h) = ObstacleHeuristic::new(world.inflated_grid(), goal, factor, deadline) else {
+            let mut stats = PlanStats::new();
+            stats.wall_time = started.elapsed();
+            return Err(PlanError::no_path(StopReason::TimeLimit, stats));
+        };
         let curve_slack = match request.goal_heading_tolerance {
             Some(h) => goal_region_slack(config, request.goal, request.goal_tolerance, h),
             None => 0.0,
@@ -140,6 +142,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             bins_per_turn: config.heading_bins,
             inv_bin,
             started,
+            deadline,
         })
     }
 
@@ -195,12 +198,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             .max_iterations
             .unwrap_or(crate::DEFAULT_MAX_EXPANSIONS);
         let mut limits = Limits::new().with_max_expansions(max_expansions);
-        if let Some(deadline) = self
-            .request
-            .limits
-            .max_wall_time
-            .and_then(|d| self.started.checked_add(d))
-        {
+        if let Some(deadline) = self.deadline {
             limits = limits.with_deadline(deadline);
         }
         limits
@@ -208,11 +206,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
 
     /// The run of primitive `prim` from `pose`.
     pub(super) fn run_of(&self, pose: Pose2, prim: &Primitive) -> Run {
-        let seg = Segment {
-            kind: prim.kind,
-            direction: prim.direction,
-            length: self.length,
-        };
+        let seg = Segment::from_parts(prim.kind, prim.direction, self.length);
         Run::new(pose, &seg, self.spacing, 0.0, prim.radius)
     }
 
