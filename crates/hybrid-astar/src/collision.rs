@@ -61,7 +61,7 @@ impl<'a> Checker<'a> {
     #[inline]
     fn static_ball(&self, p: Point) -> Option<f64> {
         let c = self.field.clearance(p);
-        if c <= self.radius {
+        if DistanceField::touches(c, self.radius) {
             return None;
         }
         let border = (p.x - self.lo.x)

@@ -3,7 +3,7 @@
 //!
 //! The explanation is on [`SegmentValidator`].
 
-use occupancy_grid::{MotionPolicy, Point, World};
+use occupancy_grid::{DistanceField, MotionPolicy, Point, World};
 
 /// Per-obstacle data hoisted out of the edge loop.
 #[derive(Debug, Clone, Copy)]
@@ -205,7 +205,7 @@ impl<'w> SegmentValidator<'w> {
             let s = i as f64 * inv_n;
             let p = Point::new(a.x + d.x * s, a.y + d.y * s);
             let c = field.clearance(p);
-            if c <= r || c.is_nan() {
+            if DistanceField::touches(c, r) || c.is_nan() {
                 return false;
             }
             let border = (p.x - self.lo.x)
