@@ -12,6 +12,11 @@
 //! assert!(t.to_markdown().contains("| HBPO | 7.79 |"));
 //! ```
 
+/// The README's example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 pub mod cli;
 mod error;
 pub mod figure;

@@ -64,6 +64,11 @@
 //! # Ok(()) }
 //! ```
 
+/// The README's example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 mod config;
 mod error;
 mod follower;

@@ -72,6 +72,11 @@
 //! # Ok(()) }
 //! ```
 
+/// The README's example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 mod boundary;
 mod bwoa;
 mod csa;

@@ -55,6 +55,11 @@
 //! # Ok(()) }
 //! ```
 
+/// The README's example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 mod birrt;
 mod config;
 mod error;
