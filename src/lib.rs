@@ -4,14 +4,14 @@
 //! This crate is a thin facade: it re-exports the workspace's crates under
 //! short names and holds no logic of its own.
 //!
-//! | module | crate |
+//! | module | package (library name) |
 //! |---|---|
 //! | `ddmr::kinematics` | `ddmr-kinematics` |
-//! | `ddmr::grid` | `occupancy-grid` |
-//! | `ddmr::sampling` | `sampling-planners` |
-//! | `ddmr::hybrid_astar` | `hybrid-astar` |
-//! | `ddmr::optim` | `metaheuristics` |
-//! | `ddmr::control` | `pid-control` |
+//! | `ddmr::grid` | `ddmr-occupancy-grid` (`occupancy_grid`) |
+//! | `ddmr::sampling` | `ddmr-sampling-planners` (`sampling_planners`) |
+//! | `ddmr::hybrid_astar` | `ddmr-hybrid-astar` (`hybrid_astar`) |
+//! | `ddmr::optim` | `ddmr-metaheuristics` (`metaheuristics`) |
+//! | `ddmr::control` | `ddmr-pid-control` (`pid_control`) |
 //! | `ddmr::navigation` | `ddmr-navigation` |
 //!
 //! What each crate holds is in the crate table of the

@@ -1,6 +1,6 @@
 //! Runs the paper's HBPO-tuned gains (Tables III, VI, VIII) through this
 //! crate's simulation, without any tuning, and prints the paper's metrics
-//! beside ours. `cargo run -p pid-control --release --example paper_gains`.
+//! beside ours. `cargo run -p ddmr-pid-control --release --example paper_gains`.
 
 use ddmr_kinematics::{DiffDrive, Pose2};
 use pid_control::{

@@ -7,7 +7,7 @@
 //! `[dev-dependencies]`. Under `cargo test --workspace` that dev-dependency
 //! unifies the feature into the one build of occupancy-grid, so this
 //! crate's own `tests/conformance.rs` runs too; alone, run
-//! `cargo test -p occupancy-grid --features testing`.
+//! `cargo test -p ddmr-occupancy-grid --features testing`.
 //!
 //! The scenarios (see [`SCENARIOS`]):
 //!
