@@ -69,13 +69,27 @@ pub enum MapError {
         /// [`MAX_CELLS`](crate::MAX_CELLS).
         max: usize,
     },
-    /// A YAML line could not be parsed.
+    /// The YAML could not be parsed (a syntax error, a duplicate key, an
+    /// anchor or alias, too deep nesting), or is not a mapping.
     #[error("map YAML, line {line}: {what}")]
     Yaml {
         /// 1-based line number.
         line: usize,
         /// What is wrong.
         what: String,
+    },
+    /// A YAML key whose value has the wrong type (a string where a number
+    /// belongs, a list of two where three belong) or lies outside its range.
+    #[error("map YAML, line {line}: `{key}` must be {expected}, found {found}")]
+    YamlValue {
+        /// 1-based line number of the value.
+        line: usize,
+        /// The key, e.g. `"resolution"`.
+        key: &'static str,
+        /// What the key takes, e.g. `"a number of metres per pixel, such as 0.05"`.
+        expected: &'static str,
+        /// What the file has instead.
+        found: String,
     },
     /// Map metadata (from YAML or built in code) that is inconsistent.
     #[error("map metadata: {what}")]

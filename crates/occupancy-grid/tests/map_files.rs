@@ -175,3 +175,71 @@ fn missing_files_name_the_path() {
         .unwrap_err();
     assert!(matches!(e, MapError::Io { action: "write", .. }));
 }
+
+/// `../shared/maps/nav2/` next to the repository (as CI lays it out), if present.
+fn nav2_maps_dir() -> Option<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/maps/nav2");
+    dir.is_dir().then_some(dir)
+}
+
+/// Every Nav2 map loads, its size is its PGM header's, and its YAML reads
+/// the same when `origin` is rewritten as a block list.
+#[test]
+fn every_nav2_map_loads() {
+    let Some(dir) = nav2_maps_dir() else {
+        println!("note: no ../shared/maps/nav2 next to the repository; skipping the Nav2 maps");
+        return;
+    };
+    let mut yamls: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    yamls.sort();
+    assert!(!yamls.is_empty(), "no *.yaml in {}", dir.display());
+    for path in &yamls {
+        let text = std::fs::read_to_string(path).unwrap();
+        let meta = RosMapYaml::parse(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let grid = OccupancyGrid::load_ros_map(path, RosMapOptions::default())
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let image = PgmImage::parse(&std::fs::read(dir.join(&meta.image)).unwrap()).unwrap();
+        assert_eq!(
+            (grid.width(), grid.height()),
+            (image.width, image.height),
+            "{}",
+            path.display()
+        );
+        assert_eq!(grid.resolution(), meta.resolution);
+        assert_eq!(grid.origin(), Point::new(meta.origin[0], meta.origin[1]));
+        let block: String = text
+            .lines()
+            .map(
+                |l| match l.strip_prefix("origin: [").and_then(|r| r.strip_suffix(']')) {
+                    Some(list) => {
+                        let items: Vec<String> = list.split(',').map(|v| format!("  - {}", v.trim())).collect();
+                        format!("origin:\n{}\n", items.join("\n"))
+                    }
+                    None => format!("{l}\n"),
+                },
+            )
+            .collect();
+        assert!(block.contains("origin:\n  - "), "{}", path.display());
+        assert_eq!(RosMapYaml::parse(&block).unwrap(), meta, "{}", path.display());
+    }
+    println!("loaded {} Nav2 maps from {}", yamls.len(), dir.display());
+}
+
+/// A block-style YAML with comments, as a person might write by hand, loads
+/// the TurtleBot3 image like the map_saver-style file does.
+#[test]
+fn block_style_yaml_loads_the_turtlebot3_map() {
+    let dir = std::env::temp_dir().join(format!("ddmr-block-yaml-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(data("turtlebot3_world/map.pgm"), dir.join("map.pgm")).unwrap();
+    let yaml = "# TurtleBot3 world, written by hand\nimage: 'map.pgm'\nresolution: 0.05\norigin:\n  - -10   # x\n  - -10   # y\n  - 0     # yaw\nnegate: false\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    std::fs::write(dir.join("map.yaml"), yaml).unwrap();
+    let block = OccupancyGrid::load_ros_map(dir.join("map.yaml"), RosMapOptions::default()).unwrap();
+    let flow = OccupancyGrid::load_ros_map(data("turtlebot3_world/map.yaml"), RosMapOptions::default()).unwrap();
+    assert_eq!(block, flow);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -194,6 +194,7 @@ impl OccupancyGrid {
                 .count(),
             what: "the file is not valid UTF-8 text".into(),
         })?;
+        // The saphyr crate parses the YAML now (RosMapYaml::parse); the size cap above bounds its work.
         let meta = RosMapYaml::parse(&text)?;
         let dir = match yaml_path.parent() {
             Some(d) if !d.as_os_str().is_empty() => d,

@@ -1,8 +1,11 @@
 //! The ROS `map_server` YAML metadata.
 
+use std::borrow::Cow;
 use std::fmt::Write as _;
 
 use ddmr_kinematics::validate;
+use saphyr::{MarkedYaml, Scalar, ScalarStyle, YamlData, YamlLoader};
+use saphyr_parser::{Event, Parser, ScanError, SpannedEventReceiver as _};
 
 use super::MapError;
 use crate::Point;
@@ -55,17 +58,47 @@ impl RosMapYaml {
         }
     }
 
-    /// Parses the YAML's flat `key: value` lines. A leading byte-order mark,
-    /// comments (`#`) and blank lines are skipped; values may be plain,
-    /// single-quoted (`''` for a quote) or double-quoted scalars (with the
-    /// escapes `\\ \" \/ \0 \t \n \r \xXX \uXXXX \UXXXXXXXX`) or a
-    /// `[a, b, c]` flow list; unknown keys are ignored. `negate`,
-    /// `occupied_thresh` and `free_thresh` default to 0, 0.65 and 0.196.
+    /// Parses a ROS map YAML (the saphyr crate parses it now): any valid
+    /// YAML 1.2 mapping, block or flow style, with comments, quoted
+    /// strings and a leading byte-order mark. Numbers may be integers or
+    /// floats, plain or quoted (as `map_server`'s yaml-cpp reads them);
+    /// `origin` is a list of three numbers, flow (`[x, y, yaw]`) or block
+    /// (one `- v` line each); `negate` is 0 / 1 or true / false. Unknown keys
+    /// are ignored. `negate`, `occupied_thresh` and `free_thresh` default to
+    /// 0, 0.65 and 0.196.
+    ///
+    /// Anchors and aliases are refused, so a small file cannot expand into a
+    /// huge tree (a "billion laughs"); so is nesting deeper than a map YAML
+    /// needs. [`OccupancyGrid::load_ros_map`](crate::OccupancyGrid::load_ros_map)
+    /// also caps the file's size.
     ///
     /// # Errors
-    /// [`MapError::Yaml`] for a malformed line, duplicate key or bad value
-    /// (with its line), [`MapError::MissingKey`] for a missing required key.
+    /// [`MapError::Yaml`] for a syntax error, duplicate key, anchor, alias or
+    /// a document that is not a mapping (with its line),
+    /// [`MapError::YamlValue`] for a value of the wrong type or range (naming
+    /// the key), [`MapError::MissingKey`] for a missing required key, and the
+    /// errors of the metadata checks.
     pub fn parse(text: &str) -> Result<Self, MapError> {
+        // A leading UTF-8 byte-order mark (as some editors write) is not content.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let root = load(text)?;
+        let empty = saphyr::AnnotatedMapping::new();
+        let map = match root.as_ref().map(|r| (r, &untag(r).data)) {
+            None => &empty,
+            Some((_, YamlData::Mapping(m))) => m,
+            // An empty file or one of only comments: report the missing keys.
+            Some((_, YamlData::BadValue)) => &empty,
+            Some((_, YamlData::Representation(v, ScalarStyle::Plain, None))) if v.is_empty() => &empty,
+            Some((root, _)) => {
+                return Err(MapError::Yaml {
+                    line: root.span.start.line(),
+                    what: format!(
+                        "the map YAML must be a mapping of keys such as `image: map.pgm`, found {}",
+                        describe(root)
+                    ),
+                });
+            }
+        };
         let mut image = None;
         let mut resolution = None;
         let mut origin = None;
@@ -73,66 +106,78 @@ impl RosMapYaml {
         let mut occupied = None;
         let mut free = None;
         let mut mode = None;
-        let mut seen: Vec<String> = Vec::new();
-        let bad = |line: usize, what: String| MapError::Yaml { line, what };
-        // A leading UTF-8 byte-order mark (as some editors write) is not content.
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        for (i, raw) in text.lines().enumerate() {
-            let line = i + 1;
-            let content = strip_comment(raw).trim_end();
-            if content.trim().is_empty() || content.trim() == "---" {
-                continue;
-            }
-            if content.starts_with(char::is_whitespace) {
-                return Err(bad(
+        let mut seen: Vec<&str> = Vec::new();
+        for (k, v) in map {
+            let line = k.span.start.line();
+            // Keys that are not scalars (lists, mappings) are unknown keys.
+            let Some((key, _)) = text_of(k) else { continue };
+            // `image` and `"image"` are one key to YAML's reader but not to saphyr's duplicate check.
+            if seen.contains(&key) {
+                return Err(MapError::Yaml {
                     line,
-                    "nested (indented) values are not part of a ROS map YAML".into(),
-                ));
+                    what: format!("key `{}` appears twice; keep one", truncate(key)),
+                });
             }
-            let Some((key, value)) = content.split_once(':') else {
-                return Err(bad(
-                    line,
-                    format!("expected `key: value`, found `{}`", truncate(content)),
-                ));
-            };
-            let key = key.trim();
-            let value = value.trim();
-            if seen.iter().any(|k| k == key) {
-                return Err(bad(line, format!("key `{key}` appears twice")));
-            }
-            seen.push(key.to_string());
+            seen.push(key);
             match key {
-                "image" => image = Some(unquote(value).map_err(|w| bad(line, w))?),
-                "resolution" => resolution = Some(number(value).map_err(|w| bad(line, format!("resolution: {w}")))?),
-                "origin" => origin = Some(triple(value).map_err(|w| bad(line, format!("origin: {w}")))?),
+                "image" => {
+                    let name = text_of(v).ok_or_else(|| MapError::YamlValue {
+                        line: v.span.start.line(),
+                        key: "image",
+                        expected: "the image file name, such as map.pgm",
+                        found: describe(v),
+                    })?;
+                    image = Some(name.0.to_string());
+                }
+                "resolution" => {
+                    resolution = Some(number("resolution", v, "a number of metres per pixel, such as 0.05")?)
+                }
+                "origin" => origin = Some(triple(v)?),
                 "negate" => {
-                    negate = Some(match unquote(value).map_err(|w| bad(line, w))?.as_str() {
+                    let bad = || MapError::YamlValue {
+                        line: v.span.start.line(),
+                        key: "negate",
+                        expected: "0 or 1 (or false or true)",
+                        found: describe(v),
+                    };
+                    negate = Some(match text_of(v).ok_or_else(bad)?.0 {
                         "0" | "false" | "False" | "FALSE" => false,
                         "1" | "true" | "True" | "TRUE" => true,
-                        other => return Err(bad(line, format!("negate must be 0 or 1, found `{}`", truncate(other)))),
+                        _ => return Err(bad()),
                     });
                 }
                 "occupied_thresh" | "free_thresh" => {
-                    let v = number(value).map_err(|w| bad(line, format!("{key}: {w}")))?;
-                    if !(0.0..=1.0).contains(&v) {
-                        return Err(bad(line, format!("{key} = {v} must be a probability in [0, 1]")));
+                    let key = if key == "free_thresh" {
+                        "free_thresh"
+                    } else {
+                        "occupied_thresh"
+                    };
+                    let p = number(key, v, "a probability in [0, 1]")?;
+                    if !(0.0..=1.0).contains(&p) {
+                        return Err(MapError::YamlValue {
+                            line: v.span.start.line(),
+                            key,
+                            expected: "a probability in [0, 1]",
+                            found: p.to_string(),
+                        });
                     }
                     if key == "free_thresh" {
-                        free = Some(v);
+                        free = Some(p);
                     } else {
-                        occupied = Some(v);
+                        occupied = Some(p);
                     }
                 }
                 "mode" => {
-                    mode = Some(match unquote(value).map_err(|w| bad(line, w))?.as_str() {
+                    let bad = || MapError::YamlValue {
+                        line: v.span.start.line(),
+                        key: "mode",
+                        expected: "trinary or scale (raw is not supported)",
+                        found: describe(v),
+                    };
+                    mode = Some(match text_of(v).ok_or_else(bad)?.0 {
                         "trinary" => MapMode::Trinary,
                         "scale" => MapMode::Scale,
-                        other => {
-                            return Err(bad(
-                                line,
-                                format!("mode `{}` is not supported; use trinary or scale", truncate(other)),
-                            ));
-                        }
+                        _ => return Err(bad()),
                     });
                 }
                 _ => {}
@@ -201,6 +246,9 @@ impl RosMapYaml {
     /// the metadata checks (resolution, origin, thresholds) that the reader
     /// would report.
     pub fn to_yaml(&self) -> Result<String, MapError> {
+        // Still hand-written (no YAML emitter needed): plain or double-quoted
+        // scalars and a flow list are valid YAML, which the saphyr reader in
+        // `parse` reads back (the `yaml_writer_output_reads_back` proptest).
         if self.image.is_empty() {
             return Err(MapError::ImageName {
                 name: String::new(),
@@ -209,7 +257,7 @@ impl RosMapYaml {
         }
         self.check()?;
         let mut s = String::new();
-        let _ = writeln!(s, "image: {}", scalar(&self.image));
+        let _ = writeln!(s, "image: {}", quote_if_needed(&self.image));
         if self.mode != MapMode::Trinary {
             let _ = writeln!(s, "mode: scale");
         }
@@ -226,12 +274,19 @@ impl RosMapYaml {
     }
 }
 
-/// `v` as a YAML scalar: plain when that reads back as itself, else
+/// `v` as a YAML scalar: plain when that reads back as itself (and as a
+/// string, not a number, boolean or null, to any YAML reader), else
 /// double-quoted with every special or invisible character escaped.
-fn scalar(v: &str) -> String {
-    let special =
-        |c: char| c.is_control() || matches!(c, ':' | '#' | '\'' | '"' | '\\' | '\u{2028}' | '\u{2029}' | '\u{feff}');
+fn quote_if_needed(v: &str) -> String {
+    let special = |c: char| {
+        c.is_control()
+            || matches!(
+                c,
+                ':' | '#' | '\'' | '"' | '\\' | '\u{2028}' | '\u{2029}' | '\u{feff}' | '\u{fffe}' | '\u{ffff}'
+            )
+    };
     let plain = !v.is_empty()
+        && matches!(Scalar::parse_from_cow(Cow::Borrowed(v)), Scalar::String(_))
         && v.trim() == v
         && !v.contains(special)
         && !v.starts_with([
@@ -268,106 +323,174 @@ fn truncate(s: &str) -> String {
     out
 }
 
-/// Drops a `#` comment that is not inside quotes (a double-quoted string
-/// may contain `\"`; a single-quoted one `''`, which closes and reopens).
-fn strip_comment(line: &str) -> &str {
-    let mut quote = None;
-    let mut escaped = false;
-    for (i, c) in line.char_indices() {
-        match (quote, c) {
-            (Some('"'), _) if escaped => escaped = false,
-            (Some('"'), '\\') => escaped = true,
-            (None, '\'' | '"') => quote = Some(c),
-            (Some(q), _) if c == q => quote = None,
-            (None, '#') if i == 0 || line[..i].ends_with(char::is_whitespace) => return &line[..i],
+/// How deep lists and mappings may nest: a map YAML needs two levels (the
+/// mapping and `origin`'s list); a few more leave room for unknown keys.
+const MAX_DEPTH: usize = 16;
+
+/// A syntax error from the YAML parser or loader in `text`, at its line,
+/// with a hint for the common mistakes.
+fn syntax_error(text: &str, e: &ScanError) -> MapError {
+    let (line, info) = (e.marker().line(), e.info());
+    if info.contains("expect ':'") {
+        // The scanner notices a key without a colon only on a later line:
+        // name the last line with content before it.
+        let key_line = text
+            .lines()
+            .take(line.saturating_sub(1))
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+            .last();
+        if let Some((i, l)) = key_line {
+            return MapError::Yaml {
+                line: i + 1,
+                what: format!(
+                    "expected `key: value`, found `{}`; put `: ` after the key",
+                    truncate(l.trim())
+                ),
+            };
+        }
+    }
+    let hint = if info.contains("mapping values are not allowed") {
+        "; keys start in the first column, and a value holding `: ` must be quoted"
+    } else {
+        ""
+    };
+    MapError::Yaml {
+        line,
+        what: format!("{info} (column {}){hint}", e.marker().col() + 1),
+    }
+}
+
+/// The one document of `text` (`None` when there is none), as saphyr's loader builds it from
+/// saphyr-parser's events. Anchors, aliases, nesting past [`MAX_DEPTH`] and
+/// a second document are refused before the loader sees them, so nothing
+/// is ever expanded and the tree stays shallow (its drop cannot overflow
+/// the stack).
+fn load(text: &str) -> Result<Option<MarkedYaml<'_>>, MapError> {
+    let mut parser = Parser::new_from_str(text);
+    let mut loader = YamlLoader::<MarkedYaml<'_>>::default();
+    // Keep scalars as written (with their quoting style): each key decides its type.
+    loader.early_parse(false);
+    let mut depth = 0_usize;
+    let mut documents = 0_usize;
+    while let Some(next) = parser.next_event() {
+        let (event, span) = next.map_err(|e| syntax_error(text, &e))?;
+        let refuse = |what: &str| {
+            Err(MapError::Yaml {
+                line: span.start.line(),
+                what: what.into(),
+            })
+        };
+        match &event {
+            Event::Alias(_) => {
+                return refuse("aliases (`*name`) are not accepted in a map YAML; write the value out");
+            }
+            Event::Scalar(_, _, anchor, _) | Event::SequenceStart(anchor, _) | Event::MappingStart(anchor, _)
+                if *anchor != 0 =>
+            {
+                return refuse("anchors (`&name`) are not accepted in a map YAML; remove the anchor");
+            }
+            Event::SequenceStart(..) | Event::MappingStart(..) => {
+                depth += 1;
+                if depth > MAX_DEPTH {
+                    return refuse("lists and mappings nest too deep for a map YAML");
+                }
+            }
+            Event::SequenceEnd | Event::MappingEnd => depth = depth.saturating_sub(1),
+            Event::DocumentStart(_) => {
+                documents += 1;
+                if documents > 1 {
+                    return refuse("a second YAML document (after `---`); a map YAML is one document");
+                }
+            }
             _ => {}
         }
+        loader.on_event(event, span);
+        if let Some(e) = loader.error() {
+            let mut err = syntax_error(text, e);
+            if e.info() == "duplicated key in mapping" {
+                err = MapError::Yaml {
+                    line: e.marker().line(),
+                    what: "a key appears twice; keep one".into(),
+                };
+            }
+            return Err(err);
+        }
     }
-    line
+    Ok(loader.into_documents().into_iter().next())
 }
 
-/// A scalar's value: plain text trimmed, or a quoted string decoded.
-fn unquote(v: &str) -> Result<String, String> {
-    let v = v.trim();
-    let unterminated = || format!("unterminated quoted string `{}`", truncate(v));
-    let mut chars = v.char_indices();
-    let Some((_, q @ ('"' | '\''))) = chars.next() else {
-        return Ok(v.to_string());
+/// The node under any tags (`!tag value`).
+fn untag<'a, 'i>(mut node: &'a MarkedYaml<'i>) -> &'a MarkedYaml<'i> {
+    while let YamlData::Tagged(_, inner) = &node.data {
+        node = inner;
+    }
+    node
+}
+
+/// A scalar node's text as written (quotes removed, escapes decoded) and
+/// its style; `None` for a list or mapping.
+fn text_of<'a>(node: &'a MarkedYaml<'_>) -> Option<(&'a str, ScalarStyle)> {
+    match &untag(node).data {
+        YamlData::Representation(v, style, _) => Some((v.as_ref(), *style)),
+        _ => None,
+    }
+}
+
+/// What a node is, for an error message.
+fn describe(node: &MarkedYaml<'_>) -> String {
+    match &untag(node).data {
+        YamlData::Representation(v, ScalarStyle::Plain, _) if v.is_empty() => "nothing".into(),
+        YamlData::Representation(v, ScalarStyle::Plain, _) => format!("`{}`", truncate(v)),
+        YamlData::Representation(v, _, _) => format!("the quoted string {:?}", truncate(v)),
+        YamlData::Sequence(items) => format!("a list of {} items", items.len()),
+        YamlData::Mapping(_) => "a mapping".into(),
+        _ => "a value that is not a scalar".into(),
+    }
+}
+
+/// A finite number: an integer or float, plain or quoted (yaml-cpp, which
+/// `map_server` uses, reads `"0.05"` as 0.05 too), in Rust's syntax or the
+/// YAML core schema's (`0x10`, `+1`, `.5`).
+fn number(key: &'static str, node: &MarkedYaml<'_>, expected: &'static str) -> Result<f64, MapError> {
+    let bad = || MapError::YamlValue {
+        line: node.span.start.line(),
+        key,
+        expected,
+        found: describe(node),
     };
-    let mut out = String::new();
-    loop {
-        let Some((i, c)) = chars.next() else {
-            return Err(unterminated());
-        };
-        if c == q {
-            if q == '\'' && v[i + 1..].starts_with('\'') {
-                chars.next();
-                out.push('\'');
-                continue;
-            }
-            if !v[i + 1..].is_empty() {
-                return Err(format!("unexpected text after the closing quote in `{}`", truncate(v)));
-            }
-            return Ok(out);
-        }
-        if q == '"' && c == '\\' {
-            let Some((_, e)) = chars.next() else {
-                return Err(unterminated());
-            };
-            let digits = match e {
-                'x' => 2,
-                'u' => 4,
-                'U' => 8,
-                _ => 0,
-            };
-            if digits == 0 {
-                out.push(match e {
-                    '\\' => '\\',
-                    '"' => '"',
-                    '/' => '/',
-                    ' ' => ' ',
-                    '0' => '\0',
-                    't' => '\t',
-                    'n' => '\n',
-                    'r' => '\r',
-                    other => return Err(format!("unknown escape `\\{other}` in `{}`", truncate(v))),
-                });
-                continue;
-            }
-            let hex: String = chars.by_ref().take(digits).map(|(_, h)| h).collect();
-            let code = (hex.len() == digits && hex.chars().all(|h| h.is_ascii_hexdigit()))
-                .then(|| u32::from_str_radix(&hex, 16).ok())
-                .flatten()
-                .and_then(char::from_u32)
-                .ok_or_else(|| format!("bad escape `\\{e}{}` in `{}`", truncate(&hex), truncate(v)))?;
-            out.push(code);
-            continue;
-        }
-        out.push(c);
+    let text = text_of(node).ok_or_else(bad)?.0.trim();
+    let value = text
+        .parse::<f64>()
+        .ok()
+        .or_else(|| match Scalar::parse_from_cow(Cow::Borrowed(text)) {
+            Scalar::Integer(i) => Some(i as f64),
+            Scalar::FloatingPoint(f) => Some(f.into_inner()),
+            _ => None,
+        });
+    match value {
+        Some(x) if x.is_finite() => Ok(x),
+        _ => Err(bad()),
     }
 }
 
-fn number(v: &str) -> Result<f64, String> {
-    let s = unquote(v)?;
-    match s.parse::<f64>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        Ok(x) => Err(format!("expected a finite number, found {x}")),
-        Err(_) => Err(format!("expected a number, found `{}`", truncate(&s))),
-    }
-}
-
-fn triple(v: &str) -> Result<[f64; 3], String> {
-    let inner = v
-        .strip_prefix('[')
-        .and_then(|r| r.strip_suffix(']'))
-        .ok_or_else(|| format!("expected a list `[x, y, yaw]`, found `{}`", truncate(v)))?;
-    let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
-    if parts.len() != 3 {
-        return Err(format!("expected three numbers [x, y, yaw], found {}", parts.len()));
-    }
+/// `origin`: a list (flow or block) of three numbers.
+fn triple(node: &MarkedYaml<'_>) -> Result<[f64; 3], MapError> {
+    const EXPECTED: &str = "a list of three numbers [x, y, yaw]";
+    let items = match &untag(node).data {
+        YamlData::Sequence(items) if items.len() == 3 => items,
+        _ => {
+            return Err(MapError::YamlValue {
+                line: node.span.start.line(),
+                key: "origin",
+                expected: EXPECTED,
+                found: describe(node),
+            });
+        }
+    };
     let mut out = [0.0; 3];
-    for (o, p) in out.iter_mut().zip(parts) {
-        *o = number(p)?;
+    for (o, item) in out.iter_mut().zip(items) {
+        *o = number("origin", item, EXPECTED)?;
     }
     Ok(out)
 }
@@ -377,6 +500,13 @@ mod tests {
     use super::*;
     use ddmr_kinematics::validate::{Expected, ParamError};
 
+    fn key_error(text: &str) -> (usize, &'static str) {
+        match RosMapYaml::parse(text).unwrap_err() {
+            MapError::YamlValue { line, key, .. } => (line, key),
+            e => panic!("expected a YamlValue error, got {e}"),
+        }
+    }
+
     #[test]
     fn yaml_parse_and_errors() {
         let y =
@@ -385,12 +515,17 @@ mod tests {
         assert_eq!(m.image, "my map.pgm");
         assert_eq!(m.origin, [-10.0, -10.0, 0.0]);
         assert_eq!(RosMapYaml::parse(&m.to_yaml().unwrap()).unwrap(), m);
-        let e = RosMapYaml::parse("image: a.pgm\nresolution: abc\norigin: [0,0,0]\n").unwrap_err();
-        assert!(matches!(e, MapError::Yaml { line: 2, .. }), "{e}");
+        assert_eq!(
+            key_error("image: a.pgm\nresolution: abc\norigin: [0,0,0]\n"),
+            (2, "resolution")
+        );
         let e = RosMapYaml::parse("image: a.pgm\norigin: [0,0,0]\n").unwrap_err();
         assert_eq!(e, MapError::MissingKey { key: "resolution" });
         let e = RosMapYaml::parse("image: a.pgm\nimage: b.pgm\n").unwrap_err();
-        assert!(matches!(e, MapError::Yaml { line: 2, .. }));
+        assert!(matches!(e, MapError::Yaml { line: 2, .. }), "{e}");
+        // One key to YAML, though written differently.
+        let e = RosMapYaml::parse("image: a.pgm\n\"image\": b.pgm\n").unwrap_err();
+        assert!(matches!(e, MapError::Yaml { line: 2, .. }), "{e}");
         let e = RosMapYaml::parse("image: a.pgm\nresolution: -1\norigin: [0,0,0]\n").unwrap_err();
         assert!(matches!(
             e,
@@ -399,22 +534,116 @@ mod tests {
                 ..
             }))
         ));
-        let e = RosMapYaml::parse("image: a.pgm\nresolution: 1\norigin: [0,0]\n").unwrap_err();
-        assert!(matches!(e, MapError::Yaml { line: 3, .. }));
+        assert_eq!(key_error("image: a.pgm\nresolution: 1\norigin: [0,0]\n"), (3, "origin"));
+        assert_eq!(
+            key_error("image: a.pgm\nresolution: 1\norigin: [0,x,0]\n"),
+            (3, "origin")
+        );
+        assert_eq!(key_error("image: a.pgm\nresolution: 1\norigin: 0\n"), (3, "origin"));
         let e = RosMapYaml::parse("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nfree_thresh: 0.9\n").unwrap_err();
         assert!(matches!(e, MapError::Metadata { .. }));
-        let e = RosMapYaml::parse("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nfree_thresh: 1.5\n").unwrap_err();
-        assert!(matches!(e, MapError::Yaml { line: 4, .. }));
+        let y = "image: a.pgm\nresolution: 1\norigin: [0,0,0]\nfree_thresh: 1.5\n";
+        assert_eq!(key_error(y), (4, "free_thresh"));
         let e = RosMapYaml::parse("image: ''\nresolution: 1\norigin: [0,0,0]\n").unwrap_err();
         assert!(matches!(e, MapError::Metadata { .. }));
-        let e = RosMapYaml::parse("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nmode: raw\n").unwrap_err();
-        assert!(matches!(e, MapError::Yaml { line: 4, .. }));
-        // Quoted scalars: escapes, doubled single quotes, and their errors.
-        assert_eq!(unquote(r#""a\"b\\c\n\u00e9\x41 # x""#).unwrap(), "a\"b\\c\né\u{41} # x");
-        assert_eq!(unquote("'it''s'").unwrap(), "it's");
-        assert_eq!(strip_comment(r#"image: "a\" #b" # c"#), r#"image: "a\" #b" "#);
-        for bad in [r#""a\q""#, r#""a\uD800""#, r#""a\u12""#, r#""a" b"#, "'a", r#""a\""#] {
-            assert!(unquote(bad).is_err(), "{bad}");
+        assert_eq!(
+            key_error("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nmode: raw\n"),
+            (4, "mode")
+        );
+        assert_eq!(
+            key_error("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nnegate: 2\n"),
+            (4, "negate")
+        );
+        assert_eq!(key_error("image: [a]\nresolution: 1\norigin: [0,0,0]\n"), (1, "image"));
+        for bad in [".nan", ".inf", "1e999", "nan", "[1]", "{a: 1}", ""] {
+            let y = format!("image: a.pgm\nresolution: {bad}\norigin: [0,0,0]\n");
+            assert_eq!(key_error(&y), (2, "resolution"), "{bad}");
         }
+    }
+
+    #[test]
+    fn block_style_reads() {
+        let y = "# saved by hand\n---\nimage: map.pgm\nresolution: 0.05\norigin:\n  - -10\n  - -10.5   # metres\n  - 0\nnegate: false\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+        let m = RosMapYaml::parse(y).unwrap();
+        assert_eq!(m.origin, [-10.0, -10.5, 0.0]);
+        assert_eq!((m.resolution, m.negate), (0.05, false));
+        // Unknown keys may hold any YAML, nested too.
+        let y = "image: map.pgm\nresolution: 1\norigin: [1, 2, 3]\nextra:\n  a: [1, {b: 2}]\n  c: |\n    text\n";
+        assert_eq!(RosMapYaml::parse(y).unwrap().origin, [1.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    fn flow_style_and_scalar_forms_read() {
+        let y = "{image: 'it''s.pgm', resolution: 1, origin: [0x10, +1, .5], negate: 1, mode: scale}";
+        let m = RosMapYaml::parse(y).unwrap();
+        assert_eq!(m.image, "it's.pgm");
+        assert_eq!(
+            (m.resolution, m.origin, m.negate, m.mode),
+            (1.0, [16.0, 1.0, 0.5], true, MapMode::Scale)
+        );
+        // Double-quoted escapes; quoted numbers read as yaml-cpp reads them.
+        let y = "image: \"a\\\"b\\u00e9 # x.pgm\"\nresolution: \"0.05\"\norigin: [0, 0, 0]\n";
+        let m = RosMapYaml::parse(y).unwrap();
+        assert_eq!((m.image.as_str(), m.resolution), ("a\"bé # x.pgm", 0.05));
+        // A leading byte-order mark and Windows line ends.
+        let y = "\u{feff}image: m.pgm\r\nresolution: 2\r\norigin: [0, 0, 0]\r\n";
+        assert_eq!(RosMapYaml::parse(y).unwrap().resolution, 2.0);
+    }
+
+    #[test]
+    fn yaml_type_error_names_the_key() {
+        let e = RosMapYaml::parse("image: a.pgm\nresolution: \"abc\"\norigin: [0, 0, 0]\n").unwrap_err();
+        assert!(
+            matches!(&e, MapError::YamlValue { line: 2, key: "resolution", found, .. } if found.contains("abc")),
+            "{e:?}"
+        );
+        let msg = e.to_string();
+        assert!(msg.contains("`resolution`") && msg.contains("0.05"), "{msg}");
+    }
+
+    #[test]
+    fn anchors_aliases_deep_nesting_and_syntax_errors_are_refused() {
+        let bomb = "a: &a [x, x, x, x, x, x, x, x, x]\nb: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a]\nc: [*b, *b, *b, *b, *b, *b, *b, *b, *b]\n";
+        let e = RosMapYaml::parse(bomb).unwrap_err();
+        assert!(matches!(e, MapError::Yaml { line: 1, .. }), "{e}");
+        let e = RosMapYaml::parse("image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nx: *nowhere\n").unwrap_err();
+        assert!(matches!(e, MapError::Yaml { line: 4, .. }), "{e}");
+        let deep = format!("image: a.pgm\nx: {}{}\n", "[".repeat(100_000), "]".repeat(100_000));
+        assert!(matches!(
+            RosMapYaml::parse(&deep).unwrap_err(),
+            MapError::Yaml { line: 2, .. }
+        ));
+        let deep = format!("image: a.pgm\nx: {}1\n", "- ".repeat(100_000));
+        assert!(matches!(RosMapYaml::parse(&deep).unwrap_err(), MapError::Yaml { .. }));
+        let e = RosMapYaml::parse("image: a.pgm\nresolution 0.05\norigin: [0, 0, 0]\n").unwrap_err();
+        assert!(
+            matches!(&e, MapError::Yaml { line: 2, what } if what.contains("resolution 0.05")),
+            "{e}"
+        );
+        let e = RosMapYaml::parse("image: a.pgm\nresolution: [1\n").unwrap_err();
+        assert!(matches!(e, MapError::Yaml { .. }), "{e}");
+        let e = RosMapYaml::parse("- image\n- a.pgm\n").unwrap_err();
+        assert!(matches!(e, MapError::Yaml { line: 1, .. }), "{e}");
+        let e = RosMapYaml::parse("image: a.pgm\n---\nimage: b.pgm\n").unwrap_err();
+        assert!(matches!(e, MapError::Yaml { line: 2, .. }), "{e}");
+        assert_eq!(
+            RosMapYaml::parse("").unwrap_err(),
+            MapError::MissingKey { key: "image" }
+        );
+        assert_eq!(
+            RosMapYaml::parse("# only a comment\n").unwrap_err(),
+            MapError::MissingKey { key: "image" }
+        );
+    }
+
+    #[test]
+    fn writer_quotes_names_yaml_would_read_as_other_types() {
+        for name in ["null", "~", "true", "123", "0x10", ".inf", "-a", "a: b", "a #b", " a"] {
+            let text = RosMapYaml::new(name, 0.05, Point::origin()).to_yaml().unwrap();
+            assert!(text.starts_with("image: \""), "{name:?}: {text}");
+            assert_eq!(RosMapYaml::parse(&text).unwrap().image, name);
+        }
+        let text = RosMapYaml::new("map.pgm", 0.05, Point::origin()).to_yaml().unwrap();
+        assert!(text.starts_with("image: map.pgm\n"), "{text}");
     }
 }
