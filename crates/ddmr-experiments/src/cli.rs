@@ -36,44 +36,76 @@ pub enum ArgsError {
     /// `--seeds` was not a positive whole number.
     #[error("--seeds takes a whole number of at least 1, got `{0}`")]
     BadSeeds(String),
-    /// An option nobody knows.
+    /// An option nobody knows (or a value where an option belongs).
     #[error("unknown option `{0}`; the options are --out DIR, --seeds N, --quick, --render FILE, --help")]
     Unknown(String),
+    /// A flag given a value, as in `--quick=yes`.
+    #[error("option {option} takes no value, got `{value}`; write just {option}")]
+    UnexpectedValue {
+        /// The flag, e.g. `--quick`.
+        option: String,
+        /// The value it was given.
+        value: String,
+    },
     /// `--help` was given: the caller prints [`Args::USAGE`].
     #[error("{}", Args::USAGE)]
     Help,
 }
 
-impl Args {
-    /// The usage text.
-    pub const USAGE: &'static str = "options: --out DIR (default target/paper), --seeds N (default 30, 3 with --quick), --quick (few seeds and a small budget, for CI), --render FILE (rewrite REPORT.md and the figures in DIR from an existing results.json, running nothing)";
+impl From<lexopt::Error> for ArgsError {
+    fn from(e: lexopt::Error) -> Self {
+        match e {
+            lexopt::Error::MissingValue { option } => Self::MissingValue(option.unwrap_or_else(|| "an option".into())),
+            lexopt::Error::UnexpectedOption(option) => Self::Unknown(option),
+            lexopt::Error::UnexpectedArgument(value) => Self::Unknown(value.to_string_lossy().into_owned()),
+            lexopt::Error::UnexpectedValue { option, value } => Self::UnexpectedValue {
+                option,
+                value: value.to_string_lossy().into_owned(),
+            },
+            // Only from `Parser::value().parse()` and friends, which `parse` does not use.
+            other => Self::Unknown(other.to_string()),
+        }
+    }
+}
 
-    /// Parses the options (without the program name).
+impl Args {
+    /// The usage text (`--help`): every option with its default.
+    pub const USAGE: &'static str = "\
+Usage: cargo run --release --example <name> -- [OPTIONS]
+
+Options:
+  --out DIR      output folder for results.json, REPORT.md and the figures (default: target/paper)
+  --seeds N      seeds per configuration, at least 1 (default: 30, or 3 with --quick)
+  --quick        few seeds and a small budget, for CI (default: off)
+  --render FILE  rewrite REPORT.md and the figures in DIR from an existing results.json, running nothing (default: none, run the experiments)
+  -h, --help     print this help and exit (default: off)";
+
+    /// Parses the options (without the program name). `--out=DIR` and
+    /// `--seeds=N` work too.
     ///
     /// # Errors
-    /// [`ArgsError`] for a missing value, a bad seed count, an unknown option or `--help`.
+    /// [`ArgsError`] for a missing value, a bad seed count, an unknown option, a
+    /// value given to a flag, or `--help`.
     pub fn parse<I: IntoIterator<Item = String>>(args: I) -> Result<Self, ArgsError> {
+        use lexopt::Arg::{Long, Short, Value};
         let mut out = Args::default();
         let mut seeds = None;
-        let mut it = args.into_iter();
-        while let Some(a) = it.next() {
-            match a.as_str() {
-                "--out" => out.out = PathBuf::from(it.next().ok_or_else(|| ArgsError::MissingValue(a.clone()))?),
-                "--seeds" => {
-                    let v = it.next().ok_or_else(|| ArgsError::MissingValue(a.clone()))?;
+        // The lexopt crate splits the command line now (`--seeds=5`, `--` and non-UTF-8 paths included).
+        let mut parser = lexopt::Parser::from_args(args);
+        while let Some(arg) = parser.next()? {
+            match arg {
+                Long("out") => out.out = PathBuf::from(parser.value()?),
+                Long("seeds") => {
+                    let v = parser.value()?.to_string_lossy().into_owned();
                     match v.parse::<usize>() {
                         Ok(n) if n >= 1 => seeds = Some(n),
                         _ => return Err(ArgsError::BadSeeds(v)),
                     }
                 }
-                "--quick" => out.quick = true,
-                "--render" => {
-                    out.render = Some(PathBuf::from(
-                        it.next().ok_or_else(|| ArgsError::MissingValue(a.clone()))?,
-                    ));
-                }
-                "--help" | "-h" => return Err(ArgsError::Help),
-                _ => return Err(ArgsError::Unknown(a)),
+                Long("quick") => out.quick = true,
+                Long("render") => out.render = Some(PathBuf::from(parser.value()?)),
+                Long("help") | Short('h') => return Err(ArgsError::Help),
+                Long(_) | Short(_) | Value(_) => return Err(arg.unexpected().into()),
             }
         }
         out.seeds = seeds.unwrap_or(if out.quick { 3 } else { 30 });
@@ -120,6 +152,57 @@ mod tests {
         assert_eq!(parse(&["--render"]), Err(ArgsError::MissingValue("--render".into())));
         assert_eq!(parse(&["--fast"]), Err(ArgsError::Unknown("--fast".into())));
         assert_eq!(parse(&["--help"]), Err(ArgsError::Help));
+        assert_eq!(parse(&["-h"]), Err(ArgsError::Help));
+        assert_eq!(parse(&["stray"]), Err(ArgsError::Unknown("stray".into())));
+        assert_eq!(parse(&["-q"]), Err(ArgsError::Unknown("-q".into())));
+        assert_eq!(
+            parse(&["--quick=yes"]),
+            Err(ArgsError::UnexpectedValue {
+                option: "--quick".into(),
+                value: "yes".into()
+            })
+        );
         assert!(ArgsError::BadSeeds("x".into()).to_string().contains("`x`"));
+        assert!(
+            ArgsError::Unknown("--fast".into())
+                .to_string()
+                .contains("--render FILE")
+        );
+    }
+
+    #[test]
+    fn equals_form_and_values_that_look_like_options() {
+        let a = parse(&["--seeds=7", "--out=/tmp/y", "--render", "--odd.json"]).unwrap();
+        assert_eq!(a.seeds, 7);
+        assert_eq!(a.out, PathBuf::from("/tmp/y"));
+        assert_eq!(a.render, Some(PathBuf::from("--odd.json")));
+    }
+
+    #[test]
+    fn help_lists_every_option_with_its_default() {
+        let help = ArgsError::Help.to_string();
+        assert_eq!(help, Args::USAGE);
+        let lines: Vec<&str> = help.lines().filter(|l| l.trim_start().starts_with('-')).collect();
+        for option in ["--out DIR", "--seeds N", "--quick", "--render FILE", "--help"] {
+            let line = lines
+                .iter()
+                .find(|l| l.contains(option))
+                .unwrap_or_else(|| panic!("--help does not list {option}:\n{help}"));
+            assert!(line.contains("(default: "), "{option} has no default in --help: {line}");
+        }
+        assert_eq!(
+            lines.len(),
+            5,
+            "an option in --help that the test does not know:\n{help}"
+        );
+        // Each option that --help names parses.
+        for ok in [
+            &["--out", "d"][..],
+            &["--seeds", "4"],
+            &["--quick"],
+            &["--render", "r.json"],
+        ] {
+            assert!(parse(ok).is_ok(), "{ok:?}");
+        }
     }
 }
