@@ -198,6 +198,8 @@ pub(crate) struct Run<'a> {
     iteration: usize,
     since_improvement: usize,
     improved: bool,
+    /// Whether any counted evaluation so far returned a finite value.
+    finite_seen: bool,
     start: Instant,
 }
 
@@ -225,6 +227,7 @@ impl<'a> Run<'a> {
             iteration: 0,
             since_improvement: 0,
             improved: false,
+            finite_seen: false,
             start: Instant::now(),
         }
     }
@@ -248,6 +251,16 @@ impl<'a> Run<'a> {
 
     pub(crate) fn dim(&self) -> usize {
         self.bounds.dim()
+    }
+
+    /// Whether any evaluation so far returned a finite value.
+    pub(crate) fn any_finite(&self) -> bool {
+        self.finite_seen
+    }
+
+    /// Evaluations made so far.
+    pub(crate) fn evaluations(&self) -> usize {
+        self.evaluations
     }
 
     /// The iteration about to be computed (1 for the first one after the initial population).
@@ -323,6 +336,7 @@ impl<'a> Run<'a> {
         self.evaluations += count;
         for (i, &f) in fitness.iter().enumerate() {
             let counted = mask.as_ref().map_or(i < count, |m| m[i]);
+            self.finite_seen |= counted && f.is_finite();
             if counted && (f < self.best_value || self.best_position.is_empty()) {
                 if f < self.best_value {
                     self.improved = true;

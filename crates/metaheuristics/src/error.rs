@@ -98,6 +98,30 @@ pub enum OptimizeError {
         /// The valid range, in words.
         expected: &'static str,
     },
+    /// The objective states a dimension ([`crate::Objective::dim`]) other
+    /// than that of the search box; detected before any evaluation.
+    #[error(
+        "the objective takes {objective} value(s) but the bounds have {bounds} dimension(s); \
+         pass one (lower, upper) pair per objective parameter"
+    )]
+    DimensionMismatch {
+        /// The dimension the objective states.
+        objective: usize,
+        /// The dimension of the bounds.
+        bounds: usize,
+    },
+    /// Every value of the initial population was non-finite (NaN or
+    /// infinite), so the run could not rank any candidate and its result
+    /// would be meaningless.
+    #[error(
+        "all {evaluations} evaluations of the initial population were NaN or infinite; \
+         check that the objective is finite somewhere inside the bounds (e.g. that a simulation \
+         does not diverge everywhere), or widen or move the bounds"
+    )]
+    AllNonFinite {
+        /// The number of evaluations made (the population size).
+        evaluations: usize,
+    },
 }
 
 /// Why a statistic could not be computed.

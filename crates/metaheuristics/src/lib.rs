@@ -13,7 +13,8 @@
 //! - [`Hbpo`], the paper's hybrid: BWOA, then PSO from BWOA's population,
 //!   within the same total budget as the others.
 //!
-//! An [`Objective`] is any `Fn(&[f64]) -> f64 + Sync`; the search box is a
+//! An [`Objective`] is any `Fn(&[f64]) -> f64 + Sync` (one that states its
+//! dimension, [`Objective::dim`], is checked against the box); the search box is a
 //! validated [`Bounds`]; a [`Budget`] sets population, iterations and
 //! optional early stops. Runs draw every random number from a caller-seeded
 //! `ChaCha8Rng`, so the same seed gives the same [`OptimizationResult`] bit for
@@ -96,7 +97,7 @@ pub use fpa::Fpa;
 pub use functions::TestFunction;
 pub use hbpo::Hbpo;
 pub use optimizer::{HistoryPoint, Observer, OptimizationResult, Optimizer, Progress, StopReason};
-pub use problem::{BoundaryHandling, Bounds, Budget, Objective};
+pub use problem::{BoundaryHandling, Bounds, Budget, Objective, WithDim};
 pub use pso::Pso;
 pub use registry::{BoxedOptimizer, OptimizerEntry, by_name, paper_optimizers, registry};
 pub use ssa::Ssa;

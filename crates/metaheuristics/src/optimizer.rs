@@ -52,11 +52,16 @@ pub trait Optimizer {
     /// population (iteration 0) and after every iteration.
     ///
     /// # Errors
-    /// [`OptimizeError::PopulationTooSmall`] when the algorithm needs more
-    /// agents than `budget` has, [`OptimizeError::PopulationTooLarge`] when
-    /// the population times the dimension of `bounds` exceeds
-    /// [`Budget::MAX_POPULATION_VALUES`] (the budget and bounds themselves
-    /// are validated when they are built).
+    /// [`OptimizeError::DimensionMismatch`] when the objective states a
+    /// dimension ([`Objective::dim`]) other than that of `bounds` (before
+    /// any evaluation), [`OptimizeError::PopulationTooSmall`] when the
+    /// algorithm needs more agents than `budget` has,
+    /// [`OptimizeError::PopulationTooLarge`] when the population times the
+    /// dimension of `bounds` exceeds [`Budget::MAX_POPULATION_VALUES`] (the
+    /// budget and bounds themselves are validated when they are built), and
+    /// [`OptimizeError::AllNonFinite`] when every value of the initial
+    /// population is NaN or infinite (the observer is then never called).
+    /// Non-finite values later in a run are no error: NaN counts as `+inf`.
     fn minimize_observed(
         &self,
         objective: &dyn Objective,

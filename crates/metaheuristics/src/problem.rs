@@ -12,14 +12,75 @@ use crate::OptimizeError;
 /// is never preferred); the objective is never called with a point outside
 /// the bounds.
 ///
+/// An objective that knows how many parameters it takes says so through
+/// [`Objective::dim`] (a closure can be given one with [`WithDim`]); the
+/// optimizers of this crate then reject bounds of another dimension with
+/// [`OptimizeError::DimensionMismatch`] before evaluating anything, instead
+/// of running on a cost that is `+inf` everywhere.
+///
 /// ```
 /// use metaheuristics::Objective;
 /// let f = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
 /// assert_eq!(f.evaluate(&[1.0, 2.0]), 5.0);
+/// assert_eq!(f.dim(), None); // a closure takes any dimension
 /// ```
 pub trait Objective: Sync {
     /// The objective's value at `x` (one entry per dimension of the bounds).
     fn evaluate(&self, x: &[f64]) -> f64;
+
+    /// The number of parameters the objective takes, if it has a fixed one
+    /// (default: `None`, any dimension). When it is `Some(d)`, the
+    /// optimizers of this crate require `bounds.dim() == d`.
+    fn dim(&self) -> Option<usize> {
+        None
+    }
+}
+
+/// A closure with a stated dimension: an [`Objective`] whose
+/// [`Objective::dim`] is `Some(dim)`.
+///
+/// ```
+/// use metaheuristics::{Bounds, Budget, Objective, OptimizeError, Optimizer, Pso, WithDim};
+/// use rand::SeedableRng;
+/// use rand_chacha::ChaCha8Rng;
+/// # fn main() -> Result<(), OptimizeError> {
+/// let f = WithDim::new(2, |x: &[f64]| x[0] * x[0] + x[1] * x[1]);
+/// assert_eq!(f.dim(), Some(2));
+/// let bounds = Bounds::uniform(3, -1.0, 1.0)?;
+/// let e = Pso::default().minimize(&f, &bounds, &Budget::new(10, 5)?, &mut ChaCha8Rng::seed_from_u64(1));
+/// assert_eq!(e.unwrap_err(), OptimizeError::DimensionMismatch { objective: 2, bounds: 3 });
+/// # Ok(()) }
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WithDim<F> {
+    dim: usize,
+    f: F,
+}
+
+impl<F> WithDim<F> {
+    /// `f`, stated to take `dim` parameters.
+    pub const fn new(dim: usize, f: F) -> Self {
+        Self { dim, f }
+    }
+
+    /// The wrapped function.
+    pub fn inner(&self) -> &F {
+        &self.f
+    }
+}
+
+impl<F> Objective for WithDim<F>
+where
+    F: Fn(&[f64]) -> f64 + Sync,
+{
+    #[inline]
+    fn evaluate(&self, x: &[f64]) -> f64 {
+        (self.f)(x)
+    }
+
+    fn dim(&self) -> Option<usize> {
+        Some(self.dim)
+    }
 }
 
 impl<F> Objective for F

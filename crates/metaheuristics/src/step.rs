@@ -5,7 +5,8 @@
 //! how to build its state from the initial population ([`Step::init`]) and
 //! how to advance that state by one iteration ([`Step::step`]); it keeps only
 //! its own update equations. Everything else is the driver's
-//! ([`impl Optimizer for S: Step`](Optimizer)): the population check, the
+//! ([`impl Optimizer for S: Step`](Optimizer)): the dimension and population
+//! checks, the check that the initial population has a finite value, the
 //! [`Run`] with its evaluation count, best-so-far, history and observer
 //! calls, the stop rules of the [`Budget`](crate::Budget) (iterations,
 //! evaluation limit, target, stall limit), the stop reason and the result.
@@ -80,10 +81,26 @@ impl<S: Step> Optimizer for S {
         rng: &mut ChaCha8Rng,
         observer: &mut dyn Observer,
     ) -> Result<OptimizationResult, OptimizeError> {
+        if let Some(d) = objective.dim()
+            && d != bounds.dim()
+        {
+            return Err(OptimizeError::DimensionMismatch {
+                objective: d,
+                bounds: bounds.dim(),
+            });
+        }
         check_population(S::NAME, budget, self.min_population(budget))?;
         check_population_size(budget.population(), bounds.dim())?;
         let mut run = Run::new(S::NAME, objective, bounds, budget, self.common(), observer);
         let mut state = self.init(&mut run, rng);
+        // The initial population is always evaluated in full (an evaluation
+        // limit is at least the population); if nothing in it is finite, no
+        // candidate can be ranked and the result would be meaningless.
+        if !run.any_finite() {
+            return Err(OptimizeError::AllNonFinite {
+                evaluations: run.evaluations(),
+            });
+        }
         loop {
             // After the initial population and after every iteration; the
             // run always ends here, at the latest when all iterations are done.

@@ -165,10 +165,9 @@ fn nan_and_infinite_objectives_never_panic() {
     let neg_inf = |x: &[f64]| if x[0] > 1.9 { f64::NEG_INFINITY } else { 1.0 };
     for opt in all_optimizers() {
         let mut rng = ChaCha8Rng::seed_from_u64(8);
-        let r = opt.minimize(&always_nan, &bounds, &budget, &mut rng).expect("runs");
-        assert_eq!(r.best_value, f64::INFINITY, "{}", opt.name());
-        assert!(bounds.contains(&r.best_position), "{}", opt.name());
-        assert_eq!(r.evaluations, 210);
+        // Nothing finite in the initial population: a typed error, not a meaningless result.
+        let e = opt.minimize(&always_nan, &bounds, &budget, &mut rng).unwrap_err();
+        assert_eq!(e, OptimizeError::AllNonFinite { evaluations: 10 }, "{}", opt.name());
         let r = opt.minimize(&half_nan, &bounds, &budget, &mut rng).expect("runs");
         assert!(
             r.best_value.is_finite() && r.best_position[0] >= 0.0,
