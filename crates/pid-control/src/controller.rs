@@ -97,7 +97,26 @@ fn cap(x: f64) -> f64 {
 /// The six gains of the paper's two PID loops, in the order of its tables
 /// (III, VI, VIII): `[kp1, ki1, kd1, kp2, ki2, kd2]`, loop 1 the linear
 /// velocity (eq. 15), loop 2 the angular velocity (eq. 17).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+///
+/// There is no `Default`: no one set of gains suits every reference. Start
+/// from one of the paper's tuned presets (Tables III, VI, VIII, the HBPO
+/// row, for the reference they were tuned on), from your own values, or
+/// from [`TrackingGains::ZERO`] where the gains are filled in later.
+///
+/// The presets are the published numbers, not gains tuned for this crate's
+/// simulation. Their large derivative gains make a plain discrete PID
+/// unstable at `dt = 0.01` s on the circle and the infinity curve
+/// (`v_k ≈ -kd v_(k-1)`); with a derivative filter
+/// ([`crate::Pid::with_derivative_filter`], 0.01 s) and `dt = 1e-4` s they
+/// track (see `docs/paper-reproduction.md` and the `paper_gains` example).
+///
+/// ```
+/// use pid_control::TrackingGains;
+/// let g = TrackingGains::paper_hbpo_circle();
+/// assert_eq!(g.to_array(), [17.1237, 58.1017, 71.6045, 28.426, 0.0, 82.329]);
+/// assert_eq!(TrackingGains::from([0.0; 6]), TrackingGains::ZERO);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackingGains {
     /// `[kp, ki, kd]` of the distance loop (eq. 15).
     pub linear: [f64; 3],
@@ -106,6 +125,35 @@ pub struct TrackingGains {
 }
 
 impl TrackingGains {
+    /// Every gain zero: both loops output nothing (a placeholder, e.g. for a
+    /// controller template whose gains are replaced before use).
+    pub const ZERO: Self = Self::new([0.0; 3], [0.0; 3]);
+
+    /// The paper's HBPO-tuned gains for its step response, Table III (the
+    /// paper does not define its step reference; ours is
+    /// [`crate::Step::default`]):
+    /// `[73.0033, 24.0381, 0, 45.6146, 0, 100]`.
+    #[must_use]
+    pub const fn paper_hbpo_step() -> Self {
+        Self::new([73.0033, 24.0381, 0.0], [45.6146, 0.0, 100.0])
+    }
+
+    /// The paper's HBPO-tuned gains for the circle reference
+    /// ([`crate::Circle::paper`]), Table VI:
+    /// `[17.1237, 58.1017, 71.6045, 28.4260, 0, 82.3290]`.
+    #[must_use]
+    pub const fn paper_hbpo_circle() -> Self {
+        Self::new([17.1237, 58.1017, 71.6045], [28.4260, 0.0, 82.3290])
+    }
+
+    /// The paper's HBPO-tuned gains for the infinity (lemniscate) reference
+    /// ([`crate::Infinity::paper`]), Table VIII:
+    /// `[3.1741, 85.5424, 69.1278, 100, 63.8467, 0.5572]`.
+    #[must_use]
+    pub const fn paper_hbpo_infinity() -> Self {
+        Self::new([3.1741, 85.5424, 69.1278], [100.0, 63.8467, 0.5572])
+    }
+
     /// Gains from the two loops' `[kp, ki, kd]`.
     #[must_use]
     pub const fn new(linear: [f64; 3], angular: [f64; 3]) -> Self {

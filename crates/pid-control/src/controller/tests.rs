@@ -81,7 +81,7 @@ fn validation() {
             ..
         }))
     ));
-    let mut c = TrackingController::new(TrackingGains::default()).unwrap();
+    let mut c = TrackingController::new(TrackingGains::ZERO).unwrap();
     assert!(matches!(
         c.with_standoff(-0.1),
         Err(ControlError::Param(ParamError {
@@ -98,7 +98,7 @@ fn validation() {
             ..
         }))
     ));
-    assert_eq!(c.gains(), TrackingGains::default());
+    assert_eq!(c.gains(), TrackingGains::ZERO);
     assert!(matches!(
         Kanayama::new(KanayamaGains::new(-1.0, 1.0, 1.0)),
         Err(ControlError::Param(ParamError {

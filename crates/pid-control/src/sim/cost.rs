@@ -114,7 +114,7 @@ impl<P: Plant<State = Pose2, Input = Twist>> TrackingCost<P> {
     /// [`MAX_TRACE_SAMPLES`](crate::MAX_TRACE_SAMPLES) samples;
     /// [`ControlError::OutOfMemory`] if they cannot be allocated.
     pub fn new<R: Reference + ?Sized>(plant: P, reference: &R, config: &SimConfig) -> Result<Self, ControlError> {
-        let template = TrackingController::new(crate::TrackingGains::default())?.with_standoff(config.standoff)?;
+        let template = TrackingController::new(crate::TrackingGains::ZERO)?.with_standoff(config.standoff)?;
         Ok(Self {
             plant,
             grid: Grid::new(reference, config)?,
@@ -134,6 +134,17 @@ impl<P: Plant<State = Pose2, Input = Twist>> TrackingCost<P> {
     #[must_use]
     pub fn steps(&self) -> usize {
         self.grid.samples.len() - 1
+    }
+
+    /// The number of parameters [`TrackingCost::evaluate`] takes: 6,
+    /// `[kp1, ki1, kd1, kp2, ki2, kd2]` (any other length costs
+    /// [`DIVERGED_COST`]). An optimizer's search box must have this many
+    /// dimensions; an objective adapter forwards it (e.g. as
+    /// `metaheuristics::Objective::dim`) so a wrong box is an error, not a
+    /// run on a cost that is infinite everywhere.
+    #[must_use]
+    pub const fn dim(&self) -> usize {
+        6
     }
 
     /// The ISE (eq. 24) of `gains` = `[kp1, ki1, kd1, kp2, ki2, kd2]`;
@@ -205,6 +216,14 @@ impl<P: Plant<State = Pose2, Input = Twist>> KanayamaCost<P> {
     pub fn with_template(mut self, template: Kanayama) -> Self {
         self.template = template;
         self
+    }
+
+    /// The number of parameters [`KanayamaCost::evaluate`] takes: 3,
+    /// `[kx, ky, ktheta]` (any other length costs [`DIVERGED_COST`]); see
+    /// [`TrackingCost::dim`].
+    #[must_use]
+    pub const fn dim(&self) -> usize {
+        3
     }
 
     /// The pose ISE of `gains` = `[kx, ky, ktheta]`.
