@@ -45,6 +45,7 @@
 
 mod distance;
 mod error;
+mod free;
 mod grid;
 mod mapfile;
 mod motion;
@@ -58,6 +59,7 @@ mod world;
 
 pub use distance::{DistanceField, TOUCH_TOLERANCE};
 pub use error::{GridError, PlanError};
+pub use free::SAMPLE_FREE_ATTEMPTS;
 pub use grid::{MAX_CELLS, OccupancyGrid};
 pub use mapfile::{MapError, MapMode, PgmImage, RosMapOptions, RosMapYaml};
 pub use motion::{Goal, LinearMotion, MotionPolicy, MovingObstacle};
