@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use ddmr_kinematics::{DiffDrive, Pose2};
-use metaheuristics::{Bounds, Budget};
+use metaheuristics::{Bounds, Budget, WithDim};
 use pid_control::{
     Circle, Infinity, Kanayama, KanayamaCost, KanayamaGains, Reference, SimConfig, Step, Trace, TrackingController,
     TrackingCost, TrackingGains, simulate, step_metrics,
@@ -352,12 +352,12 @@ pub fn run_tracking(setup: &TrackingSetup, observer: &dyn RunObserver) -> Result
             let result = match kind {
                 ControllerKind::Pid => {
                     let cost = TrackingCost::new(robot, reference.as_ref(), &config)?;
-                    optimizer.minimize(&cost.as_fn(), &bounds, &budget, &mut rng)?
+                    optimizer.minimize(&WithDim::new(cost.dim(), cost.as_fn()), &bounds, &budget, &mut rng)?
                 }
                 ControllerKind::Kanayama => {
                     let cost = KanayamaCost::new(robot, reference.as_ref(), &config)?
                         .with_template(Kanayama::new(KanayamaGains::default())?.with_drive(robot));
-                    optimizer.minimize(&cost.as_fn(), &bounds, &budget, &mut rng)?
+                    optimizer.minimize(&WithDim::new(cost.dim(), cost.as_fn()), &bounds, &budget, &mut rng)?
                 }
             };
             let wall = start.elapsed().as_secs_f64();
