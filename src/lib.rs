@@ -20,6 +20,32 @@
 //! or an optimizer) is in
 //! [docs/architecture.md](https://github.com/ddmr-rs/ddmr/blob/main/docs/architecture.md).
 //!
+//! Randomised code never seeds itself: planners own a [`rng::ChaCha8Rng`]
+//! and optimizers borrow one. `ddmr::rng` (and [`prelude`]) re-export it
+//! with [`rng::SeedableRng`], the matching versions of `rand_chacha` and
+//! `rand`, so seeding needs no extra dependency:
+//!
+//! ```
+//! use ddmr::prelude::*;
+//! use ddmr::grid::{OccupancyGrid, Point, World};
+//! use ddmr::optim::{Bounds, Budget, Pso};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let world = World::new(OccupancyGrid::new(20, 20, 0.5, Point::origin())?, 0.3)?;
+//! let start = world.sample_free(&mut ChaCha8Rng::seed_from_u64(1), 0.0).ok_or("no free point")?;
+//! assert!(world.is_free_at(start, 0.0));
+//!
+//! let sphere = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
+//! let bounds = Bounds::uniform(2, -1.0, 1.0)?;
+//! let mut rng = ChaCha8Rng::seed_from_u64(7);
+//! let best = Pso::default().minimize(&sphere, &bounds, &Budget::new(20, 30)?, &mut rng)?;
+//! assert!(best.best_value < 1e-3);
+//! # Ok(()) }
+//! ```
+//!
+//! Cargo feature `parallel` (on by default) passes through to
+//! `metaheuristics/parallel`: optimizers built `with_parallel(true)`
+//! evaluate a population with rayon (bit-identical results either way).
+//!
 //! The paper's experiments live in `ddmr-experiments`, which only the
 //! examples use (so the facade does not pull in plotting): run
 //! `cargo run --release --example paper`.
@@ -47,9 +73,18 @@ pub use sampling_planners as sampling;
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
-/// The narrow trait interfaces, for a glob import.
+/// The random number generator every randomised part of ddmr takes, and
+/// the trait that seeds it (`ChaCha8Rng::seed_from_u64(seed)`), from the
+/// versions of `rand_chacha` and `rand` the workspace uses.
+pub mod rng {
+    pub use rand::SeedableRng;
+    pub use rand_chacha::ChaCha8Rng;
+}
+
+/// The narrow trait interfaces and the seeded RNG, for a glob import.
 pub mod prelude {
     pub use crate::grid::Planner;
     pub use crate::kinematics::Plant;
     pub use crate::optim::Optimizer;
+    pub use crate::rng::{ChaCha8Rng, SeedableRng};
 }
