@@ -1,0 +1,101 @@
+//! Criterion benchmarks of `examples/tune_your_own_pid.rs`: one evaluation
+//! of its user-written cost (the ISE of a 5 s unit step response of a
+//! mass-spring-damper with a lagging actuator under PID, 500 steps) and one
+//! PSO run of 30 x 60 on it (1,830 evaluations, serial evaluation).
+//!
+//! The plant and the cost are copied from the example (a bench cannot use an
+//! example's items); keep the two in step.
+//!
+//! Run with `cargo bench --bench tune_your_own_pid`.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use ddmr::optim::{Bounds, Budget, WithDim, by_name};
+use ddmr::prelude::*;
+
+/// m x'' + c x' + k x = f, with tau f' = u - f (as in the example).
+struct MassSpringDamper {
+    mass: f64,
+    damping: f64,
+    stiffness: f64,
+    actuator_lag: f64,
+}
+
+#[derive(Clone, Copy, Default)]
+struct State {
+    x: f64,
+    v: f64,
+    force: f64,
+}
+
+impl Plant for MassSpringDamper {
+    type State = State;
+    type Input = f64;
+
+    fn step(&self, s: &State, command: &f64, dt: f64) -> State {
+        let force = s.force + (command - s.force) * dt / self.actuator_lag;
+        let a = (force - self.damping * s.v - self.stiffness * s.x) / self.mass;
+        let v = s.v + a * dt;
+        State {
+            x: s.x + v * dt,
+            v,
+            force,
+        }
+    }
+}
+
+const DT: f64 = 0.01;
+const HORIZON: f64 = 5.0;
+
+fn step_response_ise(plant: &MassSpringDamper, gains: &[f64]) -> f64 {
+    let (kp, ki, kd) = (gains[0], gains[1], gains[2]);
+    let set_point = 1.0;
+    let mut s = State::default();
+    let mut integral = 0.0;
+    let mut ise = 0.0;
+    let steps = (HORIZON / DT).round() as usize;
+    for _ in 0..steps {
+        let e = set_point - s.x;
+        integral += e * DT;
+        let u = kp * e + ki * integral - kd * s.v;
+        s = plant.step(&s, &u, DT);
+        ise += e * e * DT;
+    }
+    ise
+}
+
+const PLANT: MassSpringDamper = MassSpringDamper {
+    mass: 1.0,
+    damping: 0.5,
+    stiffness: 2.0,
+    actuator_lag: 0.2,
+};
+
+fn cost(c: &mut Criterion) {
+    c.bench_function("tune_your_own_pid/cost_500_steps", |b| {
+        b.iter(|| step_response_ise(&PLANT, black_box(&[10.0, 5.0, 3.0])))
+    });
+}
+
+fn pso_run(c: &mut Criterion) {
+    let cost = WithDim::new(3, |gains: &[f64]| step_response_ise(&PLANT, gains));
+    let bounds = Bounds::new(vec![0.0, 0.0, 0.0], vec![100.0, 50.0, 20.0]).expect("valid bounds");
+    let budget = Budget::new(30, 60).expect("valid budget");
+    let pso = by_name("PSO").expect("PSO is registered").optimizer();
+    let mut g = c.benchmark_group("tune_your_own_pid");
+    g.sample_size(20);
+    g.bench_function("pso_30x60", |b| {
+        let mut seed = 0u64;
+        b.iter(|| {
+            seed += 1;
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let r = pso.minimize(&cost, &bounds, &budget, &mut rng).expect("valid run");
+            black_box(r.best_value)
+        });
+    });
+    g.finish();
+}
+
+criterion_group!(benches, cost, pso_run);
+criterion_main!(benches);
