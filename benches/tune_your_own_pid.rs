@@ -3,8 +3,8 @@
 //! mass-spring-damper with a lagging actuator under PID, 500 steps) and one
 //! PSO run of 30 x 60 on it (1,830 evaluations, serial evaluation).
 //!
-//! The plant and the cost are copied from the example (a bench cannot use an
-//! example's items); keep the two in step.
+//! The plant and the cost are the example's own, from
+//! `examples/support/spring_pid.rs`.
 //!
 //! Run with `cargo bench --bench tune_your_own_pid`.
 
@@ -14,56 +14,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use ddmr::optim::{Bounds, Budget, WithDim, by_name};
 use ddmr::prelude::*;
 
-/// m x'' + c x' + k x = f, with tau f' = u - f (as in the example).
-struct MassSpringDamper {
-    mass: f64,
-    damping: f64,
-    stiffness: f64,
-    actuator_lag: f64,
-}
-
-#[derive(Clone, Copy, Default)]
-struct State {
-    x: f64,
-    v: f64,
-    force: f64,
-}
-
-impl Plant for MassSpringDamper {
-    type State = State;
-    type Input = f64;
-
-    fn step(&self, s: &State, command: &f64, dt: f64) -> State {
-        let force = s.force + (command - s.force) * dt / self.actuator_lag;
-        let a = (force - self.damping * s.v - self.stiffness * s.x) / self.mass;
-        let v = s.v + a * dt;
-        State {
-            x: s.x + v * dt,
-            v,
-            force,
-        }
-    }
-}
-
-const DT: f64 = 0.01;
-const HORIZON: f64 = 5.0;
-
-fn step_response_ise(plant: &MassSpringDamper, gains: &[f64]) -> f64 {
-    let (kp, ki, kd) = (gains[0], gains[1], gains[2]);
-    let set_point = 1.0;
-    let mut s = State::default();
-    let mut integral = 0.0;
-    let mut ise = 0.0;
-    let steps = (HORIZON / DT).round() as usize;
-    for _ in 0..steps {
-        let e = set_point - s.x;
-        integral += e * DT;
-        let u = kp * e + ki * integral - kd * s.v;
-        s = plant.step(&s, &u, DT);
-        ise += e * e * DT;
-    }
-    ise
-}
+#[path = "../examples/support/spring_pid.rs"]
+mod spring_pid;
+use spring_pid::{MassSpringDamper, step_response_ise};
 
 const PLANT: MassSpringDamper = MassSpringDamper {
     mass: 1.0,

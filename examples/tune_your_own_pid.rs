@@ -11,63 +11,9 @@
 use ddmr::optim::{Bounds, Budget, WithDim, by_name};
 use ddmr::prelude::*;
 
-/// m x'' + c x' + k x = f, where the actuator force f follows the
-/// command u with a first-order lag: tau f' = u - f.
-struct MassSpringDamper {
-    mass: f64,
-    damping: f64,
-    stiffness: f64,
-    actuator_lag: f64,
-}
-
-/// Position (m), velocity (m/s) and actuator force (N).
-#[derive(Clone, Copy, Default)]
-struct State {
-    x: f64,
-    v: f64,
-    force: f64,
-}
-
-impl Plant for MassSpringDamper {
-    type State = State;
-    /// The force command held over the step, N.
-    type Input = f64;
-
-    /// Semi-implicit Euler: actuator and velocity first, then position with the new velocity.
-    fn step(&self, s: &State, command: &f64, dt: f64) -> State {
-        let force = s.force + (command - s.force) * dt / self.actuator_lag;
-        let a = (force - self.damping * s.v - self.stiffness * s.x) / self.mass;
-        let v = s.v + a * dt;
-        State {
-            x: s.x + v * dt,
-            v,
-            force,
-        }
-    }
-}
-
-const DT: f64 = 0.01;
-const HORIZON: f64 = 5.0;
-/// ISE of the response to a unit step in the set point, for gains `[Kp, Ki, Kd]`
-/// (derivative on the measurement, so the step gives no derivative kick).
-/// An unstable loop just gives a large (or infinite) cost, which the
-/// optimizers treat as bad.
-fn step_response_ise(plant: &MassSpringDamper, gains: &[f64]) -> f64 {
-    let (kp, ki, kd) = (gains[0], gains[1], gains[2]);
-    let set_point = 1.0;
-    let mut s = State::default();
-    let mut integral = 0.0;
-    let mut ise = 0.0;
-    let steps = (HORIZON / DT).round() as usize;
-    for _ in 0..steps {
-        let e = set_point - s.x;
-        integral += e * DT;
-        let u = kp * e + ki * integral - kd * s.v;
-        s = plant.step(&s, &u, DT);
-        ise += e * e * DT;
-    }
-    ise
-}
+#[path = "support/spring_pid.rs"]
+mod spring_pid;
+use spring_pid::{DT, HORIZON, MassSpringDamper, step_response_ise};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let plant = MassSpringDamper {
