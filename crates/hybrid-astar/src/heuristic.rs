@@ -21,6 +21,10 @@ use occupancy_grid::{OccupancyGrid, Point};
 /// looks at the clock.
 const CLOCK_INTERVAL: usize = 1024;
 
+/// Rows of the coarse pass between two looks at the clock (16 rows of a
+/// 4096-cell map are well under a millisecond).
+const ROW_CLOCK_INTERVAL: usize = 16;
+
 /// Whether `deadline` has passed.
 fn expired(deadline: Option<Instant>) -> bool {
     deadline.is_some_and(|d| Instant::now() >= d)
@@ -49,7 +53,7 @@ impl ObstacleHeuristic {
     /// version of `inflated` (`factor` map cells per coarse cell and axis).
     ///
     /// `None` when `deadline` passes first: the coarse pass and Dijkstra
-    /// look at the clock every [`CLOCK_INTERVAL`] rows or settled cells.
+    /// look at the clock every [`ROW_CLOCK_INTERVAL`] rows or [`CLOCK_INTERVAL`] settled cells.
     pub fn new(inflated: &OccupancyGrid, goal: Point, factor: usize, deadline: Option<Instant>) -> Option<Self> {
         let factor = factor.clamp(1, 64);
         let (w, h) = (inflated.width(), inflated.height());
@@ -132,7 +136,7 @@ fn coarse_free(
     let words = grid.as_words();
     let mut free = vec![false; cw * ch];
     for iy in 0..h {
-        if iy.is_multiple_of(CLOCK_INTERVAL) && expired(deadline) {
+        if iy.is_multiple_of(ROW_CLOCK_INTERVAL) && expired(deadline) {
             return None;
         }
         let row = iy * w;

@@ -30,6 +30,7 @@ fn heuristic_construction_honours_the_time_limit() {
     let t = Instant::now();
     let result = HybridAStar::new(config).plan(&request);
     let elapsed = t.elapsed();
+    eprintln!("heuristic phase: limit {limit:?}, returned after {elapsed:?}");
     assert!(elapsed < limit + SLACK, "took {elapsed:?}");
     assert!(
         matches!(
@@ -70,6 +71,7 @@ fn smoother_honours_the_time_limit() {
     let t = Instant::now();
     let result = HybridAStar::new(config).plan(&request);
     let elapsed = t.elapsed();
+    eprintln!("smoother phase: limit {limit:?}, returned after {elapsed:?}");
     assert!(elapsed < limit + SLACK, "took {elapsed:?}");
     // On a heavily loaded machine the search itself may run out of time.
     match result {
