@@ -14,7 +14,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use crate::{
-    BoundaryHandling, Bounds, Budget, HistoryPoint, Objective, Observer, OptimizationResult, OptimizeError, Progress,
+    Batch, BoundaryHandling, Bounds, Budget, HistoryPoint, Objective, Observer, OptimizationResult, OptimizeError, Progress,
     StopReason,
 };
 
@@ -320,18 +320,27 @@ impl<'a> Run<'a> {
                 (remaining - left, Some(take))
             }
         };
-        let objective = self.objective;
-        let eval = |x: &[f64]| {
-            let v = objective.evaluate(x);
-            if v.is_nan() { f64::INFINITY } else { v }
-        };
         match &mask {
             None => {
                 let (head, tail) = fitness.split_at_mut(count);
-                self.evaluate_rows(positions, head, None, &eval);
+                self.evaluate_rows(&positions[..count * d], head);
                 tail.fill(f64::INFINITY);
             }
-            Some(take) => self.evaluate_rows(positions, fitness, Some(take), &eval),
+            Some(take) => {
+                // Only the selected rows go to the objective, as one batch.
+                let picked: Vec<f64> = positions
+                    .chunks_exact(d)
+                    .zip(take)
+                    .filter(|(_, t)| **t)
+                    .flat_map(|(x, _)| x.iter().copied())
+                    .collect();
+                let mut values = vec![f64::INFINITY; count];
+                self.evaluate_rows(&picked, &mut values);
+                let mut next = values.into_iter();
+                for (f, &t) in fitness.iter_mut().zip(take) {
+                    *f = if t { next.next().unwrap_or(f64::INFINITY) } else { f64::INFINITY };
+                }
+            }
         }
         self.evaluations += count;
         for (i, &f) in fitness.iter().enumerate() {
@@ -348,36 +357,24 @@ impl<'a> Run<'a> {
         }
     }
 
-    /// Evaluates the first `out.len()` rows (only those whose `take` flag is
-    /// set, the others get `+inf`), serially or with rayon.
-    fn evaluate_rows(
-        &self,
-        positions: &[f64],
-        out: &mut [f64],
-        take: Option<&[bool]>,
-        eval: &(dyn Fn(&[f64]) -> f64 + Sync),
-    ) {
-        let d = self.dim();
-        let positions = &positions[..out.len() * d];
-        let one = |i: usize, x: &[f64]| {
-            if take.is_none_or(|t| t[i]) {
-                eval(x)
-            } else {
-                f64::INFINITY
-            }
-        };
-        #[cfg(feature = "parallel")]
-        if self.common.parallel {
-            use rayon::prelude::*;
-            positions
-                .par_chunks_exact(d)
-                .zip(out.par_iter_mut())
-                .enumerate()
-                .for_each(|(i, (x, f))| *f = one(i, x));
+    /// Evaluates the `out.len()` rows of `positions` into `out` with one
+    /// [`Objective::evaluate_batch`] call (parallel when the run asks for
+    /// it); NaN values become `+inf`.
+    fn evaluate_rows(&self, positions: &[f64], out: &mut [f64]) {
+        if out.is_empty() {
             return;
         }
-        for (i, (x, f)) in positions.chunks_exact(d).zip(out.iter_mut()).enumerate() {
-            *f = one(i, x);
+        match Batch::new(positions, self.dim()) {
+            Ok(batch) => self
+                .objective
+                .evaluate_batch(batch.with_parallel(self.common.parallel), out),
+            // Unreachable: the callers pass whole rows of the bounds' dimension.
+            Err(_) => out.fill(f64::INFINITY),
+        }
+        for f in out.iter_mut() {
+            if f.is_nan() {
+                *f = f64::INFINITY;
+            }
         }
     }
 

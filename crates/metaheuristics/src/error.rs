@@ -98,6 +98,17 @@ pub enum OptimizeError {
         /// The valid range, in words.
         expected: &'static str,
     },
+    /// A [`Batch`](crate::Batch) whose values are not whole rows of its dimension.
+    #[error(
+        "a batch of {values} value(s) cannot be split into points of {dim} coordinate(s); \
+         pass a dimension of at least 1 that divides the number of values"
+    )]
+    BatchShape {
+        /// Number of values given.
+        values: usize,
+        /// The dimension given.
+        dim: usize,
+    },
     /// The objective states a dimension ([`crate::Objective::dim`]) other
     /// than that of the search box; detected before any evaluation.
     #[error(

@@ -78,6 +78,7 @@
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
+mod batch;
 mod boundary;
 mod bwoa;
 mod csa;
@@ -95,6 +96,7 @@ mod ssa;
 mod stats;
 mod step;
 
+pub use batch::{Batch, evaluate_each};
 pub use bwoa::Bwoa;
 pub use csa::Csa;
 pub use error::{OptimizeError, StatsError};

@@ -2,7 +2,7 @@
 //! [`Budget`] and how to bring stray candidates back into the box
 //! ([`BoundaryHandling`]).
 
-use crate::OptimizeError;
+use crate::{Batch, OptimizeError};
 
 /// A function to minimise over a box.
 ///
@@ -33,6 +33,44 @@ pub trait Objective: Sync {
     /// optimizers of this crate require `bounds.dim() == d`.
     fn dim(&self) -> Option<usize> {
         None
+    }
+
+    /// The values of a whole population: point `i` of `batch` into
+    /// `out[i]` (`out.len() == batch.len()` when an optimizer calls it).
+    ///
+    /// Every optimizer of this crate evaluates each iteration's candidates
+    /// through this one call. The default evaluates the points one by one
+    /// with [`Objective::evaluate`] ([`evaluate_each`](crate::evaluate_each):
+    /// with rayon when [`Batch::parallel`] is set and the `parallel` feature
+    /// is on), so results do not change for an objective that does not
+    /// override it. Override it when several points are cheaper together
+    /// (SIMD lanes, a batched simulator); an override must give each point
+    /// the value [`Objective::evaluate`] would give it, whatever the batch
+    /// size, the point's position in the batch or the thread count, or runs
+    /// stop being reproducible.
+    ///
+    /// ```
+    /// use metaheuristics::{Batch, Objective};
+    /// struct Sphere;
+    /// impl Objective for Sphere {
+    ///     fn evaluate(&self, x: &[f64]) -> f64 {
+    ///         x.iter().map(|v| v * v).sum()
+    ///     }
+    ///     fn evaluate_batch(&self, batch: Batch<'_>, out: &mut [f64]) {
+    ///         // e.g. a vectorised loop; here the plain one.
+    ///         for (x, f) in batch.rows().zip(out.iter_mut()) {
+    ///             *f = self.evaluate(x);
+    ///         }
+    ///     }
+    /// }
+    /// # fn main() -> Result<(), metaheuristics::OptimizeError> {
+    /// let mut out = [0.0; 2];
+    /// Sphere.evaluate_batch(Batch::new(&[1.0, 2.0, 3.0, 4.0], 2)?, &mut out);
+    /// assert_eq!(out, [5.0, 25.0]);
+    /// # Ok(()) }
+    /// ```
+    fn evaluate_batch(&self, batch: Batch<'_>, out: &mut [f64]) {
+        crate::evaluate_each(self, batch, out);
     }
 }
 
