@@ -1,15 +1,18 @@
 //! Criterion benchmarks of the tracking crate: one ISE cost evaluation on the
 //! paper's circle (6,283 steps) and infinity (5,000 steps), the Kanayama
-//! cost, and a full recorded simulation.
+//! cost, a full recorded simulation, a batch of 30 gain vectors in SIMD lanes
+//! (a population; throughput is per evaluation) and one HBPO 30 x 100 run.
 
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use ddmr::control::{
     Circle, Infinity, Kanayama, KanayamaCost, KanayamaGains, SimConfig, TrackingController, TrackingCost,
     TrackingGains, simulate,
 };
 use ddmr::kinematics::{DiffDrive, Integrator};
+use ddmr::optim::{Bounds, Budget, Hbpo, Optimizer};
+use ddmr::rng::{ChaCha8Rng, SeedableRng};
 
 /// A hand-picked (not optimised) gain set that tracks both references.
 const GAINS: [f64; 6] = [3.0, 1.0, 0.2, 8.0, 0.5, 0.2];
@@ -49,5 +52,54 @@ fn costs(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, costs);
+/// 30 gain vectors around `base`, each scaled by 0.9 to 1.1 (all stable).
+fn population(base: &[f64]) -> Vec<f64> {
+    (0..30)
+        .flat_map(|i| base.iter().map(move |g| g * (0.9 + 0.2 * f64::from(i) / 29.0)))
+        .collect()
+}
+
+fn batches(c: &mut Criterion) {
+    let robot = DiffDrive::default().with_max_wheel_speed(40.0).expect("valid limit");
+    let config = SimConfig::default();
+    let mut g = c.benchmark_group("tracking/batch30");
+    g.throughput(Throughput::Elements(30));
+    let pid_rows = population(&GAINS);
+    let kanayama_rows = population(&[2.0, 25.0, 10.0]);
+    let mut out = vec![0.0; 30];
+    let circle = TrackingCost::new(robot, &Circle::paper(), &config).expect("valid set-up");
+    g.bench_function("circle", |b| {
+        b.iter(|| circle.evaluate_batch(black_box(&pid_rows), &mut out))
+    });
+    g.bench_function("circle_scalar_reference", |b| {
+        b.iter(|| {
+            for (row, o) in pid_rows.chunks_exact(6).zip(out.iter_mut()) {
+                *o = circle.evaluate_reference(black_box(row));
+            }
+        });
+    });
+    let infinity = TrackingCost::new(robot, &Infinity::paper(), &config).expect("valid set-up");
+    g.bench_function("infinity", |b| {
+        b.iter(|| infinity.evaluate_batch(black_box(&pid_rows), &mut out))
+    });
+    let kanayama = KanayamaCost::new(robot, &Circle::paper(), &config).expect("valid set-up");
+    g.bench_function("kanayama_circle", |b| {
+        b.iter(|| kanayama.evaluate_batch(black_box(&kanayama_rows), &mut out));
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("tracking/optimize");
+    g.sample_size(10);
+    let bounds = Bounds::uniform(6, 0.0, 100.0).expect("valid bounds");
+    g.bench_function("hbpo_circle_30x100", |b| {
+        b.iter(|| {
+            Hbpo::default()
+                .minimize(&circle, &bounds, &Budget::PAPER, &mut ChaCha8Rng::seed_from_u64(7))
+                .expect("valid run")
+        });
+    });
+    g.finish();
+}
+
+criterion_group!(benches, costs, batches);
 criterion_main!(benches);

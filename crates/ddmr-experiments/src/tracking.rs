@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use ddmr_kinematics::{DiffDrive, Pose2};
-use metaheuristics::{Bounds, Budget, WithDim};
+use metaheuristics::{Bounds, Budget};
 use pid_control::{
     Circle, Infinity, Kanayama, KanayamaCost, KanayamaGains, Reference, SimConfig, Step, Trace, TrackingController,
     TrackingCost, TrackingGains, simulate, step_metrics,
@@ -351,13 +351,15 @@ pub fn run_tracking(setup: &TrackingSetup, observer: &dyn RunObserver) -> Result
             let start = Instant::now();
             let result = match kind {
                 ControllerKind::Pid => {
+                    // The cost is an `Objective` (pid-control's `metaheuristics`
+                    // feature): each population goes to its SIMD batch kernel.
                     let cost = TrackingCost::new(robot, reference.as_ref(), &config)?;
-                    optimizer.minimize(&WithDim::new(cost.dim(), cost.as_fn()), &bounds, &budget, &mut rng)?
+                    optimizer.minimize(&cost, &bounds, &budget, &mut rng)?
                 }
                 ControllerKind::Kanayama => {
                     let cost = KanayamaCost::new(robot, reference.as_ref(), &config)?
                         .with_template(Kanayama::new(KanayamaGains::default())?.with_drive(robot));
-                    optimizer.minimize(&WithDim::new(cost.dim(), cost.as_fn()), &bounds, &budget, &mut rng)?
+                    optimizer.minimize(&cost, &bounds, &budget, &mut rng)?
                 }
             };
             let wall = start.elapsed().as_secs_f64();

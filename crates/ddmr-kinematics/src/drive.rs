@@ -256,10 +256,22 @@ impl DiffDrive {
 
     /// [`DiffDrive::saturate`] applied to a body twist: the result is the
     /// twist the wheels can actually produce, with the same curvature.
+    ///
+    /// A twist within the limit is returned unchanged, bit for bit (not
+    /// round-tripped through the wheel speeds, which would move it by an
+    /// ulp): callers compare the applied twist with the commanded one to
+    /// tell whether the wheels saturated, e.g. for anti-windup.
     #[must_use]
     pub fn saturate_twist(&self, twist: Twist) -> Twist {
         match self.max_wheel_speed {
-            Some(_) => self.to_twist(self.saturate(self.to_wheels(twist))),
+            Some(limit) => {
+                let wheels = self.to_wheels(twist);
+                if wheels.max_abs() > limit {
+                    self.to_twist(self.saturate(wheels))
+                } else {
+                    twist
+                }
+            }
             None => twist,
         }
     }
@@ -292,6 +304,20 @@ mod tests {
     use super::*;
     use crate::validate::{Expected, ParamError};
     use approx::assert_abs_diff_eq;
+
+    #[test]
+    fn a_twist_within_the_limit_is_returned_unchanged() {
+        let d = DiffDrive::default().with_max_wheel_speed(40.0).unwrap();
+        // 0.1 m/s, 0.3 rad/s: wheels near 3 rad/s. The wheel round trip
+        // alone would change v in the last bit.
+        let t = Twist::new(0.1, 0.3);
+        assert_ne!(d.to_twist(d.to_wheels(t)), t);
+        assert_eq!(d.saturate_twist(t), t);
+        // Over the limit: scaled, same curvature.
+        let fast = d.saturate_twist(Twist::new(3.0, 2.0));
+        assert!((d.to_wheels(fast).max_abs() - 40.0).abs() < 1e-9);
+        assert!((fast.omega / fast.v - 2.0 / 3.0).abs() < 1e-12);
+    }
 
     #[test]
     fn default_is_paper_robot() {

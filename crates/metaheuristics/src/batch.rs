@@ -95,7 +95,6 @@ impl<'a> Batch<'a> {
     }
 
     /// The points in order.
-    #[must_use]
     pub fn rows(&self) -> ChunksExact<'a, f64> {
         self.positions.chunks_exact(self.dim)
     }

@@ -14,8 +14,8 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use crate::{
-    Batch, BoundaryHandling, Bounds, Budget, HistoryPoint, Objective, Observer, OptimizationResult, OptimizeError, Progress,
-    StopReason,
+    Batch, BoundaryHandling, Bounds, Budget, HistoryPoint, Objective, Observer, OptimizationResult, OptimizeError,
+    Progress, StopReason,
 };
 
 /// Settings shared by every algorithm: boundary handling and parallel evaluation.
@@ -338,7 +338,11 @@ impl<'a> Run<'a> {
                 self.evaluate_rows(&picked, &mut values);
                 let mut next = values.into_iter();
                 for (f, &t) in fitness.iter_mut().zip(take) {
-                    *f = if t { next.next().unwrap_or(f64::INFINITY) } else { f64::INFINITY };
+                    *f = if t {
+                        next.next().unwrap_or(f64::INFINITY)
+                    } else {
+                        f64::INFINITY
+                    };
                 }
             }
         }

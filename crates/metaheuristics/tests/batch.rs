@@ -42,12 +42,20 @@ fn an_overriding_objective_gets_the_same_runs_in_whole_batches() {
     let f = TestFunction::Rastrigin;
     let bounds = f.bounds(5).expect("valid");
     // An evaluation limit that ends mid-iteration: the last batch is partial.
-    let budget = Budget::new(12, 30).expect("valid").with_max_evaluations(200).expect("valid");
+    let budget = Budget::new(12, 30)
+        .expect("valid")
+        .with_max_evaluations(200)
+        .expect("valid");
     for entry in registry() {
         let optimizer = entry.optimizer();
         for seed in 0..3 {
             let plain = optimizer
-                .minimize(&|x: &[f64]| f.evaluate(x), &bounds, &budget, &mut ChaCha8Rng::seed_from_u64(seed))
+                .minimize(
+                    &|x: &[f64]| f.evaluate(x),
+                    &bounds,
+                    &budget,
+                    &mut ChaCha8Rng::seed_from_u64(seed),
+                )
                 .expect("valid run");
             let recording = Recording {
                 f,
@@ -61,7 +69,11 @@ fn an_overriding_objective_gets_the_same_runs_in_whole_batches() {
             // Every evaluation went through a batch, one call per iteration at most.
             assert_eq!(sizes.iter().sum::<usize>(), batched.evaluations, "{}", entry.name);
             assert_eq!(sizes[0], 12, "{}: the initial population is one batch", entry.name);
-            assert!(sizes.iter().all(|&s| (1..=12).contains(&s)), "{}: {sizes:?}", entry.name);
+            assert!(
+                sizes.iter().all(|&s| (1..=12).contains(&s)),
+                "{}: {sizes:?}",
+                entry.name
+            );
             assert!(sizes.len() <= batched.history.len(), "{}", entry.name);
         }
     }

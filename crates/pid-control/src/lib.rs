@@ -48,6 +48,7 @@ pub struct ReadmeDoctests;
 
 mod controller;
 mod error;
+mod lanes;
 mod metrics;
 mod pid;
 mod reference;

@@ -262,6 +262,24 @@ impl Pid {
         self.anti_windup
     }
 
+    /// The derivative filter's time constant in seconds (0: no filter).
+    #[must_use]
+    pub fn filter_time_constant(&self) -> f64 {
+        self.filter_time_constant
+    }
+
+    /// Whether the input is treated as an angle ([`Pid::with_angle_input`]).
+    #[must_use]
+    pub fn angle_input(&self) -> bool {
+        self.angle_input
+    }
+
+    /// What the derivative term differentiates.
+    #[must_use]
+    pub fn derivative_on(&self) -> DerivativeOn {
+        self.derivative_on
+    }
+
     /// The integral term's current contribution to the output (`ki ∫e dt`,
     /// plus any back-calculation correction).
     #[must_use]

@@ -8,8 +8,11 @@ use crate::error::{finite, non_negative, positive};
 use crate::metrics::{ErrorSample, TrackingMetrics};
 use crate::{ControlError, Controller, Reference, ReferenceSample};
 
+mod batch;
 mod cost;
 mod limits;
+#[cfg(feature = "metaheuristics")]
+mod objective;
 
 pub use cost::{DIVERGED_COST, KanayamaCost, TrackingCost};
 pub use limits::{MAX_TRACE_SAMPLES, STEP_RESOLUTION, check_time_interval, max_resolved_time};

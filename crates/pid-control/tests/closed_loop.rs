@@ -176,12 +176,16 @@ proptest! {
         }
     }
 
-    /// The cost function and the recorded trace agree on the ISE.
+    /// The cost function and the recorded trace agree on the ISE. The
+    /// scalar reference path runs the same arithmetic as `simulate`; the
+    /// SIMD lane kernel behind `evaluate` is checked against it in
+    /// `sim::batch::tests` (random gains in [0, 100] are often chaotic, and
+    /// there two implementations of `atan2` part in the eighth digit).
     #[test]
     fn cost_matches_trace(g in gains6(), start in near_pose()) {
         let config = short_config().with_initial_pose(start).unwrap();
         let cost = TrackingCost::new(robot(), &Circle::paper(), &config).unwrap();
-        let c = cost.evaluate(&g);
+        let c = cost.evaluate_reference(&g);
         let mut ctrl = TrackingController::new(TrackingGains::from(g)).unwrap();
         let trace = simulate(&robot(), &mut ctrl, &Circle::paper(), &config).unwrap();
         if trace.diverged() {

@@ -148,3 +148,29 @@ fn huge_gains_never_give_nan() {
         assert!(out.twist.v.is_finite() && out.twist.omega.is_finite(), "{out:?}");
     }
 }
+
+#[test]
+fn a_wheel_limit_never_reached_leaves_clamping_anti_windup_alone() {
+    // Regression: the wheel saturation used to round-trip every twist through
+    // the wheel speeds, moving it by an ulp, so the clamping anti-windup saw
+    // a "saturation" on about half of the steps and undid their integration.
+    let gains = TrackingGains::new([2.0, 1.5, 0.0], [6.0, 0.8, 0.1]);
+    let make = |drive: DiffDrive| {
+        TrackingController::new(gains)
+            .and_then(|c| c.with_anti_windup(AntiWindup::Clamping))
+            .map(|c| c.with_drive(drive))
+            .expect("valid")
+    };
+    let mut free = make(DiffDrive::default());
+    let mut limited = make(DiffDrive::default().with_max_wheel_speed(1e6).expect("valid"));
+    let circle = crate::Circle::paper();
+    let mut pose = Pose2::new(1.5, -0.3, 0.4);
+    for k in 0..500 {
+        let r = crate::Reference::sample(&circle, f64::from(k) * 0.01);
+        let a = free.step(&pose, &r.pose, 0.01);
+        let b = limited.step(&pose, &r.pose, 0.01);
+        assert_eq!(a, b, "step {k}");
+        pose = ddmr_kinematics::Plant::step(&DiffDrive::default(), &pose, &a.twist, 0.01);
+    }
+    assert_eq!(free.linear_pid().integral(), limited.linear_pid().integral());
+}

@@ -1,8 +1,11 @@
 //! The allocation-free cost functions for optimisers.
 
-use ddmr_kinematics::{Plant, Pose2, Twist, normalize_angle};
+use core::any::Any;
+
+use ddmr_kinematics::{DiffDrive, Plant, Pose2, Twist, normalize_angle};
 
 use super::SimConfig;
+use super::batch::{self, Law};
 use crate::controller::paper_errors;
 use crate::{ControlError, Controller, Kanayama, KanayamaGains, Reference, ReferenceSample, TrackingController};
 
@@ -14,11 +17,11 @@ pub const DIVERGED_COST: f64 = f64::INFINITY;
 /// evaluation reads it instead of recomputing trigonometry: `n + 1`
 /// samples of 56 bytes, at most [`MAX_TRACE_SAMPLES`](crate::MAX_TRACE_SAMPLES).
 #[derive(Debug, Clone, PartialEq)]
-struct Grid {
-    samples: Vec<ReferenceSample>,
-    dt: f64,
-    initial: Pose2,
-    divergence: f64,
+pub(super) struct Grid {
+    pub(super) samples: Vec<ReferenceSample>,
+    pub(super) dt: f64,
+    pub(super) initial: Pose2,
+    pub(super) divergence: f64,
 }
 
 impl Grid {
@@ -105,7 +108,7 @@ pub struct TrackingCost<P> {
     template: TrackingController,
 }
 
-impl<P: Plant<State = Pose2, Input = Twist>> TrackingCost<P> {
+impl<P: Plant<State = Pose2, Input = Twist> + 'static> TrackingCost<P> {
     /// The cost of tracking `reference` with `plant`, set up by `config`.
     /// The reference is sampled at all `n + 1` times up front.
     ///
@@ -149,19 +152,76 @@ impl<P: Plant<State = Pose2, Input = Twist>> TrackingCost<P> {
 
     /// The ISE (eq. 24) of `gains` = `[kp1, ki1, kd1, kp2, ki2, kd2]`;
     /// [`DIVERGED_COST`] for a wrong length, non-finite gains or divergence.
+    ///
+    /// On a [`DiffDrive`] plant this is the lane kernel of
+    /// [`TrackingCost::evaluate_batch`] run one lane wide, so the two give
+    /// the same bits for the same gains; on other plants it is
+    /// [`TrackingCost::evaluate_reference`].
     #[must_use]
     pub fn evaluate(&self, gains: &[f64]) -> f64 {
-        match crate::TrackingGains::try_from(gains) {
-            Ok(g) => self.evaluate_gains(&g),
-            Err(_) => DIVERGED_COST,
+        if let Some(drive) = lane_plant(&self.plant)
+            && let Some(cost) = batch::cost(&self.grid, drive, Law::Tracking(&self.template), gains)
+        {
+            return cost;
         }
+        self.evaluate_reference(gains)
     }
 
     /// [`TrackingCost::evaluate`] for typed gains.
     #[must_use]
     pub fn evaluate_gains(&self, gains: &crate::TrackingGains) -> f64 {
+        self.evaluate(&gains.to_array())
+    }
+
+    /// The costs of several gain vectors at once: row `i` of `gains`
+    /// (row-major, [`TrackingCost::dim`] values per row) into `out[i]`.
+    ///
+    /// On a [`DiffDrive`] plant with one of its integrators, the rows run
+    /// side by side in SIMD lanes (`wide`'s portable vectors, 8 rows per
+    /// pass); each row gets exactly the value [`TrackingCost::evaluate`]
+    /// gives it, whatever its position, the batch size or the CPU (the
+    /// kernel uses only correctly rounded operations; see the crate's
+    /// `lanes` notes in docs/architecture.md). Its values agree with the
+    /// scalar [`TrackingCost::evaluate_reference`] to about 1e-12 relative
+    /// on runs that stay stable (the elementary functions differ in the
+    /// last bits). On other plants each row is evaluated on its own.
+    ///
+    /// `out.len()` rows are evaluated; rows missing from `gains` (when it is
+    /// shorter than `out.len() * dim`) cost [`DIVERGED_COST`].
+    ///
+    /// ```
+    /// use pid_control::{Circle, SimConfig, TrackingCost};
+    /// use ddmr_kinematics::DiffDrive;
+    /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+    /// let robot = DiffDrive::default().with_max_wheel_speed(40.0)?;
+    /// let cost = TrackingCost::new(robot, &Circle::paper(), &SimConfig::default())?;
+    /// let gains = [5.0, 0.0, 0.0, 10.0, 0.0, 0.0, 0.2, 0.0, 0.0, 0.5, 0.0, 0.0];
+    /// let mut out = [0.0; 2];
+    /// cost.evaluate_batch(&gains, &mut out);
+    /// assert_eq!(out[0], cost.evaluate(&gains[..6]));
+    /// assert_eq!(out[1], cost.evaluate(&gains[6..]));
+    /// # Ok(()) }
+    /// ```
+    pub fn evaluate_batch(&self, gains: &[f64], out: &mut [f64]) {
+        evaluate_rows(
+            self.dim(),
+            lane_plant(&self.plant).map(|d| (&self.grid, d, Law::Tracking(&self.template))),
+            gains,
+            out,
+            |g| self.evaluate_reference(g),
+        );
+    }
+
+    /// The ISE by the generic scalar loop, on any plant, with the standard
+    /// library's `atan2`, `sin` and `cos`: the reference the lane kernel is
+    /// tested against.
+    #[must_use]
+    pub fn evaluate_reference(&self, gains: &[f64]) -> f64 {
+        let Ok(gains) = crate::TrackingGains::try_from(gains) else {
+            return DIVERGED_COST;
+        };
         let mut ctrl = self.template;
-        if ctrl.set_gains(*gains).is_err() {
+        if ctrl.set_gains(gains).is_err() {
             return DIVERGED_COST;
         }
         let dt = self.grid.dt;
@@ -195,7 +255,7 @@ pub struct KanayamaCost<P> {
     template: Kanayama,
 }
 
-impl<P: Plant<State = Pose2, Input = Twist>> KanayamaCost<P> {
+impl<P: Plant<State = Pose2, Input = Twist> + 'static> KanayamaCost<P> {
     /// The cost of tracking `reference` with `plant`, set up by `config`.
     /// The reference is sampled at all `n + 1` times up front.
     ///
@@ -226,9 +286,34 @@ impl<P: Plant<State = Pose2, Input = Twist>> KanayamaCost<P> {
         3
     }
 
-    /// The pose ISE of `gains` = `[kx, ky, ktheta]`.
+    /// The pose ISE of `gains` = `[kx, ky, ktheta]`; on a [`DiffDrive`]
+    /// plant by the lane kernel, as [`TrackingCost::evaluate`].
     #[must_use]
     pub fn evaluate(&self, gains: &[f64]) -> f64 {
+        if let Some(drive) = lane_plant(&self.plant)
+            && let Some(cost) = batch::cost(&self.grid, drive, Law::Kanayama(&self.template), gains)
+        {
+            return cost;
+        }
+        self.evaluate_reference(gains)
+    }
+
+    /// Several gain vectors at once, as [`TrackingCost::evaluate_batch`]
+    /// ([`KanayamaCost::dim`] values per row).
+    pub fn evaluate_batch(&self, gains: &[f64], out: &mut [f64]) {
+        evaluate_rows(
+            self.dim(),
+            lane_plant(&self.plant).map(|d| (&self.grid, d, Law::Kanayama(&self.template))),
+            gains,
+            out,
+            |g| self.evaluate_reference(g),
+        );
+    }
+
+    /// The pose ISE by the generic scalar loop with the standard library's
+    /// elementary functions, as [`TrackingCost::evaluate_reference`].
+    #[must_use]
+    pub fn evaluate_reference(&self, gains: &[f64]) -> f64 {
         let Ok(arr) = <[f64; 3]>::try_from(gains) else {
             return DIVERGED_COST;
         };
@@ -252,5 +337,33 @@ impl<P: Plant<State = Pose2, Input = Twist>> KanayamaCost<P> {
     /// The cost as a closure `Fn(&[f64]) -> f64` (borrowing `self`).
     pub fn as_fn(&self) -> impl Fn(&[f64]) -> f64 + '_ {
         move |g| self.evaluate(g)
+    }
+}
+
+/// The plant as a [`DiffDrive`], the one plant the lane kernel simulates.
+fn lane_plant<P: 'static>(plant: &P) -> Option<&DiffDrive> {
+    (plant as &dyn Any).downcast_ref::<DiffDrive>()
+}
+
+/// `out.len()` rows of `gains` (`dim` values each; missing rows cost
+/// [`DIVERGED_COST`]): by the lane kernel when there is one and it knows the
+/// plant's integrator, otherwise row by row with `one`.
+fn evaluate_rows(
+    dim: usize,
+    lanes: Option<(&Grid, &DiffDrive, Law<'_>)>,
+    gains: &[f64],
+    out: &mut [f64],
+    one: impl Fn(&[f64]) -> f64,
+) {
+    let rows = out.len().min(gains.len() / dim);
+    let (head, tail) = out.split_at_mut(rows);
+    tail.fill(DIVERGED_COST);
+    if let Some((grid, drive, law)) = lanes
+        && batch::costs(grid, drive, law, gains, head)
+    {
+        return;
+    }
+    for (g, f) in gains.chunks_exact(dim).zip(head.iter_mut()) {
+        *f = one(g);
     }
 }

@@ -1,0 +1,240 @@
+//! Several closed-loop simulations side by side: a small lane abstraction
+//! over `f64` (one lane) and the `wide` crate's SIMD vectors, and the
+//! elementary functions the simulations need, written once for both.
+//!
+//! # Why the results are the same on every CPU and in every lane
+//! Everything here is built from IEEE 754 operations that are correctly
+//! rounded by definition: `+ - * /`, `sqrt`, comparisons, selects and sign
+//! manipulation. No fused multiply-add (Rust never contracts `a * b + c`
+//! by itself, and `mul_add` is not used), no libm call, no approximate
+//! reciprocal. Each such operation gives the same bits on SSE2, AVX,
+//! AVX-512 or the scalar fallback, whatever `wide` compiles to for the
+//! target, so a lane's result is the same in an `f64` run, in any lane of a
+//! SIMD vector, in a batch of any size and with any thread count. The
+//! `lanes_match_scalar` tests check it bit for bit.
+//!
+//! `sin`, `cos` and `atan2` are polynomial and rational approximations with
+//! the coefficients of Cephes (S. L. Moshier, *Methods and Programs for
+//! Mathematical Functions*, 1989): within a few units in the last place of
+//! the correctly rounded value on the ranges the simulations use (tested
+//! against the standard library below).
+
+mod math;
+
+pub(crate) use math::{atan2, sin, sin_cos, wrap_angle};
+
+use core::ops::{Add, Div, Mul, Neg, Sub};
+
+/// A vector of `WIDTH` independent `f64` lanes.
+pub(crate) trait Lanes:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
+{
+    /// A per-lane boolean.
+    type Mask: Copy;
+    /// Number of lanes.
+    const WIDTH: usize;
+
+    /// Every lane `v`.
+    fn splat(v: f64) -> Self;
+    /// The lanes from `v[..WIDTH]`.
+    fn load(v: &[f64]) -> Self;
+    /// Writes the lanes to `out[..WIDTH]`.
+    fn store(self, out: &mut [f64]);
+
+    /// Correctly rounded square root.
+    fn sqrt(self) -> Self;
+    /// Absolute value (clears the sign bit).
+    fn abs(self) -> Self;
+
+    /// `self < o`, false for NaN.
+    fn lt(self, o: Self) -> Self::Mask;
+    /// `self <= o`, false for NaN.
+    fn le(self, o: Self) -> Self::Mask;
+    /// `self > o`, false for NaN.
+    fn gt(self, o: Self) -> Self::Mask;
+    /// `self == o`, false for NaN.
+    fn eq(self, o: Self) -> Self::Mask;
+    /// Lanes that are neither infinite nor NaN.
+    fn finite(self) -> Self::Mask;
+    /// Where `m`, `a`; elsewhere `b`.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+
+    /// Lane-wise and.
+    fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    /// Lane-wise or.
+    fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    /// Lane-wise not.
+    fn not(a: Self::Mask) -> Self::Mask;
+    /// Whether any lane is set.
+    fn any(m: Self::Mask) -> bool;
+    /// The mask with every lane `v`.
+    fn mask(v: bool) -> Self::Mask;
+
+    /// `self` clamped into `[lo, hi]` by comparisons: NaN stays NaN, as
+    /// with `f64::clamp`.
+    #[inline]
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        Self::select(self.lt(lo), lo, Self::select(self.gt(hi), hi, self))
+    }
+
+    /// The larger of two non-NaN values (`o` when they are equal).
+    #[inline]
+    fn max_of(self, o: Self) -> Self {
+        Self::select(self.gt(o), self, o)
+    }
+}
+
+impl Lanes for f64 {
+    type Mask = bool;
+    const WIDTH: usize = 1;
+
+    #[inline]
+    fn splat(v: f64) -> Self {
+        v
+    }
+    #[inline]
+    fn load(v: &[f64]) -> Self {
+        v[0]
+    }
+    #[inline]
+    fn store(self, out: &mut [f64]) {
+        out[0] = self;
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline]
+    fn lt(self, o: Self) -> bool {
+        self < o
+    }
+    #[inline]
+    fn le(self, o: Self) -> bool {
+        self <= o
+    }
+    #[inline]
+    fn gt(self, o: Self) -> bool {
+        self > o
+    }
+    #[inline]
+    fn eq(self, o: Self) -> bool {
+        self == o
+    }
+    #[inline]
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+    #[inline]
+    fn select(m: bool, a: Self, b: Self) -> Self {
+        if m { a } else { b }
+    }
+    #[inline]
+    fn and(a: bool, b: bool) -> bool {
+        a & b
+    }
+    #[inline]
+    fn or(a: bool, b: bool) -> bool {
+        a | b
+    }
+    #[inline]
+    fn not(a: bool) -> bool {
+        !a
+    }
+    #[inline]
+    fn any(m: bool) -> bool {
+        m
+    }
+    #[inline]
+    fn mask(v: bool) -> bool {
+        v
+    }
+}
+
+/// `Lanes` for a `wide` vector type of `$n` lanes. Masks are vectors whose
+/// lanes are all-ones or all-zeros bit patterns, as `wide` returns them.
+macro_rules! wide_lanes {
+    ($t:ty, $n:expr) => {
+        impl Lanes for $t {
+            type Mask = $t;
+            const WIDTH: usize = $n;
+
+            #[inline]
+            fn splat(v: f64) -> Self {
+                <$t>::splat(v)
+            }
+            #[inline]
+            fn load(v: &[f64]) -> Self {
+                let mut a = [0.0; $n];
+                a.copy_from_slice(&v[..$n]);
+                <$t>::from_array(a)
+            }
+            #[inline]
+            fn store(self, out: &mut [f64]) {
+                out[..$n].copy_from_slice(&self.to_array());
+            }
+            #[inline]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+            #[inline]
+            fn abs(self) -> Self {
+                <$t>::abs(self)
+            }
+            #[inline]
+            fn lt(self, o: Self) -> Self {
+                self.simd_lt(o)
+            }
+            #[inline]
+            fn le(self, o: Self) -> Self {
+                self.simd_le(o)
+            }
+            #[inline]
+            fn gt(self, o: Self) -> Self {
+                self.simd_gt(o)
+            }
+            #[inline]
+            fn eq(self, o: Self) -> Self {
+                self.simd_eq(o)
+            }
+            #[inline]
+            fn finite(self) -> Self {
+                <$t>::is_finite(self)
+            }
+            #[inline]
+            fn select(m: Self, a: Self, b: Self) -> Self {
+                wide::Select::select(m, a, b)
+            }
+            #[inline]
+            fn and(a: Self, b: Self) -> Self {
+                a & b
+            }
+            #[inline]
+            fn or(a: Self, b: Self) -> Self {
+                a | b
+            }
+            #[inline]
+            fn not(a: Self) -> Self {
+                !a
+            }
+            #[inline]
+            fn any(m: Self) -> bool {
+                m.any()
+            }
+            #[inline]
+            fn mask(v: bool) -> Self {
+                if v {
+                    <$t>::ZERO.simd_eq(<$t>::ZERO)
+                } else {
+                    <$t>::ZERO
+                }
+            }
+        }
+    };
+}
+
+wide_lanes!(wide::f64x4, 4);
+wide_lanes!(wide::f64x8, 8);

@@ -1,0 +1,515 @@
+//! The tracking costs on a [`DiffDrive`], several gain vectors per pass in
+//! SIMD lanes ([`crate::lanes`]).
+//!
+//! Each lane runs the same closed loop as the scalar cost: the controller
+//! step of [`TrackingController`] or [`Kanayama`] (PIDs with the template's
+//! options, the controller's wheel saturation and the anti-windup feedback),
+//! the plant's own saturation and integrator, the trapezoidal ISE and the
+//! divergence test. The arithmetic differs from the scalar path only in the
+//! elementary functions (`atan2`, `sin`, `cos` of [`crate::lanes`]) and in
+//! a few divisions by constants turned into multiplications; the lanes
+//! never interact, so a lane's cost is the same in any lane, batch size or
+//! width (`f64`, `f64x4`, `f64x8`), bit for bit.
+
+use ddmr_kinematics::{DiffDrive, Integrator};
+use wide::{f64x4, f64x8};
+
+use super::cost::Grid;
+use crate::controller::{COMMAND_CAP, LINE_OF_SIGHT_MIN_DISTANCE};
+use crate::lanes::{Lanes, atan2, sin, sin_cos, wrap_angle};
+use crate::{AntiWindup, DIVERGED_COST, Kanayama, Pid, ReferenceSample, TrackingController};
+
+/// A pose in lanes.
+#[derive(Clone, Copy)]
+pub(super) struct PoseLanes<L> {
+    x: L,
+    y: L,
+    theta: L,
+}
+
+/// `NaN` lanes.
+#[inline]
+fn is_nan<L: Lanes>(x: L) -> L::Mask {
+    L::not(x.eq(x))
+}
+
+/// `TrackingController`'s `cap`: NaN to 0, then into ±[`COMMAND_CAP`].
+#[inline]
+fn cap<L: Lanes>(x: L) -> L {
+    let c = x.clamp(L::splat(-COMMAND_CAP), L::splat(COMMAND_CAP));
+    L::select(is_nan(x), L::splat(0.0), c)
+}
+
+/// [`DiffDrive::saturate_twist`] in lanes (the same operations, with the
+/// division by the wheel radius as a multiplication by its inverse): a
+/// twist within the limit passes unchanged.
+#[inline]
+fn saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
+    let Some(limit) = drive.max_wheel_speed() else {
+        return (v, omega);
+    };
+    let r = drive.wheel_radius();
+    let d = drive.track_width();
+    let inv_r = L::splat(1.0 / r);
+    let half = L::splat(0.5) * omega * L::splat(d);
+    let right = (v + half) * inv_r;
+    let left = (v - half) * inv_r;
+    let m = right.abs().max_of(left.abs());
+    let limit = L::splat(limit);
+    let over = m.gt(limit);
+    if !L::any(over) {
+        return (v, omega);
+    }
+    let k = limit / L::select(over, m, L::splat(1.0));
+    let (right, left) = (right * k, left * k);
+    let scaled_v = L::splat(0.5 * r) * (right + left);
+    let scaled_omega = L::splat(r / d) * (right - left);
+    // Within the limit the twist passes unchanged, as in `saturate_twist`.
+    (L::select(over, scaled_v, v), L::select(over, scaled_omega, omega))
+}
+
+/// `sin(u) / u` as the exact integrator computes it: its Taylor series
+/// below `|u| = 0.5` (with the divisions by the factorial ratios as
+/// multiplications), `sin(u) / u` above.
+#[inline]
+fn sinc<L: Lanes>(u: L) -> L {
+    let x = u * u;
+    let one = L::splat(1.0);
+    let k = |c: f64| L::splat(1.0 / c);
+    let series = one
+        - x * k(6.0)
+            * (one
+                - x * k(20.0)
+                    * (one - x * k(42.0) * (one - x * k(72.0) * (one - x * k(110.0) * (one - x * k(156.0))))));
+    let small = u.abs().lt(L::splat(0.5));
+    if !L::any(L::not(small)) {
+        return series;
+    }
+    L::select(small, series, sin(u) / L::select(small, one, u))
+}
+
+/// One step of the plant: its own saturation, then its integrator.
+/// `None` for an integrator this kernel does not know (the caller then
+/// takes the scalar path).
+#[inline]
+fn plant_step<L: Lanes>(drive: &DiffDrive, p: &PoseLanes<L>, v: L, omega: L, dt: f64) -> Option<PoseLanes<L>> {
+    let (v, omega) = saturate(drive, v, omega);
+    let dtl = L::splat(dt);
+    Some(match drive.integrator() {
+        Integrator::Exact => {
+            let phi = omega * dtl;
+            let chord = v * dtl * sinc(L::splat(0.5) * phi);
+            let (s, c) = sin_cos(p.theta + L::splat(0.5) * phi);
+            PoseLanes {
+                x: p.x + chord * c,
+                y: p.y + chord * s,
+                theta: wrap_angle(p.theta + phi),
+            }
+        }
+        Integrator::Euler => {
+            let (s, c) = sin_cos(p.theta);
+            PoseLanes {
+                x: p.x + v * c * dtl,
+                y: p.y + v * s * dtl,
+                theta: wrap_angle(p.theta + omega * dtl),
+            }
+        }
+        Integrator::Rk4 => {
+            let (s1, c1) = sin_cos(p.theta);
+            let (s2, c2) = sin_cos(p.theta + L::splat(0.5 * dt) * omega);
+            let (s4, c4) = sin_cos(p.theta + dtl * omega);
+            let sixth = L::splat(dt / 6.0);
+            let two = L::splat(2.0);
+            PoseLanes {
+                x: p.x + sixth * (v * c1 + two * (v * c2) + two * (v * c2) + v * c4),
+                y: p.y + sixth * (v * s1 + two * (v * s2) + two * (v * s2) + v * s4),
+                theta: wrap_angle(p.theta + omega * dtl),
+            }
+        }
+        _ => return None,
+    })
+}
+
+/// One PID loop in lanes: the template's options, per-lane gains and state;
+/// the same update as [`Pid`]'s (derivative on the error).
+struct PidLanes<L: Lanes> {
+    kp: L,
+    ki: L,
+    kd: L,
+    out_min: L,
+    out_max: L,
+    anti_windup: AntiWindup,
+    /// `dt / (T_f + dt)`, or `None` without a derivative filter.
+    filter: Option<L>,
+    angle: bool,
+    integral: L,
+    prev: L,
+    has_prev: L::Mask,
+    derivative: L,
+    last_output: L,
+    last_unsaturated: L,
+    last_increment: L,
+    last_factor: L,
+}
+
+impl<L: Lanes> PidLanes<L> {
+    fn new(template: &Pid, [kp, ki, kd]: [L; 3], dt: f64) -> Self {
+        let (lo, hi) = template.output_limits();
+        let tf = template.filter_time_constant();
+        Self {
+            kp,
+            ki,
+            kd,
+            out_min: L::splat(lo),
+            out_max: L::splat(hi),
+            anti_windup: template.anti_windup(),
+            filter: (tf > 0.0).then(|| L::splat(dt / (tf + dt))),
+            angle: template.angle_input(),
+            integral: L::splat(0.0),
+            prev: L::splat(0.0),
+            has_prev: L::mask(false),
+            derivative: L::splat(0.0),
+            last_output: L::splat(0.0),
+            last_unsaturated: L::splat(0.0),
+            last_increment: L::splat(0.0),
+            last_factor: L::splat(0.0),
+        }
+    }
+
+    #[inline]
+    fn update(&mut self, error: L, dt: f64, inv_dt: L) -> L {
+        let valid = error.finite();
+        let zero = L::splat(0.0);
+        let p = self.kp * error;
+        let diff = error - self.prev;
+        let diff = if self.angle { wrap_angle(diff) } else { diff };
+        let raw = diff * inv_dt;
+        let filtered = match self.filter {
+            Some(a) => self.derivative + a * (raw - self.derivative),
+            None => raw,
+        };
+        let mut derivative = L::select(self.has_prev, filtered, zero);
+        let d = self.kd * derivative;
+        let increment = self.ki * error * L::splat(dt);
+        let candidate = self.integral + increment;
+        let unsaturated = p + candidate + d;
+        let mut out = unsaturated.clamp(self.out_min, self.out_max);
+        let mut last_increment = increment;
+        let mut integral = match self.anti_windup {
+            AntiWindup::Clamping => {
+                let hold = L::and(L::not(out.eq(unsaturated)), ((unsaturated - out) * increment).gt(zero));
+                let held = (p + self.integral + d).clamp(self.out_min, self.out_max);
+                out = L::select(hold, held, out);
+                last_increment = L::select(hold, zero, increment);
+                L::select(hold, self.integral, candidate)
+            }
+            AntiWindup::BackCalculation { tracking_gain } => {
+                let factor = L::splat((tracking_gain * dt).min(1.0));
+                self.last_factor = L::select(valid, factor, self.last_factor);
+                candidate + factor * (out - unsaturated)
+            }
+            // `None`, and any scheme added later, integrate plainly.
+            _ => candidate,
+        };
+        let out_nan = is_nan(out);
+        let bad = L::or(out_nan, L::or(L::not(integral.finite()), L::not(derivative.finite())));
+        integral = L::select(bad, zero, integral);
+        derivative = L::select(bad, zero, derivative);
+        out = L::select(out_nan, zero, out);
+        out = out.clamp(L::splat(-f64::MAX), L::splat(f64::MAX));
+        // A non-finite error leaves the state as it was (as `Pid` does).
+        self.integral = L::select(valid, integral, self.integral);
+        self.derivative = L::select(valid, derivative, self.derivative);
+        self.prev = L::select(valid, error, self.prev);
+        self.has_prev = L::or(self.has_prev, valid);
+        self.last_unsaturated = L::select(valid, unsaturated, self.last_unsaturated);
+        self.last_increment = L::select(valid, last_increment, self.last_increment);
+        self.last_output = L::select(valid, out, self.last_output);
+        self.last_output
+    }
+
+    /// [`Pid::track_applied`].
+    #[inline]
+    fn track_applied(&mut self, applied: L) {
+        let act = L::and(applied.finite(), L::not(applied.eq(self.last_output)));
+        match self.anti_windup {
+            AntiWindup::Clamping => {
+                let undo = L::and(
+                    act,
+                    ((self.last_unsaturated - applied) * self.last_increment).gt(L::splat(0.0)),
+                );
+                self.integral = L::select(undo, self.integral - self.last_increment, self.integral);
+                self.last_increment = L::select(undo, L::splat(0.0), self.last_increment);
+            }
+            AntiWindup::BackCalculation { .. } => {
+                let corrected = self.integral + self.last_factor * (applied - self.last_output);
+                self.integral = L::select(act, corrected, self.integral);
+            }
+            _ => {}
+        }
+    }
+}
+
+/// A controller in lanes: the command and the two error signals of the ISE.
+trait LaneController<L: Lanes> {
+    /// One step: `(v, omega, e1, e2)`.
+    fn step(&mut self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L, L, L);
+    /// The error signals at the last sample.
+    fn final_errors(&self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L);
+}
+
+/// [`crate::paper_errors`] in lanes.
+#[inline]
+fn paper_errors<L: Lanes>(pose: &PoseLanes<L>, r: &ReferenceSample, standoff: f64) -> (L, L) {
+    let dx = L::splat(r.pose.x) - pose.x;
+    let dy = L::splat(r.pose.y) - pose.y;
+    let d = (dx * dx + dy * dy).sqrt();
+    let target = L::select(
+        d.gt(L::splat(LINE_OF_SIGHT_MIN_DISTANCE)),
+        atan2(dy, dx),
+        L::splat(r.pose.theta),
+    );
+    (d - L::splat(standoff), wrap_angle(target - pose.theta))
+}
+
+/// The paper's two-PID controller in lanes.
+struct TrackingLanes<L: Lanes> {
+    linear: PidLanes<L>,
+    angular: PidLanes<L>,
+    standoff: f64,
+    drive: DiffDrive,
+    dt: f64,
+    inv_dt: L,
+}
+
+impl<L: Lanes> LaneController<L> for TrackingLanes<L> {
+    #[inline]
+    fn step(&mut self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L, L, L) {
+        let (e_d, e_theta) = paper_errors(pose, r, self.standoff);
+        let v = cap(self.linear.update(e_d, self.dt, self.inv_dt));
+        let omega = cap(self.angular.update(e_theta, self.dt, self.inv_dt));
+        let (v, omega) = saturate(&self.drive, v, omega);
+        self.linear.track_applied(v);
+        self.angular.track_applied(omega);
+        (v, omega, e_d, e_theta)
+    }
+
+    fn final_errors(&self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
+        paper_errors(pose, r, self.standoff)
+    }
+}
+
+/// Kanayama's controller in lanes, with the pose errors of [`crate::KanayamaCost`].
+struct KanayamaLanes<L> {
+    gains: [L; 3],
+    drive: DiffDrive,
+}
+
+/// Distance and wrapped heading error to the reference pose.
+#[inline]
+fn pose_errors<L: Lanes>(pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
+    let dx = L::splat(r.pose.x) - pose.x;
+    let dy = L::splat(r.pose.y) - pose.y;
+    (
+        (dx * dx + dy * dy).sqrt(),
+        wrap_angle(L::splat(r.pose.theta) - pose.theta),
+    )
+}
+
+impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
+    #[inline]
+    fn step(&mut self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L, L, L) {
+        let (s, c) = sin_cos(pose.theta);
+        let dx = L::splat(r.pose.x) - pose.x;
+        let dy = L::splat(r.pose.y) - pose.y;
+        let ex = c * dx + s * dy;
+        let ey = -s * dx + c * dy;
+        let e_theta = wrap_angle(L::splat(r.pose.theta) - pose.theta);
+        let [kx, ky, kt] = self.gains;
+        let (se, ce) = sin_cos(e_theta);
+        let rv = L::splat(r.v);
+        let v = rv * ce + kx * ex;
+        let omega = L::splat(r.omega) + rv * (ky * ey + kt * se);
+        let (v, omega) = saturate(&self.drive, cap(v), cap(omega));
+        (v, omega, (dx * dx + dy * dy).sqrt(), e_theta)
+    }
+
+    fn final_errors(&self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
+        pose_errors(pose, r)
+    }
+}
+
+/// The ISE of every lane's closed loop (as `Grid::ise`), `None` when the
+/// plant's integrator is not one the lanes know.
+fn ise_lanes<L: Lanes, C: LaneController<L>>(grid: &Grid, plant: &DiffDrive, ctrl: &mut C) -> Option<L> {
+    let dt = grid.dt;
+    let n = grid.samples.len() - 1;
+    let mut pose = PoseLanes {
+        x: L::splat(grid.initial.x),
+        y: L::splat(grid.initial.y),
+        theta: L::splat(grid.initial.theta),
+    };
+    let limit = L::splat(grid.divergence * grid.divergence);
+    let mut alive = L::mask(true);
+    let mut sum = L::splat(0.0);
+    for (k, r) in grid.samples[..n].iter().enumerate() {
+        let (v, omega, e1, e2) = ctrl.step(&pose, r);
+        let sq = e1 * e1 + e2 * e2;
+        sum = sum + if k == 0 { L::splat(0.5) * sq } else { sq };
+        pose = plant_step(plant, &pose, v, omega, dt)?;
+        let next = &grid.samples[k + 1].pose;
+        let dx = pose.x - L::splat(next.x);
+        let dy = pose.y - L::splat(next.y);
+        let d2 = dx * dx + dy * dy;
+        let gone = L::or(is_nan(d2), L::or(d2.gt(limit), L::not(pose.theta.finite())));
+        alive = L::and(alive, L::not(gone));
+        if !L::any(alive) {
+            return Some(L::splat(DIVERGED_COST));
+        }
+    }
+    let (e1, e2) = ctrl.final_errors(&pose, &grid.samples[n]);
+    let cost = (sum + L::splat(0.5) * (e1 * e1 + e2 * e2)) * L::splat(dt);
+    Some(L::select(L::and(alive, cost.finite()), cost, L::splat(DIVERGED_COST)))
+}
+
+/// Which controller a batch runs, with its template.
+#[derive(Clone, Copy)]
+pub(super) enum Law<'a> {
+    /// The paper's PID tracker; 6 gains per row.
+    Tracking(&'a TrackingController),
+    /// Kanayama's law; 3 gains per row.
+    Kanayama(&'a Kanayama),
+}
+
+impl Law<'_> {
+    /// Gains per row.
+    pub(super) fn dim(self) -> usize {
+        match self {
+            Law::Tracking(_) => 6,
+            Law::Kanayama(_) => 3,
+        }
+    }
+
+    /// Whether a row of gains is one the scalar cost would simulate
+    /// (finite; non-negative for Kanayama).
+    fn valid(self, g: &[f64]) -> bool {
+        match self {
+            Law::Tracking(_) => g.iter().all(|v| v.is_finite()),
+            Law::Kanayama(_) => g.iter().all(|v| v.is_finite() && *v >= 0.0),
+        }
+    }
+}
+
+/// Gain `j` of each lane from `rows` (row-major, `L::WIDTH` rows).
+fn gain<L: Lanes>(rows: &[f64], dim: usize, j: usize) -> L {
+    let mut column = [0.0; 8];
+    for (lane, c) in column.iter_mut().enumerate().take(L::WIDTH) {
+        *c = rows[lane * dim + j];
+    }
+    L::load(&column)
+}
+
+/// The costs of `L::WIDTH` rows of gains (`rows`, row-major, every row
+/// valid) into `out[..L::WIDTH]`; `false` if the plant's integrator has no
+/// lane form.
+fn run_chunk<L: Lanes>(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64], out: &mut [f64]) -> bool {
+    let dim = law.dim();
+    let g = |j| gain::<L>(rows, dim, j);
+    let costs = match law {
+        Law::Tracking(t) => {
+            let mut ctrl = TrackingLanes {
+                linear: PidLanes::new(t.linear_pid(), [g(0), g(1), g(2)], grid.dt),
+                angular: PidLanes::new(t.angular_pid(), [g(3), g(4), g(5)], grid.dt),
+                standoff: t.standoff(),
+                drive: *t.drive(),
+                dt: grid.dt,
+                inv_dt: L::splat(1.0 / grid.dt),
+            };
+            ise_lanes(grid, plant, &mut ctrl)
+        }
+        Law::Kanayama(k) => {
+            let mut ctrl = KanayamaLanes {
+                gains: [g(0), g(1), g(2)],
+                drive: *k.drive(),
+            };
+            ise_lanes(grid, plant, &mut ctrl)
+        }
+    };
+    match costs {
+        Some(c) => {
+            let mut lanes = [0.0; 8];
+            c.store(&mut lanes);
+            out[..L::WIDTH].copy_from_slice(&lanes[..L::WIDTH]);
+            true
+        }
+        None => false,
+    }
+}
+
+/// Rows per pass: measured fastest on the 2-core benchmark machine (see
+/// docs/benchmarks.md); any width gives the same bits.
+const PASS: usize = 8;
+
+/// The costs of the rows of `gains` (row-major, `law.dim()` per row) into
+/// `out`, [`PASS`] rows per pass; `false` (with `out` untouched) if the
+/// plant's integrator has no lane form. Invalid rows cost
+/// [`DIVERGED_COST`]; a short last pass is padded with copies of a valid row.
+pub(super) fn costs(grid: &Grid, plant: &DiffDrive, law: Law<'_>, gains: &[f64], out: &mut [f64]) -> bool {
+    let dim = law.dim();
+    let rows = out.len();
+    // The valid rows, packed, with where each one goes.
+    let mut packed = Vec::with_capacity(rows * dim);
+    let mut slot = Vec::with_capacity(rows);
+    for (i, row) in gains.chunks_exact(dim).take(rows).enumerate() {
+        if law.valid(row) {
+            packed.extend_from_slice(row);
+            slot.push(i);
+        }
+    }
+    let mut values = vec![DIVERGED_COST; slot.len()];
+    let mut buffer = [0.0; PASS * 6];
+    let mut lanes = [0.0; PASS];
+    for (c, chunk) in packed.chunks(PASS * dim).enumerate() {
+        let live = chunk.len() / dim;
+        let done = if live == 1 {
+            run_chunk::<f64>(grid, plant, law, chunk, &mut lanes)
+        } else {
+            let width = if live <= 4 { 4 } else { 8 };
+            let filled = &mut buffer[..width * dim];
+            filled[..chunk.len()].copy_from_slice(chunk);
+            for pad in live..width {
+                filled.copy_within((live - 1) * dim..live * dim, pad * dim);
+            }
+            if width == 4 {
+                run_chunk::<f64x4>(grid, plant, law, filled, &mut lanes)
+            } else {
+                run_chunk::<f64x8>(grid, plant, law, filled, &mut lanes)
+            }
+        };
+        if !done {
+            return false;
+        }
+        values[c * PASS..c * PASS + live].copy_from_slice(&lanes[..live]);
+    }
+    out.fill(DIVERGED_COST);
+    for (&i, &v) in slot.iter().zip(&values) {
+        out[i] = v;
+    }
+    true
+}
+
+/// The cost of one row (the `f64` instantiation of the same kernel), `None`
+/// if the integrator has no lane form.
+pub(super) fn cost(grid: &Grid, plant: &DiffDrive, law: Law<'_>, gains: &[f64]) -> Option<f64> {
+    if gains.len() != law.dim() {
+        return Some(DIVERGED_COST);
+    }
+    if !law.valid(gains) {
+        return Some(DIVERGED_COST);
+    }
+    let mut out = [0.0];
+    run_chunk::<f64>(grid, plant, law, gains, &mut out).then_some(out[0])
+}
+
+#[cfg(test)]
+mod tests;

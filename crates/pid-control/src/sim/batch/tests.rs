@@ -1,0 +1,324 @@
+//! The lane kernel against the scalar reference loop, and its invariants:
+//! a row's cost does not depend on its lane, the batch size or the width.
+
+use ddmr_kinematics::{DiffDrive, Integrator, Pose2};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::{
+    AntiWindup, Circle, DIVERGED_COST, Infinity, KanayamaCost, Pid, PidGains, Reference, SimConfig, Step,
+    TrackingController, TrackingCost,
+};
+
+fn robot() -> DiffDrive {
+    DiffDrive::default().with_max_wheel_speed(40.0).expect("valid")
+}
+
+/// A shorter run than the paper's, so the debug-build tests stay quick.
+fn config(seconds: f64) -> SimConfig {
+    SimConfig::default()
+        .with_duration(seconds)
+        .expect("valid")
+        .with_initial_pose(Pose2::new(0.1, -0.2, 0.3))
+        .expect("valid")
+}
+
+fn random_rows(seed: u64, rows: usize, dim: usize, hi: f64) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..rows * dim).map(|_| rng.random_range(0.0..hi)).collect()
+}
+
+/// A start moved by this much (metres, along x) tells a stable run from a
+/// sensitive one: see [`deviation`].
+const NUDGE: f64 = 1e-12;
+
+/// A run is stable when moving its start by [`NUDGE`] changes the scalar
+/// reference's own cost by less than this, relative.
+const STABLE: f64 = 1e-10;
+
+/// The lane kernel against the scalar reference, over the rows of `rows`:
+/// `(largest relative deviation on stable runs, rows that disagree on
+/// divergence, stable runs)`.
+///
+/// "Stable" is decided by the reference alone: a closed loop that
+/// contracts forgets a 1e-12 m change of its start, one that is chaotic
+/// (many random gains in [0, 100] make the wheels bang between their
+/// limits) amplifies it by many orders of magnitude, and then no two
+/// implementations of `atan2` can agree beyond the last few digits either.
+fn deviation<F, G, H>(rows: &[f64], dim: usize, lanes: F, reference: G, nudged: H) -> (f64, usize, usize)
+where
+    F: Fn(&[f64], &mut [f64]),
+    G: Fn(&[f64]) -> f64,
+    H: Fn(&[f64]) -> f64,
+{
+    let n = rows.len() / dim;
+    let mut batch = vec![0.0; n];
+    lanes(rows, &mut batch);
+    let (mut worst, mut mismatched, mut stable) = (0.0f64, 0, 0);
+    for (g, &b) in rows.chunks_exact(dim).zip(&batch) {
+        let r = reference(g);
+        if r.is_finite() && b.is_finite() {
+            if ((nudged(g) - r) / r).abs() < STABLE {
+                stable += 1;
+                worst = worst.max(((b - r) / r).abs());
+            }
+        } else if r.is_finite() != b.is_finite() && (nudged(g).is_finite() == r.is_finite()) {
+            mismatched += 1;
+        }
+    }
+    (worst, mismatched, stable)
+}
+
+/// [`config`] with the start moved by [`NUDGE`].
+fn nudged(seconds: f64) -> SimConfig {
+    config(seconds)
+        .with_initial_pose(Pose2::new(0.1 + NUDGE, -0.2, 0.3))
+        .expect("valid")
+}
+
+#[test]
+fn tracking_lanes_agree_with_the_scalar_reference() {
+    let references: [Box<dyn Reference>; 3] = [
+        Box::new(Circle::paper()),
+        Box::new(Infinity::paper()),
+        Box::new(Step::default()),
+    ];
+    for (i, reference) in references.iter().enumerate() {
+        let cost = TrackingCost::new(robot(), reference.as_ref(), &config(8.0)).expect("valid");
+        let other = TrackingCost::new(robot(), reference.as_ref(), &nudged(8.0)).expect("valid");
+        let rows = random_rows(10 + i as u64, 40, 6, 100.0);
+        let (worst, mismatched, finite) = deviation(
+            &rows,
+            6,
+            |g, o| cost.evaluate_batch(g, o),
+            |g| cost.evaluate_reference(g),
+            |g| other.evaluate_reference(g),
+        );
+        assert!(finite >= 10, "reference {i}: only {finite} stable runs");
+        assert!(worst < 1e-9, "reference {i}: relative deviation {worst:e}");
+        assert_eq!(mismatched, 0, "reference {i}");
+    }
+}
+
+#[test]
+fn kanayama_lanes_agree_with_the_scalar_reference() {
+    for (i, reference) in [
+        Box::new(Circle::paper()) as Box<dyn Reference>,
+        Box::new(Infinity::paper()),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let cost = KanayamaCost::new(robot(), reference.as_ref(), &config(8.0)).expect("valid");
+        let other = KanayamaCost::new(robot(), reference.as_ref(), &nudged(8.0)).expect("valid");
+        let rows = random_rows(20 + i as u64, 40, 3, 100.0);
+        let (worst, mismatched, finite) = deviation(
+            &rows,
+            3,
+            |g, o| cost.evaluate_batch(g, o),
+            |g| cost.evaluate_reference(g),
+            |g| other.evaluate_reference(g),
+        );
+        assert!(finite >= 10, "reference {i}: only {finite} stable runs");
+        assert!(worst < 1e-9, "reference {i}: relative deviation {worst:e}");
+        assert_eq!(mismatched, 0, "reference {i}");
+    }
+}
+
+#[test]
+fn every_integrator_and_pid_option_agrees_with_the_reference() {
+    let circle = Circle::paper();
+    let pid = |aw: AntiWindup, tf: f64| {
+        Pid::new(PidGains::default())
+            .and_then(|p| p.with_output_limits(-1.5, 1.5))
+            .and_then(|p| p.with_anti_windup(aw))
+            .and_then(|p| p.with_derivative_filter(tf))
+            .expect("valid")
+    };
+    let schemes = [
+        AntiWindup::None,
+        AntiWindup::Clamping,
+        AntiWindup::BackCalculation { tracking_gain: 5.0 },
+    ];
+    for integrator in [Integrator::Exact, Integrator::Euler, Integrator::Rk4] {
+        for (k, &aw) in schemes.iter().enumerate() {
+            let tf = [0.0, 0.02, 0.1][k];
+            let plant = robot().with_integrator(integrator);
+            let template = TrackingController::from_pids(pid(aw, tf), pid(aw, tf))
+                .with_drive(DiffDrive::default().with_max_wheel_speed(25.0).expect("valid"));
+            let cost = TrackingCost::new(plant, &circle, &config(5.0))
+                .expect("valid")
+                .with_template(template);
+            let other = TrackingCost::new(plant, &circle, &nudged(5.0))
+                .expect("valid")
+                .with_template(template);
+            let rows = random_rows(30 + k as u64, 16, 6, 5.0);
+            let (worst, mismatched, finite) = deviation(
+                &rows,
+                6,
+                |g, o| cost.evaluate_batch(g, o),
+                |g| cost.evaluate_reference(g),
+                |g| other.evaluate_reference(g),
+            );
+            assert!(finite >= 4, "{integrator:?} {aw:?}: {finite} stable runs");
+            assert!(worst < 1e-9, "{integrator:?} {aw:?}: {worst:e}");
+            assert_eq!(mismatched, 0, "{integrator:?} {aw:?}");
+        }
+    }
+}
+
+#[test]
+fn a_rows_cost_does_not_depend_on_its_lane_or_the_batch_size() {
+    let cost = TrackingCost::new(robot(), &Infinity::paper(), &config(3.0)).expect("valid");
+    let rows = random_rows(40, 19, 6, 60.0);
+    let single: Vec<u64> = rows.chunks_exact(6).map(|g| cost.evaluate(g).to_bits()).collect();
+    // Every batch size, and every rotation of the rows (each row in every lane).
+    for size in 1..=19 {
+        for shift in [0, 1, 5, 11] {
+            let picked: Vec<usize> = (0..size).map(|i| (i + shift) % 19).collect();
+            let gains: Vec<f64> = picked.iter().flat_map(|&i| rows[i * 6..i * 6 + 6].to_vec()).collect();
+            let mut out = vec![0.0; size];
+            cost.evaluate_batch(&gains, &mut out);
+            for (j, &i) in picked.iter().enumerate() {
+                assert_eq!(out[j].to_bits(), single[i], "row {i} at position {j} of {size}");
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_rows_cost_infinity_and_leave_the_others_alone() {
+    let cost = TrackingCost::new(robot(), &Circle::paper(), &config(2.0)).expect("valid");
+    let good = [5.0, 0.0, 0.0, 10.0, 0.0, 0.0];
+    let mut gains = Vec::new();
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        gains.extend_from_slice(&good);
+        gains.extend_from_slice(&[1.0, bad, 0.0, 1.0, 0.0, 0.0]);
+    }
+    let mut out = vec![0.0; 7]; // one row more than `gains` holds
+    cost.evaluate_batch(&gains, &mut out);
+    let expected = cost.evaluate(&good);
+    assert!(expected.is_finite());
+    for pair in out[..6].chunks_exact(2) {
+        assert_eq!(pair[0].to_bits(), expected.to_bits());
+        assert_eq!(pair[1], DIVERGED_COST);
+    }
+    assert_eq!(out[6], DIVERGED_COST);
+    assert_eq!(cost.evaluate(&good[..5]), DIVERGED_COST);
+    let kanayama = KanayamaCost::new(robot(), &Circle::paper(), &config(2.0)).expect("valid");
+    let mut out = [0.0; 2];
+    kanayama.evaluate_batch(&[2.0, 25.0, 10.0, 2.0, -1.0, 10.0], &mut out);
+    assert!(out[0].is_finite());
+    assert_eq!(out[1], DIVERGED_COST);
+}
+
+#[test]
+fn diverging_lanes_cost_infinity_as_in_the_reference() {
+    // The paper's circle gains are unstable at dt = 0.01 s (docs/paper-reproduction.md).
+    let cost = TrackingCost::new(DiffDrive::default(), &Circle::paper(), &config(30.0)).expect("valid");
+    let paper = crate::TrackingGains::paper_hbpo_circle().to_array();
+    assert_eq!(cost.evaluate_reference(&paper), DIVERGED_COST);
+    let mut gains = paper.to_vec();
+    gains.extend_from_slice(&[5.0, 0.0, 0.0, 10.0, 0.0, 0.0]);
+    let mut out = [0.0; 2];
+    cost.evaluate_batch(&gains, &mut out);
+    assert_eq!(out[0], DIVERGED_COST);
+    assert!(out[1].is_finite());
+}
+
+#[test]
+fn pid_lanes_mirror_pid_step_by_step() {
+    use super::PidLanes;
+    let schemes = [
+        AntiWindup::None,
+        AntiWindup::Clamping,
+        AntiWindup::BackCalculation { tracking_gain: 5.0 },
+    ];
+    let mut rng = ChaCha8Rng::seed_from_u64(50);
+    for (k, &aw) in schemes.iter().enumerate() {
+        for angle in [false, true] {
+            let tf = [0.0, 0.02, 0.1][k];
+            let gains = PidGains::new(
+                rng.random_range(0.0..20.0),
+                rng.random_range(0.0..20.0),
+                rng.random_range(0.0..2.0),
+            );
+            let mut pid = Pid::new(gains)
+                .and_then(|p| p.with_output_limits(-0.8, 0.8))
+                .and_then(|p| p.with_anti_windup(aw))
+                .and_then(|p| p.with_derivative_filter(tf))
+                .expect("valid")
+                .with_angle_input(angle);
+            let dt = 0.01;
+            let mut lanes = PidLanes::<f64>::new(&pid, [gains.kp, gains.ki, gains.kd], dt);
+            for step in 0..2000 {
+                let e = rng.random_range(-4.0..4.0);
+                let a = pid.update(e, dt);
+                let b = lanes.update(e, dt, 1.0 / dt);
+                assert!(
+                    (a - b).abs() <= 1e-12 * a.abs().max(1.0),
+                    "{aw:?} angle {angle} step {step}: {a} vs {b}"
+                );
+                let applied = if step % 3 == 0 { 0.5 * a } else { a };
+                pid.track_applied(applied);
+                lanes.track_applied(applied);
+            }
+        }
+    }
+}
+
+#[test]
+fn saturation_plant_step_and_errors_mirror_the_scalar_ones() {
+    use ddmr_kinematics::{Plant, Twist};
+
+    use super::{PoseLanes, paper_errors, plant_step, saturate};
+    let mut rng = ChaCha8Rng::seed_from_u64(51);
+    let circle = Circle::paper();
+    for integrator in [Integrator::Exact, Integrator::Euler, Integrator::Rk4] {
+        for drive in [DiffDrive::default(), robot()] {
+            let drive = drive.with_integrator(integrator);
+            for _ in 0..2000 {
+                let v = rng.random_range(-3.0..3.0);
+                let w = rng.random_range(-150.0..150.0);
+                let t = drive.saturate_twist(Twist::new(v, w));
+                let (sv, sw) = saturate(&drive, v, w);
+                assert!((t.v - sv).abs() <= 1e-14 && (t.omega - sw).abs() <= 1e-12, "{v} {w}");
+                let pose = Pose2::new(
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.2..3.2),
+                );
+                let p = drive.step(&pose, &Twist::new(v, w), 0.01);
+                let q = plant_step(
+                    &drive,
+                    &PoseLanes {
+                        x: pose.x,
+                        y: pose.y,
+                        theta: pose.theta,
+                    },
+                    v,
+                    w,
+                    0.01,
+                )
+                .expect("known");
+                assert!((p.x - q.x).abs() < 1e-14 && (p.y - q.y).abs() < 1e-14, "{integrator:?}");
+                assert!(
+                    ddmr_kinematics::normalize_angle(p.theta - q.theta).abs() < 1e-14,
+                    "{integrator:?}"
+                );
+                let r = circle.sample(rng.random_range(0.0..60.0));
+                let (a1, a2) = crate::paper_errors(&pose, &r.pose, 0.05);
+                let (b1, b2) = paper_errors(
+                    &PoseLanes {
+                        x: pose.x,
+                        y: pose.y,
+                        theta: pose.theta,
+                    },
+                    &r,
+                    0.05,
+                );
+                assert!((a1 - b1).abs() < 1e-14 && ddmr_kinematics::normalize_angle(a2 - b2).abs() < 1e-14);
+            }
+        }
+    }
+}
