@@ -2,7 +2,10 @@
 
 use std::path::PathBuf;
 
-/// Options every reproduction example takes: `--out DIR`, `--seeds N`, `--quick`.
+use crate::shard::{Shard, ShardError};
+
+/// Options every reproduction example takes: `--out DIR`, `--seeds N`,
+/// `--quick`, `--render FILE`, `--shard K/N`, `--merge FILE...`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Args {
     /// Output directory (default `target/paper`).
@@ -13,6 +16,10 @@ pub struct Args {
     pub quick: bool,
     /// Re-render REPORT.md and the figures from this results.json instead of running anything.
     pub render: Option<PathBuf>,
+    /// Run only this slice of the work (default [`Shard::WHOLE`], all of it).
+    pub shard: Shard,
+    /// Merge these shard results instead of running anything (default: none).
+    pub merge: Vec<PathBuf>,
 }
 
 impl Default for Args {
@@ -22,6 +29,8 @@ impl Default for Args {
             seeds: 30,
             quick: false,
             render: None,
+            shard: Shard::WHOLE,
+            merge: Vec::new(),
         }
     }
 }
@@ -37,7 +46,9 @@ pub enum ArgsError {
     #[error("--seeds takes a whole number of at least 1, got `{0}`")]
     BadSeeds(String),
     /// An option nobody knows (or a value where an option belongs).
-    #[error("unknown option `{0}`; the options are --out DIR, --seeds N, --quick, --render FILE, --help")]
+    #[error(
+        "unknown option `{0}`; the options are --out DIR, --seeds N, --quick, --render FILE, --shard K/N, --merge FILE..., --help"
+    )]
     Unknown(String),
     /// A flag given a value, as in `--quick=yes`.
     #[error("option {option} takes no value, got `{value}`; write just {option}")]
@@ -46,6 +57,17 @@ pub enum ArgsError {
         option: String,
         /// The value it was given.
         value: String,
+    },
+    /// `--shard` was not K/N with 1 <= K <= N.
+    #[error("--shard {0}")]
+    BadShard(#[source] ShardError),
+    /// Two options that exclude each other, as `--merge` with `--shard`.
+    #[error("{first} and {second} cannot be combined; give one of them")]
+    Conflict {
+        /// The first option given.
+        first: &'static str,
+        /// The second.
+        second: &'static str,
     },
     /// `--help` was given: the caller prints [`Args::USAGE`].
     #[error("{}", Args::USAGE)]
@@ -74,22 +96,26 @@ impl Args {
 Usage: cargo run --release --example <name> -- [OPTIONS]
 
 Options:
-  --out DIR      output folder for results.json, REPORT.md and the figures (default: target/paper)
-  --seeds N      seeds per configuration, at least 1 (default: 30, or 3 with --quick)
-  --quick        few seeds and a small budget, for CI (default: off)
-  --render FILE  rewrite REPORT.md and the figures in DIR from an existing results.json, running nothing (default: none, run the experiments)
-  -h, --help     print this help and exit (default: off)";
+  --out DIR        output folder for results.json, REPORT.md and the figures (default: target/paper)
+  --seeds N        seeds per configuration, at least 1 (default: 30, or 3 with --quick)
+  --quick          few seeds and a small budget, for CI (default: off)
+  --render FILE    rewrite REPORT.md and the figures in DIR from an existing results.json, running nothing (default: none, run the experiments)
+  --shard K/N      run only the K-th of N slices of the runs and write just results.json (default: 1/1, everything)
+  --merge FILE...  merge the results.json of all N shards into one results.json, REPORT.md and figures in DIR (default: none)
+  -h, --help       print this help and exit (default: off)";
 
     /// Parses the options (without the program name). `--out=DIR` and
     /// `--seeds=N` work too.
     ///
     /// # Errors
-    /// [`ArgsError`] for a missing value, a bad seed count, an unknown option, a
-    /// value given to a flag, or `--help`.
+    /// [`ArgsError`] for a missing value, a bad seed count or shard, an
+    /// unknown option, a value given to a flag, two of `--render`, `--shard`
+    /// and `--merge`, or `--help`.
     pub fn parse<I: IntoIterator<Item = String>>(args: I) -> Result<Self, ArgsError> {
         use lexopt::Arg::{Long, Short, Value};
         let mut out = Args::default();
         let mut seeds = None;
+        let mut modes: Vec<&'static str> = Vec::new();
         // The lexopt crate splits the command line now (`--seeds=5`, `--` and non-UTF-8 paths included).
         let mut parser = lexopt::Parser::from_args(args);
         while let Some(arg) = parser.next()? {
@@ -103,10 +129,26 @@ Options:
                     }
                 }
                 Long("quick") => out.quick = true,
-                Long("render") => out.render = Some(PathBuf::from(parser.value()?)),
+                Long("render") => {
+                    modes.push("--render");
+                    out.render = Some(PathBuf::from(parser.value()?));
+                }
+                Long("shard") => {
+                    modes.push("--shard");
+                    let v = parser.value()?.to_string_lossy().into_owned();
+                    out.shard = v.parse().map_err(ArgsError::BadShard)?;
+                }
+                Long("merge") => {
+                    modes.push("--merge");
+                    out.merge.extend(parser.values()?.map(PathBuf::from));
+                }
                 Long("help") | Short('h') => return Err(ArgsError::Help),
                 Long(_) | Short(_) | Value(_) => return Err(arg.unexpected().into()),
             }
+        }
+        modes.dedup();
+        if let [first, second, ..] = modes[..] {
+            return Err(ArgsError::Conflict { first, second });
         }
         out.seeds = seeds.unwrap_or(if out.quick { 3 } else { 30 });
         Ok(out)
@@ -171,6 +213,50 @@ mod tests {
     }
 
     #[test]
+    fn shard_and_merge() {
+        let a = parse(&["--shard", "2/8", "--seeds", "4"]).unwrap();
+        assert_eq!((a.shard, a.seeds), (Shard::new(2, 8).unwrap(), 4));
+        assert_eq!(parse(&[]).unwrap().shard, Shard::WHOLE);
+        let m = parse(&["--merge", "a.json", "b.json", "--out", "o"]).unwrap();
+        assert_eq!(m.merge, [PathBuf::from("a.json"), PathBuf::from("b.json")]);
+        assert_eq!(m.out, PathBuf::from("o"));
+        assert_eq!(parse(&["--merge"]), Err(ArgsError::MissingValue("--merge".into())));
+        assert_eq!(parse(&["--shard"]), Err(ArgsError::MissingValue("--shard".into())));
+        let bad = |v: &str| parse(&["--shard", v]).unwrap_err();
+        assert_eq!(
+            bad("0/3"),
+            ArgsError::BadShard(ShardError::OutOfRange { index: 0, count: 3 })
+        );
+        assert_eq!(
+            bad("4/3"),
+            ArgsError::BadShard(ShardError::OutOfRange { index: 4, count: 3 })
+        );
+        assert_eq!(bad("1/0"), ArgsError::BadShard(ShardError::NoShards { index: 1 }));
+        assert_eq!(bad("a/b"), ArgsError::BadShard(ShardError::NotANumber("a/b".into())));
+        assert_eq!(bad("3"), ArgsError::BadShard(ShardError::NotAFraction("3".into())));
+        // The messages name the value and say what to write.
+        let msg = bad("4/3").to_string();
+        assert!(msg.contains("4/3") && msg.contains("between 1 and 3"), "{msg}");
+        let msg = bad("3").to_string();
+        assert!(msg.contains("`3`") && msg.contains("2/8"), "{msg}");
+        assert_eq!(
+            parse(&["--shard", "1/2", "--merge", "a.json"]),
+            Err(ArgsError::Conflict {
+                first: "--shard",
+                second: "--merge"
+            })
+        );
+        assert_eq!(
+            parse(&["--merge", "a.json", "--render", "r.json"]),
+            Err(ArgsError::Conflict {
+                first: "--merge",
+                second: "--render"
+            })
+        );
+        assert!(parse(&["--shard", "1/2", "--shard", "2/2"]).is_ok());
+    }
+
+    #[test]
     fn equals_form_and_values_that_look_like_options() {
         let a = parse(&["--seeds=7", "--out=/tmp/y", "--render", "--odd.json"]).unwrap();
         assert_eq!(a.seeds, 7);
@@ -183,7 +269,15 @@ mod tests {
         let help = ArgsError::Help.to_string();
         assert_eq!(help, Args::USAGE);
         let lines: Vec<&str> = help.lines().filter(|l| l.trim_start().starts_with('-')).collect();
-        for option in ["--out DIR", "--seeds N", "--quick", "--render FILE", "--help"] {
+        for option in [
+            "--out DIR",
+            "--seeds N",
+            "--quick",
+            "--render FILE",
+            "--shard K/N",
+            "--merge FILE...",
+            "--help",
+        ] {
             let line = lines
                 .iter()
                 .find(|l| l.contains(option))
@@ -192,7 +286,7 @@ mod tests {
         }
         assert_eq!(
             lines.len(),
-            5,
+            7,
             "an option in --help that the test does not know:\n{help}"
         );
         // Each option that --help names parses.
@@ -201,6 +295,8 @@ mod tests {
             &["--seeds", "4"],
             &["--quick"],
             &["--render", "r.json"],
+            &["--shard", "2/8"],
+            &["--merge", "a.json", "b.json"],
         ] {
             assert!(parse(ok).is_ok(), "{ok:?}");
         }

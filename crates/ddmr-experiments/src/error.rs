@@ -42,4 +42,15 @@ pub enum ExperimentError {
     /// results.json could not be written or read.
     #[error("results.json: {0}")]
     Json(#[from] serde_json::Error),
+    /// A results file that could not be read as results.json.
+    #[error("{path} is not a readable results.json: {source}")]
+    JsonFile {
+        /// The file.
+        path: String,
+        /// What the JSON parser said.
+        source: serde_json::Error,
+    },
+    /// Shard results that do not merge into one run.
+    #[error(transparent)]
+    Merge(#[from] crate::shard::MergeError),
 }

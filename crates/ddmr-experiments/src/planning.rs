@@ -15,6 +15,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::ExperimentError;
+use crate::shard::Shard;
 use crate::tracking::RunObserver;
 
 /// Every planner the experiments know: each planner crate's registry, in
@@ -376,6 +377,20 @@ fn to_run(
 /// # Errors
 /// [`ExperimentError`] if a world, planner or navigator cannot be set up.
 pub fn run_planning(setup: &PlanningSetup, observer: &dyn RunObserver) -> Result<Vec<PlanningRun>, ExperimentError> {
+    run_planning_shard(setup, Shard::WHOLE, observer)
+}
+
+/// One planning job: (world, goal index, planner, seed).
+pub(crate) type PlanningJob = (u8, usize, &'static PlannerEntry, u64);
+
+/// The jobs of `setup` that belong to `shard`, in the order a whole run makes
+/// them: per world, per goal, per planner, per seed (one seed for a
+/// deterministic planner). All planning is one part for [`Shard::owns`].
+///
+/// # Errors
+/// [`ExperimentError::UnknownPlanner`] for a planner id no registry has,
+/// [`ExperimentError::Grid`] if a world cannot be built.
+pub(crate) fn planning_jobs(setup: &PlanningSetup, shard: Shard) -> Result<Vec<PlanningJob>, ExperimentError> {
     let mut jobs = Vec::new();
     for &w in &setup.worlds {
         let s = PlanningSetup::scenario(w)?;
@@ -389,6 +404,21 @@ pub fn run_planning(setup: &PlanningSetup, observer: &dyn RunObserver) -> Result
             }
         }
     }
+    Ok(shard.select(jobs))
+}
+
+/// [`run_planning`] for the jobs of one `shard` only (see [`crate::shard`]):
+/// the runs come out in the whole run's order, each identical to the whole
+/// run's apart from its wall times.
+///
+/// # Errors
+/// As [`run_planning`].
+pub fn run_planning_shard(
+    setup: &PlanningSetup,
+    shard: Shard,
+    observer: &dyn RunObserver,
+) -> Result<Vec<PlanningRun>, ExperimentError> {
+    let jobs = planning_jobs(setup, shard)?;
     let scenarios = [PlanningSetup::scenario(1)?, PlanningSetup::scenario(2)?];
     let robot = DiffDrive::default().with_max_wheel_speed(setup.wheel_limit)?;
     let config = NavConfig::default().with_time_limit(setup.time_limit)?;

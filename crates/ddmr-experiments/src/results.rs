@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ExperimentError;
 use crate::planning::{PlanningRun, PlanningSetup, WorldRecord};
+use crate::shard::Shard;
 use crate::tracking::{TrackingRun, TrackingSetup};
 
 /// Everything an invocation produced, in the form written to results.json.
@@ -27,6 +28,10 @@ pub struct Results {
     pub worlds: Vec<WorldRecord>,
     /// One record per navigation run.
     pub planning: Vec<PlanningRun>,
+    /// Which slice of the work this is, for a `--shard K/N` run (`None`, and
+    /// absent from the file, for a whole run or a merge of shards).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
 }
 
 impl Results {
@@ -45,6 +50,20 @@ impl Results {
     /// [`ExperimentError::Json`] for malformed input.
     pub fn from_json(text: &str) -> Result<Self, ExperimentError> {
         Ok(serde_json::from_str(text)?)
+    }
+
+    /// Reads and parses the results.json at `file`.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Io`] if it cannot be read, [`ExperimentError::JsonFile`]
+    /// (naming the file) if it is not results.json.
+    pub fn read(file: &Path) -> Result<Self, ExperimentError> {
+        let path = file.display().to_string();
+        let text = std::fs::read_to_string(file).map_err(|source| ExperimentError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        serde_json::from_str(&text).map_err(|source| ExperimentError::JsonFile { path, source })
     }
 
     /// A copy with every wall-clock time zeroed (for reproducibility checks).

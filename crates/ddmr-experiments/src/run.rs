@@ -3,12 +3,12 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
-
 use crate::cli::{Args, ArgsError};
-use crate::planning::{PlanningSetup, run_planning, world_record};
-use crate::results::Results;
-use crate::tracking::{TrackingSetup, Trajectory, run_tracking};
+use crate::planning::{PlanningSetup, run_planning_shard, world_record};
+use crate::progress::Progress;
+use crate::results::{Results, write_file};
+use crate::shard::{Shard, merge_files};
+use crate::tracking::{TrackingSetup, Trajectory, run_tracking_shard};
 use crate::{ExperimentError, report};
 
 /// A part of the paper to reproduce.
@@ -25,70 +25,125 @@ pub enum Part {
     TrackingInfinity,
 }
 
-/// Runs `parts` with `args` and returns the results (nothing written yet).
+/// What to run: the set-ups of the parts and the slice of their runs.
+/// [`RunPlan::new`] builds the one the command line asks for; a test can
+/// shrink the set-ups before [`RunPlan::run`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunPlan {
+    /// Seeds per configuration (recorded in the results).
+    pub seeds: usize,
+    /// Whether `--quick` was given (recorded in the results).
+    pub quick: bool,
+    /// The planning set-up, if planning runs.
+    pub planning: Option<PlanningSetup>,
+    /// The tracking set-up, if tracking runs (each of its trajectories is a part).
+    pub tracking: Option<TrackingSetup>,
+    /// Which slice of each part's runs to run.
+    pub shard: Shard,
+}
+
+impl RunPlan {
+    /// The set-ups `args` ask for, for `parts`.
+    pub fn new(args: &Args, parts: &[Part]) -> Self {
+        let trajectories: Vec<Trajectory> = parts
+            .iter()
+            .filter_map(|p| match p {
+                Part::TrackingStep => Some(Trajectory::Step),
+                Part::TrackingCircle => Some(Trajectory::Circle),
+                Part::TrackingInfinity => Some(Trajectory::Infinity),
+                Part::PathPlanning => None,
+            })
+            .collect();
+        let planning = parts.contains(&Part::PathPlanning).then(|| {
+            let mut setup = PlanningSetup::paper(args.seeds);
+            if args.quick {
+                setup.rrt_star_iterations = 1000;
+            }
+            setup
+        });
+        let tracking = (!trajectories.is_empty()).then(|| {
+            let mut setup = if args.quick {
+                TrackingSetup::quick(args.seeds)
+            } else {
+                TrackingSetup::paper(args.seeds)
+            };
+            setup.trajectories = trajectories;
+            setup
+        });
+        Self {
+            seeds: args.seeds,
+            quick: args.quick,
+            planning,
+            tracking,
+            shard: args.shard,
+        }
+    }
+
+    /// Runs the plan's shard of every part (planning, then each trajectory),
+    /// showing progress on standard error (see [`crate::progress`]). The
+    /// results record the shard unless it is [`Shard::WHOLE`].
+    ///
+    /// # Errors
+    /// [`ExperimentError`] if a set-up is invalid.
+    pub fn run(&self) -> Result<Results, ExperimentError> {
+        let mut results = Results {
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            seeds: self.seeds,
+            quick: self.quick,
+            shard: (!self.shard.is_whole()).then_some(self.shard),
+            ..Results::default()
+        };
+        if let Some(setup) = &self.planning {
+            let progress = Progress::new("planning", "navigation runs");
+            let observer = |done: usize, total: usize| progress.observe(done, total);
+            results.planning = run_planning_shard(setup, self.shard, &observer)?;
+            progress.finish(results.planning.len());
+            results.worlds = setup
+                .worlds
+                .iter()
+                .map(|&w| world_record(w))
+                .collect::<Result<_, _>>()?;
+            results.planning_setup = Some(setup.clone());
+        }
+        if let Some(setup) = &self.tracking {
+            // One trajectory at a time, so that each gets its own progress;
+            // the runs come out in the order of one call with all of them.
+            for &t in &setup.trajectories {
+                let one = TrackingSetup {
+                    trajectories: vec![t],
+                    ..setup.clone()
+                };
+                let progress = Progress::new(&format!("tracking {}", t.slug()), "optimizer runs");
+                let observer = |done: usize, total: usize| progress.observe(done, total);
+                let runs = run_tracking_shard(&one, self.shard, &observer)?;
+                progress.finish(runs.len());
+                results.tracking.extend(runs);
+            }
+            results.tracking_setup = Some(setup.clone());
+        }
+        Ok(results)
+    }
+}
+
+/// Runs `parts` with `args` and returns the results (nothing written yet):
+/// `RunPlan::new(args, parts).run()`.
 ///
 /// # Errors
 /// [`ExperimentError`] if a set-up is invalid.
 pub fn run_parts(args: &Args, parts: &[Part]) -> Result<Results, ExperimentError> {
-    let mut results = Results {
-        version: env!("CARGO_PKG_VERSION").to_string(),
-        seeds: args.seeds,
-        quick: args.quick,
-        ..Results::default()
-    };
-    let trajectories: Vec<Trajectory> = parts
-        .iter()
-        .filter_map(|p| match p {
-            Part::TrackingStep => Some(Trajectory::Step),
-            Part::TrackingCircle => Some(Trajectory::Circle),
-            Part::TrackingInfinity => Some(Trajectory::Infinity),
-            Part::PathPlanning => None,
-        })
-        .collect();
-    if parts.contains(&Part::PathPlanning) {
-        let mut setup = PlanningSetup::paper(args.seeds);
-        if args.quick {
-            setup.rrt_star_iterations = 1000;
-        }
-        let bar = ProgressBar::new(0);
-        bar.set_style(
-            ProgressStyle::with_template("planning {bar:40} {pos}/{len} navigation runs, eta {eta}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        let observer = |done: usize, total: usize| {
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
-        };
-        results.planning = run_planning(&setup, &observer)?;
-        bar.finish_and_clear();
-        results.worlds = setup
-            .worlds
-            .iter()
-            .map(|&w| world_record(w))
-            .collect::<Result<_, _>>()?;
-        results.planning_setup = Some(setup);
+    RunPlan::new(args, parts).run()
+}
+
+/// Writes what `args` asked for: only results.json for a shard (its
+/// statistics would cover a fraction of the seeds), otherwise results.json,
+/// REPORT.md and the figures. Returns the file names.
+fn write_outputs(args: &Args, results: &Results) -> Result<Vec<String>, ExperimentError> {
+    if results.shard.is_some() && args.render.is_none() {
+        write_file(&args.out, "results.json", &results.to_json()?)?;
+        Ok(vec!["results.json".to_owned()])
+    } else {
+        report::write_all(&args.out, results)
     }
-    if !trajectories.is_empty() {
-        let mut setup = if args.quick {
-            TrackingSetup::quick(args.seeds)
-        } else {
-            TrackingSetup::paper(args.seeds)
-        };
-        setup.trajectories = trajectories;
-        let bar = ProgressBar::new(0);
-        bar.set_style(
-            ProgressStyle::with_template("tracking {bar:40} {pos}/{len} optimizer runs, eta {eta}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        let observer = |done: usize, total: usize| {
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
-        };
-        results.tracking = run_tracking(&setup, &observer)?;
-        bar.finish_and_clear();
-        results.tracking_setup = Some(setup);
-    }
-    Ok(results)
 }
 
 /// What an example's `main` does: parse the options, run `parts`, write
@@ -107,25 +162,31 @@ pub fn main_for(parts: &[Part]) -> ExitCode {
         }
     };
     let start = Instant::now();
-    let results = match &args.render {
-        Some(file) => std::fs::read_to_string(file)
-            .map_err(|source| ExperimentError::Io {
-                path: file.display().to_string(),
-                source,
-            })
-            .and_then(|text| Results::from_json(&text)),
-        None => run_parts(&args, parts),
+    let results = if let Some(file) = &args.render {
+        Results::read(file)
+    } else if !args.merge.is_empty() {
+        merge_files(&args.merge)
+    } else {
+        run_parts(&args, parts)
     };
-    let outcome = results.and_then(|r| report::write_all(&args.out, &r).map(|w| (r, w)));
+    let outcome = results.and_then(|r| write_outputs(&args, &r).map(|w| (r, w)));
     match outcome {
-        Ok((_, written)) => {
-            println!(
-                "wrote {} files to {} in {:.1} s (REPORT.md, results.json, {} figures)",
-                written.len(),
-                args.out.display(),
-                start.elapsed().as_secs_f64(),
-                written.iter().filter(|f| f.ends_with(".svg")).count()
-            );
+        Ok((r, written)) => {
+            let secs = start.elapsed().as_secs_f64();
+            match r.shard {
+                Some(shard) if args.render.is_none() => println!(
+                    "wrote results.json of shard {shard} to {} in {secs:.1} s; when all {} shards are done, \
+                     `--merge` their results.json files for REPORT.md and the figures",
+                    args.out.display(),
+                    shard.count()
+                ),
+                _ => println!(
+                    "wrote {} files to {} in {secs:.1} s (REPORT.md, results.json, {} figures)",
+                    written.len(),
+                    args.out.display(),
+                    written.iter().filter(|f| f.ends_with(".svg")).count()
+                ),
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

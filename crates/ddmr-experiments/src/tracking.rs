@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use ddmr_kinematics::{DiffDrive, Pose2};
-use metaheuristics::{Bounds, Budget, WithDim};
+use metaheuristics::{Bounds, Budget, OptimizerEntry, WithDim};
 use pid_control::{
     Circle, Infinity, Kanayama, KanayamaCost, KanayamaGains, Reference, SimConfig, Step, Trace, TrackingController,
     TrackingCost, TrackingGains, simulate, step_metrics,
@@ -17,6 +17,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::ExperimentError;
+use crate::shard::Shard;
 
 /// The three reference trajectories of section V.D.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -321,11 +322,19 @@ fn seed_for(trajectory: Trajectory, seed: usize) -> u64 {
 /// # Errors
 /// [`ExperimentError`] if the set-up is invalid.
 pub fn run_tracking(setup: &TrackingSetup, observer: &dyn RunObserver) -> Result<Vec<TrackingRun>, ExperimentError> {
-    let budget = setup.budget()?;
-    let robot = setup.robot()?;
-    let config = setup.sim_config()?;
+    run_tracking_shard(setup, Shard::WHOLE, observer)
+}
+
+/// One tracking job: (trajectory, controller, optimizer, seed index).
+pub(crate) type TrackingJob = (Trajectory, ControllerKind, &'static OptimizerEntry, usize);
+
+/// The jobs of `setup` that belong to `shard`, in the order a whole run makes
+/// them: per trajectory, per controller, per optimizer, per seed. Each
+/// trajectory is a part: its jobs are numbered from 0 for [`Shard::owns`].
+pub(crate) fn tracking_jobs(setup: &TrackingSetup, shard: Shard) -> Vec<TrackingJob> {
     let mut jobs = Vec::new();
     for &t in &setup.trajectories {
+        let mut part = Vec::new();
         let mut kinds = vec![ControllerKind::Pid];
         if setup.kanayama {
             kinds.push(ControllerKind::Kanayama);
@@ -333,11 +342,30 @@ pub fn run_tracking(setup: &TrackingSetup, observer: &dyn RunObserver) -> Result
         for kind in kinds {
             for entry in metaheuristics::registry() {
                 for seed in 0..setup.seeds {
-                    jobs.push((t, kind, entry, seed));
+                    part.push((t, kind, entry, seed));
                 }
             }
         }
+        jobs.extend(shard.select(part));
     }
+    jobs
+}
+
+/// [`run_tracking`] for the jobs of one `shard` only (see [`crate::shard`]):
+/// the runs come out in the whole run's order, each identical to the whole
+/// run's apart from its wall time.
+///
+/// # Errors
+/// [`ExperimentError`] if the set-up is invalid.
+pub fn run_tracking_shard(
+    setup: &TrackingSetup,
+    shard: Shard,
+    observer: &dyn RunObserver,
+) -> Result<Vec<TrackingRun>, ExperimentError> {
+    let budget = setup.budget()?;
+    let robot = setup.robot()?;
+    let config = setup.sim_config()?;
+    let jobs = tracking_jobs(setup, shard);
     let total = jobs.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let results: Result<Vec<TrackingRun>, ExperimentError> = jobs

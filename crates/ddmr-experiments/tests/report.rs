@@ -29,6 +29,7 @@ fn tiny_results() -> Results {
         planning: run_planning(&planning, &()).expect("planning runs"),
         worlds: vec![world_record(1).expect("world 1")],
         planning_setup: Some(planning),
+        shard: None,
     }
 }
 
