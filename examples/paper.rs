@@ -9,7 +9,9 @@
 //!
 //! `cargo run --release --example paper -- [--out DIR] [--seeds N] [--quick]`
 //! writes REPORT.md, results.json and the SVG figures to DIR (default
-//! `target/paper`).
+//! `target/paper`). `--shard K/N` runs one of N slices (results.json only) and
+//! `--merge FILE...` joins the N results.json files into one report; `--help`
+//! lists every option.
 
 use ddmr_experiments::run::{Part, main_for};
 

@@ -140,7 +140,10 @@ fn shards_of_other_set_ups_are_refused() {
         edit(&mut files[2].1);
         match merge_err(files) {
             MergeError::Incompatible { field, first, file } => {
-                assert_eq!((first.as_str(), file.as_str()), ("shard1/results.json", "shard3/results.json"));
+                assert_eq!(
+                    (first.as_str(), file.as_str()),
+                    ("shard1/results.json", "shard3/results.json")
+                );
                 field
             }
             other => panic!("expected Incompatible, got {other:?}"),
