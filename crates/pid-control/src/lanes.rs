@@ -238,3 +238,139 @@ macro_rules! wide_lanes {
 
 wide_lanes!(wide::f64x4, 4);
 wide_lanes!(wide::f64x8, 8);
+
+/// `N` lanes as a plain array: every operation is an element-wise loop
+/// that the compiler vectorises for whatever instruction set the enclosing
+/// function is compiled for (the dispatched kernels compile it for AVX2 and
+/// AVX-512 as well as the baseline), with the same correctly rounded
+/// operation in every lane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Arr<const N: usize>(pub(crate) [f64; N]);
+
+/// A per-lane boolean for [`Arr`]: all bits set or none, so selects are
+/// bit operations the compiler vectorises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct ArrMask<const N: usize>([u64; N]);
+
+macro_rules! arr_binop {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const N: usize> $tr for Arr<N> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                let mut r = self.0;
+                for (a, b) in r.iter_mut().zip(o.0) {
+                    *a = *a $op b;
+                }
+                Arr(r)
+            }
+        }
+    };
+}
+arr_binop!(Add, add, +);
+arr_binop!(Sub, sub, -);
+arr_binop!(Mul, mul, *);
+arr_binop!(Div, div, /);
+
+impl<const N: usize> Neg for Arr<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Arr(self.0.map(|a| -a))
+    }
+}
+
+/// An element-wise comparison of two [`Arr`]s.
+#[inline(always)]
+fn cmp<const N: usize>(a: Arr<N>, b: Arr<N>, f: impl Fn(f64, f64) -> bool) -> ArrMask<N> {
+    let mut m = [0u64; N];
+    for ((m, x), y) in m.iter_mut().zip(a.0).zip(b.0) {
+        *m = if f(x, y) { u64::MAX } else { 0 };
+    }
+    ArrMask(m)
+}
+
+impl<const N: usize> Lanes for Arr<N> {
+    type Mask = ArrMask<N>;
+    const WIDTH: usize = N;
+
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        Arr([v; N])
+    }
+    #[inline(always)]
+    fn load(v: &[f64]) -> Self {
+        let mut a = [0.0; N];
+        a.copy_from_slice(&v[..N]);
+        Arr(a)
+    }
+    #[inline(always)]
+    fn store(self, out: &mut [f64]) {
+        out[..N].copy_from_slice(&self.0);
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Arr(self.0.map(f64::sqrt))
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Arr(self.0.map(f64::abs))
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> ArrMask<N> {
+        cmp(self, o, |a, b| a < b)
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> ArrMask<N> {
+        cmp(self, o, |a, b| a <= b)
+    }
+    #[inline(always)]
+    fn gt(self, o: Self) -> ArrMask<N> {
+        cmp(self, o, |a, b| a > b)
+    }
+    #[inline(always)]
+    fn eq(self, o: Self) -> ArrMask<N> {
+        cmp(self, o, |a, b| a == b)
+    }
+    #[inline(always)]
+    fn finite(self) -> ArrMask<N> {
+        // |x| <= MAX is false for infinities and NaN.
+        cmp(self.abs(), Self::splat(f64::MAX), |a, b| a <= b)
+    }
+    #[inline(always)]
+    fn select(m: ArrMask<N>, a: Self, b: Self) -> Self {
+        let mut r = b.0;
+        for ((r, m), a) in r.iter_mut().zip(m.0).zip(a.0) {
+            *r = f64::from_bits((a.to_bits() & m) | (r.to_bits() & !m));
+        }
+        Arr(r)
+    }
+    #[inline(always)]
+    fn and(a: ArrMask<N>, b: ArrMask<N>) -> ArrMask<N> {
+        let mut r = a.0;
+        for (r, b) in r.iter_mut().zip(b.0) {
+            *r &= b;
+        }
+        ArrMask(r)
+    }
+    #[inline(always)]
+    fn or(a: ArrMask<N>, b: ArrMask<N>) -> ArrMask<N> {
+        let mut r = a.0;
+        for (r, b) in r.iter_mut().zip(b.0) {
+            *r |= b;
+        }
+        ArrMask(r)
+    }
+    #[inline(always)]
+    fn not(a: ArrMask<N>) -> ArrMask<N> {
+        ArrMask(a.0.map(|b| !b))
+    }
+    #[inline(always)]
+    fn any(m: ArrMask<N>) -> bool {
+        m.0.iter().fold(0, |acc, &b| acc | b) != 0
+    }
+    #[inline(always)]
+    fn mask(v: bool) -> ArrMask<N> {
+        ArrMask([if v { u64::MAX } else { 0 }; N])
+    }
+}

@@ -1,11 +1,11 @@
 //! `floor`, angle wrapping, `sin`/`cos` and `atan2` on [`Lanes`], from
 //! correctly rounded operations only (see the parent module).
 //!
-//! The reductions and coefficients are those of Cephes' `sin.c`, `cos.c`
-//! and `atan.c` (Moshier 1989): sine and cosine reduce by multiples of
-//! pi/4 with a three-part (Cody-Waite) pi/4 and evaluate degree-13 and
-//! degree-14 polynomials on |z| <= pi/4; the arctangent reduces to
-//! |t| <= 0.66 and evaluates a rational function of degree (4, 5).
+//! The coefficients are those of Cephes' `sin.c`, `cos.c` and `atan.c`
+//! (Moshier 1989): degree-13 and degree-14 polynomials for sine and cosine
+//! on |z| <= pi/4, after a three-part (Cody-Waite) reduction by multiples
+//! of pi/2; for the arctangent, a rational function of degree (4, 5) on
+//! |t| <= 0.66.
 
 // The coefficients are written with all the digits Cephes publishes, so
 // they can be checked against the source; the compiler rounds them once.
@@ -21,21 +21,21 @@ use super::Lanes;
 const TWO_52: f64 = 4_503_599_627_370_496.0;
 
 /// Nearest integer (ties to even); exact for every finite `x`.
-#[inline]
+#[inline(always)]
 fn round<L: Lanes>(x: L) -> L {
     let t = L::select(x.lt(L::splat(0.0)), L::splat(-TWO_52), L::splat(TWO_52));
     L::select(x.abs().lt(L::splat(TWO_52)), (x + t) - t, x)
 }
 
 /// `floor(x)`, exact for every finite `x` (the sign of a zero aside).
-#[inline]
+#[inline(always)]
 pub(crate) fn floor<L: Lanes>(x: L) -> L {
     let r = round(x);
     r - L::select(r.gt(x), L::splat(1.0), L::splat(0.0))
 }
 
 /// Horner's rule, highest coefficient first (Cephes' `polevl`).
-#[inline]
+#[inline(always)]
 fn poly<L: Lanes>(x: L, c: &[f64]) -> L {
     let mut acc = L::splat(c[0]);
     for &k in &c[1..] {
@@ -45,7 +45,7 @@ fn poly<L: Lanes>(x: L, c: &[f64]) -> L {
 }
 
 /// Horner's rule with an implicit leading coefficient 1 (Cephes' `p1evl`).
-#[inline]
+#[inline(always)]
 fn poly1<L: Lanes>(x: L, c: &[f64]) -> L {
     let mut acc = x + L::splat(c[0]);
     for &k in &c[1..] {
@@ -55,7 +55,7 @@ fn poly1<L: Lanes>(x: L, c: &[f64]) -> L {
 }
 
 /// Whether each lane lies in (-pi, pi].
-#[inline]
+#[inline(always)]
 fn wrapped<L: Lanes>(a: L) -> L::Mask {
     L::and(a.gt(L::splat(-PI)), a.le(L::splat(PI)))
 }
@@ -64,9 +64,12 @@ fn wrapped<L: Lanes>(a: L) -> L::Mask {
 /// unchanged inside, one turn added or taken away when that suffices
 /// (exactly the same arithmetic), otherwise by whole turns; NaN for
 /// non-finite lanes.
-#[inline]
+#[inline(always)]
 pub(crate) fn wrap_angle<L: Lanes>(a: L) -> L {
     let inside = wrapped(a);
+    if !L::any(L::not(inside)) {
+        return a;
+    }
     let once = L::select(a.gt(L::splat(PI)), a - L::splat(TAU), a + L::splat(TAU));
     let once_ok = wrapped(once);
     let near = L::select(inside, a, once);
@@ -85,10 +88,12 @@ pub(crate) fn wrap_angle<L: Lanes>(a: L) -> L {
 
 /// Beyond this magnitude [`sin_cos`] returns NaN (`2^51`).
 const SIN_COS_LIMIT: f64 = 2_251_799_813_685_248.0;
-const FOUR_OVER_PI: f64 = 1.273_239_544_735_162_686_15;
-const DP1: f64 = 7.853_981_256_484_985_351_56e-1;
-const DP2: f64 = 3.774_894_707_930_798_176_68e-8;
-const DP3: f64 = 2.695_151_429_079_059_526_45e-15;
+const TWO_OVER_PI: f64 = 0.636_619_772_367_581_343_075_535_053_490_057_448;
+// pi/2 in three parts (twice Cephes' DP1, DP2, DP3: the first two have
+// trailing zero bits, so `q * P1` and `q * P2` are exact for moderate `q`).
+const P1: f64 = 2.0 * 7.853_981_256_484_985_351_56e-1;
+const P2: f64 = 2.0 * 3.774_894_707_930_798_176_68e-8;
+const P3: f64 = 2.0 * 2.695_151_429_079_059_526_45e-15;
 const SIN_COEF: [f64; 6] = [
     1.589_623_015_765_465_680_60e-10,
     -2.505_074_776_285_780_728_66e-8,
@@ -106,49 +111,42 @@ const COS_COEF: [f64; 6] = [
     4.166_666_666_666_659_292_18e-2,
 ];
 
-/// `(sin x, cos x)`. Accurate to a few ulps for `|x|` up to about `2^30`
-/// (the three-part reduction's range, as in Cephes), less accurate up to
-/// `2^51`, NaN beyond and for non-finite lanes.
-#[inline]
+/// `(sin x, cos x)`. `x` is reduced by the nearest multiple `q` of pi/2
+/// (three-part Cody-Waite, so `|z| <= pi/4`), Cephes' polynomials give
+/// `sin z` and `cos z`, and `q mod 4` picks and signs them. Accurate to a
+/// few ulps for `|x|` up to about `2^30`, less accurate up to `2^51`, NaN
+/// beyond and for non-finite lanes.
+#[inline(always)]
 pub(crate) fn sin_cos<L: Lanes>(x: L) -> (L, L) {
-    let negative = x.lt(L::splat(0.0));
-    let a = x.abs();
-    let mut y = floor(a * L::splat(FOUR_OVER_PI));
-    // The octant modulo 8, made even (odd octants round up).
-    let mut j = y - L::splat(8.0) * floor(y * L::splat(0.125));
-    let odd = (j - L::splat(2.0) * floor(j * L::splat(0.5))).eq(L::splat(1.0));
-    let one = L::select(odd, L::splat(1.0), L::splat(0.0));
-    y = y + one;
-    j = j + one;
-    j = L::select(j.eq(L::splat(8.0)), L::splat(0.0), j);
-    let z = ((a - y * L::splat(DP1)) - y * L::splat(DP2)) - y * L::splat(DP3);
+    let q = round(x * L::splat(TWO_OVER_PI));
+    let z = ((x - q * L::splat(P1)) - q * L::splat(P2)) - q * L::splat(P3);
     let zz = z * z;
     let ps = z + z * zz * poly(zz, &SIN_COEF);
     let pc = L::splat(1.0) - L::splat(0.5) * zz + zz * zz * poly(zz, &COS_COEF);
-    // Octant 0: (ps, pc); 2: (pc, -ps); 4: (-ps, -pc); 6: (-pc, ps).
-    let swap = L::or(j.eq(L::splat(2.0)), j.eq(L::splat(6.0)));
-    let s_neg = j.gt(L::splat(3.0));
-    let c_neg = L::or(j.eq(L::splat(2.0)), j.eq(L::splat(4.0)));
-    let s = L::select(swap, pc, ps);
-    let c = L::select(swap, ps, pc);
-    let s = L::select(
-        L::or(L::and(s_neg, L::not(negative)), L::and(negative, L::not(s_neg))),
-        -s,
-        s,
-    );
-    let c = L::select(c_neg, -c, c);
-    let usable = a.lt(L::splat(SIN_COS_LIMIT));
+    // Quadrant 0: (ps, pc); 1: (pc, -ps); 2: (-ps, -pc); 3: (-pc, ps).
+    let m = q - L::splat(4.0) * floor(q * L::splat(0.25));
+    let one = m.eq(L::splat(1.0));
+    let two = m.eq(L::splat(2.0));
+    let three = m.eq(L::splat(3.0));
+    let odd = L::or(one, three);
+    let s = L::select(odd, pc, ps);
+    let c = L::select(odd, ps, pc);
+    let s = L::select(L::or(two, three), -s, s);
+    let c = L::select(L::or(one, two), -c, c);
+    let usable = x.abs().lt(L::splat(SIN_COS_LIMIT));
+    if !L::any(L::not(usable)) {
+        return (s, c);
+    }
     let nan = L::splat(f64::NAN);
     (L::select(usable, s, nan), L::select(usable, c, nan))
 }
 
 /// `sin x`, as [`sin_cos`].
-#[inline]
+#[inline(always)]
 pub(crate) fn sin<L: Lanes>(x: L) -> L {
     sin_cos(x).0
 }
 
-const T3P8: f64 = 2.414_213_562_373_095_048_80;
 const MOREBITS: f64 = 6.123_233_995_736_765_886_130e-17;
 const ATAN_P: [f64; 5] = [
     -8.750_608_600_031_904_122_785e-1,
@@ -165,43 +163,31 @@ const ATAN_Q: [f64; 5] = [
     1.945_506_571_482_613_964_425e2,
 ];
 
-/// `atan t` for `t >= 0` (including `+inf`).
-#[inline]
-fn atan_nonnegative<L: Lanes>(t: L) -> L {
-    let big = t.gt(L::splat(T3P8));
-    let mid = L::and(L::not(big), t.gt(L::splat(0.66)));
-    // Guard the divisions of the lanes that do not use them.
-    let inv = L::splat(-1.0) / L::select(big, t, L::splat(1.0));
-    let shifted = (t - L::splat(1.0)) / (t + L::splat(1.0));
-    let x = L::select(big, inv, L::select(mid, shifted, t));
-    let base = L::select(
-        big,
-        L::splat(FRAC_PI_2),
-        L::select(mid, L::splat(FRAC_PI_4), L::splat(0.0)),
-    );
-    let extra = L::select(
-        big,
-        L::splat(MOREBITS),
-        L::select(mid, L::splat(0.5 * MOREBITS), L::splat(0.0)),
-    );
-    let z = x * x;
-    let r = z * poly(z, &ATAN_P) / poly1(z, &ATAN_Q);
-    base + ((x * r + x) + extra)
-}
-
 /// `atan2(y, x)` in [-pi, pi], as `f64::atan2` up to a few ulps for finite
 /// inputs; `0` when both are zero.
-#[inline]
+///
+/// With `lo = min(|x|, |y|)` and `hi = max(|x|, |y|)`, `atan(lo / hi)` is
+/// Cephes' rational function on `t = lo / hi` when `t <= 0.66`, and
+/// `pi/4 + atan((lo - hi) / (lo + hi))` above (one division either way);
+/// the octant is then restored with pi/2 and pi and their low parts.
+#[inline(always)]
 pub(crate) fn atan2<L: Lanes>(y: L, x: L) -> L {
     let zero = L::splat(0.0);
-    let both_zero = L::and(x.eq(zero), y.eq(zero));
-    // |y| / |x|, with a harmless divisor where both are zero.
-    let t = y.abs() / L::select(both_zero, L::splat(1.0), x.abs());
-    let a = atan_nonnegative(t);
-    // Quadrants: x < 0 mirrors about pi/2; y < 0 negates.
-    let a = L::select(x.lt(zero), L::splat(PI) - a, a);
-    let a = L::select(y.lt(zero), -a, a);
-    L::select(both_zero, zero, a)
+    let (ax, ay) = (x.abs(), y.abs());
+    let steep = ay.gt(ax);
+    let hi = L::select(steep, ay, ax);
+    let lo = L::select(steep, ax, ay);
+    let mid = lo.gt(L::splat(0.66) * hi);
+    let num = L::select(mid, lo - hi, lo);
+    let den = L::select(mid, lo + hi, L::select(hi.eq(zero), L::splat(1.0), hi));
+    let t = num / den;
+    let z = t * t;
+    let r = z * poly(z, &ATAN_P) / poly1(z, &ATAN_Q);
+    let mut a = t * r + t;
+    a = L::select(mid, L::splat(FRAC_PI_4) + (a + L::splat(0.5 * MOREBITS)), a);
+    a = L::select(steep, (L::splat(FRAC_PI_2) - a) + L::splat(MOREBITS), a);
+    a = L::select(x.lt(zero), (L::splat(PI) - a) + L::splat(2.0 * MOREBITS), a);
+    L::select(y.lt(zero), -a, a)
 }
 
 #[cfg(test)]

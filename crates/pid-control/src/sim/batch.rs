@@ -12,11 +12,10 @@
 //! width (`f64`, `f64x4`, `f64x8`), bit for bit.
 
 use ddmr_kinematics::{DiffDrive, Integrator};
-use wide::{f64x4, f64x8};
 
 use super::cost::Grid;
 use crate::controller::{COMMAND_CAP, LINE_OF_SIGHT_MIN_DISTANCE};
-use crate::lanes::{Lanes, atan2, sin, sin_cos, wrap_angle};
+use crate::lanes::{Arr, Lanes, atan2, sin, sin_cos, wrap_angle};
 use crate::{AntiWindup, DIVERGED_COST, Kanayama, Pid, ReferenceSample, TrackingController};
 
 /// A pose in lanes.
@@ -28,14 +27,17 @@ pub(super) struct PoseLanes<L> {
 }
 
 /// `NaN` lanes.
-#[inline]
+#[inline(always)]
 fn is_nan<L: Lanes>(x: L) -> L::Mask {
     L::not(x.eq(x))
 }
 
 /// `TrackingController`'s `cap`: NaN to 0, then into ±[`COMMAND_CAP`].
-#[inline]
+#[inline(always)]
 fn cap<L: Lanes>(x: L) -> L {
+    if !L::any(L::not(x.abs().le(L::splat(COMMAND_CAP)))) {
+        return x;
+    }
     let c = x.clamp(L::splat(-COMMAND_CAP), L::splat(COMMAND_CAP));
     L::select(is_nan(x), L::splat(0.0), c)
 }
@@ -43,7 +45,7 @@ fn cap<L: Lanes>(x: L) -> L {
 /// [`DiffDrive::saturate_twist`] in lanes (the same operations, with the
 /// division by the wheel radius as a multiplication by its inverse): a
 /// twist within the limit passes unchanged.
-#[inline]
+#[inline(always)]
 fn saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
     let Some(limit) = drive.max_wheel_speed() else {
         return (v, omega);
@@ -71,7 +73,7 @@ fn saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
 /// `sin(u) / u` as the exact integrator computes it: its Taylor series
 /// below `|u| = 0.5` (with the divisions by the factorial ratios as
 /// multiplications), `sin(u) / u` above.
-#[inline]
+#[inline(always)]
 fn sinc<L: Lanes>(u: L) -> L {
     let x = u * u;
     let one = L::splat(1.0);
@@ -91,7 +93,7 @@ fn sinc<L: Lanes>(u: L) -> L {
 /// One step of the plant: its own saturation, then its integrator.
 /// `None` for an integrator this kernel does not know (the caller then
 /// takes the scalar path).
-#[inline]
+#[inline(always)]
 fn plant_step<L: Lanes>(drive: &DiffDrive, p: &PoseLanes<L>, v: L, omega: L, dt: f64) -> Option<PoseLanes<L>> {
     let (v, omega) = saturate(drive, v, omega);
     let dtl = L::splat(dt);
@@ -138,6 +140,8 @@ struct PidLanes<L: Lanes> {
     kd: L,
     out_min: L,
     out_max: L,
+    /// Whether the output limits are finite (else clamping is the identity).
+    limited: bool,
     anti_windup: AntiWindup,
     /// `dt / (T_f + dt)`, or `None` without a derivative filter.
     filter: Option<L>,
@@ -153,6 +157,7 @@ struct PidLanes<L: Lanes> {
 }
 
 impl<L: Lanes> PidLanes<L> {
+    #[inline(always)]
     fn new(template: &Pid, [kp, ki, kd]: [L; 3], dt: f64) -> Self {
         let (lo, hi) = template.output_limits();
         let tf = template.filter_time_constant();
@@ -162,6 +167,7 @@ impl<L: Lanes> PidLanes<L> {
             kd,
             out_min: L::splat(lo),
             out_max: L::splat(hi),
+            limited: lo > f64::NEG_INFINITY || hi < f64::INFINITY,
             anti_windup: template.anti_windup(),
             filter: (tf > 0.0).then(|| L::splat(dt / (tf + dt))),
             angle: template.angle_input(),
@@ -176,8 +182,55 @@ impl<L: Lanes> PidLanes<L> {
         }
     }
 
-    #[inline]
+    /// One update, as `Pid::update`. Value for value the same as
+    /// [`PidLanes::update_general`]; this path only skips the selects that
+    /// cannot change anything when every lane's error is finite and nothing
+    /// overflows.
+    #[inline(always)]
     fn update(&mut self, error: L, dt: f64, inv_dt: L) -> L {
+        if L::any(L::not(error.finite())) || !matches!(self.anti_windup, AntiWindup::None) {
+            return self.update_general(error, dt, inv_dt);
+        }
+        let zero = L::splat(0.0);
+        let p = self.kp * error;
+        let diff = error - self.prev;
+        let diff = if self.angle { wrap_angle(diff) } else { diff };
+        let raw = diff * inv_dt;
+        let filtered = match self.filter {
+            Some(a) => self.derivative + a * (raw - self.derivative),
+            None => raw,
+        };
+        let mut derivative = L::select(self.has_prev, filtered, zero);
+        let d = self.kd * derivative;
+        let increment = self.ki * error * L::splat(dt);
+        let mut integral = self.integral + increment;
+        let unsaturated = p + integral + d;
+        let mut out = if self.limited {
+            unsaturated.clamp(self.out_min, self.out_max)
+        } else {
+            unsaturated
+        };
+        let bad = L::or(L::not(out.finite()), L::or(L::not(integral.finite()), L::not(derivative.finite())));
+        if L::any(bad) {
+            let out_nan = is_nan(out);
+            let reset = L::or(out_nan, L::or(L::not(integral.finite()), L::not(derivative.finite())));
+            integral = L::select(reset, zero, integral);
+            derivative = L::select(reset, zero, derivative);
+            out = L::select(out_nan, zero, out).clamp(L::splat(-f64::MAX), L::splat(f64::MAX));
+        }
+        self.integral = integral;
+        self.derivative = derivative;
+        self.prev = error;
+        self.has_prev = L::mask(true);
+        self.last_unsaturated = unsaturated;
+        self.last_increment = increment;
+        self.last_output = out;
+        out
+    }
+
+    /// One update for any input and anti-windup scheme (per-lane selects).
+    #[inline(always)]
+    fn update_general(&mut self, error: L, dt: f64, inv_dt: L) -> L {
         let valid = error.finite();
         let zero = L::splat(0.0);
         let p = self.kp * error;
@@ -229,7 +282,7 @@ impl<L: Lanes> PidLanes<L> {
     }
 
     /// [`Pid::track_applied`].
-    #[inline]
+    #[inline(always)]
     fn track_applied(&mut self, applied: L) {
         let act = L::and(applied.finite(), L::not(applied.eq(self.last_output)));
         match self.anti_windup {
@@ -259,7 +312,7 @@ trait LaneController<L: Lanes> {
 }
 
 /// [`crate::paper_errors`] in lanes.
-#[inline]
+#[inline(always)]
 fn paper_errors<L: Lanes>(pose: &PoseLanes<L>, r: &ReferenceSample, standoff: f64) -> (L, L) {
     let dx = L::splat(r.pose.x) - pose.x;
     let dy = L::splat(r.pose.y) - pose.y;
@@ -283,7 +336,7 @@ struct TrackingLanes<L: Lanes> {
 }
 
 impl<L: Lanes> LaneController<L> for TrackingLanes<L> {
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L, L, L) {
         let (e_d, e_theta) = paper_errors(pose, r, self.standoff);
         let v = cap(self.linear.update(e_d, self.dt, self.inv_dt));
@@ -294,6 +347,7 @@ impl<L: Lanes> LaneController<L> for TrackingLanes<L> {
         (v, omega, e_d, e_theta)
     }
 
+    #[inline(always)]
     fn final_errors(&self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
         paper_errors(pose, r, self.standoff)
     }
@@ -306,7 +360,7 @@ struct KanayamaLanes<L> {
 }
 
 /// Distance and wrapped heading error to the reference pose.
-#[inline]
+#[inline(always)]
 fn pose_errors<L: Lanes>(pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
     let dx = L::splat(r.pose.x) - pose.x;
     let dy = L::splat(r.pose.y) - pose.y;
@@ -317,7 +371,7 @@ fn pose_errors<L: Lanes>(pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
 }
 
 impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
-    #[inline]
+    #[inline(always)]
     fn step(&mut self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L, L, L) {
         let (s, c) = sin_cos(pose.theta);
         let dx = L::splat(r.pose.x) - pose.x;
@@ -334,6 +388,7 @@ impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
         (v, omega, (dx * dx + dy * dy).sqrt(), e_theta)
     }
 
+    #[inline(always)]
     fn final_errors(&self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
         pose_errors(pose, r)
     }
@@ -341,6 +396,7 @@ impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
 
 /// The ISE of every lane's closed loop (as `Grid::ise`), `None` when the
 /// plant's integrator is not one the lanes know.
+#[inline(always)]
 fn ise_lanes<L: Lanes, C: LaneController<L>>(grid: &Grid, plant: &DiffDrive, ctrl: &mut C) -> Option<L> {
     let dt = grid.dt;
     let n = grid.samples.len() - 1;
@@ -401,8 +457,9 @@ impl Law<'_> {
 }
 
 /// Gain `j` of each lane from `rows` (row-major, `L::WIDTH` rows).
+#[inline(always)]
 fn gain<L: Lanes>(rows: &[f64], dim: usize, j: usize) -> L {
-    let mut column = [0.0; 8];
+    let mut column = [0.0; 16];
     for (lane, c) in column.iter_mut().enumerate().take(L::WIDTH) {
         *c = rows[lane * dim + j];
     }
@@ -412,6 +469,7 @@ fn gain<L: Lanes>(rows: &[f64], dim: usize, j: usize) -> L {
 /// The costs of `L::WIDTH` rows of gains (`rows`, row-major, every row
 /// valid) into `out[..L::WIDTH]`; `false` if the plant's integrator has no
 /// lane form.
+#[inline(always)]
 fn run_chunk<L: Lanes>(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64], out: &mut [f64]) -> bool {
     let dim = law.dim();
     let g = |j| gain::<L>(rows, dim, j);
@@ -437,7 +495,7 @@ fn run_chunk<L: Lanes>(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64
     };
     match costs {
         Some(c) => {
-            let mut lanes = [0.0; 8];
+            let mut lanes = [0.0; 16];
             c.store(&mut lanes);
             out[..L::WIDTH].copy_from_slice(&lanes[..L::WIDTH]);
             true
@@ -446,9 +504,24 @@ fn run_chunk<L: Lanes>(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64
     }
 }
 
+/// [`run_chunk`] on `f64x4`, compiled for the best instruction set the CPU
+/// has (detected once at run time). Every version runs the same correctly
+/// rounded operations (Rust never fuses a multiply and an add by itself, so
+/// an FMA-capable target changes nothing), so they give the same bits.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
+fn run_chunk4(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64], out: &mut [f64]) -> bool {
+    run_chunk::<Arr<4>>(grid, plant, law, rows, out)
+}
+
+/// [`run_chunk`] on 16 lanes, dispatched as [`run_chunk4`].
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
+fn run_chunk16(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64], out: &mut [f64]) -> bool {
+    run_chunk::<Arr<16>>(grid, plant, law, rows, out)
+}
+
 /// Rows per pass: measured fastest on the 2-core benchmark machine (see
 /// docs/benchmarks.md); any width gives the same bits.
-const PASS: usize = 8;
+const PASS: usize = 16;
 
 /// The costs of the rows of `gains` (row-major, `law.dim()` per row) into
 /// `out`, [`PASS`] rows per pass; `false` (with `out` untouched) if the
@@ -474,16 +547,16 @@ pub(super) fn costs(grid: &Grid, plant: &DiffDrive, law: Law<'_>, gains: &[f64],
         let done = if live == 1 {
             run_chunk::<f64>(grid, plant, law, chunk, &mut lanes)
         } else {
-            let width = if live <= 4 { 4 } else { 8 };
+            let width = if live <= 4 { 4 } else { 16 };
             let filled = &mut buffer[..width * dim];
             filled[..chunk.len()].copy_from_slice(chunk);
             for pad in live..width {
                 filled.copy_within((live - 1) * dim..live * dim, pad * dim);
             }
             if width == 4 {
-                run_chunk::<f64x4>(grid, plant, law, filled, &mut lanes)
+                run_chunk4(grid, plant, law, filled, &mut lanes)
             } else {
-                run_chunk::<f64x8>(grid, plant, law, filled, &mut lanes)
+                run_chunk16(grid, plant, law, filled, &mut lanes)
             }
         };
         if !done {
