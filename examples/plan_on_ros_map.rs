@@ -2,7 +2,7 @@
 //! in the repository (`crates/occupancy-grid/tests/data/turtlebot3_world`),
 //! inflates it for a 0.1 m robot, snaps a start and a goal onto free space
 //! with `World::nearest_free`, and plans between them with Hybrid A* and with
-//! a seeded BiRRT. Each path is written as CSV (`x,y,theta,t,direction`) and
+//! a seeded BiRRT. Each path is written as CSV by `Path::to_csv` (`t,x,y,theta,direction`) and
 //! both are drawn over the map in one small hand-written SVG.
 //!
 //! Run with `cargo run --release --example plan_on_ros_map [-- OUT_DIR]`;
@@ -77,7 +77,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             plan.stats.wall_time.as_secs_f64() * 1e3
         );
         let csv = out_dir.join(format!("{name}.csv"));
-        std::fs::write(&csv, path_csv(&plan.path))?;
+        std::fs::write(&csv, plan.path.to_csv())?;
         println!("{:>12}  wrote {}", "", csv.display());
         paths.push(plan.path);
     }
@@ -86,15 +86,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write(&svg, map_svg(&world, &paths, start, goal))?;
     println!("wrote {}", svg.display());
     Ok(())
-}
-
-/// The path as CSV: one row per pose.
-fn path_csv(path: &Path) -> String {
-    let mut s = String::from("x,y,theta,t,direction\n");
-    for ((p, t), d) in path.poses().iter().zip(path.times()).zip(path.directions()) {
-        let _ = writeln!(s, "{:.4},{:.4},{:.4},{:.3},{d}", p.x, p.y, p.theta, t);
-    }
-    s
 }
 
 /// An SVG of the map's occupied cells inside the bounding box of its free

@@ -13,6 +13,7 @@ use std::fmt;
 /// assert_eq!(Direction::Reverse.to_string(), "reverse");
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Direction {
     /// Along the heading (+1).
     #[default]

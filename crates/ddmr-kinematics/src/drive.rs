@@ -6,6 +6,7 @@ use crate::{Integrator, KinematicsError, Plant, Pose2};
 /// Body velocity of the robot: linear speed `v` (m/s, along the heading) and
 /// angular speed `omega` (rad/s, counter-clockwise positive).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Twist {
     /// Linear velocity in m/s.
     pub v: f64,
@@ -29,6 +30,7 @@ impl Twist {
 
 /// Angular velocities of the two drive wheels in rad/s (`omega_r`, `omega_l` in the paper).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct WheelSpeeds {
     /// Right wheel angular velocity, rad/s.
     pub right: f64,
@@ -52,6 +54,7 @@ impl WheelSpeeds {
 
 /// Linear (rim) velocities of the two wheels in m/s (`V_r`, `V_l` in the paper).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct WheelVelocities {
     /// Right wheel rim velocity, m/s.
     pub right: f64,
@@ -76,7 +79,14 @@ pub struct WheelVelocities {
 /// assert!((back.v - 0.2).abs() < 1e-12 && (back.omega - 1.0).abs() < 1e-12);
 /// # Ok(()) }
 /// ```
+///
+/// With the `serde` feature, deserialising runs [`DiffDrive::new`] and
+/// [`DiffDrive::with_max_wheel_speed`], so a negative wheel radius is
+/// rejected with the constructor's message; `max_wheel_speed` (`null` for
+/// none) and `integrator` may be left out.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::DiffDriveRaw"))]
 pub struct DiffDrive {
     wheel_radius: f64,
     track_width: f64,

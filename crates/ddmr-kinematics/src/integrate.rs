@@ -5,6 +5,7 @@ use crate::{DiffDrive, Pose2, Twist};
 /// How [`Plant::step`](crate::Plant::step) advances a pose over one step of
 /// constant body twist.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Integrator {
     /// Explicit (forward) Euler: first order, drifts off circles.

@@ -16,7 +16,11 @@
 //! - the nonholonomic constraint of eq. 2 as [`nonholonomic_residual`];
 //! - the workspace's vocabulary: [`Point`], [`Direction`], the
 //!   time-parameterised [`Path`] (the one arc-length implementation) and the
-//!   parameter checks of [`validate`] with their [`ParamError`].
+//!   parameter checks of [`validate`] with their [`ParamError`];
+//! - [`Path::to_csv`] and [`Path::from_csv`] (errors: [`PathCsvError`]);
+//! - with the `serde` feature, `Serialize`/`Deserialize` for the data types;
+//!   [`Path`] and [`DiffDrive`] run their constructors' checks when
+//!   deserialised.
 //!
 //! ```
 //! use ddmr_kinematics::{DiffDrive, Plant, Pose2, Twist};
@@ -43,8 +47,11 @@ mod drive;
 mod error;
 mod integrate;
 mod path;
+mod path_csv;
 mod plant;
 mod pose;
+#[cfg(feature = "serde")]
+mod serde_raw;
 pub mod validate;
 
 pub use direction::Direction;
@@ -52,6 +59,7 @@ pub use drive::{DiffDrive, Twist, WheelSpeeds, WheelVelocities};
 pub use error::KinematicsError;
 pub use integrate::{Integrator, integrate_euler, integrate_exact, integrate_rk4, nonholonomic_residual};
 pub use path::{MAX_RESAMPLED_POSES, Path};
+pub use path_csv::{PATH_CSV_HEADER, PathCsvError};
 pub use plant::{MAX_ROLLOUT_STEPS, Plant};
 pub use pose::{Pose2, angle_diff, normalize_angle};
 pub use validate::ParamError;

@@ -30,12 +30,20 @@ pub const MAX_RESAMPLED_POSES: usize = 100_000_000;
 /// assert_eq!(path.direction_at(5.0), Direction::Forward);
 /// # Ok(()) }
 /// ```
+///
+/// With the `serde` feature a path serialises as `{poses, directions,
+/// times}` and deserialising runs [`Path::new`], so invalid data is
+/// rejected with the constructor's message. [`Path::to_csv`] and
+/// [`Path::from_csv`] write and read it as CSV.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::PathRaw"))]
 pub struct Path {
     poses: Vec<Pose2>,
     directions: Vec<Direction>,
     times: Vec<f64>,
     /// Arc length from the first pose to each pose, metres.
+    #[cfg_attr(feature = "serde", serde(skip))]
     cumulative: Vec<f64>,
 }
 

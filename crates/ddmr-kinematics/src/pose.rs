@@ -47,6 +47,7 @@ pub fn angle_diff(a: f64, b: f64) -> f64 {
 /// that hot loops can read them directly, and code that writes `theta` by
 /// hand should pass it through [`normalize_angle`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Pose2 {
     /// x position in metres.
     pub x: f64,
