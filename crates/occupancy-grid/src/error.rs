@@ -52,6 +52,18 @@ pub enum GridError {
         /// The slice's length.
         got: usize,
     },
+    /// A serialised grid's cell bit set does not fit its width and height.
+    #[error(
+        "a grid of {cells} cells needs {expected} 64-bit words of cell bits with no bit set past the last cell, got {got} words; serialise the grid with this crate rather than editing `bits` by hand"
+    )]
+    CellBits {
+        /// Words needed, `ceil(width * height / 64)`.
+        expected: usize,
+        /// Words given.
+        got: usize,
+        /// `width * height`.
+        cells: usize,
+    },
     /// A polygon that is not a usable convex shape.
     #[error("invalid shape: {reason}")]
     InvalidShape {

@@ -24,14 +24,25 @@ pub const MAX_CELLS: usize = 1 << 28;
 ///
 /// Every query treats points outside the map as occupied; conversions return
 /// `None` outside and never wrap around.
+///
+/// With the `serde` feature a grid serialises compactly as `width`,
+/// `height`, `resolution`, `origin` and `bits`: the occupied cells as a bit
+/// set, cell `iy * width + ix` being bit `i % 64` of word `i / 64`.
+/// Deserialising runs [`OccupancyGrid::new`]'s checks and rejects a bit
+/// vector of the wrong length or with bits set past the last cell.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::GridRaw"))]
 pub struct OccupancyGrid {
     width: usize,
     height: usize,
     resolution: f64,
+    #[cfg_attr(feature = "serde", serde(skip))]
     inv_resolution: f64,
     origin: Point,
+    #[cfg_attr(feature = "serde", serde(skip))]
     width_f: f64,
+    #[cfg_attr(feature = "serde", serde(skip))]
     height_f: f64,
     bits: Vec<u64>,
 }
@@ -92,6 +103,30 @@ impl OccupancyGrid {
             height_f: height as f64,
             bits: vec![0; (width * height).div_ceil(64)],
         }
+    }
+
+    /// This grid with its occupied cells replaced by the bit set `bits`
+    /// (the serialised form; see the type's documentation).
+    ///
+    /// # Errors
+    /// [`GridError::CellBits`] for a vector of the wrong length or with
+    /// bits set past the last cell.
+    #[cfg(feature = "serde")]
+    pub(crate) fn with_bits(mut self, bits: Vec<u64>) -> Result<Self, GridError> {
+        let cells = self.width * self.height;
+        let past_end = match bits.last() {
+            Some(&last) if cells % 64 != 0 => last >> (cells % 64) != 0,
+            _ => false,
+        };
+        if bits.len() != self.bits.len() || past_end {
+            return Err(GridError::CellBits {
+                expected: self.bits.len(),
+                got: bits.len(),
+                cells,
+            });
+        }
+        self.bits = bits;
+        Ok(self)
     }
 
     /// A grid whose cell `(ix, iy)` is occupied when `occupied(ix, iy)` is true.

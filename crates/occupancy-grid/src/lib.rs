@@ -57,6 +57,8 @@ mod motion;
 mod paper;
 mod planner;
 pub mod search;
+#[cfg(feature = "serde")]
+mod serde_raw;
 mod shape;
 #[cfg(feature = "testing")]
 pub mod testing;

@@ -11,6 +11,7 @@ use crate::shape::{ObstacleShape, pose};
 
 /// What a [`LinearMotion`] does once it reaches its target.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum MotionPolicy {
     /// Stop at the target and stay there (the paper's "moving toward").
     #[default]
@@ -25,11 +26,14 @@ pub enum MotionPolicy {
 /// A point moving from `start` toward `target` at a constant `speed`
 /// (m/s), starting at t = 0. Times before 0 (and NaN) give the start.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::LinearMotionRaw"))]
 pub struct LinearMotion {
     start: Point,
     target: Point,
     speed: f64,
     policy: MotionPolicy,
+    #[cfg_attr(feature = "serde", serde(skip))]
     length: f64,
 }
 
@@ -244,11 +248,15 @@ impl LinearMotion {
 /// Its distance queries are exact (parry2d-f64 point projection), preceded
 /// by a bounding-circle test that rejects far points with a few flops.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::MovingObstacleRaw"))]
 pub struct MovingObstacle {
     shape: ObstacleShape,
     motion: LinearMotion,
     angle: f64,
+    #[cfg_attr(feature = "serde", serde(skip))]
     rotation: Rot2,
+    #[cfg_attr(feature = "serde", serde(skip))]
     bounding_radius: f64,
 }
 
@@ -401,6 +409,8 @@ impl MovingObstacle {
 
 /// Where the planner should go: a fixed or moving point and a tolerance.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::GoalRaw"))]
 pub struct Goal {
     motion: LinearMotion,
     tolerance: f64,

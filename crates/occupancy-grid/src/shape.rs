@@ -11,6 +11,8 @@ use crate::Point;
 use crate::error::{GridError, finite, positive};
 
 mod hull;
+#[cfg(feature = "serde")]
+mod serde_impl;
 
 /// The most sides [`ObstacleShape::regular_polygon`] accepts (more are
 /// indistinguishable from a disc at any map resolution).
@@ -39,7 +41,17 @@ enum Kind {
 /// parry2d-f64's point projection; [`ObstacleShape::bounding_radius`] is the
 /// radius of the smallest circle about the reference point that contains the
 /// shape, used for cheap rejection tests.
+///
+/// With the `serde` feature a shape serialises as
+/// `{"Disc": {"radius": r}}`, `{"Rectangle": {"width": w, "height": h}}` or
+/// `{"Polygon": {"vertices": [[x, y], ...]}}`, and deserialising runs the
+/// matching constructor.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "serde_impl::ShapeRaw", into = "serde_impl::ShapeRaw")
+)]
 pub struct ObstacleShape {
     kind: Kind,
     bounding_radius: f64,

@@ -26,10 +26,18 @@ use crate::motion::MovingObstacle;
 /// rounding tolerance). Moving obstacles are checked exactly.
 /// Points outside the map are never free; the map's border is not an
 /// obstacle in itself (as in MATLAB).
+///
+/// With the `serde` feature a world serialises as its grid, robot radius
+/// and obstacles; deserialising rebuilds the distance field and the
+/// inflated grid through [`World::new`].
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::WorldRaw"))]
 pub struct World {
     grid: OccupancyGrid,
+    #[cfg_attr(feature = "serde", serde(skip))]
     field: DistanceField,
+    #[cfg_attr(feature = "serde", serde(skip))]
     inflated: OccupancyGrid,
     robot_radius: f64,
     obstacles: Vec<MovingObstacle>,

@@ -10,6 +10,7 @@ use crate::Point;
 /// Why a planner stopped without a path: the typed reason carried by
 /// [`PlanError::NoPathFound`](crate::PlanError::NoPathFound).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum StopReason {
     /// The iteration limit (samples or expansions) was reached.
@@ -45,6 +46,7 @@ impl fmt::Display for StopReason {
 
 /// What a planner reports besides the path.
 #[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub struct PlanStats {
     /// Iterations performed (samples drawn, or nodes expanded).
@@ -68,6 +70,7 @@ impl PlanStats {
 
 /// A planner's result: the path and how it was found.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub struct Plan {
     /// The path, after any post-processing the planner does.

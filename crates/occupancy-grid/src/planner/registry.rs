@@ -23,6 +23,8 @@ use crate::error::PlanError;
 /// documented defaults. The defaults are the paper's world 1 (0.01 m
 /// validation distance, 1 m connection distance).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::PlannerSettingsRaw"))]
 pub struct PlannerSettings {
     validation_distance: f64,
     max_connection_distance: f64,

@@ -10,6 +10,7 @@ use crate::world::World;
 
 /// When a planner must give up.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub struct PlanLimits {
     /// Maximum iterations (samples for RRTs, expansions for A*); `None` =
