@@ -6,12 +6,15 @@ use ddmr_kinematics::validate::{self, non_negative, positive};
 use crate::HybridAStarError;
 
 mod getters;
+#[cfg(feature = "serde")]
+mod serde_raw;
 mod smoother;
 
 pub use smoother::SmootherConfig;
 
 /// Which curves the planner drives: forward and reverse (Reeds-Shepp) or forward only (Dubins).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum MotionModel {
     /// Forward and reverse primitives; Reeds-Shepp heuristic and analytic expansion.
     #[default]
@@ -58,7 +61,16 @@ fn count_in_range(
 /// assert!(HybridAStarConfig::default().with_turning_radius(0.0).is_err());
 /// # Ok(()) }
 /// ```
+///
+/// With the `serde` feature it serialises as a flat record of its fields;
+/// deserialising starts from `Default` (fields may be left out) and runs
+/// every `with_*` check.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "crate::config::serde_raw::HybridAStarConfigRaw")
+)]
 pub struct HybridAStarConfig {
     pub(crate) turning_radius: f64,
     pub(crate) heading_bins: usize,

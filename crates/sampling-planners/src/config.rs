@@ -142,7 +142,18 @@ fn probability(field: &'static str, value: f64) -> Result<f64, ConfigError> {
 /// ));
 /// # Ok::<(), ConfigError>(())
 /// ```
+///
+/// With the `serde` feature it (de)serialises as a flat record of its
+/// fields (missing ones take the default) through the `with_*` checks.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "crate::config_serde::RrtConfigRaw",
+        into = "crate::config_serde::RrtConfigRaw"
+    )
+)]
 pub struct RrtConfig {
     pub(crate) common: Common,
     pub(crate) goal_bias: f64,
@@ -188,7 +199,18 @@ impl RrtConfig {
 /// ));
 /// # Ok::<(), ConfigError>(())
 /// ```
+///
+/// With the `serde` feature it (de)serialises as a flat record of its
+/// fields (missing ones take the default) through the `with_*` checks.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "crate::config_serde::BiRrtConfigRaw",
+        into = "crate::config_serde::BiRrtConfigRaw"
+    )
+)]
 pub struct BiRrtConfig {
     pub(crate) common: Common,
     pub(crate) connect_heuristic: bool,
@@ -233,7 +255,18 @@ impl BiRrtConfig {
 /// ));
 /// # Ok::<(), ConfigError>(())
 /// ```
+///
+/// With the `serde` feature it (de)serialises as a flat record of its
+/// fields (missing ones take the default) through the `with_*` checks.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "crate::config_serde::RrtStarConfigRaw",
+        into = "crate::config_serde::RrtStarConfigRaw"
+    )
+)]
 pub struct RrtStarConfig {
     pub(crate) common: Common,
     pub(crate) goal_bias: f64,

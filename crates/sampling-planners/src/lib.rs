@@ -62,6 +62,8 @@ pub struct ReadmeDoctests;
 
 mod birrt;
 mod config;
+#[cfg(feature = "serde")]
+mod config_serde;
 mod error;
 mod registry;
 mod rrt;

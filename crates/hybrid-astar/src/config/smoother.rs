@@ -29,7 +29,13 @@ use crate::HybridAStarError;
 /// assert_eq!(s.iterations(), 50);
 /// # Ok(()) }
 /// ```
+///
+/// With the `serde` feature it serialises as a flat record of its fields;
+/// deserialising starts from `Default` (fields may be left out) and runs
+/// every `with_*` check.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::config::serde_raw::SmootherConfigRaw"))]
 pub struct SmootherConfig {
     pub(crate) iterations: usize,
     pub(crate) step: f64,
