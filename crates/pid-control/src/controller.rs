@@ -117,6 +117,7 @@ fn cap(x: f64) -> f64 {
 /// assert_eq!(TrackingGains::from([0.0; 6]), TrackingGains::ZERO);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TrackingGains {
     /// `[kp, ki, kd]` of the distance loop (eq. 15).
     pub linear: [f64; 3],

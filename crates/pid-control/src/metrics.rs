@@ -58,6 +58,7 @@ pub fn itae(values: &[f64], dt: f64) -> Result<f64, ControlError> {
 /// the reference point (position error) and the wrapped difference of the
 /// reference's and the robot's headings, `theta_r - theta` (heading error).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TrackingMetrics {
     /// `∫ e_d² dt`.
     pub ise_distance: f64,
@@ -85,6 +86,7 @@ pub struct TrackingMetrics {
 
 /// Per-sample error signals that [`TrackingMetrics::from_signals`] summarises.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ErrorSample {
     /// Distance error `e_d` (eq. 14).
     pub e_d: f64,
@@ -143,6 +145,7 @@ impl TrackingMetrics {
 /// Step-response characteristics, in the conventions of MATLAB's and
 /// python-control's `stepinfo` (but interpolating between samples).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StepMetrics {
     /// Time from first reaching 10% to first reaching 90% of the step,
     /// seconds; `None` if the response never reaches 90%.

@@ -10,6 +10,7 @@ use crate::error::{finite, non_negative, positive};
 /// Any finite value is accepted by [`Pid::new`] (negative gains make a
 /// reverse-acting loop); NaN or infinite gains are rejected there.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PidGains {
     /// Proportional gain k_p.
     pub kp: f64,
@@ -55,6 +56,7 @@ impl From<PidGains> for [f64; 3] {
 /// by [`Pid::with_output_limits`]. Without output limits every choice
 /// behaves like [`AntiWindup::None`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum AntiWindup {
     /// The integrator always integrates (the textbook PID of paper eq. 15/17).
@@ -77,6 +79,7 @@ pub enum AntiWindup {
 
 /// Which signal the derivative term differentiates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum DerivativeOn {
     /// The error `e = setpoint - measurement` (paper eq. 15/17).

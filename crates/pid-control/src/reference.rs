@@ -25,6 +25,7 @@ use ddmr_kinematics::{Pose2, Twist};
 /// headings moves along its segments at speed `|v|` while the heading turns
 /// between the poses' headings at rate `omega`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ReferenceSample {
     /// Reference position and heading.
     pub pose: Pose2,

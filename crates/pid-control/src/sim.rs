@@ -10,6 +10,8 @@ use crate::{ControlError, Controller, Reference, ReferenceSample};
 
 mod cost;
 mod limits;
+#[cfg(feature = "serde")]
+mod serde_raw;
 
 pub use cost::{DIVERGED_COST, KanayamaCost, TrackingCost};
 pub use limits::{MAX_TRACE_SAMPLES, STEP_RESOLUTION, check_time_interval, max_resolved_time};
@@ -30,6 +32,8 @@ pub const DEFAULT_DIVERGENCE_DISTANCE: f64 = 1000.0;
 /// origin facing +x, `d_o = `[`DEFAULT_STANDOFF`], the paper's robot
 /// (`DiffDrive::default()`) as wheel model, divergence beyond 1 km.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "serde_raw::SimConfigRaw"))]
 pub struct SimConfig {
     dt: f64,
     duration: Option<f64>,
@@ -201,6 +205,7 @@ impl SimConfig {
 
 /// One sample of a closed-loop run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TraceSample {
     /// Time, seconds.
     pub t: f64,

@@ -8,6 +8,7 @@ use crate::{ControlError, ReferenceSample};
 
 /// Gains of Kanayama's tracking law: `kx` (1/s), `ky` (1/m²), `ktheta` (1/m).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct KanayamaGains {
     /// Gain on the along-track error, 1/s.
     pub kx: f64,
