@@ -76,6 +76,7 @@ pub const SCHWEFEL_ARGMIN: f64 = 420.968_746_359_982;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum TestFunction {
     /// [`sphere`] on `[-100, 100]^D`.
     Sphere,

@@ -91,6 +91,8 @@ mod problem;
 mod pso;
 mod registry;
 mod sampling;
+#[cfg(feature = "serde")]
+mod serde_raw;
 mod ssa;
 mod stats;
 mod step;

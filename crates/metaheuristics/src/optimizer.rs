@@ -127,6 +127,7 @@ pub struct Progress<'a> {
 
 /// One point of a convergence curve: the best value after an iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HistoryPoint {
     /// Iterations done (0 for the initial population).
     pub iteration: usize,
@@ -138,6 +139,7 @@ pub struct HistoryPoint {
 
 /// Why a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum StopReason {
     /// All iterations of the budget were done.
@@ -152,6 +154,7 @@ pub enum StopReason {
 
 /// What a run found and what it cost.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OptimizationResult {
     /// The best point evaluated (inside the bounds).
     pub best_position: Vec<f64>,

@@ -106,6 +106,8 @@ where
 /// # Ok(()) }
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::BoundsRaw"))]
 pub struct Bounds {
     lower: Vec<f64>,
     upper: Vec<f64>,
@@ -197,6 +199,7 @@ impl Bounds {
 /// algorithm. NaN coordinates (which a degenerate update could produce) go
 /// to the interval's midpoint in every mode, infinite ones to the nearer bound.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum BoundaryHandling {
     /// Clip to the nearer bound (the default; what the published PSO, FPA, SSA
@@ -230,6 +233,8 @@ pub enum BoundaryHandling {
 /// # Ok(()) }
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::BudgetRaw"))]
 pub struct Budget {
     population: usize,
     iterations: usize,

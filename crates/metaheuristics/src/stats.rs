@@ -19,6 +19,7 @@ use crate::StatsError;
 /// # Ok(()) }
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Summary {
     /// Number of values.
     pub n: usize,
@@ -149,6 +150,7 @@ pub const MANN_WHITNEY_EXACT_MAX: usize = 10_000;
 
 /// How the Mann-Whitney p-value is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum MannWhitneyMethod {
     /// Exact when there are no ties and both samples have fewer than 50
@@ -164,6 +166,7 @@ pub enum MannWhitneyMethod {
 
 /// The outcome of a two-sided Mann-Whitney U test.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub struct MannWhitney {
     /// U of the first sample: its rank sum minus `n_a (n_a + 1) / 2` (R's `W`,
