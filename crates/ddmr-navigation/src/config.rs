@@ -6,11 +6,15 @@ use occupancy_grid::PlanLimits;
 
 use crate::error::{NavError, non_negative, positive};
 
+#[cfg(feature = "serde")]
+mod serde_raw;
+
 /// What the navigator believes about the future motion of the moving
 /// obstacles and of the goal, when it plans and when it checks the
 /// remaining path. The simulated world itself always moves by its true
 /// motions, and collisions are always checked against the truth.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Prediction {
     /// The true motions are known (the paper's setting: every obstacle's
@@ -30,7 +34,13 @@ pub enum Prediction {
 ///
 /// Every builder that takes a number validates it and returns
 /// `Result<Self, NavError>`; the error names the field.
+///
+/// With the `serde` feature it serialises as a flat record of its fields;
+/// deserialising starts from `Default` (fields may be left out) and runs
+/// every `with_*` check.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "serde_raw::NavConfigRaw"))]
 pub struct NavConfig {
     pub(crate) dt: f64,
     pub(crate) nominal_speed: f64,

@@ -5,8 +5,19 @@ use std::time::Duration;
 use ddmr_kinematics::{Pose2, Twist};
 use occupancy_grid::{Plan, PlanError, Point};
 
+/// Writes a value as its `Display` message (a planning error in a
+/// serialised [`Outcome::NoPath`]).
+#[cfg(feature = "serde")]
+fn serialize_display<T: std::fmt::Display, S: serde::Serializer>(value: &T, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.collect_str(value)
+}
+
 /// How a run ended.
+///
+/// With the `serde` feature it serialises (only): the planning error of
+/// [`Outcome::NoPath`] is written as its message.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[non_exhaustive]
 pub enum Outcome {
     /// The robot came within the goal's tolerance of the goal's current
@@ -37,6 +48,7 @@ pub enum Outcome {
         /// Simulated time, seconds.
         t: f64,
         /// The planner's error.
+        #[cfg_attr(feature = "serde", serde(serialize_with = "serialize_display"))]
         error: PlanError,
     },
 }
@@ -72,6 +84,7 @@ impl Outcome {
 
 /// Why the navigator planned.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum ReplanReason {
     /// The first plan of the run.
@@ -97,6 +110,7 @@ pub enum ReplanReason {
 
 /// One simulation sample: the state after a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TrajectorySample {
     /// Simulated time, seconds.
     pub t: f64,
@@ -112,6 +126,7 @@ pub struct TrajectorySample {
 
 /// One successful plan.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PlanRecord {
     /// Simulated time of planning, seconds (the path starts then).
     pub t: f64,
@@ -134,6 +149,7 @@ pub struct PlanRecord {
 /// Wall-clock time spent in the planner over a run (every call counts,
 /// failed ones included).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PlanningTime {
     /// Number of planner calls.
     pub calls: usize,
@@ -163,6 +179,7 @@ impl PlanningTime {
 
 /// Everything a run produced.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[non_exhaustive]
 pub struct NavigationRecord {
     /// How the run ended.

@@ -1,0 +1,103 @@
+//! With the `serde` feature: the navigator's configuration and plan
+//! records survive JSON, a configuration a setter would reject is rejected
+//! with the setter's message, and outcomes serialise with their error
+//! message.
+#![cfg(feature = "serde")]
+
+use std::time::Duration;
+
+use ddmr_kinematics::{Pose2, Twist};
+use ddmr_navigation::{NavConfig, Outcome, PlanRecord, PlanningTime, Prediction, ReplanReason, TrajectorySample};
+use occupancy_grid::{Path, Plan, PlanError, PlanLimits, PlanStats, Point};
+use serde::{Serialize, de::DeserializeOwned};
+
+fn round_trip<T: Serialize + DeserializeOwned + PartialEq + std::fmt::Debug>(value: &T) {
+    let json = serde_json::to_string(value).expect("serialises");
+    let back: T = serde_json::from_str(&json).expect("deserialises");
+    assert_eq!(&back, value, "{json}");
+}
+
+#[test]
+fn nav_config_round_trips() -> Result<(), Box<dyn std::error::Error>> {
+    let config = NavConfig::default()
+        .with_dt(0.02)?
+        .with_replan_period(None)?
+        .with_goal_moved_tolerance(Some(0.4))?
+        .with_prediction(Prediction::ConstantVelocity)
+        .with_plan_limits(PlanLimits::new().with_max_wall_time(Duration::from_millis(50)));
+    round_trip(&config);
+    round_trip(&NavConfig::default());
+    let partial: NavConfig = serde_json::from_str(r#"{"nominal_speed":0.5,"prediction":"Static"}"#)?;
+    assert_eq!(
+        partial,
+        NavConfig::default()
+            .with_nominal_speed(0.5)?
+            .with_prediction(Prediction::Static)
+    );
+    Ok(())
+}
+
+#[test]
+fn invalid_nav_configs_are_rejected_with_the_setter_message() {
+    let cases = [
+        (
+            r#"{"dt":-0.01}"#,
+            NavConfig::default().with_dt(-0.01).unwrap_err().to_string(),
+        ),
+        (
+            r#"{"replan_period":0.0}"#,
+            NavConfig::default()
+                .with_replan_period(Some(0.0))
+                .unwrap_err()
+                .to_string(),
+        ),
+    ];
+    for (json, expected) in cases {
+        let err = serde_json::from_str::<NavConfig>(json).unwrap_err().to_string();
+        assert!(err.contains(&expected), "{json}: {err:?} should contain {expected:?}");
+    }
+}
+
+#[test]
+fn records_round_trip() -> Result<(), Box<dyn std::error::Error>> {
+    let path = Path::from_points(&[Point::new(0.0, 0.0), Point::new(1.0, 1.0)], 2.0, 1.0)?;
+    round_trip(&PlanRecord {
+        t: 2.0,
+        reason: ReplanReason::PredictedCollision { at: 3.5 },
+        start: Pose2::new(0.0, 0.0, 0.3),
+        aim: Point::new(1.0, 1.0),
+        plan: Plan::new(path, PlanStats::new()),
+        wall_time: Duration::from_micros(250),
+        without_margin: true,
+    });
+    round_trip(&TrajectorySample {
+        t: 0.5,
+        pose: Pose2::new(1.0, 2.0, 0.1),
+        twist: Twist::new(0.4, -0.2),
+        clearance: 0.75,
+    });
+    let mut time = PlanningTime::default();
+    time.add(Duration::from_millis(3));
+    round_trip(&time);
+    Ok(())
+}
+
+#[test]
+fn outcomes_serialise_with_the_error_message() {
+    let error = PlanError::GoalOutsideMap {
+        x: 50.0,
+        y: 1.0,
+        min_x: 0.0,
+        min_y: 0.0,
+        max_x: 10.0,
+        max_y: 10.0,
+    };
+    let json = serde_json::to_value(Outcome::NoPath {
+        t: 1.0,
+        error: error.clone(),
+    })
+    .unwrap();
+    assert_eq!(json["NoPath"]["error"], serde_json::Value::String(error.to_string()));
+    let json = serde_json::to_value(Outcome::Reached { t: 9.5 }).unwrap();
+    assert_eq!(json, serde_json::json!({"Reached": {"t": 9.5}}));
+}
