@@ -4,15 +4,15 @@
 //! This crate is a thin facade: it re-exports the workspace's crates under
 //! short names and holds no logic of its own.
 //!
-//! | module | package (library name) |
-//! |---|---|
-//! | `ddmr::kinematics` | `ddmr-kinematics` |
-//! | `ddmr::grid` | `ddmr-occupancy-grid` (`occupancy_grid`) |
-//! | `ddmr::sampling` | `ddmr-sampling-planners` (`sampling_planners`) |
-//! | `ddmr::hybrid_astar` | `ddmr-hybrid-astar` (`hybrid_astar`) |
-//! | `ddmr::optim` | `ddmr-metaheuristics` (`metaheuristics`) |
-//! | `ddmr::control` | `ddmr-pid-control` (`pid_control`) |
-//! | `ddmr::navigation` | `ddmr-navigation` |
+//! | module | package (library name) | what it holds |
+//! |---|---|---|
+//! | [`kinematics`] | `ddmr-kinematics` | poses, [`Path`](crate::kinematics::Path), [`DiffDrive`](crate::kinematics::DiffDrive), the [`Plant`](crate::kinematics::Plant) trait |
+//! | [`grid`] | `ddmr-occupancy-grid` (`occupancy_grid`) | occupancy grids, moving obstacles, [`World`](crate::grid::World), the [`Planner`](crate::grid::Planner) trait |
+//! | [`sampling`] | `ddmr-sampling-planners` (`sampling_planners`) | [`Rrt`](crate::sampling::Rrt), [`BiRrt`](crate::sampling::BiRrt), [`RrtStar`](crate::sampling::RrtStar) |
+//! | [`hybrid_astar`] | `ddmr-hybrid-astar` (`hybrid_astar`) | [`HybridAStar`](crate::hybrid_astar::HybridAStar), Reeds-Shepp and Dubins curves |
+//! | [`optim`] | `ddmr-metaheuristics` (`metaheuristics`) | the [`Optimizer`](crate::optim::Optimizer) trait, PSO, HBPO and others, statistics |
+//! | [`control`] | `ddmr-pid-control` (`pid_control`) | [`Pid`](crate::control::Pid), the paper's [`TrackingController`](crate::control::TrackingController), references, simulation |
+//! | [`navigation`] | `ddmr-navigation` | the [`Navigator`](crate::navigation::Navigator): plan, follow, replan, intercept |
 //!
 //! What each crate holds is in the crate table of the
 //! [README](https://github.com/ddmr-rs/ddmr#crates); how they fit together
@@ -45,6 +45,11 @@
 //! Cargo feature `parallel` (on by default) passes through to
 //! `metaheuristics/parallel`: optimizers built `with_parallel(true)`
 //! evaluate a population with rayon (bit-identical results either way).
+//! Cargo feature `serde` (off by default) turns on every crate's `serde`
+//! feature: `Serialize`/`Deserialize` for poses, paths, plans, planner and
+//! controller configurations, gains, world descriptions and optimizer
+//! results, where deserialising a validated type runs its constructor's
+//! checks.
 //!
 //! The paper's experiments live in `ddmr-experiments`, which only the
 //! examples use (so the facade does not pull in plotting): run
@@ -60,12 +65,19 @@
 //! # Ok(()) }
 //! ```
 
+#[doc(inline)]
 pub use ddmr_kinematics as kinematics;
+#[doc(inline)]
 pub use ddmr_navigation as navigation;
+#[doc(inline)]
 pub use hybrid_astar;
+#[doc(inline)]
 pub use metaheuristics as optim;
+#[doc(inline)]
 pub use occupancy_grid as grid;
+#[doc(inline)]
 pub use pid_control as control;
+#[doc(inline)]
 pub use sampling_planners as sampling;
 
 /// The README's examples, compiled and run as doc tests.

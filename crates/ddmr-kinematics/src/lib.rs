@@ -36,6 +36,17 @@
 //! assert!(end.distance(&Pose2::default()) < 1e-9);
 //! # Ok(()) }
 //! ```
+//!
+//! ## Related crates
+//!
+//! The layer-0 vocabulary of the [`ddmr`](https://docs.rs/ddmr) family:
+//! [`ddmr-occupancy-grid`](https://docs.rs/ddmr-occupancy-grid) (worlds,
+//! the `Planner` trait) re-exports [`Path`], [`Pose2`] and [`Direction`];
+//! the planners [`ddmr-sampling-planners`](https://docs.rs/ddmr-sampling-planners)
+//! and [`ddmr-hybrid-astar`](https://docs.rs/ddmr-hybrid-astar) return
+//! [`Path`]s; [`ddmr-pid-control`](https://docs.rs/ddmr-pid-control) drives
+//! a [`Plant`] such as [`DiffDrive`]; [`ddmr-navigation`](https://docs.rs/ddmr-navigation)
+//! plans and follows in a moving world.
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

@@ -63,6 +63,18 @@
 //! assert!(record.min_gap() > 0.5);
 //! # Ok(()) }
 //! ```
+//!
+//! ## Related crates
+//!
+//! Plans with any [`Planner`](occupancy_grid::Planner) of
+//! [`occupancy_grid`] (e.g. [`ddmr-sampling-planners`](https://docs.rs/ddmr-sampling-planners)
+//! or [`ddmr-hybrid-astar`](https://docs.rs/ddmr-hybrid-astar)), follows the
+//! path with the controllers of [`pid_control`], and drives a
+//! [`DiffDrive`](ddmr_kinematics::DiffDrive) of [`ddmr_kinematics`]; the
+//! facade [`ddmr`](https://docs.rs/ddmr) re-exports them all.
+//!
+//! Cargo feature `serde`: `Serialize`/`Deserialize` for [`NavConfig`] and
+//! the plan records; `Serialize` for [`Outcome`] and [`NavigationRecord`].
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

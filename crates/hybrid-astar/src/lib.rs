@@ -32,6 +32,17 @@
 //! assert_eq!(poses.last(), Some(&goal));
 //! # Ok(()) }
 //! ```
+//!
+//! ## Related crates
+//!
+//! Uses [`occupancy_grid`] (the [`Planner`](occupancy_grid::Planner) trait,
+//! [`World`](occupancy_grid::World)) and [`ddmr_kinematics`] (the returned
+//! [`Path`](ddmr_kinematics::Path)). The sampling planners are in
+//! [`ddmr-sampling-planners`](https://docs.rs/ddmr-sampling-planners);
+//! [`ddmr-navigation`](https://docs.rs/ddmr-navigation) replans with either;
+//! the facade [`ddmr`](https://docs.rs/ddmr) re-exports them all.
+//!
+//! Cargo feature `serde`: `Serialize`/`Deserialize` for the configurations.
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

@@ -72,6 +72,18 @@
 //! assert!(test.p_value > 0.0 && test.p_value <= 1.0);
 //! # Ok(()) }
 //! ```
+//!
+//! ## Related crates
+//!
+//! Depends on no other ddmr crate. In the [`ddmr`](https://docs.rs/ddmr)
+//! family it tunes the controllers of
+//! [`ddmr-pid-control`](https://docs.rs/ddmr-pid-control) (the tracking
+//! cost lives there, the experiments in
+//! [`ddmr-experiments`](https://docs.rs/ddmr-experiments)).
+//!
+//! Cargo features: `parallel` (default; rayon population evaluation),
+//! `serde` (`Serialize`/`Deserialize` for [`Bounds`], [`Budget`],
+//! [`OptimizationResult`], [`Summary`] and the other plain data types).
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

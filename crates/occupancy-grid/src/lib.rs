@@ -42,6 +42,20 @@
 //! assert!(!world.segment_is_free_at(Point::new(1.0, 8.0), 0.0, Point::new(9.0, 8.0), 8.0, 0.01));
 //! # Ok(()) }
 //! ```
+//!
+//! ## Related crates
+//!
+//! Built on [`ddmr_kinematics`] (whose [`Path`], [`Pose2`] and
+//! [`Direction`] it re-exports). Planners implementing [`Planner`]:
+//! [`ddmr-sampling-planners`](https://docs.rs/ddmr-sampling-planners) (RRT,
+//! BiRRT, RRT*) and [`ddmr-hybrid-astar`](https://docs.rs/ddmr-hybrid-astar);
+//! [`ddmr-navigation`](https://docs.rs/ddmr-navigation) runs them in a
+//! moving world; the facade [`ddmr`](https://docs.rs/ddmr) re-exports them
+//! all.
+//!
+//! Cargo features: `testing` (the planner conformance suite), `serde`
+//! (`Serialize`/`Deserialize` for plans, limits, settings and the world
+//! description; a grid travels as a compact bit set).
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

@@ -40,6 +40,21 @@
 //! assert!(trace.samples().iter().all(|s| s.wheels.max_abs() <= 40.0 + 1e-9));
 //! # Ok(()) }
 //! ```
+//!
+//! ## Related crates
+//!
+//! Drives any [`Plant`](ddmr_kinematics::Plant) of [`ddmr_kinematics`]
+//! (the paper's [`DiffDrive`](ddmr_kinematics::DiffDrive)) and tracks a
+//! [`Path`](ddmr_kinematics::Path) through [`PathReference`]. Its gains are
+//! tuned by the optimizers of
+//! [`ddmr-metaheuristics`](https://docs.rs/ddmr-metaheuristics) (in
+//! [`ddmr-experiments`](https://docs.rs/ddmr-experiments)), and
+//! [`ddmr-navigation`](https://docs.rs/ddmr-navigation) uses its
+//! controllers to follow planned paths; the facade
+//! [`ddmr`](https://docs.rs/ddmr) re-exports them all.
+//!
+//! Cargo feature `serde`: `Serialize`/`Deserialize` for gains, options,
+//! samples, metrics and [`SimConfig`].
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

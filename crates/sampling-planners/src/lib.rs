@@ -54,6 +54,17 @@
 //! assert!(world.path_is_free(&better.path, 0.01));
 //! # Ok(()) }
 //! ```
+//!
+//! ## Related crates
+//!
+//! Uses [`occupancy_grid`] (the [`Planner`](occupancy_grid::Planner) trait,
+//! [`World`](occupancy_grid::World)) and [`ddmr_kinematics`] (the returned
+//! [`Path`](ddmr_kinematics::Path)). The other planner family is
+//! [`ddmr-hybrid-astar`](https://docs.rs/ddmr-hybrid-astar);
+//! [`ddmr-navigation`](https://docs.rs/ddmr-navigation) replans with either;
+//! the facade [`ddmr`](https://docs.rs/ddmr) re-exports them all.
+//!
+//! Cargo feature `serde`: `Serialize`/`Deserialize` for the configurations.
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]
