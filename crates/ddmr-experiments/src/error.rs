@@ -26,7 +26,7 @@ pub enum ExperimentError {
     #[error("navigation: {0}")]
     Navigation(#[from] ddmr_navigation::NavError),
     /// A gain vector of the wrong length.
-    #[error("expected 3 Kanayama gains, got {0}")]
+    #[error("expected 3 Kanayama gains, got {0}; pass [kx, ky, ktheta]")]
     GainCount(usize),
     /// A figure could not be drawn.
     #[error(transparent)]

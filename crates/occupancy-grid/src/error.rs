@@ -45,7 +45,9 @@ pub enum GridError {
         height: usize,
     },
     /// A slice of cell values whose length does not match width x height.
-    #[error("expected {expected} cell values (width x height), got {got}")]
+    #[error(
+        "expected {expected} cell values (width x height), got {got}; pass one value per cell, row by row from the bottom row"
+    )]
     SizeMismatch {
         /// width x height.
         expected: usize,

@@ -113,7 +113,7 @@ impl ObstacleShape {
     pub fn convex_polygon(vertices: &[Point]) -> Result<Self, GridError> {
         if vertices.len() < 3 {
             return Err(GridError::InvalidShape {
-                reason: "a convex polygon needs at least three vertices",
+                reason: "a convex polygon needs at least three vertices; pass three or more points spanning an area",
             });
         }
         for v in vertices {
@@ -170,7 +170,7 @@ impl ObstacleShape {
         )?;
         if sides < 3 {
             return Err(GridError::InvalidShape {
-                reason: "a regular polygon needs at least three sides",
+                reason: "a regular polygon needs at least three sides; pass sides >= 3 (or use ObstacleShape::disc)",
             });
         }
         if sides > MAX_POLYGON_SIDES {

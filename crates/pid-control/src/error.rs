@@ -48,7 +48,7 @@ pub enum ControlError {
         second_len: usize,
     },
     /// Too few samples or poses to compute the requested quantity.
-    #[error("{name} needs at least {min} entries, got {got}")]
+    #[error("{name} needs at least {min} entries, got {got}; pass at least {min} (e.g. a path of two or more poses)")]
     TooShort {
         /// The parameter's name.
         name: &'static str,
