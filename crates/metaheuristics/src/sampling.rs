@@ -162,6 +162,14 @@ const LAYERS: usize = 256;
 /// Right end of the base layer (Marsaglia and Tsang 2000, 256 layers).
 const R: f64 = 3.654_152_885_361_009;
 
+/// `erfc(R / sqrt 2)`, the tail mass that sizes every layer, frozen as the
+/// bits the tables were first built with (a hand-written erfc, since
+/// replaced by `libm::erfc`, which differs from it by 4 ulp here): changing
+/// it would move every layer boundary by an ulp and so every seeded normal
+/// draw, breaking bit-for-bit reproduction of earlier runs. The test
+/// `frozen_tail_mass_is_erfc` checks it against libm.
+const ERFC_R_OVER_SQRT2: f64 = f64::from_bits(0x3f30_e911_1884_f978);
+
 #[derive(Debug)]
 struct Tables {
     /// `x[0] = v / f(R)`, `x[1] = R`, ..., `x[256] = 0`: right ends of the layers.
@@ -174,7 +182,7 @@ fn tables() -> &'static Tables {
     static TABLES: OnceLock<Tables> = OnceLock::new();
     TABLES.get_or_init(|| {
         // Area of each layer: the base rectangle plus the tail beyond R.
-        let v = R * gauss(R) + (core::f64::consts::PI / 2.0).sqrt() * crate::stats::erfc(R / core::f64::consts::SQRT_2);
+        let v = R * gauss(R) + (core::f64::consts::PI / 2.0).sqrt() * ERFC_R_OVER_SQRT2;
         let mut x = [0.0; LAYERS + 1];
         x[0] = v / gauss(R);
         x[1] = R;
@@ -327,9 +335,16 @@ mod tests {
         assert!(t.x.windows(2).all(|w| w[0] > w[1]));
     }
 
+    #[test]
+    fn frozen_tail_mass_is_erfc() {
+        let x = R / core::f64::consts::SQRT_2;
+        assert_relative_eq!(ERFC_R_OVER_SQRT2, libm::erfc(x), max_relative = 1e-15);
+        assert_eq!(ERFC_R_OVER_SQRT2, 2.580_324_876_539_012_5e-4);
+    }
+
     /// Standard normal CDF via erfc.
     fn phi(z: f64) -> f64 {
-        0.5 * crate::stats::erfc(-z / core::f64::consts::SQRT_2)
+        0.5 * libm::erfc(-z / core::f64::consts::SQRT_2)
     }
 
     #[test]

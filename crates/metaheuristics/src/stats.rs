@@ -268,8 +268,10 @@ pub fn mann_whitney_u_with(a: &[f64], b: &[f64], method: MannWhitneyMethod) -> R
         } else {
             let d = u - mean;
             let z = (d.abs() - 0.5).max(0.0) / var.sqrt();
-            // 2 (1 - Phi(z)) = erfc(z / sqrt 2).
-            erfc(z / core::f64::consts::SQRT_2).min(1.0)
+            // 2 (1 - Phi(z)) = erfc(z / sqrt 2). libm's erfc (a port of
+            // FreeBSD's msun, pure Rust) is correct to about 1 ulp and gives
+            // the same bits on every platform, so p-values stay reproducible.
+            libm::erfc(z / core::f64::consts::SQRT_2).min(1.0)
         }
     };
     Ok(MannWhitney { u, p_value, method })
@@ -321,39 +323,8 @@ where
     c
 }
 
-/// The complementary error function, to about 1e-15 relative: the Taylor
-/// series of erf below 2, a continued fraction above.
-pub(crate) fn erfc(x: f64) -> f64 {
-    if x.is_nan() {
-        return f64::NAN;
-    }
-    if x < 0.0 {
-        return 2.0 - erfc(-x);
-    }
-    if x < 2.0 {
-        // erf(x) = 2/sqrt(pi) sum_n (-1)^n x^(2n+1) / (n! (2n+1)).
-        let x2 = x * x;
-        let mut term = x;
-        let mut sum = x;
-        let mut n = 0.0;
-        while term.abs() > 1e-17 * sum.abs() {
-            n += 1.0;
-            term *= -x2 / n;
-            sum += term / (2.0 * n + 1.0);
-        }
-        return 1.0 - 2.0 / core::f64::consts::PI.sqrt() * sum;
-    }
-    if x > 27.0 {
-        return 0.0;
-    }
-    // erfc(x) = exp(-x^2) / sqrt(pi) / (x + (1/2) / (x + 1 / (x + (3/2) / (x + 2 / (x + ...))))),
-    // evaluated from the tail.
-    let mut t = x;
-    for k in (1..=120).rev() {
-        t = x + f64::from(k) / 2.0 / t;
-    }
-    (-x * x).exp() / core::f64::consts::PI.sqrt() / t
-}
+#[cfg(test)]
+mod erfc_reference;
 
 #[cfg(test)]
 mod tests {
@@ -375,7 +346,7 @@ mod tests {
             (-1.0, 1.842_700_792_949_715),
         ];
         for (x, want) in table {
-            assert_relative_eq!(erfc(x), want, max_relative = 1e-13);
+            assert_relative_eq!(libm::erfc(x), want, max_relative = 1e-15);
         }
     }
 
