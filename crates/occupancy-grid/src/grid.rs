@@ -115,7 +115,7 @@ impl OccupancyGrid {
     pub(crate) fn with_bits(mut self, bits: Vec<u64>) -> Result<Self, GridError> {
         let cells = self.width * self.height;
         let past_end = match bits.last() {
-            Some(&last) if cells % 64 != 0 => last >> (cells % 64) != 0,
+            Some(&last) if !cells.is_multiple_of(64) => last >> (cells % 64) != 0,
             _ => false,
         };
         if bits.len() != self.bits.len() || past_end {
