@@ -16,7 +16,11 @@
 //! - the nonholonomic constraint of eq. 2 as [`nonholonomic_residual`];
 //! - the workspace's vocabulary: [`Point`], [`Direction`], the
 //!   time-parameterised [`Path`] (the one arc-length implementation) and the
-//!   parameter checks of [`validate`] with their [`ParamError`].
+//!   parameter checks of [`validate`] with their [`ParamError`];
+//! - [`Path::to_csv`] and [`Path::from_csv`] (errors: [`PathCsvError`]);
+//! - with the `serde` feature, `Serialize`/`Deserialize` for the data types;
+//!   [`Path`] and [`DiffDrive`] run their constructors' checks when
+//!   deserialised.
 //!
 //! ```
 //! use ddmr_kinematics::{DiffDrive, Plant, Pose2, Twist};
@@ -32,6 +36,17 @@
 //! assert!(end.distance(&Pose2::default()) < 1e-9);
 //! # Ok(()) }
 //! ```
+//!
+//! ## Related crates
+//!
+//! The layer-0 vocabulary of the [`ddmr`](https://docs.rs/ddmr) family:
+//! [`ddmr-occupancy-grid`](https://docs.rs/ddmr-occupancy-grid) (worlds,
+//! the `Planner` trait) re-exports [`Path`], [`Pose2`] and [`Direction`];
+//! the planners [`ddmr-sampling-planners`](https://docs.rs/ddmr-sampling-planners)
+//! and [`ddmr-hybrid-astar`](https://docs.rs/ddmr-hybrid-astar) return
+//! [`Path`]s; [`ddmr-pid-control`](https://docs.rs/ddmr-pid-control) drives
+//! a [`Plant`] such as [`DiffDrive`]; [`ddmr-navigation`](https://docs.rs/ddmr-navigation)
+//! plans and follows in a moving world.
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]
@@ -43,8 +58,11 @@ mod drive;
 mod error;
 mod integrate;
 mod path;
+mod path_csv;
 mod plant;
 mod pose;
+#[cfg(feature = "serde")]
+mod serde_raw;
 pub mod validate;
 
 pub use direction::Direction;
@@ -52,6 +70,7 @@ pub use drive::{DiffDrive, Twist, WheelSpeeds, WheelVelocities};
 pub use error::KinematicsError;
 pub use integrate::{Integrator, integrate_euler, integrate_exact, integrate_rk4, nonholonomic_residual};
 pub use path::{MAX_RESAMPLED_POSES, Path};
+pub use path_csv::{PATH_CSV_HEADER, PathCsvError};
 pub use plant::{MAX_ROLLOUT_STEPS, Plant};
 pub use pose::{Pose2, angle_diff, normalize_angle};
 pub use validate::ParamError;

@@ -45,12 +45,26 @@ pub enum GridError {
         height: usize,
     },
     /// A slice of cell values whose length does not match width x height.
-    #[error("expected {expected} cell values (width x height), got {got}")]
+    #[error(
+        "expected {expected} cell values (width x height), got {got}; pass one value per cell, row by row from the bottom row"
+    )]
     SizeMismatch {
         /// width x height.
         expected: usize,
         /// The slice's length.
         got: usize,
+    },
+    /// A serialised grid's cell bit set does not fit its width and height.
+    #[error(
+        "a grid of {cells} cells needs {expected} 64-bit words of cell bits with no bit set past the last cell, got {got} words; serialise the grid with this crate rather than editing `bits` by hand"
+    )]
+    CellBits {
+        /// Words needed, `ceil(width * height / 64)`.
+        expected: usize,
+        /// Words given.
+        got: usize,
+        /// `width * height`.
+        cells: usize,
     },
     /// A polygon that is not a usable convex shape.
     #[error("invalid shape: {reason}")]

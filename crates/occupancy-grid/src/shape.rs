@@ -11,6 +11,8 @@ use crate::Point;
 use crate::error::{GridError, finite, positive};
 
 mod hull;
+#[cfg(feature = "serde")]
+mod serde_impl;
 
 /// The most sides [`ObstacleShape::regular_polygon`] accepts (more are
 /// indistinguishable from a disc at any map resolution).
@@ -39,7 +41,17 @@ enum Kind {
 /// parry2d-f64's point projection; [`ObstacleShape::bounding_radius`] is the
 /// radius of the smallest circle about the reference point that contains the
 /// shape, used for cheap rejection tests.
+///
+/// With the `serde` feature a shape serialises as
+/// `{"Disc": {"radius": r}}`, `{"Rectangle": {"width": w, "height": h}}` or
+/// `{"Polygon": {"vertices": [[x, y], ...]}}`, and deserialising runs the
+/// matching constructor.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "serde_impl::ShapeRaw", into = "serde_impl::ShapeRaw")
+)]
 pub struct ObstacleShape {
     kind: Kind,
     bounding_radius: f64,
@@ -101,7 +113,7 @@ impl ObstacleShape {
     pub fn convex_polygon(vertices: &[Point]) -> Result<Self, GridError> {
         if vertices.len() < 3 {
             return Err(GridError::InvalidShape {
-                reason: "a convex polygon needs at least three vertices",
+                reason: "a convex polygon needs at least three vertices; pass three or more points spanning an area",
             });
         }
         for v in vertices {
@@ -158,7 +170,7 @@ impl ObstacleShape {
         )?;
         if sides < 3 {
             return Err(GridError::InvalidShape {
-                reason: "a regular polygon needs at least three sides",
+                reason: "a regular polygon needs at least three sides; pass sides >= 3 (or use ObstacleShape::disc)",
             });
         }
         if sides > MAX_POLYGON_SIDES {

@@ -1,17 +1,28 @@
 //! Several closed-loop simulations side by side: a small lane abstraction
-//! over `f64` (one lane) and the `wide` crate's SIMD vectors, and the
-//! elementary functions the simulations need, written once for both.
+//! over `f64` (one lane) and fixed-size lane arrays ([`Arr`]) that the
+//! compiler vectorises, and the elementary functions the simulations need,
+//! written once for all of them. The batched kernels are compiled for
+//! AVX-512, AVX2 and the x86-64 baseline and one is picked at run time
+//! (`multiversion`); no `unsafe` here, no target flags asked of users.
 //!
 //! # Why the results are the same on every CPU and in every lane
 //! Everything here is built from IEEE 754 operations that are correctly
 //! rounded by definition: `+ - * /`, `sqrt`, comparisons, selects and sign
 //! manipulation. No fused multiply-add (Rust never contracts `a * b + c`
-//! by itself, and `mul_add` is not used), no libm call, no approximate
-//! reciprocal. Each such operation gives the same bits on SSE2, AVX,
-//! AVX-512 or the scalar fallback, whatever `wide` compiles to for the
-//! target, so a lane's result is the same in an `f64` run, in any lane of a
-//! SIMD vector, in a batch of any size and with any thread count. The
-//! `lanes_match_scalar` tests check it bit for bit.
+//! by itself, even in a function compiled with FMA enabled, and `mul_add`
+//! is not used), no libm call, no approximate reciprocal. Each such
+//! operation gives the same bits on SSE2, AVX2, AVX-512 or scalar code, so
+//! a lane's result is the same in an `f64` run, in any lane of any width,
+//! in a batch of any size, with any thread count and on any x86-64 CPU.
+//! The `lanes_match_scalar` tests check it bit for bit, on [`Arr`] and on
+//! the `wide` crate's explicit SSE/AVX vectors.
+//!
+//! Inlining: the lane operations and the kernels are `inline(always)` in
+//! optimised builds, so each dispatched version is compiled whole for its
+//! instruction set (a call to a function compiled for the baseline would
+//! fall back to SSE2); in debug builds they are only `inline`, because a
+//! whole kernel inlined without optimisation needs a larger stack frame
+//! than a test thread has.
 //!
 //! `sin`, `cos` and `atan2` are polynomial and rational approximations with
 //! the coefficients of Cephes (S. L. Moshier, *Methods and Programs for
@@ -154,8 +165,11 @@ impl Lanes for f64 {
     }
 }
 
-/// `Lanes` for a `wide` vector type of `$n` lanes. Masks are vectors whose
-/// lanes are all-ones or all-zeros bit patterns, as `wide` returns them.
+/// `Lanes` for a `wide` vector type of `$n` lanes (tests only: they check
+/// that the lane math gives the same bits on explicit SSE/AVX vectors as on
+/// [`Arr`] and `f64`). Masks are vectors whose lanes are all-ones or
+/// all-zeros bit patterns, as `wide` returns them.
+#[cfg(test)]
 macro_rules! wide_lanes {
     ($t:ty, $n:expr) => {
         impl Lanes for $t {
@@ -236,7 +250,9 @@ macro_rules! wide_lanes {
     };
 }
 
+#[cfg(test)]
 wide_lanes!(wide::f64x4, 4);
+#[cfg(test)]
 wide_lanes!(wide::f64x8, 8);
 
 /// `N` lanes as a plain array: every operation is an element-wise loop
@@ -256,7 +272,8 @@ macro_rules! arr_binop {
     ($tr:ident, $f:ident, $op:tt) => {
         impl<const N: usize> $tr for Arr<N> {
             type Output = Self;
-            #[inline(always)]
+            #[cfg_attr(not(debug_assertions), inline(always))]
+            #[cfg_attr(debug_assertions, inline)]
             fn $f(self, o: Self) -> Self {
                 let mut r = self.0;
                 for (a, b) in r.iter_mut().zip(o.0) {
@@ -274,14 +291,16 @@ arr_binop!(Div, div, /);
 
 impl<const N: usize> Neg for Arr<N> {
     type Output = Self;
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn neg(self) -> Self {
         Arr(self.0.map(|a| -a))
     }
 }
 
 /// An element-wise comparison of two [`Arr`]s.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn cmp<const N: usize>(a: Arr<N>, b: Arr<N>, f: impl Fn(f64, f64) -> bool) -> ArrMask<N> {
     let mut m = [0u64; N];
     for ((m, x), y) in m.iter_mut().zip(a.0).zip(b.0) {
@@ -294,50 +313,61 @@ impl<const N: usize> Lanes for Arr<N> {
     type Mask = ArrMask<N>;
     const WIDTH: usize = N;
 
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn splat(v: f64) -> Self {
         Arr([v; N])
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn load(v: &[f64]) -> Self {
         let mut a = [0.0; N];
         a.copy_from_slice(&v[..N]);
         Arr(a)
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn store(self, out: &mut [f64]) {
         out[..N].copy_from_slice(&self.0);
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn sqrt(self) -> Self {
         Arr(self.0.map(f64::sqrt))
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn abs(self) -> Self {
         Arr(self.0.map(f64::abs))
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn lt(self, o: Self) -> ArrMask<N> {
         cmp(self, o, |a, b| a < b)
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn le(self, o: Self) -> ArrMask<N> {
         cmp(self, o, |a, b| a <= b)
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn gt(self, o: Self) -> ArrMask<N> {
         cmp(self, o, |a, b| a > b)
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn eq(self, o: Self) -> ArrMask<N> {
         cmp(self, o, |a, b| a == b)
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn finite(self) -> ArrMask<N> {
         // |x| <= MAX is false for infinities and NaN.
         cmp(self.abs(), Self::splat(f64::MAX), |a, b| a <= b)
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn select(m: ArrMask<N>, a: Self, b: Self) -> Self {
         let mut r = b.0;
         for ((r, m), a) in r.iter_mut().zip(m.0).zip(a.0) {
@@ -345,7 +375,8 @@ impl<const N: usize> Lanes for Arr<N> {
         }
         Arr(r)
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn and(a: ArrMask<N>, b: ArrMask<N>) -> ArrMask<N> {
         let mut r = a.0;
         for (r, b) in r.iter_mut().zip(b.0) {
@@ -353,7 +384,8 @@ impl<const N: usize> Lanes for Arr<N> {
         }
         ArrMask(r)
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn or(a: ArrMask<N>, b: ArrMask<N>) -> ArrMask<N> {
         let mut r = a.0;
         for (r, b) in r.iter_mut().zip(b.0) {
@@ -361,15 +393,18 @@ impl<const N: usize> Lanes for Arr<N> {
         }
         ArrMask(r)
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn not(a: ArrMask<N>) -> ArrMask<N> {
         ArrMask(a.0.map(|b| !b))
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn any(m: ArrMask<N>) -> bool {
         m.0.iter().fold(0, |acc, &b| acc | b) != 0
     }
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn mask(v: bool) -> ArrMask<N> {
         ArrMask([if v { u64::MAX } else { 0 }; N])
     }

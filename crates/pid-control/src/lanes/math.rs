@@ -21,21 +21,24 @@ use super::Lanes;
 const TWO_52: f64 = 4_503_599_627_370_496.0;
 
 /// Nearest integer (ties to even); exact for every finite `x`.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn round<L: Lanes>(x: L) -> L {
     let t = L::select(x.lt(L::splat(0.0)), L::splat(-TWO_52), L::splat(TWO_52));
     L::select(x.abs().lt(L::splat(TWO_52)), (x + t) - t, x)
 }
 
 /// `floor(x)`, exact for every finite `x` (the sign of a zero aside).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 pub(crate) fn floor<L: Lanes>(x: L) -> L {
     let r = round(x);
     r - L::select(r.gt(x), L::splat(1.0), L::splat(0.0))
 }
 
 /// Horner's rule, highest coefficient first (Cephes' `polevl`).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn poly<L: Lanes>(x: L, c: &[f64]) -> L {
     let mut acc = L::splat(c[0]);
     for &k in &c[1..] {
@@ -45,7 +48,8 @@ fn poly<L: Lanes>(x: L, c: &[f64]) -> L {
 }
 
 /// Horner's rule with an implicit leading coefficient 1 (Cephes' `p1evl`).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn poly1<L: Lanes>(x: L, c: &[f64]) -> L {
     let mut acc = x + L::splat(c[0]);
     for &k in &c[1..] {
@@ -55,7 +59,8 @@ fn poly1<L: Lanes>(x: L, c: &[f64]) -> L {
 }
 
 /// Whether each lane lies in (-pi, pi].
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn wrapped<L: Lanes>(a: L) -> L::Mask {
     L::and(a.gt(L::splat(-PI)), a.le(L::splat(PI)))
 }
@@ -64,7 +69,8 @@ fn wrapped<L: Lanes>(a: L) -> L::Mask {
 /// unchanged inside, one turn added or taken away when that suffices
 /// (exactly the same arithmetic), otherwise by whole turns; NaN for
 /// non-finite lanes.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 pub(crate) fn wrap_angle<L: Lanes>(a: L) -> L {
     let inside = wrapped(a);
     if !L::any(L::not(inside)) {
@@ -116,7 +122,8 @@ const COS_COEF: [f64; 6] = [
 /// `sin z` and `cos z`, and `q mod 4` picks and signs them. Accurate to a
 /// few ulps for `|x|` up to about `2^30`, less accurate up to `2^51`, NaN
 /// beyond and for non-finite lanes.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 pub(crate) fn sin_cos<L: Lanes>(x: L) -> (L, L) {
     let q = round(x * L::splat(TWO_OVER_PI));
     let z = ((x - q * L::splat(P1)) - q * L::splat(P2)) - q * L::splat(P3);
@@ -142,7 +149,8 @@ pub(crate) fn sin_cos<L: Lanes>(x: L) -> (L, L) {
 }
 
 /// `sin x`, as [`sin_cos`].
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 pub(crate) fn sin<L: Lanes>(x: L) -> L {
     sin_cos(x).0
 }
@@ -170,7 +178,8 @@ const ATAN_Q: [f64; 5] = [
 /// Cephes' rational function on `t = lo / hi` when `t <= 0.66`, and
 /// `pi/4 + atan((lo - hi) / (lo + hi))` above (one division either way);
 /// the octant is then restored with pi/2 and pi and their low parts.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 pub(crate) fn atan2<L: Lanes>(y: L, x: L) -> L {
     let zero = L::splat(0.0);
     let (ax, ay) = (x.abs(), y.abs());

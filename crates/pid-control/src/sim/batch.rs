@@ -27,13 +27,15 @@ pub(super) struct PoseLanes<L> {
 }
 
 /// `NaN` lanes.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn is_nan<L: Lanes>(x: L) -> L::Mask {
     L::not(x.eq(x))
 }
 
 /// `TrackingController`'s `cap`: NaN to 0, then into ±[`COMMAND_CAP`].
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn cap<L: Lanes>(x: L) -> L {
     if !L::any(L::not(x.abs().le(L::splat(COMMAND_CAP)))) {
         return x;
@@ -45,7 +47,8 @@ fn cap<L: Lanes>(x: L) -> L {
 /// [`DiffDrive::saturate_twist`] in lanes (the same operations, with the
 /// division by the wheel radius as a multiplication by its inverse): a
 /// twist within the limit passes unchanged.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
     let Some(limit) = drive.max_wheel_speed() else {
         return (v, omega);
@@ -73,7 +76,8 @@ fn saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
 /// `sin(u) / u` as the exact integrator computes it: its Taylor series
 /// below `|u| = 0.5` (with the divisions by the factorial ratios as
 /// multiplications), `sin(u) / u` above.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn sinc<L: Lanes>(u: L) -> L {
     let x = u * u;
     let one = L::splat(1.0);
@@ -93,7 +97,8 @@ fn sinc<L: Lanes>(u: L) -> L {
 /// One step of the plant: its own saturation, then its integrator.
 /// `None` for an integrator this kernel does not know (the caller then
 /// takes the scalar path).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn plant_step<L: Lanes>(drive: &DiffDrive, p: &PoseLanes<L>, v: L, omega: L, dt: f64) -> Option<PoseLanes<L>> {
     let (v, omega) = saturate(drive, v, omega);
     let dtl = L::splat(dt);
@@ -157,7 +162,8 @@ struct PidLanes<L: Lanes> {
 }
 
 impl<L: Lanes> PidLanes<L> {
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn new(template: &Pid, [kp, ki, kd]: [L; 3], dt: f64) -> Self {
         let (lo, hi) = template.output_limits();
         let tf = template.filter_time_constant();
@@ -186,7 +192,8 @@ impl<L: Lanes> PidLanes<L> {
     /// [`PidLanes::update_general`]; this path only skips the selects that
     /// cannot change anything when every lane's error is finite and nothing
     /// overflows.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn update(&mut self, error: L, dt: f64, inv_dt: L) -> L {
         if L::any(L::not(error.finite())) || !matches!(self.anti_windup, AntiWindup::None) {
             return self.update_general(error, dt, inv_dt);
@@ -210,7 +217,10 @@ impl<L: Lanes> PidLanes<L> {
         } else {
             unsaturated
         };
-        let bad = L::or(L::not(out.finite()), L::or(L::not(integral.finite()), L::not(derivative.finite())));
+        let bad = L::or(
+            L::not(out.finite()),
+            L::or(L::not(integral.finite()), L::not(derivative.finite())),
+        );
         if L::any(bad) {
             let out_nan = is_nan(out);
             let reset = L::or(out_nan, L::or(L::not(integral.finite()), L::not(derivative.finite())));
@@ -229,7 +239,8 @@ impl<L: Lanes> PidLanes<L> {
     }
 
     /// One update for any input and anti-windup scheme (per-lane selects).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn update_general(&mut self, error: L, dt: f64, inv_dt: L) -> L {
         let valid = error.finite();
         let zero = L::splat(0.0);
@@ -282,7 +293,8 @@ impl<L: Lanes> PidLanes<L> {
     }
 
     /// [`Pid::track_applied`].
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn track_applied(&mut self, applied: L) {
         let act = L::and(applied.finite(), L::not(applied.eq(self.last_output)));
         match self.anti_windup {
@@ -312,7 +324,8 @@ trait LaneController<L: Lanes> {
 }
 
 /// [`crate::paper_errors`] in lanes.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn paper_errors<L: Lanes>(pose: &PoseLanes<L>, r: &ReferenceSample, standoff: f64) -> (L, L) {
     let dx = L::splat(r.pose.x) - pose.x;
     let dy = L::splat(r.pose.y) - pose.y;
@@ -336,7 +349,8 @@ struct TrackingLanes<L: Lanes> {
 }
 
 impl<L: Lanes> LaneController<L> for TrackingLanes<L> {
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn step(&mut self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L, L, L) {
         let (e_d, e_theta) = paper_errors(pose, r, self.standoff);
         let v = cap(self.linear.update(e_d, self.dt, self.inv_dt));
@@ -347,7 +361,8 @@ impl<L: Lanes> LaneController<L> for TrackingLanes<L> {
         (v, omega, e_d, e_theta)
     }
 
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn final_errors(&self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
         paper_errors(pose, r, self.standoff)
     }
@@ -360,7 +375,8 @@ struct KanayamaLanes<L> {
 }
 
 /// Distance and wrapped heading error to the reference pose.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn pose_errors<L: Lanes>(pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
     let dx = L::splat(r.pose.x) - pose.x;
     let dy = L::splat(r.pose.y) - pose.y;
@@ -371,7 +387,8 @@ fn pose_errors<L: Lanes>(pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
 }
 
 impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn step(&mut self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L, L, L) {
         let (s, c) = sin_cos(pose.theta);
         let dx = L::splat(r.pose.x) - pose.x;
@@ -388,7 +405,8 @@ impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
         (v, omega, (dx * dx + dy * dy).sqrt(), e_theta)
     }
 
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
     fn final_errors(&self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
         pose_errors(pose, r)
     }
@@ -396,7 +414,8 @@ impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
 
 /// The ISE of every lane's closed loop (as `Grid::ise`), `None` when the
 /// plant's integrator is not one the lanes know.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn ise_lanes<L: Lanes, C: LaneController<L>>(grid: &Grid, plant: &DiffDrive, ctrl: &mut C) -> Option<L> {
     let dt = grid.dt;
     let n = grid.samples.len() - 1;
@@ -457,7 +476,8 @@ impl Law<'_> {
 }
 
 /// Gain `j` of each lane from `rows` (row-major, `L::WIDTH` rows).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn gain<L: Lanes>(rows: &[f64], dim: usize, j: usize) -> L {
     let mut column = [0.0; 16];
     for (lane, c) in column.iter_mut().enumerate().take(L::WIDTH) {
@@ -469,7 +489,8 @@ fn gain<L: Lanes>(rows: &[f64], dim: usize, j: usize) -> L {
 /// The costs of `L::WIDTH` rows of gains (`rows`, row-major, every row
 /// valid) into `out[..L::WIDTH]`; `false` if the plant's integrator has no
 /// lane form.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
 fn run_chunk<L: Lanes>(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64], out: &mut [f64]) -> bool {
     let dim = law.dim();
     let g = |j| gain::<L>(rows, dim, j);

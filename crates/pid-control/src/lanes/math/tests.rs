@@ -5,6 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use wide::{f64x4, f64x8};
 
 use super::*;
+use crate::lanes::Arr;
 
 /// Distance in units in the last place between two finite doubles.
 fn ulps(a: f64, b: f64) -> u64 {
@@ -167,13 +168,35 @@ fn lanes_match_scalar() {
         -1e-300,
         PI,
     ]);
-    while !xs.len().is_multiple_of(8) {
+    while !xs.len().is_multiple_of(16) {
         xs.push(1.0);
     }
     lanes_match(&xs, |x| sin_cos(x).0, |x| sin_cos(x).0, |x| sin_cos(x).0);
     lanes_match(&xs, |x| sin_cos(x).1, |x| sin_cos(x).1, |x| sin_cos(x).1);
     lanes_match(&xs, wrap_angle, wrap_angle, wrap_angle);
     lanes_match(&xs, floor, floor, floor);
+    // The arrays the batched kernels run on, at both widths they use.
+    for chunk in xs.chunks_exact(16) {
+        let a16 = Arr::<16>::load(chunk);
+        let (s16, c16) = sin_cos(a16);
+        let w16 = wrap_angle(a16);
+        let t16 = atan2(a16, a16 * Arr::splat(0.7) - Arr::splat(1.0));
+        let (s4, _) = sin_cos(Arr::<4>::load(&chunk[4..8]));
+        for (i, &x) in chunk.iter().enumerate() {
+            let (s, c) = sin_cos(x);
+            assert_eq!(s16.0[i].to_bits(), s.to_bits(), "Arr<16> sin lane {i} at {x}");
+            assert_eq!(c16.0[i].to_bits(), c.to_bits(), "Arr<16> cos lane {i} at {x}");
+            assert_eq!(w16.0[i].to_bits(), wrap_angle(x).to_bits(), "Arr<16> wrap at {x}");
+            assert_eq!(
+                t16.0[i].to_bits(),
+                atan2(x, 0.7 * x - 1.0).to_bits(),
+                "Arr<16> atan2 at {x}"
+            );
+        }
+        for i in 0..4 {
+            assert_eq!(s4.0[i].to_bits(), sin_cos(chunk[4 + i]).0.to_bits());
+        }
+    }
     let ys: Vec<f64> = xs.iter().rev().copied().collect();
     lanes_match(
         &xs,
