@@ -125,7 +125,9 @@ const COS_COEF: [f64; 6] = [
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
 pub(crate) fn sin_cos<L: Lanes>(x: L) -> (L, L) {
-    let q = round(x * L::splat(TWO_OVER_PI));
+    // Unguarded rounding: beyond 2^51 the result is replaced by NaN below.
+    let t = L::select(x.lt(L::splat(0.0)), L::splat(-TWO_52), L::splat(TWO_52));
+    let q = (x * L::splat(TWO_OVER_PI) + t) - t;
     let z = ((x - q * L::splat(P1)) - q * L::splat(P2)) - q * L::splat(P3);
     let zz = z * z;
     let ps = z + z * zz * poly(zz, &SIN_COEF);

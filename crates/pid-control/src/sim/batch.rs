@@ -94,47 +94,22 @@ fn sinc<L: Lanes>(u: L) -> L {
     L::select(small, series, sin(u) / L::select(small, one, u))
 }
 
-/// One step of the plant: its own saturation, then its integrator.
-/// `None` for an integrator this kernel does not know (the caller then
-/// takes the scalar path).
+/// One step of the plant: its own saturation, then the exact arc
+/// ([`Integrator::Exact`], the default; the kernel is only run for it, see
+/// [`ise_lanes`]).
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
-fn plant_step<L: Lanes>(drive: &DiffDrive, p: &PoseLanes<L>, v: L, omega: L, dt: f64) -> Option<PoseLanes<L>> {
+fn plant_step<L: Lanes>(drive: &DiffDrive, p: &PoseLanes<L>, v: L, omega: L, dt: f64) -> PoseLanes<L> {
     let (v, omega) = saturate(drive, v, omega);
     let dtl = L::splat(dt);
-    Some(match drive.integrator() {
-        Integrator::Exact => {
-            let phi = omega * dtl;
-            let chord = v * dtl * sinc(L::splat(0.5) * phi);
-            let (s, c) = sin_cos(p.theta + L::splat(0.5) * phi);
-            PoseLanes {
-                x: p.x + chord * c,
-                y: p.y + chord * s,
-                theta: wrap_angle(p.theta + phi),
-            }
-        }
-        Integrator::Euler => {
-            let (s, c) = sin_cos(p.theta);
-            PoseLanes {
-                x: p.x + v * c * dtl,
-                y: p.y + v * s * dtl,
-                theta: wrap_angle(p.theta + omega * dtl),
-            }
-        }
-        Integrator::Rk4 => {
-            let (s1, c1) = sin_cos(p.theta);
-            let (s2, c2) = sin_cos(p.theta + L::splat(0.5 * dt) * omega);
-            let (s4, c4) = sin_cos(p.theta + dtl * omega);
-            let sixth = L::splat(dt / 6.0);
-            let two = L::splat(2.0);
-            PoseLanes {
-                x: p.x + sixth * (v * c1 + two * (v * c2) + two * (v * c2) + v * c4),
-                y: p.y + sixth * (v * s1 + two * (v * s2) + two * (v * s2) + v * s4),
-                theta: wrap_angle(p.theta + omega * dtl),
-            }
-        }
-        _ => return None,
-    })
+    let phi = omega * dtl;
+    let chord = v * dtl * sinc(L::splat(0.5) * phi);
+    let (s, c) = sin_cos(p.theta + L::splat(0.5) * phi);
+    PoseLanes {
+        x: p.x + chord * c,
+        y: p.y + chord * s,
+        theta: wrap_angle(p.theta + phi),
+    }
 }
 
 /// One PID loop in lanes: the template's options, per-lane gains and state;
@@ -217,11 +192,10 @@ impl<L: Lanes> PidLanes<L> {
         } else {
             unsaturated
         };
-        let bad = L::or(
-            L::not(out.finite()),
-            L::or(L::not(integral.finite()), L::not(derivative.finite())),
-        );
-        if L::any(bad) {
+        // A finite unsaturated sum means a finite integral and derivative
+        // term (an infinite or NaN part cannot add up to a finite sum), so
+        // one test decides whether the general reset below can act.
+        if L::any(L::not(unsaturated.finite())) {
             let out_nan = is_nan(out);
             let reset = L::or(out_nan, L::or(L::not(integral.finite()), L::not(derivative.finite())));
             integral = L::select(reset, zero, integral);
@@ -239,8 +213,10 @@ impl<L: Lanes> PidLanes<L> {
     }
 
     /// One update for any input and anti-windup scheme (per-lane selects).
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    #[cfg_attr(debug_assertions, inline)]
+    /// Rare in tuning (a non-finite error, or an anti-windup scheme), so
+    /// kept out of line: the dispatched kernels call its baseline build,
+    /// which gives the same bits.
+    #[inline(never)]
     fn update_general(&mut self, error: L, dt: f64, inv_dt: L) -> L {
         let valid = error.finite();
         let zero = L::splat(0.0);
@@ -413,10 +389,15 @@ impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
 }
 
 /// The ISE of every lane's closed loop (as `Grid::ise`), `None` when the
-/// plant's integrator is not one the lanes know.
+/// plant does not integrate exactly: Euler and RK4 plants (teaching
+/// choices, not what the experiments use) take the scalar path, which keeps
+/// the kernel, and its compile time, small.
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
 fn ise_lanes<L: Lanes, C: LaneController<L>>(grid: &Grid, plant: &DiffDrive, ctrl: &mut C) -> Option<L> {
+    if plant.integrator() != Integrator::Exact {
+        return None;
+    }
     let dt = grid.dt;
     let n = grid.samples.len() - 1;
     let mut pose = PoseLanes {
@@ -431,7 +412,7 @@ fn ise_lanes<L: Lanes, C: LaneController<L>>(grid: &Grid, plant: &DiffDrive, ctr
         let (v, omega, e1, e2) = ctrl.step(&pose, r);
         let sq = e1 * e1 + e2 * e2;
         sum = sum + if k == 0 { L::splat(0.5) * sq } else { sq };
-        pose = plant_step(plant, &pose, v, omega, dt)?;
+        pose = plant_step(plant, &pose, v, omega, dt);
         let next = &grid.samples[k + 1].pose;
         let dx = pose.x - L::splat(next.x);
         let dy = pose.y - L::splat(next.y);
@@ -479,69 +460,93 @@ impl Law<'_> {
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
 fn gain<L: Lanes>(rows: &[f64], dim: usize, j: usize) -> L {
-    let mut column = [0.0; 16];
+    let mut column = [0.0; PASS];
     for (lane, c) in column.iter_mut().enumerate().take(L::WIDTH) {
         *c = rows[lane * dim + j];
     }
     L::load(&column)
 }
 
-/// The costs of `L::WIDTH` rows of gains (`rows`, row-major, every row
-/// valid) into `out[..L::WIDTH]`; `false` if the plant's integrator has no
-/// lane form.
+/// Lanes to an `out` slice.
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
+fn store<L: Lanes>(costs: Option<L>, out: &mut [f64]) -> bool {
+    let Some(c) = costs else {
+        return false;
+    };
+    let mut lanes = [0.0; PASS];
+    c.store(&mut lanes);
+    out[..L::WIDTH].copy_from_slice(&lanes[..L::WIDTH]);
+    true
+}
+
+/// The PID tracker's costs of `L::WIDTH` rows of six gains (`rows`,
+/// row-major, every row valid) into `out[..L::WIDTH]`; `false` if the plant
+/// has no lane form.
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
+fn run_tracking<L: Lanes>(
+    grid: &Grid,
+    plant: &DiffDrive,
+    t: &TrackingController,
+    rows: &[f64],
+    out: &mut [f64],
+) -> bool {
+    let g = |j| gain::<L>(rows, 6, j);
+    let mut ctrl = TrackingLanes {
+        linear: PidLanes::new(t.linear_pid(), [g(0), g(1), g(2)], grid.dt),
+        angular: PidLanes::new(t.angular_pid(), [g(3), g(4), g(5)], grid.dt),
+        standoff: t.standoff(),
+        drive: *t.drive(),
+        dt: grid.dt,
+        inv_dt: L::splat(1.0 / grid.dt),
+    };
+    store(ise_lanes(grid, plant, &mut ctrl), out)
+}
+
+/// Kanayama's costs of `L::WIDTH` rows of three gains, as [`run_tracking`].
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
+fn run_kanayama<L: Lanes>(grid: &Grid, plant: &DiffDrive, k: &Kanayama, rows: &[f64], out: &mut [f64]) -> bool {
+    let g = |j| gain::<L>(rows, 3, j);
+    let mut ctrl = KanayamaLanes {
+        gains: [g(0), g(1), g(2)],
+        drive: *k.drive(),
+    };
+    store(ise_lanes(grid, plant, &mut ctrl), out)
+}
+
+/// The rows of one pass, one lane wide or [`PASS`] lanes wide.
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
 fn run_chunk<L: Lanes>(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64], out: &mut [f64]) -> bool {
-    let dim = law.dim();
-    let g = |j| gain::<L>(rows, dim, j);
-    let costs = match law {
-        Law::Tracking(t) => {
-            let mut ctrl = TrackingLanes {
-                linear: PidLanes::new(t.linear_pid(), [g(0), g(1), g(2)], grid.dt),
-                angular: PidLanes::new(t.angular_pid(), [g(3), g(4), g(5)], grid.dt),
-                standoff: t.standoff(),
-                drive: *t.drive(),
-                dt: grid.dt,
-                inv_dt: L::splat(1.0 / grid.dt),
-            };
-            ise_lanes(grid, plant, &mut ctrl)
-        }
-        Law::Kanayama(k) => {
-            let mut ctrl = KanayamaLanes {
-                gains: [g(0), g(1), g(2)],
-                drive: *k.drive(),
-            };
-            ise_lanes(grid, plant, &mut ctrl)
-        }
-    };
-    match costs {
-        Some(c) => {
-            let mut lanes = [0.0; 16];
-            c.store(&mut lanes);
-            out[..L::WIDTH].copy_from_slice(&lanes[..L::WIDTH]);
-            true
-        }
-        None => false,
+    match law {
+        Law::Tracking(t) => run_tracking::<L>(grid, plant, t, rows, out),
+        Law::Kanayama(k) => run_kanayama::<L>(grid, plant, k, rows, out),
     }
 }
 
-/// [`run_chunk`] on `f64x4`, compiled for the best instruction set the CPU
-/// has (detected once at run time). Every version runs the same correctly
-/// rounded operations (Rust never fuses a multiply and an add by itself, so
-/// an FMA-capable target changes nothing), so they give the same bits.
+/// [`run_tracking`] on [`PASS`] lanes, compiled for the best instruction
+/// set the CPU has (AVX-512, AVX2, or the x86-64 baseline; detected once at
+/// run time). Every version runs the same correctly rounded operations
+/// (Rust never fuses a multiply and an add by itself, so an FMA-capable
+/// target changes nothing), so they give the same bits.
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
-fn run_chunk4(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64], out: &mut [f64]) -> bool {
-    run_chunk::<Arr<4>>(grid, plant, law, rows, out)
+fn tracking_pass(grid: &Grid, plant: &DiffDrive, t: &TrackingController, rows: &[f64], out: &mut [f64]) -> bool {
+    run_tracking::<Arr<PASS>>(grid, plant, t, rows, out)
 }
 
-/// [`run_chunk`] on 16 lanes, dispatched as [`run_chunk4`].
+/// [`run_kanayama`] on [`PASS`] lanes, dispatched as [`tracking_pass`].
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
-fn run_chunk16(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64], out: &mut [f64]) -> bool {
-    run_chunk::<Arr<16>>(grid, plant, law, rows, out)
+fn kanayama_pass(grid: &Grid, plant: &DiffDrive, k: &Kanayama, rows: &[f64], out: &mut [f64]) -> bool {
+    run_kanayama::<Arr<PASS>>(grid, plant, k, rows, out)
 }
 
-/// Rows per pass: measured fastest on the 2-core benchmark machine (see
-/// docs/benchmarks.md); any width gives the same bits.
+/// Rows per pass. Sixteen lanes keep two AVX-512 registers (four AVX2
+/// ones) per value busy, enough independent work to hide the latency of
+/// the loop's long dependency chain; measured fastest of 4, 8 and 16 on the
+/// 2-core benchmark machine (docs/benchmarks.md). Any width gives the same
+/// bits.
 const PASS: usize = 16;
 
 /// The costs of the rows of `gains` (row-major, `law.dim()` per row) into
@@ -568,16 +573,14 @@ pub(super) fn costs(grid: &Grid, plant: &DiffDrive, law: Law<'_>, gains: &[f64],
         let done = if live == 1 {
             run_chunk::<f64>(grid, plant, law, chunk, &mut lanes)
         } else {
-            let width = if live <= 4 { 4 } else { 16 };
-            let filled = &mut buffer[..width * dim];
+            let filled = &mut buffer[..PASS * dim];
             filled[..chunk.len()].copy_from_slice(chunk);
-            for pad in live..width {
+            for pad in live..PASS {
                 filled.copy_within((live - 1) * dim..live * dim, pad * dim);
             }
-            if width == 4 {
-                run_chunk4(grid, plant, law, filled, &mut lanes)
-            } else {
-                run_chunk16(grid, plant, law, filled, &mut lanes)
+            match law {
+                Law::Tracking(t) => tracking_pass(grid, plant, t, filled, &mut lanes),
+                Law::Kanayama(k) => kanayama_pass(grid, plant, k, filled, &mut lanes),
             }
         };
         if !done {

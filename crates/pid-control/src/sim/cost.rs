@@ -176,12 +176,13 @@ impl<P: Plant<State = Pose2, Input = Twist> + 'static> TrackingCost<P> {
     /// The costs of several gain vectors at once: row `i` of `gains`
     /// (row-major, [`TrackingCost::dim`] values per row) into `out[i]`.
     ///
-    /// On a [`DiffDrive`] plant with one of its integrators, the rows run
-    /// side by side in SIMD lanes (`wide`'s portable vectors, 8 rows per
-    /// pass); each row gets exactly the value [`TrackingCost::evaluate`]
+    /// On a [`DiffDrive`] plant with exact integration (the default), the
+    /// rows run side by side in SIMD lanes, 16 rows per pass, in a kernel
+    /// compiled for AVX-512, AVX2 and the x86-64 baseline and picked at run
+    /// time; each row gets exactly the value [`TrackingCost::evaluate`]
     /// gives it, whatever its position, the batch size or the CPU (the
-    /// kernel uses only correctly rounded operations; see the crate's
-    /// `lanes` notes in docs/architecture.md). Its values agree with the
+    /// kernel uses only correctly rounded operations, see
+    /// docs/architecture.md, "Batched tracking costs"). Its values agree with the
     /// scalar [`TrackingCost::evaluate_reference`] to about 1e-12 relative
     /// on runs that stay stable (the elementary functions differ in the
     /// last bits). On other plants each row is evaluated on its own.

@@ -140,7 +140,18 @@ fn every_integrator_and_pid_option_agrees_with_the_reference() {
         AntiWindup::Clamping,
         AntiWindup::BackCalculation { tracking_gain: 5.0 },
     ];
-    for integrator in [Integrator::Exact, Integrator::Euler, Integrator::Rk4] {
+    // Euler and RK4 plants take the scalar path: the same bits as the reference.
+    for integrator in [Integrator::Euler, Integrator::Rk4] {
+        let cost = TrackingCost::new(robot().with_integrator(integrator), &circle, &config(2.0)).expect("valid");
+        let rows = random_rows(29, 5, 6, 20.0);
+        let mut out = [0.0; 5];
+        cost.evaluate_batch(&rows, &mut out);
+        for (g, o) in rows.chunks_exact(6).zip(out) {
+            assert_eq!(o.to_bits(), cost.evaluate_reference(g).to_bits(), "{integrator:?}");
+            assert_eq!(cost.evaluate(g).to_bits(), o.to_bits(), "{integrator:?}");
+        }
+    }
+    for integrator in [Integrator::Exact] {
         for (k, &aw) in schemes.iter().enumerate() {
             let tf = [0.0, 0.02, 0.1][k];
             let plant = robot().with_integrator(integrator);
@@ -274,7 +285,7 @@ fn saturation_plant_step_and_errors_mirror_the_scalar_ones() {
     use super::{PoseLanes, paper_errors, plant_step, saturate};
     let mut rng = ChaCha8Rng::seed_from_u64(51);
     let circle = Circle::paper();
-    for integrator in [Integrator::Exact, Integrator::Euler, Integrator::Rk4] {
+    for integrator in [Integrator::Exact] {
         for drive in [DiffDrive::default(), robot()] {
             let drive = drive.with_integrator(integrator);
             for _ in 0..2000 {
@@ -299,8 +310,7 @@ fn saturation_plant_step_and_errors_mirror_the_scalar_ones() {
                     v,
                     w,
                     0.01,
-                )
-                .expect("known");
+                );
                 assert!((p.x - q.x).abs() < 1e-14 && (p.y - q.y).abs() < 1e-14, "{integrator:?}");
                 assert!(
                     ddmr_kinematics::normalize_angle(p.theta - q.theta).abs() < 1e-14,
@@ -320,5 +330,57 @@ fn saturation_plant_step_and_errors_mirror_the_scalar_ones() {
                 assert!((a1 - b1).abs() < 1e-14 && ddmr_kinematics::normalize_angle(a2 - b2).abs() < 1e-14);
             }
         }
+    }
+}
+
+/// The measurement behind the claim in the docs (run in release:
+/// `cargo test --release -p ddmr-pid-control --lib -- --ignored --nocapture`):
+/// 10,000 random gain vectors in the experiments' box [0, 100], on the
+/// experiments' set-up (robot at the origin, 40 rad/s wheels, the whole
+/// reference), lane kernel against the scalar reference.
+#[test]
+#[ignore = "a measurement of about a minute in release; prints its numbers"]
+fn deviation_over_10000_random_gain_vectors() {
+    let setup = SimConfig::default();
+    let start = setup.initial_pose();
+    let nudged = setup
+        .with_initial_pose(Pose2::new(start.x + NUDGE, start.y, start.theta))
+        .expect("valid");
+    let references: [(&str, Box<dyn Reference>); 3] = [
+        ("circle", Box::new(Circle::paper())),
+        ("infinity", Box::new(Infinity::paper())),
+        ("step", Box::new(Step::default())),
+    ];
+    for (name, reference) in &references {
+        let cost = TrackingCost::new(robot(), reference.as_ref(), &setup).expect("valid");
+        let other = TrackingCost::new(robot(), reference.as_ref(), &nudged).expect("valid");
+        let rows = random_rows(1000, 10_000, 6, 100.0);
+        let (worst, mismatched, stable) = deviation(
+            &rows,
+            6,
+            |g, o| cost.evaluate_batch(g, o),
+            |g| cost.evaluate_reference(g),
+            |g| other.evaluate_reference(g),
+        );
+        println!(
+            "PID {name}: {stable} of 10000 stable, largest relative deviation {worst:.2e}, {mismatched} divergence mismatches"
+        );
+        assert!(worst < 1e-9 && mismatched == 0);
+    }
+    for (name, reference) in &references[..2] {
+        let cost = KanayamaCost::new(robot(), reference.as_ref(), &setup).expect("valid");
+        let other = KanayamaCost::new(robot(), reference.as_ref(), &nudged).expect("valid");
+        let rows = random_rows(2000, 10_000, 3, 100.0);
+        let (worst, mismatched, stable) = deviation(
+            &rows,
+            3,
+            |g, o| cost.evaluate_batch(g, o),
+            |g| cost.evaluate_reference(g),
+            |g| other.evaluate_reference(g),
+        );
+        println!(
+            "Kanayama {name}: {stable} of 10000 stable, largest relative deviation {worst:.2e}, {mismatched} divergence mismatches"
+        );
+        assert!(worst < 1e-9 && mismatched == 0);
     }
 }
