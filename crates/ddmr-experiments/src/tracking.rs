@@ -415,6 +415,8 @@ pub fn run_tracking_shard(
 /// The paper's published gains (Tables III, VI, VIII) and costs (Tables IV,
 /// V, VII), for checking them against our simulation.
 pub mod paper {
+    use pid_control::TrackingGains;
+
     use super::Trajectory;
 
     /// Optimizer names in the paper's table order: the rows of every table
@@ -449,7 +451,8 @@ pub mod paper {
                 [11.9689, 50.9254, 0.0, 39.0076, 0.8895, 86.9655],
                 [55.3151, 88.8281, 10.0719, 66.0847, 1.4761, 88.9655],
                 [94.3493, 60.3425, 20.4682, 57.2069, 0.0, 100.0],
-                [73.0033, 24.0381, 0.0, 45.6146, 0.0, 100.0],
+                // HBPO: the preset of pid-control, the one copy of these numbers.
+                TrackingGains::paper_hbpo_step().to_array(),
             ],
             // Table VI
             Trajectory::Circle => [
@@ -458,7 +461,7 @@ pub mod paper {
                 [0.0, 12.0816, 3.6663, 71.8918, 3.4893, 57.4392],
                 [98.4396, 24.9320, 49.1363, 97.8517, 93.0542, 93.4386],
                 [3.1701, 11.0525, 95.5090, 52.6500, 9.5805, 52.8107],
-                [17.1237, 58.1017, 71.6045, 28.4260, 0.0, 82.3290],
+                TrackingGains::paper_hbpo_circle().to_array(),
             ],
             // Table VIII
             Trajectory::Infinity => [
@@ -467,7 +470,7 @@ pub mod paper {
                 [11.6308, 5.2432, 71.1011, 69.7079, 13.3668, 2.4071],
                 [42.2155, 6.0082, 58.6787, 17.1339, 3.0096, 85.0459],
                 [76.5364, 13.5711, 97.9813, 67.6214, 87.9217, 5.7824],
-                [3.1741, 85.5424, 69.1278, 100.0, 63.8467, 0.5572],
+                TrackingGains::paper_hbpo_infinity().to_array(),
             ],
         }
     }

@@ -269,7 +269,7 @@ pub(crate) struct Arr<const N: usize>(pub(crate) [f64; N]);
 pub(crate) struct ArrMask<const N: usize>([u64; N]);
 
 macro_rules! arr_binop {
-    ($tr:ident, $f:ident, $op:tt) => {
+    ($tr:ident, $f:ident, $assign:tt) => {
         impl<const N: usize> $tr for Arr<N> {
             type Output = Self;
             #[cfg_attr(not(debug_assertions), inline(always))]
@@ -277,17 +277,17 @@ macro_rules! arr_binop {
             fn $f(self, o: Self) -> Self {
                 let mut r = self.0;
                 for (a, b) in r.iter_mut().zip(o.0) {
-                    *a = *a $op b;
+                    *a $assign b;
                 }
                 Arr(r)
             }
         }
     };
 }
-arr_binop!(Add, add, +);
-arr_binop!(Sub, sub, -);
-arr_binop!(Mul, mul, *);
-arr_binop!(Div, div, /);
+arr_binop!(Add, add, +=);
+arr_binop!(Sub, sub, -=);
+arr_binop!(Mul, mul, *=);
+arr_binop!(Div, div, /=);
 
 impl<const N: usize> Neg for Arr<N> {
     type Output = Self;

@@ -11,7 +11,7 @@
 // they can be checked against the source; the compiler rounds them once.
 #![allow(clippy::excessive_precision)]
 
-use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
+use core::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 use super::Lanes;
 
@@ -94,7 +94,6 @@ pub(crate) fn wrap_angle<L: Lanes>(a: L) -> L {
 
 /// Beyond this magnitude [`sin_cos`] returns NaN (`2^51`).
 const SIN_COS_LIMIT: f64 = 2_251_799_813_685_248.0;
-const TWO_OVER_PI: f64 = 0.636_619_772_367_581_343_075_535_053_490_057_448;
 // pi/2 in three parts (twice Cephes' DP1, DP2, DP3: the first two have
 // trailing zero bits, so `q * P1` and `q * P2` are exact for moderate `q`).
 const P1: f64 = 2.0 * 7.853_981_256_484_985_351_56e-1;
@@ -127,7 +126,7 @@ const COS_COEF: [f64; 6] = [
 pub(crate) fn sin_cos<L: Lanes>(x: L) -> (L, L) {
     // Unguarded rounding: beyond 2^51 the result is replaced by NaN below.
     let t = L::select(x.lt(L::splat(0.0)), L::splat(-TWO_52), L::splat(TWO_52));
-    let q = (x * L::splat(TWO_OVER_PI) + t) - t;
+    let q = (x * L::splat(FRAC_2_PI) + t) - t;
     let z = ((x - q * L::splat(P1)) - q * L::splat(P2)) - q * L::splat(P3);
     let zz = z * z;
     let ps = z + z * zz * poly(zz, &SIN_COEF);

@@ -51,22 +51,35 @@ where
     G: Fn(&[f64]) -> f64,
     H: Fn(&[f64]) -> f64,
 {
+    let (worst, mismatched, stable, _) = deviations(rows, dim, lanes, reference, nudged);
+    (worst, mismatched, stable)
+}
+
+/// [`deviation`], plus how many stable runs deviate by more than 1e-9.
+fn deviations<F, G, H>(rows: &[f64], dim: usize, lanes: F, reference: G, nudged: H) -> (f64, usize, usize, usize)
+where
+    F: Fn(&[f64], &mut [f64]),
+    G: Fn(&[f64]) -> f64,
+    H: Fn(&[f64]) -> f64,
+{
     let n = rows.len() / dim;
     let mut batch = vec![0.0; n];
     lanes(rows, &mut batch);
-    let (mut worst, mut mismatched, mut stable) = (0.0f64, 0, 0);
+    let (mut worst, mut mismatched, mut stable, mut above) = (0.0f64, 0, 0, 0);
     for (g, &b) in rows.chunks_exact(dim).zip(&batch) {
         let r = reference(g);
         if r.is_finite() && b.is_finite() {
             if ((nudged(g) - r) / r).abs() < STABLE {
                 stable += 1;
-                worst = worst.max(((b - r) / r).abs());
+                let dev = ((b - r) / r).abs();
+                worst = worst.max(dev);
+                above += usize::from(dev > 1e-9);
             }
         } else if r.is_finite() != b.is_finite() && (nudged(g).is_finite() == r.is_finite()) {
             mismatched += 1;
         }
     }
-    (worst, mismatched, stable)
+    (worst, mismatched, stable, above)
 }
 
 /// [`config`] with the start moved by [`NUDGE`].
