@@ -9,7 +9,7 @@
 //! elementary functions (`atan2`, `sin`, `cos` of [`crate::lanes`]) and in
 //! a few divisions by constants turned into multiplications; the lanes
 //! never interact, so a lane's cost is the same in any lane, batch size or
-//! width (`f64`, `f64x4`, `f64x8`), bit for bit.
+//! width (`f64` or 16-lane arrays, whichever instruction set runs them), bit for bit.
 
 use ddmr_kinematics::{DiffDrive, Integrator};
 
