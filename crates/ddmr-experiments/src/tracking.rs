@@ -132,20 +132,17 @@ impl TrackingSetup {
         Ok(DiffDrive::default().with_max_wheel_speed(self.wheel_limit)?)
     }
 
-    /// The simulation configuration.
+    /// The simulation configuration (the stand-off and the wheel model come
+    /// from the controller and the plant, [`TrackingSetup::robot`]).
     ///
     /// # Errors
-    /// [`ExperimentError`] for an invalid step, pose or wheel limit.
+    /// [`ExperimentError`] for an invalid step or pose.
     pub fn sim_config(&self) -> Result<SimConfig, ExperimentError> {
-        let robot = self.robot()?;
-        Ok(SimConfig::default()
-            .with_dt(self.dt)?
-            .with_initial_pose(Pose2::new(
-                self.initial_pose[0],
-                self.initial_pose[1],
-                self.initial_pose[2],
-            ))?
-            .with_wheel_model(robot))
+        Ok(SimConfig::default().with_dt(self.dt)?.with_initial_pose(Pose2::new(
+            self.initial_pose[0],
+            self.initial_pose[1],
+            self.initial_pose[2],
+        ))?)
     }
 
     fn budget(&self) -> Result<Budget, ExperimentError> {

@@ -307,6 +307,10 @@ impl Plant for DiffDrive {
         let twist = self.saturate_twist(*input);
         self.integrator.step(state, twist, dt)
     }
+
+    fn wheel_model(&self) -> Option<&DiffDrive> {
+        Some(self)
+    }
 }
 
 #[cfg(test)]

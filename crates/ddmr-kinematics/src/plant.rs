@@ -6,7 +6,8 @@ use crate::validate::{Expected, ParamError};
 /// A discrete-time model that a controller drives: given a state, an input
 /// held constant for `dt` seconds, it returns the next state.
 ///
-/// One required method; [`Plant::rollout`] is provided. Implementations
+/// One required method; [`Plant::rollout`] and [`Plant::wheel_model`] are
+/// provided. Implementations
 /// must be pure (the same arguments give the same result), which keeps
 /// closed-loop simulations and optimiser runs reproducible.
 ///
@@ -61,6 +62,22 @@ pub trait Plant {
             out.push(s.clone());
         }
         Ok(out)
+    }
+
+    /// The differential drive whose wheels this plant moves, if it has
+    /// one: simulations report wheel speeds through it (and its wheel
+    /// limit). Default: `None`; [`DiffDrive`](crate::DiffDrive) returns
+    /// itself.
+    ///
+    /// ```
+    /// use ddmr_kinematics::{DiffDrive, Plant};
+    /// # fn main() -> Result<(), ddmr_kinematics::KinematicsError> {
+    /// let robot = DiffDrive::default().with_max_wheel_speed(20.0)?;
+    /// assert_eq!(robot.wheel_model(), Some(&robot));
+    /// # Ok(()) }
+    /// ```
+    fn wheel_model(&self) -> Option<&crate::DiffDrive> {
+        None
     }
 }
 

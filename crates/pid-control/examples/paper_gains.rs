@@ -115,10 +115,7 @@ fn main() -> Result<(), ControlError> {
                     None => DiffDrive::default(),
                 };
                 let mut ctrl = controller(case.gains, drive, s)?;
-                let config = SimConfig::default()
-                    .with_dt(s.dt)?
-                    .with_initial_pose(start)?
-                    .with_wheel_model(drive);
+                let config = SimConfig::default().with_dt(s.dt)?.with_initial_pose(start)?;
                 let trace = simulate(&drive, &mut ctrl, &case.reference, &config)?;
                 let m = trace.metrics();
                 let extra = if case.name.starts_with("step") {

@@ -39,6 +39,15 @@ pub trait Controller {
 
     /// Forgets any internal state (integrators, previous samples).
     fn reset(&mut self) {}
+
+    /// The stand-off `d_o` of the paper's distance error `e_d` (eq. 14)
+    /// this controller regulates, if it uses one; [`simulate`](crate::simulate)
+    /// records `e_d` with it unless the [`SimConfig`](crate::SimConfig)
+    /// overrides it. Default: `None` (the simulation then uses
+    /// [`DEFAULT_STANDOFF`]).
+    fn error_standoff(&self) -> Option<f64> {
+        None
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for &mut C {
@@ -48,6 +57,9 @@ impl<C: Controller + ?Sized> Controller for &mut C {
     fn reset(&mut self) {
         (**self).reset();
     }
+    fn error_standoff(&self) -> Option<f64> {
+        (**self).error_standoff()
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for Box<C> {
@@ -56,6 +68,9 @@ impl<C: Controller + ?Sized> Controller for Box<C> {
     }
     fn reset(&mut self) {
         (**self).reset();
+    }
+    fn error_standoff(&self) -> Option<f64> {
+        (**self).error_standoff()
     }
 }
 
@@ -392,6 +407,10 @@ impl Controller for TrackingController {
     fn reset(&mut self) {
         self.linear.reset();
         self.angular.reset();
+    }
+
+    fn error_standoff(&self) -> Option<f64> {
+        Some(self.standoff)
     }
 }
 

@@ -27,13 +27,35 @@ pub const DEFAULT_DT: f64 = 0.01;
 pub const DEFAULT_DIVERGENCE_DISTANCE: f64 = 1000.0;
 
 /// How a closed-loop run is set up: time step, time span, initial pose,
-/// the stand-off used for the paper's error signals, and the wheel model
-/// used to report wheel speeds.
+/// and divergence distance; optionally an override of the stand-off used
+/// for the recorded error signals and of the wheel model used to report
+/// wheel speeds.
 ///
 /// Defaults: `dt = 0.01` s, the reference's own start time and duration
 /// ([`Reference::start_time`], [`Reference::duration`]), the robot at the
-/// origin facing +x, `d_o = `[`DEFAULT_STANDOFF`], the paper's robot
-/// (`DiffDrive::default()`) as wheel model, divergence beyond 1 km.
+/// origin facing +x, divergence beyond 1 km. The stand-off and the wheel
+/// model are not set by default: [`simulate`] takes them from the
+/// controller ([`Controller::error_standoff`]) and the plant
+/// ([`Plant::wheel_model`]) it is given, so a simulation records what the
+/// controller regulates and the wheels the plant has; only a controller
+/// or plant that states none falls back to [`DEFAULT_STANDOFF`] and the
+/// paper's robot (`DiffDrive::default()`).
+///
+/// ```
+/// use pid_control::{Circle, SimConfig, TrackingController, TrackingGains, simulate};
+/// use ddmr_kinematics::DiffDrive;
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let robot = DiffDrive::default().with_max_wheel_speed(20.0)?;
+/// let gains = TrackingGains::from([3.0, 0.5, 0.1, 8.0, 0.1, 0.2]);
+/// let mut pid = TrackingController::new(gains)?.with_standoff(0.1)?;
+/// let trace = simulate(&robot, &mut pid, &Circle::paper(), &SimConfig::default().with_duration(1.0)?)?;
+/// let s = &trace.samples()[0];
+/// // e_d is recorded with the controller's 0.1 m stand-off ...
+/// assert!((s.e_d - (s.pose.distance(&s.reference.pose) - 0.1)).abs() < 1e-12);
+/// // ... and the wheel speeds within the plant's 20 rad/s limit.
+/// assert!(trace.samples().iter().all(|s| s.wheels.max_abs() <= 20.0 + 1e-9));
+/// # Ok(()) }
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "serde_raw::SimConfigRaw"))]
@@ -42,8 +64,8 @@ pub struct SimConfig {
     duration: Option<f64>,
     start_time: Option<f64>,
     initial: Pose2,
-    standoff: f64,
-    wheel_model: DiffDrive,
+    standoff: Option<f64>,
+    wheel_model: Option<DiffDrive>,
     divergence_distance: f64,
 }
 
@@ -54,8 +76,8 @@ impl Default for SimConfig {
             duration: None,
             start_time: None,
             initial: Pose2::default(),
-            standoff: DEFAULT_STANDOFF,
-            wheel_model: DiffDrive::default(),
+            standoff: None,
+            wheel_model: None,
             divergence_distance: DEFAULT_DIVERGENCE_DISTANCE,
         }
     }
@@ -107,21 +129,24 @@ impl SimConfig {
         Ok(self)
     }
 
-    /// Sets the stand-off `d_o` of the recorded `e_d` (eq. 14); match it to
-    /// the controller's.
+    /// Overrides the stand-off `d_o` of the recorded `e_d` (eq. 14), which
+    /// otherwise is the controller's ([`Controller::error_standoff`]). For
+    /// a tuning cost ([`TrackingCost::new`]) it sets the default template's
+    /// stand-off.
     ///
     /// # Errors
     /// [`ControlError::Param`] naming `standoff`.
     pub fn with_standoff(mut self, standoff: f64) -> Result<Self, ControlError> {
-        self.standoff = non_negative("standoff", standoff, "pass d_o in metres, e.g. 0.05")?;
+        self.standoff = Some(non_negative("standoff", standoff, "pass d_o in metres, e.g. 0.05")?);
         Ok(self)
     }
 
-    /// Sets the drive used to turn commanded twists into the recorded wheel
-    /// speeds (saturated by its wheel limit, if any); match it to the plant.
+    /// Overrides the drive used to turn commanded twists into the recorded
+    /// wheel speeds (saturated by its wheel limit, if any), which otherwise
+    /// is the plant's ([`Plant::wheel_model`]).
     #[must_use]
     pub fn with_wheel_model(mut self, drive: DiffDrive) -> Self {
-        self.wheel_model = drive;
+        self.wheel_model = Some(drive);
         self
     }
 
@@ -152,16 +177,16 @@ impl SimConfig {
         self.initial
     }
 
-    /// The stand-off `d_o`, metres.
+    /// The stand-off override `d_o`, metres (`None`: the controller's).
     #[must_use]
-    pub fn standoff(&self) -> f64 {
+    pub fn standoff(&self) -> Option<f64> {
         self.standoff
     }
 
-    /// The wheel model.
+    /// The wheel-model override (`None`: the plant's).
     #[must_use]
-    pub fn wheel_model(&self) -> &DiffDrive {
-        &self.wheel_model
+    pub fn wheel_model(&self) -> Option<&DiffDrive> {
+        self.wheel_model.as_ref()
     }
 
     /// The first sample time and the number of steps `n` for `reference`:
@@ -335,14 +360,22 @@ where
     samples
         .try_reserve_exact(total.min(limits::INITIAL_RESERVE))
         .map_err(out_of_memory)?;
+    let standoff = config
+        .standoff
+        .or_else(|| controller.error_standoff())
+        .unwrap_or(DEFAULT_STANDOFF);
+    let wheel_model = config
+        .wheel_model
+        .or_else(|| plant.wheel_model().copied())
+        .unwrap_or_default();
     let mut pose = config.initial;
     let mut diverged = false;
     for k in 0..=n {
         let t = t0 + k as f64 * dt;
         let r = reference.sample(t);
-        let (e_d, e_theta) = paper_errors(&pose, &r.pose, config.standoff);
+        let (e_d, e_theta) = paper_errors(&pose, &r.pose, standoff);
         let twist = controller.command(&pose, &r, dt);
-        let wheels = config.wheel_model.saturate(config.wheel_model.to_wheels(twist));
+        let wheels = wheel_model.saturate(wheel_model.to_wheels(twist));
         if samples.len() == samples.capacity() {
             samples.try_reserve(1).map_err(out_of_memory)?;
         }

@@ -117,7 +117,8 @@ impl<P: Plant<State = Pose2, Input = Twist> + 'static> TrackingCost<P> {
     /// [`MAX_TRACE_SAMPLES`](crate::MAX_TRACE_SAMPLES) samples;
     /// [`ControlError::OutOfMemory`] if they cannot be allocated.
     pub fn new<R: Reference + ?Sized>(plant: P, reference: &R, config: &SimConfig) -> Result<Self, ControlError> {
-        let template = TrackingController::new(crate::TrackingGains::ZERO)?.with_standoff(config.standoff)?;
+        let standoff = config.standoff.unwrap_or(crate::controller::DEFAULT_STANDOFF);
+        let template = TrackingController::new(crate::TrackingGains::ZERO)?.with_standoff(standoff)?;
         Ok(Self {
             plant,
             grid: Grid::new(reference, config)?,

@@ -15,8 +15,8 @@ pub(crate) struct SimConfigRaw {
     duration: Option<f64>,
     start_time: Option<f64>,
     initial: Pose2,
-    standoff: f64,
-    wheel_model: DiffDrive,
+    standoff: Option<f64>,
+    wheel_model: Option<DiffDrive>,
     divergence_distance: f64,
 }
 
@@ -42,9 +42,13 @@ impl TryFrom<SimConfigRaw> for SimConfig {
         let mut config = SimConfig::default()
             .with_dt(r.dt)?
             .with_initial_pose(r.initial)?
-            .with_standoff(r.standoff)?
-            .with_wheel_model(r.wheel_model)
             .with_divergence_distance(r.divergence_distance)?;
+        if let Some(standoff) = r.standoff {
+            config = config.with_standoff(standoff)?;
+        }
+        if let Some(drive) = r.wheel_model {
+            config = config.with_wheel_model(drive);
+        }
         if let Some(duration) = r.duration {
             config = config.with_duration(duration)?;
         }

@@ -122,3 +122,53 @@ fn divergence_costs_infinity() {
     assert!(trace.diverged());
     assert!(trace.samples().len() < 1001);
 }
+
+#[test]
+fn simulation_takes_standoff_and_wheels_from_controller_and_plant() {
+    // A tuning cost with a 0.2 m template and a simulation of the same
+    // controller on the default configuration measure the same ISE: the
+    // simulation reads the stand-off from the controller, not from a
+    // configuration default the user would have to repeat.
+    let robot = DiffDrive::default().with_max_wheel_speed(15.0).unwrap();
+    let gains = TrackingGains::from([3.0, 0.5, 0.1, 8.0, 0.1, 0.2]);
+    let template = TrackingController::new(TrackingGains::ZERO)
+        .unwrap()
+        .with_standoff(0.2)
+        .unwrap();
+    let config = SimConfig::default();
+    let cost = TrackingCost::new(robot, &Circle::paper(), &config)
+        .unwrap()
+        .with_template(template);
+    let mut ctrl = template;
+    ctrl.set_gains(gains).unwrap();
+    let trace = simulate(&robot, &mut ctrl, &Circle::paper(), &config).unwrap();
+    let c = cost.evaluate(&gains.to_array());
+    assert_abs_diff_eq!(c, trace.metrics().ise, epsilon = 1e-9 * c.max(1.0));
+    for s in trace.samples() {
+        let d = s.pose.distance(&s.reference.pose);
+        assert_abs_diff_eq!(s.e_d, d - 0.2, epsilon = 1e-12);
+        // The plant's 15 rad/s limit, which the paper's default robot lacks.
+        assert!(s.wheels.max_abs() <= 15.0 + 1e-9, "{:?}", s.wheels);
+    }
+    // The robot starts off the circle: the commanded wheels saturate.
+    assert!(trace.samples().iter().any(|s| s.wheels.max_abs() > 15.0 - 1e-9));
+
+    // An explicit override wins over the controller and the plant.
+    let wide = DiffDrive::default();
+    let config = SimConfig::default().with_standoff(0.0).unwrap().with_wheel_model(wide);
+    let mut ctrl = template;
+    ctrl.set_gains(gains).unwrap();
+    let trace = simulate(&robot, &mut ctrl, &Circle::paper(), &config).unwrap();
+    let s = &trace.samples()[0];
+    assert_abs_diff_eq!(s.e_d, s.pose.distance(&s.reference.pose), epsilon = 1e-12);
+    assert!(trace.samples().iter().any(|s| s.wheels.max_abs() > 15.0 + 1.0));
+
+    // A controller that states no stand-off is recorded with the default.
+    assert_eq!(
+        crate::Kanayama::new(crate::KanayamaGains::default())
+            .unwrap()
+            .error_standoff(),
+        None
+    );
+    assert_eq!(ctrl.error_standoff(), Some(0.2));
+}
