@@ -107,6 +107,40 @@ pub enum ControlError {
     /// A reference without a natural duration was simulated without one.
     #[error("the reference has no natural duration (period or end time); set one with SimConfig::with_duration")]
     NoDuration,
+    /// The adaptive solver's step fell below the smallest step it can take
+    /// at `t` (16 ulps of `t`, as MATLAB's ode45) without meeting the
+    /// tolerances.
+    #[error(
+        "the ODE solver cannot meet its tolerances at t = {t} s (step {step} s is the smallest it can take); the system is stiff or discontinuous there: loosen rel_tol/abs_tol or check the model"
+    )]
+    StepSizeUnderflow {
+        /// Where the solver stopped, seconds.
+        t: f64,
+        /// The step it would have needed to take, seconds.
+        step: f64,
+    },
+    /// The adaptive solver took more steps than its cap.
+    #[error(
+        "the ODE solver took {steps} steps and stopped at t = {t} s before the end; raise OdeOptions::with_max_steps or loosen the tolerances"
+    )]
+    TooManyOdeSteps {
+        /// The cap that was reached.
+        steps: usize,
+        /// Where the solver stopped, seconds.
+        t: f64,
+    },
+    /// The ideal (unfiltered) derivative's algebraic loop has no solution:
+    /// the commanded speed enters its own derivative with a factor
+    /// `1 + kd1 cos(e_theta)` that vanishes.
+    #[error(
+        "the ideal-derivative loop has no solution at t = {t} s (1 + kd1 cos(e_theta) = {factor}); use a filtered derivative (N finite) or kd1 < 1"
+    )]
+    AlgebraicLoop {
+        /// Where, seconds.
+        t: f64,
+        /// The vanishing factor.
+        factor: f64,
+    },
 }
 
 // The crate-internal checks return `ControlError` so call sites can use

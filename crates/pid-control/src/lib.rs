@@ -65,6 +65,7 @@ mod controller;
 mod error;
 mod lanes;
 mod metrics;
+pub mod ode;
 mod pid;
 mod reference;
 mod sim;

@@ -1,0 +1,426 @@
+//! The Dormand-Prince 5(4) stepper, its dense output and the adaptive
+//! loop with switch location (see the module overview for the sources).
+
+use ddmr_kinematics::validate;
+
+use super::{Mode, OdeOptions, OdeSystem, ulp};
+use crate::ControlError;
+
+// The Butcher tableau of DOPRI5 (Dormand and Prince 1980; Hairer, Norsett
+// and Wanner, table II.5.2).
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+// The 5th-order weights (also the last stage's row: first same as last).
+const B1: f64 = 35.0 / 384.0;
+const B3: f64 = 500.0 / 1113.0;
+const B4: f64 = 125.0 / 192.0;
+const B5: f64 = -2187.0 / 6784.0;
+const B6: f64 = 11.0 / 84.0;
+// The 5th- minus the 4th-order weights: the local error estimate.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+// The continuous extension of order 4 (Hairer, Norsett and Wanner,
+// section II.6, the dense output of DOPRI5).
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// The solution over one accepted step, `[t_start, t_end]`, as a
+/// 4th-order polynomial ([`Dense::at`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Dense<const N: usize> {
+    t0: f64,
+    h: f64,
+    t1: f64,
+    r: [[f64; N]; 5],
+}
+
+impl<const N: usize> Dense<N> {
+    /// Where the step starts, seconds.
+    #[must_use]
+    pub fn t_start(&self) -> f64 {
+        self.t0
+    }
+
+    /// Where the step ends, seconds (the located switch, if the step was
+    /// cut at one).
+    #[must_use]
+    pub fn t_end(&self) -> f64 {
+        self.t1
+    }
+
+    /// The interpolated state at `t` (meant for `t` within the step; the
+    /// polynomial is evaluated wherever asked).
+    #[must_use]
+    pub fn at(&self, t: f64) -> [f64; N] {
+        self.at_fraction((t - self.t0) / self.h)
+    }
+
+    fn at_fraction(&self, s: f64) -> [f64; N] {
+        let s1 = 1.0 - s;
+        let [r1, r2, r3, r4, r5] = &self.r;
+        core::array::from_fn(|i| r1[i] + s * (r2[i] + s1 * (r3[i] + s * (r4[i] + s1 * r5[i]))))
+    }
+}
+
+/// How an integration ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OdeReport<const N: usize> {
+    /// The last time reached, seconds (the end, unless the observer stopped
+    /// the run).
+    pub t: f64,
+    /// The state there.
+    pub y: [f64; N],
+    /// Accepted steps.
+    pub accepted: usize,
+    /// Rejected step attempts.
+    pub rejected: usize,
+    /// Evaluations of the right-hand side.
+    pub evaluations: usize,
+    /// Switches located (steps cut at a sign change of
+    /// [`OdeSystem::switching`]).
+    pub switches: usize,
+    /// Whether the observer stopped the run before the end.
+    pub stopped: bool,
+}
+
+/// The adaptive Dormand-Prince 5(4) solver.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Dopri5 {
+    options: OdeOptions,
+}
+
+#[inline]
+fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    core::array::from_fn(|i| {
+        let mut s = 0.0;
+        for (c, k) in terms {
+            s += c * k[i];
+        }
+        y[i] + h * s
+    })
+}
+
+fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
+    y.iter().all(|v| v.is_finite())
+}
+
+/// One attempted step from `(t, y)` with slope `k1`: the 5th-order
+/// solution, its slope (the next step's `k1`), the normalised error and
+/// the dense-output polynomial.
+struct Attempt<const N: usize> {
+    y: [f64; N],
+    k7: [f64; N],
+    err: f64,
+    r: [[f64; N]; 5],
+}
+
+impl Dopri5 {
+    /// A solver with `options`.
+    #[must_use]
+    pub fn new(options: OdeOptions) -> Self {
+        Self { options }
+    }
+
+    /// The solver's options.
+    #[must_use]
+    pub fn options(&self) -> &OdeOptions {
+        &self.options
+    }
+
+    fn attempt<S: OdeSystem<N> + ?Sized, const N: usize>(
+        &self,
+        sys: &S,
+        t: f64,
+        y: &[f64; N],
+        k1: &[f64; N],
+        h: f64,
+        m: Mode,
+    ) -> Attempt<N> {
+        let k2 = sys.rhs(t + C2 * h, &axpy(y, h, &[(A21, k1)]), m);
+        let k3 = sys.rhs(t + C3 * h, &axpy(y, h, &[(A31, k1), (A32, &k2)]), m);
+        let k4 = sys.rhs(t + C4 * h, &axpy(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]), m);
+        let k5 = sys.rhs(
+            t + C5 * h,
+            &axpy(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+            m,
+        );
+        let k6 = sys.rhs(
+            t + h,
+            &axpy(y, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
+            m,
+        );
+        let y5 = axpy(y, h, &[(B1, k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
+        let k7 = sys.rhs(t + h, &y5, m);
+        // ode45's norm: the largest error relative to max(|y|, |y_new|,
+        // abs_tol / rel_tol), compared with rel_tol.
+        let threshold = self.options.abs_tol / self.options.rel_tol;
+        let mut err: f64 = 0.0;
+        for i in 0..N {
+            let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let scale = y[i].abs().max(y5[i].abs()).max(threshold);
+            err = err.max((e / scale).abs());
+        }
+        if !(err.is_finite() && all_finite(&y5) && all_finite(&k7)) {
+            err = f64::INFINITY;
+        }
+        let r2: [f64; N] = core::array::from_fn(|i| y5[i] - y[i]);
+        let r3: [f64; N] = core::array::from_fn(|i| h * k1[i] - r2[i]);
+        let r4: [f64; N] = core::array::from_fn(|i| r2[i] - h * k7[i] - r3[i]);
+        let r5: [f64; N] =
+            core::array::from_fn(|i| h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]));
+        Attempt {
+            y: y5,
+            k7,
+            err,
+            r: [*y, r2, r3, r4, r5],
+        }
+    }
+
+    /// Integrates `sys` from `(t0, y0)` to `t_end`, calling `observer` with
+    /// every accepted step's dense output; the run stops after a step for
+    /// which the observer returns `false`.
+    ///
+    /// Each step holds the system's [`Mode`] ([`OdeSystem::mode`] at the
+    /// step's start), so every stage sees the same smooth right-hand side.
+    /// When [`OdeSystem::switching`] changes sign over an accepted step,
+    /// the switch is located on the step's (one-mode, accurate)
+    /// interpolant, the step is redone to end there, and the next step
+    /// starts in the mode just past it.
+    ///
+    /// # Errors
+    /// [`ControlError::Param`] for non-finite times or states or
+    /// `t_end <= t0`; [`ControlError::StepSizeUnderflow`] where the
+    /// tolerances cannot be met; [`ControlError::TooManyOdeSteps`] beyond
+    /// the step cap.
+    pub fn integrate<S, F, const N: usize>(
+        &self,
+        sys: &S,
+        t0: f64,
+        y0: [f64; N],
+        t_end: f64,
+        mut observer: F,
+    ) -> Result<OdeReport<N>, ControlError>
+    where
+        S: OdeSystem<N> + ?Sized,
+        F: FnMut(&Dense<N>) -> bool,
+    {
+        validate::finite("t0", t0)?;
+        validate::finite("t_end", t_end)?;
+        let span = validate::positive("t_end - t0", t_end - t0, "integrate forward: pass t_end > t0")?;
+        if let Some(bad) = y0.iter().copied().find(|v| !v.is_finite()) {
+            validate::finite("initial state", bad)?;
+        }
+        let o = &self.options;
+        let h_max = o.max_step_for(span).min(span);
+        let mut t = t0;
+        let mut y = y0;
+        let mut mode = sys.mode(t, &y);
+        let mut f = sys.rhs(t, &y, mode);
+        let mut report = OdeReport {
+            t,
+            y,
+            accepted: 0,
+            rejected: 0,
+            evaluations: 1,
+            switches: 0,
+            stopped: false,
+        };
+        let mut h = match o.initial_step {
+            Some(h0) => h0.min(h_max),
+            None => initial_step(o, &y, &f, h_max),
+        };
+        let mut g = sys.switching(t, &y);
+        loop {
+            let h_min = 16.0 * ulp(t);
+            h = h.min(h_max).max(h_min);
+            let mut last = false;
+            if 1.1 * h >= t_end - t {
+                h = t_end - t;
+                last = true;
+            }
+            let mut no_failure = true;
+            let attempt = loop {
+                if report.accepted + report.rejected >= o.max_steps {
+                    return Err(ControlError::TooManyOdeSteps { steps: o.max_steps, t });
+                }
+                let a = self.attempt(sys, t, &y, &f, h, mode);
+                report.evaluations += 6;
+                if a.err <= o.rel_tol {
+                    break a;
+                }
+                report.rejected += 1;
+                if h <= h_min {
+                    return Err(ControlError::StepSizeUnderflow { t, step: h });
+                }
+                let shrink = if !no_failure {
+                    0.5
+                } else if a.err.is_finite() {
+                    (0.8 * (o.rel_tol / a.err).powf(0.2)).max(0.1)
+                } else {
+                    0.1
+                };
+                no_failure = false;
+                h = (h * shrink).max(h_min);
+                last = false;
+            };
+            let mut dense = Dense {
+                t0: t,
+                h,
+                t1: if last { t_end } else { t + h },
+                r: attempt.r,
+            };
+            let (mut y_new, mut f_new) = (attempt.y, attempt.k7);
+            let mut g_new = sys.switching(dense.t1, &y_new);
+            let mut new_mode = None;
+            if let (Some(ga), Some(gb)) = (g, g_new)
+                && (ga < 0.0) != (gb < 0.0)
+                && let Some((s_at, s_past, g_past)) = self.locate(sys, &dense, ga, gb, t, h)
+                && s_at < 1.0
+            {
+                // Redo the step (same mode) to end at the switch; the next
+                // one starts in the mode just past it.
+                // The mode where the step's own interpolant is past the
+                // switch (read before the step is redone: the redone step
+                // may end a rounding error short of it).
+                new_mode = Some(sys.mode(t + s_past * h, &dense.at_fraction(s_past)));
+                let cut = s_at * h;
+                let redo = self.attempt(sys, t, &y, &f, cut, mode);
+                report.evaluations += 6;
+                let end = t + cut;
+                if redo.err <= o.rel_tol {
+                    dense = Dense {
+                        t0: t,
+                        h: cut,
+                        t1: end,
+                        r: redo.r,
+                    };
+                    y_new = redo.y;
+                } else {
+                    dense.t1 = end;
+                    y_new = dense.at(end);
+                }
+                g_new = Some(g_past);
+                report.switches += 1;
+                last = false;
+            }
+            report.accepted += 1;
+            let go_on = observer(&dense);
+            t = dense.t1;
+            y = y_new;
+            if let Some(m) = new_mode {
+                mode = m;
+                f_new = sys.rhs(t, &y, mode);
+                report.evaluations += 1;
+            } else {
+                let m = sys.mode(t, &y);
+                if m != mode {
+                    mode = m;
+                    f_new = sys.rhs(t, &y, mode);
+                    report.evaluations += 1;
+                }
+            }
+            f = f_new;
+            g = g_new;
+            report.t = t;
+            report.y = y;
+            if !go_on {
+                report.stopped = true;
+                return Ok(report);
+            }
+            if last || t >= t_end {
+                return Ok(report);
+            }
+            if no_failure {
+                // ode45: grow by at most 5x.
+                let temp = 1.25 * (attempt.err / o.rel_tol).powf(0.2);
+                h = if temp > 0.2 { h / temp } else { 5.0 * h };
+            }
+        }
+    }
+
+    /// The bracket of the switching function's sign change as fractions
+    /// of the step (Illinois method on the dense output): the near end
+    /// (where the step is cut), the far end (where the new mode is read)
+    /// and the function's value there; `None` if the switching function
+    /// stops being defined.
+    fn locate<S: OdeSystem<N> + ?Sized, const N: usize>(
+        &self,
+        sys: &S,
+        dense: &Dense<N>,
+        ga: f64,
+        gb: f64,
+        t: f64,
+        h: f64,
+    ) -> Option<(f64, f64, f64)> {
+        let tol = self.options.switch_tolerance(t, h) / h;
+        let (mut a, mut b, mut fa, mut fb) = (0.0, 1.0, ga, gb);
+        let mut side = 0i8;
+        for _ in 0..200 {
+            if b - a <= tol {
+                break;
+            }
+            let mut s = b - fb * (b - a) / (fb - fa);
+            if !(s > a && s < b) {
+                s = 0.5 * (a + b);
+            }
+            let fs = sys.switching(t + s * h, &dense.at_fraction(s))?;
+            if (fs < 0.0) == (fb < 0.0) {
+                b = s;
+                fb = fs;
+                if side == 1 {
+                    fa *= 0.5;
+                }
+                side = 1;
+            } else {
+                a = s;
+                fa = fs;
+                if side == -1 {
+                    fb *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        let floor = 16.0 * ulp(t) / h;
+        Some((
+            a.max(floor),
+            b.max(floor),
+            sys.switching(t + b * h, &dense.at_fraction(b))?,
+        ))
+    }
+}
+
+/// ode45's first step: from the initial slope, at most `h_max`.
+fn initial_step<const N: usize>(o: &OdeOptions, y: &[f64; N], f: &[f64; N], h_max: f64) -> f64 {
+    let threshold = o.abs_tol / o.rel_tol;
+    let mut rh: f64 = 0.0;
+    for i in 0..N {
+        rh = rh.max((f[i] / y[i].abs().max(threshold)).abs());
+    }
+    let rh = rh / (0.8 * o.rel_tol.powf(0.2));
+    if h_max * rh > 1.0 { 1.0 / rh } else { h_max }
+}
