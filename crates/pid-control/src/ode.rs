@@ -1,5 +1,5 @@
 //! An adaptive Dormand-Prince 5(4) solver with dense output and switch
-//! location, the solver of the continuous-time closed loop (in progress).
+//! location, for continuous-time models such as a plant under PID control.
 //!
 //! The method is Dormand and Prince's embedded Runge-Kutta pair of orders
 //! 5 and 4 (J. R. Dormand, P. J. Prince, "A family of embedded Runge-Kutta
