@@ -1,14 +1,15 @@
 //! Criterion benchmarks of the tracking crate: one ISE cost evaluation on the
 //! paper's circle (6,283 steps) and infinity (5,000 steps), the Kanayama
 //! cost, a full recorded simulation, a batch of 30 gain vectors in SIMD lanes
-//! (a population; throughput is per evaluation) and one HBPO 30 x 100 run.
+//! (a population; throughput is per evaluation), one HBPO 30 x 100 run, and
+//! the continuous-time loop (one period, ode45's defaults and tight).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use ddmr::control::{
-    Circle, Infinity, Kanayama, KanayamaCost, KanayamaGains, SimConfig, TrackingController, TrackingCost,
-    TrackingGains, simulate,
+    Circle, ContinuousConfig, Derivative, Infinity, Kanayama, KanayamaCost, KanayamaGains, SimConfig,
+    TrackingController, TrackingCost, TrackingGains, simulate, simulate_continuous,
 };
 use ddmr::kinematics::{DiffDrive, Integrator};
 use ddmr::optim::{Bounds, Budget, Hbpo, Optimizer};
@@ -101,5 +102,34 @@ fn batches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, costs, batches);
+fn continuous(c: &mut Criterion) {
+    let robot = DiffDrive::default().with_max_wheel_speed(40.0).expect("valid limit");
+    let sim = SimConfig::default();
+    // Gains that track the circle from the origin (ISE about 2; `GAINS`
+    // runs away from it, ISE about 8,000, a much harder problem).
+    let tracking = [2.0, 0.1, 0.05, 5.0, 0.05, 0.05];
+    let pid = TrackingController::new(TrackingGains::from(tracking)).expect("finite gains");
+    let mut g = c.benchmark_group("tracking/continuous");
+    let setups = [
+        ("circle_ode45", ContinuousConfig::default()),
+        (
+            "circle_ode45_ideal_derivative",
+            ContinuousConfig::default()
+                .with_derivative(Derivative::Ideal)
+                .expect("valid"),
+        ),
+        (
+            "circle_tight",
+            ContinuousConfig::default().with_ode(ddmr::control::ode::OdeOptions::tight()),
+        ),
+    ];
+    for (name, config) in setups {
+        g.bench_function(name, |b| {
+            b.iter(|| simulate_continuous(&robot, &pid, black_box(&Circle::paper()), &sim, &config).expect("runs"));
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, costs, batches, continuous);
 criterion_main!(benches);

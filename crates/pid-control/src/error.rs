@@ -130,15 +130,17 @@ pub enum ControlError {
         t: f64,
     },
     /// The ideal (unfiltered) derivative's algebraic loop has no solution:
-    /// the commanded speed enters its own derivative with a factor
-    /// `1 + kd1 cos(e_theta)` that vanishes.
+    /// the commanded speeds enter their own derivatives, with a factor
+    /// `1 + kd1 cos(e_theta)` (or `1 + kd2`) that vanished, or, under the
+    /// wheel limit, no wheel speeds on the limit are consistent with the
+    /// command they produce (`factor` is then NaN).
     #[error(
-        "the ideal-derivative loop has no solution at t = {t} s (1 + kd1 cos(e_theta) = {factor}); use a filtered derivative (N finite) or kd1 < 1"
+        "the ideal-derivative loop has no solution at t = {t} s (factor {factor}); use a filtered derivative (finite N) or smaller derivative gains"
     )]
     AlgebraicLoop {
         /// Where, seconds.
         t: f64,
-        /// The vanishing factor.
+        /// The vanishing factor, or NaN for the saturated loop.
         factor: f64,
     },
 }

@@ -61,6 +61,7 @@
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
+mod continuous;
 mod controller;
 mod error;
 mod lanes;
@@ -70,6 +71,10 @@ mod pid;
 mod reference;
 mod sim;
 
+pub use continuous::{
+    ContinuousConfig, ContinuousRun, DEFAULT_FILTER_COEFFICIENT, Derivative, HeadingError, SolverStats,
+    simulate_continuous,
+};
 pub use controller::{
     COMMAND_CAP, Controller, DEFAULT_STANDOFF, Kanayama, KanayamaGains, LINE_OF_SIGHT_MIN_DISTANCE, TrackingController,
     TrackingGains, TrackingOutput, paper_errors,

@@ -26,6 +26,10 @@
 //! the next one starts in the new mode, so no step straddles the kink (as
 //! Simulink's zero-crossing detection does). Two switches inside one step
 //! cancel and are not seen; the maximum step bounds how close they may be.
+//! A state that slides along a switch (each step ends at one) stops being
+//! located after [`MAX_CONSECUTIVE_SWITCHES`] and is left to the error
+//! control, which is sound for a kink (a continuous right-hand side) and
+//! costly for a jump.
 //!
 //! Written here rather than taken from a crate (`ode_solvers`, for
 //! example) because the closed loop needs switch location on the dense
@@ -55,7 +59,7 @@ mod dopri5;
 #[cfg(test)]
 mod tests;
 
-pub use dopri5::{Dense, Dopri5, OdeReport};
+pub use dopri5::{Dense, Dopri5, MAX_CONSECUTIVE_SWITCHES, OdeReport};
 
 /// Which smooth branch of a piecewise-smooth right-hand side applies (for
 /// example, saturated or not). The solver holds it over a step, as
@@ -88,6 +92,13 @@ pub trait OdeSystem<const N: usize> {
     fn switching(&self, _t: f64, _y: &[f64; N]) -> Option<f64> {
         None
     }
+
+    /// How many leading components enter the error control (default all
+    /// `N`); the rest are carried along, for example quadratures kept only
+    /// for reporting, which a Simulink model would not hold as states.
+    fn controlled_states(&self) -> usize {
+        N
+    }
 }
 
 /// Tolerances and limits of the adaptive solver.
@@ -97,7 +108,6 @@ pub trait OdeSystem<const N: usize> {
 /// fiftieth of the span (Simulink's "auto"), the initial step from the
 /// initial slope.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OdeOptions {
     rel_tol: f64,
     abs_tol: f64,

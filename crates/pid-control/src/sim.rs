@@ -217,6 +217,28 @@ impl SimConfig {
         Ok((t0, n))
     }
 
+    /// The start and end time of a run in continuous time: the start of
+    /// [`SimConfig::span`] and the exact duration (not rounded to whole
+    /// steps).
+    ///
+    /// # Errors
+    /// Those of [`SimConfig::span`].
+    pub fn time_span<R: Reference + ?Sized>(&self, reference: &R) -> Result<(f64, f64), ControlError> {
+        let (t0, _) = self.span(reference)?;
+        let duration = match self.duration {
+            Some(d) => d,
+            None => reference.duration().ok_or(ControlError::NoDuration)?,
+        };
+        Ok((t0, t0 + duration))
+    }
+
+    /// The distance from the reference beyond which a run counts as
+    /// diverged, metres.
+    #[must_use]
+    pub fn divergence_distance(&self) -> f64 {
+        self.divergence_distance
+    }
+
     /// [`SimConfig::span`] and the number of samples, `n + 1`, of a run
     /// that records every sample.
     fn recorded_span<R: Reference + ?Sized>(&self, reference: &R) -> Result<(f64, usize, usize), ControlError> {

@@ -49,6 +49,13 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
+/// After this many consecutive steps that each end at a located switch,
+/// the state slides along the switch (chattering): the solver stops
+/// locating switches, and steps across the kink under error control, until
+/// a step ends without a sign change (Simulink likewise stops locating
+/// after `MaxConsecutiveZCs` crossings).
+pub const MAX_CONSECUTIVE_SWITCHES: usize = 8;
+
 /// The solution over one accepted step, `[t_start, t_end]`, as a
 /// 4th-order polynomial ([`Dense::at`]).
 #[derive(Debug, Clone, Copy)]
@@ -57,6 +64,7 @@ pub struct Dense<const N: usize> {
     h: f64,
     t1: f64,
     r: [[f64; N]; 5],
+    y1: [f64; N],
 }
 
 impl<const N: usize> Dense<N> {
@@ -71,6 +79,13 @@ impl<const N: usize> Dense<N> {
     #[must_use]
     pub fn t_end(&self) -> f64 {
         self.t1
+    }
+
+    /// The state at [`Dense::t_end`], as the solver carries it on (not
+    /// interpolated).
+    #[must_use]
+    pub fn end_state(&self) -> &[f64; N] {
+        &self.y1
     }
 
     /// The interpolated state at `t` (meant for `t` within the step; the
@@ -180,7 +195,7 @@ impl Dopri5 {
         // abs_tol / rel_tol), compared with rel_tol.
         let threshold = self.options.abs_tol / self.options.rel_tol;
         let mut err: f64 = 0.0;
-        for i in 0..N {
+        for i in 0..sys.controlled_states().min(N) {
             let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
             let scale = y[i].abs().max(y5[i].abs()).max(threshold);
             err = err.max((e / scale).abs());
@@ -255,6 +270,7 @@ impl Dopri5 {
             None => initial_step(o, &y, &f, h_max),
         };
         let mut g = sys.switching(t, &y);
+        let mut chatter = 0usize;
         loop {
             let h_min = 16.0 * ulp(t);
             h = h.min(h_max).max(h_min);
@@ -293,20 +309,22 @@ impl Dopri5 {
                 h,
                 t1: if last { t_end } else { t + h },
                 r: attempt.r,
+                y1: attempt.y,
             };
             let (mut y_new, mut f_new) = (attempt.y, attempt.k7);
             let mut g_new = sys.switching(dense.t1, &y_new);
             let mut new_mode = None;
+            let crossed = matches!((g, g_new), (Some(ga), Some(gb)) if (ga < 0.0) != (gb < 0.0));
             if let (Some(ga), Some(gb)) = (g, g_new)
                 && (ga < 0.0) != (gb < 0.0)
+                && chatter < MAX_CONSECUTIVE_SWITCHES
                 && let Some((s_at, s_past, g_past)) = self.locate(sys, &dense, ga, gb, t, h)
                 && s_at < 1.0
             {
                 // Redo the step (same mode) to end at the switch; the next
-                // one starts in the mode just past it.
-                // The mode where the step's own interpolant is past the
-                // switch (read before the step is redone: the redone step
-                // may end a rounding error short of it).
+                // one starts in the mode where the step's own interpolant is
+                // past the switch (read before the step is redone: the
+                // redone step may end a rounding error short of it).
                 new_mode = Some(sys.mode(t + s_past * h, &dense.at_fraction(s_past)));
                 let cut = s_at * h;
                 let redo = self.attempt(sys, t, &y, &f, cut, mode);
@@ -318,31 +336,38 @@ impl Dopri5 {
                         h: cut,
                         t1: end,
                         r: redo.r,
+                        y1: redo.y,
                     };
                     y_new = redo.y;
+                    f_new = redo.k7;
                 } else {
                     dense.t1 = end;
                     y_new = dense.at(end);
+                    dense.y1 = y_new;
+                    f_new = sys.rhs(end, &y_new, mode);
+                    report.evaluations += 1;
                 }
                 g_new = Some(g_past);
                 report.switches += 1;
                 last = false;
             }
+            chatter = match (new_mode.is_some(), crossed) {
+                (true, _) => chatter + 1,
+                (false, true) => chatter,
+                (false, false) => 0,
+            };
             report.accepted += 1;
             let go_on = observer(&dense);
             t = dense.t1;
             y = y_new;
-            if let Some(m) = new_mode {
+            // The mode changes only where the switching function changes
+            // sign: at a located switch, or at a step's very end.
+            if let Some(m) = new_mode.or_else(|| crossed.then(|| sys.mode(t, &y)))
+                && m != mode
+            {
                 mode = m;
                 f_new = sys.rhs(t, &y, mode);
                 report.evaluations += 1;
-            } else {
-                let m = sys.mode(t, &y);
-                if m != mode {
-                    mode = m;
-                    f_new = sys.rhs(t, &y, mode);
-                    report.evaluations += 1;
-                }
             }
             f = f_new;
             g = g_new;

@@ -1,0 +1,346 @@
+//! The closed loop as an [`OdeSystem`]: states, right-hand side, modes.
+
+use core::cell::Cell;
+
+use ddmr_kinematics::{DiffDrive, Pose2, Twist, normalize_angle};
+
+use super::ideal::{self, Rates};
+use super::{ContinuousConfig, Derivative, HeadingError};
+use crate::controller::{COMMAND_CAP, LINE_OF_SIGHT_MIN_DISTANCE};
+use crate::ode::{Mode, OdeSystem};
+use crate::{Reference, TrackingController, TrackingGains, TrackingMetrics};
+
+/// Where each quantity sits in the state vector.
+pub(super) mod index {
+    pub const X: usize = 0;
+    pub const Y: usize = 1;
+    pub const THETA: usize = 2;
+    pub const INT_D: usize = 3;
+    pub const INT_H: usize = 4;
+    pub const FILTER_D: usize = 5;
+    pub const FILTER_H: usize = 6;
+    /// `∫ e_d²`.
+    pub const SQ_D: usize = 7;
+    /// `∫ e_theta²`.
+    pub const SQ_H: usize = 8;
+    /// The states under error control: the model's own, up to the ISE.
+    pub const CONTROLLED: usize = 9;
+    /// `∫ |e_d|`.
+    pub const ABS_D: usize = 9;
+    /// `∫ |e_theta|`.
+    pub const ABS_H: usize = 10;
+    /// `∫ (t - t0) (|e_d| + |e_theta|)`.
+    pub const TIME_ABS: usize = 11;
+    /// `∫ |p - p_r|`.
+    pub const DIST: usize = 12;
+    /// `∫ |p - p_r|²`.
+    pub const DIST_SQ: usize = 13;
+    /// `∫ |wrap(theta_r - theta)|`.
+    pub const HEAD_ABS: usize = 14;
+    /// `∫ wrap(theta_r - theta)²`.
+    pub const HEAD_SQ: usize = 15;
+}
+
+/// The number of states.
+pub(super) const STATES: usize = 16;
+
+/// The loop's parameters and the reference.
+pub(super) struct LoopSystem<'a, R: ?Sized> {
+    reference: &'a R,
+    plant: DiffDrive,
+    gains: TrackingGains,
+    standoff: f64,
+    derivative: Derivative,
+    heading: HeadingError,
+    t0: f64,
+    /// The first time and factor where the ideal loop had no solution.
+    failure: Cell<Option<(f64, f64)>>,
+    /// The last right-hand side's point and what it found there: the
+    /// solver asks for the switching function (and the run for the
+    /// distance) at the point of its last stage, so they are not computed
+    /// twice.
+    last: Cell<Option<Evaluated>>,
+}
+
+/// A point (the time and the states the command depends on) and its wheel
+/// margin and distance to the reference.
+#[derive(Clone, Copy)]
+struct Evaluated {
+    t: f64,
+    key: [f64; KEYED],
+    margin: Option<f64>,
+    rho: f64,
+}
+
+/// The states the command depends on: pose, integrals, filter states.
+const KEYED: usize = index::FILTER_H + 1;
+
+impl Evaluated {
+    fn matches(&self, t: f64, y: &[f64; STATES]) -> bool {
+        self.t.to_bits() == t.to_bits() && self.key.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits())
+    }
+}
+
+/// The error signals at a state.
+struct Errors {
+    e_d: f64,
+    e_theta: f64,
+    /// The distance to the reference point.
+    rho: f64,
+    /// `wrap(theta_r - theta)`, the reported heading error.
+    heading: f64,
+    /// Distance and bearing rates from the reference's motion alone, and
+    /// the factors of the robot's own motion in them (ideal derivative
+    /// only).
+    rates: Rates,
+}
+
+#[inline]
+fn cap(x: f64) -> f64 {
+    if x.is_nan() {
+        0.0
+    } else {
+        x.clamp(-COMMAND_CAP, COMMAND_CAP)
+    }
+}
+
+impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
+    pub(super) fn new(
+        plant: &DiffDrive,
+        controller: &TrackingController,
+        reference: &'a R,
+        config: &ContinuousConfig,
+        t0: f64,
+    ) -> Self {
+        Self {
+            reference,
+            plant: *plant,
+            gains: controller.gains(),
+            standoff: controller.standoff(),
+            derivative: config.derivative,
+            heading: config.heading,
+            t0,
+            failure: Cell::new(None),
+            last: Cell::new(None),
+        }
+    }
+
+    /// The state at the start: the pose, zero integrals, the filter states
+    /// as the derivative asks.
+    pub(super) fn initial_state(&self, pose: Pose2, t0: f64) -> [f64; STATES] {
+        let mut y = [0.0; STATES];
+        y[index::X] = pose.x;
+        y[index::Y] = pose.y;
+        y[index::THETA] = pose.theta;
+        if let Derivative::Filtered {
+            start_at_error: true, ..
+        } = self.derivative
+        {
+            let e = self.errors(t0, &y);
+            y[index::FILTER_D] = e.e_d;
+            y[index::FILTER_H] = e.e_theta;
+        }
+        y
+    }
+
+    /// Where the ideal loop first had no solution, if it did.
+    pub(super) fn loop_failure(&self) -> Option<(f64, f64)> {
+        self.failure.get()
+    }
+
+    /// The distance to the reference point at `(t, y)`.
+    pub(super) fn distance(&self, t: f64, y: &[f64; STATES]) -> f64 {
+        match self.last.get() {
+            Some(e) if e.matches(t, y) => e.rho,
+            _ => self.errors(t, y).rho,
+        }
+    }
+
+    fn remember(&self, t: f64, y: &[f64; STATES], margin: Option<f64>, rho: f64) {
+        let mut key = [0.0; KEYED];
+        key.copy_from_slice(&y[..KEYED]);
+        self.last.set(Some(Evaluated { t, key, margin, rho }));
+    }
+
+    fn errors(&self, t: f64, y: &[f64; STATES]) -> Errors {
+        let r = self.reference.sample(t);
+        let (x, yy, theta) = (y[index::X], y[index::Y], y[index::THETA]);
+        let dx = r.pose.x - x;
+        let dy = r.pose.y - yy;
+        let rho = (dx * dx + dy * dy).sqrt();
+        let line_of_sight = rho > LINE_OF_SIGHT_MIN_DISTANCE;
+        let bearing = if line_of_sight { dy.atan2(dx) } else { r.pose.theta };
+        let e_theta = match self.heading {
+            HeadingError::Wrapped => normalize_angle(bearing - theta),
+            HeadingError::Unwrapped => bearing - theta,
+        };
+        let rates = if self.derivative != Derivative::Ideal {
+            Rates::default()
+        } else if line_of_sight {
+            let (sr, cr) = r.pose.theta.sin_cos();
+            let (xr_dot, yr_dot) = (r.v * cr, r.v * sr);
+            let (s, c) = (bearing - theta).sin_cos();
+            Rates {
+                rho_ref: (dx * xr_dot + dy * yr_dot) / rho,
+                rho_per_v: -c,
+                phi_ref: (dx * yr_dot - dy * xr_dot) / (rho * rho),
+                phi_per_v: s / rho,
+            }
+        } else {
+            // Too close for a bearing: the heading error is the reference's
+            // heading's, whose rate does not depend on v.
+            Rates {
+                rho_ref: 0.0,
+                rho_per_v: -1.0,
+                phi_ref: r.omega,
+                phi_per_v: 0.0,
+            }
+        };
+        Errors {
+            e_d: rho - self.standoff,
+            e_theta,
+            rho,
+            heading: normalize_angle(r.pose.theta - theta),
+            rates,
+        }
+    }
+
+    /// The proportional-plus-integral parts of both loops.
+    fn pi_terms(&self, e: &Errors, y: &[f64; STATES]) -> (f64, f64) {
+        let g = &self.gains;
+        (
+            g.linear[0] * e.e_d + g.linear[1] * y[index::INT_D],
+            g.angular[0] * e.e_theta + g.angular[1] * y[index::INT_H],
+        )
+    }
+
+    /// The command before the wheel limit (filtered derivative), or the
+    /// unsaturated solution of the algebraic loop (ideal derivative).
+    fn command(&self, t: f64, e: &Errors, y: &[f64; STATES]) -> Option<Twist> {
+        let (p1, p2) = self.pi_terms(e, y);
+        let g = &self.gains;
+        match self.derivative {
+            Derivative::Filtered { n, .. } => Some(Twist::new(
+                cap(p1 + g.linear[2] * n * (e.e_d - y[index::FILTER_D])),
+                cap(p2 + g.angular[2] * n * (e.e_theta - y[index::FILTER_H])),
+            )),
+            Derivative::Ideal => match ideal::unsaturated(p1, p2, g.linear[2], g.angular[2], &e.rates) {
+                Ok(tw) => Some(Twist::new(cap(tw.v), cap(tw.omega))),
+                Err(factor) => {
+                    self.fail(t, factor);
+                    None
+                }
+            },
+        }
+    }
+
+    fn fail(&self, t: f64, factor: f64) {
+        if self.failure.get().is_none() {
+            self.failure.set(Some((t, factor)));
+        }
+    }
+
+    /// How far the command's fastest wheel is below the limit (negative
+    /// when saturated); `None` without a limit.
+    fn margin(&self, command: Twist) -> Option<f64> {
+        let limit = self.plant.max_wheel_speed()?;
+        Some(limit - self.plant.to_wheels(command).max_abs())
+    }
+
+    /// The twist the wheels produce. The saturation is evaluated at every
+    /// stage (not held over a step as a mode): it is continuous, so a
+    /// state that slides along the limit stays a smooth problem for the
+    /// error control, while the switches are still located to end steps at
+    /// the kink.
+    fn applied(&self, t: f64, e: &Errors, y: &[f64; STATES]) -> Option<Twist> {
+        let command = self.command(t, e, y)?;
+        let margin = self.margin(command);
+        self.remember(t, y, margin, e.rho);
+        if !margin.is_some_and(|m| m < 0.0) {
+            return Some(command);
+        }
+        let limit = self.plant.max_wheel_speed()?;
+        match self.derivative {
+            Derivative::Filtered { .. } => {
+                // Scaled onto the limit, as DiffDrive::saturate_twist.
+                let m = self.plant.to_wheels(command).max_abs();
+                let k = if m > 0.0 { limit / m } else { 1.0 };
+                Some(Twist::new(command.v * k, command.omega * k))
+            }
+            Derivative::Ideal => {
+                let (p1, p2) = self.pi_terms(e, y);
+                let g = &self.gains;
+                match ideal::saturated(p1, p2, g.linear[2], g.angular[2], &e.rates, &self.plant, limit, command) {
+                    Some(tw) => Some(tw),
+                    None => {
+                        self.fail(t, f64::NAN);
+                        None
+                    }
+                }
+            }
+        }
+    }
+
+    /// The run's metrics from the final state.
+    pub(super) fn metrics(&self, y: &[f64; STATES], t0: f64, t: f64, samples: usize) -> TrackingMetrics {
+        let span = t - t0;
+        let mean = |i: usize| if span > 0.0 { y[i] / span } else { 0.0 };
+        TrackingMetrics {
+            ise_distance: y[index::SQ_D],
+            ise_heading: y[index::SQ_H],
+            ise: y[index::SQ_D] + y[index::SQ_H],
+            iae: y[index::ABS_D] + y[index::ABS_H],
+            itae: y[index::TIME_ABS],
+            mean_position_error: mean(index::DIST),
+            rms_position_error: mean(index::DIST_SQ).sqrt(),
+            mean_abs_heading_error: mean(index::HEAD_ABS),
+            rms_heading_error: mean(index::HEAD_SQ).sqrt(),
+            duration: span,
+            samples,
+        }
+    }
+}
+
+impl<R: Reference + ?Sized> OdeSystem<STATES> for LoopSystem<'_, R> {
+    fn rhs(&self, t: f64, y: &[f64; STATES], _mode: Mode) -> [f64; STATES] {
+        let e = self.errors(t, y);
+        let Some(tw) = self.applied(t, &e, y) else {
+            return [f64::NAN; STATES];
+        };
+        let (s, c) = y[index::THETA].sin_cos();
+        let mut d = [0.0; STATES];
+        d[index::X] = tw.v * c;
+        d[index::Y] = tw.v * s;
+        d[index::THETA] = tw.omega;
+        d[index::INT_D] = e.e_d;
+        d[index::INT_H] = e.e_theta;
+        if let Derivative::Filtered { n, .. } = self.derivative {
+            d[index::FILTER_D] = n * (e.e_d - y[index::FILTER_D]);
+            d[index::FILTER_H] = n * (e.e_theta - y[index::FILTER_H]);
+        }
+        d[index::SQ_D] = e.e_d * e.e_d;
+        d[index::SQ_H] = e.e_theta * e.e_theta;
+        d[index::ABS_D] = e.e_d.abs();
+        d[index::ABS_H] = e.e_theta.abs();
+        d[index::TIME_ABS] = (t - self.t0) * (e.e_d.abs() + e.e_theta.abs());
+        d[index::DIST] = e.rho;
+        d[index::DIST_SQ] = e.rho * e.rho;
+        d[index::HEAD_ABS] = e.heading.abs();
+        d[index::HEAD_SQ] = e.heading * e.heading;
+        d
+    }
+
+    fn switching(&self, t: f64, y: &[f64; STATES]) -> Option<f64> {
+        if let Some(last) = self.last.get()
+            && last.matches(t, y)
+        {
+            return last.margin;
+        }
+        let e = self.errors(t, y);
+        self.margin(self.command(t, &e, y)?)
+    }
+
+    fn controlled_states(&self) -> usize {
+        index::CONTROLLED
+    }
+}

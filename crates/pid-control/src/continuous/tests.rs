@@ -1,0 +1,201 @@
+use super::*;
+use crate::ode::OdeOptions;
+use crate::{Circle, Pid, PidGains, ReferenceSample, TrackingGains, simulate};
+use ddmr_kinematics::WheelSpeeds;
+
+/// A point at rest at `(x, 0)`: with the robot at the origin facing it,
+/// the heading error stays 0 and the distance loop is one-dimensional.
+struct Fixed(f64);
+impl Reference for Fixed {
+    fn sample(&self, _t: f64) -> ReferenceSample {
+        ReferenceSample {
+            pose: Pose2::new(self.0, 0.0, 0.0),
+            ..ReferenceSample::default()
+        }
+    }
+}
+
+const D_O: f64 = crate::DEFAULT_STANDOFF;
+
+fn pid(linear: [f64; 3]) -> TrackingController {
+    TrackingController::new(TrackingGains::new(linear, [0.0; 3])).unwrap()
+}
+
+fn run(
+    plant: &DiffDrive,
+    c: &TrackingController,
+    r: &dyn Reference,
+    t: f64,
+    config: ContinuousConfig,
+) -> ContinuousRun {
+    let sim = SimConfig::default().with_duration(t).unwrap();
+    simulate_continuous(plant, c, r, &sim, &config).unwrap()
+}
+
+fn tight() -> ContinuousConfig {
+    ContinuousConfig::default().with_ode(OdeOptions::tight())
+}
+
+#[test]
+fn proportional_approach_matches_its_closed_form() {
+    // e' = -kp e: e = e0 exp(-kp t), ISE = e0² / (2 kp) (1 - exp(-2 kp T)).
+    let (kp, t, e0) = (0.5, 10.0, 2.0 - D_O);
+    let r = run(&DiffDrive::default(), &pid([kp, 0.0, 0.0]), &Fixed(2.0), t, tight());
+    let ise = e0 * e0 / (2.0 * kp) * (1.0 - (-2.0 * kp * t).exp());
+    assert!((r.metrics.ise - ise).abs() < 1e-8 * ise, "{} vs {ise}", r.metrics.ise);
+    assert_eq!(r.metrics.ise_heading, 0.0);
+    let x_end = 2.0 - D_O - e0 * (-kp * t).exp();
+    assert!((r.final_pose.x - x_end).abs() < 1e-9);
+    // Mean distance: d_o + e0 (1 - exp(-kp T)) / (kp T).
+    let mean = D_O + e0 * (1.0 - (-kp * t).exp()) / (kp * t);
+    assert!((r.metrics.mean_position_error - mean).abs() < 1e-8);
+    assert_eq!(r.stats.switches, 0);
+}
+
+#[test]
+fn ideal_derivative_divides_the_gain_by_one_plus_kd() {
+    // v = kp e + kd e', e' = -v: e' = -kp / (1 + kd) e.
+    let (kp, kd, t, e0) = (0.8, 0.6, 8.0, 3.0 - D_O);
+    let config = tight().with_derivative(Derivative::Ideal).unwrap();
+    let r = run(&DiffDrive::default(), &pid([kp, 0.0, kd]), &Fixed(3.0), t, config);
+    let rate = kp / (1.0 + kd);
+    let ise = e0 * e0 / (2.0 * rate) * (1.0 - (-2.0 * rate * t).exp());
+    assert!((r.metrics.ise - ise).abs() < 1e-8 * ise, "{} vs {ise}", r.metrics.ise);
+}
+
+#[test]
+fn filtered_derivative_matches_the_matrix_exponential() {
+    // z = (e, x_f): e' = -(kp e + kd N (e - x_f)), x_f' = N (e - x_f).
+    let (kp, kd, n, t, e0) = (0.8, 0.3, 20.0, 3.0, 2.0 - D_O);
+    for start_at_error in [false, true] {
+        let config = tight()
+            .with_derivative(Derivative::Filtered { n, start_at_error })
+            .unwrap();
+        let r = run(&DiffDrive::default(), &pid([kp, 0.0, kd]), &Fixed(2.0), t, config);
+        let a = nalgebra::Matrix2::new(-(kp + kd * n), kd * n, n, -n);
+        let z0 = nalgebra::Vector2::new(e0, if start_at_error { e0 } else { 0.0 });
+        let z = (a * t).exp() * z0;
+        let x_end = 2.0 - D_O - z[0];
+        assert!(
+            (r.final_pose.x - x_end).abs() < 1e-8,
+            "{start_at_error}: {} vs {x_end}",
+            r.final_pose.x
+        );
+    }
+}
+
+#[test]
+fn saturation_is_located_and_matches_its_closed_form() {
+    // Far from the point the wheels saturate: e' = -v_max until
+    // kp e = v_max at t_s, then e = (v_max / kp) exp(-kp (t - t_s)).
+    let limit = 10.0;
+    let plant = DiffDrive::default().with_max_wheel_speed(limit).unwrap();
+    let v_max = plant
+        .to_twist(WheelSpeeds {
+            right: limit,
+            left: limit,
+        })
+        .v;
+    let (kp, t) = (2.0, 12.0);
+    let target = 1.0 + D_O + 2.0 * v_max / kp * 4.0;
+    let e0 = target - D_O;
+    let r = run(&plant, &pid([kp, 0.0, 0.0]), &Fixed(target), t, tight());
+    let t_s = (e0 - v_max / kp) / v_max;
+    let e_s = v_max / kp;
+    let ise =
+        (e0.powi(3) - e_s.powi(3)) / (3.0 * v_max) + e_s * e_s / (2.0 * kp) * (1.0 - (-2.0 * kp * (t - t_s)).exp());
+    assert!(t_s > 0.5 && t_s < t - 1.0);
+    assert!((r.metrics.ise - ise).abs() < 1e-8 * ise, "{} vs {ise}", r.metrics.ise);
+    assert_eq!(r.stats.switches, 1);
+}
+
+#[test]
+fn default_tolerances_agree_with_tight_ones_on_the_circle() {
+    let plant = DiffDrive::default().with_max_wheel_speed(40.0).unwrap();
+    let c = TrackingController::new(TrackingGains::from([3.0, 0.5, 0.1, 8.0, 0.1, 0.2])).unwrap();
+    let sim = SimConfig::default();
+    let loose = simulate_continuous(&plant, &c, &Circle::paper(), &sim, &ContinuousConfig::default()).unwrap();
+    let exact = simulate_continuous(&plant, &c, &Circle::paper(), &sim, &tight()).unwrap();
+    let rel = (loose.metrics.ise - exact.metrics.ise).abs() / exact.metrics.ise;
+    assert!(rel < 1e-2, "ode45 defaults off by {rel}");
+    assert!(loose.stats.accepted < exact.stats.accepted);
+}
+
+#[test]
+fn the_continuous_loop_is_the_limit_of_the_discrete_one() {
+    // The discrete loop with the same filtered derivative (time constant
+    // 1/N, no kick) and the wheel limit: its ISE approaches the continuous
+    // one at first order in dt.
+    let n = 100.0;
+    let plant = DiffDrive::default().with_max_wheel_speed(40.0).unwrap();
+    let gains = TrackingGains::from([3.0, 0.5, 0.1, 8.0, 0.1, 0.2]);
+    let filtered = |g: [f64; 3]| {
+        Pid::new(PidGains::from(g))
+            .unwrap()
+            .with_derivative_filter(1.0 / n)
+            .unwrap()
+    };
+    let angular = filtered(gains.angular).with_angle_input(true);
+    let discrete = TrackingController::from_pids(filtered(gains.linear), angular);
+    let reference = Circle::paper();
+    let sim = SimConfig::default()
+        .with_duration(20.0)
+        .unwrap()
+        .with_initial_pose(Pose2::new(1.0, -0.5, 1.0))
+        .unwrap();
+    let config = tight()
+        .with_derivative(Derivative::Filtered {
+            n,
+            start_at_error: true,
+        })
+        .unwrap();
+    let cont = simulate_continuous(&plant, &discrete, &reference, &sim, &config).unwrap();
+    assert!(cont.stats.switches >= 1, "the set-up should saturate: {:?}", cont.stats);
+    let errors: Vec<f64> = [0.004, 0.002, 0.001]
+        .iter()
+        .map(|&dt| {
+            let mut c = discrete;
+            let trace = simulate(&plant, &mut c, &reference, &sim.with_dt(dt).unwrap()).unwrap();
+            (trace.metrics().ise - cont.metrics.ise).abs()
+        })
+        .collect();
+    for w in errors.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!((1.6..2.5).contains(&ratio), "not first order: {errors:?}");
+    }
+    assert!(
+        errors[2] < 5e-3 * cont.metrics.ise,
+        "{errors:?} of {}",
+        cont.metrics.ise
+    );
+}
+
+#[test]
+fn configuration_errors_are_typed() {
+    assert!(
+        ContinuousConfig::default()
+            .with_derivative(Derivative::Filtered {
+                n: 0.0,
+                start_at_error: false
+            })
+            .is_err()
+    );
+    assert!(
+        ContinuousConfig::default()
+            .with_derivative(Derivative::Filtered {
+                n: f64::NAN,
+                start_at_error: false
+            })
+            .is_err()
+    );
+    // kd1 = 1 facing away from the point: 1 + kd1 cos(pi) = 0.
+    let plant = DiffDrive::default();
+    let sim = SimConfig::default()
+        .with_duration(1.0)
+        .unwrap()
+        .with_initial_pose(Pose2::new(0.0, 0.0, core::f64::consts::PI))
+        .unwrap();
+    let config = ContinuousConfig::default().with_derivative(Derivative::Ideal).unwrap();
+    let e = simulate_continuous(&plant, &pid([1.0, 0.0, 1.0]), &Fixed(2.0), &sim, &config).unwrap_err();
+    assert!(matches!(e, ControlError::AlgebraicLoop { t, .. } if t == 0.0), "{e}");
+}
