@@ -24,6 +24,8 @@
 
 use ddmr_kinematics::{DiffDrive, Twist, WheelSpeeds};
 
+use crate::lanes::{atan2, sin_cos};
+
 /// The error rates' parts: `e_d' = rho_ref + rho_per_v v_s` and
 /// `e_theta' = phi_ref + phi_per_v v_s - omega_s`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -62,7 +64,7 @@ fn command(p1: f64, p2: f64, kd1: f64, kd2: f64, r: &Rates, a: Twist) -> Twist {
 
 /// The point of the limit's square in wheel space in direction `psi`.
 fn on_limit(psi: f64, limit: f64) -> WheelSpeeds {
-    let (s, c) = psi.sin_cos();
+    let (s, c) = sin_cos(psi);
     let m = c.abs().max(s.abs());
     WheelSpeeds {
         right: limit * c / m,
@@ -96,7 +98,7 @@ pub(super) fn saturated(
         (cross, dot > 0.0, a)
     };
     let w0 = plant.to_wheels(unsaturated);
-    let psi0 = w0.left.atan2(w0.right);
+    let psi0 = atan2(w0.left, w0.right);
     let step = core::f64::consts::TAU / WALK as f64;
     for j in 0..WALK {
         // Outward from psi0: +1, -1, +2, -2, ...

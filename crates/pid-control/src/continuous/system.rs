@@ -2,11 +2,14 @@
 
 use core::cell::Cell;
 
-use ddmr_kinematics::{DiffDrive, Pose2, Twist, normalize_angle};
+use ddmr_kinematics::{DiffDrive, Pose2, Twist};
 
 use super::ideal::{self, Rates};
 use super::{ContinuousConfig, Derivative, HeadingError};
 use crate::controller::{COMMAND_CAP, LINE_OF_SIGHT_MIN_DISTANCE};
+// The crate's own atan2, sin and cos (correctly rounded operations only):
+// the same bits on every x86-64 CPU, where libm picks FMA code on some.
+use crate::lanes::{atan2, sin_cos, wrap_angle as normalize_angle};
 use crate::ode::{Mode, OdeSystem};
 use crate::{Reference, TrackingController, TrackingGains, TrackingMetrics};
 
@@ -169,7 +172,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         let dy = r.pose.y - yy;
         let rho = (dx * dx + dy * dy).sqrt();
         let line_of_sight = rho > LINE_OF_SIGHT_MIN_DISTANCE;
-        let bearing = if line_of_sight { dy.atan2(dx) } else { r.pose.theta };
+        let bearing = if line_of_sight { atan2(dy, dx) } else { r.pose.theta };
         let e_theta = match self.heading {
             HeadingError::Wrapped => normalize_angle(bearing - theta),
             HeadingError::Unwrapped => bearing - theta,
@@ -177,9 +180,9 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         let rates = if self.derivative != Derivative::Ideal {
             Rates::default()
         } else if line_of_sight {
-            let (sr, cr) = r.pose.theta.sin_cos();
+            let (sr, cr) = sin_cos(r.pose.theta);
             let (xr_dot, yr_dot) = (r.v * cr, r.v * sr);
-            let (s, c) = (bearing - theta).sin_cos();
+            let (s, c) = sin_cos(bearing - theta);
             Rates {
                 rho_ref: (dx * xr_dot + dy * yr_dot) / rho,
                 rho_per_v: -c,
@@ -307,7 +310,7 @@ impl<R: Reference + ?Sized> OdeSystem<STATES> for LoopSystem<'_, R> {
         let Some(tw) = self.applied(t, &e, y) else {
             return [f64::NAN; STATES];
         };
-        let (s, c) = y[index::THETA].sin_cos();
+        let (s, c) = sin_cos(y[index::THETA]);
         let mut d = [0.0; STATES];
         d[index::X] = tw.v * c;
         d[index::Y] = tw.v * s;

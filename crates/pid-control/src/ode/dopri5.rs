@@ -129,17 +129,6 @@ pub struct Dopri5 {
     options: OdeOptions,
 }
 
-#[inline]
-fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
-    core::array::from_fn(|i| {
-        let mut s = 0.0;
-        for (c, k) in terms {
-            s += c * k[i];
-        }
-        y[i] + h * s
-    })
-}
-
 fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
     y.iter().all(|v| v.is_finite())
 }
@@ -176,20 +165,33 @@ impl Dopri5 {
         h: f64,
         m: Mode,
     ) -> Attempt<N> {
-        let k2 = sys.rhs(t + C2 * h, &axpy(y, h, &[(A21, k1)]), m);
-        let k3 = sys.rhs(t + C3 * h, &axpy(y, h, &[(A31, k1), (A32, &k2)]), m);
-        let k4 = sys.rhs(t + C4 * h, &axpy(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]), m);
-        let k5 = sys.rhs(
-            t + C5 * h,
-            &axpy(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-            m,
-        );
-        let k6 = sys.rhs(
-            t + h,
-            &axpy(y, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
-            m,
-        );
-        let y5 = axpy(y, h, &[(B1, k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
+        // Plain indexed loops: the compiler unrolls and vectorises them
+        // (array::from_fn over a slice of stages it did not).
+        let mut z = [0.0; N];
+        for i in 0..N {
+            z[i] = y[i] + h * (A21 * k1[i]);
+        }
+        let k2 = sys.rhs(t + C2 * h, &z, m);
+        for i in 0..N {
+            z[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        }
+        let k3 = sys.rhs(t + C3 * h, &z, m);
+        for i in 0..N {
+            z[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        }
+        let k4 = sys.rhs(t + C4 * h, &z, m);
+        for i in 0..N {
+            z[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        }
+        let k5 = sys.rhs(t + C5 * h, &z, m);
+        for i in 0..N {
+            z[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        }
+        let k6 = sys.rhs(t + h, &z, m);
+        let mut y5 = [0.0; N];
+        for i in 0..N {
+            y5[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+        }
         let k7 = sys.rhs(t + h, &y5, m);
         // ode45's norm: the largest error relative to max(|y|, |y_new|,
         // abs_tol / rel_tol), compared with rel_tol.
@@ -203,17 +205,17 @@ impl Dopri5 {
         if !(err.is_finite() && all_finite(&y5) && all_finite(&k7)) {
             err = f64::INFINITY;
         }
-        let r2: [f64; N] = core::array::from_fn(|i| y5[i] - y[i]);
-        let r3: [f64; N] = core::array::from_fn(|i| h * k1[i] - r2[i]);
-        let r4: [f64; N] = core::array::from_fn(|i| r2[i] - h * k7[i] - r3[i]);
-        let r5: [f64; N] =
-            core::array::from_fn(|i| h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]));
-        Attempt {
-            y: y5,
-            k7,
-            err,
-            r: [*y, r2, r3, r4, r5],
+        let mut r = [[0.0; N]; 5];
+        for i in 0..N {
+            let r2 = y5[i] - y[i];
+            let r3 = h * k1[i] - r2;
+            r[0][i] = y[i];
+            r[1][i] = r2;
+            r[2][i] = r3;
+            r[3][i] = r2 - h * k7[i] - r3;
+            r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
+        Attempt { y: y5, k7, err, r }
     }
 
     /// Integrates `sys` from `(t0, y0)` to `t_end`, calling `observer` with
