@@ -72,6 +72,27 @@ pub enum GridError {
         /// What is wrong with it.
         reason: &'static str,
     },
+    /// An inflation configuration whose inflation radius is smaller than
+    /// the inscribed radius (Nav2 warns about the same setting: the
+    /// exponential decay would start beyond the end of the inflation).
+    #[error(
+        "the inflation radius {inflation_radius} m is smaller than the inscribed radius {inscribed_radius} m; raise inflation_radius to at least the robot's inscribed radius (set inflation_radius before a larger inscribed radius, or use InflationConfig::new)"
+    )]
+    InflationRadius {
+        /// The inflation radius, metres.
+        inflation_radius: f64,
+        /// The inscribed radius, metres.
+        inscribed_radius: f64,
+    },
+    /// Two layers that must cover the same cells (an occupancy grid and its
+    /// unknown-cell mask) differ in size, resolution or origin.
+    #[error(
+        "the {what} differs between the occupancy grid and the unknown-cell mask; build the mask with the grid's width, height, resolution and origin"
+    )]
+    GeometryMismatch {
+        /// Which part of the geometry differs: `"size"`, `"resolution"` or `"origin"`.
+        what: &'static str,
+    },
 }
 
 /// Why a planning request was rejected or a planner gave up.

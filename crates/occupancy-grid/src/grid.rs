@@ -257,7 +257,7 @@ impl OccupancyGrid {
     }
 
     #[inline]
-    fn set_bit(&mut self, idx: usize, occupied: bool) {
+    pub(crate) fn set_bit(&mut self, idx: usize, occupied: bool) {
         let mask = 1u64 << (idx & 63);
         if occupied {
             self.bits[idx >> 6] |= mask;
@@ -339,6 +339,21 @@ impl OccupancyGrid {
             }
             *word |= bits;
         }
+    }
+
+    /// Whether any cell `(ix, iy)` with `x0 <= ix <= x1` is occupied, word
+    /// by word. The caller keeps `x0 <= x1 < width` and `iy < height`.
+    #[inline]
+    pub(crate) fn any_occupied_in_row(&self, iy: usize, x0: usize, x1: usize) -> bool {
+        debug_assert!(x0 <= x1 && x1 < self.width && iy < self.height);
+        let (start, end) = (iy * self.width + x0, iy * self.width + x1);
+        let (ws, we) = (start >> 6, end >> 6);
+        let lo = !0u64 << (start & 63);
+        let hi = !0u64 >> (63 - (end & 63));
+        if ws == we {
+            return self.bits[ws] & lo & hi != 0;
+        }
+        self.bits[ws] & lo != 0 || self.bits[ws + 1..we].iter().any(|&w| w != 0) || self.bits[we] & hi != 0
     }
 
     /// Sets every cell to free.

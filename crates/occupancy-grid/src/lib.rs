@@ -62,8 +62,10 @@
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
+mod cost;
 mod distance;
 mod error;
+mod footprint;
 mod free;
 mod grid;
 mod mapfile;
@@ -78,8 +80,12 @@ mod shape;
 pub mod testing;
 mod world;
 
+pub use cost::{
+    Costmap, FREE_SPACE, INSCRIBED_INFLATED_OBSTACLE, InflationConfig, LETHAL_OBSTACLE, NO_INFORMATION, UnknownCells,
+};
 pub use distance::{DistanceField, TOUCH_TOLERANCE};
 pub use error::{GridError, PlanError};
+pub use footprint::{Footprint, FootprintCheck, MAX_FOOTPRINT_VERTICES};
 pub use free::SAMPLE_FREE_ATTEMPTS;
 pub use grid::{MAX_CELLS, OccupancyGrid};
 pub use mapfile::{MapError, MapMode, PgmImage, RosMapOptions, RosMapYaml};

@@ -23,6 +23,7 @@ mod yaml;
 
 pub use pgm::PgmImage;
 pub use ros::RosMapOptions;
+pub(crate) use ros::{check_image, check_stem, for_each_cell, read_ros_map, write_file};
 pub use yaml::{MapMode, RosMapYaml};
 
 /// Why a map file could not be read or written.

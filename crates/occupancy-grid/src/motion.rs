@@ -5,9 +5,10 @@ use parry2d_f64::math::Rot2;
 
 use ddmr_kinematics::validate;
 
-use crate::Point;
 use crate::error::{GridError, finite, non_negative, positive};
+use crate::footprint::Footprint;
 use crate::shape::{ObstacleShape, pose};
+use crate::{Point, Pose2};
 
 /// What a [`LinearMotion`] does once it reaches its target.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -374,6 +375,42 @@ impl MovingObstacle {
             return false;
         }
         self.shape.distance_with_pose(&pose(c, self.rotation), p) <= radius
+    }
+
+    /// Whether `footprint` at `robot` (its reference point at the pose's
+    /// position, rotated by its heading; not snapped to a cell) touches or
+    /// overlaps the obstacle at time `t`, exactly: bounding circles first,
+    /// then the exact point distance from the reference point to the
+    /// obstacle decides when it exceeds the circumscribed radius (clear) or
+    /// is within the inscribed radius (collision), and otherwise a
+    /// parry2d-f64 intersection test of the two shapes. A disc footprint
+    /// gives [`MovingObstacle::collides_with_disc`]. At a time with no
+    /// defined position, as that method: conservative, by the
+    /// circumscribed radius.
+    pub fn collides_with_footprint(&self, footprint: &Footprint, robot: Pose2, t: f64) -> bool {
+        let p = robot.position();
+        let r = footprint.circumscribed_radius();
+        if self.motion.phase(t).is_none() {
+            return self.track_gap(p) <= r;
+        }
+        let c = self.position_at(t);
+        let reach = self.bounding_radius + r;
+        let (dx, dy) = (p.x - c.x, p.y - c.y);
+        if dx * dx + dy * dy > reach * reach {
+            return false;
+        }
+        let at = pose(c, self.rotation);
+        let d = self.shape.distance_with_pose(&at, p);
+        if d > r {
+            return false;
+        }
+        if footprint.contains_reference() && d <= footprint.inscribed_radius() {
+            return true;
+        }
+        let robot_pose = pose(p, Rot2::new(robot.theta));
+        // An unsupported pair (none among these shapes) counts as a collision.
+        parry2d_f64::query::intersection_test(&at, self.shape.as_parry(), &robot_pose, footprint.as_parry())
+            .map_or(true, |i| i.intersecting)
     }
 
     /// A conservative test for a disc of `radius` moving along the segment

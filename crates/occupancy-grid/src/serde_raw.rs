@@ -3,7 +3,7 @@
 //! so serialised data cannot build a value the constructors would reject.
 
 use crate::{
-    Goal, GridError, LinearMotion, MotionPolicy, MovingObstacle, ObstacleShape, OccupancyGrid, PlanError,
+    Footprint, Goal, GridError, LinearMotion, MotionPolicy, MovingObstacle, ObstacleShape, OccupancyGrid, PlanError,
     PlannerSettings, Point, World,
 };
 
@@ -107,6 +107,8 @@ pub(crate) struct WorldRaw {
     grid: OccupancyGrid,
     robot_radius: f64,
     #[serde(default)]
+    footprint: Option<Footprint>,
+    #[serde(default)]
     obstacles: Vec<MovingObstacle>,
 }
 
@@ -114,6 +116,11 @@ impl TryFrom<WorldRaw> for World {
     type Error = GridError;
 
     fn try_from(raw: WorldRaw) -> Result<Self, Self::Error> {
-        Ok(World::new(raw.grid, raw.robot_radius)?.with_obstacles(raw.obstacles))
+        let world = World::new(raw.grid, raw.robot_radius)?;
+        let world = match raw.footprint {
+            Some(footprint) => world.with_footprint(footprint),
+            None => world,
+        };
+        Ok(world.with_obstacles(raw.obstacles))
     }
 }

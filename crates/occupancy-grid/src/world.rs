@@ -1,11 +1,12 @@
 //! The world a planner plans in: a static grid, its distance field, moving
-//! obstacles and a disc-shaped robot.
+//! obstacles and the robot's footprint (a disc by default).
 
-use ddmr_kinematics::Path;
+use ddmr_kinematics::{Path, Pose2};
 
 use crate::Point;
 use crate::distance::DistanceField;
 use crate::error::{GridError, PlanError, non_negative};
+use crate::footprint::{Footprint, FootprintCheck};
 use crate::grid::OccupancyGrid;
 use crate::motion::MovingObstacle;
 
@@ -27,9 +28,27 @@ use crate::motion::MovingObstacle;
 /// Points outside the map are never free; the map's border is not an
 /// obstacle in itself (as in MATLAB).
 ///
-/// With the `serde` feature a world serialises as its grid, robot radius
-/// and obstacles; deserialising rebuilds the distance field and the
-/// inflated grid through [`World::new`].
+/// ## Footprints
+///
+/// A world can carry a [`Footprint`] instead of a disc
+/// ([`World::with_footprint`]), e.g. a rectangular robot. The
+/// heading-free queries above then check the footprint swept through every
+/// heading, its circumscribed disc: [`World::robot_radius`] is the
+/// circumscribed radius, and the inflated grid is inflated by it, so every
+/// planner that knows only discs stays collision-free. The pose queries
+/// [`World::is_pose_free_static`], [`World::check_pose_static`] and
+/// [`World::is_pose_free_at`] check the oriented footprint itself: through
+/// the distance field when it decides (clearance beyond the circumscribed
+/// radius: free; within the inscribed radius: collision), with the exact
+/// polygon test in between (see [`Footprint`] for the cell-level rule),
+/// and exactly against moving obstacles
+/// ([`MovingObstacle::collides_with_footprint`]). With a disc footprint
+/// (the default) the pose queries equal the point queries.
+///
+/// With the `serde` feature a world serialises as its grid, robot radius,
+/// footprint (only when it is not a disc) and obstacles; deserialising
+/// rebuilds the distance field and the inflated grid through
+/// [`World::new`] and [`World::with_footprint`].
 #[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::WorldRaw"))]
@@ -40,6 +59,8 @@ pub struct World {
     #[cfg_attr(feature = "serde", serde(skip))]
     inflated: OccupancyGrid,
     robot_radius: f64,
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Footprint::is_disc"))]
+    footprint: Footprint,
     obstacles: Vec<MovingObstacle>,
 }
 
@@ -61,6 +82,7 @@ impl World {
             field,
             inflated,
             robot_radius,
+            footprint: Footprint::disc_unchecked(robot_radius),
             obstacles: Vec::new(),
         })
     }
@@ -84,7 +106,8 @@ impl World {
         self.obstacles.push(obstacle);
     }
 
-    /// The same world for a robot of another radius (recomputes the inflated grid).
+    /// The same world for a disc robot of another radius (recomputes the
+    /// inflated grid; a footprint set before is replaced by the disc).
     ///
     /// # Errors
     /// As [`World::new`].
@@ -95,8 +118,27 @@ impl World {
             "the robot radius is in metres; use 0 for a point robot",
         )?;
         self.robot_radius = robot_radius;
+        self.footprint = Footprint::disc_unchecked(robot_radius);
         self.inflated = self.field.threshold(robot_radius);
         Ok(self)
+    }
+
+    /// The same world for a robot of the given footprint: the robot radius
+    /// becomes its circumscribed radius and the inflated grid is recomputed
+    /// for it (see the type's section on footprints).
+    /// `with_footprint(Footprint::disc(r)?)` is `with_robot_radius(r)`.
+    #[must_use]
+    pub fn with_footprint(mut self, footprint: Footprint) -> Self {
+        self.robot_radius = footprint.circumscribed_radius();
+        self.inflated = self.field.threshold(self.robot_radius);
+        self.footprint = footprint;
+        self
+    }
+
+    /// The robot's footprint (a disc of the robot radius unless
+    /// [`World::with_footprint`] set another).
+    pub fn footprint(&self) -> &Footprint {
+        &self.footprint
     }
 
     /// The static grid.
@@ -114,7 +156,8 @@ impl World {
         &self.inflated
     }
 
-    /// The robot's radius in metres.
+    /// The robot's radius in metres: for a footprint, its circumscribed
+    /// radius, which the heading-free queries check.
     pub fn robot_radius(&self) -> f64 {
         self.robot_radius
     }
@@ -149,6 +192,68 @@ impl World {
         }
         let r = self.robot_radius;
         !self.obstacles.iter().any(|o| o.collides_with_disc(p, r, t))
+    }
+
+    /// How the footprint at `pose` fares against the static map, and what
+    /// decided it: the distance field alone (one lookup) or the exact
+    /// polygon test. See [`Footprint`] for the cell-level rule.
+    #[inline]
+    pub fn check_pose_static(&self, pose: Pose2) -> FootprintCheck {
+        self.footprint
+            .check_static(&self.grid, &self.field, pose.position(), pose.theta)
+    }
+
+    /// Whether the footprint at `pose` is clear of the static map
+    /// ([`World::check_pose_static`]). For a disc footprint,
+    /// [`World::is_free_static`] of the pose's position.
+    #[inline]
+    pub fn is_pose_free_static(&self, pose: Pose2) -> bool {
+        self.check_pose_static(pose).is_free()
+    }
+
+    /// [`World::is_pose_free_static`] by the exact test alone, without the
+    /// distance-field shortcuts; the same answer, for tests and benchmarks.
+    pub fn is_pose_free_static_exact(&self, pose: Pose2) -> bool {
+        self.footprint
+            .hits_static_exact(&self.grid, pose.position(), pose.theta)
+            .is_some_and(|hit| !hit)
+    }
+
+    /// Whether the footprint at `pose` is clear of the static map and of
+    /// every moving obstacle at time `t` (exactly, see
+    /// [`MovingObstacle::collides_with_footprint`]). For a disc footprint,
+    /// [`World::is_free_at`] of the pose's position.
+    #[inline]
+    pub fn is_pose_free_at(&self, pose: Pose2, t: f64) -> bool {
+        if !self.is_pose_free_static(pose) {
+            return false;
+        }
+        !self
+            .obstacles
+            .iter()
+            .any(|o| o.collides_with_footprint(&self.footprint, pose, t))
+    }
+
+    /// Checks a start pose at time `t`: inside the map, and the footprint
+    /// there free of static and moving obstacles ([`World::is_pose_free_at`]).
+    ///
+    /// # Errors
+    /// As [`World::check_start`].
+    pub fn check_start_pose(&self, pose: Pose2, t: f64) -> Result<(), PlanError> {
+        let p = pose.position();
+        if !self.contains(p) || self.footprint.is_disc() {
+            return self.check_start(p, t);
+        }
+        if !self.is_pose_free_at(pose, t) {
+            return Err(PlanError::StartInCollision {
+                x: p.x,
+                y: p.y,
+                t,
+                clearance: self.clearance_at(p, t),
+                robot_radius: self.robot_radius(),
+            });
+        }
+        Ok(())
     }
 
     /// Distance from `p` to the nearest static (cell-quantised, see

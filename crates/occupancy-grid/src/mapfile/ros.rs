@@ -3,7 +3,7 @@
 
 use std::path::{Path as FsPath, PathBuf};
 
-use super::{MapError, PgmImage, RosMapYaml};
+use super::{MapError, MapMode, PgmImage, RosMapYaml};
 use crate::Point;
 use crate::error::GridError;
 use crate::grid::OccupancyGrid;
@@ -109,7 +109,7 @@ fn read_regular(path: &FsPath, max: u64) -> Result<Vec<u8>, MapError> {
 
 /// Checks that `stem` is a plain file name, so `<dir>/<stem>.yaml` and its
 /// image land in `dir`.
-fn check_stem(stem: &str) -> Result<(), MapError> {
+pub(crate) fn check_stem(stem: &str) -> Result<(), MapError> {
     let what = if stem.is_empty() {
         "the file stem is empty; pass a name such as \"map\""
     } else if stem.contains(['/', '\\']) {
@@ -127,40 +127,108 @@ fn check_stem(stem: &str) -> Result<(), MapError> {
     })
 }
 
+/// Reads a ROS map's YAML at `yaml_path` and the image it names (see
+/// [`OccupancyGrid::load_ros_map`] for the checks).
+pub(crate) fn read_ros_map(yaml_path: &FsPath, allow_outside: bool) -> Result<(RosMapYaml, PgmImage), MapError> {
+    let text = read_regular(yaml_path, MAX_YAML_BYTES)?;
+    let text = String::from_utf8(text).map_err(|e| MapError::Yaml {
+        line: 1 + e.as_bytes()[..e.utf8_error().valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count(),
+        what: "the file is not valid UTF-8 text".into(),
+    })?;
+    // The saphyr crate parses the YAML now (RosMapYaml::parse); the size cap above bounds its work.
+    let meta = RosMapYaml::parse(&text)?;
+    let dir = match yaml_path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => FsPath::new("."),
+    };
+    let image_path = dir.join(&meta.image);
+    let image_path = if allow_outside {
+        image_path
+    } else {
+        let canonical_dir = std::fs::canonicalize(dir).map_err(|e| read_error(dir, &e))?;
+        let canonical = std::fs::canonicalize(&image_path).map_err(|e| read_error(&image_path, &e))?;
+        if !canonical.starts_with(&canonical_dir) {
+            return Err(MapError::ImageOutsideMapDir {
+                image: image_path,
+                dir: canonical_dir,
+            });
+        }
+        canonical
+    };
+    let image = PgmImage::parse(&read_regular(&image_path, MAX_PGM_BYTES)?)?;
+    Ok((meta, image))
+}
+
+/// An all-free grid with the map's geometry, after checking the metadata
+/// and that the image holds one pixel per cell.
+pub(crate) fn check_image(image: &PgmImage, meta: &RosMapYaml) -> Result<OccupancyGrid, MapError> {
+    meta.check()?;
+    let origin = Point::new(meta.origin[0], meta.origin[1]);
+    let g = OccupancyGrid::new(image.width, image.height, meta.resolution, origin)?;
+    if image.pixels.len() != image.width * image.height {
+        return Err(GridError::SizeMismatch {
+            expected: image.width * image.height,
+            got: image.pixels.len(),
+        }
+        .into());
+    }
+    Ok(g)
+}
+
+/// Calls `f(ix, iy, cell)` for every pixel of a trinary or scale map (image
+/// row 0 is the top row, `iy = height - 1`), with `cell` `Some(true)` for
+/// occupied (`p > occupied_thresh`), `Some(false)` for free (`p <
+/// free_thresh`) and `None` for unknown, `p` being the pixel's occupancy
+/// probability. The image must hold one pixel per cell ([`check_image`]).
+pub(crate) fn for_each_cell(image: &PgmImage, meta: &RosMapYaml, mut f: impl FnMut(usize, usize, Option<bool>)) {
+    let max = f64::from(image.maxval.max(1));
+    for row in 0..image.height {
+        let iy = image.height - 1 - row;
+        for ix in 0..image.width {
+            let v = f64::from(image.pixels[row * image.width + ix]);
+            let p = if meta.negate { v / max } else { (max - v) / max };
+            let cell = if p > meta.occupied_thresh {
+                Some(true)
+            } else if p < meta.free_thresh {
+                Some(false)
+            } else {
+                None
+            };
+            f(ix, iy, cell);
+        }
+    }
+}
+
+/// Writes `bytes` to `path`, naming the file in the error.
+pub(crate) fn write_file(path: PathBuf, bytes: &[u8]) -> Result<PathBuf, MapError> {
+    std::fs::write(&path, bytes).map_err(|e| MapError::Io {
+        action: "write",
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    Ok(path)
+}
+
 impl OccupancyGrid {
     /// A grid from a decoded PGM image and its YAML metadata.
     ///
     /// # Errors
     /// [`MapError::Grid`] when the resolution or origin is invalid.
     pub fn from_ros_map(image: &PgmImage, meta: &RosMapYaml, options: RosMapOptions) -> Result<Self, MapError> {
-        meta.check()?;
-        let origin = Point::new(meta.origin[0], meta.origin[1]);
-        let mut g = OccupancyGrid::new(image.width, image.height, meta.resolution, origin)?;
-        if image.pixels.len() != image.width * image.height {
-            return Err(GridError::SizeMismatch {
-                expected: image.width * image.height,
-                got: image.pixels.len(),
-            }
-            .into());
+        if meta.mode == MapMode::Raw {
+            return Err(MapError::Metadata {
+                what: "mode raw holds cell values, not occupancy (this crate writes cost layers so); read it with Costmap::load, or give the map mode trinary".into(),
+            });
         }
-        let max = f64::from(image.maxval.max(1));
-        for row in 0..image.height {
-            let iy = image.height - 1 - row;
-            for ix in 0..image.width {
-                let v = f64::from(image.pixels[row * image.width + ix]);
-                let p = if meta.negate { v / max } else { (max - v) / max };
-                let occupied = if p > meta.occupied_thresh {
-                    true
-                } else if p < meta.free_thresh {
-                    false
-                } else {
-                    options.unknown_is_occupied
-                };
-                if occupied {
-                    g.set_cell(ix, iy, true)?;
-                }
+        let mut g = check_image(image, meta)?;
+        for_each_cell(image, meta, |ix, iy, cell| {
+            if cell.unwrap_or(options.unknown_is_occupied) {
+                g.set_bit(iy * image.width + ix, true);
             }
-        }
+        });
         Ok(g)
     }
 
@@ -185,36 +253,7 @@ impl OccupancyGrid {
     /// [`MapError::NotAFile`], [`MapError::FileTooLarge`],
     /// [`MapError::ImageOutsideMapDir`], and any parse error.
     pub fn load_ros_map(yaml_path: impl AsRef<FsPath>, options: RosMapOptions) -> Result<Self, MapError> {
-        let yaml_path = yaml_path.as_ref();
-        let text = read_regular(yaml_path, MAX_YAML_BYTES)?;
-        let text = String::from_utf8(text).map_err(|e| MapError::Yaml {
-            line: 1 + e.as_bytes()[..e.utf8_error().valid_up_to()]
-                .iter()
-                .filter(|&&b| b == b'\n')
-                .count(),
-            what: "the file is not valid UTF-8 text".into(),
-        })?;
-        // The saphyr crate parses the YAML now (RosMapYaml::parse); the size cap above bounds its work.
-        let meta = RosMapYaml::parse(&text)?;
-        let dir = match yaml_path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d,
-            _ => FsPath::new("."),
-        };
-        let image_path = dir.join(&meta.image);
-        let image_path = if options.allow_image_outside_dir {
-            image_path
-        } else {
-            let canonical_dir = std::fs::canonicalize(dir).map_err(|e| read_error(dir, &e))?;
-            let canonical = std::fs::canonicalize(&image_path).map_err(|e| read_error(&image_path, &e))?;
-            if !canonical.starts_with(&canonical_dir) {
-                return Err(MapError::ImageOutsideMapDir {
-                    image: image_path,
-                    dir: canonical_dir,
-                });
-            }
-            canonical
-        };
-        let image = PgmImage::parse(&read_regular(&image_path, MAX_PGM_BYTES)?)?;
+        let (meta, image) = read_ros_map(yaml_path.as_ref(), options.allow_image_outside_dir)?;
         Self::from_ros_map(&image, &meta, options)
     }
 
@@ -259,16 +298,8 @@ impl OccupancyGrid {
         let dir = dir.as_ref();
         let image_name = format!("{stem}.pgm");
         let (yaml, pgm) = self.to_ros_map_bytes(&image_name, true)?;
-        let write = |p: PathBuf, bytes: &[u8]| {
-            std::fs::write(&p, bytes).map_err(|e| MapError::Io {
-                action: "write",
-                path: p.clone(),
-                message: e.to_string(),
-            })?;
-            Ok::<PathBuf, MapError>(p)
-        };
-        write(dir.join(&image_name), &pgm)?;
-        write(dir.join(format!("{stem}.yaml")), yaml.as_bytes())
+        write_file(dir.join(&image_name), &pgm)?;
+        write_file(dir.join(format!("{stem}.yaml")), yaml.as_bytes())
     }
 }
 

@@ -20,6 +20,22 @@ pub enum MapMode {
     /// The same thresholds, with intermediate values meaning probabilities;
     /// for a binary grid this reads exactly as `Trinary`.
     Scale,
+    /// Pixel values are the cell values themselves (`map_server`'s `raw`
+    /// mode: "value = value"). This crate writes its cost layers this way,
+    /// one Nav2 cost (0 to 255) per pixel, and reads them back with
+    /// [`Costmap::load`](crate::Costmap::load); a binary grid refuses it.
+    Raw,
+}
+
+impl MapMode {
+    /// The YAML spelling: `"trinary"`, `"scale"` or `"raw"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Trinary => "trinary",
+            Self::Scale => "scale",
+            Self::Raw => "raw",
+        }
+    }
 }
 
 /// The contents of a ROS `map_server` YAML file.
@@ -171,12 +187,13 @@ impl RosMapYaml {
                     let bad = || MapError::YamlValue {
                         line: v.span.start.line(),
                         key: "mode",
-                        expected: "trinary or scale (raw is not supported)",
+                        expected: "trinary, scale or raw",
                         found: describe(v),
                     };
                     mode = Some(match text_of(v).ok_or_else(bad)?.0 {
                         "trinary" => MapMode::Trinary,
                         "scale" => MapMode::Scale,
+                        "raw" => MapMode::Raw,
                         _ => return Err(bad()),
                     });
                 }
@@ -259,7 +276,7 @@ impl RosMapYaml {
         let mut s = String::new();
         let _ = writeln!(s, "image: {}", quote_if_needed(&self.image));
         if self.mode != MapMode::Trinary {
-            let _ = writeln!(s, "mode: scale");
+            let _ = writeln!(s, "mode: {}", self.mode.as_str());
         }
         let _ = writeln!(s, "resolution: {}", self.resolution);
         let _ = writeln!(
@@ -547,9 +564,12 @@ mod tests {
         let e = RosMapYaml::parse("image: ''\nresolution: 1\norigin: [0,0,0]\n").unwrap_err();
         assert!(matches!(e, MapError::Metadata { .. }));
         assert_eq!(
-            key_error("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nmode: raw\n"),
+            key_error("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nmode: bitmap\n"),
             (4, "mode")
         );
+        let raw = RosMapYaml::parse("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nmode: raw\n").unwrap();
+        assert_eq!(raw.mode, MapMode::Raw);
+        assert_eq!(RosMapYaml::parse(&raw.to_yaml().unwrap()).unwrap(), raw);
         assert_eq!(
             key_error("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nnegate: 2\n"),
             (4, "negate")

@@ -1,0 +1,222 @@
+use super::*;
+use crate::{MovingObstacle, ObstacleShape, Pose2, World};
+use approx::assert_abs_diff_eq;
+use ddmr_kinematics::validate::{Expected, ParamError};
+
+fn p(x: f64, y: f64) -> Point {
+    Point::new(x, y)
+}
+
+#[test]
+fn constructors_compute_the_radii() {
+    let d = Footprint::disc(0.3).unwrap();
+    assert!(d.is_disc() && d.contains_reference());
+    assert_eq!((d.circumscribed_radius(), d.inscribed_radius()), (0.3, 0.3));
+    assert_eq!(d.vertices(), None);
+    assert_eq!(Footprint::default(), Footprint::disc(0.0).unwrap());
+
+    let r = Footprint::rectangle(1.0, 0.4).unwrap();
+    assert!(!r.is_disc());
+    assert_abs_diff_eq!(r.inscribed_radius(), 0.2, epsilon = 1e-15);
+    assert_abs_diff_eq!(r.circumscribed_radius(), 0.5f64.hypot(0.2), epsilon = 1e-15);
+    assert_eq!(
+        r.vertices().unwrap(),
+        [p(-0.5, -0.2), p(0.5, -0.2), p(0.5, 0.2), p(-0.5, 0.2)]
+    );
+    // Clockwise, with a repeated and a collinear vertex, from another start: the same polygon.
+    let same = Footprint::polygon(&[
+        p(0.5, 0.2),
+        p(0.5, 0.0),
+        p(0.5, -0.2),
+        p(-0.5, -0.2),
+        p(-0.5, -0.2),
+        p(-0.5, 0.2),
+    ])
+    .unwrap();
+    assert_eq!(same, r);
+    assert_ne!(r, Footprint::rectangle(1.0, 0.5).unwrap());
+    assert_ne!(Footprint::disc(0.5).unwrap(), r);
+
+    // A robot whose rotation centre (the rear axle) is not its centre.
+    let offset = Footprint::polygon(&[p(-0.1, -0.2), p(0.7, -0.2), p(0.7, 0.2), p(-0.1, 0.2)]).unwrap();
+    assert_abs_diff_eq!(offset.inscribed_radius(), 0.1, epsilon = 1e-15);
+    assert_abs_diff_eq!(offset.circumscribed_radius(), 0.7f64.hypot(0.2), epsilon = 1e-15);
+    // The reference point outside the outline: no inscribed disc.
+    let ahead = Footprint::polygon(&[p(0.2, -0.2), p(0.6, -0.2), p(0.6, 0.2), p(0.2, 0.2)]).unwrap();
+    assert!(!ahead.contains_reference());
+    assert_eq!(ahead.inscribed_radius(), 0.0);
+}
+
+#[test]
+fn bad_footprints_are_rejected() {
+    let invalid = |r: Result<Footprint, GridError>| assert!(matches!(r, Err(GridError::InvalidShape { .. })), "{r:?}");
+    invalid(Footprint::polygon(&[p(0.0, 0.0), p(1.0, 0.0)]));
+    invalid(Footprint::polygon(&[p(0.0, 0.0), p(1.0, 1.0), p(2.0, 2.0)]));
+    invalid(Footprint::polygon(&[p(0.0, 0.0); 4]));
+    // An L shape (a reflex vertex) and a pentagram (left turns, winding twice).
+    invalid(Footprint::polygon(&[
+        p(0.0, 0.0),
+        p(2.0, 0.0),
+        p(2.0, 1.0),
+        p(1.0, 1.0),
+        p(1.0, 2.0),
+        p(0.0, 2.0),
+    ]));
+    let star: Vec<Point> = (0..5)
+        .map(|i| {
+            let a = core::f64::consts::TAU * f64::from(i * 2 % 5) / 5.0;
+            p(a.cos(), a.sin())
+        })
+        .collect();
+    invalid(Footprint::polygon(&star));
+    invalid(Footprint::polygon(&vec![p(1.0, 0.0); MAX_FOOTPRINT_VERTICES + 1]));
+    invalid(Footprint::polygon(&[p(0.0, 0.0), p(1e-120, 0.0), p(0.0, 1e-120)]));
+    assert!(matches!(
+        Footprint::polygon(&[p(0.0, 0.0), p(f64::NAN, 0.0), p(0.0, 1.0)]),
+        Err(GridError::Param(ParamError {
+            expected: Expected::Finite,
+            ..
+        }))
+    ));
+    assert!(matches!(
+        Footprint::rectangle(0.0, 1.0),
+        Err(GridError::Param(ParamError {
+            name: "length",
+            expected: Expected::Positive,
+            ..
+        }))
+    ));
+    assert!(matches!(
+        Footprint::disc(-0.1),
+        Err(GridError::Param(ParamError {
+            expected: Expected::NonNegative,
+            ..
+        }))
+    ));
+}
+
+#[test]
+fn outlines_and_local_containment() {
+    let r = Footprint::rectangle(1.0, 0.4).unwrap();
+    assert!(r.contains_local(p(0.5, 0.2)) && r.contains_local(p(0.0, 0.0)));
+    assert!(!r.contains_local(p(0.51, 0.0)) && !r.contains_local(p(0.0, -0.21)));
+    let o = r.outline_at(p(1.0, 2.0), core::f64::consts::FRAC_PI_2, 8);
+    assert_abs_diff_eq!(o[0].x, 1.2, epsilon = 1e-12); // (-0.5, -0.2) rotated by 90 degrees
+    assert_abs_diff_eq!(o[0].y, 1.5, epsilon = 1e-12);
+    assert_eq!(Footprint::disc(1.0).unwrap().outline(2).len(), 3);
+    assert!(Footprint::disc(1.0).unwrap().contains_local(p(0.6, 0.8)));
+}
+
+/// A 4 m x 4 m map at 0.1 m with one occupied cell at (2.05, 2.05).
+fn dot_world() -> World {
+    let mut g = OccupancyGrid::new(40, 40, 0.1, Point::origin()).unwrap();
+    g.set_cell(20, 20, true).unwrap();
+    World::new(g, 0.0).unwrap()
+}
+
+#[test]
+fn a_rectangle_is_checked_through_the_field_and_exactly_in_between() {
+    let w = dot_world().with_footprint(Footprint::rectangle(1.0, 0.4).unwrap());
+    assert_abs_diff_eq!(w.robot_radius(), 0.5f64.hypot(0.2), epsilon = 1e-15);
+    let at = |x: f64, y: f64, th: f64| w.check_pose_static(Pose2::new(x, y, th));
+    // The obstacle centre is 0.4 m ahead of the pose's cell centre (1.65, 2.05).
+    assert_eq!(at(1.65, 2.05, 0.0), FootprintCheck::CollidesExact);
+    assert_eq!(at(1.65, 2.05, core::f64::consts::FRAC_PI_2), FootprintCheck::FreeExact);
+    // Exactly at the front edge (0.5 m ahead): touching is a collision.
+    assert_eq!(at(1.55, 2.05, 0.0), FootprintCheck::CollidesExact);
+    assert_eq!(at(1.45, 2.05, 0.0), FootprintCheck::FreeByClearance);
+    assert_eq!(at(2.05, 1.95, 1.0), FootprintCheck::CollidesByClearance);
+    assert_eq!(at(-1.0, 2.0, 0.0), FootprintCheck::OutsideMap);
+    assert!(!FootprintCheck::OutsideMap.is_free());
+    // Everywhere, the exact test alone agrees with the check.
+    for iy in 0..40 {
+        for ix in 0..40 {
+            for th in [0.0, 0.3, 1.2, -2.5] {
+                let pose = Pose2::new(0.1 * f64::from(ix) + 0.05, 0.1 * f64::from(iy) + 0.05, th);
+                assert_eq!(
+                    w.is_pose_free_static(pose),
+                    w.is_pose_free_static_exact(pose),
+                    "{pose:?}"
+                );
+            }
+        }
+    }
+    // The heading-free queries use the circumscribed disc.
+    assert!(!w.is_free_at(Point::new(1.55, 2.05), 0.0));
+    assert!(w.is_pose_free_at(Pose2::new(1.55, 2.55, 0.0), 0.0));
+}
+
+#[test]
+fn a_disc_footprint_is_the_disc_robot() {
+    let mut g = OccupancyGrid::new(30, 20, 0.1, Point::new(-1.0, -1.0)).unwrap();
+    for (ix, iy) in [(3, 4), (10, 10), (11, 10), (25, 2), (0, 19)] {
+        g.set_cell(ix, iy, true).unwrap();
+    }
+    for r in [0.0, 0.1, 0.25, 0.3, 0.45] {
+        let disc = World::new(g.clone(), r).unwrap();
+        let fp = World::new(g.clone(), 0.7)
+            .unwrap()
+            .with_footprint(Footprint::disc(r).unwrap());
+        assert_eq!(fp.inflated_grid(), disc.inflated_grid());
+        for iy in -2..22 {
+            for ix in -2..32 {
+                let q = Point::new(-1.0 + 0.1 * f64::from(ix) + 0.03, -1.0 + 0.1 * f64::from(iy) + 0.07);
+                let pose = Pose2::new(q.x, q.y, 0.4);
+                assert_eq!(fp.is_pose_free_static(pose), disc.is_free_static(q), "r = {r}, {q:?}");
+                assert!(fp.check_pose_static(pose).by_clearance() || !fp.contains(q));
+                assert_eq!(
+                    fp.is_pose_free_static_exact(pose),
+                    disc.is_free_static(q),
+                    "r = {r}, {q:?}"
+                );
+            }
+        }
+        assert_eq!(
+            disc.clone().with_robot_radius(r).unwrap().footprint(),
+            &Footprint::disc(r).unwrap()
+        );
+    }
+}
+
+#[test]
+fn moving_obstacles_are_checked_against_the_oriented_footprint() {
+    let fp = Footprint::rectangle(1.0, 0.4).unwrap();
+    // A 0.2 m disc 0.6 m ahead of the robot, moving away along +x at 1 m/s.
+    let o = MovingObstacle::new(ObstacleShape::disc(0.2).unwrap(), p(0.6, 0.0), p(5.6, 0.0), 1.0).unwrap();
+    let robot = |th: f64| Pose2::new(0.0, 0.0, th);
+    assert!(o.collides_with_footprint(&fp, robot(0.0), 0.0)); // front edge at 0.5, disc from 0.4
+    assert!(!o.collides_with_footprint(&fp, robot(core::f64::consts::FRAC_PI_2), 0.0));
+    assert!(!o.collides_with_footprint(&fp, robot(0.0), 0.2)); // disc from 0.6
+    // A disc footprint agrees with collides_with_disc.
+    let disc = Footprint::disc(0.45).unwrap();
+    for t in [0.0, 0.1, 0.2, 0.3] {
+        assert_eq!(
+            o.collides_with_footprint(&disc, robot(1.0), t),
+            o.collides_with_disc(p(0.0, 0.0), 0.45, t)
+        );
+    }
+    // A rotated rectangle obstacle whose corner pokes at the robot's side.
+    let r = MovingObstacle::fixed(ObstacleShape::rectangle(0.4, 0.4).unwrap(), p(0.0, 0.45))
+        .unwrap()
+        .with_orientation(core::f64::consts::FRAC_PI_4)
+        .unwrap();
+    // The corner reaches down to y = 0.45 - 0.2 * sqrt(2) = 0.167 < 0.2.
+    assert!(r.collides_with_footprint(&fp, robot(0.0), 0.0));
+    assert!(!r.collides_with_footprint(&fp, Pose2::new(0.0, -0.05, 0.0), 0.0));
+    // The same in a world, with the start checks.
+    let moved = MovingObstacle::fixed(ObstacleShape::rectangle(0.4, 0.4).unwrap(), p(1.0, 1.45))
+        .unwrap()
+        .with_orientation(core::f64::consts::FRAC_PI_4)
+        .unwrap();
+    let world = dot_world().with_footprint(fp).with_obstacle(moved);
+    assert!(!world.is_pose_free_at(Pose2::new(1.0, 1.0, 0.0), 0.0));
+    assert!(world.is_pose_free_at(Pose2::new(1.0, 0.95, 0.0), 0.0));
+    assert!(world.is_pose_free_static(Pose2::new(1.0, 1.0, 0.0)));
+    assert!(matches!(
+        world.check_start_pose(Pose2::new(1.0, 1.0, 0.0), 0.0),
+        Err(crate::PlanError::StartInCollision { .. })
+    ));
+    assert!(world.check_start_pose(Pose2::new(1.0, 0.95, 0.0), 0.0).is_ok());
+    // Heading-free, the circumscribed disc reaches the obstacle.
+    assert!(world.check_start(Point::new(1.0, 0.95), 0.0).is_err());
+}
