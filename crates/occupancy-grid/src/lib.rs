@@ -17,6 +17,16 @@
 //! - [`World`]: static grid + moving obstacles + robot radius, with the
 //!   space-time queries [`World::is_free_at`], [`World::clearance_at`],
 //!   [`World::segment_is_free_at`] and [`World::snapshot`];
+//! - [`Footprint`]: a disc or an oriented convex polygon (a rectangular
+//!   robot) that a [`World`] can carry instead of its disc
+//!   ([`World::with_footprint`]), checked by [`World::is_pose_free_at`]
+//!   through the distance field where it decides and by an exact polygon
+//!   test in between, and exactly against moving obstacles;
+//! - [`Costmap`]: a cost layer with the semantics of Nav2's inflation layer
+//!   ([`LETHAL_OBSTACLE`], [`INSCRIBED_INFLATED_OBSTACLE`], an exponential
+//!   decay by the [`InflationConfig`]'s cost scaling factor, a policy for
+//!   unknown cells), computed from the exact distance field and read and
+//!   written as a ROS map;
 //! - the [`Planner`] trait with [`PlanRequest`], [`Path`], [`PlanStats`],
 //!   [`Plan`] and [`PlanError`], shared by every planner in the workspace;
 //! - map files: ROS `map_server` PGM (P5 and P2) + YAML, read and written

@@ -184,3 +184,48 @@ fn invalid_grids_are_rejected_with_the_constructor_message() {
     let expected = World::new(full, -0.5).unwrap_err().to_string();
     rejected::<World>(&format!(r#"{{"grid":{grid},"robot_radius":-0.5}}"#), &expected);
 }
+
+#[test]
+fn footprints_costmaps_and_footprint_worlds_round_trip() {
+    use occupancy_grid::{Costmap, Footprint, InflationConfig, UnknownCells};
+    let rect = Footprint::rectangle(0.8, 0.5).unwrap();
+    round_trip(&rect);
+    round_trip(&Footprint::disc(0.3).unwrap());
+    let json = serde_json::to_string(&rect).unwrap();
+    assert!(json.starts_with(r#"{"Polygon":{"vertices":"#), "{json}");
+    let expected = Footprint::polygon(&[Point::new(0.0, 0.0), Point::new(1.0, 1.0)])
+        .unwrap_err()
+        .to_string();
+    rejected::<Footprint>(r#"{"Polygon":{"vertices":[[0,0],[1,1]]}}"#, &expected);
+
+    let config = InflationConfig::new(0.2, 1.0, 3.0)
+        .unwrap()
+        .with_unknown(UnknownCells::NoInformation);
+    round_trip(&config);
+    let expected = InflationConfig::new(0.5, 0.4, 1.0).unwrap_err().to_string();
+    rejected::<InflationConfig>(
+        r#"{"inscribed_radius":0.5,"inflation_radius":0.4,"cost_scaling_factor":1.0}"#,
+        &expected,
+    );
+
+    let mut grid = OccupancyGrid::new(30, 20, 0.1, Point::new(-1.0, 2.0)).unwrap();
+    grid.set_cell(10, 10, true).unwrap();
+    let costs = Costmap::new(&grid, &config);
+    round_trip(&costs);
+    let expected = GridError::SizeMismatch { expected: 2, got: 1 }.to_string();
+    rejected::<Costmap>(
+        r#"{"width":2,"height":1,"resolution":0.1,"origin":[0,0],"costs":[0]}"#,
+        &expected,
+    );
+
+    // A world with a footprint keeps it; a disc world's JSON has no footprint key.
+    let world = World::new(grid.clone(), 0.2).unwrap().with_footprint(rect.clone());
+    let json = json_round_trip(&world);
+    let back: World = serde_json::from_str(&json).unwrap();
+    assert_eq!(back.footprint(), &rect);
+    assert_eq!(back.robot_radius(), world.robot_radius());
+    assert_eq!(back.inflated_grid(), world.inflated_grid());
+    let pose = Pose2::new(0.3, 3.0, 0.7);
+    assert_eq!(back.check_pose_static(pose), world.check_pose_static(pose));
+    assert!(!json_round_trip(&World::new(grid, 0.2).unwrap()).contains("footprint"));
+}

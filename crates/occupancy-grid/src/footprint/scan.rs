@@ -47,20 +47,44 @@ fn isqrt(n: u64) -> u64 {
     m
 }
 
+/// `floor(v)` clamped to `[-m - 1, m + 1]` (NaN gives `m + 1`: no bound),
+/// by a truncating cast rather than `f64::floor`, which baseline x86-64
+/// (no SSE4.1 `roundsd`) runs as a library call.
+#[inline]
+fn floor_within(v: f64, m: i64) -> i64 {
+    let lim = (m + 1) as f64;
+    if !(v < lim) {
+        return m + 1;
+    }
+    if v <= -lim {
+        return -m - 1;
+    }
+    let t = v as i64;
+    if (t as f64) > v { t - 1 } else { t }
+}
+
 /// One edge's bound on `di` for row `dj`: `di <= a - b * dj` (upper),
-/// `di >= a - b * dj` (lower), or `a - b * dj >= 0` for the whole row.
+/// `di >= a - b * dj` (lower), or `a - b * dj >= 0` for the whole row (an
+/// edge parallel to the rows).
 #[derive(Debug, Clone, Copy, Default)]
 struct Bound {
-    kind: i8,
     a: f64,
     b: f64,
+}
+
+/// The bounds of a polygon's edges for one pose, grouped by kind: upper
+/// bounds first, then lower bounds, then whole-row conditions.
+struct Bounds<'a> {
+    all: &'a [Bound],
+    uppers: usize,
+    lowers: usize,
 }
 
 /// Whether the polygon with `edges` (robot frame, `radius` its
 /// circumscribed radius), rotated by `theta` with its reference point at
 /// the centre of cell `(ix, iy)`, contains the centre of an occupied cell
 /// of `grid` within the gate of `radius`. Cells outside the map are not
-/// obstacles.
+/// obstacles. No edges: the gate's disc alone.
 pub(crate) fn polygon_hits_cells(
     edges: &[Edge],
     radius: f64,
@@ -71,63 +95,100 @@ pub(crate) fn polygon_hits_cells(
 ) -> bool {
     let res = grid.resolution();
     let tol = TOUCH_TOLERANCE * radius;
-    let (s, c) = theta.sin_cos();
+    let (s, c) = if edges.is_empty() { (0.0, 1.0) } else { theta.sin_cos() };
+    // (kind, bound): 0 upper, 1 lower, 2 whole row.
     let bound = |e: &Edge| {
         let (nx, ny) = (c * e.nx - s * e.ny, s * e.nx + c * e.ny);
         let (a, b0, bj) = (nx * res, e.offset + tol, ny * res);
-        if a == 0.0 {
-            Bound { kind: 0, a: b0, b: bj }
+        if a > 0.0 {
+            (0, Bound { a: b0 / a, b: bj / a })
+        } else if a < 0.0 {
+            (1, Bound { a: b0 / a, b: bj / a })
         } else {
-            Bound {
-                kind: if a > 0.0 { 1 } else { -1 },
-                a: b0 / a,
-                b: bj / a,
-            }
+            (2, Bound { a: b0, b: bj })
         }
     };
     let mut small = [Bound::default(); 8];
-    if edges.len() <= small.len() {
-        for (slot, e) in small.iter_mut().zip(edges) {
-            *slot = bound(e);
-        }
-        scan(&small[..edges.len()], radius, grid, ix, iy)
+    let mut heap = Vec::new();
+    let slots: &mut [Bound] = if edges.len() <= small.len() {
+        &mut small[..edges.len()]
     } else {
-        let bounds: Vec<Bound> = edges.iter().map(bound).collect();
-        scan(&bounds, radius, grid, ix, iy)
+        heap.resize(edges.len(), Bound::default());
+        &mut heap
+    };
+    let (mut front, mut back) = (0, edges.len());
+    let mut rows = Vec::new();
+    let mut lowers = 0;
+    for e in edges {
+        match bound(e) {
+            (0, b) => {
+                slots[front] = b;
+                front += 1;
+            }
+            (1, b) => {
+                back -= 1;
+                slots[back] = b;
+                lowers += 1;
+            }
+            (_, b) => rows.push(b),
+        }
     }
+    // Uppers at the front, lowers at the back; whole-row bounds (rare) in between.
+    for (i, b) in rows.into_iter().enumerate() {
+        slots[front + i] = b;
+    }
+    slots[front..].rotate_right(lowers);
+    let bounds = Bounds {
+        all: slots,
+        uppers: front,
+        lowers,
+    };
+    scan(&bounds, radius, grid, ix, iy)
 }
 
 #[inline]
-fn scan(bounds: &[Bound], radius: f64, grid: &OccupancyGrid, ix: usize, iy: usize) -> bool {
+fn scan(bounds: &Bounds<'_>, radius: f64, grid: &OccupancyGrid, ix: usize, iy: usize) -> bool {
     let (w, h) = (grid.width() as i64, grid.height() as i64);
     let cap = (w * w + h * h) as u64;
     let kmax = gate(radius, grid.resolution(), cap);
     let rows = isqrt(kmax) as i64;
     let (ix, iy) = (ix as i64, iy as i64);
     let (j0, j1) = ((iy - rows).max(0), (iy + rows).min(h - 1));
+    let uppers = &bounds.all[..bounds.uppers];
+    let lowers = &bounds.all[bounds.uppers..bounds.uppers + bounds.lowers];
+    let whole = &bounds.all[bounds.uppers + bounds.lowers..];
+    // The gate's half-width in row dj, isqrt(kmax - dj^2), kept up to date
+    // incrementally (it rises to the centre row, then falls).
+    let kmax = kmax as i64;
+    let mut m = isqrt((kmax - (j0 - iy) * (j0 - iy)) as u64) as i64;
     'rows: for j in j0..=j1 {
         let dj = j - iy;
-        let m = isqrt(kmax - (dj * dj) as u64) as f64;
-        let (mut lo, mut hi) = (-m, m);
+        let rem = kmax - dj * dj;
+        while (m + 1) * (m + 1) <= rem {
+            m += 1;
+        }
+        while m * m > rem {
+            m -= 1;
+        }
         let djf = dj as f64;
-        for bd in bounds {
-            let v = bd.a - bd.b * djf;
-            match bd.kind {
-                1 => hi = hi.min(v.floor()),
-                -1 => lo = lo.max(v.ceil()),
-                _ => {
-                    if v < 0.0 {
-                        continue 'rows;
-                    }
-                }
+        for bd in whole {
+            if bd.a - bd.b * djf < 0.0 {
+                continue 'rows;
             }
+        }
+        let mut hi = m;
+        for bd in uppers {
+            hi = hi.min(floor_within(bd.a - bd.b * djf, m));
+        }
+        let mut lo = -m;
+        for bd in lowers {
+            lo = lo.max(-floor_within(bd.b * djf - bd.a, m));
         }
         if lo > hi {
             continue;
         }
-        // Integral and within [-m, m], so the casts are exact.
-        let x0 = (ix + lo as i64).max(0);
-        let x1 = (ix + hi as i64).min(w - 1);
+        let x0 = (ix + lo).max(0);
+        let x1 = (ix + hi).min(w - 1);
         if x0 <= x1 && grid.any_occupied_in_row(j as usize, x0 as usize, x1 as usize) {
             return true;
         }
@@ -154,5 +215,9 @@ mod tests {
             assert!(DistanceField::touches((k as f64).sqrt() * 0.05, 0.3));
         }
         assert!(!DistanceField::touches(37f64.sqrt() * 0.05, 0.3));
+        for v in [-3.5, -3.0, -0.5, -0.0, 0.0, 0.2, 2.0, 2.7, 1e300, -1e300, f64::INFINITY, f64::NEG_INFINITY] {
+            assert_eq!(floor_within(v, 4), (v.floor().clamp(-5.0, 5.0)) as i64, "{v}");
+        }
+        assert_eq!(floor_within(f64::NAN, 4), 5);
     }
 }
