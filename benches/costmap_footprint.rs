@@ -53,7 +53,9 @@ fn poses(world: &World, seed: u64, keep: impl Fn(FootprintCheck) -> bool) -> Vec
 }
 
 fn pose_checks(c: &mut Criterion) {
-    let world = World::new(cluttered_grid(), 0.0).expect("valid world").with_footprint(robot());
+    let world = World::new(cluttered_grid(), 0.0)
+        .expect("valid world")
+        .with_footprint(robot());
     let decided = poses(&world, 1, FootprintCheck::by_clearance);
     let exact = poses(&world, 2, |k| !k.by_clearance() && k != FootprintCheck::OutsideMap);
     let mixed = poses(&world, 3, |_| true);
@@ -125,7 +127,9 @@ fn costmaps(c: &mut Criterion) {
     let field = grid.distance_field();
     let mut g = c.benchmark_group("costmap");
     g.sample_size(20);
-    g.bench_function("inflate_1000x1000", |b| b.iter(|| Costmap::new(black_box(&grid), &config)));
+    g.bench_function("inflate_1000x1000", |b| {
+        b.iter(|| Costmap::new(black_box(&grid), &config))
+    });
     g.bench_function("from_distance_field_1000x1000", |b| {
         b.iter(|| Costmap::from_distance_field(black_box(&field), &config))
     });

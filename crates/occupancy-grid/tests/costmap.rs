@@ -101,7 +101,8 @@ proptest! {
 #[test]
 fn a_world_gives_its_cost_layer_without_a_second_distance_transform() {
     let mut grid = OccupancyGrid::new(60, 40, 0.05, Point::new(-1.5, -1.0)).unwrap();
-    grid.fill_rect(Point::new(0.0, -1.0), Point::new(0.1, 0.5), true).unwrap();
+    grid.fill_rect(Point::new(0.0, -1.0), Point::new(0.1, 0.5), true)
+        .unwrap();
     let world = World::new(grid.clone(), 0.2).unwrap();
     let config = InflationConfig::default().with_inscribed_radius(0.2).unwrap();
     let costs = Costmap::from_distance_field(world.distance_field(), &config);
@@ -120,10 +121,20 @@ fn cost_layers_are_saved_and_loaded_from_disk() {
     let costs = Costmap::load_inflated(map, &config).unwrap();
     let h = costs.histogram();
     assert!(h[usize::from(LETHAL_OBSTACLE)] > 0 && h[usize::from(NO_INFORMATION)] > 0 && h[0] > 0);
-    assert!(h[1..253].iter().sum::<usize>() > 0, "a decay between the walls and free space");
+    assert!(
+        h[1..253].iter().sum::<usize>() > 0,
+        "a decay between the walls and free space"
+    );
     // The lethal cells are the occupied cells of the binary reader.
-    let grid = OccupancyGrid::load_ros_map(map, occupancy_grid::RosMapOptions::new().with_unknown_is_occupied(false)).unwrap();
-    assert_eq!(costs.threshold(LETHAL_OBSTACLE).count_occupied(), grid.count_occupied() + h[255]);
+    let grid = OccupancyGrid::load_ros_map(
+        map,
+        occupancy_grid::RosMapOptions::new().with_unknown_is_occupied(false),
+    )
+    .unwrap();
+    assert_eq!(
+        costs.threshold(LETHAL_OBSTACLE).count_occupied(),
+        grid.count_occupied() + h[255]
+    );
     let yaml = costs.save(&dir, "costs").unwrap();
     assert_eq!(Costmap::load(&yaml).unwrap(), costs);
     // A cost file is not an occupancy map, and an occupancy map is not a cost file.

@@ -211,10 +211,17 @@ fn every_branch_of_the_check_is_reached_and_agrees() {
         let fp = Footprint::rectangle(14.0 * res, 6.0 * res).unwrap();
         let world = World::new(grid.clone(), 0.0).unwrap().with_footprint(fp.clone());
         for _ in 0..400 {
-            let p = Point::new(-1.0 + rng.random_range(0.0..40.0) * res, 2.0 + rng.random_range(0.0..30.0) * res);
+            let p = Point::new(
+                -1.0 + rng.random_range(0.0..40.0) * res,
+                2.0 + rng.random_range(0.0..30.0) * res,
+            );
             let pose = Pose2::new(p.x, p.y, rng.random_range(-3.2..3.2));
             let check = world.check_pose_static(pose);
-            assert_eq!(Some(check.is_free()), brute_free(&grid, &fp, pose), "{pose:?} {check:?}");
+            assert_eq!(
+                Some(check.is_free()),
+                brute_free(&grid, &fp, pose),
+                "{pose:?} {check:?}"
+            );
             *seen.entry(check).or_insert(0usize) += 1;
         }
     }

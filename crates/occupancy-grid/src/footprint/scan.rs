@@ -53,7 +53,7 @@ fn isqrt(n: u64) -> u64 {
 #[inline]
 fn floor_within(v: f64, m: i64) -> i64 {
     let lim = (m + 1) as f64;
-    if !(v < lim) {
+    if v.is_nan() || v >= lim {
         return m + 1;
     }
     if v <= -lim {
@@ -215,7 +215,20 @@ mod tests {
             assert!(DistanceField::touches((k as f64).sqrt() * 0.05, 0.3));
         }
         assert!(!DistanceField::touches(37f64.sqrt() * 0.05, 0.3));
-        for v in [-3.5, -3.0, -0.5, -0.0, 0.0, 0.2, 2.0, 2.7, 1e300, -1e300, f64::INFINITY, f64::NEG_INFINITY] {
+        for v in [
+            -3.5,
+            -3.0,
+            -0.5,
+            -0.0,
+            0.0,
+            0.2,
+            2.0,
+            2.7,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
             assert_eq!(floor_within(v, 4), (v.floor().clamp(-5.0, 5.0)) as i64, "{v}");
         }
         assert_eq!(floor_within(f64::NAN, 4), 5);
