@@ -10,8 +10,20 @@
 //! checked exactly, by a cell traversal of the inflated grid for the static
 //! map and by the distance at both ends, less the largest distance the robot
 //! and the obstacles can close in between, for the moving obstacles.
+//!
+//! A world with a polygon footprint ([`World::with_footprint`]) has the
+//! footprint's circumscribed radius as its robot radius, so the disc checks
+//! above stay a sound fast path. A sample they cannot clear gets the exact
+//! check of the oriented footprint at its pose instead of a rejection
+//! ([`World::is_pose_free_static`], and
+//! [`MovingObstacle::collides_with_footprint`](occupancy_grid::MovingObstacle::collides_with_footprint)
+//! at its arrival time), and no free ball: every following sample is
+//! checked until a disc check clears one again. Between two samples
+//! checked that way (at most the sample spacing apart, one map cell by
+//! default) the footprint is not swept.
 
-use occupancy_grid::{DistanceField, OccupancyGrid, Point, World};
+use ddmr_kinematics::Pose2;
+use occupancy_grid::{DistanceField, Footprint, OccupancyGrid, Point, World};
 
 use crate::curve::Run;
 
@@ -31,6 +43,8 @@ pub(crate) struct Checker<'a> {
     /// driven) the distance to a moving obstacle can shrink.
     closing: f64,
     inv_speed: f64,
+    /// The world's footprint when it is not a disc.
+    footprint: Option<&'a Footprint>,
 }
 
 #[inline]
@@ -53,7 +67,27 @@ impl<'a> Checker<'a> {
             hi,
             closing: 1.0 + fastest / nominal_speed,
             inv_speed: 1.0 / nominal_speed,
+            footprint: (!world.footprint().is_disc()).then(|| world.footprint()),
         }
+    }
+
+    /// With a polygon footprint, whether it is clear of the static map at `pose`.
+    #[inline]
+    fn footprint_free_static(&self, pose: Pose2) -> bool {
+        self.footprint.is_some() && self.world.is_pose_free_static(pose)
+    }
+
+    /// With a polygon footprint, whether it is clear of every moving
+    /// obstacle at `pose` at time `t`.
+    #[inline]
+    fn footprint_free_dynamic(&self, pose: Pose2, t: f64) -> bool {
+        self.footprint.is_some_and(|fp| {
+            !self
+                .world
+                .obstacles()
+                .iter()
+                .any(|o| o.collides_with_footprint(fp, pose, t))
+        })
     }
 
     /// The radius of a ball around `p` whose points are all clear of the
@@ -98,14 +132,21 @@ impl<'a> Checker<'a> {
     }
 
     fn static_free(&self, runs: &[Run], first: &Run) -> bool {
-        let Some(ball) = self.static_ball(point(first.start)) else {
-            return false;
+        let ball = match self.static_ball(point(first.start)) {
+            Some(b) => b,
+            None if self.footprint_free_static(first.start) => 0.0,
+            None => return false,
         };
         walk_balls(runs, first.s0, ball, |run, k, _| {
-            let p = point(run.pose(k));
-            let b = self.static_ball(p)?;
+            let pose = run.pose(k);
+            let p = point(pose);
+            let Some(b) = self.static_ball(p) else {
+                // The circumscribed disc touches the map: the footprint decides.
+                return self.footprint_free_static(pose).then_some(0.0);
+            };
             let prev = point(run.pose(k - 1));
-            if (p - prev).norm() >= b && !self.inflated.segment_is_free_exact(prev, p) {
+            // With a footprint both ends are checked poses; the chord is not swept.
+            if self.footprint.is_none() && (p - prev).norm() >= b && !self.inflated.segment_is_free_exact(prev, p) {
                 return None;
             }
             Some(b)
@@ -115,13 +156,23 @@ impl<'a> Checker<'a> {
     fn dynamic_free(&self, runs: &[Run], first: &Run, t0: f64) -> bool {
         let time = |s: f64| t0 + s * self.inv_speed;
         let gap0 = self.dynamic_gap(point(first.start), time(first.s0));
-        if gap0 <= 0.0 {
+        let ball0 = if gap0 > 0.0 {
+            gap0 / self.closing
+        } else if self.footprint_free_dynamic(first.start, time(first.s0)) {
+            0.0
+        } else {
             return false;
-        }
-        walk_balls(runs, first.s0, gap0 / self.closing, |run, k, s| {
-            let gap = self.dynamic_gap(point(run.pose(k)), time(s));
+        };
+        walk_balls(runs, first.s0, ball0, |run, k, s| {
+            let pose = run.pose(k);
+            let gap = self.dynamic_gap(point(pose), time(s));
+            // The circumscribed disc may touch an obstacle: the footprint decides.
+            let fallback = || {
+                self.footprint_free_dynamic(pose, time(s))
+                    .then_some(gap.max(0.0) / self.closing)
+            };
             if gap <= 0.0 {
-                return None;
+                return fallback();
             }
             let chord = run.offset(k) - run.offset(k - 1);
             if gap <= chord * self.closing {
@@ -129,7 +180,7 @@ impl<'a> Checker<'a> {
                 let s_prev = run.s0 + run.offset(k - 1);
                 let gap_prev = self.dynamic_gap(point(run.pose(k - 1)), time(s_prev));
                 if gap_prev + gap <= chord * self.closing {
-                    return None;
+                    return fallback();
                 }
             }
             Some(gap / self.closing)
@@ -192,7 +243,6 @@ mod tests {
     use super::*;
     use crate::curve::{Segment, SegmentKind};
     use ddmr_kinematics::Direction;
-    use ddmr_kinematics::Pose2;
     use occupancy_grid::{MovingObstacle, ObstacleShape};
 
     fn straight(from: Pose2, length: f64, spacing: f64) -> Run {
@@ -282,6 +332,134 @@ mod tests {
                     assert!(w.segment_is_free_at(a, ta, b, tb, 0.005), "t0 {t0} k {k}");
                 }
             }
+        }
+    }
+
+    /// A 1 m x 0.4 m robot (circumscribed radius 0.54 m) beside a wall
+    /// whose top cells' centres are at y = 0.975.
+    fn wall_world() -> World {
+        let mut g = OccupancyGrid::new(400, 100, 0.05, Point::origin()).expect("valid grid");
+        g.fill_rect(Point::new(0.0, 0.0), Point::new(20.0, 1.0), true)
+            .expect("in the map");
+        World::new(g, 0.0)
+            .expect("valid radius")
+            .with_footprint(Footprint::rectangle(1.0, 0.4).expect("valid footprint"))
+    }
+
+    #[test]
+    fn a_rectangle_drives_along_a_wall_its_circumscribed_disc_would_touch() {
+        let w = wall_world();
+        let disc = World::new(w.grid().clone(), w.robot_radius()).expect("valid radius");
+        // Lengthwise 0.3 m from the wall's cell centres: the rectangle (half width 0.2) fits.
+        let along = straight(Pose2::new(2.0, 1.275, 0.0), 10.0, 0.05);
+        assert!(Checker::new(&w, 1.0).runs_free(&[along], 0.0));
+        assert!(!Checker::new(&disc, 1.0).runs_free(&[along], 0.0));
+        for k in 0..=along.count {
+            assert!(w.is_pose_free_static(along.pose(k)));
+        }
+        // Turned across it (the half length 0.5 reaches the wall), or closer, it collides.
+        assert!(!Checker::new(&w, 1.0).runs_free(&[straight(Pose2::new(2.0, 1.275, 1.2), 0.5, 0.05)], 0.0));
+        assert!(!Checker::new(&w, 1.0).runs_free(&[straight(Pose2::new(2.0, 1.125, 0.0), 5.0, 0.05)], 0.0));
+        // A run that leaves the band for open space and comes back is still checked everywhere.
+        let out_and_back = [
+            straight(Pose2::new(2.0, 1.275, 0.1), 4.0, 0.05),
+            straight(
+                Pose2::new(2.0 + 4.0 * 0.1f64.cos(), 1.275 + 4.0 * 0.1f64.sin(), -0.1),
+                4.0,
+                0.05,
+            ),
+        ];
+        let mut second = out_and_back[1];
+        second.s0 = 4.0;
+        assert!(Checker::new(&w, 1.0).runs_free(&[out_and_back[0], second], 0.0));
+        let mut low = second;
+        low.start.y -= 0.2;
+        assert!(!Checker::new(&w, 1.0).runs_free(&[out_and_back[0], low], 0.0));
+    }
+
+    #[test]
+    fn footprint_checks_pass_only_free_samples_and_everything_the_disc_passes() {
+        let w = wall_world();
+        let disc = World::new(w.grid().clone(), w.robot_radius()).expect("valid radius");
+        let (fc, dc) = (Checker::new(&w, 1.0), Checker::new(&disc, 1.0));
+        let mut passed = 0;
+        for i in 0..30 {
+            for j in 0..13 {
+                let y = 1.1 + 0.03 * f64::from(i);
+                let theta = -0.6 + 0.1 * f64::from(j);
+                let run = straight(Pose2::new(3.0, y, theta), 3.0, 0.05);
+                let free = fc.runs_free(&[run], 0.0);
+                if dc.runs_free(&[run], 0.0) {
+                    assert!(free, "the disc passed y {y} theta {theta}, the footprint did not");
+                }
+                if free {
+                    passed += 1;
+                    for k in 0..=run.count {
+                        assert!(w.is_pose_free_static(run.pose(k)), "y {y} theta {theta} sample {k}");
+                    }
+                }
+            }
+        }
+        assert!(passed > 20, "{passed}");
+    }
+
+    #[test]
+    fn moving_obstacles_are_checked_against_the_footprint() {
+        let g = OccupancyGrid::new(200, 200, 0.1, Point::origin()).expect("valid grid");
+        // A 0.4 m disc moving along y = 10.75 from x = 18 toward x = 0 at
+        // 1 m/s passes a robot driving along y = 10 at 1 m/s at t = 8 s:
+        // 0.15 m from the rectangle's side (half width 0.2), but within its
+        // circumscribed radius (0.54 m) of the disc's edge.
+        let o = MovingObstacle::new(
+            ObstacleShape::disc(0.4).expect("valid"),
+            Point::new(18.0, 10.75),
+            Point::new(0.0, 10.75),
+            1.0,
+        )
+        .expect("valid");
+        let fp = Footprint::rectangle(1.0, 0.4).expect("valid");
+        let w = World::new(g.clone(), 0.0)
+            .expect("valid")
+            .with_footprint(fp)
+            .with_obstacle(o.clone());
+        let run = straight(Pose2::new(2.0, 10.0, 0.0), 14.0, 0.1);
+        assert!(Checker::new(&w, 1.0).runs_free(&[run], 0.0));
+        let disc = World::new(g.clone(), w.robot_radius())
+            .expect("valid")
+            .with_obstacle(o.clone());
+        assert!(!Checker::new(&disc, 1.0).runs_free(&[run], 0.0));
+        // Closer, along y = 10.5, the rectangle's side meets the disc.
+        let closer = straight(Pose2::new(2.0, 10.5, 0.0), 14.0, 0.1);
+        assert!(!Checker::new(&w, 1.0).runs_free(&[closer], 0.0));
+        for k in 0..=run.count {
+            assert!(w.is_pose_free_at(run.pose(k), run.offset(k)), "sample {k}");
+        }
+    }
+
+    #[test]
+    fn hybrid_astar_plans_with_a_footprint_and_every_pose_is_free_for_it() {
+        use crate::{HybridAStar, HybridAStarConfig};
+        use occupancy_grid::{PlanRequest, Planner};
+        // A 20 m x 10 m map at 0.05 m with a wall block in the middle.
+        let mut g = OccupancyGrid::new(400, 200, 0.05, Point::origin()).expect("valid grid");
+        g.fill_rect(Point::new(9.0, 2.5), Point::new(11.0, 7.5), true)
+            .expect("in the map");
+        let w = World::new(g, 0.0)
+            .expect("valid radius")
+            .with_footprint(Footprint::rectangle(1.0, 0.5).expect("valid footprint"));
+        let request = PlanRequest::new(&w, Pose2::new(3.0, 5.0, 0.0), Pose2::new(17.0, 5.0, 0.0))
+            .with_goal_tolerance(0.3)
+            .with_goal_heading_tolerance(Some(0.2))
+            .with_max_iterations(50_000);
+        let config = HybridAStarConfig::default()
+            .with_turning_radius(1.5)
+            .expect("valid radius");
+        let plan = HybridAStar::new(config)
+            .plan(&request)
+            .expect("a path around the block");
+        assert!(plan.path.poses().len() > 10);
+        for pose in plan.path.poses() {
+            assert!(w.is_pose_free_static(*pose), "{pose:?}");
         }
     }
 }
