@@ -16,7 +16,9 @@ use std::process::ExitCode;
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
 fn cost_evaluation_does_not_allocate() -> Result<(), String> {
-    let robot = DiffDrive::default().with_max_wheel_speed(40.0).map_err(|e| e.to_string())?;
+    let robot = DiffDrive::default()
+        .with_max_wheel_speed(40.0)
+        .map_err(|e| e.to_string())?;
     let config = SimConfig::default();
     let circle = TrackingCost::new(robot, &Circle::paper(), &config).map_err(|e| e.to_string())?;
     let infinity = TrackingCost::new(robot, &Infinity::paper(), &config).map_err(|e| e.to_string())?;
