@@ -1,0 +1,656 @@
+//! `Path`, `Plan`, `PlanStats` and `Planner`: every registered planner,
+//! configured by keyword arguments.
+
+use std::time::Duration;
+
+use ddmr_kinematics::{Direction, Path};
+use hybrid_astar::{HybridAStar, HybridAStarConfig, MotionModel, SmootherConfig};
+use numpy::{PyArray1, PyArray2};
+use occupancy_grid::{PlanRequest, PlanStats, Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE, find_planner};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
+
+use crate::convert::{direction_from, direction_sign, pose, poses_array, rows_array, vec_array};
+use crate::errors::{Error, Result, invalid};
+use crate::grid::PyWorld;
+
+/// Every registry the bindings build planners from, in this order.
+pub(crate) fn registries() -> [&'static [PlannerEntry]; 3] {
+    const BASELINE: &[PlannerEntry] = &[STRAIGHT_LINE];
+    [sampling_planners::PLANNERS, hybrid_astar::PLANNERS, BASELINE]
+}
+
+/// A time-parameterised path: ``N`` poses, one arrival time per pose and one
+/// driving direction per segment (``N - 1``, ``+1`` forward, ``-1`` reverse).
+#[pyclass(name = "Path", module = "ddmr", frozen)]
+#[derive(Clone)]
+pub(crate) struct PyPath {
+    pub(crate) inner: Path,
+}
+
+impl PyPath {
+    /// The Rust path of a `Path` or a `Plan`.
+    pub(crate) fn extract_path(obj: &Bound<'_, PyAny>) -> Result<Path> {
+        if let Ok(p) = obj.cast::<PyPath>() {
+            return Ok(p.get().inner.clone());
+        }
+        if let Ok(p) = obj.cast::<PyPlan>() {
+            return Ok(p.get().path.get().inner.clone());
+        }
+        Err(invalid(format!(
+            "expected a ddmr.Path or ddmr.Plan, got {}",
+            crate::convert::describe(obj)
+        )))
+    }
+}
+
+#[pymethods]
+impl PyPath {
+    /// A path from ``poses`` (``N x 3``), ``directions`` (``N - 1`` values,
+    /// ``+1``/``-1``; default all forward) and ``times`` (``N``,
+    /// non-decreasing; default: arc length at 1 m/s from t = 0).
+    #[new]
+    #[pyo3(signature = (poses, directions = None, times = None))]
+    fn new(poses: &Bound<'_, PyAny>, directions: Option<Vec<f64>>, times: Option<Vec<f64>>) -> Result<Self> {
+        let poses = crate::convert::poses(poses, "poses")?;
+        let n = poses.len();
+        let directions = match directions {
+            Some(d) => d.into_iter().map(direction_from).collect::<Result<Vec<_>>>()?,
+            None => vec![Direction::Forward; n.saturating_sub(1)],
+        };
+        let times = match times {
+            Some(t) => t,
+            None => {
+                let mut t = Vec::with_capacity(n);
+                let mut s = 0.0;
+                for (i, p) in poses.iter().enumerate() {
+                    if i > 0 {
+                        s += p.distance(&poses[i - 1]);
+                    }
+                    t.push(s);
+                }
+                t
+            }
+        };
+        Ok(Self {
+            inner: Path::new(poses, directions, times)?,
+        })
+    }
+
+    /// A forward path through ``points`` (``N x 2``), timed at ``speed`` m/s from ``start_time``.
+    #[staticmethod]
+    #[pyo3(signature = (points, start_time = 0.0, speed = 1.0))]
+    fn from_points(points: &Bound<'_, PyAny>, start_time: f64, speed: f64) -> Result<Self> {
+        let points = crate::convert::points(points, "points")?;
+        Ok(Self {
+            inner: Path::from_points(&points, start_time, speed)?,
+        })
+    }
+
+    /// A path from CSV text with the header ``t,x,y,theta,direction``.
+    #[staticmethod]
+    fn from_csv(text: &str) -> Result<Self> {
+        Ok(Self {
+            inner: Path::from_csv(text).map_err(invalid)?,
+        })
+    }
+
+    /// The path as CSV text, ``t,x,y,theta,direction`` rows.
+    fn to_csv(&self) -> String {
+        self.inner.to_csv()
+    }
+
+    /// The poses, an ``N x 3`` array of ``(x, y, theta)``.
+    #[getter]
+    fn poses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        poses_array(py, self.inner.poses())
+    }
+
+    /// Arrival time at each pose, seconds (``N``).
+    #[getter]
+    fn times<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_array(py, self.inner.times().to_vec())
+    }
+
+    /// Driving direction of each segment, ``+1`` forward, ``-1`` reverse (``N - 1``, int8).
+    #[getter]
+    fn directions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i8>> {
+        PyArray1::from_vec(py, self.inner.directions().iter().map(|&d| direction_sign(d)).collect())
+    }
+
+    /// Arc length from the first pose to each pose, metres (``N``).
+    #[getter]
+    fn arc_lengths<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_array(py, self.inner.arc_lengths().to_vec())
+    }
+
+    /// Total length, metres.
+    #[getter]
+    fn length(&self) -> f64 {
+        self.inner.length()
+    }
+
+    /// ``end_time - start_time``, seconds.
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.inner.duration()
+    }
+
+    /// Number of direction changes.
+    #[getter]
+    fn cusps(&self) -> usize {
+        self.inner.cusps()
+    }
+
+    /// The point ``s`` metres along the path.
+    fn point_at(&self, s: f64) -> (f64, f64) {
+        crate::convert::point_tuple(self.inner.point_at(s))
+    }
+
+    /// The path resampled at most ``spacing`` metres apart.
+    fn resample(&self, spacing: f64) -> Result<Self> {
+        Ok(Self {
+            inner: self.inner.resample(spacing)?,
+        })
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+
+    fn __eq__(&self, other: &Self) -> bool {
+        self.inner == other.inner
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Path({} poses, length={:.6} m, t=[{}, {}] s, {} cusps)",
+            self.inner.len(),
+            self.inner.length(),
+            self.inner.start_time(),
+            self.inner.end_time(),
+            self.inner.cusps()
+        )
+    }
+}
+
+/// What a planner reports besides the path (read-only fields).
+#[pyclass(name = "PlanStats", module = "ddmr", frozen)]
+pub(crate) struct PyPlanStats {
+    inner: PlanStats,
+}
+
+#[pymethods]
+impl PyPlanStats {
+    /// Iterations performed (samples drawn, or nodes expanded).
+    #[getter]
+    fn iterations(&self) -> usize {
+        self.inner.iterations
+    }
+
+    /// Nodes in the (start) search tree.
+    #[getter]
+    fn nodes(&self) -> usize {
+        self.inner.nodes
+    }
+
+    /// Nodes in the goal tree of a bidirectional planner (0 otherwise).
+    #[getter]
+    fn nodes_goal_tree(&self) -> usize {
+        self.inner.nodes_goal_tree
+    }
+
+    /// Wall-clock planning time inside Rust, seconds.
+    #[getter]
+    fn wall_time(&self) -> f64 {
+        self.inner.wall_time.as_secs_f64()
+    }
+
+    /// The search tree's edges, an ``M x 4`` array of ``(x0, y0, x1, y1)``
+    /// (empty for planners that do not record them).
+    #[getter]
+    fn tree_edges<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let flat = self
+            .inner
+            .tree_edges
+            .iter()
+            .flat_map(|(a, b)| [a.x, a.y, b.x, b.y])
+            .collect();
+        rows_array(py, flat, 4)
+    }
+
+    /// The scalar fields as a dict.
+    fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("iterations", self.inner.iterations)?;
+        d.set_item("nodes", self.inner.nodes)?;
+        d.set_item("nodes_goal_tree", self.inner.nodes_goal_tree)?;
+        d.set_item("wall_time", self.inner.wall_time.as_secs_f64())?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "PlanStats(iterations={}, nodes={}, nodes_goal_tree={}, wall_time={:.6})",
+            self.inner.iterations,
+            self.inner.nodes,
+            self.inner.nodes_goal_tree,
+            self.inner.wall_time.as_secs_f64()
+        )
+    }
+}
+
+/// A planner's result: the :class:`Path`, its :class:`PlanStats` and the
+/// length before post-processing. ``poses``, ``times`` and ``directions``
+/// are the path's arrays.
+#[pyclass(name = "Plan", module = "ddmr", frozen)]
+pub(crate) struct PyPlan {
+    path: Py<PyPath>,
+    stats: Py<PyPlanStats>,
+    raw_length: f64,
+    planner: String,
+}
+
+#[pymethods]
+impl PyPlan {
+    /// The planned :class:`Path`.
+    #[getter]
+    fn path(&self, py: Python<'_>) -> Py<PyPath> {
+        self.path.clone_ref(py)
+    }
+
+    /// The search statistics.
+    #[getter]
+    fn stats(&self, py: Python<'_>) -> Py<PyPlanStats> {
+        self.stats.clone_ref(py)
+    }
+
+    /// ``N x 3`` array of ``(x, y, theta)``.
+    #[getter]
+    fn poses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        self.path.get().poses(py)
+    }
+
+    /// Arrival times, seconds (``N``).
+    #[getter]
+    fn times<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.path.get().times(py)
+    }
+
+    /// Segment directions, ``+1``/``-1`` (``N - 1``, int8).
+    #[getter]
+    fn directions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i8>> {
+        self.path.get().directions(py)
+    }
+
+    /// Length of the returned path, metres.
+    #[getter]
+    fn length(&self) -> f64 {
+        self.path.get().inner.length()
+    }
+
+    /// Length before post-processing (smoothing, shortcutting), metres.
+    #[getter]
+    fn raw_length(&self) -> f64 {
+        self.raw_length
+    }
+
+    /// The planner's name.
+    #[getter]
+    fn planner(&self) -> &str {
+        &self.planner
+    }
+
+    fn __repr__(&self) -> String {
+        let p = &self.path.get().inner;
+        format!(
+            "Plan(planner={:?}, {} poses, length={:.6} m, raw_length={:.6} m)",
+            self.planner,
+            p.len(),
+            p.length(),
+            self.raw_length
+        )
+    }
+}
+
+/// A path planner: one of the registered planners (see :func:`planners`),
+/// seeded at construction. Randomised planners keep their RNG between
+/// calls, so a second :meth:`plan` continues the random stream; build a new
+/// planner with the same seed to repeat a plan.
+///
+/// ``Planner(id)`` builds a registered planner with its documented defaults
+/// and the two per-world distances; :meth:`rrt`, :meth:`birrt`,
+/// :meth:`rrt_star` and :meth:`hybrid_astar` take every configuration field
+/// as a keyword argument (``None`` keeps the Rust default).
+#[pyclass(name = "Planner", module = "ddmr")]
+pub(crate) struct PyPlanner {
+    inner: Box<dyn Planner + Send + Sync>,
+    id: String,
+}
+
+/// `$config.$method(v)?` for each `Some(v)`.
+macro_rules! set_opt {
+    ($config:ident, $($method:ident($value:expr)),* $(,)?) => {
+        $(if let Some(v) = $value {
+            $config = $config.$method(v)?;
+        })*
+    };
+}
+
+/// A boxed registry planner that can also be shared (`Sync`) while its
+/// `plan` runs without the GIL: a registry planner is `Send` only, so it is
+/// kept behind a mutex that only `plan` (holding `&mut self`) locks.
+struct Shared {
+    planner: std::sync::Mutex<Box<dyn Planner + Send>>,
+    name: String,
+}
+
+impl Planner for Shared {
+    fn plan(
+        &mut self,
+        request: &PlanRequest<'_>,
+    ) -> std::result::Result<occupancy_grid::Plan, occupancy_grid::PlanError> {
+        match self.planner.get_mut() {
+            Ok(p) => p.plan(request),
+            Err(poisoned) => poisoned.into_inner().plan(request),
+        }
+    }
+
+    fn name(&self) -> &str {
+        &self.name
+    }
+}
+
+impl PyPlanner {
+    fn boxed(inner: impl Planner + Send + Sync + 'static, id: &str) -> Self {
+        Self {
+            inner: Box::new(inner),
+            id: id.to_owned(),
+        }
+    }
+}
+
+#[pymethods]
+impl PyPlanner {
+    /// A registered planner by id (``"Rrt"``, ``"BiRrt"``, ``"RrtStar"``,
+    /// ``"HybridAStar"``, ``"StraightLine"``) with its defaults, seeded with
+    /// ``seed``; ``validation_distance`` and ``max_connection_distance``
+    /// (metres) are the per-world distances the registry passes to every planner.
+    #[new]
+    #[pyo3(signature = (id = "BiRrt", *, seed = 0, validation_distance = None, max_connection_distance = None))]
+    fn new(
+        id: &str,
+        seed: u64,
+        validation_distance: Option<f64>,
+        max_connection_distance: Option<f64>,
+    ) -> Result<Self> {
+        let Some(entry) = find_planner(&registries(), id) else {
+            let ids: Vec<&str> = registries().iter().flat_map(|r| r.iter()).map(|e| e.id).collect();
+            return Err(invalid(format!(
+                "no planner {id:?}; registered planners: {}",
+                ids.join(", ")
+            )));
+        };
+        let mut settings = PlannerSettings::default();
+        set_opt!(
+            settings,
+            with_validation_distance(validation_distance),
+            with_max_connection_distance(max_connection_distance),
+        );
+        let planner = (entry.build)(&settings, seed)?;
+        let name = planner.name().to_owned();
+        Ok(Self {
+            inner: Box::new(Shared {
+                planner: std::sync::Mutex::new(planner),
+                name,
+            }),
+            id: entry.id.to_owned(),
+        })
+    }
+
+    /// LaValle's RRT with goal bias (MATLAB ``plannerRRT``).
+    #[staticmethod]
+    #[pyo3(signature = (*, seed = 0, max_connection_distance = None, validation_distance = None, max_nodes = None, shortcut = None, goal_bias = None))]
+    fn rrt(
+        seed: u64,
+        max_connection_distance: Option<f64>,
+        validation_distance: Option<f64>,
+        max_nodes: Option<usize>,
+        shortcut: Option<bool>,
+        goal_bias: Option<f64>,
+    ) -> Result<Self> {
+        let mut c = RrtConfig::default();
+        set_opt!(
+            c,
+            with_max_connection_distance(max_connection_distance),
+            with_validation_distance(validation_distance),
+            with_max_nodes(max_nodes),
+            with_goal_bias(goal_bias),
+        );
+        if let Some(on) = shortcut {
+            c = c.with_shortcut(on);
+        }
+        Ok(Self::boxed(Rrt::with_seed(c, seed), "Rrt"))
+    }
+
+    /// RRT-Connect (MATLAB ``plannerBiRRT``), with the greedy connect heuristic on or off.
+    #[staticmethod]
+    #[pyo3(signature = (*, seed = 0, max_connection_distance = None, validation_distance = None, max_nodes = None, shortcut = None, connect_heuristic = None))]
+    fn birrt(
+        seed: u64,
+        max_connection_distance: Option<f64>,
+        validation_distance: Option<f64>,
+        max_nodes: Option<usize>,
+        shortcut: Option<bool>,
+        connect_heuristic: Option<bool>,
+    ) -> Result<Self> {
+        let mut c = BiRrtConfig::default();
+        set_opt!(
+            c,
+            with_max_connection_distance(max_connection_distance),
+            with_validation_distance(validation_distance),
+            with_max_nodes(max_nodes),
+        );
+        if let Some(on) = shortcut {
+            c = c.with_shortcut(on);
+        }
+        if let Some(on) = connect_heuristic {
+            c = c.with_connect_heuristic(on);
+        }
+        Ok(Self::boxed(BiRrt::with_seed(c, seed), "BiRrt"))
+    }
+
+    /// Karaman and Frazzoli's RRT* (choose-parent and rewiring).
+    #[staticmethod]
+    #[pyo3(signature = (*, seed = 0, max_connection_distance = None, validation_distance = None, max_nodes = None, shortcut = None, goal_bias = None, rewire_factor = None, stop_at_first_solution = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn rrt_star(
+        seed: u64,
+        max_connection_distance: Option<f64>,
+        validation_distance: Option<f64>,
+        max_nodes: Option<usize>,
+        shortcut: Option<bool>,
+        goal_bias: Option<f64>,
+        rewire_factor: Option<f64>,
+        stop_at_first_solution: Option<bool>,
+    ) -> Result<Self> {
+        let mut c = RrtStarConfig::default();
+        set_opt!(
+            c,
+            with_max_connection_distance(max_connection_distance),
+            with_validation_distance(validation_distance),
+            with_max_nodes(max_nodes),
+            with_goal_bias(goal_bias),
+            with_rewire_factor(rewire_factor),
+        );
+        if let Some(on) = shortcut {
+            c = c.with_shortcut(on);
+        }
+        if let Some(on) = stop_at_first_solution {
+            c = c.with_stop_at_first_solution(on);
+        }
+        Ok(Self::boxed(RrtStar::with_seed(c, seed), "RrtStar"))
+    }
+
+    /// Hybrid A* (deterministic; ``motion_model`` ``"reeds_shepp"`` or
+    /// ``"dubins"``; ``smoother=True`` turns on the guarded smoother with
+    /// its defaults).
+    #[staticmethod]
+    #[pyo3(signature = (*, turning_radius = None, heading_bins = None, primitive_length = None, curvatures = None,
+        position_bin_size = None, motion_model = None, forward_cost = None, reverse_cost = None,
+        direction_switch_cost = None, steering_penalty = None, steering_change_penalty = None,
+        clearance_cost = None, clearance_distance = None, heuristic_weight = None, heuristic_downsample = None,
+        analytic_expansion_interval = None, analytic_expansion_radius = None,
+        analytic_expansion_max_length = None, path_spacing = None, record_tree = None, smoother = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn hybrid_astar(
+        turning_radius: Option<f64>,
+        heading_bins: Option<usize>,
+        primitive_length: Option<f64>,
+        curvatures: Option<usize>,
+        position_bin_size: Option<f64>,
+        motion_model: Option<&str>,
+        forward_cost: Option<f64>,
+        reverse_cost: Option<f64>,
+        direction_switch_cost: Option<f64>,
+        steering_penalty: Option<f64>,
+        steering_change_penalty: Option<f64>,
+        clearance_cost: Option<f64>,
+        clearance_distance: Option<f64>,
+        heuristic_weight: Option<f64>,
+        heuristic_downsample: Option<usize>,
+        analytic_expansion_interval: Option<usize>,
+        analytic_expansion_radius: Option<f64>,
+        analytic_expansion_max_length: Option<f64>,
+        path_spacing: Option<f64>,
+        record_tree: Option<bool>,
+        smoother: Option<bool>,
+    ) -> Result<Self> {
+        let mut c = HybridAStarConfig::default();
+        set_opt!(
+            c,
+            with_turning_radius(turning_radius),
+            with_heading_bins(heading_bins),
+            with_primitive_length(primitive_length.map(Some)),
+            with_curvatures(curvatures),
+            with_position_bin_size(position_bin_size.map(Some)),
+            with_forward_cost(forward_cost),
+            with_reverse_cost(reverse_cost),
+            with_direction_switch_cost(direction_switch_cost),
+            with_steering_penalty(steering_penalty),
+            with_steering_change_penalty(steering_change_penalty),
+            with_heuristic_weight(heuristic_weight),
+            with_heuristic_downsample(heuristic_downsample.map(Some)),
+            with_analytic_expansion_radius(analytic_expansion_radius.map(Some)),
+            with_analytic_expansion_max_length(analytic_expansion_max_length.map(Some)),
+            with_path_spacing(path_spacing.map(Some)),
+        );
+        if clearance_cost.is_some() || clearance_distance.is_some() {
+            c = c.with_clearance_cost(clearance_cost.unwrap_or(0.0), clearance_distance.unwrap_or(1.0))?;
+        }
+        match motion_model {
+            None | Some("reeds_shepp") => {}
+            Some("dubins") => c = c.with_motion_model(MotionModel::Dubins),
+            Some(other) => {
+                return Err(invalid(format!(
+                    "motion_model must be \"reeds_shepp\" or \"dubins\", got {other:?}"
+                )));
+            }
+        }
+        if motion_model == Some("reeds_shepp") {
+            c = c.with_motion_model(MotionModel::ReedsShepp);
+        }
+        if let Some(n) = analytic_expansion_interval {
+            c = c.with_analytic_expansion_interval(n);
+        }
+        if let Some(on) = record_tree {
+            c = c.with_tree_recording(on);
+        }
+        if let Some(on) = smoother {
+            c = c.with_smoother(on.then(SmootherConfig::default));
+        }
+        Ok(Self::boxed(HybridAStar::new(c), "HybridAStar"))
+    }
+
+    /// Plans from ``start`` to ``goal`` (each ``(x, y)`` or ``(x, y, theta)``)
+    /// in ``world``, without holding the GIL.
+    ///
+    /// ``goal_tolerance`` (metres, default 0.5) and ``goal_heading_tolerance``
+    /// (radians, default ``None``: heading free) define the goal;
+    /// ``start_time`` (s) and ``nominal_speed`` (m/s) turn arc length into
+    /// arrival times against moving obstacles; ``max_iterations`` and
+    /// ``max_wall_time`` (seconds) limit the search (``None``: the planner's
+    /// own default, no time limit). Raises :class:`NoPathFound` when the
+    /// limits are reached, :class:`InvalidInput` for a bad request.
+    #[pyo3(signature = (world, start, goal, *, goal_tolerance = PlanRequest::DEFAULT_GOAL_TOLERANCE,
+        goal_heading_tolerance = None, start_time = 0.0, nominal_speed = PlanRequest::DEFAULT_NOMINAL_SPEED,
+        max_iterations = None, max_wall_time = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn plan(
+        &mut self,
+        py: Python<'_>,
+        world: PyRef<'_, PyWorld>,
+        start: &Bound<'_, PyAny>,
+        goal: &Bound<'_, PyAny>,
+        goal_tolerance: f64,
+        goal_heading_tolerance: Option<f64>,
+        start_time: f64,
+        nominal_speed: f64,
+        max_iterations: Option<usize>,
+        max_wall_time: Option<f64>,
+    ) -> Result<PyPlan> {
+        let mut request = PlanRequest::new(&world.inner, pose(start, "start")?, pose(goal, "goal")?)
+            .with_goal_tolerance(goal_tolerance)
+            .with_goal_heading_tolerance(goal_heading_tolerance)
+            .with_start_time(start_time)
+            .with_nominal_speed(nominal_speed);
+        if let Some(n) = max_iterations {
+            request = request.with_max_iterations(n);
+        }
+        if let Some(s) = max_wall_time {
+            let d = Duration::try_from_secs_f64(s).map_err(|_| {
+                invalid(format!(
+                    "max_wall_time must be a finite number of seconds >= 0, got {s}"
+                ))
+            })?;
+            request = request.with_max_wall_time(d);
+        }
+        let planner = &mut self.inner;
+        let plan = py.detach(|| planner.plan(&request)).map_err(Error::from)?;
+        let name = self.inner.name().to_owned();
+        Ok(PyPlan {
+            path: Py::new(py, PyPath { inner: plan.path })?,
+            stats: Py::new(py, PyPlanStats { inner: plan.stats })?,
+            raw_length: plan.raw_length,
+            planner: name,
+        })
+    }
+
+    /// The registry id (``"Rrt"``, ``"BiRrt"``, ...).
+    #[getter]
+    fn id(&self) -> &str {
+        &self.id
+    }
+
+    /// The planner's display name (``"RRT"``, ``"Hybrid A*"``, ...).
+    #[getter]
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Planner({:?})", self.id)
+    }
+}
+
+/// Every registered planner as ``(id, label, randomised)`` tuples, in
+/// registry order (sampling planners, Hybrid A*, the straight-line baseline).
+#[pyfunction]
+pub(crate) fn planners() -> Vec<(&'static str, &'static str, bool)> {
+    registries()
+        .iter()
+        .flat_map(|r| r.iter())
+        .map(|e| (e.id, e.label, e.randomised))
+        .collect()
+}
