@@ -88,7 +88,9 @@ impl PyGrid {
             )));
         };
         let a: PyReadonlyArray2<'_, u8> = a.readonly();
-        let inner = match (flip_y, a.as_slice()) {
+        // `as_slice` also accepts Fortran order; only C order is row-major.
+        let c_order = a.is_c_contiguous();
+        let inner = match (flip_y || !c_order, a.as_slice()) {
             (false, Ok(slice)) => {
                 let (h, w) = (a.shape()[0], a.shape()[1]);
                 OccupancyGrid::from_fn(w, h, resolution, origin, |ix, iy| slice[iy * w + ix] != 0)?
