@@ -7,7 +7,7 @@
 //! `README.md` shows it in use. The bindings add no planning or control
 //! logic: each class wraps the Rust type of the same name (a `Grid` is an
 //! `OccupancyGrid`), each function the Rust function, with Rust errors
-//! turned into the exceptions of [`errors`].
+//! turned into the Python exceptions listed in `src/errors.rs`.
 
 // PyO3 extracts Python arguments into owned values (`PyArrayLike1`, `Vec`,
 // `Py<PyAny>`), so functions take them by value.
