@@ -5,6 +5,8 @@ build): `python crates/ddmr-python/benches/overhead.py`.
 - plan: `Planner.plan` (and the `ddmr.birrt` shortcut, which also builds the
   planner) on a small empty map, minus the planner's own `stats.wall_time`
   measured inside Rust; reading `plan.poses` is included.
+`examples/rust_timing.rs` times the same calls from Rust.
+
 - optimizer: `minimize` with a Python callable against the same run on a
   native objective (`TestFunction`, no Python per evaluation), per
   evaluation; reported with and without the callable's own body, timed by
