@@ -4,9 +4,9 @@ build): `python crates/ddmr-python/benches/overhead.py`.
 
 - plan: `Planner.plan` (and the `ddmr.birrt` shortcut, which also builds the
   planner) on a small empty map, minus the planner's own `stats.wall_time`
-  measured inside Rust; reading `plan.poses` is included.
-`examples/rust_timing.rs` times the same calls from Rust.
-
+  measured inside Rust (which covers the search only:
+  `cargo run --release -p ddmr-python --example rust_timing` times the
+  whole call from Rust); reading `plan.poses` is included.
 - optimizer: `minimize` with a Python callable against the same run on a
   native objective (`TestFunction`, no Python per evaluation), per
   evaluation; reported with and without the callable's own body, timed by
@@ -14,7 +14,6 @@ build): `python crates/ddmr-python/benches/overhead.py`.
 """
 
 import statistics
-import time
 import timeit
 
 import numpy as np
