@@ -1,7 +1,6 @@
 //! Bidirectional RRT (RRT-Connect, Kuffner and LaValle 2000), time-aware.
 
 use occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
-use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::BiRrtConfig;
@@ -51,27 +50,7 @@ pub struct BiRrt {
     rng: ChaCha8Rng,
 }
 
-impl BiRrt {
-    /// A planner drawing from `rng`.
-    pub fn new(config: BiRrtConfig, rng: ChaCha8Rng) -> Self {
-        Self { config, rng }
-    }
-
-    /// A planner drawing from `ChaCha8Rng::seed_from_u64(seed)`.
-    pub fn with_seed(config: BiRrtConfig, seed: u64) -> Self {
-        Self::new(config, ChaCha8Rng::seed_from_u64(seed))
-    }
-
-    /// The configuration.
-    pub fn config(&self) -> &BiRrtConfig {
-        &self.config
-    }
-
-    /// The random number generator, in its current state.
-    pub fn rng(&self) -> &ChaCha8Rng {
-        &self.rng
-    }
-}
+seeded_planner!(BiRrt, BiRrtConfig);
 
 /// Outcome of one EXTEND step.
 enum Extend {

@@ -243,7 +243,8 @@ impl BiRrtConfig {
     }
 }
 
-/// Configuration of [`RrtStar`](crate::RrtStar).
+/// Configuration of [`RrtStar`](crate::RrtStar) and
+/// [`InformedRrtStar`](crate::InformedRrtStar).
 ///
 /// ```
 /// use sampling_planners::{ConfigError, RrtStarConfig};
@@ -272,6 +273,7 @@ pub struct RrtStarConfig {
     pub(crate) goal_bias: f64,
     pub(crate) rewire_factor: f64,
     pub(crate) stop_at_first_solution: bool,
+    pub(crate) k_nearest: bool,
 }
 
 impl Default for RrtStarConfig {
@@ -281,6 +283,7 @@ impl Default for RrtStarConfig {
             goal_bias: 0.05,
             rewire_factor: 1.1,
             stop_at_first_solution: false,
+            k_nearest: false,
         }
     }
 }
@@ -297,8 +300,9 @@ impl RrtStarConfig {
         Ok(self)
     }
 
-    /// Scale of the rewiring radius over its theoretical minimum; default
-    /// 1.1 (OMPL's `rewire_factor`).
+    /// Scale of the rewiring radius (or, with
+    /// [`k_nearest`](Self::with_k_nearest), of the neighbour count) over its
+    /// theoretical minimum; default 1.1 (OMPL's `rewire_factor`).
     ///
     /// # Errors
     /// [`ConfigError::Param`] unless positive and finite.
@@ -319,9 +323,27 @@ impl RrtStarConfig {
         self
     }
 
+    /// Whether the neighbourhood of a new node is its `k(n) = ceil(k_rrt
+    /// ln n)` nearest nodes, `k_rrt = rewire_factor e (1 + 1/d)` with `d = 2`
+    /// (Karaman and Frazzoli's k-nearest RRT*), instead of the nodes within
+    /// the shrinking radius (default: the radius). The k nearest are taken
+    /// at any distance, so their edges may be longer than
+    /// [`max_connection_distance`](Self::max_connection_distance), which
+    /// still bounds how far the tree extends towards a sample.
+    #[must_use]
+    pub fn with_k_nearest(mut self, on: bool) -> Self {
+        self.k_nearest = on;
+        self
+    }
+
     /// Probability of sampling the goal.
     pub fn goal_bias(&self) -> f64 {
         self.goal_bias
+    }
+
+    /// Whether neighbourhoods are the k nearest nodes rather than a radius.
+    pub fn k_nearest(&self) -> bool {
+        self.k_nearest
     }
 
     /// Scale of the rewiring radius.

@@ -9,9 +9,10 @@ use crate::config::Common;
 use crate::{BiRrtConfig, ConfigError, RrtConfig, RrtStarConfig};
 
 /// Declares the flat serialised form `$raw` of `$config`: the shared fields
-/// plus `$extra`, converted both ways.
+/// plus the parenthesised extra fields (`(name: type => setter)`, with a
+/// `?` after a fallible setter), converted both ways.
 macro_rules! raw_config {
-    ($raw:ident, $config:ident, { $($field:ident : $ty:ty => $setter:ident $($q:tt)?),* }) => {
+    ($raw:ident, $config:ident, { $(($field:ident : $ty:ty => $setter:ident $($q:tt)?)),* }) => {
         /// The serialised fields of the configuration.
         #[derive(Serialize, Deserialize)]
         #[serde(default, deny_unknown_fields)]
@@ -52,10 +53,11 @@ macro_rules! raw_config {
     };
 }
 
-raw_config!(RrtConfigRaw, RrtConfig, { goal_bias: f64 => with_goal_bias? });
-raw_config!(BiRrtConfigRaw, BiRrtConfig, { connect_heuristic: bool => with_connect_heuristic });
+raw_config!(RrtConfigRaw, RrtConfig, { (goal_bias: f64 => with_goal_bias?) });
+raw_config!(BiRrtConfigRaw, BiRrtConfig, { (connect_heuristic: bool => with_connect_heuristic) });
 raw_config!(RrtStarConfigRaw, RrtStarConfig, {
-    goal_bias: f64 => with_goal_bias?,
-    rewire_factor: f64 => with_rewire_factor?,
-    stop_at_first_solution: bool => with_stop_at_first_solution
+    (goal_bias: f64 => with_goal_bias?),
+    (rewire_factor: f64 => with_rewire_factor?),
+    (stop_at_first_solution: bool => with_stop_at_first_solution),
+    (k_nearest: bool => with_k_nearest)
 });

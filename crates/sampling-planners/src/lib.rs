@@ -1,5 +1,5 @@
 //! Sampling-based path planners for a differential-drive robot: RRT, BiRRT
-//! (RRT-Connect) and RRT*, behind the workspace's
+//! (RRT-Connect), RRT* and Informed RRT*, behind the workspace's
 //! [`Planner`](occupancy_grid::Planner) trait and aware of moving obstacles.
 //!
 //! Section IV of Hassan, Abed and Al-Hussaibi, "Path Planning and Trajectory
@@ -12,7 +12,11 @@
 //! - [`BiRrt`]: RRT-Connect of Kuffner and LaValle, with the greedy connect
 //!   heuristic on or off (MATLAB `plannerBiRRT`, OMPL `RRTConnect`);
 //! - [`RrtStar`]: Karaman and Frazzoli's RRT* with choose-parent and rewiring
-//!   in the shrinking radius, which the paper does not have;
+//!   in the shrinking radius (or among the k nearest nodes), which the paper
+//!   does not have;
+//! - [`InformedRrtStar`]: Gammell, Srinivasa and Barfoot's Informed RRT*,
+//!   RRT* sampling only the ellipse that can hold a shorter path once it has
+//!   one;
 //! - configurations with MATLAB's parameter names, validated field by field
 //!   by fallible `with_*` methods ([`RrtConfig`], [`BiRrtConfig`],
 //!   [`RrtStarConfig`], [`ConfigError`]); iteration and wall-time limits
@@ -71,11 +75,40 @@
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
+/// The constructors and getters every planner of this crate has: a
+/// configuration and a caller-seeded generator.
+macro_rules! seeded_planner {
+    ($planner:ident, $config:ty) => {
+        impl $planner {
+            /// A planner drawing from `rng`.
+            pub fn new(config: $config, rng: ChaCha8Rng) -> Self {
+                Self { config, rng }
+            }
+
+            /// A planner drawing from `ChaCha8Rng::seed_from_u64(seed)`.
+            pub fn with_seed(config: $config, seed: u64) -> Self {
+                Self::new(config, <ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed))
+            }
+
+            /// The configuration.
+            pub fn config(&self) -> &$config {
+                &self.config
+            }
+
+            /// The random number generator, in its current state.
+            pub fn rng(&self) -> &ChaCha8Rng {
+                &self.rng
+            }
+        }
+    };
+}
+
 mod birrt;
 mod config;
 #[cfg(feature = "serde")]
 mod config_serde;
 mod error;
+mod informed;
 mod registry;
 mod rrt;
 mod rrt_star;
@@ -86,6 +119,7 @@ mod tree;
 pub use birrt::BiRrt;
 pub use config::{BiRrtConfig, DEFAULT_MAX_ITERATIONS, RrtConfig, RrtStarConfig};
 pub use error::ConfigError;
+pub use informed::InformedRrtStar;
 pub use registry::PLANNERS;
 pub use rrt::Rrt;
 pub use rrt_star::RrtStar;

@@ -4,7 +4,7 @@
 
 use occupancy_grid::{PlanError, PlannerEntry};
 
-use crate::{BiRrt, BiRrtConfig, ConfigError, Rrt, RrtConfig, RrtStar, RrtStarConfig};
+use crate::{BiRrt, BiRrtConfig, ConfigError, InformedRrtStar, Rrt, RrtConfig, RrtStar, RrtStarConfig};
 
 /// A sampling planner's configuration with the settings' two distances.
 macro_rules! with_distances {
@@ -15,8 +15,9 @@ macro_rules! with_distances {
     };
 }
 
-/// RRT, BiRRT and RRT* with their documented defaults (MATLAB's goal bias
-/// and node limit, OMPL's rewire factor) and the settings' distances.
+/// RRT, BiRRT, RRT*, k-nearest RRT* and Informed RRT* with their
+/// documented defaults (MATLAB's goal bias and node limit, OMPL's rewire
+/// factor) and the settings' distances.
 pub const PLANNERS: &[PlannerEntry] = &[
     PlannerEntry::new("Rrt", "RRT", true, |s, seed| {
         Ok(Box::new(Rrt::with_seed(with_distances!(RrtConfig::default(), s), seed)))
@@ -29,6 +30,18 @@ pub const PLANNERS: &[PlannerEntry] = &[
     }),
     PlannerEntry::new("RrtStar", "RRT*", true, |s, seed| {
         Ok(Box::new(RrtStar::with_seed(
+            with_distances!(RrtStarConfig::default(), s),
+            seed,
+        )))
+    }),
+    PlannerEntry::new("RrtStarKNearest", "RRT* (k-nearest)", true, |s, seed| {
+        Ok(Box::new(RrtStar::with_seed(
+            with_distances!(RrtStarConfig::default(), s).with_k_nearest(true),
+            seed,
+        )))
+    }),
+    PlannerEntry::new("InformedRrtStar", "Informed RRT*", true, |s, seed| {
+        Ok(Box::new(InformedRrtStar::with_seed(
             with_distances!(RrtStarConfig::default(), s),
             seed,
         )))

@@ -1,7 +1,6 @@
 //! RRT (LaValle 1998), goal-biased, time-aware.
 
 use occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
-use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::RrtConfig;
@@ -55,27 +54,7 @@ pub struct Rrt {
     rng: ChaCha8Rng,
 }
 
-impl Rrt {
-    /// A planner drawing from `rng`.
-    pub fn new(config: RrtConfig, rng: ChaCha8Rng) -> Self {
-        Self { config, rng }
-    }
-
-    /// A planner drawing from `ChaCha8Rng::seed_from_u64(seed)`.
-    pub fn with_seed(config: RrtConfig, seed: u64) -> Self {
-        Self::new(config, ChaCha8Rng::seed_from_u64(seed))
-    }
-
-    /// The configuration.
-    pub fn config(&self) -> &RrtConfig {
-        &self.config
-    }
-
-    /// The random number generator, in its current state.
-    pub fn rng(&self) -> &ChaCha8Rng {
-        &self.rng
-    }
-}
+seeded_planner!(Rrt, RrtConfig);
 
 impl Planner for Rrt {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {

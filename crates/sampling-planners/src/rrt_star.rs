@@ -1,7 +1,6 @@
 //! RRT* (Karaman and Frazzoli 2011), time-aware.
 
 use occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
-use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::RrtStarConfig;
@@ -18,6 +17,11 @@ use crate::tree::{NodeId, Tree, dist};
 ///   as the one giving the shortest path from the start through a free edge, and
 /// - **rewires** those neighbours through the new node where that shortens
 ///   their path.
+///
+/// With [`with_k_nearest`](RrtStarConfig::with_k_nearest) the neighbourhood
+/// is instead the `k(n) = ceil(k_rrt ln n)` nearest nodes, `k_rrt =
+/// rewire_factor e (1 + 1/2)` (the paper's k-nearest RRT*, section 3.3),
+/// named `"RRT* (k-nearest)"`.
 ///
 /// `gamma = rewire_factor * 2 (1 + 1/2)^(1/2) (mu / pi)^(1/2)` with `mu` the
 /// free area of the static map (the inflated grid's free cells), the bound
@@ -57,38 +61,26 @@ pub struct RrtStar {
     rng: ChaCha8Rng,
 }
 
-impl RrtStar {
-    /// A planner drawing from `rng`.
-    pub fn new(config: RrtStarConfig, rng: ChaCha8Rng) -> Self {
-        Self { config, rng }
-    }
-
-    /// A planner drawing from `ChaCha8Rng::seed_from_u64(seed)`.
-    pub fn with_seed(config: RrtStarConfig, seed: u64) -> Self {
-        Self::new(config, ChaCha8Rng::seed_from_u64(seed))
-    }
-
-    /// The configuration.
-    pub fn config(&self) -> &RrtStarConfig {
-        &self.config
-    }
-
-    /// The random number generator, in its current state.
-    pub fn rng(&self) -> &ChaCha8Rng {
-        &self.rng
-    }
-}
+seeded_planner!(RrtStar, RrtStarConfig);
 
 /// Smallest cost improvement, metres, for which a node is rewired.
 const REWIRE_EPS: f64 = 1e-9;
 
-/// The rewiring constant `gamma` for the request's world.
-fn gamma(s: &Search<'_, '_>, rewire_factor: f64) -> f64 {
+/// The dimension of the search space.
+const DIM: f64 = 2.0;
+
+/// The free area of the request's static map (the inflated grid's free
+/// cells), square metres.
+fn free_area(s: &Search<'_, '_>) -> f64 {
     let grid = s.req.world.inflated_grid();
     let cell_area = grid.resolution() * grid.resolution();
-    let free = (grid.width() * grid.height() - grid.count_occupied()) as f64 * cell_area;
-    let d: f64 = 2.0;
-    rewire_factor * 2.0 * (1.0 + 1.0 / d).sqrt() * (free / core::f64::consts::PI).sqrt()
+    (grid.width() * grid.height() - grid.count_occupied()) as f64 * cell_area
+}
+
+/// The rewiring constant `gamma` for a sampled set of area `measure`.
+fn gamma(measure: f64, rewire_factor: f64) -> f64 {
+    let d: f64 = DIM;
+    rewire_factor * 2.0 * (1.0 + 1.0 / d).sqrt() * (measure / core::f64::consts::PI).sqrt()
 }
 
 /// Whether re-timing the subtree of `x`, whose new cost is `new_cost`, keeps
@@ -112,109 +104,244 @@ fn subtree_stays_free(s: &Search<'_, '_>, tree: &Tree, x: NodeId, new_cost: f64,
     true
 }
 
-impl Planner for RrtStar {
-    fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
-        let s = Search::new(request, &self.config.common)?;
-        let mut tree = Tree::new(s.start, s.max_nodes.min(4096), true);
-        if s.goal_reached(s.start) {
-            return s.finish(&[s.start], &[0.0], s.stats(0, &tree, None));
-        }
-        let goal_bias = self.config.goal_bias;
-        let gamma = gamma(&s, self.config.rewire_factor);
-        let moving = s.has_moving_obstacles();
-        let mut goal_nodes: Vec<NodeId> = Vec::new();
-        let mut scratch = Vec::new();
-        let mut iterations = 0;
-        let stop = loop {
-            if let Some(stop) = s.should_stop(iterations, tree.len()) {
-                break Some(stop);
-            }
-            iterations += 1;
-            let q = s.sample(&mut self.rng, goal_bias);
-            let (nearest, _) = tree.nearest(q);
-            let a = tree.point(nearest);
-            let (b, _) = s.steer(a, q);
-            if b == a {
-                continue;
-            }
-            let cost_a = tree.cost(nearest);
-            let mut best = (nearest, cost_a + dist(a, b));
-            if !s.edge_free_timed(a, cost_a, b, best.1) {
-                continue;
-            }
-            let n = tree.len() as f64 + 1.0;
-            let radius = (gamma * (n.ln() / n).sqrt()).min(s.step);
-            let near = tree.within(b, radius);
+/// Where a new node's neighbourhood comes from.
+#[derive(Debug, Clone, Copy)]
+enum Neighbourhood {
+    /// The nodes within `min(gamma (ln n / n)^(1/2), max_connection_distance)`,
+    /// `gamma` for the area `measure` of the sampled set.
+    Radius {
+        rewire_factor: f64,
+        measure: f64,
+        gamma: f64,
+    },
+    /// The `ceil(k_rrt ln n)` nearest nodes.
+    KNearest { k_rrt: f64 },
+}
 
-            // Choose the parent: cheapest candidates first, the first free edge wins.
-            let mut candidates: Vec<(NodeId, f64)> = near
-                .iter()
-                .filter(|&&(x, _)| x != nearest)
-                .map(|&(x, d)| (x, tree.cost(x) + d))
-                .filter(|&(_, c)| c < best.1)
-                .collect();
-            candidates.sort_unstable_by(|l, r| l.1.total_cmp(&r.1).then(l.0.cmp(&r.0)));
-            for (x, _) in candidates {
-                let px = tree.point(x);
-                let c = tree.cost(x) + dist(px, b);
-                if c < best.1 && s.edge_free_timed(px, tree.cost(x), b, c) {
-                    best = (x, c);
-                    break;
-                }
+impl Neighbourhood {
+    fn new(s: &Search<'_, '_>, config: &RrtStarConfig) -> Self {
+        if config.k_nearest {
+            Self::KNearest {
+                k_rrt: config.rewire_factor * core::f64::consts::E * (1.0 + 1.0 / DIM),
             }
-            let id = tree.push(b, best.0);
-            let cost_b = tree.cost(id);
-
-            // Rewire the neighbours through the new node.
-            for &(x, _) in &near {
-                if x == best.0 || x == 0 {
-                    continue;
-                }
-                let px = tree.point(x);
-                let c = cost_b + dist(b, px);
-                // A strict improvement by more than rounding: this also rules
-                // out rewiring an ancestor of the new node (which would make a
-                // cycle), since for an ancestor c >= cost(x) + 2 |x - b|.
-                if c + REWIRE_EPS >= tree.cost(x) {
-                    continue;
-                }
-                if !s.edge_free_timed(b, cost_b, px, c) {
-                    continue;
-                }
-                if moving && !subtree_stays_free(&s, &tree, x, c, &mut scratch) {
-                    continue;
-                }
-                tree.reparent(x, id);
-            }
-
-            if s.goal_reached(b) {
-                goal_nodes.push(id);
-                if self.config.stop_at_first_solution {
-                    break None;
-                }
-            }
-        };
-        let best = goal_nodes
-            .iter()
-            .copied()
-            .min_by(|&l, &r| tree.cost(l).total_cmp(&tree.cost(r)).then(l.cmp(&r)));
-        match best {
-            Some(goal) => {
-                let ids: Vec<_> = tree.path_to_root(goal).into_iter().rev().collect();
-                let points: Vec<[f64; 2]> = ids.iter().map(|&i| tree.point(i)).collect();
-                let costs: Vec<f64> = ids.iter().map(|&i| tree.cost(i)).collect();
-                s.finish(&points, &costs, s.stats(iterations, &tree, None))
-            }
-            None => {
-                let stop = stop.unwrap_or(occupancy_grid::StopReason::IterationLimit {
-                    limit: s.max_iterations,
-                });
-                Err(s.no_path(stop, iterations, &tree, None))
+        } else {
+            let measure = free_area(s);
+            Self::Radius {
+                rewire_factor: config.rewire_factor,
+                measure,
+                gamma: gamma(measure, config.rewire_factor),
             }
         }
     }
 
+    /// Takes the sampler's set into account: a radius shrinks with the
+    /// area sampled when that is smaller than the free area.
+    fn focus(&mut self, sampled_area: Option<f64>) {
+        if let (
+            Self::Radius {
+                rewire_factor,
+                measure,
+                gamma: g,
+            },
+            Some(area),
+        ) = (self, sampled_area)
+            && area < *measure
+        {
+            *measure = area;
+            *g = gamma(area, *rewire_factor);
+        }
+    }
+
+    /// The neighbours of a new node at `b` in `tree`, sorted by distance
+    /// and then by index.
+    fn of(self, s: &Search<'_, '_>, tree: &Tree, b: [f64; 2]) -> Vec<(NodeId, f64)> {
+        let n = tree.len() as f64 + 1.0;
+        match self {
+            Self::Radius { gamma, .. } => tree.within(b, (gamma * (n.ln() / n).sqrt()).min(s.step)),
+            Self::KNearest { k_rrt } => tree.nearest_k(b, (k_rrt * n.ln()).ceil().max(1.0) as usize),
+        }
+    }
+}
+
+/// What a solution so far tells the sampler: the best cost to a goal node.
+pub(crate) trait Sampler {
+    /// The next sample, given the cost of the best solution so far
+    /// (infinite before the first).
+    fn sample(&mut self, s: &Search<'_, '_>, rng: &mut ChaCha8Rng, best_cost: f64) -> [f64; 2];
+
+    /// Whether [`Sampler::sample`] reads `best_cost` (the loop keeps it up
+    /// to date only then).
+    fn wants_best_cost(&self) -> bool;
+
+    /// An upper bound on the area of the set the last sample was drawn
+    /// from, when smaller than the map (the rewiring radius shrinks with
+    /// it); `None` for the whole map.
+    fn sampled_area(&self) -> Option<f64>;
+}
+
+/// RRT*'s own sampling: uniform over the map, or the goal with the goal bias.
+struct Uniform {
+    goal_bias: f64,
+}
+
+impl Sampler for Uniform {
+    #[inline]
+    fn sample(&mut self, s: &Search<'_, '_>, rng: &mut ChaCha8Rng, _: f64) -> [f64; 2] {
+        s.sample(rng, self.goal_bias)
+    }
+
+    fn wants_best_cost(&self) -> bool {
+        false
+    }
+
+    fn sampled_area(&self) -> Option<f64> {
+        None
+    }
+}
+
+/// The RRT* loop, shared by [`RrtStar`], its k-nearest form and
+/// [`InformedRrtStar`](crate::InformedRrtStar): they differ only in the
+/// `sampler` and the configured neighbourhood.
+pub(crate) fn plan_star(
+    request: &PlanRequest<'_>,
+    config: &RrtStarConfig,
+    rng: &mut ChaCha8Rng,
+    sampler: &mut impl Sampler,
+) -> Result<Plan, PlanError> {
+    let s = Search::new(request, &config.common)?;
+    let mut tree = Tree::new(s.start, s.max_nodes.min(4096), true);
+    if s.goal_reached(s.start) {
+        return s.finish(&[s.start], &[0.0], s.stats(0, &tree, None));
+    }
+    let mut neighbourhood = Neighbourhood::new(&s, config);
+    let moving = s.has_moving_obstacles();
+    let track_best = sampler.wants_best_cost();
+    // The cheapest goal node's cost, kept only for a sampler that reads it:
+    // costs only decrease, so the minimum over new goal nodes and the
+    // rewired subtrees' goal nodes is exact.
+    let mut best_so_far = f64::INFINITY;
+    let mut is_goal: Vec<bool> = Vec::new();
+    let mut goal_nodes: Vec<NodeId> = Vec::new();
+    let mut scratch = Vec::new();
+    let mut iterations = 0;
+    let stop = loop {
+        if let Some(stop) = s.should_stop(iterations, tree.len()) {
+            break Some(stop);
+        }
+        iterations += 1;
+        let q = sampler.sample(&s, rng, best_so_far);
+        if track_best {
+            neighbourhood.focus(sampler.sampled_area());
+        }
+        let (nearest, _) = tree.nearest(q);
+        let a = tree.point(nearest);
+        let (b, _) = s.steer(a, q);
+        if b == a {
+            continue;
+        }
+        let cost_a = tree.cost(nearest);
+        let mut best = (nearest, cost_a + dist(a, b));
+        if !s.edge_free_timed(a, cost_a, b, best.1) {
+            continue;
+        }
+        let near = neighbourhood.of(&s, &tree, b);
+
+        // Choose the parent: cheapest candidates first, the first free edge wins.
+        let mut candidates: Vec<(NodeId, f64)> = near
+            .iter()
+            .filter(|&&(x, _)| x != nearest)
+            .map(|&(x, d)| (x, tree.cost(x) + d))
+            .filter(|&(_, c)| c < best.1)
+            .collect();
+        candidates.sort_unstable_by(|l, r| l.1.total_cmp(&r.1).then(l.0.cmp(&r.0)));
+        for (x, _) in candidates {
+            let px = tree.point(x);
+            let c = tree.cost(x) + dist(px, b);
+            if c < best.1 && s.edge_free_timed(px, tree.cost(x), b, c) {
+                best = (x, c);
+                break;
+            }
+        }
+        let id = tree.push(b, best.0);
+        let cost_b = tree.cost(id);
+
+        // Rewire the neighbours through the new node.
+        for &(x, _) in &near {
+            if x == best.0 || x == 0 {
+                continue;
+            }
+            let px = tree.point(x);
+            let c = cost_b + dist(b, px);
+            // A strict improvement by more than rounding: this also rules
+            // out rewiring an ancestor of the new node (which would make a
+            // cycle), since for an ancestor c >= cost(x) + 2 |x - b|.
+            if c + REWIRE_EPS >= tree.cost(x) {
+                continue;
+            }
+            if !s.edge_free_timed(b, cost_b, px, c) {
+                continue;
+            }
+            if moving && !subtree_stays_free(&s, &tree, x, c, &mut scratch) {
+                continue;
+            }
+            let moved = tree.reparent(x, id);
+            if track_best && best_so_far.is_finite() {
+                for n in moved {
+                    if is_goal[n] {
+                        best_so_far = best_so_far.min(tree.cost(n));
+                    }
+                }
+            }
+        }
+
+        let reached = s.goal_reached(b);
+        if track_best {
+            is_goal.resize(tree.len(), false);
+            if reached {
+                is_goal[id] = true;
+                best_so_far = best_so_far.min(cost_b);
+            }
+        }
+        if reached {
+            goal_nodes.push(id);
+            if config.stop_at_first_solution {
+                break None;
+            }
+        }
+    };
+    let best = goal_nodes
+        .iter()
+        .copied()
+        .min_by(|&l, &r| tree.cost(l).total_cmp(&tree.cost(r)).then(l.cmp(&r)));
+    match best {
+        Some(goal) => {
+            let ids: Vec<_> = tree.path_to_root(goal).into_iter().rev().collect();
+            let points: Vec<[f64; 2]> = ids.iter().map(|&i| tree.point(i)).collect();
+            let costs: Vec<f64> = ids.iter().map(|&i| tree.cost(i)).collect();
+            s.finish(&points, &costs, s.stats(iterations, &tree, None))
+        }
+        None => {
+            let stop = stop.unwrap_or(occupancy_grid::StopReason::IterationLimit {
+                limit: s.max_iterations,
+            });
+            Err(s.no_path(stop, iterations, &tree, None))
+        }
+    }
+}
+
+impl Planner for RrtStar {
+    fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
+        let mut sampler = Uniform {
+            goal_bias: self.config.goal_bias,
+        };
+        plan_star(request, &self.config, &mut self.rng, &mut sampler)
+    }
+
     fn name(&self) -> &str {
-        "RRT*"
+        if self.config.k_nearest {
+            "RRT* (k-nearest)"
+        } else {
+            "RRT*"
+        }
     }
 }

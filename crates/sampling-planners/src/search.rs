@@ -1,4 +1,4 @@
-//! What the three planners share: request checking, sampling, steering,
+//! What the planners share: request checking, sampling, steering,
 //! timed edge checks, limits, path assembly and shortcutting.
 
 use std::time::{Duration, Instant};
@@ -59,10 +59,22 @@ impl<'a, 'w> Search<'a, 'w> {
     /// A uniform sample over the map, or the goal with probability `goal_bias`.
     #[inline]
     pub(crate) fn sample(&self, rng: &mut ChaCha8Rng, goal_bias: f64) -> [f64; 2] {
-        if goal_bias > 0.0 && rng.random::<f64>() < goal_bias {
+        if self.goal_biased(rng, goal_bias) {
             return self.goal;
         }
         self.uniform(rng)
+    }
+
+    /// The map's rectangle: its lower-left corner and its size.
+    pub(crate) fn rectangle(&self) -> ([f64; 2], [f64; 2]) {
+        (self.lo, self.span)
+    }
+
+    /// Whether to sample the goal itself: true with probability `goal_bias`
+    /// (one draw unless the bias is zero).
+    #[inline]
+    pub(crate) fn goal_biased(&self, rng: &mut ChaCha8Rng, goal_bias: f64) -> bool {
+        goal_bias > 0.0 && rng.random::<f64>() < goal_bias
     }
 
     /// A uniform sample over the map's rectangle.

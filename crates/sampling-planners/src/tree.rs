@@ -102,6 +102,19 @@ impl Tree {
         out
     }
 
+    /// The `k` nodes nearest to `q` (all of them if the tree is smaller),
+    /// with their distances, sorted by distance and then by index.
+    pub(crate) fn nearest_k(&self, q: [f64; 2], k: usize) -> Vec<(NodeId, f64)> {
+        let mut out: Vec<(NodeId, f64)> = self
+            .kd
+            .nearest_n::<SquaredEuclidean>(&q, k)
+            .into_iter()
+            .map(|n| (n.item as usize, n.distance.sqrt()))
+            .collect();
+        out.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        out
+    }
+
     /// Node ids from `id` up to the root, `id` first.
     pub(crate) fn path_to_root(&self, id: NodeId) -> Vec<NodeId> {
         let mut out = vec![id];
@@ -129,8 +142,9 @@ impl Tree {
 
     /// Moves `id` below `new_parent` (RRT* rewiring) and updates the costs
     /// of `id` and every descendant. The caller guarantees `new_parent` is
-    /// not in the subtree of `id`. Needs child lists.
-    pub(crate) fn reparent(&mut self, id: NodeId, new_parent: NodeId) {
+    /// not in the subtree of `id`. Needs child lists. Returns the subtree
+    /// (`id` and its descendants, parents first), whose costs changed.
+    pub(crate) fn reparent(&mut self, id: NodeId, new_parent: NodeId) -> Vec<NodeId> {
         let children = self
             .children
             .as_mut()
@@ -146,11 +160,13 @@ impl Tree {
         self.parents[id] = new_parent as u32;
         // Recompute along the subtree (parents first), so that every cost
         // stays exactly the sum of its edge lengths.
-        for n in self.subtree(id) {
+        let nodes = self.subtree(id);
+        for &n in &nodes {
             if let Some(p) = self.parent(n) {
                 self.costs[n] = self.costs[p] + dist(self.points[p], self.points[n]);
             }
         }
+        nodes
     }
 
     /// Every edge `(parent, child)` of the tree, in node order.
@@ -203,6 +219,24 @@ mod tests {
             want.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
             let want: Vec<NodeId> = want.into_iter().map(|(i, _)| i).collect();
             assert_eq!(got, want);
+        }
+    }
+
+    #[test]
+    fn nearest_k_agrees_with_brute_force() {
+        let t = random_tree(11, 2000, false);
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        for k in [1, 5, 37, 2500] {
+            let q = [rng.random_range(-60.0..60.0), rng.random_range(-60.0..60.0)];
+            let got = t.nearest_k(q, k);
+            let mut want: Vec<f64> = (0..t.len()).map(|i| dist(t.point(i), q)).collect();
+            want.sort_by(f64::total_cmp);
+            want.truncate(k);
+            assert_eq!(got.len(), want.len());
+            for ((i, d), w) in got.iter().zip(&want) {
+                assert_abs_diff_eq!(*d, *w, epsilon = 1e-9);
+                assert_abs_diff_eq!(dist(t.point(*i), q), *w, epsilon = 1e-9);
+            }
         }
     }
 

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use occupancy_grid::{MotionPolicy, Plan, PlanError, PlanRequest, Planner, Point, Pose2, StopReason, World};
 use proptest::prelude::*;
-use sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
+use sampling_planners::{BiRrt, BiRrtConfig, InformedRrtStar, Rrt, RrtConfig, RrtStar, RrtStarConfig};
 use strategies::{Limited, Mover, StaticObstacle, world_with};
 
 const VD: f64 = 0.05;
@@ -34,13 +34,44 @@ fn star(seed: u64, iterations: usize) -> Limited<RrtStar> {
     )
 }
 
+fn star_k(seed: u64, iterations: usize) -> Limited<RrtStar> {
+    Limited::new(
+        RrtStar::with_seed(
+            RrtStarConfig::default()
+                .with_validation_distance(VD)
+                .unwrap()
+                .with_k_nearest(true),
+            seed,
+        ),
+        iterations,
+    )
+}
+
+fn informed(seed: u64, iterations: usize) -> Limited<InformedRrtStar> {
+    Limited::new(
+        InformedRrtStar::with_seed(RrtStarConfig::default().with_validation_distance(VD).unwrap(), seed),
+        iterations,
+    )
+}
+
 fn all(seed: u64, iterations: usize) -> Vec<Box<dyn Planner>> {
     vec![
         Box::new(rrt(seed, iterations)),
         Box::new(birrt(seed, iterations)),
         Box::new(star(seed, iterations)),
+        Box::new(star_k(seed, iterations)),
+        Box::new(informed(seed, iterations)),
     ]
 }
+
+/// RRT* and its variants, by name, for a seed and an iteration limit.
+type MakeStar = fn(u64, usize) -> Box<dyn Planner>;
+
+const STARS: [(&str, MakeStar); 3] = [
+    ("RRT*", |s, n| Box::new(star(s, n))),
+    ("RRT* (k-nearest)", |s, n| Box::new(star_k(s, n))),
+    ("Informed RRT*", |s, n| Box::new(informed(s, n))),
+];
 
 /// A square ring of wall around `(cx, cy)`: inner half side `inner`, wall `wall` thick.
 fn ring(cx: f64, cy: f64, inner: f64, wall: f64) -> Vec<StaticObstacle> {
@@ -77,31 +108,25 @@ proptest! {
 }
 
 fn cluttered() -> World {
-    world_with(
-        &[
-            StaticObstacle::Disc(4.0, 4.0, 1.2),
-            StaticObstacle::Box(6.0, 1.0, 1.0, 6.0),
-            StaticObstacle::Disc(8.5, 9.0, 1.0),
-            StaticObstacle::Box(2.0, 7.0, 3.0, 0.8),
-        ],
-        &[],
-        0.15,
-    )
+    world_with(&strategies::CLUTTER, &[], 0.15)
 }
 
 #[test]
 fn rrt_star_never_gets_longer_with_more_iterations() {
+    // With the same seed, a run of n iterations is the start of a run of
+    // more: the best cost c_best after each limit never increases (for
+    // Informed RRT*, whose samples shrink with it, too).
     let world = cluttered();
     let req = PlanRequest::new(&world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(11.0, 11.0, 0.0));
-    for seed in 0..4 {
+    for ((name, make), seed) in STARS.iter().flat_map(|s| (0..4).map(move |seed| (s, seed))) {
         let mut last = f64::INFINITY;
         let mut lengths = Vec::new();
-        for iterations in [300, 600, 1200, 2400] {
-            match star(seed, iterations).plan(&req) {
+        for iterations in [300, 600, 900, 1200, 1800, 2400] {
+            match make(seed, iterations).plan(&req) {
                 Ok(plan) => {
                     assert!(
                         plan.raw_length <= last + 1e-9,
-                        "seed {seed}: {lengths:?} then {}",
+                        "{name}, seed {seed}: {lengths:?} then {}",
                         plan.raw_length
                     );
                     last = plan.raw_length;
@@ -111,7 +136,7 @@ fn rrt_star_never_gets_longer_with_more_iterations() {
                 Err(e) => panic!("{e}"),
             }
         }
-        assert!(last.is_finite(), "seed {seed}: no path in 2400 iterations");
+        assert!(last.is_finite(), "{name}, seed {seed}: no path in 2400 iterations");
     }
 }
 
@@ -127,11 +152,11 @@ fn rrt_star_is_monotone_with_moving_obstacles_too() {
     }];
     let world = world_with(&[StaticObstacle::Disc(6.0, 6.0, 1.5)], &movers, 0.15);
     let req = PlanRequest::new(&world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(11.0, 11.0, 0.0));
-    for seed in 0..3 {
+    for ((name, make), seed) in STARS.iter().flat_map(|s| (0..3).map(move |seed| (s, seed))) {
         let mut last = f64::INFINITY;
         for iterations in [400, 800, 1600] {
-            let plan = star(seed, iterations).plan(&req).expect("open map");
-            assert!(plan.raw_length <= last + 1e-9);
+            let plan = make(seed, iterations).plan(&req).expect("open map");
+            assert!(plan.raw_length <= last + 1e-9, "{name}, seed {seed}");
             assert!(strategies::dense_free(&world, &plan.path, VD));
             last = plan.raw_length;
         }
@@ -156,6 +181,41 @@ fn rrt_star_approaches_the_straight_line_on_an_empty_map() {
         let r = rrt(seed, 4000).plan(&req).unwrap();
         assert!(r.raw_length > plan.raw_length);
     }
+}
+
+#[test]
+fn informed_sampling_shortens_paths_for_the_same_budget() {
+    // A box between start and goal on an otherwise open map: once both
+    // have a solution, Informed RRT* samples only where a shorter path can
+    // run. Over eight seeds at 3 m connection and 2000 iterations its
+    // paths are shorter on average, and all within 2 % of the shortest
+    // possible length round the box's corner.
+    let world = world_with(&[StaticObstacle::Box(5.0, 3.0, 2.0, 6.0)], &[], 0.15);
+    let req = PlanRequest::new(&world, Pose2::new(1.0, 6.0, 0.0), Pose2::new(11.0, 6.0, 0.0))
+        .with_goal_tolerance(0.05)
+        .with_max_iterations(2000);
+    let config = RrtStarConfig::default()
+        .with_validation_distance(VD)
+        .unwrap()
+        .with_max_connection_distance(3.0)
+        .unwrap();
+    // Round the top (or bottom) corners of the box grown by the radius: a
+    // lower bound (the cells inflate it a little more).
+    let shortest = 2.0 * 3.85f64.hypot(3.15) + 2.3;
+    let (mut informed_sum, mut plain_sum) = (0.0, 0.0);
+    for seed in 0..8 {
+        let a = InformedRrtStar::with_seed(config, seed).plan(&req).unwrap();
+        let b = RrtStar::with_seed(config, seed).plan(&req).unwrap();
+        assert!(strategies::dense_free(&world, &a.path, VD));
+        assert!(
+            a.raw_length < 1.02 * shortest,
+            "seed {seed}: {} vs {shortest}",
+            a.raw_length
+        );
+        informed_sum += a.raw_length;
+        plain_sum += b.raw_length;
+    }
+    assert!(informed_sum < plain_sum, "{informed_sum} vs {plain_sum}");
 }
 
 #[test]
@@ -184,15 +244,11 @@ fn same_plan(a: &Plan, b: &Plan) -> bool {
 
 #[test]
 fn same_seed_same_plan_different_seed_different_plan() {
-    let movers = [Mover {
-        size: 1.0,
-        square: true,
-        from: (10.0, 2.0),
-        to: (2.0, 10.0),
-        speed: 0.5,
-        policy: MotionPolicy::Loop,
-    }];
-    let world = world_with(&[StaticObstacle::Disc(6.0, 6.0, 1.5)], &movers, 0.15);
+    let world = world_with(
+        &[StaticObstacle::Disc(6.0, 6.0, 1.5)],
+        &[strategies::CROSSING_SQUARE],
+        0.15,
+    );
     let req = PlanRequest::new(&world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(11.0, 11.0, 0.0));
     for (make, name) in [
         (
@@ -201,6 +257,14 @@ fn same_seed_same_plan_different_seed_different_plan() {
         ),
         (Box::new(|s| Box::new(birrt(s, 5000)) as Box<dyn Planner>), "BiRRT"),
         (Box::new(|s| Box::new(star(s, 600)) as Box<dyn Planner>), "RRT*"),
+        (
+            Box::new(|s| Box::new(star_k(s, 600)) as Box<dyn Planner>),
+            "RRT* (k-nearest)",
+        ),
+        (
+            Box::new(|s| Box::new(informed(s, 1500)) as Box<dyn Planner>),
+            "Informed RRT*",
+        ),
     ] {
         let a = make(42).plan(&req).unwrap();
         let b = make(42).plan(&req).unwrap();
@@ -471,7 +535,12 @@ fn shortcutting_shortens_and_reports_the_raw_length() {
 #[test]
 fn planner_names() {
     let names: Vec<String> = all(0, 1).iter().map(|p| p.name().to_owned()).collect();
-    assert_eq!(names, ["RRT", "BiRRT", "RRT*"]);
+    assert_eq!(names, ["RRT", "BiRRT", "RRT*", "RRT* (k-nearest)", "Informed RRT*"]);
+    let config = RrtStarConfig::default().with_k_nearest(true);
+    assert_eq!(
+        InformedRrtStar::with_seed(config, 0).name(),
+        "Informed RRT* (k-nearest)"
+    );
 }
 
 #[test]
@@ -480,6 +549,7 @@ fn planners_can_run_on_other_threads() {
     send_sync::<Rrt>();
     send_sync::<BiRrt>();
     send_sync::<RrtStar>();
+    send_sync::<InformedRrtStar>();
     send_sync::<sampling_planners::SegmentValidator<'static>>();
     // Plans made on several threads equal the plans made here.
     let world = cluttered();

@@ -29,7 +29,8 @@ fn configs_round_trip() -> Result<(), Box<dyn std::error::Error>> {
         &RrtStarConfig::default()
             .with_rewire_factor(2.5)?
             .with_max_connection_distance(3.0)?
-            .with_stop_at_first_solution(true),
+            .with_stop_at_first_solution(true)
+            .with_k_nearest(true),
     );
     Ok(())
 }

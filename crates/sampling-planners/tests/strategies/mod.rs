@@ -208,3 +208,22 @@ impl<P: occupancy_grid::Planner> occupancy_grid::Planner for Limited<P> {
         self.inner.name()
     }
 }
+
+/// The static obstacles of the behaviour tests' cluttered 12 m map.
+pub const CLUTTER: [StaticObstacle; 4] = [
+    StaticObstacle::Disc(4.0, 4.0, 1.2),
+    StaticObstacle::Box(6.0, 1.0, 1.0, 6.0),
+    StaticObstacle::Disc(8.5, 9.0, 1.0),
+    StaticObstacle::Box(2.0, 7.0, 3.0, 0.8),
+];
+
+/// A 1 m square crossing the map's diagonal from (10, 2) to (2, 10) at
+/// 0.5 m/s, looping.
+pub const CROSSING_SQUARE: Mover = Mover {
+    size: 1.0,
+    square: true,
+    from: (10.0, 2.0),
+    to: (2.0, 10.0),
+    speed: 0.5,
+    policy: MotionPolicy::Loop,
+};

@@ -1,0 +1,101 @@
+//! Plain RRT* is pinned bit for bit: the sharing with Informed RRT* and the
+//! k-nearest variant must not change a single draw or comparison of it.
+//!
+//! Recorded on x86-64 Linux before Informed RRT* shared the loop (`ln` and
+//! `hypot` come from the platform's libm, so other targets may round
+//! differently and are not pinned).
+#![cfg(all(target_arch = "x86_64", target_os = "linux"))]
+
+mod strategies;
+
+use occupancy_grid::{Plan, PlanRequest, Planner, Pose2};
+use sampling_planners::{RrtStar, RrtStarConfig};
+use strategies::{CLUTTER, CROSSING_SQUARE, world_with};
+
+/// FNV-1a over the plan's every pose, time, raw length and statistics.
+fn fingerprint(plan: &Plan) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: u64| {
+        for b in x.to_le_bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    for (p, &t) in plan.path.poses().iter().zip(plan.path.times()) {
+        for v in [p.x, p.y, p.theta, t] {
+            eat(v.to_bits());
+        }
+    }
+    eat(plan.raw_length.to_bits());
+    eat(plan.stats.iterations as u64);
+    eat(plan.stats.nodes as u64);
+    for (a, b) in &plan.stats.tree_edges {
+        for v in [a.x, a.y, b.x, b.y] {
+            eat(v.to_bits());
+        }
+    }
+    h
+}
+
+fn plans() -> Vec<(String, u64)> {
+    let still = world_with(&CLUTTER, &[], 0.15);
+    let moving = world_with(&CLUTTER, &[CROSSING_SQUARE], 0.15);
+    let mut out = Vec::new();
+    for (wname, world) in [("static", &still), ("moving", &moving)] {
+        let req = PlanRequest::new(world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(11.0, 11.0, 0.0))
+            .with_goal_tolerance(0.2)
+            .with_max_iterations(2500);
+        for (cname, config) in [
+            (
+                "default",
+                RrtStarConfig::default().with_validation_distance(0.05).unwrap(),
+            ),
+            (
+                "shortcut-5m",
+                RrtStarConfig::default()
+                    .with_validation_distance(0.05)
+                    .unwrap()
+                    .with_max_connection_distance(5.0)
+                    .unwrap()
+                    .with_shortcut(true),
+            ),
+            (
+                "first",
+                RrtStarConfig::default()
+                    .with_validation_distance(0.05)
+                    .unwrap()
+                    .with_stop_at_first_solution(true),
+            ),
+        ] {
+            for seed in [0u64, 7] {
+                let plan = RrtStar::with_seed(config, seed).plan(&req).expect("solved");
+                out.push((format!("{wname}/{cname}/{seed}"), fingerprint(&plan)));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn plain_rrt_star_is_bit_identical_to_before_informed_rrt_star() {
+    let want: &[(&str, u64)] = &[
+        ("static/default/0", 0x585413ae1d682275),
+        ("static/default/7", 0x2d8b42e745b63b47),
+        ("static/shortcut-5m/0", 0x3c13255822ea1e1b),
+        ("static/shortcut-5m/7", 0x2a7f60f2413a13c6),
+        ("static/first/0", 0x1e9893b7d7811de5),
+        ("static/first/7", 0xa4afb0636dd7c9d9),
+        ("moving/default/0", 0xbaeee8e9a5c989b9),
+        ("moving/default/7", 0x2bd048d279597083),
+        ("moving/shortcut-5m/0", 0x9ac26779f688d2d3),
+        ("moving/shortcut-5m/7", 0xa4d0e9e20479a220),
+        ("moving/first/0", 0x1e9893b7d7811de5),
+        ("moving/first/7", 0xa4afb0636dd7c9d9),
+    ];
+    let got = plans();
+    assert_eq!(got.len(), want.len());
+    for (name, h) in want {
+        let g = got.iter().find(|(n, _)| n == name).map(|(_, h)| *h);
+        assert_eq!(g, Some(*h), "{name}");
+    }
+}
