@@ -1,0 +1,196 @@
+//! [`GridAStar`]: A* on the 8-connected cells of the inflated grid.
+
+use std::f64::consts::SQRT_2;
+use std::time::Instant;
+
+use super::line_of_sight::{
+    Cell, CellHash, CellSpace, Coords, GridSearchConfig, NEIGHBOURS, TIE_BREAK, merge_straight_runs, plan_on_cells,
+};
+use super::{Plan, PlanRequest, PlanStats, Planner};
+use crate::Point;
+use crate::error::PlanError;
+use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
+
+/// A* on the 8-connected grid of the world's inflated cells, on the
+/// shared best-first core ([`crate::search`]): the cheapest path between
+/// cell centres that never cuts a corner (a diagonal step needs both cells
+/// beside it free), joined straight to the exact start and goal inside
+/// their cells. Axis steps cost one cell side, diagonal steps `sqrt 2`
+/// sides, and the octile distance is the (consistent) heuristic, so on the
+/// static map the path is a shortest one on that graph.
+///
+/// Like the sampling planners it plans positions: the goal heading and
+/// `goal_heading_tolerance` are ignored, each pose heads along its segment,
+/// and the path ends at the goal itself. Straight runs of steps are merged
+/// into one segment. [`PlanStats::iterations`] counts expansions (the
+/// request's iteration limit bounds them; there is no default limit, the
+/// grid being finite).
+///
+/// **Moving obstacles.** Each step is checked with
+/// [`World::segment_is_free_at`](crate::World::segment_is_free_at) at the
+/// arrival times its path length implies (`start_time + length /
+/// nominal_speed`), so the path avoids where the obstacles will be, and its
+/// times are those it was checked at. A cell is expanded once, at its
+/// earliest arrival: the search never waits, so an obstacle crossing the
+/// only corridor can make it report [`StopReason::Exhausted`] although
+/// waiting would have worked.
+///
+/// ```
+/// use occupancy_grid::{GridAStar, GridSearchConfig, OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let mut grid = OccupancyGrid::new(100, 100, 0.1, Point::origin())?;
+/// grid.fill_rect(Point::new(4.0, 0.0), Point::new(5.0, 8.0), true)?;
+/// let world = World::new(grid, 0.2)?;
+/// let request = PlanRequest::new(&world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(9.0, 1.0, 0.0));
+/// let plan = GridAStar::new(GridSearchConfig::default()).plan(&request)?;
+/// assert!(world.path_is_free(&plan.path, 0.01));
+/// assert!(plan.path.length() > 2.0 * 7.0); // round the wall's top at y = 8
+/// # Ok(()) }
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GridAStar {
+    config: GridSearchConfig,
+}
+
+impl GridAStar {
+    /// A grid A* with `config`.
+    pub fn new(config: GridSearchConfig) -> Self {
+        Self { config }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &GridSearchConfig {
+        &self.config
+    }
+}
+
+/// The search on cell centres; path lengths along it are offset by the
+/// start stub (start to its cell's centre).
+struct Problem<'s, 'a, 'w> {
+    space: &'s CellSpace<'a, 'w>,
+    start_stub: f64,
+    goal_centre: Point,
+    goal_stub: f64,
+}
+
+impl Problem<'_, '_, '_> {
+    /// Path length from the start to the centre of a cell reached at `g`.
+    #[inline]
+    fn arc(&self, g: f64) -> f64 {
+        self.start_stub + g
+    }
+}
+
+impl SearchProblem for Problem<'_, '_, '_> {
+    type State = Coords;
+    type Key = Cell;
+    type Finish = ();
+
+    fn key(&self, c: &Coords) -> Cell {
+        self.space.key(*c)
+    }
+
+    #[inline]
+    fn heuristic(&self, &(ix, iy): &Coords) -> f64 {
+        let goal = self.space.goal_cell;
+        let (dx, dy) = ((ix - goal.0).unsigned_abs(), (iy - goal.1).unsigned_abs());
+        let (lo, hi) = (f64::from(dx.min(dy)), f64::from(dx.max(dy)));
+        (hi + (SQRT_2 - 1.0) * lo) * self.space.resolution() * TIE_BREAK
+    }
+
+    /// The goal cell ends the search in [`analytic_expansion`](Self::analytic_expansion),
+    /// which knows the arrival time.
+    fn is_goal(&self, _: &Coords) -> bool {
+        false
+    }
+
+    fn expand(&mut self, node: &Node<Coords>, out: &mut Successors<'_, Self>) {
+        let (c, g) = (*node.state(), node.g());
+        let res = self.space.resolution();
+        let from = self.space.centre(c);
+        for d in NEIGHBOURS {
+            let Some(n) = self.space.step(c, d) else { continue };
+            let step = if d.0 != 0 && d.1 != 0 { SQRT_2 * res } else { res };
+            if !out.improves(&self.space.key(n), step) {
+                continue;
+            }
+            if !self
+                .space
+                .clear_of_moving(from, self.arc(g), self.space.centre(n), self.arc(g + step))
+            {
+                continue;
+            }
+            out.push(n, step);
+        }
+    }
+
+    /// Reaching the goal cell finishes with the straight stub to the goal,
+    /// if the moving obstacles leave it free at that time.
+    fn analytic_expansion(&mut self, node: &Node<Coords>, _: usize) -> Option<()> {
+        let s = self.arc(node.g());
+        (*node.state() == self.space.goal_cell
+            && self
+                .space
+                .clear_of_moving(self.goal_centre, s, self.space.request.goal_point(), s + self.goal_stub))
+        .then_some(())
+    }
+}
+
+impl Planner for GridAStar {
+    fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
+        plan_on_cells(request, &self.config, |space, started| self.search(space, started))
+    }
+
+    fn name(&self) -> &str {
+        "grid A*"
+    }
+}
+
+impl GridAStar {
+    /// The search from the start cell to the goal cell.
+    fn search(&self, space: &CellSpace<'_, '_>, started: Instant) -> Result<Plan, PlanError> {
+        let request = space.request;
+        let (start, goal) = (request.start_point(), request.goal_point());
+        let mut stats = PlanStats::new();
+        let start_centre = space.centre(space.start_cell);
+        let goal_centre = space.centre(space.goal_cell);
+        let mut problem = Problem {
+            space,
+            start_stub: (start_centre - start).norm(),
+            goal_centre,
+            goal_stub: (goal - goal_centre).norm(),
+        };
+        if !space.clear_of_moving(start, 0.0, start_centre, problem.start_stub) {
+            return Err(space.blocked(started));
+        }
+        let mut search = BestFirstSearch::with_capacity_and_hasher(1024, CellHash);
+        let outcome = search.run(&mut problem, space.start_cell, &space.limits(started));
+        let node = space.reached(&outcome, search.nodes().len(), started)?;
+        let chain = search.path(node);
+        let mut points = Vec::with_capacity(chain.len() + 2);
+        let mut arcs = Vec::with_capacity(chain.len() + 2);
+        points.push(start);
+        arcs.push(0.0);
+        for n in &chain {
+            points.push(space.centre(*n.state()));
+            arcs.push(problem.arc(n.g()));
+        }
+        let end = arcs[arcs.len() - 1] + problem.goal_stub;
+        points.push(goal);
+        arcs.push(end);
+        merge_straight_runs(&mut points, &mut arcs);
+        stats.iterations = outcome.expansions;
+        stats.nodes = search.nodes().len();
+        if self.config.record_tree() {
+            let nodes = search.nodes();
+            stats.tree_edges = nodes
+                .iter()
+                .filter_map(|n| {
+                    let p = nodes[n.parent()?.index()].state();
+                    Some((space.centre(*p), space.centre(*n.state())))
+                })
+                .collect();
+        }
+        space.plan(&points, &arcs, stats, started)
+    }
+}
