@@ -22,8 +22,12 @@ use crate::tracking::RunObserver;
 /// this order. A planner registered in one of these crates runs in the
 /// experiments and appears in the report with no change here; a new planner
 /// crate adds its registry to this list.
-pub fn registries() -> [&'static [PlannerEntry]; 2] {
-    [sampling_planners::PLANNERS, hybrid_astar::PLANNERS]
+pub fn registries() -> [&'static [PlannerEntry]; 3] {
+    [
+        sampling_planners::PLANNERS,
+        hybrid_astar::PLANNERS,
+        occupancy_grid::GRID_PLANNERS,
+    ]
 }
 
 /// The registered planner with `id`.
@@ -57,7 +61,8 @@ pub fn planner_label(id: &str) -> &str {
 /// a 300 s simulated time limit per run, the robot starting at rest facing
 /// its goal. RRT* (our addition) connects up to 5 m with 3000 iterations per
 /// plan: with the paper's 1 m its rewiring radius is capped at 1 m and it
-/// barely improves on RRT.
+/// barely improves on RRT. Its variants, k-nearest RRT* and Informed RRT*
+/// ([`RRT_STAR_FAMILY`]), get the same set-up.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlanningSetup {
     /// Seeds per (world, goal, randomised planner).
@@ -70,9 +75,10 @@ pub struct PlanningSetup {
     pub wheel_limit: f64,
     /// Simulated time limit per run, s.
     pub time_limit: f64,
-    /// RRT*'s iteration budget per plan.
+    /// RRT*'s (and its variants') iteration budget per plan.
     pub rrt_star_iterations: usize,
-    /// RRT*'s maximum connection distance, m (ours: the paper has no RRT*).
+    /// RRT*'s (and its variants') maximum connection distance, m (ours: the
+    /// paper has no RRT*).
     pub rrt_star_connection: f64,
     /// Goal indices to run (0-based, the paper's table order); empty = all.
     pub goal_indices: Vec<usize>,
@@ -109,22 +115,27 @@ impl PlanningSetup {
 
     /// The registry settings in world `w` for planner `id`: the paper's
     /// 1 m connection distance and its validation distance, except RRT*
-    /// (ours), which connects up to [`PlanningSetup::rrt_star_connection`].
+    /// and its variants (ours), which connect up to
+    /// [`PlanningSetup::rrt_star_connection`].
     ///
     /// # Errors
     /// [`ExperimentError::Plan`] for settings the registry rejects.
     pub fn settings(&self, id: &str, w: u8) -> Result<PlannerSettings, ExperimentError> {
-        let connection = if id == RRT_STAR { self.rrt_star_connection } else { 1.0 };
+        let connection = if RRT_STAR_FAMILY.contains(&id) {
+            self.rrt_star_connection
+        } else {
+            1.0
+        };
         Ok(PlannerSettings::default()
             .with_validation_distance(Self::validation_distance(w))?
             .with_max_connection_distance(connection)?)
     }
 
     /// Per-plan limits for planner `id`: RRT*'s iteration budget
-    /// ([`PlanningSetup::rrt_star_iterations`]), each planner's own default
-    /// otherwise.
+    /// ([`PlanningSetup::rrt_star_iterations`]) for RRT* and its variants,
+    /// each planner's own default otherwise.
     pub fn limits(&self, id: &str) -> PlanLimits {
-        if id == RRT_STAR {
+        if RRT_STAR_FAMILY.contains(&id) {
             PlanLimits::new().with_max_iterations(self.rrt_star_iterations)
         } else {
             PlanLimits::new()
@@ -135,6 +146,10 @@ impl PlanningSetup {
 /// The registry id of RRT*, whose set-up the experiments choose themselves
 /// (the paper has no RRT*).
 pub const RRT_STAR: &str = "RrtStar";
+
+/// The registry ids of RRT* and its variants (k-nearest RRT*, Informed
+/// RRT*), which share RRT*'s set-up.
+pub const RRT_STAR_FAMILY: [&str; 3] = [RRT_STAR, "RrtStarKNearest", "InformedRrtStar"];
 
 /// A planned path as recorded: `[x, y, theta, arrival time]` per pose, in
 /// single precision (1e-5 m at 100 m: plenty for re-checking collisions, and
