@@ -10,7 +10,7 @@
 //! between the two centres touches free cells only. A longer straight
 //! connection (Theta*'s line of sight) must cross free cells only: it is
 //! traced through the distance field, and near obstacles cell by cell
-//! ([`OccupancyGrid::segment_is_free_exact`]), so it is free under
+//! (every cell it meets, corner points included), so it is free under
 //! [`World::segment_is_free_at`] at any validation distance. Against
 //! moving obstacles a connection is checked with
 //! [`World::segment_is_free_at`] itself, at the arrival times implied by
@@ -102,6 +102,12 @@ impl GridSearchConfig {
 /// the nearer node cheaper by `1e-7` of a step, far above the noise, at a
 /// cost of at most `1e-7` of the path's length (a weighted A* bound).
 pub(super) const TIE_BREAK: f64 = 1.0 + 1e-7;
+
+/// How near, in cells, a segment may pass a cell without meeting it (see
+/// [`CellSpace::cells_free`]): far above the rounding of grid coordinates
+/// (a few 1e-13 cells on the largest maps), far below anything a state
+/// could fall into.
+pub(super) const CORNER_SLACK: f64 = 1e-9;
 
 /// The longest piece of a connection checked at once against moving
 /// obstacles, metres (see [`CellSpace::clear_of_moving`]).
@@ -253,25 +259,25 @@ impl<'a, 'w> CellSpace<'a, 'w> {
         self.resolution
     }
 
-    /// Whether the straight connection from `a` to `b` crosses free cells
-    /// only (static map): if so, every state on it is free. (A connection
-    /// through a blocked cell's corner point, touching no state inside it,
-    /// may be answered either way: rounding decides.)
+    /// Whether the straight connection from `a` to `b` lies in free cells
+    /// only (static map), so that every state on it is free, at any
+    /// validation distance: every cell the segment meets, or passes within
+    /// `1e-9` cells of, must be free (a segment through a cell's corner
+    /// point meets all four cells there).
     ///
     /// Sphere tracing through the distance field: from a point `p` whose
     /// cell centre is `d` from the nearest occupied centre, every cell the
-    /// segment touches within `d - r - sqrt 2 res` of `p` has its centre
+    /// segment meets within `d - r - sqrt 2 res` of `p` has its centre
     /// more than `r` from every occupied centre (the field is 1-Lipschitz
-    /// in the centre, and a touched cell's centre is within half a diagonal
-    /// of the segment), so it is free and the trace jumps over it. Near
-    /// obstacles the next four cells' worth is checked exactly
-    /// ([`OccupancyGrid::segment_is_free_exact`]); the pieces together
-    /// touch every cell the whole segment touches.
+    /// in the centre, and a cell the segment meets has its centre within
+    /// half a diagonal of it), so it is free and the trace jumps over it.
+    /// Near obstacles the next four cells' worth is checked cell by cell
+    /// ([`Self::cells_free`]).
     pub(super) fn line_of_sight(&self, a: Point, b: Point) -> bool {
         let d = b - a;
         let len = d.norm();
         if len == 0.0 || !len.is_finite() {
-            return self.inflated.segment_is_free_exact(a, b);
+            return self.cells_free(a, b);
         }
         let field = self.world.distance_field();
         let res = self.resolution;
@@ -289,7 +295,7 @@ impl<'a, 'w> CellSpace<'a, 'w> {
             } else {
                 let e = (s + 4.0 * res).min(len);
                 let q = if e >= len { b } else { a + dir * e };
-                if !self.inflated.segment_is_free_exact(p, q) {
+                if !self.cells_free(p, q) {
                     return false;
                 }
                 s = e;
@@ -298,6 +304,59 @@ impl<'a, 'w> CellSpace<'a, 'w> {
                 return true;
             }
         }
+    }
+
+    /// Whether every cell the closed segment from `a` to `b` meets, or
+    /// passes within [`CORNER_SLACK`] cells of, is inside the map and free.
+    ///
+    /// Swept along its longer axis: for each column (or row) the segment
+    /// spans, the cells between the segment's lowest and highest point in
+    /// that column, widened by the slack across the sweep. A point of the
+    /// segment lies in its column's range, so its own cell is checked, and
+    /// the slack takes in the cells a corner pass only touches and any
+    /// rounding of the end points.
+    pub(super) fn cells_free(&self, a: Point, b: Point) -> bool {
+        let inv = 1.0 / self.resolution;
+        let (ax, ay) = ((a.x - self.origin.x) * inv, (a.y - self.origin.y) * inv);
+        let (bx, by) = ((b.x - self.origin.x) * inv, (b.y - self.origin.y) * inv);
+        if !(ax.is_finite() && ay.is_finite() && bx.is_finite() && by.is_finite()) {
+            return false;
+        }
+        // Sweep along x when the segment is wider than tall, else along y
+        // with the axes swapped.
+        if (bx - ax).abs() >= (by - ay).abs() {
+            self.sweep(ax, ay, bx, by, |u, v| (u, v))
+        } else {
+            self.sweep(ay, ax, by, bx, |u, v| (v, u))
+        }
+    }
+
+    /// [`Self::cells_free`] in grid units, sweeping along `u` (`cell` maps
+    /// a `(u, v)` cell back to `(column, row)`).
+    #[inline]
+    fn sweep(&self, au: f64, av: f64, bu: f64, bv: f64, cell: impl Fn(i64, i64) -> (i64, i64)) -> bool {
+        let ((u0, v0), (u1, v1)) = if au <= bu {
+            ((au, av), (bu, bv))
+        } else {
+            ((bu, bv), (au, av))
+        };
+        let slope = if u1 > u0 { (v1 - v0) / (u1 - u0) } else { 0.0 };
+        let v_at = |u: f64| v0 + (u - u0) * slope;
+        let (first, last) = (floor(u0), floor(u1));
+        for k in first..=last {
+            // The segment's part in column k: u from max(k, u0) to min(k + 1, u1).
+            let (ua, ub) = ((k as f64).max(u0), ((k + 1) as f64).min(u1));
+            let (va, vb) = (v_at(ua), v_at(ub));
+            let (lo, hi) = (va.min(vb) - CORNER_SLACK, va.max(vb) + CORNER_SLACK);
+            for j in floor(lo)..=floor(hi) {
+                let (ix, iy) = cell(k, j);
+                let inside = i32::try_from(ix).ok().zip(i32::try_from(iy).ok());
+                if !inside.is_some_and(|c| self.is_free(c)) {
+                    return false;
+                }
+            }
+        }
+        true
     }
 
     /// Whether the robot driving straight from `a` (reached at path length
@@ -370,6 +429,15 @@ impl<'a, 'w> CellSpace<'a, 'w> {
         }
         Ok(Plan::new(path, stats))
     }
+}
+
+/// `x.floor()` as an integer (saturating far outside any map), without
+/// the libm call `f64::floor` is on x86-64's baseline.
+#[inline]
+fn floor(x: f64) -> i64 {
+    // Truncation rounds towards zero: one less for a negative fraction.
+    let t = x as i64;
+    if (t as f64) > x { t - 1 } else { t }
 }
 
 // Cell indices fit in a `Cell`.
@@ -507,6 +575,30 @@ mod tests {
     use crate::{OccupancyGrid, Pose2};
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn a_corner_pass_meets_all_four_cells() {
+        // Cell (2, 2) blocked; the segment between the centres of (2, 1)
+        // and (1, 2) passes exactly through its corner point (2, 2), which
+        // the world files under that cell.
+        let mut grid = OccupancyGrid::new(5, 5, 1.0, Point::origin()).unwrap();
+        grid.set_cell(2, 2, true).unwrap();
+        let world = World::new(grid, 0.0).unwrap();
+        let request = PlanRequest::new(&world, Pose2::new(0.5, 0.5, 0.0), Pose2::new(4.5, 4.5, 0.0));
+        let space = CellSpace::new(&request, &GridSearchConfig::default()).unwrap();
+        let (a, b) = (Point::new(2.5, 1.5), Point::new(1.5, 2.5));
+        assert!(!world.is_free_static(Point::new(2.0, 2.0)));
+        assert!(!space.cells_free(a, b) && !space.cells_free(b, a));
+        assert!(!space.line_of_sight(a, b) && !space.line_of_sight(b, a));
+        // Just beside the corner it is clear, and so is the line through
+        // row 1's centres; the blocked cell's lower edge is not (its
+        // points are filed under row 2).
+        assert!(space.cells_free(Point::new(2.5, 1.5), Point::new(1.5, 2.49)));
+        assert!(space.cells_free(Point::new(0.5, 1.5), Point::new(4.5, 1.5)));
+        assert!(!space.cells_free(Point::new(0.5, 2.0), Point::new(4.5, 2.0)));
+        // Outside the map is never free.
+        assert!(!space.cells_free(Point::new(0.5, 0.5), Point::new(-0.5, 0.5)));
+    }
 
     /// Sight lines agree with the world's densest check wherever they see
     /// (never optimistic), and see most of what the world calls free.
