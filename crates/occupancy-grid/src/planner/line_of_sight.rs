@@ -276,7 +276,10 @@ impl<'a, 'w> CellSpace<'a, 'w> {
     pub(super) fn line_of_sight(&self, a: Point, b: Point) -> bool {
         let d = b - a;
         let len = d.norm();
-        if len == 0.0 || !len.is_finite() {
+        // The map is convex: with both ends in it, so is the segment (the
+        // jumps below do not look at the border).
+        let inside = |p: Point| self.inflated.world_to_cell(p).is_some();
+        if len == 0.0 || !len.is_finite() || !inside(a) || !inside(b) {
             return self.cells_free(a, b);
         }
         let field = self.world.distance_field();
@@ -309,12 +312,11 @@ impl<'a, 'w> CellSpace<'a, 'w> {
     /// Whether every cell the closed segment from `a` to `b` meets, or
     /// passes within [`CORNER_SLACK`] cells of, is inside the map and free.
     ///
-    /// Swept along its longer axis: for each column (or row) the segment
-    /// spans, the cells between the segment's lowest and highest point in
-    /// that column, widened by the slack across the sweep. A point of the
-    /// segment lies in its column's range, so its own cell is checked, and
-    /// the slack takes in the cells a corner pass only touches and any
-    /// rounding of the end points.
+    /// Swept row by row: for each row the segment spans, the cells from its
+    /// leftmost to its rightmost point in that row, widened by the slack,
+    /// tested as one run of bits. A point of the segment lies in its row's
+    /// run, so its own cell is checked, and the slack takes in the cells a
+    /// corner pass only touches and any rounding of the end points.
     pub(super) fn cells_free(&self, a: Point, b: Point) -> bool {
         let inv = 1.0 / self.resolution;
         let (ax, ay) = ((a.x - self.origin.x) * inv, (a.y - self.origin.y) * inv);
@@ -322,38 +324,34 @@ impl<'a, 'w> CellSpace<'a, 'w> {
         if !(ax.is_finite() && ay.is_finite() && bx.is_finite() && by.is_finite()) {
             return false;
         }
-        // Sweep along x when the segment is wider than tall, else along y
-        // with the axes swapped.
-        if (bx - ax).abs() >= (by - ay).abs() {
-            self.sweep(ax, ay, bx, by, |u, v| (u, v))
+        let ((x0, y0), (x1, y1)) = if ay <= by {
+            ((ax, ay), (bx, by))
         } else {
-            self.sweep(ay, ax, by, bx, |u, v| (v, u))
-        }
-    }
-
-    /// [`Self::cells_free`] in grid units, sweeping along `u` (`cell` maps
-    /// a `(u, v)` cell back to `(column, row)`).
-    #[inline]
-    fn sweep(&self, au: f64, av: f64, bu: f64, bv: f64, cell: impl Fn(i64, i64) -> (i64, i64)) -> bool {
-        let ((u0, v0), (u1, v1)) = if au <= bu {
-            ((au, av), (bu, bv))
-        } else {
-            ((bu, bv), (au, av))
+            ((bx, by), (ax, ay))
         };
-        let slope = if u1 > u0 { (v1 - v0) / (u1 - u0) } else { 0.0 };
-        let v_at = |u: f64| v0 + (u - u0) * slope;
-        let (first, last) = (floor(u0), floor(u1));
-        for k in first..=last {
-            // The segment's part in column k: u from max(k, u0) to min(k + 1, u1).
-            let (ua, ub) = ((k as f64).max(u0), ((k + 1) as f64).min(u1));
-            let (va, vb) = (v_at(ua), v_at(ub));
-            let (lo, hi) = (va.min(vb) - CORNER_SLACK, va.max(vb) + CORNER_SLACK);
-            for j in floor(lo)..=floor(hi) {
-                let (ix, iy) = cell(k, j);
-                let inside = i32::try_from(ix).ok().zip(i32::try_from(iy).ok());
-                if !inside.is_some_and(|c| self.is_free(c)) {
-                    return false;
-                }
+        let (first, last) = (floor(y0), floor(y1));
+        if first < 0 || last >= self.height as i64 {
+            return false;
+        }
+        let slope = if y1 > y0 { (x1 - x0) / (y1 - y0) } else { 0.0 };
+        let x_at = |y: f64| x0 + (y - y0) * slope;
+        let words = self.inflated.as_words();
+        for j in first..=last {
+            // The segment's part in row j: y from max(j, y0) to min(j + 1, y1)
+            // (all of it when it runs along the row).
+            let (xa, xb) = if y1 > y0 {
+                (x_at((j as f64).max(y0)), x_at(((j + 1) as f64).min(y1)))
+            } else {
+                (x0, x1)
+            };
+            let (lo, hi) = (floor(xa.min(xb) - CORNER_SLACK), floor(xa.max(xb) + CORNER_SLACK));
+            if lo < 0 || hi >= self.width as i64 {
+                return false;
+            }
+            // In range, so the casts are exact.
+            let row = j as usize * self.width;
+            if any_bit(words, row + lo as usize, row + hi as usize) {
+                return false;
             }
         }
         true
@@ -438,6 +436,18 @@ fn floor(x: f64) -> i64 {
     // Truncation rounds towards zero: one less for a negative fraction.
     let t = x as i64;
     if (t as f64) > x { t - 1 } else { t }
+}
+
+/// Whether any bit from index `i` to `j` (inclusive, `i <= j`) is set.
+#[inline]
+fn any_bit(words: &[u64], i: usize, j: usize) -> bool {
+    let (wi, wj) = (i >> 6, j >> 6);
+    let head = u64::MAX << (i & 63);
+    let tail = u64::MAX >> (63 - (j & 63));
+    if wi == wj {
+        return words[wi] & head & tail != 0;
+    }
+    words[wi] & head != 0 || words[wi + 1..wj].iter().any(|&w| w != 0) || words[wj] & tail != 0
 }
 
 // Cell indices fit in a `Cell`.
@@ -616,11 +626,25 @@ mod tests {
             let world = World::new(grid, radius).unwrap();
             let (lo, hi) = world.bounds();
             let mut point = || Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
+            let (w, h) = (world.grid().width(), world.grid().height());
             let (s, g) = (point(), point());
             let request = PlanRequest::new(&world, Pose2::new(s.x, s.y, 0.0), Pose2::new(g.x, g.y, 0.0));
             let space = CellSpace::new(&request, &GridSearchConfig::default()).unwrap();
-            for _ in 0..200 {
-                let (a, b) = (point(), point());
+            for k in 0..400 {
+                // Half between random points, half between random cell
+                // centres (rows, columns and diagonals through corners).
+                let (mut a, mut b) = (point(), point());
+                if k % 2 == 1 {
+                    let c = |p: Point| {
+                        world
+                            .grid()
+                            .cell_center(((p.x - lo.x) / res) as usize % w, ((p.y - lo.y) / res) as usize % h)
+                    };
+                    (a, b) = (c(a).unwrap(), c(b).unwrap());
+                    if k % 4 == 1 {
+                        b.y = a.y + (b.x - a.x) * if k % 8 == 1 { 1.0 } else { 0.0 };
+                    }
+                }
                 let dense = world.segment_is_free_at(a, 0.0, b, 0.0, res / 64.0);
                 if space.line_of_sight(a, b) {
                     assert!(dense, "case {case}: {a:?} -> {b:?}");
