@@ -7,8 +7,8 @@
 //! | module | package (library name) | what it holds |
 //! |---|---|---|
 //! | [`kinematics`] | `ddmr-kinematics` | poses, [`Path`](crate::kinematics::Path), [`DiffDrive`](crate::kinematics::DiffDrive), the [`Plant`](crate::kinematics::Plant) trait |
-//! | [`grid`] | `ddmr-occupancy-grid` (`occupancy_grid`) | occupancy grids, moving obstacles, [`World`](crate::grid::World), the [`Planner`](crate::grid::Planner) trait |
-//! | [`sampling`] | `ddmr-sampling-planners` (`sampling_planners`) | [`Rrt`](crate::sampling::Rrt), [`BiRrt`](crate::sampling::BiRrt), [`RrtStar`](crate::sampling::RrtStar) |
+//! | [`grid`] | `ddmr-occupancy-grid` (`occupancy_grid`) | occupancy grids, moving obstacles, [`World`](crate::grid::World), the [`Planner`](crate::grid::Planner) trait, [`GridAStar`](crate::grid::GridAStar) and [`ThetaStar`](crate::grid::ThetaStar) |
+//! | [`sampling`] | `ddmr-sampling-planners` (`sampling_planners`) | [`Rrt`](crate::sampling::Rrt), [`BiRrt`](crate::sampling::BiRrt), [`RrtStar`](crate::sampling::RrtStar), [`InformedRrtStar`](crate::sampling::InformedRrtStar) |
 //! | [`hybrid_astar`] | `ddmr-hybrid-astar` (`hybrid_astar`) | [`HybridAStar`](crate::hybrid_astar::HybridAStar), Reeds-Shepp and Dubins curves |
 //! | [`optim`] | `ddmr-metaheuristics` (`metaheuristics`) | the [`Optimizer`](crate::optim::Optimizer) trait, PSO, HBPO and others, statistics |
 //! | [`control`] | `ddmr-pid-control` (`pid_control`) | [`Pid`](crate::control::Pid), the paper's [`TrackingController`](crate::control::TrackingController), references, simulation |
