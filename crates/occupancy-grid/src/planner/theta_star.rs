@@ -45,7 +45,9 @@ use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// let grid_path = GridAStar::new(GridSearchConfig::default()).plan(&request)?;
 /// assert!(world.path_is_free(&theta.path, 0.01));
 /// assert!(theta.path.length() < grid_path.path.length());
-/// assert!(theta.path.len() <= 4); // start, round the wall's two corners, goal
+/// // Straight from the start to the wall's top, round its corners, straight to the goal.
+/// let poses = theta.path.poses();
+/// assert!(poses[1..poses.len() - 1].iter().all(|p| p.y > 7.9 && (3.5..5.5).contains(&p.x)));
 /// # Ok(()) }
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
