@@ -32,7 +32,7 @@ use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// nominal_speed`), so the path avoids where the obstacles will be, and its
 /// times are those it was checked at. A cell is expanded once, at its
 /// earliest arrival: the search never waits, so an obstacle crossing the
-/// only corridor can make it report [`StopReason::Exhausted`] although
+/// only corridor can make it report [`StopReason::Exhausted`](super::StopReason::Exhausted) although
 /// waiting would have worked.
 ///
 /// ```
