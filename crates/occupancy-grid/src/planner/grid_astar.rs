@@ -3,7 +3,7 @@
 use std::f64::consts::SQRT_2;
 use std::time::Instant;
 
-use super::line_of_sight::{
+use super::grid_search::{
     Cell, CellHash, CellSpace, Coords, GridSearchConfig, NEIGHBOURS, TIE_BREAK, merge_straight_runs, plan_on_cells,
 };
 use super::{Plan, PlanRequest, PlanStats, Planner};

@@ -5,6 +5,7 @@
 //! workspace's one [`Path`](ddmr_kinematics::Path).
 
 mod grid_astar;
+mod grid_search;
 mod line_of_sight;
 mod plan;
 mod registry;
@@ -13,7 +14,7 @@ mod straight;
 mod theta_star;
 
 pub use grid_astar::GridAStar;
-pub use line_of_sight::GridSearchConfig;
+pub use grid_search::GridSearchConfig;
 pub use plan::{Plan, PlanStats, StopReason};
 pub use registry::{
     BuildPlanner, GRID_ASTAR, GRID_PLANNERS, PlannerEntry, PlannerSettings, STRAIGHT_LINE, THETA_STAR, find_planner,

@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use super::line_of_sight::{Cell, CellHash, CellSpace, Coords, GridSearchConfig, NEIGHBOURS, TIE_BREAK, plan_on_cells};
+use super::grid_search::{Cell, CellHash, CellSpace, Coords, GridSearchConfig, NEIGHBOURS, TIE_BREAK, plan_on_cells};
 use super::{Plan, PlanRequest, PlanStats, Planner};
 use crate::Point;
 use crate::error::PlanError;
