@@ -16,9 +16,14 @@ use crate::errors::{Error, Result, invalid};
 use crate::grid::PyWorld;
 
 /// Every registry the bindings build planners from, in this order.
-pub(crate) fn registries() -> [&'static [PlannerEntry]; 3] {
+pub(crate) fn registries() -> [&'static [PlannerEntry]; 4] {
     const BASELINE: &[PlannerEntry] = &[STRAIGHT_LINE];
-    [sampling_planners::PLANNERS, hybrid_astar::PLANNERS, BASELINE]
+    [
+        sampling_planners::PLANNERS,
+        hybrid_astar::PLANNERS,
+        occupancy_grid::GRID_PLANNERS,
+        BASELINE,
+    ]
 }
 
 /// A time-parameterised path: ``N`` poses, one arrival time per pose and one
@@ -645,7 +650,8 @@ impl PyPlanner {
 }
 
 /// Every registered planner as ``(id, label, randomised)`` tuples, in
-/// registry order (sampling planners, Hybrid A*, the straight-line baseline).
+/// registry order (sampling planners, Hybrid A*, grid A* and Theta*, the
+/// straight-line baseline).
 #[pyfunction]
 pub(crate) fn planners() -> Vec<(&'static str, &'static str, bool)> {
     registries()
