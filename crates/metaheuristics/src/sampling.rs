@@ -32,14 +32,13 @@ pub(crate) fn ln(x: f64) -> f64 {
     }
     let s = (m - 1.0) / (m + 1.0);
     let z = s * s;
-    let p = 1.0
-        + z * (1.0 / 3.0
-            + z * (1.0 / 5.0
-                + z * (1.0 / 7.0
-                    + z * (1.0 / 9.0
-                        + z * (1.0 / 11.0
-                            + z * (1.0 / 13.0
-                                + z * (1.0 / 15.0 + z * (1.0 / 17.0 + z * (1.0 / 19.0 + z * (1.0 / 21.0))))))))));
+    // Horner's scheme from the highest term, the same operations in the
+    // same order as the nested form `1 + z (1/3 + z (1/5 + ...))`.
+    let mut p = 1.0 / 21.0;
+    for d in [19.0, 17.0, 15.0, 13.0, 11.0, 9.0, 7.0, 5.0, 3.0] {
+        p = p * z + 1.0 / d;
+    }
+    let p = p * z + 1.0;
     let ef = e as f64;
     ef * LN2_HI + (2.0 * s * p + ef * LN2_LO)
 }
