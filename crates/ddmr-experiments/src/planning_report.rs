@@ -4,10 +4,11 @@
 use std::fmt::Write as _;
 
 use crate::figure::{BarFigure, PathFigure, Series};
-use crate::planning::{PlanningRun, RRT_STAR, WorldRecord, all_planner_ids, paper, planner_label};
+use crate::planning::{PlanningRun, RRT_STAR, WorldRecord, all_planner_ids, paper, planner_entry, planner_label};
 use crate::summary::{Summary, med_iqr, median};
 use crate::table::{Table, fmt_sig};
 use crate::{ExperimentError, Figure};
+use occupancy_grid::PlannerEntry;
 
 fn group<'a>(runs: &'a [PlanningRun], w: u8, g: usize, p: &str) -> Vec<&'a PlanningRun> {
     runs.iter()
@@ -290,7 +291,7 @@ pub fn world_figures(runs: &[PlanningRun], world: &WorldRecord) -> Result<Vec<Fi
             paths,
             markers,
         };
-        let slug = planner_label(&p).replace('*', "star").to_lowercase(); // as PlannerEntry::slug
+        let slug = planner_entry(&p).map_or_else(|| p.to_lowercase(), PlannerEntry::slug);
         out.push(Figure::new(format!("world{w}_paths_{slug}.svg"), fig.to_svg()?));
     }
     let categories: Vec<String> = world

@@ -109,9 +109,23 @@ impl PlannerEntry {
         }
     }
 
-    /// A file-name-friendly form of the label (`"RRT*"` -> `"rrtstar"`).
+    /// A file-name-friendly form of the label: lower case, `*` spelt
+    /// `star`, every other run of characters that are not ASCII letters or
+    /// digits one `_` (`"RRT*"` -> `"rrtstar"`, `"RRT* (k-nearest)"` ->
+    /// `"rrtstar_k_nearest"`).
     pub fn slug(&self) -> String {
-        self.label.replace('*', "star").to_lowercase()
+        let mut slug = String::with_capacity(self.label.len() + 8);
+        for c in self.label.replace('*', "star").chars() {
+            if c.is_ascii_alphanumeric() {
+                slug.push(c.to_ascii_lowercase());
+            } else if !slug.is_empty() && !slug.ends_with('_') {
+                slug.push('_');
+            }
+        }
+        while slug.ends_with('_') {
+            slug.pop();
+        }
+        slug
     }
 }
 
@@ -171,6 +185,14 @@ mod tests {
         assert_eq!((s.validation_distance(), s.max_connection_distance()), (0.2, 1.0));
         let rrt_star = PlannerEntry::new("RrtStar", "RRT*", true, STRAIGHT_LINE.build);
         assert_eq!(rrt_star.slug(), "rrtstar");
+        for (label, slug) in [
+            ("RRT* (k-nearest)", "rrtstar_k_nearest"),
+            ("grid A*", "grid_astar"),
+            ("Informed RRT*", "informed_rrtstar"),
+            (" (odd)  label! ", "odd_label"),
+        ] {
+            assert_eq!(PlannerEntry::new("X", label, false, STRAIGHT_LINE.build).slug(), slug);
+        }
         assert!(format!("{rrt_star:?}").contains("RrtStar"));
     }
 
