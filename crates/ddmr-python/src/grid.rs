@@ -2,13 +2,15 @@
 
 use numpy::ndarray::{Array2, ArrayView2};
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
-use occupancy_grid::{MotionPolicy, MovingObstacle, ObstacleShape, OccupancyGrid, Point, RosMapOptions, World};
+use occupancy_grid::{OccupancyGrid, Point, Pose2, RosMapOptions, World};
 use pyo3::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::convert::{describe, point, point_tuple, points};
+use crate::convert::{describe, point, point_tuple};
+use crate::costmap::PyFootprint;
 use crate::errors::{Result, invalid};
+use crate::obstacles::PyMovingObstacle;
 use crate::planning::PyPath;
 
 /// A binary occupancy grid: ``height`` rows of ``width`` square cells of side
@@ -278,204 +280,6 @@ fn field_array<'py>(py: Python<'py>, field: &occupancy_grid::DistanceField) -> B
         .into_pyarray(py)
 }
 
-/// The outline of a moving obstacle: a disc, a rectangle or a convex polygon,
-/// about its reference point.
-#[pyclass(name = "Shape", module = "ddmr", frozen)]
-#[derive(Clone)]
-pub(crate) struct PyShape {
-    inner: ObstacleShape,
-}
-
-#[pymethods]
-impl PyShape {
-    /// A disc of ``radius`` metres about its centre.
-    #[staticmethod]
-    fn disc(radius: f64) -> Result<Self> {
-        Ok(Self {
-            inner: ObstacleShape::disc(radius)?,
-        })
-    }
-
-    /// An axis-aligned ``width`` x ``height`` rectangle centred on its reference point.
-    #[staticmethod]
-    fn rectangle(width: f64, height: f64) -> Result<Self> {
-        Ok(Self {
-            inner: ObstacleShape::rectangle(width, height)?,
-        })
-    }
-
-    /// A convex polygon from its vertices (an ``N x 2`` array-like, metres,
-    /// relative to the reference point).
-    #[staticmethod]
-    fn polygon(vertices: &Bound<'_, PyAny>) -> Result<Self> {
-        Ok(Self {
-            inner: ObstacleShape::convex_polygon(&points(vertices, "vertices")?)?,
-        })
-    }
-
-    /// A regular polygon of ``sides`` sides inscribed in a circle of ``circumradius`` metres.
-    #[staticmethod]
-    fn regular_polygon(sides: usize, circumradius: f64) -> Result<Self> {
-        Ok(Self {
-            inner: ObstacleShape::regular_polygon(sides, circumradius)?,
-        })
-    }
-
-    /// ``"disc"``, ``"rectangle"`` or ``"polygon"``.
-    #[getter]
-    fn kind(&self) -> &'static str {
-        self.inner.kind_name()
-    }
-
-    /// Radius of the smallest circle about the reference point that holds the shape.
-    #[getter]
-    fn bounding_radius(&self) -> f64 {
-        self.inner.bounding_radius()
-    }
-
-    /// The outline as an ``N x 2`` array (a disc as ``disc_segments`` chords).
-    #[pyo3(signature = (disc_segments = 32))]
-    fn outline<'py>(&self, py: Python<'py>, disc_segments: usize) -> Bound<'py, PyArray2<f64>> {
-        let flat: Vec<f64> = self
-            .inner
-            .outline(disc_segments)
-            .iter()
-            .flat_map(|p| [p.x, p.y])
-            .collect();
-        crate::convert::rows_array(py, flat, 2)
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "Shape(kind={:?}, bounding_radius={})",
-            self.inner.kind_name(),
-            self.inner.bounding_radius()
-        )
-    }
-}
-
-fn policy(name: &str) -> Result<MotionPolicy> {
-    match name {
-        "stop" | "stop_at_target" => Ok(MotionPolicy::StopAtTarget),
-        "ping_pong" => Ok(MotionPolicy::PingPong),
-        "loop" => Ok(MotionPolicy::Loop),
-        _ => Err(invalid(format!(
-            "policy must be \"stop\", \"ping_pong\" or \"loop\", got {name:?}"
-        ))),
-    }
-}
-
-fn policy_name(p: MotionPolicy) -> &'static str {
-    match p {
-        MotionPolicy::PingPong => "ping_pong",
-        MotionPolicy::Loop => "loop",
-        _ => "stop",
-    }
-}
-
-/// An obstacle of a :class:`Shape` moving in a straight line from ``start``
-/// toward ``target`` at ``speed`` m/s from t = 0 (``target=None``: fixed at
-/// ``start``), rotated by ``orientation`` radians. ``policy`` says what
-/// happens at the target: ``"stop"`` (stay), ``"ping_pong"`` (go back and
-/// forth) or ``"loop"`` (jump back to the start).
-#[pyclass(name = "MovingObstacle", module = "ddmr", frozen)]
-#[derive(Clone)]
-pub(crate) struct PyMovingObstacle {
-    pub(crate) inner: MovingObstacle,
-}
-
-#[pymethods]
-impl PyMovingObstacle {
-    #[new]
-    #[pyo3(signature = (shape, start, target = None, speed = 0.0, *, policy = "stop", orientation = 0.0))]
-    fn new(
-        shape: &PyShape,
-        start: &Bound<'_, PyAny>,
-        target: Option<&Bound<'_, PyAny>>,
-        speed: f64,
-        policy: &str,
-        orientation: f64,
-    ) -> Result<Self> {
-        let start = point(start, "start")?;
-        let obstacle = match target {
-            Some(t) => MovingObstacle::new(shape.inner.clone(), start, point(t, "target")?, speed)?,
-            None => MovingObstacle::fixed(shape.inner.clone(), start)?,
-        };
-        Ok(Self {
-            inner: obstacle
-                .with_policy(self::policy(policy)?)
-                .with_orientation(orientation)?,
-        })
-    }
-
-    /// The obstacle's reference point at time ``t`` (seconds).
-    fn position_at(&self, t: f64) -> (f64, f64) {
-        point_tuple(self.inner.position_at(t))
-    }
-
-    /// Whether ``(x, y)`` lies inside the obstacle at time ``t``.
-    fn contains_at(&self, x: f64, y: f64, t: f64) -> bool {
-        self.inner.contains_at(Point::new(x, y), t)
-    }
-
-    /// Distance from ``(x, y)`` to the obstacle at time ``t`` (0 inside).
-    fn distance_at(&self, x: f64, y: f64, t: f64) -> f64 {
-        self.inner.distance_at(Point::new(x, y), t)
-    }
-
-    /// The obstacle's :class:`Shape`.
-    #[getter]
-    fn shape(&self) -> PyShape {
-        PyShape {
-            inner: self.inner.shape().clone(),
-        }
-    }
-
-    /// Start of the motion, ``(x, y)``.
-    #[getter]
-    fn start(&self) -> (f64, f64) {
-        point_tuple(self.inner.motion().start())
-    }
-
-    /// Target of the motion, ``(x, y)``.
-    #[getter]
-    fn target(&self) -> (f64, f64) {
-        point_tuple(self.inner.motion().target())
-    }
-
-    /// Speed, m/s.
-    #[getter]
-    fn speed(&self) -> f64 {
-        self.inner.motion().speed()
-    }
-
-    /// ``"stop"``, ``"ping_pong"`` or ``"loop"``.
-    #[getter]
-    fn policy(&self) -> &'static str {
-        policy_name(self.inner.motion().policy())
-    }
-
-    /// Rotation about the reference point, radians.
-    #[getter]
-    fn orientation(&self) -> f64 {
-        self.inner.orientation()
-    }
-
-    fn __repr__(&self) -> String {
-        let m = self.inner.motion();
-        format!(
-            "MovingObstacle({}, start=({}, {}), target=({}, {}), speed={}, policy={:?})",
-            self.inner.shape().kind_name(),
-            m.start().x,
-            m.start().y,
-            m.target().x,
-            m.target().y,
-            m.speed(),
-            policy_name(m.policy())
-        )
-    }
-}
-
 /// A static :class:`Grid` plus moving obstacles, for a disc robot of
 /// ``robot_radius`` metres.
 ///
@@ -491,18 +295,60 @@ pub(crate) struct PyWorld {
 #[pymethods]
 impl PyWorld {
     #[new]
-    #[pyo3(signature = (grid, robot_radius = 0.0, obstacles = Vec::new()))]
+    #[pyo3(signature = (grid, robot_radius = 0.0, obstacles = Vec::new(), *, footprint = None))]
     fn new(
         py: Python<'_>,
         grid: &PyGrid,
         robot_radius: f64,
         obstacles: Vec<PyRef<'_, PyMovingObstacle>>,
+        footprint: Option<PyRef<'_, PyFootprint>>,
     ) -> Result<Self> {
+        if footprint.is_some() && robot_radius != 0.0 {
+            return Err(invalid(format!(
+                "give either robot_radius ({robot_radius}) or footprint, not both: a world with a footprint \
+                 takes its circumscribed radius as the robot radius"
+            )));
+        }
         let grid = grid.inner.clone();
-        let world = py.detach(|| World::new(grid, robot_radius))?;
+        let footprint = footprint.map(|f| f.inner.clone());
+        let world = py.detach(|| {
+            World::new(grid, robot_radius).map(|w| match footprint {
+                Some(f) => w.with_footprint(f),
+                None => w,
+            })
+        })?;
         Ok(Self {
             inner: world.with_obstacles(obstacles.iter().map(|o| o.inner.clone())),
         })
+    }
+
+    /// The same world for a robot of outline ``footprint`` (the robot
+    /// radius becomes its circumscribed radius).
+    fn with_footprint(&self, py: Python<'_>, footprint: &PyFootprint) -> Self {
+        let (world, footprint) = (self.inner.clone(), footprint.inner.clone());
+        Self {
+            inner: py.detach(|| world.with_footprint(footprint)),
+        }
+    }
+
+    /// The robot's :class:`Footprint` (a disc of the robot radius unless one was given).
+    #[getter]
+    fn footprint(&self) -> PyFootprint {
+        PyFootprint {
+            inner: self.inner.footprint().clone(),
+        }
+    }
+
+    /// Whether the robot's footprint at pose ``(x, y, theta)`` is clear of
+    /// the static map and of every moving obstacle at time ``t``.
+    #[pyo3(signature = (x, y, theta, t = 0.0))]
+    fn is_pose_free(&self, x: f64, y: f64, theta: f64, t: f64) -> bool {
+        self.inner.is_pose_free_at(Pose2::new(x, y, theta), t)
+    }
+
+    /// Whether the robot's footprint at pose ``(x, y, theta)`` is clear of the static map.
+    fn is_pose_free_static(&self, x: f64, y: f64, theta: f64) -> bool {
+        self.inner.is_pose_free_static(Pose2::new(x, y, theta))
     }
 
     /// Adds a moving obstacle.

@@ -17,9 +17,11 @@ use pyo3::prelude::*;
 
 mod control;
 mod convert;
+mod costmap;
 mod curves;
 pub(crate) mod errors;
 mod grid;
+mod obstacles;
 mod optim;
 mod planning;
 
@@ -30,9 +32,10 @@ fn _ddmr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
 
     m.add_class::<grid::PyGrid>()?;
-    m.add_class::<grid::PyShape>()?;
-    m.add_class::<grid::PyMovingObstacle>()?;
+    m.add_class::<obstacles::PyShape>()?;
+    m.add_class::<obstacles::PyMovingObstacle>()?;
     m.add_class::<grid::PyWorld>()?;
+    costmap::register(m)?;
 
     m.add_class::<planning::PyPath>()?;
     m.add_class::<planning::PyPlan>()?;

@@ -20,9 +20,15 @@ the Rust message; bad input raises :class:`InvalidInput`, a ``ValueError``.
 from typing import Any, Optional, Sequence, Union
 
 from ._ddmr import (
+    FREE_SPACE,
+    INSCRIBED_INFLATED_OBSTACLE,
+    LETHAL_OBSTACLE,
+    NO_INFORMATION,
+    Costmap,
     Curve,
     DdmrError,
     DiffDrive,
+    Footprint,
     Grid,
     InvalidInput,
     Kanayama,
@@ -46,6 +52,7 @@ from ._ddmr import (
     dubins,
     dubins_length,
     iae,
+    inflation_cost,
     ise,
     itae,
     mann_whitney_u,
@@ -133,9 +140,15 @@ def hybrid_astar(world: World, start: PoseLike, goal: PoseLike, **kwargs: Any) -
 
 
 __all__ = [
+    "FREE_SPACE",
+    "INSCRIBED_INFLATED_OBSTACLE",
+    "LETHAL_OBSTACLE",
+    "NO_INFORMATION",
+    "Costmap",
     "Curve",
     "DdmrError",
     "DiffDrive",
+    "Footprint",
     "Grid",
     "InvalidInput",
     "Kanayama",
@@ -161,6 +174,7 @@ __all__ = [
     "dubins_length",
     "hybrid_astar",
     "iae",
+    "inflation_cost",
     "ise",
     "itae",
     "mann_whitney_u",

@@ -1,0 +1,206 @@
+//! `Shape` and `MovingObstacle`.
+
+use numpy::PyArray2;
+use occupancy_grid::{MotionPolicy, MovingObstacle, ObstacleShape, Point};
+use pyo3::prelude::*;
+
+use crate::convert::{point, point_tuple, points};
+use crate::errors::{Result, invalid};
+
+/// The outline of a moving obstacle: a disc, a rectangle or a convex polygon,
+/// about its reference point.
+#[pyclass(name = "Shape", module = "ddmr", frozen)]
+#[derive(Clone)]
+pub(crate) struct PyShape {
+    inner: ObstacleShape,
+}
+
+#[pymethods]
+impl PyShape {
+    /// A disc of ``radius`` metres about its centre.
+    #[staticmethod]
+    fn disc(radius: f64) -> Result<Self> {
+        Ok(Self {
+            inner: ObstacleShape::disc(radius)?,
+        })
+    }
+
+    /// An axis-aligned ``width`` x ``height`` rectangle centred on its reference point.
+    #[staticmethod]
+    fn rectangle(width: f64, height: f64) -> Result<Self> {
+        Ok(Self {
+            inner: ObstacleShape::rectangle(width, height)?,
+        })
+    }
+
+    /// A convex polygon from its vertices (an ``N x 2`` array-like, metres,
+    /// relative to the reference point).
+    #[staticmethod]
+    fn polygon(vertices: &Bound<'_, PyAny>) -> Result<Self> {
+        Ok(Self {
+            inner: ObstacleShape::convex_polygon(&points(vertices, "vertices")?)?,
+        })
+    }
+
+    /// A regular polygon of ``sides`` sides inscribed in a circle of ``circumradius`` metres.
+    #[staticmethod]
+    fn regular_polygon(sides: usize, circumradius: f64) -> Result<Self> {
+        Ok(Self {
+            inner: ObstacleShape::regular_polygon(sides, circumradius)?,
+        })
+    }
+
+    /// ``"disc"``, ``"rectangle"`` or ``"polygon"``.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.inner.kind_name()
+    }
+
+    /// Radius of the smallest circle about the reference point that holds the shape.
+    #[getter]
+    fn bounding_radius(&self) -> f64 {
+        self.inner.bounding_radius()
+    }
+
+    /// The outline as an ``N x 2`` array (a disc as ``disc_segments`` chords).
+    #[pyo3(signature = (disc_segments = 32))]
+    fn outline<'py>(&self, py: Python<'py>, disc_segments: usize) -> Bound<'py, PyArray2<f64>> {
+        let flat: Vec<f64> = self
+            .inner
+            .outline(disc_segments)
+            .iter()
+            .flat_map(|p| [p.x, p.y])
+            .collect();
+        crate::convert::rows_array(py, flat, 2)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Shape(kind={:?}, bounding_radius={})",
+            self.inner.kind_name(),
+            self.inner.bounding_radius()
+        )
+    }
+}
+
+fn policy(name: &str) -> Result<MotionPolicy> {
+    match name {
+        "stop" | "stop_at_target" => Ok(MotionPolicy::StopAtTarget),
+        "ping_pong" => Ok(MotionPolicy::PingPong),
+        "loop" => Ok(MotionPolicy::Loop),
+        _ => Err(invalid(format!(
+            "policy must be \"stop\", \"ping_pong\" or \"loop\", got {name:?}"
+        ))),
+    }
+}
+
+fn policy_name(p: MotionPolicy) -> &'static str {
+    match p {
+        MotionPolicy::PingPong => "ping_pong",
+        MotionPolicy::Loop => "loop",
+        _ => "stop",
+    }
+}
+
+/// An obstacle of a :class:`Shape` moving in a straight line from ``start``
+/// toward ``target`` at ``speed`` m/s from t = 0 (``target=None``: fixed at
+/// ``start``), rotated by ``orientation`` radians. ``policy`` says what
+/// happens at the target: ``"stop"`` (stay), ``"ping_pong"`` (go back and
+/// forth) or ``"loop"`` (jump back to the start).
+#[pyclass(name = "MovingObstacle", module = "ddmr", frozen)]
+#[derive(Clone)]
+pub(crate) struct PyMovingObstacle {
+    pub(crate) inner: MovingObstacle,
+}
+
+#[pymethods]
+impl PyMovingObstacle {
+    #[new]
+    #[pyo3(signature = (shape, start, target = None, speed = 0.0, *, policy = "stop", orientation = 0.0))]
+    fn new(
+        shape: &PyShape,
+        start: &Bound<'_, PyAny>,
+        target: Option<&Bound<'_, PyAny>>,
+        speed: f64,
+        policy: &str,
+        orientation: f64,
+    ) -> Result<Self> {
+        let start = point(start, "start")?;
+        let obstacle = match target {
+            Some(t) => MovingObstacle::new(shape.inner.clone(), start, point(t, "target")?, speed)?,
+            None => MovingObstacle::fixed(shape.inner.clone(), start)?,
+        };
+        Ok(Self {
+            inner: obstacle
+                .with_policy(self::policy(policy)?)
+                .with_orientation(orientation)?,
+        })
+    }
+
+    /// The obstacle's reference point at time ``t`` (seconds).
+    fn position_at(&self, t: f64) -> (f64, f64) {
+        point_tuple(self.inner.position_at(t))
+    }
+
+    /// Whether ``(x, y)`` lies inside the obstacle at time ``t``.
+    fn contains_at(&self, x: f64, y: f64, t: f64) -> bool {
+        self.inner.contains_at(Point::new(x, y), t)
+    }
+
+    /// Distance from ``(x, y)`` to the obstacle at time ``t`` (0 inside).
+    fn distance_at(&self, x: f64, y: f64, t: f64) -> f64 {
+        self.inner.distance_at(Point::new(x, y), t)
+    }
+
+    /// The obstacle's :class:`Shape`.
+    #[getter]
+    fn shape(&self) -> PyShape {
+        PyShape {
+            inner: self.inner.shape().clone(),
+        }
+    }
+
+    /// Start of the motion, ``(x, y)``.
+    #[getter]
+    fn start(&self) -> (f64, f64) {
+        point_tuple(self.inner.motion().start())
+    }
+
+    /// Target of the motion, ``(x, y)``.
+    #[getter]
+    fn target(&self) -> (f64, f64) {
+        point_tuple(self.inner.motion().target())
+    }
+
+    /// Speed, m/s.
+    #[getter]
+    fn speed(&self) -> f64 {
+        self.inner.motion().speed()
+    }
+
+    /// ``"stop"``, ``"ping_pong"`` or ``"loop"``.
+    #[getter]
+    fn policy(&self) -> &'static str {
+        policy_name(self.inner.motion().policy())
+    }
+
+    /// Rotation about the reference point, radians.
+    #[getter]
+    fn orientation(&self) -> f64 {
+        self.inner.orientation()
+    }
+
+    fn __repr__(&self) -> String {
+        let m = self.inner.motion();
+        format!(
+            "MovingObstacle({}, start=({}, {}), target=({}, {}), speed={}, policy={:?})",
+            self.inner.shape().kind_name(),
+            m.start().x,
+            m.start().y,
+            m.target().x,
+            m.target().y,
+            m.speed(),
+            policy_name(m.policy())
+        )
+    }
+}

@@ -1,0 +1,194 @@
+"""Footprints and Nav2-style costmaps, checked against independent numpy and
+SciPy computations: the inflation formula on SciPy's exact Euclidean
+distance transform, and footprint collisions by a brute force of the
+documented cell rule."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy import ndimage
+
+import ddmr
+
+
+# ddmr counts a distance within 1e-9 relative of a radius as touching it
+# (occupancy_grid::TOUCH_TOLERANCE), so 12 x 0.05 m reaches a 0.6 m radius.
+TOUCH = 1e-9
+
+
+def nav2_cost(distance, inscribed, inflation, factor):
+    """Nav2's InflationLayer::computeCost on an array of distances (metres)."""
+    cost = np.floor(252.0 * np.exp(-factor * (distance - inscribed)))
+    cost = np.where(distance > inflation * (1 + TOUCH), 0.0, cost)
+    cost = np.where(distance <= inscribed * (1 + TOUCH), 253.0, cost)
+    cost = np.where(distance <= 0.0, 254.0, cost)
+    return cost.astype(np.uint8)
+
+
+@pytest.fixture(scope="module")
+def room():
+    rng = np.random.default_rng(7)
+    cells = np.zeros((80, 120), dtype=bool)
+    cells[0, :] = cells[-1, :] = cells[:, 0] = cells[:, -1] = True
+    cells[20:60, 50:54] = True
+    for _ in range(12):
+        iy, ix = rng.integers(5, 75), rng.integers(5, 115)
+        cells[iy : iy + 3, ix : ix + 2] = True
+    return cells
+
+
+def test_costs_follow_the_nav2_formula_on_an_independent_distance_transform(room):
+    res, inscribed, inflation, factor = 0.05, 0.12, 0.6, 6.0
+    grid = ddmr.Grid.from_array(room, res)
+    costmap = ddmr.Costmap(grid, inscribed_radius=inscribed, inflation_radius=inflation, cost_scaling_factor=factor)
+    # Distance from each cell centre to the nearest occupied cell centre.
+    distance = ndimage.distance_transform_edt(~room) * res
+    expected = nav2_cost(distance, inscribed, inflation, factor)
+    got = costmap.to_array()
+    assert got.shape == room.shape and got.dtype == np.uint8
+    # The two distance transforms round differently in the last bit, which
+    # can move a cost across an integer (or a radius) only at a boundary.
+    differ = got != expected
+    assert np.abs(got.astype(int) - expected.astype(int)).max() <= 1
+    assert differ.sum() <= 3, np.argwhere(differ)
+    assert (got[room] == ddmr.LETHAL_OBSTACLE).all()
+    assert costmap.cost_at(-1.0, 0.5) == ddmr.LETHAL_OBSTACLE  # outside the map
+
+
+def test_from_world_reuses_the_worlds_field_and_matches_the_grid_constructor(room):
+    grid = ddmr.Grid.from_array(room, 0.05)
+    world = ddmr.World(grid, robot_radius=0.1)
+    a = ddmr.Costmap.from_world(world, inscribed_radius=0.1, inflation_radius=0.4, cost_scaling_factor=3.0)
+    b = ddmr.Costmap(grid, inscribed_radius=0.1, inflation_radius=0.4, cost_scaling_factor=3.0)
+    assert a == b
+
+
+def test_threshold_histogram_and_cell_queries_agree_with_numpy(room):
+    costmap = ddmr.Costmap(ddmr.Grid.from_array(room, 0.1), inscribed_radius=0.2, inflation_radius=0.8)
+    costs = costmap.to_array()
+    for t in (1, 100, 253, 254):
+        np.testing.assert_array_equal(costmap.threshold(t).to_array(), costs >= t)
+    np.testing.assert_array_equal(costmap.histogram(), np.bincount(costs.ravel(), minlength=256))
+    assert costmap.cell_cost(3, 7) == costs[7, 3]
+    assert costmap.cell_cost(costmap.width, 0) is None
+    assert costmap.shape == room.shape and costmap.resolution == 0.1
+
+
+def test_unknown_cells_follow_their_policy():
+    occupied = np.zeros((30, 30), dtype=bool)
+    occupied[15, 15] = True
+    unknown = np.zeros((30, 30), dtype=bool)
+    unknown[2:5, 2:5] = True
+    g, u = ddmr.Grid.from_array(occupied, 0.1), ddmr.Grid.from_array(unknown, 0.1)
+    lethal = ddmr.Costmap(g, unknown=u, unknown_cells="lethal").to_array()
+    free = ddmr.Costmap(g, unknown=u, unknown_cells="free").to_array()
+    keep = ddmr.Costmap(g, unknown=u, unknown_cells="no_information").to_array()
+    assert (lethal[unknown] == ddmr.LETHAL_OBSTACLE).all()
+    assert (free[unknown] == ddmr.FREE_SPACE).all()
+    assert (keep[unknown] == ddmr.NO_INFORMATION).all()
+    # Only the lethal policy inflates around unknown cells.
+    assert lethal[5, 5] > 0 and free[5, 5] == 0 and keep[5, 5] == 0
+
+
+def test_arrays_and_files_round_trip(room, tmp_path):
+    costmap = ddmr.Costmap(ddmr.Grid.from_array(room, 0.05, (1.0, -2.0)))
+    costs = costmap.to_array()
+    again = ddmr.Costmap.from_array(costs, 0.05, (1.0, -2.0))
+    assert again == costmap
+    flipped = ddmr.Costmap.from_array(costs[::-1].copy(), 0.05, (1.0, -2.0), flip_y=True)
+    assert flipped == costmap
+    np.testing.assert_array_equal(costmap.to_array(flip_y=True), costs[::-1])
+    path = costmap.save(tmp_path, "costs")
+    assert ddmr.Costmap.load(path) == costmap
+
+
+def test_inflation_cost_closed_forms():
+    assert ddmr.inflation_cost(0.0) == 254
+    assert ddmr.inflation_cost(0.05) == 253  # within Nav2's default inscribed radius 0.1
+    # int(252 exp(-5 (0.5 - 0.3))) = int(92.70...)
+    assert ddmr.inflation_cost(0.5, inscribed_radius=0.3, inflation_radius=1.0, cost_scaling_factor=5.0) == 92
+    assert ddmr.inflation_cost(0.56) == 0
+
+
+def test_rectangle_footprint_geometry():
+    fp = ddmr.Footprint.rectangle(0.6, 0.3)
+    assert fp.circumscribed_radius == pytest.approx(math.hypot(0.3, 0.15), abs=1e-12)
+    assert fp.inscribed_radius == pytest.approx(0.15, abs=1e-12)
+    assert not fp.is_disc and fp.vertices.shape == (4, 2)
+    assert fp.contains(0.29, 0.14) and not fp.contains(0.31, 0.0)
+    theta = 0.7
+    c, s = math.cos(theta), math.sin(theta)
+    placed = fp.outline_at(2.0, 3.0, theta)
+    local = fp.outline()
+    expected = np.column_stack([2.0 + c * local[:, 0] - s * local[:, 1], 3.0 + s * local[:, 0] + c * local[:, 1]])
+    np.testing.assert_allclose(placed, expected, atol=1e-12)
+    disc = ddmr.Footprint.disc(0.25)
+    assert disc.is_disc and disc.vertices is None and disc.inscribed_radius == 0.25
+
+
+def inside(poly, q):
+    """Signed distance of q inside the convex polygon (positive inside),
+    from its edges' half-planes."""
+    area2 = np.sum(poly[:, 0] * np.roll(poly[:, 1], -1) - np.roll(poly[:, 0], -1) * poly[:, 1])
+    sign = 1.0 if area2 > 0 else -1.0
+    edges = np.roll(poly, -1, axis=0) - poly
+    rel = q - poly
+    cross = edges[:, 0] * rel[:, 1] - edges[:, 1] * rel[:, 0]
+    return (sign * cross / np.hypot(edges[:, 0], edges[:, 1])).min()
+
+
+def test_footprint_pose_checks_agree_with_a_brute_force_of_the_cell_rule():
+    # The documented static rule (occupancy_grid::Footprint): the footprint
+    # is placed at the centre of the cell holding the pose, and collides
+    # when the centre of an occupied cell lies inside the closed polygon.
+    cells = np.zeros((40, 40), dtype=bool)
+    cells[18:22, 10:30] = True
+    cells[5:8, 5:8] = True
+    res = 0.1
+    grid = ddmr.Grid.from_array(cells, res)
+    fp = ddmr.Footprint.rectangle(0.9, 0.35)
+    world = ddmr.World(grid, footprint=fp)
+    assert world.robot_radius == pytest.approx(fp.circumscribed_radius)
+    centres = (np.argwhere(cells)[:, ::-1] + 0.5) * res
+    rng = np.random.default_rng(3)
+    decided = {True: 0, False: 0}
+    for _ in range(600):
+        x, y, theta = rng.uniform(0.6, 3.4), rng.uniform(0.6, 3.4), rng.uniform(-math.pi, math.pi)
+        cx, cy = (math.floor(x / res) + 0.5) * res, (math.floor(y / res) + 0.5) * res
+        poly = fp.outline_at(cx, cy, theta)
+        depth = max(inside(poly, c) for c in centres)
+        if abs(depth) < 1e-6:
+            continue  # touching: decided by the tolerance, not by this check
+        collides = depth > 0
+        assert world.is_pose_free_static(x, y, theta) == (not collides), (x, y, theta)
+        assert world.is_pose_free(x, y, theta, 0.0) == (not collides)
+        decided[collides] += 1
+    assert decided[True] > 40 and decided[False] > 40
+
+
+def test_a_long_robot_fits_a_corridor_lengthwise_only():
+    cells = np.ones((30, 60), dtype=bool)
+    cells[13:17, 1:59] = False  # a 0.4 m corridor along x
+    world = ddmr.World(ddmr.Grid.from_array(cells, 0.1), footprint=ddmr.Footprint.rectangle(0.8, 0.3))
+    assert world.is_pose_free_static(3.0, 1.5, 0.0)
+    assert not world.is_pose_free_static(3.0, 1.5, math.pi / 2)
+    assert world.with_footprint(ddmr.Footprint.disc(0.15)).is_pose_free_static(3.0, 1.5, math.pi / 2)
+
+
+def test_bad_footprints_and_costmaps_raise_invalid_input():
+    grid = ddmr.Grid(10, 10, 0.1)
+    with pytest.raises(ddmr.InvalidInput, match="length"):
+        ddmr.Footprint.rectangle(-1.0, 0.2)
+    with pytest.raises(ddmr.InvalidInput):
+        ddmr.Footprint.polygon([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]])  # no area
+    with pytest.raises(ddmr.InvalidInput, match="inflation"):
+        ddmr.Costmap(grid, inscribed_radius=1.0, inflation_radius=0.5)
+    with pytest.raises(ddmr.InvalidInput, match="unknown_cells"):
+        ddmr.Costmap(grid, unknown_cells="maybe")
+    with pytest.raises(ddmr.InvalidInput, match="either"):
+        ddmr.World(grid, 0.2, footprint=ddmr.Footprint.disc(0.2))
+    with pytest.raises(ddmr.InvalidInput, match="uint8"):
+        ddmr.Costmap.from_array(np.zeros((3, 3)), 0.1)
+    with pytest.raises(ValueError):
+        ddmr.Costmap(grid, unknown=ddmr.Grid(5, 5, 0.1))
