@@ -14,6 +14,7 @@ use crate::shape::{MAX_POLYGON_EXTENT, MIN_POLYGON_EXTENT};
 mod scan;
 #[cfg(feature = "serde")]
 mod serde_impl;
+mod sweep;
 #[cfg(test)]
 mod tests;
 

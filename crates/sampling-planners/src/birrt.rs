@@ -5,7 +5,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::BiRrtConfig;
 use crate::search::Search;
-use crate::tree::{NodeId, Tree, dist};
+use crate::tree::{NodeId, Tree, dist, heading};
 
 /// RRT-Connect (Kuffner and LaValle, "RRT-Connect: an efficient approach to
 /// single-query path planning", ICRA 2000), the bidirectional RRT of the
@@ -88,11 +88,15 @@ fn extend_from(s: &Search<'_, '_>, trees: &mut Trees, from_start: bool, near: No
         return Extend::Trapped;
     }
     let free = if from_start {
-        let cost_a = tree.cost(near);
-        s.edge_free_timed(a, cost_a, b, cost_a + dist(a, b))
+        s.leave_free_timed(tree, near, b)
     } else {
-        // Driven from the new node toward its parent, i.e. toward the goal.
+        // Driven from the new node toward its parent, i.e. toward the goal,
+        // turning at the parent toward the grandparent.
         s.edge_free_static(b, a)
+            && (!s.checks_turns()
+                || tree
+                    .parent(near)
+                    .is_none_or(|g| s.turn_free_static(a, heading(b, a), heading(a, tree.point(g)))))
     };
     if !free {
         return Extend::Trapped;
@@ -120,11 +124,30 @@ fn join(s: &Search<'_, '_>, trees: &Trees, s_id: NodeId, g_id: NodeId) -> Option
     let mut prev = st.point(s_id);
     let mut cost = st.cost(s_id);
     let mut cur = g_id;
+    let mut arrival = if s.checks_turns() {
+        s.arrival_heading(st, s_id)
+    } else {
+        0.0
+    };
     while let Some(next) = gt.parent(cur) {
         let p = gt.point(next);
         let c = cost + dist(prev, p);
         if moving && !s.edge_free_moving(prev, cost, p, c) {
             return None;
+        }
+        if s.checks_turns() {
+            // The turn where the trees meet is new; the goal tree's own
+            // turns were checked against the static map as it grew.
+            let h = heading(prev, p);
+            let free = if cur == g_id {
+                s.turn_free_timed(prev, arrival, h, cost)
+            } else {
+                !moving || s.turn_free_moving(prev, arrival, h, cost)
+            };
+            if !free {
+                return None;
+            }
+            arrival = h;
         }
         points.push(p);
         costs.push(c);

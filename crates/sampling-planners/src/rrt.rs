@@ -5,7 +5,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::RrtConfig;
 use crate::search::Search;
-use crate::tree::{Tree, dist};
+use crate::tree::Tree;
 
 /// The rapidly-exploring random tree of LaValle ("Rapidly-exploring random
 /// trees: a new tool for path planning", TR 98-11, 1998), as MATLAB's
@@ -77,8 +77,7 @@ impl Planner for Rrt {
             if b == a {
                 continue;
             }
-            let cost_a = tree.cost(near);
-            if !s.edge_free_timed(a, cost_a, b, cost_a + dist(a, b)) {
+            if !s.leave_free_timed(&tree, near, b) {
                 continue;
             }
             let id = tree.push(b, near);

@@ -5,7 +5,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::RrtStarConfig;
 use crate::search::Search;
-use crate::tree::{NodeId, Tree, dist};
+use crate::tree::{NodeId, Tree, dist, heading};
 
 /// RRT* (Karaman and Frazzoli, "Sampling-based algorithms for optimal motion
 /// planning", IJRR 30(7), 2011, Algorithm 6), which the paper does not use:
@@ -100,8 +100,34 @@ fn subtree_stays_free(s: &Search<'_, '_>, tree: &Tree, x: NodeId, new_cost: f64,
         if !s.edge_free_moving(tree.point(p), cost_p, tree.point(n), c) {
             return false;
         }
+        // The turns below `x` keep their headings but not their times; the
+        // turns at `x` itself have been checked by the caller.
+        if s.checks_turns()
+            && p != x
+            && !s.turn_free_moving(
+                tree.point(p),
+                s.arrival_heading(tree, p),
+                heading(tree.point(p), tree.point(n)),
+                cost_p,
+            )
+        {
+            return false;
+        }
     }
     true
+}
+
+/// For a polygon footprint: whether rewiring `x` below `id` (new cost `c`)
+/// keeps the turns it changes free, static map and moving obstacles: the
+/// turn at `id` from its arrival heading toward `x`, and the turns at `x`
+/// from the new arrival heading toward each of its children.
+fn turns_free_through(s: &Search<'_, '_>, tree: &Tree, id: NodeId, x: NodeId, c: f64) -> bool {
+    let (b, px) = (tree.point(id), tree.point(x));
+    let h = heading(b, px);
+    s.turn_free_timed(b, s.arrival_heading(tree, id), h, tree.cost(id))
+        && tree
+            .children(x)
+            .all(|k| s.turn_free_timed(px, h, heading(px, tree.point(k)), c))
 }
 
 /// Where a new node's neighbourhood comes from.
@@ -241,7 +267,7 @@ pub(crate) fn plan_star(
         }
         let cost_a = tree.cost(nearest);
         let mut best = (nearest, cost_a + dist(a, b));
-        if !s.edge_free_timed(a, cost_a, b, best.1) {
+        if !s.leave_free_timed(&tree, nearest, b) {
             continue;
         }
         let near = neighbourhood.of(&s, &tree, b);
@@ -257,7 +283,7 @@ pub(crate) fn plan_star(
         for (x, _) in candidates {
             let px = tree.point(x);
             let c = tree.cost(x) + dist(px, b);
-            if c < best.1 && s.edge_free_timed(px, tree.cost(x), b, c) {
+            if c < best.1 && s.leave_free_timed(&tree, x, b) {
                 best = (x, c);
                 break;
             }
@@ -279,6 +305,9 @@ pub(crate) fn plan_star(
                 continue;
             }
             if !s.edge_free_timed(b, cost_b, px, c) {
+                continue;
+            }
+            if s.checks_turns() && !turns_free_through(&s, &tree, id, x, c) {
                 continue;
             }
             if moving && !subtree_stays_free(&s, &tree, x, c, &mut scratch) {

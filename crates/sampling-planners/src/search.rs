@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::config::Common;
 use crate::segment::SegmentValidator;
-use crate::tree::{Tree, dist};
+use crate::tree::{NodeId, Tree, dist, heading};
 
 /// One planning query in progress.
 pub(crate) struct Search<'a, 'w> {
@@ -139,6 +139,64 @@ impl<'a, 'w> Search<'a, 'w> {
         )
     }
 
+    /// Whether turns in place need checking: the world's footprint is not
+    /// a disc (a disc turns freely wherever it stands).
+    #[inline]
+    pub(crate) fn checks_turns(&self) -> bool {
+        self.validator.checks_turns()
+    }
+
+    /// The heading the robot arrives at start-tree node `id` with: along
+    /// the edge from its parent, or the start pose's heading at the root.
+    /// Only meaningful when [`Search::checks_turns`].
+    #[inline]
+    pub(crate) fn arrival_heading(&self, tree: &Tree, id: NodeId) -> f64 {
+        match tree.parent(id) {
+            Some(p) => heading(tree.point(p), tree.point(id)),
+            None => self.req.start.theta,
+        }
+    }
+
+    /// Whether the footprint can turn in place at `p` (reached at arc
+    /// length `cost`) from heading `from` to heading `to`, static map and
+    /// moving obstacles (turns take no time in the arrival-time model).
+    /// Always true for a disc footprint.
+    #[inline]
+    pub(crate) fn turn_free_timed(&self, p: [f64; 2], from: f64, to: f64, cost: f64) -> bool {
+        !self.checks_turns()
+            || self
+                .validator
+                .turn_is_free_at(pt(p), from, to, self.time_at(cost), self.validation_distance)
+    }
+
+    /// [`Search::turn_free_timed`] against the static map alone.
+    #[inline]
+    pub(crate) fn turn_free_static(&self, p: [f64; 2], from: f64, to: f64) -> bool {
+        !self.checks_turns()
+            || self
+                .validator
+                .turn_is_free_static(pt(p), from, to, self.validation_distance)
+    }
+
+    /// [`Search::turn_free_timed`] against the moving obstacles alone.
+    #[inline]
+    pub(crate) fn turn_free_moving(&self, p: [f64; 2], from: f64, to: f64, cost: f64) -> bool {
+        !self.checks_turns()
+            || self
+                .validator
+                .turn_is_free_moving(pt(p), from, to, self.time_at(cost), self.validation_distance)
+    }
+
+    /// Whether the robot, at start-tree node `id`, can turn from its
+    /// arrival heading toward `b` and drive there: the turn and the edge,
+    /// static map and moving obstacles, at the times implied by the costs.
+    #[inline]
+    pub(crate) fn leave_free_timed(&self, tree: &Tree, id: NodeId, b: [f64; 2]) -> bool {
+        let (a, cost_a) = (tree.point(id), tree.cost(id));
+        self.edge_free_timed(a, cost_a, b, cost_a + dist(a, b))
+            && (!self.checks_turns() || self.turn_free_timed(a, self.arrival_heading(tree, id), heading(a, b), cost_a))
+    }
+
     /// Whether the world has moving obstacles.
     pub(crate) fn has_moving_obstacles(&self) -> bool {
         self.validator.has_moving_obstacles()
@@ -253,9 +311,13 @@ fn shortcut_points(s: &Search<'_, '_>, points: &[[f64; 2]]) -> Option<(Vec<[f64;
     while i + 1 < n {
         let cost_i = *costs.last()?;
         let mut next = None;
+        let arrival = match out.len() {
+            0 | 1 => s.req.start.theta,
+            k => heading(out[k - 2], out[k - 1]),
+        };
         for j in (i + 1..n).rev() {
             pieces.clear();
-            if connect_in_pieces(s, points[i], cost_i, points[j], &mut pieces) {
+            if connect_in_pieces(s, points[i], cost_i, arrival, points[j], &mut pieces) {
                 next = Some(j);
                 break;
             }
@@ -271,18 +333,23 @@ fn shortcut_points(s: &Search<'_, '_>, points: &[[f64; 2]]) -> Option<(Vec<[f64;
 }
 
 /// Checks the straight connection `a -> b` split into equal pieces no longer
-/// than the connection distance, each validated at its own times; on
-/// success `pieces` holds the end point and arc length of every piece.
+/// than the connection distance, each validated at its own times (and, for
+/// a polygon footprint, the turn at `a` from the `arrival` heading toward
+/// `b`); on success `pieces` holds the end point and arc length of every piece.
 fn connect_in_pieces(
     s: &Search<'_, '_>,
     a: [f64; 2],
     cost_a: f64,
+    arrival: f64,
     b: [f64; 2],
     pieces: &mut Vec<([f64; 2], f64)>,
 ) -> bool {
     let d = dist(a, b);
     // Cheap static rejection of the whole connection first.
     if !s.edge_free_static(a, b) && d > s.step {
+        return false;
+    }
+    if !s.turn_free_timed(a, arrival, heading(a, b), cost_a) {
         return false;
     }
     let m = (d / s.step).ceil().max(1.0);

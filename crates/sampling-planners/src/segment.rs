@@ -3,7 +3,7 @@
 //!
 //! The explanation is on [`SegmentValidator`].
 
-use occupancy_grid::{DistanceField, MotionPolicy, Point, World};
+use occupancy_grid::{DistanceField, Footprint, MotionPolicy, Point, Pose2, World};
 
 /// Per-obstacle data hoisted out of the edge loop.
 #[derive(Debug, Clone, Copy)]
@@ -75,6 +75,9 @@ pub struct SegmentValidator<'w> {
     min_vd: f64,
     /// Segments longer than this leave the map (see [`Self::is_free_moving`]).
     max_len: f64,
+    /// The world's footprint when it is not a disc: states are then poses
+    /// heading along the segment (see [`World::segment_pose_free_at`]).
+    polygon: Option<&'w Footprint>,
 }
 
 /// The most states one segment check may visit: far more than any segment
@@ -113,6 +116,7 @@ impl<'w> SegmentValidator<'w> {
             hi,
             min_vd: res / 64.0,
             max_len: 2.0 * (hi - lo).norm(),
+            polygon: (!world.footprint().is_disc()).then(|| world.footprint()),
         }
     }
 
@@ -165,6 +169,58 @@ impl<'w> SegmentValidator<'w> {
         (0..self.obstacles.len()).all(|k| self.obstacle_free(k, a, t_a, d, dt, n))
     }
 
+    /// Whether the world's footprint is a polygon (not a disc): only then
+    /// do turns in place need checking.
+    pub fn checks_turns(&self) -> bool {
+        self.polygon.is_some()
+    }
+
+    /// Same answer as [`World::turn_is_free_at`]`(p, from, to, t,
+    /// validation_distance)`: the footprint turning in place at `p` from
+    /// heading `from` to `to`, at the headings of [`World::turn_headings`],
+    /// static map and moving obstacles at time `t`. One distance-field
+    /// lookup decides the static map for every heading when the clearance
+    /// exceeds the circumscribed radius, and one exact distance per
+    /// obstacle clears it for every heading when it does too.
+    pub fn turn_is_free_at(&self, p: Point, from: f64, to: f64, t: f64, validation_distance: f64) -> bool {
+        self.turn_is_free_static(p, from, to, validation_distance)
+            && self.turn_is_free_moving(p, from, to, t, validation_distance)
+    }
+
+    /// [`SegmentValidator::turn_is_free_at`] against the static map alone.
+    pub fn turn_is_free_static(&self, p: Point, from: f64, to: f64, validation_distance: f64) -> bool {
+        let Some(mut headings) = self.world.turn_headings(from, to, validation_distance) else {
+            return false;
+        };
+        let c = self.world.distance_field().clearance(p);
+        if !(DistanceField::touches(c, self.radius) || c.is_nan()) {
+            return true;
+        }
+        headings.all(|h| self.world.is_pose_free_static(Pose2::new(p.x, p.y, h)))
+    }
+
+    /// [`SegmentValidator::turn_is_free_at`] against the moving obstacles alone.
+    pub fn turn_is_free_moving(&self, p: Point, from: f64, to: f64, t: f64, validation_distance: f64) -> bool {
+        let Some(headings) = self.world.turn_headings(from, to, validation_distance) else {
+            return false;
+        };
+        let footprint = self.world.footprint();
+        let near: Vec<_> = self
+            .world
+            .obstacles()
+            .iter()
+            .filter(|o| o.distance_at(p, t) <= self.radius + self.margin)
+            .collect();
+        if near.is_empty() {
+            return true;
+        }
+        let mut headings = headings;
+        headings.all(|h| {
+            let pose = Pose2::new(p.x, p.y, h);
+            !near.iter().any(|o| o.collides_with_footprint(footprint, pose, t))
+        })
+    }
+
     /// The displacement and the number of steps, exactly as the world
     /// computes them; `None` (not free) for a non-finite length or a segment
     /// too long to lie in the map, whose step count would not be bounded.
@@ -200,13 +256,18 @@ impl<'w> SegmentValidator<'w> {
         let inv_n = 1.0 / n as f64;
         let step = (d.x * d.x + d.y * d.y).sqrt() * inv_n;
         let r = self.radius;
+        let theta = if self.polygon.is_some() { d.y.atan2(d.x) } else { 0.0 };
         let mut i = 0usize;
         while i <= n {
             let s = i as f64 * inv_n;
             let p = Point::new(a.x + d.x * s, a.y + d.y * s);
             let c = field.clearance(p);
             if DistanceField::touches(c, r) || c.is_nan() {
-                return false;
+                // A disc of the robot radius touches an obstacle; a polygon
+                // (circumscribed by that disc) may still be clear of it.
+                if self.polygon.is_none() || !self.world.is_pose_free_static(Pose2::new(p.x, p.y, theta)) {
+                    return false;
+                }
             }
             let border = (p.x - self.lo.x)
                 .min(self.hi.x - p.x)
@@ -247,12 +308,17 @@ impl<'w> SegmentValidator<'w> {
         let inv_n = 1.0 / n as f64;
         let step = (d.x * d.x + d.y * d.y).sqrt() * inv_n;
         let per_state = step + bound.speed * dt.abs() * inv_n;
+        let theta = if self.polygon.is_some() { d.y.atan2(d.x) } else { 0.0 };
         let mut i = 0usize;
         while i <= n {
             let s = i as f64 * inv_n;
             let p = Point::new(a.x + d.x * s, a.y + d.y * s);
             let t = t_a + dt * s;
-            if obstacle.collides_with_disc(p, r, t) {
+            let hit = match self.polygon {
+                None => obstacle.collides_with_disc(p, r, t),
+                Some(f) => obstacle.collides_with_footprint(f, Pose2::new(p.x, p.y, theta), t),
+            };
+            if hit {
                 return false;
             }
             if jumps {

@@ -126,6 +126,15 @@ impl Tree {
         out
     }
 
+    /// The children of `id` (none without child lists).
+    pub(crate) fn children(&self, id: NodeId) -> impl Iterator<Item = NodeId> + '_ {
+        self.children
+            .as_ref()
+            .map_or(&[][..], |c| &c[id][..])
+            .iter()
+            .map(|&c| c as usize)
+    }
+
     /// `id` and all its descendants, parents before children. Needs child lists.
     pub(crate) fn subtree(&self, id: NodeId) -> Vec<NodeId> {
         let Some(children) = &self.children else {
@@ -173,6 +182,13 @@ impl Tree {
     pub(crate) fn edges(&self) -> impl Iterator<Item = ([f64; 2], [f64; 2])> + '_ {
         (1..self.len()).filter_map(|i| self.parent(i).map(|p| (self.points[p], self.points[i])))
     }
+}
+
+/// The heading of the straight move from `a` to `b` (as
+/// [`Path::from_points`](occupancy_grid::Path::from_points) heads a pose).
+#[inline]
+pub(crate) fn heading(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (b[1] - a[1]).atan2(b[0] - a[0])
 }
 
 /// Euclidean distance.
