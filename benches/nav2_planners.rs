@@ -8,14 +8,14 @@
 //!
 //! Ten start/goal pairs, drawn from a fixed seed among the free positions
 //! at least 30 m apart. Each path's length is divided by the shortest
-//! possible length ([`support/shortest_path.rs`]: the exact shortest path
+//! possible length ([`examples/support/shortest_path.rs`]: the exact shortest path
 //! through the free cells, by A* on the visibility graph of the blocked
 //! region's corners). Before criterion runs, a summary prints per planner
 //! the median over the pairs of the per-pair median planning time and
 //! length ratio (five runs per pair: five seeds for the sampling planners),
 //! and the worst pair's, which is what docs/benchmarks.md quotes.
 
-#[path = "support/shortest_path.rs"]
+#[path = "../examples/support/shortest_path.rs"]
 mod shortest_path;
 
 use std::hint::black_box;

@@ -1,5 +1,6 @@
 //! The shortest possible path length on a map, to judge planners' lengths
-//! by (shared by `benches/nav2_planners.rs`; included with `#[path]`).
+//! by (shared by `examples/real_maps.rs` and `benches/nav2_planners.rs`;
+//! included with `#[path]`).
 //!
 //! Every planner of the workspace accepts a position when the robot disc
 //! there clears the static map at cell level: when its cell is free in the
