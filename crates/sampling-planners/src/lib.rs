@@ -35,6 +35,24 @@
 //! in [`PlanStats`](occupancy_grid::PlanStats) with iterations, nodes per
 //! tree, wall time and every tree edge (as MATLAB's `TreeData`).
 //!
+//! **Footprints.** In a world with a polygon
+//! [`Footprint`](occupancy_grid::Footprint)
+//! ([`World::with_footprint`](occupancy_grid::World::with_footprint), e.g.
+//! a rectangular robot) the planners still plan positions, and each pose
+//! heads along its segment, so they check the footprint as the robot would
+//! drive the path: along every edge at the edge's heading (the states of
+//! [`World::segment_pose_free_at`](occupancy_grid::World::segment_pose_free_at)),
+//! and turning in place at every vertex from the incoming to the outgoing
+//! heading ([`World::turn_is_free_at`](occupancy_grid::World::turn_is_free_at);
+//! at the start from the start pose's heading; none at the goal, whose
+//! heading the planners ignore), against the static map and the moving
+//! obstacles (exactly, as
+//! [`World::is_pose_free_at`](occupancy_grid::World::is_pose_free_at)).
+//! Turns take no time in the arrival-time model. A returned path therefore
+//! passes [`World::path_footprint_is_free`](occupancy_grid::World::path_footprint_is_free)
+//! at the validation distance. A disc footprint checks exactly as before
+//! (no turns; same plans, bit for bit).
+//!
 //! ```
 //! use occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
 //! use sampling_planners::{BiRrt, BiRrtConfig, RrtStar, RrtStarConfig};

@@ -43,6 +43,15 @@ struct ObstacleBound {
 ///   at once when the obstacle's bounding circle, swept over the edge's time
 ///   window, stays farther than `r` from the edge.
 ///
+/// **Polygon footprints.** When the world's
+/// [`Footprint`](occupancy_grid::Footprint) is not a disc, each state is the
+/// footprint at the state's position heading along the segment, and the
+/// answer is that of [`World::segment_pose_free_at`] instead. The robot
+/// radius above is then the circumscribed radius, so the same bounds skip
+/// states; a state they cannot skip is checked exactly
+/// ([`World::is_pose_free_static`], [`MovingObstacle::collides_with_footprint`](occupancy_grid::MovingObstacle::collides_with_footprint)).
+/// [`SegmentValidator::turn_is_free_at`] checks a turn in place.
+///
 /// Every bound keeps a margin of `1e-9` m (relative to the map's size) for
 /// rounding, so the validator never accepts a state that a dense check would
 /// reject; the crate's property tests compare it with

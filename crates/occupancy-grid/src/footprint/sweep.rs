@@ -136,3 +136,72 @@ impl World {
             })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Footprint, OccupancyGrid};
+
+    /// A 10 m x 6 m map with a corridor 0.7 m wide along x through a wall
+    /// (x from 4.25 to 5.75), and a 1.0 m x 0.4 m robot.
+    fn corridor() -> World {
+        let mut grid = OccupancyGrid::new(200, 120, 0.05, Point::origin()).expect("valid grid");
+        grid.fill_rect(Point::new(4.25, 0.0), Point::new(5.75, 2.65), true)
+            .expect("in the map");
+        grid.fill_rect(Point::new(4.25, 3.35), Point::new(5.75, 6.0), true)
+            .expect("in the map");
+        World::new(grid, 0.0)
+            .expect("valid")
+            .with_footprint(Footprint::rectangle(1.0, 0.4).expect("valid"))
+    }
+
+    #[test]
+    fn turn_headings_are_spaced_by_the_validation_distance_along_the_far_corner() {
+        let world = corridor();
+        let r = world.footprint().circumscribed_radius();
+        // A quarter turn: ceil((pi / 2) r / 0.05) steps, both ends included, the last exact.
+        let h: Vec<f64> = world.turn_headings(0.0, 1.5, 0.05).expect("finite").collect();
+        assert_eq!(h.len(), (1.5 * r / 0.05).ceil() as usize + 1);
+        assert_eq!((h[0], h[h.len() - 1]), (0.0, 1.5));
+        // The short way round: from 3 rad to -3 rad turns by 2 pi - 6 through pi.
+        let h: Vec<f64> = world.turn_headings(3.0, -3.0, 0.05).expect("finite").collect();
+        let turn = core::f64::consts::TAU - 6.0;
+        assert!((h[h.len() - 1] - (3.0 + turn)).abs() < 1e-12);
+        assert!(h.windows(2).all(|w| w[1] > w[0]));
+        // No turn: one step, the same heading twice.
+        assert_eq!(world.turn_headings(0.5, 0.5, 0.05).expect("finite").count(), 2);
+        assert!(world.turn_headings(f64::NAN, 0.0, 0.05).is_none());
+    }
+
+    #[test]
+    fn a_long_robot_turns_in_the_open_but_not_in_the_corridor() {
+        let world = corridor();
+        let (open, inside) = (Point::new(2.0, 3.0), Point::new(5.0, 3.0));
+        assert!(world.turn_is_free_at(open, 0.0, core::f64::consts::PI, 0.0, 0.05));
+        // About 22 degrees off the axis is the most that fits (the occupied
+        // centres are 0.375 m from the axis: 0.5 |sin| + 0.2 |cos| <= 0.375).
+        assert!(world.turn_is_free_at(inside, 0.0, 0.3, 0.0, 0.05));
+        assert!(!world.turn_is_free_at(inside, 0.0, 0.5, 0.0, 0.05));
+        assert!(!world.turn_is_free_at(inside, 0.0, core::f64::consts::FRAC_PI_2, 0.0, 0.05));
+        // Pointing back the other way passes crosswise too.
+        assert!(!world.turn_is_free_at(inside, 0.0, core::f64::consts::PI, 0.0, 0.05));
+    }
+
+    #[test]
+    fn a_path_through_the_corridor_is_free_lengthwise_only() {
+        let world = corridor();
+        let straight = Path::from_points(&[Point::new(2.0, 3.0), Point::new(8.0, 3.0)], 0.0, 1.0).expect("valid");
+        assert!(world.path_footprint_is_free(&straight, 0.05));
+        // A path that turns inside the corridor.
+        let bent = Path::from_points(
+            &[Point::new(2.0, 3.0), Point::new(5.0, 3.0), Point::new(5.2, 3.3)],
+            0.0,
+            1.0,
+        )
+        .expect("valid");
+        assert!(!world.path_footprint_is_free(&bent, 0.05));
+        // Crossing the wall diagonally fails on the segment itself.
+        assert!(!world.segment_pose_free_at(Point::new(4.0, 2.0), 0.0, Point::new(6.0, 4.0), 3.0, 0.05));
+        assert!(world.segment_pose_free_at(Point::new(1.0, 1.0), 0.0, Point::new(3.0, 5.0), 3.0, 0.05));
+    }
+}
