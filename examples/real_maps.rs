@@ -51,7 +51,7 @@ const VALIDATION_DISTANCE: f64 = 0.05;
 /// The goal tolerance of every request, metres.
 const GOAL_TOLERANCE: f64 = 0.05;
 /// The wall-time limit of every plan.
-const WALL_TIME: Duration = Duration::from_secs(1);
+const WALL_TIME: Duration = Duration::from_secs(2);
 /// How many random draws a pair may take before the map gives up.
 const PAIR_ATTEMPTS: usize = 10_000;
 
@@ -272,7 +272,13 @@ fn run_map(spec: &MapSpec, args: &Args) -> Result<String, Box<dyn std::error::Er
         for (k, entry) in entries.iter().enumerate() {
             let seed = args.seed.wrapping_mul(1000).wrapping_add(i as u64);
             let mut planner = (entry.build)(&settings, seed)?;
-            let Ok(plan) = planner.plan(&request) else { continue };
+            let plan = match planner.plan(&request) {
+                Ok(plan) => plan,
+                Err(e) => {
+                    println!("  {} on pair {i}: {e}", entry.label);
+                    continue;
+                }
+            };
             let row = &mut rows[k];
             row.solved += 1;
             row.times_ms.push(plan.stats.wall_time.as_secs_f64() * 1e3);
