@@ -3,8 +3,8 @@
 //! moving obstacles checked by an independent dense collision check, a
 //! walled-off goal, invalid requests, limits and determinism per seed.
 
-use occupancy_grid::PlannerSettings;
 use occupancy_grid::testing::{ConformanceOptions, conformance};
+use occupancy_grid::{Footprint, PlannerSettings};
 use sampling_planners::PLANNERS;
 
 #[test]
@@ -21,6 +21,30 @@ fn every_registered_planner_conforms() {
             &ConformanceOptions::default().with_min_solved(8),
         )
         .unwrap_or_else(|e| panic!("{}: {e:?}", entry.id));
+        assert_eq!(report.planner, entry.label);
+    }
+}
+
+/// The same with a rectangular robot (0.6 m x 0.3 m) in the random worlds:
+/// every path is checked pose by pose for the rectangle, along the segments
+/// and turning at the vertices, at the planners' validation distance.
+#[test]
+fn every_registered_planner_conforms_with_a_rectangle() {
+    let settings = PlannerSettings::default()
+        .with_validation_distance(0.02)
+        .and_then(|s| s.with_max_connection_distance(1.0))
+        .expect("valid settings");
+    let rectangle = Footprint::rectangle(0.6, 0.3).expect("valid rectangle");
+    for entry in PLANNERS {
+        let mut options = ConformanceOptions::default()
+            .with_min_solved(6)
+            .with_footprint(rectangle.clone());
+        options.path_check = options.path_check.with_footprint_spacing(0.02);
+        let report = conformance(
+            |seed| (entry.build)(&settings, seed).expect("the registry builds"),
+            &options,
+        )
+        .unwrap_or_else(|e| panic!("{} with a rectangle: {e:?}", entry.id));
         assert_eq!(report.planner, entry.label);
     }
 }

@@ -49,6 +49,13 @@ pub struct PathCheck {
     /// (Hybrid A*'s arcs) times its poses by the curve's length, which
     /// exceeds the chords' by about `spacing² / (24 R²)`.
     pub curve_timing_slack: f64,
+    /// For a world with a polygon footprint: the spacing, metres, of the
+    /// states along a segment (and of the footprint's farthest point
+    /// between the headings of a turn) that the footprint check samples
+    /// (default 0.02). Set it to the planner's validation distance: the
+    /// check then visits the states the planner validated, since it has no
+    /// tolerance to absorb what lies between them.
+    pub footprint_spacing: f64,
 }
 
 impl Default for PathCheck {
@@ -59,6 +66,7 @@ impl Default for PathCheck {
             arc_length_timing: true,
             time_epsilon: 1e-6,
             curve_timing_slack: 0.0,
+            footprint_spacing: 0.02,
         }
     }
 }
@@ -82,6 +90,13 @@ impl PathCheck {
     #[must_use]
     pub fn with_curve_timing_slack(mut self, fraction: f64) -> Self {
         self.curve_timing_slack = fraction;
+        self
+    }
+
+    /// With another footprint spacing, metres (see the field).
+    #[must_use]
+    pub fn with_footprint_spacing(mut self, metres: f64) -> Self {
+        self.footprint_spacing = metres;
         self
     }
 
@@ -151,6 +166,17 @@ pub enum PathViolation {
         /// (negative when only the cell-level rule is broken).
         penetration: f64,
     },
+    /// A polygon footprint, at a sampled pose (heading along its segment,
+    /// or turning at a vertex), contains an occupied cell's centre
+    /// (`obstacle` `None`) or overlaps a moving obstacle.
+    FootprintCollision {
+        /// The pose.
+        at: ddmr_kinematics::Pose2,
+        /// Its time.
+        t: f64,
+        /// Index of the moving obstacle, `None` for the static map.
+        obstacle: Option<usize>,
+    },
     /// The robot disc overlaps a moving obstacle beyond the tolerance.
     MovingCollision {
         /// The state.
@@ -193,6 +219,14 @@ impl fmt::Display for PathViolation {
                 f,
                 "state ({}, {}) at t = {t} s is blocked by occupied cell {cell:?} (disc penetration {penetration} m)",
                 at.x, at.y
+            ),
+            Self::FootprintCollision { at, t, obstacle } => write!(
+                f,
+                "the footprint at ({}, {}, heading {}) at t = {t} s collides with {}",
+                at.x,
+                at.y,
+                at.theta,
+                obstacle.map_or_else(|| "the static map".to_owned(), |i| format!("moving obstacle {i}"))
             ),
             Self::MovingCollision {
                 at,
@@ -297,6 +331,10 @@ fn close(a: f64, b: f64, eps: f64) -> bool {
 /// first state outside the map (so a huge jump costs one sample).
 fn collisions(request: &PlanRequest<'_>, path: &Path, check: &PathCheck, out: &mut Vec<PathViolation>) {
     let world = request.world;
+    if !world.footprint().is_disc() {
+        super::footprint_check::footprint_collisions(world, path, check, out);
+        return;
+    }
     let grid = world.grid();
     let res = grid.resolution();
     let r = world.robot_radius();

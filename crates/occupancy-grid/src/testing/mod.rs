@@ -15,7 +15,8 @@
 //!   obstacles; every returned path passes [`check_path`], an independent
 //!   dense collision and timing check; errors must be
 //!   [`PlanError::NoPathFound`]; at least [`ConformanceOptions::min_solved`]
-//!   are solved;
+//!   are solved (with [`ConformanceOptions::footprint`], for that robot
+//!   footprint, paths checked pose by pose);
 //! - `open-world`: [`open_query`] must be solved;
 //! - `detour`: [`detour_query`] must be solved by a
 //!   [`complete`](ConformanceOptions::complete) planner, and any path checked;
@@ -50,6 +51,7 @@
 
 mod adversarial;
 mod check;
+mod footprint_check;
 mod probes;
 mod scenarios;
 #[cfg(test)]
@@ -137,6 +139,13 @@ pub struct ConformanceOptions {
     /// How much longer than a wall-time limit a call may take (default
     /// 100 ms: generous, so a loaded CI machine does not flake).
     pub time_tolerance: Duration,
+    /// A robot footprint for the `random-worlds` scenario (default `None`:
+    /// the worlds' discs): each random world gets it
+    /// ([`World::with_footprint`](crate::World::with_footprint)), a world
+    /// whose start pose it does not fit (or whose request
+    /// [`validate`](crate::PlanRequest::validate) rejects) is skipped, and paths are checked
+    /// for the footprint (see [`PathCheck::footprint_spacing`]).
+    pub footprint: Option<crate::Footprint>,
 }
 
 impl Default for ConformanceOptions {
@@ -155,11 +164,19 @@ impl Default for ConformanceOptions {
             max_probe_iterations: 8,
             tiny_wall_time: Duration::from_millis(2),
             time_tolerance: Duration::from_millis(100),
+            footprint: None,
         }
     }
 }
 
 impl ConformanceOptions {
+    /// With a robot footprint in the random worlds (see the field).
+    #[must_use]
+    pub fn with_footprint(mut self, footprint: crate::Footprint) -> Self {
+        self.footprint = Some(footprint);
+        self
+    }
+
     /// With `n` random worlds.
     #[must_use]
     pub fn with_random_worlds(mut self, n: usize) -> Self {

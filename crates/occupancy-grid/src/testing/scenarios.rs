@@ -190,7 +190,15 @@ fn random_worlds<P: Planner, F: FnMut(u64) -> P>(s: &mut Suite<'_, F>) {
     let mut solved = 0;
     for i in 0..s.options.random_worlds {
         let seed = s.options.first_seed.wrapping_add(i as u64);
-        if let Some(q) = s.world(Some(seed), random_query(seed)) {
+        if let Some(mut q) = s.world(Some(seed), random_query(seed)) {
+            if let Some(footprint) = &s.options.footprint {
+                q.world = q.world.with_footprint(footprint.clone());
+                // A request checks its start and goal for the footprint's
+                // circumscribed disc: skip a world where they do not fit.
+                if !q.world.is_pose_free_at(q.start, q.start_time) || q.request().validate().is_err() {
+                    continue;
+                }
+            }
             solved += usize::from(s.solve(seed, &q, false));
         }
     }

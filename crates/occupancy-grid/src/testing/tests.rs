@@ -124,3 +124,39 @@ fn the_independent_static_rule_agrees_with_the_world() {
         assert!(blocked > 0 || q.world.grid().count_occupied() == 0, "seed {seed}");
     }
 }
+
+/// A 1.0 m x 0.4 m robot beside a wall (x >= 5): heading along the wall 0.3 m
+/// away it fits, heading at the wall 0.4 m away it does not, though its
+/// centre is as far from the wall either way; and a turn at a vertex next to
+/// the wall is checked too.
+#[test]
+fn a_polygon_footprint_is_checked_pose_by_pose() {
+    let mut g = OccupancyGrid::new(100, 100, 0.1, Point::origin()).unwrap();
+    g.fill_rect(Point::new(5.0, 0.0), Point::new(10.0, 10.0), true).unwrap();
+    let w = World::new(g, 0.0)
+        .unwrap()
+        .with_footprint(crate::Footprint::rectangle(1.0, 0.4).unwrap());
+    let check = PathCheck::default().with_footprint_spacing(0.05);
+    let along = [Point::new(4.65, 2.0), Point::new(4.65, 8.0)];
+    let req = PlanRequest::new(&w, Pose2::new(4.65, 2.0, 0.0), Pose2::new(4.65, 8.0, 0.0));
+    let p = Path::from_points(&along, 0.0, 1.0).unwrap();
+    assert_eq!(check_path(&req, &p, &check), vec![]);
+    // Toward the wall, ending with the front 0.1 m into it.
+    let req = PlanRequest::new(&w, Pose2::new(2.0, 5.0, 0.0), Pose2::new(4.6, 5.0, 0.0));
+    let p = Path::from_points(&[Point::new(2.0, 5.0), Point::new(4.6, 5.0)], 0.0, 1.0).unwrap();
+    let v = check_path(&req, &p, &check);
+    assert!(
+        matches!(v[..], [PathViolation::FootprintCollision { obstacle: None, .. }]),
+        "{v:?}"
+    );
+    // Along the wall, a corner away from it: both segments fit, the turn at
+    // the vertex swings the robot's front into the wall.
+    let pts = [Point::new(4.65, 2.0), Point::new(4.65, 5.0), Point::new(3.0, 5.0)];
+    let req = PlanRequest::new(&w, Pose2::new(4.65, 2.0, 0.0), Pose2::new(3.0, 5.0, 0.0));
+    let p = Path::from_points(&pts, 0.0, 1.0).unwrap();
+    let v = check_path(&req, &p, &check);
+    assert!(
+        matches!(v[..], [PathViolation::FootprintCollision { obstacle: None, at, .. }] if (at.x - 4.65).abs() < 1e-12 && (at.y - 5.0).abs() < 1e-12),
+        "{v:?}"
+    );
+}
