@@ -7,12 +7,17 @@ use occupancy_grid::testing::{ConformanceOptions, conformance};
 use occupancy_grid::{Footprint, PlannerSettings};
 use sampling_planners::PLANNERS;
 
-#[test]
-fn every_registered_planner_conforms() {
-    let settings = PlannerSettings::default()
+/// The planners' settings: 0.02 m validation, 1 m connection distance.
+fn settings() -> PlannerSettings {
+    PlannerSettings::default()
         .with_validation_distance(0.02)
         .and_then(|s| s.with_max_connection_distance(1.0))
-        .expect("valid settings");
+        .expect("valid settings")
+}
+
+#[test]
+fn every_registered_planner_conforms() {
+    let settings = settings();
     for entry in PLANNERS {
         // Sampling planners are probabilistically complete, not complete:
         // the detour world may stay unsolved within the suite's limits.
@@ -30,10 +35,7 @@ fn every_registered_planner_conforms() {
 /// and turning at the vertices, at the planners' validation distance.
 #[test]
 fn every_registered_planner_conforms_with_a_rectangle() {
-    let settings = PlannerSettings::default()
-        .with_validation_distance(0.02)
-        .and_then(|s| s.with_max_connection_distance(1.0))
-        .expect("valid settings");
+    let settings = settings();
     let rectangle = Footprint::rectangle(0.6, 0.3).expect("valid rectangle");
     for entry in PLANNERS {
         let mut options = ConformanceOptions::default()
