@@ -7,7 +7,7 @@ use ddmr_kinematics::Pose2;
 
 use super::scenarios::{Outcome, Suite, expect_no_path};
 use super::{Query, detour_query, open_query, random_query, walled_goal_query};
-use crate::{PlanError, PlanLimits, PlanRequest, PlanStats, Planner, StopReason};
+use crate::{Plan, PlanError, PlanLimits, PlanRequest, PlanStats, Planner, StopReason};
 
 /// One invalid request: a label, the query, the start and goal overrides,
 /// what error is expected, and whether the case applies to the planner.
@@ -180,10 +180,15 @@ pub(super) fn determinism<P: Planner, F: FnMut(u64) -> P>(s: &mut Suite<'_, F>) 
         queries.extend(s.world(Some(seed), random_query(seed)).map(|q| (seed, q)));
     }
     queries.extend(s.world(None, detour_query()).map(|q| (first, q)));
+    let clock = s.options.limits.max_wall_time;
+    // An anytime planner (RRT*) that the clock stopped returns the best path
+    // of however many iterations it managed, which may legitimately differ.
+    let clock_stopped = |p: &Plan| clock.is_some_and(|limit| p.stats.wall_time >= limit);
     for (seed, q) in &queries {
         let request = q.request_with(s.options.limits);
         let (a, b) = (s.call(*seed, &request), s.call(*seed, &request));
         let differs = match (&a.outcome, &b.outcome) {
+            (Outcome::Plan(x), Outcome::Plan(y)) if clock_stopped(x) || clock_stopped(y) => None,
             (Outcome::Plan(x), Outcome::Plan(y)) => (x.path != y.path).then_some("paths differ").or_else(|| {
                 (timeless(&x.stats) != timeless(&y.stats) || x.raw_length.to_bits() != y.raw_length.to_bits())
                     .then_some("stats or raw lengths differ")
