@@ -23,6 +23,7 @@ use crate::grid::OccupancyGrid;
 
 mod file;
 mod inflation;
+mod line;
 #[cfg(feature = "serde")]
 mod serde_impl;
 #[cfg(test)]

@@ -3,7 +3,10 @@
 
 use ddmr_kinematics::{Path, Pose2};
 
+use std::sync::OnceLock;
+
 use crate::Point;
+use crate::cost::{Costmap, InflationConfig};
 use crate::distance::DistanceField;
 use crate::error::{GridError, PlanError, non_negative};
 use crate::footprint::{Footprint, FootprintCheck};
@@ -45,10 +48,21 @@ use crate::motion::MovingObstacle;
 /// ([`MovingObstacle::collides_with_footprint`]). With a disc footprint
 /// (the default) the pose queries equal the point queries.
 ///
+/// ## Costs
+///
+/// Every cost-aware planner reads one cost layer, [`World::costmap`]: the
+/// [`Costmap`] set by [`World::with_costmap`] (or computed by
+/// [`World::with_inflation`]), or else one derived once, on first use,
+/// from the world's exact distance field with [`World::default_inflation`]
+/// (Nav2's inflation defaults, inscribed radius the footprint's). The
+/// planners charge a cost penalty on it (Nav2 Smac's `cost_penalty`); no
+/// planner keeps a cost representation of its own.
+///
 /// With the `serde` feature a world serialises as its grid, robot radius,
 /// footprint (only when it is not a disc) and obstacles; deserialising
 /// rebuilds the distance field and the inflated grid through
-/// [`World::new`] and [`World::with_footprint`].
+/// [`World::new`] and [`World::with_footprint`]. The cost layer is not
+/// serialised: a deserialised world derives the default one.
 #[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::WorldRaw"))]
@@ -62,6 +76,12 @@ pub struct World {
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Footprint::is_disc"))]
     footprint: Footprint,
     obstacles: Vec<MovingObstacle>,
+    /// The cost layer set explicitly, if any.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    costmap: Option<Costmap>,
+    /// The cost layer derived from the field on first use, when none is set.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    derived_costs: OnceLock<Costmap>,
 }
 
 impl World {
@@ -84,6 +104,8 @@ impl World {
             robot_radius,
             footprint: Footprint::disc_unchecked(robot_radius),
             obstacles: Vec::new(),
+            costmap: None,
+            derived_costs: OnceLock::new(),
         })
     }
 
@@ -120,6 +142,7 @@ impl World {
         self.robot_radius = robot_radius;
         self.footprint = Footprint::disc_unchecked(robot_radius);
         self.inflated = self.field.threshold(robot_radius);
+        self.derived_costs = OnceLock::new();
         Ok(self)
     }
 
@@ -132,7 +155,81 @@ impl World {
         self.robot_radius = footprint.circumscribed_radius();
         self.inflated = self.field.threshold(self.robot_radius);
         self.footprint = footprint;
+        self.derived_costs = OnceLock::new();
         self
+    }
+
+    /// The same world with the cost layer `costmap`, which the cost-aware
+    /// planners read instead of the derived default (see the type's section
+    /// on costs). It is kept when the robot radius or footprint changes.
+    ///
+    /// # Errors
+    /// [`GridError::GeometryMismatch`] when `costmap` differs from the grid
+    /// in size, resolution or origin.
+    pub fn with_costmap(mut self, costmap: Costmap) -> Result<Self, GridError> {
+        let what = if (costmap.width(), costmap.height()) != (self.grid.width(), self.grid.height()) {
+            Some("size")
+        } else if costmap.resolution() != self.grid.resolution() {
+            Some("resolution")
+        } else if costmap.origin() != self.grid.origin() {
+            Some("origin")
+        } else {
+            None
+        };
+        if let Some(what) = what {
+            return Err(GridError::GeometryMismatch { what });
+        }
+        self.costmap = Some(costmap);
+        Ok(self)
+    }
+
+    /// The same world with the cost layer of its own distance field under
+    /// `config` ([`Costmap::from_distance_field`]), set as by
+    /// [`World::with_costmap`].
+    #[must_use]
+    pub fn with_inflation(mut self, config: &InflationConfig) -> Self {
+        self.costmap = Some(Costmap::from_distance_field(&self.field, config));
+        self
+    }
+
+    /// The inflation the default cost layer is derived with: Nav2's
+    /// defaults ([`InflationConfig::default`]: inflation radius 0.55 m,
+    /// cost scaling factor 10 per metre) with the footprint's inscribed
+    /// radius, the inflation radius raised to it if smaller.
+    pub fn default_inflation(&self) -> InflationConfig {
+        let inscribed = self.footprint.inscribed_radius();
+        let base = InflationConfig::default();
+        // Both radii are finite and non-negative, in order: neither setter can fail.
+        let raised = base
+            .with_inflation_radius(base.inflation_radius().max(inscribed))
+            .unwrap_or(base);
+        raised.with_inscribed_radius(inscribed).unwrap_or(raised)
+    }
+
+    /// The cost layer the cost-aware planners read: the one set by
+    /// [`World::with_costmap`] or [`World::with_inflation`], else the
+    /// layer of [`World::default_inflation`], computed on the first call
+    /// (one pass over the distance field) and kept.
+    pub fn costmap(&self) -> &Costmap {
+        match &self.costmap {
+            Some(c) => c,
+            None => self
+                .derived_costs
+                .get_or_init(|| Costmap::from_distance_field(&self.field, &self.default_inflation())),
+        }
+    }
+
+    /// Whether a cost layer was set ([`World::with_costmap`],
+    /// [`World::with_inflation`]) rather than derived.
+    pub fn has_costmap(&self) -> bool {
+        self.costmap.is_some()
+    }
+
+    /// The cost of the cell containing `p` in [`World::costmap`]
+    /// ([`Costmap::cost_at`]: lethal outside the map).
+    #[inline]
+    pub fn cost_at(&self, p: Point) -> u8 {
+        self.costmap().cost_at(p)
     }
 
     /// The robot's footprint (a disc of the robot radius unless

@@ -19,6 +19,15 @@ use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// sides, and the octile distance is the (consistent) heuristic, so on the
 /// static map the path is a shortest one on that graph.
 ///
+/// **Costs.** With a cost penalty ([`GridSearchConfig::with_cost_penalty`])
+/// a step costs its length plus the penalty times the cost along it, in
+/// the world's cost layer ([`World::costmap`](crate::World::costmap)): half
+/// a step in each of its two cells. The octile distance stays a lower
+/// bound, so the path is a cheapest one on that graph: it keeps off walls
+/// where a detour is cheaper than the inflation it would cross. Path
+/// lengths and times stay geometric. With no penalty (the default) costs
+/// are not read at all.
+///
 /// Like the sampling planners it plans positions: the goal heading and
 /// `goal_heading_tolerance` are ignored, each pose heads along its segment,
 /// and the path ends at the goal itself. Straight runs of steps are merged
@@ -64,6 +73,14 @@ impl GridAStar {
     }
 }
 
+/// A cell reached at path length `s` from its cell centre's start stub
+/// (the search's `g` is the cost, which equals `s` without a penalty).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Step {
+    cell: Coords,
+    s: f64,
+}
+
 /// The search on cell centres; path lengths along it are offset by the
 /// start stub (start to its cell's centre).
 struct Problem<'s, 'a, 'w> {
@@ -74,24 +91,25 @@ struct Problem<'s, 'a, 'w> {
 }
 
 impl Problem<'_, '_, '_> {
-    /// Path length from the start to the centre of a cell reached at `g`.
+    /// Path length from the start to the centre of a cell reached at `s`
+    /// from the start's cell centre.
     #[inline]
-    fn arc(&self, g: f64) -> f64 {
-        self.start_stub + g
+    fn arc(&self, s: f64) -> f64 {
+        self.start_stub + s
     }
 }
 
 impl SearchProblem for Problem<'_, '_, '_> {
-    type State = Coords;
+    type State = Step;
     type Key = Cell;
     type Finish = ();
 
-    fn key(&self, c: &Coords) -> Cell {
-        self.space.key(*c)
+    fn key(&self, c: &Step) -> Cell {
+        self.space.key(c.cell)
     }
 
     #[inline]
-    fn heuristic(&self, &(ix, iy): &Coords) -> f64 {
+    fn heuristic(&self, &Step { cell: (ix, iy), .. }: &Step) -> f64 {
         let goal = self.space.goal_cell;
         let (dx, dy) = ((ix - goal.0).unsigned_abs(), (iy - goal.1).unsigned_abs());
         let (lo, hi) = (f64::from(dx.min(dy)), f64::from(dx.max(dy)));
@@ -100,35 +118,34 @@ impl SearchProblem for Problem<'_, '_, '_> {
 
     /// The goal cell ends the search in [`analytic_expansion`](Self::analytic_expansion),
     /// which knows the arrival time.
-    fn is_goal(&self, _: &Coords) -> bool {
+    fn is_goal(&self, _: &Step) -> bool {
         false
     }
 
-    fn expand(&mut self, node: &Node<Coords>, out: &mut Successors<'_, Self>) {
-        let (c, g) = (*node.state(), node.g());
+    fn expand(&mut self, node: &Node<Step>, out: &mut Successors<'_, Self>) {
+        let Step { cell: c, s } = *node.state();
         let res = self.space.resolution();
         let from = self.space.centre(c);
         for d in NEIGHBOURS {
             let Some(n) = self.space.step(c, d) else { continue };
             let step = if d.0 != 0 && d.1 != 0 { SQRT_2 * res } else { res };
-            if !out.improves(&self.space.key(n), step) {
+            let to = self.space.centre(n);
+            let cost = self.space.traversal(from, to, step);
+            if !out.improves(&self.space.key(n), cost) {
                 continue;
             }
-            if !self
-                .space
-                .clear_of_moving(from, self.arc(g), self.space.centre(n), self.arc(g + step))
-            {
+            if !self.space.clear_of_moving(from, self.arc(s), to, self.arc(s + step)) {
                 continue;
             }
-            out.push(n, step);
+            out.push(Step { cell: n, s: s + step }, cost);
         }
     }
 
     /// Reaching the goal cell finishes with the straight stub to the goal,
     /// if the moving obstacles leave it free at that time.
-    fn analytic_expansion(&mut self, node: &Node<Coords>, _: usize) -> Option<()> {
-        let s = self.arc(node.g());
-        (*node.state() == self.space.goal_cell
+    fn analytic_expansion(&mut self, node: &Node<Step>, _: usize) -> Option<()> {
+        let s = self.arc(node.state().s);
+        (node.state().cell == self.space.goal_cell
             && self
                 .space
                 .clear_of_moving(self.goal_centre, s, self.space.request.goal_point(), s + self.goal_stub))
@@ -164,7 +181,11 @@ impl GridAStar {
             return Err(space.blocked(started));
         }
         let mut search = BestFirstSearch::with_capacity_and_hasher(1024, CellHash);
-        let outcome = search.run(&mut problem, space.start_cell, &space.limits(started));
+        let root = Step {
+            cell: space.start_cell,
+            s: 0.0,
+        };
+        let outcome = search.run(&mut problem, root, &space.limits(started));
         let node = space.reached(&outcome, search.nodes().len(), started)?;
         let chain = search.path(node);
         let mut points = Vec::with_capacity(chain.len() + 2);
@@ -172,8 +193,8 @@ impl GridAStar {
         points.push(start);
         arcs.push(0.0);
         for n in &chain {
-            points.push(space.centre(*n.state()));
-            arcs.push(problem.arc(n.g()));
+            points.push(space.centre(n.state().cell));
+            arcs.push(problem.arc(n.state().s));
         }
         let end = arcs[arcs.len() - 1] + problem.goal_stub;
         points.push(goal);
@@ -187,7 +208,7 @@ impl GridAStar {
                 .iter()
                 .filter_map(|n| {
                     let p = nodes[n.parent()?.index()].state();
-                    Some((space.centre(*p), space.centre(*n.state())))
+                    Some((space.centre(p.cell), space.centre(n.state().cell)))
                 })
                 .collect();
         }

@@ -23,6 +23,7 @@ use std::time::Instant;
 use ddmr_kinematics::{Path, validate};
 
 use super::{Plan, PlanRequest, PlanStats, StopReason};
+use crate::cost::{Costmap, INSCRIBED_INFLATED_OBSTACLE};
 use crate::error::PlanError;
 use crate::grid::OccupancyGrid;
 use crate::search::{Limits, NodeId, SearchOutcome, Stop};
@@ -31,35 +32,70 @@ use crate::{PlanLimits, Point};
 
 /// Configuration of [`GridAStar`](super::GridAStar) and
 /// [`ThetaStar`](super::ThetaStar): the spacing of the checks against
-/// moving obstacles and whether to record the search tree. Both search at
-/// the map's resolution, so the static checks need no spacing.
+/// moving obstacles, the cost penalty and whether to record the search
+/// tree. Both search at the map's resolution, so the static checks need no
+/// spacing.
 ///
 /// ```
 /// use occupancy_grid::GridSearchConfig;
 /// # fn main() -> Result<(), occupancy_grid::PlanError> {
-/// let config = GridSearchConfig::default().with_validation_distance(0.05)?.with_record_tree(true);
+/// let config = GridSearchConfig::default()
+///     .with_validation_distance(0.05)?
+///     .with_cost_penalty(2.0)?
+///     .with_record_tree(true);
 /// assert_eq!(config.validation_distance(), 0.05);
+/// assert_eq!(config.cost_penalty(), 2.0);
 /// assert!(GridSearchConfig::default().with_validation_distance(0.0).is_err());
+/// assert!(GridSearchConfig::default().with_cost_penalty(-1.0).is_err());
 /// # Ok(()) }
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GridSearchConfig {
     validation_distance: f64,
+    cost_penalty: f64,
     record_tree: bool,
 }
 
 impl Default for GridSearchConfig {
     /// 0.01 m between checks against moving obstacles (the paper's world
-    /// 1), no tree recorded.
+    /// 1), no cost penalty, no tree recorded.
     fn default() -> Self {
         Self {
             validation_distance: 0.01,
+            cost_penalty: 0.0,
             record_tree: false,
         }
     }
 }
 
 impl GridSearchConfig {
+    /// The cost penalty `p` (default 0: costs ignored): a connection of
+    /// length `L` costs `L + p / 252 * (its cost integrated along it)`
+    /// ([`Costmap::cost_along`](crate::Costmap::cost_along) on
+    /// [`World::costmap`]), which is `L (1 + p c / 252)` through cells of
+    /// one cost `c`: Nav2 Smac's traversal cost with its `cost_penalty`
+    /// (nav2_smac_planner, `NodeHybrid::getTraversalCost`: the travel
+    /// distance times `travel_distance_reward + cost_penalty * cost /
+    /// 252`, the reward being 1 by default). Nav2 suggests 1.7 to 6 for its
+    /// Hybrid-A* (default 2). Path lengths, and so the arrival times,
+    /// stay geometric.
+    ///
+    /// # Errors
+    /// [`PlanError::Param`] unless finite and non-negative.
+    pub fn with_cost_penalty(mut self, penalty: f64) -> Result<Self, PlanError> {
+        self.cost_penalty = validate::non_negative(
+            "cost_penalty",
+            penalty,
+            "pass 0 to ignore costs, or a weight such as Nav2's default 2.0",
+        )?;
+        Ok(self)
+    }
+
+    /// The cost penalty.
+    pub fn cost_penalty(&self) -> f64 {
+        self.cost_penalty
+    }
+
     /// Spacing of the checks against moving obstacles along a connection,
     /// metres.
     ///
@@ -101,6 +137,10 @@ impl GridSearchConfig {
 /// the nearer node cheaper by `1e-7` of a step, far above the noise, at a
 /// cost of at most `1e-7` of the path's length (a weighted A* bound).
 pub(super) const TIE_BREAK: f64 = 1.0 + 1e-7;
+
+/// Nav2's cost normalisation: the highest cost of a cell the robot's
+/// centre may be in (one below [`INSCRIBED_INFLATED_OBSTACLE`]).
+pub(super) const COST_SCALE: u8 = INSCRIBED_INFLATED_OBSTACLE - 1;
 
 /// The longest piece of a connection checked at once against moving
 /// obstacles, metres (see [`CellSpace::clear_of_moving`]).
@@ -154,6 +194,8 @@ pub(super) struct CellSpace<'a, 'w> {
     pub(super) origin: Point,
     validation_distance: f64,
     moving: bool,
+    /// The cost layer and the penalty per unit cost, when the penalty is on.
+    costs: Option<(&'w Costmap, f64)>,
     pub(super) start_cell: Coords,
     pub(super) goal_cell: Coords,
 }
@@ -206,6 +248,7 @@ impl<'a, 'w> CellSpace<'a, 'w> {
             origin: inflated.origin(),
             validation_distance: config.validation_distance,
             moving: !world.obstacles().is_empty(),
+            costs: (config.cost_penalty > 0.0).then(|| (world.costmap(), config.cost_penalty / f64::from(COST_SCALE))),
             start_cell: cell(request.start_point(), true)?,
             goal_cell: cell(request.goal_point(), false)?,
         })
@@ -245,6 +288,24 @@ impl<'a, 'w> CellSpace<'a, 'w> {
             self.origin.x + (f64::from(ix) + 0.5) * self.resolution,
             self.origin.y + (f64::from(iy) + 0.5) * self.resolution,
         )
+    }
+
+    /// The search cost of the straight connection from `a` to `b` of
+    /// length `len`: `len` itself without a cost penalty, else `len` plus
+    /// the penalty per unit cost times the cost along it (see
+    /// [`GridSearchConfig::with_cost_penalty`]).
+    #[inline]
+    pub(super) fn traversal(&self, a: Point, b: Point, len: f64) -> f64 {
+        match self.costs {
+            None => len,
+            Some((costs, per_cost)) => len + per_cost * costs.cost_along(a, b),
+        }
+    }
+
+    /// Whether the search charges costs (a positive cost penalty).
+    #[inline]
+    pub(super) fn cost_aware(&self) -> bool {
+        self.costs.is_some()
     }
 
     /// Cell side, metres.

@@ -29,6 +29,16 @@ use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// against the moving obstacles at the arrival times it implies, each cell
 /// expanded once at its earliest arrival.
 ///
+/// **Costs.** With a cost penalty ([`GridSearchConfig::with_cost_penalty`])
+/// every connection, the line-of-sight ones included, costs its length
+/// plus the penalty times the cost integrated along it over the cells it
+/// crosses ([`Costmap::cost_along`](crate::Costmap::cost_along) on
+/// [`World::costmap`](crate::World::costmap)), so a shortcut through an
+/// inflated zone pays for every cell of it. The triangle inequality then
+/// no longer makes the parent's connection the cheaper one: both are
+/// priced and the cheaper one that is free is taken. Path lengths and
+/// times stay geometric; with no penalty (the default) costs are not read.
+///
 /// (On the search core: a successor via `s`'s parent can be cheaper than
 /// `s` itself, so its step cost from `s` is negative; the core files it
 /// like any other, and only its optimality argument, which Theta* does not
@@ -68,12 +78,16 @@ impl ThetaStar {
 }
 
 /// A cell reached through its any-angle parent (the start is its own
-/// parent), with the parent's path length.
+/// parent), with the parent's search cost and path length and its own
+/// path length (the search's `g` is the cost, which equals the path
+/// length without a penalty).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct State {
     cell: Coords,
     parent: Coords,
     parent_g: f64,
+    parent_s: f64,
+    s: f64,
 }
 
 struct Problem<'s, 'a, 'w> {
@@ -124,6 +138,10 @@ impl SearchProblem for Problem<'_, '_, '_> {
     }
 
     fn expand(&mut self, node: &Node<State>, out: &mut Successors<'_, Self>) {
+        if self.space.cost_aware() {
+            self.expand_with_costs(node, out);
+            return;
+        }
         let (s, g) = (*node.state(), node.g());
         let here = self.vertex(s.cell);
         let parent = self.vertex(s.parent);
@@ -143,6 +161,8 @@ impl SearchProblem for Problem<'_, '_, '_> {
                         cell: n,
                         parent: s.parent,
                         parent_g: s.parent_g,
+                        parent_s: s.parent_s,
+                        s: g + via_parent,
                     },
                     via_parent,
                 );
@@ -156,9 +176,57 @@ impl SearchProblem for Problem<'_, '_, '_> {
                         cell: n,
                         parent: s.cell,
                         parent_g: g,
+                        parent_s: g,
+                        s: g + step,
                     },
                     step,
                 );
+            }
+        }
+    }
+}
+
+impl Problem<'_, '_, '_> {
+    /// [`SearchProblem::expand`] with a cost penalty: both connections
+    /// priced with their costs, the cheaper free one kept.
+    fn expand_with_costs(&self, node: &Node<State>, out: &mut Successors<'_, Self>) {
+        let (st, g) = (*node.state(), node.g());
+        let here = self.vertex(st.cell);
+        let parent = self.vertex(st.parent);
+        for d in NEIGHBOURS {
+            let Some(n) = self.space.step(st.cell, d) else { continue };
+            let to = self.vertex(n);
+            let key = self.space.key(n);
+            let step = (to - here).norm();
+            let own = State {
+                cell: n,
+                parent: st.cell,
+                parent_g: g,
+                parent_s: st.s,
+                s: st.s + step,
+            };
+            let path1 = (own, self.space.traversal(here, to, step), here);
+            let mut options = [Some(path1), None];
+            if st.parent != st.cell {
+                let len = (to - parent).norm();
+                let via = State {
+                    cell: n,
+                    parent: st.parent,
+                    parent_g: st.parent_g,
+                    parent_s: st.parent_s,
+                    s: st.parent_s + len,
+                };
+                let cost = st.parent_g + self.space.traversal(parent, to, len) - g;
+                options[1] = Some((via, cost, parent));
+                if cost <= path1.1 {
+                    options.swap(0, 1);
+                }
+            }
+            for (state, cost, from) in options.into_iter().flatten() {
+                if out.improves(&key, cost) && self.connects(from, state.parent_s, to, state.s) {
+                    out.push(state, cost);
+                    break;
+                }
             }
         }
     }
@@ -185,6 +253,8 @@ impl ThetaStar {
             cell: space.start_cell,
             parent: space.start_cell,
             parent_g: 0.0,
+            parent_s: 0.0,
+            s: 0.0,
         };
         let mut search = BestFirstSearch::with_capacity_and_hasher(1024, CellHash);
         let outcome = search.run(&mut problem, root, &space.limits(started));
@@ -199,7 +269,7 @@ impl ThetaStar {
             let s = n.state();
             if s.cell == want {
                 points.push(problem.vertex(s.cell));
-                arcs.push(n.g());
+                arcs.push(s.s);
                 want = s.parent;
             }
         }
