@@ -23,6 +23,14 @@ pub enum MotionModel {
     Dubins,
 }
 
+/// Whether a penalty is off (serde skips it then, so configurations
+/// without one serialise as before it existed).
+#[cfg(feature = "serde")]
+#[allow(clippy::trivially_copy_pass_by_ref)]
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
 /// `value` if it lies in `low..=high` (a count checked with [`validate::in_range`]).
 fn count_in_range(
     name: &'static str,
@@ -85,6 +93,8 @@ pub struct HybridAStarConfig {
     pub(crate) steering_change_penalty: f64,
     pub(crate) clearance_cost: f64,
     pub(crate) clearance_distance: f64,
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_zero"))]
+    pub(crate) cost_penalty: f64,
     pub(crate) heuristic_weight: f64,
     pub(crate) heuristic_downsample: Option<usize>,
     pub(crate) analytic_expansion_interval: usize,
@@ -111,6 +121,7 @@ impl Default for HybridAStarConfig {
             steering_change_penalty: 0.0,
             clearance_cost: 0.0,
             clearance_distance: 1.0,
+            cost_penalty: 0.0,
             heuristic_weight: 1.0,
             heuristic_downsample: None,
             analytic_expansion_interval: 5,
@@ -295,6 +306,34 @@ impl HybridAStarConfig {
             "clearance_distance",
             distance,
             "the distance below which the clearance cost applies is in metres, e.g. 1.0",
+        )?;
+        Ok(self)
+    }
+
+    /// Nav2 Smac's `cost_penalty` `p` (default 0: costs ignored): a
+    /// primitive of length `L` whose end pose's cell costs `c` in the
+    /// world's cost layer ([`World::costmap`](occupancy_grid::World::costmap))
+    /// costs `L (1 + p c / 252)` times its other factors (reverse cost,
+    /// steering penalties). This is nav2_smac_planner's
+    /// `NodeHybrid::getTraversalCost`, which multiplies the primitive's
+    /// travel cost by `travel_distance_reward + cost_penalty *
+    /// normalized_cost` with `normalized_cost = child cost / 252` (the
+    /// reward 1 by default) before its turn and reverse penalties; Nav2
+    /// suggests 1.7 to 6 (default 2). The heuristic stays a lower bound, as
+    /// the factor is at least 1. The analytic expansion's curve is not
+    /// charged, as in Nav2; as with Nav2's `analytic_expansion_max_cost`
+    /// (its default 200) a shot that passes a cell costlier than 200 and
+    /// then a cheaper one is refused (costly cells are allowed only on the
+    /// final approach).
+    ///
+    /// # Errors
+    /// [`HybridAStarError::Param`] (naming `cost_penalty`) for a value that
+    /// is not finite and non-negative.
+    pub fn with_cost_penalty(mut self, penalty: f64) -> Result<Self, HybridAStarError> {
+        self.cost_penalty = non_negative(
+            "cost_penalty",
+            penalty,
+            "pass 0 to ignore costs, or a weight such as Nav2's default 2.0",
         )?;
         Ok(self)
     }

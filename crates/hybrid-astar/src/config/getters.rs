@@ -64,6 +64,11 @@ impl HybridAStarConfig {
         (self.clearance_cost, self.clearance_distance)
     }
 
+    /// Nav2 Smac's cost penalty (0: off).
+    pub fn cost_penalty(&self) -> f64 {
+        self.cost_penalty
+    }
+
     /// The heuristic's multiplier.
     pub fn heuristic_weight(&self) -> f64 {
         self.heuristic_weight

@@ -33,6 +33,7 @@ pub(crate) struct HybridAStarConfigRaw {
     steering_change_penalty: f64,
     clearance_cost: f64,
     clearance_distance: f64,
+    cost_penalty: f64,
     heuristic_weight: f64,
     heuristic_downsample: Option<usize>,
     analytic_expansion_interval: usize,
@@ -61,6 +62,7 @@ impl Default for HybridAStarConfigRaw {
                 steering_change_penalty,
                 clearance_cost,
                 clearance_distance,
+                cost_penalty,
                 heuristic_weight,
                 heuristic_downsample,
                 analytic_expansion_interval,
@@ -91,6 +93,7 @@ impl TryFrom<HybridAStarConfigRaw> for HybridAStarConfig {
             .with_steering_penalty(r.steering_penalty)?
             .with_steering_change_penalty(r.steering_change_penalty)?
             .with_clearance_cost(r.clearance_cost, r.clearance_distance)?
+            .with_cost_penalty(r.cost_penalty)?
             .with_heuristic_weight(r.heuristic_weight)?
             .with_heuristic_downsample(r.heuristic_downsample)?
             .with_analytic_expansion_interval(r.analytic_expansion_interval)

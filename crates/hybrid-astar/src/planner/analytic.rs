@@ -75,11 +75,50 @@ impl Problem<'_, '_, '_> {
             let Ok((runs, count)) = chain.runs(self.spacing) else {
                 continue;
             };
+            if self.too_costly(&runs[..count]) {
+                continue;
+            }
             if self.checker.runs_free(&runs[..count], t0) {
                 return Some(Shot { runs, count, target });
             }
         }
         None
+    }
+}
+
+/// Nav2 Smac's default `analytic_expansion_max_cost`: with a cost penalty,
+/// an analytic shot through a cell costlier than this is refused.
+pub(super) const ANALYTIC_MAX_COST: u8 = 200;
+
+impl Problem<'_, '_, '_> {
+    /// With a cost penalty, whether a shot passes a sample costlier than
+    /// [`ANALYTIC_MAX_COST`] and then a cheaper one: the shot is not charged
+    /// its costs, so without this check one straight through a narrow,
+    /// costly gap would end the search. Costlier samples are allowed only
+    /// as the shot's final approach (a goal inside costly space). This is
+    /// Nav2 Smac's rule (nav2_smac_planner's
+    /// `AnalyticExpansion::getAnalyticPath`: with a sample above
+    /// `analytic_expansion_max_cost`, scanning back from the goal, a sample
+    /// above it after one at or below it fails the shot) with its default
+    /// limit 200 and `analytic_expansion_max_cost_override` off.
+    fn too_costly(&self, runs: &[Run]) -> bool {
+        let Some((costs, _)) = self.costs else {
+            return false;
+        };
+        let mut high = false;
+        // Each run starts where the one before ends, the first at the
+        // expanded state, which Nav2 does not check either.
+        for run in runs {
+            for k in 1..=run.count {
+                let p = run.pose(k);
+                let costly = costs.cost_at(ddmr_kinematics::Point::new(p.x, p.y)) > ANALYTIC_MAX_COST;
+                if high && !costly {
+                    return true;
+                }
+                high |= costly;
+            }
+        }
+        false
     }
 }
 

@@ -9,7 +9,7 @@ use core::f64::consts::TAU;
 use ddmr_kinematics::Pose2;
 use ddmr_kinematics::validate::{Expected, ParamError};
 use occupancy_grid::search::{BestFirstSearch, Limits, Node, SearchProblem, Successors};
-use occupancy_grid::{PlanError, PlanRequest, PlanStats, Point, StopReason};
+use occupancy_grid::{Costmap, INSCRIBED_INFLATED_OBSTACLE, PlanError, PlanRequest, PlanStats, Point, StopReason};
 
 use super::analytic::{Shot, goal_region_slack};
 use super::primitives::{MAX_STEPS_PER_PRIMITIVE, Primitive, bins_across, position_bin, primitive_length, primitives};
@@ -44,6 +44,10 @@ impl Hasher for KeyHasher {
 /// The generic search core over Hybrid A*'s problem, with the bin-key hasher.
 pub(super) type Search<'c, 'r, 'w> = BestFirstSearch<Problem<'c, 'r, 'w>, BuildHasherDefault<KeyHasher>>;
 
+/// Nav2's cost normalisation: the highest cost of a cell the robot's
+/// centre may be in, one below the inscribed cost.
+const COST_SCALE: f64 = (INSCRIBED_INFLATED_OBSTACLE - 1) as f64;
+
 /// The primitive index of the start state.
 pub(super) const ROOT: u8 = u8::MAX;
 
@@ -65,6 +69,9 @@ pub(super) struct Problem<'c, 'r, 'w> {
     pub(super) request: &'r PlanRequest<'w>,
     pub(super) checker: Checker<'w>,
     pub(super) obstacle_h: ObstacleHeuristic,
+    /// The world's cost layer and the penalty per unit cost, when the
+    /// cost penalty is on.
+    pub(super) costs: Option<(&'w Costmap, f64)>,
     pub(super) prims: Vec<Primitive>,
     pub(super) length: f64,
     pub(super) spacing: f64,
@@ -130,6 +137,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             request,
             checker: Checker::new(world, request.nominal_speed),
             obstacle_h,
+            costs: (config.cost_penalty > 0.0).then(|| (world.costmap(), config.cost_penalty / COST_SCALE)),
             prims: primitives(config),
             length,
             spacing,
@@ -254,6 +262,10 @@ impl SearchProblem for Problem<'_, '_, '_> {
                 continue;
             }
             let mut cost = self.length * prim.cost_per_metre;
+            if let Some((costs, per_cost)) = self.costs {
+                // Nav2 Smac's traversal cost (see `with_cost_penalty`).
+                cost *= 1.0 + per_cost * f64::from(costs.cost_at(Point::new(end.x, end.y)));
+            }
             if let Some(pp) = parent_prim {
                 if pp.curvature != prim.curvature {
                     cost *= 1.0 + self.config.steering_change_penalty;
