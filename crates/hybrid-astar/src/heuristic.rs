@@ -86,7 +86,7 @@ impl ObstacleHeuristic {
             inv_cell: 1.0 / cell,
             origin,
             slack: 2.0 * core::f64::consts::SQRT_2 * cell,
-            peak_bytes: dist.len() * (core::mem::size_of::<f64>() + 2) + queue_bytes,
+            peak_bytes: dist.len() * (core::mem::size_of::<f64>() + 1) + queue_bytes,
             dist,
         })
     }
@@ -215,12 +215,35 @@ const MOVES: [Move; 16] = [
     knight(-2, -1),
 ];
 
+/// The border of blocked cells around the padded grid [`dijkstra`] works
+/// on: two cells, a knight's move, so no move leaves the padded grid.
+const PAD: usize = 2;
+
+/// A padded cell's flags: free in the coarse map, settled by Dijkstra.
+const FREE: u8 = 1;
+const SETTLED: u8 = 2;
+
+/// A move in the padded grid: index offset, length in cells and, for a
+/// knight's move, the offsets of the two cells it passes between.
+#[derive(Clone, Copy)]
+struct PaddedMove {
+    offset: isize,
+    len: f64,
+    via: Option<[isize; 2]>,
+}
+
 /// 16-connected Dijkstra in coarse cell units, with a bucket queue: every
 /// move is at least one cell long, so with buckets one unit wide no cell can
 /// improve another of its own bucket and each bucket is final when reached;
 /// a move lands one to three buckets ahead (a ring of four suffices).
-/// Returns the bytes the bucket ring held at most, or `None` if `deadline`
-/// passes first.
+/// Returns the bytes it held at most (padded grids and bucket ring), or
+/// `None` if `deadline` passes first.
+///
+/// It works on the grid padded by [`PAD`] blocked cells on each side, so a
+/// move needs no bounds check (a cell outside the map is blocked, as it is
+/// unreachable). A cell's distance is the smallest over the neighbours
+/// settled in earlier buckets of their distance plus the move, whatever the
+/// order within a bucket, so the result does not depend on that order.
 fn dijkstra(
     free: &[bool],
     w: usize,
@@ -230,20 +253,31 @@ fn dijkstra(
     deadline: Option<Instant>,
 ) -> Option<usize> {
     const RING: usize = 4;
-    let mut ring: [Vec<u32>; RING] = Default::default();
-    let mut settled = vec![false; dist.len()];
-    dist[start] = 0.0;
-    // The grid holds at most occupancy_grid::MAX_CELLS cells, far below u32::MAX.
-    #[allow(clippy::cast_possible_truncation)]
-    ring[0].push(start as u32);
+    let pw = w + 2 * PAD;
+    let padded = |i: usize| (i / w + PAD) * pw + i % w + PAD;
+    let mut flags = vec![0u8; pw * (h + 2 * PAD)];
+    for (i, _) in free.iter().enumerate().filter(|&(_, &f)| f) {
+        flags[padded(i)] = FREE;
+    }
+    let mut pdist = vec![f64::INFINITY; flags.len()];
     // Grid sizes are far below isize::MAX.
     #[allow(clippy::cast_possible_wrap)]
-    let (wi, hi) = (w as isize, h as isize);
-    let at = |x: isize, y: isize| -> Option<usize> {
-        // Checked non-negative and in range just before the casts.
-        #[allow(clippy::cast_sign_loss)]
-        (x >= 0 && y >= 0 && x < wi && y < hi).then(|| y as usize * w + x as usize)
-    };
+    let row = pw as isize;
+    let moves: [PaddedMove; 16] = core::array::from_fn(|k| {
+        let m = &MOVES[k];
+        PaddedMove {
+            offset: m.dy * row + m.dx,
+            len: m.len,
+            via: m.via.map(|v| v.map(|(vx, vy)| vy * row + vx)),
+        }
+    });
+    let mut ring: [Vec<u32>; RING] = Default::default();
+    let origin = padded(start);
+    pdist[origin] = 0.0;
+    // The padded grid holds at most occupancy_grid::MAX_CELLS cells plus
+    // its border, far below u32::MAX.
+    #[allow(clippy::cast_possible_truncation)]
+    ring[0].push(origin as u32);
     let mut bucket = 0usize;
     let mut idle = 0;
     let mut settled_count = 0usize;
@@ -259,33 +293,31 @@ fn dijkstra(
         idle = 0;
         for &idx in &cells {
             let i = idx as usize;
-            if settled[i] {
+            if flags[i] & SETTLED != 0 {
                 continue;
             }
-            settled[i] = true;
+            flags[i] |= SETTLED;
             settled_count += 1;
             if settled_count.is_multiple_of(CLOCK_INTERVAL) && expired(deadline) {
                 return None;
             }
-            let d = dist[i];
-            #[allow(clippy::cast_possible_wrap)]
-            let (x, y) = ((i % w) as isize, (i / w) as isize);
-            for m in &MOVES {
-                let Some(j) = at(x + m.dx, y + m.dy) else {
-                    continue;
-                };
-                if !free[j] || settled[j] {
+            let d = pdist[i];
+            for m in &moves {
+                // A settled cell lies inside the border, so every move
+                // stays in the padded grid.
+                let j = i.wrapping_add_signed(m.offset);
+                if flags[j] != FREE {
                     continue;
                 }
-                if let Some([a, b]) = m.via {
-                    let open = |(vx, vy): (isize, isize)| at(x + vx, y + vy).is_some_and(|k| free[k]);
-                    if !open(a) && !open(b) {
-                        continue;
-                    }
+                if let Some([a, b]) = m.via
+                    && flags[i.wrapping_add_signed(a)] & FREE == 0
+                    && flags[i.wrapping_add_signed(b)] & FREE == 0
+                {
+                    continue;
                 }
                 let nd = d + m.len;
-                if nd < dist[j] {
-                    dist[j] = nd;
+                if nd < pdist[j] {
+                    pdist[j] = nd;
                     // nd is finite and non-negative, one to three buckets ahead.
                     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
                     let b = nd as usize;
@@ -298,7 +330,12 @@ fn dijkstra(
         ring[slot] = cells;
         bucket += 1;
     }
-    Some(ring.iter().map(|r| r.capacity() * core::mem::size_of::<u32>()).sum())
+    for (y, out) in dist.chunks_exact_mut(w).enumerate() {
+        let from = (y + PAD) * pw + PAD;
+        out.copy_from_slice(&pdist[from..from + w]);
+    }
+    let ring_bytes: usize = ring.iter().map(|r| r.capacity() * core::mem::size_of::<u32>()).sum();
+    Some(ring_bytes + flags.len() * (1 + core::mem::size_of::<f64>()))
 }
 
 #[cfg(test)]
@@ -436,6 +473,63 @@ mod tests {
         for factor in [1, 3, 4, 8] {
             let h = ObstacleHeuristic::new(&g, Point::new(5.0, 4.0), factor, None).expect("no deadline");
             assert!(h.lower_bound(1.0, 4.0).is_finite(), "factor {factor}");
+        }
+    }
+
+    /// The bucket-queue Dijkstra on the padded grid agrees with a brute
+    /// force (Bellman-Ford relaxation of the same 16 moves until nothing
+    /// changes) on random coarse maps, edges and knight's moves included.
+    #[test]
+    fn dijkstra_matches_brute_force_relaxation() {
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        for case in 0..200 {
+            let (w, h) = (1 + (next() % 40) as usize, 1 + (next() % 40) as usize);
+            let density = next() % 60;
+            let free: Vec<bool> = (0..w * h).map(|_| next() % 100 >= density).collect();
+            let start = (next() % (w * h) as u64) as usize;
+            if !free[start] {
+                continue;
+            }
+            let mut fast = vec![f64::INFINITY; w * h];
+            dijkstra(&free, w, h, start, &mut fast, None).expect("no deadline");
+            let mut slow = vec![f64::INFINITY; w * h];
+            slow[start] = 0.0;
+            let open = |x: isize, y: isize| {
+                x >= 0 && y >= 0 && x < w as isize && y < h as isize && free[y as usize * w + x as usize]
+            };
+            let mut changed = true;
+            while changed {
+                changed = false;
+                for i in 0..w * h {
+                    if !slow[i].is_finite() {
+                        continue;
+                    }
+                    let (x, y) = ((i % w) as isize, (i / w) as isize);
+                    for m in &MOVES {
+                        let (nx, ny) = (x + m.dx, y + m.dy);
+                        if !open(nx, ny)
+                            || m.via
+                                .is_some_and(|[a, b]| !open(x + a.0, y + a.1) && !open(x + b.0, y + b.1))
+                        {
+                            continue;
+                        }
+                        let j = ny as usize * w + nx as usize;
+                        if slow[i] + m.len < slow[j] - 1e-12 {
+                            slow[j] = slow[i] + m.len;
+                            changed = true;
+                        }
+                    }
+                }
+            }
+            for (i, (a, b)) in fast.iter().zip(&slow).enumerate() {
+                assert!(a == b || (a - b).abs() <= 1e-9, "case {case}, cell {i}: {a} vs {b}");
+            }
         }
     }
 }
