@@ -124,6 +124,11 @@ impl ObstacleHeuristic {
 
 /// `free[cy * cw + cx]`: whether any map cell of the coarse cell is free;
 /// `None` if `deadline` passes first.
+///
+/// A coarse cell is blocked when all its map cells are occupied: for each
+/// band of `factor` map rows the rows' bits are copied into word-aligned
+/// rows and ANDed, and a coarse cell is blocked when its `factor` columns
+/// of the result are all set.
 fn coarse_free(
     grid: &OccupancyGrid,
     factor: usize,
@@ -134,31 +139,39 @@ fn coarse_free(
     debug_assert_eq!(ch, grid.height().div_ceil(factor));
     let (w, h) = (grid.width(), grid.height());
     let words = grid.as_words();
+    let row_words = w.div_ceil(64);
+    let mut band = vec![0u64; row_words];
     let mut free = vec![false; cw * ch];
-    for iy in 0..h {
-        if iy.is_multiple_of(ROW_CLOCK_INTERVAL) && expired(deadline) {
-            return None;
-        }
-        let row = iy * w;
-        let crow = (iy / factor) * cw;
-        for cx in 0..cw {
-            let slot = &mut free[crow + cx];
-            if *slot {
-                continue;
+    for cy in 0..ch {
+        band.fill(u64::MAX);
+        for iy in cy * factor..((cy + 1) * factor).min(h) {
+            if iy.is_multiple_of(ROW_CLOCK_INTERVAL) && expired(deadline) {
+                return None;
             }
+            let start = iy * w;
+            for (k, acc) in band.iter_mut().enumerate() {
+                // Bits [start + 64 k, start + 64 k + 64) of the bit array;
+                // those past the row's end are masked below.
+                let bit = start + 64 * k;
+                let (wi, off) = (bit >> 6, bit & 63);
+                let mut v = words[wi] >> off;
+                if off != 0 && wi + 1 < words.len() {
+                    v |= words[wi + 1] << (64 - off);
+                }
+                *acc &= v;
+            }
+        }
+        for (cx, slot) in free[cy * cw..(cy + 1) * cw].iter_mut().enumerate() {
             let x0 = cx * factor;
             let n = factor.min(w - x0);
-            // Bits [row + x0, row + x0 + n) of the bit array; n <= 64.
-            let start = row + x0;
-            let (wi, off) = (start >> 6, start & 63);
-            let mut bits = words[wi] >> off;
+            // Bits [x0, x0 + n) of the band; n <= 64.
+            let (wi, off) = (x0 >> 6, x0 & 63);
+            let mut bits = band[wi] >> off;
             if off != 0 && off + n > 64 {
-                bits |= words[wi + 1] << (64 - off);
+                bits |= band[wi + 1] << (64 - off);
             }
             let mask = if n == 64 { u64::MAX } else { (1u64 << n) - 1 };
-            if bits & mask != mask {
-                *slot = true;
-            }
+            *slot = bits & mask != mask;
         }
     }
     Some(free)
