@@ -236,6 +236,29 @@ impl InflationConfig {
     }
 }
 
+/// Whether a layer of `size` (columns, rows), `resolution` and `origin`
+/// has `grid`'s geometry.
+///
+/// # Errors
+/// [`GridError::GeometryMismatch`] naming the first part that differs.
+pub(crate) fn same_geometry(
+    grid: &OccupancyGrid,
+    size: (usize, usize),
+    resolution: f64,
+    origin: Point,
+) -> Result<(), GridError> {
+    let what = if (grid.width(), grid.height()) != size {
+        "size"
+    } else if grid.resolution() != resolution {
+        "resolution"
+    } else if grid.origin() != origin {
+        "origin"
+    } else {
+        return Ok(());
+    };
+    Err(GridError::GeometryMismatch { what })
+}
+
 fn check_order(inscribed_radius: f64, inflation_radius: f64) -> Result<(), GridError> {
     if inflation_radius < inscribed_radius {
         return Err(GridError::InflationRadius {
@@ -312,18 +335,12 @@ impl Costmap {
         unknown: &OccupancyGrid,
         config: &InflationConfig,
     ) -> Result<Self, GridError> {
-        let what = if (grid.width(), grid.height()) != (unknown.width(), unknown.height()) {
-            Some("size")
-        } else if grid.resolution() != unknown.resolution() {
-            Some("resolution")
-        } else if grid.origin() != unknown.origin() {
-            Some("origin")
-        } else {
-            None
-        };
-        if let Some(what) = what {
-            return Err(GridError::GeometryMismatch { what });
-        }
+        same_geometry(
+            grid,
+            (unknown.width(), unknown.height()),
+            unknown.resolution(),
+            unknown.origin(),
+        )?;
         Ok(inflation::inflate(grid, unknown, config))
     }
 

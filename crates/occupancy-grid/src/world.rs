@@ -6,7 +6,7 @@ use ddmr_kinematics::{Path, Pose2};
 use std::sync::OnceLock;
 
 use crate::Point;
-use crate::cost::{Costmap, InflationConfig};
+use crate::cost::{Costmap, InflationConfig, same_geometry};
 use crate::distance::DistanceField;
 use crate::error::{GridError, PlanError, non_negative};
 use crate::footprint::{Footprint, FootprintCheck};
@@ -167,18 +167,12 @@ impl World {
     /// [`GridError::GeometryMismatch`] when `costmap` differs from the grid
     /// in size, resolution or origin.
     pub fn with_costmap(mut self, costmap: Costmap) -> Result<Self, GridError> {
-        let what = if (costmap.width(), costmap.height()) != (self.grid.width(), self.grid.height()) {
-            Some("size")
-        } else if costmap.resolution() != self.grid.resolution() {
-            Some("resolution")
-        } else if costmap.origin() != self.grid.origin() {
-            Some("origin")
-        } else {
-            None
-        };
-        if let Some(what) = what {
-            return Err(GridError::GeometryMismatch { what });
-        }
+        same_geometry(
+            &self.grid,
+            (costmap.width(), costmap.height()),
+            costmap.resolution(),
+            costmap.origin(),
+        )?;
         self.costmap = Some(costmap);
         Ok(self)
     }

@@ -293,13 +293,13 @@ proptest! {
     ) {
         let costmap = Costmap::from_costs(12, 9, 0.5, Point::new(0.0, 0.25), seed).expect("valid");
         let (a, b) = (Point::new(ax, ay), Point::new(bx, by));
-        let n = 20_000;
+        let n = 20_000u32;
         let len = (b - a).norm();
         let sum: f64 = (0..n)
-            .map(|k| f64::from(costmap.cost_at(a + (b - a) * ((k as f64 + 0.5) / n as f64))))
-            .sum::<f64>() * len / n as f64;
+            .map(|k| f64::from(costmap.cost_at(a + (b - a) * ((f64::from(k) + 0.5) / f64::from(n)))))
+            .sum::<f64>() * len / f64::from(n);
         let exact = costmap.cost_along(a, b);
         let crossings = (len / 0.5 + 2.0) * 2.0;
-        prop_assert!((exact - sum).abs() <= 254.0 * len * crossings / n as f64 + 1e-9, "{exact} vs {sum}");
+        prop_assert!((exact - sum).abs() <= 254.0 * len * crossings / f64::from(n) + 1e-9, "{exact} vs {sum}");
     }
 }
