@@ -1,6 +1,13 @@
-//! Informed RRT*, grid A* and Theta* on Nav2's planner-benchmark map
-//! `100by100_15` (issue 16's targets): 2000 x 2000 cells at 0.05 m, about
-//! 15 % random rectangles, robot radius 0.3 m.
+//! Informed RRT*, grid A*, Theta* and Hybrid A*, without and with a cost
+//! penalty, on Nav2's planner-benchmark map `100by100_15` (issue 16's
+//! targets): 2000 x 2000 cells at 0.05 m, about 15 % random rectangles,
+//! robot radius 0.3 m. The cost-aware entries read the world's default cost
+//! layer (`World::costmap`: Nav2's inflation defaults, inflation radius
+//! 0.55 m, cost scaling factor 10, inscribed radius 0.3 m), computed once
+//! before timing.
+//!
+//! `DDMR_NAV2_PLANNERS=Hybrid,Theta` keeps only the planners whose names
+//! contain one of the comma-separated words.
 //!
 //! The map is read from `../shared/maps/nav2/100by100_15.yaml` beside the
 //! workspace, or from the file `DDMR_NAV2_MAP` names; without it the bench
@@ -26,6 +33,7 @@ use criterion::Criterion;
 use ddmr::grid::{
     GridAStar, GridSearchConfig, OccupancyGrid, PlanRequest, Planner, Point, Pose2, RosMapOptions, ThetaStar, World,
 };
+use ddmr::hybrid_astar::{HybridAStar, HybridAStarConfig};
 use ddmr::optim::Summary;
 use ddmr::rng::ChaCha8Rng;
 use ddmr::sampling::{InformedRrtStar, RrtStar, RrtStarConfig};
@@ -55,7 +63,10 @@ fn load_world() -> Option<World> {
         return None;
     }
     let grid = OccupancyGrid::load_ros_map(&path, RosMapOptions::default()).expect("the Nav2 map reads");
-    Some(World::new(grid, ROBOT_RADIUS).expect("a valid radius"))
+    let world = World::new(grid, ROBOT_RADIUS).expect("a valid radius");
+    // Derive the default cost layer now, outside the timed plans.
+    let _ = world.costmap();
+    Some(world)
 }
 
 /// `PAIRS` free start/goal pairs at least `MIN_SEPARATION` apart, from seed 16.
@@ -148,7 +159,23 @@ struct Entry {
     iterations: Option<usize>,
 }
 
-/// Grid A*, Theta*, then [`STARS`].
+/// The cost penalty of the cost-aware entries: Nav2 Smac's default.
+const COST_PENALTY: f64 = 2.0;
+
+fn costly() -> GridSearchConfig {
+    GridSearchConfig::default()
+        .with_cost_penalty(COST_PENALTY)
+        .expect("a valid penalty")
+}
+
+fn hybrid(cost_penalty: f64) -> HybridAStarConfig {
+    HybridAStarConfig::default()
+        .with_cost_penalty(cost_penalty)
+        .expect("a valid penalty")
+}
+
+/// Grid A*, Theta*, Hybrid A* (each without, then with the cost penalty),
+/// then [`STARS`]; only those `DDMR_NAV2_PLANNERS` names, if set.
 fn planners() -> Vec<Entry> {
     let grid = |name: &str, build: fn() -> Box<dyn Planner>| Entry {
         name: name.to_owned(),
@@ -157,13 +184,22 @@ fn planners() -> Vec<Entry> {
     };
     let mut out = vec![
         grid("grid A*", || Box::new(GridAStar::new(GridSearchConfig::default()))),
+        grid("grid A*, cost penalty 2", || Box::new(GridAStar::new(costly()))),
         grid("Theta*", || Box::new(ThetaStar::new(GridSearchConfig::default()))),
+        grid("Theta*, cost penalty 2", || Box::new(ThetaStar::new(costly()))),
+        grid("Hybrid A*", || Box::new(HybridAStar::new(hybrid(0.0)))),
+        grid("Hybrid A*, cost penalty 2", || {
+            Box::new(HybridAStar::new(hybrid(COST_PENALTY)))
+        }),
     ];
     out.extend(STARS.iter().map(|&star| Entry {
         name: star.name(),
         build: Box::new(move |seed| star.build(seed)),
         iterations: Some(star.iterations),
     }));
+    if let Ok(keep) = std::env::var("DDMR_NAV2_PLANNERS") {
+        out.retain(|e| keep.split(',').any(|w| !w.is_empty() && e.name.contains(w)));
+    }
     out
 }
 
@@ -256,7 +292,9 @@ fn bench(c: &mut Criterion, world: &World, pairs: &[(Point, Point)]) {
         name,
         build,
         iterations,
-    } in planners().into_iter().take(3)
+    } in planners()
+        .into_iter()
+        .filter(|e| e.iterations.is_none() || e.name.starts_with("Informed RRT* (5"))
     {
         let requests: Vec<PlanRequest<'_>> = pairs
             .iter()
