@@ -207,8 +207,11 @@ impl Problem<'_, '_, '_> {
             };
             let path1 = (own, self.space.traversal(here, to, step), here);
             let mut options = [Some(path1), None];
-            if st.parent != st.cell {
-                let len = (to - parent).norm();
+            let len = (to - parent).norm();
+            // A connection costs at least its length: the parent's cannot
+            // improve if its length alone does not, and then its costs
+            // along the sight line need not be traced.
+            if st.parent != st.cell && out.improves(&key, st.parent_g + len - g) {
                 let via = State {
                     cell: n,
                     parent: st.parent,
