@@ -20,7 +20,9 @@
 //! region's corners). Before criterion runs, a summary prints per planner
 //! the median over the pairs of the per-pair median planning time and
 //! length ratio (five runs per pair: five seeds for the sampling planners),
-//! and the worst pair's, which is what docs/benchmarks.md quotes.
+//! and the worst pair's, which is what docs/benchmarks.md quotes; also the
+//! median over the pairs of each pair's fastest run, which for the
+//! deterministic planners is the figure least inflated by a loaded machine.
 
 #[path = "support/shortest_path.rs"]
 mod shortest_path;
@@ -249,15 +251,17 @@ fn references(world: &World, pairs: &[(Point, Point)]) -> Vec<f64> {
 
 /// Median-over-pairs summary, printed to stderr.
 fn summary(world: &World, pairs: &[(Point, Point)], best: &[f64]) {
-    eprintln!("| planner | median time | slowest pair | median length / shortest | worst pair | failures |");
-    eprintln!("|---|---|---|---|---|---|");
+    eprintln!(
+        "| planner | median time | median fastest run | slowest pair | median length / shortest | worst pair | failures |"
+    );
+    eprintln!("|---|---|---|---|---|---|---|");
     for Entry {
         name,
         build,
         iterations,
     } in planners()
     {
-        let (mut times, mut ratios) = (Vec::new(), Vec::new());
+        let (mut times, mut fastest, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
         let mut failures = 0;
         for (&pair, &shortest) in pairs.iter().zip(best) {
             let mut req = request(world, pair);
@@ -277,11 +281,13 @@ fn summary(world: &World, pairs: &[(Point, Point)], best: &[f64]) {
                 }
             }
             times.push(median(&t));
+            fastest.push(t.iter().copied().fold(f64::INFINITY, f64::min));
             ratios.push(median(&r));
         }
         let (t, slowest) = (median(&times) * 1e3, largest(&times) * 1e3);
+        let quickest = median(&fastest) * 1e3;
         let (r, worst) = (median(&ratios), largest(&ratios));
-        eprintln!("| {name} | {t:.1} ms | {slowest:.1} ms | {r:.4} | {worst:.4} | {failures} |");
+        eprintln!("| {name} | {t:.1} ms | {quickest:.1} ms | {slowest:.1} ms | {r:.4} | {worst:.4} | {failures} |");
     }
 }
 
