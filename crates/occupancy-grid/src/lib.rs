@@ -109,7 +109,7 @@ pub use planner::{
     Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE, StopReason, StraightLine, THETA_STAR, ThetaStar,
     find_planner,
 };
-pub use shape::{MAX_POLYGON_EXTENT, MAX_POLYGON_SIDES, MIN_POLYGON_EXTENT, ObstacleShape};
+pub use shape::{MAX_POLYGON_EXTENT, MAX_POLYGON_SIDES, MIN_POLYGON_AREA_RATIO, MIN_POLYGON_EXTENT, ObstacleShape};
 pub use world::World;
 
 /// Re-export of the kinematics crate's point type: a position in world

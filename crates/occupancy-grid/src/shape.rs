@@ -22,6 +22,12 @@ pub const MAX_POLYGON_SIDES: usize = 4096;
 /// in metres, of a polygon [`ObstacleShape::convex_polygon`] accepts.
 pub const MIN_POLYGON_EXTENT: f64 = 1e-100;
 
+/// The thinnest polygon [`ObstacleShape::convex_polygon`] accepts: twice its
+/// area must exceed this times its extent squared. A 100 m by 1 mm wall
+/// centred on its reference point has about 8e-5; slivers near 1e-9 made
+/// parry's point tests report the centroid outside.
+pub const MIN_POLYGON_AREA_RATIO: f64 = 1e-6;
+
 /// The largest extent, in metres, of a polygon
 /// [`ObstacleShape::convex_polygon`] accepts.
 pub const MAX_POLYGON_EXTENT: f64 = 1e100;
@@ -121,7 +127,7 @@ impl ObstacleShape {
             finite("vertex y", v.y)?;
         }
         let degenerate = GridError::InvalidShape {
-            reason: "the vertices are collinear or coincident; give three or more points spanning an area",
+            reason: "the vertices are collinear, coincident or a sliver (twice the area below MIN_POLYGON_AREA_RATIO = 1e-6 times the extent squared); give three or more points spanning an area",
         };
         let largest = vertices.iter().fold(0.0f64, |m, v| m.max(v.x.abs()).max(v.y.abs()));
         if largest == 0.0 {
@@ -133,7 +139,7 @@ impl ObstacleShape {
         let scaled: Vec<Point> = vertices.iter().map(|v| Point::new(v.x * down, v.y * down)).collect();
         let hull = hull::convex_hull(scaled);
         let extent_scaled = hull.iter().fold(0.0f64, |m, v| m.max(v.x.hypot(v.y)));
-        if hull.len() < 3 || hull::area2(&hull) <= 1e-12 * extent_scaled * extent_scaled {
+        if hull.len() < 3 || hull::area2(&hull) <= MIN_POLYGON_AREA_RATIO * extent_scaled * extent_scaled {
             return Err(degenerate);
         }
         let extent = extent_scaled * up;
