@@ -8,7 +8,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::convert::{describe, point, point_tuple};
-use crate::costmap::PyFootprint;
+use crate::costmap::{PyCostmap, PyFootprint};
 use crate::errors::{Result, invalid};
 use crate::obstacles::PyMovingObstacle;
 use crate::planning::PyPath;
@@ -328,6 +328,26 @@ impl PyWorld {
         let (world, footprint) = (self.inner.clone(), footprint.inner.clone());
         Self {
             inner: py.detach(|| world.with_footprint(footprint)),
+        }
+    }
+
+    /// The same world with ``costmap`` as its cost layer (what planners
+    /// with a ``cost_penalty`` read); it must match the grid's size,
+    /// resolution and origin.
+    fn with_costmap(&self, costmap: &PyCostmap) -> Result<Self> {
+        Ok(Self {
+            inner: self.inner.clone().with_costmap(costmap.inner.clone())?,
+        })
+    }
+
+    /// The world's cost layer: the one set by :meth:`with_costmap`, or else
+    /// Nav2's default inflation (0.55 m, factor 10) of its static map with
+    /// the robot's inscribed radius.
+    #[getter]
+    fn costmap(&self, py: Python<'_>) -> PyCostmap {
+        let world = &self.inner;
+        PyCostmap {
+            inner: py.detach(|| world.costmap().clone()),
         }
     }
 

@@ -6,7 +6,10 @@ use std::time::Duration;
 use ddmr_kinematics::{Direction, Path};
 use hybrid_astar::{HybridAStar, HybridAStarConfig, MotionModel, SmootherConfig};
 use numpy::{PyArray1, PyArray2};
-use occupancy_grid::{PlanRequest, PlanStats, Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE, find_planner};
+use occupancy_grid::{
+    GridAStar, GridSearchConfig, PlanRequest, PlanStats, Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE,
+    ThetaStar, find_planner,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
@@ -343,6 +346,13 @@ macro_rules! set_opt {
     };
 }
 
+/// The grid planners' configuration with an optional cost penalty.
+fn grid_config(cost_penalty: Option<f64>) -> Result<GridSearchConfig> {
+    let mut c = GridSearchConfig::default();
+    set_opt!(c, with_cost_penalty(cost_penalty));
+    Ok(c)
+}
+
 /// A boxed registry planner that can also be shared (`Sync`) while its
 /// `plan` runs without the GIL: a registry planner is `Send` only, so it is
 /// kept behind a mutex that only `plan` (holding `&mut self`) locks.
@@ -498,16 +508,36 @@ impl PyPlanner {
         Ok(Self::boxed(RrtStar::with_seed(c, seed), "RrtStar"))
     }
 
+    /// A* on the 8-connected grid of the world's inflated cells
+    /// (deterministic). ``cost_penalty`` (default 0: costs ignored) charges
+    /// each connection ``cost_penalty / 252`` times the world's cost layer
+    /// integrated along it, as Nav2 Smac's ``cost_penalty``.
+    #[staticmethod]
+    #[pyo3(signature = (*, cost_penalty = None))]
+    fn grid_astar(cost_penalty: Option<f64>) -> Result<Self> {
+        Ok(Self::boxed(GridAStar::new(grid_config(cost_penalty)?), "GridAStar"))
+    }
+
+    /// Theta* (any-angle A* with line-of-sight parents, deterministic);
+    /// ``cost_penalty`` as for :meth:`grid_astar`, charged along every line
+    /// of sight.
+    #[staticmethod]
+    #[pyo3(signature = (*, cost_penalty = None))]
+    fn theta_star(cost_penalty: Option<f64>) -> Result<Self> {
+        Ok(Self::boxed(ThetaStar::new(grid_config(cost_penalty)?), "ThetaStar"))
+    }
+
     /// Hybrid A* (deterministic; ``motion_model`` ``"reeds_shepp"`` or
     /// ``"dubins"``; ``smoother=True`` turns on the guarded smoother with
-    /// its defaults).
+    /// its defaults; ``cost_penalty`` as Nav2 Smac's, default 0).
     #[staticmethod]
     #[pyo3(signature = (*, turning_radius = None, heading_bins = None, primitive_length = None, curvatures = None,
         position_bin_size = None, motion_model = None, forward_cost = None, reverse_cost = None,
         direction_switch_cost = None, steering_penalty = None, steering_change_penalty = None,
         clearance_cost = None, clearance_distance = None, heuristic_weight = None, heuristic_downsample = None,
         analytic_expansion_interval = None, analytic_expansion_radius = None,
-        analytic_expansion_max_length = None, path_spacing = None, record_tree = None, smoother = None))]
+        analytic_expansion_max_length = None, path_spacing = None, record_tree = None, smoother = None,
+        cost_penalty = None))]
     #[allow(clippy::too_many_arguments)]
     fn hybrid_astar(
         turning_radius: Option<f64>,
@@ -531,6 +561,7 @@ impl PyPlanner {
         path_spacing: Option<f64>,
         record_tree: Option<bool>,
         smoother: Option<bool>,
+        cost_penalty: Option<f64>,
     ) -> Result<Self> {
         let mut c = HybridAStarConfig::default();
         set_opt!(
@@ -550,6 +581,7 @@ impl PyPlanner {
             with_analytic_expansion_radius(analytic_expansion_radius.map(Some)),
             with_analytic_expansion_max_length(analytic_expansion_max_length.map(Some)),
             with_path_spacing(path_spacing.map(Some)),
+            with_cost_penalty(cost_penalty),
         );
         if clearance_cost.is_some() || clearance_distance.is_some() {
             c = c.with_clearance_cost(clearance_cost.unwrap_or(0.0), clearance_distance.unwrap_or(1.0))?;

@@ -192,3 +192,53 @@ def test_bad_footprints_and_costmaps_raise_invalid_input():
         ddmr.Costmap.from_array(np.zeros((3, 3)), 0.1)
     with pytest.raises(ValueError):
         ddmr.Costmap(grid, unknown=ddmr.Grid(5, 5, 0.1))
+
+
+def two_gaps_world():
+    """tests/cost_aware.rs's map: a wall across x in [2.9, 3.1] with a narrow
+    gap at y in [1.0, 1.4] and a wide one above y = 2.6, robot radius 0.1 m,
+    costs inflated to 1 m with a slow decay (2 per metre)."""
+    grid = ddmr.Grid(60, 60, 0.1)
+    grid.fill_rect((2.9, 0.0), (3.1, 1.0))
+    grid.fill_rect((2.9, 1.4), (3.1, 2.6))
+    world = ddmr.World(grid, robot_radius=0.1)
+    costs = ddmr.Costmap(grid, inscribed_radius=0.1, inflation_radius=1.0, cost_scaling_factor=2.0)
+    return world.with_costmap(costs)
+
+
+def min_clearance(world, plan, step=0.01):
+    """Smallest static clearance along the path, sampled every `step` metres."""
+    poses = plan.poses
+    out = math.inf
+    for (x0, y0, _), (x1, y1, _) in zip(poses[:-1], poses[1:]):
+        n = max(1, int(math.hypot(x1 - x0, y1 - y0) / step))
+        for k in range(n + 1):
+            u = k / n
+            out = min(out, world.clearance(x0 + u * (x1 - x0), y0 + u * (y1 - y0)))
+    return out
+
+
+@pytest.mark.parametrize("make", [ddmr.Planner.grid_astar, ddmr.Planner.theta_star, ddmr.Planner.hybrid_astar])
+def test_a_cost_penalty_keeps_paths_off_the_walls(make):
+    world = two_gaps_world()
+    start, goal = (1.05, 1.15, 0.0), (4.95, 1.15, 0.0)
+    kwargs = {"turning_radius": 0.5} if make is ddmr.Planner.hybrid_astar else {}
+    blind = make(**kwargs).plan(world, start, goal, goal_tolerance=0.1)
+    aware = make(cost_penalty=5.0, **kwargs).plan(world, start, goal, goal_tolerance=0.1)
+    assert world.path_is_free(aware)
+    assert blind.poses[:, 1].max() < 1.4 < 2.6 < aware.poses[:, 1].max()  # the narrow gap, then the wide one
+    if make is not ddmr.Planner.hybrid_astar:
+        # Hybrid A*'s final analytic shot is not charged (as in Nav2), so it
+        # may end close to a wall; the grid planners keep off it throughout.
+        assert min_clearance(world, aware) > min_clearance(world, blind) + 0.1
+
+
+def test_costmap_of_a_world_and_bad_cost_penalties():
+    world = two_gaps_world()
+    assert world.costmap.shape == (60, 60)
+    with pytest.raises(ddmr.InvalidInput, match="cost_penalty"):
+        ddmr.Planner.grid_astar(cost_penalty=-1.0)
+    with pytest.raises(ddmr.InvalidInput, match="cost_penalty"):
+        ddmr.Planner.hybrid_astar(cost_penalty=math.nan)
+    with pytest.raises(ddmr.InvalidInput):
+        world.with_costmap(ddmr.Costmap(ddmr.Grid(10, 10, 0.1)))
