@@ -3,6 +3,10 @@
 ignoring wall-clock times and the crate version. Prints the first differing
 paths (none when the runs agree) and exits 1 if there are any.
 
+Top-level fields newer than OLD (NEW_FIELDS, e.g. the declared set-up grid
+of issue 15) may be absent from OLD: a results.json written before they
+existed still compares equal on every older field, which stays strict.
+
 A refactor must not change results:
     cargo run --release --example paper -- --quick --out /tmp/before   # on the old commit
     cargo run --release --example paper -- --quick --out /tmp/after    # on the new one
@@ -10,6 +14,7 @@ A refactor must not change results:
 """
 import json, sys
 WALL = {"wall_time_s", "first_planning_time_s", "planning_time_total_s", "planning_time_max_s"}
+NEW_FIELDS = {"setup_grid"}
 def strip(o):
     if isinstance(o, dict):
         return {k: (0 if k in WALL else strip(v)) for k, v in o.items() if k != "version"}
@@ -28,6 +33,10 @@ def diff(a, b, p, out):
     elif a != b:
         out.append(f"{p}: {a!r} vs {b!r}")
 a, b = (strip(json.load(open(f))) for f in sys.argv[1:3])
+if isinstance(a, dict) and isinstance(b, dict):
+    for k in NEW_FIELDS:
+        if k not in a:
+            b.pop(k, None)
 out = []
 diff(a, b, "", out)
 print("\n".join(out))

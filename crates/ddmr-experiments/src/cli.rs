@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use crate::shard::{Shard, ShardError};
 
 /// Options every reproduction example takes: `--out DIR`, `--seeds N`,
-/// `--quick`, `--render FILE`, `--shard K/N`, `--merge FILE...`.
+/// `--quick`, `--render FILE`, `--shard K/N`, `--merge FILE...`,
+/// `--continuous`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Args {
     /// Output directory (default `target/paper`).
@@ -20,6 +21,9 @@ pub struct Args {
     pub shard: Shard,
     /// Merge these shard results instead of running anything (default: none).
     pub merge: Vec<PathBuf>,
+    /// Tune in continuous time ([`crate::continuous_tuning`]) instead of
+    /// with the discrete loop.
+    pub continuous: bool,
 }
 
 impl Default for Args {
@@ -31,6 +35,7 @@ impl Default for Args {
             render: None,
             shard: Shard::WHOLE,
             merge: Vec::new(),
+            continuous: false,
         }
     }
 }
@@ -47,7 +52,7 @@ pub enum ArgsError {
     BadSeeds(String),
     /// An option nobody knows (or a value where an option belongs).
     #[error(
-        "unknown option `{0}`; the options are --out DIR, --seeds N, --quick, --render FILE, --shard K/N, --merge FILE..., --help"
+        "unknown option `{0}`; the options are --out DIR, --seeds N, --quick, --render FILE, --shard K/N, --merge FILE..., --continuous, --help"
     )]
     Unknown(String),
     /// A flag given a value, as in `--quick=yes`.
@@ -102,6 +107,7 @@ Options:
   --render FILE    rewrite REPORT.md and the figures in DIR from an existing results.json, running nothing (default: none, run the experiments)
   --shard K/N      run only the K-th of N slices of the runs and write just results.json (default: 1/1, everything)
   --merge FILE...  merge the results.json of all N shards into one results.json, REPORT.md and figures in DIR (default: none)
+  --continuous     tune the PIDs in continuous time (ode45, filtered derivative) instead of the discrete loop; slow, use with --quick and few --seeds (default: off)
   -h, --help       print this help and exit (default: off)";
 
     /// Parses the options (without the program name). `--out=DIR` and
@@ -129,6 +135,7 @@ Options:
                     }
                 }
                 Long("quick") => out.quick = true,
+                Long("continuous") => out.continuous = true,
                 Long("render") => {
                     modes.push("--render");
                     out.render = Some(PathBuf::from(parser.value()?));
@@ -179,6 +186,8 @@ mod tests {
         assert_eq!(q.seeds, 3);
         let q = parse(&["--quick", "--seeds", "5", "--out", "/tmp/x"]).unwrap();
         assert_eq!((q.seeds, q.out), (5, PathBuf::from("/tmp/x")));
+        assert!(!q.continuous);
+        assert!(parse(&["--quick", "--continuous"]).unwrap().continuous);
         assert_eq!(
             parse(&["--render", "r.json"]).unwrap().render,
             Some(PathBuf::from("r.json"))

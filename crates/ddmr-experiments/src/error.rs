@@ -25,6 +25,14 @@ pub enum ExperimentError {
     /// The navigator rejected its set-up.
     #[error("navigation: {0}")]
     Navigation(#[from] ddmr_navigation::NavError),
+    /// A set-up names an entry no axis of the set-up grid has.
+    #[error("no {axis} of the set-up grid has the id {id:?}; see ddmr_experiments::setup_grid's axes")]
+    UnknownSetup {
+        /// The axis, e.g. `derivative`.
+        axis: &'static str,
+        /// The id given.
+        id: String,
+    },
     /// A gain vector of the wrong length.
     #[error("expected 3 Kanayama gains, got {0}; pass [kx, ky, ktheta]")]
     GainCount(usize),

@@ -18,6 +18,7 @@
 pub struct ReadmeDoctests;
 
 pub mod cli;
+pub mod continuous_tuning;
 mod error;
 pub mod figure;
 pub mod jsonf64;
@@ -27,6 +28,7 @@ pub mod progress;
 pub mod report;
 pub mod results;
 pub mod run;
+pub mod setup_grid;
 pub mod shard;
 pub mod summary;
 pub mod table;

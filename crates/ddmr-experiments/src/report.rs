@@ -5,7 +5,7 @@ use std::path::Path;
 
 use crate::results::{Results, write_file};
 use crate::tracking::Trajectory;
-use crate::{ExperimentError, Figure, planning_report, tracking_report};
+use crate::{ExperimentError, Figure, planning_report, setup_grid, tracking_report};
 
 /// The whole REPORT.md for `results`: a deterministic function of the
 /// results (wall times included as recorded), so a test can recompute it
@@ -39,6 +39,9 @@ pub fn render(results: &Results) -> Result<String, ExperimentError> {
     }
     if let Some(setup) = &results.tracking_setup {
         let _ = writeln!(out, "## Trajectory tracking (section V.D)\n");
+        if let Some(c) = &setup.continuous {
+            let _ = writeln!(out, "{}\n", c.describe(setup));
+        }
         for t in Trajectory::ALL {
             if !results.tracking.iter().any(|r| r.trajectory == t) {
                 continue;
@@ -47,6 +50,10 @@ pub fn render(results: &Results) -> Result<String, ExperimentError> {
             verdicts.push_str(&tracking_report::trajectory_verdict(&results.tracking, t));
         }
         out.push_str(&tracking_report::paper_consistency());
+    }
+    if let Some(grid) = &results.setup_grid {
+        out.push_str(&setup_grid::report::grid_section(grid));
+        verdicts.push_str(&setup_grid::report::verdict(grid));
     }
     let _ = writeln!(out, "## Verdict on the paper's claims (section VI)\n");
     let _ = writeln!(

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ExperimentError;
 use crate::planning::{PlanningRun, PlanningSetup, WorldRecord};
+use crate::setup_grid::GridResults;
 use crate::shard::Shard;
 use crate::tracking::{TrackingRun, TrackingSetup};
 
@@ -32,6 +33,11 @@ pub struct Results {
     /// absent from the file, for a whole run or a merge of shards).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<Shard>,
+    /// The declared set-up grid of the paper's own gains
+    /// ([`crate::setup_grid`]), when tracking experiments ran (absent from
+    /// files written before it existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub setup_grid: Option<GridResults>,
 }
 
 impl Results {
@@ -72,6 +78,11 @@ impl Results {
         let mut r = self.clone();
         for t in &mut r.tracking {
             t.wall_time_s = 0.0;
+        }
+        if let Some(grid) = &mut r.setup_grid {
+            for c in &mut grid.cells {
+                c.wall_time_s = 0.0;
+            }
         }
         for p in &mut r.planning {
             p.wall_time_s = 0.0;

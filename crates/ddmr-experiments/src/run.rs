@@ -4,9 +4,11 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use crate::cli::{Args, ArgsError};
+use crate::continuous_tuning::ContinuousTuning;
 use crate::planning::{PlanningSetup, run_planning_shard, world_record};
 use crate::progress::Progress;
 use crate::results::{Results, write_file};
+use crate::setup_grid::{GridScope, run_grid_shard};
 use crate::shard::{Shard, merge_files};
 use crate::tracking::{TrackingSetup, Trajectory, run_tracking_shard};
 use crate::{ExperimentError, report};
@@ -38,6 +40,10 @@ pub struct RunPlan {
     pub planning: Option<PlanningSetup>,
     /// The tracking set-up, if tracking runs (each of its trajectories is a part).
     pub tracking: Option<TrackingSetup>,
+    /// The declared set-up grid of the paper's own gains, if it runs (one
+    /// part; by default for the tracking trajectories, its quick subset
+    /// with `--quick`).
+    pub grid: Option<GridScope>,
     /// Which slice of each part's runs to run.
     pub shard: Shard,
 }
@@ -68,18 +74,30 @@ impl RunPlan {
                 TrackingSetup::paper(args.seeds)
             };
             setup.trajectories = trajectories;
+            if args.continuous {
+                setup.continuous = Some(ContinuousTuning::declared());
+            }
             setup
+        });
+        let grid = tracking.as_ref().map(|t| {
+            if args.quick {
+                GridScope::quick(t.trajectories.clone())
+            } else {
+                GridScope::full(t.trajectories.clone())
+            }
         });
         Self {
             seeds: args.seeds,
             quick: args.quick,
             planning,
             tracking,
+            grid,
             shard: args.shard,
         }
     }
 
-    /// Runs the plan's shard of every part (planning, then each trajectory),
+    /// Runs the plan's shard of every part (planning, then each trajectory,
+    /// then the set-up grid),
     /// showing progress on standard error (see [`crate::progress`]). The
     /// results record the shard unless it is [`Shard::WHOLE`].
     ///
@@ -120,6 +138,13 @@ impl RunPlan {
                 results.tracking.extend(runs);
             }
             results.tracking_setup = Some(setup.clone());
+        }
+        if let Some(scope) = &self.grid {
+            let progress = Progress::new("setup grid", "cells");
+            let observer = |done: usize, total: usize| progress.observe(done, total);
+            let grid = run_grid_shard(scope, self.shard, &observer)?;
+            progress.finish(grid.cells.len());
+            results.setup_grid = Some(grid);
         }
         Ok(results)
     }

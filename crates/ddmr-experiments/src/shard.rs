@@ -2,8 +2,9 @@
 //! the pieces back together (`--merge`).
 //!
 //! Each part of the reproduction is a list of independent jobs: the tracking
-//! runs of one trajectory (controller, optimizer, seed, in that nesting) and
-//! the planning runs (world, goal, planner, seed). Job `i` of a part (0-based)
+//! runs of one trajectory (controller, optimizer, seed, in that nesting),
+//! the planning runs (world, goal, planner, seed) and the cells of the
+//! declared set-up grid ([`crate::setup_grid::cells`]' order). Job `i` of a part (0-based)
 //! belongs to shard `(i mod N) + 1`, so every shard gets a share of every
 //! part and of every optimizer, and the N shards together hold each job
 //! exactly once. No job's result depends on its index or on the other jobs,
@@ -26,6 +27,7 @@ use serde::{Deserialize, Serialize};
 use crate::ExperimentError;
 use crate::planning::planning_jobs;
 use crate::results::Results;
+use crate::setup_grid::{GridResults, grid_jobs};
 use crate::tracking::tracking_jobs;
 
 /// The K-th of N slices of the work (K in 1..=N). [`Shard::WHOLE`] (1/1) is all of it.
@@ -209,7 +211,8 @@ pub enum MergeError {
         "{file} and {first} differ in {field}; merge only shards of one command line (same version, --seeds and --quick)"
     )]
     Incompatible {
-        /// What differs: `version`, `seeds`, `quick`, `tracking set-up`, `planning set-up` or `worlds`.
+        /// What differs: `version`, `seeds`, `quick`, `tracking set-up`,
+        /// `planning set-up`, `worlds` or `setup grid` (its scope).
         field: &'static str,
         /// The first file.
         first: String,
@@ -321,6 +324,10 @@ pub fn merge(files: Vec<(String, Results)>) -> Result<Results, ExperimentError> 
             ("tracking set-up", r.tracking_setup != first.tracking_setup),
             ("planning set-up", r.planning_setup != first.planning_setup),
             ("worlds", r.worlds != first.worlds),
+            (
+                "setup grid",
+                r.setup_grid.as_ref().map(|g| &g.scope) != first.setup_grid.as_ref().map(|g| &g.scope),
+            ),
         ];
         if let Some(&(field, _)) = differs.iter().find(|(_, d)| *d) {
             return Err(merge_err(MergeError::Incompatible {
@@ -357,7 +364,11 @@ pub fn merge(files: Vec<(String, Results)>) -> Result<Results, ExperimentError> 
     };
     let mut tracking = Vec::new();
     let mut planning = Vec::new();
+    let mut grid = Vec::new();
     for (i, r) in parts.into_iter().enumerate() {
+        for cell in r.setup_grid.into_iter().flat_map(|g| g.cells) {
+            grid.push((i, cell.setup.clone(), cell));
+        }
         for run in r.tracking {
             let key = (run.trajectory, run.controller, run.algorithm.clone(), run.seed);
             tracking.push((i, key, run));
@@ -383,6 +394,16 @@ pub fn merge(files: Vec<(String, Results)>) -> Result<Results, ExperimentError> 
     };
     out.tracking = reorder(&tracking_keys, tracking, &names, "tracking")?;
     out.planning = reorder(&planning_keys, planning, &names, "planning")?;
+    out.setup_grid = match out.setup_grid.take() {
+        Some(g) => {
+            let keys: Vec<_> = grid_jobs(&g.scope, Shard::WHOLE).iter().map(|c| c.setup()).collect();
+            Some(GridResults {
+                cells: reorder(&keys, grid, &names, "setup grid cell")?,
+                scope: g.scope,
+            })
+        }
+        None => None,
+    };
     Ok(out)
 }
 

@@ -17,6 +17,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::ExperimentError;
+use crate::continuous_tuning::{ContinuousCost, ContinuousTuning, continuous_metrics};
 use crate::shard::Shard;
 
 /// The three reference trajectories of section V.D.
@@ -81,6 +82,10 @@ pub struct TrackingSetup {
     pub trajectories: Vec<Trajectory>,
     /// Whether to tune the Kanayama baseline too.
     pub kanayama: bool,
+    /// Tune the PID in continuous time under this set-up (`--continuous`;
+    /// absent from results.json when the discrete loop tunes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub continuous: Option<ContinuousTuning>,
 }
 
 impl TrackingSetup {
@@ -96,6 +101,7 @@ impl TrackingSetup {
             initial_pose: [0.0; 3],
             trajectories: Trajectory::ALL.to_vec(),
             kanayama: true,
+            continuous: None,
         }
     }
 
@@ -375,12 +381,18 @@ pub fn run_tracking_shard(
             let mut rng = ChaCha8Rng::seed_from_u64(seed_for(t, seed));
             let start = Instant::now();
             let result = match kind {
-                ControllerKind::Pid => {
-                    // The cost is an `Objective` (pid-control's `metaheuristics`
-                    // feature): each population goes to its SIMD batch kernel.
-                    let cost = TrackingCost::new(robot, reference.as_ref(), &config)?;
-                    optimizer.minimize(&cost, &bounds, &budget, &mut rng)?
-                }
+                ControllerKind::Pid => match &setup.continuous {
+                    Some(c) => {
+                        let cost = ContinuousCost::new(robot, reference.as_ref(), config, c.config()?);
+                        optimizer.minimize(&cost, &bounds, &budget, &mut rng)?
+                    }
+                    None => {
+                        // The cost is an `Objective` (pid-control's `metaheuristics`
+                        // feature): each population goes to its SIMD batch kernel.
+                        let cost = TrackingCost::new(robot, reference.as_ref(), &config)?;
+                        optimizer.minimize(&cost, &bounds, &budget, &mut rng)?
+                    }
+                },
                 ControllerKind::Kanayama => {
                     let cost = KanayamaCost::new(robot, reference.as_ref(), &config)?
                         .with_template(Kanayama::new(KanayamaGains::default())?.with_drive(robot));
@@ -388,7 +400,13 @@ pub fn run_tracking_shard(
                 }
             };
             let wall = start.elapsed().as_secs_f64();
-            let trace = trace_of(setup, t, kind, &result.best_position)?;
+            let metrics = match (&setup.continuous, kind) {
+                (Some(c), ControllerKind::Pid) => {
+                    let cost = ContinuousCost::new(robot, reference.as_ref(), config, c.config()?);
+                    continuous_metrics(&cost, &result.best_position)
+                }
+                _ => metrics_of(&robot, t, &trace_of(setup, t, kind, &result.best_position)?),
+            };
             let run = TrackingRun {
                 trajectory: t,
                 controller: kind,
@@ -399,7 +417,7 @@ pub fn run_tracking_shard(
                 convergence: result.convergence(),
                 evaluations: result.evaluations,
                 wall_time_s: wall,
-                metrics: metrics_of(&robot, t, &trace),
+                metrics,
             };
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             observer.finished(d, total);
@@ -540,6 +558,15 @@ pub mod paper {
                 [7.955e-3, 0.01984, 0.105344, 0.47707],
             ]),
         }
+    }
+
+    /// The run length, s, that `algorithm`'s row of Table V or VII implies
+    /// through eq. 24 with `e_d` ≈ the position error and `e_theta` ≈ the
+    /// heading error: `ISE / (RMS_pos² + RMS_θ²)`. `None` for the step
+    /// (Table IV gives no RMS error) or an algorithm the paper lacks.
+    pub fn implied_horizon(t: Trajectory, algorithm: &str) -> Option<f64> {
+        let [_, rms_th, _, rms_pos] = of(errors(t)?, algorithm)?;
+        Some(of(ise(t), algorithm)? / (rms_pos * rms_pos + rms_th * rms_th))
     }
 
     /// Published step metrics (steady-state error, overshoot %, rise time) per algorithm (Table IV).

@@ -65,7 +65,7 @@ fn opt(v: Option<f64>) -> f64 {
 }
 
 /// The paper's table numbers for trajectory `t`.
-fn table_names(t: Trajectory) -> (&'static str, &'static str, &'static str) {
+pub(crate) fn table_names(t: Trajectory) -> (&'static str, &'static str, &'static str) {
     match t {
         Trajectory::Step => ("III", "IV", "11 to 17"),
         Trajectory::Circle => ("VI", "V", "18 to 23"),
@@ -292,7 +292,7 @@ pub fn trajectory_section(
     Ok(out)
 }
 
-fn capitalise(s: &str) -> String {
+pub(crate) fn capitalise(s: &str) -> String {
     let mut c = s.chars();
     c.next()
         .map(|f| f.to_uppercase().collect::<String>() + c.as_str())

@@ -9,6 +9,7 @@ use ddmr_experiments::planning::PlanningSetup;
 use ddmr_experiments::report;
 use ddmr_experiments::results::Results;
 use ddmr_experiments::run::RunPlan;
+use ddmr_experiments::setup_grid::GridScope;
 use ddmr_experiments::shard::{MergeError, Shard, merge, merge_files};
 use ddmr_experiments::tracking::{TrackingSetup, Trajectory};
 
@@ -29,6 +30,7 @@ fn tiny_plan() -> RunPlan {
         quick: true,
         planning: Some(planning),
         tracking: Some(tracking),
+        grid: Some(GridScope::quick(vec![Trajectory::Step])),
         shard: Shard::WHOLE,
     }
 }

@@ -53,3 +53,45 @@ fn the_gain_presets_are_the_papers_hbpo_rows() {
         assert_eq!(preset.to_array(), published, "{t:?}");
     }
 }
+
+/// `--continuous`'s objective: its value is `simulate_continuous`'s ISE under
+/// the declared set-up; a diverging run, a failing one and a wrong gain
+/// vector cost +infinity, as the discrete cost.
+#[test]
+fn the_continuous_cost_is_the_continuous_loops_ise_and_infinite_when_it_diverges() {
+    use ddmr_experiments::continuous_tuning::{ContinuousCost, ContinuousTuning};
+    use ddmr_kinematics::DiffDrive;
+    use metaheuristics::Objective;
+    use pid_control::{TrackingController, simulate_continuous};
+
+    let setup = TrackingSetup::quick(1);
+    let robot = setup.robot().expect("valid");
+    let sim = setup.sim_config().expect("valid");
+    let config = ContinuousTuning::declared().config().expect("declared ids exist");
+    let circle = Circle::paper();
+    let cost = ContinuousCost::new(robot, &circle, sim, config);
+    assert_eq!(cost.dim(), Some(6));
+    let gains = [2.0, 0.1, 0.05, 5.0, 0.05, 0.05];
+    let controller = TrackingController::new(TrackingGains::from(gains)).expect("finite");
+    let direct = simulate_continuous(&robot, &controller, &circle, &sim, &config).expect("runs");
+    assert!(!direct.diverged);
+    let value = cost.evaluate(&gains);
+    assert!(value.is_finite() && value > 0.0);
+    assert_eq!(value.to_bits(), direct.metrics.ise.to_bits());
+    // Negative distance gain without a wheel limit: the robot runs away from
+    // the point (e_d grows like e^(5 t)) and leaves the 1 km divergence
+    // distance, which costs +inf.
+    let free = ContinuousCost::new(DiffDrive::default(), &circle, sim, config);
+    let away = [-5.0, 0.0, 0.0, 5.0, 0.0, 0.0];
+    let run = free.run(&away).expect("runs until it diverges");
+    assert!(run.diverged);
+    assert_eq!(free.evaluate(&away), f64::INFINITY);
+    assert_eq!(cost.evaluate(&[1.0; 5]), f64::INFINITY);
+    assert_eq!(cost.evaluate(&[f64::NAN; 6]), f64::INFINITY);
+    // An id no axis has, or a discrete solver, is a typed error.
+    let bad = ContinuousTuning {
+        solver: "discrete".into(),
+        ..ContinuousTuning::declared()
+    };
+    assert!(bad.config().is_err());
+}

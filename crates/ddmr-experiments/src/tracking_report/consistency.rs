@@ -45,7 +45,7 @@ pub fn paper_consistency() -> String {
         for (i, alg) in paper::ALGORITHMS.iter().enumerate() {
             let ise = paper::ise(traj)[i];
             let [_, rms_th, mean_pos, rms_pos] = errors[i];
-            let implied = ise / (rms_pos * rms_pos + rms_th * rms_th);
+            let implied = paper::implied_horizon(traj, alg).unwrap_or(f64::NAN);
             t.push([
                 capitalise(traj.slug()),
                 alg.to_string(),
