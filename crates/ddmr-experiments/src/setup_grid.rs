@@ -47,6 +47,14 @@ pub use axes::{
 /// the ISE and on each error the table reports.
 pub const REPRODUCTION_TOLERANCE: f64 = 0.10;
 
+/// The step cap of a continuous cell's solver (instead of the solver's
+/// default 10 million): a budget, not a tolerance. Every cell of the full
+/// grid that finishes needs at most about 3.2 million steps; the cells
+/// that exceed the cap would otherwise spend 10 million steps (tens of
+/// seconds) before failing the same way. Such a cell is recorded as
+/// failed with the solver's message.
+pub const MAX_CELL_STEPS: usize = 4_000_000;
+
 /// Which cells of the grid run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Subset {
@@ -54,12 +62,13 @@ pub enum Subset {
     Full,
     /// The cells `--quick` runs, the entries marked `quick`
     /// ([`SolverEntry::quick`], [`HorizonEntry::quick`],
-    /// [`WheelEntry::quick`]): the discrete loop and ode45's defaults, one
-    /// period, the 40 rad/s wheel limit, every derivative, start and heading
-    /// error (32 cells per reference). Declared in
-    /// docs/paper-reproduction.md; it keeps CI's quick reproduction within
-    /// seconds (the tight solver, the long horizons and the unlimited wheels
-    /// hold the grid's slowest cells).
+    /// [`WheelEntry::quick`], [`HeadingEntry::quick`]): the discrete loop
+    /// and ode45's defaults, both derivatives, one period, both starts, the
+    /// 40 rad/s wheel limit, the wrapped heading error (8 cells per
+    /// reference). Declared in docs/paper-reproduction.md; it keeps CI's
+    /// quick reproduction within seconds (the tight solver, the long
+    /// horizons, the unlimited wheels and the unwrapped heading error hold
+    /// the grid's slowest cells).
     Quick,
 }
 
@@ -256,7 +265,7 @@ pub fn cells(scope: &GridScope) -> Vec<Cell> {
                     }
                     for start in &STARTS {
                         for wheels in WHEELS.iter().filter(|w| !quick || w.quick) {
-                            for heading in &HEADINGS {
+                            for heading in HEADINGS.iter().filter(|h| !quick || h.quick) {
                                 out.push(Cell {
                                     trajectory,
                                     solver,
@@ -334,7 +343,7 @@ pub fn run_cell(cell: &Cell) -> Result<CellRun, ExperimentError> {
                 None => Derivative::Ideal,
             };
             let config = ContinuousConfig::new()
-                .with_ode(ode())
+                .with_ode(ode().with_max_steps(MAX_CELL_STEPS)?)
                 .with_derivative(derivative)?
                 .with_heading(cell.heading.heading);
             let controller = TrackingController::new(gains)?;

@@ -211,6 +211,8 @@ pub struct HeadingEntry {
     pub label: &'static str,
     /// How the heading error is formed.
     pub heading: HeadingError,
+    /// Whether `--quick` runs it.
+    pub quick: bool,
 }
 
 /// The heading-error axis.
@@ -219,10 +221,12 @@ pub static HEADINGS: [HeadingEntry; 2] = [
         id: "wrapped",
         label: "heading error wrapped",
         heading: HeadingError::Wrapped,
+        quick: true,
     },
     HeadingEntry {
         id: "unwrapped",
         label: "heading error unwrapped",
         heading: HeadingError::Unwrapped,
+        quick: false,
     },
 ];
