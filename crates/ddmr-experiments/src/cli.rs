@@ -285,6 +285,7 @@ mod tests {
             "--render FILE",
             "--shard K/N",
             "--merge FILE...",
+            "--continuous",
             "--help",
         ] {
             let line = lines
@@ -295,7 +296,7 @@ mod tests {
         }
         assert_eq!(
             lines.len(),
-            7,
+            8,
             "an option in --help that the test does not know:\n{help}"
         );
         // Each option that --help names parses.

@@ -47,12 +47,13 @@ pub use axes::{
 /// the ISE and on each error the table reports.
 pub const REPRODUCTION_TOLERANCE: f64 = 0.10;
 
-/// The step cap of a continuous cell's solver (instead of the solver's
-/// default 10 million): a budget, not a tolerance. Every cell of the full
-/// grid that finishes needs at most about 3.2 million steps; the cells
-/// that exceed the cap would otherwise spend 10 million steps (tens of
-/// seconds) before failing the same way. Such a cell is recorded as
-/// failed with the solver's message.
+/// The step cap of a continuous cell's solver, in attempted steps
+/// (accepted plus rejected), instead of the solver's default 10 million: a
+/// compute budget, the "step cap reported as such" the declaration
+/// foresaw. A cell beyond it is recorded as failed with the solver's
+/// message ("took 4000000 steps and stopped at t = ..."); with the default
+/// cap the failing cells, stiff chattering along the wheel limit or at the
+/// unwrapped heading error's jumps, cost up to 40 s each.
 pub const MAX_CELL_STEPS: usize = 4_000_000;
 
 /// Which cells of the grid run.

@@ -92,8 +92,10 @@ fn three_shards_merge_to_the_whole_run() {
     }
     let merged = merge_files(&paths).expect("the three shards merge");
     assert_eq!(merged.shard, None);
+    // Compared as results.json text: a grid cell may hold a NaN metric
+    // (written as "nan"), which `==` on the floats would call unequal.
     assert!(
-        merged.without_wall_times() == whole.without_wall_times(),
+        merged.without_wall_times().to_json().unwrap() == whole.without_wall_times().to_json().unwrap(),
         "merged shards differ from the whole run"
     );
     // REPORT.md is the same text once wall times are taken out of both
