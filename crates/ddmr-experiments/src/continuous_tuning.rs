@@ -14,7 +14,7 @@
 use ddmr_kinematics::DiffDrive;
 use metaheuristics::Objective;
 use pid_control::{
-    ContinuousConfig, ContinuousRun, ControlError, DIVERGED_COST, Derivative, Reference, SimConfig, TrackingController,
+    ContinuousConfig, ContinuousRun, ControlError, DIVERGED_COST, Reference, SimConfig, TrackingController,
     TrackingGains, simulate_continuous,
 };
 use serde::{Deserialize, Serialize};
@@ -90,16 +90,9 @@ impl ContinuousTuning {
             .iter()
             .find(|h| h.id == self.heading)
             .ok_or_else(|| unknown("heading", &self.heading))?;
-        let derivative = match derivative.filter_coefficient {
-            Some(n) => Derivative::Filtered {
-                n,
-                start_at_error: false,
-            },
-            None => Derivative::Ideal,
-        };
         Ok(ContinuousConfig::new()
             .with_ode(ode)
-            .with_derivative(derivative)?
+            .with_derivative(derivative.continuous())?
             .with_heading(heading.heading))
     }
 }

@@ -23,8 +23,8 @@ use std::time::Instant;
 
 use ddmr_kinematics::{DiffDrive, Pose2};
 use pid_control::{
-    ContinuousConfig, Derivative, HeadingError, Pid, PidGains, SimConfig, TrackingController, TrackingGains,
-    TrackingMetrics, simulate, simulate_continuous,
+    ContinuousConfig, HeadingError, Pid, PidGains, SimConfig, TrackingController, TrackingGains, TrackingMetrics,
+    simulate, simulate_continuous,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -336,16 +336,9 @@ pub fn run_cell(cell: &Cell) -> Result<CellRun, ExperimentError> {
             }
         }
         Integration::Continuous { ode } => {
-            let derivative = match cell.derivative.filter_coefficient {
-                Some(n) => Derivative::Filtered {
-                    n,
-                    start_at_error: false,
-                },
-                None => Derivative::Ideal,
-            };
             let config = ContinuousConfig::new()
                 .with_ode(ode().with_max_steps(MAX_CELL_STEPS)?)
-                .with_derivative(derivative)?
+                .with_derivative(cell.derivative.continuous())?
                 .with_heading(cell.heading.heading);
             let controller = TrackingController::new(gains)?;
             match simulate_continuous(&robot, &controller, reference.as_ref(), &sim, &config) {

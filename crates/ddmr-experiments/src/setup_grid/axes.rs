@@ -1,8 +1,8 @@
 //! The declared axes: one entry per value (docs/paper-reproduction.md,
 //! "Declared set-up grid (issue 15)").
 
-use pid_control::HeadingError;
 use pid_control::ode::OdeOptions;
+use pid_control::{Derivative, HeadingError};
 
 use crate::tracking::{TrackingSetup, Trajectory, paper};
 
@@ -76,6 +76,20 @@ pub struct DerivativeEntry {
     /// continuous time; time constant 1/N in the discrete PID); `None` for
     /// the ideal derivative (the discrete loop's plain backward difference).
     pub filter_coefficient: Option<f64>,
+}
+
+impl DerivativeEntry {
+    /// The continuous loop's derivative: Simulink's filtered one (filter
+    /// state 0 at the start) or the ideal one.
+    pub fn continuous(&self) -> Derivative {
+        match self.filter_coefficient {
+            Some(n) => Derivative::Filtered {
+                n,
+                start_at_error: false,
+            },
+            None => Derivative::Ideal,
+        }
+    }
 }
 
 /// The derivative axis.
