@@ -58,8 +58,9 @@ impl ContinuousTuning {
             "**Tuned in continuous time** (`--continuous`): every PID cost is the ISE of `simulate_continuous` with {}, \
              {}, {}, over one period of each reference from {:?} (x, y, θ) with wheels <= {} rad/s, the declared \
              default set-up (`ContinuousTuning::declared`; the declared grid below reproduces none of the paper's \
-             tables, so there is no better-matching set-up to prefer). The step-response metrics and the figures \
-             still come from the discrete loop's simulation of the tuned gains.",
+             tables, so there is no better-matching set-up to prefer). The tables' errors are the continuous runs' \
+             time means; the step-response metrics are not computed in continuous time (shown as missing) and the \
+             figures still simulate the tuned gains in the discrete loop.",
             label(&solvers, &self.solver),
             label(&derivatives, &self.derivative),
             label(&headings, &self.heading),
