@@ -287,13 +287,19 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
     /// The run's metrics from the final state.
     pub(super) fn metrics(&self, y: &[f64; STATES], t0: f64, t: f64, samples: usize) -> TrackingMetrics {
         let span = t - t0;
-        let mean = |i: usize| if span > 0.0 { y[i] / span } else { 0.0 };
+        // Every integrand here is non-negative, but one of Dormand-Prince's
+        // weights is negative (b5 = -2187/6784), so an integral outside the
+        // error control whose integrand spikes within a step can end below
+        // zero, which made an RMS error NaN (a circle cell of the declared
+        // grid). Such a value is zero to the solver's accuracy.
+        let y = |i: usize| y[i].max(0.0);
+        let mean = |i: usize| if span > 0.0 { y(i) / span } else { 0.0 };
         TrackingMetrics {
-            ise_distance: y[index::SQ_D],
-            ise_heading: y[index::SQ_H],
-            ise: y[index::SQ_D] + y[index::SQ_H],
-            iae: y[index::ABS_D] + y[index::ABS_H],
-            itae: y[index::TIME_ABS],
+            ise_distance: y(index::SQ_D),
+            ise_heading: y(index::SQ_H),
+            ise: y(index::SQ_D) + y(index::SQ_H),
+            iae: y(index::ABS_D) + y(index::ABS_H),
+            itae: y(index::TIME_ABS),
             mean_position_error: mean(index::DIST),
             rms_position_error: mean(index::DIST_SQ).sqrt(),
             mean_abs_heading_error: mean(index::HEAD_ABS),

@@ -199,3 +199,35 @@ fn configuration_errors_are_typed() {
     let e = simulate_continuous(&plant, &pid([1.0, 0.0, 1.0]), &Fixed(2.0), &sim, &config).unwrap_err();
     assert!(matches!(e, ControlError::AlgebraicLoop { t, .. } if t == 0.0), "{e}");
 }
+
+#[test]
+fn integrals_a_step_left_below_zero_give_zero_errors_not_nan() {
+    let plant = DiffDrive::default();
+    let c = pid([1.0, 0.0, 0.0]);
+    let r = Fixed(1.0);
+    let system = LoopSystem::new(&plant, &c, &r, &ContinuousConfig::default(), 0.0);
+    let mut y = system.initial_state(Pose2::new(0.0, 0.0, 0.0), 0.0);
+    for i in [
+        index::SQ_D,
+        index::SQ_H,
+        index::DIST,
+        index::DIST_SQ,
+        index::HEAD_ABS,
+        index::HEAD_SQ,
+    ] {
+        y[i] = -1e-12;
+    }
+    let m = system.metrics(&y, 0.0, 10.0, 2);
+    for v in [
+        m.ise,
+        m.rms_position_error,
+        m.rms_heading_error,
+        m.mean_position_error,
+        m.mean_abs_heading_error,
+    ] {
+        assert_eq!(v, 0.0);
+    }
+    y[index::HEAD_SQ] = 0.4;
+    let m = system.metrics(&y, 0.0, 10.0, 2);
+    assert!((m.rms_heading_error - 0.2).abs() < 1e-15, "{}", m.rms_heading_error);
+}
