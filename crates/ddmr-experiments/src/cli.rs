@@ -6,7 +6,7 @@ use crate::shard::{Shard, ShardError};
 
 /// Options every reproduction example takes: `--out DIR`, `--seeds N`,
 /// `--quick`, `--render FILE`, `--shard K/N`, `--merge FILE...`,
-/// `--continuous`.
+/// `--continuous`, `--full-grid`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Args {
     /// Output directory (default `target/paper`).
@@ -24,6 +24,10 @@ pub struct Args {
     /// Tune in continuous time ([`crate::continuous_tuning`]) instead of
     /// with the discrete loop.
     pub continuous: bool,
+    /// Run the whole declared set-up grid ([`crate::setup_grid`], 384
+    /// cells, 15 to 35 minutes on 2 cores) instead of its declared quick
+    /// subset.
+    pub full_grid: bool,
 }
 
 impl Default for Args {
@@ -36,6 +40,7 @@ impl Default for Args {
             shard: Shard::WHOLE,
             merge: Vec::new(),
             continuous: false,
+            full_grid: false,
         }
     }
 }
@@ -52,7 +57,7 @@ pub enum ArgsError {
     BadSeeds(String),
     /// An option nobody knows (or a value where an option belongs).
     #[error(
-        "unknown option `{0}`; the options are --out DIR, --seeds N, --quick, --render FILE, --shard K/N, --merge FILE..., --continuous, --help"
+        "unknown option `{0}`; the options are --out DIR, --seeds N, --quick, --render FILE, --shard K/N, --merge FILE..., --continuous, --full-grid, --help"
     )]
     Unknown(String),
     /// A flag given a value, as in `--quick=yes`.
@@ -108,6 +113,7 @@ Options:
   --shard K/N      run only the K-th of N slices of the runs and write just results.json (default: 1/1, everything)
   --merge FILE...  merge the results.json of all N shards into one results.json, REPORT.md and figures in DIR (default: none)
   --continuous     tune the PIDs in continuous time (ode45, filtered derivative) instead of the discrete loop; slow, use with --quick and few --seeds (default: off)
+  --full-grid      run all 384 cells of the declared set-up grid for the paper's gains (15 to 35 min on 2 cores) instead of its 24-cell quick subset (default: off)
   -h, --help       print this help and exit (default: off)";
 
     /// Parses the options (without the program name). `--out=DIR` and
@@ -136,6 +142,7 @@ Options:
                 }
                 Long("quick") => out.quick = true,
                 Long("continuous") => out.continuous = true,
+                Long("full-grid") => out.full_grid = true,
                 Long("render") => {
                     modes.push("--render");
                     out.render = Some(PathBuf::from(parser.value()?));
@@ -188,6 +195,8 @@ mod tests {
         assert_eq!((q.seeds, q.out), (5, PathBuf::from("/tmp/x")));
         assert!(!q.continuous);
         assert!(parse(&["--quick", "--continuous"]).unwrap().continuous);
+        assert!(!q.full_grid);
+        assert!(parse(&["--full-grid"]).unwrap().full_grid);
         assert_eq!(
             parse(&["--render", "r.json"]).unwrap().render,
             Some(PathBuf::from("r.json"))
@@ -286,6 +295,7 @@ mod tests {
             "--shard K/N",
             "--merge FILE...",
             "--continuous",
+            "--full-grid",
             "--help",
         ] {
             let line = lines
@@ -296,7 +306,7 @@ mod tests {
         }
         assert_eq!(
             lines.len(),
-            8,
+            9,
             "an option in --help that the test does not know:\n{help}"
         );
         // Each option that --help names parses.
@@ -307,6 +317,8 @@ mod tests {
             &["--render", "r.json"],
             &["--shard", "2/8"],
             &["--merge", "a.json", "b.json"],
+            &["--continuous"],
+            &["--full-grid"],
         ] {
             assert!(parse(ok).is_ok(), "{ok:?}");
         }

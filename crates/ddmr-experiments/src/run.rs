@@ -79,11 +79,14 @@ impl RunPlan {
             }
             setup
         });
+        // The whole grid takes 15 to 35 minutes on 2 cores, most of it in
+        // stiff continuous cells, so the default run (like --quick) runs its
+        // declared quick subset and --full-grid all of it.
         let grid = tracking.as_ref().map(|t| {
-            if args.quick {
-                GridScope::quick(t.trajectories.clone())
-            } else {
+            if args.full_grid {
                 GridScope::full(t.trajectories.clone())
+            } else {
+                GridScope::quick(t.trajectories.clone())
             }
         });
         Self {

@@ -183,7 +183,10 @@ pub fn grid_section(grid: &GridResults) -> String {
          point and |wrap(θ_r − θ)|, as time means over the horizon.\n",
         match grid.scope.subset {
             super::Subset::Full => "full",
-            super::Subset::Quick => "quick subset of the",
+            super::Subset::Quick => {
+                "declared quick subset (`--full-grid` runs all 384 cells; docs/paper-reproduction.md has the full \
+                 run's findings) of the"
+            }
         },
         100.0 * REPRODUCTION_TOLERANCE
     );
