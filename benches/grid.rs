@@ -69,7 +69,7 @@ fn segments(c: &mut Criterion) {
         .map(|_| {
             let a = Point::new(rng.random_range(1.0..99.0), rng.random_range(1.0..99.0));
             let th: f64 = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-            (a, Point::new(a.x + th.cos(), a.y + th.sin()))
+            (a, Point::new(a.x + libm::cos(th), a.y + libm::sin(th)))
         })
         .collect();
     let mut g = c.benchmark_group("grid/segment_1m");

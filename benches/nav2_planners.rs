@@ -92,7 +92,7 @@ fn pairs(world: &World) -> Vec<(Point, Point)> {
 }
 
 fn request(world: &World, (s, g): (Point, Point)) -> PlanRequest<'_> {
-    let heading = (g.y - s.y).atan2(g.x - s.x);
+    let heading = libm::atan2(g.y - s.y, g.x - s.x);
     PlanRequest::new(world, Pose2::new(s.x, s.y, heading), Pose2::new(g.x, g.y, heading))
         .with_goal_tolerance(GOAL_TOLERANCE)
 }

@@ -29,7 +29,7 @@ fn scenario() -> (PaperScenario, Goal, Pose2) {
     let goal = s.goals[0];
     let g = goal.position_at(0.0);
     assert_eq!((g.x, g.y), (95.0, 90.0));
-    let start = Pose2::new(s.start.x, s.start.y, (g.y - s.start.y).atan2(g.x - s.start.x));
+    let start = Pose2::new(s.start.x, s.start.y, libm::atan2(g.y - s.start.y, g.x - s.start.x));
     (s, goal, start)
 }
 

@@ -46,9 +46,9 @@ impl Reference for RoundedSquare {
             (-l / 2.0 + u, -h, 0.0, 0.0)
         } else {
             let phi = (u - l) / r;
-            (l / 2.0 + r * phi.sin(), -l / 2.0 - r * phi.cos(), phi, v / r)
+            (l / 2.0 + r * libm::sin(phi), -l / 2.0 - r * libm::cos(phi), phi, v / r)
         };
-        let (sin, cos) = (k * FRAC_PI_2).sin_cos();
+        let (sin, cos) = libm::sincos(k * FRAC_PI_2);
         ReferenceSample {
             pose: Pose2::new(cos * x - sin * y, sin * x + cos * y, (theta + k * FRAC_PI_2) % TAU),
             v,

@@ -183,7 +183,7 @@ fn draw_pairs(world: &World, n: usize, rng: &mut ChaCha8Rng) -> Vec<(Point, Poin
         let (x, y) = (i % grid.width(), i / grid.width());
         (lo, hi) = ((lo.0.min(x), lo.1.min(y)), (hi.0.max(x), hi.1.max(y)));
     }
-    let cells = (hi.0.saturating_sub(lo.0) as f64).hypot(hi.1.saturating_sub(lo.1) as f64);
+    let cells = libm::hypot(hi.0.saturating_sub(lo.0) as f64, hi.1.saturating_sub(lo.1) as f64);
     let min_sep = cells * grid.resolution() / 3.0;
     let mut pairs = Vec::with_capacity(n);
     for _ in 0..PAIR_ATTEMPTS {

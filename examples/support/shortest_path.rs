@@ -158,7 +158,7 @@ impl<'w> Corners<'w> {
         let (res, o) = (g.resolution(), g.origin());
         let cell = |p: Point| [(p.x - o.x) / res, (p.y - o.y) / res];
         let (s, t) = (cell(start), cell(goal));
-        let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+        let dist = |a: [f64; 2], b: [f64; 2]| libm::hypot(a[0] - b[0], a[1] - b[1]);
         let bound = upper_bound / res * (1.0 + 1e-9) + 1e-9;
         // Vertex 0 is the start, 1 the goal; then the corners in the ellipse.
         let mut pts = vec![s, t];

@@ -161,7 +161,7 @@ impl LineFigure {
     pub fn to_svg(&self) -> Result<String, FigureError> {
         let log = self.log_y;
         let keep = |y: f64| y.is_finite() && (!log || y > 0.0);
-        let ty = |y: f64| if log { y.log10() } else { y };
+        let ty = |y: f64| if log { libm::log10(y) } else { y };
         let all_y = || {
             self.series.iter().flat_map(|s| {
                 s.points
@@ -207,7 +207,7 @@ impl LineFigure {
                 .map_err(&e)?;
             let y_fmt = |v: &f64| {
                 if log {
-                    format!("{:.2e}", 10f64.powf(*v))
+                    format!("{:.2e}", libm::pow(10f64, *v))
                 } else {
                     format!("{v:.3}")
                 }

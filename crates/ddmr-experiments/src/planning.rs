@@ -447,7 +447,7 @@ pub fn run_planning_shard(
             let config = config.with_plan_limits(setup.limits(entry.id));
             let mut nav = Navigator::new(s.world.clone(), robot, planner)?.with_config(config)?;
             let g0 = goal.position_at(0.0);
-            let heading = (g0.y - s.start.y).atan2(g0.x - s.start.x);
+            let heading = libm::atan2(g0.y - s.start.y, g0.x - s.start.x);
             let clock = Instant::now();
             let rec = nav.run(Pose2::new(s.start.x, s.start.y, heading), goal)?;
             let run = to_run(w, g, goal, entry.id, seed, &rec, clock.elapsed().as_secs_f64());

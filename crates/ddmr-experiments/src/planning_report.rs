@@ -238,7 +238,7 @@ pub fn world_figures(runs: &[PlanningRun], world: &WorldRecord) -> Result<Vec<Fi
             for k in 0..=4 {
                 let t = end_t * f64::from(k) / 4.0;
                 let pos = position_at(&o.motion, t);
-                let (s, c) = o.orientation.sin_cos();
+                let (s, c) = libm::sincos(o.orientation);
                 let poly = o
                     .outline
                     .iter()
@@ -336,7 +336,7 @@ pub fn world_figures(runs: &[PlanningRun], world: &WorldRecord) -> Result<Vec<Fi
 fn position_at(m: &crate::planning::MotionRecord, t: f64) -> [f64; 2] {
     let dx = m.target[0] - m.start[0];
     let dy = m.target[1] - m.start[1];
-    let len = dx.hypot(dy);
+    let len = libm::hypot(dx, dy);
     if len == 0.0 || m.speed <= 0.0 {
         return m.start;
     }

@@ -83,7 +83,7 @@ pub fn fmt_sig(x: f64, sig: usize) -> String {
     if x == 0.0 {
         return "0".to_string();
     }
-    let mag = x.abs().log10().floor() as i32;
+    let mag = libm::log10(x.abs()).floor() as i32;
     if !(-3..6).contains(&mag) {
         return format!("{:.*e}", sig.saturating_sub(1), x);
     }

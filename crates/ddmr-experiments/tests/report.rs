@@ -131,10 +131,10 @@ fn every_planned_and_driven_path_is_collision_free_in_the_recorded_world() {
             for o in &world.obstacles {
                 let m = &o.motion;
                 let (dx, dy) = (m.target[0] - m.start[0], m.target[1] - m.start[1]);
-                let len = dx.hypot(dy);
+                let len = libm::hypot(dx, dy);
                 let f = (m.speed * s[0] / len).min(1.0);
                 let c = [m.start[0] + f * dx, m.start[1] + f * dy];
-                let (sn, cs) = o.orientation.sin_cos();
+                let (sn, cs) = libm::sincos(o.orientation);
                 let poly: Vec<[f64; 2]> = o
                     .outline
                     .iter()
@@ -161,7 +161,7 @@ fn distance_to_polygon(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
             inside = false;
         }
         let t = ((px * ex + py * ey) / (ex * ex + ey * ey)).clamp(0.0, 1.0);
-        best = best.min((px - t * ex).hypot(py - t * ey));
+        best = best.min(libm::hypot(px - t * ex, py - t * ey));
     }
     if inside { 0.0 } else { best }
 }

@@ -289,7 +289,7 @@ impl DiffDrive {
     /// Time derivative of the pose, paper eq. 3/4: `(v cos theta, v sin theta, omega)`.
     #[must_use]
     pub fn pose_derivative(pose: &Pose2, twist: Twist) -> [f64; 3] {
-        let (s, c) = pose.theta.sin_cos();
+        let (s, c) = libm::sincos(pose.theta);
         [twist.v * c, twist.v * s, twist.omega]
     }
 }

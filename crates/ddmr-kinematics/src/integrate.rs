@@ -42,7 +42,7 @@ pub fn integrate_euler(pose: &Pose2, twist: Twist, dt: f64) -> Pose2 {
 #[must_use]
 pub fn integrate_rk4(pose: &Pose2, twist: Twist, dt: f64) -> Pose2 {
     let f = |theta: f64| {
-        let (s, c) = theta.sin_cos();
+        let (s, c) = libm::sincos(theta);
         (twist.v * c, twist.v * s)
     };
     let th = pose.theta;
@@ -69,7 +69,7 @@ fn sinc(u: f64) -> f64 {
         // Horner form of sum_k (-x)^k / (2k + 1)!, k = 0..=6.
         1.0 - x / 6.0 * (1.0 - x / 20.0 * (1.0 - x / 42.0 * (1.0 - x / 72.0 * (1.0 - x / 110.0 * (1.0 - x / 156.0)))))
     } else {
-        u.sin() / u
+        libm::sin(u) / u
     }
 }
 
@@ -83,7 +83,7 @@ fn sinc(u: f64) -> f64 {
 pub fn integrate_exact(pose: &Pose2, twist: Twist, dt: f64) -> Pose2 {
     let phi = twist.omega * dt;
     let chord = twist.v * dt * sinc(0.5 * phi);
-    let (s, c) = (pose.theta + 0.5 * phi).sin_cos();
+    let (s, c) = libm::sincos(pose.theta + 0.5 * phi);
     Pose2::new(pose.x + chord * c, pose.y + chord * s, pose.theta + phi)
 }
 
@@ -92,7 +92,7 @@ pub fn integrate_exact(pose: &Pose2, twist: Twist, dt: f64) -> Pose2 {
 /// along the heading `theta` (no sideways slip).
 #[must_use]
 pub fn nonholonomic_residual(theta: f64, x_dot: f64, y_dot: f64) -> f64 {
-    y_dot * theta.cos() - x_dot * theta.sin()
+    y_dot * libm::cos(theta) - x_dot * libm::sin(theta)
 }
 
 #[cfg(test)]
@@ -126,9 +126,9 @@ mod tests {
         // tiny but non-zero omega agrees with the trigonometric formula
         let w = 1e-5;
         let q = integrate_exact(&Pose2::default(), Twist::new(1.0, w), 1.0);
-        assert_abs_diff_eq!(q.x, w.sin() / w, epsilon = 1e-15);
+        assert_abs_diff_eq!(q.x, libm::sin(w) / w, epsilon = 1e-15);
         // (1 - cos w)/w written without cancellation: 2 sin^2(w/2)/w
-        assert_abs_diff_eq!(q.y, 2.0 * (0.5 * w).sin().powi(2) / w, epsilon = 1e-15);
+        assert_abs_diff_eq!(q.y, 2.0 * libm::sin(0.5 * w).powi(2) / w, epsilon = 1e-15);
     }
 
     #[test]
@@ -145,7 +145,7 @@ mod tests {
         // Across the series' range and just beyond its switch point.
         for k in -600..=600 {
             let u = f64::from(k) * 1e-3;
-            let reference = if u == 0.0 { 1.0 } else { u.sin() / u };
+            let reference = if u == 0.0 { 1.0 } else { libm::sin(u) / u };
             assert!(
                 (sinc(u) - reference).abs() < 2e-16,
                 "u = {u}: {} vs {reference}",

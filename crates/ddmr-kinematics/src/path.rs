@@ -167,7 +167,7 @@ impl Path {
             .windows(2)
             .map(|w| {
                 let d = w[1] - w[0];
-                (d.x != 0.0 || d.y != 0.0).then(|| d.y.atan2(d.x))
+                (d.x != 0.0 || d.y != 0.0).then(|| libm::atan2(d.y, d.x))
             })
             .collect();
         let mut heading = vec![None; n];

@@ -95,13 +95,13 @@ impl Pose2 {
     /// Euclidean distance between the positions of two poses (headings ignored).
     #[must_use]
     pub fn distance(&self, other: &Pose2) -> f64 {
-        (other.x - self.x).hypot(other.y - self.y)
+        libm::hypot(other.x - self.x, other.y - self.y)
     }
 
     /// Composition `self ∘ other`: `other` is expressed in the frame of `self`.
     #[must_use]
     pub fn compose(&self, other: &Pose2) -> Pose2 {
-        let (s, c) = self.theta.sin_cos();
+        let (s, c) = libm::sincos(self.theta);
         Pose2::new(
             self.x + c * other.x - s * other.y,
             self.y + s * other.x + c * other.y,
@@ -112,7 +112,7 @@ impl Pose2 {
     /// The inverse transform, so that `p.compose(&p.inverse())` is the identity.
     #[must_use]
     pub fn inverse(&self) -> Pose2 {
-        let (s, c) = self.theta.sin_cos();
+        let (s, c) = libm::sincos(self.theta);
         Pose2::new(-(c * self.x + s * self.y), s * self.x - c * self.y, -self.theta)
     }
 
@@ -124,7 +124,7 @@ impl Pose2 {
     /// reference.
     #[must_use]
     pub fn relative(&self, other: &Pose2) -> Pose2 {
-        let (s, c) = self.theta.sin_cos();
+        let (s, c) = libm::sincos(self.theta);
         let dx = other.x - self.x;
         let dy = other.y - self.y;
         Pose2::new(c * dx + s * dy, -s * dx + c * dy, other.theta - self.theta)

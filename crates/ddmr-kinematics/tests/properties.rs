@@ -78,7 +78,7 @@ proptest! {
         prop_assert!(n > -PI && n <= PI, "{a} -> {n}");
         // same angle: sin and cos agree (only meaningful where a is not huge)
         if a.abs() < 1e6 {
-            prop_assert!((n.sin() - a.sin()).abs() < 1e-9 && (n.cos() - a.cos()).abs() < 1e-9);
+            prop_assert!((libm::sin(n) - libm::sin(a)).abs() < 1e-9 && (libm::cos(n) - libm::cos(a)).abs() < 1e-9);
         }
     }
 

@@ -185,7 +185,7 @@ impl<C: Controller> Follower for ReferenceFollower<C> {
         let t = t + self.shift;
         if t >= path.end_time() {
             let end = path.end();
-            if (end.x - pose.x).hypot(end.y - pose.y) < self.stop_distance {
+            if libm::hypot(end.x - pose.x, end.y - pose.y) < self.stop_distance {
                 self.controller.reset();
                 self.last_reference = None;
                 return Twist::new(0.0, 0.0);
@@ -198,7 +198,7 @@ impl<C: Controller> Follower for ReferenceFollower<C> {
 
     fn new_path(&mut self, path: &TrackedPath, pose: &Pose2, _t: f64) {
         self.shift = match self.last_reference {
-            Some((x, y)) => ((x - pose.x).hypot(y - pose.y) / path.speed()).min(Self::MAX_SHIFT),
+            Some((x, y)) => (libm::hypot(x - pose.x, y - pose.y) / path.speed()).min(Self::MAX_SHIFT),
             None => 0.0,
         };
     }
@@ -317,7 +317,7 @@ impl Follower for PurePursuit {
         };
         // Pursue with the front (forward) or with the back (reverse).
         let heading = if sign > 0.0 { pose.theta } else { pose.theta + PI };
-        let (s, c) = heading.sin_cos();
+        let (s, c) = libm::sincos(heading);
         let (dx, dy) = (target.x - here.x, target.y - here.y);
         let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);
         let d2 = lx * lx + ly * ly;
@@ -432,7 +432,7 @@ mod tests {
             let t = f64::from(k) * dt;
             pose = drive.step(&pose, &f.command(&path, &pose, t, dt), dt);
             let lag = path.sample(t + dt).pose.x - pose.x - pid_control::DEFAULT_STANDOFF;
-            let ideal = (t + dt) * (-3.0 * (t + dt)).exp();
+            let ideal = (t + dt) * libm::exp(-3.0 * (t + dt));
             assert!((lag - ideal).abs() < 0.005, "t = {t}: lag {lag}, PI model {ideal}");
             worst = worst.max(lag);
         }

@@ -43,7 +43,7 @@ pub fn predicted_obstacles(world: &World, prediction: Prediction, now: f64) -> C
 
 /// A motion that is at `p` at time `now` and moves with `velocity` from then on.
 fn extrapolate(p: Point, (vx, vy): (f64, f64), now: f64) -> Result<LinearMotion, GridError> {
-    let speed = vx.hypot(vy);
+    let speed = libm::hypot(vx, vy);
     if speed > 0.0 && speed.is_finite() {
         // LinearMotion starts at t = 0: start it where it would have been then.
         let start = Point::new(p.x - vx * now, p.y - vy * now);

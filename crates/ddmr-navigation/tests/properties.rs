@@ -15,13 +15,13 @@ use strategies::{DetourPlanner, Scenario, heading, pose_at, robot, scenario};
 fn rect_distance(p: Point, c: Point, w: f64, h: f64) -> f64 {
     let dx = ((p.x - c.x).abs() - 0.5 * w).max(0.0);
     let dy = ((p.y - c.y).abs() - 0.5 * h).max(0.0);
-    dx.hypot(dy)
+    libm::hypot(dx, dy)
 }
 
 /// Position at `t` of a point moving from `a` toward `b` at `speed`, stopping there.
 fn linear(a: (f64, f64), b: (f64, f64), speed: f64, t: f64) -> Point {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let len = dx.hypot(dy);
+    let len = libm::hypot(dx, dy);
     if len == 0.0 || speed == 0.0 || t <= 0.0 {
         return Point::new(a.0, a.1);
     }
@@ -292,7 +292,7 @@ proptest! {
         let world = World::new(
             occupancy_grid::OccupancyGrid::new(100, 100, 1.0, Point::origin()).unwrap(), 0.2).unwrap();
         // The goal's target lies far beyond the map, so it never stops on the way.
-        let target = Point::new(g0.0 + 1e4 * dir.cos(), g0.1 + 1e4 * dir.sin());
+        let target = Point::new(g0.0 + 1e4 * libm::cos(dir), g0.1 + 1e4 * libm::sin(dir));
         let goal = Goal::moving(Point::new(g0.0, g0.1), target, goal_speed, 0.5).unwrap();
         let from = Point::new(from.0, from.1);
         let now = 3.0;

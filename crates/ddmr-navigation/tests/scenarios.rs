@@ -216,7 +216,7 @@ fn collision_with_a_moving_obstacle_is_reported() {
         panic!("{:?}", record.outcome);
     };
     // Independent check of the contact: the disc's centre is at (10, 0.625 t).
-    let d = (x - 10.0).hypot(y - 0.625 * t);
+    let d = libm::hypot(x - 10.0, y - 0.625 * t);
     assert!(d - 1.0 <= 0.2 + 1e-9, "distance to the disc {d}");
     assert_abs_diff_eq!(clearance, d - 1.0, epsilon = 1e-9);
 }

@@ -67,7 +67,7 @@ fn a_navigator_starting_at_a_frozen_clock_is_rejected() {
 
 /// Log-uniform in [10^lo, 10^hi].
 fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
-    (lo..hi).prop_map(|e| 10f64.powf(e))
+    (lo..hi).prop_map(|e| libm::pow(10f64, e))
 }
 
 proptest! {

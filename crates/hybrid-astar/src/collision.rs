@@ -364,7 +364,7 @@ mod tests {
         let out_and_back = [
             straight(Pose2::new(2.0, 1.275, 0.1), 4.0, 0.05),
             straight(
-                Pose2::new(2.0 + 4.0 * 0.1f64.cos(), 1.275 + 4.0 * 0.1f64.sin(), -0.1),
+                Pose2::new(2.0 + 4.0 * libm::cos(0.1f64), 1.275 + 4.0 * libm::sin(0.1f64), -0.1),
                 4.0,
                 0.05,
             ),

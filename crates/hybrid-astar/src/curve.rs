@@ -155,7 +155,7 @@ impl Segment {
 pub(crate) fn advance_signed(from: Pose2, kind: SegmentKind, d: f64, turning_radius: f64) -> Pose2 {
     match kind {
         SegmentKind::Straight => {
-            let (s, c) = from.theta.sin_cos();
+            let (s, c) = libm::sincos(from.theta);
             Pose2 {
                 x: from.x + d * c,
                 y: from.y + d * s,
@@ -164,8 +164,8 @@ pub(crate) fn advance_signed(from: Pose2, kind: SegmentKind, d: f64, turning_rad
         }
         SegmentKind::Left | SegmentKind::Right => {
             let phi = kind.steer() * d / turning_radius;
-            let chord = 2.0 * turning_radius * (0.5 * phi).sin() * kind.steer();
-            let (s, c) = (from.theta + 0.5 * phi).sin_cos();
+            let chord = 2.0 * turning_radius * libm::sin(0.5 * phi) * kind.steer();
+            let (s, c) = libm::sincos(from.theta + 0.5 * phi);
             Pose2 {
                 x: from.x + chord * c,
                 y: from.y + chord * s,
@@ -278,7 +278,7 @@ pub(crate) fn unit_problem(start: &Pose2, goal: &Pose2, turning_radius: f64) -> 
     }
     let (x, y, phi) = normalised_goal(start, goal, turning_radius);
     // False for NaN or infinite coordinates.
-    (x.hypot(y) <= MAX_UNIT_DISTANCE).then_some((x, y, phi))
+    (libm::hypot(x, y) <= MAX_UNIT_DISTANCE).then_some((x, y, phi))
 }
 
 /// The length in metres of a curve of `unit` turning radii, if at most
@@ -293,7 +293,7 @@ pub(crate) fn scaled_length(unit: f64, turning_radius: f64) -> Option<f64> {
 /// `(x, y, phi)` of the unit-radius problem from the origin.
 #[inline]
 pub(crate) fn normalised_goal(start: &Pose2, goal: &Pose2, turning_radius: f64) -> (f64, f64, f64) {
-    let (s, c) = start.theta.sin_cos();
+    let (s, c) = libm::sincos(start.theta);
     let dx = goal.x - start.x;
     let dy = goal.y - start.y;
     let x = (c * dx + s * dy) / turning_radius;
@@ -304,7 +304,7 @@ pub(crate) fn normalised_goal(start: &Pose2, goal: &Pose2, turning_radius: f64) 
 /// Polar coordinates `(r, theta)` of `(x, y)`.
 #[inline]
 pub(crate) fn polar(x: f64, y: f64) -> (f64, f64) {
-    (x.hypot(y), y.atan2(x))
+    (libm::hypot(x, y), libm::atan2(y, x))
 }
 
 #[cfg(test)]

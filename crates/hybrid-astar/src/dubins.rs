@@ -127,7 +127,7 @@ fn solve_left(word: DubinsWord, x: f64, y: f64, phi: f64, s: f64, c: f64) -> Opt
                 return None;
             }
             let u = (rho2 - 4.0).sqrt();
-            let t = wrap_pos(eta.atan2(xi) + 2.0f64.atan2(u));
+            let t = wrap_pos(libm::atan2(eta, xi) + libm::atan2(2.0f64, u));
             Some([t, u, wrap_pos(t - phi)])
         }
         DubinsWord::Lrl => {
@@ -137,7 +137,7 @@ fn solve_left(word: DubinsWord, x: f64, y: f64, phi: f64, s: f64, c: f64) -> Opt
             if rho > 4.0 {
                 return None;
             }
-            let a = 2.0 * (0.25 * rho).min(1.0).asin();
+            let a = 2.0 * libm::asin((0.25 * rho).min(1.0));
             [a, TAU - a]
                 .into_iter()
                 .map(|u| {
@@ -153,7 +153,7 @@ fn solve_left(word: DubinsWord, x: f64, y: f64, phi: f64, s: f64, c: f64) -> Opt
 fn solve(word: DubinsWord, x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
     let (base, reflect) = word.unreflected();
     let (y, phi) = if reflect { (-y, -phi) } else { (y, phi) };
-    let (s, c) = phi.sin_cos();
+    let (s, c) = libm::sincos(phi);
     solve_left(base, x, y, phi, s, c)
 }
 

@@ -368,13 +368,13 @@ mod tests {
         for ix in 0..20 {
             for iy in 0..10 {
                 let (x, y) = (0.25 + 0.5 * f64::from(ix), 0.25 + 0.5 * f64::from(iy));
-                let e = (x - 0.25f64).hypot(y - 0.25);
+                let e = libm::hypot(x - 0.25f64, y - 0.25);
                 assert!(h.raw(x, y) <= DETOUR * e + 1e-12, "{ix} {iy}");
             }
         }
         // The bound never exceeds the straight-line distance between the points.
         for (x, y) in [(9.9, 4.9), (5.0, 0.1), (0.1, 4.9), (3.3, 2.2)] {
-            let e = (x - 0.25f64).hypot(y - 0.25);
+            let e = libm::hypot(x - 0.25f64, y - 0.25);
             assert!(h.lower_bound(x, y) <= e + 1e-12, "{x} {y}");
         }
     }
@@ -386,7 +386,7 @@ mod tests {
             .expect("in the map");
         let h = ObstacleHeuristic::new(&g, Point::new(8.0, 1.0), 1, None).expect("no deadline");
         // Going round the wall's top (y = 8) from (2, 1) to (8, 1): about 2 * hypot(3, 7).
-        let detour = 2.0 * 3.0f64.hypot(7.0);
+        let detour = 2.0 * libm::hypot(3.0f64, 7.0);
         let lb = h.lower_bound(2.0, 1.0);
         assert!(lb <= detour && lb > 0.8 * detour, "{lb} vs {detour}");
         let mut closed = g.clone();

@@ -41,7 +41,7 @@ const CLOCK_INTERVAL: usize = 64;
 /// radius `r`: `2 asin(d / 2r)`, the most a path of curvature at most `1 / r`
 /// can turn between two points `d` apart along a single arc.
 fn arc_turn(d: f64, r: f64) -> f64 {
-    2.0 * (0.5 * d / r).min(1.0).asin()
+    2.0 * libm::asin((0.5 * d / r).min(1.0))
 }
 
 struct Smoother<'a, 'c, 'w> {
@@ -157,7 +157,7 @@ fn fixed_vertices(path: &Path) -> Vec<bool> {
 /// Direction of the bisector of the two chords at vertex `i` (of the one chord at an end).
 fn bisector(pts: &[Point], i: usize) -> f64 {
     let n = pts.len();
-    let dir = |a: Point, b: Point| (b.y - a.y).atan2(b.x - a.x);
+    let dir = |a: Point, b: Point| libm::atan2(b.y - a.y, b.x - a.x);
     if i == 0 {
         return dir(pts[0], pts[1]);
     }
@@ -177,7 +177,7 @@ fn turn_excess(a: Point, b: Point, c: Point, r: f64) -> f64 {
     if lu <= 0.0 || lv <= 0.0 {
         return f64::INFINITY;
     }
-    let turn = (u.x * v.y - u.y * v.x).atan2(u.x * v.x + u.y * v.y).abs();
+    let turn = libm::atan2(u.x * v.y - u.y * v.x, u.x * v.x + u.y * v.y).abs();
     turn - 0.5 * (arc_turn(lu, r) + arc_turn(lv, r))
 }
 
@@ -224,7 +224,7 @@ impl Smoother<'_, '_, '_> {
             }
             let (gx, gy) = self.gradient(i);
             // A move below a nanometre per metre of spacing changes nothing.
-            if gx.hypot(gy) * self.config.step < 1e-9 * self.spacing {
+            if libm::hypot(gx, gy) * self.config.step < 1e-9 * self.spacing {
                 continue;
             }
             let old = self.pts[i];
@@ -369,7 +369,7 @@ fn pairs_ok(poses: &[Pose2], directions: &[Direction], r: f64) -> bool {
         if d <= 1e-9 {
             return true;
         }
-        let chord = (w[1].y - w[0].y).atan2(w[1].x - w[0].x);
+        let chord = libm::atan2(w[1].y - w[0].y, w[1].x - w[0].x);
         let mut along = w[0].theta + 0.5 * turn;
         if dir == Direction::Reverse {
             along += core::f64::consts::PI;
@@ -383,5 +383,11 @@ fn chord_run(a: Point, b: Point, s0: f64) -> Run {
     let d = b - a;
     let length = d.norm();
     let seg = Segment::from_parts(SegmentKind::Straight, Direction::Forward, length);
-    Run::new(Pose2::new(a.x, a.y, d.y.atan2(d.x)), &seg, length.max(1e-12), s0, 1.0)
+    Run::new(
+        Pose2::new(a.x, a.y, libm::atan2(d.y, d.x)),
+        &seg,
+        length.max(1e-12),
+        s0,
+        1.0,
+    )
 }

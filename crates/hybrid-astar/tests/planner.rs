@@ -60,19 +60,19 @@ fn kinematic_errors(path: &Path, turning_radius: f64) -> Result<(), String> {
         let dth = angle_diff(b.theta, a.theta).abs();
         // The heading turns by at most as much as on a circle of radius R
         // with the same chord: 2 asin(d / 2R), i.e. curvature at most 1 / R.
-        if dth > 2.0 * (0.5 * d / turning_radius).min(1.0).asin() + 1e-9 {
+        if dth > 2.0 * libm::asin((0.5 * d / turning_radius).min(1.0)) + 1e-9 {
             return Err(format!("pose {i}: turns {dth} over {d} m with R {turning_radius}"));
         }
         // The chord leaves along the mean heading (reversed in reverse gear).
         if d > 1e-9 {
-            let chord = (b.y - a.y).atan2(b.x - a.x);
+            let chord = libm::atan2(b.y - a.y, b.x - a.x);
             let mean = a.theta + 0.5 * angle_diff(b.theta, a.theta);
             let along = match path.directions()[i] {
                 Direction::Forward => mean,
                 Direction::Reverse => mean + PI,
             };
             let off = angle_diff(chord, along).abs();
-            if off > (0.5 * d / turning_radius).min(1.0).asin() + 1e-6 {
+            if off > libm::asin((0.5 * d / turning_radius).min(1.0)) + 1e-6 {
                 return Err(format!(
                     "pose {i}: chord {chord} but heading {along} ({:?})",
                     path.directions()[i]

@@ -180,7 +180,7 @@ mod tests {
     #[cfg(feature = "parallel")]
     #[test]
     fn parallel_and_serial_give_the_same_values() {
-        let f = |x: &[f64]| x.iter().map(|v| v.sin()).sum::<f64>();
+        let f = |x: &[f64]| x.iter().map(|v| libm::sin(*v)).sum::<f64>();
         let p: Vec<f64> = (0..300).map(|i| f64::from(i) * 0.37).collect();
         let (mut a, mut b) = (vec![0.0; 100], vec![0.0; 100]);
         evaluate_each(&f, Batch::new(&p, 3).unwrap(), &mut a);

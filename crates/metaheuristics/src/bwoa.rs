@@ -138,7 +138,7 @@ impl Step for Bwoa {
         pheromones(&s.fitness, &mut s.pheromone);
         let beta = 2.0 * unit(rng) - 1.0;
         let m = 0.4 + 0.5 * unit(rng);
-        let spiral = (2.0 * PI * beta).cos();
+        let spiral = libm::cos(2.0 * PI * beta);
         s.best.copy_from_slice(run.best_position());
         let best = &s.best;
         for i in 0..n {

@@ -113,10 +113,10 @@ pub(crate) struct Mantegna {
 
 impl Mantegna {
     pub(crate) fn new(lambda: f64) -> Self {
-        let num = ln_gamma(1.0 + lambda).exp() * (PI * lambda / 2.0).sin();
-        let den = ln_gamma((1.0 + lambda) / 2.0).exp() * lambda * 2f64.powf((lambda - 1.0) / 2.0);
+        let num = libm::exp(ln_gamma(1.0 + lambda)) * libm::sin(PI * lambda / 2.0);
+        let den = libm::exp(ln_gamma((1.0 + lambda) / 2.0)) * lambda * libm::pow(2f64, (lambda - 1.0) / 2.0);
         Self {
-            sigma_u: (num / den).powf(1.0 / lambda),
+            sigma_u: libm::pow(num / den, 1.0 / lambda),
             power: if lambda == 1.5 {
                 default_power().clone()
             } else {
@@ -180,7 +180,7 @@ pub(crate) fn ln_gamma(x: f64) -> f64 {
     ];
     if x < 0.5 {
         // Reflection: Gamma(x) Gamma(1 - x) = pi / sin(pi x).
-        return (PI / (PI * x).sin()).ln() - ln_gamma(1.0 - x);
+        return libm::log(PI / libm::sin(PI * x)) - ln_gamma(1.0 - x);
     }
     let x = x - 1.0;
     let mut a = C[0];
@@ -188,7 +188,7 @@ pub(crate) fn ln_gamma(x: f64) -> f64 {
     for (i, c) in C.iter().enumerate().skip(1) {
         a += c / (x + i as f64);
     }
-    0.5 * (2.0 * PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+    0.5 * libm::log(2.0 * PI) + (x + 0.5) * libm::log(t) - t + libm::log(a)
 }
 
 /// The flowers between two iterations, with the scratch buffers of the Levy steps.
@@ -298,18 +298,20 @@ mod tests {
         // Gamma(1) = Gamma(2) = 1, Gamma(5) = 24, Gamma(1/2) = sqrt(pi), Gamma(2.5) = 3 sqrt(pi) / 4.
         assert_relative_eq!(ln_gamma(1.0), 0.0, epsilon = 1e-14);
         assert_relative_eq!(ln_gamma(2.0), 0.0, epsilon = 1e-14);
-        assert_relative_eq!(ln_gamma(5.0), 24f64.ln(), epsilon = 1e-13);
-        assert_relative_eq!(ln_gamma(0.5), PI.sqrt().ln(), epsilon = 1e-13);
-        assert_relative_eq!(ln_gamma(2.5), (0.75 * PI.sqrt()).ln(), epsilon = 1e-13);
-        assert_relative_eq!(ln_gamma(1.25), 0.906_402_477_055_477f64.ln(), epsilon = 1e-13);
+        assert_relative_eq!(ln_gamma(5.0), libm::log(24f64), epsilon = 1e-13);
+        assert_relative_eq!(ln_gamma(0.5), libm::log(PI.sqrt()), epsilon = 1e-13);
+        assert_relative_eq!(ln_gamma(2.5), libm::log(0.75 * PI.sqrt()), epsilon = 1e-13);
+        assert_relative_eq!(ln_gamma(1.25), libm::log(0.906_402_477_055_477f64), epsilon = 1e-13);
     }
 
     #[test]
     fn mantegna_sigma_for_lambda_1_5() {
         // sigma_u for lambda = 1.5: [Gamma(2.5) sin(0.75 pi) / (Gamma(1.25) 1.5 2^0.25)]^(2/3) = 0.696574...
         let m = Mantegna::new(1.5);
-        let direct =
-            ((0.75 * PI.sqrt()) * (0.75 * PI).sin() / (0.906_402_477_055_477 * 1.5 * 2f64.powf(0.25))).powf(1.0 / 1.5);
+        let direct = libm::pow(
+            (0.75 * PI.sqrt()) * libm::sin(0.75 * PI) / (0.906_402_477_055_477 * 1.5 * libm::pow(2f64, 0.25)),
+            1.0 / 1.5,
+        );
         assert_relative_eq!(m.sigma_u, direct, max_relative = 1e-12);
         assert_relative_eq!(m.sigma_u, 0.696_574_502, max_relative = 1e-8);
     }
@@ -319,9 +321,9 @@ mod tests {
         let normal = |rng: &mut ChaCha8Rng| {
             let u1 = 1.0 - unit(rng);
             let u2 = unit(rng);
-            (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+            (-2.0 * libm::log(u1)).sqrt() * libm::cos(2.0 * PI * u2)
         };
-        m.sigma_u * normal(rng) / normal(rng).abs().powf(1.0 / 1.5)
+        m.sigma_u * normal(rng) / libm::pow(normal(rng).abs(), 1.0 / 1.5)
     }
 
     #[test]

@@ -26,7 +26,7 @@ pub fn rosenbrock(x: &[f64]) -> f64 {
 /// Rastrigin, `10 D + sum (x_i^2 - 10 cos(2 pi x_i))`; minimum 0 at the origin.
 #[must_use]
 pub fn rastrigin(x: &[f64]) -> f64 {
-    10.0 * x.len() as f64 + x.iter().map(|v| v * v - 10.0 * (2.0 * PI * v).cos()).sum::<f64>()
+    10.0 * x.len() as f64 + x.iter().map(|v| v * v - 10.0 * libm::cos(2.0 * PI * v)).sum::<f64>()
 }
 
 /// Ackley, `-20 exp(-0.2 sqrt(mean x_i^2)) - exp(mean cos(2 pi x_i)) + 20 + e`;
@@ -35,8 +35,8 @@ pub fn rastrigin(x: &[f64]) -> f64 {
 pub fn ackley(x: &[f64]) -> f64 {
     let n = x.len() as f64;
     let sq = x.iter().map(|v| v * v).sum::<f64>() / n;
-    let cs = x.iter().map(|v| (2.0 * PI * v).cos()).sum::<f64>() / n;
-    -20.0 * (-0.2 * sq.sqrt()).exp() - cs.exp() + 20.0 + E
+    let cs = x.iter().map(|v| libm::cos(2.0 * PI * v)).sum::<f64>() / n;
+    -20.0 * libm::exp(-0.2 * sq.sqrt()) - libm::exp(cs) + 20.0 + E
 }
 
 /// Griewank, `sum x_i^2 / 4000 - prod cos(x_i / sqrt(i)) + 1` (i from 1);
@@ -47,7 +47,7 @@ pub fn griewank(x: &[f64]) -> f64 {
     let p: f64 = x
         .iter()
         .enumerate()
-        .map(|(i, v)| (v / ((i + 1) as f64).sqrt()).cos())
+        .map(|(i, v)| libm::cos(v / ((i + 1) as f64).sqrt()))
         .product();
     s - p + 1.0
 }
@@ -56,7 +56,7 @@ pub fn griewank(x: &[f64]) -> f64 {
 /// `-418.982887... D` at `x_i = 420.968746...` on `[-500, 500]^D`.
 #[must_use]
 pub fn schwefel_2_26(x: &[f64]) -> f64 {
-    -x.iter().map(|v| v * v.abs().sqrt().sin()).sum::<f64>()
+    -x.iter().map(|v| v * libm::sin(v.abs().sqrt())).sum::<f64>()
 }
 
 /// The minimiser of one coordinate of [`schwefel_2_26`] on `[-500, 500]`:
@@ -191,7 +191,7 @@ mod tests {
         // Griewank at (pi * sqrt(1) ... ): one cos(pi) = -1 factor.
         assert_abs_diff_eq!(griewank(&[PI]), PI * PI / 4000.0 + 2.0, epsilon = 1e-14);
         // Ackley at (1, 1): -20 exp(-0.2) - e + 20 + e.
-        assert_abs_diff_eq!(ackley(&[1.0, 1.0]), 20.0 - 20.0 * (-0.2f64).exp(), epsilon = 1e-12);
+        assert_abs_diff_eq!(ackley(&[1.0, 1.0]), 20.0 - 20.0 * libm::exp(-0.2f64), epsilon = 1e-12);
     }
 
     #[test]
@@ -202,7 +202,7 @@ mod tests {
         assert_abs_diff_eq!(v, -12_569.486_618, epsilon = 1e-5);
         // It is a stationary point: the one-dimensional derivative vanishes.
         let s = x[0].sqrt();
-        assert_abs_diff_eq!(s.sin() + 0.5 * s * s.cos(), 0.0, epsilon = 1e-12);
+        assert_abs_diff_eq!(libm::sin(s) + 0.5 * s * libm::cos(s), 0.0, epsilon = 1e-12);
         // And nothing on a dense grid of one coordinate does better.
         let best = (0..=1_000_000)
             .map(|k| -500.0 + 1e-3 * f64::from(k))

@@ -112,13 +112,13 @@ impl Power {
         let mut pow2 = [0.0; (E_MAX - E_MIN + 1) as usize];
         for (k, p) in pow2.iter_mut().enumerate() {
             // (2^e)^a with 2^e exact; 2^(a e) would amplify the rounding of a e.
-            *p = 2f64.powi((E_MIN + k as i64) as i32).powf(a);
+            *p = libm::pow(2f64.powi((E_MIN + k as i64) as i32), a);
         }
         let mut inv_c = [0.0; 128];
         let mut c_pow = [0.0; 128];
         for j in 0..128 {
             inv_c[j] = 1.0 / (1.0 + (j as f64 + 0.5) / 128.0);
-            c_pow[j] = inv_c[j].powf(-a);
+            c_pow[j] = libm::pow(inv_c[j], -a);
         }
         let mut binom = [0.0; 6];
         let mut c = 1.0;
@@ -141,7 +141,7 @@ impl Power {
         let bits = x.to_bits();
         let e = ((bits >> 52) & 0x7ff) as i64 - 1023;
         if !(E_MIN..=E_MAX).contains(&e) {
-            return x.powf(self.a);
+            return libm::pow(x, self.a);
         }
         let j = ((bits >> 45) & 0x7f) as usize;
         let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
@@ -285,7 +285,7 @@ mod tests {
         while x < 1e300 {
             for m in [1.0, 1.1, 1.41, 1.415, 1.9, 2.7] {
                 let v = x * m;
-                assert_relative_eq!(ln(v), v.ln(), max_relative = 4e-16, epsilon = 1e-300);
+                assert_relative_eq!(ln(v), libm::log(v), max_relative = 4e-16, epsilon = 1e-300);
             }
             x *= 7.3;
         }
@@ -297,7 +297,7 @@ mod tests {
     fn exp_matches_std_over_its_range() {
         let mut y = -708.0;
         while y < 709.0 {
-            assert_relative_eq!(exp(y), y.exp(), max_relative = 6e-16);
+            assert_relative_eq!(exp(y), libm::exp(y), max_relative = 6e-16);
             y += 0.137;
         }
         assert_eq!(exp(0.0), 1.0);
@@ -314,13 +314,13 @@ mod tests {
                 for m in [1.0, 1.003, 1.25, 1.4999, 1.99] {
                     let v = x * m;
                     // Rounding of t = m / c - 1 is amplified by |a|: up to 2.6e-15 measured at a = -1/0.3.
-                    assert_relative_eq!(p.pow(v), v.powf(a), max_relative = 4e-15);
+                    assert_relative_eq!(p.pow(v), libm::pow(v, a), max_relative = 4e-15);
                 }
                 x *= 1.37;
             }
             // Outside the table's exponents: the powf fallback.
-            assert_relative_eq!(p.pow(1e-100), 1e-100f64.powf(a), max_relative = 1e-15);
-            assert_relative_eq!(p.pow(1e10), 1e10f64.powf(a), max_relative = 1e-15);
+            assert_relative_eq!(p.pow(1e-100), libm::pow(1e-100f64, a), max_relative = 1e-15);
+            assert_relative_eq!(p.pow(1e10), libm::pow(1e10f64, a), max_relative = 1e-15);
         }
     }
 

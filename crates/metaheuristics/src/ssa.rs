@@ -95,7 +95,7 @@ impl Step for Ssa {
         let positions = &mut s.positions;
         let l = run.iteration() as f64;
         let total = run.budget().iterations() as f64;
-        let c1 = 2.0 * (-(4.0 * l / total).powi(2)).exp();
+        let c1 = 2.0 * libm::exp(-(4.0 * l / total).powi(2));
         s.food.copy_from_slice(run.best_position());
         for i in 0..n {
             if i < s.leaders {

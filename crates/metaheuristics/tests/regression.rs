@@ -11,6 +11,16 @@
 //! HBPO ones included (their PSO phase starts from BWOA's population and,
 //! in these runs, no clamped coordinate changed the outcome), still gives
 //! the pre-refactor values, which shows nothing else moved.
+//!
+//! A second deliberate change, on 2026-12-21: every `sin`, `cos`, `exp`,
+//! `ln` and `powf` now comes from the `libm` crate instead of the standard
+//! library (glibc gives a different last bit on CPUs with and without FMA;
+//! docs/architecture.md, "Determinism"). It moves the test functions
+//! (Rastrigin's and Ackley's cosines and exponentials, Schwefel's sine),
+//! BWOA's spiral, SSA's `c1` and FPA's Levy scale. Seven cases were
+//! re-recorded (fpa, hbpo_share03, hbpo_reflect_par, hbpo_target,
+//! pso_clamp_v, csa_reject, bwoa_nongreedy); the other fifteen still give
+//! their old values.
 
 use metaheuristics::{
     BoundaryHandling, Budget, Bwoa, Csa, Fpa, Hbpo, OptimizationResult, Optimizer, Pso, Ssa, StopReason, TestFunction,
@@ -259,27 +269,30 @@ fn cases() -> Vec<Case> {
 /// (case, best value, evaluations, fingerprint) as printed by the
 /// pre-refactor code at commit a349d5a, but for "pso" (see the module docs).
 const RECORDED: &[(&str, f64, usize, u64)] = &[
+    // Re-recorded 2026-12-21 where the values changed when `libm` replaced
+    // the standard library's transcendental functions (see the module
+    // comment).
     // Re-recorded 2026-12-15 for the velocity reversal at clamped bounds
     // (item 13); at a349d5a: ("pso", 1.746872594427637e2, 372, 0x9b4e1b60c5a49a76).
     ("pso", 1.3521216323537353e3, 372, 0xc745d358c8e43d7e),
-    ("fpa", 5.023719495799923e3, 372, 0x92565f18bd8b724e),
+    ("fpa", 5.023719495799931e3, 372, 0x902b65070735586d),
     ("csa", 3.86962015975587e5, 372, 0xed791a21e15d36c4),
     ("ssa", 1.0517332418959204e3, 372, 0x48a50775f60362a2),
     ("bwoa", 3.948458971882503e0, 372, 0x900ce8d4f7a3857f),
     ("hbpo", 3.9601476987786843e0, 372, 0x40d8c80e83ade050),
     ("hbpo_ackley", 6.185718604001522e-12, 420, 0x054c992b696ad67e),
-    ("hbpo_share03", 6.1762183598796945e0, 189, 0x7c08047fcf2598e6),
+    ("hbpo_share03", 6.1762183598796945e0, 189, 0x4d312b434e08c890),
     ("hbpo_reinit", -1.1359361930944144e3, 208, 0x244afba04f374cf1),
-    ("hbpo_reflect_par", 1.2532616077245984e-2, 208, 0xac344a409dcc74b6),
+    ("hbpo_reflect_par", 1.2532616077245984e-2, 208, 0x959481b93fdb82f4),
     ("hbpo_maxeval", 3.141957094499048e-7, 137, 0x4f38ca5209306792),
     ("hbpo_maxeval_in_bwoa", 2.9093133881328725e0, 95, 0xa4ff6aa1efcaeb1c),
-    ("hbpo_target", 9.4684393551127e-4, 110, 0xc7c371a6ca68579c),
+    ("hbpo_target", 9.468439355112691e-4, 110, 0x0f691d2d43bc6566),
     ("hbpo_stall", 0e0, 174, 0xbc226caae5b422b7),
-    ("pso_clamp_v", 2.078160929623739e0, 210, 0xf02d10a7166428fd),
+    ("pso_clamp_v", 2.078160929623739e0, 210, 0xff06e96654b80427),
     ("fpa_reinit", -1.3023810212048074e3, 210, 0xedb2b9c8ee2ebbc2),
-    ("csa_reject", -7.314210240816772e2, 150, 0xb5d98c28cb54c8ad),
+    ("csa_reject", -7.314210240816772e2, 150, 0xf497de9546847e9a),
     ("ssa_leaders", 2.0397204062262563e1, 50, 0xc6dec2f19ac0123d),
-    ("bwoa_nongreedy", 1.5499940494216435e-2, 100, 0x30abace3f86c47b3),
+    ("bwoa_nongreedy", 1.5499940494216435e-2, 100, 0xaf10f4d578a7c984),
     ("pso_one_iter", 3.9360307620124254e3, 6, 0x1c4ae1c3805bbb7c),
     ("hbpo_custom", 4.468574856437795e-1, 248, 0x27742c519b9e0eac),
     ("hbpo_one_iter", 9.269876295042991e1, 6, 0x03d18ef90e9cc352),

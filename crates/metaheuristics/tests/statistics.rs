@@ -80,15 +80,15 @@ fn mann_whitney_with_ties() {
 /// approximation beyond R's limit of 50 (SciPy 1.17.1 values for the same data).
 #[test]
 fn mann_whitney_larger_samples() {
-    let a: Vec<f64> = (0..40).map(|i| f64::from(i).sin()).collect();
-    let b: Vec<f64> = (0..45).map(|j| (f64::from(j) * 1.7 + 100.0).sin() + 0.3).collect();
+    let a: Vec<f64> = (0..40).map(|i| libm::sin(f64::from(i))).collect();
+    let b: Vec<f64> = (0..45).map(|j| libm::sin(f64::from(j) * 1.7 + 100.0) + 0.3).collect();
     let t = mann_whitney_u(&a, &b).expect("valid");
     assert_eq!((t.u, t.method), (700.0, MannWhitneyMethod::Exact));
     assert_relative_eq!(t.p_value, 0.078_956_951_478_619_68, max_relative = 1e-10);
     let t = mann_whitney_u_with(&a, &b, MannWhitneyMethod::Asymptotic).expect("valid");
     assert_relative_eq!(t.p_value, 0.079_003_146_808_624_77, max_relative = 1e-12);
-    let a: Vec<f64> = (0..60).map(|i| f64::from(i).sin()).collect();
-    let b: Vec<f64> = (0..55).map(|j| (f64::from(j) * 1.7 + 100.0).sin() + 0.3).collect();
+    let a: Vec<f64> = (0..60).map(|i| libm::sin(f64::from(i))).collect();
+    let b: Vec<f64> = (0..55).map(|j| libm::sin(f64::from(j) * 1.7 + 100.0) + 0.3).collect();
     let t = mann_whitney_u(&a, &b).expect("valid");
     assert_eq!((t.u, t.method), (1263.0, MannWhitneyMethod::Asymptotic));
     assert_relative_eq!(t.p_value, 0.030_465_534_794_835_894, max_relative = 1e-12);

@@ -229,7 +229,7 @@ impl InflationConfig {
         if !DistanceField::touches(distance, self.inflation_radius) {
             return FREE_SPACE;
         }
-        let factor = (-self.cost_scaling_factor * (distance - self.inscribed_radius)).exp();
+        let factor = libm::exp(-self.cost_scaling_factor * (distance - self.inscribed_radius));
         // In [0, 252]: the factor is in [0, 1] beyond the inscribed radius
         // (and a hair above 1 within its tolerance, which the min keeps at 252).
         (f64::from(INSCRIBED_INFLATED_OBSTACLE - 1) * factor.min(1.0)) as u8

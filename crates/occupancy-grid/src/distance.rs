@@ -230,7 +230,11 @@ mod tests {
             for ix in 0..7 {
                 let dx = ix as f64 - 2.0;
                 let dy = iy as f64 - 1.0;
-                assert_abs_diff_eq!(f.cell_distance(ix, iy).unwrap(), 0.5 * dx.hypot(dy), epsilon = 1e-12);
+                assert_abs_diff_eq!(
+                    f.cell_distance(ix, iy).unwrap(),
+                    0.5 * libm::hypot(dx, dy),
+                    epsilon = 1e-12
+                );
             }
         }
         assert_eq!(f.clearance(Point::new(-0.1, 0.0)), 0.0);

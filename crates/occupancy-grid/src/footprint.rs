@@ -73,7 +73,7 @@ enum Kind {
 /// # fn main() -> Result<(), occupancy_grid::GridError> {
 /// let robot = Footprint::rectangle(0.8, 0.5)?; // 0.8 m long (along the heading), 0.5 m wide
 /// assert_eq!(robot.inscribed_radius(), 0.25);
-/// assert!((robot.circumscribed_radius() - 0.4f64.hypot(0.25)).abs() < 1e-12);
+/// assert!((robot.circumscribed_radius() - libm::hypot(0.4f64, 0.25)).abs() < 1e-12);
 /// // Nav2 footprints are point lists; either orientation is accepted.
 /// let same = Footprint::polygon(&[
 ///     Point::new(0.4, 0.25), Point::new(0.4, -0.25), Point::new(-0.4, -0.25), Point::new(-0.4, 0.25),
@@ -188,7 +188,7 @@ impl Footprint {
         let degenerate = GridError::InvalidShape {
             reason: "the footprint vertices span no area (collinear or coincident); give the corners of the robot's outline",
         };
-        let extent = vertices.iter().fold(0.0f64, |m, v| m.max(v.x.hypot(v.y)));
+        let extent = vertices.iter().fold(0.0f64, |m, v| m.max(libm::hypot(v.x, v.y)));
         if extent == 0.0 {
             return Err(degenerate);
         }
@@ -237,7 +237,7 @@ impl Footprint {
             .map(|i| {
                 let (a, b, c) = (hull[(i + m - 1) % m], hull[i], hull[(i + 1) % m]);
                 let (e1, e2) = (b - a, c - b);
-                (e1.x * e2.y - e1.y * e2.x).atan2(e1.dot(&e2))
+                libm::atan2(e1.x * e2.y - e1.y * e2.x, e1.dot(&e2))
             })
             .sum();
         if m < 3 || turning > core::f64::consts::TAU + 1e-6 {
@@ -266,7 +266,7 @@ impl Footprint {
                 }
             })
             .collect();
-        let circumscribed = hull.iter().fold(0.0f64, |r, v| r.max(v.x.hypot(v.y)));
+        let circumscribed = hull.iter().fold(0.0f64, |r, v| r.max(libm::hypot(v.x, v.y)));
         let min_offset = edges.iter().fold(f64::INFINITY, |r, e| r.min(e.offset));
         Ok(Self {
             kind: Kind::Polygon {
@@ -333,7 +333,7 @@ impl Footprint {
                 (0..n)
                     .map(|i| {
                         let a = step * i as f64;
-                        Point::new(b.radius * a.cos(), b.radius * a.sin())
+                        Point::new(b.radius * libm::cos(a), b.radius * libm::sin(a))
                     })
                     .collect()
             }
@@ -344,7 +344,7 @@ impl Footprint {
     /// The outline placed at `position` and rotated by `theta` (world
     /// coordinates), as [`Footprint::outline`].
     pub fn outline_at(&self, position: Point, theta: f64, disc_segments: usize) -> Vec<Point> {
-        let (s, c) = theta.sin_cos();
+        let (s, c) = libm::sincos(theta);
         self.outline(disc_segments)
             .into_iter()
             .map(|v| Point::new(position.x + c * v.x - s * v.y, position.y + s * v.x + c * v.y))
@@ -354,7 +354,7 @@ impl Footprint {
     /// Whether the point `q` (robot frame) lies in the closed footprint.
     pub fn contains_local(&self, q: Point) -> bool {
         match &self.kind {
-            Kind::Disc(b) => q.x.hypot(q.y) <= b.radius,
+            Kind::Disc(b) => libm::hypot(q.x, q.y) <= b.radius,
             Kind::Polygon { edges, .. } => edges.iter().all(|e| e.nx * q.x + e.ny * q.y <= e.offset),
         }
     }

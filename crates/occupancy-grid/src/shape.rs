@@ -134,11 +134,11 @@ impl ObstacleShape {
             return Err(degenerate);
         }
         // An exact power-of-two scale that brings the largest coordinate into [0.5, 1).
-        let exponent = largest.log2().floor() as i32 + 1;
+        let exponent = libm::log2(largest).floor() as i32 + 1;
         let (down, up) = (2f64.powi(-exponent), 2f64.powi(exponent));
         let scaled: Vec<Point> = vertices.iter().map(|v| Point::new(v.x * down, v.y * down)).collect();
         let hull = hull::convex_hull(scaled);
-        let extent_scaled = hull.iter().fold(0.0f64, |m, v| m.max(v.x.hypot(v.y)));
+        let extent_scaled = hull.iter().fold(0.0f64, |m, v| m.max(libm::hypot(v.x, v.y)));
         if hull.len() < 3 || hull::area2(&hull) <= MIN_POLYGON_AREA_RATIO * extent_scaled * extent_scaled {
             return Err(degenerate);
         }
@@ -195,7 +195,7 @@ impl ObstacleShape {
         let vertices: Vec<Point> = (0..sides)
             .map(|i| {
                 let a = step * i as f64;
-                Point::new(circumradius * a.cos(), circumradius * a.sin())
+                Point::new(circumradius * libm::cos(a), circumradius * libm::sin(a))
             })
             .collect();
         Self::convex_polygon(&vertices)
@@ -235,7 +235,7 @@ impl ObstacleShape {
                 (0..n)
                     .map(|i| {
                         let a = step * i as f64;
-                        Point::new(b.radius * a.cos(), b.radius * a.sin())
+                        Point::new(b.radius * libm::cos(a), b.radius * libm::sin(a))
                     })
                     .collect()
             }

@@ -25,7 +25,7 @@ fn formula(d: f64, c: &InflationConfig) -> u8 {
     } else if touches(d, c.inscribed_radius()) {
         INSCRIBED_INFLATED_OBSTACLE
     } else if touches(d, c.inflation_radius()) {
-        (252.0 * (-c.cost_scaling_factor() * (d - c.inscribed_radius())).exp()).floor() as u8
+        (252.0 * libm::exp(-c.cost_scaling_factor() * (d - c.inscribed_radius()))).floor() as u8
     } else {
         0
     }

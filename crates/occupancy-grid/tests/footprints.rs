@@ -41,7 +41,7 @@ impl Spec {
                 &(0..n)
                     .map(|i| {
                         let a = phase + core::f64::consts::TAU * i as f64 / n as f64;
-                        Point::new(r * res * a.cos() + 0.3 * r * res, r * res * a.sin())
+                        Point::new(r * res * libm::cos(a) + 0.3 * r * res, r * res * libm::sin(a))
                     })
                     .collect::<Vec<_>>(),
             ),
@@ -68,7 +68,7 @@ fn brute_free(grid: &OccupancyGrid, fp: &Footprint, pose: Pose2) -> Option<bool>
     let res = grid.resolution();
     let r = fp.circumscribed_radius();
     let tol = TOUCH_TOLERANCE * r;
-    let (s, c) = pose.theta.sin_cos();
+    let (s, c) = libm::sincos(pose.theta);
     // Edge normals and offsets from the public vertices, rotated to the world.
     let edges: Vec<(f64, f64, f64)> = fp.vertices().map_or_else(Vec::new, |v| {
         (0..v.len())
@@ -148,7 +148,7 @@ proptest! {
             polygon_point_distance(&outline, fp.is_disc(), fp.circumscribed_radius(), c) - size
         } else {
             sat_separation(&outline, fp.is_disc(), fp.circumscribed_radius(), &shape.outline(0).iter().map(|v| {
-                let (s, k) = angle.sin_cos();
+                let (s, k) = libm::sincos(angle);
                 Point::new(c.x + k * v.x - s * v.y, c.y + s * v.x + k * v.y)
             }).collect::<Vec<_>>())
         };

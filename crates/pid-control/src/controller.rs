@@ -93,7 +93,7 @@ pub fn paper_errors(pose: &Pose2, reference: &Pose2, standoff: f64) -> (f64, f64
     let dy = reference.y - pose.y;
     let d = (dx * dx + dy * dy).sqrt();
     let target = if d > LINE_OF_SIGHT_MIN_DISTANCE {
-        dy.atan2(dx)
+        libm::atan2(dy, dx)
     } else {
         reference.theta
     };

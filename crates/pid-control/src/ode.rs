@@ -47,7 +47,7 @@
 //! }
 //! let options = OdeOptions::tight();
 //! let end = Dopri5::new(options).integrate(&Decay, 0.0, [1.0], 2.0, |_| true)?;
-//! assert!((end.y[0] - (-2.0f64).exp()).abs() < 1e-9);
+//! assert!((end.y[0] - libm::exp(-2.0f64)).abs() < 1e-9);
 //! # Ok(()) }
 //! ```
 

@@ -137,7 +137,7 @@ proptest! {
     /// A fixed goal (a set-point step at t = 0) is reached to within d_o + 1 cm.
     #[test]
     fn pid_tracker_reaches_a_fixed_goal(goal in near_pose(), heading in -3.0f64..3.0) {
-        prop_assume!(goal.x.hypot(goal.y) > 0.2);
+        prop_assume!(libm::hypot(goal.x, goal.y) > 0.2);
         // A set-point jump at t = 0 from the robot's position to the goal.
         let step = Step::new(0.0, 0.0, 1.0, 30.0).unwrap().with_start(goal.x, goal.y - 1.0).unwrap();
         let mut c = TrackingController::new(TrackingGains::from([2.0, 0.0, 0.0, 6.0, 0.0, 0.0]))

@@ -72,7 +72,7 @@ fn a_run_too_long_to_record_is_a_typed_error() {
 
 /// Log-uniform in [10^lo, 10^hi].
 fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
-    (lo..hi).prop_map(|e| 10f64.powf(e))
+    (lo..hi).prop_map(|e| libm::pow(10f64, e))
 }
 
 proptest! {

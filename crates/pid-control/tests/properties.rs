@@ -79,7 +79,7 @@ proptest! {
         if p.distance(&r) > 1e-6 {
             // Turning the robot by e_theta makes it face the reference.
             let h = p.theta + et;
-            let ahead = (r.x - p.x) * h.cos() + (r.y - p.y) * h.sin();
+            let ahead = (r.x - p.x) * libm::cos(h) + (r.y - p.y) * libm::sin(h);
             prop_assert!((ahead - p.distance(&r)).abs() < 1e-9 * (1.0 + p.distance(&r)));
         }
     }

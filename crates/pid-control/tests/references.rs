@@ -35,7 +35,7 @@ fn fd<R: Reference>(r: &R, t: f64) -> (ReferenceSample, Fd) {
 
 /// Checks a unicycle reference: p' = v (cos, sin), theta' = omega, v' = accel, omega' = alpha.
 fn check_unicycle(s: &ReferenceSample, d: &Fd, tol: f64) -> Result<(), TestCaseError> {
-    let (sin, cos) = s.pose.theta.sin_cos();
+    let (sin, cos) = libm::sincos(s.pose.theta);
     prop_assert!((d.xd - s.v * cos).abs() < tol, "x' {} vs {}", d.xd, s.v * cos);
     prop_assert!((d.yd - s.v * sin).abs() < tol, "y' {} vs {}", d.yd, s.v * sin);
     prop_assert!((d.thetad - s.omega).abs() < tol, "theta' {} vs {}", d.thetad, s.omega);
@@ -68,7 +68,7 @@ proptest! {
         // Skip samples that straddle a vertex (piecewise-constant rates change there).
         prop_assume!(a.omega == b.omega && a.v == b.v);
         let (s, d) = fd(&p, t);
-        prop_assert!((d.xd.hypot(d.yd) - s.v.abs()).abs() < 1e-6, "speed {} vs {}", d.xd.hypot(d.yd), s.v);
+        prop_assert!((libm::hypot(d.xd, d.yd) - s.v.abs()).abs() < 1e-6, "speed {} vs {}", libm::hypot(d.xd, d.yd), s.v);
         prop_assert!((d.thetad - s.omega).abs() < 1e-6);
         let tangent = p.clone().with_tangent_headings();
         let (s, d) = fd(&tangent, t);
@@ -102,7 +102,7 @@ proptest! {
         let s = p.sample(t0 + u * p.travel_time());
         let speed = s.v.abs();
         prop_assert!(speed > 0.0 || u == 0.0);
-        prop_assert!((s.pose.x.hypot(s.pose.y)) <= u * p.length() + 1e-9);
+        prop_assert!((libm::hypot(s.pose.x, s.pose.y)) <= u * p.length() + 1e-9);
     }
 }
 

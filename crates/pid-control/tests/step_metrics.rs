@@ -8,7 +8,7 @@ use approx::assert_abs_diff_eq;
 use pid_control::{ise, itae, step_metrics};
 
 fn first_order(t: f64, tau: f64) -> f64 {
-    1.0 - (-t / tau).exp()
+    1.0 - libm::exp(-t / tau)
 }
 
 /// Unit step response of omega_n² / (s² + 2 zeta omega_n s + omega_n²).
@@ -16,13 +16,13 @@ fn second_order(t: f64, zeta: f64, wn: f64) -> f64 {
     if zeta < 1.0 {
         let wd = wn * (1.0 - zeta * zeta).sqrt();
         let k = zeta / (1.0 - zeta * zeta).sqrt();
-        1.0 - (-zeta * wn * t).exp() * ((wd * t).cos() + k * (wd * t).sin())
+        1.0 - libm::exp(-zeta * wn * t) * (libm::cos(wd * t) + k * libm::sin(wd * t))
     } else if zeta == 1.0 {
-        1.0 - (-wn * t).exp() * (1.0 + wn * t)
+        1.0 - libm::exp(-wn * t) * (1.0 + wn * t)
     } else {
         let r = (zeta * zeta - 1.0).sqrt();
         let (p1, p2) = (wn * (zeta - r), wn * (zeta + r));
-        1.0 - (p2 * (-p1 * t).exp() - p1 * (-p2 * t).exp()) / (p2 - p1)
+        1.0 - (p2 * libm::exp(-p1 * t) - p1 * libm::exp(-p2 * t)) / (p2 - p1)
     }
 }
 
@@ -37,11 +37,11 @@ fn first_order_rise_time_is_tau_ln9() {
         let t = grid(tau / 2000.0, 12.0 * tau);
         let y: Vec<f64> = t.iter().map(|&t| 3.0 * first_order(t, tau)).collect();
         let m = step_metrics(&t, &y, 0.0, 3.0).unwrap();
-        assert_abs_diff_eq!(m.rise_time.unwrap(), tau * 9f64.ln(), epsilon = 1e-6 * tau);
+        assert_abs_diff_eq!(m.rise_time.unwrap(), tau * libm::log(9f64), epsilon = 1e-6 * tau);
         assert_eq!(m.overshoot_percent, 0.0);
         // 2% band: 1 - exp(-t/tau) = 0.98 at t = tau ln 50.
-        assert_abs_diff_eq!(m.settling_time.unwrap(), tau * 50f64.ln(), epsilon = 1e-6 * tau);
-        assert!(m.steady_state_error < 3.0 * (-12.0f64).exp() * 1.001);
+        assert_abs_diff_eq!(m.settling_time.unwrap(), tau * libm::log(50f64), epsilon = 1e-6 * tau);
+        assert!(m.steady_state_error < 3.0 * libm::exp(-12.0f64) * 1.001);
     }
 }
 
@@ -52,7 +52,7 @@ fn second_order_overshoot_closed_form() {
         let t = grid(1e-4, 60.0 / (zeta * wn));
         let y: Vec<f64> = t.iter().map(|&t| second_order(t, zeta, wn)).collect();
         let m = step_metrics(&t, &y, 0.0, 1.0).unwrap();
-        let expected = 100.0 * (-zeta * PI / (1.0 - zeta * zeta).sqrt()).exp();
+        let expected = 100.0 * libm::exp(-zeta * PI / (1.0 - zeta * zeta).sqrt());
         assert_abs_diff_eq!(m.overshoot_percent, expected, epsilon = 1e-5);
         // Peak at t = pi / omega_d.
         let wd = wn * (1.0 - zeta * zeta).sqrt();
@@ -68,17 +68,17 @@ fn ise_of_known_signals() {
     let t = grid(dt, 2.0 * PI);
     // grid() rounds 2 pi / dt, so integrate up to the grid's end exactly.
     let end = *t.last().unwrap();
-    let s: Vec<f64> = t.iter().map(|t| t.sin()).collect();
+    let s: Vec<f64> = t.iter().map(|&t| libm::sin(t)).collect();
     assert_abs_diff_eq!(
         ise(&s, dt).unwrap(),
-        end / 2.0 - (2.0 * end).sin() / 4.0,
+        end / 2.0 - libm::sin(2.0 * end) / 4.0,
         epsilon = 1e-6
     );
     let t = grid(dt, 5.0);
-    let e: Vec<f64> = t.iter().map(|t| (-t).exp()).collect();
-    assert_abs_diff_eq!(ise(&e, dt).unwrap(), (1.0 - (-10.0f64).exp()) / 2.0, epsilon = 1e-6);
+    let e: Vec<f64> = t.iter().map(|t| libm::exp(-t)).collect();
+    assert_abs_diff_eq!(ise(&e, dt).unwrap(), (1.0 - libm::exp(-10.0f64)) / 2.0, epsilon = 1e-6);
     // ITAE of e^{-t} on [0, 5]: 1 - 6 e^{-5}.
-    assert_abs_diff_eq!(itae(&e, dt).unwrap(), 1.0 - 6.0 * (-5.0f64).exp(), epsilon = 1e-6);
+    assert_abs_diff_eq!(itae(&e, dt).unwrap(), 1.0 - 6.0 * libm::exp(-5.0f64), epsilon = 1e-6);
 }
 
 fn parse(field: &str) -> Option<f64> {

@@ -183,8 +183,8 @@ impl Neighbourhood {
     fn of(self, s: &Search<'_, '_>, tree: &Tree, b: [f64; 2]) -> Vec<(NodeId, f64)> {
         let n = tree.len() as f64 + 1.0;
         match self {
-            Self::Radius { gamma, .. } => tree.within(b, (gamma * (n.ln() / n).sqrt()).min(s.step)),
-            Self::KNearest { k_rrt } => tree.nearest_k(b, (k_rrt * n.ln()).ceil().max(1.0) as usize),
+            Self::Radius { gamma, .. } => tree.within(b, (gamma * (libm::log(n) / n).sqrt()).min(s.step)),
+            Self::KNearest { k_rrt } => tree.nearest_k(b, (k_rrt * libm::log(n)).ceil().max(1.0) as usize),
         }
     }
 }

@@ -265,7 +265,11 @@ impl<'w> SegmentValidator<'w> {
         let inv_n = 1.0 / n as f64;
         let step = (d.x * d.x + d.y * d.y).sqrt() * inv_n;
         let r = self.radius;
-        let theta = if self.polygon.is_some() { d.y.atan2(d.x) } else { 0.0 };
+        let theta = if self.polygon.is_some() {
+            libm::atan2(d.y, d.x)
+        } else {
+            0.0
+        };
         let mut i = 0usize;
         while i <= n {
             let s = i as f64 * inv_n;
@@ -317,7 +321,11 @@ impl<'w> SegmentValidator<'w> {
         let inv_n = 1.0 / n as f64;
         let step = (d.x * d.x + d.y * d.y).sqrt() * inv_n;
         let per_state = step + bound.speed * dt.abs() * inv_n;
-        let theta = if self.polygon.is_some() { d.y.atan2(d.x) } else { 0.0 };
+        let theta = if self.polygon.is_some() {
+            libm::atan2(d.y, d.x)
+        } else {
+            0.0
+        };
         let mut i = 0usize;
         while i <= n {
             let s = i as f64 * inv_n;
@@ -385,7 +393,7 @@ pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     } else {
         0.0
     };
-    (p.x - (a.x + u * dx)).hypot(p.y - (a.y + u * dy))
+    libm::hypot(p.x - (a.x + u * dx), p.y - (a.y + u * dy))
 }
 
 /// Distance between the segments `[a, b]` and `[c, e]` (0 when they cross).

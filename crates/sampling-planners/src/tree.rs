@@ -188,13 +188,13 @@ impl Tree {
 /// [`Path::from_points`](occupancy_grid::Path::from_points) heads a pose).
 #[inline]
 pub(crate) fn heading(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (b[1] - a[1]).atan2(b[0] - a[0])
+    libm::atan2(b[1] - a[1], b[0] - a[0])
 }
 
 /// Euclidean distance.
 #[inline]
 pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (b[0] - a[0]).hypot(b[1] - a[1])
+    libm::hypot(b[0] - a[0], b[1] - a[1])
 }
 
 #[cfg(test)]

@@ -34,7 +34,7 @@ fn dense_footprint_free(world: &World, path: &Path, vd: f64, mut visit: impl FnM
     for i in 0..poses.len().saturating_sub(1) {
         let (a, b) = (poses[i].position(), poses[i + 1].position());
         let d = b - a;
-        let theta = d.y.atan2(d.x);
+        let theta = libm::atan2(d.y, d.x);
         let n = ((d.norm() / vd).ceil() as usize).max(1);
         for k in 0..=n {
             let s = k as f64 / n as f64;
@@ -96,7 +96,7 @@ proptest! {
         prop_assert!(v.checks_turns());
         for ((x, y), angle, len, t_a, dt, vd, turn_to) in segments {
             let a = Point::new(x, y);
-            let b = Point::new(x + len * angle.cos(), y + len * angle.sin());
+            let b = Point::new(x + len * libm::cos(angle), y + len * libm::sin(angle));
             let want = sc.world.segment_pose_free_at(a, t_a, b, t_a + dt, vd);
             prop_assert_eq!(v.is_free_at(a, t_a, b, t_a + dt, vd), want, "{:?} -> {:?} at {} vd {}", a, b, t_a, vd);
             prop_assert_eq!(v.is_free_static(a, b, vd) && v.is_free_moving(a, t_a, b, t_a + dt, vd), want);
@@ -173,7 +173,7 @@ fn a_long_robot_passes_a_corridor_lengthwise() {
                     // fits (0.5 |sin| + 0.2 |cos| <= 0.375, the occupied cell
                     // centres' half-gap); 30 degrees is far from crosswise.
                     assert!(
-                        pose.theta.sin().abs() < 0.5,
+                        libm::sin(pose.theta).abs() < 0.5,
                         "{} seed {seed}: heading {} in the corridor at ({}, {})",
                         entry.id,
                         pose.theta,

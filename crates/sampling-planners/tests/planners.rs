@@ -201,7 +201,7 @@ fn informed_sampling_shortens_paths_for_the_same_budget() {
         .unwrap();
     // Round the top (or bottom) corners of the box grown by the radius: a
     // lower bound (the cells inflate it a little more).
-    let shortest = 2.0 * 3.85f64.hypot(3.15) + 2.3;
+    let shortest = 2.0 * libm::hypot(3.85f64, 3.15) + 2.3;
     let (mut informed_sum, mut plain_sum) = (0.0, 0.0);
     for seed in 0..8 {
         let a = InformedRrtStar::with_seed(config, seed).plan(&req).unwrap();

@@ -124,7 +124,7 @@ proptest! {
         let v = SegmentValidator::new(&sc.world);
         for ((x, y), angle, len, t_a, dt, vd) in segments {
             let a = Point::new(x, y);
-            let b = Point::new(x + len * angle.cos(), y + len * angle.sin());
+            let b = Point::new(x + len * libm::cos(angle), y + len * libm::sin(angle));
             let want = sc.world.segment_is_free_at(a, t_a, b, t_a + dt, vd);
             prop_assert_eq!(v.is_free_at(a, t_a, b, t_a + dt, vd), want, "{:?} -> {:?} at {}..{} vd {}", a, b, t_a, t_a + dt, vd);
             // The static and moving halves combine to the whole.

@@ -1,10 +1,11 @@
 //! Plain RRT* is pinned bit for bit: the sharing with Informed RRT* and the
 //! k-nearest variant must not change a single draw or comparison of it.
 //!
-//! Recorded on x86-64 Linux before Informed RRT* shared the loop (`ln` and
-//! `hypot` come from the platform's libm, so other targets may round
-//! differently and are not pinned).
-#![cfg(all(target_arch = "x86_64", target_os = "linux"))]
+//! Recorded on x86-64 Linux before Informed RRT* shared the loop, and
+//! re-recorded on 2026-12-21 when `ln` and `hypot` moved from the
+//! platform's C library to the `libm` crate (docs/architecture.md,
+//! "Determinism"): since then the same bits on every x86-64 CPU and OS.
+#![cfg(target_arch = "x86_64")]
 
 mod strategies;
 
@@ -79,23 +80,27 @@ fn plans() -> Vec<(String, u64)> {
 #[test]
 fn plain_rrt_star_is_bit_identical_to_before_informed_rrt_star() {
     let want: &[(&str, u64)] = &[
-        ("static/default/0", 0x585413ae1d682275),
-        ("static/default/7", 0x2d8b42e745b63b47),
-        ("static/shortcut-5m/0", 0x3c13255822ea1e1b),
-        ("static/shortcut-5m/7", 0x2a7f60f2413a13c6),
-        ("static/first/0", 0x1e9893b7d7811de5),
-        ("static/first/7", 0xa4afb0636dd7c9d9),
-        ("moving/default/0", 0xbaeee8e9a5c989b9),
-        ("moving/default/7", 0x2bd048d279597083),
-        ("moving/shortcut-5m/0", 0x9ac26779f688d2d3),
-        ("moving/shortcut-5m/7", 0xa4d0e9e20479a220),
-        ("moving/first/0", 0x1e9893b7d7811de5),
-        ("moving/first/7", 0xa4afb0636dd7c9d9),
+        ("static/default/0", 0x887c40166a7037a3),
+        ("static/default/7", 0x424de310639336f6),
+        ("static/shortcut-5m/0", 0x7d5c06475c93ad2f),
+        ("static/shortcut-5m/7", 0x158b0753e190e2ec),
+        ("static/first/0", 0x7f36c03bc27ee26c),
+        ("static/first/7", 0x940942e464f49580),
+        ("moving/default/0", 0x5e8629d4ac7b3bf9),
+        ("moving/default/7", 0x8e26a9af9392c861),
+        ("moving/shortcut-5m/0", 0x87ea17c39d0de43f),
+        ("moving/shortcut-5m/7", 0x5448772eead6aa56),
+        ("moving/first/0", 0x7f36c03bc27ee26c),
+        ("moving/first/7", 0x940942e464f49580),
     ];
     let got = plans();
     assert_eq!(got.len(), want.len());
+    let mut differ = Vec::new();
     for (name, h) in want {
         let g = got.iter().find(|(n, _)| n == name).map(|(_, h)| *h);
-        assert_eq!(g, Some(*h), "{name}");
+        if g != Some(*h) {
+            differ.push(format!("(\"{name}\", {:#018x}),", g.unwrap_or(0)));
+        }
     }
+    assert!(differ.is_empty(), "fingerprints differ:\n{}", differ.join("\n"));
 }

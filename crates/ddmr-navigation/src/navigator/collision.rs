@@ -114,7 +114,7 @@ fn collision_within(
             let (c, r) = reach_circle(o, now, horizon);
             let dx = (lo.x - c.x).max(c.x - hi.x).max(0.0);
             let dy = (lo.y - c.y).max(c.y - hi.y).max(0.0);
-            dx.hypot(dy) <= r + radius
+            libm::hypot(dx, dy) <= r + radius
         })
         .collect();
     if near.is_empty() {

@@ -108,7 +108,11 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         let mut error = None;
         'aims: for aim in kept {
             let d = aim - here;
-            let heading = if d.norm() > 1e-9 { d.y.atan2(d.x) } else { pose.theta };
+            let heading = if d.norm() > 1e-9 {
+                libm::atan2(d.y, d.x)
+            } else {
+                pose.theta
+            };
             let goal_pose = Pose2::new(aim.x, aim.y, heading);
             for without_margin in [false, true] {
                 let world: &World = match (&predicted, &self.static_worlds) {

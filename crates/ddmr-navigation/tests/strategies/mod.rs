@@ -160,7 +160,7 @@ pub fn fixed_goal(x: f64, y: f64) -> Goal {
 
 /// The heading from `a` to `b`.
 pub fn heading(a: Point, b: Point) -> f64 {
-    (b.y - a.y).atan2(b.x - a.x)
+    libm::atan2(b.y - a.y, b.x - a.x)
 }
 
 /// A moving disc: (from, to, speed, radius).

@@ -52,7 +52,7 @@ impl Problem<'_, '_, '_> {
         let mut n = 1;
         if self.request.goal_heading_tolerance.is_none() {
             // Heading free: also aim along the line from the node to the goal.
-            let bearing = (goal.y - node.pose.y).atan2(goal.x - node.pose.x);
+            let bearing = libm::atan2(goal.y - node.pose.y, goal.x - node.pose.x);
             if angle_diff(bearing, goal.theta).abs() > 1e-9 {
                 targets[1] = Pose2::new(goal.x, goal.y, bearing);
                 n = 2;
@@ -143,8 +143,8 @@ pub(super) fn goal_region_slack(
             let a = TAU * f64::from(i) / f64::from(dirs);
             for dth in [-dh, 0.0, dh] {
                 let q = Pose2::new(
-                    goal.x + ring * tolerance * a.cos(),
-                    goal.y + ring * tolerance * a.sin(),
+                    goal.x + ring * tolerance * libm::cos(a),
+                    goal.y + ring * tolerance * libm::sin(a),
                     normalize_angle(goal.theta + dth),
                 );
                 if let Some(l) = len(q) {

@@ -13,7 +13,7 @@ use crate::curve::SegmentKind;
 
 /// Chord of an arc of length `l` and radius `r`.
 pub(super) fn chord(l: f64, r: f64) -> f64 {
-    2.0 * r * (0.5 * l / r).min(FRAC_PI_2_MAX).sin()
+    2.0 * r * libm::sin((0.5 * l / r).min(FRAC_PI_2_MAX))
 }
 
 /// Half-angles beyond a quarter turn make the chord shrink again; the
@@ -228,7 +228,7 @@ mod tests {
         assert_abs_diff_eq!(l, 2.0 * PI / 6.0, epsilon = 1e-12);
         // The bin is the largest square the sharpest primitive leaves.
         let bin = planner.position_bin_for(0.1).expect("valid");
-        assert_abs_diff_eq!(bin, 2.0 * 2.0 * (PI / 12.0).sin() / SQRT_2, epsilon = 1e-12);
+        assert_abs_diff_eq!(bin, 2.0 * 2.0 * libm::sin(PI / 12.0) / SQRT_2, epsilon = 1e-12);
         // On a coarse map the primitive grows by whole bins until it leaves a cell.
         let coarse = planner.primitive_length_for(1.0).expect("valid");
         assert!(chord(coarse, 2.0) >= SQRT_2);

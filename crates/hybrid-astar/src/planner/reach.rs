@@ -20,21 +20,21 @@ use ddmr_kinematics::{Pose2, angle_diff};
 #[inline]
 pub(super) fn reach_bound(p: &Pose2, gx: f64, gy: f64, tol: f64, r: f64, reverse: bool) -> f64 {
     let (dx, dy) = (gx - p.x, gy - p.y);
-    let d = dx.hypot(dy);
+    let d = libm::hypot(dx, dy);
     if d <= tol {
         return 0.0;
     }
-    let mut b = angle_diff(dy.atan2(dx), p.theta).abs();
+    let mut b = angle_diff(libm::atan2(dy, dx), p.theta).abs();
     if reverse && b > FRAC_PI_2 {
         b = PI - b;
     }
-    let b = (b - (tol / d).min(1.0).asin()).max(0.0);
+    let b = (b - libm::asin((tol / d).min(1.0))).max(0.0);
     let d = d - tol;
-    let sb = b.sin();
+    let sb = libm::sin(b);
     if d > r * sb {
         r * (b - sb) + d
     } else {
-        r * (b - (sb - d / r).clamp(-1.0, 1.0).asin())
+        r * (b - libm::asin((sb - d / r).clamp(-1.0, 1.0)))
     }
 }
 
@@ -79,7 +79,7 @@ mod tests {
                     bound <= best + 1e-9,
                     "({gx}, {gy}) r {r} tol {tol} reverse {reverse}: bound {bound} > {best}"
                 );
-                assert!(bound >= (gx.hypot(gy) - tol).max(0.0) - 1e-12);
+                assert!(bound >= (libm::hypot(gx, gy) - tol).max(0.0) - 1e-12);
             }
         }
     }

@@ -49,12 +49,12 @@ impl Frame {
 
     pub(super) fn ll_theta(&mut self) -> f64 {
         let (xi, eta, _) = self.ll;
-        *self.ll_theta.get_or_insert_with(|| eta.atan2(xi))
+        *self.ll_theta.get_or_insert_with(|| libm::atan2(eta, xi))
     }
 
     pub(super) fn lr_theta(&mut self) -> f64 {
         let (xi, eta, _) = self.lr;
-        *self.lr_theta.get_or_insert_with(|| eta.atan2(xi))
+        *self.lr_theta.get_or_insert_with(|| libm::atan2(eta, xi))
     }
 }
 
@@ -78,7 +78,7 @@ pub(super) fn solve_ccc(f: &mut Frame, bound: f64) -> Option<(f64, f64, f64)> {
     if rho > 4.0 {
         return None;
     }
-    let u = -2.0 * (0.25 * rho).min(1.0).asin();
+    let u = -2.0 * libm::asin((0.25 * rho).min(1.0));
     // t + v = phi + u (mod 2 pi).
     if -u + normalize_angle(f.phi + u).abs() >= bound {
         return None;
@@ -122,7 +122,7 @@ pub(super) fn solve_base(base: Base, f: &mut Frame, bound: f64) -> Option<[f64; 
             if u + f.phi.abs() >= bound {
                 return None;
             }
-            let t = normalize_angle(f.lr_theta() + 2.0f64.atan2(u));
+            let t = normalize_angle(f.lr_theta() + libm::atan2(2.0f64, u));
             let v = normalize_angle(t - f.phi);
             (nonneg(t) && nonneg(v)).then_some([t, u, v, 0.0, 0.0])
         }
@@ -141,7 +141,7 @@ pub(super) fn solve_base(base: Base, f: &mut Frame, bound: f64) -> Option<[f64; 
             if cu > 1.0 {
                 return None;
             }
-            let u = cu.acos();
+            let u = libm::acos(cu);
             // t - v = phi + 2u (mod 2 pi).
             if 2.0 * u + normalize_angle(f.phi + 2.0 * u).abs() >= bound {
                 return None;
@@ -157,13 +157,13 @@ pub(super) fn solve_base(base: Base, f: &mut Frame, bound: f64) -> Option<[f64; 
             if !(-1.0..=1.0).contains(&cs) {
                 return None;
             }
-            let s = -cs.acos();
+            let s = -libm::acos(cs);
             // t - v = phi (mod 2 pi).
             if -2.0 * s + f.phi.abs() >= bound {
                 return None;
             }
-            let (ss, cs) = s.sin_cos();
-            let t = normalize_angle(f.lr_theta() + FRAC_PI_2 - ss.atan2(2.0 - cs));
+            let (ss, cs) = libm::sincos(s);
+            let t = normalize_angle(f.lr_theta() + FRAC_PI_2 - libm::atan2(ss, 2.0 - cs));
             let v = normalize_angle(t - f.phi);
             (nonneg(t) && nonneg(v)).then_some([t, s, s, v, 0.0])
         }
@@ -179,7 +179,7 @@ pub(super) fn solve_base(base: Base, f: &mut Frame, bound: f64) -> Option<[f64; 
             if !nonpos(u) || FRAC_PI_2 - u + normalize_angle(f.phi - FRAC_PI_2).abs() >= bound {
                 return None;
             }
-            let t = normalize_angle(f.ll_theta() + r.atan2(-2.0));
+            let t = normalize_angle(f.ll_theta() + libm::atan2(r, -2.0));
             let v = normalize_angle(f.phi - t - FRAC_PI_2);
             (nonneg(t) && nonpos(v)).then_some([t, -FRAC_PI_2, u, v, 0.0])
         }
@@ -209,7 +209,7 @@ pub(super) fn solve_base(base: Base, f: &mut Frame, bound: f64) -> Option<[f64; 
             if !nonpos(u) || PI - u + f.phi.abs() >= bound {
                 return None;
             }
-            let t = normalize_angle(f.lr_theta() - (u - 4.0).atan2(-2.0));
+            let t = normalize_angle(f.lr_theta() - libm::atan2(u - 4.0, -2.0));
             let v = normalize_angle(t - f.phi);
             (nonneg(t) && nonneg(v)).then_some([t, -FRAC_PI_2, u, -FRAC_PI_2, v])
         }
@@ -222,7 +222,7 @@ pub(super) fn solve_base(base: Base, f: &mut Frame, bound: f64) -> Option<[f64; 
 /// bound: words that cannot be shorter than it may be skipped.
 #[inline]
 pub(super) fn search(x: f64, y: f64, phi: f64, mut visit: impl FnMut(Word, &[f64]) -> f64) {
-    let (s, c) = phi.sin_cos();
+    let (s, c) = libm::sincos(phi);
     let mut direct = Frame::symmetries(x, y, phi, s, c);
     // The reversed path's goal: the start seen from the goal, time-flipped.
     let (xb, yb) = (x * c + y * s, x * s - y * c);

@@ -38,7 +38,7 @@ pub fn boundary() -> impl Strategy<Value = BoundaryHandling> {
 pub fn bounds() -> impl Strategy<Value = Bounds> {
     proptest::collection::vec((-1000.0f64..1000.0, -3.0f64..3.0), 1..=5).prop_map(|dims| {
         let lower: Vec<f64> = dims.iter().map(|d| d.0).collect();
-        let upper: Vec<f64> = dims.iter().map(|d| d.0 + 10f64.powf(d.1)).collect();
+        let upper: Vec<f64> = dims.iter().map(|d| d.0 + libm::pow(10f64, d.1)).collect();
         Bounds::new(lower, upper).expect("valid by construction")
     })
 }

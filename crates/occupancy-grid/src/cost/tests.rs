@@ -9,7 +9,7 @@ fn nav2(d: f64, inscribed: f64, inflation: f64, k: f64) -> u8 {
     } else if d <= inscribed * (1.0 + 1e-9) {
         253
     } else if d <= inflation * (1.0 + 1e-9) {
-        (252.0 * (-k * (d - inscribed)).exp()).floor() as u8
+        (252.0 * libm::exp(-k * (d - inscribed))).floor() as u8
     } else {
         0
     }
@@ -24,7 +24,7 @@ fn a_single_obstacle_cell_gets_the_closed_form_at_every_distance() {
         let c = Costmap::new(&g, &config);
         for iy in 0..31 {
             for ix in 0..41 {
-                let d = 0.05 * (ix as f64 - 17.0).hypot(iy as f64 - 12.0);
+                let d = 0.05 * libm::hypot(ix as f64 - 17.0, iy as f64 - 12.0);
                 assert_eq!(
                     c.cell_cost(ix, iy),
                     Some(nav2(d, inscribed, inflation, k)),
@@ -44,7 +44,7 @@ fn the_boundaries_follow_nav2() {
     // Six cells of 0.05 m are stored as 0.30000000000000004: inscribed still.
     assert_eq!(config.cost(6.0 * 0.05), INSCRIBED_INFLATED_OBSTACLE);
     assert_eq!(config.cost(0.3 + 1e-6), 251); // 252 * exp(-5e-6) = 251.998...
-    assert_eq!(config.cost(1.0), (252.0 * (-3.5f64).exp()) as u8);
+    assert_eq!(config.cost(1.0), (252.0 * libm::exp(-3.5f64)) as u8);
     assert_eq!(config.cost(1.0 + 1e-6), FREE_SPACE);
     assert_eq!(config.cost(f64::INFINITY), FREE_SPACE);
     // Nav2's defaults.

@@ -95,7 +95,11 @@ pub(crate) fn polygon_hits_cells(
 ) -> bool {
     let res = grid.resolution();
     let tol = TOUCH_TOLERANCE * radius;
-    let (s, c) = if edges.is_empty() { (0.0, 1.0) } else { theta.sin_cos() };
+    let (s, c) = if edges.is_empty() {
+        (0.0, 1.0)
+    } else {
+        libm::sincos(theta)
+    };
     // (kind, bound): 0 upper, 1 lower, 2 whole row.
     let bound = |e: &Edge| {
         let (nx, ny) = (c * e.nx - s * e.ny, s * e.nx + c * e.ny);

@@ -85,7 +85,7 @@ impl World {
         // Non-negative and at most 2^40: the cast is exact.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let n = (steps as usize).max(1);
-        let theta = d.y.atan2(d.x);
+        let theta = libm::atan2(d.y, d.x);
         let inv_n = 1.0 / n as f64;
         let dt = t_b - t_a;
         (0..=n).all(|i| {

@@ -18,7 +18,7 @@ fn constructors_compute_the_radii() {
     let r = Footprint::rectangle(1.0, 0.4).unwrap();
     assert!(!r.is_disc());
     assert_abs_diff_eq!(r.inscribed_radius(), 0.2, epsilon = 1e-15);
-    assert_abs_diff_eq!(r.circumscribed_radius(), 0.5f64.hypot(0.2), epsilon = 1e-15);
+    assert_abs_diff_eq!(r.circumscribed_radius(), libm::hypot(0.5f64, 0.2), epsilon = 1e-15);
     assert_eq!(
         r.vertices().unwrap(),
         [p(-0.5, -0.2), p(0.5, -0.2), p(0.5, 0.2), p(-0.5, 0.2)]
@@ -40,7 +40,7 @@ fn constructors_compute_the_radii() {
     // A robot whose rotation centre (the rear axle) is not its centre.
     let offset = Footprint::polygon(&[p(-0.1, -0.2), p(0.7, -0.2), p(0.7, 0.2), p(-0.1, 0.2)]).unwrap();
     assert_abs_diff_eq!(offset.inscribed_radius(), 0.1, epsilon = 1e-15);
-    assert_abs_diff_eq!(offset.circumscribed_radius(), 0.7f64.hypot(0.2), epsilon = 1e-15);
+    assert_abs_diff_eq!(offset.circumscribed_radius(), libm::hypot(0.7f64, 0.2), epsilon = 1e-15);
     // The reference point outside the outline: no inscribed disc.
     let ahead = Footprint::polygon(&[p(0.2, -0.2), p(0.6, -0.2), p(0.6, 0.2), p(0.2, 0.2)]).unwrap();
     assert!(!ahead.contains_reference());
@@ -65,7 +65,7 @@ fn bad_footprints_are_rejected() {
     let star: Vec<Point> = (0..5)
         .map(|i| {
             let a = core::f64::consts::TAU * f64::from(i * 2 % 5) / 5.0;
-            p(a.cos(), a.sin())
+            p(libm::cos(a), libm::sin(a))
         })
         .collect();
     invalid(Footprint::polygon(&star));
@@ -117,7 +117,7 @@ fn dot_world() -> World {
 #[test]
 fn a_rectangle_is_checked_through_the_field_and_exactly_in_between() {
     let w = dot_world().with_footprint(Footprint::rectangle(1.0, 0.4).unwrap());
-    assert_abs_diff_eq!(w.robot_radius(), 0.5f64.hypot(0.2), epsilon = 1e-15);
+    assert_abs_diff_eq!(w.robot_radius(), libm::hypot(0.5f64, 0.2), epsilon = 1e-15);
     let at = |x: f64, y: f64, th: f64| w.check_pose_static(Pose2::new(x, y, th));
     // The obstacle centre is 0.4 m ahead of the pose's cell centre (1.65, 2.05).
     assert_eq!(at(1.65, 2.05, 0.0), FootprintCheck::CollidesExact);

@@ -34,7 +34,7 @@ impl OccupancyGrid {
     pub(crate) fn segment_is_free_sampled(&self, a: Point, b: Point, validation_distance: f64) -> bool {
         let (ax, ay) = self.to_grid(a);
         let (bx, by) = self.to_grid(b);
-        let len = (b.x - a.x).hypot(b.y - a.y);
+        let len = libm::hypot(b.x - a.x, b.y - a.y);
         if !len.is_finite() {
             return false;
         }

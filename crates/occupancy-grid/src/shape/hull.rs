@@ -89,7 +89,7 @@ mod tests {
         let mut pts: Vec<Point> = (0..7)
             .map(|i| {
                 let a = core::f64::consts::TAU * f64::from(i) / 7.0;
-                Point::new(0.9 * a.cos(), 0.9 * a.sin())
+                Point::new(0.9 * libm::cos(a), 0.9 * libm::sin(a))
             })
             .collect();
         pts.extend([Point::new(0.1, 0.3), Point::origin(), Point::new(-0.2, -0.4)]);

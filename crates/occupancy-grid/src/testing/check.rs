@@ -413,7 +413,7 @@ pub(super) fn static_overlap(world: &crate::World, p: Point, tolerance: f64) -> 
         let (x0, y0) = (o.x + ix as f64 * res, o.y + iy as f64 * res);
         let dx = (x0 - p.x).max(p.x - (x0 + res)).max(0.0);
         let dy = (y0 - p.y).max(p.y - (y0 + res)).max(0.0);
-        dx.hypot(dy)
+        libm::hypot(dx, dy)
     };
     // Cell (ix, iy) is free for the robot when no occupied centre is within r
     // of its centre (lenient by 1e-9 m against rounding).
@@ -423,7 +423,7 @@ pub(super) fn static_overlap(world: &crate::World, p: Point, tolerance: f64) -> 
         let (y0, y1) = (iy.saturating_sub(k), (iy + k).min(h - 1));
         !(y0..=y1).any(|jy| {
             (x0..=x1).any(|jx| {
-                let d = res * (ix.abs_diff(jx) as f64).hypot(iy.abs_diff(jy) as f64);
+                let d = res * libm::hypot(ix.abs_diff(jx) as f64, iy.abs_diff(jy) as f64);
                 grid.is_occupied_cell(jx, jy) && d <= r - 1e-9
             })
         })

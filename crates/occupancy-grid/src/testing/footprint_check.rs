@@ -58,7 +58,7 @@ pub(super) fn footprint_collisions(world: &World, path: &Path, check: &PathCheck
     for i in 0..poses.len() - 1 {
         let (a, b) = (poses[i].position(), poses[i + 1].position());
         let d = b - a;
-        let theta = d.y.atan2(d.x);
+        let theta = libm::atan2(d.y, d.x);
         if i > 0 {
             let from = poses[i - 1].theta;
             let turn = ddmr_kinematics::angle_diff(theta, from);

@@ -89,7 +89,7 @@ fn the_wall_ring_is_closed() {
     // Every straight ray from the goal to the map border crosses the wall.
     for k in 0..64 {
         let a = f64::from(k) * core::f64::consts::TAU / 64.0;
-        let far = q.goal.position() + nalgebra::Vector2::new(a.cos(), a.sin()) * 2.0;
+        let far = q.goal.position() + nalgebra::Vector2::new(libm::cos(a), libm::sin(a)) * 2.0;
         assert!(
             !q.world.segment_is_free_at(q.goal.position(), 0.0, far, 0.0, 0.01),
             "ray {k}"

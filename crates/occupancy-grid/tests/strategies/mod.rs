@@ -146,7 +146,7 @@ impl ShapeSpec {
                 (0..n)
                     .map(|i| {
                         let a = core::f64::consts::TAU * i as f64 / n as f64;
-                        Point::new(r * a.cos(), r * a.sin())
+                        Point::new(r * libm::cos(a), r * libm::sin(a))
                     })
                     .collect(),
             ),
@@ -157,7 +157,7 @@ impl ShapeSpec {
     /// `angle` (0 inside): closed form for the disc, minimum point-edge
     /// distance with a half-plane inside test for polygons.
     pub fn distance(&self, position: Point, angle: f64, p: Point) -> f64 {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = libm::sincos(angle);
         let d = p - position;
         let local = Point::new(c * d.x + s * d.y, -s * d.x + c * d.y);
         match (self, self.vertices()) {

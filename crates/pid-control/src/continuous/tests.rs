@@ -41,13 +41,13 @@ fn proportional_approach_matches_its_closed_form() {
     // e' = -kp e: e = e0 exp(-kp t), ISE = e0² / (2 kp) (1 - exp(-2 kp T)).
     let (kp, t, e0) = (0.5, 10.0, 2.0 - D_O);
     let r = run(&DiffDrive::default(), &pid([kp, 0.0, 0.0]), &Fixed(2.0), t, tight());
-    let ise = e0 * e0 / (2.0 * kp) * (1.0 - (-2.0 * kp * t).exp());
+    let ise = e0 * e0 / (2.0 * kp) * (1.0 - libm::exp(-2.0 * kp * t));
     assert!((r.metrics.ise - ise).abs() < 1e-8 * ise, "{} vs {ise}", r.metrics.ise);
     assert_eq!(r.metrics.ise_heading, 0.0);
-    let x_end = 2.0 - D_O - e0 * (-kp * t).exp();
+    let x_end = 2.0 - D_O - e0 * libm::exp(-kp * t);
     assert!((r.final_pose.x - x_end).abs() < 1e-9);
     // Mean distance: d_o + e0 (1 - exp(-kp T)) / (kp T).
-    let mean = D_O + e0 * (1.0 - (-kp * t).exp()) / (kp * t);
+    let mean = D_O + e0 * (1.0 - libm::exp(-kp * t)) / (kp * t);
     assert!((r.metrics.mean_position_error - mean).abs() < 1e-8);
     assert_eq!(r.stats.switches, 0);
 }
@@ -59,7 +59,7 @@ fn ideal_derivative_divides_the_gain_by_one_plus_kd() {
     let config = tight().with_derivative(Derivative::Ideal).unwrap();
     let r = run(&DiffDrive::default(), &pid([kp, 0.0, kd]), &Fixed(3.0), t, config);
     let rate = kp / (1.0 + kd);
-    let ise = e0 * e0 / (2.0 * rate) * (1.0 - (-2.0 * rate * t).exp());
+    let ise = e0 * e0 / (2.0 * rate) * (1.0 - libm::exp(-2.0 * rate * t));
     assert!((r.metrics.ise - ise).abs() < 1e-8 * ise, "{} vs {ise}", r.metrics.ise);
 }
 
@@ -103,7 +103,7 @@ fn saturation_is_located_and_matches_its_closed_form() {
     let t_s = (e0 - v_max / kp) / v_max;
     let e_s = v_max / kp;
     let ise =
-        (e0.powi(3) - e_s.powi(3)) / (3.0 * v_max) + e_s * e_s / (2.0 * kp) * (1.0 - (-2.0 * kp * (t - t_s)).exp());
+        (e0.powi(3) - e_s.powi(3)) / (3.0 * v_max) + e_s * e_s / (2.0 * kp) * (1.0 - libm::exp(-2.0 * kp * (t - t_s)));
     assert!(t_s > 0.5 && t_s < t - 1.0);
     assert!((r.metrics.ise - ise).abs() < 1e-8 * ise, "{} vs {ise}", r.metrics.ise);
     assert_eq!(r.stats.switches, 1);

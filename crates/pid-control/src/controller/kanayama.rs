@@ -127,7 +127,7 @@ impl Controller for Kanayama {
     fn command(&mut self, pose: &Pose2, reference: &ReferenceSample, _dt: f64) -> Twist {
         let e = pose.relative(&reference.pose);
         let KanayamaGains { kx, ky, ktheta } = self.gains;
-        let (s, c) = e.theta.sin_cos();
+        let (s, c) = libm::sincos(e.theta);
         let v = reference.v * c + kx * e.x;
         let omega = reference.omega + reference.v * (ky * e.y + ktheta * s);
         self.drive.saturate_twist(Twist::new(cap(v), cap(omega)))

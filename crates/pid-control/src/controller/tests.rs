@@ -8,13 +8,13 @@ fn paper_errors_hand_values() {
     // Robot at origin facing +x, point at (3, 4): d = 5, line of sight atan2(4, 3).
     let (ed, et) = paper_errors(&Pose2::default(), &Pose2::new(3.0, 4.0, 0.0), 0.5);
     assert_abs_diff_eq!(ed, 4.5, epsilon = 1e-15);
-    assert_abs_diff_eq!(et, 4f64.atan2(3.0), epsilon = 1e-15);
+    assert_abs_diff_eq!(et, libm::atan2(4f64, 3.0), epsilon = 1e-15);
     // Point straight behind: e_theta = pi (wrapped into (-pi, pi]).
     let (_, et) = paper_errors(&Pose2::new(0.0, 0.0, 0.0), &Pose2::new(-1.0, 0.0, 0.0), 0.0);
     assert_abs_diff_eq!(et, PI, epsilon = 1e-15);
     // Heading near -pi, line of sight near +pi: the wrapped difference is small.
     let (_, et) = paper_errors(&Pose2::new(0.0, 0.0, -PI + 0.1), &Pose2::new(-1.0, 0.05, 0.0), 0.0);
-    assert_abs_diff_eq!(et, 0.05f64.atan2(-1.0) - PI - 0.1, epsilon = 1e-12);
+    assert_abs_diff_eq!(et, libm::atan2(0.05f64, -1.0) - PI - 0.1, epsilon = 1e-12);
     assert!(et.abs() < 0.2);
 }
 
@@ -46,7 +46,7 @@ fn drive_limit_saturates_keeping_curvature() {
         .unwrap()
         .with_drive(drive);
     let out = c.step(&Pose2::default(), &Pose2::new(3.0, 1.0, 0.0), 0.01);
-    let raw = Twist::new(100.0 * (10f64.sqrt() - 0.05), 50.0 * 1f64.atan2(3.0));
+    let raw = Twist::new(100.0 * (10f64.sqrt() - 0.05), 50.0 * libm::atan2(1f64, 3.0));
     assert!(drive.to_wheels(out.twist).max_abs() <= 10.0 * (1.0 + 1e-12));
     assert_abs_diff_eq!(out.twist.omega / out.twist.v, raw.omega / raw.v, epsilon = 1e-12);
 }
@@ -131,7 +131,7 @@ fn kanayama_on_reference_is_pure_feedforward() {
     assert_abs_diff_eq!(tw.v, 0.4, epsilon = 1e-15);
     assert_abs_diff_eq!(tw.omega, -0.2, epsilon = 1e-15);
     // 1 m ahead of the robot (robot frame x): v = v_r + kx.
-    let robot = Pose2::new(1.0 - 0.3f64.cos(), 2.0 - 0.3f64.sin(), 0.3);
+    let robot = Pose2::new(1.0 - libm::cos(0.3f64), 2.0 - libm::sin(0.3f64), 0.3);
     let tw = k.command(&robot, &r, 0.01);
     assert_abs_diff_eq!(tw.v, 0.4 + 2.0, epsilon = 1e-12);
     assert_abs_diff_eq!(tw.omega, -0.2, epsilon = 1e-12);

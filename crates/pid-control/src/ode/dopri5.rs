@@ -298,7 +298,7 @@ impl Dopri5 {
                 let shrink = if !no_failure {
                     0.5
                 } else if a.err.is_finite() {
-                    (0.8 * (o.rel_tol / a.err).powf(0.2)).max(0.1)
+                    (0.8 * fifth_root(o.rel_tol / a.err)).max(0.1)
                 } else {
                     0.1
                 };
@@ -384,7 +384,7 @@ impl Dopri5 {
             }
             if no_failure {
                 // ode45: grow by at most 5x.
-                let temp = 1.25 * (attempt.err / o.rel_tol).powf(0.2);
+                let temp = 1.25 * fifth_root(attempt.err / o.rel_tol);
                 h = if temp > 0.2 { h / temp } else { 5.0 * h };
             }
         }
@@ -448,6 +448,15 @@ fn initial_step<const N: usize>(o: &OdeOptions, y: &[f64; N], f: &[f64; N], h_ma
     for i in 0..N {
         rh = rh.max((f[i] / y[i].abs().max(threshold)).abs());
     }
-    let rh = rh / (0.8 * o.rel_tol.powf(0.2));
+    let rh = rh / (0.8 * fifth_root(o.rel_tol));
     if h_max * rh > 1.0 { 1.0 / rh } else { h_max }
+}
+
+/// `x^(1/5)` for the step-size rules, as `exp(ln(x) / 5)`: `libm::pow`
+/// takes about 100 ns and this about 40, once per step, and a step-size
+/// factor needs no last-bit accuracy. 0 gives 0 and infinity infinity, as
+/// `pow` does.
+#[inline]
+fn fifth_root(x: f64) -> f64 {
+    libm::exp(0.2 * libm::log(x))
 }

@@ -53,7 +53,7 @@ fn solve<S: OdeSystem<N>, const N: usize>(
 
 #[test]
 fn exponential_decay_meets_both_tolerances() {
-    let exact = (-5.0f64).exp();
+    let exact = libm::exp(-5.0f64);
     let tight = solve(&Decay, OdeOptions::tight(), [1.0], 5.0).unwrap();
     assert_abs_diff_eq!(tight.y[0], exact, epsilon = 1e-10);
     let loose = solve(&Decay, OdeOptions::ode45(), [1.0], 5.0).unwrap();
@@ -79,7 +79,7 @@ fn harmonic_oscillator_over_100_periods_with_dense_output() {
             for q in [0.25, 0.5, 0.75] {
                 let t = d.t_start() + q * (d.t_end() - d.t_start());
                 let y = d.at(t);
-                worst = worst.max((y[0] - t.cos()).abs()).max((y[1] + t.sin()).abs());
+                worst = worst.max((y[0] - libm::cos(t)).abs()).max((y[1] + libm::sin(t)).abs());
             }
             true
         })

@@ -87,7 +87,7 @@ impl Circle {
 impl Reference for Circle {
     fn sample(&self, t: f64) -> ReferenceSample {
         let a = self.rate * t;
-        let (s, c) = a.sin_cos();
+        let (s, c) = libm::sincos(a);
         ReferenceSample {
             pose: Pose2::new(
                 self.center_x + self.radius * c,

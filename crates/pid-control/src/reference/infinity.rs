@@ -87,8 +87,8 @@ impl Reference for Infinity {
     fn sample(&self, t: f64) -> ReferenceSample {
         let w = self.rate;
         let (ax, ay) = (self.amplitude_x, self.amplitude_y);
-        let (s1, c1) = (w * t).sin_cos();
-        let (s2, c2) = (2.0 * w * t).sin_cos();
+        let (s1, c1) = libm::sincos(w * t);
+        let (s2, c2) = libm::sincos(2.0 * w * t);
         let x = self.center_x + ax * s1;
         let y = self.center_y + ay * s2;
         // Derivatives of the position up to third order.
@@ -106,7 +106,7 @@ impl Reference for Infinity {
         // d/dt (xd ydd - yd xdd) = xd yddd - yd xddd (the xdd ydd terms cancel).
         let dcross = xd * yddd - yd * xddd;
         ReferenceSample {
-            pose: Pose2::new(x, y, yd.atan2(xd)),
+            pose: Pose2::new(x, y, libm::atan2(yd, xd)),
             v,
             omega,
             accel: 0.5 * dv2 / v,

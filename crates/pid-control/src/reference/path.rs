@@ -163,7 +163,7 @@ impl PathReference {
                 Segment {
                     theta0: a.theta,
                     dtheta: normalize_angle(b.theta - a.theta),
-                    tangent: (b.y - a.y).atan2(b.x - a.x),
+                    tangent: libm::atan2(b.y - a.y, b.x - a.x),
                     sign: d.sign(),
                 }
             })

@@ -10,8 +10,8 @@ fn paper_circle_matches_eq_25() {
     let c = Circle::paper();
     for t in [0.0, 1.0, 10.0, 31.4, 62.0] {
         let r = c.sample(t);
-        assert_abs_diff_eq!(r.pose.x, 1.0 + (t / 10.0).cos(), epsilon = 1e-14);
-        assert_abs_diff_eq!(r.pose.y, (t / 10.0).sin(), epsilon = 1e-14);
+        assert_abs_diff_eq!(r.pose.x, 1.0 + libm::cos(t / 10.0), epsilon = 1e-14);
+        assert_abs_diff_eq!(r.pose.y, libm::sin(t / 10.0), epsilon = 1e-14);
         assert_abs_diff_eq!(r.v, 0.1, epsilon = 1e-15);
         assert_abs_diff_eq!(r.omega, 0.1, epsilon = 1e-15);
     }
@@ -24,14 +24,14 @@ fn paper_infinity_matches_eq_26() {
     let r = Infinity::paper();
     for t in [0.0, 3.0, 12.5, 25.0, 49.0] {
         let s = r.sample(t);
-        assert_abs_diff_eq!(s.pose.x, 1.75 + 1.75 * (PI * t / 25.0).sin(), epsilon = 1e-14);
-        assert_abs_diff_eq!(s.pose.y, (2.0 * PI * t / 25.0).sin(), epsilon = 1e-14);
+        assert_abs_diff_eq!(s.pose.x, 1.75 + 1.75 * libm::sin(PI * t / 25.0), epsilon = 1e-14);
+        assert_abs_diff_eq!(s.pose.y, libm::sin(2.0 * PI * t / 25.0), epsilon = 1e-14);
     }
     assert_abs_diff_eq!(r.duration().unwrap(), 50.0, epsilon = 1e-12);
     // At t = 0: velocity (1.75 pi/25, 2 pi/25).
     let s = r.sample(0.0);
     assert_abs_diff_eq!(s.v, (1.75f64.powi(2) + 4.0).sqrt() * PI / 25.0, epsilon = 1e-14);
-    assert_abs_diff_eq!(s.pose.theta, 2.0f64.atan2(1.75), epsilon = 1e-14);
+    assert_abs_diff_eq!(s.pose.theta, libm::atan2(2.0f64, 1.75), epsilon = 1e-14);
 }
 
 #[test]

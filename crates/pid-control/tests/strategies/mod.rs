@@ -51,8 +51,8 @@ pub fn path() -> impl Strategy<Value = PathReference> {
                 heading += turn;
                 let last = *poses.last().expect("non-empty");
                 poses.push(Pose2::new(
-                    last.x + len * heading.cos(),
-                    last.y + len * heading.sin(),
+                    last.x + len * libm::cos(heading),
+                    last.y + len * libm::sin(heading),
                     theta,
                 ));
             }

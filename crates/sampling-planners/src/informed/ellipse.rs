@@ -86,15 +86,15 @@ impl Ellipse {
     #[inline]
     pub(crate) fn sample(&self, rng: &mut ChaCha8Rng) -> [f64; 2] {
         let r = rng.random::<f64>().sqrt();
-        let (s, c) = (core::f64::consts::TAU * rng.random::<f64>()).sin_cos();
+        let (s, c) = libm::sincos(core::f64::consts::TAU * rng.random::<f64>());
         self.map_unit_disc([r * c, r * s])
     }
 
     /// The axis-aligned bounding box: lower-left and upper-right corners.
     pub(crate) fn bounding_box(&self) -> ([f64; 2], [f64; 2]) {
         let [c, s] = self.axis;
-        let hx = (self.a * c).hypot(self.b * s);
-        let hy = (self.a * s).hypot(self.b * c);
+        let hx = libm::hypot(self.a * c, self.b * s);
+        let hy = libm::hypot(self.a * s, self.b * c);
         (
             [self.centre[0] - hx, self.centre[1] - hy],
             [self.centre[0] + hx, self.centre[1] + hy],
@@ -273,7 +273,7 @@ mod tests {
             let (dx, dy) = (p[0] - e.centre[0], p[1] - e.centre[1]);
             let (u, v) = ((c * dx + s * dy) / a, (-s * dx + c * dy) / b);
             let r2 = (u * u + v * v).min(1.0 - 1e-15);
-            let quarter = ((v.atan2(u) + core::f64::consts::PI) / core::f64::consts::FRAC_PI_2).floor() as usize;
+            let quarter = ((libm::atan2(v, u) + core::f64::consts::PI) / core::f64::consts::FRAC_PI_2).floor() as usize;
             counts[quarter.min(3) * 5 + (r2 * 5.0) as usize] += 1;
         }
         let chi = chi_square(&counts, n);
@@ -290,7 +290,7 @@ mod tests {
         let e = Ellipse::new([-4.0, 0.0], [4.0, 0.0], 10.0);
         let t: f64 = 0.6;
         let half = core::f64::consts::FRAC_PI_2 * 15.0; // each half of the ellipse
-        let right = 15.0 * (t.asin() + t * (1.0 - t * t).sqrt()); // 0 <= x <= 3
+        let right = 15.0 * (libm::asin(t) + t * (1.0 - t * t).sqrt()); // 0 <= x <= 3
         let want = right / (half + right);
         for (lo, hi, from_ellipse) in [([-20.0, -20.0], [3.0, 20.0], true), ([-5.0, -1.0], [3.0, 1.0], false)] {
             let set = InformedSet::new(e, lo, hi).unwrap();

@@ -57,7 +57,7 @@ fn sin_and_cos_are_within_two_ulps_or_1e_16_of_std() {
         .chain(draws(5, 2_000, -1e-6, 1e-6))
     {
         let (s, c) = sin_cos(x);
-        for (got, want) in [(s, x.sin()), (c, x.cos())] {
+        for (got, want) in [(s, libm::sin(x)), (c, libm::cos(x))] {
             // Near a zero of sin or cos, compare absolutely: the argument's
             // own rounding dominates there.
             if want.abs() > 1e-3 {
@@ -83,7 +83,7 @@ fn sin_cos_of_special_values() {
     let (s, c) = sin_cos(1e300);
     assert!(s.is_nan() && c.is_nan());
     let (s, c) = sin_cos(1e9);
-    assert!((s - 1e9f64.sin()).abs() < 1e-6 && (c - 1e9f64.cos()).abs() < 1e-6);
+    assert!((s - libm::sin(1e9f64)).abs() < 1e-6 && (c - libm::cos(1e9f64)).abs() < 1e-6);
 }
 
 #[test]
@@ -94,7 +94,7 @@ fn atan2_is_within_two_ulps_of_std() {
     for (&y, &x) in ys.iter().zip(&xs) {
         let scale = [1.0, 1e-8, 1e8][(y.to_bits() % 3) as usize];
         let (y, x) = (y * scale, x);
-        worst = worst.max(ulps(atan2(y, x), y.atan2(x)));
+        worst = worst.max(ulps(atan2(y, x), libm::atan2(y, x)));
     }
     assert!(worst <= 2, "worst error {worst} ulps");
     for (y, x) in [
@@ -108,7 +108,7 @@ fn atan2_is_within_two_ulps_of_std() {
         (1.0, f64::INFINITY),
         (3.0, -1e-300),
     ] {
-        assert!(ulps(atan2(y, x), y.atan2(x)) <= 2, "atan2({y}, {x})");
+        assert!(ulps(atan2(y, x), libm::atan2(y, x)) <= 2, "atan2({y}, {x})");
     }
     assert_eq!(atan2(0.0, 0.0), 0.0);
     assert!(atan2(f64::NAN, 1.0).is_nan());
