@@ -384,7 +384,11 @@ struct Disp {
     y: f64,
 }
 
-/// Distance from `p` to the segment `[a, b]`.
+/// Distance from `p` to the segment `[a, b]`, for the conservative
+/// whole-edge rejections: `sqrt(x² + y²)` rather than `hypot` (a quarter of
+/// the time; within an ulp of it, and map coordinates are far from where
+/// the square would overflow), because these tests only decide whether the
+/// exact per-state check runs, with a margin to spare.
 pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     let (dx, dy) = (b.x - a.x, b.y - a.y);
     let l2 = dx * dx + dy * dy;
@@ -393,7 +397,8 @@ pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     } else {
         0.0
     };
-    libm::hypot(p.x - (a.x + u * dx), p.y - (a.y + u * dy))
+    let (ex, ey) = (p.x - (a.x + u * dx), p.y - (a.y + u * dy));
+    (ex * ex + ey * ey).sqrt()
 }
 
 /// Distance between the segments `[a, b]` and `[c, e]` (0 when they cross).
