@@ -51,16 +51,26 @@ where
     G: Fn(&[f64]) -> f64,
     H: Fn(&[f64]) -> f64,
 {
-    let (worst, mismatched, stable, _) = deviations(rows, dim, lanes, reference, nudged);
+    let (worst, mismatched, stable, _) = deviations(rows, dim, lanes, reference, &[&nudged]);
     (worst, mismatched, stable)
 }
 
-/// [`deviation`], plus how many stable runs deviate by more than 1e-9.
-fn deviations<F, G, H>(rows: &[f64], dim: usize, lanes: F, reference: G, nudged: H) -> (f64, usize, usize, usize)
+/// A cost of a row of gains.
+type CostFn<'a> = dyn Fn(&[f64]) -> f64 + 'a;
+
+/// [`deviation`], plus how many stable runs deviate by more than 1e-9;
+/// a run is stable when every one of the `nudged` references moves its cost
+/// by less than [`STABLE`].
+fn deviations<F, G>(
+    rows: &[f64],
+    dim: usize,
+    lanes: F,
+    reference: G,
+    nudged: &[&CostFn<'_>],
+) -> (f64, usize, usize, usize)
 where
     F: Fn(&[f64], &mut [f64]),
     G: Fn(&[f64]) -> f64,
-    H: Fn(&[f64]) -> f64,
 {
     let n = rows.len() / dim;
     let mut batch = vec![0.0; n];
@@ -69,13 +79,13 @@ where
     for (g, &b) in rows.chunks_exact(dim).zip(&batch) {
         let r = reference(g);
         if r.is_finite() && b.is_finite() {
-            if ((nudged(g) - r) / r).abs() < STABLE {
+            if nudged.iter().all(|f| ((f(g) - r) / r).abs() < STABLE) {
                 stable += 1;
                 let dev = ((b - r) / r).abs();
                 worst = worst.max(dev);
                 above += usize::from(dev > 1e-9);
             }
-        } else if r.is_finite() != b.is_finite() && (nudged(g).is_finite() == r.is_finite()) {
+        } else if r.is_finite() != b.is_finite() && nudged.iter().all(|f| f(g).is_finite() == r.is_finite()) {
             mismatched += 1;
         }
     }
@@ -350,60 +360,76 @@ fn saturation_plant_step_and_errors_mirror_the_scalar_ones() {
 /// `cargo test --release -p ddmr-pid-control --lib -- --ignored --nocapture`):
 /// 10,000 random gain vectors in the experiments' box [0, 100], on the
 /// experiments' set-up (robot at the origin, 40 rad/s wheels, the whole
-/// reference), lane kernel against the scalar reference.
+/// reference), lane kernel against the scalar reference. Two stability
+/// tests: the start moved along x only (the first measurement's), and moved
+/// in each of +x, -x, +y, -y and +theta. Every run that passes the first
+/// test and deviates by more than 1e-9 fails the second: a 1e-12 nudge of
+/// its start in y or theta moves the reference's own cost by 1.4e-9 or
+/// more (up to 0.9 relative), so no implementation whose `atan2` rounds
+/// differently can agree with it to 1e-9 (docs/benchmarks.md).
 #[test]
-#[ignore = "a measurement of about a minute in release; prints its numbers"]
+#[ignore = "a measurement of about two minutes in release; prints its numbers"]
 fn deviation_over_10000_random_gain_vectors() {
     let setup = SimConfig::default();
-    let start = setup.initial_pose();
-    let nudged = setup
-        .with_initial_pose(Pose2::new(start.x + NUDGE, start.y, start.theta))
-        .expect("valid");
+    let s = setup.initial_pose();
+    let starts = [
+        Pose2::new(s.x + NUDGE, s.y, s.theta),
+        Pose2::new(s.x - NUDGE, s.y, s.theta),
+        Pose2::new(s.x, s.y + NUDGE, s.theta),
+        Pose2::new(s.x, s.y - NUDGE, s.theta),
+        Pose2::new(s.x, s.y, s.theta + NUDGE),
+    ];
+    let nudged: Vec<SimConfig> = starts
+        .iter()
+        .map(|p| setup.with_initial_pose(*p).expect("valid"))
+        .collect();
     let references: [(&str, Box<dyn Reference>); 3] = [
         ("circle", Box::new(Circle::paper())),
         ("infinity", Box::new(Infinity::paper())),
         ("step", Box::new(Step::default())),
     ];
-    for (name, reference) in &references {
-        let cost = TrackingCost::new(robot(), reference.as_ref(), &setup).expect("valid");
-        let other = TrackingCost::new(robot(), reference.as_ref(), &nudged).expect("valid");
+    for (k, (name, reference)) in references.iter().enumerate() {
+        let pid = |c: &SimConfig| TrackingCost::new(robot(), reference.as_ref(), c).expect("valid");
+        let kanayama = |c: &SimConfig| KanayamaCost::new(robot(), reference.as_ref(), c).expect("valid");
+        let pid_costs: Vec<_> = nudged.iter().map(pid).collect();
+        let kanayama_costs: Vec<_> = nudged.iter().map(kanayama).collect();
+        let pid_refs: Vec<_> = pid_costs
+            .iter()
+            .map(|c| move |g: &[f64]| c.evaluate_reference(g))
+            .collect();
+        let kanayama_refs: Vec<_> = kanayama_costs
+            .iter()
+            .map(|c| move |g: &[f64]| c.evaluate_reference(g))
+            .collect();
+        let pid_all: Vec<&CostFn<'_>> = pid_refs.iter().map(|f| f as &CostFn<'_>).collect();
+        let kanayama_all: Vec<&CostFn<'_>> = kanayama_refs.iter().map(|f| f as &CostFn<'_>).collect();
+        let cost = pid(&setup);
         let rows = random_rows(1000, 10_000, 6, 100.0);
-        let (worst, mismatched, stable, above) = deviations(
-            &rows,
-            6,
-            |g, o| cost.evaluate_batch(g, o),
-            |g| cost.evaluate_reference(g),
-            |g| other.evaluate_reference(g),
-        );
+        let lanes = |g: &[f64], o: &mut [f64]| cost.evaluate_batch(g, o);
+        let reference_cost = |g: &[f64]| cost.evaluate_reference(g);
+        let (worst_x, mismatched, stable_x, above_x) = deviations(&rows, 6, lanes, reference_cost, &pid_all[..1]);
+        let (worst, _, stable, above) = deviations(&rows, 6, lanes, reference_cost, &pid_all);
         println!(
-            "PID {name}: {stable} of 10000 stable, largest relative deviation {worst:.2e}, {above} above 1e-9, {mismatched} divergence mismatches"
+            "PID {name}: nudged along x: {stable_x} of 10000 stable, largest relative deviation {worst_x:.2e}, {above_x} above 1e-9; \
+             in every direction: {stable} stable, largest {worst:.2e}, {above} above 1e-9; {mismatched} divergence mismatches"
         );
-        // Measured on 2026-12-21 (see docs/benchmarks.md): a handful of runs
-        // that pass the nudge test still sit near a switching boundary.
-        assert!(
-            mismatched == 0 && above * 1000 <= stable,
-            "{above} of {stable} above 1e-9"
-        );
-    }
-    for (name, reference) in &references[..2] {
-        let cost = KanayamaCost::new(robot(), reference.as_ref(), &setup).expect("valid");
-        let other = KanayamaCost::new(robot(), reference.as_ref(), &nudged).expect("valid");
+        assert!(mismatched == 0 && above == 0, "{above} of {stable} above 1e-9");
+        assert!(above_x * 1000 <= stable_x, "{above_x} of {stable_x} above 1e-9");
+        if k == 2 {
+            continue; // Kanayama's cost is not run on the step.
+        }
+        let cost = kanayama(&setup);
         let rows = random_rows(2000, 10_000, 3, 100.0);
         let (worst, mismatched, stable, above) = deviations(
             &rows,
             3,
             |g, o| cost.evaluate_batch(g, o),
             |g| cost.evaluate_reference(g),
-            |g| other.evaluate_reference(g),
+            &kanayama_all,
         );
         println!(
-            "Kanayama {name}: {stable} of 10000 stable, largest relative deviation {worst:.2e}, {above} above 1e-9, {mismatched} divergence mismatches"
+            "Kanayama {name}: in every direction: {stable} of 10000 stable, largest relative deviation {worst:.2e}, {above} above 1e-9, {mismatched} divergence mismatches"
         );
-        // Measured on 2026-12-21 (see docs/benchmarks.md): a handful of runs
-        // that pass the nudge test still sit near a switching boundary.
-        assert!(
-            mismatched == 0 && above * 1000 <= stable,
-            "{above} of {stable} above 1e-9"
-        );
+        assert!(mismatched == 0 && above == 0, "{above} of {stable} above 1e-9");
     }
 }
