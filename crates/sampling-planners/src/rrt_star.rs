@@ -86,11 +86,18 @@ fn gamma(measure: f64, rewire_factor: f64) -> f64 {
 /// Whether re-timing the subtree of `x`, whose new cost is `new_cost`, keeps
 /// every edge below `x` free of the moving obstacles. The edge into `x`
 /// itself has been checked by the caller.
-fn subtree_stays_free(s: &Search<'_, '_>, tree: &Tree, x: NodeId, new_cost: f64, scratch: &mut Vec<f64>) -> bool {
+fn subtree_stays_free(
+    s: &Search<'_, '_>,
+    tree: &Tree,
+    x: NodeId,
+    new_cost: f64,
+    scratch: &mut Vec<f64>,
+    nodes: &mut Vec<NodeId>,
+) -> bool {
     // New costs by node id; the subtree lists parents before children, and
     // every parent below `x` is in the subtree.
     scratch.resize(tree.len(), 0.0);
-    let nodes = tree.subtree(x);
+    tree.subtree_into(x, nodes);
     scratch[x] = new_cost;
     for &n in &nodes[1..] {
         let Some(p) = tree.parent(n) else { continue };
@@ -249,6 +256,10 @@ pub(crate) fn plan_star(
     let mut is_goal: Vec<bool> = Vec::new();
     let mut goal_nodes: Vec<NodeId> = Vec::new();
     let mut scratch = Vec::new();
+    // A rewired node's subtree, and the parent candidates of a new node:
+    // buffers reused across iterations.
+    let mut moved: Vec<NodeId> = Vec::new();
+    let mut candidates: Vec<(NodeId, f64)> = Vec::new();
     let mut iterations = 0;
     let stop = loop {
         if let Some(stop) = s.should_stop(iterations, tree.len()) {
@@ -273,14 +284,15 @@ pub(crate) fn plan_star(
         let near = neighbourhood.of(&s, &tree, b);
 
         // Choose the parent: cheapest candidates first, the first free edge wins.
-        let mut candidates: Vec<(NodeId, f64)> = near
-            .iter()
-            .filter(|&&(x, _)| x != nearest)
-            .map(|&(x, d)| (x, tree.cost(x) + d))
-            .filter(|&(_, c)| c < best.1)
-            .collect();
+        candidates.clear();
+        candidates.extend(
+            near.iter()
+                .filter(|&&(x, _)| x != nearest)
+                .map(|&(x, d)| (x, tree.cost(x) + d))
+                .filter(|&(_, c)| c < best.1),
+        );
         candidates.sort_unstable_by(|l, r| l.1.total_cmp(&r.1).then(l.0.cmp(&r.0)));
-        for (x, _) in candidates {
+        for &(x, _) in &candidates {
             let px = tree.point(x);
             let c = tree.cost(x) + dist(px, b);
             if c < best.1 && s.leave_free_timed(&tree, x, b) {
@@ -310,12 +322,12 @@ pub(crate) fn plan_star(
             if s.checks_turns() && !turns_free_through(&s, &tree, id, x, c) {
                 continue;
             }
-            if moving && !subtree_stays_free(&s, &tree, x, c, &mut scratch) {
+            if moving && !subtree_stays_free(&s, &tree, x, c, &mut scratch, &mut moved) {
                 continue;
             }
-            let moved = tree.reparent(x, id);
+            tree.reparent(x, id, &mut moved);
             if track_best && best_so_far.is_finite() {
-                for n in moved {
+                for &n in &moved {
                     if is_goal[n] {
                         best_so_far = best_so_far.min(tree.cost(n));
                     }

@@ -136,24 +136,35 @@ impl Tree {
     }
 
     /// `id` and all its descendants, parents before children. Needs child lists.
+    #[cfg(test)]
     pub(crate) fn subtree(&self, id: NodeId) -> Vec<NodeId> {
+        let mut out = Vec::new();
+        self.subtree_into(id, &mut out);
+        out
+    }
+
+    /// [`Tree::subtree`] into `out` (cleared first), reusing its
+    /// allocation: RRT* asks for a subtree at every rewiring.
+    pub(crate) fn subtree_into(&self, id: NodeId, out: &mut Vec<NodeId>) {
+        out.clear();
+        out.push(id);
         let Some(children) = &self.children else {
-            return vec![id];
+            return;
         };
-        let mut out = vec![id];
         let mut k = 0;
         while k < out.len() {
-            out.extend(children[out[k]].iter().map(|&c| c as usize));
+            let n = out[k];
+            out.extend(children[n].iter().map(|&c| c as usize));
             k += 1;
         }
-        out
     }
 
     /// Moves `id` below `new_parent` (RRT* rewiring) and updates the costs
     /// of `id` and every descendant. The caller guarantees `new_parent` is
-    /// not in the subtree of `id`. Needs child lists. Returns the subtree
-    /// (`id` and its descendants, parents first), whose costs changed.
-    pub(crate) fn reparent(&mut self, id: NodeId, new_parent: NodeId) -> Vec<NodeId> {
+    /// not in the subtree of `id`. Needs child lists. Leaves the subtree
+    /// (`id` and its descendants, parents first), whose costs changed, in
+    /// `nodes`.
+    pub(crate) fn reparent(&mut self, id: NodeId, new_parent: NodeId, nodes: &mut Vec<NodeId>) {
         let children = self
             .children
             .as_mut()
@@ -169,13 +180,12 @@ impl Tree {
         self.parents[id] = new_parent as u32;
         // Recompute along the subtree (parents first), so that every cost
         // stays exactly the sum of its edge lengths.
-        let nodes = self.subtree(id);
-        for &n in &nodes {
+        self.subtree_into(id, nodes);
+        for &n in nodes.iter() {
             if let Some(p) = self.parent(n) {
                 self.costs[n] = self.costs[p] + dist(self.points[p], self.points[n]);
             }
         }
-        nodes
     }
 
     /// Every edge `(parent, child)` of the tree, in node order.
@@ -279,7 +289,7 @@ mod tests {
         let c = t.push([4.0, 3.0], b);
         let d = t.push([1.0, 1.0], 0);
         assert_abs_diff_eq!(t.cost(c), 7.0, epsilon = 1e-12);
-        t.reparent(b, d);
+        t.reparent(b, d, &mut Vec::new());
         assert_eq!(t.parent(b), Some(d));
         let want_b = 2f64.sqrt() + 8f64.sqrt();
         assert_abs_diff_eq!(t.cost(b), want_b, epsilon = 1e-12);
