@@ -93,6 +93,14 @@ pub trait OdeSystem<const N: usize> {
         None
     }
 
+    /// How many leading components the right-hand side reads (default all
+    /// `N`); the solver forms the inner stages' states only for these and
+    /// passes zeros for the rest, for example for quadratures that no
+    /// derivative depends on.
+    fn rhs_states(&self) -> usize {
+        N
+    }
+
     /// How many leading components enter the error control (default all
     /// `N`); the rest are carried along, for example quadratures kept only
     /// for reporting, which a Simulink model would not hold as states.

@@ -11,7 +11,7 @@ use crate::controller::{COMMAND_CAP, LINE_OF_SIGHT_MIN_DISTANCE};
 // the same bits on every x86-64 CPU, where libm picks FMA code on some.
 use crate::lanes::{atan2, sin_cos, wrap_angle as normalize_angle};
 use crate::ode::{Mode, OdeSystem};
-use crate::{Reference, TrackingController, TrackingGains, TrackingMetrics};
+use crate::{Reference, ReferenceSample, TrackingController, TrackingGains, TrackingMetrics};
 
 /// Where each quantity sits in the state vector.
 pub(super) mod index {
@@ -62,11 +62,15 @@ pub(super) struct LoopSystem<'a, R: ?Sized> {
     /// solver asks for the switching function (and the run for the
     /// distance) at the point of its last stage, so they are not computed
     /// twice.
-    last: Cell<Option<Evaluated>>,
+    last: Cell<Evaluated>,
+    /// The last reference sample and its time's bits: a Dormand-Prince
+    /// step evaluates its last two stages at the same time.
+    sample: Cell<(u64, ReferenceSample)>,
 }
 
 /// A point (the time and the states the command depends on) and its wheel
-/// margin and distance to the reference.
+/// margin and distance to the reference; a NaN time matches no point (the
+/// solver's times are finite).
 #[derive(Clone, Copy)]
 struct Evaluated {
     t: f64,
@@ -75,10 +79,18 @@ struct Evaluated {
     rho: f64,
 }
 
-/// The states the command depends on: pose, integrals, filter states.
+/// The states the command (and so the whole right-hand side) depends on:
+/// pose, integrals, filter states; the rest are quadratures.
 const KEYED: usize = index::FILTER_H + 1;
 
 impl Evaluated {
+    const NONE: Self = Self {
+        t: f64::NAN,
+        key: [0.0; KEYED],
+        margin: None,
+        rho: f64::NAN,
+    };
+
     fn matches(&self, t: f64, y: &[f64; STATES]) -> bool {
         self.t.to_bits() == t.to_bits() && self.key.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits())
     }
@@ -124,7 +136,9 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
             heading: config.heading,
             t0,
             failure: Cell::new(None),
-            last: Cell::new(None),
+            last: Cell::new(Evaluated::NONE),
+            // NaN's bits: no finite time matches.
+            sample: Cell::new((f64::NAN.to_bits(), ReferenceSample::default())),
         }
     }
 
@@ -153,20 +167,33 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
 
     /// The distance to the reference point at `(t, y)`.
     pub(super) fn distance(&self, t: f64, y: &[f64; STATES]) -> f64 {
-        match self.last.get() {
-            Some(e) if e.matches(t, y) => e.rho,
-            _ => self.errors(t, y).rho,
+        let last = self.last.get();
+        if last.matches(t, y) {
+            last.rho
+        } else {
+            self.errors(t, y).rho
         }
     }
 
     fn remember(&self, t: f64, y: &[f64; STATES], margin: Option<f64>, rho: f64) {
         let mut key = [0.0; KEYED];
         key.copy_from_slice(&y[..KEYED]);
-        self.last.set(Some(Evaluated { t, key, margin, rho }));
+        self.last.set(Evaluated { t, key, margin, rho });
+    }
+
+    /// The reference at `t`, sampled once per distinct time.
+    fn reference_at(&self, t: f64) -> ReferenceSample {
+        let (bits, cached) = self.sample.get();
+        if bits == t.to_bits() {
+            return cached;
+        }
+        let r = self.reference.sample(t);
+        self.sample.set((t.to_bits(), r));
+        r
     }
 
     fn errors(&self, t: f64, y: &[f64; STATES]) -> Errors {
-        let r = self.reference.sample(t);
+        let r = self.reference_at(t);
         let (x, yy, theta) = (y[index::X], y[index::Y], y[index::THETA]);
         let dx = r.pose.x - x;
         let dy = r.pose.y - yy;
@@ -340,13 +367,16 @@ impl<R: Reference + ?Sized> OdeSystem<STATES> for LoopSystem<'_, R> {
     }
 
     fn switching(&self, t: f64, y: &[f64; STATES]) -> Option<f64> {
-        if let Some(last) = self.last.get()
-            && last.matches(t, y)
-        {
+        let last = self.last.get();
+        if last.matches(t, y) {
             return last.margin;
         }
         let e = self.errors(t, y);
         self.margin(self.command(t, &e, y)?)
+    }
+
+    fn rhs_states(&self) -> usize {
+        KEYED
     }
 
     fn controlled_states(&self) -> usize {

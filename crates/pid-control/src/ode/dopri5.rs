@@ -58,16 +58,37 @@ pub const MAX_CONSECUTIVE_SWITCHES: usize = 8;
 
 /// The solution over one accepted step, `[t_start, t_end]`, as a
 /// 4th-order polynomial ([`Dense::at`]).
+///
+/// It holds the step's stages and builds the polynomial's coefficients
+/// where it is evaluated (the closed loop reads only the step's end, so
+/// most steps never need them).
 #[derive(Debug, Clone, Copy)]
 pub struct Dense<const N: usize> {
     t0: f64,
     h: f64,
     t1: f64,
-    r: [[f64; N]; 5],
+    /// The state at the start.
+    y0: [f64; N],
+    /// The 5th-order solution at `t0 + h` (the polynomial's end).
+    y5: [f64; N],
+    /// The state carried on at `t1`: `y5`, or the polynomial at `t1` when
+    /// a step is cut at a switch without being redone.
     y1: [f64; N],
+    /// The seven stages' slopes (`k[6]` at `(t0 + h, y5)`).
+    k: [[f64; N]; 7],
 }
 
 impl<const N: usize> Dense<N> {
+    const ZERO: Self = Self {
+        t0: 0.0,
+        h: 0.0,
+        t1: 0.0,
+        y0: [0.0; N],
+        y5: [0.0; N],
+        y1: [0.0; N],
+        k: [[0.0; N]; 7],
+    };
+
     /// Where the step starts, seconds.
     #[must_use]
     pub fn t_start(&self) -> f64 {
@@ -97,8 +118,16 @@ impl<const N: usize> Dense<N> {
 
     fn at_fraction(&self, s: f64) -> [f64; N] {
         let s1 = 1.0 - s;
-        let [r1, r2, r3, r4, r5] = &self.r;
-        core::array::from_fn(|i| r1[i] + s * (r2[i] + s1 * (r3[i] + s * (r4[i] + s1 * r5[i]))))
+        let (y, y5, h) = (&self.y0, &self.y5, self.h);
+        let [k1, _, k3, k4, k5, k6, k7] = &self.k;
+        core::array::from_fn(|i| {
+            // Hairer's coefficients r1..r5 of the continuous extension.
+            let r2 = y5[i] - y[i];
+            let r3 = h * k1[i] - r2;
+            let r4 = r2 - h * k7[i] - r3;
+            let r5 = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            y[i] + s * (r2 + s1 * (r3 + s * (r4 + s1 * r5)))
+        })
     }
 }
 
@@ -133,16 +162,6 @@ fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
     y.iter().all(|v| v.is_finite())
 }
 
-/// One attempted step from `(t, y)` with slope `k1`: the 5th-order
-/// solution, its slope (the next step's `k1`), the normalised error and
-/// the dense-output polynomial.
-struct Attempt<const N: usize> {
-    y: [f64; N],
-    k7: [f64; N],
-    err: f64,
-    r: [[f64; N]; 5],
-}
-
 impl Dopri5 {
     /// A solver with `options`.
     #[must_use]
@@ -156,6 +175,11 @@ impl Dopri5 {
         &self.options
     }
 
+    /// One attempted step of `h` from `(t, y)` with slope `k1`, written
+    /// into `d` (its 5th-order solution, stages and end `t + h`); returns
+    /// the normalised error.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
     fn attempt<S: OdeSystem<N> + ?Sized, const N: usize>(
         &self,
         sys: &S,
@@ -164,35 +188,50 @@ impl Dopri5 {
         k1: &[f64; N],
         h: f64,
         m: Mode,
-    ) -> Attempt<N> {
+        d: &mut Dense<N>,
+    ) -> f64 {
         // Plain indexed loops: the compiler unrolls and vectorises them
-        // (array::from_fn over a slice of stages it did not).
+        // (array::from_fn over a slice of stages it did not). The inner
+        // stages' states are formed only where the right-hand side reads
+        // them (the others stay zero); the solution is formed in full.
+        let read = sys.rhs_states().min(N);
+        d.t0 = t;
+        d.h = h;
+        d.t1 = t + h;
+        d.y0 = *y;
+        d.k[0] = *k1;
         let mut z = [0.0; N];
-        for i in 0..N {
+        for i in 0..read {
             z[i] = y[i] + h * (A21 * k1[i]);
         }
-        let k2 = sys.rhs(t + C2 * h, &z, m);
-        for i in 0..N {
+        d.k[1] = sys.rhs(t + C2 * h, &z, m);
+        let k2 = &d.k[1];
+        for i in 0..read {
             z[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
         }
-        let k3 = sys.rhs(t + C3 * h, &z, m);
-        for i in 0..N {
+        d.k[2] = sys.rhs(t + C3 * h, &z, m);
+        let [_, k2, k3, ..] = &d.k;
+        for i in 0..read {
             z[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
         }
-        let k4 = sys.rhs(t + C4 * h, &z, m);
-        for i in 0..N {
+        d.k[3] = sys.rhs(t + C4 * h, &z, m);
+        let [_, k2, k3, k4, ..] = &d.k;
+        for i in 0..read {
             z[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
         }
-        let k5 = sys.rhs(t + C5 * h, &z, m);
-        for i in 0..N {
+        d.k[4] = sys.rhs(t + C5 * h, &z, m);
+        let [_, k2, k3, k4, k5, ..] = &d.k;
+        for i in 0..read {
             z[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
         }
-        let k6 = sys.rhs(t + h, &z, m);
-        let mut y5 = [0.0; N];
+        d.k[5] = sys.rhs(t + h, &z, m);
+        let [_, _, k3, k4, k5, k6, _] = &d.k;
         for i in 0..N {
-            y5[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+            d.y5[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
         }
-        let k7 = sys.rhs(t + h, &y5, m);
+        d.k[6] = sys.rhs(t + h, &d.y5, m);
+        d.y1 = d.y5;
+        let (y5, [_, _, k3, k4, k5, k6, k7]) = (&d.y5, &d.k);
         // ode45's norm: the largest error relative to max(|y|, |y_new|,
         // abs_tol / rel_tol), compared with rel_tol.
         let threshold = self.options.abs_tol / self.options.rel_tol;
@@ -202,20 +241,10 @@ impl Dopri5 {
             let scale = y[i].abs().max(y5[i].abs()).max(threshold);
             err = err.max((e / scale).abs());
         }
-        if !(err.is_finite() && all_finite(&y5) && all_finite(&k7)) {
+        if !(err.is_finite() && all_finite(y5) && all_finite(k7)) {
             err = f64::INFINITY;
         }
-        let mut r = [[0.0; N]; 5];
-        for i in 0..N {
-            let r2 = y5[i] - y[i];
-            let r3 = h * k1[i] - r2;
-            r[0][i] = y[i];
-            r[1][i] = r2;
-            r[2][i] = r3;
-            r[3][i] = r2 - h * k7[i] - r3;
-            r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-        }
-        Attempt { y: y5, k7, err, r }
+        err
     }
 
     /// Integrates `sys` from `(t0, y0)` to `t_end`, calling `observer` with
@@ -273,6 +302,9 @@ impl Dopri5 {
         };
         let mut g = sys.switching(t, &y);
         let mut chatter = 0usize;
+        // Two step buffers: the accepted step, and its redo to end at a
+        // switch (which becomes the step if it meets the tolerance).
+        let mut buffers = [Dense::ZERO; 2];
         loop {
             let h_min = 16.0 * ulp(t);
             h = h.min(h_max).max(h_min);
@@ -282,14 +314,15 @@ impl Dopri5 {
                 last = true;
             }
             let mut no_failure = true;
-            let attempt = loop {
+            let mut cur = 0;
+            let err = loop {
                 if report.accepted + report.rejected >= o.max_steps {
                     return Err(ControlError::TooManyOdeSteps { steps: o.max_steps, t });
                 }
-                let a = self.attempt(sys, t, &y, &f, h, mode);
+                let err = self.attempt(sys, t, &y, &f, h, mode, &mut buffers[cur]);
                 report.evaluations += 6;
-                if a.err <= o.rel_tol {
-                    break a;
+                if err <= o.rel_tol {
+                    break err;
                 }
                 report.rejected += 1;
                 if h <= h_min {
@@ -297,8 +330,8 @@ impl Dopri5 {
                 }
                 let shrink = if !no_failure {
                     0.5
-                } else if a.err.is_finite() {
-                    (0.8 * (o.rel_tol / a.err).powf(0.2)).max(0.1)
+                } else if err.is_finite() {
+                    (0.8 * (o.rel_tol / err).powf(0.2)).max(0.1)
                 } else {
                     0.1
                 };
@@ -306,47 +339,37 @@ impl Dopri5 {
                 h = (h * shrink).max(h_min);
                 last = false;
             };
-            let mut dense = Dense {
-                t0: t,
-                h,
-                t1: if last { t_end } else { t + h },
-                r: attempt.r,
-                y1: attempt.y,
-            };
-            let (mut y_new, mut f_new) = (attempt.y, attempt.k7);
-            let mut g_new = sys.switching(dense.t1, &y_new);
+            if last {
+                buffers[cur].t1 = t_end;
+            }
+            let mut f_new = buffers[cur].k[6];
+            let mut g_new = sys.switching(buffers[cur].t1, &buffers[cur].y1);
             let mut new_mode = None;
             let crossed = matches!((g, g_new), (Some(ga), Some(gb)) if (ga < 0.0) != (gb < 0.0));
             if let (Some(ga), Some(gb)) = (g, g_new)
                 && (ga < 0.0) != (gb < 0.0)
                 && chatter < MAX_CONSECUTIVE_SWITCHES
-                && let Some((s_at, s_past, g_past)) = self.locate(sys, &dense, ga, gb, t, h)
+                && let Some((s_at, s_past, g_past)) = self.locate(sys, &buffers[cur], ga, gb, t, h)
                 && s_at < 1.0
             {
                 // Redo the step (same mode) to end at the switch; the next
                 // one starts in the mode where the step's own interpolant is
                 // past the switch (read before the step is redone: the
                 // redone step may end a rounding error short of it).
-                new_mode = Some(sys.mode(t + s_past * h, &dense.at_fraction(s_past)));
+                new_mode = Some(sys.mode(t + s_past * h, &buffers[cur].at_fraction(s_past)));
                 let cut = s_at * h;
-                let redo = self.attempt(sys, t, &y, &f, cut, mode);
+                let other = 1 - cur;
+                let redo_err = self.attempt(sys, t, &y, &f, cut, mode, &mut buffers[other]);
                 report.evaluations += 6;
                 let end = t + cut;
-                if redo.err <= o.rel_tol {
-                    dense = Dense {
-                        t0: t,
-                        h: cut,
-                        t1: end,
-                        r: redo.r,
-                        y1: redo.y,
-                    };
-                    y_new = redo.y;
-                    f_new = redo.k7;
+                if redo_err <= o.rel_tol {
+                    cur = other;
+                    f_new = buffers[cur].k[6];
                 } else {
+                    let dense = &mut buffers[cur];
                     dense.t1 = end;
-                    y_new = dense.at(end);
-                    dense.y1 = y_new;
-                    f_new = sys.rhs(end, &y_new, mode);
+                    dense.y1 = dense.at(end);
+                    f_new = sys.rhs(end, &dense.y1, mode);
                     report.evaluations += 1;
                 }
                 g_new = Some(g_past);
@@ -359,9 +382,10 @@ impl Dopri5 {
                 (false, false) => 0,
             };
             report.accepted += 1;
-            let go_on = observer(&dense);
+            let dense = &buffers[cur];
+            let go_on = observer(dense);
             t = dense.t1;
-            y = y_new;
+            y = dense.y1;
             // The mode changes only where the switching function changes
             // sign: at a located switch, or at a step's very end.
             if let Some(m) = new_mode.or_else(|| crossed.then(|| sys.mode(t, &y)))
@@ -384,7 +408,7 @@ impl Dopri5 {
             }
             if no_failure {
                 // ode45: grow by at most 5x.
-                let temp = 1.25 * (attempt.err / o.rel_tol).powf(0.2);
+                let temp = 1.25 * (err / o.rel_tol).powf(0.2);
                 h = if temp > 0.2 { h / temp } else { 5.0 * h };
             }
         }
