@@ -17,14 +17,20 @@
 //! Saturated, the applied speeds lie on the wheel limit and point along
 //! the command they produce: `a = k u(a)`, `k = limit / m(u(a))`, with `m`
 //! the faster wheel's speed (`k <= 1` where the mode applies; the solver
-//! also evaluates it a little past the switch, where `k` exceeds 1). The solver walks the limit's boundary (a
-//! square in wheel space) from the unsaturated command's direction outward
-//! and bisects the first sign change of `cross(a, u(a))` where `a` and
-//! `u(a)` point the same way; none is an error.
+//! also evaluates it a little past the switch, where `k` exceeds 1). In
+//! wheel space `u` is affine, `u_w = c + A a_w`, so the condition is
+//! `c + A a_w = lambda a_w` with `lambda = 1/k > 0` and `a_w` on the
+//! limit's square `max(|a_r|, |a_l|) = limit`. On the side `a_f = s limit`
+//! (`s = ±1`, `f` the right or left wheel, `o` the other) the first row
+//! gives `lambda`, and the second a quadratic in the free wheel `q = a_o`:
+//! `A_fo q² + (c_f + s limit (A_ff - A_oo)) q - s limit (c_o + A_of s limit) = 0`.
+//! Its roots with `|q| <= limit` and `lambda > 0` on the four sides are
+//! every solution; the one nearest in direction (wheel-space angle) to the
+//! unsaturated command is taken. None is an error.
 
 use ddmr_kinematics::{DiffDrive, Twist, WheelSpeeds};
 
-use crate::lanes::{atan2, sin_cos};
+use crate::lanes::{atan2, wrap_angle};
 
 /// The error rates' parts: `e_d' = rho_ref + rho_per_v v_s` and
 /// `e_theta' = phi_ref + phi_per_v v_s - omega_s`.
@@ -54,28 +60,25 @@ pub(super) fn unsaturated(p1: f64, p2: f64, kd1: f64, kd2: f64, r: &Rates) -> Re
     Ok(Twist::new(v, omega))
 }
 
-/// The command `u(a)` the applied speeds `a` produce.
-fn command(p1: f64, p2: f64, kd1: f64, kd2: f64, r: &Rates, a: Twist) -> Twist {
-    Twist::new(
-        p1 + kd1 * (r.rho_ref + r.rho_per_v * a.v),
-        p2 + kd2 * (r.phi_ref + r.phi_per_v * a.v - a.omega),
-    )
-}
-
-/// The point of the limit's square in wheel space in direction `psi`.
-fn on_limit(psi: f64, limit: f64) -> WheelSpeeds {
-    let (s, c) = sin_cos(psi);
-    let m = c.abs().max(s.abs());
-    WheelSpeeds {
-        right: limit * c / m,
-        left: limit * s / m,
+/// The roots of `alpha q² + beta q + gamma = 0` (in the cancellation-free
+/// form, so that `alpha = 0` gives the linear root); `NAN` for none.
+fn quadratic_roots(alpha: f64, beta: f64, gamma: f64) -> [f64; 2] {
+    let disc = beta * beta - 4.0 * alpha * gamma;
+    if !(disc >= 0.0) {
+        return [f64::NAN; 2];
     }
+    let s = -0.5 * (beta + disc.sqrt().copysign(beta));
+    if s == 0.0 {
+        // beta = 0 and alpha gamma = 0: a double root at 0 when alpha is
+        // not zero; otherwise every q (or none) solves it, left to the
+        // other sides' roots.
+        return [if alpha == 0.0 { f64::NAN } else { 0.0 }, f64::NAN];
+    }
+    [s / alpha, gamma / s]
 }
 
-/// Steps of the walk around the limit's boundary.
-const WALK: usize = 256;
-
-/// The saturated solution nearest in direction to `unsaturated`, if any.
+/// The saturated solution nearest in direction to `unsaturated`, if any
+/// (the closed form of the module overview).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn saturated(
     p1: f64,
@@ -87,97 +90,56 @@ pub(super) fn saturated(
     limit: f64,
     unsaturated: Twist,
 ) -> Option<Twist> {
-    // The sign of cross(a, u(a)) in wheel space, and whether a and u(a)
-    // point the same way.
-    let eval = |psi: f64| {
-        let a_w = on_limit(psi, limit);
-        let a = plant.to_twist(a_w);
-        let u_w = plant.to_wheels(command(p1, p2, kd1, kd2, r, a));
-        let cross = a_w.right * u_w.left - a_w.left * u_w.right;
-        let dot = a_w.right * u_w.right + a_w.left * u_w.left;
-        (cross, dot > 0.0, a)
+    // u_w = c + A a_w: the constant part, and the linear part's columns
+    // from the unit wheel vectors (no cancellation against c).
+    let c = plant.to_wheels(Twist::new(p1 + kd1 * r.rho_ref, p2 + kd2 * r.phi_ref));
+    let linear = |right: f64, left: f64| {
+        let a = plant.to_twist(WheelSpeeds { right, left });
+        plant.to_wheels(Twist::new(kd1 * r.rho_per_v * a.v, kd2 * (r.phi_per_v * a.v - a.omega)))
     };
+    let (col_r, col_l) = (linear(1.0, 0.0), linear(0.0, 1.0));
+    let a = [[col_r.right, col_l.right], [col_r.left, col_l.left]];
+    let c = [c.right, c.left];
     let w0 = plant.to_wheels(unsaturated);
     let psi0 = atan2(w0.left, w0.right);
-    let step = core::f64::consts::TAU / WALK as f64;
-    for j in 0..WALK {
-        // Outward from psi0: +1, -1, +2, -2, ...
-        let k = (j / 2 + 1) as f64;
-        let (lo, hi) = if j % 2 == 0 {
-            (psi0 + (k - 1.0) * step, psi0 + k * step)
-        } else {
-            (psi0 - k * step, psi0 - (k - 1.0) * step)
-        };
-        let (mut a, mut b) = (lo, hi);
-        let (fa, _, _) = eval(a);
-        let (fb, _, _) = eval(b);
-        if (fa < 0.0) == (fb < 0.0) {
-            continue;
-        }
-        let neg_at_a = fa < 0.0;
-        for _ in 0..80 {
-            let m = 0.5 * (a + b);
-            let (fm, _, _) = eval(m);
-            if (fm < 0.0) == neg_at_a {
-                a = m;
-            } else {
-                b = m;
+    // The nearest candidate: the smallest angle from psi0, the positive
+    // side first on a tie (as the walk went).
+    let mut best: Option<(f64, bool, [f64; 2])> = None;
+    for f in 0..2 {
+        let o = 1 - f;
+        for side in [1.0, -1.0] {
+            let sl = side * limit;
+            let alpha = a[f][o];
+            let beta = c[f] + sl * (a[f][f] - a[o][o]);
+            let gamma = -sl * (c[o] + a[o][f] * sl);
+            for q in quadratic_roots(alpha, beta, gamma) {
+                // Roots a rounding error past a corner belong to it.
+                if !(q.abs() <= limit * (1.0 + 1e-12)) {
+                    continue;
+                }
+                let q = q.clamp(-limit, limit);
+                let lambda = (c[f] + a[f][f] * sl + a[f][o] * q) / sl;
+                if !(lambda > 0.0) {
+                    continue;
+                }
+                let mut w = [0.0; 2];
+                w[f] = sl;
+                w[o] = q;
+                let d = wrap_angle(atan2(w[1], w[0]) - psi0);
+                let key = (d.abs(), d < 0.0);
+                if best.is_none_or(|(bd, bn, _)| key.0 < bd || (key.0 == bd && bn && !key.1)) {
+                    best = Some((key.0, key.1, w));
+                }
             }
         }
-        let (_, ok, twist) = eval(0.5 * (a + b));
-        if ok {
-            return Some(twist);
-        }
     }
-    None
+    best.map(|(_, _, w)| {
+        plant.to_twist(WheelSpeeds {
+            right: w[0],
+            left: w[1],
+        })
+    })
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn rates() -> Rates {
-        Rates {
-            rho_ref: 0.05,
-            rho_per_v: -0.8,
-            phi_ref: 0.02,
-            phi_per_v: 0.3,
-        }
-    }
-
-    #[test]
-    fn the_unsaturated_solution_solves_the_loop() {
-        let r = rates();
-        let (p1, p2, kd1, kd2) = (0.7, -0.4, 0.6, 2.0);
-        let a = unsaturated(p1, p2, kd1, kd2, &r).unwrap();
-        let u = command(p1, p2, kd1, kd2, &r, a);
-        assert!((u.v - a.v).abs() < 1e-14 && (u.omega - a.omega).abs() < 1e-14);
-        // kd1 cos(e_theta) = -1: no solution.
-        let singular = Rates { rho_per_v: 1.0, ..r };
-        assert!(unsaturated(p1, p2, 1.0, kd2, &singular).is_err());
-    }
-
-    #[test]
-    fn the_saturated_solution_lies_on_the_limit_along_its_command() {
-        let plant = DiffDrive::default();
-        let r = rates();
-        let limit = 5.0;
-        for (p1, p2, kd1, kd2) in [(3.0, 1.0, 0.5, 0.5), (-2.0, 4.0, 0.2, 3.0), (0.5, -6.0, 0.0, 0.0)] {
-            let free = unsaturated(p1, p2, kd1, kd2, &r).unwrap();
-            assert!(plant.to_wheels(free).max_abs() > limit, "pick saturating cases");
-            let a = saturated(p1, p2, kd1, kd2, &r, &plant, limit, free).unwrap();
-            let a_w = plant.to_wheels(a);
-            assert!((a_w.max_abs() - limit).abs() < 1e-9 * limit);
-            // a = sat(u(a)): scaling u(a) onto the limit gives a back.
-            let u_w = plant.to_wheels(command(p1, p2, kd1, kd2, &r, a));
-            let k = limit / u_w.max_abs();
-            assert!(k <= 1.0 + 1e-9, "{k}");
-            assert!((u_w.right * k - a_w.right).abs() < 1e-9 && (u_w.left * k - a_w.left).abs() < 1e-9);
-            if kd1 == 0.0 && kd2 == 0.0 {
-                // No loop: plain scaling of the command.
-                let s = plant.with_max_wheel_speed(limit).unwrap().saturate_twist(free);
-                assert!((s.v - a.v).abs() < 1e-9 && (s.omega - a.omega).abs() < 1e-9);
-            }
-        }
-    }
-}
+mod tests;
