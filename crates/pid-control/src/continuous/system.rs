@@ -175,6 +175,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         }
     }
 
+    #[inline]
     fn remember(&self, t: f64, y: &[f64; STATES], margin: Option<f64>, rho: f64) {
         let mut key = [0.0; KEYED];
         key.copy_from_slice(&y[..KEYED]);
@@ -182,6 +183,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
     }
 
     /// The reference at `t`, sampled once per distinct time.
+    #[inline]
     fn reference_at(&self, t: f64) -> ReferenceSample {
         let (bits, cached) = self.sample.get();
         if bits == t.to_bits() {
@@ -192,6 +194,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         r
     }
 
+    #[inline]
     fn errors(&self, t: f64, y: &[f64; STATES]) -> Errors {
         let r = self.reference_at(t);
         let (x, yy, theta) = (y[index::X], y[index::Y], y[index::THETA]);
@@ -236,6 +239,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
     }
 
     /// The proportional-plus-integral parts of both loops.
+    #[inline]
     fn pi_terms(&self, e: &Errors, y: &[f64; STATES]) -> (f64, f64) {
         let g = &self.gains;
         (
@@ -246,6 +250,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
 
     /// The command before the wheel limit (filtered derivative), or the
     /// unsaturated solution of the algebraic loop (ideal derivative).
+    #[inline]
     fn command(&self, t: f64, e: &Errors, y: &[f64; STATES]) -> Option<Twist> {
         let (p1, p2) = self.pi_terms(e, y);
         let g = &self.gains;
@@ -272,6 +277,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
 
     /// How far the command's fastest wheel is below the limit (negative
     /// when saturated); `None` without a limit.
+    #[inline]
     fn margin(&self, command: Twist) -> Option<f64> {
         let limit = self.plant.max_wheel_speed()?;
         Some(limit - self.plant.to_wheels(command).max_abs())
@@ -282,6 +288,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
     /// state that slides along the limit stays a smooth problem for the
     /// error control, while the switches are still located to end steps at
     /// the kink.
+    #[inline]
     fn applied(&self, t: f64, e: &Errors, y: &[f64; STATES]) -> Option<Twist> {
         let command = self.command(t, e, y)?;
         let margin = self.margin(command);

@@ -158,8 +158,10 @@ pub struct Dopri5 {
     options: OdeOptions,
 }
 
+/// Whether every component is finite (a fold without early exit, which
+/// the compiler vectorises).
 fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
-    y.iter().all(|v| v.is_finite())
+    y.iter().fold(true, |ok, v| ok & v.is_finite())
 }
 
 impl Dopri5 {
