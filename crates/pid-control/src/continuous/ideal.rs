@@ -64,7 +64,7 @@ pub(super) fn unsaturated(p1: f64, p2: f64, kd1: f64, kd2: f64, r: &Rates) -> Re
 /// form, so that `alpha = 0` gives the linear root); `NAN` for none.
 fn quadratic_roots(alpha: f64, beta: f64, gamma: f64) -> [f64; 2] {
     let disc = beta * beta - 4.0 * alpha * gamma;
-    if !(disc >= 0.0) {
+    if disc.is_nan() || disc < 0.0 {
         return [f64::NAN; 2];
     }
     let s = -0.5 * (beta + disc.sqrt().copysign(beta));
@@ -114,12 +114,12 @@ pub(super) fn saturated(
             let gamma = -sl * (c[o] + a[o][f] * sl);
             for q in quadratic_roots(alpha, beta, gamma) {
                 // Roots a rounding error past a corner belong to it.
-                if !(q.abs() <= limit * (1.0 + 1e-12)) {
+                if q.is_nan() || q.abs() > limit * (1.0 + 1e-12) {
                     continue;
                 }
                 let q = q.clamp(-limit, limit);
                 let lambda = (c[f] + a[f][f] * sl + a[f][o] * q) / sl;
-                if !(lambda > 0.0) {
+                if lambda.is_nan() || lambda <= 0.0 {
                     continue;
                 }
                 let mut w = [0.0; 2];

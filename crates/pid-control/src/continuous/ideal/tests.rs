@@ -154,6 +154,7 @@ fn random_loop(rng: &mut rand_chacha::ChaCha8Rng) -> (f64, f64, f64, f64, Rates,
 }
 
 /// Whether `a` lies on the limit and along the command it produces.
+#[allow(clippy::too_many_arguments)]
 fn solves(p1: f64, p2: f64, kd1: f64, kd2: f64, r: &Rates, plant: &DiffDrive, limit: f64, a: Twist) -> bool {
     let a_w = plant.to_wheels(a);
     let u_w = plant.to_wheels(command(p1, p2, kd1, kd2, r, a));
