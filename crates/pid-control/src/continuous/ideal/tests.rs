@@ -153,6 +153,25 @@ fn random_loop(rng: &mut rand_chacha::ChaCha8Rng) -> (f64, f64, f64, f64, Rates,
     )
 }
 
+/// A random loop with its unsaturated solution.
+type Case = (f64, f64, f64, f64, Rates, f64, Twist);
+
+/// `count` random loops (seeded) whose unsaturated solution exists and
+/// exceeds the wheel limit.
+fn saturating_loops(plant: &DiffDrive, seed: u64, count: usize) -> Vec<Case> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut cases = Vec::with_capacity(count);
+    while cases.len() < count {
+        let (p1, p2, kd1, kd2, r, limit) = random_loop(&mut rng);
+        if let Ok(free) = unsaturated(p1, p2, kd1, kd2, &r)
+            && plant.to_wheels(free).max_abs() > limit
+        {
+            cases.push((p1, p2, kd1, kd2, r, limit, free));
+        }
+    }
+    cases
+}
+
 /// Whether `a` lies on the limit and along the command it produces.
 #[allow(clippy::too_many_arguments)]
 fn solves(p1: f64, p2: f64, kd1: f64, kd2: f64, r: &Rates, plant: &DiffDrive, limit: f64, a: Twist) -> bool {
@@ -173,16 +192,8 @@ fn angle_from(plant: &DiffDrive, a: Twist, free: Twist) -> f64 {
 #[test]
 fn the_closed_form_agrees_with_the_boundary_walk() {
     let plant = DiffDrive::default();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
     let (mut cases, mut same) = (0, 0);
-    while cases < 2_000 {
-        let (p1, p2, kd1, kd2, r, limit) = random_loop(&mut rng);
-        let Ok(free) = unsaturated(p1, p2, kd1, kd2, &r) else {
-            continue;
-        };
-        if plant.to_wheels(free).max_abs() <= limit {
-            continue;
-        }
+    for (p1, p2, kd1, kd2, r, limit, free) in saturating_loops(&plant, 15, 2_000) {
         cases += 1;
         let closed = saturated(p1, p2, kd1, kd2, &r, &plant, limit, free);
         let walk = saturated_by_walk(p1, p2, kd1, kd2, &r, &plant, limit, free);
@@ -216,18 +227,10 @@ fn the_closed_form_agrees_with_the_boundary_walk() {
 #[test]
 fn the_closed_form_finds_the_nearest_solution_of_a_brute_force_scan() {
     let plant = DiffDrive::default();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(16);
     let mut cases = 0;
     const SCAN: usize = 20_000;
     let width = core::f64::consts::TAU / SCAN as f64;
-    while cases < 200 {
-        let (p1, p2, kd1, kd2, r, limit) = random_loop(&mut rng);
-        let Ok(free) = unsaturated(p1, p2, kd1, kd2, &r) else {
-            continue;
-        };
-        if plant.to_wheels(free).max_abs() <= limit {
-            continue;
-        }
+    for (p1, p2, kd1, kd2, r, limit, free) in saturating_loops(&plant, 16, 200) {
         cases += 1;
         // Every bracket of a sign change of cross(a, u(a)) with a and u(a)
         // the same way round the whole square; the nearest to the command.
