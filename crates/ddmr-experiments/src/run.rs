@@ -79,7 +79,7 @@ impl RunPlan {
             }
             setup
         });
-        // The whole grid takes 15 to 35 minutes on 2 cores, most of it in
+        // The whole grid takes about 10 minutes on 2 cores, most of it in
         // stiff continuous cells, so the default run (like --quick) runs its
         // declared quick subset and --full-grid all of it.
         let grid = tracking.as_ref().map(|t| {
