@@ -99,6 +99,16 @@ fn batches(c: &mut Criterion) {
                 .expect("valid run")
         });
     });
+    // The same run with each population split over the cores (one rayon
+    // task per 16-lane pass: 16 + 14 rows), the same bits as the serial run.
+    g.bench_function("hbpo_circle_30x100_parallel", |b| {
+        b.iter(|| {
+            Hbpo::default()
+                .with_parallel(true)
+                .minimize(&circle, &bounds, &Budget::PAPER, &mut ChaCha8Rng::seed_from_u64(7))
+                .expect("valid run")
+        });
+    });
     g.finish();
 }
 

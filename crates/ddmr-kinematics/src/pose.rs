@@ -17,6 +17,7 @@ use crate::{KinematicsError, Point, validate};
 /// assert!((normalize_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
 /// ```
 #[must_use]
+#[inline]
 pub fn normalize_angle(angle: f64) -> f64 {
     // Fast paths for the common cases: already wrapped, or one turn off.
     if angle > -PI && angle <= PI {
@@ -61,6 +62,7 @@ impl Pose2 {
     /// A pose with `theta` normalised into (-pi, pi]. No validation: use
     /// [`Pose2::try_new`] for values that come from a user.
     #[must_use]
+    #[inline]
     pub fn new(x: f64, y: f64, theta: f64) -> Self {
         Self {
             x,

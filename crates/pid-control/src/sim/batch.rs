@@ -369,7 +369,7 @@ fn kanayama_pass(grid: &Grid, plant: &DiffDrive, k: &Kanayama, rows: &[f64], out
 /// the loop's long dependency chain; measured fastest of 4, 8 and 16 on the
 /// 2-core benchmark machine (docs/benchmarks.md). Any width gives the same
 /// bits.
-const PASS: usize = 16;
+pub(super) const PASS: usize = 16;
 
 /// The costs of the rows of `gains` (row-major, `law.dim()` per row) into
 /// `out`, [`PASS`] rows per pass; `false` (with `out` untouched) if the

@@ -8,9 +8,11 @@ use metaheuristics::{Batch, Objective};
 
 use super::{KanayamaCost, TrackingCost};
 
-/// Rows per parallel task: one full SIMD pass of the kernel.
+/// Rows per parallel task: one full SIMD pass of the kernel. (It was 8,
+/// from when a pass was 8 lanes wide; with 16-lane passes every task was
+/// padded to twice its rows, so a parallel batch of 30 ran 64 lanes.)
 #[cfg(feature = "parallel")]
-const ROWS_PER_TASK: usize = 8;
+const ROWS_PER_TASK: usize = super::batch::PASS;
 
 /// `batch` into `out` with `run` (a cost's `evaluate_batch`), split into
 /// tasks of [`ROWS_PER_TASK`] rows on rayon's pool when the batch asks for

@@ -220,6 +220,26 @@ fn a_rows_cost_does_not_depend_on_its_lane_or_the_batch_size() {
     }
 }
 
+/// The objective's parallel split (rayon tasks of one pass each) against
+/// the serial call, for batch sizes around the pass width: the same bits.
+#[cfg(feature = "parallel")]
+#[test]
+fn parallel_batches_give_the_serial_bits() {
+    use metaheuristics::{Batch, Objective};
+    let cost = TrackingCost::new(robot(), &Circle::paper(), &config(2.0)).expect("valid");
+    let rows = random_rows(41, 35, 6, 60.0);
+    for size in [1, 15, 16, 17, 30, 33, 35] {
+        let gains = &rows[..size * 6];
+        let mut serial = vec![0.0; size];
+        let mut parallel = vec![0.0; size];
+        Objective::evaluate_batch(&cost, Batch::new(gains, 6).expect("rows"), &mut serial);
+        let batch = Batch::new(gains, 6).expect("rows").with_parallel(true);
+        Objective::evaluate_batch(&cost, batch, &mut parallel);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&serial), bits(&parallel), "batch of {size}");
+    }
+}
+
 #[test]
 fn bad_rows_cost_infinity_and_leave_the_others_alone() {
     let cost = TrackingCost::new(robot(), &Circle::paper(), &config(2.0)).expect("valid");
