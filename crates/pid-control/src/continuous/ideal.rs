@@ -45,19 +45,44 @@ pub(super) struct Rates {
 /// Below this magnitude a factor of the unsaturated loop counts as zero.
 const SINGULAR: f64 = 1e-12;
 
-/// The unsaturated solution, or the factor that vanished.
-pub(super) fn unsaturated(p1: f64, p2: f64, kd1: f64, kd2: f64, r: &Rates) -> Result<Twist, f64> {
-    let f1 = 1.0 - kd1 * r.rho_per_v;
-    if f1.is_nan() || f1.abs() <= SINGULAR {
-        return Err(f1);
+/// The loop at one state: both PIDs' proportional-plus-integral parts, their
+/// derivative gains and the error rates' parts.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(super) struct Loop {
+    /// `kp1 e_d + ki1 ∫e_d`.
+    pub p1: f64,
+    /// `kp2 e_theta + ki2 ∫e_theta`.
+    pub p2: f64,
+    /// The linear PID's derivative gain.
+    pub kd1: f64,
+    /// The angular PID's derivative gain.
+    pub kd2: f64,
+    /// The error rates' parts.
+    pub rates: Rates,
+}
+
+impl Loop {
+    /// The unsaturated solution, or the factor that vanished.
+    pub(super) fn unsaturated(&self) -> Result<Twist, f64> {
+        let Self {
+            p1,
+            p2,
+            kd1,
+            kd2,
+            rates: r,
+        } = *self;
+        let f1 = 1.0 - kd1 * r.rho_per_v;
+        if f1.is_nan() || f1.abs() <= SINGULAR {
+            return Err(f1);
+        }
+        let v = (p1 + kd1 * r.rho_ref) / f1;
+        let f2 = 1.0 + kd2;
+        if f2.is_nan() || f2.abs() <= SINGULAR {
+            return Err(f2);
+        }
+        let omega = (p2 + kd2 * (r.phi_ref + r.phi_per_v * v)) / f2;
+        Ok(Twist::new(v, omega))
     }
-    let v = (p1 + kd1 * r.rho_ref) / f1;
-    let f2 = 1.0 + kd2;
-    if f2.is_nan() || f2.abs() <= SINGULAR {
-        return Err(f2);
-    }
-    let omega = (p2 + kd2 * (r.phi_ref + r.phi_per_v * v)) / f2;
-    Ok(Twist::new(v, omega))
 }
 
 /// The roots of `alpha q² + beta q + gamma = 0` (in the cancellation-free
@@ -77,19 +102,16 @@ fn quadratic_roots(alpha: f64, beta: f64, gamma: f64) -> [f64; 2] {
     [s / alpha, gamma / s]
 }
 
-/// The saturated solution nearest in direction to `unsaturated`, if any
-/// (the closed form of the module overview).
-#[allow(clippy::too_many_arguments)]
-pub(super) fn saturated(
-    p1: f64,
-    p2: f64,
-    kd1: f64,
-    kd2: f64,
-    r: &Rates,
-    plant: &DiffDrive,
-    limit: f64,
-    unsaturated: Twist,
-) -> Option<Twist> {
+/// The saturated solution of `l` nearest in direction to `unsaturated`, if
+/// any (the closed form of the module overview).
+pub(super) fn saturated(l: &Loop, plant: &DiffDrive, limit: f64, unsaturated: Twist) -> Option<Twist> {
+    let Loop {
+        p1,
+        p2,
+        kd1,
+        kd2,
+        rates: ref r,
+    } = *l;
     // u_w = c + A a_w: the constant part, and the linear part's columns
     // from the unit wheel vectors (no cancellation against c).
     let c = plant.to_wheels(Twist::new(p1 + kd1 * r.rho_ref, p2 + kd2 * r.phi_ref));

@@ -4,7 +4,7 @@ use core::cell::Cell;
 
 use ddmr_kinematics::{DiffDrive, Pose2, Twist};
 
-use super::ideal::{self, Rates};
+use super::ideal::{self, Loop, Rates};
 use super::{ContinuousConfig, Derivative, HeadingError};
 use crate::controller::{COMMAND_CAP, LINE_OF_SIGHT_MIN_DISTANCE};
 // The crate's own atan2, sin and cos (correctly rounded operations only):
@@ -248,6 +248,19 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         )
     }
 
+    /// The ideal-derivative loop's equations at a state, from its
+    /// proportional-plus-integral parts and error rates.
+    #[inline]
+    fn ideal_loop(&self, (p1, p2): (f64, f64), rates: Rates) -> Loop {
+        Loop {
+            p1,
+            p2,
+            kd1: self.gains.linear[2],
+            kd2: self.gains.angular[2],
+            rates,
+        }
+    }
+
     /// The command before the wheel limit (filtered derivative), or the
     /// unsaturated solution of the algebraic loop (ideal derivative).
     #[inline]
@@ -259,7 +272,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
                 cap(p1 + g.linear[2] * n * (e.e_d - y[index::FILTER_D])),
                 cap(p2 + g.angular[2] * n * (e.e_theta - y[index::FILTER_H])),
             )),
-            Derivative::Ideal => match ideal::unsaturated(p1, p2, g.linear[2], g.angular[2], &e.rates) {
+            Derivative::Ideal => match self.ideal_loop((p1, p2), e.rates).unsaturated() {
                 Ok(tw) => Some(Twist::new(cap(tw.v), cap(tw.omega))),
                 Err(factor) => {
                     self.fail(t, factor);
@@ -305,9 +318,12 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
                 Some(Twist::new(command.v * k, command.omega * k))
             }
             Derivative::Ideal => {
-                let (p1, p2) = self.pi_terms(e, y);
-                let g = &self.gains;
-                match ideal::saturated(p1, p2, g.linear[2], g.angular[2], &e.rates, &self.plant, limit, command) {
+                match ideal::saturated(
+                    &self.ideal_loop(self.pi_terms(e, y), e.rates),
+                    &self.plant,
+                    limit,
+                    command,
+                ) {
                     Some(tw) => Some(tw),
                     None => {
                         self.fail(t, f64::NAN);

@@ -6,12 +6,24 @@ use rand::{RngExt, SeedableRng};
 use super::*;
 use crate::lanes::sin_cos;
 
-/// The command `u(a)` the applied speeds `a` produce.
-fn command(p1: f64, p2: f64, kd1: f64, kd2: f64, r: &Rates, a: Twist) -> Twist {
+/// The command `u(a)` of loop `l` the applied speeds `a` produce.
+fn command(l: &Loop, a: Twist) -> Twist {
+    let r = &l.rates;
     Twist::new(
-        p1 + kd1 * (r.rho_ref + r.rho_per_v * a.v),
-        p2 + kd2 * (r.phi_ref + r.phi_per_v * a.v - a.omega),
+        l.p1 + l.kd1 * (r.rho_ref + r.rho_per_v * a.v),
+        l.p2 + l.kd2 * (r.phi_ref + r.phi_per_v * a.v - a.omega),
     )
+}
+
+/// The loop of the PI parts, derivative gains and rates given.
+fn ideal(p1: f64, p2: f64, kd1: f64, kd2: f64, rates: Rates) -> Loop {
+    Loop {
+        p1,
+        p2,
+        kd1,
+        kd2,
+        rates,
+    }
 }
 
 /// The point of the limit's square in wheel space in direction `psi`.
@@ -31,23 +43,13 @@ const WALK: usize = 256;
 /// reference: it walks the limit's boundary from the unsaturated command's
 /// direction outward in 256 steps and bisects the first sign change of
 /// `cross(a, u(a))` where `a` and `u(a)` point the same way.
-#[allow(clippy::too_many_arguments)]
-fn saturated_by_walk(
-    p1: f64,
-    p2: f64,
-    kd1: f64,
-    kd2: f64,
-    r: &Rates,
-    plant: &DiffDrive,
-    limit: f64,
-    unsaturated: Twist,
-) -> Option<Twist> {
+fn saturated_by_walk(l: &Loop, plant: &DiffDrive, limit: f64, unsaturated: Twist) -> Option<Twist> {
     // The sign of cross(a, u(a)) in wheel space, and whether a and u(a)
     // point the same way.
     let eval = |psi: f64| {
         let a_w = on_limit(psi, limit);
         let a = plant.to_twist(a_w);
-        let u_w = plant.to_wheels(command(p1, p2, kd1, kd2, r, a));
+        let u_w = plant.to_wheels(command(l, a));
         let cross = a_w.right * u_w.left - a_w.left * u_w.right;
         let dot = a_w.right * u_w.right + a_w.left * u_w.left;
         (cross, dot > 0.0, a)
@@ -100,12 +102,13 @@ fn rates() -> Rates {
 fn the_unsaturated_solution_solves_the_loop() {
     let r = rates();
     let (p1, p2, kd1, kd2) = (0.7, -0.4, 0.6, 2.0);
-    let a = unsaturated(p1, p2, kd1, kd2, &r).unwrap();
-    let u = command(p1, p2, kd1, kd2, &r, a);
+    let l = ideal(p1, p2, kd1, kd2, r);
+    let a = l.unsaturated().unwrap();
+    let u = command(&l, a);
     assert!((u.v - a.v).abs() < 1e-14 && (u.omega - a.omega).abs() < 1e-14);
     // kd1 cos(e_theta) = -1: no solution.
     let singular = Rates { rho_per_v: 1.0, ..r };
-    assert!(unsaturated(p1, p2, 1.0, kd2, &singular).is_err());
+    assert!(ideal(p1, p2, 1.0, kd2, singular).unsaturated().is_err());
 }
 
 #[test]
@@ -114,13 +117,14 @@ fn the_saturated_solution_lies_on_the_limit_along_its_command() {
     let r = rates();
     let limit = 5.0;
     for (p1, p2, kd1, kd2) in [(3.0, 1.0, 0.5, 0.5), (-2.0, 4.0, 0.2, 3.0), (0.5, -6.0, 0.0, 0.0)] {
-        let free = unsaturated(p1, p2, kd1, kd2, &r).unwrap();
+        let l = ideal(p1, p2, kd1, kd2, r);
+        let free = l.unsaturated().unwrap();
         assert!(plant.to_wheels(free).max_abs() > limit, "pick saturating cases");
-        let a = saturated(p1, p2, kd1, kd2, &r, &plant, limit, free).unwrap();
+        let a = saturated(&l, &plant, limit, free).unwrap();
         let a_w = plant.to_wheels(a);
         assert!((a_w.max_abs() - limit).abs() < 1e-9 * limit);
         // a = sat(u(a)): scaling u(a) onto the limit gives a back.
-        let u_w = plant.to_wheels(command(p1, p2, kd1, kd2, &r, a));
+        let u_w = plant.to_wheels(command(&l, a));
         let k = limit / u_w.max_abs();
         assert!(k <= 1.0 + 1e-9, "{k}");
         assert!((u_w.right * k - a_w.right).abs() < 1e-9 && (u_w.left * k - a_w.left).abs() < 1e-9);
@@ -134,7 +138,7 @@ fn the_saturated_solution_lies_on_the_limit_along_its_command() {
 
 /// A random loop: PI terms, derivative gains up to the paper's (about
 /// 100), error rates over the ranges of the grid's cells, a wheel limit.
-fn random_loop(rng: &mut rand_chacha::ChaCha8Rng) -> (f64, f64, f64, f64, Rates, f64) {
+fn random_loop(rng: &mut rand_chacha::ChaCha8Rng) -> (Loop, f64) {
     let big = rng.random_range(0..3) == 0;
     let kd_max = if big { 100.0 } else { 3.0 };
     let r = Rates {
@@ -143,18 +147,18 @@ fn random_loop(rng: &mut rand_chacha::ChaCha8Rng) -> (f64, f64, f64, f64, Rates,
         phi_ref: rng.random_range(-2.0..2.0),
         phi_per_v: rng.random_range(-5.0..5.0),
     };
-    (
+    let l = ideal(
         rng.random_range(-50.0..50.0),
         rng.random_range(-50.0..50.0),
         rng.random_range(0.0..kd_max),
         rng.random_range(0.0..kd_max),
         r,
-        rng.random_range(2.0..50.0),
-    )
+    );
+    (l, rng.random_range(2.0..50.0))
 }
 
-/// A random loop with its unsaturated solution.
-type Case = (f64, f64, f64, f64, Rates, f64, Twist);
+/// A random loop, its wheel limit and its unsaturated solution.
+type Case = (Loop, f64, Twist);
 
 /// `count` random loops (seeded) whose unsaturated solution exists and
 /// exceeds the wheel limit.
@@ -162,21 +166,20 @@ fn saturating_loops(plant: &DiffDrive, seed: u64, count: usize) -> Vec<Case> {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let mut cases = Vec::with_capacity(count);
     while cases.len() < count {
-        let (p1, p2, kd1, kd2, r, limit) = random_loop(&mut rng);
-        if let Ok(free) = unsaturated(p1, p2, kd1, kd2, &r)
+        let (l, limit) = random_loop(&mut rng);
+        if let Ok(free) = l.unsaturated()
             && plant.to_wheels(free).max_abs() > limit
         {
-            cases.push((p1, p2, kd1, kd2, r, limit, free));
+            cases.push((l, limit, free));
         }
     }
     cases
 }
 
 /// Whether `a` lies on the limit and along the command it produces.
-#[allow(clippy::too_many_arguments)]
-fn solves(p1: f64, p2: f64, kd1: f64, kd2: f64, r: &Rates, plant: &DiffDrive, limit: f64, a: Twist) -> bool {
+fn solves(l: &Loop, plant: &DiffDrive, limit: f64, a: Twist) -> bool {
     let a_w = plant.to_wheels(a);
-    let u_w = plant.to_wheels(command(p1, p2, kd1, kd2, r, a));
+    let u_w = plant.to_wheels(command(l, a));
     let cross = a_w.right * u_w.left - a_w.left * u_w.right;
     let dot = a_w.right * u_w.right + a_w.left * u_w.left;
     let norms = libm::hypot(a_w.right, a_w.left) * libm::hypot(u_w.right, u_w.left);
@@ -193,15 +196,12 @@ fn angle_from(plant: &DiffDrive, a: Twist, free: Twist) -> f64 {
 fn the_closed_form_agrees_with_the_boundary_walk() {
     let plant = DiffDrive::default();
     let (mut cases, mut same) = (0, 0);
-    for (p1, p2, kd1, kd2, r, limit, free) in saturating_loops(&plant, 15, 2_000) {
+    for (l, limit, free) in saturating_loops(&plant, 15, 2_000) {
         cases += 1;
-        let closed = saturated(p1, p2, kd1, kd2, &r, &plant, limit, free);
-        let walk = saturated_by_walk(p1, p2, kd1, kd2, &r, &plant, limit, free);
+        let closed = saturated(&l, &plant, limit, free);
+        let walk = saturated_by_walk(&l, &plant, limit, free);
         if let Some(a) = closed {
-            assert!(
-                solves(p1, p2, kd1, kd2, &r, &plant, limit, a),
-                "{a:?} does not solve case {cases}"
-            );
+            assert!(solves(&l, &plant, limit, a), "{a:?} does not solve case {cases}");
         }
         match (closed, walk) {
             (Some(a), Some(b)) => {
@@ -230,14 +230,14 @@ fn the_closed_form_finds_the_nearest_solution_of_a_brute_force_scan() {
     let mut cases = 0;
     const SCAN: usize = 20_000;
     let width = core::f64::consts::TAU / SCAN as f64;
-    for (p1, p2, kd1, kd2, r, limit, free) in saturating_loops(&plant, 16, 200) {
+    for (l, limit, free) in saturating_loops(&plant, 16, 200) {
         cases += 1;
         // Every bracket of a sign change of cross(a, u(a)) with a and u(a)
         // the same way round the whole square; the nearest to the command.
         let eval = |psi: f64| {
             let a_w = on_limit(psi, limit);
             let a = plant.to_twist(a_w);
-            let u_w = plant.to_wheels(command(p1, p2, kd1, kd2, &r, a));
+            let u_w = plant.to_wheels(command(&l, a));
             (
                 a_w.right * u_w.left - a_w.left * u_w.right,
                 a_w.right * u_w.right + a_w.left * u_w.left > 0.0,
@@ -253,9 +253,9 @@ fn the_closed_form_finds_the_nearest_solution_of_a_brute_force_scan() {
             }
             prev = next;
         }
-        match saturated(p1, p2, kd1, kd2, &r, &plant, limit, free) {
+        match saturated(&l, &plant, limit, free) {
             Some(a) => {
-                assert!(solves(p1, p2, kd1, kd2, &r, &plant, limit, a), "case {cases}");
+                assert!(solves(&l, &plant, limit, a), "case {cases}");
                 assert!(angle_from(&plant, a, free) <= nearest + 2.0 * width, "case {cases}");
             }
             None => assert!(
@@ -283,16 +283,22 @@ fn a_loop_without_a_saturated_solution_has_none() {
         right: 30.0,
         left: 20.0,
     });
-    let (p1, p2) = (b.v, b.omega);
-    let free = Twist::new(p1, p2);
-    assert!(saturated(p1, p2, 5.0, 5.0, &r, &plant, limit, free).is_none());
-    assert!(saturated_by_walk(p1, p2, 5.0, 5.0, &r, &plant, limit, free).is_none());
+    let l = ideal(b.v, b.omega, 5.0, 5.0, r);
+    let free = Twist::new(b.v, b.omega);
+    assert!(saturated(&l, &plant, limit, free).is_none());
+    assert!(saturated_by_walk(&l, &plant, limit, free).is_none());
     // Above 5 limit there is one: a = b_w / (lambda + 5) on the limit.
     let b = plant.to_twist(WheelSpeeds {
         right: 80.0,
         left: 20.0,
     });
-    let a = saturated(b.v, b.omega, 5.0, 5.0, &r, &plant, limit, Twist::new(b.v, b.omega)).unwrap();
+    let a = saturated(
+        &ideal(b.v, b.omega, 5.0, 5.0, r),
+        &plant,
+        limit,
+        Twist::new(b.v, b.omega),
+    )
+    .unwrap();
     let w = plant.to_wheels(a);
     assert!((w.right - 10.0).abs() < 1e-12 && (w.left - 2.5).abs() < 1e-12, "{w:?}");
 }

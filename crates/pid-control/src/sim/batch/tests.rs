@@ -51,23 +51,39 @@ where
     G: Fn(&[f64]) -> f64,
     H: Fn(&[f64]) -> f64,
 {
-    let (worst, mismatched, stable, _) = deviations(rows, dim, lanes, reference, &[&nudged]);
-    (worst, mismatched, stable)
+    let (first, _) = deviations(rows, dim, lanes, reference, &[&nudged]);
+    (first.worst, first.mismatched, first.stable)
 }
 
 /// A cost of a row of gains.
 type CostFn<'a> = dyn Fn(&[f64]) -> f64 + 'a;
 
-/// [`deviation`], plus how many stable runs deviate by more than 1e-9;
-/// a run is stable when every one of the `nudged` references moves its cost
-/// by less than [`STABLE`].
-fn deviations<F, G>(
-    rows: &[f64],
-    dim: usize,
-    lanes: F,
-    reference: G,
-    nudged: &[&CostFn<'_>],
-) -> (f64, usize, usize, usize)
+/// The stable runs of a set and how far the lanes deviate on them.
+#[derive(Debug, Default, Clone, Copy)]
+struct Stats {
+    /// The largest relative deviation.
+    worst: f64,
+    /// Stable runs.
+    stable: usize,
+    /// Stable runs that deviate by more than 1e-9.
+    above: usize,
+    /// Rows whose lanes and reference disagree on divergence, where the
+    /// set's nudges agree with the reference on it.
+    mismatched: usize,
+}
+
+impl Stats {
+    fn add(&mut self, deviation: f64) {
+        self.stable += 1;
+        self.worst = self.worst.max(deviation);
+        self.above += usize::from(deviation > 1e-9);
+    }
+}
+
+/// [`deviation`] in one pass for two definitions of "stable": moving the
+/// start as `nudged[0]` does moves the reference's cost by less than
+/// [`STABLE`], and so does every one of `nudged`.
+fn deviations<F, G>(rows: &[f64], dim: usize, lanes: F, reference: G, nudged: &[&CostFn<'_>]) -> (Stats, Stats)
 where
     F: Fn(&[f64], &mut [f64]),
     G: Fn(&[f64]) -> f64,
@@ -75,21 +91,29 @@ where
     let n = rows.len() / dim;
     let mut batch = vec![0.0; n];
     lanes(rows, &mut batch);
-    let (mut worst, mut mismatched, mut stable, mut above) = (0.0f64, 0, 0, 0);
+    let (mut first, mut every) = (Stats::default(), Stats::default());
+    let keeps = |f: &CostFn<'_>, g: &[f64], r: f64| ((f(g) - r) / r).abs() < STABLE;
     for (g, &b) in rows.chunks_exact(dim).zip(&batch) {
         let r = reference(g);
+        let Some((head, rest)) = nudged.split_first() else {
+            continue;
+        };
         if r.is_finite() && b.is_finite() {
-            if nudged.iter().all(|f| ((f(g) - r) / r).abs() < STABLE) {
-                stable += 1;
+            if keeps(head, g, r) {
                 let dev = ((b - r) / r).abs();
-                worst = worst.max(dev);
-                above += usize::from(dev > 1e-9);
+                first.add(dev);
+                if rest.iter().all(|f| keeps(f, g, r)) {
+                    every.add(dev);
+                }
             }
-        } else if r.is_finite() != b.is_finite() && nudged.iter().all(|f| f(g).is_finite() == r.is_finite()) {
-            mismatched += 1;
+        } else if r.is_finite() != b.is_finite() && head(g).is_finite() == r.is_finite() {
+            first.mismatched += 1;
+            if rest.iter().all(|f| f(g).is_finite() == r.is_finite()) {
+                every.mismatched += 1;
+            }
         }
     }
-    (worst, mismatched, stable, above)
+    (first, every)
 }
 
 /// [`config`] with the start moved by [`NUDGE`].
@@ -427,8 +451,10 @@ fn deviation_over_10000_random_gain_vectors() {
         let rows = random_rows(1000, 10_000, 6, 100.0);
         let lanes = |g: &[f64], o: &mut [f64]| cost.evaluate_batch(g, o);
         let reference_cost = |g: &[f64]| cost.evaluate_reference(g);
-        let (worst_x, mismatched, stable_x, above_x) = deviations(&rows, 6, lanes, reference_cost, &pid_all[..1]);
-        let (worst, _, stable, above) = deviations(&rows, 6, lanes, reference_cost, &pid_all);
+        let (x, every) = deviations(&rows, 6, lanes, reference_cost, &pid_all);
+        let mismatched = x.mismatched;
+        let (worst_x, stable_x, above_x) = (x.worst, x.stable, x.above);
+        let (worst, stable, above) = (every.worst, every.stable, every.above);
         println!(
             "PID {name}: nudged along x: {stable_x} of 10000 stable, largest relative deviation {worst_x:.2e}, {above_x} above 1e-9; \
              in every direction: {stable} stable, largest {worst:.2e}, {above} above 1e-9; {mismatched} divergence mismatches"
@@ -440,13 +466,14 @@ fn deviation_over_10000_random_gain_vectors() {
         }
         let cost = kanayama(&setup);
         let rows = random_rows(2000, 10_000, 3, 100.0);
-        let (worst, mismatched, stable, above) = deviations(
+        let (_, every) = deviations(
             &rows,
             3,
             |g, o| cost.evaluate_batch(g, o),
             |g| cost.evaluate_reference(g),
             &kanayama_all,
         );
+        let (worst, stable, above, mismatched) = (every.worst, every.stable, every.above, every.mismatched);
         println!(
             "Kanayama {name}: in every direction: {stable} of 10000 stable, largest relative deviation {worst:.2e}, {above} above 1e-9, {mismatched} divergence mismatches"
         );
