@@ -85,12 +85,15 @@ fn gamma(measure: f64, rewire_factor: f64) -> f64 {
 
 /// Whether re-timing the subtree of `x`, whose new cost is `new_cost`, keeps
 /// every edge below `x` free of the moving obstacles. The edge into `x`
-/// itself has been checked by the caller.
+/// itself has been checked by the caller. `always[n]` says that the edge
+/// into `n` is free of them at any times
+/// ([`Search::edge_free_moving_always`]): it is not checked again.
 fn subtree_stays_free(
     s: &Search<'_, '_>,
     tree: &Tree,
     x: NodeId,
     new_cost: f64,
+    always: &[bool],
     scratch: &mut Vec<f64>,
     nodes: &mut Vec<NodeId>,
 ) -> bool {
@@ -102,9 +105,9 @@ fn subtree_stays_free(
     for &n in &nodes[1..] {
         let Some(p) = tree.parent(n) else { continue };
         let cost_p = scratch[p];
-        let c = cost_p + dist(tree.point(p), tree.point(n));
+        let c = cost_p + tree.edge_length(n);
         scratch[n] = c;
-        if !s.edge_free_moving(tree.point(p), cost_p, tree.point(n), c) {
+        if !always[n] && !s.edge_free_moving(tree.point(p), cost_p, tree.point(n), c) {
             return false;
         }
         // The turns below `x` keep their headings but not their times; the
@@ -260,6 +263,9 @@ pub(crate) fn plan_star(
     // buffers reused across iterations.
     let mut moved: Vec<NodeId> = Vec::new();
     let mut candidates: Vec<(NodeId, f64)> = Vec::new();
+    // With moving obstacles: by node, whether the edge into it is free of
+    // them at any times (then re-timing it needs no check).
+    let mut always: Vec<bool> = if moving { vec![true] } else { Vec::new() };
     let mut iterations = 0;
     let stop = loop {
         if let Some(stop) = s.should_stop(iterations, tree.len()) {
@@ -302,6 +308,9 @@ pub(crate) fn plan_star(
         }
         let id = tree.push(b, best.0);
         let cost_b = tree.cost(id);
+        if moving {
+            always.push(s.edge_free_moving_always(tree.point(best.0), b));
+        }
 
         // Rewire the neighbours through the new node.
         for &(x, _) in &near {
@@ -322,10 +331,16 @@ pub(crate) fn plan_star(
             if s.checks_turns() && !turns_free_through(&s, &tree, id, x, c) {
                 continue;
             }
-            if moving && !subtree_stays_free(&s, &tree, x, c, &mut scratch, &mut moved) {
-                continue;
+            if moving {
+                if !subtree_stays_free(&s, &tree, x, c, &always, &mut scratch, &mut moved) {
+                    continue;
+                }
+                // `moved` holds the subtree of `x`.
+                tree.reparent_listed(x, id, &moved);
+                always[x] = s.edge_free_moving_always(b, px);
+            } else {
+                tree.reparent(x, id, &mut moved);
             }
-            tree.reparent(x, id, &mut moved);
             if track_best && best_so_far.is_finite() {
                 for &n in &moved {
                     if is_goal[n] {

@@ -139,6 +139,16 @@ impl<'a, 'w> Search<'a, 'w> {
         )
     }
 
+    /// Whether the segment from `a` to `b` is free of the moving obstacles
+    /// whatever the times it is driven at
+    /// ([`SegmentValidator::is_free_moving_always`]): then re-timing it
+    /// needs no [`Search::edge_free_moving`].
+    #[inline]
+    pub(crate) fn edge_free_moving_always(&self, a: [f64; 2], b: [f64; 2]) -> bool {
+        self.validator
+            .is_free_moving_always(pt(a), pt(b), self.validation_distance)
+    }
+
     /// Whether turns in place need checking: the world's footprint is not
     /// a disc (a disc turns freely wherever it stands).
     #[inline]

@@ -14,6 +14,9 @@ struct ObstacleBound {
     /// `Some((start, target, length))` for a looping motion, whose position
     /// jumps at multiples of `length / speed`.
     looping: Option<(Point, Point, f64)>,
+    /// The motion's start and target: its reference point is on this
+    /// segment at every time (and "anywhere on it" at undefined times).
+    track: (Point, Point),
 }
 
 /// Validates straight edges in space-time.
@@ -112,6 +115,7 @@ impl<'w> SegmentValidator<'w> {
                     reach: o.shape().bounding_radius() + radius,
                     looping: (m.policy() == MotionPolicy::Loop && m.length() > 0.0 && m.speed() > 0.0)
                         .then(|| (m.start(), m.target(), m.length())),
+                    track: (m.start(), m.target()),
                 }
             })
             .collect();
@@ -176,6 +180,22 @@ impl<'w> SegmentValidator<'w> {
         };
         let dt = t_b - t_a;
         (0..self.obstacles.len()).all(|k| self.obstacle_free(k, a, t_a, d, dt, n))
+    }
+
+    /// Whether the segment is free of the moving obstacles at *every* pair
+    /// of times: each obstacle's bounding circle, anywhere on its track (the
+    /// segment from its motion's start to its target), stays farther than
+    /// the robot radius from the segment, with the rounding margin. `true`
+    /// implies [`Self::is_free_moving`]`(a, t_a, b, t_b,
+    /// validation_distance)` for all `t_a`, `t_b`, so a caller re-timing an
+    /// edge it has seen pass this test need not check it again; `false`
+    /// says nothing. A few flops per obstacle, no state visited.
+    pub fn is_free_moving_always(&self, a: Point, b: Point, validation_distance: f64) -> bool {
+        self.discretise(a, b, validation_distance).is_some()
+            && self.obstacles.iter().all(|o| {
+                let (s0, s1) = o.track;
+                segment_distance(a, b, s0, s1) > o.reach + self.margin
+            })
     }
 
     /// Whether the world's footprint is a polygon (not a disc): only then

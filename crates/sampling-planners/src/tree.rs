@@ -19,6 +19,9 @@ pub(crate) struct Tree {
     parents: Vec<u32>,
     /// Path length from the root along the tree, in metres.
     costs: Vec<f64>,
+    /// Length of the edge from the parent, metres (0 at the root): kept so
+    /// that re-costing a subtree adds it instead of recomputing `hypot`.
+    lengths: Vec<f64>,
     /// Child lists, kept only when the tree is rewired (RRT*).
     children: Option<Vec<Vec<u32>>>,
     kd: KdTree<f64, 2>,
@@ -33,18 +36,20 @@ impl Tree {
             points: Vec::with_capacity(capacity),
             parents: Vec::with_capacity(capacity),
             costs: Vec::with_capacity(capacity),
+            lengths: Vec::with_capacity(capacity),
             children: track_children.then(|| Vec::with_capacity(capacity)),
             kd: KdTree::with_capacity(capacity),
         };
-        tree.insert(root, NO_PARENT, 0.0);
+        tree.insert(root, NO_PARENT, 0.0, 0.0);
         tree
     }
 
-    fn insert(&mut self, p: [f64; 2], parent: u32, cost: f64) -> NodeId {
+    fn insert(&mut self, p: [f64; 2], parent: u32, cost: f64, length: f64) -> NodeId {
         let id = self.points.len();
         self.points.push(p);
         self.parents.push(parent);
         self.costs.push(cost);
+        self.lengths.push(length);
         if let Some(children) = &mut self.children {
             children.push(Vec::new());
             if parent != NO_PARENT {
@@ -62,8 +67,8 @@ impl Tree {
 
     /// Adds a node below `parent`; its cost is the parent's plus the edge length.
     pub(crate) fn push(&mut self, p: [f64; 2], parent: NodeId) -> NodeId {
-        let cost = self.costs[parent] + dist(self.points[parent], p);
-        self.insert(p, parent as u32, cost)
+        let length = dist(self.points[parent], p);
+        self.insert(p, parent as u32, self.costs[parent] + length, length)
     }
 
     /// The node's position.
@@ -80,6 +85,12 @@ impl Tree {
     /// Path length from the root to the node along the tree.
     pub(crate) fn cost(&self, id: NodeId) -> f64 {
         self.costs[id]
+    }
+
+    /// Length of the edge into the node, `dist(point(parent), point(id))`
+    /// bit for bit (0 at the root).
+    pub(crate) fn edge_length(&self, id: NodeId) -> f64 {
+        self.lengths[id]
     }
 
     /// The nearest node to `q` (Euclidean) and its distance.
@@ -165,6 +176,15 @@ impl Tree {
     /// (`id` and its descendants, parents first), whose costs changed, in
     /// `nodes`.
     pub(crate) fn reparent(&mut self, id: NodeId, new_parent: NodeId, nodes: &mut Vec<NodeId>) {
+        self.subtree_into(id, nodes);
+        self.reparent_listed(id, new_parent, nodes);
+    }
+
+    /// [`Tree::reparent`] with the subtree of `id` already in `nodes`, as
+    /// [`Tree::subtree_into`] left it (moving `id` changes no child list
+    /// below it, so the list stays right).
+    pub(crate) fn reparent_listed(&mut self, id: NodeId, new_parent: NodeId, nodes: &[NodeId]) {
+        debug_assert_eq!(nodes.first(), Some(&id));
         let children = self
             .children
             .as_mut()
@@ -178,12 +198,13 @@ impl Tree {
         }
         children[new_parent].push(id as u32);
         self.parents[id] = new_parent as u32;
+        self.lengths[id] = dist(self.points[new_parent], self.points[id]);
         // Recompute along the subtree (parents first), so that every cost
-        // stays exactly the sum of its edge lengths.
-        self.subtree_into(id, nodes);
-        for &n in nodes.iter() {
+        // stays exactly the sum of its edge lengths; only the edge into
+        // `id` changed length.
+        for &n in nodes {
             if let Some(p) = self.parent(n) {
-                self.costs[n] = self.costs[p] + dist(self.points[p], self.points[n]);
+                self.costs[n] = self.costs[p] + self.lengths[n];
             }
         }
     }

@@ -130,6 +130,11 @@ proptest! {
             // The static and moving halves combine to the whole.
             let halves = v.is_free_static(a, b, vd) && v.is_free_moving(a, t_a, b, t_a + dt, vd);
             prop_assert_eq!(halves, want);
+            // Free of the moving obstacles at any times means free at these.
+            if v.is_free_moving_always(a, b, vd) {
+                prop_assert!(v.is_free_moving(a, t_a, b, t_a + dt, vd));
+                prop_assert!(!v.is_free_static(a, b, vd) || want);
+            }
         }
     }
 }
@@ -177,6 +182,62 @@ fn validator_agrees_on_grazing_segments() {
         blocked > total / 10 && blocked < 2 * total - total / 10,
         "blocked {blocked}"
     );
+}
+
+/// [`SegmentValidator::is_free_moving_always`] never calls an edge free
+/// that the full check rejects at some times: random segments around the
+/// tracks of a disc and a square of each motion policy, each checked at many
+/// time windows (forward, backward, before the motions start, long after,
+/// across restarts, NaN), against both the validator and the world's dense
+/// check of the moving obstacles.
+#[test]
+fn free_at_any_time_implies_free_at_every_time() {
+    use occupancy_grid::MotionPolicy;
+    use rand::{RngExt, SeedableRng};
+    let movers: Vec<strategies::Mover> = [MotionPolicy::StopAtTarget, MotionPolicy::PingPong, MotionPolicy::Loop]
+        .into_iter()
+        .enumerate()
+        .flat_map(|(k, policy)| {
+            let y = 2.0 + 3.5 * k as f64;
+            [false, true].map(|square| strategies::Mover {
+                size: if square { 0.4 } else { 0.6 },
+                square,
+                from: (1.0 + 5.0 * f64::from(u8::from(square)), y),
+                to: (4.5 + 5.0 * f64::from(u8::from(square)), y + 1.0),
+                speed: 0.8,
+                policy,
+            })
+        })
+        .collect();
+    let world = strategies::world_with(&[], &movers, 0.2);
+    let v = SegmentValidator::new(&world);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(41);
+    let (mut always, mut blocked) = (0, 0);
+    for _ in 0..4000 {
+        let a = Point::new(rng.random_range(0.0..SIDE), rng.random_range(0.0..SIDE));
+        let angle = rng.random_range(0.0..2.0 * std::f64::consts::PI);
+        let len = rng.random_range(0.0..3.0);
+        let b = Point::new(a.x + len * libm::cos(angle), a.y + len * libm::sin(angle));
+        let vd = rng.random_range(0.01..0.5);
+        let free_always = v.is_free_moving_always(a, b, vd);
+        always += usize::from(free_always);
+        for _ in 0..8 {
+            let t_a = rng.random_range(-5.0..40.0);
+            let t_b = t_a + rng.random_range(-3.0..10.0);
+            for (t_a, t_b) in [(t_a, t_b), (t_b, t_a), (1e7 + t_a, 1e7 + t_b), (f64::NAN, t_b)] {
+                let free = v.is_free_moving(a, t_a, b, t_b, vd);
+                blocked += usize::from(!free);
+                assert!(!free_always || free, "{a:?} -> {b:?} at {t_a}..{t_b} vd {vd}");
+                // The world's dense check agrees where the static map is clear.
+                if free_always && v.is_free_static(a, b, vd) {
+                    assert!(world.segment_is_free_at(a, t_a, b, t_b, vd));
+                }
+            }
+        }
+    }
+    // Both answers occur, and the full check does reject some windows.
+    assert!(always > 400 && always < 3600, "always {always}");
+    assert!(blocked > 1000, "blocked {blocked}");
 }
 
 /// The planners find paths in most random worlds (the property tests above
