@@ -85,15 +85,16 @@ fn gamma(measure: f64, rewire_factor: f64) -> f64 {
 
 /// Whether re-timing the subtree of `x`, whose new cost is `new_cost`, keeps
 /// every edge below `x` free of the moving obstacles. The edge into `x`
-/// itself has been checked by the caller. `always[n]` says that the edge
-/// into `n` is free of them at any times
-/// ([`Search::edge_free_moving_always`]): it is not checked again.
+/// itself has been checked by the caller. `always[n]` caches whether the
+/// edge into `n` is free of them at any times
+/// ([`Search::edge_free_moving_always`]; [`UNKNOWN`] until first needed):
+/// such an edge is not checked again.
 fn subtree_stays_free(
     s: &Search<'_, '_>,
     tree: &Tree,
     x: NodeId,
     new_cost: f64,
-    always: &[bool],
+    always: &mut [u8],
     scratch: &mut Vec<f64>,
     nodes: &mut Vec<NodeId>,
 ) -> bool {
@@ -107,7 +108,14 @@ fn subtree_stays_free(
         let cost_p = scratch[p];
         let c = cost_p + tree.edge_length(n);
         scratch[n] = c;
-        if !always[n] && !s.edge_free_moving(tree.point(p), cost_p, tree.point(n), c) {
+        if always[n] == UNKNOWN {
+            always[n] = if s.edge_free_moving_always(tree.point(p), tree.point(n)) {
+                FREE
+            } else {
+                TIMED
+            };
+        }
+        if always[n] != FREE && !s.edge_free_moving(tree.point(p), cost_p, tree.point(n), c) {
             return false;
         }
         // The turns below `x` keep their headings but not their times; the
@@ -126,6 +134,14 @@ fn subtree_stays_free(
     }
     true
 }
+
+/// [`subtree_stays_free`]'s cache: not yet known whether the edge into the
+/// node is free of the moving obstacles at any times.
+const UNKNOWN: u8 = 0;
+/// The edge into the node is free of the moving obstacles at any times.
+const FREE: u8 = 1;
+/// The edge into the node needs a check at its times.
+const TIMED: u8 = 2;
 
 /// For a polygon footprint: whether rewiring `x` below `id` (new cost `c`)
 /// keeps the turns it changes free, static map and moving obstacles: the
@@ -264,8 +280,9 @@ pub(crate) fn plan_star(
     let mut moved: Vec<NodeId> = Vec::new();
     let mut candidates: Vec<(NodeId, f64)> = Vec::new();
     // With moving obstacles: by node, whether the edge into it is free of
-    // them at any times (then re-timing it needs no check).
-    let mut always: Vec<bool> = if moving { vec![true] } else { Vec::new() };
+    // them at any times (then re-timing it needs no check), found out when
+    // first needed.
+    let mut always: Vec<u8> = Vec::new();
     let mut iterations = 0;
     let stop = loop {
         if let Some(stop) = s.should_stop(iterations, tree.len()) {
@@ -309,12 +326,20 @@ pub(crate) fn plan_star(
         let id = tree.push(b, best.0);
         let cost_b = tree.cost(id);
         if moving {
-            always.push(s.edge_free_moving_always(tree.point(best.0), b));
+            always.resize(tree.len(), UNKNOWN);
         }
 
         // Rewire the neighbours through the new node.
-        for &(x, _) in &near {
+        for &(x, d) in &near {
             if x == best.0 || x == 0 {
+                continue;
+            }
+            // `d` (the index's square root of a sum of squares) is within a
+            // few ulps of `dist(b, px)` when it is neither tiny nor
+            // infinite, so `d (1 - 1e-12)` is below it and, floating-point
+            // addition being monotone, a node this lower bound rules out
+            // fails the test below too: skipped without the `hypot`.
+            if d.is_finite() && d >= 1e-100 && cost_b + d * (1.0 - 1e-12) + REWIRE_EPS >= tree.cost(x) {
                 continue;
             }
             let px = tree.point(x);
@@ -332,12 +357,12 @@ pub(crate) fn plan_star(
                 continue;
             }
             if moving {
-                if !subtree_stays_free(&s, &tree, x, c, &always, &mut scratch, &mut moved) {
+                if !subtree_stays_free(&s, &tree, x, c, &mut always, &mut scratch, &mut moved) {
                     continue;
                 }
                 // `moved` holds the subtree of `x`.
                 tree.reparent_listed(x, id, &moved);
-                always[x] = s.edge_free_moving_always(b, px);
+                always[x] = UNKNOWN;
             } else {
                 tree.reparent(x, id, &mut moved);
             }

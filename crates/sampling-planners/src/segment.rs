@@ -17,6 +17,21 @@ struct ObstacleBound {
     /// The motion's start and target: its reference point is on this
     /// segment at every time (and "anywhere on it" at undefined times).
     track: (Point, Point),
+    /// The track's bounding box grown by `reach` and the margin: a segment
+    /// whose box misses it stays farther than that from the whole track.
+    track_box: (Point, Point),
+}
+
+impl ObstacleBound {
+    /// Whether the bounding box of the segment `[a, b]` misses
+    /// [`ObstacleBound::track_box`]: then, boxes apart in x or y, every
+    /// point of the segment is farther than `reach` plus the margin from
+    /// every place the obstacle's reference point can be.
+    #[inline]
+    fn box_misses_track(&self, a: Point, b: Point) -> bool {
+        let (lo, hi) = self.track_box;
+        a.x.max(b.x) < lo.x || a.x.min(b.x) > hi.x || a.y.max(b.y) < lo.y || a.y.min(b.y) > hi.y
+    }
 }
 
 /// Validates straight edges in space-time.
@@ -116,6 +131,14 @@ impl<'w> SegmentValidator<'w> {
                     looping: (m.policy() == MotionPolicy::Loop && m.length() > 0.0 && m.speed() > 0.0)
                         .then(|| (m.start(), m.target(), m.length())),
                     track: (m.start(), m.target()),
+                    track_box: {
+                        let grow = o.shape().bounding_radius() + radius + margin;
+                        let (s0, s1) = (m.start(), m.target());
+                        (
+                            Point::new(s0.x.min(s1.x) - grow, s0.y.min(s1.y) - grow),
+                            Point::new(s0.x.max(s1.x) + grow, s0.y.max(s1.y) + grow),
+                        )
+                    },
                 }
             })
             .collect();
@@ -193,8 +216,10 @@ impl<'w> SegmentValidator<'w> {
     pub fn is_free_moving_always(&self, a: Point, b: Point, validation_distance: f64) -> bool {
         self.discretise(a, b, validation_distance).is_some()
             && self.obstacles.iter().all(|o| {
-                let (s0, s1) = o.track;
-                segment_distance(a, b, s0, s1) > o.reach + self.margin
+                o.box_misses_track(a, b) || {
+                    let (s0, s1) = o.track;
+                    segment_distance(a, b, s0, s1) > o.reach + self.margin
+                }
             })
     }
 
@@ -318,6 +343,11 @@ impl<'w> SegmentValidator<'w> {
         let obstacle = &self.world.obstacles()[k];
         let r = self.radius;
         let b = Point::new(a.x + d.x, a.y + d.y);
+        // Time-free rejection: the segment's box misses the track's grown
+        // box (see `is_free_moving_always`).
+        if bound.box_misses_track(a, b) {
+            return true;
+        }
         let (t_lo, t_hi) = if dt >= 0.0 { (t_a, t_a + dt) } else { (t_a + dt, t_a) };
         let jumps = bound
             .looping
