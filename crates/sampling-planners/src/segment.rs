@@ -14,6 +14,24 @@ struct ObstacleBound {
     /// `Some((start, target, length))` for a looping motion, whose position
     /// jumps at multiples of `length / speed`.
     looping: Option<(Point, Point, f64)>,
+    /// The motion's start and target: its reference point is on this
+    /// segment at every time (and "anywhere on it" at undefined times).
+    track: (Point, Point),
+    /// The track's bounding box grown by `reach` and the margin: a segment
+    /// whose box misses it stays farther than that from the whole track.
+    track_box: (Point, Point),
+}
+
+impl ObstacleBound {
+    /// Whether the bounding box of the segment `[a, b]` misses
+    /// [`ObstacleBound::track_box`]: then, boxes apart in x or y, every
+    /// point of the segment is farther than `reach` plus the margin from
+    /// every place the obstacle's reference point can be.
+    #[inline]
+    fn box_misses_track(&self, a: Point, b: Point) -> bool {
+        let (lo, hi) = self.track_box;
+        a.x.max(b.x) < lo.x || a.x.min(b.x) > hi.x || a.y.max(b.y) < lo.y || a.y.min(b.y) > hi.y
+    }
 }
 
 /// Validates straight edges in space-time.
@@ -112,6 +130,15 @@ impl<'w> SegmentValidator<'w> {
                     reach: o.shape().bounding_radius() + radius,
                     looping: (m.policy() == MotionPolicy::Loop && m.length() > 0.0 && m.speed() > 0.0)
                         .then(|| (m.start(), m.target(), m.length())),
+                    track: (m.start(), m.target()),
+                    track_box: {
+                        let grow = o.shape().bounding_radius() + radius + margin;
+                        let (s0, s1) = (m.start(), m.target());
+                        (
+                            Point::new(s0.x.min(s1.x) - grow, s0.y.min(s1.y) - grow),
+                            Point::new(s0.x.max(s1.x) + grow, s0.y.max(s1.y) + grow),
+                        )
+                    },
                 }
             })
             .collect();
@@ -176,6 +203,24 @@ impl<'w> SegmentValidator<'w> {
         };
         let dt = t_b - t_a;
         (0..self.obstacles.len()).all(|k| self.obstacle_free(k, a, t_a, d, dt, n))
+    }
+
+    /// Whether the segment is free of the moving obstacles at *every* pair
+    /// of times: each obstacle's bounding circle, anywhere on its track (the
+    /// segment from its motion's start to its target), stays farther than
+    /// the robot radius from the segment, with the rounding margin. `true`
+    /// implies [`Self::is_free_moving`]`(a, t_a, b, t_b,
+    /// validation_distance)` for all `t_a`, `t_b`, so a caller re-timing an
+    /// edge it has seen pass this test need not check it again; `false`
+    /// says nothing. A few flops per obstacle, no state visited.
+    pub fn is_free_moving_always(&self, a: Point, b: Point, validation_distance: f64) -> bool {
+        self.discretise(a, b, validation_distance).is_some()
+            && self.obstacles.iter().all(|o| {
+                o.box_misses_track(a, b) || {
+                    let (s0, s1) = o.track;
+                    segment_distance(a, b, s0, s1) > o.reach + self.margin
+                }
+            })
     }
 
     /// Whether the world's footprint is a polygon (not a disc): only then
@@ -298,6 +343,11 @@ impl<'w> SegmentValidator<'w> {
         let obstacle = &self.world.obstacles()[k];
         let r = self.radius;
         let b = Point::new(a.x + d.x, a.y + d.y);
+        // Time-free rejection: the segment's box misses the track's grown
+        // box (see `is_free_moving_always`).
+        if bound.box_misses_track(a, b) {
+            return true;
+        }
         let (t_lo, t_hi) = if dt >= 0.0 { (t_a, t_a + dt) } else { (t_a + dt, t_a) };
         let jumps = bound
             .looping
