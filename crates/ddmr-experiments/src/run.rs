@@ -79,8 +79,8 @@ impl RunPlan {
             }
             setup
         });
-        // The whole grid takes about 10 minutes on 2 cores, most of it in
-        // stiff continuous cells, so the default run (like --quick) runs its
+        // The whole grid takes 2 to 10 minutes on 2 cores, most of it in
+        // stiff or chattering continuous cells, so the default run (like --quick) runs its
         // declared quick subset and --full-grid all of it.
         let grid = tracking.as_ref().map(|t| {
             if args.full_grid {
