@@ -3,8 +3,8 @@
 //! so serialised data cannot build a value the constructors would reject.
 
 use crate::{
-    Footprint, Goal, GridError, LinearMotion, MotionPolicy, MovingObstacle, ObstacleShape, OccupancyGrid, PlanError,
-    PlannerSettings, Point, World,
+    Costmap, Footprint, Goal, GridError, LinearMotion, MotionPolicy, MovingObstacle, ObstacleShape, OccupancyGrid,
+    PlanError, PlannerSettings, Point, World,
 };
 
 /// The fields of a [`PlannerSettings`].
@@ -110,6 +110,8 @@ pub(crate) struct WorldRaw {
     footprint: Option<Footprint>,
     #[serde(default)]
     obstacles: Vec<MovingObstacle>,
+    #[serde(default)]
+    costmap: Option<Costmap>,
 }
 
 impl TryFrom<WorldRaw> for World {
@@ -121,6 +123,10 @@ impl TryFrom<WorldRaw> for World {
             Some(footprint) => world.with_footprint(footprint),
             None => world,
         };
-        Ok(world.with_obstacles(raw.obstacles))
+        let world = world.with_obstacles(raw.obstacles);
+        match raw.costmap {
+            Some(costmap) => world.with_costmap(costmap),
+            None => Ok(world),
+        }
     }
 }

@@ -59,10 +59,12 @@ use crate::motion::MovingObstacle;
 /// planner keeps a cost representation of its own.
 ///
 /// With the `serde` feature a world serialises as its grid, robot radius,
-/// footprint (only when it is not a disc) and obstacles; deserialising
-/// rebuilds the distance field and the inflated grid through
-/// [`World::new`] and [`World::with_footprint`]. The cost layer is not
-/// serialised: a deserialised world derives the default one.
+/// footprint (only when it is not a disc), obstacles and the cost layer set
+/// with [`World::with_costmap`] or [`World::with_inflation`] (only when one
+/// is set); deserialising rebuilds the distance field and the inflated grid
+/// through [`World::new`] and [`World::with_footprint`], and checks the
+/// cost layer's geometry as [`World::with_costmap`] does. A world without
+/// a cost layer set derives the default one again, the same one.
 #[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::WorldRaw"))]
@@ -77,7 +79,7 @@ pub struct World {
     footprint: Footprint,
     obstacles: Vec<MovingObstacle>,
     /// The cost layer set explicitly, if any.
-    #[cfg_attr(feature = "serde", serde(skip))]
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     costmap: Option<Costmap>,
     /// The cost layer derived from the field on first use, when none is set.
     #[cfg_attr(feature = "serde", serde(skip))]

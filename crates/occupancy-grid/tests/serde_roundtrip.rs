@@ -227,5 +227,47 @@ fn footprints_costmaps_and_footprint_worlds_round_trip() {
     assert_eq!(back.inflated_grid(), world.inflated_grid());
     let pose = Pose2::new(0.3, 3.0, 0.7);
     assert_eq!(back.check_pose_static(pose), world.check_pose_static(pose));
-    assert!(!json_round_trip(&World::new(grid, 0.2).unwrap()).contains("footprint"));
+    assert!(!json_round_trip(&World::new(grid.clone(), 0.2).unwrap()).contains("footprint"));
+
+    // A cost layer set on the world survives, and one that does not fit the
+    // grid is refused with `with_costmap`'s message; a world without one
+    // has no `costmap` key and derives the same default layer again.
+    let mut other = OccupancyGrid::new(30, 20, 0.1, Point::new(-1.0, 2.0)).unwrap();
+    other.set_cell(3, 4, true).unwrap();
+    let layer = Costmap::new(&other, &config);
+    let world = World::new(grid.clone(), 0.2)
+        .unwrap()
+        .with_costmap(layer.clone())
+        .unwrap();
+    assert_ne!(
+        &layer,
+        World::new(grid.clone(), 0.2).unwrap().costmap(),
+        "pick a layer unlike the default"
+    );
+    let json = json_round_trip(&world);
+    let back: World = serde_json::from_str(&json).unwrap();
+    assert!(back.has_costmap());
+    assert_eq!(back.costmap(), &layer);
+    let plain = World::new(grid.clone(), 0.2).unwrap();
+    let json = json_round_trip(&plain);
+    assert!(!json.contains("costmap"), "{json}");
+    let back: World = serde_json::from_str(&json).unwrap();
+    assert!(!back.has_costmap());
+    assert_eq!(back.costmap(), plain.costmap());
+    let small = Costmap::new(
+        &OccupancyGrid::new(10, 20, 0.1, Point::new(-1.0, 2.0)).unwrap(),
+        &config,
+    );
+    let expected = World::new(grid.clone(), 0.2)
+        .unwrap()
+        .with_costmap(small.clone())
+        .unwrap_err()
+        .to_string();
+    let world_json = serde_json::to_string(&World::new(grid, 0.2).unwrap()).unwrap();
+    let bad = format!(
+        "{},\"costmap\":{}}}",
+        world_json.strip_suffix('}').expect("a JSON object"),
+        serde_json::to_string(&small).unwrap()
+    );
+    rejected::<World>(&bad, &expected);
 }
