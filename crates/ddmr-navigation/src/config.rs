@@ -266,8 +266,10 @@ impl NavConfig {
         Ok(self)
     }
 
-    /// Extra clearance in metres added to the robot radius when planning
-    /// (default 0.3 m), so that tracking errors do not turn a grazing plan
+    /// Extra clearance in metres added to the robot when planning (default
+    /// 0.3 m; a disc's radius grows by it, a polygon footprint is padded by
+    /// it on every side, [`World::with_padding`](occupancy_grid::World::with_padding)),
+    /// so that tracking errors do not turn a grazing plan
     /// into a collision. Collisions are always checked with the true
     /// radius; the predicted-collision check uses the plan's radius minus
     /// half the margin.

@@ -63,8 +63,8 @@ impl<F: FnMut(&Event<'_>)> Observer for F {
     }
 }
 
-/// The static map alone (no moving obstacles), with the planning radius
-/// and with the true radius: the bases of the predicted worlds.
+/// The static map alone (no moving obstacles), with the robot grown by the
+/// safety margin and as it is: the bases of the predicted worlds.
 #[derive(Debug, Clone)]
 struct StaticWorlds {
     inflated: World,
@@ -156,9 +156,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         config: NavConfig,
     ) -> Result<Self, NavError> {
         check_config(&drive, &config)?;
-        let planning_world = world
-            .clone()
-            .with_robot_radius(world.robot_radius() + config.safety_margin)?;
+        let planning_world = world.clone().with_padding(config.safety_margin)?;
         Ok(Self {
             world,
             planning_world,
@@ -191,8 +189,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
     pub fn with_config(mut self, config: NavConfig) -> Result<Self, NavError> {
         check_config(&self.drive, &config)?;
         if config.safety_margin != self.config.safety_margin {
-            let radius = self.world.robot_radius() + config.safety_margin;
-            self.planning_world = self.planning_world.with_robot_radius(radius)?;
+            self.planning_world = self.world.clone().with_padding(config.safety_margin)?;
             self.static_worlds = None;
         }
         self.config = config;
@@ -205,7 +202,9 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
     }
 
     /// The world the planner gets under [`Prediction::Exact`](crate::Prediction::Exact): the true
-    /// obstacles and the robot radius plus the safety margin.
+    /// obstacles and the robot grown by the safety margin
+    /// ([`World::with_padding`]: a disc's radius plus the margin, a
+    /// footprint padded by it).
     pub fn planning_world(&self) -> &World {
         &self.planning_world
     }

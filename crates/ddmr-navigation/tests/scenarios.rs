@@ -362,3 +362,46 @@ fn any_pid_control_controller_can_follow() {
     assert!(record.replans() >= 1);
     assert!(record.min_gap() > 0.0);
 }
+
+/// Records the footprint of every world it plans in, and drives straight.
+#[derive(Default)]
+struct FootprintRecorder {
+    seen: Vec<occupancy_grid::Footprint>,
+}
+
+impl occupancy_grid::Planner for FootprintRecorder {
+    fn plan(&mut self, request: &occupancy_grid::PlanRequest<'_>) -> Result<occupancy_grid::Plan, PlanError> {
+        self.seen.push(request.world.footprint().clone());
+        strategies::BlindPlanner.plan(request)
+    }
+}
+
+#[test]
+fn the_safety_margin_pads_a_footprint_instead_of_replacing_it_by_a_disc() {
+    use occupancy_grid::Footprint;
+    let rect = Footprint::rectangle(0.8, 0.4).unwrap();
+    let world = empty_world(20.0, 10.0).with_footprint(rect.clone());
+    let nav = Navigator::new(world.clone(), robot(), FootprintRecorder::default()).unwrap();
+    let margin = NavConfig::default().safety_margin();
+    assert_eq!(nav.planning_world().footprint(), &rect.padded(margin).unwrap());
+    let nav = nav
+        .with_config(NavConfig::default().with_safety_margin(0.1).unwrap())
+        .unwrap();
+    assert_eq!(nav.planning_world().footprint(), &rect.padded(0.1).unwrap());
+    // Under a prediction the planner gets the static worlds: padded first.
+    let mut nav = nav
+        .with_config(cv_config(false).with_safety_margin(0.1).unwrap())
+        .unwrap();
+    nav.run(Pose2::new(2.0, 5.0, 0.0), &fixed_goal(18.0, 5.0)).unwrap();
+    let seen = &nav.planner().seen;
+    assert!(!seen.is_empty());
+    assert_eq!(seen[0], rect.padded(0.1).unwrap());
+    assert!(
+        seen.iter().all(|f| *f == rect.padded(0.1).unwrap() || *f == rect),
+        "{seen:?}"
+    );
+    // A disc robot's planning radius is its radius plus the margin, as before.
+    let disc_nav = Navigator::new(empty_world(20.0, 10.0), robot(), FootprintRecorder::default()).unwrap();
+    assert_eq!(disc_nav.planning_world().robot_radius(), 0.2 + margin);
+    assert!(disc_nav.planning_world().footprint().is_disc());
+}

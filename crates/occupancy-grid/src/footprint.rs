@@ -279,6 +279,52 @@ impl Footprint {
         })
     }
 
+    /// The footprint grown by `padding` metres on every side, as Nav2's
+    /// `footprint_padding` grows one for a safety margin: a disc's radius
+    /// grows by `padding`; each edge of a polygon moves outward by
+    /// `padding`, and each vertex goes to where its two moved edges meet, so
+    /// the result holds every point within `padding` of the footprint (with
+    /// sharper corners than the exact rounded offset). `padded(0.0)` is the
+    /// footprint itself.
+    ///
+    /// ```
+    /// use occupancy_grid::{Footprint, Point};
+    /// # fn main() -> Result<(), occupancy_grid::GridError> {
+    /// let grown = Footprint::rectangle(1.0, 0.4)?.padded(0.1)?;
+    /// assert!(grown.contains_local(Point::new(0.59, 0.29)));
+    /// assert!(!grown.contains_local(Point::new(0.61, 0.0)));
+    /// # Ok(()) }
+    /// ```
+    ///
+    /// # Errors
+    /// [`GridError::Param`] naming `padding` unless it is finite and not
+    /// negative; [`Footprint::polygon`]'s or [`Footprint::disc`]'s errors
+    /// for a grown outline outside their limits.
+    pub fn padded(&self, padding: f64) -> Result<Self, GridError> {
+        non_negative("padding", padding, "the padding is in metres, zero or positive")?;
+        if padding == 0.0 {
+            return Ok(self.clone());
+        }
+        match &self.kind {
+            Kind::Disc(b) => Self::disc(b.radius + padding),
+            Kind::Polygon { vertices, edges, .. } => {
+                let n = vertices.len();
+                let grown: Vec<Point> = (0..n)
+                    .map(|i| {
+                        // Vertex i joins edges i - 1 and i; on both moved
+                        // lines lies v + k (n_a + n_b) with
+                        // k = padding / (1 + n_a . n_b) (convex: the turn
+                        // is below pi, so the denominator is positive).
+                        let (a, b) = (edges[(i + n - 1) % n], edges[i]);
+                        let k = padding / (1.0 + a.nx * b.nx + a.ny * b.ny);
+                        Point::new(vertices[i].x + k * (a.nx + b.nx), vertices[i].y + k * (a.ny + b.ny))
+                    })
+                    .collect();
+                Self::polygon(&grown)
+            }
+        }
+    }
+
     /// The radius of the smallest disc about the reference point that
     /// contains the footprint (the farthest vertex): the footprint swept
     /// through every heading. A disc's radius.

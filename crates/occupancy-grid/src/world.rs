@@ -148,6 +148,34 @@ impl World {
         Ok(self)
     }
 
+    /// The same world for the robot grown by `padding` metres on every
+    /// side, a safety margin: a disc robot's radius grows by `padding`
+    /// (`with_robot_radius(robot_radius + padding)`), a footprint becomes
+    /// [`Footprint::padded`]`(padding)` (Nav2's `footprint_padding`). The
+    /// obstacles and the cost layer set, if any, are kept.
+    ///
+    /// # Errors
+    /// [`GridError::Param`] naming `padding` unless it is finite and not
+    /// negative; [`Footprint::padded`]'s errors.
+    pub fn with_padding(self, padding: f64) -> Result<Self, GridError> {
+        non_negative("padding", padding, "the padding is in metres, zero or positive")?;
+        if self.footprint.is_disc() {
+            let radius = self.robot_radius + padding;
+            self.with_robot_radius(radius)
+        } else {
+            let footprint = self.footprint.padded(padding)?;
+            Ok(self.with_footprint(footprint))
+        }
+    }
+
+    /// The same world without its moving obstacles (the map, robot,
+    /// footprint and cost layer kept).
+    #[must_use]
+    pub fn without_obstacles(mut self) -> Self {
+        self.obstacles.clear();
+        self
+    }
+
     /// The same world for a robot of the given footprint: the robot radius
     /// becomes its circumscribed radius and the inflated grid is recomputed
     /// for it (see the type's section on footprints).

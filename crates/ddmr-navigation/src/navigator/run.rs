@@ -1,7 +1,7 @@
 //! The run loop: simulate, follow, monitor, record.
 
 use ddmr_kinematics::{Plant, Pose2, Twist, validate};
-use occupancy_grid::{Goal, Planner, World};
+use occupancy_grid::{Goal, Planner};
 
 use super::{Event, Navigator, Observer, RunState, StaticWorlds, finite_or_zero, point};
 use crate::config::Prediction;
@@ -38,8 +38,10 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         let dt = cfg.dt;
         self.check_start(start, goal, t0)?;
         if cfg.prediction != Prediction::Exact && self.static_worlds.is_none() {
-            let inflated = World::new(self.world.grid().clone(), self.world.robot_radius() + cfg.safety_margin)?;
-            let exact = inflated.clone().with_robot_radius(self.world.robot_radius())?;
+            // The map, robot (footprint included) and cost layer without
+            // the true obstacles: the predicted ones are added per plan.
+            let exact = self.world.clone().without_obstacles();
+            let inflated = exact.clone().with_padding(cfg.safety_margin)?;
             self.static_worlds = Some(StaticWorlds { inflated, exact });
         }
         self.follower.reset();

@@ -220,3 +220,93 @@ fn moving_obstacles_are_checked_against_the_oriented_footprint() {
     // Heading-free, the circumscribed disc reaches the obstacle.
     assert!(world.check_start(Point::new(1.0, 0.95), 0.0).is_err());
 }
+
+#[test]
+fn padding_grows_discs_and_moves_every_edge_out_by_the_padding() {
+    use rand::{RngExt, SeedableRng};
+    let disc = Footprint::disc(0.3).unwrap().padded(0.2).unwrap();
+    assert_eq!(disc, Footprint::disc(0.5).unwrap());
+    let rect = Footprint::rectangle(1.0, 0.4).unwrap();
+    assert_eq!(rect.padded(0.0).unwrap(), rect);
+    let grown = rect.padded(0.1).unwrap();
+    for (v, w) in grown
+        .vertices()
+        .unwrap()
+        .iter()
+        .zip(Footprint::rectangle(1.2, 0.6).unwrap().vertices().unwrap())
+    {
+        assert_abs_diff_eq!(v.x, w.x, epsilon = 1e-15);
+        assert_abs_diff_eq!(v.y, w.y, epsilon = 1e-15);
+    }
+    for bad in [-0.1, f64::NAN, f64::INFINITY] {
+        assert!(matches!(rect.padded(bad), Err(GridError::Param(_))), "{bad}");
+    }
+
+    // Random convex polygons (points on an ellipse at sorted angles, the
+    // reference point anywhere near it) and paddings.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    for case in 0..500 {
+        let n = rng.random_range(3..12);
+        let mut angles: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..core::f64::consts::TAU)).collect();
+        angles.sort_by(f64::total_cmp);
+        let (ax, ay) = (rng.random_range(0.1..2.0), rng.random_range(0.1..2.0));
+        let (cx, cy) = (rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        let vertices: Vec<Point> = angles
+            .iter()
+            .map(|&a| p(cx + ax * libm::cos(a), cy + ay * libm::sin(a)))
+            .collect();
+        let Ok(f) = Footprint::polygon(&vertices) else {
+            continue; // nearly coincident angles: no area
+        };
+        let pad = rng.random_range(0.001..0.5);
+        let g = f.padded(pad).unwrap();
+        let (fv, gv) = (f.vertices().unwrap(), g.vertices().unwrap());
+        // Every point within the padding of the footprint is inside.
+        for v in fv {
+            for k in 0..64 {
+                let phi = core::f64::consts::TAU * f64::from(k) / 64.0;
+                let q = p(
+                    v.x + 0.999_999 * pad * libm::cos(phi),
+                    v.y + 0.999_999 * pad * libm::sin(phi),
+                );
+                assert!(g.contains_local(q), "case {case}: {q:?} within {pad} of {v:?}");
+            }
+        }
+        // Every grown edge lies exactly the padding beyond the footprint.
+        assert_eq!(gv.len(), fv.len(), "case {case}");
+        for (a, b) in gv.iter().zip(gv.iter().cycle().skip(1)) {
+            let e = *b - *a;
+            let (nx, ny) = (e.y / e.norm(), -e.x / e.norm());
+            let reach = fv
+                .iter()
+                .map(|v| nx * (v.x - a.x) + ny * (v.y - a.y))
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert_abs_diff_eq!(reach, -pad, epsilon = 1e-9);
+        }
+    }
+}
+
+#[test]
+fn a_padded_world_grows_its_robot_and_keeps_its_cost_layer() {
+    let mut grid = OccupancyGrid::new(40, 30, 0.1, p(0.0, 0.0)).unwrap();
+    grid.set_cell(20, 15, true).unwrap();
+    let disc = World::new(grid.clone(), 0.2).unwrap();
+    let padded = disc.clone().with_padding(0.15).unwrap();
+    assert_eq!(padded.robot_radius(), 0.2 + 0.15);
+    assert_eq!(
+        padded.inflated_grid(),
+        disc.clone().with_robot_radius(0.35).unwrap().inflated_grid()
+    );
+    let rect = Footprint::rectangle(0.8, 0.4).unwrap();
+    let layer = crate::Costmap::new(&grid, &crate::InflationConfig::new(0.1, 0.5, 3.0).unwrap());
+    let world = World::new(grid, 0.2)
+        .unwrap()
+        .with_footprint(rect.clone())
+        .with_costmap(layer.clone())
+        .unwrap();
+    let padded = world.clone().with_padding(0.15).unwrap();
+    assert_eq!(padded.footprint(), &rect.padded(0.15).unwrap());
+    assert_eq!(padded.costmap(), &layer);
+    assert!(world.clone().with_padding(-0.1).is_err());
+    assert!(world.with_padding(f64::NAN).is_err());
+}
