@@ -100,6 +100,15 @@ impl PyFootprint {
         outline_array(py, &self.inner.outline_at(Point::new(x, y), theta, disc_segments))
     }
 
+    /// The outline grown by ``padding`` metres on every side (Nav2's
+    /// ``footprint_padding``): a disc's radius grows by it, a polygon's
+    /// edges move outward by it.
+    fn padded(&self, padding: f64) -> Result<Self> {
+        Ok(Self {
+            inner: self.inner.padded(padding)?,
+        })
+    }
+
     /// Whether the point ``(x, y)`` of the robot's frame lies inside the outline.
     fn contains(&self, x: f64, y: f64) -> bool {
         self.inner.contains_local(Point::new(x, y))

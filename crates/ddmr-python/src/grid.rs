@@ -376,6 +376,16 @@ impl PyWorld {
         self.inner.add_obstacle(obstacle.inner.clone());
     }
 
+    /// The same world for the robot grown by ``padding`` metres on every
+    /// side, a safety margin: a disc's radius grows by it, a footprint is
+    /// :meth:`Footprint.padded`.
+    fn with_padding(&self, py: Python<'_>, padding: f64) -> Result<Self> {
+        let world = self.inner.clone();
+        Ok(Self {
+            inner: py.detach(|| world.with_padding(padding))?,
+        })
+    }
+
     /// The same world for a robot of another radius.
     fn with_robot_radius(&self, robot_radius: f64) -> Result<Self> {
         Ok(Self {

@@ -176,6 +176,29 @@ def test_a_long_robot_fits_a_corridor_lengthwise_only():
     assert world.with_footprint(ddmr.Footprint.disc(0.15)).is_pose_free_static(3.0, 1.5, math.pi / 2)
 
 
+def test_padding_moves_every_edge_out_and_grows_the_world_robot():
+    fp = ddmr.Footprint.polygon([[0.5, 0.0], [0.1, 0.35], [-0.4, 0.2], [-0.3, -0.3], [0.2, -0.25]])
+    grown = fp.padded(0.1)
+    poly, big = fp.vertices, grown.vertices
+    # Every point 0.1 m (less a hair) from a vertex of the outline is inside
+    # the padded one, by the independent half-plane test above ...
+    for v in poly:
+        for phi in np.linspace(0.0, 2.0 * math.pi, 48, endpoint=False):
+            q = v + 0.0999999 * np.array([math.cos(phi), math.sin(phi)])
+            assert inside(big, q) >= 0.0
+    # ... and each padded edge is 0.1 m beyond the outline's farthest vertex.
+    edges = np.roll(big, -1, axis=0) - big
+    normals = np.column_stack([edges[:, 1], -edges[:, 0]]) / np.hypot(edges[:, 0], edges[:, 1])[:, None]
+    reach = np.array([((poly - a) @ n).max() for a, n in zip(big, normals)])
+    np.testing.assert_allclose(reach, -0.1, atol=1e-12)
+    assert ddmr.Footprint.disc(0.2).padded(0.1) == ddmr.Footprint.disc(0.30000000000000004)
+    world = ddmr.World(ddmr.Grid(20, 20, 0.1), footprint=fp)
+    assert world.with_padding(0.1).footprint == grown
+    assert ddmr.World(ddmr.Grid(20, 20, 0.1), 0.2).with_padding(0.1).robot_radius == pytest.approx(0.3, abs=1e-15)
+    with pytest.raises(ddmr.InvalidInput, match="padding"):
+        fp.padded(-0.1)
+
+
 def test_bad_footprints_and_costmaps_raise_invalid_input():
     grid = ddmr.Grid(10, 10, 0.1)
     with pytest.raises(ddmr.InvalidInput, match="length"):
