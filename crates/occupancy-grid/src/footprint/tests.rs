@@ -310,3 +310,28 @@ fn a_padded_world_grows_its_robot_and_keeps_its_cost_layer() {
     assert!(world.clone().with_padding(-0.1).is_err());
     assert!(world.with_padding(f64::NAN).is_err());
 }
+
+#[test]
+fn huge_paddings_are_errors_or_finite_never_panics() {
+    let rect = Footprint::rectangle(1.0, 0.4).unwrap();
+    // Beyond the polygon extent limit, or overflowing to infinity.
+    assert!(matches!(rect.padded(1e200), Err(GridError::InvalidShape { .. })));
+    assert!(rect.padded(f64::MAX).is_err());
+    let disc = Footprint::disc(0.3).unwrap().padded(f64::MAX).unwrap();
+    assert_eq!(disc.circumscribed_radius(), f64::MAX);
+    assert!(disc.padded(f64::MAX).is_err(), "the radius would overflow to infinity");
+    let mut grid = OccupancyGrid::new(10, 10, 0.1, p(0.0, 0.0)).unwrap();
+    grid.set_cell(5, 5, true).unwrap();
+    let world = World::new(grid, 0.2).unwrap().with_padding(1e300).unwrap();
+    assert!(
+        !world.is_free_static(p(0.05, 0.05)),
+        "every cell is within reach of the occupied one"
+    );
+    assert!(
+        World::new(OccupancyGrid::new(4, 4, 0.1, p(0.0, 0.0)).unwrap(), 0.2)
+            .unwrap()
+            .with_footprint(rect)
+            .with_padding(1e200)
+            .is_err()
+    );
+}
