@@ -76,6 +76,11 @@ pub(crate) trait Lanes:
     fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// Lane-wise not.
     fn not(a: Self::Mask) -> Self::Mask;
+    /// Lane-wise exclusive or.
+    fn xor(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    /// Lanes whose IEEE 754 bit pattern has bit `bit` (0 = the lowest
+    /// mantissa bit) set.
+    fn bit_set(self, bit: u32) -> Self::Mask;
     /// Whether any lane is set.
     fn any(m: Self::Mask) -> bool;
     /// The mask with every lane `v`.
@@ -156,6 +161,14 @@ impl Lanes for f64 {
         !a
     }
     #[inline]
+    fn xor(a: bool, b: bool) -> bool {
+        a ^ b
+    }
+    #[inline]
+    fn bit_set(self, bit: u32) -> bool {
+        (self.to_bits() >> bit) & 1 == 1
+    }
+    #[inline]
     fn any(m: bool) -> bool {
         m
     }
@@ -233,6 +246,15 @@ macro_rules! wide_lanes {
             #[inline]
             fn not(a: Self) -> Self {
                 !a
+            }
+            #[inline]
+            fn xor(a: Self, b: Self) -> Self {
+                a ^ b
+            }
+            #[inline]
+            fn bit_set(self, bit: u32) -> Self {
+                let set = self.to_array().map(|v| (v.to_bits() >> bit) & 1 == 1);
+                <$t>::from_array(set.map(|b| if b { f64::from_bits(u64::MAX) } else { 0.0 }))
             }
             #[inline]
             fn any(m: Self) -> bool {
@@ -397,6 +419,20 @@ impl<const N: usize> Lanes for Arr<N> {
     #[cfg_attr(debug_assertions, inline)]
     fn not(a: ArrMask<N>) -> ArrMask<N> {
         ArrMask(a.0.map(|b| !b))
+    }
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
+    fn xor(a: ArrMask<N>, b: ArrMask<N>) -> ArrMask<N> {
+        let mut r = a.0;
+        for (r, b) in r.iter_mut().zip(b.0) {
+            *r ^= b;
+        }
+        ArrMask(r)
+    }
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
+    fn bit_set(self, bit: u32) -> ArrMask<N> {
+        ArrMask(self.0.map(|v| if (v.to_bits() >> bit) & 1 == 1 { u64::MAX } else { 0 }))
     }
     #[cfg_attr(not(debug_assertions), inline(always))]
     #[cfg_attr(debug_assertions, inline)]

@@ -92,6 +92,10 @@ pub(crate) fn wrap_angle<L: Lanes>(a: L) -> L {
     L::select(near_ok, near, far)
 }
 
+/// `1.5 * 2^52`: adding it to a value of magnitude below `2^51` rounds
+/// that value to the nearest integer (ties to even), whose low bits then
+/// sit in the lowest mantissa bits of the sum.
+const ROUND_SHIFT: f64 = 6_755_399_441_055_744.0;
 /// Beyond this magnitude [`sin_cos`] returns NaN (`2^51`).
 const SIN_COS_LIMIT: f64 = 2_251_799_813_685_248.0;
 // pi/2 in three parts (twice Cephes' DP1, DP2, DP3: the first two have
@@ -125,22 +129,22 @@ const COS_COEF: [f64; 6] = [
 #[cfg_attr(debug_assertions, inline)]
 pub(crate) fn sin_cos<L: Lanes>(x: L) -> (L, L) {
     // Unguarded rounding: beyond 2^51 the result is replaced by NaN below.
-    let t = L::select(x.lt(L::splat(0.0)), L::splat(-TWO_52), L::splat(TWO_52));
-    let q = (x * L::splat(FRAC_2_PI) + t) - t;
+    // `x * 2/pi + ROUND_SHIFT` lies in (2^52, 2^53), where the doubles are
+    // the integers, so it rounds `x * 2/pi` to the nearest integer `q`
+    // (ties to even) and its two lowest mantissa bits are `q mod 4`.
+    let shifted = x * L::splat(FRAC_2_PI) + L::splat(ROUND_SHIFT);
+    let q = shifted - L::splat(ROUND_SHIFT);
     let z = ((x - q * L::splat(P1)) - q * L::splat(P2)) - q * L::splat(P3);
     let zz = z * z;
     let ps = z + z * zz * poly(zz, &SIN_COEF);
     let pc = L::splat(1.0) - L::splat(0.5) * zz + zz * zz * poly(zz, &COS_COEF);
     // Quadrant 0: (ps, pc); 1: (pc, -ps); 2: (-ps, -pc); 3: (-pc, ps).
-    let m = q - L::splat(4.0) * floor(q * L::splat(0.25));
-    let one = m.eq(L::splat(1.0));
-    let two = m.eq(L::splat(2.0));
-    let three = m.eq(L::splat(3.0));
-    let odd = L::or(one, three);
+    let odd = shifted.bit_set(0);
+    let high = shifted.bit_set(1);
     let s = L::select(odd, pc, ps);
     let c = L::select(odd, ps, pc);
-    let s = L::select(L::or(two, three), -s, s);
-    let c = L::select(L::or(one, two), -c, c);
+    let s = L::select(high, -s, s);
+    let c = L::select(L::xor(odd, high), -c, c);
     let usable = x.abs().lt(L::splat(SIN_COS_LIMIT));
     if !L::any(L::not(usable)) {
         return (s, c);

@@ -212,3 +212,29 @@ fn lanes_match_scalar() {
         }
     }
 }
+
+#[test]
+fn round_shift_gives_the_nearest_integer_and_its_quadrant_bits() {
+    let ties = [0.5, 1.5, 2.5, 3.5, -0.5, -1.5, -2.5, -3.5, 0.0, -0.0, 1e-300, -1e-300];
+    let big = [
+        2f64.powi(50) + 3.0,
+        -(2f64.powi(50) + 1.0),
+        2f64.powi(51) - 1.0,
+        -(2f64.powi(51) - 1.0),
+    ];
+    for y in draws(6, 100_000, -1e6, 1e6)
+        .into_iter()
+        .chain(draws(7, 10_000, -2f64.powi(50), 2f64.powi(50)))
+        .chain(ties)
+        .chain(big)
+    {
+        let shifted = y + ROUND_SHIFT;
+        let q = shifted - ROUND_SHIFT;
+        assert_eq!(q, y.round_ties_even(), "{y}");
+        // `q mod 4` (Euclidean) in the two lowest bits, as `sin_cos` reads them.
+        let quadrant = q.rem_euclid(4.0);
+        assert_eq!((shifted.to_bits() & 3) as f64, quadrant, "{y}");
+        assert_eq!(shifted.bit_set(0), quadrant == 1.0 || quadrant == 3.0, "{y}");
+        assert_eq!(shifted.bit_set(1), quadrant >= 2.0, "{y}");
+    }
+}
