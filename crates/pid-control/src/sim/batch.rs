@@ -348,20 +348,27 @@ fn run_chunk<L: Lanes>(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64
     }
 }
 
-/// [`run_tracking`] on [`PASS`] lanes, compiled for the best instruction
-/// set the CPU has (AVX-512, AVX2, or the x86-64 baseline; detected once at
-/// run time). Every version runs the same correctly rounded operations
-/// (Rust never fuses a multiply and an add by itself, so an FMA-capable
-/// target changes nothing), so they give the same bits.
+/// [`run_tracking`] on `W` lanes ([`PASS`] or [`TAIL_PASS`]), compiled
+/// for the best instruction set the CPU has (AVX-512, AVX2, or the x86-64
+/// baseline; detected once at run time). Every version runs the same
+/// correctly rounded operations (Rust never fuses a multiply and an add by
+/// itself, so an FMA-capable target changes nothing), so they give the
+/// same bits.
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
-fn tracking_pass(grid: &Grid, plant: &DiffDrive, t: &TrackingController, rows: &[f64], out: &mut [f64]) -> bool {
-    run_tracking::<Arr<PASS>>(grid, plant, t, rows, out)
+fn tracking_pass<const W: usize>(
+    grid: &Grid,
+    plant: &DiffDrive,
+    t: &TrackingController,
+    rows: &[f64],
+    out: &mut [f64],
+) -> bool {
+    run_tracking::<Arr<W>>(grid, plant, t, rows, out)
 }
 
-/// [`run_kanayama`] on [`PASS`] lanes, dispatched as [`tracking_pass`].
+/// [`run_kanayama`] on `W` lanes, dispatched as [`tracking_pass`].
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
-fn kanayama_pass(grid: &Grid, plant: &DiffDrive, k: &Kanayama, rows: &[f64], out: &mut [f64]) -> bool {
-    run_kanayama::<Arr<PASS>>(grid, plant, k, rows, out)
+fn kanayama_pass<const W: usize>(grid: &Grid, plant: &DiffDrive, k: &Kanayama, rows: &[f64], out: &mut [f64]) -> bool {
+    run_kanayama::<Arr<W>>(grid, plant, k, rows, out)
 }
 
 /// Rows per pass. Sixteen lanes keep two AVX-512 registers (four AVX2
@@ -371,10 +378,38 @@ fn kanayama_pass(grid: &Grid, plant: &DiffDrive, k: &Kanayama, rows: &[f64], out
 /// bits.
 pub(super) const PASS: usize = 16;
 
+/// Rows of a last pass that has at most this many rows left: eight lanes
+/// cost about half of a sixteen-lane pass (measured on AVX2: 102.8 against
+/// 101.5 us per row), so a short tail is not padded to sixteen.
+pub(super) const TAIL_PASS: usize = 8;
+
+/// One pass of `width` lanes (1, [`TAIL_PASS`] or [`PASS`]) over
+/// `width` rows (padded already).
+fn pass(grid: &Grid, plant: &DiffDrive, law: Law<'_>, width: usize, rows: &[f64], out: &mut [f64]) -> bool {
+    match (law, width) {
+        (_, 1) => run_chunk::<f64>(grid, plant, law, rows, out),
+        (Law::Tracking(t), TAIL_PASS) => tracking_pass::<TAIL_PASS>(grid, plant, t, rows, out),
+        (Law::Tracking(t), _) => tracking_pass::<PASS>(grid, plant, t, rows, out),
+        (Law::Kanayama(k), TAIL_PASS) => kanayama_pass::<TAIL_PASS>(grid, plant, k, rows, out),
+        (Law::Kanayama(k), _) => kanayama_pass::<PASS>(grid, plant, k, rows, out),
+    }
+}
+
+/// The lane width for a pass with `left` rows still to run: one lane for
+/// one row, [`TAIL_PASS`] lanes for a short tail, [`PASS`] otherwise.
+fn pass_width(left: usize) -> usize {
+    match left {
+        0 | 1 => 1,
+        n if n <= TAIL_PASS => TAIL_PASS,
+        _ => PASS,
+    }
+}
+
 /// The costs of the rows of `gains` (row-major, `law.dim()` per row) into
-/// `out`, [`PASS`] rows per pass; `false` (with `out` untouched) if the
-/// plant's integrator has no lane form. Invalid rows cost
-/// [`DIVERGED_COST`]; a short last pass is padded with copies of a valid row.
+/// `out`, [`PASS`] rows per pass (a tail of at most [`TAIL_PASS`] rows in
+/// a narrower pass); `false` (with `out` untouched) if the plant's
+/// integrator has no lane form. Invalid rows cost [`DIVERGED_COST`]; a
+/// short last pass is padded with copies of a valid row.
 pub(super) fn costs(grid: &Grid, plant: &DiffDrive, law: Law<'_>, gains: &[f64], out: &mut [f64]) -> bool {
     let dim = law.dim();
     let rows = out.len();
@@ -390,25 +425,21 @@ pub(super) fn costs(grid: &Grid, plant: &DiffDrive, law: Law<'_>, gains: &[f64],
     let mut values = vec![DIVERGED_COST; slot.len()];
     let mut buffer = [0.0; PASS * 6];
     let mut lanes = [0.0; PASS];
-    for (c, chunk) in packed.chunks(PASS * dim).enumerate() {
-        let live = chunk.len() / dim;
-        let done = if live == 1 {
-            run_chunk::<f64>(grid, plant, law, chunk, &mut lanes)
-        } else {
-            let filled = &mut buffer[..PASS * dim];
-            filled[..chunk.len()].copy_from_slice(chunk);
-            for pad in live..PASS {
-                filled.copy_within((live - 1) * dim..live * dim, pad * dim);
-            }
-            match law {
-                Law::Tracking(t) => tracking_pass(grid, plant, t, filled, &mut lanes),
-                Law::Kanayama(k) => kanayama_pass(grid, plant, k, filled, &mut lanes),
-            }
-        };
-        if !done {
+    let mut first = 0;
+    while first < slot.len() {
+        let width = pass_width(slot.len() - first);
+        let live = width.min(slot.len() - first);
+        let chunk = &packed[first * dim..(first + live) * dim];
+        let filled = &mut buffer[..width * dim];
+        filled[..chunk.len()].copy_from_slice(chunk);
+        for pad in live..width {
+            filled.copy_within((live - 1) * dim..live * dim, pad * dim);
+        }
+        if !pass(grid, plant, law, width, filled, &mut lanes) {
             return false;
         }
-        values[c * PASS..c * PASS + live].copy_from_slice(&lanes[..live]);
+        values[first..first + live].copy_from_slice(&lanes[..live]);
+        first += live;
     }
     out.fill(DIVERGED_COST);
     for (&i, &v) in slot.iter().zip(&values) {

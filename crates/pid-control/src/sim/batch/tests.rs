@@ -242,6 +242,26 @@ fn a_rows_cost_does_not_depend_on_its_lane_or_the_batch_size() {
             }
         }
     }
+    // Kanayama's kernel too: sizes 2 to 8 (and 18, 19 after a full pass)
+    // run in the narrower tail pass, 9 to 17 in a sixteen-lane one.
+    let kanayama = KanayamaCost::new(robot(), &Circle::paper(), &config(3.0)).expect("valid");
+    let rows = random_rows(42, 19, 3, 30.0);
+    let single: Vec<u64> = rows.chunks_exact(3).map(|g| kanayama.evaluate(g).to_bits()).collect();
+    for size in 1..=19 {
+        for shift in [0, 7] {
+            let picked: Vec<usize> = (0..size).map(|i| (i + shift) % 19).collect();
+            let gains: Vec<f64> = picked.iter().flat_map(|&i| rows[i * 3..i * 3 + 3].to_vec()).collect();
+            let mut out = vec![0.0; size];
+            kanayama.evaluate_batch(&gains, &mut out);
+            for (j, &i) in picked.iter().enumerate() {
+                assert_eq!(
+                    out[j].to_bits(),
+                    single[i],
+                    "Kanayama row {i} at position {j} of {size}"
+                );
+            }
+        }
+    }
 }
 
 /// The objective's parallel split (rayon tasks of one pass each) against
