@@ -12,7 +12,7 @@ use ddmr::control::{
     TrackingController, TrackingCost, TrackingGains, simulate, simulate_continuous,
 };
 use ddmr::kinematics::{DiffDrive, Integrator};
-use ddmr::optim::{Bounds, Budget, Hbpo, Optimizer};
+use ddmr::optim::{Bounds, Budget, Hbpo, Memo, Optimizer};
 use ddmr::rng::{ChaCha8Rng, SeedableRng};
 
 /// A hand-picked (not optimised) gain set that tracks both references.
@@ -106,6 +106,22 @@ fn batches(c: &mut Criterion) {
             Hbpo::default()
                 .with_parallel(true)
                 .minimize(&circle, &bounds, &Budget::PAPER, &mut ChaCha8Rng::seed_from_u64(7))
+                .expect("valid run")
+        });
+    });
+    // The same run through a `Memo`, as the experiments run it: repeated
+    // points (candidates clamped onto the same corner) are answered from
+    // memory and the new ones go to the kernel, the same bits again. A
+    // fresh memo per iteration, so nothing carries over between samples.
+    g.bench_function("hbpo_circle_30x100_memo", |b| {
+        b.iter(|| {
+            Hbpo::default()
+                .minimize(
+                    &Memo::new(circle.clone()),
+                    &bounds,
+                    &Budget::PAPER,
+                    &mut ChaCha8Rng::seed_from_u64(7),
+                )
                 .expect("valid run")
         });
     });

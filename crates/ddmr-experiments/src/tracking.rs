@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use ddmr_kinematics::{DiffDrive, Pose2};
-use metaheuristics::{Bounds, Budget, OptimizerEntry};
+use metaheuristics::{Bounds, Budget, Memo, OptimizerEntry};
 use pid_control::{
     Circle, Infinity, Kanayama, KanayamaCost, KanayamaGains, Reference, SimConfig, Step, Trace, TrackingController,
     TrackingCost, TrackingGains, simulate, step_metrics,
@@ -369,6 +369,25 @@ pub fn run_tracking_shard(
     let robot = setup.robot()?;
     let config = setup.sim_config()?;
     let jobs = tracking_jobs(setup, shard);
+    // One cost per trajectory and controller, memoised and shared by all of
+    // its runs: the costs are deterministic, so a point that an optimizer
+    // evaluates again (candidates clamped onto the same corner of the
+    // bounds, in one run or in several) is answered from memory with the
+    // value it would get anyway. Runs are the same, bit for bit.
+    // Built from the jobs themselves, so every job finds its cost below.
+    let mut pid_costs = std::collections::BTreeMap::new();
+    let mut kanayama_costs = std::collections::BTreeMap::new();
+    for &(t, kind, _, _) in &jobs {
+        let reference = TrackingSetup::reference(t);
+        if kind == ControllerKind::Pid && !pid_costs.contains_key(&t) {
+            pid_costs.insert(t, Memo::new(TrackingCost::new(robot, reference.as_ref(), &config)?));
+        }
+        if kind == ControllerKind::Kanayama && !kanayama_costs.contains_key(&t) {
+            let cost = KanayamaCost::new(robot, reference.as_ref(), &config)?
+                .with_template(Kanayama::new(KanayamaGains::default())?.with_drive(robot));
+            kanayama_costs.insert(t, Memo::new(cost));
+        }
+    }
     let total = jobs.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let results: Result<Vec<TrackingRun>, ExperimentError> = jobs
@@ -388,16 +407,12 @@ pub fn run_tracking_shard(
                     }
                     None => {
                         // The cost is an `Objective` (pid-control's `metaheuristics`
-                        // feature): each population goes to its SIMD batch kernel.
-                        let cost = TrackingCost::new(robot, reference.as_ref(), &config)?;
-                        optimizer.minimize(&cost, &bounds, &budget, &mut rng)?
+                        // feature): each population's new points go to its SIMD
+                        // batch kernel.
+                        optimizer.minimize(&pid_costs[&t], &bounds, &budget, &mut rng)?
                     }
                 },
-                ControllerKind::Kanayama => {
-                    let cost = KanayamaCost::new(robot, reference.as_ref(), &config)?
-                        .with_template(Kanayama::new(KanayamaGains::default())?.with_drive(robot));
-                    optimizer.minimize(&cost, &bounds, &budget, &mut rng)?
-                }
+                ControllerKind::Kanayama => optimizer.minimize(&kanayama_costs[&t], &bounds, &budget, &mut rng)?,
             };
             let wall = start.elapsed().as_secs_f64();
             let metrics = match (&setup.continuous, kind) {

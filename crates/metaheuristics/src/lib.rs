@@ -22,6 +22,13 @@
 //! default, and `with_parallel(true)` on the optimizer). An [`Observer`] sees
 //! every iteration; the library prints nothing.
 //!
+//! Each iteration's whole population reaches the objective in one
+//! [`Objective::evaluate_batch`] call (a [`Batch`]), which a costly
+//! objective can override (SIMD lanes, a batched simulator). For a
+//! deterministic objective, [`Memo`] answers points evaluated before (a
+//! candidate clamped onto a corner of the bounds again) from memory, with
+//! the same results.
+//!
 //! ## Registry and adding an optimizer
 //!
 //! [`registry()`] lists every optimizer by name ([`OptimizerEntry`]: name, summary,
@@ -99,6 +106,7 @@ mod error;
 mod fpa;
 pub mod functions;
 mod hbpo;
+mod memo;
 mod optimizer;
 mod problem;
 mod pso;
@@ -117,6 +125,7 @@ pub use error::{OptimizeError, StatsError};
 pub use fpa::Fpa;
 pub use functions::TestFunction;
 pub use hbpo::Hbpo;
+pub use memo::{DEFAULT_MEMO_CAPACITY, Memo};
 pub use optimizer::{HistoryPoint, Observer, OptimizationResult, Optimizer, Progress, StopReason};
 pub use problem::{BoundaryHandling, Bounds, Budget, Objective, WithDim};
 pub use pso::Pso;

@@ -104,3 +104,42 @@ fn a_batch_override_sees_the_parallel_request() {
         assert!(seen.iter().all(|&p| p == parallel));
     }
 }
+
+/// A `Memo` answers repeated points from memory; for a deterministic
+/// objective every optimizer's run is the same, bit for bit, with or
+/// without it, and with a memo shared by earlier runs. The optimum lies
+/// outside the bounds, so candidates pile onto the clamped corner and
+/// repeat.
+#[test]
+fn a_memo_gives_every_optimizer_the_same_runs() {
+    use metaheuristics::Memo;
+    let beyond = |x: &[f64]| x.iter().map(|v| (v - 10.0) * (v - 10.0)).sum::<f64>();
+    let bounds = metaheuristics::Bounds::uniform(4, -5.0, 5.0).expect("valid");
+    let budget = Budget::new(10, 40).expect("valid");
+    let shared = Memo::new(beyond);
+    let (mut repeats, mut own_misses) = (0, 0);
+    for entry in registry() {
+        let optimizer = entry.optimizer();
+        for seed in 0..3 {
+            let plain = optimizer
+                .minimize(&beyond, &bounds, &budget, &mut ChaCha8Rng::seed_from_u64(seed))
+                .expect("valid run");
+            let own = Memo::new(beyond);
+            let memoised = optimizer
+                .minimize(&own, &bounds, &budget, &mut ChaCha8Rng::seed_from_u64(seed))
+                .expect("valid run");
+            assert!(same(&plain, &memoised), "{} seed {seed}", entry.name);
+            assert_eq!(own.hits() + own.misses(), plain.evaluations as u64, "{}", entry.name);
+            repeats += own.hits();
+            own_misses += own.misses();
+            let reused = optimizer
+                .minimize(&shared, &bounds, &budget, &mut ChaCha8Rng::seed_from_u64(seed))
+                .expect("valid run");
+            assert!(same(&plain, &reused), "{} seed {seed}, shared memo", entry.name);
+        }
+    }
+    assert!(repeats > 0, "the clamped corner repeats");
+    // Runs that share a memo reuse each other's points (the corner, at
+    // least): fewer evaluations than the runs with a memo each.
+    assert!(shared.misses() < own_misses, "{} of {own_misses}", shared.misses());
+}
