@@ -45,9 +45,9 @@ impl Ord for Item {
 
 /// Dijkstra over the free cells of the inflated grid, 8-connected, a
 /// diagonal step only with both cells beside it free, plus the straight
-/// stubs from the start and to the goal inside their cells; `None` when
-/// the goal's cell is unreachable.
-fn dijkstra_length(world: &World, start: Point, goal: Point) -> Option<f64> {
+/// stubs from the start and to the goal inside their cells, and the two
+/// stubs' lengths; `None` when the goal's cell is unreachable.
+fn dijkstra_length(world: &World, start: Point, goal: Point) -> Option<(f64, f64)> {
     let g = world.inflated_grid();
     let (w, h, res) = (g.width(), g.height(), g.resolution());
     let free = |x: i64, y: i64| {
@@ -56,7 +56,7 @@ fn dijkstra_length(world: &World, start: Point, goal: Point) -> Option<f64> {
     let (sx, sy) = g.world_to_cell(start)?;
     let (gx, gy) = g.world_to_cell(goal)?;
     if (sx, sy) == (gx, gy) {
-        return Some((goal - start).norm());
+        return Some(((goal - start).norm(), 0.0));
     }
     let mut dist = vec![f64::INFINITY; w * h];
     let mut heap = BinaryHeap::new();
@@ -90,8 +90,8 @@ fn dijkstra_length(world: &World, start: Point, goal: Point) -> Option<f64> {
     }
     let d = dist[gy * w + gx];
     let centre = |ix: usize, iy: usize| g.cell_center(ix, iy).expect("inside");
-    d.is_finite()
-        .then(|| (centre(sx, sy) - start).norm() + d + (goal - centre(gx, gy)).norm())
+    let stubs = (centre(sx, sy) - start).norm() + (goal - centre(gx, gy)).norm();
+    d.is_finite().then_some((d + stubs, stubs))
 }
 
 /// Every segment of the path is free: its states every 1/64 of a cell (the
@@ -118,7 +118,10 @@ fn config() -> GridSearchConfig {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
 
-    /// On the static map grid A* finds the shortest 8-connected path.
+    /// On the static map grid A* finds the shortest 8-connected path: the
+    /// graph's length exactly when start and goal are cell centres, and
+    /// otherwise at most that and at least that less twice the stubs (the
+    /// cut centres of the start and goal cells).
     #[test]
     fn grid_astar_length_equals_dijkstra(
         w in 4usize..28,
@@ -128,15 +131,27 @@ proptest! {
         radius_cells in prop_oneof![Just(0.0), Just(0.5), Just(1.0), Just(1.5)],
         a in (0.0f64..1.0, 0.0f64..1.0),
         b in (0.0f64..1.0, 0.0f64..1.0),
+        centres in prop::bool::ANY,
     ) {
         let world = world(w, h, res, &bits, radius_cells);
-        let Some((s, g)) = free_pair(&world, a, b) else { return Ok(()) };
+        let Some((mut s, mut g)) = free_pair(&world, a, b) else { return Ok(()) };
+        if centres {
+            let grid = world.inflated_grid();
+            let snap = |p: Point| grid.world_to_cell(p).and_then(|(i, j)| grid.cell_center(i, j));
+            (s, g) = (snap(s).expect("inside"), snap(g).expect("inside"));
+        }
         let request = PlanRequest::new(&world, Pose2::new(s.x, s.y, 0.3), Pose2::new(g.x, g.y, -1.0));
         let want = dijkstra_length(&world, s, g);
         let got = GridAStar::new(config()).plan(&request);
         match (want, got) {
-            (Some(len), Ok(plan)) => {
-                prop_assert!((plan.path.length() - len).abs() <= 1e-9 * len.max(1.0), "A* {} vs Dijkstra {len}", plan.path.length());
+            (Some((len, stubs)), Ok(plan)) => {
+                let got = plan.path.length();
+                let eps = 1e-9 * len.max(1.0);
+                if centres {
+                    prop_assert!((got - len).abs() <= eps, "A* {got} vs Dijkstra {len}");
+                } else {
+                    prop_assert!(got <= len + eps && got >= len - 2.0 * stubs - eps, "A* {got} vs Dijkstra {len}, stubs {stubs}");
+                }
                 prop_assert_eq!(plan.raw_length, plan.path.length());
                 prop_assert!(every_segment_free(&world, &plan.path));
                 prop_assert_eq!(plan.path.first().position(), s);

@@ -6,7 +6,7 @@ use std::time::Instant;
 use super::grid_search::{
     Cell, CellHash, CellSpace, Coords, GridSearchConfig, NEIGHBOURS, TIE_BREAK, merge_straight_runs, plan_on_cells,
 };
-use super::{Plan, PlanRequest, PlanStats, Planner};
+use super::{Plan, PlanRequest, PlanStats, Planner, StopReason};
 use crate::Point;
 use crate::error::PlanError;
 use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
@@ -18,6 +18,17 @@ use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// their cells. Axis steps cost one cell side, diagonal steps `sqrt 2`
 /// sides, and the octile distance is the (consistent) heuristic, so on the
 /// static map the path is a shortest one on that graph.
+///
+/// The centre of the start cell is dropped when the start sees the next
+/// centre in free cells, and so is the centre of the goal cell when the
+/// point before it sees the goal: those centres are where the graph begins
+/// and ends, and a robot between its cell's centre and the next one would
+/// otherwise be sent back to the centre first. The path is then shorter
+/// than the graph's by at most twice the two stubs (start to its centre,
+/// centre to the goal). With moving obstacles the cut keeps the graph
+/// path's times (the cut segment is driven a little slower) and must be
+/// clear of the obstacles over them; should the whole path's final check
+/// fail, the graph's path is returned instead.
 ///
 /// **Costs.** With a cost penalty ([`GridSearchConfig::with_cost_penalty`])
 /// a step costs its length plus the penalty times the cost along it, in
@@ -188,18 +199,23 @@ impl GridAStar {
         let outcome = search.run(&mut problem, root, &space.limits(started));
         let node = space.reached(&outcome, search.nodes().len(), started)?;
         let chain = search.path(node);
-        let mut points = Vec::with_capacity(chain.len() + 2);
-        let mut arcs = Vec::with_capacity(chain.len() + 2);
+        let centres: Vec<(Point, f64)> = chain
+            .iter()
+            .map(|n| (space.centre(n.state().cell), problem.arc(n.state().s)))
+            .collect();
+        let (mut points, mut arcs) = (
+            Vec::with_capacity(centres.len() + 2),
+            Vec::with_capacity(centres.len() + 2),
+        );
         points.push(start);
         arcs.push(0.0);
-        for n in &chain {
-            points.push(space.centre(n.state().cell));
-            arcs.push(problem.arc(n.state().s));
+        for &(p, s) in &centres {
+            points.push(p);
+            arcs.push(s);
         }
         let end = arcs[arcs.len() - 1] + problem.goal_stub;
         points.push(goal);
         arcs.push(end);
-        merge_straight_runs(&mut points, &mut arcs);
         stats.iterations = outcome.expansions;
         stats.nodes = search.nodes().len();
         if self.config.record_tree() {
@@ -212,6 +228,117 @@ impl GridAStar {
                 })
                 .collect();
         }
+        if let Some((mut cut, mut cut_arcs)) = cut_stubs(space, &points, &arcs) {
+            merge_straight_runs(&mut cut, &mut cut_arcs);
+            match space.plan(&cut, &cut_arcs, stats.clone(), started) {
+                Err(PlanError::NoPathFound {
+                    reason: StopReason::Blocked,
+                    ..
+                }) => {}
+                done => return done,
+            }
+        }
+        merge_straight_runs(&mut points, &mut arcs);
         space.plan(&points, &arcs, stats, started)
+    }
+}
+
+/// The path `points` (start, the cell centres, goal; path lengths `arcs`)
+/// without the centre of the start cell when the start sees the next
+/// centre, and without the centre of the goal cell when the point before
+/// it sees the goal (static sight lines on the inflated grid), or `None`
+/// when neither can go. Those centres are where the search's graph
+/// begins and ends, not places the path needs: a robot between its cell's
+/// centre and the next one would otherwise be sent back to the centre
+/// first.
+///
+/// On a static map the path lengths after a cut shrink by what it saves.
+/// With moving obstacles the graph path's schedule is kept (a cut segment
+/// is driven a little slower), so every other segment stays checked at
+/// the times it was, and a cut segment must be clear of the obstacles
+/// over its own time span.
+fn cut_stubs(space: &CellSpace<'_, '_>, points: &[Point], arcs: &[f64]) -> Option<(Vec<Point>, Vec<f64>)> {
+    // start, at least two centres, goal.
+    if points.len() < 4 {
+        return None;
+    }
+    let moving = space.has_moving_obstacles();
+    let (mut p, mut a) = (points.to_vec(), arcs.to_vec());
+    let mut changed = false;
+    if space.line_of_sight(p[0], p[2]) && (!moving || space.clear_of_moving(p[0], a[0], p[2], a[2])) {
+        let saved = if moving { 0.0 } else { a[2] - (p[2] - p[0]).norm() };
+        p.remove(1);
+        a.remove(1);
+        for s in &mut a[1..] {
+            *s -= saved;
+        }
+        changed = true;
+    }
+    let n = p.len();
+    if n >= 3
+        && space.line_of_sight(p[n - 3], p[n - 1])
+        && (!moving || space.clear_of_moving(p[n - 3], a[n - 3], p[n - 1], a[n - 1]))
+    {
+        if !moving {
+            a[n - 1] = a[n - 3] + (p[n - 1] - p[n - 3]).norm();
+        }
+        p.remove(n - 2);
+        a.remove(n - 2);
+        changed = true;
+    }
+    // Rounding can leave a length a hair below the one before it; a path's
+    // times never go back.
+    for i in 1..a.len() {
+        a[i] = a[i].max(a[i - 1]);
+    }
+    changed.then_some((p, a))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{OccupancyGrid, Pose2, World};
+
+    fn open_world() -> World {
+        let grid = OccupancyGrid::new(10, 10, 1.0, Point::origin()).expect("valid grid");
+        World::new(grid, 0.0).expect("valid world")
+    }
+
+    /// A start between its cell's centre and the goal goes straight on,
+    /// not back to the centre first (the graph's path would be 0.4 m back
+    /// and 8 m forward).
+    #[test]
+    fn the_start_and_goal_cells_centres_are_cut_when_in_sight() {
+        let world = open_world();
+        let request = PlanRequest::new(&world, Pose2::new(0.9, 0.5, 0.0), Pose2::new(8.2, 0.5, 0.0));
+        let plan = GridAStar::new(GridSearchConfig::default())
+            .plan(&request)
+            .expect("a path");
+        let poses = plan.path.poses();
+        assert_eq!(poses.len(), 2, "{poses:?}");
+        assert!((plan.path.length() - 7.3).abs() < 1e-12, "{}", plan.path.length());
+        assert!(
+            poses[0].theta.abs() < 1e-12,
+            "heads to the goal, not back: {}",
+            poses[0].theta
+        );
+        // An L-shaped path: the start goes straight to the second centre.
+        let request = PlanRequest::new(&world, Pose2::new(0.9, 0.9, 0.0), Pose2::new(0.5, 5.5, 0.0));
+        let plan = GridAStar::new(GridSearchConfig::default())
+            .plan(&request)
+            .expect("a path");
+        // Straight up the column is the only shortest graph path (0.57 m of
+        // stub, then 5 m); cut, the start goes to the centre of (0, 1),
+        // then straight up to the goal.
+        let positions: Vec<Point> = plan.path.poses().iter().map(Pose2::position).collect();
+        assert_eq!(
+            positions,
+            [Point::new(0.9, 0.9), Point::new(0.5, 1.5), Point::new(0.5, 5.5)]
+        );
+        assert!(
+            (plan.path.length() - ((0.4f64 * 0.4 + 0.6 * 0.6).sqrt() + 4.0)).abs() < 1e-12,
+            "{}",
+            plan.path.length()
+        );
     }
 }
