@@ -239,7 +239,8 @@ fn ise_lanes<L: Lanes, C: LaneController<L>>(grid: &Grid, plant: &DiffDrive, ctr
         let dx = pose.x - L::splat(next.x);
         let dy = pose.y - L::splat(next.y);
         let d2 = dx * dx + dy * dy;
-        let gone = L::or(is_nan(d2), L::or(d2.gt(limit), L::not(pose.theta.finite())));
+        // `!(d2 <= limit)`: beyond the limit, or NaN.
+        let gone = L::or(L::not(d2.le(limit)), L::not(pose.theta.finite()));
         alive = L::and(alive, L::not(gone));
         if !L::any(alive) {
             return Some(L::splat(DIVERGED_COST));

@@ -98,8 +98,8 @@ impl<L: Lanes> PidLanes<L> {
         self.derivative = derivative;
         self.prev = error;
         self.has_prev = L::mask(true);
-        self.last_unsaturated = unsaturated;
-        self.last_increment = increment;
+        // `last_unsaturated` and `last_increment` are read by the clamping
+        // anti-windup only, never on this path (no anti-windup): not kept.
         self.last_output = out;
         out
     }
