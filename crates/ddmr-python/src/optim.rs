@@ -4,8 +4,8 @@
 use std::sync::Mutex;
 
 use metaheuristics::{
-    Batch, Bounds, Budget, Bwoa, Csa, Fpa, Hbpo, MannWhitneyMethod, Objective, Observer, OptimizationResult, Optimizer,
-    Progress, Pso, Ssa, StopReason, Summary, TestFunction, by_name, registry,
+    Batch, Bounds, Budget, Bwoa, Csa, Fpa, Hbpo, MannWhitneyMethod, Memo, Objective, Observer, OptimizationResult,
+    Optimizer, Progress, Pso, Ssa, StopReason, Summary, TestFunction, by_name, registry,
 };
 use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
 use pyo3::prelude::*;
@@ -65,6 +65,23 @@ fn bounds(obj: &Bound<'_, PyAny>) -> Result<Bounds> {
 /// that called :func:`minimize`, with the GIL held; the first exception it
 /// raises is kept, later evaluations return NaN without calling it, and
 /// `minimize` re-raises the exception when the run returns.
+/// A borrowed objective as one [`Memo`] can own.
+struct Borrowed<'a>(&'a (dyn Objective + Sync));
+
+impl Objective for Borrowed<'_> {
+    fn evaluate(&self, x: &[f64]) -> f64 {
+        self.0.evaluate(x)
+    }
+
+    fn dim(&self) -> Option<usize> {
+        self.0.dim()
+    }
+
+    fn evaluate_batch(&self, batch: Batch<'_>, out: &mut [f64]) {
+        self.0.evaluate_batch(batch, out);
+    }
+}
+
 struct PyObjective<'a> {
     func: &'a Py<PyAny>,
     dim: usize,
@@ -383,9 +400,17 @@ impl PyTestFunction {
 /// (a dict: ``algorithm``, ``phase``, ``iteration``, ``iterations``,
 /// ``evaluations``, ``best_value``, ``best_position``) runs after the
 /// initial population and after each iteration.
+///
+/// ``memo=True`` answers points evaluated before (a candidate clamped onto
+/// the same corner of the bounds again) from memory instead of calling the
+/// objective, and sends each new point once (the Rust ``Memo``): the same
+/// result, sooner when points repeat, for an objective that is a function
+/// of ``x`` alone (every native cost is; a Python callable with state or
+/// randomness is not).
 #[pyfunction]
 #[pyo3(signature = (objective, bounds, *, optimizer = "HBPO", population = 30, iterations = 100, seed = 0,
-    max_evaluations = None, target = None, stall_limit = None, parallel = false, vectorized = false, callback = None))]
+    max_evaluations = None, target = None, stall_limit = None, parallel = false, vectorized = false, callback = None,
+    memo = false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn minimize(
     py: Python<'_>,
@@ -401,6 +426,7 @@ pub(crate) fn minimize(
     parallel: bool,
     vectorized: bool,
     callback: Option<Py<PyAny>>,
+    memo: bool,
 ) -> Result<PyOptimizationResult> {
     let bounds = self::bounds(bounds)?;
     let mut budget = Budget::new(population, iterations)?;
@@ -443,7 +469,13 @@ pub(crate) fn minimize(
         let rng = &mut rng;
         let bounds = &bounds;
         let budget = &budget;
-        py.detach(move || opt.minimize_observed(native, bounds, budget, rng, observer))
+        py.detach(move || {
+            if memo {
+                opt.minimize_observed(&Memo::new(Borrowed(native)), bounds, budget, rng, observer)
+            } else {
+                opt.minimize_observed(native, bounds, budget, rng, observer)
+            }
+        })
     } else {
         if !objective.is_callable() {
             return Err(invalid(format!(
@@ -467,7 +499,11 @@ pub(crate) fn minimize(
             error: Mutex::new(None),
         };
         let opt = build(optimizer, false)?;
-        let result = opt.minimize_observed(&wrapped, &bounds, &budget, &mut rng, observer);
+        let result = if memo {
+            opt.minimize_observed(&Memo::new(Borrowed(&wrapped)), &bounds, &budget, &mut rng, observer)
+        } else {
+            opt.minimize_observed(&wrapped, &bounds, &budget, &mut rng, observer)
+        };
         if let Some(e) = wrapped.error.into_inner().ok().flatten() {
             return Err(Error::Py(e));
         }

@@ -140,3 +140,36 @@ def test_summary_against_numpy():
     assert s["median"] == pytest.approx(np.median(v))
     assert s["q1"] == pytest.approx(np.quantile(v, 0.25)) and s["q3"] == pytest.approx(np.quantile(v, 0.75))
     assert (s["best"], s["worst"]) == (v.min(), v.max())
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_memo_gives_the_same_result_with_fewer_calls_when_points_repeat(name):
+    # The optimum lies outside the box: candidates pile onto its corner.
+    calls = []
+
+    def beyond(x):
+        calls.append(tuple(x))
+        return float(np.sum((x - 10.0) ** 2))
+
+    box = [(-5.0, 5.0)] * 3
+    plain = ddmr.minimize(beyond, box, optimizer=name, population=10, iterations=30, seed=4)
+    plain_calls, distinct = len(calls), len(set(calls))
+    assert distinct < plain_calls  # every optimizer repeats the corner here
+    calls.clear()
+    memo = ddmr.minimize(beyond, box, optimizer=name, population=10, iterations=30, seed=4, memo=True)
+    assert memo.best_value == plain.best_value
+    np.testing.assert_array_equal(memo.best_position, plain.best_position)
+    np.testing.assert_array_equal(memo.convergence, plain.convergence)
+    assert memo.evaluations == plain.evaluations == plain_calls
+    # Each distinct point once.
+    assert len(calls) == len(set(calls)) == distinct
+
+
+def test_memo_on_a_native_cost_is_the_same_run():
+    f = ddmr.TestFunction("rastrigin", 4)
+    box = [(-5.12, 5.12)] * 4
+    for parallel in (False, True):
+        a = ddmr.minimize(f, box, optimizer="CSA", population=12, iterations=20, seed=9, parallel=parallel)
+        b = ddmr.minimize(f, box, optimizer="CSA", population=12, iterations=20, seed=9, parallel=parallel, memo=True)
+        assert a.best_value == b.best_value
+        np.testing.assert_array_equal(a.convergence, b.convergence)
