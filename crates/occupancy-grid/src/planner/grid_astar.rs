@@ -25,10 +25,10 @@ use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// and ends, and a robot between its cell's centre and the next one would
 /// otherwise be sent back to the centre first. The path is then shorter
 /// than the graph's by at most twice the two stubs (start to its centre,
-/// centre to the goal). With moving obstacles the cut keeps the graph
-/// path's times (the cut segment is driven a little slower) and must be
-/// clear of the obstacles over them; should the whole path's final check
-/// fail, the graph's path is returned instead.
+/// centre to the goal), and arrives correspondingly earlier. With moving
+/// obstacles the cut path is checked again at those earlier times; should
+/// it fail, the graph's path (checked at its own times during the search)
+/// is returned instead.
 ///
 /// **Costs.** With a cost penalty ([`GridSearchConfig::with_cost_penalty`])
 /// a step costs its length plus the penalty times the cost along it, in
@@ -250,23 +250,18 @@ impl GridAStar {
 /// when neither can go. Those centres are where the search's graph
 /// begins and ends, not places the path needs: a robot between its cell's
 /// centre and the next one would otherwise be sent back to the centre
-/// first.
-///
-/// On a static map the path lengths after a cut shrink by what it saves.
-/// With moving obstacles the graph path's schedule is kept (a cut segment
-/// is driven a little slower), so every other segment stays checked at
-/// the times it was, and a cut segment must be clear of the obstacles
-/// over its own time span.
+/// first. Path lengths after a cut shrink by what it saves, so the times
+/// stay those of the nominal speed (the caller re-checks moving obstacles
+/// at them).
 fn cut_stubs(space: &CellSpace<'_, '_>, points: &[Point], arcs: &[f64]) -> Option<(Vec<Point>, Vec<f64>)> {
     // start, at least two centres, goal.
     if points.len() < 4 {
         return None;
     }
-    let moving = space.has_moving_obstacles();
     let (mut p, mut a) = (points.to_vec(), arcs.to_vec());
     let mut changed = false;
-    if space.line_of_sight(p[0], p[2]) && (!moving || space.clear_of_moving(p[0], a[0], p[2], a[2])) {
-        let saved = if moving { 0.0 } else { a[2] - (p[2] - p[0]).norm() };
+    if space.line_of_sight(p[0], p[2]) {
+        let saved = a[2] - (p[2] - p[0]).norm();
         p.remove(1);
         a.remove(1);
         for s in &mut a[1..] {
@@ -275,13 +270,8 @@ fn cut_stubs(space: &CellSpace<'_, '_>, points: &[Point], arcs: &[f64]) -> Optio
         changed = true;
     }
     let n = p.len();
-    if n >= 3
-        && space.line_of_sight(p[n - 3], p[n - 1])
-        && (!moving || space.clear_of_moving(p[n - 3], a[n - 3], p[n - 1], a[n - 1]))
-    {
-        if !moving {
-            a[n - 1] = a[n - 3] + (p[n - 1] - p[n - 3]).norm();
-        }
+    if n >= 3 && space.line_of_sight(p[n - 3], p[n - 1]) {
+        a[n - 1] = a[n - 3] + (p[n - 1] - p[n - 3]).norm();
         p.remove(n - 2);
         a.remove(n - 2);
         changed = true;

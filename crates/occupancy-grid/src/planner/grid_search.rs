@@ -353,12 +353,6 @@ impl<'a, 'w> CellSpace<'a, 'w> {
         })
     }
 
-    /// Whether the world has moving obstacles (then connections are
-    /// checked at their times).
-    pub(super) fn has_moving_obstacles(&self) -> bool {
-        self.moving
-    }
-
     /// The search limits of the request: its iteration limit as an
     /// expansion limit, its wall-time limit as a deadline.
     pub(super) fn limits(&self, started: Instant) -> Limits {
