@@ -375,12 +375,25 @@ pub fn run_tracking_shard(
     // bounds, in one run or in several) is answered from memory with the
     // value it would get anyway. Runs are the same, bit for bit.
     // Built from the jobs themselves, so every job finds its cost below.
+    // The continuous-time costs borrow their reference, kept here.
+    let mut references = std::collections::BTreeMap::new();
+    for &(t, _, _, _) in &jobs {
+        references.entry(t).or_insert_with(|| TrackingSetup::reference(t));
+    }
     let mut pid_costs = std::collections::BTreeMap::new();
+    let mut continuous_costs = std::collections::BTreeMap::new();
     let mut kanayama_costs = std::collections::BTreeMap::new();
     for &(t, kind, _, _) in &jobs {
         let reference = TrackingSetup::reference(t);
-        if kind == ControllerKind::Pid && !pid_costs.contains_key(&t) {
-            pid_costs.insert(t, Memo::new(TrackingCost::new(robot, reference.as_ref(), &config)?));
+        match (&setup.continuous, kind) {
+            (None, ControllerKind::Pid) if !pid_costs.contains_key(&t) => {
+                pid_costs.insert(t, Memo::new(TrackingCost::new(robot, reference.as_ref(), &config)?));
+            }
+            (Some(c), ControllerKind::Pid) if !continuous_costs.contains_key(&t) => {
+                let kept = references[&t].as_ref();
+                continuous_costs.insert(t, Memo::new(ContinuousCost::new(robot, kept, config, c.config()?)));
+            }
+            _ => {}
         }
         if kind == ControllerKind::Kanayama && !kanayama_costs.contains_key(&t) {
             let cost = KanayamaCost::new(robot, reference.as_ref(), &config)?
@@ -401,10 +414,7 @@ pub fn run_tracking_shard(
             let start = Instant::now();
             let result = match kind {
                 ControllerKind::Pid => match &setup.continuous {
-                    Some(c) => {
-                        let cost = ContinuousCost::new(robot, reference.as_ref(), config, c.config()?);
-                        optimizer.minimize(&cost, &bounds, &budget, &mut rng)?
-                    }
+                    Some(_) => optimizer.minimize(&continuous_costs[&t], &bounds, &budget, &mut rng)?,
                     None => {
                         // The cost is an `Objective` (pid-control's `metaheuristics`
                         // feature): each population's new points go to its SIMD
