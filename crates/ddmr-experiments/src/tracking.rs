@@ -384,19 +384,18 @@ pub fn run_tracking_shard(
     let mut continuous_costs = std::collections::BTreeMap::new();
     let mut kanayama_costs = std::collections::BTreeMap::new();
     for &(t, kind, _, _) in &jobs {
-        let reference = TrackingSetup::reference(t);
+        let reference = references[&t].as_ref();
         match (&setup.continuous, kind) {
             (None, ControllerKind::Pid) if !pid_costs.contains_key(&t) => {
-                pid_costs.insert(t, Memo::new(TrackingCost::new(robot, reference.as_ref(), &config)?));
+                pid_costs.insert(t, Memo::new(TrackingCost::new(robot, reference, &config)?));
             }
             (Some(c), ControllerKind::Pid) if !continuous_costs.contains_key(&t) => {
-                let kept = references[&t].as_ref();
-                continuous_costs.insert(t, Memo::new(ContinuousCost::new(robot, kept, config, c.config()?)));
+                continuous_costs.insert(t, Memo::new(ContinuousCost::new(robot, reference, config, c.config()?)));
             }
             _ => {}
         }
         if kind == ControllerKind::Kanayama && !kanayama_costs.contains_key(&t) {
-            let cost = KanayamaCost::new(robot, reference.as_ref(), &config)?
+            let cost = KanayamaCost::new(robot, reference, &config)?
                 .with_template(Kanayama::new(KanayamaGains::default())?.with_drive(robot));
             kanayama_costs.insert(t, Memo::new(cost));
         }
