@@ -199,19 +199,13 @@ impl GridAStar {
         let outcome = search.run(&mut problem, root, &space.limits(started));
         let node = space.reached(&outcome, search.nodes().len(), started)?;
         let chain = search.path(node);
-        let centres: Vec<(Point, f64)> = chain
-            .iter()
-            .map(|n| (space.centre(n.state().cell), problem.arc(n.state().s)))
-            .collect();
-        let (mut points, mut arcs) = (
-            Vec::with_capacity(centres.len() + 2),
-            Vec::with_capacity(centres.len() + 2),
-        );
+        let mut points = Vec::with_capacity(chain.len() + 2);
+        let mut arcs = Vec::with_capacity(chain.len() + 2);
         points.push(start);
         arcs.push(0.0);
-        for &(p, s) in &centres {
-            points.push(p);
-            arcs.push(s);
+        for n in &chain {
+            points.push(space.centre(n.state().cell));
+            arcs.push(problem.arc(n.state().s));
         }
         let end = arcs[arcs.len() - 1] + problem.goal_stub;
         points.push(goal);
