@@ -163,8 +163,8 @@ impl Planner for BiRrt {
         let s = Search::new(request, &self.config.common)?;
         let cap = s.max_nodes.min(4096);
         let mut trees = Trees {
-            start: Tree::new(s.start, cap, false),
-            goal: Tree::new(s.goal, cap, false),
+            start: Tree::new(s.start, cap),
+            goal: Tree::new(s.goal, cap),
         };
         if s.goal_reached(s.start) {
             return s.finish(&[s.start], &[0.0], s.stats(0, &trees.start, None));

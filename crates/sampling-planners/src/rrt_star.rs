@@ -206,7 +206,7 @@ impl Neighbourhood {
 
     /// The neighbours of a new node at `b` in `tree`, sorted by distance
     /// and then by index.
-    fn of(self, s: &Search<'_, '_>, tree: &Tree, b: [f64; 2]) -> Vec<(NodeId, f64)> {
+    fn of(self, s: &Search<'_, '_>, tree: &mut Tree, b: [f64; 2]) -> Vec<(NodeId, f64)> {
         let n = tree.len() as f64 + 1.0;
         match self {
             Self::Radius { gamma, .. } => tree.within(b, (gamma * (libm::log(n) / n).sqrt()).min(s.step)),
@@ -261,7 +261,7 @@ pub(crate) fn plan_star(
     sampler: &mut impl Sampler,
 ) -> Result<Plan, PlanError> {
     let s = Search::new(request, &config.common)?;
-    let mut tree = Tree::new(s.start, s.max_nodes.min(4096), true);
+    let mut tree = Tree::rewired(s.start, s.max_nodes.min(4096), s.rectangle());
     if s.goal_reached(s.start) {
         return s.finish(&[s.start], &[0.0], s.stats(0, &tree, None));
     }
@@ -304,7 +304,7 @@ pub(crate) fn plan_star(
         if !s.leave_free_timed(&tree, nearest, b) {
             continue;
         }
-        let near = neighbourhood.of(&s, &tree, b);
+        let near = neighbourhood.of(&s, &mut tree, b);
 
         // Choose the parent: cheapest candidates first, the first free edge wins.
         candidates.clear();

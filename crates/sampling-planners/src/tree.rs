@@ -1,9 +1,12 @@
 //! A search tree: nodes with parent links and costs, indexed by a k-d tree
-//! (kiddo) for nearest-neighbour and radius queries.
+//! (kiddo) for the nearest node to a sample and, in RRT*'s trees, by a
+//! bucket grid ([`grid`]) for the neighbourhoods around a new node.
 //!
 //! Memory is linear in the number of nodes: a point, a parent index and a
 //! cost per node, the k-d tree's leaf buckets, and (for RRT* only) child
-//! lists.
+//! lists and the grid's buckets.
+
+mod grid;
 
 use kiddo::{KdTree, SquaredEuclidean};
 
@@ -25,20 +28,37 @@ pub(crate) struct Tree {
     /// Child lists, kept only when the tree is rewired (RRT*).
     children: Option<Vec<Vec<u32>>>,
     kd: KdTree<f64, 2>,
+    /// The neighbourhood index, kept only when the tree is rewired (RRT*).
+    grid: Option<grid::Grid>,
+    /// Scratch of the grid's queries: [`grid::key`]s.
+    found: Vec<u128>,
 }
 
 impl Tree {
-    /// A tree holding only `root`. With `track_children`, child lists are
-    /// kept so that [`Tree::reparent`] can update descendants.
-    pub(crate) fn new(root: [f64; 2], capacity: usize, track_children: bool) -> Self {
+    /// A tree holding only `root`, for RRT and BiRRT.
+    pub(crate) fn new(root: [f64; 2], capacity: usize) -> Self {
+        Self::build(root, capacity, None)
+    }
+
+    /// A tree holding only `root`, for RRT*: with child lists, so that
+    /// [`Tree::reparent`] can update descendants, and the neighbourhood
+    /// grid for [`Tree::within`] and [`Tree::nearest_k`], over `area`
+    /// (lower-left corner and size: the map's; it grows for points outside).
+    pub(crate) fn rewired(root: [f64; 2], capacity: usize, area: ([f64; 2], [f64; 2])) -> Self {
+        Self::build(root, capacity, Some(area))
+    }
+
+    fn build(root: [f64; 2], capacity: usize, rewired: Option<([f64; 2], [f64; 2])>) -> Self {
         let capacity = capacity.clamp(1, 1 << 16);
         let mut tree = Self {
             points: Vec::with_capacity(capacity),
             parents: Vec::with_capacity(capacity),
             costs: Vec::with_capacity(capacity),
             lengths: Vec::with_capacity(capacity),
-            children: track_children.then(|| Vec::with_capacity(capacity)),
+            children: rewired.map(|_| Vec::with_capacity(capacity)),
             kd: KdTree::with_capacity(capacity),
+            grid: rewired.map(|(lo, span)| grid::Grid::new(lo, span)),
+            found: Vec::new(),
         };
         tree.insert(root, NO_PARENT, 0.0, 0.0);
         tree
@@ -57,6 +77,9 @@ impl Tree {
             }
         }
         self.kd.add(&p, id as u64);
+        if let Some(grid) = &mut self.grid {
+            grid.insert(&self.points, id);
+        }
         id
     }
 
@@ -101,29 +124,61 @@ impl Tree {
 
     /// Every node within `radius` of `q` (inclusive), with its distance,
     /// sorted by distance and then by index so that the order never depends
-    /// on the k-d tree's internal layout.
-    pub(crate) fn within(&self, q: [f64; 2], radius: f64) -> Vec<(NodeId, f64)> {
-        let mut out: Vec<(NodeId, f64)> = self
-            .kd
-            .within_unsorted::<SquaredEuclidean>(&q, radius * radius)
-            .into_iter()
-            .map(|n| (n.item as usize, n.distance.sqrt()))
-            .collect();
-        out.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-        out
+    /// on the index's internal layout.
+    pub(crate) fn within(&mut self, q: [f64; 2], radius: f64) -> Vec<(NodeId, f64)> {
+        self.found.clear();
+        match &self.grid {
+            Some(grid) => grid.within(q, radius, &mut self.found),
+            // Not a rewired tree (no caller): every node, checked.
+            None => self.found.extend(
+                self.points
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &p)| grid::key(grid::dist2(q, p), i as u32))
+                    .filter(|&k| grid::unkey(k).1 <= radius * radius),
+            ),
+        }
+        self.sorted_found()
     }
 
     /// The `k` nodes nearest to `q` (all of them if the tree is smaller),
-    /// with their distances, sorted by distance and then by index.
-    pub(crate) fn nearest_k(&self, q: [f64; 2], k: usize) -> Vec<(NodeId, f64)> {
-        let mut out: Vec<(NodeId, f64)> = self
-            .kd
-            .nearest_n::<SquaredEuclidean>(&q, k)
-            .into_iter()
-            .map(|n| (n.item as usize, n.distance.sqrt()))
-            .collect();
-        out.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-        out
+    /// with their distances, sorted by distance and then by index (of
+    /// nodes at equal distances, the lowest indices are the ones kept).
+    pub(crate) fn nearest_k(&mut self, q: [f64; 2], k: usize) -> Vec<(NodeId, f64)> {
+        match &mut self.grid {
+            Some(grid) => grid.nearest_k(q, k, &mut self.found),
+            // Not a rewired tree (no caller): every node, sorted.
+            None => {
+                self.found.clear();
+                self.found.extend(
+                    self.points
+                        .iter()
+                        .enumerate()
+                        .map(|(i, &p)| grid::key(grid::dist2(q, p), i as u32)),
+                );
+                self.found.sort_unstable();
+                self.found.truncate(k);
+            }
+        }
+        self.sorted_found()
+    }
+
+    /// The grid's last answer with distances, sorted by distance and then
+    /// by index (sorting keys of the distance's bits and the index, which
+    /// order as the pairs do: distances are non-negative).
+    fn sorted_found(&mut self) -> Vec<(NodeId, f64)> {
+        for k in &mut self.found {
+            let (id, d2) = grid::unkey(*k);
+            *k = grid::key(d2.sqrt(), id);
+        }
+        self.found.sort_unstable();
+        self.found
+            .iter()
+            .map(|&k| {
+                let (id, d) = grid::unkey(k);
+                (id as usize, d)
+            })
+            .collect()
     }
 
     /// Node ids from `id` up to the root, `id` first.
@@ -237,7 +292,11 @@ mod tests {
 
     fn random_tree(seed: u64, n: usize, track: bool) -> Tree {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut t = Tree::new([0.0, 0.0], n, track);
+        let mut t = if track {
+            Tree::rewired([0.0, 0.0], n, ([-50.0, -50.0], [100.0, 100.0]))
+        } else {
+            Tree::new([0.0, 0.0], n)
+        };
         for _ in 1..n {
             let p = [rng.random_range(-50.0..50.0), rng.random_range(-50.0..50.0)];
             let (near, _) = t.nearest(p);
@@ -248,7 +307,7 @@ mod tests {
 
     #[test]
     fn nearest_and_within_agree_with_brute_force() {
-        let t = random_tree(7, 3000, false);
+        let mut t = random_tree(7, 3000, true);
         let mut rng = ChaCha8Rng::seed_from_u64(8);
         for _ in 0..300 {
             let q = [rng.random_range(-60.0..60.0), rng.random_range(-60.0..60.0)];
@@ -271,7 +330,7 @@ mod tests {
 
     #[test]
     fn nearest_k_agrees_with_brute_force() {
-        let t = random_tree(11, 2000, false);
+        let mut t = random_tree(11, 2000, true);
         let mut rng = ChaCha8Rng::seed_from_u64(12);
         for k in [1, 5, 37, 2500] {
             let q = [rng.random_range(-60.0..60.0), rng.random_range(-60.0..60.0)];
@@ -304,7 +363,7 @@ mod tests {
     #[test]
     fn reparent_updates_every_descendant() {
         // A chain 0 -> 1 -> 2 -> 3 bending away, and a shortcut node 4 near the root.
-        let mut t = Tree::new([0.0, 0.0], 8, true);
+        let mut t = Tree::rewired([0.0, 0.0], 8, ([0.0, 0.0], [4.0, 4.0]));
         let a = t.push([0.0, 3.0], 0);
         let b = t.push([3.0, 3.0], a);
         let c = t.push([4.0, 3.0], b);
@@ -323,7 +382,7 @@ mod tests {
     #[test]
     fn many_nodes_on_one_axis_do_not_break_the_index() {
         // Kiddo's fixed buckets must cope with many equal x coordinates.
-        let mut t = Tree::new([0.0, 0.0], 200, false);
+        let mut t = Tree::new([0.0, 0.0], 200);
         for i in 1..200u32 {
             t.push([0.0, f64::from(i) * 0.5], i as usize - 1);
         }
