@@ -347,6 +347,7 @@ pub(crate) fn unkey(k: u128) -> (u32, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::{Just, prop_oneof};
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -425,6 +426,38 @@ mod tests {
             g.nearest_k([0.1, 50.0], 3, &mut got);
             assert_eq!(sorted(got), brute_k(&points, [0.1, 50.0], 3));
             assert!(g.buckets.len() <= MAX_BUCKETS);
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Any finite points (clustered, spread, far outside the declared
+        /// rectangle, huge), any query: the answers are the brute-force ones.
+        #[test]
+        fn answers_are_exact_for_any_points(
+            raw in proptest::collection::vec((-1e6f64..1e6, -1e6f64..1e6, 0u8..4), 1..300),
+            q in (-2e6f64..2e6, -2e6f64..2e6),
+            radius in 0.0f64..1e5,
+            k in 1usize..40,
+            scale in prop_oneof![Just(1e-3), Just(1.0), Just(1e250)],
+        ) {
+            // Mode 0: spread; 1: a tight cluster; 2: duplicates of the first; 3: scaled far.
+            let points: Vec<[f64; 2]> = raw.iter().map(|&(x, y, mode)| match mode {
+                0 => [x, y],
+                1 => [x * 1e-6, y * 1e-6],
+                2 => [raw[0].0, raw[0].1],
+                _ => [x * scale, y * scale],
+            }).collect();
+            let q = [q.0, q.1];
+            let mut g = filled(&points, [-10.0, -10.0], [20.0, 20.0]);
+            let mut got = Vec::new();
+            g.within(q, radius, &mut got);
+            let r2 = radius * radius;
+            let want: Vec<u128> = brute_k(&points, q, points.len()).into_iter().filter(|&x| unkey(x).1 <= r2).collect();
+            proptest::prop_assert_eq!(sorted(got), want);
+            let mut got = Vec::new();
+            g.nearest_k(q, k, &mut got);
+            proptest::prop_assert_eq!(sorted(got), brute_k(&points, q, k));
         }
     }
 
