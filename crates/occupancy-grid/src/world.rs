@@ -3,7 +3,7 @@
 
 use ddmr_kinematics::{Path, Pose2};
 
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 use crate::Point;
 use crate::cost::{Costmap, InflationConfig, same_geometry};
@@ -12,6 +12,9 @@ use crate::error::{GridError, PlanError, non_negative};
 use crate::footprint::{Footprint, FootprintCheck};
 use crate::grid::OccupancyGrid;
 use crate::motion::MovingObstacle;
+
+mod shared;
+use shared::StaticMap;
 
 /// A static occupancy grid plus moving obstacles, for a disc robot of
 /// radius `robot_radius`.
@@ -69,11 +72,11 @@ use crate::motion::MovingObstacle;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::WorldRaw"))]
 pub struct World {
-    grid: OccupancyGrid,
+    /// The grid and its distance field, shared by the world's copies.
+    #[cfg_attr(feature = "serde", serde(rename = "grid", serialize_with = "serialize_grid"))]
+    map: Arc<StaticMap>,
     #[cfg_attr(feature = "serde", serde(skip))]
-    field: DistanceField,
-    #[cfg_attr(feature = "serde", serde(skip))]
-    inflated: OccupancyGrid,
+    inflated: Arc<OccupancyGrid>,
     robot_radius: f64,
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Footprint::is_disc"))]
     footprint: Footprint,
@@ -97,11 +100,10 @@ impl World {
             robot_radius,
             "the robot radius is in metres; use 0 for a point robot",
         )?;
-        let field = grid.distance_field();
-        let inflated = field.threshold(robot_radius);
+        let map = Arc::new(StaticMap::new(grid));
+        let inflated = map.inflated(robot_radius);
         Ok(Self {
-            grid,
-            field,
+            map,
             inflated,
             robot_radius,
             footprint: Footprint::disc_unchecked(robot_radius),
@@ -143,7 +145,7 @@ impl World {
         )?;
         self.robot_radius = robot_radius;
         self.footprint = Footprint::disc_unchecked(robot_radius);
-        self.inflated = self.field.threshold(robot_radius);
+        self.inflated = self.map.inflated(robot_radius);
         self.derived_costs = OnceLock::new();
         Ok(self)
     }
@@ -183,7 +185,7 @@ impl World {
     #[must_use]
     pub fn with_footprint(mut self, footprint: Footprint) -> Self {
         self.robot_radius = footprint.circumscribed_radius();
-        self.inflated = self.field.threshold(self.robot_radius);
+        self.inflated = self.map.inflated(self.robot_radius);
         self.footprint = footprint;
         self.derived_costs = OnceLock::new();
         self
@@ -198,7 +200,7 @@ impl World {
     /// in size, resolution or origin.
     pub fn with_costmap(mut self, costmap: Costmap) -> Result<Self, GridError> {
         same_geometry(
-            &self.grid,
+            &self.map.grid,
             (costmap.width(), costmap.height()),
             costmap.resolution(),
             costmap.origin(),
@@ -212,7 +214,7 @@ impl World {
     /// [`World::with_costmap`].
     #[must_use]
     pub fn with_inflation(mut self, config: &InflationConfig) -> Self {
-        self.costmap = Some(Costmap::from_distance_field(&self.field, config));
+        self.costmap = Some(Costmap::from_distance_field(&self.map.field, config));
         self
     }
 
@@ -239,7 +241,7 @@ impl World {
             Some(c) => c,
             None => self
                 .derived_costs
-                .get_or_init(|| Costmap::from_distance_field(&self.field, &self.default_inflation())),
+                .get_or_init(|| Costmap::from_distance_field(&self.map.field, &self.default_inflation())),
         }
     }
 
@@ -264,12 +266,12 @@ impl World {
 
     /// The static grid.
     pub fn grid(&self) -> &OccupancyGrid {
-        &self.grid
+        &self.map.grid
     }
 
     /// The static grid's distance field.
     pub fn distance_field(&self) -> &DistanceField {
-        &self.field
+        &self.map.field
     }
 
     /// The static grid inflated by the robot radius.
@@ -290,12 +292,12 @@ impl World {
 
     /// Lower-left and upper-right corners of the map in world coordinates.
     pub fn bounds(&self) -> (Point, Point) {
-        self.grid.bounds()
+        self.map.grid.bounds()
     }
 
     /// Whether `p` lies inside the map.
     pub fn contains(&self, p: Point) -> bool {
-        self.grid.contains(p)
+        self.map.grid.contains(p)
     }
 
     /// Whether the robot at `p` is clear of the static map (one bit test).
@@ -321,7 +323,7 @@ impl World {
     #[inline]
     pub fn check_pose_static(&self, pose: Pose2) -> FootprintCheck {
         self.footprint
-            .check_static(&self.grid, &self.field, pose.position(), pose.theta)
+            .check_static(&self.map.grid, &self.map.field, pose.position(), pose.theta)
     }
 
     /// Whether the footprint at `pose` is clear of the static map
@@ -336,7 +338,7 @@ impl World {
     /// distance-field shortcuts; the same answer, for tests and benchmarks.
     pub fn is_pose_free_static_exact(&self, pose: Pose2) -> bool {
         self.footprint
-            .hits_static_exact(&self.grid, pose.position(), pose.theta)
+            .hits_static_exact(&self.map.grid, pose.position(), pose.theta)
             .is_some_and(|hit| !hit)
     }
 
@@ -382,7 +384,7 @@ impl World {
     /// the robot radius is not subtracted. 0 outside the map; infinite in an
     /// empty map with no moving obstacles.
     pub fn clearance_at(&self, p: Point, t: f64) -> f64 {
-        let mut c = self.field.clearance(p);
+        let mut c = self.map.field.clearance(p);
         for o in &self.obstacles {
             if c <= 0.0 {
                 break;
@@ -485,7 +487,7 @@ impl World {
     /// obstacle that [`MovingObstacle::may_collide_along`] cannot rule out
     /// for the whole segment, its states one by one.
     pub fn segment_is_free_at(&self, a: Point, t_a: f64, b: Point, t_b: f64, validation_distance: f64) -> bool {
-        let min_vd = self.grid.resolution() / 64.0;
+        let min_vd = self.map.grid.resolution() / 64.0;
         let vd = if validation_distance >= min_vd {
             validation_distance
         } else {
@@ -525,13 +527,20 @@ impl World {
     /// (cells whose centre lies inside an obstacle are occupied). Not
     /// inflated by the robot radius.
     pub fn snapshot(&self, t: f64) -> OccupancyGrid {
-        let mut g = self.grid.clone();
+        let mut g = self.map.grid.clone();
         for o in &self.obstacles {
             // Positions of validated motions are finite, and so is the angle.
             let _ = g.rasterise(o.shape(), o.position_at(t), o.orientation(), true);
         }
         g
     }
+}
+
+/// Serialises a world's shared map as its grid alone (the field and the
+/// inflations are rebuilt on reading).
+#[cfg(feature = "serde")]
+fn serialize_grid<S: serde::Serializer>(map: &Arc<StaticMap>, s: S) -> Result<S::Ok, S::Error> {
+    serde::Serialize::serialize(&map.grid, s)
 }
 
 #[cfg(test)]
