@@ -32,7 +32,7 @@
 
 mod math;
 
-pub(crate) use math::{atan2, sin, sin_cos, wrap_angle};
+pub(crate) use math::{atan2, sin_cos, sinc_sin_cos, wrap_angle};
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 

@@ -135,9 +135,7 @@ pub(crate) fn sin_cos<L: Lanes>(x: L) -> (L, L) {
     let shifted = x * L::splat(FRAC_2_PI) + L::splat(ROUND_SHIFT);
     let q = shifted - L::splat(ROUND_SHIFT);
     let z = ((x - q * L::splat(P1)) - q * L::splat(P2)) - q * L::splat(P3);
-    let zz = z * z;
-    let ps = z + z * zz * poly(zz, &SIN_COEF);
-    let pc = L::splat(1.0) - L::splat(0.5) * zz + zz * zz * poly(zz, &COS_COEF);
+    let (ps, pc) = sin_cos_kernel(z);
     // Quadrant 0: (ps, pc); 1: (pc, -ps); 2: (-ps, -pc); 3: (-pc, ps).
     let odd = shifted.bit_set(0);
     let high = shifted.bit_set(1);
@@ -153,11 +151,47 @@ pub(crate) fn sin_cos<L: Lanes>(x: L) -> (L, L) {
     (L::select(usable, s, nan), L::select(usable, c, nan))
 }
 
-/// `sin x`, as [`sin_cos`].
+/// Cephes' polynomials for `(sin z, cos z)` on `|z| <= pi/4`.
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
-pub(crate) fn sin<L: Lanes>(x: L) -> L {
-    sin_cos(x).0
+fn sin_cos_kernel<L: Lanes>(z: L) -> (L, L) {
+    let zz = z * z;
+    let ps = z + z * zz * poly(zz, &SIN_COEF);
+    let pc = L::splat(1.0) - L::splat(0.5) * zz + zz * zz * poly(zz, &COS_COEF);
+    (ps, pc)
+}
+
+/// Below this magnitude Cephes' polynomials hold without reduction (they
+/// are fitted on `|x| <= pi/4`; this bound keeps clear of the edge).
+const SMALL_ANGLE: f64 = 0.75;
+
+/// `(sin(x) / x, sin x, cos x)` for an angle that is usually small (half
+/// a heading change in one time step). Below [`SMALL_ANGLE`] all three
+/// come from one evaluation of Cephes' polynomials: `sin(x) / x` is
+/// `1 + x^2 P(x^2)` where `sin x = x + x^3 P(x^2)`, so it needs no
+/// division and no separate series, and `sin x` is then `x` times it. A
+/// lane at or above the bound takes `sin_cos` and a division (`1` at 0 is
+/// never reached there). Each lane's value depends on its own argument
+/// only: every lane below the bound gets the polynomial form whether or
+/// not another lane is above it.
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
+pub(crate) fn sinc_sin_cos<L: Lanes>(x: L) -> (L, L, L) {
+    let xx = x * x;
+    let sinc = L::splat(1.0) + xx * poly(xx, &SIN_COEF);
+    let c = L::splat(1.0) - L::splat(0.5) * xx + xx * xx * poly(xx, &COS_COEF);
+    let s = x * sinc;
+    let small = x.abs().lt(L::splat(SMALL_ANGLE));
+    if !L::any(L::not(small)) {
+        return (sinc, s, c);
+    }
+    let (fs, fc) = sin_cos(x);
+    let fsinc = fs / L::select(small, L::splat(1.0), x);
+    (
+        L::select(small, sinc, fsinc),
+        L::select(small, s, fs),
+        L::select(small, c, fc),
+    )
 }
 
 const MOREBITS: f64 = 6.123_233_995_736_765_886_130e-17;

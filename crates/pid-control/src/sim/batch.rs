@@ -5,27 +5,72 @@
 //! step of [`TrackingController`] or [`Kanayama`] (PIDs with the template's
 //! options, the controller's wheel saturation and the anti-windup feedback),
 //! the plant's own saturation and integrator, the trapezoidal ISE and the
-//! divergence test. The arithmetic differs from the scalar path only in the
-//! elementary functions (`atan2`, `sin`, `cos` of [`crate::lanes`]) and in
-//! a few divisions by constants turned into multiplications; the lanes
-//! never interact, so a lane's cost is the same in any lane, batch size or
-//! width (`f64` or 16-lane arrays, whichever instruction set runs them), bit for bit.
+//! divergence test. The arithmetic differs from the scalar path in the
+//! elementary functions (`atan2`, `sin`, `cos` of [`crate::lanes`]), in a
+//! few divisions by constants turned into multiplications, and in how the
+//! heading is kept: as a unit vector turned by each step's rotation (so the
+//! plant takes the sine and cosine of half a step's turn, not of the
+//! heading, and `sinc` comes from the same polynomial), with the heading
+//! errors as `atan2` of a cross and a dot product instead of wrapped angle
+//! differences. Mathematically the same loop; in floating point within
+//! 2e-10 relative of the scalar path (PID; 1e-13 for Kanayama) on runs
+//! whose cost the model fixes (docs/benchmarks.md). The lanes never interact, so a lane's cost
+//! is the same in any lane, batch size or width (`f64` or 16-lane arrays,
+//! whichever instruction set runs them), bit for bit.
 
 use ddmr_kinematics::{DiffDrive, Integrator};
 
 use super::cost::Grid;
 use crate::controller::{COMMAND_CAP, LINE_OF_SIGHT_MIN_DISTANCE};
-use crate::lanes::{Arr, Lanes, atan2, sin, sin_cos, wrap_angle};
+use crate::lanes::{Arr, Lanes, atan2, sin_cos, sinc_sin_cos};
 use crate::{DIVERGED_COST, Kanayama, ReferenceSample, TrackingController};
 use pid::PidLanes;
 
-/// A pose in lanes.
+/// A pose in lanes, its heading as a unit vector `(cos theta, sin theta)`:
+/// the controllers need the heading's cosine and sine or its difference to
+/// another angle, never the angle itself, so the kernel turns the vector
+/// by each step's rotation instead of adding to an angle, wrapping it and
+/// taking its sine and cosine again.
 #[derive(Clone, Copy)]
 pub(super) struct PoseLanes<L> {
     x: L,
     y: L,
-    theta: L,
+    c: L,
+    s: L,
 }
+
+impl<L: Lanes> PoseLanes<L> {
+    /// The pose at `(x, y)` heading `theta` (its cosine and sine from the
+    /// lanes' own `sin_cos`, the same bits on every CPU).
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
+    pub(super) fn new(x: f64, y: f64, theta: f64) -> Self {
+        let (s, c) = sin_cos(theta);
+        Self {
+            x: L::splat(x),
+            y: L::splat(y),
+            c: L::splat(c),
+            s: L::splat(s),
+        }
+    }
+
+    /// The heading vector scaled back to unit length by one Newton step
+    /// (`(3 - |h|^2) / 2`): rounding lets the length drift by about an
+    /// ulp per step, and this leaves it within an ulp or two of 1.
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[cfg_attr(debug_assertions, inline)]
+    fn renormalised(self) -> Self {
+        let k = L::splat(1.5) - L::splat(0.5) * (self.c * self.c + self.s * self.s);
+        Self {
+            c: self.c * k,
+            s: self.s * k,
+            ..self
+        }
+    }
+}
+
+/// Steps between two renormalisations of the heading vector.
+const RENORMALISE_EVERY: usize = 64;
 
 /// `NaN` lanes.
 #[cfg_attr(not(debug_assertions), inline(always))]
@@ -74,66 +119,69 @@ fn saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
     (L::select(over, scaled_v, v), L::select(over, scaled_omega, omega))
 }
 
-/// `sin(u) / u` as the exact integrator computes it: its Taylor series
-/// below `|u| = 0.5` (with the divisions by the factorial ratios as
-/// multiplications), `sin(u) / u` above.
-#[cfg_attr(not(debug_assertions), inline(always))]
-#[cfg_attr(debug_assertions, inline)]
-fn sinc<L: Lanes>(u: L) -> L {
-    let x = u * u;
-    let one = L::splat(1.0);
-    let k = |c: f64| L::splat(1.0 / c);
-    let series = one
-        - x * k(6.0)
-            * (one
-                - x * k(20.0)
-                    * (one - x * k(42.0) * (one - x * k(72.0) * (one - x * k(110.0) * (one - x * k(156.0))))));
-    let small = u.abs().lt(L::splat(0.5));
-    if !L::any(L::not(small)) {
-        return series;
-    }
-    L::select(small, series, sin(u) / L::select(small, one, u))
-}
-
 /// One step of the plant: its own saturation, then the exact arc
 /// ([`Integrator::Exact`], the default; the kernel is only run for it, see
-/// [`ise_lanes`]).
+/// [`ise_lanes`]): the chord `v dt sinc(phi / 2)` along the heading turned
+/// by half the step's rotation `phi = omega dt`, and the heading turned by
+/// the other half.
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
 fn plant_step<L: Lanes>(drive: &DiffDrive, p: &PoseLanes<L>, v: L, omega: L, dt: f64) -> PoseLanes<L> {
     let (v, omega) = saturate(drive, v, omega);
     let dtl = L::splat(dt);
-    let phi = omega * dtl;
-    let chord = v * dtl * sinc(L::splat(0.5) * phi);
-    let (s, c) = sin_cos(p.theta + L::splat(0.5) * phi);
+    let half = L::splat(0.5) * (omega * dtl);
+    let (sinc, sh, ch) = sinc_sin_cos(half);
+    let chord = v * dtl * sinc;
+    let mc = p.c * ch - p.s * sh;
+    let ms = p.s * ch + p.c * sh;
     PoseLanes {
-        x: p.x + chord * c,
-        y: p.y + chord * s,
-        theta: wrap_angle(p.theta + phi),
+        x: p.x + chord * mc,
+        y: p.y + chord * ms,
+        c: mc * ch - ms * sh,
+        s: ms * ch + mc * sh,
     }
+}
+
+/// The angle from the heading `(c, s)` to the direction `(dx, dy)`, in
+/// `[-pi, pi]`: `atan2` of their cross and dot products (the wrapped
+/// difference of the two angles, without forming either).
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
+fn relative_angle<L: Lanes>(c: L, s: L, dx: L, dy: L) -> L {
+    atan2(c * dy - s * dx, c * dx + s * dy)
+}
+
+/// A reference sample with its heading's `(cos, sin)`.
+#[derive(Clone, Copy)]
+pub(super) struct Target<'a> {
+    pub(super) sample: &'a ReferenceSample,
+    pub(super) heading: (f64, f64),
 }
 
 /// A controller in lanes: the command and the two error signals of the ISE.
 trait LaneController<L: Lanes> {
     /// One step: `(v, omega, e1, e2)`.
-    fn step(&mut self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L, L, L);
+    fn step(&mut self, pose: &PoseLanes<L>, r: Target<'_>) -> (L, L, L, L);
     /// The error signals at the last sample.
-    fn final_errors(&self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L);
+    fn final_errors(&self, pose: &PoseLanes<L>, r: Target<'_>) -> (L, L);
 }
 
-/// [`crate::paper_errors`] in lanes.
+/// [`crate::paper_errors`] in lanes: the heading error is the angle from
+/// the robot's heading to the line of sight, or to the reference's heading
+/// when the reference is closer than [`LINE_OF_SIGHT_MIN_DISTANCE`].
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
-fn paper_errors<L: Lanes>(pose: &PoseLanes<L>, r: &ReferenceSample, standoff: f64) -> (L, L) {
-    let dx = L::splat(r.pose.x) - pose.x;
-    let dy = L::splat(r.pose.y) - pose.y;
+fn paper_errors<L: Lanes>(pose: &PoseLanes<L>, r: Target<'_>, standoff: f64) -> (L, L) {
+    let dx = L::splat(r.sample.pose.x) - pose.x;
+    let dy = L::splat(r.sample.pose.y) - pose.y;
     let d = (dx * dx + dy * dy).sqrt();
-    let target = L::select(
-        d.gt(L::splat(LINE_OF_SIGHT_MIN_DISTANCE)),
-        atan2(dy, dx),
-        L::splat(r.pose.theta),
-    );
-    (d - L::splat(standoff), wrap_angle(target - pose.theta))
+    let far = d.gt(L::splat(LINE_OF_SIGHT_MIN_DISTANCE));
+    let mut e = relative_angle(pose.c, pose.s, dx, dy);
+    if L::any(L::not(far)) {
+        let (c, s) = r.heading;
+        e = L::select(far, e, relative_angle(pose.c, pose.s, L::splat(c), L::splat(s)));
+    }
+    (d - L::splat(standoff), e)
 }
 
 /// The paper's two-PID controller in lanes.
@@ -149,7 +197,7 @@ struct TrackingLanes<L: Lanes> {
 impl<L: Lanes> LaneController<L> for TrackingLanes<L> {
     #[cfg_attr(not(debug_assertions), inline(always))]
     #[cfg_attr(debug_assertions, inline)]
-    fn step(&mut self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L, L, L) {
+    fn step(&mut self, pose: &PoseLanes<L>, r: Target<'_>) -> (L, L, L, L) {
         let (e_d, e_theta) = paper_errors(pose, r, self.standoff);
         let v = cap(self.linear.update(e_d, self.dt, self.inv_dt));
         let omega = cap(self.angular.update(e_theta, self.dt, self.inv_dt));
@@ -161,7 +209,7 @@ impl<L: Lanes> LaneController<L> for TrackingLanes<L> {
 
     #[cfg_attr(not(debug_assertions), inline(always))]
     #[cfg_attr(debug_assertions, inline)]
-    fn final_errors(&self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
+    fn final_errors(&self, pose: &PoseLanes<L>, r: Target<'_>) -> (L, L) {
         paper_errors(pose, r, self.standoff)
     }
 }
@@ -172,40 +220,45 @@ struct KanayamaLanes<L> {
     drive: DiffDrive,
 }
 
-/// Distance and wrapped heading error to the reference pose.
+/// Distance and heading error (the angle from the robot's heading to the
+/// reference's, in `[-pi, pi]`) to the reference pose.
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
-fn pose_errors<L: Lanes>(pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
-    let dx = L::splat(r.pose.x) - pose.x;
-    let dy = L::splat(r.pose.y) - pose.y;
+fn pose_errors<L: Lanes>(pose: &PoseLanes<L>, r: Target<'_>) -> (L, L) {
+    let dx = L::splat(r.sample.pose.x) - pose.x;
+    let dy = L::splat(r.sample.pose.y) - pose.y;
+    let (c, s) = r.heading;
     (
         (dx * dx + dy * dy).sqrt(),
-        wrap_angle(L::splat(r.pose.theta) - pose.theta),
+        relative_angle(pose.c, pose.s, L::splat(c), L::splat(s)),
     )
 }
 
 impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
     #[cfg_attr(not(debug_assertions), inline(always))]
     #[cfg_attr(debug_assertions, inline)]
-    fn step(&mut self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L, L, L) {
-        let (s, c) = sin_cos(pose.theta);
-        let dx = L::splat(r.pose.x) - pose.x;
-        let dy = L::splat(r.pose.y) - pose.y;
+    fn step(&mut self, pose: &PoseLanes<L>, r: Target<'_>) -> (L, L, L, L) {
+        let (c, s) = (pose.c, pose.s);
+        let dx = L::splat(r.sample.pose.x) - pose.x;
+        let dy = L::splat(r.sample.pose.y) - pose.y;
         let ex = c * dx + s * dy;
         let ey = -s * dx + c * dy;
-        let e_theta = wrap_angle(L::splat(r.pose.theta) - pose.theta);
+        // The heading error's sine and cosine from the two heading vectors.
+        let (rc, rs) = (L::splat(r.heading.0), L::splat(r.heading.1));
+        let se = c * rs - s * rc;
+        let ce = c * rc + s * rs;
+        let e_theta = atan2(se, ce);
         let [kx, ky, kt] = self.gains;
-        let (se, ce) = sin_cos(e_theta);
-        let rv = L::splat(r.v);
+        let rv = L::splat(r.sample.v);
         let v = rv * ce + kx * ex;
-        let omega = L::splat(r.omega) + rv * (ky * ey + kt * se);
+        let omega = L::splat(r.sample.omega) + rv * (ky * ey + kt * se);
         let (v, omega) = saturate(&self.drive, cap(v), cap(omega));
         (v, omega, (dx * dx + dy * dy).sqrt(), e_theta)
     }
 
     #[cfg_attr(not(debug_assertions), inline(always))]
     #[cfg_attr(debug_assertions, inline)]
-    fn final_errors(&self, pose: &PoseLanes<L>, r: &ReferenceSample) -> (L, L) {
+    fn final_errors(&self, pose: &PoseLanes<L>, r: Target<'_>) -> (L, L) {
         pose_errors(pose, r)
     }
 }
@@ -222,31 +275,36 @@ fn ise_lanes<L: Lanes, C: LaneController<L>>(grid: &Grid, plant: &DiffDrive, ctr
     }
     let dt = grid.dt;
     let n = grid.samples.len() - 1;
-    let mut pose = PoseLanes {
-        x: L::splat(grid.initial.x),
-        y: L::splat(grid.initial.y),
-        theta: L::splat(grid.initial.theta),
-    };
+    let mut pose = PoseLanes::new(grid.initial.x, grid.initial.y, grid.initial.theta);
     let limit = L::splat(grid.divergence * grid.divergence);
     let mut alive = L::mask(true);
     let mut sum = L::splat(0.0);
-    for (k, r) in grid.samples[..n].iter().enumerate() {
-        let (v, omega, e1, e2) = ctrl.step(&pose, r);
+    let target = |k: usize| Target {
+        sample: &grid.samples[k],
+        heading: grid.headings[k],
+    };
+    for k in 0..n {
+        let (v, omega, e1, e2) = ctrl.step(&pose, target(k));
         let sq = e1 * e1 + e2 * e2;
         sum = sum + if k == 0 { L::splat(0.5) * sq } else { sq };
         pose = plant_step(plant, &pose, v, omega, dt);
+        // Every lane at the same steps, so a lane's bits never depend on
+        // the others.
+        if k % RENORMALISE_EVERY == RENORMALISE_EVERY - 1 {
+            pose = pose.renormalised();
+        }
         let next = &grid.samples[k + 1].pose;
         let dx = pose.x - L::splat(next.x);
         let dy = pose.y - L::splat(next.y);
         let d2 = dx * dx + dy * dy;
         // `!(d2 <= limit)`: beyond the limit, or NaN.
-        let gone = L::or(L::not(d2.le(limit)), L::not(pose.theta.finite()));
+        let gone = L::or(L::not(d2.le(limit)), L::not(pose.c.finite()));
         alive = L::and(alive, L::not(gone));
         if !L::any(alive) {
             return Some(L::splat(DIVERGED_COST));
         }
     }
-    let (e1, e2) = ctrl.final_errors(&pose, &grid.samples[n]);
+    let (e1, e2) = ctrl.final_errors(&pose, target(n));
     let cost = (sum + L::splat(0.5) * (e1 * e1 + e2 * e2)) * L::splat(dt);
     Some(L::select(L::and(alive, cost.finite()), cost, L::splat(DIVERGED_COST)))
 }

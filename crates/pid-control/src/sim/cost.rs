@@ -19,6 +19,9 @@ pub const DIVERGED_COST: f64 = f64::INFINITY;
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Grid {
     pub(super) samples: Vec<ReferenceSample>,
+    /// Each sample's heading as `(cos, sin)`, for the lane kernel (from
+    /// the lanes' own `sin_cos`, the same bits on every CPU).
+    pub(super) headings: Vec<(f64, f64)>,
     pub(super) dt: f64,
     pub(super) initial: Pose2,
     pub(super) divergence: f64,
@@ -32,8 +35,17 @@ impl Grid {
             .try_reserve_exact(total)
             .map_err(|_| ControlError::OutOfMemory { samples: total })?;
         samples.extend((0..=n).map(|k| reference.sample(t0 + k as f64 * config.dt)));
+        let mut headings = Vec::new();
+        headings
+            .try_reserve_exact(total)
+            .map_err(|_| ControlError::OutOfMemory { samples: total })?;
+        headings.extend(samples.iter().map(|r| {
+            let (s, c) = crate::lanes::sin_cos(r.pose.theta);
+            (c, s)
+        }));
         Ok(Self {
             samples,
+            headings,
             dt: config.dt,
             initial: config.initial,
             divergence: config.divergence_distance,

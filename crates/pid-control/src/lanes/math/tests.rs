@@ -238,3 +238,36 @@ fn round_shift_gives_the_nearest_integer_and_its_quadrant_bits() {
         assert_eq!(shifted.bit_set(1), quadrant >= 2.0, "{y}");
     }
 }
+
+#[test]
+fn sinc_sin_cos_is_accurate_and_lane_independent() {
+    // Around the small-angle bound, near zero, and in mixed batches (one
+    // large lane sends the pass to the general path).
+    let mut xs = draws(12, 20_000, -0.8, 0.8);
+    xs.extend(draws(13, 2_000, -1e-6, 1e-6));
+    for k in 0..200 {
+        let x = SMALL_ANGLE + f64::from(k - 100) * f64::EPSILON;
+        xs.extend([x, -x]);
+    }
+    xs.extend([0.0, -0.0, 3.0, -40.0, f64::NAN, f64::INFINITY]);
+    while !xs.len().is_multiple_of(16) {
+        xs.push(0.1);
+    }
+    for chunk in xs.chunks_exact(16) {
+        let (k16, s16, c16) = sinc_sin_cos(Arr::<16>::load(chunk));
+        for (i, &x) in chunk.iter().enumerate() {
+            let (k1, s1, c1) = sinc_sin_cos(x);
+            for (got, want) in [(k16.0[i], k1), (s16.0[i], s1), (c16.0[i], c1)] {
+                assert_eq!(got.to_bits(), want.to_bits(), "lane {i} at {x}");
+            }
+            if !x.is_finite() {
+                assert!(k1.is_nan() && s1.is_nan() && c1.is_nan(), "{x}");
+                continue;
+            }
+            let sinc = if x == 0.0 { 1.0 } else { libm::sin(x) / x };
+            assert!(ulps(k1, sinc) <= 2, "sinc({x}) = {k1}, std {sinc}");
+            assert!(ulps(s1, libm::sin(x)) <= 2 || (s1 - libm::sin(x)).abs() <= 1e-16, "sin({x})");
+            assert!(ulps(c1, libm::cos(x)) <= 2 || (c1 - libm::cos(x)).abs() <= 1e-16, "cos({x})");
+        }
+    }
+}
