@@ -72,6 +72,9 @@ impl<L: Lanes> PoseLanes<L> {
 /// Steps between two renormalisations of the heading vector.
 const RENORMALISE_EVERY: usize = 64;
 
+/// Steps between two tests of whether every lane of a pass has diverged.
+const DEAD_CHECK_EVERY: usize = 8;
+
 /// `NaN` lanes.
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
@@ -297,10 +300,17 @@ fn ise_lanes<L: Lanes, C: LaneController<L>>(grid: &Grid, plant: &DiffDrive, ctr
         let dx = pose.x - L::splat(next.x);
         let dy = pose.y - L::splat(next.y);
         let d2 = dx * dx + dy * dy;
-        // `!(d2 <= limit)`: beyond the limit, or NaN.
-        let gone = L::or(L::not(d2.le(limit)), L::not(pose.c.finite()));
-        alive = L::and(alive, L::not(gone));
-        if !L::any(alive) {
+        // Alive while `d2 <= limit` (false beyond the limit and for NaN).
+        // The scalar loop also stops on a non-finite heading; here the
+        // heading vector can only become NaN (its lanes are products of
+        // finite factors of magnitude about 1 or NaN), and a NaN heading
+        // makes the position NaN by the next step and the cost NaN at the
+        // end, so the lane costs `DIVERGED_COST` either way.
+        alive = L::and(alive, d2.le(limit));
+        // Whether every lane has stopped is asked every few steps only (a
+        // dead lane's value is never used, so this costs at most a few
+        // wasted steps, never a different result).
+        if k % DEAD_CHECK_EVERY == DEAD_CHECK_EVERY - 1 && !L::any(alive) {
             return Some(L::splat(DIVERGED_COST));
         }
     }

@@ -266,8 +266,14 @@ fn sinc_sin_cos_is_accurate_and_lane_independent() {
             }
             let sinc = if x == 0.0 { 1.0 } else { libm::sin(x) / x };
             assert!(ulps(k1, sinc) <= 2, "sinc({x}) = {k1}, std {sinc}");
-            assert!(ulps(s1, libm::sin(x)) <= 2 || (s1 - libm::sin(x)).abs() <= 1e-16, "sin({x})");
-            assert!(ulps(c1, libm::cos(x)) <= 2 || (c1 - libm::cos(x)).abs() <= 1e-16, "cos({x})");
+            assert!(
+                ulps(s1, libm::sin(x)) <= 2 || (s1 - libm::sin(x)).abs() <= 1e-16,
+                "sin({x})"
+            );
+            assert!(
+                ulps(c1, libm::cos(x)) <= 2 || (c1 - libm::cos(x)).abs() <= 1e-16,
+                "cos({x})"
+            );
         }
     }
 }
