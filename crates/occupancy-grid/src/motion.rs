@@ -377,6 +377,28 @@ impl MovingObstacle {
         self.shape.distance_with_pose(&pose(c, self.rotation), p) <= radius
     }
 
+    /// [`MovingObstacle::distance_at`] and
+    /// [`MovingObstacle::collides_with_disc`] of the same point and time
+    /// from one distance query: `(distance, collides)`, the same two values
+    /// bit for bit (for a planner that needs both at every state it checks).
+    #[inline]
+    pub fn distance_and_disc_hit(&self, p: Point, radius: f64, t: f64) -> (f64, bool) {
+        if self.motion.phase(t).is_none() {
+            let gap = self.track_gap(p);
+            return (gap, gap <= radius);
+        }
+        let c = self.position_at(t);
+        let distance = self.shape.distance_with_pose(&pose(c, self.rotation), p);
+        let reach = self.bounding_radius + radius;
+        let (dx, dy) = (p.x - c.x, p.y - c.y);
+        // As `collides_with_disc`: outside the bounding circle plus the
+        // radius is clear whatever the distance query says.
+        if dx * dx + dy * dy > reach * reach {
+            return (distance, false);
+        }
+        (distance, distance <= radius)
+    }
+
     /// Whether `footprint` at `robot` (its reference point at the pose's
     /// position, rotated by its heading; not snapped to a cell) touches or
     /// overlaps the obstacle at time `t`, exactly: bounding circles first,
@@ -519,59 +541,4 @@ impl Goal {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use approx::assert_abs_diff_eq;
-    use ddmr_kinematics::validate::{Expected, ParamError};
-
-    #[test]
-    fn policies() {
-        let m = LinearMotion::new(Point::new(0.0, 0.0), Point::new(3.0, 4.0), 1.0).unwrap();
-        assert_eq!(m.position_at(-1.0), m.start());
-        assert_eq!(m.position_at(f64::NAN), m.start());
-        assert_abs_diff_eq!(m.position_at(2.5).x, 1.5, epsilon = 1e-12);
-        assert_eq!(m.position_at(5.0), m.target());
-        assert_eq!(m.position_at(100.0), m.target());
-        assert_abs_diff_eq!(m.arrival_time(), 5.0);
-        let p = m.with_policy(MotionPolicy::PingPong);
-        assert_abs_diff_eq!(p.position_at(7.5).x, 1.5, epsilon = 1e-12);
-        assert_abs_diff_eq!(p.velocity_at(7.5).x, -0.6, epsilon = 1e-12);
-        let l = m.with_policy(MotionPolicy::Loop);
-        assert_abs_diff_eq!(l.position_at(7.5).x, 1.5, epsilon = 1e-12);
-        assert_abs_diff_eq!(l.velocity_at(7.5).x, 0.6, epsilon = 1e-12);
-        assert!(LinearMotion::new(Point::origin(), Point::origin(), -1.0).is_err());
-        assert!(LinearMotion::new(Point::origin(), Point::new(f64::NAN, 0.0), 1.0).is_err());
-    }
-
-    #[test]
-    fn obstacle_distance_moves_with_it() {
-        let o = MovingObstacle::new(
-            ObstacleShape::disc(1.0).unwrap(),
-            Point::new(0.0, 0.0),
-            Point::new(10.0, 0.0),
-            2.0,
-        )
-        .unwrap();
-        assert_abs_diff_eq!(o.distance_at(Point::new(10.0, 0.0), 0.0), 9.0, epsilon = 1e-12);
-        assert_abs_diff_eq!(o.distance_at(Point::new(10.0, 0.0), 2.0), 5.0, epsilon = 1e-12);
-        assert!(o.collides_with_disc(Point::new(10.0, 0.0), 0.5, 4.3));
-        assert!(!o.collides_with_disc(Point::new(10.0, 0.0), 0.5, 4.0));
-        assert!(o.contains_at(Point::new(10.0, 0.0), 9.0));
-    }
-
-    #[test]
-    fn goal() {
-        let g = Goal::moving(Point::new(0.0, 0.0), Point::new(0.0, 10.0), 0.5, 0.25).unwrap();
-        assert!(g.is_moving());
-        assert!(g.is_reached(Point::new(0.0, 1.1), 2.0));
-        assert!(!g.is_reached(Point::new(0.0, 1.3), 2.0));
-        assert!(matches!(
-            Goal::fixed(Point::origin(), 0.0),
-            Err(GridError::Param(ParamError {
-                expected: Expected::Positive,
-                ..
-            }))
-        ));
-        assert!(!Goal::fixed(Point::origin(), 1.0).unwrap().is_moving());
-    }
-}
+mod tests;

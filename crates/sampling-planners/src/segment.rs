@@ -381,9 +381,15 @@ impl<'w> SegmentValidator<'w> {
             let s = i as f64 * inv_n;
             let p = Point::new(a.x + d.x * s, a.y + d.y * s);
             let t = t_a + dt * s;
-            let hit = match self.polygon {
-                None => obstacle.collides_with_disc(p, r, t),
-                Some(f) => obstacle.collides_with_footprint(f, Pose2::new(p.x, p.y, theta), t),
+            let (hit, distance) = match self.polygon {
+                None => {
+                    let (d, hit) = obstacle.distance_and_disc_hit(p, r, t);
+                    (hit, Some(d))
+                }
+                Some(f) => (
+                    obstacle.collides_with_footprint(f, Pose2::new(p.x, p.y, theta), t),
+                    None,
+                ),
             };
             if hit {
                 return false;
@@ -392,7 +398,7 @@ impl<'w> SegmentValidator<'w> {
                 i = i.saturating_add(1);
                 continue;
             }
-            let delta = obstacle.distance_at(p, t);
+            let delta = distance.unwrap_or_else(|| obstacle.distance_at(p, t));
             i = i.saturating_add(advance(delta - r - self.margin, per_state));
         }
         true
