@@ -15,6 +15,75 @@ pub(crate) type NodeId = usize;
 
 const NO_PARENT: u32 = u32::MAX;
 
+/// No node (the end of a sibling list).
+const NONE: u32 = u32::MAX;
+
+/// Every node's children as an intrusive doubly linked list over node ids:
+/// three indices per node and no allocation per node (a `Vec` of children
+/// per node had cost RRT* about 4 % of its instructions in `malloc` and
+/// `free`). A new child goes to the front of its parent's list.
+#[derive(Debug, Clone, Default)]
+struct Children {
+    first: Vec<u32>,
+    next: Vec<u32>,
+    prev: Vec<u32>,
+}
+
+impl Children {
+    fn with_capacity(capacity: usize) -> Self {
+        Self {
+            first: Vec::with_capacity(capacity),
+            next: Vec::with_capacity(capacity),
+            prev: Vec::with_capacity(capacity),
+        }
+    }
+
+    /// A new node without children (and in no list yet).
+    fn add_node(&mut self) {
+        self.first.push(NONE);
+        self.next.push(NONE);
+        self.prev.push(NONE);
+    }
+
+    /// Puts `child` at the front of `parent`'s list.
+    fn link(&mut self, parent: usize, child: usize) {
+        let head = self.first[parent];
+        self.next[child] = head;
+        self.prev[child] = NONE;
+        if head != NONE {
+            self.prev[head as usize] = child as u32;
+        }
+        self.first[parent] = child as u32;
+    }
+
+    /// Takes `child` out of `parent`'s list.
+    fn unlink(&mut self, parent: usize, child: usize) {
+        let (prev, next) = (self.prev[child], self.next[child]);
+        if prev == NONE {
+            self.first[parent] = next;
+        } else {
+            self.next[prev as usize] = next;
+        }
+        if next != NONE {
+            self.prev[next as usize] = prev;
+        }
+        self.next[child] = NONE;
+        self.prev[child] = NONE;
+    }
+
+    /// The children of `id`, most recently linked first.
+    fn of(&self, id: usize) -> impl Iterator<Item = usize> + '_ {
+        let mut cur = self.first[id];
+        core::iter::from_fn(move || {
+            (cur != NONE).then(|| {
+                let c = cur as usize;
+                cur = self.next[c];
+                c
+            })
+        })
+    }
+}
+
 /// A tree rooted at its first node.
 #[derive(Debug, Clone)]
 pub(crate) struct Tree {
@@ -26,7 +95,7 @@ pub(crate) struct Tree {
     /// that re-costing a subtree adds it instead of recomputing `hypot`.
     lengths: Vec<f64>,
     /// Child lists, kept only when the tree is rewired (RRT*).
-    children: Option<Vec<Vec<u32>>>,
+    children: Option<Children>,
     kd: KdTree<f64, 2>,
     /// The neighbourhood index, kept only when the tree is rewired (RRT*).
     grid: Option<grid::Grid>,
@@ -55,7 +124,7 @@ impl Tree {
             parents: Vec::with_capacity(capacity),
             costs: Vec::with_capacity(capacity),
             lengths: Vec::with_capacity(capacity),
-            children: rewired.map(|_| Vec::with_capacity(capacity)),
+            children: rewired.map(|_| Children::with_capacity(capacity)),
             kd: KdTree::with_capacity(capacity),
             grid: rewired.map(|(lo, span)| grid::Grid::new(lo, span)),
             found: Vec::new(),
@@ -71,9 +140,9 @@ impl Tree {
         self.costs.push(cost);
         self.lengths.push(length);
         if let Some(children) = &mut self.children {
-            children.push(Vec::new());
+            children.add_node();
             if parent != NO_PARENT {
-                children[parent as usize].push(id as u32);
+                children.link(parent as usize, id);
             }
         }
         self.kd.add(&p, id as u64);
@@ -192,16 +261,14 @@ impl Tree {
         out
     }
 
-    /// The children of `id` (none without child lists).
+    /// The children of `id` (none without child lists), in no particular
+    /// order.
     pub(crate) fn children(&self, id: NodeId) -> impl Iterator<Item = NodeId> + '_ {
-        self.children
-            .as_ref()
-            .map_or(&[][..], |c| &c[id][..])
-            .iter()
-            .map(|&c| c as usize)
+        self.children.iter().flat_map(move |c| c.of(id))
     }
 
-    /// `id` and all its descendants, parents before children. Needs child lists.
+    /// `id` and all its descendants, parents before children (siblings in
+    /// no particular order). Needs child lists.
     #[cfg(test)]
     pub(crate) fn subtree(&self, id: NodeId) -> Vec<NodeId> {
         let mut out = Vec::new();
@@ -220,7 +287,7 @@ impl Tree {
         let mut k = 0;
         while k < out.len() {
             let n = out[k];
-            out.extend(children[n].iter().map(|&c| c as usize));
+            out.extend(children.of(n));
             k += 1;
         }
     }
@@ -246,12 +313,9 @@ impl Tree {
             .expect("internal: reparent is only called on trees with child lists");
         let old = self.parents[id];
         if old != NO_PARENT {
-            let list = &mut children[old as usize];
-            if let Some(pos) = list.iter().position(|&c| c as usize == id) {
-                list.swap_remove(pos);
-            }
+            children.unlink(old as usize, id);
         }
-        children[new_parent].push(id as u32);
+        children.link(new_parent, id);
         self.parents[id] = new_parent as u32;
         self.lengths[id] = dist(self.points[new_parent], self.points[id]);
         // Recompute along the subtree (parents first), so that every cost
@@ -377,6 +441,59 @@ mod tests {
         assert_eq!(t.subtree(d), vec![d, b, c]);
         assert_eq!(t.subtree(a), vec![a]);
         assert_eq!(t.path_to_root(c), vec![c, b, d, 0]);
+    }
+
+    #[test]
+    fn child_lists_follow_any_sequence_of_rewirings() {
+        // Random reparentings (never below a node's own subtree), checked
+        // against the parent array after each: every node's children are
+        // exactly the nodes naming it as parent, and a subtree is every
+        // node whose chain of parents passes through its root, parents
+        // first.
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let mut t = Tree::rewired([0.0, 0.0], 300, ([-50.0, -50.0], [100.0, 100.0]));
+        for _ in 1..300 {
+            let p = [rng.random_range(-50.0..50.0), rng.random_range(-50.0..50.0)];
+            let parent = rng.random_range(0..t.len());
+            t.push(p, parent);
+        }
+        let mut nodes = Vec::new();
+        for round in 0..400 {
+            let x = rng.random_range(1..t.len());
+            let sub = t.subtree(x);
+            let target = rng.random_range(0..t.len());
+            if sub.contains(&target) {
+                continue;
+            }
+            t.reparent(x, target, &mut nodes);
+            assert_eq!(nodes, sub, "round {round}: the subtree moves whole");
+            for n in 0..t.len() {
+                let mut got: Vec<NodeId> = t.children(n).collect();
+                got.sort_unstable();
+                let want: Vec<NodeId> = (0..t.len()).filter(|&c| t.parent(c) == Some(n)).collect();
+                assert_eq!(got, want, "round {round}: children of {n}");
+            }
+            let r = rng.random_range(0..t.len());
+            let listed = t.subtree(r);
+            let mut seen = vec![false; t.len()];
+            for &n in &listed {
+                if n != r {
+                    assert!(seen[t.parent(n).expect("below the root")], "parents first");
+                }
+                seen[n] = true;
+            }
+            let under = |mut n: NodeId| loop {
+                if n == r {
+                    return true;
+                }
+                match t.parent(n) {
+                    Some(p) => n = p,
+                    None => return false,
+                }
+            };
+            let want = (0..t.len()).filter(|&n| under(n)).count();
+            assert_eq!(listed.len(), want, "round {round}: subtree of {r}");
+        }
     }
 
     #[test]
