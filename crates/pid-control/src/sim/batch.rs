@@ -93,6 +93,37 @@ fn cap<L: Lanes>(x: L) -> L {
     L::select(is_nan(x), L::splat(0.0), c)
 }
 
+/// `saturate(drive, cap(v), cap(omega))` (a controller's last stage), with
+/// one test where the two caps and the saturation would take three: when
+/// every lane's wheel speeds are within the limit, the command is within
+/// [`COMMAND_CAP`] too (for any drive whose limit bounds `|v|` and
+/// `|omega|` well below it), so both caps and the saturation pass it
+/// unchanged. Otherwise the three run as they are. The same values either
+/// way.
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
+fn cap_and_saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
+    if let Some(limit) = drive.max_wheel_speed() {
+        let (r, d) = (drive.wheel_radius(), drive.track_width());
+        // Wheel speeds within `limit` bound `|v|` by `r limit` and
+        // `|omega|` by `2 r limit / d`, up to a few roundings: a factor 2
+        // covers them.
+        if 2.0 * r * limit < COMMAND_CAP && 4.0 * r * limit / d < COMMAND_CAP {
+            let inv_r = L::splat(1.0 / r);
+            let half = L::splat(0.5) * omega * L::splat(d);
+            let right = (v + half) * inv_r;
+            let left = (v - half) * inv_r;
+            let limit = L::splat(limit);
+            // False for NaN lanes, which take the general path.
+            let within = L::and(right.abs().le(limit), left.abs().le(limit));
+            if !L::any(L::not(within)) {
+                return (v, omega);
+            }
+        }
+    }
+    saturate(drive, cap(v), cap(omega))
+}
+
 /// [`DiffDrive::saturate_twist`] in lanes (the same operations, with the
 /// division by the wheel radius as a multiplication by its inverse): a
 /// twist within the limit passes unchanged.
@@ -202,9 +233,9 @@ impl<L: Lanes> LaneController<L> for TrackingLanes<L> {
     #[cfg_attr(debug_assertions, inline)]
     fn step(&mut self, pose: &PoseLanes<L>, r: Target<'_>) -> (L, L, L, L) {
         let (e_d, e_theta) = paper_errors(pose, r, self.standoff);
-        let v = cap(self.linear.update(e_d, self.dt, self.inv_dt));
-        let omega = cap(self.angular.update(e_theta, self.dt, self.inv_dt));
-        let (v, omega) = saturate(&self.drive, v, omega);
+        let v = self.linear.update(e_d, self.dt, self.inv_dt);
+        let omega = self.angular.update(e_theta, self.dt, self.inv_dt);
+        let (v, omega) = cap_and_saturate(&self.drive, v, omega);
         self.linear.track_applied(v);
         self.angular.track_applied(omega);
         (v, omega, e_d, e_theta)
@@ -255,7 +286,7 @@ impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
         let rv = L::splat(r.sample.v);
         let v = rv * ce + kx * ex;
         let omega = L::splat(r.sample.omega) + rv * (ky * ey + kt * se);
-        let (v, omega) = saturate(&self.drive, cap(v), cap(omega));
+        let (v, omega) = cap_and_saturate(&self.drive, v, omega);
         (v, omega, (dx * dx + dy * dy).sqrt(), e_theta)
     }
 

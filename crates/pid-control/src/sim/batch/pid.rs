@@ -21,6 +21,8 @@ pub(super) struct PidLanes<L: Lanes> {
     integral: L,
     prev: L,
     has_prev: L::Mask,
+    /// Every lane of `has_prev` is set (so its select can be skipped).
+    all_have_prev: bool,
     derivative: L,
     last_output: L,
     last_unsaturated: L,
@@ -47,6 +49,7 @@ impl<L: Lanes> PidLanes<L> {
             integral: L::splat(0.0),
             prev: L::splat(0.0),
             has_prev: L::mask(false),
+            all_have_prev: false,
             derivative: L::splat(0.0),
             last_output: L::splat(0.0),
             last_unsaturated: L::splat(0.0),
@@ -74,7 +77,11 @@ impl<L: Lanes> PidLanes<L> {
             Some(a) => self.derivative + a * (raw - self.derivative),
             None => raw,
         };
-        let mut derivative = L::select(self.has_prev, filtered, zero);
+        let mut derivative = if self.all_have_prev {
+            filtered
+        } else {
+            L::select(self.has_prev, filtered, zero)
+        };
         let d = self.kd * derivative;
         let increment = self.ki * error * L::splat(dt);
         let mut integral = self.integral + increment;
@@ -98,6 +105,7 @@ impl<L: Lanes> PidLanes<L> {
         self.derivative = derivative;
         self.prev = error;
         self.has_prev = L::mask(true);
+        self.all_have_prev = true;
         // `last_unsaturated` and `last_increment` are read by the clamping
         // anti-windup only, never on this path (no anti-windup): not kept.
         self.last_output = out;
@@ -154,6 +162,7 @@ impl<L: Lanes> PidLanes<L> {
         self.derivative = L::select(valid, derivative, self.derivative);
         self.prev = L::select(valid, error, self.prev);
         self.has_prev = L::or(self.has_prev, valid);
+        self.all_have_prev = !L::any(L::not(self.has_prev));
         self.last_unsaturated = L::select(valid, unsaturated, self.last_unsaturated);
         self.last_increment = L::select(valid, last_increment, self.last_increment);
         self.last_output = L::select(valid, out, self.last_output);
