@@ -205,12 +205,12 @@ impl Neighbourhood {
     }
 
     /// The neighbours of a new node at `b` in `tree`, sorted by distance
-    /// and then by index.
-    fn of(self, s: &Search<'_, '_>, tree: &mut Tree, b: [f64; 2]) -> Vec<(NodeId, f64)> {
+    /// and then by index, into `out` (cleared first).
+    fn of(self, s: &Search<'_, '_>, tree: &mut Tree, b: [f64; 2], out: &mut Vec<(NodeId, f64)>) {
         let n = tree.len() as f64 + 1.0;
         match self {
-            Self::Radius { gamma, .. } => tree.within(b, (gamma * (libm::log(n) / n).sqrt()).min(s.step)),
-            Self::KNearest { k_rrt } => tree.nearest_k(b, (k_rrt * libm::log(n)).ceil().max(1.0) as usize),
+            Self::Radius { gamma, .. } => tree.within(b, (gamma * (libm::log(n) / n).sqrt()).min(s.step), out),
+            Self::KNearest { k_rrt } => tree.nearest_k(b, (k_rrt * libm::log(n)).ceil().max(1.0) as usize, out),
         }
     }
 }
@@ -275,10 +275,11 @@ pub(crate) fn plan_star(
     let mut is_goal: Vec<bool> = Vec::new();
     let mut goal_nodes: Vec<NodeId> = Vec::new();
     let mut scratch = Vec::new();
-    // A rewired node's subtree, and the parent candidates of a new node:
-    // buffers reused across iterations.
+    // A rewired node's subtree, a new node's neighbourhood and its parent
+    // candidates: buffers reused across iterations.
     let mut moved: Vec<NodeId> = Vec::new();
     let mut candidates: Vec<(NodeId, f64)> = Vec::new();
+    let mut near: Vec<(NodeId, f64)> = Vec::new();
     // With moving obstacles: by node, whether the edge into it is free of
     // them at any times (then re-timing it needs no check), found out when
     // first needed.
@@ -304,7 +305,7 @@ pub(crate) fn plan_star(
         if !s.leave_free_timed(&tree, nearest, b) {
             continue;
         }
-        let near = neighbourhood.of(&s, &mut tree, b);
+        neighbourhood.of(&s, &mut tree, b, &mut near);
 
         // Choose the parent: cheapest candidates first, the first free edge wins.
         candidates.clear();

@@ -194,7 +194,8 @@ impl Tree {
     /// Every node within `radius` of `q` (inclusive), with its distance,
     /// sorted by distance and then by index so that the order never depends
     /// on the index's internal layout.
-    pub(crate) fn within(&mut self, q: [f64; 2], radius: f64) -> Vec<(NodeId, f64)> {
+    /// Into `out` (cleared first), reusing its allocation.
+    pub(crate) fn within(&mut self, q: [f64; 2], radius: f64, out: &mut Vec<(NodeId, f64)>) {
         self.found.clear();
         match &self.grid {
             Some(grid) => grid.within(q, radius, &mut self.found),
@@ -207,13 +208,14 @@ impl Tree {
                     .filter(|&k| grid::unkey(k).1 <= radius * radius),
             ),
         }
-        self.sorted_found()
+        self.sorted_found(out);
     }
 
     /// The `k` nodes nearest to `q` (all of them if the tree is smaller),
     /// with their distances, sorted by distance and then by index (of
-    /// nodes at equal distances, the lowest indices are the ones kept).
-    pub(crate) fn nearest_k(&mut self, q: [f64; 2], k: usize) -> Vec<(NodeId, f64)> {
+    /// nodes at equal distances, the lowest indices are the ones kept),
+    /// into `out` (cleared first).
+    pub(crate) fn nearest_k(&mut self, q: [f64; 2], k: usize, out: &mut Vec<(NodeId, f64)>) {
         match &mut self.grid {
             Some(grid) => grid.nearest_k(q, k, &mut self.found),
             // Not a rewired tree (no caller): every node, sorted.
@@ -229,25 +231,23 @@ impl Tree {
                 self.found.truncate(k);
             }
         }
-        self.sorted_found()
+        self.sorted_found(out);
     }
 
     /// The grid's last answer with distances, sorted by distance and then
     /// by index (sorting keys of the distance's bits and the index, which
     /// order as the pairs do: distances are non-negative).
-    fn sorted_found(&mut self) -> Vec<(NodeId, f64)> {
+    fn sorted_found(&mut self, out: &mut Vec<(NodeId, f64)>) {
         for k in &mut self.found {
             let (id, d2) = grid::unkey(*k);
             *k = grid::key(d2.sqrt(), id);
         }
         self.found.sort_unstable();
-        self.found
-            .iter()
-            .map(|&k| {
-                let (id, d) = grid::unkey(k);
-                (id as usize, d)
-            })
-            .collect()
+        out.clear();
+        out.extend(self.found.iter().map(|&k| {
+            let (id, d) = grid::unkey(k);
+            (id as usize, d)
+        }));
     }
 
     /// Node ids from `id` up to the root, `id` first.
@@ -381,7 +381,9 @@ mod tests {
             assert_abs_diff_eq!(dist(t.point(id), q), brute, epsilon = 1e-9);
 
             let r = rng.random_range(0.5..8.0);
-            let got: Vec<NodeId> = t.within(q, r).into_iter().map(|(i, _)| i).collect();
+            let mut found = Vec::new();
+            t.within(q, r, &mut found);
+            let got: Vec<NodeId> = found.into_iter().map(|(i, _)| i).collect();
             let mut want: Vec<(NodeId, f64)> = (0..t.len())
                 .map(|i| (i, dist(t.point(i), q)))
                 .filter(|&(_, d)| d <= r)
@@ -398,7 +400,8 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(12);
         for k in [1, 5, 37, 2500] {
             let q = [rng.random_range(-60.0..60.0), rng.random_range(-60.0..60.0)];
-            let got = t.nearest_k(q, k);
+            let mut got = Vec::new();
+            t.nearest_k(q, k, &mut got);
             let mut want: Vec<f64> = (0..t.len()).map(|i| dist(t.point(i), q)).collect();
             want.sort_by(f64::total_cmp);
             want.truncate(k);
