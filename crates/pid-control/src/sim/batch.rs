@@ -10,33 +10,40 @@
 //! few divisions by constants turned into multiplications, and in how the
 //! heading is kept: as a unit vector turned by each step's rotation (so the
 //! plant takes the sine and cosine of half a step's turn, not of the
-//! heading, and `sinc` comes from the same polynomial), with the heading
-//! errors as `atan2` of a cross and a dot product instead of wrapped angle
-//! differences. Mathematically the same loop; in floating point within
-//! 2e-10 relative of the scalar path (PID; 1e-13 for Kanayama) on runs
-//! whose cost the model fixes (docs/benchmarks.md). The lanes never interact, so a lane's cost
-//! is the same in any lane, batch size or width (`f64` or 16-lane arrays,
+//! heading, and `sinc` comes from the same polynomial). The PID's heading
+//! error is `atan2` of a cross and a dot product instead of a wrapped
+//! angle difference; Kanayama's law takes its error's sine and cosine from
+//! the two heading vectors, and its ISE the wrapped difference of the
+//! angles, which the plant then keeps as well. Mathematically the same
+//! loop; in floating point within 2e-10 relative of the scalar path (PID;
+//! 1e-13 for Kanayama) on runs whose cost the model fixes
+//! (docs/benchmarks.md). The lanes never interact, so a lane's cost is the
+//! same in any lane, batch size or width (`f64` or 16-lane arrays,
 //! whichever instruction set runs them), bit for bit.
 
 use ddmr_kinematics::{DiffDrive, Integrator};
 
 use super::cost::Grid;
 use crate::controller::{COMMAND_CAP, LINE_OF_SIGHT_MIN_DISTANCE};
-use crate::lanes::{Arr, Lanes, atan2, sin_cos, sinc_sin_cos};
+use crate::lanes::{Arr, Lanes, atan2, sin_cos, sinc_sin_cos, wrap_angle};
 use crate::{DIVERGED_COST, Kanayama, ReferenceSample, TrackingController};
 use pid::PidLanes;
 
 /// A pose in lanes, its heading as a unit vector `(cos theta, sin theta)`:
 /// the controllers need the heading's cosine and sine or its difference to
-/// another angle, never the angle itself, so the kernel turns the vector
-/// by each step's rotation instead of adding to an angle, wrapping it and
-/// taking its sine and cosine again.
+/// another angle, so the kernel turns the vector by each step's rotation
+/// instead of adding to an angle, wrapping it and taking its sine and
+/// cosine again. A controller whose error signal is an angle difference
+/// (Kanayama's) also keeps the angle, wrapped into `(-pi, pi]` as the
+/// scalar plant keeps it ([`LaneController::ANGLE`]); for the others
+/// `theta` stays the start's and is never read.
 #[derive(Clone, Copy)]
 pub(super) struct PoseLanes<L> {
     x: L,
     y: L,
     c: L,
     s: L,
+    theta: L,
 }
 
 impl<L: Lanes> PoseLanes<L> {
@@ -51,6 +58,7 @@ impl<L: Lanes> PoseLanes<L> {
             y: L::splat(y),
             c: L::splat(c),
             s: L::splat(s),
+            theta: L::splat(theta),
         }
     }
 
@@ -157,13 +165,15 @@ fn saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
 /// ([`Integrator::Exact`], the default; the kernel is only run for it, see
 /// [`ise_lanes`]): the chord `v dt sinc(phi / 2)` along the heading turned
 /// by half the step's rotation `phi = omega dt`, and the heading turned by
-/// the other half.
+/// the other half. With `angle`, the heading angle too, as the scalar
+/// plant updates it (`wrap(theta + phi)`).
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
-fn plant_step<L: Lanes>(drive: &DiffDrive, p: &PoseLanes<L>, v: L, omega: L, dt: f64) -> PoseLanes<L> {
+fn plant_step<L: Lanes>(drive: &DiffDrive, p: &PoseLanes<L>, v: L, omega: L, dt: f64, angle: bool) -> PoseLanes<L> {
     let (v, omega) = saturate(drive, v, omega);
     let dtl = L::splat(dt);
-    let half = L::splat(0.5) * (omega * dtl);
+    let phi = omega * dtl;
+    let half = L::splat(0.5) * phi;
     let (sinc, sh, ch) = sinc_sin_cos(half);
     let chord = v * dtl * sinc;
     let mc = p.c * ch - p.s * sh;
@@ -173,6 +183,7 @@ fn plant_step<L: Lanes>(drive: &DiffDrive, p: &PoseLanes<L>, v: L, omega: L, dt:
         y: p.y + chord * ms,
         c: mc * ch - ms * sh,
         s: ms * ch + mc * sh,
+        theta: if angle { wrap_angle(p.theta + phi) } else { p.theta },
     }
 }
 
@@ -194,6 +205,9 @@ pub(super) struct Target<'a> {
 
 /// A controller in lanes: the command and the two error signals of the ISE.
 trait LaneController<L: Lanes> {
+    /// Whether the controller reads the heading angle ([`PoseLanes`]'s
+    /// `theta`), so the plant must keep it.
+    const ANGLE: bool;
     /// One step: `(v, omega, e1, e2)`.
     fn step(&mut self, pose: &PoseLanes<L>, r: Target<'_>) -> (L, L, L, L);
     /// The error signals at the last sample.
@@ -229,6 +243,8 @@ struct TrackingLanes<L: Lanes> {
 }
 
 impl<L: Lanes> LaneController<L> for TrackingLanes<L> {
+    const ANGLE: bool = false;
+
     #[cfg_attr(not(debug_assertions), inline(always))]
     #[cfg_attr(debug_assertions, inline)]
     fn step(&mut self, pose: &PoseLanes<L>, r: Target<'_>) -> (L, L, L, L) {
@@ -254,21 +270,22 @@ struct KanayamaLanes<L> {
     drive: DiffDrive,
 }
 
-/// Distance and heading error (the angle from the robot's heading to the
-/// reference's, in `[-pi, pi]`) to the reference pose.
+/// Distance and wrapped heading error to the reference pose (needs the
+/// heading angle: [`LaneController::ANGLE`]).
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
 fn pose_errors<L: Lanes>(pose: &PoseLanes<L>, r: Target<'_>) -> (L, L) {
     let dx = L::splat(r.sample.pose.x) - pose.x;
     let dy = L::splat(r.sample.pose.y) - pose.y;
-    let (c, s) = r.heading;
     (
         (dx * dx + dy * dy).sqrt(),
-        relative_angle(pose.c, pose.s, L::splat(c), L::splat(s)),
+        wrap_angle(L::splat(r.sample.pose.theta) - pose.theta),
     )
 }
 
 impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
+    const ANGLE: bool = true;
+
     #[cfg_attr(not(debug_assertions), inline(always))]
     #[cfg_attr(debug_assertions, inline)]
     fn step(&mut self, pose: &PoseLanes<L>, r: Target<'_>) -> (L, L, L, L) {
@@ -277,11 +294,12 @@ impl<L: Lanes> LaneController<L> for KanayamaLanes<L> {
         let dy = L::splat(r.sample.pose.y) - pose.y;
         let ex = c * dx + s * dy;
         let ey = -s * dx + c * dy;
-        // The heading error's sine and cosine from the two heading vectors.
+        // The heading error's sine and cosine from the two heading vectors,
+        // the error itself (for the ISE) from the two angles.
         let (rc, rs) = (L::splat(r.heading.0), L::splat(r.heading.1));
         let se = c * rs - s * rc;
         let ce = c * rc + s * rs;
-        let e_theta = atan2(se, ce);
+        let e_theta = wrap_angle(L::splat(r.sample.pose.theta) - pose.theta);
         let [kx, ky, kt] = self.gains;
         let rv = L::splat(r.sample.v);
         let v = rv * ce + kx * ex;
@@ -321,7 +339,7 @@ fn ise_lanes<L: Lanes, C: LaneController<L>>(grid: &Grid, plant: &DiffDrive, ctr
         let (v, omega, e1, e2) = ctrl.step(&pose, target(k));
         let sq = e1 * e1 + e2 * e2;
         sum = sum + if k == 0 { L::splat(0.5) * sq } else { sq };
-        pose = plant_step(plant, &pose, v, omega, dt);
+        pose = plant_step(plant, &pose, v, omega, dt, C::ANGLE);
         // Every lane at the same steps, so a lane's bits never depend on
         // the others.
         if k % RENORMALISE_EVERY == RENORMALISE_EVERY - 1 {

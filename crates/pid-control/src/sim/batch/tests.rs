@@ -388,12 +388,19 @@ fn saturation_plant_step_and_errors_mirror_the_scalar_ones() {
                 );
                 let p = drive.step(&pose, &Twist::new(v, w), 0.01);
                 let lanes = PoseLanes::<f64>::new(pose.x, pose.y, pose.theta);
-                let q = plant_step(&drive, &lanes, v, w, 0.01);
+                let q = plant_step(&drive, &lanes, v, w, 0.01, true);
                 assert!((p.x - q.x).abs() < 1e-14 && (p.y - q.y).abs() < 1e-14, "{integrator:?}");
                 // The heading vector: unit length and the plant's heading.
                 assert!((libm::hypot(q.c, q.s) - 1.0).abs() < 1e-15, "{integrator:?}");
                 assert!(
                     ddmr_kinematics::normalize_angle(p.theta - libm::atan2(q.s, q.c)).abs() < 1e-14,
+                    "{integrator:?}"
+                );
+                // The angle, where kept, is the plant's own.
+                assert!(
+                    ddmr_kinematics::normalize_angle(p.theta - q.theta).abs() < 1e-14
+                        && q.theta > -core::f64::consts::PI
+                        && q.theta <= core::f64::consts::PI,
                     "{integrator:?}"
                 );
                 let r = circle.sample(rng.random_range(0.0..60.0));
