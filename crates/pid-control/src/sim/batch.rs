@@ -117,10 +117,7 @@ fn cap_and_saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
         // `|omega|` by `2 r limit / d`, up to a few roundings: a factor 2
         // covers them.
         if 2.0 * r * limit < COMMAND_CAP && 4.0 * r * limit / d < COMMAND_CAP {
-            let inv_r = L::splat(1.0 / r);
-            let half = L::splat(0.5) * omega * L::splat(d);
-            let right = (v + half) * inv_r;
-            let left = (v - half) * inv_r;
+            let (right, left) = wheel_speeds(drive, v, omega);
             let limit = L::splat(limit);
             // False for NaN lanes, which take the general path.
             let within = L::and(right.abs().le(limit), left.abs().le(limit));
@@ -132,6 +129,17 @@ fn cap_and_saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
     saturate(drive, cap(v), cap(omega))
 }
 
+/// The right and left wheel speeds of a twist, as `DiffDrive`'s inverse
+/// kinematics computes them (the division by the wheel radius as a
+/// multiplication by its inverse).
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[cfg_attr(debug_assertions, inline)]
+fn wheel_speeds<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
+    let inv_r = L::splat(1.0 / drive.wheel_radius());
+    let half = L::splat(0.5) * omega * L::splat(drive.track_width());
+    ((v + half) * inv_r, (v - half) * inv_r)
+}
+
 /// [`DiffDrive::saturate_twist`] in lanes (the same operations, with the
 /// division by the wheel radius as a multiplication by its inverse): a
 /// twist within the limit passes unchanged.
@@ -141,12 +149,8 @@ fn saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
     let Some(limit) = drive.max_wheel_speed() else {
         return (v, omega);
     };
-    let r = drive.wheel_radius();
-    let d = drive.track_width();
-    let inv_r = L::splat(1.0 / r);
-    let half = L::splat(0.5) * omega * L::splat(d);
-    let right = (v + half) * inv_r;
-    let left = (v - half) * inv_r;
+    let (r, d) = (drive.wheel_radius(), drive.track_width());
+    let (right, left) = wheel_speeds(drive, v, omega);
     let m = right.abs().max_of(left.abs());
     let limit = L::splat(limit);
     let over = m.gt(limit);

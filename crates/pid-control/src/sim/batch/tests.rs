@@ -504,3 +504,45 @@ fn deviation_over_10000_random_gain_vectors() {
         assert!(mismatched == 0 && above == 0, "{above} of {stable} above 1e-9");
     }
 }
+
+#[test]
+fn one_test_for_caps_and_saturation_gives_the_three_stages_bits() {
+    use super::{cap, cap_and_saturate, saturate};
+    let mut rng = ChaCha8Rng::seed_from_u64(52);
+    let special = [
+        0.0,
+        -0.0,
+        1e-300,
+        -5.0,
+        1e8,
+        -2e9,
+        1e300,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+    ];
+    let drives = [
+        DiffDrive::default(),
+        robot(),
+        // A track so narrow that the wheel limit no longer bounds `omega`
+        // below the cap: the general path only.
+        DiffDrive::new(0.033, 1e-12)
+            .and_then(|d| d.with_max_wheel_speed(40.0))
+            .expect("valid"),
+    ];
+    for drive in drives {
+        for i in 0..4000 {
+            let pick = |rng: &mut ChaCha8Rng| {
+                if i % 4 == 0 {
+                    special[rng.random_range(0..special.len())]
+                } else {
+                    rng.random_range(-5.0..5.0) * 10f64.powi(rng.random_range(-2..4))
+                }
+            };
+            let (v, w) = (pick(&mut rng), pick(&mut rng));
+            let (a, b) = cap_and_saturate(&drive, v, w);
+            let (c, d) = saturate(&drive, cap(v), cap(w));
+            assert_eq!((a.to_bits(), b.to_bits()), (c.to_bits(), d.to_bits()), "{v} {w}");
+        }
+    }
+}
