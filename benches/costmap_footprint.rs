@@ -7,7 +7,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use ddmr::grid::{
+use ddmr::occupancy_grid::{
     Costmap, Footprint, FootprintCheck, InflationConfig, MovingObstacle, ObstacleShape, OccupancyGrid, Point, Pose2,
     World,
 };

@@ -8,7 +8,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use ddmr::grid::{OccupancyGrid, PaperWorldConfig, Point, World, paper_world_1};
+use ddmr::occupancy_grid::{OccupancyGrid, PaperWorldConfig, Point, World, paper_world_1};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

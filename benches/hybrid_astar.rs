@@ -21,8 +21,8 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{Criterion, criterion_group};
-use ddmr::grid::{PaperWorldConfig, PlanRequest, Planner, Pose2, World, paper_world_1};
 use ddmr::hybrid_astar::{HybridAStar, HybridAStarConfig, SmootherConfig, dubins, reeds_shepp};
+use ddmr::occupancy_grid::{PaperWorldConfig, PlanRequest, Planner, Pose2, World, paper_world_1};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -32,13 +32,13 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use criterion::Criterion;
-use ddmr::grid::{
+use ddmr::hybrid_astar::{HybridAStar, HybridAStarConfig};
+use ddmr::metaheuristics::Summary;
+use ddmr::occupancy_grid::{
     GridAStar, GridSearchConfig, OccupancyGrid, PlanRequest, Planner, Point, Pose2, RosMapOptions, ThetaStar, World,
 };
-use ddmr::hybrid_astar::{HybridAStar, HybridAStarConfig};
-use ddmr::optim::Summary;
 use ddmr::rng::ChaCha8Rng;
-use ddmr::sampling::{InformedRrtStar, RrtStar, RrtStarConfig};
+use ddmr::sampling_planners::{InformedRrtStar, RrtStar, RrtStarConfig};
 use rand::{RngExt, SeedableRng};
 use shortest_path::Corners;
 

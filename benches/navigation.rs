@@ -16,11 +16,13 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group};
-use ddmr::grid::{Goal, PaperScenario, PaperWorldConfig, Plan, PlanError, PlanRequest, Planner, Pose2, paper_world_1};
 use ddmr::hybrid_astar::{HybridAStar, HybridAStarConfig};
 use ddmr::kinematics::DiffDrive;
 use ddmr::navigation::{NavConfig, NavigationRecord, Navigator};
-use ddmr::sampling::{BiRrt, BiRrtConfig, Rrt, RrtConfig};
+use ddmr::occupancy_grid::{
+    Goal, PaperScenario, PaperWorldConfig, Plan, PlanError, PlanRequest, Planner, Pose2, paper_world_1,
+};
+use ddmr::sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig};
 
 const SEEDS: u64 = 10;
 

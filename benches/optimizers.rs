@@ -18,7 +18,7 @@ use std::time::Duration;
 
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
-use ddmr::optim::{Budget, TestFunction, functions::sphere, paper_optimizers};
+use ddmr::metaheuristics::{Budget, TestFunction, functions::sphere, paper_optimizers};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 

@@ -13,8 +13,8 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group};
-use ddmr::grid::{PaperWorldConfig, PlanRequest, Planner, Pose2, World, paper_world_1};
-use ddmr::sampling::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
+use ddmr::occupancy_grid::{PaperWorldConfig, PlanRequest, Planner, Pose2, World, paper_world_1};
+use ddmr::sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
 
 const SEEDS: u64 = 20;
 

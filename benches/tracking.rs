@@ -7,12 +7,12 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use ddmr::control::{
+use ddmr::kinematics::{DiffDrive, Integrator};
+use ddmr::metaheuristics::{Bounds, Budget, Hbpo, Memo, Optimizer};
+use ddmr::pid_control::{
     Circle, ContinuousConfig, Derivative, Infinity, Kanayama, KanayamaCost, KanayamaGains, SimConfig,
     TrackingController, TrackingCost, TrackingGains, simulate, simulate_continuous,
 };
-use ddmr::kinematics::{DiffDrive, Integrator};
-use ddmr::optim::{Bounds, Budget, Hbpo, Memo, Optimizer};
 use ddmr::rng::{ChaCha8Rng, SeedableRng};
 
 /// A hand-picked (not optimised) gain set that tracks both references.
@@ -146,7 +146,7 @@ fn continuous(c: &mut Criterion) {
         ),
         (
             "circle_tight",
-            ContinuousConfig::default().with_ode(ddmr::control::ode::OdeOptions::tight()),
+            ContinuousConfig::default().with_ode(ddmr::pid_control::ode::OdeOptions::tight()),
         ),
     ];
     for (name, config) in setups {

@@ -11,7 +11,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use ddmr::optim::{Bounds, Budget, WithDim, by_name};
+use ddmr::metaheuristics::{Bounds, Budget, WithDim, by_name};
 use ddmr::prelude::*;
 
 #[path = "../examples/support/spring_pid.rs"]

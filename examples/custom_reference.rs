@@ -1,7 +1,7 @@
 //! Tracks your own reference trajectory: a square with rounded corners,
-//! written here by implementing `ddmr::control::Reference` (`sample`,
+//! written here by implementing `ddmr::pid_control::Reference` (`sample`,
 //! `duration`, `start_time`), driven at constant speed. One lap is tracked
-//! in closed loop (`ddmr::control::simulate`) by the paper's two-PID
+//! in closed loop (`ddmr::pid_control::simulate`) by the paper's two-PID
 //! `TrackingController` with hand-picked gains and by the `Kanayama`
 //! feedforward tracker, both starting off the path; the RMS position errors
 //! of both are printed.
@@ -10,10 +10,10 @@
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 
-use ddmr::control::{
+use ddmr::kinematics::{DiffDrive, Pose2};
+use ddmr::pid_control::{
     Kanayama, KanayamaGains, Reference, ReferenceSample, SimConfig, TrackingController, TrackingGains, simulate,
 };
-use ddmr::kinematics::{DiffDrive, Pose2};
 
 /// A square of straight sides `side` metres long joined by quarter circles
 /// of radius `corner`, centred on the origin and driven counter-clockwise at

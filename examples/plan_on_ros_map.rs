@@ -1,5 +1,5 @@
 //! Plans on a real ROS `map_server` map: loads the TurtleBot3 world shipped
-//! in the repository (`crates/occupancy-grid/tests/data/turtlebot3_world`),
+//! in the repository (`crates/ddmr-occupancy-grid/tests/data/turtlebot3_world`),
 //! inflates it for a 0.1 m robot, snaps a start and a goal onto free space
 //! with `World::nearest_free`, and plans between them with Hybrid A* and with
 //! a seeded BiRRT. Each path is written as CSV by `Path::to_csv` (`t,x,y,theta,direction`) and
@@ -11,10 +11,10 @@
 use std::fmt::Write as _;
 use std::path::{Path as FsPath, PathBuf};
 
-use ddmr::grid::{OccupancyGrid, Path, PlanRequest, Point, Pose2, RosMapOptions, World};
 use ddmr::hybrid_astar::{HybridAStar, HybridAStarConfig};
+use ddmr::occupancy_grid::{OccupancyGrid, Path, PlanRequest, Point, Pose2, RosMapOptions, World};
 use ddmr::prelude::*;
-use ddmr::sampling::{BiRrt, BiRrtConfig};
+use ddmr::sampling_planners::{BiRrt, BiRrtConfig};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out_dir = std::env::args_os()
@@ -23,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(&out_dir)?;
 
     let yaml =
-        FsPath::new(env!("CARGO_MANIFEST_DIR")).join("crates/occupancy-grid/tests/data/turtlebot3_world/map.yaml");
+        FsPath::new(env!("CARGO_MANIFEST_DIR")).join("crates/ddmr-occupancy-grid/tests/data/turtlebot3_world/map.yaml");
     // Unknown cells count as occupied (the default), so plans stay inside the mapped arena.
     let grid = OccupancyGrid::load_ros_map(&yaml, RosMapOptions::default())?;
     println!(

@@ -34,7 +34,7 @@ use std::fmt::Write as _;
 use std::path::{Path as FsPath, PathBuf};
 use std::time::Duration;
 
-use ddmr::grid::{
+use ddmr::occupancy_grid::{
     Costmap, GRID_PLANNERS, InflationConfig, OccupancyGrid, Path, PlanRequest, PlannerEntry, PlannerSettings, Point,
     Pose2, RosMapOptions, World,
 };
@@ -131,10 +131,14 @@ fn maps(quick: bool) -> Vec<MapSpec> {
 
 /// Every registered planner, in registry order.
 fn registry() -> Vec<&'static PlannerEntry> {
-    [GRID_PLANNERS, ddmr::sampling::PLANNERS, ddmr::hybrid_astar::PLANNERS]
-        .into_iter()
-        .flatten()
-        .collect()
+    [
+        GRID_PLANNERS,
+        ddmr::sampling_planners::PLANNERS,
+        ddmr::hybrid_astar::PLANNERS,
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
 }
 
 /// 4-connected components of the free cells of `grid` (`u32::MAX` for

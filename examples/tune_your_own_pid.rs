@@ -2,13 +2,13 @@
 //! implements `ddmr::kinematics::Plant`) behind an actuator with a
 //! first-order lag, which makes high gains oscillate. The cost is the integral of squared error (ISE) of a unit step
 //! response; it states its dimension (Kp, Ki, Kd) with `WithDim`, and two
-//! optimizers from the registry (`ddmr::optim::by_name`: PSO and the paper's
+//! optimizers from the registry (`ddmr::metaheuristics::by_name`: PSO and the paper's
 //! HBPO) minimise it with the same seed and budget.
 //!
 //! Run with `cargo run --release --example tune_your_own_pid`.
 //! `benches/tune_your_own_pid.rs` times the same cost and one PSO run.
 
-use ddmr::optim::{Bounds, Budget, WithDim, by_name};
+use ddmr::metaheuristics::{Bounds, Budget, WithDim, by_name};
 use ddmr::prelude::*;
 
 #[path = "support/spring_pid.rs"]

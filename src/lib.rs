@@ -4,14 +4,18 @@
 //! This crate is a thin facade: it re-exports the workspace's crates under
 //! short names and holds no logic of its own.
 //!
-//! | module | package (library name) | what it holds |
+//! Each module is one crate of the workspace under its own name without the
+//! `ddmr_` prefix: `ddmr::occupancy_grid` is the crate `ddmr-occupancy-grid`
+//! (library `ddmr_occupancy_grid`), and so on.
+//!
+//! | module | crate | what it holds |
 //! |---|---|---|
-//! | [`kinematics`] | `ddmr-kinematics` | poses, [`Path`](crate::kinematics::Path), [`DiffDrive`](crate::kinematics::DiffDrive), the [`Plant`](crate::kinematics::Plant) trait |
-//! | [`grid`] | `ddmr-occupancy-grid` (`occupancy_grid`) | occupancy grids, moving obstacles, [`World`](crate::grid::World), the [`Planner`](crate::grid::Planner) trait, [`GridAStar`](crate::grid::GridAStar) and [`ThetaStar`](crate::grid::ThetaStar) |
-//! | [`sampling`] | `ddmr-sampling-planners` (`sampling_planners`) | [`Rrt`](crate::sampling::Rrt), [`BiRrt`](crate::sampling::BiRrt), [`RrtStar`](crate::sampling::RrtStar), [`InformedRrtStar`](crate::sampling::InformedRrtStar) |
-//! | [`hybrid_astar`] | `ddmr-hybrid-astar` (`hybrid_astar`) | [`HybridAStar`](crate::hybrid_astar::HybridAStar), Reeds-Shepp and Dubins curves |
-//! | [`optim`] | `ddmr-metaheuristics` (`metaheuristics`) | the [`Optimizer`](crate::optim::Optimizer) trait, PSO, HBPO and others, statistics |
-//! | [`control`] | `ddmr-pid-control` (`pid_control`) | [`Pid`](crate::control::Pid), the paper's [`TrackingController`](crate::control::TrackingController), references, simulation |
+//! | [`kinematics`] | `ddmr-kinematics` | poses, [`Path`](crate::kinematics::Path), [`DiffDrive`](crate::kinematics::DiffDrive), the [`Plant`](crate::kinematics::Plant) trait, parameter validation |
+//! | [`occupancy_grid`] | `ddmr-occupancy-grid` | occupancy grids, moving obstacles, [`World`](crate::occupancy_grid::World), costs, footprints, map files, the [`Planner`](crate::occupancy_grid::Planner) trait |
+//! | [`sampling_planners`] | `ddmr-sampling-planners` | [`Rrt`](crate::sampling_planners::Rrt), [`BiRrt`](crate::sampling_planners::BiRrt), [`RrtStar`](crate::sampling_planners::RrtStar), [`InformedRrtStar`](crate::sampling_planners::InformedRrtStar) |
+//! | [`hybrid_astar`] | `ddmr-hybrid-astar` | [`HybridAStar`](crate::hybrid_astar::HybridAStar), Reeds-Shepp and Dubins curves |
+//! | [`metaheuristics`] | `ddmr-metaheuristics` | the [`Optimizer`](crate::metaheuristics::Optimizer) trait, PSO, HBPO and others, statistics |
+//! | [`pid_control`] | `ddmr-pid-control` | [`Pid`](crate::pid_control::Pid), the paper's [`TrackingController`](crate::pid_control::TrackingController), references, simulation |
 //! | [`navigation`] | `ddmr-navigation` | the [`Navigator`](crate::navigation::Navigator): plan, follow, replan, intercept |
 //!
 //! What each crate holds is in the crate table of the
@@ -27,8 +31,8 @@
 //!
 //! ```
 //! use ddmr::prelude::*;
-//! use ddmr::grid::{OccupancyGrid, Point, World};
-//! use ddmr::optim::{Bounds, Budget, Pso};
+//! use ddmr::occupancy_grid::{OccupancyGrid, Point, World};
+//! use ddmr::metaheuristics::{Bounds, Budget, Pso};
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let world = World::new(OccupancyGrid::new(20, 20, 0.5, Point::origin())?, 0.3)?;
 //! let start = world.sample_free(&mut ChaCha8Rng::seed_from_u64(1), 0.0).ok_or("no free point")?;
@@ -43,7 +47,7 @@
 //! ```
 //!
 //! Cargo feature `parallel` (on by default) passes through to
-//! `metaheuristics/parallel`: optimizers built `with_parallel(true)`
+//! `ddmr-metaheuristics/parallel`: optimizers built `with_parallel(true)`
 //! evaluate a population with rayon (bit-identical results either way).
 //! Cargo feature `serde` (off by default) turns on every crate's `serde`
 //! feature: `Serialize`/`Deserialize` for poses, paths, plans, planner and
@@ -66,19 +70,19 @@
 //! ```
 
 #[doc(inline)]
+pub use ddmr_hybrid_astar as hybrid_astar;
+#[doc(inline)]
 pub use ddmr_kinematics as kinematics;
+#[doc(inline)]
+pub use ddmr_metaheuristics as metaheuristics;
 #[doc(inline)]
 pub use ddmr_navigation as navigation;
 #[doc(inline)]
-pub use hybrid_astar;
+pub use ddmr_occupancy_grid as occupancy_grid;
 #[doc(inline)]
-pub use metaheuristics as optim;
+pub use ddmr_pid_control as pid_control;
 #[doc(inline)]
-pub use occupancy_grid as grid;
-#[doc(inline)]
-pub use pid_control as control;
-#[doc(inline)]
-pub use sampling_planners as sampling;
+pub use ddmr_sampling_planners as sampling_planners;
 
 /// The README's examples, compiled and run as doc tests.
 #[doc = include_str!("../README.md")]
@@ -95,8 +99,8 @@ pub mod rng {
 
 /// The narrow trait interfaces and the seeded RNG, for a glob import.
 pub mod prelude {
-    pub use crate::grid::Planner;
     pub use crate::kinematics::Plant;
-    pub use crate::optim::Optimizer;
+    pub use crate::metaheuristics::Optimizer;
+    pub use crate::occupancy_grid::Planner;
     pub use crate::rng::{ChaCha8Rng, SeedableRng};
 }

@@ -3,12 +3,12 @@
 
 use std::error::Error;
 
-use ddmr::grid::{OccupancyGrid, PlanRequest, Point, Pose2, World};
 use ddmr::hybrid_astar::{HybridAStar, HybridAStarConfig};
 use ddmr::kinematics::DiffDrive;
 use ddmr::navigation::NavConfig;
+use ddmr::occupancy_grid::{OccupancyGrid, PlanRequest, Point, Pose2, World};
 use ddmr::prelude::*;
-use ddmr::sampling::{Rrt, RrtConfig};
+use ddmr::sampling_planners::{Rrt, RrtConfig};
 
 fn boxed<T, E: Error + 'static>(result: Result<T, E>) -> Box<dyn Error> {
     match result {

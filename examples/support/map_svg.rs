@@ -7,7 +7,7 @@
 
 use std::fmt::Write as _;
 
-use ddmr::grid::{Costmap, INSCRIBED_INFLATED_OBSTACLE, LETHAL_OBSTACLE, OccupancyGrid, Path, Point};
+use ddmr::occupancy_grid::{Costmap, INSCRIBED_INFLATED_OBSTACLE, LETHAL_OBSTACLE, OccupancyGrid, Path, Point};
 
 /// The most blocks along the longer side of the picture.
 const MAX_PIXELS: usize = 700;

@@ -18,7 +18,7 @@
 //! distance as the heuristic, and only edges tangent to the blocked region
 //! at their corner ends (a shortest path never turns anywhere else).
 
-use occupancy_grid::{Point, World};
+use ddmr_occupancy_grid::{Point, World};
 
 /// A corner of the blocked region: grid point `(x, y)` (in cells) and the
 /// quadrant `(qx, qy)` of a blocked cell beside it. A shortest path only

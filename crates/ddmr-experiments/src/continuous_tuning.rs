@@ -12,8 +12,8 @@
 //! start (the origin) and wheel limit (40 rad/s).
 
 use ddmr_kinematics::DiffDrive;
-use metaheuristics::Objective;
-use pid_control::{
+use ddmr_metaheuristics::Objective;
+use ddmr_pid_control::{
     ContinuousConfig, ContinuousRun, ControlError, DIVERGED_COST, Reference, SimConfig, TrackingController,
     TrackingGains, simulate_continuous,
 };
@@ -164,7 +164,7 @@ impl Objective for ContinuousCost<'_> {
 pub fn continuous_metrics(cost: &ContinuousCost<'_>, gains: &[f64]) -> RunMetrics {
     let run = cost.run(gains).ok();
     let m = run.as_ref().map(|r| &r.metrics);
-    let get = |f: fn(&pid_control::TrackingMetrics) -> f64| m.map_or(f64::NAN, f);
+    let get = |f: fn(&ddmr_pid_control::TrackingMetrics) -> f64| m.map_or(f64::NAN, f);
     RunMetrics {
         ise: cost_of(run.as_ref()),
         mean_abs_theta_error: get(|m| m.mean_abs_heading_error),

@@ -9,16 +9,16 @@ pub enum ExperimentError {
     Kinematics(#[from] ddmr_kinematics::KinematicsError),
     /// The controller or simulation rejected a parameter.
     #[error("invalid tracking set-up: {0}")]
-    Control(#[from] pid_control::ControlError),
+    Control(#[from] ddmr_pid_control::ControlError),
     /// The optimizer rejected its bounds or budget.
     #[error("invalid optimizer set-up: {0}")]
-    Optimize(#[from] metaheuristics::OptimizeError),
+    Optimize(#[from] ddmr_metaheuristics::OptimizeError),
     /// A world could not be built.
     #[error("invalid world: {0}")]
-    Grid(#[from] occupancy_grid::GridError),
+    Grid(#[from] ddmr_occupancy_grid::GridError),
     /// A registered planner could not be built for its settings.
     #[error("invalid planner set-up: {0}")]
-    Plan(#[from] occupancy_grid::PlanError),
+    Plan(#[from] ddmr_occupancy_grid::PlanError),
     /// A set-up names a planner that no registry has.
     #[error("no registered planner has the id {0:?}; see ddmr_experiments::planning::all_planner_ids")]
     UnknownPlanner(String),

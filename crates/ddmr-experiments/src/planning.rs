@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use ddmr_kinematics::{DiffDrive, Pose2};
 use ddmr_navigation::{NavConfig, NavigationRecord, Navigator};
-use occupancy_grid::{
+use ddmr_occupancy_grid::{
     Goal, MovingObstacle, PaperScenario, PaperWorldConfig, Plan, PlanLimits, PlannerEntry, PlannerSettings,
     find_planner, paper_world_1, paper_world_2,
 };
@@ -24,9 +24,9 @@ use crate::tracking::RunObserver;
 /// crate adds its registry to this list.
 pub fn registries() -> [&'static [PlannerEntry]; 3] {
     [
-        sampling_planners::PLANNERS,
-        hybrid_astar::PLANNERS,
-        occupancy_grid::GRID_PLANNERS,
+        ddmr_sampling_planners::PLANNERS,
+        ddmr_hybrid_astar::PLANNERS,
+        ddmr_occupancy_grid::GRID_PLANNERS,
     ]
 }
 
@@ -268,7 +268,7 @@ pub struct WorldRecord {
     pub goals: Vec<(MotionRecord, f64)>,
 }
 
-fn motion_record(m: &occupancy_grid::LinearMotion) -> MotionRecord {
+fn motion_record(m: &ddmr_occupancy_grid::LinearMotion) -> MotionRecord {
     MotionRecord {
         start: [m.start().x, m.start().y],
         target: [m.target().x, m.target().y],

@@ -8,7 +8,7 @@ use crate::planning::{PlanningRun, RRT_STAR, WorldRecord, all_planner_ids, paper
 use crate::summary::{Summary, med_iqr, median};
 use crate::table::{Table, fmt_sig};
 use crate::{ExperimentError, Figure};
-use occupancy_grid::PlannerEntry;
+use ddmr_occupancy_grid::PlannerEntry;
 
 fn group<'a>(runs: &'a [PlanningRun], w: u8, g: usize, p: &str) -> Vec<&'a PlanningRun> {
     runs.iter()

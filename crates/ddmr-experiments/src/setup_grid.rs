@@ -22,7 +22,7 @@
 use std::time::Instant;
 
 use ddmr_kinematics::{DiffDrive, Pose2};
-use pid_control::{
+use ddmr_pid_control::{
     ContinuousConfig, HeadingError, Pid, PidGains, SimConfig, TrackingController, TrackingGains, TrackingMetrics,
     simulate, simulate_continuous,
 };

@@ -1,7 +1,7 @@
 //! Order statistics for reporting results over seeds: the workspace's one
 //! [`Summary`] (from metaheuristics) and the tables' "median [q1, q3]" cell.
 
-pub use metaheuristics::{Summary, quantile};
+pub use ddmr_metaheuristics::{Summary, quantile};
 
 use crate::table::fmt_sig;
 

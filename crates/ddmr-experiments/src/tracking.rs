@@ -6,8 +6,8 @@
 use std::time::Instant;
 
 use ddmr_kinematics::{DiffDrive, Pose2};
-use metaheuristics::{Bounds, Budget, Memo, OptimizerEntry};
-use pid_control::{
+use ddmr_metaheuristics::{Bounds, Budget, Memo, OptimizerEntry};
+use ddmr_pid_control::{
     Circle, Infinity, Kanayama, KanayamaCost, KanayamaGains, Reference, SimConfig, Step, Trace, TrackingController,
     TrackingCost, TrackingGains, simulate, step_metrics,
 };
@@ -253,7 +253,7 @@ pub fn trace_of(
 
 /// The body velocity the wheels actually produced at a sample (the
 /// controller's command after the wheel limit).
-pub fn applied_twist(robot: &DiffDrive, sample: &pid_control::TraceSample) -> ddmr_kinematics::Twist {
+pub fn applied_twist(robot: &DiffDrive, sample: &ddmr_pid_control::TraceSample) -> ddmr_kinematics::Twist {
     robot.to_twist(sample.wheels)
 }
 
@@ -318,7 +318,7 @@ fn seed_for(trajectory: Trajectory, seed: usize) -> u64 {
 
 /// Runs every (trajectory, controller, optimizer, seed) of `setup`, the runs in parallel
 /// (each optimizer evaluates serially, so results do not depend on the thread count).
-/// The optimizers are every entry of [`metaheuristics::registry()`] with its
+/// The optimizers are every entry of [`ddmr_metaheuristics::registry()`] with its
 /// default parameters, in registration order: a newly registered optimizer
 /// runs here (and appears in the report) without an edit to this crate.
 ///
@@ -343,7 +343,7 @@ pub(crate) fn tracking_jobs(setup: &TrackingSetup, shard: Shard) -> Vec<Tracking
             kinds.push(ControllerKind::Kanayama);
         }
         for kind in kinds {
-            for entry in metaheuristics::registry() {
+            for entry in ddmr_metaheuristics::registry() {
                 for seed in 0..setup.seeds {
                     part.push((t, kind, entry, seed));
                 }
@@ -454,13 +454,13 @@ pub fn run_tracking_shard(
 /// The paper's published gains (Tables III, VI, VIII) and costs (Tables IV,
 /// V, VII), for checking them against our simulation.
 pub mod paper {
-    use pid_control::TrackingGains;
+    use ddmr_pid_control::TrackingGains;
 
     use super::Trajectory;
 
     /// Optimizer names in the paper's table order: the rows of every table
     /// below. Published data, keyed by these names; which optimizers run
-    /// comes from [`metaheuristics::registry()`], not from here.
+    /// comes from [`ddmr_metaheuristics::registry()`], not from here.
     pub const ALGORITHMS: [&str; 6] = ["BWOA", "SSA", "CSA", "FPA", "PSO", "HBPO"];
 
     /// The optimizer whose superiority is the paper's hypothesis ("HBPO

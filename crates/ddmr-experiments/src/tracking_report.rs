@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use metaheuristics::mann_whitney_u;
+use ddmr_metaheuristics::mann_whitney_u;
 
 use crate::ExperimentError;
 use crate::summary::{med_iqr, median, quantile};

@@ -3,8 +3,8 @@
 //! error; the pid-control presets are the paper's published HBPO rows.
 
 use ddmr_experiments::tracking::{TrackingSetup, Trajectory, paper};
-use metaheuristics::{Bounds, Budget, OptimizeError, Optimizer, Pso, WithDim};
-use pid_control::{Circle, TrackingCost, TrackingGains};
+use ddmr_metaheuristics::{Bounds, Budget, OptimizeError, Optimizer, Pso, WithDim};
+use ddmr_pid_control::{Circle, TrackingCost, TrackingGains};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -61,8 +61,8 @@ fn the_gain_presets_are_the_papers_hbpo_rows() {
 fn the_continuous_cost_is_the_continuous_loops_ise_and_infinite_when_it_diverges() {
     use ddmr_experiments::continuous_tuning::{ContinuousCost, ContinuousTuning};
     use ddmr_kinematics::DiffDrive;
-    use metaheuristics::Objective;
-    use pid_control::{TrackingController, simulate_continuous};
+    use ddmr_metaheuristics::Objective;
+    use ddmr_pid_control::{TrackingController, simulate_continuous};
 
     let setup = TrackingSetup::quick(1);
     let robot = setup.robot().expect("valid");

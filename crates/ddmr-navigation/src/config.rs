@@ -2,7 +2,7 @@
 //! margins, prediction model and planner limits.
 
 use ddmr_kinematics::validate;
-use occupancy_grid::PlanLimits;
+use ddmr_occupancy_grid::PlanLimits;
 
 use crate::error::{NavError, non_negative, positive};
 
@@ -268,7 +268,7 @@ impl NavConfig {
 
     /// Extra clearance in metres added to the robot when planning (default
     /// 0.3 m; a disc's radius grows by it, a polygon footprint is padded by
-    /// it on every side, [`World::with_padding`](occupancy_grid::World::with_padding)),
+    /// it on every side, [`World::with_padding`](ddmr_occupancy_grid::World::with_padding)),
     /// so that tracking errors do not turn a grazing plan
     /// into a collision. Collisions are always checked with the true
     /// radius; the predicted-collision check uses the plan's radius minus

@@ -1,8 +1,8 @@
 //! The crate's error type.
 
 use ddmr_kinematics::validate::{self, ParamError};
-use occupancy_grid::{GridError, PlanError};
-use pid_control::ControlError;
+use ddmr_occupancy_grid::{GridError, PlanError};
+use ddmr_pid_control::ControlError;
 
 /// Why a navigator could not be configured or a run could not start.
 ///

@@ -4,8 +4,8 @@
 use core::f64::consts::PI;
 
 use ddmr_kinematics::{DiffDrive, Pose2, Twist};
-use occupancy_grid::Direction;
-use pid_control::{AntiWindup, Controller, TrackingController, TrackingGains};
+use ddmr_occupancy_grid::Direction;
+use ddmr_pid_control::{AntiWindup, Controller, TrackingController, TrackingGains};
 
 use crate::error::{NavError, non_negative, positive};
 use crate::tracked::TrackedPath;
@@ -300,7 +300,7 @@ impl PurePursuit {
 
 impl Follower for PurePursuit {
     fn command(&mut self, path: &TrackedPath, pose: &Pose2, _t: f64, dt: f64) -> Twist {
-        let here = occupancy_grid::Point::new(pose.x, pose.y);
+        let here = ddmr_occupancy_grid::Point::new(pose.x, pose.y);
         let speed = self.speed.unwrap_or(path.speed());
         // Progress only moves forward, by at most what a fast robot could cover.
         let reach = self.progress + 2.0 * self.lookahead + 4.0 * speed * dt;
@@ -352,7 +352,7 @@ mod tests {
     use approx::assert_abs_diff_eq;
     use ddmr_kinematics::Plant;
     use ddmr_kinematics::validate::{Expected, ParamError};
-    use occupancy_grid::{Path, Point};
+    use ddmr_occupancy_grid::{Path, Point};
 
     fn straight(len: f64) -> TrackedPath {
         TrackedPath::new(
@@ -425,13 +425,13 @@ mod tests {
         let path = straight(30.0);
         let mut f = ReferenceFollower::paper(drive).unwrap();
         // Start at the stand-off behind the reference, where e_d = 0.
-        let mut pose = Pose2::new(-pid_control::DEFAULT_STANDOFF, 0.0, 0.0);
+        let mut pose = Pose2::new(-ddmr_pid_control::DEFAULT_STANDOFF, 0.0, 0.0);
         let dt = 0.001;
         let mut worst: f64 = 0.0;
         for k in 0..10_000 {
             let t = f64::from(k) * dt;
             pose = drive.step(&pose, &f.command(&path, &pose, t, dt), dt);
-            let lag = path.sample(t + dt).pose.x - pose.x - pid_control::DEFAULT_STANDOFF;
+            let lag = path.sample(t + dt).pose.x - pose.x - ddmr_pid_control::DEFAULT_STANDOFF;
             let ideal = (t + dt) * libm::exp(-3.0 * (t + dt));
             assert!((lag - ideal).abs() < 0.005, "t = {t}: lag {lag}, PI model {ideal}");
             worst = worst.max(lag);

@@ -1,5 +1,5 @@
 //! The closed loop for a two-wheel differential-drive robot in a dynamic
-//! world: plan with any [`Planner`](occupancy_grid::Planner), follow the path
+//! world: plan with any [`Planner`](ddmr_occupancy_grid::Planner), follow the path
 //! with the paper's PID tracker, replan, and intercept a moving goal.
 //!
 //! Section IV.D of Hassan, Abed and Al-Hussaibi, "Path Planning and
@@ -31,7 +31,7 @@
 //! ```
 //! use ddmr_kinematics::{DiffDrive, Pose2};
 //! use ddmr_navigation::Navigator;
-//! use occupancy_grid::{
+//! use ddmr_occupancy_grid::{
 //!     Goal, MovingObstacle, ObstacleShape, OccupancyGrid, Path, Plan, PlanError, PlanRequest, PlanStats, Planner,
 //!     Point, StopReason, World,
 //! };
@@ -66,10 +66,10 @@
 //!
 //! ## Related crates
 //!
-//! Plans with any [`Planner`](occupancy_grid::Planner) of
-//! [`occupancy_grid`] (e.g. [`ddmr-sampling-planners`](https://docs.rs/ddmr-sampling-planners)
+//! Plans with any [`Planner`](ddmr_occupancy_grid::Planner) of
+//! [`ddmr_occupancy_grid`] (e.g. [`ddmr-sampling-planners`](https://docs.rs/ddmr-sampling-planners)
 //! or [`ddmr-hybrid-astar`](https://docs.rs/ddmr-hybrid-astar)), follows the
-//! path with the controllers of [`pid_control`], and drives a
+//! path with the controllers of [`ddmr_pid_control`], and drives a
 //! [`DiffDrive`](ddmr_kinematics::DiffDrive) of [`ddmr_kinematics`]; the
 //! facade [`ddmr`](https://docs.rs/ddmr) re-exports them all.
 //!

@@ -2,8 +2,8 @@
 
 use ddmr_kinematics::validate::{Expected, ParamError};
 use ddmr_kinematics::{DiffDrive, Pose2};
-use occupancy_grid::{PlanError, Planner, Point, World};
-use pid_control::check_time_interval;
+use ddmr_occupancy_grid::{PlanError, Planner, Point, World};
+use ddmr_pid_control::check_time_interval;
 
 use crate::config::NavConfig;
 use crate::error::NavError;
@@ -72,7 +72,7 @@ struct StaticWorlds {
 }
 
 /// Drives a differential-drive robot through a dynamic [`World`] to a
-/// (possibly moving) [`Goal`](occupancy_grid::Goal): it plans with any [`Planner`], follows the
+/// (possibly moving) [`Goal`](ddmr_occupancy_grid::Goal): it plans with any [`Planner`], follows the
 /// plan with a [`Follower`], checks the remaining plan against the
 /// predicted obstacles, replans when needed, and aims a moving goal where
 /// it will be on arrival.
@@ -142,9 +142,9 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
     /// time limit holds more than [`MAX_STEPS`] steps, or the clock stops
     /// resolving a step somewhere in the run (naming `start_time`,
     /// `time_limit` or `horizon`; the rule is pid-control's
-    /// [`STEP_RESOLUTION`](pid_control::STEP_RESOLUTION): every time `t`
+    /// [`STEP_RESOLUTION`](ddmr_pid_control::STEP_RESOLUTION): every time `t`
     /// from the start to the end of the run, plus the horizon when
-    /// replanning, satisfies `|t| <= `[`max_resolved_time`](pid_control::max_resolved_time)`(dt)`
+    /// replanning, satisfies `|t| <= `[`max_resolved_time`](ddmr_pid_control::max_resolved_time)`(dt)`
     /// for the simulation step `dt` and, when replanning, for the
     /// predicted-collision check's `check_spacing / nominal_speed`), and
     /// [`NavError::Grid`] when the planning radius is rejected.

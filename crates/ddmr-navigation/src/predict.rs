@@ -3,7 +3,7 @@
 
 use std::borrow::Cow;
 
-use occupancy_grid::{Goal, GridError, LinearMotion, MovingObstacle, Point, World};
+use ddmr_occupancy_grid::{Goal, GridError, LinearMotion, MovingObstacle, Point, World};
 
 use crate::config::Prediction;
 
@@ -118,7 +118,7 @@ pub fn intercept(
 mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
-    use occupancy_grid::{ObstacleShape, OccupancyGrid};
+    use ddmr_occupancy_grid::{ObstacleShape, OccupancyGrid};
 
     fn world() -> World {
         let g = OccupancyGrid::new(100, 100, 1.0, Point::origin()).unwrap();

@@ -3,7 +3,7 @@
 use std::time::Duration;
 
 use ddmr_kinematics::{Pose2, Twist};
-use occupancy_grid::{Plan, PlanError, Point};
+use ddmr_occupancy_grid::{Plan, PlanError, Point};
 
 /// Writes a value as its `Display` message (a planning error in a
 /// serialised [`Outcome::NoPath`]).

@@ -2,8 +2,8 @@
 //! time-parameterised reference.
 
 use ddmr_kinematics::Pose2;
-use occupancy_grid::{Direction, Path, Point};
-use pid_control::{ControlError, PathReference, Reference, ReferenceSample};
+use ddmr_occupancy_grid::{Direction, Path, Point};
+use ddmr_pid_control::{ControlError, PathReference, Reference, ReferenceSample};
 
 use crate::error::{NavError, positive};
 

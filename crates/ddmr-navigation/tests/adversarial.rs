@@ -8,8 +8,8 @@ mod strategies;
 
 use ddmr_kinematics::Pose2;
 use ddmr_navigation::{NavConfig, Navigator, Outcome};
-use occupancy_grid::testing::{MisbehavingPlanner, Misbehaviour};
-use occupancy_grid::{Point, World};
+use ddmr_occupancy_grid::testing::{MisbehavingPlanner, Misbehaviour};
+use ddmr_occupancy_grid::{Point, World};
 use strategies::{empty_world, fixed_goal, robot};
 
 /// A 20 x 10 m world with a wall across the straight line from start to goal.

@@ -8,11 +8,11 @@
 
 mod strategies;
 
+use ddmr_hybrid_astar::{HybridAStar, HybridAStarConfig};
 use ddmr_kinematics::Pose2;
 use ddmr_navigation::{NavConfig, NavigationRecord, Navigator, Outcome};
-use hybrid_astar::{HybridAStar, HybridAStarConfig};
-use occupancy_grid::{Goal, PaperScenario, PaperWorldConfig, Planner, paper_world_1, paper_world_2};
-use sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig};
+use ddmr_occupancy_grid::{Goal, PaperScenario, PaperWorldConfig, Planner, paper_world_1, paper_world_2};
+use ddmr_sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig};
 use strategies::{heading, robot};
 
 const SEEDS: u64 = 3;

@@ -7,7 +7,7 @@ use ddmr_kinematics::Pose2;
 use ddmr_navigation::{
     NavConfig, NavigationRecord, Navigator, Outcome, Prediction, TrackedPath, intercept, predicted_collision,
 };
-use occupancy_grid::{Goal, MotionPolicy, MovingObstacle, Path, Point, World};
+use ddmr_occupancy_grid::{Goal, MotionPolicy, MovingObstacle, Path, Point, World};
 use proptest::prelude::*;
 use strategies::{DetourPlanner, Scenario, heading, pose_at, robot, scenario};
 
@@ -290,7 +290,7 @@ proptest! {
         goal_speed in 0.05f64..0.6,
     ) {
         let world = World::new(
-            occupancy_grid::OccupancyGrid::new(100, 100, 1.0, Point::origin()).unwrap(), 0.2).unwrap();
+            ddmr_occupancy_grid::OccupancyGrid::new(100, 100, 1.0, Point::origin()).unwrap(), 0.2).unwrap();
         // The goal's target lies far beyond the map, so it never stops on the way.
         let target = Point::new(g0.0 + 1e4 * libm::cos(dir), g0.1 + 1e4 * libm::sin(dir));
         let goal = Goal::moving(Point::new(g0.0, g0.1), target, goal_speed, 0.5).unwrap();

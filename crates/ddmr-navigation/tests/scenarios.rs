@@ -10,7 +10,7 @@ use ddmr_kinematics::validate::{Expected, ParamError};
 use ddmr_navigation::{
     Event, NavConfig, NavError, Navigator, Outcome, Prediction, PurePursuit, ReplanReason, TrackedPath,
 };
-use occupancy_grid::{Goal, MotionPolicy, PlanError, Point};
+use ddmr_occupancy_grid::{Goal, MotionPolicy, PlanError, Point};
 use strategies::{BlindPlanner, DetourPlanner, FailingPlanner, disc, empty_world, fixed_goal, robot};
 
 fn cv_config(replanning: bool) -> NavConfig {
@@ -178,10 +178,10 @@ fn moving_goal_is_intercepted() {
 
 #[test]
 fn collision_with_a_wall_is_reported() {
-    let mut grid = occupancy_grid::OccupancyGrid::new(200, 100, 0.1, Point::origin()).unwrap();
+    let mut grid = ddmr_occupancy_grid::OccupancyGrid::new(200, 100, 0.1, Point::origin()).unwrap();
     grid.fill_rect(Point::new(10.0, 0.0), Point::new(10.5, 10.0), true)
         .unwrap();
-    let world = occupancy_grid::World::new(grid, 0.2).unwrap();
+    let world = ddmr_occupancy_grid::World::new(grid, 0.2).unwrap();
     let mut nav = Navigator::new(world.clone(), robot(), BlindPlanner).unwrap();
     let record = nav.run(Pose2::new(2.0, 5.0, 0.0), &fixed_goal(18.0, 5.0)).unwrap();
     match record.outcome {
@@ -349,7 +349,7 @@ fn record_lengths_and_times() {
 fn any_pid_control_controller_can_follow() {
     // Kanayama's feedforward tracker through the same replanning scenario.
     let world = empty_world(20.0, 10.0).with_obstacle(disc(1.0, (10.0, 9.0), (10.0, 5.0), 1.0));
-    let kanayama = pid_control::Kanayama::new(pid_control::KanayamaGains::default())
+    let kanayama = ddmr_pid_control::Kanayama::new(ddmr_pid_control::KanayamaGains::default())
         .unwrap()
         .with_drive(robot());
     let nav = Navigator::new(world, robot(), DetourPlanner::new())
@@ -366,11 +366,11 @@ fn any_pid_control_controller_can_follow() {
 /// Records the footprint of every world it plans in, and drives straight.
 #[derive(Default)]
 struct FootprintRecorder {
-    seen: Vec<occupancy_grid::Footprint>,
+    seen: Vec<ddmr_occupancy_grid::Footprint>,
 }
 
-impl occupancy_grid::Planner for FootprintRecorder {
-    fn plan(&mut self, request: &occupancy_grid::PlanRequest<'_>) -> Result<occupancy_grid::Plan, PlanError> {
+impl ddmr_occupancy_grid::Planner for FootprintRecorder {
+    fn plan(&mut self, request: &ddmr_occupancy_grid::PlanRequest<'_>) -> Result<ddmr_occupancy_grid::Plan, PlanError> {
         self.seen.push(request.world.footprint().clone());
         strategies::BlindPlanner.plan(request)
     }
@@ -378,7 +378,7 @@ impl occupancy_grid::Planner for FootprintRecorder {
 
 #[test]
 fn the_safety_margin_pads_a_footprint_instead_of_replacing_it_by_a_disc() {
-    use occupancy_grid::Footprint;
+    use ddmr_occupancy_grid::Footprint;
     let rect = Footprint::rectangle(0.8, 0.4).unwrap();
     let world = empty_world(20.0, 10.0).with_footprint(rect.clone());
     let nav = Navigator::new(world.clone(), robot(), FootprintRecorder::default()).unwrap();

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use ddmr_kinematics::{Pose2, Twist};
 use ddmr_navigation::{NavConfig, Outcome, PlanRecord, PlanningTime, Prediction, ReplanReason, TrajectorySample};
-use occupancy_grid::{Path, Plan, PlanError, PlanLimits, PlanStats, Point};
+use ddmr_occupancy_grid::{Path, Plan, PlanError, PlanLimits, PlanStats, Point};
 use serde::{Serialize, de::DeserializeOwned};
 
 fn round_trip<T: Serialize + DeserializeOwned + PartialEq + std::fmt::Debug>(value: &T) {

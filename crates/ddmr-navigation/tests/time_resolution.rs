@@ -7,8 +7,8 @@ mod strategies;
 use ddmr_kinematics::Pose2;
 use ddmr_kinematics::validate::ParamError;
 use ddmr_navigation::{NavConfig, NavError, Navigator, TrackedPath, predicted_collision};
-use occupancy_grid::{Path, Point};
-use pid_control::max_resolved_time;
+use ddmr_occupancy_grid::{Path, Point};
+use ddmr_pid_control::max_resolved_time;
 use proptest::prelude::*;
 use strategies::{DetourPlanner, disc, empty_world, fixed_goal, robot};
 

@@ -5,15 +5,18 @@
 use std::time::Instant;
 
 use ddmr_kinematics::Pose2;
-use metaheuristics::{Budget, Optimizer, Pso, TestFunction, WithDim};
-use occupancy_grid::{OccupancyGrid, PlanRequest, PlannerSettings, Point, World, find_planner};
+use ddmr_metaheuristics::{Budget, Optimizer, Pso, TestFunction, WithDim};
+use ddmr_occupancy_grid::{OccupancyGrid, PlanRequest, PlannerSettings, Point, World, find_planner};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let world = World::new(OccupancyGrid::new(50, 50, 0.1, Point::origin())?, 0.1)?;
     let request = PlanRequest::new(&world, Pose2::new(0.5, 0.5, 0.0), Pose2::new(4.5, 4.5, 0.0));
-    let registries = [sampling_planners::PLANNERS, &[occupancy_grid::STRAIGHT_LINE][..]];
+    let registries = [
+        ddmr_sampling_planners::PLANNERS,
+        &[ddmr_occupancy_grid::STRAIGHT_LINE][..],
+    ];
     for id in ["StraightLine", "BiRrt"] {
         let entry = find_planner(&registries, id).ok_or("registered")?;
         let mut planner = (entry.build)(&PlannerSettings::default(), 1)?;

@@ -2,12 +2,12 @@
 //! the metrics.
 
 use ddmr_kinematics::{DiffDrive, Integrator, Plant, Twist, WheelSpeeds};
-use numpy::{AllowTypeChange, PyArray1, PyArrayLike1, PyArrayLike2};
-use pid_control::{
+use ddmr_pid_control::{
     AntiWindup, Circle, Controller, DEFAULT_STANDOFF, Infinity, Kanayama, KanayamaCost, KanayamaGains, PathReference,
     Reference, ReferenceSample, SimConfig, Step, StepMetrics, TrackingController, TrackingCost, TrackingGains,
     TrackingMetrics, simulate as rust_simulate,
 };
+use numpy::{AllowTypeChange, PyArray1, PyArrayLike1, PyArrayLike2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -494,7 +494,7 @@ fn metrics_dict<'py>(py: Python<'py>, m: &TrackingMetrics) -> PyResult<Bound<'py
 /// ``standoff`` defaults to the controller's; ``wheel_model`` (for the
 /// recorded wheel speeds) defaults to ``robot``.
 #[pyfunction]
-#[pyo3(signature = (reference, controller, *, robot = None, dt = pid_control::DEFAULT_DT, duration = None,
+#[pyo3(signature = (reference, controller, *, robot = None, dt = ddmr_pid_control::DEFAULT_DT, duration = None,
     start_time = None, initial_pose = None, standoff = None, wheel_model = None, divergence_distance = None,
     metrics_from = None))]
 #[allow(clippy::too_many_arguments)]
@@ -533,7 +533,7 @@ pub(crate) fn simulate<'py>(
     })?;
     let s = trace.samples();
     let d = PyDict::new(py);
-    let col = |f: &dyn Fn(&pid_control::TraceSample) -> f64| vec_array(py, s.iter().map(f).collect());
+    let col = |f: &dyn Fn(&ddmr_pid_control::TraceSample) -> f64| vec_array(py, s.iter().map(f).collect());
     d.set_item("t", col(&|s| s.t))?;
     d.set_item("x", col(&|s| s.pose.x))?;
     d.set_item("y", col(&|s| s.pose.y))?;

@@ -1,8 +1,8 @@
 //! `Footprint`, `Costmap` and the Nav2 cost constants.
 
+use ddmr_occupancy_grid::{Costmap, Footprint, InflationConfig, Point, UnknownCells};
 use numpy::ndarray::{Array2, ArrayView2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
-use occupancy_grid::{Costmap, Footprint, InflationConfig, Point, UnknownCells};
 use pyo3::prelude::*;
 
 use crate::convert::{describe, point, point_tuple, points, rows_array};
@@ -385,12 +385,12 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyFootprint>()?;
     m.add_class::<PyCostmap>()?;
     m.add_function(wrap_pyfunction!(inflation_cost, m)?)?;
-    m.add("FREE_SPACE", occupancy_grid::FREE_SPACE)?;
+    m.add("FREE_SPACE", ddmr_occupancy_grid::FREE_SPACE)?;
     m.add(
         "INSCRIBED_INFLATED_OBSTACLE",
-        occupancy_grid::INSCRIBED_INFLATED_OBSTACLE,
+        ddmr_occupancy_grid::INSCRIBED_INFLATED_OBSTACLE,
     )?;
-    m.add("LETHAL_OBSTACLE", occupancy_grid::LETHAL_OBSTACLE)?;
-    m.add("NO_INFORMATION", occupancy_grid::NO_INFORMATION)?;
+    m.add("LETHAL_OBSTACLE", ddmr_occupancy_grid::LETHAL_OBSTACLE)?;
+    m.add("NO_INFORMATION", ddmr_occupancy_grid::NO_INFORMATION)?;
     Ok(())
 }

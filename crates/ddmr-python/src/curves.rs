@@ -1,9 +1,9 @@
 //! Reeds-Shepp and Dubins shortest paths.
 
+use ddmr_hybrid_astar::dubins::{self as rs_dubins, DubinsPath};
+use ddmr_hybrid_astar::reeds_shepp::{self as rs_reeds_shepp, ReedsSheppPath};
+use ddmr_hybrid_astar::{CurveSample, Segment};
 use ddmr_kinematics::Pose2;
-use hybrid_astar::dubins::{self as rs_dubins, DubinsPath};
-use hybrid_astar::reeds_shepp::{self as rs_reeds_shepp, ReedsSheppPath};
-use hybrid_astar::{CurveSample, Segment};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

@@ -16,7 +16,7 @@
 
 use std::fmt::Display;
 
-use occupancy_grid::{GridError, MapError, PlanError, StopReason};
+use ddmr_occupancy_grid::{GridError, MapError, PlanError, StopReason};
 use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -189,11 +189,11 @@ invalid_input!(
     GridError,
     ddmr_kinematics::KinematicsError,
     ddmr_kinematics::ParamError,
-    sampling_planners::ConfigError,
-    hybrid_astar::HybridAStarError,
-    pid_control::ControlError,
-    metaheuristics::OptimizeError,
-    metaheuristics::StatsError,
+    ddmr_sampling_planners::ConfigError,
+    ddmr_hybrid_astar::HybridAStarError,
+    ddmr_pid_control::ControlError,
+    ddmr_metaheuristics::OptimizeError,
+    ddmr_metaheuristics::StatsError,
 );
 
 impl From<Error> for PyErr {

@@ -1,8 +1,8 @@
 //! `Grid`, `Shape`, `MovingObstacle` and `World`.
 
+use ddmr_occupancy_grid::{OccupancyGrid, Point, Pose2, RosMapOptions, World};
 use numpy::ndarray::{Array2, ArrayView2};
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
-use occupancy_grid::{OccupancyGrid, Point, Pose2, RosMapOptions, World};
 use pyo3::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -272,7 +272,7 @@ impl PyGrid {
     }
 }
 
-fn field_array<'py>(py: Python<'py>, field: &occupancy_grid::DistanceField) -> Bound<'py, PyArray2<f64>> {
+fn field_array<'py>(py: Python<'py>, field: &ddmr_occupancy_grid::DistanceField) -> Bound<'py, PyArray2<f64>> {
     let (w, h) = (field.width(), field.height());
     let values = field.as_slice().to_vec();
     Array2::from_shape_vec((h, w), values)

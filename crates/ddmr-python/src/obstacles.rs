@@ -1,7 +1,7 @@
 //! `Shape` and `MovingObstacle`.
 
+use ddmr_occupancy_grid::{MotionPolicy, MovingObstacle, ObstacleShape, Point};
 use numpy::PyArray2;
-use occupancy_grid::{MotionPolicy, MovingObstacle, ObstacleShape, Point};
 use pyo3::prelude::*;
 
 use crate::convert::{point, point_tuple, points};

@@ -3,7 +3,7 @@
 
 use std::sync::Mutex;
 
-use metaheuristics::{
+use ddmr_metaheuristics::{
     Batch, Bounds, Budget, Bwoa, Csa, Fpa, Hbpo, MannWhitneyMethod, Memo, Objective, Observer, OptimizationResult,
     Optimizer, Progress, Pso, Ssa, StopReason, Summary, TestFunction, by_name, registry,
 };
@@ -540,7 +540,7 @@ pub(crate) fn mann_whitney_u(
             )));
         }
     };
-    let t = metaheuristics::mann_whitney_u_with(&a.as_array().to_vec(), &b.as_array().to_vec(), method)?;
+    let t = ddmr_metaheuristics::mann_whitney_u_with(&a.as_array().to_vec(), &b.as_array().to_vec(), method)?;
     let used = if t.method == MannWhitneyMethod::Exact {
         "exact"
     } else {

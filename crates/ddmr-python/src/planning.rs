@@ -3,16 +3,16 @@
 
 use std::time::Duration;
 
+use ddmr_hybrid_astar::{HybridAStar, HybridAStarConfig, MotionModel, SmootherConfig};
 use ddmr_kinematics::{Direction, Path};
-use hybrid_astar::{HybridAStar, HybridAStarConfig, MotionModel, SmootherConfig};
-use numpy::{PyArray1, PyArray2};
-use occupancy_grid::{
+use ddmr_occupancy_grid::{
     GridAStar, GridSearchConfig, PlanRequest, PlanStats, Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE,
     ThetaStar, find_planner,
 };
+use ddmr_sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
 
 use crate::convert::{direction_from, direction_sign, pose, poses_array, rows_array, vec_array};
 use crate::errors::{Error, Result, invalid};
@@ -22,9 +22,9 @@ use crate::grid::PyWorld;
 pub(crate) fn registries() -> [&'static [PlannerEntry]; 4] {
     const BASELINE: &[PlannerEntry] = &[STRAIGHT_LINE];
     [
-        sampling_planners::PLANNERS,
-        hybrid_astar::PLANNERS,
-        occupancy_grid::GRID_PLANNERS,
+        ddmr_sampling_planners::PLANNERS,
+        ddmr_hybrid_astar::PLANNERS,
+        ddmr_occupancy_grid::GRID_PLANNERS,
         BASELINE,
     ]
 }
@@ -365,7 +365,7 @@ impl Planner for Shared {
     fn plan(
         &mut self,
         request: &PlanRequest<'_>,
-    ) -> std::result::Result<occupancy_grid::Plan, occupancy_grid::PlanError> {
+    ) -> std::result::Result<ddmr_occupancy_grid::Plan, ddmr_occupancy_grid::PlanError> {
         match self.planner.get_mut() {
             Ok(p) => p.plan(request),
             Err(poisoned) => poisoned.into_inner().plan(request),

@@ -9,17 +9,17 @@
 
 use std::path::PathBuf;
 
+use ddmr_hybrid_astar::{HybridAStar, HybridAStarConfig, dubins, reeds_shepp};
 use ddmr_kinematics::{DiffDrive, Pose2};
-use hybrid_astar::{HybridAStar, HybridAStarConfig, dubins, reeds_shepp};
-use metaheuristics::{Bounds, Budget, Optimizer, TestFunction, WithDim, by_name, registry};
-use occupancy_grid::{
+use ddmr_metaheuristics::{Bounds, Budget, Optimizer, TestFunction, WithDim, by_name, registry};
+use ddmr_occupancy_grid::{
     MotionPolicy, MovingObstacle, ObstacleShape, OccupancyGrid, Plan, PlanRequest, Planner, PlannerSettings, Point,
     World, find_planner,
 };
-use pid_control::{Circle, KanayamaCost, SimConfig, TrackingController, TrackingCost, TrackingGains, simulate};
+use ddmr_pid_control::{Circle, KanayamaCost, SimConfig, TrackingController, TrackingCost, TrackingGains, simulate};
+use ddmr_sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
 use serde_json::{Value, json};
 
 /// The world of every planning case (built the same way in the Python test).
@@ -74,7 +74,7 @@ fn plans() -> Value {
     let settings = PlannerSettings::default()
         .with_validation_distance(0.05)
         .expect("distance");
-    let registries = [sampling_planners::PLANNERS, hybrid_astar::PLANNERS];
+    let registries = [ddmr_sampling_planners::PLANNERS, ddmr_hybrid_astar::PLANNERS];
     let entry = find_planner(&registries, "BiRrt").expect("registered");
     let mut registered = (entry.build)(&settings, 5).expect("build");
     let registry_birrt = run(&mut registered, None);
@@ -173,7 +173,7 @@ fn tracking() -> Value {
     let costs: Vec<f64> = gains.iter().map(|g| cost.evaluate(g)).collect();
     let bounds = Bounds::uniform(6, 0.0, 20.0).expect("bounds");
     let budget = Budget::new(10, 5).expect("budget");
-    let hbpo = metaheuristics::Hbpo::default()
+    let hbpo = ddmr_metaheuristics::Hbpo::default()
         .minimize(&cost, &bounds, &budget, &mut ChaCha8Rng::seed_from_u64(1))
         .expect("run");
     let kanayama = KanayamaCost::new(robot, &Circle::paper(), &config).expect("cost");

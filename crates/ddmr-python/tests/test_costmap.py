@@ -13,7 +13,7 @@ import ddmr
 
 
 # ddmr counts a distance within 1e-9 relative of a radius as touching it
-# (occupancy_grid::TOUCH_TOLERANCE), so 12 x 0.05 m reaches a 0.6 m radius.
+# (ddmr_occupancy_grid::TOUCH_TOLERANCE), so 12 x 0.05 m reaches a 0.6 m radius.
 TOUCH = 1e-9
 
 
@@ -139,7 +139,7 @@ def inside(poly, q):
 
 
 def test_footprint_pose_checks_agree_with_a_brute_force_of_the_cell_rule():
-    # The documented static rule (occupancy_grid::Footprint): the footprint
+    # The documented static rule (ddmr_occupancy_grid::Footprint): the footprint
     # is placed at the centre of the cell holding the pose, and collides
     # when the centre of an occupied cell lies inside the closed polygon.
     cells = np.zeros((40, 40), dtype=bool)

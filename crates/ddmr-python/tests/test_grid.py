@@ -11,7 +11,7 @@ import pytest
 import ddmr
 
 REPO = pathlib.Path(__file__).resolve().parents[3]
-TURTLEBOT = REPO / "crates/occupancy-grid/tests/data/turtlebot3_world/map.yaml"
+TURTLEBOT = REPO / "crates/ddmr-occupancy-grid/tests/data/turtlebot3_world/map.yaml"
 
 
 def test_array_convention_row_zero_is_the_bottom():

@@ -100,7 +100,7 @@ def test_a_real_map_and_a_moving_obstacle():
     """The TurtleBot3 map; a disc crossing the corridor is avoided in space-time."""
     import pathlib
 
-    yaml = pathlib.Path(__file__).resolve().parents[3] / "crates/occupancy-grid/tests/data/turtlebot3_world/map.yaml"
+    yaml = pathlib.Path(__file__).resolve().parents[3] / "crates/ddmr-occupancy-grid/tests/data/turtlebot3_world/map.yaml"
     grid = ddmr.Grid.from_ros_map(yaml)
     world = ddmr.World(grid, robot_radius=0.1)
     start, goal = world.nearest_free((-2.0, -0.5)), world.nearest_free((1.8, 0.6))

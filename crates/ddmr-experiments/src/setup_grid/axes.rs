@@ -1,20 +1,20 @@
 //! The declared axes: one entry per value (docs/paper-reproduction.md,
 //! "Declared set-up grid (issue 15)").
 
-use pid_control::ode::OdeOptions;
-use pid_control::{Derivative, HeadingError};
+use ddmr_pid_control::ode::OdeOptions;
+use ddmr_pid_control::{Derivative, HeadingError};
 
 use crate::tracking::{TrackingSetup, Trajectory, paper};
 
 /// How a cell integrates the loop.
 #[derive(Debug, Clone, Copy)]
 pub enum Integration {
-    /// The discrete loop of `pid_control::simulate` with step `dt`, s.
+    /// The discrete loop of `ddmr_pid_control::simulate` with step `dt`, s.
     Discrete {
         /// The step, s.
         dt: f64,
     },
-    /// The continuous loop of `pid_control::simulate_continuous` with the
+    /// The continuous loop of `ddmr_pid_control::simulate_continuous` with the
     /// solver options `ode` gives.
     Continuous {
         /// The options.
@@ -97,7 +97,7 @@ pub static DERIVATIVES: [DerivativeEntry; 2] = [
     DerivativeEntry {
         id: "filtered-100",
         label: "filtered N = 100",
-        filter_coefficient: Some(pid_control::DEFAULT_FILTER_COEFFICIENT),
+        filter_coefficient: Some(ddmr_pid_control::DEFAULT_FILTER_COEFFICIENT),
     },
     DerivativeEntry {
         id: "ideal",

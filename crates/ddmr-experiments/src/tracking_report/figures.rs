@@ -1,7 +1,7 @@
 //! The figures of the tracking experiments: convergence curves per
 //! optimizer and the response of the hypothesis optimizer's median run.
 
-use pid_control::Trace;
+use ddmr_pid_control::Trace;
 
 use super::{algorithms, capitalise, median_run, runs_of};
 use crate::figure::{LineFigure, Series};
@@ -76,7 +76,7 @@ pub fn response_figures(
         .map(|r| trace_of(setup, t, ControllerKind::Kanayama, &r.gains))
         .transpose()?;
     let s = t.slug();
-    let series = |tr: &Trace, f: &dyn Fn(&pid_control::TraceSample) -> (f64, f64)| -> Vec<(f64, f64)> {
+    let series = |tr: &Trace, f: &dyn Fn(&ddmr_pid_control::TraceSample) -> (f64, f64)| -> Vec<(f64, f64)> {
         tr.samples().iter().map(f).collect()
     };
     let mut xy = LineFigure::new(

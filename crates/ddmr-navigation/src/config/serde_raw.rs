@@ -3,7 +3,7 @@
 //! runs every `with_*` setter, so a value a setter rejects is rejected with
 //! its message.
 
-use occupancy_grid::PlanLimits;
+use ddmr_occupancy_grid::PlanLimits;
 
 use super::{NavConfig, Prediction};
 use crate::NavError;

@@ -1,8 +1,8 @@
 //! Predicting a collision along the remaining path.
 
 use ddmr_kinematics::validate::{Expected, ParamError};
-use occupancy_grid::{MotionPolicy, MovingObstacle, Point};
-use pid_control::{STEP_RESOLUTION, check_time_interval, max_resolved_time};
+use ddmr_occupancy_grid::{MotionPolicy, MovingObstacle, Point};
+use ddmr_pid_control::{STEP_RESOLUTION, check_time_interval, max_resolved_time};
 
 use super::check_count;
 use crate::error::{NavError, finite, non_negative, positive};
@@ -26,8 +26,8 @@ use crate::tracked::TrackedPath;
 /// and not negative, `spacing` positive, and the horizon at the path's speed
 /// must hold at most [`MAX_CHECKS`] states. The clock must resolve the time
 /// between checked states, `dt = spacing / speed`, over the whole horizon
-/// (pid-control's rule, [`STEP_RESOLUTION`](pid_control::STEP_RESOLUTION):
-/// `|t| <= `[`max_resolved_time`](pid_control::max_resolved_time)`(dt)`
+/// (pid-control's rule, [`STEP_RESOLUTION`](ddmr_pid_control::STEP_RESOLUTION):
+/// `|t| <= `[`max_resolved_time`](ddmr_pid_control::max_resolved_time)`(dt)`
 /// for `t` in `[now, now + horizon]`, else the error names `now` or
 /// `horizon`), and arc length must resolve the spacing along the path
 /// (`length <= max_resolved_time(spacing)`, else it names `spacing`), so

@@ -4,7 +4,7 @@ use std::time::{Duration, Instant};
 
 use ddmr_kinematics::Pose2;
 use ddmr_kinematics::validate::{Expected, ParamError};
-use occupancy_grid::{Goal, MovingObstacle, PlanError, PlanRequest, Planner, Point, World};
+use ddmr_occupancy_grid::{Goal, MovingObstacle, PlanError, PlanRequest, Planner, Point, World};
 
 use super::{
     AIM_DETOURS, DETOUR_RANGE, Event, Navigator, Observer, PATH_END_GRACE, RunState, point, predicted_collision,

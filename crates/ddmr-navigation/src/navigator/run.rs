@@ -1,7 +1,7 @@
 //! The run loop: simulate, follow, monitor, record.
 
 use ddmr_kinematics::{Plant, Pose2, Twist, validate};
-use occupancy_grid::{Goal, Planner};
+use ddmr_occupancy_grid::{Goal, Planner};
 
 use super::{Event, Navigator, Observer, RunState, StaticWorlds, finite_or_zero, point};
 use crate::config::Prediction;
@@ -14,9 +14,9 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
     ///
     /// # Errors
     /// [`NavError::Param`] for a non-finite start pose,
-    /// [`NavError::Plan`] with [`PlanError::StartOutsideMap`](occupancy_grid::PlanError::StartOutsideMap),
-    /// [`StartInCollision`](occupancy_grid::PlanError::StartInCollision) (at the start time, with the true
-    /// radius) or [`GoalOutsideMap`](occupancy_grid::PlanError::GoalOutsideMap) (the
+    /// [`NavError::Plan`] with [`PlanError::StartOutsideMap`](ddmr_occupancy_grid::PlanError::StartOutsideMap),
+    /// [`StartInCollision`](ddmr_occupancy_grid::PlanError::StartInCollision) (at the start time, with the true
+    /// radius) or [`GoalOutsideMap`](ddmr_occupancy_grid::PlanError::GoalOutsideMap) (the
     /// goal's position at the start time). Everything that happens after the
     /// start is an [`Outcome`], not an error.
     pub fn run(&mut self, start: Pose2, goal: &Goal) -> Result<NavigationRecord, NavError> {

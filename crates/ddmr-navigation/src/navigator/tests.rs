@@ -1,7 +1,7 @@
 use super::*;
 use crate::tracked::TrackedPath;
 use ddmr_kinematics::validate::{Expected, ParamError};
-use occupancy_grid::{MovingObstacle, ObstacleShape, OccupancyGrid, Path, PlanRequest};
+use ddmr_occupancy_grid::{MovingObstacle, ObstacleShape, OccupancyGrid, Path, PlanRequest};
 
 #[test]
 fn predicted_collision_sees_an_obstacle_crossing_ahead() {
@@ -133,10 +133,10 @@ fn speed_check_against_the_wheel_limit() {
 struct NeverPlanner;
 
 impl Planner for NeverPlanner {
-    fn plan(&mut self, _request: &PlanRequest<'_>) -> Result<occupancy_grid::Plan, PlanError> {
+    fn plan(&mut self, _request: &PlanRequest<'_>) -> Result<ddmr_occupancy_grid::Plan, PlanError> {
         Err(PlanError::no_path(
-            occupancy_grid::StopReason::Exhausted,
-            occupancy_grid::PlanStats::new(),
+            ddmr_occupancy_grid::StopReason::Exhausted,
+            ddmr_occupancy_grid::PlanStats::new(),
         ))
     }
 }

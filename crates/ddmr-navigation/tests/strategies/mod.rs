@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use ddmr_kinematics::{DiffDrive, Pose2};
-use occupancy_grid::{
+use ddmr_occupancy_grid::{
     Goal, MovingObstacle, ObstacleShape, OccupancyGrid, Path, Plan, PlanError, PlanRequest, PlanStats, Planner, Point,
     StopReason, World,
 };

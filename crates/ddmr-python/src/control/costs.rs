@@ -56,7 +56,7 @@ pub(crate) struct PyKanayamaCost {
 #[pymethods]
 impl PyTrackingCost {
     #[new]
-    #[pyo3(signature = (reference, *, robot = None, dt = pid_control::DEFAULT_DT, duration = None, start_time = None,
+    #[pyo3(signature = (reference, *, robot = None, dt = ddmr_pid_control::DEFAULT_DT, duration = None, start_time = None,
         initial_pose = None, standoff = None, divergence_distance = None, template = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -130,7 +130,7 @@ impl PyTrackingCost {
 #[pymethods]
 impl PyKanayamaCost {
     #[new]
-    #[pyo3(signature = (reference, *, robot = None, dt = pid_control::DEFAULT_DT, duration = None, start_time = None,
+    #[pyo3(signature = (reference, *, robot = None, dt = ddmr_pid_control::DEFAULT_DT, duration = None, start_time = None,
         initial_pose = None, divergence_distance = None, template = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -190,19 +190,19 @@ impl PyKanayamaCost {
 /// Integral of squared ``values`` sampled every ``dt`` seconds (trapezoidal).
 #[pyfunction]
 pub(crate) fn ise(values: PyArrayLike1<'_, f64, AllowTypeChange>, dt: f64) -> Result<f64> {
-    Ok(pid_control::ise(&values.as_array().to_vec(), dt)?)
+    Ok(ddmr_pid_control::ise(&values.as_array().to_vec(), dt)?)
 }
 
 /// Integral of absolute ``values`` (trapezoidal).
 #[pyfunction]
 pub(crate) fn iae(values: PyArrayLike1<'_, f64, AllowTypeChange>, dt: f64) -> Result<f64> {
-    Ok(pid_control::iae(&values.as_array().to_vec(), dt)?)
+    Ok(ddmr_pid_control::iae(&values.as_array().to_vec(), dt)?)
 }
 
 /// Integral of time times absolute ``values`` (trapezoidal, t from 0).
 #[pyfunction]
 pub(crate) fn itae(values: PyArrayLike1<'_, f64, AllowTypeChange>, dt: f64) -> Result<f64> {
-    Ok(pid_control::itae(&values.as_array().to_vec(), dt)?)
+    Ok(ddmr_pid_control::itae(&values.as_array().to_vec(), dt)?)
 }
 
 /// Step-response characteristics of ``values`` at ``times`` from ``initial``
@@ -218,7 +218,7 @@ pub(crate) fn step_metrics<'py>(
     target: f64,
 ) -> Result<Bound<'py, PyDict>> {
     let m: StepMetrics =
-        pid_control::step_metrics(&times.as_array().to_vec(), &values.as_array().to_vec(), initial, target)?;
+        ddmr_pid_control::step_metrics(&times.as_array().to_vec(), &values.as_array().to_vec(), initial, target)?;
     let d = PyDict::new(py);
     d.set_item("rise_time", m.rise_time)?;
     d.set_item("overshoot_percent", m.overshoot_percent)?;

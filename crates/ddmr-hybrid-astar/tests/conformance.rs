@@ -1,0 +1,28 @@
+//! Hybrid A* passes the workspace's planner conformance suite
+//! (occupancy-grid's `testing` feature) as a deterministic planner.
+
+use ddmr_hybrid_astar::PLANNERS;
+use ddmr_occupancy_grid::PlannerSettings;
+use ddmr_occupancy_grid::testing::{ConformanceOptions, PathCheck, conformance};
+
+#[test]
+fn every_registered_planner_conforms() {
+    let settings = PlannerSettings::default()
+        .with_validation_distance(0.02)
+        .and_then(|s| s.with_max_connection_distance(1.0))
+        .expect("valid settings");
+    for entry in PLANNERS {
+        let report = conformance(
+            |seed| (entry.build)(&settings, seed).expect("the registry builds"),
+            // Poses sampled from arcs are timed by the arcs' length, which
+            // exceeds a chord by theta^2 / 24 for a piece turning theta: 1e-4
+            // for the default 0.1 m pieces at R = 2 m; 1e-3 allows R >= 0.65 m.
+            &ConformanceOptions::default()
+                .with_min_solved(8)
+                .with_complete(true)
+                .with_path_check(PathCheck::default().with_curve_timing_slack(1e-3)),
+        )
+        .unwrap_or_else(|e| panic!("{}: {e:?}", entry.id));
+        assert_eq!(report.planner, "Hybrid A*");
+    }
+}

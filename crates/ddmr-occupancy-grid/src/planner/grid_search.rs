@@ -1,0 +1,515 @@
+//! What [`GridAStar`](super::GridAStar) and [`ThetaStar`](super::ThetaStar)
+//! share: their configuration, the cells of the inflated grid they search,
+//! space-time edge checks, the search's key hasher and the assembly of the
+//! plan (the sight lines are in `line_of_sight.rs`).
+//!
+//! Both search the cells of the world's inflated grid (a cell is free when
+//! the robot disc centred anywhere in it clears the static map, see
+//! [`World::is_free_static`]), 8-connected without cutting corners: a
+//! diagonal step needs both cells beside it free, so the straight move
+//! between the two centres touches free cells only. A longer straight
+//! connection (Theta*'s line of sight) must cross free cells only: it is
+//! traced through the distance field, and near obstacles cell by cell
+//! (every cell it meets, corner points included), so it is free under
+//! [`World::segment_is_free_at`] at any validation distance. Against
+//! moving obstacles a connection is checked with
+//! [`World::segment_is_free_at`] itself, at the arrival times implied by
+//! the path length so far (`start_time + length / nominal_speed`), as the
+//! sampling planners and Hybrid A* do.
+
+use std::hash::{BuildHasher, Hasher};
+use std::time::Instant;
+
+use ddmr_kinematics::{Path, validate};
+
+use super::{Plan, PlanRequest, PlanStats, StopReason};
+use crate::cost::{Costmap, INSCRIBED_INFLATED_OBSTACLE};
+use crate::error::PlanError;
+use crate::grid::OccupancyGrid;
+use crate::search::{Limits, NodeId, SearchOutcome, Stop};
+use crate::world::World;
+use crate::{PlanLimits, Point};
+
+/// Configuration of [`GridAStar`](super::GridAStar) and
+/// [`ThetaStar`](super::ThetaStar): the spacing of the checks against
+/// moving obstacles, the cost penalty and whether to record the search
+/// tree. Both search at the map's resolution, so the static checks need no
+/// spacing.
+///
+/// ```
+/// use ddmr_occupancy_grid::GridSearchConfig;
+/// # fn main() -> Result<(), ddmr_occupancy_grid::PlanError> {
+/// let config = GridSearchConfig::default()
+///     .with_validation_distance(0.05)?
+///     .with_cost_penalty(2.0)?
+///     .with_record_tree(true);
+/// assert_eq!(config.validation_distance(), 0.05);
+/// assert_eq!(config.cost_penalty(), 2.0);
+/// assert!(GridSearchConfig::default().with_validation_distance(0.0).is_err());
+/// assert!(GridSearchConfig::default().with_cost_penalty(-1.0).is_err());
+/// # Ok(()) }
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridSearchConfig {
+    validation_distance: f64,
+    cost_penalty: f64,
+    record_tree: bool,
+}
+
+impl Default for GridSearchConfig {
+    /// 0.01 m between checks against moving obstacles (the paper's world
+    /// 1), no cost penalty, no tree recorded.
+    fn default() -> Self {
+        Self {
+            validation_distance: 0.01,
+            cost_penalty: 0.0,
+            record_tree: false,
+        }
+    }
+}
+
+impl GridSearchConfig {
+    /// The cost penalty `p` (default 0: costs ignored): a connection of
+    /// length `L` costs `L + p / 252 * (its cost integrated along it)`
+    /// ([`Costmap::cost_along`](crate::Costmap::cost_along) on
+    /// [`World::costmap`]), which is `L (1 + p c / 252)` through cells of
+    /// one cost `c`: Nav2 Smac's traversal cost with its `cost_penalty`
+    /// (nav2_smac_planner, `NodeHybrid::getTraversalCost`: the travel
+    /// distance times `travel_distance_reward + cost_penalty * cost /
+    /// 252`, the reward being 1 by default). Nav2 suggests 1.7 to 6 for its
+    /// Hybrid-A* (default 2). Path lengths, and so the arrival times,
+    /// stay geometric.
+    ///
+    /// # Errors
+    /// [`PlanError::Param`] unless finite and non-negative.
+    pub fn with_cost_penalty(mut self, penalty: f64) -> Result<Self, PlanError> {
+        self.cost_penalty = validate::non_negative(
+            "cost_penalty",
+            penalty,
+            "pass 0 to ignore costs, or a weight such as Nav2's default 2.0",
+        )?;
+        Ok(self)
+    }
+
+    /// The cost penalty.
+    pub fn cost_penalty(&self) -> f64 {
+        self.cost_penalty
+    }
+
+    /// Spacing of the checks against moving obstacles along a connection,
+    /// metres.
+    ///
+    /// # Errors
+    /// [`PlanError::Param`] unless positive and finite.
+    pub fn with_validation_distance(mut self, metres: f64) -> Result<Self, PlanError> {
+        self.validation_distance = validate::positive(
+            "validation_distance",
+            metres,
+            "pass the spacing in metres of the checks against moving obstacles",
+        )?;
+        Ok(self)
+    }
+
+    /// Whether [`PlanStats::tree_edges`] lists every edge of the search
+    /// tree (default off: a search on a large map creates many nodes).
+    #[must_use]
+    pub fn with_record_tree(mut self, on: bool) -> Self {
+        self.record_tree = on;
+        self
+    }
+
+    /// Spacing of the checks against moving obstacles, metres.
+    pub fn validation_distance(&self) -> f64 {
+        self.validation_distance
+    }
+
+    /// Whether the search tree is recorded.
+    pub fn record_tree(&self) -> bool {
+        self.record_tree
+    }
+}
+
+/// How much the heuristics are inflated to break ties: among the many
+/// equally long paths of a grid (or the almost equally long any-angle
+/// ones), the node nearer the goal goes first. Equal-cost candidates
+/// otherwise differ only by rounding noise (about 1e-14 relative), and the
+/// search expands a whole plateau in noise order; a factor `1 + 1e-7` makes
+/// the nearer node cheaper by `1e-7` of a step, far above the noise, at a
+/// cost of at most `1e-7` of the path's length (a weighted A* bound).
+pub(super) const TIE_BREAK: f64 = 1.0 + 1e-7;
+
+/// Nav2's cost normalisation: the highest cost of a cell the robot's
+/// centre may be in (one below [`INSCRIBED_INFLATED_OBSTACLE`]).
+pub(super) const COST_SCALE: u8 = INSCRIBED_INFLATED_OBSTACLE - 1;
+
+/// The longest piece of a connection checked at once against moving
+/// obstacles, metres (see [`CellSpace::clear_of_moving`]).
+pub(super) const MOVING_PIECE: f64 = 1.0;
+
+/// The 8 neighbour offsets, axis moves first.
+pub(super) const NEIGHBOURS: [(i32, i32); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, 1), (1, -1), (-1, -1)];
+
+/// A search key: the row-major index of a cell.
+pub(super) type Cell = u32;
+
+/// A cell's column and row.
+pub(super) type Coords = (i32, i32);
+
+/// A grid planner's `plan`: validates the request, answers at once when
+/// the start and the goal share a cell (the straight segment inside it is
+/// statically free), and otherwise runs `search` on the request's cell
+/// space with the clock started.
+pub(super) fn plan_on_cells(
+    request: &PlanRequest<'_>,
+    config: &GridSearchConfig,
+    search: impl FnOnce(&CellSpace<'_, '_>, Instant) -> Result<Plan, PlanError>,
+) -> Result<Plan, PlanError> {
+    let started = Instant::now();
+    request.validate()?;
+    let space = CellSpace::new(request, config)?;
+    if space.start_cell != space.goal_cell {
+        return search(&space, started);
+    }
+    let (start, goal) = (request.start_point(), request.goal_point());
+    let d = (goal - start).norm();
+    if !space.clear_of_moving(start, 0.0, goal, d) {
+        return Err(space.blocked(started));
+    }
+    let stats = PlanStats {
+        iterations: 1,
+        nodes: 1,
+        ..PlanStats::default()
+    };
+    space.plan(&[start, goal], &[0.0, d], stats, started)
+}
+
+/// One query on the inflated grid: cells, positions, checks and timing.
+pub(super) struct CellSpace<'a, 'w> {
+    pub(super) request: &'a PlanRequest<'w>,
+    pub(super) world: &'w World,
+    pub(super) inflated: &'w OccupancyGrid,
+    pub(super) width: usize,
+    pub(super) height: usize,
+    pub(super) resolution: f64,
+    pub(super) origin: Point,
+    validation_distance: f64,
+    moving: bool,
+    /// The cost layer and the penalty per unit cost, when the penalty is on.
+    costs: Option<(&'w Costmap, f64)>,
+    pub(super) start_cell: Coords,
+    pub(super) goal_cell: Coords,
+}
+
+impl<'a, 'w> CellSpace<'a, 'w> {
+    /// The error for a search stopped before it began: the only way out is
+    /// blocked by a moving obstacle.
+    pub(super) fn blocked(&self, started: Instant) -> PlanError {
+        let mut stats = PlanStats::new();
+        stats.iterations = 1;
+        stats.nodes = 1;
+        stats.wall_time = started.elapsed();
+        PlanError::no_path(StopReason::Blocked, stats)
+    }
+
+    /// The goal node of a search that reached it, or the error for one
+    /// that stopped without (`nodes` created).
+    pub(super) fn reached<F>(
+        &self,
+        outcome: &SearchOutcome<F>,
+        nodes: usize,
+        started: Instant,
+    ) -> Result<NodeId, PlanError> {
+        match outcome.stop {
+            Stop::Goal { node, .. } => Ok(node),
+            ref stop => Err(no_path(stop, self.request, outcome.expansions, nodes, started)),
+        }
+    }
+
+    /// The cell space of a validated request (start and goal inside the
+    /// map and statically free).
+    pub(super) fn new(request: &'a PlanRequest<'w>, config: &GridSearchConfig) -> Result<Self, PlanError> {
+        let world = request.world;
+        let inflated = world.inflated_grid();
+        let (width, height) = (inflated.width(), inflated.height());
+        // Cell counts are at most `MAX_CELLS`, so coordinates fit an i32.
+        let cell = |p: Point, start: bool| {
+            inflated
+                .world_to_cell(p)
+                .map(|(ix, iy)| (ix as i32, iy as i32))
+                .ok_or_else(|| outside(world, p, start))
+        };
+        Ok(Self {
+            request,
+            world,
+            inflated,
+            width,
+            height,
+            resolution: inflated.resolution(),
+            origin: inflated.origin(),
+            validation_distance: config.validation_distance,
+            moving: !world.obstacles().is_empty(),
+            costs: (config.cost_penalty > 0.0).then(|| (world.costmap(), config.cost_penalty / f64::from(COST_SCALE))),
+            start_cell: cell(request.start_point(), true)?,
+            goal_cell: cell(request.goal_point(), false)?,
+        })
+    }
+
+    /// The search key of the cell at column `ix`, row `iy` (inside the map).
+    #[inline]
+    pub(super) fn key(&self, (ix, iy): Coords) -> Cell {
+        // Inside the map, so both are non-negative and the index fits.
+        (iy as usize * self.width + ix as usize) as Cell
+    }
+
+    /// Whether the cell at column `ix`, row `iy` is inside the map and free.
+    #[inline]
+    pub(super) fn is_free(&self, (ix, iy): Coords) -> bool {
+        match (usize::try_from(ix), usize::try_from(iy)) {
+            (Ok(x), Ok(y)) => x < self.width && y < self.height && !self.inflated.is_occupied_cell(x, y),
+            _ => false,
+        }
+    }
+
+    /// The neighbour of `c` at offset `(dx, dy)` (one of [`NEIGHBOURS`])
+    /// when it is free and, for a diagonal, both cells beside the step are
+    /// free too.
+    #[inline]
+    pub(super) fn step(&self, (ix, iy): Coords, (dx, dy): (i32, i32)) -> Option<Coords> {
+        let n = (ix + dx, iy + dy);
+        let ok =
+            self.is_free(n) && (dx == 0 || dy == 0 || (self.is_free((ix + dx, iy)) && self.is_free((ix, iy + dy))));
+        ok.then_some(n)
+    }
+
+    /// The centre of the cell at column `ix`, row `iy`.
+    #[inline]
+    pub(super) fn centre(&self, (ix, iy): Coords) -> Point {
+        Point::new(
+            self.origin.x + (f64::from(ix) + 0.5) * self.resolution,
+            self.origin.y + (f64::from(iy) + 0.5) * self.resolution,
+        )
+    }
+
+    /// The search cost of the straight connection from `a` to `b` of
+    /// length `len`: `len` itself without a cost penalty, else `len` plus
+    /// the penalty per unit cost times the cost along it (see
+    /// [`GridSearchConfig::with_cost_penalty`]).
+    #[inline]
+    pub(super) fn traversal(&self, a: Point, b: Point, len: f64) -> f64 {
+        match self.costs {
+            None => len,
+            Some((costs, per_cost)) => len + per_cost * costs.cost_along(a, b),
+        }
+    }
+
+    /// Whether the search charges costs (a positive cost penalty).
+    #[inline]
+    pub(super) fn cost_aware(&self) -> bool {
+        self.costs.is_some()
+    }
+
+    /// Cell side, metres.
+    pub(super) fn resolution(&self) -> f64 {
+        self.resolution
+    }
+
+    /// Whether the robot driving straight from `a` (reached at path length
+    /// `s_a`) to `b` (at `s_b`) stays clear of the moving obstacles; true
+    /// at once in a world without any. Call it on statically free
+    /// connections only.
+    ///
+    /// The connection is cut into equal pieces of at most [`MOVING_PIECE`],
+    /// timed by linear interpolation; a piece that no obstacle's swept
+    /// bounding circle can reach ([`MovingObstacle::may_collide_along`](crate::MovingObstacle::may_collide_along))
+    /// is clear, any other is checked with [`World::segment_is_free_at`].
+    /// So a long sight line far from every obstacle costs a few bounding
+    /// tests rather than a state every validation distance.
+    pub(super) fn clear_of_moving(&self, a: Point, s_a: f64, b: Point, s_b: f64) -> bool {
+        if !self.moving {
+            return true;
+        }
+        let (t_a, t_b) = (self.request.time_at(s_a), self.request.time_at(s_b));
+        let (d, dt) = (b - a, t_b - t_a);
+        let r = self.world.robot_radius();
+        let m = (d.norm() / MOVING_PIECE).ceil().max(1.0);
+        // At most the map's diagonal over a metre: the cast is exact.
+        let pieces = m as usize;
+        let at = |k: usize| {
+            if k == pieces {
+                (b, t_b)
+            } else {
+                let u = k as f64 / m;
+                (a + d * u, t_a + dt * u)
+            }
+        };
+        (0..pieces).all(|k| {
+            let ((p, t_p), (q, t_q)) = (at(k), at(k + 1));
+            !self
+                .world
+                .obstacles()
+                .iter()
+                .any(|o| o.may_collide_along(p, t_p, q, t_q, r))
+                || self.world.segment_is_free_at(p, t_p, q, t_q, self.validation_distance)
+        })
+    }
+
+    /// The search limits of the request: its iteration limit as an
+    /// expansion limit, its wall-time limit as a deadline.
+    pub(super) fn limits(&self, started: Instant) -> Limits {
+        search_limits(&self.request.limits, started)
+    }
+
+    /// The plan through `points` reached at path lengths `arcs` (the
+    /// values the connections were checked with), headed along its
+    /// segments. With moving obstacles the whole path is checked once more
+    /// with [`World::path_is_free`] (each segment at once, where the search
+    /// checked pieces): should that fail, the plan is reported blocked
+    /// rather than returned.
+    pub(super) fn plan(
+        &self,
+        points: &[Point],
+        arcs: &[f64],
+        mut stats: PlanStats,
+        started: Instant,
+    ) -> Result<Plan, PlanError> {
+        let (poses, directions, _) =
+            Path::from_points(points, self.request.start_time, self.request.nominal_speed)?.into_parts();
+        let times = arcs.iter().map(|&s| self.request.time_at(s)).collect();
+        let path = Path::new(poses, directions, times)?;
+        let free = !self.moving || self.world.path_is_free(&path, self.validation_distance);
+        stats.wall_time = started.elapsed();
+        if !free {
+            return Err(PlanError::no_path(StopReason::Blocked, stats));
+        }
+        Ok(Plan::new(path, stats))
+    }
+}
+
+// Cell indices fit in a `Cell`.
+const _: () = assert!(crate::MAX_CELLS <= u32::MAX as usize);
+
+/// The error for a start (or goal) `p` outside the map.
+fn outside(world: &World, p: Point, start: bool) -> PlanError {
+    let (lo, hi) = world.bounds();
+    let (x, y, min_x, min_y, max_x, max_y) = (p.x, p.y, lo.x, lo.y, hi.x, hi.y);
+    if start {
+        PlanError::StartOutsideMap {
+            x,
+            y,
+            min_x,
+            min_y,
+            max_x,
+            max_y,
+        }
+    } else {
+        PlanError::GoalOutsideMap {
+            x,
+            y,
+            min_x,
+            min_y,
+            max_x,
+            max_y,
+        }
+    }
+}
+
+/// [`Limits`] for a request's [`PlanLimits`], the clock started at `started`.
+fn search_limits(limits: &PlanLimits, started: Instant) -> Limits {
+    let mut out = Limits::new();
+    if let Some(n) = limits.max_iterations {
+        out = out.with_max_expansions(n);
+    }
+    if let Some(d) = limits.max_wall_time
+        && let Some(deadline) = started.checked_add(d)
+    {
+        out = out.with_deadline(deadline);
+    }
+    out
+}
+
+/// The error for a search that ended without reaching the goal.
+pub(super) fn no_path<F>(
+    stop: &Stop<F>,
+    request: &PlanRequest<'_>,
+    expansions: usize,
+    nodes: usize,
+    started: std::time::Instant,
+) -> PlanError {
+    let reason = match stop {
+        Stop::IterationLimit => StopReason::IterationLimit {
+            limit: request.limits.max_iterations.unwrap_or(expansions),
+        },
+        Stop::TimeLimit => StopReason::TimeLimit,
+        Stop::NodeLimit => StopReason::NodeLimit { limit: nodes },
+        Stop::Exhausted | Stop::Goal { .. } => StopReason::Exhausted,
+    };
+    let mut stats = PlanStats::new();
+    stats.iterations = expansions;
+    stats.nodes = nodes;
+    stats.wall_time = started.elapsed();
+    PlanError::no_path(reason, stats)
+}
+
+/// Drops the interior points of straight runs (collinear and in the same
+/// direction), keeping their path lengths: the path and its timing do
+/// not change.
+pub(super) fn merge_straight_runs(points: &mut Vec<Point>, arcs: &mut Vec<f64>) {
+    if points.len() < 3 {
+        return;
+    }
+    let mut keep_p = vec![points[0]];
+    let mut keep_s = vec![arcs[0]];
+    for i in 1..points.len() - 1 {
+        let (a, b, c) = (keep_p[keep_p.len() - 1], points[i], points[i + 1]);
+        let (u, v) = (b - a, c - b);
+        let straight = u.x * v.y - u.y * v.x == 0.0 && u.dot(&v) > 0.0;
+        if !straight {
+            keep_p.push(b);
+            keep_s.push(arcs[i]);
+        }
+    }
+    keep_p.push(points[points.len() - 1]);
+    keep_s.push(arcs[arcs.len() - 1]);
+    *points = keep_p;
+    *arcs = keep_s;
+}
+
+/// A hasher for cell indices (one multiply, as rustc's FxHasher): the
+/// search core's map is hashed once per successor, and the standard
+/// SipHash would dominate a grid search.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct CellHash;
+
+/// The hasher [`CellHash`] builds.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct CellHasher(u64);
+
+impl BuildHasher for CellHash {
+    type Hasher = CellHasher;
+
+    fn build_hasher(&self) -> CellHasher {
+        CellHasher(0)
+    }
+}
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+
+    #[inline]
+    fn write_u32(&mut self, i: u32) {
+        self.write_u64(u64::from(i));
+    }
+
+    #[inline]
+    fn write_u64(&mut self, i: u64) {
+        self.0 = (self.0.rotate_left(5) ^ i).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}

@@ -1,0 +1,22 @@
+//! The grid searches registered in [`GRID_PLANNERS`] pass the workspace's
+//! planner conformance suite as complete, deterministic planners that avoid
+//! moving obstacles.
+#![cfg(feature = "testing")]
+
+use ddmr_occupancy_grid::testing::{ConformanceOptions, conformance};
+use ddmr_occupancy_grid::{GRID_PLANNERS, PlannerSettings};
+
+#[test]
+fn every_grid_planner_conforms() {
+    let settings = PlannerSettings::default()
+        .with_validation_distance(0.02)
+        .expect("valid settings");
+    for entry in GRID_PLANNERS {
+        let report = conformance(
+            |seed| (entry.build)(&settings, seed).expect("the registry builds"),
+            &ConformanceOptions::default().with_min_solved(8).with_complete(true),
+        )
+        .unwrap_or_else(|e| panic!("{}: {e:?}", entry.id));
+        assert_eq!(report.planner, entry.label);
+    }
+}

@@ -1,0 +1,256 @@
+//! The paper's closed loop in continuous time, as a Simulink model would
+//! run it: the unicycle (eq. 4) under the two PIDs of eq. 15 and 17 with
+//! the plant's wheel limit, integrated by the adaptive
+//! [`Dopri5`](crate::ode::Dopri5) solver (ode45).
+//!
+//! The states are the pose, both PIDs' integrals, their derivative
+//! filters' states and the integrals of the squared errors (so the ISE is
+//! exact to the solver's tolerance, as an Integrator block on `e²` would
+//! make it); the integrals behind the mean and RMS errors are carried
+//! along outside the error control.
+//!
+//! The derivative is Simulink's parallel PID block's: `kd N (e - x_f)`
+//! with `x_f' = N (e - x_f)` ([`Derivative::Filtered`], N = 100 by
+//! default), or the ideal derivative ([`Derivative::Ideal`]), which makes
+//! the loop algebraic: the speeds enter their own error rates. It is solved
+//! exactly (module `ideal`): without saturation
+//! `v = (P1 + kd1 rho_r') / (1 + kd1 cos e_theta)` and
+//! `omega = (P2 + kd2 (phi_r' + v sin(e_theta) / rho)) / (1 + kd2)`, with
+//! `P = kp e + ki ∫e`, `rho_r'` and `phi_r'` the rates of the distance and
+//! bearing to the reference point from the reference's own motion.
+//!
+//! The wheel limit scales `(v, omega)` as
+//! [`DiffDrive::saturate_twist`] does. The saturation is continuous with a
+//! kink where it engages: the switches are located to the solver's switch
+//! tolerance and steps end there (up to
+//! [`MAX_CONSECUTIVE_SWITCHES`](crate::ode::MAX_CONSECUTIVE_SWITCHES) in a
+//! row, when the state slides along the limit). It is evaluated at every
+//! stage rather than held as a mode over a step, which would make a state
+//! sliding along the limit cross it at every step. Two more kinks are not
+//! located and are left to the step-size control: which wheel is the faster
+//! one changing while saturated, and the heading error's wrap at ±π (a
+//! jump, when the reference point passes directly behind the robot).
+//!
+//! ```
+//! use ddmr_pid_control::{Circle, ContinuousConfig, SimConfig, TrackingController, TrackingGains, simulate_continuous};
+//! use ddmr_kinematics::DiffDrive;
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let robot = DiffDrive::default().with_max_wheel_speed(40.0)?;
+//! let pid = TrackingController::new(TrackingGains::from([3.0, 0.5, 0.1, 8.0, 0.1, 0.2]))?;
+//! let run = simulate_continuous(&robot, &pid, &Circle::paper(), &SimConfig::default(), &ContinuousConfig::default())?;
+//! assert!(!run.diverged && run.metrics.ise.is_finite());
+//! assert!(run.metrics.mean_position_error < 0.2);
+//! # Ok(()) }
+//! ```
+
+use ddmr_kinematics::{DiffDrive, Pose2, validate};
+
+use crate::ode::{Dopri5, OdeOptions, OdeReport};
+use crate::{ControlError, Reference, SimConfig, TrackingController, TrackingMetrics};
+
+mod ideal;
+mod system;
+#[cfg(test)]
+mod tests;
+
+use system::{LoopSystem, STATES, index};
+
+/// Simulink's default derivative filter coefficient `N` (1/s).
+pub const DEFAULT_FILTER_COEFFICIENT: f64 = 100.0;
+
+/// How the PIDs' derivative term is realised.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum Derivative {
+    /// Simulink's filtered derivative `kd N (e - x_f)`, `x_f' = N (e -
+    /// x_f)`: the derivative seen through a first-order lag of time
+    /// constant `1/N`.
+    Filtered {
+        /// The filter coefficient N, 1/s (finite, positive).
+        n: f64,
+        /// The filter state at the start: `false` for Simulink's default
+        /// initial condition 0 (a derivative kick `kd N e(0)` at the
+        /// start), `true` for the initial error (no kick, as the discrete
+        /// controller starts).
+        start_at_error: bool,
+    },
+    /// The ideal derivative `kd e'` (N -> infinity), an algebraic loop
+    /// solved exactly.
+    Ideal,
+}
+
+impl Default for Derivative {
+    fn default() -> Self {
+        Self::Filtered {
+            n: DEFAULT_FILTER_COEFFICIENT,
+            start_at_error: false,
+        }
+    }
+}
+
+/// How the heading error `e_theta` is formed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum HeadingError {
+    /// Wrapped into `(-pi, pi]`, as [`paper_errors`](crate::paper_errors)
+    /// forms it (the default).
+    #[default]
+    Wrapped,
+    /// `atan2(dy, dx) - theta` with the heading integrated without wrapping,
+    /// as a plain Simulink model of eq. 16 forms it: it jumps by 2 pi where
+    /// the bearing crosses atan2's branch cut, and grows with every lap.
+    Unwrapped,
+}
+
+/// The continuous-time set-up: solver tolerances, derivative, heading
+/// error. The time span, initial pose and divergence distance come from a
+/// [`SimConfig`] (its `dt` is not used: the solver picks its steps).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContinuousConfig {
+    ode: OdeOptions,
+    derivative: Derivative,
+    heading: HeadingError,
+}
+
+impl ContinuousConfig {
+    /// ode45's default tolerances, Simulink's filtered derivative (N = 100,
+    /// filter state 0 at the start), wrapped heading error.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Sets the solver's options.
+    #[must_use]
+    pub fn with_ode(mut self, ode: OdeOptions) -> Self {
+        self.ode = ode;
+        self
+    }
+
+    /// Sets the derivative.
+    ///
+    /// # Errors
+    /// [`ControlError::Param`] naming `n` unless the filter coefficient is
+    /// positive and finite.
+    pub fn with_derivative(mut self, derivative: Derivative) -> Result<Self, ControlError> {
+        if let Derivative::Filtered { n, .. } = derivative {
+            validate::positive(
+                "n",
+                n,
+                "pass a filter coefficient in 1/s, e.g. 100 (Simulink's default)",
+            )?;
+        }
+        self.derivative = derivative;
+        Ok(self)
+    }
+
+    /// Sets how the heading error is formed.
+    #[must_use]
+    pub fn with_heading(mut self, heading: HeadingError) -> Self {
+        self.heading = heading;
+        self
+    }
+
+    /// The solver's options.
+    #[must_use]
+    pub fn ode(&self) -> &OdeOptions {
+        &self.ode
+    }
+
+    /// The derivative.
+    #[must_use]
+    pub fn derivative(&self) -> Derivative {
+        self.derivative
+    }
+
+    /// The heading error.
+    #[must_use]
+    pub fn heading(&self) -> HeadingError {
+        self.heading
+    }
+}
+
+/// The solver's work for one run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct SolverStats {
+    /// Accepted steps.
+    pub accepted: usize,
+    /// Rejected step attempts.
+    pub rejected: usize,
+    /// Right-hand-side evaluations.
+    pub evaluations: usize,
+    /// Saturation switches located.
+    pub switches: usize,
+}
+
+/// The result of [`simulate_continuous`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContinuousRun {
+    /// The run's metrics, as time integrals over the span (`samples` is the
+    /// number of accepted steps plus one; `itae` is measured from the
+    /// span's start).
+    pub metrics: TrackingMetrics,
+    /// The pose at the end (or where the run diverged), heading wrapped.
+    pub final_pose: Pose2,
+    /// Whether the run left the divergence distance (the metrics then cover
+    /// the span up to that point; a tuning cost treats it as infinite).
+    pub diverged: bool,
+    /// The solver's work.
+    pub stats: SolverStats,
+}
+
+/// Runs the paper's tracking loop in continuous time: `controller`'s gains
+/// and stand-off (its discrete-only options, output limits, anti-windup
+/// and derivative filter, are not used: the continuous loop is Simulink's
+/// plain parallel PID), the wheel limit of `plant`, the span, initial pose
+/// and divergence distance of `sim`, the derivative, heading error and
+/// tolerances of `config`.
+///
+/// # Errors
+/// Those of [`SimConfig::span`]; [`ControlError::StepSizeUnderflow`] or
+/// [`ControlError::TooManyOdeSteps`] from the solver;
+/// [`ControlError::AlgebraicLoop`] for an ideal derivative without a
+/// solution.
+pub fn simulate_continuous<R: Reference + ?Sized>(
+    plant: &DiffDrive,
+    controller: &TrackingController,
+    reference: &R,
+    sim: &SimConfig,
+    config: &ContinuousConfig,
+) -> Result<ContinuousRun, ControlError> {
+    let (t0, t_end) = sim.time_span(reference)?;
+    let system = LoopSystem::new(plant, controller, reference, config, t0);
+    let y0 = system.initial_state(sim.initial_pose(), t0);
+    let divergence = sim.divergence_distance();
+    let mut diverged = false;
+    let result = Dopri5::new(config.ode).integrate(&system, t0, y0, t_end, |d| {
+        let y = d.end_state();
+        let far = system.distance(d.t_end(), y);
+        if far.is_nan() || far > divergence || !y.iter().all(|v| v.is_finite()) {
+            diverged = true;
+            return false;
+        }
+        true
+    });
+    // The ideal loop may lack a solution at a state only a rejected trial
+    // step visited; it is an error only if the run could not go on.
+    let report: OdeReport<STATES> = match (result, system.loop_failure()) {
+        (Ok(r), _) => r,
+        (Err(_), Some((t, factor))) => return Err(ControlError::AlgebraicLoop { t, factor }),
+        (Err(e), None) => return Err(e),
+    };
+    Ok(ContinuousRun {
+        metrics: system.metrics(&report.y, t0, report.t, report.accepted + 1),
+        final_pose: Pose2::new(report.y[index::X], report.y[index::Y], report.y[index::THETA]),
+        diverged,
+        stats: SolverStats {
+            accepted: report.accepted,
+            rejected: report.rejected,
+            evaluations: report.evaluations,
+            switches: report.switches,
+        },
+    })
+}

@@ -1,0 +1,95 @@
+//! The named gain presets and the costs' stated dimensions.
+
+use ddmr_kinematics::DiffDrive;
+use ddmr_pid_control::{
+    Circle, DIVERGED_COST, Infinity, KanayamaCost, Pid, PidGains, Reference, SimConfig, Step, TrackingController,
+    TrackingCost, TrackingGains,
+};
+
+fn robot() -> DiffDrive {
+    DiffDrive::default().with_max_wheel_speed(40.0).expect("valid")
+}
+
+#[test]
+fn the_costs_state_their_dimension_and_reject_every_other_length() {
+    let config = SimConfig::default().with_duration(2.0).expect("valid");
+    let pid = TrackingCost::new(robot(), &Circle::paper(), &config).expect("valid");
+    let kan = KanayamaCost::new(robot(), &Circle::paper(), &config).expect("valid");
+    assert_eq!(pid.dim(), 6);
+    assert_eq!(kan.dim(), 3);
+    for n in 0..9 {
+        let g = vec![1.0; n];
+        assert_eq!(pid.evaluate(&g).is_finite(), n == pid.dim(), "PID, {n} gains");
+        assert_eq!(kan.evaluate(&g).is_finite(), n == kan.dim(), "Kanayama, {n} gains");
+        if n != pid.dim() {
+            assert_eq!(pid.evaluate(&g), DIVERGED_COST);
+        }
+    }
+}
+
+#[test]
+fn the_paper_presets_are_the_hbpo_rows_and_valid() {
+    assert_eq!(
+        TrackingGains::paper_hbpo_step().to_array(),
+        [73.0033, 24.0381, 0.0, 45.6146, 0.0, 100.0]
+    );
+    assert_eq!(
+        TrackingGains::paper_hbpo_circle().to_array(),
+        [17.1237, 58.1017, 71.6045, 28.4260, 0.0, 82.3290]
+    );
+    assert_eq!(
+        TrackingGains::paper_hbpo_infinity().to_array(),
+        [3.1741, 85.5424, 69.1278, 100.0, 63.8467, 0.5572]
+    );
+    assert_eq!(TrackingGains::ZERO.to_array(), [0.0; 6]);
+    for g in [
+        TrackingGains::paper_hbpo_step(),
+        TrackingGains::paper_hbpo_circle(),
+        TrackingGains::paper_hbpo_infinity(),
+    ] {
+        assert!(TrackingController::new(g).is_ok(), "{g:?}");
+    }
+}
+
+/// The set-up under which the published gains track (documented on
+/// `TrackingGains`): derivative filter 0.01 s, dt = 1e-4 s, start on the reference.
+fn filtered(g: TrackingGains) -> TrackingController {
+    let linear = Pid::new(PidGains::from(g.linear))
+        .expect("finite")
+        .with_derivative_filter(0.01)
+        .expect("valid");
+    let angular = Pid::new(PidGains::from(g.angular))
+        .expect("finite")
+        .with_derivative_filter(0.01)
+        .expect("valid");
+    TrackingController::from_pids(linear, angular)
+}
+
+#[test]
+fn the_curve_presets_track_their_reference_with_a_derivative_filter() {
+    let references: [(TrackingGains, Box<dyn Reference>); 2] = [
+        (TrackingGains::paper_hbpo_circle(), Box::new(Circle::paper())),
+        (TrackingGains::paper_hbpo_infinity(), Box::new(Infinity::paper())),
+    ];
+    for (gains, reference) in references {
+        let config = SimConfig::default()
+            .with_dt(1e-4)
+            .expect("valid")
+            .with_initial_pose(reference.sample(0.0).pose)
+            .expect("valid");
+        let cost = TrackingCost::new(robot(), reference.as_ref(), &config)
+            .expect("valid")
+            .with_template(filtered(gains));
+        let tuned = cost.evaluate_gains(&gains);
+        let zero = cost.evaluate_gains(&TrackingGains::ZERO);
+        assert!(tuned.is_finite() && tuned < zero, "{gains:?}: {tuned} vs {zero}");
+    }
+}
+
+#[test]
+fn the_step_preset_tracks_the_step_with_a_plain_pid() {
+    let cost = TrackingCost::new(robot(), &Step::default(), &SimConfig::default()).expect("valid");
+    let tuned = cost.evaluate_gains(&TrackingGains::paper_hbpo_step());
+    let zero = cost.evaluate_gains(&TrackingGains::ZERO);
+    assert!(tuned.is_finite() && tuned < zero, "{tuned} vs {zero}");
+}

@@ -1,0 +1,71 @@
+//! With the `serde` feature: gains, options, samples, metrics and
+//! `SimConfig` survive JSON, and a `SimConfig` a setter would reject is
+//! rejected with the setter's message.
+#![cfg(feature = "serde")]
+
+use ddmr_kinematics::{DiffDrive, Pose2};
+use ddmr_pid_control::{AntiWindup, DerivativeOn, KanayamaGains, PidGains, SimConfig, StepMetrics, TrackingGains};
+use serde::{Serialize, de::DeserializeOwned};
+
+fn round_trip<T: Serialize + DeserializeOwned + PartialEq + std::fmt::Debug>(value: &T) {
+    let json = serde_json::to_string(value).expect("serialises");
+    let back: T = serde_json::from_str(&json).expect("deserialises");
+    assert_eq!(&back, value, "{json}");
+}
+
+#[test]
+fn gains_and_options_round_trip() {
+    round_trip(&PidGains::new(1.5, 0.25, -3.0));
+    round_trip(&TrackingGains::paper_hbpo_circle());
+    round_trip(&KanayamaGains::default());
+    round_trip(&AntiWindup::BackCalculation { tracking_gain: 0.5 });
+    round_trip(&AntiWindup::Clamping);
+    round_trip(&DerivativeOn::Measurement);
+    round_trip(&StepMetrics {
+        rise_time: Some(0.4),
+        overshoot_percent: 3.5,
+        settling_time: None,
+        steady_state_error: 1e-3,
+        peak: 1.035,
+        peak_time: 0.9,
+    });
+}
+
+#[test]
+fn sim_config_round_trips_and_defaults_missing_fields() -> Result<(), Box<dyn std::error::Error>> {
+    let config = SimConfig::default()
+        .with_dt(0.005)?
+        .with_duration(12.0)?
+        .with_start_time(-1.0)?
+        .with_initial_pose(Pose2::new(1.0, 2.0, 0.5))?
+        .with_standoff(0.1)?
+        .with_wheel_model(DiffDrive::new(0.05, 0.3)?.with_max_wheel_speed(20.0)?)
+        .with_divergence_distance(50.0)?;
+    round_trip(&config);
+    round_trip(&SimConfig::default());
+    let partial: SimConfig = serde_json::from_str(r#"{"dt":0.02}"#)?;
+    assert_eq!(partial, SimConfig::default().with_dt(0.02)?);
+    Ok(())
+}
+
+#[test]
+fn invalid_sim_configs_are_rejected_with_the_setter_message() {
+    let cases = [
+        (
+            r#"{"dt":0.0}"#,
+            SimConfig::default().with_dt(0.0).unwrap_err().to_string(),
+        ),
+        (
+            r#"{"duration":-5.0}"#,
+            SimConfig::default().with_duration(-5.0).unwrap_err().to_string(),
+        ),
+        (
+            r#"{"wheel_model":{"wheel_radius":-0.1,"track_width":0.1}}"#,
+            DiffDrive::new(-0.1, 0.1).unwrap_err().to_string(),
+        ),
+    ];
+    for (json, expected) in cases {
+        let err = serde_json::from_str::<SimConfig>(json).unwrap_err().to_string();
+        assert!(err.contains(&expected), "{json}: {err:?} should contain {expected:?}");
+    }
+}
