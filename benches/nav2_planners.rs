@@ -32,11 +32,10 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use criterion::Criterion;
+use ddmr::grid_planners::{GridAStar, GridSearchConfig, ThetaStar};
 use ddmr::hybrid_astar::{HybridAStar, HybridAStarConfig};
 use ddmr::metaheuristics::Summary;
-use ddmr::occupancy_grid::{
-    GridAStar, GridSearchConfig, OccupancyGrid, PlanRequest, Planner, Point, Pose2, RosMapOptions, ThetaStar, World,
-};
+use ddmr::occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, RosMapOptions, World};
 use ddmr::rng::ChaCha8Rng;
 use ddmr::sampling_planners::{InformedRrtStar, RrtStar, RrtStarConfig};
 use rand::{RngExt, SeedableRng};

@@ -34,9 +34,10 @@ use std::fmt::Write as _;
 use std::path::{Path as FsPath, PathBuf};
 use std::time::Duration;
 
+use ddmr::grid_planners::PLANNERS as GRID_PLANNERS;
 use ddmr::occupancy_grid::{
-    Costmap, GRID_PLANNERS, InflationConfig, OccupancyGrid, Path, PlanRequest, PlannerEntry, PlannerSettings, Point,
-    Pose2, RosMapOptions, World,
+    Costmap, InflationConfig, OccupancyGrid, Path, PlanRequest, PlannerEntry, PlannerSettings, Point, Pose2,
+    RosMapOptions, World,
 };
 use ddmr::rng::{ChaCha8Rng, SeedableRng};
 use map_svg::{Layer, PALETTE, map_svg};

@@ -12,6 +12,8 @@
 //! |---|---|---|
 //! | [`kinematics`] | `ddmr-kinematics` | poses, [`Path`](crate::kinematics::Path), [`DiffDrive`](crate::kinematics::DiffDrive), the [`Plant`](crate::kinematics::Plant) trait, parameter validation |
 //! | [`occupancy_grid`] | `ddmr-occupancy-grid` | occupancy grids, moving obstacles, [`World`](crate::occupancy_grid::World), costs, footprints, map files, the [`Planner`](crate::occupancy_grid::Planner) trait |
+//! | [`search`] | `ddmr-search` | the generic best-first (A*) search core the grid planners and Hybrid A* run on |
+//! | [`grid_planners`] | `ddmr-grid-planners` | [`GridAStar`](crate::grid_planners::GridAStar) and [`ThetaStar`](crate::grid_planners::ThetaStar) |
 //! | [`sampling_planners`] | `ddmr-sampling-planners` | [`Rrt`](crate::sampling_planners::Rrt), [`BiRrt`](crate::sampling_planners::BiRrt), [`RrtStar`](crate::sampling_planners::RrtStar), [`InformedRrtStar`](crate::sampling_planners::InformedRrtStar) |
 //! | [`hybrid_astar`] | `ddmr-hybrid-astar` | [`HybridAStar`](crate::hybrid_astar::HybridAStar), Reeds-Shepp and Dubins curves |
 //! | [`metaheuristics`] | `ddmr-metaheuristics` | the [`Optimizer`](crate::metaheuristics::Optimizer) trait, PSO, HBPO and others, statistics |
@@ -70,6 +72,8 @@
 //! ```
 
 #[doc(inline)]
+pub use ddmr_grid_planners as grid_planners;
+#[doc(inline)]
 pub use ddmr_hybrid_astar as hybrid_astar;
 #[doc(inline)]
 pub use ddmr_kinematics as kinematics;
@@ -83,6 +87,8 @@ pub use ddmr_occupancy_grid as occupancy_grid;
 pub use ddmr_pid_control as pid_control;
 #[doc(inline)]
 pub use ddmr_sampling_planners as sampling_planners;
+#[doc(inline)]
+pub use ddmr_search as search;
 
 /// The README's examples, compiled and run as doc tests.
 #[doc = include_str!("../README.md")]

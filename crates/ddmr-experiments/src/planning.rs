@@ -26,7 +26,7 @@ pub fn registries() -> [&'static [PlannerEntry]; 3] {
     [
         ddmr_sampling_planners::PLANNERS,
         ddmr_hybrid_astar::PLANNERS,
-        ddmr_occupancy_grid::GRID_PLANNERS,
+        ddmr_grid_planners::PLANNERS,
     ]
 }
 

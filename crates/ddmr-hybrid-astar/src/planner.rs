@@ -32,8 +32,8 @@ mod reconstruct;
 use std::hash::BuildHasherDefault;
 
 use ddmr_occupancy_grid::StopReason;
-use ddmr_occupancy_grid::search::{BestFirstSearch, Stop};
 use ddmr_occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
+use ddmr_search::{BestFirstSearch, Stop};
 
 use crate::config::HybridAStarConfig;
 use primitives::{position_bin, primitive_length};

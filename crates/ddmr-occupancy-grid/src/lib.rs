@@ -32,9 +32,7 @@
 //! - map files: ROS `map_server` PGM (P5 and P2) + YAML, read and written
 //!   ([`OccupancyGrid::load_ros_map`], [`OccupancyGrid::save_ros_map`]),
 //!   and a `.`/`#` text format ([`OccupancyGrid::from_text`]);
-//! - the paper's two worlds, [`paper_world_1`] and [`paper_world_2`];
-//! - [`search`]: a generic best-first (A*) search core that planners plug
-//!   their nodes, expansion, heuristic and goal test into.
+//! - the paper's two worlds, [`paper_world_1`] and [`paper_world_2`].
 //!
 //! ```
 //! use ddmr_occupancy_grid::{MovingObstacle, ObstacleShape, OccupancyGrid, Point, World};
@@ -57,8 +55,10 @@
 //!
 //! Built on [`ddmr_kinematics`] (whose [`Path`], [`Pose2`] and
 //! [`Direction`] it re-exports). Planners implementing [`Planner`]:
-//! [`ddmr-sampling-planners`](https://docs.rs/ddmr-sampling-planners) (RRT,
-//! BiRRT, RRT*) and [`ddmr-hybrid-astar`](https://docs.rs/ddmr-hybrid-astar);
+//! [`ddmr-grid-planners`](https://docs.rs/ddmr-grid-planners) (grid A*,
+//! Theta*), [`ddmr-sampling-planners`](https://docs.rs/ddmr-sampling-planners)
+//! (RRT, BiRRT, RRT*, Informed RRT*) and
+//! [`ddmr-hybrid-astar`](https://docs.rs/ddmr-hybrid-astar);
 //! [`ddmr-navigation`](https://docs.rs/ddmr-navigation) runs them in a
 //! moving world; the facade [`ddmr`](https://docs.rs/ddmr) re-exports them
 //! all.
@@ -82,7 +82,6 @@ mod mapfile;
 mod motion;
 mod paper;
 mod planner;
-pub mod search;
 #[cfg(feature = "serde")]
 mod serde_raw;
 mod shape;
@@ -105,9 +104,8 @@ pub use paper::{
     WORLD2_GOALS, WORLD2_OBSTACLES, WORLD2_START, paper_world_1, paper_world_2,
 };
 pub use planner::{
-    BuildPlanner, GRID_ASTAR, GRID_PLANNERS, GridAStar, GridSearchConfig, Plan, PlanLimits, PlanRequest, PlanStats,
-    Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE, StopReason, StraightLine, THETA_STAR, ThetaStar,
-    find_planner,
+    BuildPlanner, Plan, PlanLimits, PlanRequest, PlanStats, Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE,
+    StopReason, StraightLine, find_planner,
 };
 pub use shape::{MAX_POLYGON_EXTENT, MAX_POLYGON_SIDES, MIN_POLYGON_AREA_RATIO, MIN_POLYGON_EXTENT, ObstacleShape};
 pub use world::World;

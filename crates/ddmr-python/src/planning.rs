@@ -3,11 +3,11 @@
 
 use std::time::Duration;
 
+use ddmr_grid_planners::{GridAStar, GridSearchConfig, ThetaStar};
 use ddmr_hybrid_astar::{HybridAStar, HybridAStarConfig, MotionModel, SmootherConfig};
 use ddmr_kinematics::{Direction, Path};
 use ddmr_occupancy_grid::{
-    GridAStar, GridSearchConfig, PlanRequest, PlanStats, Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE,
-    ThetaStar, find_planner,
+    PlanRequest, PlanStats, Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE, find_planner,
 };
 use ddmr_sampling_planners::{BiRrt, BiRrtConfig, Rrt, RrtConfig, RrtStar, RrtStarConfig};
 use numpy::{PyArray1, PyArray2};
@@ -24,7 +24,7 @@ pub(crate) fn registries() -> [&'static [PlannerEntry]; 4] {
     [
         ddmr_sampling_planners::PLANNERS,
         ddmr_hybrid_astar::PLANNERS,
-        ddmr_occupancy_grid::GRID_PLANNERS,
+        ddmr_grid_planners::PLANNERS,
         BASELINE,
     ]
 }

@@ -8,8 +8,8 @@ use core::f64::consts::TAU;
 
 use ddmr_kinematics::Pose2;
 use ddmr_kinematics::validate::{Expected, ParamError};
-use ddmr_occupancy_grid::search::{BestFirstSearch, Limits, Node, SearchProblem, Successors};
 use ddmr_occupancy_grid::{Costmap, INSCRIBED_INFLATED_OBSTACLE, PlanError, PlanRequest, PlanStats, Point, StopReason};
+use ddmr_search::{BestFirstSearch, Limits, Node, SearchProblem, Successors};
 
 use super::analytic::{Shot, goal_region_slack};
 use super::primitives::{MAX_STEPS_PER_PRIMITIVE, Primitive, bins_across, position_bin, primitive_length, primitives};

@@ -1,8 +1,8 @@
 //! Path reconstruction: the primitives from the start to the last search
 //! node, then the analytic shot, sampled, timed and optionally smoothed.
 
-use ddmr_occupancy_grid::search::NodeId;
 use ddmr_occupancy_grid::{Path, Plan, PlanError, PlanStats, Point};
+use ddmr_search::NodeId;
 
 use super::analytic::Shot;
 use super::problem::{Problem, Search};

@@ -1,27 +1,18 @@
 //! The `Planner` trait shared by every planner, with its request
 //! ([`PlanRequest`], [`PlanLimits`]), result ([`Plan`], [`PlanStats`],
-//! [`StopReason`]), the baseline [`StraightLine`] planner and the grid
-//! searches [`GridAStar`] and [`ThetaStar`]. The path type is the
-//! workspace's one [`Path`](ddmr_kinematics::Path).
+//! [`StopReason`]), the planner registry types and the baseline
+//! [`StraightLine`] planner. The path type is the workspace's one
+//! [`Path`](ddmr_kinematics::Path).
 
-mod grid_astar;
-mod grid_search;
-mod line_of_sight;
 mod plan;
 mod registry;
 mod request;
 mod straight;
-mod theta_star;
 
-pub use grid_astar::GridAStar;
-pub use grid_search::GridSearchConfig;
 pub use plan::{Plan, PlanStats, StopReason};
-pub use registry::{
-    BuildPlanner, GRID_ASTAR, GRID_PLANNERS, PlannerEntry, PlannerSettings, STRAIGHT_LINE, THETA_STAR, find_planner,
-};
+pub use registry::{BuildPlanner, PlannerEntry, PlannerSettings, STRAIGHT_LINE, find_planner};
 pub use request::{PlanLimits, PlanRequest};
 pub use straight::StraightLine;
-pub use theta_star::ThetaStar;
 
 use crate::error::PlanError;
 

@@ -15,7 +15,7 @@
 
 use ddmr_kinematics::validate;
 
-use super::{GridAStar, GridSearchConfig, Planner, StraightLine, ThetaStar};
+use super::{Planner, StraightLine};
 use crate::error::PlanError;
 
 /// What a caller fixes for every planner it builds from a registry: the
@@ -145,25 +145,6 @@ pub const STRAIGHT_LINE: PlannerEntry = PlannerEntry::new("StraightLine", "strai
     Ok(Box::new(StraightLine::new(s.validation_distance())?))
 });
 
-/// [`GridAStar`]'s entry: the settings' validation distance spaces its
-/// checks against moving obstacles; the connection distance is not used.
-pub const GRID_ASTAR: PlannerEntry = PlannerEntry::new("GridAStar", "grid A*", false, |s, _| {
-    Ok(Box::new(GridAStar::new(
-        GridSearchConfig::default().with_validation_distance(s.validation_distance())?,
-    )))
-});
-
-/// [`ThetaStar`]'s entry, set up as [`GRID_ASTAR`].
-pub const THETA_STAR: PlannerEntry = PlannerEntry::new("ThetaStar", "Theta*", false, |s, _| {
-    Ok(Box::new(ThetaStar::new(
-        GridSearchConfig::default().with_validation_distance(s.validation_distance())?,
-    )))
-});
-
-/// This crate's comparison planners, the grid searches: [`GRID_ASTAR`]
-/// and [`THETA_STAR`] (the baseline [`STRAIGHT_LINE`] is not listed).
-pub const GRID_PLANNERS: &[PlannerEntry] = &[GRID_ASTAR, THETA_STAR];
-
 /// The entry with `id` in any of `registries`, searched in order.
 pub fn find_planner<'a>(registries: &[&'a [PlannerEntry]], id: &str) -> Option<&'a PlannerEntry> {
     registries.iter().flat_map(|r| r.iter()).find(|e| e.id == id)
@@ -194,16 +175,5 @@ mod tests {
             assert_eq!(PlannerEntry::new("X", label, false, STRAIGHT_LINE.build).slug(), slug);
         }
         assert!(format!("{rrt_star:?}").contains("RrtStar"));
-    }
-
-    #[test]
-    fn grid_planners_build_with_the_settings() {
-        let reg: &[&[PlannerEntry]] = &[GRID_PLANNERS];
-        for (id, label) in [("GridAStar", "grid A*"), ("ThetaStar", "Theta*")] {
-            let e = find_planner(reg, id).unwrap();
-            assert_eq!((e.label, e.randomised), (label, false));
-            let p = (e.build)(&PlannerSettings::default(), 0).unwrap();
-            assert_eq!(p.name(), label);
-        }
     }
 }

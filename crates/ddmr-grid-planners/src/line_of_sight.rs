@@ -4,8 +4,8 @@
 
 use std::f64::consts::SQRT_2;
 
-use super::grid_search::CellSpace;
-use crate::Point;
+use crate::cells::CellSpace;
+use ddmr_occupancy_grid::Point;
 
 /// How near, in cells, a segment may pass a cell without meeting it (see
 /// [`CellSpace::cells_free`]): far above the rounding of grid coordinates
@@ -41,7 +41,7 @@ impl CellSpace<'_, '_> {
         let res = self.resolution;
         // A clearance up to `reach` proves nothing beyond its own cell; the
         // margins cover the touch tolerance and rounding.
-        const _: () = assert!(crate::TOUCH_TOLERANCE <= 1e-6);
+        const _: () = assert!(ddmr_occupancy_grid::TOUCH_TOLERANCE <= 1e-6);
         let reach = self.world.robot_radius() * (1.0 + 1e-6) + SQRT_2 * res * (1.0 + 1e-6) + 1e-9;
         let dir = d / len;
         let mut s = 0.0;
@@ -137,8 +137,8 @@ fn any_bit(words: &[u64], i: usize, j: usize) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::grid_search::GridSearchConfig;
-    use crate::{OccupancyGrid, PlanRequest, Pose2, World};
+    use crate::cells::GridSearchConfig;
+    use ddmr_occupancy_grid::{OccupancyGrid, PlanRequest, Pose2, World};
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 

@@ -5,9 +5,9 @@
 
 use std::collections::BinaryHeap;
 
+use ddmr_grid_planners::{GridAStar, GridSearchConfig, ThetaStar};
 use ddmr_occupancy_grid::{
-    GridAStar, GridSearchConfig, MovingObstacle, ObstacleShape, OccupancyGrid, PlanError, PlanRequest, Planner, Point,
-    Pose2, StopReason, ThetaStar, World,
+    MovingObstacle, ObstacleShape, OccupancyGrid, PlanError, PlanRequest, Planner, Point, Pose2, StopReason, World,
 };
 use proptest::prelude::*;
 

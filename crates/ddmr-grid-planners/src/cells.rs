@@ -1,7 +1,7 @@
-//! What [`GridAStar`](super::GridAStar) and [`ThetaStar`](super::ThetaStar)
+//! What [`GridAStar`](crate::GridAStar) and [`ThetaStar`](crate::ThetaStar)
 //! share: their configuration, the cells of the inflated grid they search,
 //! space-time edge checks, the search's key hasher and the assembly of the
-//! plan (the sight lines are in `line_of_sight.rs`).
+//! plan (the sight lines are in the `line_of_sight` module).
 //!
 //! Both search the cells of the world's inflated grid (a cell is free when
 //! the robot disc centred anywhere in it clears the static map, see
@@ -22,23 +22,23 @@ use std::time::Instant;
 
 use ddmr_kinematics::{Path, validate};
 
-use super::{Plan, PlanRequest, PlanStats, StopReason};
-use crate::cost::{Costmap, INSCRIBED_INFLATED_OBSTACLE};
-use crate::error::PlanError;
-use crate::grid::OccupancyGrid;
-use crate::search::{Limits, NodeId, SearchOutcome, Stop};
-use crate::world::World;
-use crate::{PlanLimits, Point};
+use ddmr_occupancy_grid::OccupancyGrid;
+use ddmr_occupancy_grid::PlanError;
+use ddmr_occupancy_grid::World;
+use ddmr_occupancy_grid::{Costmap, INSCRIBED_INFLATED_OBSTACLE};
+use ddmr_occupancy_grid::{Plan, PlanRequest, PlanStats, StopReason};
+use ddmr_occupancy_grid::{PlanLimits, Point};
+use ddmr_search::{Limits, NodeId, SearchOutcome, Stop};
 
-/// Configuration of [`GridAStar`](super::GridAStar) and
-/// [`ThetaStar`](super::ThetaStar): the spacing of the checks against
+/// Configuration of [`GridAStar`](crate::GridAStar) and
+/// [`ThetaStar`](crate::ThetaStar): the spacing of the checks against
 /// moving obstacles, the cost penalty and whether to record the search
 /// tree. Both search at the map's resolution, so the static checks need no
 /// spacing.
 ///
 /// ```
-/// use ddmr_occupancy_grid::GridSearchConfig;
-/// # fn main() -> Result<(), ddmr_occupancy_grid::PlanError> {
+/// use ddmr::grid_planners::GridSearchConfig;
+/// # fn main() -> Result<(), ddmr::occupancy_grid::PlanError> {
 /// let config = GridSearchConfig::default()
 ///     .with_validation_distance(0.05)?
 ///     .with_cost_penalty(2.0)?
@@ -71,7 +71,7 @@ impl Default for GridSearchConfig {
 impl GridSearchConfig {
     /// The cost penalty `p` (default 0: costs ignored): a connection of
     /// length `L` costs `L + p / 252 * (its cost integrated along it)`
-    /// ([`Costmap::cost_along`](crate::Costmap::cost_along) on
+    /// ([`Costmap::cost_along`](ddmr::occupancy_grid::Costmap::cost_along) on
     /// [`World::costmap`]), which is `L (1 + p c / 252)` through cells of
     /// one cost `c`: Nav2 Smac's traversal cost with its `cost_penalty`
     /// (nav2_smac_planner, `NodeHybrid::getTraversalCost`: the travel
@@ -175,11 +175,9 @@ pub(super) fn plan_on_cells(
     if !space.clear_of_moving(start, 0.0, goal, d) {
         return Err(space.blocked(started));
     }
-    let stats = PlanStats {
-        iterations: 1,
-        nodes: 1,
-        ..PlanStats::default()
-    };
+    let mut stats = PlanStats::default();
+    stats.iterations = 1;
+    stats.nodes = 1;
     space.plan(&[start, goal], &[0.0, d], stats, started)
 }
 
@@ -320,7 +318,7 @@ impl<'a, 'w> CellSpace<'a, 'w> {
     ///
     /// The connection is cut into equal pieces of at most [`MOVING_PIECE`],
     /// timed by linear interpolation; a piece that no obstacle's swept
-    /// bounding circle can reach ([`MovingObstacle::may_collide_along`](crate::MovingObstacle::may_collide_along))
+    /// bounding circle can reach ([`MovingObstacle::may_collide_along`](ddmr::occupancy_grid::MovingObstacle::may_collide_along))
     /// is clear, any other is checked with [`World::segment_is_free_at`].
     /// So a long sight line far from every obstacle costs a few bounding
     /// tests rather than a state every validation distance.
@@ -386,7 +384,7 @@ impl<'a, 'w> CellSpace<'a, 'w> {
 }
 
 // Cell indices fit in a `Cell`.
-const _: () = assert!(crate::MAX_CELLS <= u32::MAX as usize);
+const _: () = assert!(ddmr_occupancy_grid::MAX_CELLS <= u32::MAX as usize);
 
 /// The error for a start (or goal) `p` outside the map.
 fn outside(world: &World, p: Point, start: bool) -> PlanError {

@@ -2,17 +2,17 @@
 
 use std::time::Instant;
 
-use super::grid_search::{Cell, CellHash, CellSpace, Coords, GridSearchConfig, NEIGHBOURS, TIE_BREAK, plan_on_cells};
-use super::{Plan, PlanRequest, PlanStats, Planner};
-use crate::Point;
-use crate::error::PlanError;
-use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
+use crate::cells::{Cell, CellHash, CellSpace, Coords, GridSearchConfig, NEIGHBOURS, TIE_BREAK, plan_on_cells};
+use ddmr_occupancy_grid::PlanError;
+use ddmr_occupancy_grid::Point;
+use ddmr_occupancy_grid::{Plan, PlanRequest, PlanStats, Planner};
+use ddmr_search::{BestFirstSearch, Node, SearchProblem, Successors};
 
 /// Theta* (Nash, Daniel, Koenig and Felner, "Theta*: Any-Angle Path
 /// Planning on Grids", AAAI 2007) on the world's inflated cells, on the
-/// shared best-first core ([`crate::search`]).
+/// shared best-first core ([`ddmr_search`]).
 ///
-/// It expands the 8-connected cells like [`GridAStar`](super::GridAStar),
+/// It expands the 8-connected cells like [`GridAStar`](crate::GridAStar),
 /// but a successor `n` of `s` takes `s`'s own parent as its parent, at
 /// cost `g(parent) + |parent - n|`, whenever the straight connection from
 /// that parent to `n` is free (the paper's "path 2"); otherwise `s`. Paths
@@ -25,15 +25,15 @@ use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// path.
 ///
 /// Planning, goal, statistics and moving obstacles are as for
-/// [`GridAStar`](super::GridAStar): positions only, every connection checked
+/// [`GridAStar`](crate::GridAStar): positions only, every connection checked
 /// against the moving obstacles at the arrival times it implies, each cell
 /// expanded once at its earliest arrival.
 ///
 /// **Costs.** With a cost penalty ([`GridSearchConfig::with_cost_penalty`])
 /// every connection, the line-of-sight ones included, costs its length
 /// plus the penalty times the cost integrated along it over the cells it
-/// crosses ([`Costmap::cost_along`](crate::Costmap::cost_along) on
-/// [`World::costmap`](crate::World::costmap)), so a shortcut through an
+/// crosses ([`Costmap::cost_along`](ddmr::occupancy_grid::Costmap::cost_along) on
+/// [`World::costmap`](ddmr::occupancy_grid::World::costmap)), so a shortcut through an
 /// inflated zone pays for every cell of it. The triangle inequality then
 /// no longer makes the parent's connection the cheaper one: both are
 /// priced and the cheaper one that is free is taken. Path lengths and
@@ -45,7 +45,8 @@ use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// claim, needs non-negative steps.)
 ///
 /// ```
-/// use ddmr_occupancy_grid::{GridAStar, GridSearchConfig, OccupancyGrid, PlanRequest, Planner, Point, Pose2, ThetaStar, World};
+/// use ddmr::grid_planners::{GridAStar, GridSearchConfig, ThetaStar};
+/// use ddmr::occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let mut grid = OccupancyGrid::new(100, 100, 0.1, Point::origin())?;
 /// grid.fill_rect(Point::new(4.0, 0.0), Point::new(5.0, 8.0), true)?;

@@ -7,10 +7,10 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
+use ddmr_grid_planners::{GridAStar, GridSearchConfig, ThetaStar};
 use ddmr_kinematics::validate::ParamError;
 use ddmr_occupancy_grid::{
-    Costmap, GridAStar, GridSearchConfig, InflationConfig, OccupancyGrid, Path, PlanError, PlanRequest, Planner, Point,
-    Pose2, ThetaStar, World,
+    Costmap, InflationConfig, OccupancyGrid, Path, PlanError, PlanRequest, Planner, Point, Pose2, World,
 };
 use proptest::prelude::*;
 
@@ -268,7 +268,6 @@ fn the_default_cost_layer_follows_the_footprint() {
     );
 }
 
-#[cfg(feature = "testing")]
 #[test]
 fn cost_aware_grid_planners_conform() {
     use ddmr_occupancy_grid::testing::{ConformanceOptions, conformance};

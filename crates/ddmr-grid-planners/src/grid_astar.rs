@@ -3,16 +3,16 @@
 use std::f64::consts::SQRT_2;
 use std::time::Instant;
 
-use super::grid_search::{
+use crate::cells::{
     Cell, CellHash, CellSpace, Coords, GridSearchConfig, NEIGHBOURS, TIE_BREAK, merge_straight_runs, plan_on_cells,
 };
-use super::{Plan, PlanRequest, PlanStats, Planner, StopReason};
-use crate::Point;
-use crate::error::PlanError;
-use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
+use ddmr_occupancy_grid::PlanError;
+use ddmr_occupancy_grid::Point;
+use ddmr_occupancy_grid::{Plan, PlanRequest, PlanStats, Planner, StopReason};
+use ddmr_search::{BestFirstSearch, Node, SearchProblem, Successors};
 
 /// A* on the 8-connected grid of the world's inflated cells, on the
-/// shared best-first core ([`crate::search`]): the cheapest path between
+/// shared best-first core ([`ddmr_search`]): the cheapest path between
 /// cell centres that never cuts a corner (a diagonal step needs both cells
 /// beside it free), joined straight to the exact start and goal inside
 /// their cells. Axis steps cost one cell side, diagonal steps `sqrt 2`
@@ -32,7 +32,7 @@ use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
 ///
 /// **Costs.** With a cost penalty ([`GridSearchConfig::with_cost_penalty`])
 /// a step costs its length plus the penalty times the cost along it, in
-/// the world's cost layer ([`World::costmap`](crate::World::costmap)): half
+/// the world's cost layer ([`World::costmap`](ddmr::occupancy_grid::World::costmap)): half
 /// a step in each of its two cells. The octile distance stays a lower
 /// bound, so the path is a cheapest one on that graph: it keeps off walls
 /// where a detour is cheaper than the inflation it would cross. Path
@@ -47,16 +47,17 @@ use crate::search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// grid being finite).
 ///
 /// **Moving obstacles.** Each step is checked with
-/// [`World::segment_is_free_at`](crate::World::segment_is_free_at) at the
+/// [`World::segment_is_free_at`](ddmr::occupancy_grid::World::segment_is_free_at) at the
 /// arrival times its path length implies (`start_time + length /
 /// nominal_speed`), so the path avoids where the obstacles will be, and its
 /// times are those it was checked at. A cell is expanded once, at its
 /// earliest arrival: the search never waits, so an obstacle crossing the
-/// only corridor can make it report [`StopReason::Exhausted`](super::StopReason::Exhausted) although
+/// only corridor can make it report [`StopReason::Exhausted`](ddmr::occupancy_grid::StopReason::Exhausted) although
 /// waiting would have worked.
 ///
 /// ```
-/// use ddmr_occupancy_grid::{GridAStar, GridSearchConfig, OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
+/// use ddmr::grid_planners::{GridAStar, GridSearchConfig};
+/// use ddmr::occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let mut grid = OccupancyGrid::new(100, 100, 0.1, Point::origin())?;
 /// grid.fill_rect(Point::new(4.0, 0.0), Point::new(5.0, 8.0), true)?;
@@ -281,7 +282,7 @@ fn cut_stubs(space: &CellSpace<'_, '_>, points: &[Point], arcs: &[f64]) -> Optio
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{OccupancyGrid, Pose2, World};
+    use ddmr_occupancy_grid::{OccupancyGrid, Pose2, World};
 
     fn open_world() -> World {
         let grid = OccupancyGrid::new(10, 10, 1.0, Point::origin()).expect("valid grid");

@@ -1,10 +1,10 @@
 //! The grid searches registered in [`GRID_PLANNERS`] pass the workspace's
 //! planner conformance suite as complete, deterministic planners that avoid
 //! moving obstacles.
-#![cfg(feature = "testing")]
 
+use ddmr_grid_planners::PLANNERS as GRID_PLANNERS;
+use ddmr_occupancy_grid::PlannerSettings;
 use ddmr_occupancy_grid::testing::{ConformanceOptions, conformance};
-use ddmr_occupancy_grid::{GRID_PLANNERS, PlannerSettings};
 
 #[test]
 fn every_grid_planner_conforms() {
