@@ -34,7 +34,6 @@ use std::fmt::Write as _;
 use std::path::{Path as FsPath, PathBuf};
 use std::time::Duration;
 
-use ddmr::grid_planners::PLANNERS as GRID_PLANNERS;
 use ddmr::occupancy_grid::{
     Costmap, InflationConfig, OccupancyGrid, Path, PlanRequest, PlannerEntry, PlannerSettings, Point, Pose2,
     RosMapOptions, World,
@@ -132,14 +131,7 @@ fn maps(quick: bool) -> Vec<MapSpec> {
 
 /// Every registered planner, in registry order.
 fn registry() -> Vec<&'static PlannerEntry> {
-    [
-        GRID_PLANNERS,
-        ddmr::sampling_planners::PLANNERS,
-        ddmr::hybrid_astar::PLANNERS,
-    ]
-    .into_iter()
-    .flatten()
-    .collect()
+    ddmr::planners::planners().collect()
 }
 
 /// 4-connected components of the free cells of `grid` (`u32::MAX` for

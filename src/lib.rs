@@ -18,6 +18,7 @@
 //! | [`hybrid_astar`] | `ddmr-hybrid-astar` | [`HybridAStar`](crate::hybrid_astar::HybridAStar), Reeds-Shepp and Dubins curves |
 //! | [`metaheuristics`] | `ddmr-metaheuristics` | the [`Optimizer`](crate::metaheuristics::Optimizer) trait, PSO, HBPO and others, statistics |
 //! | [`pid_control`] | `ddmr-pid-control` | [`Pid`](crate::pid_control::Pid), the paper's [`TrackingController`](crate::pid_control::TrackingController), references, simulation |
+//! | [`planners`] | `ddmr-planners` | every planner above behind one registry ([`planners()`](crate::planners::planners), [`find`](crate::planners::find)) |
 //! | [`navigation`] | `ddmr-navigation` | the [`Navigator`](crate::navigation::Navigator): plan, follow, replan, intercept |
 //!
 //! What each crate holds is in the crate table of the
@@ -85,6 +86,8 @@ pub use ddmr_navigation as navigation;
 pub use ddmr_occupancy_grid as occupancy_grid;
 #[doc(inline)]
 pub use ddmr_pid_control as pid_control;
+#[doc(inline)]
+pub use ddmr_planners as planners;
 #[doc(inline)]
 pub use ddmr_sampling_planners as sampling_planners;
 #[doc(inline)]

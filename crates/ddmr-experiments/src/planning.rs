@@ -9,7 +9,7 @@ use ddmr_kinematics::{DiffDrive, Pose2};
 use ddmr_navigation::{NavConfig, NavigationRecord, Navigator};
 use ddmr_occupancy_grid::{
     Goal, MovingObstacle, PaperScenario, PaperWorldConfig, Plan, PlanLimits, PlannerEntry, PlannerSettings,
-    find_planner, paper_world_1, paper_world_2,
+    paper_world_1, paper_world_2,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -18,28 +18,23 @@ use crate::ExperimentError;
 use crate::shard::Shard;
 use crate::tracking::RunObserver;
 
-/// Every planner the experiments know: each planner crate's registry, in
-/// this order. A planner registered in one of these crates runs in the
-/// experiments and appears in the report with no change here; a new planner
-/// crate adds its registry to this list.
+/// Every planner the experiments know: the workspace's one registry,
+/// [`ddmr_planners::REGISTRIES`]. A planner registered there runs in the
+/// experiments and appears in the report with no change here.
 pub fn registries() -> [&'static [PlannerEntry]; 3] {
-    [
-        ddmr_sampling_planners::PLANNERS,
-        ddmr_hybrid_astar::PLANNERS,
-        ddmr_grid_planners::PLANNERS,
-    ]
+    ddmr_planners::REGISTRIES
 }
 
 /// The registered planner with `id`.
 pub fn planner_entry(id: &str) -> Option<&'static PlannerEntry> {
-    find_planner(&registries(), id)
+    ddmr_planners::find(id)
 }
 
 /// The ids of every registered planner: the paper's three in the paper's
 /// order ([`paper::PLANNERS`]), then the others in registry order.
 pub fn all_planner_ids() -> Vec<String> {
     let mut ids: Vec<String> = paper::PLANNERS.iter().map(|s| (*s).to_owned()).collect();
-    for e in registries().iter().flat_map(|r| r.iter()) {
+    for e in ddmr_planners::planners() {
         if !paper::PLANNERS.contains(&e.id) {
             ids.push(e.id.to_owned());
         }
@@ -412,7 +407,11 @@ pub(crate) fn planning_jobs(setup: &PlanningSetup, shard: Shard) -> Result<Vec<P
         for g in (0..s.goals.len()).filter(|g| setup.goal_indices.is_empty() || setup.goal_indices.contains(g)) {
             for id in &setup.planners {
                 let entry = planner_entry(id).ok_or_else(|| ExperimentError::UnknownPlanner(id.clone()))?;
-                let seeds = if entry.randomised { setup.seeds } else { 1 };
+                let seeds = if entry.capabilities().is_randomised() {
+                    setup.seeds
+                } else {
+                    1
+                };
                 for seed in 0..seeds as u64 {
                     jobs.push((w, g, entry, seed));
                 }

@@ -25,8 +25,8 @@ use ddmr_kinematics::{Path, validate};
 use ddmr_occupancy_grid::OccupancyGrid;
 use ddmr_occupancy_grid::PlanError;
 use ddmr_occupancy_grid::World;
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanRequest, PlanStats, StopReason};
 use ddmr_occupancy_grid::{Costmap, INSCRIBED_INFLATED_OBSTACLE};
-use ddmr_occupancy_grid::{Plan, PlanRequest, PlanStats, StopReason};
 use ddmr_occupancy_grid::{PlanLimits, Point};
 use ddmr_search::{Limits, NodeId, SearchOutcome, Stop};
 
@@ -136,6 +136,11 @@ impl GridSearchConfig {
 /// search expands a whole plateau in noise order; a factor `1 + 1e-7` makes
 /// the nearer node cheaper by `1e-7` of a step, far above the noise, at a
 /// cost of at most `1e-7` of the path's length (a weighted A* bound).
+/// What grid A* and Theta* promise: complete on their cells, moving
+/// obstacles checked at arrival times, cost-aware; they plan the
+/// footprint's circumscribed disc.
+pub(super) const GRID_SEARCH: Capabilities = Capabilities::NONE.complete().time_aware().cost_aware();
+
 pub(super) const TIE_BREAK: f64 = 1.0 + 1e-7;
 
 /// Nav2's cost normalisation: the highest cost of a cell the robot's

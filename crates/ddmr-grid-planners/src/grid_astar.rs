@@ -4,11 +4,12 @@ use std::f64::consts::SQRT_2;
 use std::time::Instant;
 
 use crate::cells::{
-    Cell, CellHash, CellSpace, Coords, GridSearchConfig, NEIGHBOURS, TIE_BREAK, merge_straight_runs, plan_on_cells,
+    Cell, CellHash, CellSpace, Coords, GRID_SEARCH, GridSearchConfig, NEIGHBOURS, TIE_BREAK, merge_straight_runs,
+    plan_on_cells,
 };
 use ddmr_occupancy_grid::PlanError;
 use ddmr_occupancy_grid::Point;
-use ddmr_occupancy_grid::{Plan, PlanRequest, PlanStats, Planner, StopReason};
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanRequest, PlanStats, Planner, StopReason};
 use ddmr_search::{BestFirstSearch, Node, SearchProblem, Successors};
 
 /// A* on the 8-connected grid of the world's inflated cells, on the
@@ -168,6 +169,10 @@ impl SearchProblem for Problem<'_, '_, '_> {
 impl Planner for GridAStar {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
         plan_on_cells(request, &self.config, |space, started| self.search(space, started))
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        GRID_SEARCH
     }
 
     fn name(&self) -> &str {

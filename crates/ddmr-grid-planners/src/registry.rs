@@ -6,14 +6,14 @@ use crate::{GridAStar, GridSearchConfig, ThetaStar};
 
 /// [`GridAStar`]'s entry: the settings' validation distance spaces its
 /// checks against moving obstacles; the connection distance is not used.
-pub const GRID_ASTAR: PlannerEntry = PlannerEntry::new("GridAStar", "grid A*", false, |s, _| {
+pub const GRID_ASTAR: PlannerEntry = PlannerEntry::new("GridAStar", "grid A*", |s, _| {
     Ok(Box::new(GridAStar::new(
         GridSearchConfig::default().with_validation_distance(s.validation_distance())?,
     )))
 });
 
 /// [`ThetaStar`]'s entry, set up as [`GRID_ASTAR`].
-pub const THETA_STAR: PlannerEntry = PlannerEntry::new("ThetaStar", "Theta*", false, |s, _| {
+pub const THETA_STAR: PlannerEntry = PlannerEntry::new("ThetaStar", "Theta*", |s, _| {
     Ok(Box::new(ThetaStar::new(
         GridSearchConfig::default().with_validation_distance(s.validation_distance())?,
     )))
@@ -32,7 +32,8 @@ mod tests {
         let reg: &[&[PlannerEntry]] = &[PLANNERS];
         for (id, label) in [("GridAStar", "grid A*"), ("ThetaStar", "Theta*")] {
             let e = find_planner(reg, id).unwrap();
-            assert_eq!((e.label, e.randomised), (label, false));
+            assert_eq!(e.label, label);
+            assert_eq!(e.capabilities().names(), ["complete", "time-aware", "cost-aware"]);
             let p = (e.build)(&PlannerSettings::default(), 0).unwrap();
             assert_eq!(p.name(), label);
         }

@@ -2,10 +2,12 @@
 
 use std::time::Instant;
 
-use crate::cells::{Cell, CellHash, CellSpace, Coords, GridSearchConfig, NEIGHBOURS, TIE_BREAK, plan_on_cells};
+use crate::cells::{
+    Cell, CellHash, CellSpace, Coords, GRID_SEARCH, GridSearchConfig, NEIGHBOURS, TIE_BREAK, plan_on_cells,
+};
 use ddmr_occupancy_grid::PlanError;
 use ddmr_occupancy_grid::Point;
-use ddmr_occupancy_grid::{Plan, PlanRequest, PlanStats, Planner};
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanRequest, PlanStats, Planner};
 use ddmr_search::{BestFirstSearch, Node, SearchProblem, Successors};
 
 /// Theta* (Nash, Daniel, Koenig and Felner, "Theta*: Any-Angle Path
@@ -239,6 +241,10 @@ impl Problem<'_, '_, '_> {
 impl Planner for ThetaStar {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
         plan_on_cells(request, &self.config, |space, started| self.search(space, started))
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        GRID_SEARCH
     }
 
     fn name(&self) -> &str {

@@ -272,7 +272,7 @@ fn the_default_cost_layer_follows_the_footprint() {
 fn cost_aware_grid_planners_conform() {
     use ddmr_occupancy_grid::testing::{ConformanceOptions, conformance};
     let config = costly().with_validation_distance(0.02).expect("valid");
-    let options = ConformanceOptions::default().with_min_solved(8).with_complete(true);
+    let options = ConformanceOptions::default().with_min_solved(8);
     let report = conformance(|_| GridAStar::new(config), &options).unwrap_or_else(|e| panic!("grid A*: {e:?}"));
     assert_eq!(report.planner, "grid A*");
     let report = conformance(|_| ThetaStar::new(config), &options).unwrap_or_else(|e| panic!("Theta*: {e:?}"));

@@ -32,7 +32,7 @@ mod reconstruct;
 use std::hash::BuildHasherDefault;
 
 use ddmr_occupancy_grid::StopReason;
-use ddmr_occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanError, PlanRequest, Planner};
 use ddmr_search::{BestFirstSearch, Stop};
 
 use crate::config::HybridAStarConfig;
@@ -113,6 +113,14 @@ impl HybridAStar {
 impl Planner for HybridAStar {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
         plan(&self.config, request, &mut self.last_memory)
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities::NONE
+            .complete()
+            .time_aware()
+            .footprint_aware()
+            .cost_aware()
     }
 
     fn name(&self) -> &str {

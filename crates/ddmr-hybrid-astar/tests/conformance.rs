@@ -19,7 +19,6 @@ fn every_registered_planner_conforms() {
             // for the default 0.1 m pieces at R = 2 m; 1e-3 allows R >= 0.65 m.
             &ConformanceOptions::default()
                 .with_min_solved(8)
-                .with_complete(true)
                 .with_path_check(PathCheck::default().with_curve_timing_slack(1e-3)),
         )
         .unwrap_or_else(|e| panic!("{}: {e:?}", entry.id));

@@ -108,7 +108,6 @@ fn conforms_with_the_cost_penalty_on() {
         // The arcs' timing slack as for the registered planner.
         &ConformanceOptions::default()
             .with_min_solved(8)
-            .with_complete(true)
             .with_path_check(PathCheck::default().with_curve_timing_slack(1e-3)),
     )
     .unwrap_or_else(|e| panic!("{e:?}"));

@@ -104,8 +104,8 @@ pub use paper::{
     WORLD2_GOALS, WORLD2_OBSTACLES, WORLD2_START, paper_world_1, paper_world_2,
 };
 pub use planner::{
-    BuildPlanner, Plan, PlanLimits, PlanRequest, PlanStats, Planner, PlannerEntry, PlannerSettings, STRAIGHT_LINE,
-    StopReason, StraightLine, find_planner,
+    BuildPlanner, Capabilities, Plan, PlanLimits, PlanRequest, PlanStats, Planner, PlannerEntry, PlannerSettings,
+    STRAIGHT_LINE, StopReason, StraightLine, find_planner,
 };
 pub use shape::{MAX_POLYGON_EXTENT, MAX_POLYGON_SIDES, MIN_POLYGON_AREA_RATIO, MIN_POLYGON_EXTENT, ObstacleShape};
 pub use world::World;

@@ -10,7 +10,7 @@ use ddmr_occupancy_grid::testing::{
     conformance, goal_ignoring_path, huge_jump_path, open_query, run_conformance, single_pose_path,
     unchecked_straight_path, walled_goal_query, zero_length_segment_path,
 };
-use ddmr_occupancy_grid::{Plan, PlanError, PlanRequest, Planner, StopReason, StraightLine};
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanError, PlanRequest, Planner, StopReason, StraightLine};
 
 fn straight() -> StraightLine {
     StraightLine::new(0.02).expect("a valid validation distance")
@@ -45,8 +45,24 @@ fn a_boxed_dyn_planner_runs_in_one_line() {
 fn completeness_is_required_only_when_claimed() {
     let options = ConformanceOptions::default().with_random_worlds(0).with_min_solved(0);
     assert!(run_conformance(|_| straight(), &options).passed());
-    let report = run_conformance(|_| straight(), &options.with_complete(true));
+    let report = run_conformance(|_| straight(), &options.clone().with_complete(true));
     assert_eq!(scenarios_failed(&report), ["detour"], "{report}");
+    // A planner that declares itself complete is held to it without the option.
+    let report = run_conformance(|_| ClaimsComplete(straight()), &options);
+    assert_eq!(scenarios_failed(&report), ["detour"], "{report}");
+}
+
+/// The straight-line planner, declaring a completeness it does not have.
+struct ClaimsComplete(StraightLine);
+
+impl Planner for ClaimsComplete {
+    fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
+        self.0.plan(request)
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        self.0.capabilities().complete()
+    }
 }
 
 #[test]

@@ -18,15 +18,13 @@ use crate::convert::{direction_from, direction_sign, pose, poses_array, rows_arr
 use crate::errors::{Error, Result, invalid};
 use crate::grid::PyWorld;
 
-/// Every registry the bindings build planners from, in this order.
+/// Every registry the bindings build planners from, in this order: the
+/// workspace's one registry ([`ddmr_planners::REGISTRIES`]), then the
+/// straight-line baseline.
 pub(crate) fn registries() -> [&'static [PlannerEntry]; 4] {
     const BASELINE: &[PlannerEntry] = &[STRAIGHT_LINE];
-    [
-        ddmr_sampling_planners::PLANNERS,
-        ddmr_hybrid_astar::PLANNERS,
-        ddmr_grid_planners::PLANNERS,
-        BASELINE,
-    ]
+    let [a, b, c] = ddmr_planners::REGISTRIES;
+    [a, b, c, BASELINE]
 }
 
 /// A time-parameterised path: ``N`` poses, one arrival time per pose and one
@@ -689,6 +687,6 @@ pub(crate) fn planners() -> Vec<(&'static str, &'static str, bool)> {
     registries()
         .iter()
         .flat_map(|r| r.iter())
-        .map(|e| (e.id, e.label, e.randomised))
+        .map(|e| (e.id, e.label, e.capabilities().is_randomised()))
         .collect()
 }

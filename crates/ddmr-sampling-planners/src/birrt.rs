@@ -1,6 +1,6 @@
 //! Bidirectional RRT (RRT-Connect, Kuffner and LaValle 2000), time-aware.
 
-use ddmr_occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanError, PlanRequest, Planner};
 use rand_chacha::ChaCha8Rng;
 
 use crate::BiRrtConfig;
@@ -212,6 +212,10 @@ impl Planner for BiRrt {
             a_is_start = !a_is_start;
         };
         Err(s.no_path(stop, iterations, &trees.start, Some(&trees.goal)))
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities::NONE.randomised().time_aware().footprint_aware()
     }
 
     fn name(&self) -> &str {

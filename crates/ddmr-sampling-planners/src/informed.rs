@@ -2,7 +2,7 @@
 
 mod ellipse;
 
-use ddmr_occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanError, PlanRequest, Planner};
 use rand_chacha::ChaCha8Rng;
 
 use crate::RrtStarConfig;
@@ -127,6 +127,15 @@ impl Planner for InformedRrtStar {
             cached: None,
         };
         plan_star(request, &self.config, &mut self.rng, &mut sampler)
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        let c = Capabilities::NONE.randomised().time_aware().footprint_aware();
+        if self.config.stop_at_first_solution {
+            c
+        } else {
+            c.anytime()
+        }
     }
 
     fn name(&self) -> &str {

@@ -19,28 +19,28 @@ macro_rules! with_distances {
 /// documented defaults (MATLAB's goal bias and node limit, OMPL's rewire
 /// factor) and the settings' distances.
 pub const PLANNERS: &[PlannerEntry] = &[
-    PlannerEntry::new("Rrt", "RRT", true, |s, seed| {
+    PlannerEntry::new("Rrt", "RRT", |s, seed| {
         Ok(Box::new(Rrt::with_seed(with_distances!(RrtConfig::default(), s), seed)))
     }),
-    PlannerEntry::new("BiRrt", "BiRRT", true, |s, seed| {
+    PlannerEntry::new("BiRrt", "BiRRT", |s, seed| {
         Ok(Box::new(BiRrt::with_seed(
             with_distances!(BiRrtConfig::default(), s),
             seed,
         )))
     }),
-    PlannerEntry::new("RrtStar", "RRT*", true, |s, seed| {
+    PlannerEntry::new("RrtStar", "RRT*", |s, seed| {
         Ok(Box::new(RrtStar::with_seed(
             with_distances!(RrtStarConfig::default(), s),
             seed,
         )))
     }),
-    PlannerEntry::new("RrtStarKNearest", "RRT* (k-nearest)", true, |s, seed| {
+    PlannerEntry::new("RrtStarKNearest", "RRT* (k-nearest)", |s, seed| {
         Ok(Box::new(RrtStar::with_seed(
             with_distances!(RrtStarConfig::default(), s).with_k_nearest(true),
             seed,
         )))
     }),
-    PlannerEntry::new("InformedRrtStar", "Informed RRT*", true, |s, seed| {
+    PlannerEntry::new("InformedRrtStar", "Informed RRT*", |s, seed| {
         Ok(Box::new(InformedRrtStar::with_seed(
             with_distances!(RrtStarConfig::default(), s),
             seed,
@@ -60,7 +60,7 @@ impl From<ConfigError> for PlanError {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ddmr_occupancy_grid::{PlannerSettings, find_planner};
+    use ddmr_occupancy_grid::{Planner, PlannerSettings, find_planner};
 
     fn settings() -> PlannerSettings {
         PlannerSettings::default()
@@ -81,5 +81,18 @@ mod tests {
         assert_eq!(p.name(), "RRT*");
         // Settings are valid by construction; a bad distance is caught there.
         assert!(settings().with_validation_distance(-1.0).is_err());
+    }
+
+    #[test]
+    fn the_planners_declare_what_they_do() {
+        let one_shot = ["randomised", "time-aware", "footprint-aware"];
+        let anytime = ["randomised", "anytime", "time-aware", "footprint-aware"];
+        for e in PLANNERS {
+            let expected: &[&str] = if e.id.contains("Star") { &anytime } else { &one_shot };
+            assert_eq!(e.capabilities().names(), expected, "{}", e.id);
+        }
+        let first = RrtStarConfig::default().with_stop_at_first_solution(true);
+        assert_eq!(RrtStar::with_seed(first, 0).capabilities().names(), one_shot);
+        assert_eq!(InformedRrtStar::with_seed(first, 0).capabilities().names(), one_shot);
     }
 }

@@ -1,6 +1,6 @@
 //! RRT (LaValle 1998), goal-biased, time-aware.
 
-use ddmr_occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanError, PlanRequest, Planner};
 use rand_chacha::ChaCha8Rng;
 
 use crate::RrtConfig;
@@ -89,6 +89,10 @@ impl Planner for Rrt {
             }
         };
         Err(s.no_path(stop, iterations, &tree, None))
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities::NONE.randomised().time_aware().footprint_aware()
     }
 
     fn name(&self) -> &str {

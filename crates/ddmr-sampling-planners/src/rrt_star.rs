@@ -1,6 +1,6 @@
 //! RRT* (Karaman and Frazzoli 2011), time-aware.
 
-use ddmr_occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanError, PlanRequest, Planner};
 use rand_chacha::ChaCha8Rng;
 
 use crate::RrtStarConfig;
@@ -417,6 +417,15 @@ impl Planner for RrtStar {
             goal_bias: self.config.goal_bias,
         };
         plan_star(request, &self.config, &mut self.rng, &mut sampler)
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        let c = Capabilities::NONE.randomised().time_aware().footprint_aware();
+        if self.config.stop_at_first_solution {
+            c
+        } else {
+            c.anytime()
+        }
     }
 
     fn name(&self) -> &str {

@@ -4,11 +4,13 @@
 //! [`StraightLine`] planner. The path type is the workspace's one
 //! [`Path`](ddmr_kinematics::Path).
 
+mod capabilities;
 mod plan;
 mod registry;
 mod request;
 mod straight;
 
+pub use capabilities::Capabilities;
 pub use plan::{Plan, PlanStats, StopReason};
 pub use registry::{BuildPlanner, PlannerEntry, PlannerSettings, STRAIGHT_LINE, find_planner};
 pub use request::{PlanLimits, PlanRequest};
@@ -33,6 +35,13 @@ pub trait Planner {
     fn name(&self) -> &str {
         "planner"
     }
+
+    /// What this planner promises ([`Capabilities`]); none by default.
+    /// The registry, the conformance suite, the experiments and the
+    /// Python package read it.
+    fn capabilities(&self) -> Capabilities {
+        Capabilities::NONE
+    }
 }
 
 /// A boxed planner plans like the planner inside, so a navigator or an
@@ -45,6 +54,10 @@ impl<P: Planner + ?Sized> Planner for Box<P> {
     fn name(&self) -> &str {
         (**self).name()
     }
+
+    fn capabilities(&self) -> Capabilities {
+        (**self).capabilities()
+    }
 }
 
 /// A planner borrowed mutably plans like the planner itself.
@@ -55,6 +68,10 @@ impl<P: Planner + ?Sized> Planner for &mut P {
 
     fn name(&self) -> &str {
         (**self).name()
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        (**self).capabilities()
     }
 }
 

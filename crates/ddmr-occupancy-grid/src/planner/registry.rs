@@ -15,7 +15,7 @@
 
 use ddmr_kinematics::validate;
 
-use super::{Planner, StraightLine};
+use super::{Capabilities, Planner, StraightLine};
 use crate::error::PlanError;
 
 /// What a caller fixes for every planner it builds from a registry: the
@@ -91,22 +91,22 @@ pub struct PlannerEntry {
     pub id: &'static str,
     /// Short name for tables and plots (`"RRT"`, `"HA*"`).
     pub label: &'static str,
-    /// Whether the planner draws random numbers (a deterministic planner
-    /// needs one run per query, not one per seed).
-    pub randomised: bool,
     /// The constructor.
     pub build: BuildPlanner,
 }
 
 impl PlannerEntry {
     /// An entry; see the fields.
-    pub const fn new(id: &'static str, label: &'static str, randomised: bool, build: BuildPlanner) -> Self {
-        Self {
-            id,
-            label,
-            randomised,
-            build,
-        }
+    pub const fn new(id: &'static str, label: &'static str, build: BuildPlanner) -> Self {
+        Self { id, label, build }
+    }
+
+    /// What the planner declares it does ([`Planner::capabilities`]) when
+    /// built with the default [`PlannerSettings`]: the registry keeps no
+    /// copy of its own, so the declaration has one home, the planner.
+    /// [`Capabilities::NONE`] if the default settings do not build it.
+    pub fn capabilities(&self) -> Capabilities {
+        (self.build)(&PlannerSettings::default(), 0).map_or(Capabilities::NONE, |p| p.capabilities())
     }
 
     /// A file-name-friendly form of the label: lower case, `*` spelt
@@ -134,14 +134,14 @@ impl std::fmt::Debug for PlannerEntry {
         f.debug_struct("PlannerEntry")
             .field("id", &self.id)
             .field("label", &self.label)
-            .field("randomised", &self.randomised)
+            .field("capabilities", &self.capabilities())
             .finish_non_exhaustive()
     }
 }
 
 /// The baseline [`StraightLine`] planner's entry (not part of the paper's
 /// comparisons).
-pub const STRAIGHT_LINE: PlannerEntry = PlannerEntry::new("StraightLine", "straight", false, |s, _| {
+pub const STRAIGHT_LINE: PlannerEntry = PlannerEntry::new("StraightLine", "straight", |s, _| {
     Ok(Box::new(StraightLine::new(s.validation_distance())?))
 });
 
@@ -164,7 +164,7 @@ mod tests {
         assert!(d.with_max_connection_distance(f64::NAN).is_err());
         let s = d.with_validation_distance(0.2).unwrap();
         assert_eq!((s.validation_distance(), s.max_connection_distance()), (0.2, 1.0));
-        let rrt_star = PlannerEntry::new("RrtStar", "RRT*", true, STRAIGHT_LINE.build);
+        let rrt_star = PlannerEntry::new("RrtStar", "RRT*", STRAIGHT_LINE.build);
         assert_eq!(rrt_star.slug(), "rrtstar");
         for (label, slug) in [
             ("RRT* (k-nearest)", "rrtstar_k_nearest"),
@@ -172,7 +172,7 @@ mod tests {
             ("Informed RRT*", "informed_rrtstar"),
             (" (odd)  label! ", "odd_label"),
         ] {
-            assert_eq!(PlannerEntry::new("X", label, false, STRAIGHT_LINE.build).slug(), slug);
+            assert_eq!(PlannerEntry::new("X", label, STRAIGHT_LINE.build).slug(), slug);
         }
         assert!(format!("{rrt_star:?}").contains("RrtStar"));
     }

@@ -2,7 +2,7 @@
 
 use ddmr_kinematics::Path;
 
-use super::{Plan, PlanRequest, PlanStats, Planner, StopReason};
+use super::{Capabilities, Plan, PlanRequest, PlanStats, Planner, StopReason};
 use crate::error::PlanError;
 
 /// The simplest [`Planner`]: the straight segment from start to goal,
@@ -53,6 +53,10 @@ impl Planner for StraightLine {
         let path = Path::from_points(&[a, b], request.start_time, request.nominal_speed)?;
         stats.wall_time = clock.elapsed();
         Ok(Plan::new(path, stats))
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        Capabilities::NONE.time_aware()
     }
 
     fn name(&self) -> &str {

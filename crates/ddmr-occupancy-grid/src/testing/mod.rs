@@ -116,11 +116,15 @@ pub struct ConformanceOptions {
     /// planner use `first_seed + i` (default 0).
     pub first_seed: u64,
     /// Whether the planner avoids moving obstacles (default `true`); when
-    /// `false`, paths are checked against the static map only and no
-    /// request puts the start in a moving obstacle.
+    /// `false`, and the planner does not declare itself
+    /// [time-aware](crate::Capabilities::time_aware), paths are checked
+    /// against the static map only and no request puts the start in a
+    /// moving obstacle.
     pub checks_moving_obstacles: bool,
     /// Whether the planner is complete at the suite's scale (a deterministic
-    /// search like A*): it must then solve the detour world (default `false`).
+    /// search like A*): it must then solve the detour world (default
+    /// `false`). A planner that declares itself
+    /// [complete](crate::Capabilities::complete) is held to it either way.
     pub complete: bool,
     /// Whether two planners from the same seed must agree (default `true`).
     pub deterministic: bool,

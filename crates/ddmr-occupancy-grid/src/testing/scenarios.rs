@@ -165,7 +165,19 @@ impl<P: Planner, F: FnMut(u64) -> P> Suite<'_, F> {
     }
 }
 
-pub(super) fn run_all<P: Planner, F: FnMut(u64) -> P>(factory: F, options: &ConformanceOptions) -> ConformanceReport {
+pub(super) fn run_all<P: Planner, F: FnMut(u64) -> P>(
+    mut factory: F,
+    options: &ConformanceOptions,
+) -> ConformanceReport {
+    // What the planner declares raises the bar: a complete planner must
+    // solve the detour world, a time-aware one keep clear of moving
+    // obstacles, whatever the options say.
+    let declared = factory(options.first_seed).capabilities();
+    let options = &ConformanceOptions {
+        complete: options.complete || declared.is_complete(),
+        checks_moving_obstacles: options.checks_moving_obstacles || declared.is_time_aware(),
+        ..options.clone()
+    };
     let mut suite = Suite {
         factory,
         options,
