@@ -3,9 +3,9 @@
 ignoring wall-clock times and the crate version. Prints the first differing
 paths (none when the runs agree) and exits 1 if there are any.
 
-Top-level fields newer than OLD (NEW_FIELDS, e.g. the declared set-up grid
-of issue 15) may be absent from OLD: a results.json written before they
-existed still compares equal on every older field, which stays strict.
+Top-level fields newer than OLD (NEW_FIELDS, e.g. the declared set-up
+grid) may be absent from OLD: a results.json written before they existed
+still compares equal on every older field, which stays strict.
 
 A refactor must not change results:
     cargo run --release --example paper -- --quick --out /tmp/before   # on the old commit

@@ -1,7 +1,7 @@
 //! Criterion benchmarks of the cost layer and footprint checks on a Nav2-scale
 //! map: 1000 x 1000 cells at 0.05 m (50 m x 50 m) with random boxes.
 //!
-//! Targets from issue 16: a rectangle pose check at most 50 ns where the
+//! Performance targets: a rectangle pose check at most 50 ns where the
 //! distance field decides, at most 500 ns where the exact test runs.
 
 use std::hint::black_box;

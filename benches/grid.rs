@@ -1,7 +1,7 @@
 //! Criterion benchmarks of the occupancy-grid crate on the paper's world
 //! size: a 1000 x 1000-cell grid (100 m at 0.1 m).
 //!
-//! Targets from the issue: point query < 5 ns, distance transform < 30 ms,
+//! Performance targets: point query < 5 ns, distance transform < 30 ms,
 //! a 1 m segment at validation distance 0.01 m < 1 us, `is_free_at` with
 //! three moving obstacles < 100 ns.
 

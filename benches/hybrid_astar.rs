@@ -1,4 +1,5 @@
-//! Criterion benchmarks of the hybrid-astar crate (issue 5's targets):
+//! Criterion benchmarks of the hybrid-astar crate (targets: a Reeds-Shepp
+//! shortest path under 2 us, Hybrid A* on world 1 under 50 ms and 100 MB):
 //! Reeds-Shepp and Dubins shortest paths per pose pair, and Hybrid A* on the
 //! paper's world 1 (0.1 m cells, 1000 x 1000, robot radius 0.2 m), start
 //! (20, 10, 0), goal (95, 90), goal tolerance 0.5 m, default settings

@@ -1,6 +1,8 @@
 //! Informed RRT*, grid A*, Theta* and Hybrid A*, without and with a cost
-//! penalty, on Nav2's planner-benchmark map `100by100_15` (issue 16's
-//! targets): 2000 x 2000 cells at 0.05 m, about 15 % random rectangles,
+//! penalty, on Nav2's planner-benchmark map `100by100_15` (targets, median
+//! over the pairs: grid A* 20 ms, Theta* 30 ms within 1 % of the shortest
+//! path, Informed RRT* within 2 % in 50 ms, Hybrid A* 5 ms, 15 ms with the
+//! cost penalty): 2000 x 2000 cells at 0.05 m, about 15 % random rectangles,
 //! robot radius 0.3 m. The cost-aware entries read the world's default cost
 //! layer (`World::costmap`: Nav2's inflation defaults, inflation radius
 //! 0.55 m, cost scaling factor 10, inscribed radius 0.3 m), computed once

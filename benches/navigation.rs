@@ -1,5 +1,5 @@
-//! The closed loop of `ddmr-navigation` on the paper's world 1 (issue 8's
-//! performance target): start (20, 10), goal (95, 90), the three obstacles
+//! The closed loop of `ddmr-navigation` on the paper's world 1 (performance
+//! target: a full Hybrid A* run in under 1 s): start (20, 10), goal (95, 90), the three obstacles
 //! moving, the default navigator (1 m/s, 0.01 s steps, replanning every
 //! 10 s and on predicted collisions, 0.3 m safety margin, the paper's PID
 //! tracker), the paper's robot with wheels limited to 40 rad/s.

@@ -10,8 +10,8 @@
 //! machine. The kernel updates that counter at scheduler ticks (every few
 //! ms), so the CPU group uses flat sampling with few, long samples.
 //!
-//! Still to come (lead): one HBPO run of 30 x 100 on the pid-control tracking
-//! cost (circle reference), target under 0.5 s on one core.
+//! One HBPO run of 30 x 100 on the pid-control tracking cost is in
+//! `benches/tracking.rs` (`tracking/optimize`).
 
 use std::hint::black_box;
 use std::time::Duration;

@@ -1,4 +1,6 @@
-//! Sampling planners on the paper's world 1 (issue 4's performance targets).
+//! Sampling planners on the paper's world 1. Performance targets: RRT under
+//! 2 ms and BiRRT under 0.3 ms with the obstacles frozen, twice that with
+//! them moving.
 //!
 //! Start (20, 10), goal (95, 90), 1 m connection distance, 0.01 m validation
 //! distance, 0.1 m cells, goal tolerance 0.5 m, seeds 0..20:

@@ -1,4 +1,4 @@
-//! The declared grid of simulation set-ups of issue 15: the paper's own
+//! The declared grid of simulation set-ups: the paper's own
 //! HBPO gains (Tables III, VI, VIII) run under every combination of six
 //! axes (integration, derivative, horizon, start, wheel limit, heading
 //! error), to find which set-up, if any, reproduces the paper's Tables IV,

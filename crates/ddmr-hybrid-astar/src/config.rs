@@ -23,8 +23,8 @@ pub enum MotionModel {
     Dubins,
 }
 
-/// Whether a penalty is off (serde skips it then, so configurations
-/// without one serialise as before it existed).
+/// Whether a penalty is off (serde skips it then, so a configuration
+/// without one serialises without the field).
 #[cfg(feature = "serde")]
 #[allow(clippy::trivially_copy_pass_by_ref)]
 fn is_zero(x: &f64) -> bool {

@@ -1,5 +1,5 @@
-//! Reproducers for inputs that used to panic, overflow, give wrong answers
-//! or overrun the wall-time limit.
+//! Extreme inputs: each gets a typed error or a correct answer within the
+//! wall-time limit, never a panic, an overflow or a wrong answer.
 
 use std::time::{Duration, Instant};
 
@@ -11,12 +11,12 @@ use ddmr_kinematics::ParamError;
 use ddmr_occupancy_grid::{OccupancyGrid, PlanError, PlanRequest, Planner, Point, Pose2, StopReason, World};
 
 /// Slack over a wall-time limit for a loaded CI machine: far below the
-/// seconds the unbounded phases took before they looked at the clock.
+/// seconds the phases would take without looking at the clock.
 const SLACK: Duration = Duration::from_millis(250);
 
 /// The obstacle heuristic's Dijkstra over a 4096 x 4096 map at full
-/// resolution took about 13 s in a debug build (1.6 - 3.8 s in release)
-/// whatever the limit; it now stops at the deadline.
+/// resolution takes seconds (1.6 - 3.8 s in release, about 13 s in a debug
+/// build): it stops at the deadline.
 #[test]
 fn heuristic_construction_honours_the_time_limit() {
     let g = OccupancyGrid::new(4096, 4096, 0.1, Point::origin()).expect("valid grid");
@@ -57,8 +57,8 @@ fn slalom() -> World {
     World::new(g, 0.2).expect("valid radius")
 }
 
-/// The smoother ran all its sweeps past the deadline; it now returns the
-/// search's (valid, unsmoothed) path once the deadline has passed.
+/// The smoother returns the search's (valid, unsmoothed) path once the
+/// deadline has passed instead of running all its sweeps.
 #[test]
 fn smoother_honours_the_time_limit() {
     let world = slalom();
@@ -119,7 +119,7 @@ fn tiny_position_bin_is_rejected() {
     assert!(HybridAStar::new(config).position_bin_for(0.1).is_ok());
 }
 
-/// One heading bin used to blame `turning_radius`.
+/// Too few heading bins blame `heading_bins`, not `turning_radius`.
 #[test]
 fn too_few_heading_bins_are_blamed() {
     let world = small_world();
@@ -131,8 +131,9 @@ fn too_few_heading_bins_are_blamed() {
     }
 }
 
-/// A radius of 1e-300 gave `shortest_length = Some(inf)` but `shortest_path
-/// = None`; now both reject it.
+/// Radii so small or large that the curves overflow (1e-300 among them):
+/// `shortest_length` and `shortest_path` agree on whether there is a curve,
+/// and every length returned is finite.
 #[test]
 fn curve_functions_agree_on_overflowing_radii() {
     let a = Pose2::new(0.0, 0.0, 0.0);
@@ -169,8 +170,8 @@ fn overflowing_distance_is_rejected() {
     assert!(reeds_shepp::all_paths(a, b, 1.0).is_empty());
 }
 
-/// `Segment { length: NAN or -1, .. }.advance(..)` panicked in `f64::clamp`;
-/// the fields are now private and the constructor rejects such lengths.
+/// A segment of length NaN or -1 would panic in `f64::clamp` when advanced:
+/// the fields are private and the constructor rejects such lengths.
 #[test]
 fn segment_lengths_are_checked() {
     for length in [f64::NAN, -1.0, f64::INFINITY, f64::NEG_INFINITY] {

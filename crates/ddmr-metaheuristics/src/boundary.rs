@@ -173,7 +173,7 @@ mod tests {
         }
     }
 
-    /// The examples of the issue: reflection at [-5e307, 5e307] and the
+    /// Two cases near the float range: reflection at [-5e307, 5e307] and the
     /// NaN midpoint of [1e308, 1.7e308] (their sum overflows).
     #[test]
     fn repair_near_the_float_range() {

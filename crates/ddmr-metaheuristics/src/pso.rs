@@ -33,8 +33,8 @@ const NAME: &str = "PSO";
 ///   [`BoundaryHandling::Clamp`] (the default), a velocity component whose
 ///   step takes its coordinate out of the box is reversed and halved,
 ///   `v_id = -0.5 v_id`, as the coordinate is clamped. Keeping the velocity
-///   (as before) let its inertia push the particle against the bound again
-///   and again: 13 of 20 runs on a 6-D sphere centred at 80 in
+///   lets its inertia push the particle against the bound again and
+///   again: 13 of 20 runs on a 6-D sphere centred at 80 in
 ///   [-100, 100]^6 (30 x 100) ended with coordinates stuck at exactly +100.
 ///   Zeroing the component (the "absorbing walls" of Robinson and
 ///   Rahmat-Samii 2004, pyswarms' strategy "zero") still left 9 of 20 stuck:

@@ -99,8 +99,8 @@ fn full_evaluations_saturate() {
     assert_eq!(b.full_evaluations(), usize::MAX);
 }
 
-/// Bounds near the float range: reflection used to compute `2 (hi - lo)`,
-/// which overflows, and handed NaN to the objective. Every coordinate the
+/// Bounds near the float range, where `2 (hi - lo)` overflows (a naive
+/// reflection would hand NaN to the objective). Every coordinate the
 /// objective sees must be finite and inside, in every boundary mode and
 /// for every optimizer, also with a linear objective that pushes out of the box.
 #[test]

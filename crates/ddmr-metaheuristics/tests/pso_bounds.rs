@@ -1,7 +1,6 @@
 //! PSO at a clamped bound: the velocity component of a coordinate clamped to
 //! a bound is reversed and halved (SPSO 2011), so the particle is not pushed
-//! out again and again and the swarm does not stall at the bound (the
-//! reliability issue's item 13).
+//! out again and again and the swarm does not stall at the bound.
 
 use ddmr_metaheuristics::{BoundaryHandling, Bounds, Budget, Hbpo, Optimizer, Pso};
 use rand::SeedableRng;

@@ -5,8 +5,8 @@
 //!
 //! One deliberate change since: the case "pso" was re-recorded on
 //! 2026-12-15 when clamped PSO started reversing and halving the velocity
-//! component of a clamped coordinate (SPSO 2011 confinement, the reliability
-//! issue's item 13; see [`Pso`]). It is the only recorded case whose result
+//! component of a clamped coordinate (SPSO 2011 confinement; see
+//! [`Pso`]). It is the only recorded case whose result
 //! changed: every other case, the two other PSO ones and the nine clamped
 //! HBPO ones included (their PSO phase starts from BWOA's population and,
 //! in these runs, no clamped coordinate changed the outcome), still gives
@@ -272,8 +272,8 @@ const RECORDED: &[(&str, f64, usize, u64)] = &[
     // Re-recorded 2026-12-21 where the values changed when `libm` replaced
     // the standard library's transcendental functions (see the module
     // comment).
-    // Re-recorded 2026-12-15 for the velocity reversal at clamped bounds
-    // (item 13); at a349d5a: ("pso", 1.746872594427637e2, 372, 0x9b4e1b60c5a49a76).
+    // Re-recorded 2026-12-15 for the velocity reversal at clamped bounds;
+    // at a349d5a: ("pso", 1.746872594427637e2, 372, 0x9b4e1b60c5a49a76).
     ("pso", 1.3521216323537353e3, 372, 0xc745d358c8e43d7e),
     ("fpa", 5.023719495799931e3, 372, 0x902b65070735586d),
     ("csa", 3.86962015975587e5, 372, 0xed791a21e15d36c4),

@@ -400,7 +400,7 @@ fn the_safety_margin_pads_a_footprint_instead_of_replacing_it_by_a_disc() {
         seen.iter().all(|f| *f == rect.padded(0.1).unwrap() || *f == rect),
         "{seen:?}"
     );
-    // A disc robot's planning radius is its radius plus the margin, as before.
+    // A disc robot's planning radius is its radius plus the margin.
     let disc_nav = Navigator::new(empty_world(20.0, 10.0), robot(), FootprintRecorder::default()).unwrap();
     assert_eq!(disc_nav.planning_world().robot_radius(), 0.2 + margin);
     assert!(disc_nav.planning_world().footprint().is_disc());

@@ -1,6 +1,6 @@
-//! Times so large that `t + dt == t`: the predicted-collision check and the
-//! navigator used to spin for ever once the clock stopped advancing. Every
-//! such call is now a typed error naming the value, and returns at once.
+//! Times so large that `t + dt == t`, where the clock stops advancing: the
+//! predicted-collision check and the navigator return a typed error naming
+//! the value at once instead of stepping for ever.
 
 mod strategies;
 

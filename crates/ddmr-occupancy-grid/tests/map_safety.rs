@@ -1,7 +1,6 @@
-//! Reproducers for the reliability issue's map-file item: names the writer
-//! wrote but its reader refused, FIFOs that blocked the loader, images read
-//! from outside the map's folder, and byte-order marks. Each test failed
-//! before its fix.
+//! Map-file safety: every name the writer writes reads back, a FIFO does
+//! not block the loader, an image outside the map's folder is refused, and
+//! a byte-order mark is stripped.
 
 use std::path::PathBuf;
 

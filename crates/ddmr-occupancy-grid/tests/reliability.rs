@@ -1,7 +1,6 @@
-//! Reproducers for the reliability issue's occupancy-grid items on shapes,
-//! inflation, motions and requests: inputs that used to panic, abort or give
-//! wrong answers.
-//! Each test failed before its fix.
+//! Extreme inputs to shapes, inflation, motions and requests: each one gets
+//! a typed error or a correct answer, never a panic, an abort or a wrong
+//! answer.
 
 use ddmr_kinematics::validate::{Expected, ParamError};
 use ddmr_occupancy_grid::{

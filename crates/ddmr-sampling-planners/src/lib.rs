@@ -53,8 +53,8 @@
 //! [`World::is_pose_free_at`](ddmr_occupancy_grid::World::is_pose_free_at)).
 //! Turns take no time in the arrival-time model. A returned path therefore
 //! passes [`World::path_footprint_is_free`](ddmr_occupancy_grid::World::path_footprint_is_free)
-//! at the validation distance. A disc footprint checks exactly as before
-//! (no turns; same plans, bit for bit).
+//! at the validation distance. A disc footprint needs no turn checks (a
+//! disc is the same at every heading).
 //!
 //! ```
 //! use ddmr_occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};

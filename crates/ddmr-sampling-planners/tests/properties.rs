@@ -11,7 +11,9 @@ use strategies::{Limited, SIDE, Scenario, dense_free, scenario};
 
 const VD: f64 = 0.05;
 
-/// Checks everything the issue asks of a returned path.
+/// Checks everything a returned path must satisfy: it starts at the start,
+/// ends within the goal tolerance, has no segment longer than the
+/// connection distance, carries nominal-speed times and is collision-free.
 fn check_plan(sc: &Scenario, req: &PlanRequest<'_>, plan: &Plan, max_connection: f64) -> Result<(), TestCaseError> {
     let path = &plan.path;
     prop_assert!(!path.is_empty());

@@ -1,4 +1,4 @@
-//! Reproducers for inputs that used to hang or overflow.
+//! Inputs that could hang or overflow a segment check: each is answered at once.
 
 use ddmr_occupancy_grid::{MovingObstacle, ObstacleShape, OccupancyGrid, Point, World};
 use ddmr_sampling_planners::SegmentValidator;
@@ -11,9 +11,9 @@ fn world() -> World {
     World::new(grid, 0.2).expect("valid radius").with_obstacles([mover])
 }
 
-/// A segment far longer than any map: its step count used to saturate to
-/// `usize::MAX` and the skip index wrapped (a hang in release, an overflow
-/// panic with checks). It is answered "not free", as the world answers it.
+/// A segment far longer than any map, whose step count would saturate to
+/// `usize::MAX` (and a skip index over it wrap): it is answered "not free",
+/// as the world answers it.
 #[test]
 fn absurdly_long_segment_is_not_free() {
     let w = world();

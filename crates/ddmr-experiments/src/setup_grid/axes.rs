@@ -1,5 +1,5 @@
 //! The declared axes: one entry per value (docs/paper-reproduction.md,
-//! "Declared set-up grid (issue 15)").
+//! "Declared set-up grid").
 
 use ddmr_pid_control::ode::OdeOptions;
 use ddmr_pid_control::{Derivative, HeadingError};

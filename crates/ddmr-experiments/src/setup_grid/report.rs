@@ -173,7 +173,7 @@ const SHOWN: usize = 8;
 /// closest to the paper and (collapsed) every cell.
 pub fn grid_section(grid: &GridResults) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "### Declared set-up grid: the paper's own gains (issue 15)\n");
+    let _ = writeln!(out, "### Declared set-up grid: the paper's own gains\n");
     let _ = writeln!(
         out,
         "The HBPO gains of Tables III, VI and VIII under every declared set-up ({} grid; declared in \

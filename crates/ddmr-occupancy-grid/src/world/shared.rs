@@ -3,9 +3,9 @@
 //!
 //! A world is cloned wherever a variant of it is needed (a navigator pads
 //! the robot for planning, a Python user tries radii, the experiments
-//! build one navigator per run), and each clone used to copy the grid and
-//! the field and threshold the field again: about ten million instructions
-//! on the paper's 1000 x 1000 maps, for every navigation run. Copies now
+//! build one navigator per run). Copying the grid and the field and
+//! thresholding the field again would cost about ten million instructions
+//! on the paper's 1000 x 1000 maps for every navigation run, so copies
 //! share the static map behind an [`Arc`], and an inflation by a radius met
 //! before is taken from a small cache.
 

@@ -151,9 +151,10 @@ fn huge_gains_never_give_nan() {
 
 #[test]
 fn a_wheel_limit_never_reached_leaves_clamping_anti_windup_alone() {
-    // Regression: the wheel saturation used to round-trip every twist through
-    // the wheel speeds, moving it by an ulp, so the clamping anti-windup saw
-    // a "saturation" on about half of the steps and undid their integration.
+    // The wheel saturation must pass a twist within the limit unchanged: a
+    // round trip through the wheel speeds would move it by an ulp, and the
+    // clamping anti-windup would see a "saturation" on about half of the
+    // steps and undo their integration.
     let gains = TrackingGains::new([2.0, 1.5, 0.0], [6.0, 0.8, 0.1]);
     let make = |drive: DiffDrive| {
         TrackingController::new(gains)

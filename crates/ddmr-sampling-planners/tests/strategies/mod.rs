@@ -178,8 +178,8 @@ pub fn dense_free(world: &World, path: &Path, spacing: f64) -> bool {
 }
 
 /// A planner with a default iteration limit for requests that set none (or
-/// a larger one): the tests' stand-in for a configured limit, now that limits
-/// live in the request alone.
+/// a larger one): the tests' stand-in for a configured limit (limits live in
+/// the request alone).
 pub struct Limited<P> {
     inner: P,
     max_iterations: usize,
