@@ -496,7 +496,7 @@ fn kanayama_pass<const W: usize>(grid: &Grid, plant: &DiffDrive, k: &Kanayama, r
 /// Rows per pass. Sixteen lanes keep two AVX-512 registers (four AVX2
 /// ones) per value busy, enough independent work to hide the latency of
 /// the loop's long dependency chain; measured fastest of 4, 8 and 16 on the
-/// 2-core benchmark machine (docs/benchmarks.md). Any width gives the same
+/// 2-core benchmark machine (CHANGELOG.md, 2026-12-22). Any width gives the same
 /// bits.
 pub(super) const PASS: usize = 16;
 
