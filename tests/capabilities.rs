@@ -7,13 +7,19 @@ use ddmr::occupancy_grid::Capabilities;
 /// `(label, id) -> capability names`, parsed from the README's table.
 fn readme_rows() -> Vec<(String, Vec<&'static str>)> {
     let readme = include_str!("../README.md");
-    let start = readme.find("| planner (id) |").expect("the README has the capabilities table");
+    let start = readme
+        .find("| planner (id) |")
+        .expect("the README has the capabilities table");
     let mut lines = readme[start..].lines();
     let header: Vec<String> = lines
         .next()
         .map(|h| h.trim_matches('|').split('|').map(|c| c.trim().to_owned()).collect())
         .unwrap_or_default();
-    assert_eq!(header[1..], Capabilities::ALL_NAMES.map(|n| n.to_owned()), "column order");
+    assert_eq!(
+        header[1..],
+        Capabilities::ALL_NAMES.map(|n| n.to_owned()),
+        "column order"
+    );
     lines
         .skip(1)
         .take_while(|l| l.starts_with('|'))

@@ -5,8 +5,8 @@
 //! and a "holonomic-with-obstacles" heuristic and take their maximum; this is
 //! the second. A coarse cell is free when any of its map cells is free in the
 //! grid inflated by the robot radius (an optimistic map, so the coarse
-//! distances never exceed what the fine map allows). Dijkstra runs on the
-//! 16-connected grid (straight, diagonal and knight's moves); its distance is
+//! distances never exceed what the fine map allows). Dijkstra
+//! ([`ddmr_search::CostToGo`]) runs on the 16-connected grid (straight, diagonal and knight's moves); its distance is
 //! divided by `sqrt(10 - 4 sqrt(5))` (about 1.027), the most a 16-connected
 //! grid path overestimates a straight line, then reduced by two coarse cell
 //! diagonals for the offsets of the query point and the goal from their
@@ -16,10 +16,7 @@
 use std::time::Instant;
 
 use ddmr_occupancy_grid::{OccupancyGrid, Point};
-
-/// Map rows of the coarse pass, or cells settled by Dijkstra, between two
-/// looks at the clock.
-const CLOCK_INTERVAL: usize = 1024;
+use ddmr_search::CostToGo;
 
 /// Rows of the coarse pass between two looks at the clock (16 rows of a
 /// 4096-cell map are well under a millisecond).
@@ -53,7 +50,7 @@ impl ObstacleHeuristic {
     /// version of `inflated` (`factor` map cells per coarse cell and axis).
     ///
     /// `None` when `deadline` passes first: the coarse pass and Dijkstra
-    /// look at the clock every [`ROW_CLOCK_INTERVAL`] rows or [`CLOCK_INTERVAL`] settled cells.
+    /// look at the clock every [`ROW_CLOCK_INTERVAL`] rows or 1,024 settled cells.
     pub fn new(inflated: &OccupancyGrid, goal: Point, factor: usize, deadline: Option<Instant>) -> Option<Self> {
         let factor = factor.clamp(1, 64);
         let (w, h) = (inflated.width(), inflated.height());
@@ -74,7 +71,9 @@ impl ObstacleHeuristic {
             #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
             let start = gy as usize * cw + gx as usize;
             if free[start] {
-                queue_bytes = dijkstra(&free, cw, ch, start, &mut dist, deadline)?;
+                let field = CostToGo::compute(&free, cw, ch, start, deadline).ok()?;
+                queue_bytes = field.peak_bytes();
+                dist = field.into_distances();
             }
         }
         for d in &mut dist {
@@ -177,184 +176,11 @@ fn coarse_free(
     Some(free)
 }
 
-/// One move of the 16-connected neighbourhood: offset, length in cells and
-/// the two cells a knight's move passes between (at least one must be free).
-struct Move {
-    dx: isize,
-    dy: isize,
-    len: f64,
-    via: Option<[(isize, isize); 2]>,
-}
-
-const fn step(dx: isize, dy: isize, len: f64) -> Move {
-    Move { dx, dy, len, via: None }
-}
-
-const fn knight(dx: isize, dy: isize) -> Move {
-    // The segment to (dx, dy) with |dx| = 1, |dy| = 2 passes through (0, dy/2)
-    // and (dx, dy/2); with |dx| = 2, |dy| = 1 through (dx/2, 0) and (dx/2, dy).
-    let via = if dx.abs() == 1 {
-        [(0, dy / 2), (dx, dy / 2)]
-    } else {
-        [(dx / 2, 0), (dx / 2, dy)]
-    };
-    Move {
-        dx,
-        dy,
-        len: KNIGHT,
-        via: Some(via),
-    }
-}
-
-const DIAG: f64 = core::f64::consts::SQRT_2;
-const KNIGHT: f64 = 2.236_067_977_499_79;
-
-const MOVES: [Move; 16] = [
-    step(1, 0, 1.0),
-    step(-1, 0, 1.0),
-    step(0, 1, 1.0),
-    step(0, -1, 1.0),
-    step(1, 1, DIAG),
-    step(1, -1, DIAG),
-    step(-1, 1, DIAG),
-    step(-1, -1, DIAG),
-    knight(1, 2),
-    knight(-1, 2),
-    knight(1, -2),
-    knight(-1, -2),
-    knight(2, 1),
-    knight(-2, 1),
-    knight(2, -1),
-    knight(-2, -1),
-];
-
-/// The border of blocked cells around the padded grid [`dijkstra`] works
-/// on: two cells, a knight's move, so no move leaves the padded grid.
-const PAD: usize = 2;
-
-/// A padded cell's flags: free in the coarse map, settled by Dijkstra.
-const FREE: u8 = 1;
-const SETTLED: u8 = 2;
-
-/// A move in the padded grid: index offset, length in cells and, for a
-/// knight's move, the offsets of the two cells it passes between.
-#[derive(Clone, Copy)]
-struct PaddedMove {
-    offset: isize,
-    len: f64,
-    via: Option<[isize; 2]>,
-}
-
-/// 16-connected Dijkstra in coarse cell units, with a bucket queue: every
-/// move is at least one cell long, so with buckets one unit wide no cell can
-/// improve another of its own bucket and each bucket is final when reached;
-/// a move lands one to three buckets ahead (a ring of four suffices).
-/// Returns the bytes it held at most (padded grids and bucket ring), or
-/// `None` if `deadline` passes first.
-///
-/// It works on the grid padded by [`PAD`] blocked cells on each side, so a
-/// move needs no bounds check (a cell outside the map is blocked, as it is
-/// unreachable). A cell's distance is the smallest over the neighbours
-/// settled in earlier buckets of their distance plus the move, whatever the
-/// order within a bucket, so the result does not depend on that order.
-fn dijkstra(
-    free: &[bool],
-    w: usize,
-    h: usize,
-    start: usize,
-    dist: &mut [f64],
-    deadline: Option<Instant>,
-) -> Option<usize> {
-    const RING: usize = 4;
-    let pw = w + 2 * PAD;
-    let padded = |i: usize| (i / w + PAD) * pw + i % w + PAD;
-    let mut flags = vec![0u8; pw * (h + 2 * PAD)];
-    for (i, _) in free.iter().enumerate().filter(|&(_, &f)| f) {
-        flags[padded(i)] = FREE;
-    }
-    let mut pdist = vec![f64::INFINITY; flags.len()];
-    // Grid sizes are far below isize::MAX.
-    #[allow(clippy::cast_possible_wrap)]
-    let row = pw as isize;
-    let moves: [PaddedMove; 16] = core::array::from_fn(|k| {
-        let m = &MOVES[k];
-        PaddedMove {
-            offset: m.dy * row + m.dx,
-            len: m.len,
-            via: m.via.map(|v| v.map(|(vx, vy)| vy * row + vx)),
-        }
-    });
-    let mut ring: [Vec<u32>; RING] = Default::default();
-    let origin = padded(start);
-    pdist[origin] = 0.0;
-    // The padded grid holds at most ddmr_occupancy_grid::MAX_CELLS cells plus
-    // its border, far below u32::MAX.
-    #[allow(clippy::cast_possible_truncation)]
-    ring[0].push(origin as u32);
-    let mut bucket = 0usize;
-    let mut idle = 0;
-    let mut settled_count = 0usize;
-    while idle < RING {
-        let slot = bucket % RING;
-        let mut cells = core::mem::take(&mut ring[slot]);
-        if cells.is_empty() {
-            idle += 1;
-            bucket += 1;
-            ring[slot] = cells;
-            continue;
-        }
-        idle = 0;
-        for &idx in &cells {
-            let i = idx as usize;
-            if flags[i] & SETTLED != 0 {
-                continue;
-            }
-            flags[i] |= SETTLED;
-            settled_count += 1;
-            if settled_count.is_multiple_of(CLOCK_INTERVAL) && expired(deadline) {
-                return None;
-            }
-            let d = pdist[i];
-            for m in &moves {
-                // A settled cell lies inside the border, so every move
-                // stays in the padded grid.
-                let j = i.wrapping_add_signed(m.offset);
-                if flags[j] != FREE {
-                    continue;
-                }
-                if let Some([a, b]) = m.via
-                    && flags[i.wrapping_add_signed(a)] & FREE == 0
-                    && flags[i.wrapping_add_signed(b)] & FREE == 0
-                {
-                    continue;
-                }
-                let nd = d + m.len;
-                if nd < pdist[j] {
-                    pdist[j] = nd;
-                    // nd is finite and non-negative, one to three buckets ahead.
-                    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-                    let b = nd as usize;
-                    #[allow(clippy::cast_possible_truncation)]
-                    ring[b % RING].push(j as u32);
-                }
-            }
-        }
-        cells.clear();
-        ring[slot] = cells;
-        bucket += 1;
-    }
-    for (y, out) in dist.chunks_exact_mut(w).enumerate() {
-        let from = (y + PAD) * pw + PAD;
-        out.copy_from_slice(&pdist[from..from + w]);
-    }
-    let ring_bytes: usize = ring.iter().map(|r| r.capacity() * core::mem::size_of::<u32>()).sum();
-    Some(ring_bytes + flags.len() * (1 + core::mem::size_of::<f64>()))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
+    use ddmr_search::{DIAG, KNIGHT};
 
     #[test]
     fn open_grid_distances_use_knight_moves() {
@@ -486,63 +312,6 @@ mod tests {
         for factor in [1, 3, 4, 8] {
             let h = ObstacleHeuristic::new(&g, Point::new(5.0, 4.0), factor, None).expect("no deadline");
             assert!(h.lower_bound(1.0, 4.0).is_finite(), "factor {factor}");
-        }
-    }
-
-    /// The bucket-queue Dijkstra on the padded grid agrees with a brute
-    /// force (Bellman-Ford relaxation of the same 16 moves until nothing
-    /// changes) on random coarse maps, edges and knight's moves included.
-    #[test]
-    fn dijkstra_matches_brute_force_relaxation() {
-        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
-        let mut next = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x
-        };
-        for case in 0..200 {
-            let (w, h) = (1 + (next() % 40) as usize, 1 + (next() % 40) as usize);
-            let density = next() % 60;
-            let free: Vec<bool> = (0..w * h).map(|_| next() % 100 >= density).collect();
-            let start = (next() % (w * h) as u64) as usize;
-            if !free[start] {
-                continue;
-            }
-            let mut fast = vec![f64::INFINITY; w * h];
-            dijkstra(&free, w, h, start, &mut fast, None).expect("no deadline");
-            let mut slow = vec![f64::INFINITY; w * h];
-            slow[start] = 0.0;
-            let open = |x: isize, y: isize| {
-                x >= 0 && y >= 0 && x < w as isize && y < h as isize && free[y as usize * w + x as usize]
-            };
-            let mut changed = true;
-            while changed {
-                changed = false;
-                for i in 0..w * h {
-                    if !slow[i].is_finite() {
-                        continue;
-                    }
-                    let (x, y) = ((i % w) as isize, (i / w) as isize);
-                    for m in &MOVES {
-                        let (nx, ny) = (x + m.dx, y + m.dy);
-                        if !open(nx, ny)
-                            || m.via
-                                .is_some_and(|[a, b]| !open(x + a.0, y + a.1) && !open(x + b.0, y + b.1))
-                        {
-                            continue;
-                        }
-                        let j = ny as usize * w + nx as usize;
-                        if slow[i] + m.len < slow[j] - 1e-12 {
-                            slow[j] = slow[i] + m.len;
-                            changed = true;
-                        }
-                    }
-                }
-            }
-            for (i, (a, b)) in fast.iter().zip(&slow).enumerate() {
-                assert!(a == b || (a - b).abs() <= 1e-9, "case {case}, cell {i}: {a} vs {b}");
-            }
         }
     }
 }

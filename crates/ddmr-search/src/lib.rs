@@ -547,5 +547,9 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
     }
 }
 
+mod cost_to_go;
+
+pub use cost_to_go::{CostToGo, CostToGoError, DIAG, KNIGHT};
+
 #[cfg(test)]
 mod tests;
