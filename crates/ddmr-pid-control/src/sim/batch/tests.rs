@@ -326,7 +326,7 @@ fn diverging_lanes_cost_infinity_as_in_the_reference() {
 
 #[test]
 fn pid_lanes_mirror_pid_step_by_step() {
-    use super::PidLanes;
+    use super::pid::PidLanes;
     let schemes = [
         AntiWindup::None,
         AntiWindup::Clamping,
@@ -369,7 +369,8 @@ fn pid_lanes_mirror_pid_step_by_step() {
 fn saturation_plant_step_and_errors_mirror_the_scalar_ones() {
     use ddmr_kinematics::{Plant, Twist};
 
-    use super::{PoseLanes, Target, paper_errors, plant_step, saturate};
+    use super::controllers::{Target, paper_errors};
+    use super::plant::{PoseLanes, plant_step, saturate};
     let mut rng = ChaCha8Rng::seed_from_u64(51);
     let circle = Circle::paper();
     for integrator in [Integrator::Exact] {
@@ -507,7 +508,8 @@ fn deviation_over_10000_random_gain_vectors() {
 
 #[test]
 fn one_test_for_caps_and_saturation_gives_the_three_stages_bits() {
-    use super::{cap, cap_and_saturate, saturate};
+    use super::controllers::{cap, cap_and_saturate};
+    use super::plant::saturate;
     let mut rng = ChaCha8Rng::seed_from_u64(52);
     let special = [
         0.0,
