@@ -4,7 +4,7 @@ use ddmr_occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
 use rand_chacha::ChaCha8Rng;
 
 use crate::BiRrtConfig;
-use crate::search::Search;
+use crate::query::Query;
 use crate::tree::{NodeId, Tree, dist, heading};
 
 /// RRT-Connect (Kuffner and LaValle, "RRT-Connect: an efficient approach to
@@ -77,7 +77,7 @@ impl Trees {
 
 /// One EXTEND of the start tree (`from_start`) or the goal tree from node
 /// `near` toward `q`.
-fn extend_from(s: &Search<'_, '_>, trees: &mut Trees, from_start: bool, near: NodeId, q: [f64; 2]) -> Extend {
+fn extend_from(s: &Query<'_, '_>, trees: &mut Trees, from_start: bool, near: NodeId, q: [f64; 2]) -> Extend {
     let tree = if from_start { &mut trees.start } else { &mut trees.goal };
     if tree.len() >= s.max_nodes {
         return Extend::Trapped;
@@ -112,7 +112,7 @@ fn extend_from(s: &Search<'_, '_>, trees: &mut Trees, from_start: bool, near: No
 /// The joined path through start-tree node `s_id` and goal-tree node
 /// `g_id` (at the same point), with its arc lengths, if the goal-tree part
 /// is free of the moving obstacles at the times the robot would drive it.
-fn join(s: &Search<'_, '_>, trees: &Trees, s_id: NodeId, g_id: NodeId) -> Option<(Vec<[f64; 2]>, Vec<f64>)> {
+fn join(s: &Query<'_, '_>, trees: &Trees, s_id: NodeId, g_id: NodeId) -> Option<(Vec<[f64; 2]>, Vec<f64>)> {
     let (st, gt) = (&trees.start, &trees.goal);
     let mut points = Vec::new();
     let mut costs = Vec::new();
@@ -160,7 +160,7 @@ fn join(s: &Search<'_, '_>, trees: &Trees, s_id: NodeId, g_id: NodeId) -> Option
 
 impl Planner for BiRrt {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
-        let s = Search::new(request, &self.config.common)?;
+        let s = Query::new(request, &self.config.common)?;
         let cap = s.max_nodes.min(4096);
         let mut trees = Trees {
             start: Tree::new(s.start, cap),

@@ -6,8 +6,8 @@ use ddmr_occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
 use rand_chacha::ChaCha8Rng;
 
 use crate::RrtStarConfig;
+use crate::query::Query;
 use crate::rrt_star::{Sampler, plan_star};
-use crate::search::Search;
 use ellipse::{Ellipse, InformedSet};
 
 /// Informed RRT* (Gammell, Srinivasa and Barfoot, "Informed RRT*: Optimal
@@ -82,7 +82,7 @@ struct Informed {
 }
 
 impl Informed {
-    fn set(&mut self, s: &Search<'_, '_>, best_cost: f64) -> Option<InformedSet> {
+    fn set(&mut self, s: &Query<'_, '_>, best_cost: f64) -> Option<InformedSet> {
         match self.cached {
             Some((c, set)) if c == best_cost => set,
             _ => {
@@ -99,7 +99,7 @@ impl Informed {
 
 impl Sampler for Informed {
     #[inline]
-    fn sample(&mut self, s: &Search<'_, '_>, rng: &mut ChaCha8Rng, best_cost: f64) -> [f64; 2] {
+    fn sample(&mut self, s: &Query<'_, '_>, rng: &mut ChaCha8Rng, best_cost: f64) -> [f64; 2] {
         if s.goal_biased(rng, self.goal_bias) {
             return s.goal;
         }

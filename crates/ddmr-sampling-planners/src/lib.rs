@@ -28,9 +28,9 @@
 //! Every planner owns a caller-seeded `rand_chacha::ChaCha8Rng`: the same
 //! seed gives the same plan, bit for bit (leave the wall-time limit off for
 //! that). The nearest node to a sample comes from a k-d tree (kiddo); RRT*'s
-//! neighbourhoods (radius or k nearest) from a bucket grid that adapts to
+//! neighbourhoods (radius or k nearest) from uniform buckets that adapt to
 //! the tree's size and clustering (exact answers, ties broken by node
-//! index, so they never depend on the grid's layout). Each
+//! index, so they never depend on the bucket layout). Each
 //! node carries its arrival time, `start_time + path length / nominal_speed`,
 //! and edges are validated in space-time, so plans avoid where the moving
 //! obstacles will be. Plans report the raw length (what the paper compares)
@@ -130,10 +130,10 @@ mod config;
 mod config_serde;
 mod error;
 mod informed;
+mod query;
 mod registry;
 mod rrt;
 mod rrt_star;
-mod search;
 mod segment;
 mod tree;
 

@@ -4,7 +4,7 @@ use ddmr_occupancy_grid::{Plan, PlanError, PlanRequest, Planner};
 use rand_chacha::ChaCha8Rng;
 
 use crate::RrtStarConfig;
-use crate::search::Search;
+use crate::query::Query;
 use crate::tree::{NodeId, Tree, dist, heading};
 
 /// RRT* (Karaman and Frazzoli, "Sampling-based algorithms for optimal motion
@@ -71,7 +71,7 @@ const DIM: f64 = 2.0;
 
 /// The free area of the request's static map (the inflated grid's free
 /// cells), square metres.
-fn free_area(s: &Search<'_, '_>) -> f64 {
+fn free_area(s: &Query<'_, '_>) -> f64 {
     let grid = s.req.world.inflated_grid();
     let cell_area = grid.resolution() * grid.resolution();
     (grid.width() * grid.height() - grid.count_occupied()) as f64 * cell_area
@@ -87,10 +87,10 @@ fn gamma(measure: f64, rewire_factor: f64) -> f64 {
 /// every edge below `x` free of the moving obstacles. The edge into `x`
 /// itself has been checked by the caller. `always[n]` caches whether the
 /// edge into `n` is free of them at any times
-/// ([`Search::edge_free_moving_always`]; [`UNKNOWN`] until first needed):
+/// ([`Query::edge_free_moving_always`]; [`UNKNOWN`] until first needed):
 /// such an edge is not checked again.
 fn subtree_stays_free(
-    s: &Search<'_, '_>,
+    s: &Query<'_, '_>,
     tree: &Tree,
     x: NodeId,
     new_cost: f64,
@@ -147,7 +147,7 @@ const TIMED: u8 = 2;
 /// keeps the turns it changes free, static map and moving obstacles: the
 /// turn at `id` from its arrival heading toward `x`, and the turns at `x`
 /// from the new arrival heading toward each of its children.
-fn turns_free_through(s: &Search<'_, '_>, tree: &Tree, id: NodeId, x: NodeId, c: f64) -> bool {
+fn turns_free_through(s: &Query<'_, '_>, tree: &Tree, id: NodeId, x: NodeId, c: f64) -> bool {
     let (b, px) = (tree.point(id), tree.point(x));
     let h = heading(b, px);
     s.turn_free_timed(b, s.arrival_heading(tree, id), h, tree.cost(id))
@@ -171,7 +171,7 @@ enum Neighbourhood {
 }
 
 impl Neighbourhood {
-    fn new(s: &Search<'_, '_>, config: &RrtStarConfig) -> Self {
+    fn new(s: &Query<'_, '_>, config: &RrtStarConfig) -> Self {
         if config.k_nearest {
             Self::KNearest {
                 k_rrt: config.rewire_factor * core::f64::consts::E * (1.0 + 1.0 / DIM),
@@ -206,7 +206,7 @@ impl Neighbourhood {
 
     /// The neighbours of a new node at `b` in `tree`, sorted by distance
     /// and then by index, into `out` (cleared first).
-    fn of(self, s: &Search<'_, '_>, tree: &mut Tree, b: [f64; 2], out: &mut Vec<(NodeId, f64)>) {
+    fn of(self, s: &Query<'_, '_>, tree: &mut Tree, b: [f64; 2], out: &mut Vec<(NodeId, f64)>) {
         let n = tree.len() as f64 + 1.0;
         match self {
             Self::Radius { gamma, .. } => tree.within(b, (gamma * (libm::log(n) / n).sqrt()).min(s.step), out),
@@ -219,7 +219,7 @@ impl Neighbourhood {
 pub(crate) trait Sampler {
     /// The next sample, given the cost of the best solution so far
     /// (infinite before the first).
-    fn sample(&mut self, s: &Search<'_, '_>, rng: &mut ChaCha8Rng, best_cost: f64) -> [f64; 2];
+    fn sample(&mut self, s: &Query<'_, '_>, rng: &mut ChaCha8Rng, best_cost: f64) -> [f64; 2];
 
     /// Whether [`Sampler::sample`] reads `best_cost` (the loop keeps it up
     /// to date only then).
@@ -238,7 +238,7 @@ struct Uniform {
 
 impl Sampler for Uniform {
     #[inline]
-    fn sample(&mut self, s: &Search<'_, '_>, rng: &mut ChaCha8Rng, _: f64) -> [f64; 2] {
+    fn sample(&mut self, s: &Query<'_, '_>, rng: &mut ChaCha8Rng, _: f64) -> [f64; 2] {
         s.sample(rng, self.goal_bias)
     }
 
@@ -260,7 +260,7 @@ pub(crate) fn plan_star(
     rng: &mut ChaCha8Rng,
     sampler: &mut impl Sampler,
 ) -> Result<Plan, PlanError> {
-    let s = Search::new(request, &config.common)?;
+    let s = Query::new(request, &config.common)?;
     let mut tree = Tree::rewired(s.start, s.max_nodes.min(4096), s.rectangle());
     if s.goal_reached(s.start) {
         return s.finish(&[s.start], &[0.0], s.stats(0, &tree, None));

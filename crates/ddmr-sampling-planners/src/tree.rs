@@ -1,12 +1,13 @@
 //! A search tree: nodes with parent links and costs, indexed by a k-d tree
 //! (kiddo) for the nearest node to a sample and, in RRT*'s trees, by a
-//! bucket grid ([`grid`]) for the neighbourhoods around a new node.
+//! uniform layout of buckets ([`buckets`]) for the neighbourhoods around a
+//! new node.
 //!
 //! Memory is linear in the number of nodes: a point, a parent index and a
 //! cost per node, the k-d tree's leaf buckets, and (for RRT* only) child
-//! lists and the grid's buckets.
+//! lists and the neighbour buckets.
 
-mod grid;
+mod buckets;
 
 use kiddo::{KdTree, SquaredEuclidean};
 
@@ -98,8 +99,8 @@ pub(crate) struct Tree {
     children: Option<Children>,
     kd: KdTree<f64, 2>,
     /// The neighbourhood index, kept only when the tree is rewired (RRT*).
-    grid: Option<grid::Grid>,
-    /// Scratch of the grid's queries: [`grid::key`]s.
+    buckets: Option<buckets::NeighbourBuckets>,
+    /// Scratch of the buckets' queries: [`buckets::key`]s.
     found: Vec<u128>,
 }
 
@@ -110,8 +111,8 @@ impl Tree {
     }
 
     /// A tree holding only `root`, for RRT*: with child lists, so that
-    /// [`Tree::reparent`] can update descendants, and the neighbourhood
-    /// grid for [`Tree::within`] and [`Tree::nearest_k`], over `area`
+    /// [`Tree::reparent`] can update descendants, and the neighbour
+    /// buckets for [`Tree::within`] and [`Tree::nearest_k`], over `area`
     /// (lower-left corner and size: the map's; it grows for points outside).
     pub(crate) fn rewired(root: [f64; 2], capacity: usize, area: ([f64; 2], [f64; 2])) -> Self {
         Self::build(root, capacity, Some(area))
@@ -126,7 +127,7 @@ impl Tree {
             lengths: Vec::with_capacity(capacity),
             children: rewired.map(|_| Children::with_capacity(capacity)),
             kd: KdTree::with_capacity(capacity),
-            grid: rewired.map(|(lo, span)| grid::Grid::new(lo, span)),
+            buckets: rewired.map(|(lo, span)| buckets::NeighbourBuckets::new(lo, span)),
             found: Vec::new(),
         };
         tree.insert(root, NO_PARENT, 0.0, 0.0);
@@ -146,8 +147,8 @@ impl Tree {
             }
         }
         self.kd.add(&p, id as u64);
-        if let Some(grid) = &mut self.grid {
-            grid.insert(&self.points, id);
+        if let Some(buckets) = &mut self.buckets {
+            buckets.insert(&self.points, id);
         }
         id
     }
@@ -197,15 +198,15 @@ impl Tree {
     /// Into `out` (cleared first), reusing its allocation.
     pub(crate) fn within(&mut self, q: [f64; 2], radius: f64, out: &mut Vec<(NodeId, f64)>) {
         self.found.clear();
-        match &self.grid {
-            Some(grid) => grid.within(q, radius, &mut self.found),
+        match &self.buckets {
+            Some(buckets) => buckets.within(q, radius, &mut self.found),
             // Not a rewired tree (no caller): every node, checked.
             None => self.found.extend(
                 self.points
                     .iter()
                     .enumerate()
-                    .map(|(i, &p)| grid::key(grid::dist2(q, p), i as u32))
-                    .filter(|&k| grid::unkey(k).1 <= radius * radius),
+                    .map(|(i, &p)| buckets::key(buckets::dist2(q, p), i as u32))
+                    .filter(|&k| buckets::unkey(k).1 <= radius * radius),
             ),
         }
         self.sorted_found(out);
@@ -216,8 +217,8 @@ impl Tree {
     /// nodes at equal distances, the lowest indices are the ones kept),
     /// into `out` (cleared first).
     pub(crate) fn nearest_k(&mut self, q: [f64; 2], k: usize, out: &mut Vec<(NodeId, f64)>) {
-        match &mut self.grid {
-            Some(grid) => grid.nearest_k(q, k, &mut self.found),
+        match &mut self.buckets {
+            Some(buckets) => buckets.nearest_k(q, k, &mut self.found),
             // Not a rewired tree (no caller): every node, sorted.
             None => {
                 self.found.clear();
@@ -225,7 +226,7 @@ impl Tree {
                     self.points
                         .iter()
                         .enumerate()
-                        .map(|(i, &p)| grid::key(grid::dist2(q, p), i as u32)),
+                        .map(|(i, &p)| buckets::key(buckets::dist2(q, p), i as u32)),
                 );
                 self.found.sort_unstable();
                 self.found.truncate(k);
@@ -234,18 +235,18 @@ impl Tree {
         self.sorted_found(out);
     }
 
-    /// The grid's last answer with distances, sorted by distance and then
+    /// The buckets' last answer with distances, sorted by distance and then
     /// by index (sorting keys of the distance's bits and the index, which
     /// order as the pairs do: distances are non-negative).
     fn sorted_found(&mut self, out: &mut Vec<(NodeId, f64)>) {
         for k in &mut self.found {
-            let (id, d2) = grid::unkey(*k);
-            *k = grid::key(d2.sqrt(), id);
+            let (id, d2) = buckets::unkey(*k);
+            *k = buckets::key(d2.sqrt(), id);
         }
         self.found.sort_unstable();
         out.clear();
         out.extend(self.found.iter().map(|&k| {
-            let (id, d) = grid::unkey(k);
+            let (id, d) = buckets::unkey(k);
             (id as usize, d)
         }));
     }

@@ -1,4 +1,5 @@
-//! What the planners share: request checking, sampling, steering,
+//! One planning query in progress ([`Query`]), with what the planners
+//! share: request checking, sampling, steering,
 //! timed edge checks, limits, path assembly and shortcutting.
 
 use std::time::{Duration, Instant};
@@ -12,7 +13,7 @@ use crate::segment::SegmentValidator;
 use crate::tree::{NodeId, Tree, dist, heading};
 
 /// One planning query in progress.
-pub(crate) struct Search<'a, 'w> {
+pub(crate) struct Query<'a, 'w> {
     pub(crate) req: &'a PlanRequest<'w>,
     pub(crate) validator: SegmentValidator<'w>,
     pub(crate) validation_distance: f64,
@@ -29,7 +30,7 @@ pub(crate) struct Search<'a, 'w> {
     deadline: Option<Instant>,
 }
 
-impl<'a, 'w> Search<'a, 'w> {
+impl<'a, 'w> Query<'a, 'w> {
     /// Validates the request and takes its limits
     /// ([`DEFAULT_MAX_ITERATIONS`](crate::DEFAULT_MAX_ITERATIONS) when it sets none).
     pub(crate) fn new(req: &'a PlanRequest<'w>, common: &Common) -> Result<Self, PlanError> {
@@ -142,7 +143,7 @@ impl<'a, 'w> Search<'a, 'w> {
     /// Whether the segment from `a` to `b` is free of the moving obstacles
     /// whatever the times it is driven at
     /// ([`SegmentValidator::is_free_moving_always`]): then re-timing it
-    /// needs no [`Search::edge_free_moving`].
+    /// needs no [`Query::edge_free_moving`].
     #[inline]
     pub(crate) fn edge_free_moving_always(&self, a: [f64; 2], b: [f64; 2]) -> bool {
         self.validator
@@ -158,7 +159,7 @@ impl<'a, 'w> Search<'a, 'w> {
 
     /// The heading the robot arrives at start-tree node `id` with: along
     /// the edge from its parent, or the start pose's heading at the root.
-    /// Only meaningful when [`Search::checks_turns`].
+    /// Only meaningful when [`Query::checks_turns`].
     #[inline]
     pub(crate) fn arrival_heading(&self, tree: &Tree, id: NodeId) -> f64 {
         match tree.parent(id) {
@@ -179,7 +180,7 @@ impl<'a, 'w> Search<'a, 'w> {
                 .turn_is_free_at(pt(p), from, to, self.time_at(cost), self.validation_distance)
     }
 
-    /// [`Search::turn_free_timed`] against the static map alone.
+    /// [`Query::turn_free_timed`] against the static map alone.
     #[inline]
     pub(crate) fn turn_free_static(&self, p: [f64; 2], from: f64, to: f64) -> bool {
         !self.checks_turns()
@@ -188,7 +189,7 @@ impl<'a, 'w> Search<'a, 'w> {
                 .turn_is_free_static(pt(p), from, to, self.validation_distance)
     }
 
-    /// [`Search::turn_free_timed`] against the moving obstacles alone.
+    /// [`Query::turn_free_timed`] against the moving obstacles alone.
     #[inline]
     pub(crate) fn turn_free_moving(&self, p: [f64; 2], from: f64, to: f64, cost: f64) -> bool {
         !self.checks_turns()
@@ -312,7 +313,7 @@ pub(crate) fn pt(p: [f64; 2]) -> Point {
 /// than the connection distance. Returns `None` (keep the raw path) when a
 /// point can no longer be left at its new, earlier time, which only moving
 /// obstacles can cause.
-fn shortcut_points(s: &Search<'_, '_>, points: &[[f64; 2]]) -> Option<(Vec<[f64; 2]>, Vec<f64>)> {
+fn shortcut_points(s: &Query<'_, '_>, points: &[[f64; 2]]) -> Option<(Vec<[f64; 2]>, Vec<f64>)> {
     let n = points.len();
     let mut out = vec![points[0]];
     let mut costs = vec![0.0];
@@ -347,7 +348,7 @@ fn shortcut_points(s: &Search<'_, '_>, points: &[[f64; 2]]) -> Option<(Vec<[f64;
 /// a polygon footprint, the turn at `a` from the `arrival` heading toward
 /// `b`); on success `pieces` holds the end point and arc length of every piece.
 fn connect_in_pieces(
-    s: &Search<'_, '_>,
+    s: &Query<'_, '_>,
     a: [f64; 2],
     cost_a: f64,
     arrival: f64,

@@ -1,15 +1,15 @@
-//! A uniform bucket grid over an RRT* tree's points, for the
+//! Uniform square buckets over an RRT* tree's points ([`NeighbourBuckets`]), for the
 //! neighbourhood of a new node: every point within a radius of it, or its
 //! `k` nearest (k-nearest RRT*).
 //!
 //! Ours rather than the k-d tree (kiddo) that answers the tree's other
 //! query, for speed: these queries lie next to the tree (a new node is at
-//! most one connection distance from its nearest node), where a grid reads
+//! most one connection distance from its nearest node), where the buckets read
 //! only the few buckets around the query, without a k-d tree's descent
 //! and, for the `k` nearest, without its binary heap (which took more than
 //! half of k-nearest RRT*'s time). The nearest node to a uniform sample,
 //! which may lie far from every node, stays with the k-d tree: there a
-//! grid visits many empty buckets (measured: RRT 8 % slower with it).
+//! query visits many empty buckets (measured: RRT 8 % slower with it).
 //!
 //! The answers are exact and do not depend on the bucket layout or on the
 //! guesses: a point is in a radius query's answer when its squared distance
@@ -18,26 +18,26 @@
 //! are the `k` smallest by squared distance and then by index.
 //!
 //! Each bucket holds its points' coordinates and indices contiguously, so a
-//! query streams through them instead of chasing links. The grid is
+//! query streams through them instead of chasing links. The buckets are
 //! rebuilt with four times the buckets whenever the points outnumber its
 //! buckets four to one, or one bucket holds more than [`CROWDED`] points
 //! while there are fewer than two buckets per point (at most
 //! [`MAX_BUCKETS`]), which keeps few points per bucket at any size and
 //! where points cluster, at an amortised constant cost per insert.
-//! The grid's extent covers the map's rectangle and grows (with a rebuild)
+//! The buckets' extent covers the map's rectangle and grows (with a rebuild)
 //! to take any point outside it.
 
-/// Buckets of the first grid.
+/// Buckets of the first layout.
 const FIRST_BUCKETS: usize = 16;
 
-/// Points per bucket, on average, above which the grid is rebuilt finer.
+/// Points per bucket, on average, above which the buckets are rebuilt finer.
 const MAX_LOAD: usize = 4;
 
-/// Points in one bucket above which the grid is rebuilt finer, while it
-/// has fewer than two buckets per point.
+/// Points in one bucket above which the buckets are rebuilt finer, while
+/// there are fewer than two buckets per point.
 const CROWDED: usize = 16;
 
-/// The most buckets a grid has (24 MiB of empty buckets, reached at four
+/// The most buckets a layout has (24 MiB of empty buckets, reached at four
 /// million points): beyond it, buckets just fill up.
 pub(crate) const MAX_BUCKETS: usize = 1 << 20;
 
@@ -50,9 +50,9 @@ pub(crate) fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
     0.0 + dx * dx + dy * dy
 }
 
-/// The bucket grid.
+/// The neighbour buckets: a uniform layout of square buckets over the plane.
 #[derive(Debug, Clone)]
-pub(crate) struct Grid {
+pub(crate) struct NeighbourBuckets {
     /// Lower-left corner of the extent.
     lo: [f64; 2],
     /// Bucket side, metres (positive, finite).
@@ -63,7 +63,7 @@ pub(crate) struct Grid {
     buckets: Vec<Vec<Entry>>,
     /// Points held.
     len: usize,
-    /// [`Grid::nearest_k`]'s guess of the density of points around its
+    /// [`NeighbourBuckets::nearest_k`]'s guess of the density of points around its
     /// queries, per square metre (0 until the first query).
     density: f64,
 }
@@ -75,8 +75,8 @@ struct Entry {
     id: u32,
 }
 
-impl Grid {
-    /// An empty grid over the rectangle at `lo` of size `span`.
+impl NeighbourBuckets {
+    /// Empty buckets over the rectangle at `lo` of size `span`.
     pub(crate) fn new(lo: [f64; 2], span: [f64; 2]) -> Self {
         let mut g = Self {
             lo,
@@ -140,12 +140,12 @@ impl Grid {
     }
 
     /// The bucket column (or row, `axis` 1) of coordinate `v`, clamped
-    /// into the grid (a point on the upper edge, or off it by rounding).
+    /// into the layout (a point on the upper edge, or off it by rounding).
     #[inline]
     fn cell(&self, v: f64, axis: usize) -> usize {
         let c = (v - self.lo[axis]) / self.side;
         // Truncation is the floor for c >= 0 (and `as` saturates); below
-        // zero and NaN go to 0. The `min` keeps it in the grid.
+        // zero and NaN go to 0. The `min` keeps it in the layout.
         if c >= 0.0 {
             (c as usize).min(self.n[axis] - 1)
         } else {
@@ -208,7 +208,7 @@ impl Grid {
     }
 
     /// Appends the [`key`] of every point of the buckets in columns
-    /// `x0..=x1` and rows `y0..=y1` (already clamped into the grid) whose
+    /// `x0..=x1` and rows `y0..=y1` (already clamped into the layout) whose
     /// squared distance is at most `r2`.
     #[inline]
     fn scan(&self, q: [f64; 2], r2: f64, [x0, x1, y0, y1]: [usize; 4], out: &mut Vec<u128>) {
@@ -217,7 +217,7 @@ impl Grid {
         }
     }
 
-    /// [`Grid::scan`] of columns `x0..=x1` of row `y`.
+    /// [`NeighbourBuckets::scan`] of columns `x0..=x1` of row `y`.
     #[inline]
     fn scan_row(&self, q: [f64; 2], r2: f64, y: usize, x0: usize, x1: usize, out: &mut Vec<u128>) {
         for bucket in &self.buckets[y * self.n[0] + x0..=y * self.n[0] + x1] {
@@ -285,7 +285,7 @@ impl Grid {
     /// particular order, into `out` (cleared first).
     ///
     /// It asks for the points within a radius guessed from the density of
-    /// the last answers (the grid's average density at first), doubling it
+    /// the last answers (the buckets' average density at first), doubling it
     /// until at least `k` are inside: those then include the `k` nearest.
     pub(crate) fn nearest_k(&mut self, q: [f64; 2], k: usize, out: &mut Vec<u128>) {
         out.clear();
@@ -351,8 +351,8 @@ mod tests {
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    fn filled(points: &[[f64; 2]], lo: [f64; 2], span: [f64; 2]) -> Grid {
-        let mut g = Grid::new(lo, span);
+    fn filled(points: &[[f64; 2]], lo: [f64; 2], span: [f64; 2]) -> NeighbourBuckets {
+        let mut g = NeighbourBuckets::new(lo, span);
         for id in 0..points.len() {
             g.insert(&points[..=id], id);
         }
@@ -380,7 +380,7 @@ mod tests {
     fn queries_match_brute_force_inside_outside_and_on_duplicates() {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         // Points mostly in the 100 x 40 rectangle, some outside it (the
-        // grid must grow), and duplicates (ties broken by index).
+        // buckets must grow), and duplicates (ties broken by index).
         let mut points: Vec<[f64; 2]> = Vec::new();
         for i in 0..3000 {
             let p = if i % 97 == 0 {
@@ -462,7 +462,7 @@ mod tests {
     }
 
     #[test]
-    fn the_grid_gets_finer_as_points_arrive() {
+    fn the_buckets_get_finer_as_points_arrive() {
         let mut rng = ChaCha8Rng::seed_from_u64(9);
         let points: Vec<[f64; 2]> = (0..20_000)
             .map(|_| [rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)])
