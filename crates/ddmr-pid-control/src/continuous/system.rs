@@ -341,7 +341,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         // weights is negative (b5 = -2187/6784), so an integral outside the
         // error control whose integrand spikes within a step can end below
         // zero, which made an RMS error NaN (a circle cell of the declared
-        // grid). Such a value is zero to the solver's accuracy.
+        // set-up sweep). Such a value is zero to the solver's accuracy.
         let y = |i: usize| y[i].max(0.0);
         let mean = |i: usize| if span > 0.0 { y(i) / span } else { 0.0 };
         TrackingMetrics {

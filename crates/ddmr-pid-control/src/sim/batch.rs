@@ -29,7 +29,7 @@
 
 use ddmr_kinematics::{DiffDrive, Integrator};
 
-use super::cost::Grid;
+use super::cost::SampledReference;
 use crate::DIVERGED_COST;
 use crate::lanes::Lanes;
 use controllers::{LaneController, Target};
@@ -59,25 +59,29 @@ fn is_nan<L: Lanes>(x: L) -> L::Mask {
     L::not(x.eq(x))
 }
 
-/// The ISE of every lane's closed loop (as `Grid::ise`), `None` when the
+/// The ISE of every lane's closed loop (as `SampledReference::ise`), `None` when the
 /// plant does not integrate exactly: Euler and RK4 plants (teaching
 /// choices, not what the experiments use) take the scalar path, which keeps
 /// the kernel, and its compile time, small.
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
-fn ise_lanes<L: Lanes, C: LaneController<L>>(grid: &Grid, plant: &DiffDrive, ctrl: &mut C) -> Option<L> {
+fn ise_lanes<L: Lanes, C: LaneController<L>>(
+    reference: &SampledReference,
+    plant: &DiffDrive,
+    ctrl: &mut C,
+) -> Option<L> {
     if plant.integrator() != Integrator::Exact {
         return None;
     }
-    let dt = grid.dt;
-    let n = grid.samples.len() - 1;
-    let mut pose = PoseLanes::new(grid.initial.x, grid.initial.y, grid.initial.theta);
-    let limit = L::splat(grid.divergence * grid.divergence);
+    let dt = reference.dt;
+    let n = reference.samples.len() - 1;
+    let mut pose = PoseLanes::new(reference.initial.x, reference.initial.y, reference.initial.theta);
+    let limit = L::splat(reference.divergence * reference.divergence);
     let mut alive = L::mask(true);
     let mut sum = L::splat(0.0);
     let target = |k: usize| Target {
-        sample: &grid.samples[k],
-        heading: grid.headings[k],
+        sample: &reference.samples[k],
+        heading: reference.headings[k],
     };
     for k in 0..n {
         let (v, omega, e1, e2) = ctrl.step(&pose, target(k));
@@ -89,7 +93,7 @@ fn ise_lanes<L: Lanes, C: LaneController<L>>(grid: &Grid, plant: &DiffDrive, ctr
         if k % RENORMALISE_EVERY == RENORMALISE_EVERY - 1 {
             pose = pose.renormalised();
         }
-        let next = &grid.samples[k + 1].pose;
+        let next = &reference.samples[k + 1].pose;
         let dx = pose.x - L::splat(next.x);
         let dy = pose.y - L::splat(next.y);
         let d2 = dx * dx + dy * dy;

@@ -13,11 +13,11 @@ use crate::{ControlError, Controller, Kanayama, KanayamaGains, Reference, Refere
 /// gain vector of the wrong length, or non-finite gains.
 pub const DIVERGED_COST: f64 = f64::INFINITY;
 
-/// The reference sampled once on the simulation grid, so each cost
+/// The reference sampled once at every simulation step, so each cost
 /// evaluation reads it instead of recomputing trigonometry: `n + 1`
 /// samples of 56 bytes, at most [`MAX_TRACE_SAMPLES`](crate::MAX_TRACE_SAMPLES).
 #[derive(Debug, Clone, PartialEq)]
-pub(super) struct Grid {
+pub(super) struct SampledReference {
     pub(super) samples: Vec<ReferenceSample>,
     /// Each sample's heading as `(cos, sin)`, for the lane kernel (from
     /// the lanes' own `sin_cos`, the same bits on every CPU).
@@ -27,7 +27,7 @@ pub(super) struct Grid {
     pub(super) divergence: f64,
 }
 
-impl Grid {
+impl SampledReference {
     fn new<R: Reference + ?Sized>(reference: &R, config: &SimConfig) -> Result<Self, ControlError> {
         let (t0, n, total) = config.recorded_span(reference)?;
         let mut samples = Vec::new();
@@ -116,7 +116,7 @@ impl Grid {
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackingCost<P> {
     plant: P,
-    grid: Grid,
+    grid: SampledReference,
     template: TrackingController,
 }
 
@@ -133,7 +133,7 @@ impl<P: Plant<State = Pose2, Input = Twist> + 'static> TrackingCost<P> {
         let template = TrackingController::new(crate::TrackingGains::ZERO)?.with_standoff(standoff)?;
         Ok(Self {
             plant,
-            grid: Grid::new(reference, config)?,
+            grid: SampledReference::new(reference, config)?,
             template,
         })
     }
@@ -265,7 +265,7 @@ impl<P: Plant<State = Pose2, Input = Twist> + 'static> TrackingCost<P> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct KanayamaCost<P> {
     plant: P,
-    grid: Grid,
+    grid: SampledReference,
     template: Kanayama,
 }
 
@@ -280,7 +280,7 @@ impl<P: Plant<State = Pose2, Input = Twist> + 'static> KanayamaCost<P> {
     pub fn new<R: Reference + ?Sized>(plant: P, reference: &R, config: &SimConfig) -> Result<Self, ControlError> {
         Ok(Self {
             plant,
-            grid: Grid::new(reference, config)?,
+            grid: SampledReference::new(reference, config)?,
             template: Kanayama::new(KanayamaGains::default())?,
         })
     }
@@ -364,7 +364,7 @@ fn lane_plant<P: 'static>(plant: &P) -> Option<&DiffDrive> {
 /// plant's integrator, otherwise row by row with `one`.
 fn evaluate_rows(
     dim: usize,
-    lanes: Option<(&Grid, &DiffDrive, Law<'_>)>,
+    lanes: Option<(&SampledReference, &DiffDrive, Law<'_>)>,
     gains: &[f64],
     out: &mut [f64],
     one: impl Fn(&[f64]) -> f64,
@@ -372,8 +372,8 @@ fn evaluate_rows(
     let rows = out.len().min(gains.len() / dim);
     let (head, tail) = out.split_at_mut(rows);
     tail.fill(DIVERGED_COST);
-    if let Some((grid, drive, law)) = lanes
-        && batch::costs(grid, drive, law, gains, head)
+    if let Some((reference, drive, law)) = lanes
+        && batch::costs(reference, drive, law, gains, head)
     {
         return;
     }

@@ -15,7 +15,7 @@ use ddmr_kinematics::validate::{Expected, ParamError};
 pub const STEP_RESOLUTION: f64 = 1e-6;
 
 /// The most samples one run may hold in memory: a [`Trace`](crate::Trace)
-/// (136 bytes a sample, so at most 13.6 GB) or the reference grid of a
+/// (136 bytes a sample, so at most 13.6 GB) or the sampled reference of a
 /// [`TrackingCost`](crate::TrackingCost) or
 /// [`KanayamaCost`](crate::KanayamaCost) (56 bytes a sample, at most
 /// 5.6 GB). A longer run is [`ControlError::TooManySamples`](crate::ControlError::TooManySamples).

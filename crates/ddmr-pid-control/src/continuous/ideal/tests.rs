@@ -137,7 +137,7 @@ fn the_saturated_solution_lies_on_the_limit_along_its_command() {
 }
 
 /// A random loop: PI terms, derivative gains up to the paper's (about
-/// 100), error rates over the ranges of the grid's cells, a wheel limit.
+/// 100), error rates over the ranges of the set-up sweep's cells, a wheel limit.
 fn random_loop(rng: &mut rand_chacha::ChaCha8Rng) -> (Loop, f64) {
     let big = rng.random_range(0..3) == 0;
     let kd_max = if big { 100.0 } else { 3.0 };

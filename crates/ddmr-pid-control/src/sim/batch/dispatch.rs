@@ -8,7 +8,7 @@ use super::controllers::{KanayamaLanes, TrackingLanes};
 use super::ise_lanes;
 use super::pid::PidLanes;
 use crate::lanes::{Arr, Lanes};
-use crate::sim::cost::Grid;
+use crate::sim::cost::SampledReference;
 use crate::{DIVERGED_COST, Kanayama, TrackingController};
 
 /// Which controller a batch runs, with its template.
@@ -69,7 +69,7 @@ fn store<L: Lanes>(costs: Option<L>, out: &mut [f64]) -> bool {
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
 fn run_tracking<L: Lanes>(
-    grid: &Grid,
+    reference: &SampledReference,
     plant: &DiffDrive,
     t: &TrackingController,
     rows: &[f64],
@@ -77,35 +77,47 @@ fn run_tracking<L: Lanes>(
 ) -> bool {
     let g = |j| gain::<L>(rows, 6, j);
     let mut ctrl = TrackingLanes {
-        linear: PidLanes::new(t.linear_pid(), [g(0), g(1), g(2)], grid.dt),
-        angular: PidLanes::new(t.angular_pid(), [g(3), g(4), g(5)], grid.dt),
+        linear: PidLanes::new(t.linear_pid(), [g(0), g(1), g(2)], reference.dt),
+        angular: PidLanes::new(t.angular_pid(), [g(3), g(4), g(5)], reference.dt),
         standoff: t.standoff(),
         drive: *t.drive(),
-        dt: grid.dt,
-        inv_dt: L::splat(1.0 / grid.dt),
+        dt: reference.dt,
+        inv_dt: L::splat(1.0 / reference.dt),
     };
-    store(ise_lanes(grid, plant, &mut ctrl), out)
+    store(ise_lanes(reference, plant, &mut ctrl), out)
 }
 
 /// Kanayama's costs of `L::WIDTH` rows of three gains, as [`run_tracking`].
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
-fn run_kanayama<L: Lanes>(grid: &Grid, plant: &DiffDrive, k: &Kanayama, rows: &[f64], out: &mut [f64]) -> bool {
+fn run_kanayama<L: Lanes>(
+    reference: &SampledReference,
+    plant: &DiffDrive,
+    k: &Kanayama,
+    rows: &[f64],
+    out: &mut [f64],
+) -> bool {
     let g = |j| gain::<L>(rows, 3, j);
     let mut ctrl = KanayamaLanes {
         gains: [g(0), g(1), g(2)],
         drive: *k.drive(),
     };
-    store(ise_lanes(grid, plant, &mut ctrl), out)
+    store(ise_lanes(reference, plant, &mut ctrl), out)
 }
 
 /// The rows of one pass, one lane wide or [`PASS`] lanes wide.
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
-fn run_chunk<L: Lanes>(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64], out: &mut [f64]) -> bool {
+fn run_chunk<L: Lanes>(
+    reference: &SampledReference,
+    plant: &DiffDrive,
+    law: Law<'_>,
+    rows: &[f64],
+    out: &mut [f64],
+) -> bool {
     match law {
-        Law::Tracking(t) => run_tracking::<L>(grid, plant, t, rows, out),
-        Law::Kanayama(k) => run_kanayama::<L>(grid, plant, k, rows, out),
+        Law::Tracking(t) => run_tracking::<L>(reference, plant, t, rows, out),
+        Law::Kanayama(k) => run_kanayama::<L>(reference, plant, k, rows, out),
     }
 }
 
@@ -117,19 +129,25 @@ fn run_chunk<L: Lanes>(grid: &Grid, plant: &DiffDrive, law: Law<'_>, rows: &[f64
 /// same bits.
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
 fn tracking_pass<const W: usize>(
-    grid: &Grid,
+    reference: &SampledReference,
     plant: &DiffDrive,
     t: &TrackingController,
     rows: &[f64],
     out: &mut [f64],
 ) -> bool {
-    run_tracking::<Arr<W>>(grid, plant, t, rows, out)
+    run_tracking::<Arr<W>>(reference, plant, t, rows, out)
 }
 
 /// [`run_kanayama`] on `W` lanes, dispatched as [`tracking_pass`].
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
-fn kanayama_pass<const W: usize>(grid: &Grid, plant: &DiffDrive, k: &Kanayama, rows: &[f64], out: &mut [f64]) -> bool {
-    run_kanayama::<Arr<W>>(grid, plant, k, rows, out)
+fn kanayama_pass<const W: usize>(
+    reference: &SampledReference,
+    plant: &DiffDrive,
+    k: &Kanayama,
+    rows: &[f64],
+    out: &mut [f64],
+) -> bool {
+    run_kanayama::<Arr<W>>(reference, plant, k, rows, out)
 }
 
 /// Rows per pass. Sixteen lanes keep two AVX-512 registers (four AVX2
@@ -146,13 +164,20 @@ pub(super) const TAIL_PASS: usize = 8;
 
 /// One pass of `width` lanes (1, [`TAIL_PASS`] or [`PASS`]) over
 /// `width` rows (padded already).
-fn pass(grid: &Grid, plant: &DiffDrive, law: Law<'_>, width: usize, rows: &[f64], out: &mut [f64]) -> bool {
+fn pass(
+    reference: &SampledReference,
+    plant: &DiffDrive,
+    law: Law<'_>,
+    width: usize,
+    rows: &[f64],
+    out: &mut [f64],
+) -> bool {
     match (law, width) {
-        (_, 1) => run_chunk::<f64>(grid, plant, law, rows, out),
-        (Law::Tracking(t), TAIL_PASS) => tracking_pass::<TAIL_PASS>(grid, plant, t, rows, out),
-        (Law::Tracking(t), _) => tracking_pass::<PASS>(grid, plant, t, rows, out),
-        (Law::Kanayama(k), TAIL_PASS) => kanayama_pass::<TAIL_PASS>(grid, plant, k, rows, out),
-        (Law::Kanayama(k), _) => kanayama_pass::<PASS>(grid, plant, k, rows, out),
+        (_, 1) => run_chunk::<f64>(reference, plant, law, rows, out),
+        (Law::Tracking(t), TAIL_PASS) => tracking_pass::<TAIL_PASS>(reference, plant, t, rows, out),
+        (Law::Tracking(t), _) => tracking_pass::<PASS>(reference, plant, t, rows, out),
+        (Law::Kanayama(k), TAIL_PASS) => kanayama_pass::<TAIL_PASS>(reference, plant, k, rows, out),
+        (Law::Kanayama(k), _) => kanayama_pass::<PASS>(reference, plant, k, rows, out),
     }
 }
 
@@ -171,7 +196,13 @@ fn pass_width(left: usize) -> usize {
 /// a narrower pass); `false` (with `out` untouched) if the plant's
 /// integrator has no lane form. Invalid rows cost [`DIVERGED_COST`]; a
 /// short last pass is padded with copies of a valid row.
-pub(in crate::sim) fn costs(grid: &Grid, plant: &DiffDrive, law: Law<'_>, gains: &[f64], out: &mut [f64]) -> bool {
+pub(in crate::sim) fn costs(
+    reference: &SampledReference,
+    plant: &DiffDrive,
+    law: Law<'_>,
+    gains: &[f64],
+    out: &mut [f64],
+) -> bool {
     let dim = law.dim();
     let rows = out.len();
     // The valid rows, packed, with where each one goes.
@@ -196,7 +227,7 @@ pub(in crate::sim) fn costs(grid: &Grid, plant: &DiffDrive, law: Law<'_>, gains:
         for pad in live..width {
             filled.copy_within((live - 1) * dim..live * dim, pad * dim);
         }
-        if !pass(grid, plant, law, width, filled, &mut lanes) {
+        if !pass(reference, plant, law, width, filled, &mut lanes) {
             return false;
         }
         values[first..first + live].copy_from_slice(&lanes[..live]);
@@ -211,7 +242,12 @@ pub(in crate::sim) fn costs(grid: &Grid, plant: &DiffDrive, law: Law<'_>, gains:
 
 /// The cost of one row (the `f64` instantiation of the same kernel), `None`
 /// if the integrator has no lane form.
-pub(in crate::sim) fn cost(grid: &Grid, plant: &DiffDrive, law: Law<'_>, gains: &[f64]) -> Option<f64> {
+pub(in crate::sim) fn cost(
+    reference: &SampledReference,
+    plant: &DiffDrive,
+    law: Law<'_>,
+    gains: &[f64],
+) -> Option<f64> {
     if gains.len() != law.dim() {
         return Some(DIVERGED_COST);
     }
@@ -219,5 +255,5 @@ pub(in crate::sim) fn cost(grid: &Grid, plant: &DiffDrive, law: Law<'_>, gains: 
         return Some(DIVERGED_COST);
     }
     let mut out = [0.0];
-    run_chunk::<f64>(grid, plant, law, gains, &mut out).then_some(out[0])
+    run_chunk::<f64>(reference, plant, law, gains, &mut out).then_some(out[0])
 }
