@@ -42,7 +42,7 @@ mod plant;
 #[cfg(test)]
 mod tests;
 
-#[cfg(feature = "metaheuristics")]
+#[cfg(feature = "parallel")]
 pub(super) use dispatch::PASS;
 pub(super) use dispatch::{Law, cost, costs};
 
