@@ -24,7 +24,7 @@ pub struct Args {
     /// Tune in continuous time ([`crate::continuous_tuning`]) instead of
     /// with the discrete loop.
     pub continuous: bool,
-    /// Run the whole declared set-up grid ([`crate::setup_grid`], 384
+    /// Run the whole declared set-up sweep ([`crate::setup_sweep`], 384
     /// cells, 2 to 10 minutes on 2 cores) instead of its declared quick
     /// subset.
     pub full_grid: bool,

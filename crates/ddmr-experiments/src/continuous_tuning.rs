@@ -1,10 +1,10 @@
 //! The tuning experiment in continuous time (`--continuous`): the
 //! optimizers minimise the ISE of [`simulate_continuous`] under one
-//! declared set-up of the grid ([`crate::setup_grid`]) instead of the
+//! declared set-up of the sweep ([`crate::setup_sweep`]) instead of the
 //! discrete loop's.
 //!
 //! The set-up is declared here, not picked at run time: a shard sees only
-//! part of the grid, and the grid's verdict from the full run (recorded in
+//! part of the sweep, and the sweep's verdict from the full run (recorded in
 //! docs/paper-reproduction.md) is that no set-up reproduces the paper's
 //! tables, so the tuning runs under the default ([`ContinuousTuning::declared`]):
 //! ode45's defaults, Simulink's filtered derivative (N = 100), the heading
@@ -20,19 +20,19 @@ use ddmr_pid_control::{
 use serde::{Deserialize, Serialize};
 
 use crate::ExperimentError;
-use crate::setup_grid::{DERIVATIVES, HEADINGS, Integration, SOLVERS};
+use crate::setup_sweep::{DERIVATIVES, HEADINGS, Integration, SOLVERS};
 use crate::tracking::{RunMetrics, TrackingSetup};
 
-/// The continuous-time set-up of a tuning experiment: the ids of a grid
+/// The continuous-time set-up of a tuning experiment: the ids of a sweep
 /// cell's solver, derivative and heading entries (horizon, start and wheel
 /// limit come from the [`crate::tracking::TrackingSetup`]).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ContinuousTuning {
-    /// [`crate::setup_grid::SolverEntry::id`], a continuous one.
+    /// [`crate::setup_sweep::SolverEntry::id`], a continuous one.
     pub solver: String,
-    /// [`crate::setup_grid::DerivativeEntry::id`].
+    /// [`crate::setup_sweep::DerivativeEntry::id`].
     pub derivative: String,
-    /// [`crate::setup_grid::HeadingEntry::id`].
+    /// [`crate::setup_sweep::HeadingEntry::id`].
     pub heading: String,
 }
 
@@ -57,7 +57,7 @@ impl ContinuousTuning {
         format!(
             "**Tuned in continuous time** (`--continuous`): every PID cost is the ISE of `simulate_continuous` with {}, \
              {}, {}, over one period of each reference from {:?} (x, y, θ) with wheels <= {} rad/s, the declared \
-             default set-up (`ContinuousTuning::declared`; the declared grid below reproduces none of the paper's \
+             default set-up (`ContinuousTuning::declared`; the declared sweep below reproduces none of the paper's \
              tables, so there is no better-matching set-up to prefer). The tables' errors are the continuous runs' \
              time means; the step-response metrics are not computed in continuous time (shown as missing) and the \
              figures still simulate the tuned gains in the discrete loop.",

@@ -25,8 +25,8 @@ pub enum ExperimentError {
     /// The navigator rejected its set-up.
     #[error("navigation: {0}")]
     Navigation(#[from] ddmr_navigation::NavError),
-    /// A set-up names an entry no axis of the set-up grid has.
-    #[error("no {axis} of the set-up grid has the id {id:?}; see ddmr_experiments::setup_grid's axes")]
+    /// A set-up names an entry no axis of the set-up sweep has.
+    #[error("no {axis} of the set-up sweep has the id {id:?}; see ddmr_experiments::setup_sweep's axes")]
     UnknownSetup {
         /// The axis, e.g. `derivative`.
         axis: &'static str,

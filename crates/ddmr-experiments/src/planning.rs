@@ -180,38 +180,38 @@ pub struct PlanningRun {
     /// "reached", "collided", "timed out" or "no path".
     pub outcome: String,
     /// Length of the first plan as returned, m.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub first_planned_length: f64,
     /// The first plan's heading changes (sum of |Δθ| between poses), rad: a smoothness figure.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub first_plan_heading_changes: f64,
     /// Planning wall time of the first plan, s.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub first_planning_time_s: f64,
     /// Length of the last plan, m.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub final_planned_length: f64,
     /// Length the robot drove, m.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub traveled_length: f64,
     /// Simulated time to reach the goal, s (None unless reached).
-    #[serde(with = "crate::jsonf64::option")]
+    #[serde(with = "crate::json_float::option")]
     pub time_to_goal: Option<f64>,
     /// Total planning wall time over the run, s.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub planning_time_total_s: f64,
     /// Longest single planning call, s.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub planning_time_max_s: f64,
     /// Replans after the first plan.
     pub replans: usize,
     /// Planning calls that failed.
     pub failed_plans: usize,
     /// Smallest gap between the robot's disc and any obstacle over the run, m.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub min_gap: f64,
     /// Wall time of the whole run, s.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub wall_time_s: f64,
     /// The driven trajectory, `[t, x, y, theta]`, every 0.2 s and at the end (single precision).
     pub trajectory: Vec<[f32; 4]>,

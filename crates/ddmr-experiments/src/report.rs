@@ -5,7 +5,7 @@ use std::path::Path;
 
 use crate::results::{Results, write_file};
 use crate::tracking::Trajectory;
-use crate::{ExperimentError, Figure, planning_report, setup_grid, tracking_report};
+use crate::{ExperimentError, Figure, planning_report, setup_sweep, tracking_report};
 
 /// The whole REPORT.md for `results`: a deterministic function of the
 /// results (wall times included as recorded), so a test can recompute it
@@ -51,9 +51,9 @@ pub fn render(results: &Results) -> Result<String, ExperimentError> {
         }
         out.push_str(&tracking_report::paper_consistency());
     }
-    if let Some(grid) = &results.setup_grid {
-        out.push_str(&setup_grid::report::grid_section(grid));
-        verdicts.push_str(&setup_grid::report::verdict(grid));
+    if let Some(sweep) = &results.setup_sweep {
+        out.push_str(&setup_sweep::report::sweep_section(sweep));
+        verdicts.push_str(&setup_sweep::report::verdict(sweep));
     }
     let _ = writeln!(out, "## Verdict on the paper's claims (section VI)\n");
     let _ = writeln!(

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ExperimentError;
 use crate::planning::{PlanningRun, PlanningSetup, WorldRecord};
-use crate::setup_grid::GridResults;
+use crate::setup_sweep::SweepResults;
 use crate::shard::Shard;
 use crate::tracking::{TrackingRun, TrackingSetup};
 
@@ -33,16 +33,16 @@ pub struct Results {
     /// absent from the file, for a whole run or a merge of shards).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<Shard>,
-    /// The declared set-up grid of the paper's own gains
-    /// ([`crate::setup_grid`]), when tracking experiments ran (absent from
+    /// The declared set-up sweep of the paper's own gains
+    /// ([`crate::setup_sweep`]), when tracking experiments ran (absent from
     /// files written before it existed).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub setup_grid: Option<GridResults>,
+    #[serde(rename = "setup_grid", default, skip_serializing_if = "Option::is_none")]
+    pub setup_sweep: Option<SweepResults>,
 }
 
 impl Results {
     /// Serialises to compact JSON (non-finite floats as the strings
-    /// `"inf"`, `"-inf"`, `"nan"`, see [`crate::jsonf64`]).
+    /// `"inf"`, `"-inf"`, `"nan"`, see [`crate::json_float`]).
     ///
     /// # Errors
     /// [`ExperimentError::Json`] if serialisation fails.
@@ -79,8 +79,8 @@ impl Results {
         for t in &mut r.tracking {
             t.wall_time_s = 0.0;
         }
-        if let Some(grid) = &mut r.setup_grid {
-            for c in &mut grid.cells {
+        if let Some(sweep) = &mut r.setup_sweep {
+            for c in &mut sweep.cells {
                 c.wall_time_s = 0.0;
             }
         }

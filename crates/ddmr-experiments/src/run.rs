@@ -8,7 +8,7 @@ use crate::continuous_tuning::ContinuousTuning;
 use crate::planning::{PlanningSetup, run_planning_shard, world_record};
 use crate::progress::Progress;
 use crate::results::{Results, write_file};
-use crate::setup_grid::{GridScope, run_grid_shard};
+use crate::setup_sweep::{SweepScope, run_sweep_shard};
 use crate::shard::{Shard, merge_files};
 use crate::tracking::{TrackingSetup, Trajectory, run_tracking_shard};
 use crate::{ExperimentError, report};
@@ -40,10 +40,10 @@ pub struct RunPlan {
     pub planning: Option<PlanningSetup>,
     /// The tracking set-up, if tracking runs (each of its trajectories is a part).
     pub tracking: Option<TrackingSetup>,
-    /// The declared set-up grid of the paper's own gains, if it runs (one
+    /// The declared set-up sweep of the paper's own gains, if it runs (one
     /// part; by default for the tracking trajectories, its quick subset
     /// with `--quick`).
-    pub grid: Option<GridScope>,
+    pub sweep: Option<SweepScope>,
     /// Which slice of each part's runs to run.
     pub shard: Shard,
 }
@@ -79,14 +79,14 @@ impl RunPlan {
             }
             setup
         });
-        // The whole grid takes 2 to 10 minutes on 2 cores, most of it in
+        // The whole sweep takes 2 to 10 minutes on 2 cores, most of it in
         // stiff or chattering continuous cells, so the default run (like --quick) runs its
         // declared quick subset and --full-grid all of it.
-        let grid = tracking.as_ref().map(|t| {
+        let sweep = tracking.as_ref().map(|t| {
             if args.full_grid {
-                GridScope::full(t.trajectories.clone())
+                SweepScope::full(t.trajectories.clone())
             } else {
-                GridScope::quick(t.trajectories.clone())
+                SweepScope::quick(t.trajectories.clone())
             }
         });
         Self {
@@ -94,13 +94,13 @@ impl RunPlan {
             quick: args.quick,
             planning,
             tracking,
-            grid,
+            sweep,
             shard: args.shard,
         }
     }
 
     /// Runs the plan's shard of every part (planning, then each trajectory,
-    /// then the set-up grid),
+    /// then the set-up sweep),
     /// showing progress on standard error (see [`crate::progress`]). The
     /// results record the shard unless it is [`Shard::WHOLE`].
     ///
@@ -142,12 +142,12 @@ impl RunPlan {
             }
             results.tracking_setup = Some(setup.clone());
         }
-        if let Some(scope) = &self.grid {
+        if let Some(scope) = &self.sweep {
             let progress = Progress::new("setup grid", "cells");
             let observer = |done: usize, total: usize| progress.observe(done, total);
-            let grid = run_grid_shard(scope, self.shard, &observer)?;
-            progress.finish(grid.cells.len());
-            results.setup_grid = Some(grid);
+            let sweep = run_sweep_shard(scope, self.shard, &observer)?;
+            progress.finish(sweep.cells.len());
+            results.setup_sweep = Some(sweep);
         }
         Ok(results)
     }

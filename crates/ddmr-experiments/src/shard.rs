@@ -4,7 +4,7 @@
 //! Each part of the reproduction is a list of independent jobs: the tracking
 //! runs of one trajectory (controller, optimizer, seed, in that nesting),
 //! the planning runs (world, goal, planner, seed) and the cells of the
-//! declared set-up grid ([`crate::setup_grid::cells`]' order). Job `i` of a part (0-based)
+//! declared set-up sweep ([`crate::setup_sweep::cells`]' order). Job `i` of a part (0-based)
 //! belongs to shard `(i mod N) + 1`, so every shard gets a share of every
 //! part and of every optimizer, and the N shards together hold each job
 //! exactly once. No job's result depends on its index or on the other jobs,
@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 use crate::ExperimentError;
 use crate::planning::planning_jobs;
 use crate::results::Results;
-use crate::setup_grid::{GridResults, grid_jobs};
+use crate::setup_sweep::{SweepResults, sweep_jobs};
 use crate::tracking::tracking_jobs;
 
 /// The K-th of N slices of the work (K in 1..=N). [`Shard::WHOLE`] (1/1) is all of it.
@@ -326,7 +326,7 @@ pub fn merge(files: Vec<(String, Results)>) -> Result<Results, ExperimentError> 
             ("worlds", r.worlds != first.worlds),
             (
                 "setup grid",
-                r.setup_grid.as_ref().map(|g| &g.scope) != first.setup_grid.as_ref().map(|g| &g.scope),
+                r.setup_sweep.as_ref().map(|g| &g.scope) != first.setup_sweep.as_ref().map(|g| &g.scope),
             ),
         ];
         if let Some(&(field, _)) = differs.iter().find(|(_, d)| *d) {
@@ -364,10 +364,10 @@ pub fn merge(files: Vec<(String, Results)>) -> Result<Results, ExperimentError> 
     };
     let mut tracking = Vec::new();
     let mut planning = Vec::new();
-    let mut grid = Vec::new();
+    let mut sweep = Vec::new();
     for (i, r) in parts.into_iter().enumerate() {
-        for cell in r.setup_grid.into_iter().flat_map(|g| g.cells) {
-            grid.push((i, cell.setup.clone(), cell));
+        for cell in r.setup_sweep.into_iter().flat_map(|g| g.cells) {
+            sweep.push((i, cell.setup.clone(), cell));
         }
         for run in r.tracking {
             let key = (run.trajectory, run.controller, run.algorithm.clone(), run.seed);
@@ -394,11 +394,11 @@ pub fn merge(files: Vec<(String, Results)>) -> Result<Results, ExperimentError> 
     };
     out.tracking = reorder(&tracking_keys, tracking, &names, "tracking")?;
     out.planning = reorder(&planning_keys, planning, &names, "planning")?;
-    out.setup_grid = match out.setup_grid.take() {
+    out.setup_sweep = match out.setup_sweep.take() {
         Some(g) => {
-            let keys: Vec<_> = grid_jobs(&g.scope, Shard::WHOLE).iter().map(|c| c.setup()).collect();
-            Some(GridResults {
-                cells: reorder(&keys, grid, &names, "setup grid cell")?,
+            let keys: Vec<_> = sweep_jobs(&g.scope, Shard::WHOLE).iter().map(|c| c.setup()).collect();
+            Some(SweepResults {
+                cells: reorder(&keys, sweep, &names, "setup grid cell")?,
                 scope: g.scope,
             })
         }

@@ -30,7 +30,7 @@ fn tiny_results() -> Results {
         worlds: vec![world_record(1).expect("world 1")],
         planning_setup: Some(planning),
         shard: None,
-        setup_grid: None,
+        setup_sweep: None,
     }
 }
 

@@ -9,7 +9,7 @@ use ddmr_experiments::planning::PlanningSetup;
 use ddmr_experiments::report;
 use ddmr_experiments::results::Results;
 use ddmr_experiments::run::RunPlan;
-use ddmr_experiments::setup_grid::GridScope;
+use ddmr_experiments::setup_sweep::SweepScope;
 use ddmr_experiments::shard::{MergeError, Shard, merge, merge_files};
 use ddmr_experiments::tracking::{TrackingSetup, Trajectory};
 
@@ -30,7 +30,7 @@ fn tiny_plan() -> RunPlan {
         quick: true,
         planning: Some(planning),
         tracking: Some(tracking),
-        grid: Some(GridScope::quick(vec![Trajectory::Circle])),
+        sweep: Some(SweepScope::quick(vec![Trajectory::Circle])),
         shard: Shard::WHOLE,
     }
 }
@@ -73,11 +73,11 @@ fn three_shards_merge_to_the_whole_run() {
     assert_eq!((whole.tracking.len(), whole.planning.len()), (24, 3));
     assert_eq!(whole.shard, None);
     // Each shard ran a third of the jobs, and records which shard it is.
-    // The grid's quick subset for the circle: 8 cells, 3, 3 and 2 per shard.
-    assert_eq!(whole.setup_grid.as_ref().map(|g| g.cells.len()), Some(8));
+    // The sweep's quick subset for the circle: 8 cells, 3, 3 and 2 per shard.
+    assert_eq!(whole.setup_sweep.as_ref().map(|g| g.cells.len()), Some(8));
     for (k, s) in shards.iter().enumerate() {
         assert_eq!(s.shard, Some(Shard::new(k + 1, 3).unwrap()));
-        let cells = s.setup_grid.as_ref().map_or(0, |g| g.cells.len());
+        let cells = s.setup_sweep.as_ref().map_or(0, |g| g.cells.len());
         assert_eq!(cells, if k < 2 { 3 } else { 2 }, "shard {}", k + 1);
         assert_eq!(s.tracking.len(), 8, "shard {}", k + 1);
         assert_eq!(s.planning.len(), 1, "shard {}", k + 1);
@@ -92,7 +92,7 @@ fn three_shards_merge_to_the_whole_run() {
     }
     let merged = merge_files(&paths).expect("the three shards merge");
     assert_eq!(merged.shard, None);
-    // Compared as results.json text: a grid cell may hold a NaN metric
+    // Compared as results.json text: a sweep cell may hold a NaN metric
     // (written as "nan"), which `==` on the floats would call unequal.
     assert!(
         merged.without_wall_times().to_json().unwrap() == whole.without_wall_times().to_json().unwrap(),
@@ -172,7 +172,7 @@ fn shards_of_other_set_ups_are_refused() {
     assert_eq!(field_of(&|r| r.worlds.clear()), "worlds");
     assert_eq!(
         field_of(&|r| {
-            if let Some(g) = &mut r.setup_grid {
+            if let Some(g) = &mut r.setup_sweep {
                 g.scope.trajectories.push(Trajectory::Step);
             }
         }),
@@ -196,15 +196,15 @@ fn edited_runs_are_refused() {
     let mut files = named(shards, &[1, 2, 3]);
     files[2].1.planning.clear();
     assert!(matches!(merge_err(files), MergeError::MissingRun { run } if run.starts_with("planning")));
-    // A grid cell removed, and one copied into a second shard.
+    // A sweep cell removed, and one copied into a second shard.
     let mut files = named(shards, &[1, 2, 3]);
-    if let Some(g) = &mut files[1].1.setup_grid {
+    if let Some(g) = &mut files[1].1.setup_sweep {
         g.cells.pop();
     }
     assert!(matches!(merge_err(files), MergeError::MissingRun { run } if run.starts_with("setup grid cell")));
     let mut files = named(shards, &[1, 2, 3]);
-    let copied = files[0].1.setup_grid.as_ref().map(|g| g.cells[0].clone());
-    if let (Some(g), Some(c)) = (&mut files[2].1.setup_grid, copied) {
+    let copied = files[0].1.setup_sweep.as_ref().map(|g| g.cells[0].clone());
+    if let (Some(g), Some(c)) = (&mut files[2].1.setup_sweep, copied) {
         g.cells.push(c);
     }
     assert!(matches!(merge_err(files), MergeError::DuplicateRun { run, .. } if run.starts_with("setup grid cell")));

@@ -12,37 +12,37 @@ use crate::ExperimentError;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RunMetrics {
     /// The paper's ISE (eq. 24) of the PID's error signals over the run.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub ise: f64,
     /// Mean |theta_r - theta|, rad.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub mean_abs_theta_error: f64,
     /// RMS of theta_r - theta, rad.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub rms_theta_error: f64,
     /// Mean distance to the reference point, m.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub mean_position_error: f64,
     /// RMS distance to the reference point, m.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub rms_position_error: f64,
     /// Step only: |1 m - final lateral offset|, m.
-    #[serde(with = "crate::jsonf64::option")]
+    #[serde(with = "crate::json_float::option")]
     pub steady_state_error: Option<f64>,
     /// Step only: overshoot, % of the step.
-    #[serde(with = "crate::jsonf64::option")]
+    #[serde(with = "crate::json_float::option")]
     pub overshoot_percent: Option<f64>,
     /// Step only: 10-90% rise time, s.
-    #[serde(with = "crate::jsonf64::option")]
+    #[serde(with = "crate::json_float::option")]
     pub rise_time: Option<f64>,
     /// Step only: 2% settling time, s.
-    #[serde(with = "crate::jsonf64::option")]
+    #[serde(with = "crate::json_float::option")]
     pub settling_time: Option<f64>,
     /// Mean applied linear velocity (after the wheel limit), m/s.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub mean_v: f64,
     /// Mean applied angular velocity (after the wheel limit), rad/s.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub mean_omega: f64,
 }
 

@@ -28,18 +28,18 @@ pub struct TrackingRun {
     /// The seed of its `ChaCha8Rng`.
     pub seed: u64,
     /// The best cost found (the controller's own tuning objective).
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub cost: f64,
     /// The best gains (six for the PID in the paper's order kp1, ki1, kd1, kp2, ki2, kd2; three for Kanayama).
-    #[serde(with = "crate::jsonf64::vec")]
+    #[serde(with = "crate::json_float::vec")]
     pub gains: Vec<f64>,
     /// Best-so-far cost after the initial population and each iteration.
-    #[serde(with = "crate::jsonf64::vec")]
+    #[serde(with = "crate::json_float::vec")]
     pub convergence: Vec<f64>,
     /// Objective evaluations used.
     pub evaluations: usize,
     /// Wall time of the optimizer run, s.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub wall_time_s: f64,
     /// Metrics of a full simulation with the best gains.
     pub metrics: RunMetrics,

@@ -4,20 +4,20 @@ use super::report::{deviation, label, paper_values, reproduces};
 use super::*;
 
 #[test]
-fn the_grid_has_every_declared_combination_once() {
+fn the_sweep_has_every_declared_combination_once() {
     // 3 solvers x 2 derivatives x 3 horizons x 2 starts x 2 wheel limits x 2
     // headings; the step has no implied horizon: 2 horizons.
-    let circle = cells(&GridScope::full(vec![Trajectory::Circle]));
+    let circle = cells(&SweepScope::full(vec![Trajectory::Circle]));
     assert_eq!(circle.len(), 144);
-    let step = cells(&GridScope::full(vec![Trajectory::Step]));
+    let step = cells(&SweepScope::full(vec![Trajectory::Step]));
     assert_eq!(step.len(), 96);
     assert!(step.iter().all(|c| c.horizon.id != "implied"));
-    let all = cells(&GridScope::full(Trajectory::ALL.to_vec()));
+    let all = cells(&SweepScope::full(Trajectory::ALL.to_vec()));
     assert_eq!(all.len(), 96 + 144 + 144);
     let unique: HashSet<CellSetup> = all.iter().map(Cell::setup).collect();
     assert_eq!(unique.len(), all.len());
     // The quick subset: discrete and ode45, one period, 40 rad/s, wrapped: 2 x 2 x 1 x 2 x 1 x 1.
-    let quick = cells(&GridScope::quick(Trajectory::ALL.to_vec()));
+    let quick = cells(&SweepScope::quick(Trajectory::ALL.to_vec()));
     assert_eq!(quick.len(), 3 * 8);
     assert!(quick.iter().all(|c| c.solver.id != "tight"
         && c.horizon.id == "one-period"
@@ -48,9 +48,9 @@ fn run_with(t: Trajectory, scale: f64, diverged: bool) -> CellRun {
     let p = paper_values(t);
     let v = |name: &str| p.iter().find(|(k, _)| *k == name).map_or(f64::NAN, |(_, x)| x * scale);
     CellRun {
-        setup: cells(&GridScope::full(vec![t]))[0].setup(),
+        setup: cells(&SweepScope::full(vec![t]))[0].setup(),
         horizon_s: 1.0,
-        outcome: CellOutcome::Ran(GridMetrics {
+        outcome: CellOutcome::Ran(CellMetrics {
             ise: v("ISE"),
             mean_position_error: v("mean pos"),
             rms_position_error: v("RMS pos"),
@@ -90,7 +90,7 @@ fn a_cell_reproduces_within_ten_percent_of_every_reported_value() {
 }
 
 fn cell(t: Trajectory, ids: [&str; 6]) -> Cell {
-    cells(&GridScope::full(vec![t]))
+    cells(&SweepScope::full(vec![t]))
         .into_iter()
         .find(|c| {
             [
@@ -105,7 +105,7 @@ fn cell(t: Trajectory, ids: [&str; 6]) -> Cell {
         .unwrap()
 }
 
-fn ran(run: &CellRun) -> GridMetrics {
+fn ran(run: &CellRun) -> CellMetrics {
     match &run.outcome {
         CellOutcome::Ran(m) => *m,
         other => panic!("{other:?}"),

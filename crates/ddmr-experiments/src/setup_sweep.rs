@@ -1,10 +1,10 @@
-//! The declared grid of simulation set-ups of issue 15: the paper's own
+//! The declared sweep of simulation set-ups: the paper's own
 //! HBPO gains (Tables III, VI, VIII) run under every combination of six
 //! axes (integration, derivative, horizon, start, wheel limit, heading
 //! error), to find which set-up, if any, reproduces the paper's Tables IV,
 //! V and VII.
 //!
-//! The grid was declared in docs/paper-reproduction.md ("Continuous-time
+//! The sweep was declared in docs/paper-reproduction.md ("Continuous-time
 //! loop") before it was run; the axes below are that declaration, one
 //! entry per value, and nothing here was tuned to approach the paper's
 //! numbers. Two deviations from the declaration, both recorded in the
@@ -13,9 +13,9 @@
 //! the wrapped heading error, so its unwrapped cells are listed as not run.
 //!
 //! ```
-//! use ddmr_experiments::setup_grid::{GridScope, cells};
+//! use ddmr_experiments::setup_sweep::{SweepScope, cells};
 //! use ddmr_experiments::tracking::Trajectory;
-//! let all = cells(&GridScope::full(vec![Trajectory::Circle]));
+//! let all = cells(&SweepScope::full(vec![Trajectory::Circle]));
 //! assert_eq!(all.len(), 3 * 2 * 3 * 2 * 2 * 2);
 //! ```
 
@@ -56,7 +56,7 @@ pub const REPRODUCTION_TOLERANCE: f64 = 0.10;
 /// unwrapped heading error's jumps, cost up to 40 s each.
 pub const MAX_CELL_STEPS: usize = 4_000_000;
 
-/// Which cells of the grid run.
+/// Which cells of the sweep run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Subset {
     /// Every cell of the declaration.
@@ -69,20 +69,20 @@ pub enum Subset {
     /// reference). Declared in docs/paper-reproduction.md; it keeps CI's
     /// quick reproduction within seconds (the tight solver, the long
     /// horizons, the unlimited wheels and the unwrapped heading error hold
-    /// the grid's slowest cells).
+    /// the sweep's slowest cells).
     Quick,
 }
 
-/// The references the grid runs for and which of its cells.
+/// The references the sweep runs for and which of its cells.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct GridScope {
+pub struct SweepScope {
     /// The references (each with the paper's HBPO gains for it).
     pub trajectories: Vec<Trajectory>,
-    /// Full grid or the quick subset.
+    /// The full sweep or the quick subset.
     pub subset: Subset,
 }
 
-impl GridScope {
+impl SweepScope {
     /// Every declared cell for `trajectories`.
     pub fn full(trajectories: Vec<Trajectory>) -> Self {
         Self {
@@ -174,32 +174,32 @@ impl Cell {
 /// The metrics of a cell's run (time integrals for the continuous loop,
 /// trapezoidal sums over the samples for the discrete one).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct GridMetrics {
+pub struct CellMetrics {
     /// The ISE of eq. 24 up to the end (or up to where the run diverged).
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub ise: f64,
     /// Mean distance to the reference point, m.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub mean_position_error: f64,
     /// RMS distance to the reference point, m.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub rms_position_error: f64,
     /// Mean |wrap(theta_r - theta)|, rad.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub mean_abs_heading_error: f64,
     /// RMS of wrap(theta_r - theta), rad.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub rms_heading_error: f64,
     /// Whether the run left the divergence distance (1 km) and stopped.
     pub diverged: bool,
     /// The simulated time reached, s.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub duration: f64,
     /// Fixed steps (discrete) or accepted solver steps (continuous).
     pub steps: usize,
 }
 
-impl GridMetrics {
+impl CellMetrics {
     fn new(m: &TrackingMetrics, diverged: bool, steps: usize) -> Self {
         Self {
             ise: m.ise,
@@ -218,7 +218,7 @@ impl GridMetrics {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum CellOutcome {
     /// The run finished (or diverged and stopped): its metrics.
-    Ran(GridMetrics),
+    Ran(CellMetrics),
     /// The simulation failed (the solver's step size underflowed, its step
     /// cap was reached, or the ideal derivative's algebraic loop had no
     /// solution): the error.
@@ -233,20 +233,20 @@ pub struct CellRun {
     /// The set-up.
     pub setup: CellSetup,
     /// The simulated horizon, s.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub horizon_s: f64,
     /// The outcome.
     pub outcome: CellOutcome,
     /// Wall time of the cell, s.
-    #[serde(with = "crate::jsonf64")]
+    #[serde(with = "crate::json_float")]
     pub wall_time_s: f64,
 }
 
-/// The grid's part of results.json.
+/// The sweep's part of results.json.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct GridResults {
+pub struct SweepResults {
     /// What ran.
-    pub scope: GridScope,
+    pub scope: SweepScope,
     /// One record per cell, in [`cells`]' order.
     pub cells: Vec<CellRun>,
 }
@@ -254,7 +254,7 @@ pub struct GridResults {
 /// The cells of `scope`, in the declaration's order: per reference, per
 /// solver, derivative, horizon, start, wheel limit, heading. Horizons a
 /// reference lacks (the step's implied one) have no cells.
-pub fn cells(scope: &GridScope) -> Vec<Cell> {
+pub fn cells(scope: &SweepScope) -> Vec<Cell> {
     let quick = scope.subset == Subset::Quick;
     let mut out = Vec::new();
     for &trajectory in &scope.trajectories {
@@ -329,7 +329,7 @@ pub fn run_cell(cell: &Cell) -> Result<CellRun, ExperimentError> {
                 match simulate(&robot, &mut controller, reference.as_ref(), &sim) {
                     Ok(trace) => {
                         let steps = trace.samples().len().saturating_sub(1);
-                        CellOutcome::Ran(GridMetrics::new(&trace.metrics(), trace.diverged(), steps))
+                        CellOutcome::Ran(CellMetrics::new(&trace.metrics(), trace.diverged(), steps))
                     }
                     Err(e) => CellOutcome::Failed(e.to_string()),
                 }
@@ -342,7 +342,7 @@ pub fn run_cell(cell: &Cell) -> Result<CellRun, ExperimentError> {
                 .with_heading(cell.heading.heading);
             let controller = TrackingController::new(gains)?;
             match simulate_continuous(&robot, &controller, reference.as_ref(), &sim, &config) {
-                Ok(run) => CellOutcome::Ran(GridMetrics::new(&run.metrics, run.diverged, run.stats.accepted)),
+                Ok(run) => CellOutcome::Ran(CellMetrics::new(&run.metrics, run.diverged, run.stats.accepted)),
                 Err(e) => CellOutcome::Failed(e.to_string()),
             }
         }
@@ -355,9 +355,9 @@ pub fn run_cell(cell: &Cell) -> Result<CellRun, ExperimentError> {
     })
 }
 
-/// The cells of `scope` that belong to `shard` (the grid is one part: its
+/// The cells of `scope` that belong to `shard` (the sweep is one part: its
 /// cells are numbered from 0 in [`cells`]' order).
-pub fn grid_jobs(scope: &GridScope, shard: Shard) -> Vec<Cell> {
+pub fn sweep_jobs(scope: &SweepScope, shard: Shard) -> Vec<Cell> {
     shard.select(cells(scope))
 }
 
@@ -367,12 +367,12 @@ pub fn grid_jobs(scope: &GridScope, shard: Shard) -> Vec<Cell> {
 ///
 /// # Errors
 /// Those of [`run_cell`].
-pub fn run_grid_shard(
-    scope: &GridScope,
+pub fn run_sweep_shard(
+    scope: &SweepScope,
     shard: Shard,
     observer: &dyn RunObserver,
-) -> Result<GridResults, ExperimentError> {
-    let jobs = grid_jobs(scope, shard);
+) -> Result<SweepResults, ExperimentError> {
+    let jobs = sweep_jobs(scope, shard);
     let total = jobs.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let cells = jobs
@@ -385,7 +385,7 @@ pub fn run_grid_shard(
             run
         })
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(GridResults {
+    Ok(SweepResults {
         scope: scope.clone(),
         cells,
     })

@@ -38,17 +38,17 @@ fn from_repr<E: serde::de::Error>(r: Repr) -> Result<f64, E> {
     }
 }
 
-/// For `#[serde(with = "crate::jsonf64")]` on an `f64` field.
+/// For `#[serde(with = "crate::json_float")]` on an `f64` field.
 pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
     to_repr(*x).serialize(s)
 }
 
-/// For `#[serde(with = "crate::jsonf64")]` on an `f64` field.
+/// For `#[serde(with = "crate::json_float")]` on an `f64` field.
 pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     from_repr(Repr::deserialize(d)?)
 }
 
-/// For `#[serde(with = "crate::jsonf64::vec")]` on a `Vec<f64>` field.
+/// For `#[serde(with = "crate::json_float::vec")]` on a `Vec<f64>` field.
 pub mod vec {
     use super::*;
 
@@ -63,7 +63,7 @@ pub mod vec {
     }
 }
 
-/// For `#[serde(with = "crate::jsonf64::option")]` on an `Option<f64>` field.
+/// For `#[serde(with = "crate::json_float::option")]` on an `Option<f64>` field.
 pub mod option {
     use super::*;
 
@@ -82,11 +82,11 @@ pub mod option {
 mod tests {
     #[derive(serde::Serialize, serde::Deserialize, Debug)]
     struct T {
-        #[serde(with = "crate::jsonf64")]
+        #[serde(with = "crate::json_float")]
         a: f64,
-        #[serde(with = "crate::jsonf64::vec")]
+        #[serde(with = "crate::json_float::vec")]
         b: Vec<f64>,
-        #[serde(with = "crate::jsonf64::option")]
+        #[serde(with = "crate::json_float::option")]
         c: Option<f64>,
     }
 

@@ -1,11 +1,11 @@
-//! The grid's section of REPORT.md and its verdict: which set-ups
+//! The sweep's section of REPORT.md and its verdict: which set-ups
 //! reproduce each of the paper's Tables IV, V and VII.
 
 use std::fmt::Write as _;
 
 use super::{
-    CellOutcome, CellRun, CellSetup, DERIVATIVES, GridMetrics, GridResults, HEADINGS, HORIZONS, REPRODUCTION_TOLERANCE,
-    SOLVERS, STARTS, WHEELS,
+    CellMetrics, CellOutcome, CellRun, CellSetup, DERIVATIVES, HEADINGS, HORIZONS, REPRODUCTION_TOLERANCE, SOLVERS,
+    STARTS, SweepResults, WHEELS,
 };
 use crate::table::{Table, fmt_sig};
 use crate::tracking::{Trajectory, paper};
@@ -31,7 +31,7 @@ pub fn paper_values(t: Trajectory) -> Vec<(&'static str, f64)> {
 }
 
 /// A cell's values in the order of [`paper_values`].
-fn ours(m: &GridMetrics, n: usize) -> Vec<f64> {
+fn ours(m: &CellMetrics, n: usize) -> Vec<f64> {
     [
         m.ise,
         m.mean_position_error,
@@ -72,9 +72,10 @@ pub fn reproduces(run: &CellRun) -> bool {
     deviation(run).is_some_and(|d| d <= REPRODUCTION_TOLERANCE)
 }
 
-/// The cells that reproduce `t`'s table, in the grid's order.
-pub fn reproducing(grid: &GridResults, t: Trajectory) -> Vec<&CellRun> {
-    grid.cells
+/// The cells that reproduce `t`'s table, in the sweep's order.
+pub fn reproducing(sweep: &SweepResults, t: Trajectory) -> Vec<&CellRun> {
+    sweep
+        .cells
         .iter()
         .filter(|c| c.setup.trajectory == t && reproduces(c))
         .collect()
@@ -97,9 +98,9 @@ pub fn label(setup: &CellSetup) -> String {
 }
 
 /// The cells of `t`, closest to the paper first (cells without metrics
-/// last, in the grid's order).
-fn sorted(grid: &GridResults, t: Trajectory) -> Vec<&CellRun> {
-    let mut cells: Vec<&CellRun> = grid.cells.iter().filter(|c| c.setup.trajectory == t).collect();
+/// last, in the sweep's order).
+fn sorted(sweep: &SweepResults, t: Trajectory) -> Vec<&CellRun> {
+    let mut cells: Vec<&CellRun> = sweep.cells.iter().filter(|c| c.setup.trajectory == t).collect();
     cells.sort_by(|a, b| {
         let key = |c: &CellRun| deviation(c).unwrap_or(f64::NAN);
         key(a).total_cmp(&key(b))
@@ -169,9 +170,9 @@ fn table(cells: &[&CellRun], t: Trajectory) -> Table {
 /// full table.
 const SHOWN: usize = 8;
 
-/// The grid's section of REPORT.md: per reference, the verdict, the cells
+/// The sweep's section of REPORT.md: per reference, the verdict, the cells
 /// closest to the paper and (collapsed) every cell.
-pub fn grid_section(grid: &GridResults) -> String {
+pub fn sweep_section(sweep: &SweepResults) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "### Declared set-up grid: the paper's own gains (issue 15)\n");
     let _ = writeln!(
@@ -181,7 +182,7 @@ pub fn grid_section(grid: &GridResults) -> String {
          diverge and the ISE and each error the table reports are within {:.0} % of the paper's (\"max deviation\" is \
          the largest relative deviation; \"n/r\": not reported, not compared). Errors: distance to the reference \
          point and |wrap(θ_r − θ)|, as time means over the horizon.\n",
-        match grid.scope.subset {
+        match sweep.scope.subset {
             super::Subset::Full => "full",
             super::Subset::Quick => {
                 "declared quick subset (`--full-grid` runs all 384 cells; docs/paper-reproduction.md has the full \
@@ -190,14 +191,14 @@ pub fn grid_section(grid: &GridResults) -> String {
         },
         100.0 * REPRODUCTION_TOLERANCE
     );
-    for &t in &grid.scope.trajectories {
+    for &t in &sweep.scope.trajectories {
         let (_, cost_table, _) = table_names(t);
-        let cells = sorted(grid, t);
+        let cells = sorted(sweep, t);
         if cells.is_empty() {
             continue;
         }
         let _ = writeln!(out, "#### {} (Table {cost_table})\n", capitalise(t.slug()));
-        let _ = writeln!(out, "{}\n", verdict_line(grid, t));
+        let _ = writeln!(out, "{}\n", verdict_line(sweep, t));
         let shown = &cells[..cells.len().min(SHOWN)];
         out.push_str(&table(shown, t).to_markdown());
         let _ = writeln!(
@@ -214,10 +215,10 @@ pub fn grid_section(grid: &GridResults) -> String {
 
 /// One sentence: which set-ups reproduce `t`'s table, or that none does,
 /// with the closest cell.
-pub fn verdict_line(grid: &GridResults, t: Trajectory) -> String {
+pub fn verdict_line(sweep: &SweepResults, t: Trajectory) -> String {
     let (_, cost_table, _) = table_names(t);
-    let hits = reproducing(grid, t);
-    let closest = sorted(grid, t)
+    let hits = reproducing(sweep, t);
+    let closest = sorted(sweep, t)
         .into_iter()
         .find(|c| deviation(c).is_some_and(f64::is_finite));
     let closest = closest.map_or_else(
@@ -245,16 +246,16 @@ pub fn verdict_line(grid: &GridResults, t: Trajectory) -> String {
     }
 }
 
-/// The grid's verdict, one line per reference (for the report's verdict
+/// The sweep's verdict, one line per reference (for the report's verdict
 /// section).
-pub fn verdict(grid: &GridResults) -> String {
+pub fn verdict(sweep: &SweepResults) -> String {
     let mut out = String::new();
-    for &t in &grid.scope.trajectories {
-        if grid.cells.iter().any(|c| c.setup.trajectory == t) {
+    for &t in &sweep.scope.trajectories {
+        if sweep.cells.iter().any(|c| c.setup.trajectory == t) {
             let _ = writeln!(
                 out,
                 "- Paper's own gains, declared set-up grid: {}",
-                verdict_line(grid, t)
+                verdict_line(sweep, t)
             );
         }
     }
