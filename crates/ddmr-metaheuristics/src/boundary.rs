@@ -3,7 +3,7 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::uniform_in;
+use crate::draws::uniform_in;
 use crate::{BoundaryHandling, Bounds};
 
 /// Brings every coordinate of `x` into the box according to `mode`.

@@ -6,8 +6,10 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use crate::Budget;
-use crate::engine::{Common, Run, common_builders, distinct_pair, index_except, unit};
-use crate::step::Step;
+use crate::draws::{distinct_pair, index_except, unit};
+use crate::driver::Step;
+use crate::options::{Common, common_builders};
+use crate::run::Run;
 
 const NAME: &str = "BWOA";
 

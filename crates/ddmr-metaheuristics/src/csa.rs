@@ -3,8 +3,11 @@
 use rand_chacha::ChaCha8Rng;
 
 use crate::OptimizeError;
-use crate::engine::{Common, Run, check_param, common_builders, index, uniform_in, unit};
-use crate::step::Step;
+use crate::checks::check_param;
+use crate::draws::{index, uniform_in, unit};
+use crate::driver::Step;
+use crate::options::{Common, common_builders};
+use crate::run::Run;
 
 const NAME: &str = "CSA";
 

@@ -5,9 +5,12 @@ use core::f64::consts::PI;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::{Common, Run, check_param, common_builders, distinct_pair, unit};
+use crate::checks::check_param;
+use crate::draws::{distinct_pair, unit};
+use crate::driver::Step;
+use crate::options::{Common, common_builders};
+use crate::run::Run;
 use crate::sampling::{Normal, Power};
-use crate::step::Step;
 use crate::{Budget, OptimizeError};
 
 const NAME: &str = "FPA";

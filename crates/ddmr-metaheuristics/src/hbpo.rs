@@ -3,9 +3,11 @@
 use rand_chacha::ChaCha8Rng;
 
 use crate::bwoa::BwoaState;
-use crate::engine::{Common, Run, check_param, common_builders};
+use crate::checks::check_param;
+use crate::driver::Step;
+use crate::options::{Common, common_builders};
 use crate::pso::PsoState;
-use crate::step::Step;
+use crate::run::Run;
 use crate::{Budget, Bwoa, OptimizeError, Pso};
 
 const NAME: &str = "HBPO";

@@ -100,23 +100,28 @@ pub struct ReadmeDoctests;
 mod batch;
 mod boundary;
 mod bwoa;
+mod checks;
 mod csa;
-mod engine;
+mod draws;
+mod driver;
 mod error;
 mod fpa;
 pub mod functions;
 mod hbpo;
 mod memo;
+mod observer;
 mod optimizer;
+mod options;
 mod problem;
 mod pso;
 mod registry;
+mod result;
+mod run;
 mod sampling;
 #[cfg(feature = "serde")]
 mod serde_raw;
 mod ssa;
 mod stats;
-mod step;
 
 pub use batch::{Batch, evaluate_each};
 pub use bwoa::Bwoa;
@@ -126,10 +131,12 @@ pub use fpa::Fpa;
 pub use functions::TestFunction;
 pub use hbpo::Hbpo;
 pub use memo::{DEFAULT_MEMO_CAPACITY, Memo};
-pub use optimizer::{HistoryPoint, Observer, OptimizationResult, Optimizer, Progress, StopReason};
+pub use observer::{Observer, Progress};
+pub use optimizer::Optimizer;
 pub use problem::{BoundaryHandling, Bounds, Budget, Objective, WithDim};
 pub use pso::Pso;
 pub use registry::{BoxedOptimizer, OptimizerEntry, by_name, paper_optimizers, registry};
+pub use result::{HistoryPoint, OptimizationResult, StopReason};
 pub use ssa::Ssa;
 pub use stats::{
     MANN_WHITNEY_EXACT_MAX, MannWhitney, MannWhitneyMethod, Summary, mann_whitney_u, mann_whitney_u_with, quantile,

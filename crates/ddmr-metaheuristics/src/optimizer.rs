@@ -1,10 +1,9 @@
-//! The [`Optimizer`] trait, its result and the per-iteration [`Observer`] hook.
-
-use std::time::Duration;
+//! The [`Optimizer`] trait: a minimiser over a box, the one interface the
+//! experiments, the registry and the Python bindings use.
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::{Bounds, Budget, Objective, OptimizeError};
+use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeError};
 
 /// A population-based minimiser over a box.
 ///
@@ -83,103 +82,5 @@ pub trait Optimizer {
         rng: &mut ChaCha8Rng,
     ) -> Result<OptimizationResult, OptimizeError> {
         self.minimize_observed(objective, bounds, budget, rng, &mut ())
-    }
-}
-
-/// Called after each iteration with the run's [`Progress`]; the hook for
-/// progress bars and live convergence plots (the library itself prints nothing).
-///
-/// Every `FnMut(&Progress<'_>)` is an observer, and `()` is the observer that does nothing.
-pub trait Observer {
-    /// Receives the state after one iteration.
-    fn observe(&mut self, progress: &Progress<'_>);
-}
-
-impl<F: FnMut(&Progress<'_>)> Observer for F {
-    fn observe(&mut self, progress: &Progress<'_>) {
-        self(progress);
-    }
-}
-
-impl Observer for () {
-    fn observe(&mut self, _progress: &Progress<'_>) {}
-}
-
-/// The state of a run after one iteration, as passed to an [`Observer`].
-#[derive(Debug, Clone, Copy)]
-#[non_exhaustive]
-pub struct Progress<'a> {
-    /// The optimizer's short name.
-    pub algorithm: &'static str,
-    /// The phase within the algorithm: its own name, or "BWOA"/"PSO" inside HBPO.
-    pub phase: &'static str,
-    /// Iterations done (0 after the initial population).
-    pub iteration: usize,
-    /// Iterations in the full budget.
-    pub iterations: usize,
-    /// Objective evaluations so far.
-    pub evaluations: usize,
-    /// Best value found so far.
-    pub best_value: f64,
-    /// Where it was found.
-    pub best_position: &'a [f64],
-}
-
-/// One point of a convergence curve: the best value after an iteration.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct HistoryPoint {
-    /// Iterations done (0 for the initial population).
-    pub iteration: usize,
-    /// Objective evaluations used so far.
-    pub evaluations: usize,
-    /// Best value found so far (non-increasing along the history).
-    pub best_value: f64,
-}
-
-/// Why a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[non_exhaustive]
-pub enum StopReason {
-    /// All iterations of the budget were done.
-    Iterations,
-    /// The evaluation limit was used up.
-    MaxEvaluations,
-    /// The best value reached the target.
-    Target,
-    /// The best value did not improve for the stall limit.
-    Stall,
-}
-
-/// What a run found and what it cost.
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct OptimizationResult {
-    /// The best point evaluated (inside the bounds).
-    pub best_position: Vec<f64>,
-    /// Its objective value (`+inf` if the objective never returned a number).
-    pub best_value: f64,
-    /// Best-so-far after the initial population and after each iteration.
-    pub history: Vec<HistoryPoint>,
-    /// Objective evaluations made.
-    pub evaluations: usize,
-    /// Wall-clock time of the run.
-    pub wall_time: Duration,
-    /// Why the run ended.
-    pub stop_reason: StopReason,
-}
-
-impl OptimizationResult {
-    /// The convergence curve: best value after each history point.
-    #[must_use]
-    pub fn convergence(&self) -> Vec<f64> {
-        self.history.iter().map(|h| h.best_value).collect()
-    }
-
-    /// Iterations done (the last history point's iteration).
-    #[must_use]
-    pub fn iterations(&self) -> usize {
-        self.history.last().map_or(0, |h| h.iteration)
     }
 }

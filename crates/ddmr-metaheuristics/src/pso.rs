@@ -2,8 +2,11 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::{Common, Run, check_param, common_builders, unit};
-use crate::step::Step;
+use crate::checks::check_param;
+use crate::draws::unit;
+use crate::driver::Step;
+use crate::options::{Common, common_builders};
+use crate::run::Run;
 use crate::{BoundaryHandling, Bounds, OptimizeError};
 
 const NAME: &str = "PSO";

@@ -1,7 +1,7 @@
 //! The optimizers of this crate by name: one [`OptimizerEntry`] per algorithm, with
 //! the paper's parameters.
 
-use crate::step::Step;
+use crate::driver::Step;
 use crate::{Bwoa, Csa, Fpa, Hbpo, Optimizer, Pso, Ssa};
 
 /// A boxed optimizer that can be shared between threads.

@@ -3,8 +3,10 @@
 use rand_chacha::ChaCha8Rng;
 
 use crate::OptimizeError;
-use crate::engine::{Common, Run, common_builders, unit};
-use crate::step::Step;
+use crate::draws::unit;
+use crate::driver::Step;
+use crate::options::{Common, common_builders};
+use crate::run::Run;
 
 const NAME: &str = "SSA";
 

@@ -15,7 +15,7 @@
 //! [`crate::Bwoa`] step, then hands its population over to the state of a
 //! [`crate::Pso`] step, and delegates each iteration to the one in force.
 //!
-//! The contract that keeps runs reproducible (see [`crate::engine`]): a step
+//! The contract that keeps runs reproducible (see [`crate::run`]): a step
 //! draws every random number of an iteration from `rng` (including those of
 //! [`Run::repair`]), then evaluates the whole population once through
 //! [`Run::evaluate`] or [`Run::evaluate_selected`], which consume no random
@@ -24,8 +24,10 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::engine::{HasCommon, Run, check_population};
+use crate::checks::check_population;
+use crate::options::HasCommon;
 use crate::problem::check_population_size;
+use crate::run::Run;
 use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeError, Optimizer};
 
 /// One iteration-based population algorithm, as the generic driver runs it.

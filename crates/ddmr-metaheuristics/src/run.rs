@@ -1,6 +1,5 @@
-//! The machinery every algorithm shares: the run state (evaluation counting,
-//! best-so-far, history, stop rules, observer calls), population sampling,
-//! index sampling and the repair of out-of-box candidates.
+//! The state of one run ([`Run`]): evaluation counting, best-so-far,
+//! history, stop rules and observer calls.
 //!
 //! Determinism: every algorithm first computes (and repairs) all candidate
 //! positions of an iteration, drawing all its random numbers, and only then
@@ -10,153 +9,14 @@
 
 use std::time::Instant;
 
-use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
+use crate::draws::random_population;
+use crate::options::Common;
 use crate::{
-    Batch, BoundaryHandling, Bounds, Budget, HistoryPoint, Objective, Observer, OptimizationResult, OptimizeError,
-    Progress, StopReason,
+    Batch, BoundaryHandling, Bounds, Budget, HistoryPoint, Objective, Observer, OptimizationResult, Progress,
+    StopReason,
 };
-
-/// Settings shared by every algorithm: boundary handling and parallel evaluation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub(crate) struct Common {
-    pub boundary: BoundaryHandling,
-    pub parallel: bool,
-}
-
-/// An optimizer's access to its [`Common`] settings (implemented by [`common_builders`]).
-pub(crate) trait HasCommon {
-    /// The boundary handling and parallel evaluation the optimizer's runs use.
-    fn common(&self) -> Common;
-}
-
-/// Adds `with_boundary`, `with_parallel` and their getters to an optimizer
-/// with a `common: Common` field, and implements [`HasCommon`] for it.
-macro_rules! common_builders {
-    ($t:ty) => {
-        impl $crate::engine::HasCommon for $t {
-            fn common(&self) -> $crate::engine::Common {
-                self.common
-            }
-        }
-
-        impl $t {
-            /// How candidates that leave the box are brought back (default: clamp).
-            #[must_use]
-            pub fn with_boundary(mut self, boundary: $crate::BoundaryHandling) -> Self {
-                self.common.boundary = boundary;
-                self
-            }
-
-            /// Evaluates each population in parallel with rayon (default: serial).
-            /// Results are bit-identical either way. Without the `parallel`
-            /// cargo feature, evaluation stays serial.
-            #[must_use]
-            pub fn with_parallel(mut self, parallel: bool) -> Self {
-                self.common.parallel = parallel;
-                self
-            }
-
-            /// The boundary handling in use.
-            #[must_use]
-            pub fn boundary(&self) -> $crate::BoundaryHandling {
-                self.common.boundary
-            }
-
-            /// Whether populations are evaluated in parallel.
-            #[must_use]
-            pub fn parallel(&self) -> bool {
-                self.common.parallel
-            }
-        }
-    };
-}
-pub(crate) use common_builders;
-
-/// Checks that a parameter is finite and inside `[lo, hi]` (`open_lo`: strictly above `lo`).
-pub(crate) fn check_param(
-    algorithm: &'static str,
-    name: &'static str,
-    value: f64,
-    lo: f64,
-    hi: f64,
-    open_lo: bool,
-    expected: &'static str,
-) -> Result<f64, OptimizeError> {
-    let above = if open_lo { value > lo } else { value >= lo };
-    if value.is_finite() && above && value <= hi {
-        Ok(value)
-    } else {
-        Err(OptimizeError::InvalidParameter {
-            algorithm,
-            name,
-            value,
-            expected,
-        })
-    }
-}
-
-/// Rejects a population smaller than `minimum`.
-pub(crate) fn check_population(algorithm: &'static str, budget: &Budget, minimum: usize) -> Result<(), OptimizeError> {
-    if budget.population() < minimum {
-        Err(OptimizeError::PopulationTooSmall {
-            algorithm,
-            minimum,
-            population: budget.population(),
-        })
-    } else {
-        Ok(())
-    }
-}
-
-/// A uniform draw in [0, 1).
-#[inline]
-pub(crate) fn unit(rng: &mut ChaCha8Rng) -> f64 {
-    rng.random::<f64>()
-}
-
-/// A uniform index in `0..n` (`n >= 1`). Unbiased, unlike `round(1 + (n - 1) rand)`
-/// in several published codes, which picks the two end indices half as often
-/// as the others.
-#[inline]
-pub(crate) fn index(rng: &mut ChaCha8Rng, n: usize) -> usize {
-    rng.random_range(0..n)
-}
-
-/// A uniform index in `0..n` other than `except` (`n >= 2`).
-#[inline]
-pub(crate) fn index_except(rng: &mut ChaCha8Rng, n: usize, except: usize) -> usize {
-    let r = rng.random_range(0..n - 1);
-    if r >= except { r + 1 } else { r }
-}
-
-/// A uniformly drawn ordered pair of distinct indices in `0..n` (`n >= 2`).
-#[inline]
-pub(crate) fn distinct_pair(rng: &mut ChaCha8Rng, n: usize) -> (usize, usize) {
-    let a = rng.random_range(0..n);
-    (a, index_except(rng, n, a))
-}
-
-/// `n` points drawn uniformly in the box, row-major (`n * dim` values).
-fn random_population(bounds: &Bounds, n: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
-    let d = bounds.dim();
-    let mut out = Vec::with_capacity(n * d);
-    for _ in 0..n {
-        for (lo, hi) in bounds.lower().iter().zip(bounds.upper()) {
-            out.push(uniform_in(rng, *lo, *hi));
-        }
-    }
-    out
-}
-
-/// A uniform draw in `[lo, hi]`.
-#[inline]
-pub(crate) fn uniform_in(rng: &mut ChaCha8Rng, lo: f64, hi: f64) -> f64 {
-    // lo + (hi - lo) u can round up to exactly hi, never above it for u < 1;
-    // the min() guards the last ulp anyway.
-    (lo + (hi - lo) * unit(rng)).min(hi)
-}
 
 /// The most history points reserved up front (24 bytes each: 1.5 MiB); a
 /// longer run grows its history as it goes.
@@ -430,48 +290,6 @@ impl<'a> Run<'a> {
             evaluations: self.evaluations,
             wall_time: self.start.elapsed(),
             stop_reason,
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use rand::SeedableRng;
-
-    use super::*;
-
-    #[test]
-    fn index_except_is_uniform_over_the_others() {
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let mut counts = [0usize; 5];
-        let n = 50_000;
-        for _ in 0..n {
-            counts[index_except(&mut rng, 5, 2)] += 1;
-        }
-        assert_eq!(counts[2], 0);
-        // Each of the other four: expected 12,500, sd about 97; 5 sd of slack.
-        for (i, &c) in counts.iter().enumerate().filter(|(i, _)| *i != 2) {
-            assert!((c as f64 - 12_500.0).abs() < 500.0, "index {i}: {c}");
-        }
-    }
-
-    #[test]
-    fn distinct_pair_covers_every_ordered_pair() {
-        let mut rng = ChaCha8Rng::seed_from_u64(4);
-        let mut counts = [[0usize; 4]; 4];
-        for _ in 0..48_000 {
-            let (a, b) = distinct_pair(&mut rng, 4);
-            counts[a][b] += 1;
-        }
-        // 12 ordered pairs, 4,000 each expected (sd about 60).
-        for (a, row) in counts.iter().enumerate() {
-            for (b, &c) in row.iter().enumerate() {
-                if a == b {
-                    assert_eq!(c, 0);
-                } else {
-                    assert!((c as f64 - 4_000.0).abs() < 300.0, "({a}, {b}): {c}");
-                }
-            }
         }
     }
 }
