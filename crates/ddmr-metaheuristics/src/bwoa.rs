@@ -6,9 +6,10 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use crate::Budget;
+use crate::RunOptions;
 use crate::draws::{distinct_pair, index_except, unit};
 use crate::driver::Step;
-use crate::options::{Common, common_builders};
+use crate::options::option_builders;
 use crate::run::Run;
 
 const NAME: &str = "BWOA";
@@ -55,19 +56,19 @@ const NAME: &str = "BWOA";
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bwoa {
     greedy: bool,
-    common: Common,
+    options: RunOptions,
 }
 
 impl Default for Bwoa {
     fn default() -> Self {
         Self {
             greedy: true,
-            common: Common::default(),
+            options: RunOptions::new(),
         }
     }
 }
 
-common_builders!(Bwoa);
+option_builders!(Bwoa);
 
 /// Probability of the linear movement branch (eq. 20).
 const LINEAR_PROBABILITY: f64 = 0.3;
@@ -103,7 +104,7 @@ impl Bwoa {
 }
 
 /// The spiders between two BWOA iterations.
-pub(crate) struct BwoaState {
+pub struct BwoaState {
     positions: Vec<f64>,
     fitness: Vec<f64>,
     cand: Vec<f64>,
@@ -123,6 +124,10 @@ impl BwoaState {
 impl Step for Bwoa {
     const NAME: &'static str = NAME;
     type State = BwoaState;
+
+    fn options(&self) -> RunOptions {
+        self.options
+    }
 
     fn min_population(&self, _budget: &Budget) -> usize {
         2

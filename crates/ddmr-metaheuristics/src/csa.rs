@@ -3,10 +3,11 @@
 use rand_chacha::ChaCha8Rng;
 
 use crate::OptimizeError;
+use crate::RunOptions;
 use crate::checks::check_param;
 use crate::draws::{index, uniform_in, unit};
 use crate::driver::Step;
-use crate::options::{Common, common_builders};
+use crate::options::option_builders;
 use crate::run::Run;
 
 const NAME: &str = "CSA";
@@ -41,7 +42,7 @@ pub struct Csa {
     awareness_probability: f64,
     flight_length: f64,
     reject_infeasible: bool,
-    common: Common,
+    options: RunOptions,
 }
 
 impl Default for Csa {
@@ -51,12 +52,12 @@ impl Default for Csa {
             awareness_probability: 0.8,
             flight_length: 4.0,
             reject_infeasible: false,
-            common: Common::default(),
+            options: RunOptions::new(),
         }
     }
 }
 
-common_builders!(Csa);
+option_builders!(Csa);
 
 impl Csa {
     /// CSA with the paper's parameters.
@@ -93,7 +94,7 @@ impl Csa {
 }
 
 /// The crows between two iterations: positions and memories.
-pub(crate) struct CsaState {
+pub struct CsaState {
     positions: Vec<f64>,
     memory: Vec<f64>,
     memory_f: Vec<f64>,
@@ -105,6 +106,10 @@ pub(crate) struct CsaState {
 impl Step for Csa {
     const NAME: &'static str = NAME;
     type State = CsaState;
+
+    fn options(&self) -> RunOptions {
+        self.options
+    }
 
     fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> CsaState {
         let (positions, memory_f) = run.initial_population(rng);

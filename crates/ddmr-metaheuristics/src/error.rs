@@ -133,6 +133,21 @@ pub enum OptimizeError {
         /// The number of evaluations made (the population size).
         evaluations: usize,
     },
+    /// A [`Step`](crate::Step) called a [`Run`](crate::Run) method with a
+    /// slice of the wrong length; that call evaluated or repaired nothing,
+    /// and the run ended after the step.
+    #[error(
+        "{call} was given {given} value(s) but the run expects {expected}; pass whole rows of \
+         Run::dim() coordinates, one per fitness slot (and one selection flag per slot)"
+    )]
+    StepShape {
+        /// The call and the slice concerned.
+        call: &'static str,
+        /// The slice's length.
+        given: usize,
+        /// The length the run's dimension and the fitness slice ask for.
+        expected: usize,
+    },
 }
 
 /// Why a statistic could not be computed.

@@ -5,10 +5,11 @@ use core::f64::consts::PI;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
+use crate::RunOptions;
 use crate::checks::check_param;
 use crate::draws::{distinct_pair, unit};
 use crate::driver::Step;
-use crate::options::{Common, common_builders};
+use crate::options::option_builders;
 use crate::run::Run;
 use crate::sampling::{Normal, Power};
 use crate::{Budget, OptimizeError};
@@ -48,7 +49,7 @@ pub struct Fpa {
     switch_probability: f64,
     step_scale: f64,
     levy_index: f64,
-    common: Common,
+    options: RunOptions,
 }
 
 impl Default for Fpa {
@@ -58,12 +59,12 @@ impl Default for Fpa {
             switch_probability: 0.8,
             step_scale: 0.5,
             levy_index: 1.5,
-            common: Common::default(),
+            options: RunOptions::new(),
         }
     }
 }
 
-common_builders!(Fpa);
+option_builders!(Fpa);
 
 impl Fpa {
     /// FPA with the paper's parameters.
@@ -195,7 +196,7 @@ pub(crate) fn ln_gamma(x: f64) -> f64 {
 }
 
 /// The flowers between two iterations, with the scratch buffers of the Levy steps.
-pub(crate) struct FpaState {
+pub struct FpaState {
     levy: Mantegna,
     positions: Vec<f64>,
     fitness: Vec<f64>,
@@ -211,6 +212,10 @@ pub(crate) struct FpaState {
 impl Step for Fpa {
     const NAME: &'static str = NAME;
     type State = FpaState;
+
+    fn options(&self) -> RunOptions {
+        self.options
+    }
 
     fn min_population(&self, _budget: &Budget) -> usize {
         2

@@ -2,10 +2,11 @@
 
 use rand_chacha::ChaCha8Rng;
 
+use crate::RunOptions;
 use crate::bwoa::BwoaState;
 use crate::checks::check_param;
 use crate::driver::Step;
-use crate::options::{Common, common_builders};
+use crate::options::option_builders;
 use crate::pso::PsoState;
 use crate::run::Run;
 use crate::{Budget, Bwoa, OptimizeError, Pso};
@@ -47,7 +48,7 @@ pub struct Hbpo {
     bwoa: Bwoa,
     pso: Pso,
     bwoa_share: f64,
-    common: Common,
+    options: RunOptions,
 }
 
 impl Default for Hbpo {
@@ -57,12 +58,12 @@ impl Default for Hbpo {
             bwoa: Bwoa::default(),
             pso: Pso::default(),
             bwoa_share: 0.5,
-            common: Common::default(),
+            options: RunOptions::new(),
         }
     }
 }
 
-common_builders!(Hbpo);
+option_builders!(Hbpo);
 
 impl Hbpo {
     /// HBPO with the paper's parameters and half of the budget in each phase.
@@ -110,7 +111,10 @@ impl Hbpo {
 
 /// The hybrid between two iterations: in the BWOA phase or, after the
 /// hand-over, in the PSO phase.
-pub(crate) enum HbpoState {
+pub struct HbpoState(Phase);
+
+/// The phase in force and its state.
+enum Phase {
     /// BWOA's spiders.
     Bwoa(BwoaState),
     /// PSO's swarm, started from BWOA's final population.
@@ -120,6 +124,10 @@ pub(crate) enum HbpoState {
 impl Step for Hbpo {
     const NAME: &'static str = NAME;
     type State = HbpoState;
+
+    fn options(&self) -> RunOptions {
+        self.options
+    }
 
     fn min_population(&self, budget: &Budget) -> usize {
         if self.bwoa_iterations(budget.iterations()) > 0 {
@@ -132,30 +140,30 @@ impl Step for Hbpo {
     fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> HbpoState {
         let (positions, fitness) = run.initial_population(rng);
         if self.bwoa_iterations(run.budget().iterations()) > 0 {
-            HbpoState::Bwoa(self.bwoa.state_from(run.dim(), positions, fitness))
+            HbpoState(Phase::Bwoa(self.bwoa.state_from(run.dim(), positions, fitness)))
         } else {
-            HbpoState::Pso(self.pso.state_from(run.bounds(), positions, &fitness))
+            HbpoState(Phase::Pso(self.pso.state_from(run.bounds(), positions, &fitness)))
         }
     }
 
     fn step(&self, state: &mut HbpoState, run: &mut Run<'_>, rng: &mut ChaCha8Rng) {
-        if let HbpoState::Bwoa(bwoa) = state
+        if let Phase::Bwoa(bwoa) = &mut state.0
             && run.iteration() > self.bwoa_iterations(run.budget().iterations())
         {
             // The hand-over (Fig. 9 line 21): PSO starts from BWOA's population.
             let (positions, fitness) = bwoa.take_population();
-            *state = HbpoState::Pso(self.pso.state_from(run.bounds(), positions, &fitness));
+            state.0 = Phase::Pso(self.pso.state_from(run.bounds(), positions, &fitness));
         }
-        match state {
-            HbpoState::Bwoa(s) => self.bwoa.step(s, run, rng),
-            HbpoState::Pso(s) => self.pso.step(s, run, rng),
+        match &mut state.0 {
+            Phase::Bwoa(s) => self.bwoa.step(s, run, rng),
+            Phase::Pso(s) => self.pso.step(s, run, rng),
         }
     }
 
     fn phase(&self, state: &HbpoState) -> &'static str {
-        match state {
-            HbpoState::Bwoa(_) => Bwoa::NAME,
-            HbpoState::Pso(_) => Pso::NAME,
+        match state.0 {
+            Phase::Bwoa(_) => Bwoa::NAME,
+            Phase::Pso(_) => Pso::NAME,
         }
     }
 }

@@ -38,15 +38,21 @@
 //! the benchmarks) goes through it, so a registered optimizer runs there
 //! without further edits.
 //!
-//! Each algorithm implements a crate-internal step interface (`Step`:
-//! `init` builds the state from the evaluated initial population, `step`
-//! advances it by one iteration), and one generic driver implements
-//! [`Optimizer`] for every step: budget and stop rules, evaluation count,
-//! history, [`Observer`] calls, [`StopReason`] and result live there once.
-//! [`Hbpo`] is composed from the BWOA and PSO steps. Adding an optimizer
-//! takes its own file (a `Default` struct with its parameters, a state
-//! struct, `impl Step`, and a `mod`/`pub use` line in `lib.rs`) and one line
-//! in the registry (`entry::<NewAlgorithm>("summary")` in `registry.rs`).
+//! Each algorithm implements the step interface [`Step`] ([`Step::init`]
+//! builds the state from the evaluated initial population, [`Step::step`]
+//! advances it by one iteration, both on the [`Run`] the driver hands
+//! them), and one generic driver implements [`Optimizer`] for every step:
+//! budget and stop rules, evaluation count, history, [`Observer`] calls,
+//! [`StopReason`] and result live there once. [`Hbpo`] is composed from
+//! the BWOA and PSO steps. `Step` is public: an optimizer written outside
+//! the crate runs through the same driver (see [`Step`] for a (1+1)
+//! evolution strategy). Adding an optimizer to this crate takes its own
+//! file (a `Default` struct with its parameters and an
+//! `options: RunOptions` field, `option_builders!` for its `with_boundary`
+//! and `with_parallel`, a state struct, `impl Step`, and a `mod`/`pub use`
+//! line in `lib.rs`) and one line in the registry
+//! (`entry::<NewAlgorithm>("summary")` in `registry.rs`); the experiments,
+//! the benchmarks and the Python bindings then list it.
 //!
 //! Every place where a published description or code is ambiguous or
 //! self-contradictory is decided in the doc comment of the algorithm concerned.
@@ -126,6 +132,7 @@ mod stats;
 pub use batch::{Batch, evaluate_each};
 pub use bwoa::Bwoa;
 pub use csa::Csa;
+pub use driver::Step;
 pub use error::{OptimizeError, StatsError};
 pub use fpa::Fpa;
 pub use functions::TestFunction;
@@ -133,10 +140,12 @@ pub use hbpo::Hbpo;
 pub use memo::{DEFAULT_MEMO_CAPACITY, Memo};
 pub use observer::{Observer, Progress};
 pub use optimizer::Optimizer;
+pub use options::RunOptions;
 pub use problem::{BoundaryHandling, Bounds, Budget, Objective, WithDim};
 pub use pso::Pso;
 pub use registry::{BoxedOptimizer, OptimizerEntry, by_name, paper_optimizers, registry};
 pub use result::{HistoryPoint, OptimizationResult, StopReason};
+pub use run::Run;
 pub use ssa::Ssa;
 pub use stats::{
     MANN_WHITNEY_EXACT_MAX, MannWhitney, MannWhitneyMethod, Summary, mann_whitney_u, mann_whitney_u_with, quantile,

@@ -2,10 +2,11 @@
 
 use rand_chacha::ChaCha8Rng;
 
+use crate::RunOptions;
 use crate::checks::check_param;
 use crate::draws::unit;
 use crate::driver::Step;
-use crate::options::{Common, common_builders};
+use crate::options::option_builders;
 use crate::run::Run;
 use crate::{BoundaryHandling, Bounds, OptimizeError};
 
@@ -68,7 +69,7 @@ pub struct Pso {
     social: f64,
     velocity_clamp: Option<f64>,
     initial_velocity: f64,
-    common: Common,
+    options: RunOptions,
 }
 
 impl Default for Pso {
@@ -80,12 +81,12 @@ impl Default for Pso {
             social: 2.0,
             velocity_clamp: None,
             initial_velocity: 0.1,
-            common: Common::default(),
+            options: RunOptions::new(),
         }
     }
 }
 
-common_builders!(Pso);
+option_builders!(Pso);
 
 impl Pso {
     /// PSO with the paper's parameters.
@@ -180,7 +181,7 @@ impl Pso {
 }
 
 /// The swarm between two PSO iterations.
-pub(crate) struct PsoState {
+pub struct PsoState {
     positions: Vec<f64>,
     /// Empty until the first step draws them.
     velocities: Vec<f64>,
@@ -195,6 +196,10 @@ pub(crate) struct PsoState {
 impl Step for Pso {
     const NAME: &'static str = NAME;
     type State = PsoState;
+
+    fn options(&self) -> RunOptions {
+        self.options
+    }
 
     fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> PsoState {
         let (positions, fitness) = run.initial_population(rng);
@@ -213,7 +218,7 @@ impl Step for Pso {
             }
         }
         s.gbest.copy_from_slice(run.best_position());
-        let confine = run.boundary() == BoundaryHandling::Clamp;
+        let confine = run.options().boundary() == BoundaryHandling::Clamp;
         let (lower, upper) = (run.bounds().lower(), run.bounds().upper());
         for i in 0..n {
             let row = i * d..(i + 1) * d;

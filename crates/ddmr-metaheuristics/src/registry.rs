@@ -2,18 +2,21 @@
 //! the paper's parameters.
 
 use crate::driver::Step;
-use crate::{Bwoa, Csa, Fpa, Hbpo, Optimizer, Pso, Ssa};
+use crate::options::WithRunOptions;
+use crate::{Bwoa, Csa, Fpa, Hbpo, Optimizer, Pso, RunOptions, Ssa};
 
 /// A boxed optimizer that can be shared between threads.
 pub type BoxedOptimizer = Box<dyn Optimizer + Send + Sync>;
 
 /// One registered optimizer: its name and how to build it with its default
-/// (the paper's) parameters.
+/// (the paper's) parameters, with the default or given [`RunOptions`].
 ///
 /// ```
+/// use ddmr_metaheuristics::RunOptions;
 /// let hbpo = ddmr_metaheuristics::by_name("HBPO").expect("registered");
 /// assert_eq!(hbpo.name, "HBPO");
 /// assert_eq!(hbpo.optimizer().name(), "HBPO");
+/// assert_eq!(hbpo.optimizer_with(RunOptions::new().with_parallel(true)).name(), "HBPO");
 /// assert!(ddmr_metaheuristics::by_name("GA").is_none());
 /// ```
 #[derive(Debug, Clone, Copy)]
@@ -25,6 +28,9 @@ pub struct OptimizerEntry {
     pub summary: &'static str,
     /// Builds it with its default parameters.
     pub build: fn() -> BoxedOptimizer,
+    /// Builds it with its default parameters and the given run options
+    /// (boundary handling, parallel evaluation).
+    pub build_with: fn(RunOptions) -> BoxedOptimizer,
 }
 
 impl OptimizerEntry {
@@ -33,18 +39,31 @@ impl OptimizerEntry {
     pub fn optimizer(&self) -> BoxedOptimizer {
         (self.build)()
     }
+
+    /// Builds the optimizer with its default parameters and `options`
+    /// (`(self.build_with)(options)`); with [`RunOptions::default`] it is
+    /// [`OptimizerEntry::optimizer`].
+    #[must_use]
+    pub fn optimizer_with(&self, options: RunOptions) -> BoxedOptimizer {
+        (self.build_with)(options)
+    }
 }
 
 fn build<T: Optimizer + Default + Send + Sync + 'static>() -> BoxedOptimizer {
     Box::new(T::default())
 }
 
+fn build_with<T: Optimizer + WithRunOptions + Default + Send + Sync + 'static>(options: RunOptions) -> BoxedOptimizer {
+    Box::new(T::default().with_run_options(options))
+}
+
 /// The entry of an algorithm of this crate, named by its step.
-const fn entry<T: Step + Optimizer + Default + Send + Sync + 'static>(summary: &'static str) -> OptimizerEntry {
+const fn entry<T: Step + WithRunOptions + Default + Send + Sync + 'static>(summary: &'static str) -> OptimizerEntry {
     OptimizerEntry {
         name: T::NAME,
         summary,
         build: build::<T>,
+        build_with: build_with::<T>,
     }
 }
 

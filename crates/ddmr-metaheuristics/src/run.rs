@@ -1,5 +1,6 @@
 //! The state of one run ([`Run`]): evaluation counting, best-so-far,
-//! history, stop rules and observer calls.
+//! history, stop rules and observer calls; what a [`Step`](crate::Step)
+//! may call on it, and what only the driver calls.
 //!
 //! Determinism: every algorithm first computes (and repairs) all candidate
 //! positions of an iteration, drawing all its random numbers, and only then
@@ -12,9 +13,8 @@ use std::time::Instant;
 use rand_chacha::ChaCha8Rng;
 
 use crate::draws::random_population;
-use crate::options::Common;
 use crate::{
-    Batch, BoundaryHandling, Bounds, Budget, HistoryPoint, Objective, Observer, OptimizationResult, Progress,
+    Batch, Bounds, Budget, HistoryPoint, Objective, Observer, OptimizationResult, OptimizeError, Progress, RunOptions,
     StopReason,
 };
 
@@ -41,14 +41,27 @@ fn history_reservation(budget: &Budget) -> usize {
         .saturating_add(1)
 }
 
-/// The state of one run, shared by the phases of a hybrid.
-pub(crate) struct Run<'a> {
+/// The state of one run as a [`Step`](crate::Step) sees it: the box, the
+/// budget, the evaluation count, the best point so far, and the one way to
+/// evaluate candidates ([`Run::evaluate`], [`Run::evaluate_selected`]).
+///
+/// Only the driver (the [`Optimizer`](crate::Optimizer) implementation of
+/// every `Step`) creates a `Run`, records its iterations (history, observer
+/// calls, stop rules) and turns it into the result; a step reads it and
+/// evaluates through it. The phases of a hybrid share one `Run`.
+///
+/// A call with slices of the wrong length (positions that are not whole
+/// rows of [`Run::dim`] coordinates, one per fitness slot; a selection
+/// flag per row; a candidate of [`Run::dim`] coordinates) evaluates or
+/// repairs nothing, and the run ends after that step with
+/// [`OptimizeError::StepShape`] naming the call and both lengths.
+pub struct Run<'a> {
     objective: &'a dyn Objective,
     bounds: &'a Bounds,
     budget: &'a Budget,
     observer: &'a mut dyn Observer,
     algorithm: &'static str,
-    common: Common,
+    options: RunOptions,
     cap: usize,
     evaluations: usize,
     best_value: f64,
@@ -60,6 +73,8 @@ pub(crate) struct Run<'a> {
     improved: bool,
     /// Whether any counted evaluation so far returned a finite value.
     finite_seen: bool,
+    /// The first call a step made with slices of the wrong length.
+    misuse: Option<OptimizeError>,
     start: Instant,
 }
 
@@ -69,7 +84,7 @@ impl<'a> Run<'a> {
         objective: &'a dyn Objective,
         bounds: &'a Bounds,
         budget: &'a Budget,
-        common: Common,
+        options: RunOptions,
         observer: &'a mut dyn Observer,
     ) -> Self {
         Self {
@@ -78,7 +93,7 @@ impl<'a> Run<'a> {
             budget,
             observer,
             algorithm,
-            common,
+            options,
             cap: budget.max_evaluations().unwrap_or(usize::MAX),
             evaluations: 0,
             best_value: f64::INFINITY,
@@ -88,28 +103,43 @@ impl<'a> Run<'a> {
             since_improvement: 0,
             improved: false,
             finite_seen: false,
+            misuse: None,
             start: Instant::now(),
         }
     }
 
-    pub(crate) fn bounds(&self) -> &'a Bounds {
+    /// The search box.
+    #[must_use]
+    pub fn bounds(&self) -> &'a Bounds {
         self.bounds
     }
 
-    pub(crate) fn budget(&self) -> &'a Budget {
+    /// The budget: population, iterations and the early stops (which the
+    /// driver applies; a step need not check them).
+    #[must_use]
+    pub fn budget(&self) -> &'a Budget {
         self.budget
     }
 
-    /// Draws `budget.population()` points uniformly in the box and evaluates
-    /// them: the initial population (row-major positions) and its fitness.
-    pub(crate) fn initial_population(&mut self, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>) {
+    /// The run's boundary handling and parallel evaluation.
+    #[must_use]
+    pub fn options(&self) -> RunOptions {
+        self.options
+    }
+
+    /// Draws `budget.population()` points uniformly in the box (row by row,
+    /// coordinate by coordinate, one draw each) and evaluates them: the
+    /// initial population (row-major positions) and its fitness.
+    pub fn initial_population(&mut self, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>) {
         let positions = random_population(self.bounds, self.budget.population(), rng);
         let mut fitness = vec![0.0; self.budget.population()];
         self.evaluate(&positions, &mut fitness);
         (positions, fitness)
     }
 
-    pub(crate) fn dim(&self) -> usize {
+    /// The dimension of the box: coordinates per candidate.
+    #[must_use]
+    pub fn dim(&self) -> usize {
         self.bounds.dim()
     }
 
@@ -118,49 +148,100 @@ impl<'a> Run<'a> {
         self.finite_seen
     }
 
-    /// Evaluations made so far.
-    pub(crate) fn evaluations(&self) -> usize {
+    /// The first call with slices of the wrong length, taken out of the run.
+    pub(crate) fn take_misuse(&mut self) -> Option<OptimizeError> {
+        self.misuse.take()
+    }
+
+    /// Keeps the first call with slices of the wrong length; returns
+    /// whether the lengths fit.
+    fn fits(&mut self, call: &'static str, given: usize, expected: usize) -> bool {
+        if given != expected && self.misuse.is_none() {
+            self.misuse = Some(OptimizeError::StepShape { call, given, expected });
+        }
+        given == expected
+    }
+
+    /// Objective evaluations counted so far (those beyond the evaluation
+    /// limit are not made and not counted).
+    #[must_use]
+    pub fn evaluations(&self) -> usize {
         self.evaluations
     }
 
-    /// The iteration about to be computed (1 for the first one after the initial population).
-    pub(crate) fn iteration(&self) -> usize {
+    /// The iteration being computed: 0 during [`Step::init`](crate::Step::init),
+    /// then 1 for the first [`Step::step`](crate::Step::step) after the
+    /// initial population, and so on.
+    #[must_use]
+    pub fn iteration(&self) -> usize {
         self.iteration
     }
 
-    pub(crate) fn best_position(&self) -> &[f64] {
+    /// The best point evaluated so far (empty before the first counted evaluation).
+    #[must_use]
+    pub fn best_position(&self) -> &[f64] {
         &self.best_position
     }
 
-    /// The run's boundary handling.
-    pub(crate) fn boundary(&self) -> BoundaryHandling {
-        self.common.boundary
+    /// Its value (`+inf` before the first finite one).
+    #[must_use]
+    pub fn best_value(&self) -> f64 {
+        self.best_value
     }
 
-    /// Repairs one candidate with the run's boundary handling.
+    /// Brings the candidate `x` (of [`Run::dim`] coordinates) into the box
+    /// with the run's [`BoundaryHandling`](crate::BoundaryHandling): leaves
+    /// a candidate inside untouched, draws from `rng` only with
+    /// [`BoundaryHandling::Reinitialize`](crate::BoundaryHandling::Reinitialize)
+    /// and only for coordinates outside, sets NaN to the interval's
+    /// midpoint and an infinity to the bound on its side.
     #[inline]
-    pub(crate) fn repair(&self, x: &mut [f64], rng: &mut ChaCha8Rng) {
+    pub fn repair(&mut self, x: &mut [f64], rng: &mut ChaCha8Rng) {
+        if !self.fits("Run::repair (coordinates of the candidate)", x.len(), self.dim()) {
+            return;
+        }
         // Most candidates are inside: a branch-free check first.
         let inside = x
             .iter()
             .zip(self.bounds.lower().iter().zip(self.bounds.upper()))
             .fold(true, |acc, (v, (lo, hi))| acc & (lo <= v) & (v <= hi));
         if !inside {
-            crate::boundary::repair(self.common.boundary, self.bounds, x, rng);
+            crate::boundary::repair(self.options.boundary(), self.bounds, x, rng);
         }
     }
 
-    /// Evaluates every row of `positions` (row-major, `fitness.len()` rows) into `fitness`.
-    pub(crate) fn evaluate(&mut self, positions: &[f64], fitness: &mut [f64]) {
+    /// Evaluates every row of `positions` (row-major, `fitness.len()` rows
+    /// of [`Run::dim`] coordinates) into `fitness`, in one
+    /// [`Objective::evaluate_batch`] call, and updates the evaluation count
+    /// and the best point. Rows beyond the evaluation limit, in index
+    /// order, are not evaluated and get `+inf`; NaN values become `+inf`.
+    /// Draws no random numbers. The candidates should be inside the box
+    /// (see [`Run::repair`]).
+    pub fn evaluate(&mut self, positions: &[f64], fitness: &mut [f64]) {
         self.evaluate_selected(positions, fitness, None);
     }
 
-    /// Evaluates the rows of `positions` whose `selected` flag is set (all rows
-    /// when `None`). Rows beyond the evaluation limit, in index order, and
-    /// unselected rows get `+inf`. NaN values become `+inf`.
-    pub(crate) fn evaluate_selected(&mut self, positions: &[f64], fitness: &mut [f64], selected: Option<&[bool]>) {
+    /// [`Run::evaluate`] for the rows whose `selected` flag is set (all rows
+    /// when `None`; one flag per row): only those reach the objective, and
+    /// only those count. Unselected rows get `+inf`.
+    pub fn evaluate_selected(&mut self, positions: &[f64], fitness: &mut [f64], selected: Option<&[bool]>) {
         let d = self.dim();
-        debug_assert_eq!(positions.len(), fitness.len() * d);
+        let rows_fit = self.fits(
+            "Run::evaluate (position values, dim per fitness slot)",
+            positions.len(),
+            fitness.len().saturating_mul(d),
+        );
+        let flags_fit = selected.is_none_or(|sel| {
+            self.fits(
+                "Run::evaluate_selected (selection flags, one per fitness slot)",
+                sel.len(),
+                fitness.len(),
+            )
+        });
+        if !(rows_fit && flags_fit) {
+            fitness.fill(f64::INFINITY);
+            return;
+        }
         let remaining = self.cap - self.evaluations;
         // `take[i]`: row i is evaluated. Computed without allocation in the common case.
         let (count, mask): (usize, Option<Vec<bool>>) = match selected {
@@ -231,7 +312,7 @@ impl<'a> Run<'a> {
         match Batch::new(positions, self.dim()) {
             Ok(batch) => self
                 .objective
-                .evaluate_batch(batch.with_parallel(self.common.parallel), out),
+                .evaluate_batch(batch.with_parallel(self.options.parallel()), out),
             // Unreachable: the callers pass whole rows of the bounds' dimension.
             Err(_) => out.fill(f64::INFINITY),
         }

@@ -3,9 +3,10 @@
 use rand_chacha::ChaCha8Rng;
 
 use crate::OptimizeError;
+use crate::RunOptions;
 use crate::draws::unit;
 use crate::driver::Step;
-use crate::options::{Common, common_builders};
+use crate::options::option_builders;
 use crate::run::Run;
 
 const NAME: &str = "SSA";
@@ -36,10 +37,10 @@ const NAME: &str = "SSA";
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Ssa {
     leaders: Option<usize>,
-    common: Common,
+    options: RunOptions,
 }
 
-common_builders!(Ssa);
+option_builders!(Ssa);
 
 impl Ssa {
     /// SSA with half of the chain as leaders.
@@ -68,7 +69,7 @@ impl Ssa {
 }
 
 /// The salp chain between two iterations.
-pub(crate) struct SsaState {
+pub struct SsaState {
     positions: Vec<f64>,
     fitness: Vec<f64>,
     food: Vec<f64>,
@@ -78,6 +79,10 @@ pub(crate) struct SsaState {
 impl Step for Ssa {
     const NAME: &'static str = NAME;
     type State = SsaState;
+
+    fn options(&self) -> RunOptions {
+        self.options
+    }
 
     fn init(&self, run: &mut Run<'_>, rng: &mut ChaCha8Rng) -> SsaState {
         let (positions, fitness) = run.initial_population(rng);

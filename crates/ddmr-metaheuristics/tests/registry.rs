@@ -5,7 +5,10 @@
 use std::collections::HashSet;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use ddmr_metaheuristics::{Bounds, Budget, Progress, by_name, paper_optimizers, registry};
+use ddmr_metaheuristics::{
+    BoundaryHandling, Bounds, Budget, Bwoa, Csa, Fpa, Hbpo, Optimizer, Progress, Pso, RunOptions, Ssa, by_name,
+    paper_optimizers, registry,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -74,5 +77,52 @@ fn every_registered_optimizer_minimises_a_sphere_within_the_bounds() {
         let initial = result.history[0].best_value;
         assert!(result.best_value <= initial, "{}", entry.name);
         assert!(result.best_value < 3.0, "{}: {}", entry.name, result.best_value);
+    }
+}
+
+/// The optimizer built by hand with `options`, for each registered name.
+fn by_hand(name: &str, options: RunOptions) -> Box<dyn Optimizer> {
+    let (b, p) = (options.boundary(), options.parallel());
+    match name {
+        "PSO" => Box::new(Pso::default().with_boundary(b).with_parallel(p)),
+        "FPA" => Box::new(Fpa::default().with_boundary(b).with_parallel(p)),
+        "CSA" => Box::new(Csa::default().with_boundary(b).with_parallel(p)),
+        "SSA" => Box::new(Ssa::default().with_boundary(b).with_parallel(p)),
+        "BWOA" => Box::new(Bwoa::default().with_boundary(b).with_parallel(p)),
+        "HBPO" => Box::new(Hbpo::default().with_boundary(b).with_parallel(p)),
+        other => panic!("no hand-built {other}"),
+    }
+}
+
+#[test]
+fn an_entry_built_with_run_options_is_the_optimizer_with_those_options() {
+    // A sphere centred near a corner, so candidates leave the box and the
+    // boundary handling shapes the run.
+    let objective = |x: &[f64]| x.iter().map(|v| (v - 0.95) * (v - 0.95)).sum::<f64>();
+    let bounds = Bounds::uniform(3, -1.0, 1.0).expect("valid bounds");
+    let budget = Budget::new(12, 15).expect("valid budget");
+    let run = |o: &dyn Optimizer| {
+        let r = o
+            .minimize(&objective, &bounds, &budget, &mut ChaCha8Rng::seed_from_u64(4))
+            .expect("runs");
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        (bits(&r.convergence()), bits(&r.best_position), r.evaluations)
+    };
+    for entry in registry() {
+        for boundary in [BoundaryHandling::Reflect, BoundaryHandling::Reinitialize] {
+            let options = RunOptions::new().with_boundary(boundary).with_parallel(true);
+            let from_registry = run(entry.optimizer_with(options).as_ref());
+            let name = entry.name;
+            assert_eq!(
+                from_registry,
+                run(by_hand(name, options).as_ref()),
+                "{name} {boundary:?}"
+            );
+        }
+        let default = run(entry.optimizer_with(RunOptions::default()).as_ref());
+        assert_eq!(default, run(entry.optimizer().as_ref()), "{}", entry.name);
+        // The options are used: reflecting instead of clamping changes the run.
+        let reflect = RunOptions::new().with_boundary(BoundaryHandling::Reflect);
+        assert_ne!(default, run(entry.optimizer_with(reflect).as_ref()), "{}", entry.name);
     }
 }

@@ -4,8 +4,8 @@
 use std::sync::Mutex;
 
 use ddmr_metaheuristics::{
-    Batch, Bounds, Budget, Bwoa, Csa, Fpa, Hbpo, MannWhitneyMethod, Memo, Objective, Observer, OptimizationResult,
-    Optimizer, Progress, Pso, Ssa, StopReason, Summary, TestFunction, by_name, registry,
+    Batch, Bounds, Budget, MannWhitneyMethod, Memo, Objective, Observer, OptimizationResult, Optimizer, Progress,
+    RunOptions, StopReason, Summary, TestFunction, by_name, registry,
 };
 use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
 use pyo3::prelude::*;
@@ -36,16 +36,7 @@ fn build(name: &str, parallel: bool) -> Result<BoxedOptimizer> {
             names.join(", ")
         )));
     };
-    Ok(match entry.name {
-        "PSO" => Box::new(Pso::default().with_parallel(parallel)),
-        "FPA" => Box::new(Fpa::default().with_parallel(parallel)),
-        "CSA" => Box::new(Csa::default().with_parallel(parallel)),
-        "SSA" => Box::new(Ssa::default().with_parallel(parallel)),
-        "BWOA" => Box::new(Bwoa::default().with_parallel(parallel)),
-        "HBPO" => Box::new(Hbpo::default().with_parallel(parallel)),
-        // A newly registered optimizer runs with its defaults (serially).
-        _ => entry.optimizer(),
-    })
+    Ok(entry.optimizer_with(RunOptions::new().with_parallel(parallel)))
 }
 
 /// Bounds from one ``(low, high)`` pair per dimension (as SciPy's
