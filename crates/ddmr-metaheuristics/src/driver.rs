@@ -43,7 +43,10 @@ use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeErr
 /// an iteration, stopping and building the result are the driver's, which
 /// does them after [`Step::init`] and after every [`Step::step`]; a step
 /// need not check the budget (evaluations beyond its limit are not made and
-/// cost `+inf`).
+/// cost `+inf`). If nothing [`Step::init`] evaluated is finite, the run
+/// ends with [`OptimizeError::AllNonFinite`]. A step with its own boundary
+/// or parallel setting keeps a [`RunOptions`] and returns it from
+/// [`Step::options`].
 ///
 /// The contract that keeps runs reproducible (same seed, same result bit
 /// for bit, serial or parallel): a step draws every random number from the

@@ -6,7 +6,7 @@
 use std::time::Duration;
 
 use ddmr_metaheuristics::{
-    BoundaryHandling, Bounds, Budget, HistoryPoint, OptimizationResult, StopReason, Summary, TestFunction,
+    BoundaryHandling, Bounds, Budget, HistoryPoint, OptimizationResult, RunOptions, StopReason, Summary, TestFunction,
     mann_whitney_u,
 };
 use serde::{Serialize, de::DeserializeOwned};
@@ -33,6 +33,11 @@ fn problem_types_round_trip() -> Result<(), Box<dyn std::error::Error>> {
             .with_stall_limit(7)?,
     );
     round_trip(&BoundaryHandling::Reflect);
+    round_trip(
+        &RunOptions::new()
+            .with_boundary(BoundaryHandling::Reinitialize)
+            .with_parallel(true),
+    );
     round_trip(&TestFunction::Rastrigin);
     let minimal: Budget = serde_json::from_str(r#"{"population":30,"iterations":100}"#)?;
     assert_eq!(minimal, Budget::PAPER);
