@@ -13,7 +13,7 @@ fn pso_on_the_six_gain_cost_over_five_dimensional_bounds_is_a_dimension_mismatch
     let setup = TrackingSetup::quick(1);
     let config = setup.sim_config().expect("valid");
     let cost = TrackingCost::new(setup.robot().expect("valid"), &Circle::paper(), &config).expect("valid");
-    let objective = WithDim::new(cost.dim(), cost.as_fn());
+    let objective = WithDim::new(cost.gain_count(), cost.as_fn());
     let budget = Budget::new(5, 2).expect("valid");
     let wrong = Bounds::uniform(5, 0.0, 100.0).expect("valid");
     let e = Pso::default()

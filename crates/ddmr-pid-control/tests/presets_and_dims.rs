@@ -2,8 +2,8 @@
 
 use ddmr_kinematics::DiffDrive;
 use ddmr_pid_control::{
-    Circle, DIVERGED_COST, Infinity, KanayamaCost, Pid, PidGains, Reference, SimConfig, Step, TrackingController,
-    TrackingCost, TrackingGains,
+    Circle, ControlError, DIVERGED_COST, Infinity, KanayamaCost, Pid, PidGains, Reference, SimConfig, Step,
+    TrackingController, TrackingCost, TrackingGains,
 };
 
 fn robot() -> DiffDrive {
@@ -15,16 +15,66 @@ fn the_costs_state_their_dimension_and_reject_every_other_length() {
     let config = SimConfig::default().with_duration(2.0).expect("valid");
     let pid = TrackingCost::new(robot(), &Circle::paper(), &config).expect("valid");
     let kan = KanayamaCost::new(robot(), &Circle::paper(), &config).expect("valid");
-    assert_eq!(pid.dim(), 6);
-    assert_eq!(kan.dim(), 3);
+    assert_eq!(pid.gain_count(), 6);
+    assert_eq!(kan.gain_count(), 3);
     for n in 0..9 {
         let g = vec![1.0; n];
-        assert_eq!(pid.evaluate(&g).is_finite(), n == pid.dim(), "PID, {n} gains");
-        assert_eq!(kan.evaluate(&g).is_finite(), n == kan.dim(), "Kanayama, {n} gains");
-        if n != pid.dim() {
+        assert_eq!(pid.evaluate(&g).is_finite(), n == 6, "PID, {n} gains");
+        assert_eq!(kan.evaluate(&g).is_finite(), n == 3, "Kanayama, {n} gains");
+        if n != 6 {
             assert_eq!(pid.evaluate(&g), DIVERGED_COST);
         }
+        // try_evaluate: the same bits for the right length, otherwise an
+        // error naming both lengths.
+        for (name, expected, result, value) in [
+            ("tracking gains", 6, pid.try_evaluate(&g), pid.evaluate(&g)),
+            ("Kanayama gains", 3, kan.try_evaluate(&g), kan.evaluate(&g)),
+        ] {
+            match result {
+                Ok(v) => {
+                    assert_eq!(n, expected, "{name}");
+                    assert_eq!(v.to_bits(), value.to_bits(), "{name}");
+                }
+                Err(ControlError::WrongLength {
+                    name: got_name,
+                    expected: e,
+                    got,
+                    ..
+                }) => {
+                    assert_ne!(n, expected, "{name}");
+                    assert_eq!((got_name, e, got), (name, expected, n));
+                }
+                Err(other) => panic!("{name}, {n} gains: {other:?}"),
+            }
+        }
     }
+    // Wrong-length, non-finite gains are a length error; right-length ones cost infinity.
+    assert!(pid.try_evaluate(&[f64::NAN; 5]).is_err());
+    assert_eq!(pid.try_evaluate(&[f64::NAN; 6]).ok(), Some(DIVERGED_COST));
+    assert_eq!(kan.try_evaluate(&[-1.0, 1.0, 1.0]).ok(), Some(DIVERGED_COST));
+    let message = kan
+        .try_evaluate(&[1.0; 4])
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(message.contains("needs 3 values, got 4"), "{message}");
+}
+
+#[cfg(feature = "metaheuristics")]
+#[test]
+fn the_objective_dimension_is_the_gain_count() {
+    use ddmr_metaheuristics::Objective;
+    let config = SimConfig::default().with_duration(1.0).expect("valid");
+    let pid = TrackingCost::new(robot(), &Circle::paper(), &config).expect("valid");
+    let kan = KanayamaCost::new(robot(), &Circle::paper(), &config).expect("valid");
+    assert_eq!(Objective::dim(&pid), Some(6));
+    assert_eq!(Objective::dim(&kan), Some(3));
+    let gains = [2.0, 0.5, 0.0, 6.0, 0.0, 0.1];
+    assert_eq!(
+        Objective::evaluate(&pid, &gains).to_bits(),
+        pid.evaluate(&gains).to_bits()
+    );
+    assert_eq!(Objective::evaluate(&pid, &gains[..5]), DIVERGED_COST);
 }
 
 #[test]

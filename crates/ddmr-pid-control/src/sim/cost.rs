@@ -97,7 +97,10 @@ impl Grid {
 /// plant's own limit applies) with the candidate gains. The ISE is the
 /// trapezoidal sum over the `n + 1` samples, equal (up to rounding) to
 /// `simulate(..).metrics().ise` with the same set-up. Divergence, NaN, or a
-/// malformed gain vector cost [`DIVERGED_COST`] (+infinity); nothing panics.
+/// malformed gain vector cost [`DIVERGED_COST`] (+infinity), the penalty an
+/// optimizer ranks last; nothing panics. [`TrackingCost::try_evaluate`]
+/// gives the same values for six gains and an error naming both lengths
+/// for any other number.
 ///
 /// ```
 /// use ddmr_pid_control::{Circle, SimConfig, TrackingCost};
@@ -111,6 +114,9 @@ impl Grid {
 /// assert_eq!(cost.evaluate(&[f64::NAN; 6]), f64::INFINITY);
 /// let objective = cost.as_fn(); // impl Fn(&[f64]) -> f64
 /// assert_eq!(objective(&[1.0; 5]), f64::INFINITY); // wrong length
+/// assert_eq!(cost.try_evaluate(&[5.0, 0.0, 0.0, 10.0, 0.0, 0.0])?, good);
+/// let wrong = cost.try_evaluate(&[1.0; 5]).unwrap_err().to_string();
+/// assert!(wrong.contains("needs 6 values, got 5"), "{wrong}");
 /// # Ok(()) }
 /// ```
 #[derive(Debug, Clone, PartialEq)]
@@ -152,15 +158,28 @@ impl<P: Plant<State = Pose2, Input = Twist> + 'static> TrackingCost<P> {
         self.grid.samples.len() - 1
     }
 
-    /// The number of parameters [`TrackingCost::evaluate`] takes: 6,
+    /// The number of gains [`TrackingCost::evaluate`] takes: 6,
     /// `[kp1, ki1, kd1, kp2, ki2, kd2]` (any other length costs
-    /// [`DIVERGED_COST`]). An optimizer's search box must have this many
-    /// dimensions; an objective adapter forwards it (e.g. as
-    /// `ddmr_metaheuristics::Objective::dim`) so a wrong box is an error, not a
-    /// run on a cost that is infinite everywhere.
+    /// [`DIVERGED_COST`], and is an error of [`TrackingCost::try_evaluate`]).
+    /// An optimizer's search box must have this many dimensions; with the
+    /// `metaheuristics` feature, `ddmr_metaheuristics::Objective::dim`
+    /// states it (as `Some(6)`), so a wrong box is an error, not a run on a
+    /// cost that is infinite everywhere.
     #[must_use]
-    pub const fn dim(&self) -> usize {
+    pub const fn gain_count(&self) -> usize {
         6
+    }
+
+    /// [`TrackingCost::evaluate`] for a gain vector of the right length
+    /// (the same bits); non-finite gains and divergence still cost
+    /// [`DIVERGED_COST`].
+    ///
+    /// # Errors
+    /// [`ControlError::WrongLength`] naming the expected (6) and given
+    /// lengths unless `gains` has [`TrackingCost::gain_count`] values.
+    pub fn try_evaluate(&self, gains: &[f64]) -> Result<f64, ControlError> {
+        crate::TrackingGains::try_from(gains)?;
+        Ok(self.evaluate(gains))
     }
 
     /// The ISE (eq. 24) of `gains` = `[kp1, ki1, kd1, kp2, ki2, kd2]`;
@@ -187,7 +206,7 @@ impl<P: Plant<State = Pose2, Input = Twist> + 'static> TrackingCost<P> {
     }
 
     /// The costs of several gain vectors at once: row `i` of `gains`
-    /// (row-major, [`TrackingCost::dim`] values per row) into `out[i]`.
+    /// (row-major, [`TrackingCost::gain_count`] values per row) into `out[i]`.
     ///
     /// On a [`DiffDrive`] plant with exact integration (the default), the
     /// rows run side by side in SIMD lanes, 16 rows per pass, in a kernel
@@ -218,7 +237,7 @@ impl<P: Plant<State = Pose2, Input = Twist> + 'static> TrackingCost<P> {
     /// ```
     pub fn evaluate_batch(&self, gains: &[f64], out: &mut [f64]) {
         evaluate_rows(
-            self.dim(),
+            self.gain_count(),
             lane_plant(&self.plant).map(|d| (&self.grid, d, Law::Tracking(&self.template))),
             gains,
             out,
@@ -292,12 +311,32 @@ impl<P: Plant<State = Pose2, Input = Twist> + 'static> KanayamaCost<P> {
         self
     }
 
-    /// The number of parameters [`KanayamaCost::evaluate`] takes: 3,
-    /// `[kx, ky, ktheta]` (any other length costs [`DIVERGED_COST`]); see
-    /// [`TrackingCost::dim`].
+    /// The number of gains [`KanayamaCost::evaluate`] takes: 3,
+    /// `[kx, ky, ktheta]` (any other length costs [`DIVERGED_COST`], and is
+    /// an error of [`KanayamaCost::try_evaluate`]); see
+    /// [`TrackingCost::gain_count`].
     #[must_use]
-    pub const fn dim(&self) -> usize {
+    pub const fn gain_count(&self) -> usize {
         3
+    }
+
+    /// [`KanayamaCost::evaluate`] for a gain vector of the right length
+    /// (the same bits); negative or non-finite gains and divergence still
+    /// cost [`DIVERGED_COST`].
+    ///
+    /// # Errors
+    /// [`ControlError::WrongLength`] naming the expected (3) and given
+    /// lengths unless `gains` has [`KanayamaCost::gain_count`] values.
+    pub fn try_evaluate(&self, gains: &[f64]) -> Result<f64, ControlError> {
+        if gains.len() != self.gain_count() {
+            return Err(ControlError::WrongLength {
+                name: "Kanayama gains",
+                expected: self.gain_count(),
+                got: gains.len(),
+                hint: "pass [kx, ky, ktheta]",
+            });
+        }
+        Ok(self.evaluate(gains))
     }
 
     /// The pose ISE of `gains` = `[kx, ky, ktheta]`; on a [`DiffDrive`]
@@ -313,10 +352,10 @@ impl<P: Plant<State = Pose2, Input = Twist> + 'static> KanayamaCost<P> {
     }
 
     /// Several gain vectors at once, as [`TrackingCost::evaluate_batch`]
-    /// ([`KanayamaCost::dim`] values per row).
+    /// ([`KanayamaCost::gain_count`] values per row).
     pub fn evaluate_batch(&self, gains: &[f64], out: &mut [f64]) {
         evaluate_rows(
-            self.dim(),
+            self.gain_count(),
             lane_plant(&self.plant).map(|d| (&self.grid, d, Law::Kanayama(&self.template))),
             gains,
             out,

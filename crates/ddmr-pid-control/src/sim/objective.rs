@@ -61,7 +61,7 @@ where
     }
 
     fn dim(&self) -> Option<usize> {
-        Some(TrackingCost::dim(self))
+        Some(TrackingCost::gain_count(self))
     }
 
     fn evaluate_batch(&self, batch: Batch<'_>, out: &mut [f64]) {
@@ -79,7 +79,7 @@ where
     }
 
     fn dim(&self) -> Option<usize> {
-        Some(KanayamaCost::dim(self))
+        Some(KanayamaCost::gain_count(self))
     }
 
     fn evaluate_batch(&self, batch: Batch<'_>, out: &mut [f64]) {

@@ -98,7 +98,7 @@ impl PyTrackingCost {
 
     /// The ISE of each row of an ``N x 6`` array, as an ``N`` array.
     fn evaluate_batch<'py>(&self, py: Python<'py>, gains: &Bound<'py, PyAny>) -> Result<Bound<'py, PyArray1<f64>>> {
-        let (flat, n) = batch_rows(gains, self.inner.dim())?;
+        let (flat, n) = batch_rows(gains, self.inner.gain_count())?;
         let mut out = vec![0.0; n];
         py.detach(|| self.inner.evaluate_batch(&flat, &mut out));
         Ok(PyArray1::from_vec(py, out))
@@ -113,7 +113,7 @@ impl PyTrackingCost {
     /// Number of gains, 6.
     #[getter]
     fn dim(&self) -> usize {
-        self.inner.dim()
+        self.inner.gain_count()
     }
 
     /// Simulation steps per evaluation.
@@ -170,7 +170,7 @@ impl PyKanayamaCost {
 
     /// The cost of each row of an ``N x 3`` array.
     fn evaluate_batch<'py>(&self, py: Python<'py>, gains: &Bound<'py, PyAny>) -> Result<Bound<'py, PyArray1<f64>>> {
-        let (flat, n) = batch_rows(gains, self.inner.dim())?;
+        let (flat, n) = batch_rows(gains, self.inner.gain_count())?;
         let mut out = vec![0.0; n];
         py.detach(|| self.inner.evaluate_batch(&flat, &mut out));
         Ok(PyArray1::from_vec(py, out))
@@ -179,7 +179,7 @@ impl PyKanayamaCost {
     /// Number of gains, 3.
     #[getter]
     fn dim(&self) -> usize {
-        self.inner.dim()
+        self.inner.gain_count()
     }
 
     fn __repr__(&self) -> String {
