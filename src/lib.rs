@@ -21,6 +21,13 @@
 //! | [`planners`] | `ddmr-planners` | every planner above behind one registry ([`planners()`](crate::planners::planners), [`find`](crate::planners::find)) |
 //! | [`navigation`] | `ddmr-navigation` | the [`Navigator`](crate::navigation::Navigator): plan, follow, replan, intercept |
 //!
+//! Each module re-exports its crate as it is (not inlined), so its pages
+//! are the crate's own, where signatures read in the workspace's
+//! vocabulary (`Point`, not nalgebra's `OPoint<f64, Const<2>>`). Every doc
+//! example in the workspace imports through the facade (`use
+//! ddmr::occupancy_grid::...`), so it compiles as pasted into a crate that
+//! depends on `ddmr`.
+//!
 //! What each crate holds is in the crate table of the
 //! [README](https://github.com/ddmr-rs/ddmr#crates); how they fit together
 //! (layers, the shared vocabulary, the configuration style, adding a planner
@@ -72,31 +79,38 @@
 //! # Ok(()) }
 //! ```
 
-#[doc(inline)]
+#[doc(no_inline)]
 pub use ddmr_grid_planners as grid_planners;
-#[doc(inline)]
+#[doc(no_inline)]
 pub use ddmr_hybrid_astar as hybrid_astar;
-#[doc(inline)]
+#[doc(no_inline)]
 pub use ddmr_kinematics as kinematics;
-#[doc(inline)]
+#[doc(no_inline)]
 pub use ddmr_metaheuristics as metaheuristics;
-#[doc(inline)]
+#[doc(no_inline)]
 pub use ddmr_navigation as navigation;
-#[doc(inline)]
+#[doc(no_inline)]
 pub use ddmr_occupancy_grid as occupancy_grid;
-#[doc(inline)]
+#[doc(no_inline)]
 pub use ddmr_pid_control as pid_control;
-#[doc(inline)]
+#[doc(no_inline)]
 pub use ddmr_planners as planners;
-#[doc(inline)]
+#[doc(no_inline)]
 pub use ddmr_sampling_planners as sampling_planners;
-#[doc(inline)]
+#[doc(no_inline)]
 pub use ddmr_search as search;
 
 /// The README's examples, compiled and run as doc tests.
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
+
+/// The CPU-independent math functions (`sin`, `cos`, `atan2`, `exp`,
+/// `hypot`, ...) the workspace computes with: a pure-Rust port of musl's
+/// libm, the same bits on every x86-64 CPU, where the standard library's
+/// `f64` methods call the platform's C library. A user-written plant,
+/// cost or optimizer that should be reproducible everywhere uses them too.
+pub use libm;
 
 /// The random number generator every randomised part of ddmr takes, and
 /// the trait that seeds it (`ChaCha8Rng::seed_from_u64(seed)`), from the

@@ -1,7 +1,8 @@
 //! docs/architecture.md's dependency table is the rule: every workspace
 //! crate's normal dependencies on other workspace crates (as `cargo
 //! metadata` reads the Cargo.toml files) must be among those the table
-//! allows, and the table must list every workspace crate.
+//! allows, the table must list every workspace crate, and the table itself
+//! must be layered: a crate may only be allowed crates of a lower layer.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::process::Command;
@@ -55,6 +56,36 @@ fn actual() -> BTreeMap<String, BTreeSet<String>> {
             (p["name"].as_str().expect("name").to_owned(), deps)
         })
         .collect()
+}
+
+/// `crate -> layer` (`None` for the facade and the bindings, which sit on
+/// top of every layer), parsed from the table.
+fn layers() -> BTreeMap<String, Option<u32>> {
+    include_str!("../docs/architecture.md")
+        .lines()
+        .filter_map(|line| {
+            let cells: Vec<&str> = line.trim().trim_matches('|').split('|').map(str::trim).collect();
+            (cells.len() == 3 && cells[0].starts_with('`'))
+                .then(|| (cells[0].trim_matches('`').to_owned(), cells[1].parse().ok()))
+        })
+        .collect()
+}
+
+#[test]
+fn the_table_is_layered() {
+    let layers = layers();
+    for (name, deps) in allowed() {
+        let Some(own) = layers[&name] else { continue };
+        for dep in deps {
+            let theirs = layers.get(&dep).copied().flatten();
+            assert!(
+                theirs.is_some_and(|l| l < own),
+                "{name} (layer {own}) may depend on {dep} (layer {theirs:?}): only lower layers are allowed"
+            );
+        }
+    }
+    let facade_like = layers.values().filter(|l| l.is_none()).count();
+    assert_eq!(facade_like, 2, "the facade and the bindings: {layers:?}");
 }
 
 #[test]
