@@ -141,3 +141,16 @@ def test_straight_line_baseline():
     world = ddmr.World(ddmr.Grid(50, 50, 0.1), robot_radius=0.1)
     plan = ddmr.plan(world, (0.5, 0.5), (4.5, 4.5), "StraightLine")
     assert len(plan.poses) == 2 and plan.length == pytest.approx(4 * 2**0.5)
+
+
+def test_planners_declare_their_capabilities():
+    # Each registered planner's declared capabilities agree with the
+    # registry's randomised flag and with what each family does.
+    for pid, _label, randomised in ddmr.planners():
+        caps = ddmr.Planner(pid).capabilities
+        assert ("randomised" in caps) == randomised, pid
+        assert "time-aware" in caps, pid
+    assert ddmr.Planner.grid_astar().capabilities == ["complete", "time-aware", "cost-aware"]
+    assert "footprint-aware" in ddmr.Planner.hybrid_astar().capabilities
+    assert "anytime" in ddmr.Planner.rrt_star().capabilities
+    assert "anytime" not in ddmr.Planner.rrt_star(stop_at_first_solution=True).capabilities

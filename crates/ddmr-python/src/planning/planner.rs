@@ -345,6 +345,14 @@ impl PyPlanner {
         self.inner.name()
     }
 
+    /// What the planner declares it does, as names in a fixed order:
+    /// ``"randomised"``, ``"anytime"``, ``"complete"``, ``"time-aware"``,
+    /// ``"footprint-aware"``, ``"cost-aware"`` (those that hold).
+    #[getter]
+    fn capabilities(&self) -> Vec<&'static str> {
+        self.inner.capabilities().names()
+    }
+
     fn __repr__(&self) -> String {
         format!("Planner({:?})", self.id)
     }

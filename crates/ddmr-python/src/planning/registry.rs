@@ -35,6 +35,13 @@ impl Planner for Shared {
     fn name(&self) -> &str {
         &self.name
     }
+
+    fn capabilities(&self) -> ddmr_occupancy_grid::Capabilities {
+        match self.planner.lock() {
+            Ok(p) => p.capabilities(),
+            Err(poisoned) => poisoned.into_inner().capabilities(),
+        }
+    }
 }
 
 /// Every registered planner as ``(id, label, randomised)`` tuples, in
