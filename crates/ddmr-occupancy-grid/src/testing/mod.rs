@@ -18,8 +18,9 @@
 //!   are solved (with [`ConformanceOptions::footprint`], for that robot
 //!   footprint, paths checked pose by pose);
 //! - `open-world`: [`open_query`] must be solved;
-//! - `detour`: [`detour_query`] must be solved by a
-//!   [`complete`](ConformanceOptions::complete) planner, and any path checked;
+//! - `detour`: [`detour_query`] must be solved by a complete planner (one
+//!   that declares it, [`Capabilities::complete`](crate::Capabilities::complete),
+//!   or is run with [`ConformanceOptions::complete`]), and any path checked;
 //! - `walled-off-goal`: [`walled_goal_query`] must give `NoPathFound` within
 //!   the limits;
 //! - `invalid-requests`: start or goal off the map or in collision, and bad
