@@ -9,7 +9,7 @@ use crate::Point;
 use crate::distance::DistanceField;
 use crate::error::{GridError, finite, non_negative, positive};
 use crate::grid::OccupancyGrid;
-use crate::shape::{MAX_POLYGON_EXTENT, MIN_POLYGON_EXTENT};
+use crate::shape::{MAX_POLYGON_EXTENT, MIN_POLYGON_EXTENT, disc_outline};
 
 mod scan;
 #[cfg(feature = "serde")]
@@ -370,19 +370,11 @@ impl Footprint {
     }
 
     /// The outline in the robot's frame, counter-clockwise; a disc as
-    /// `disc_segments` vertices (at least 3). For plotting.
+    /// `disc_segments` vertices, clamped to
+    /// `3..=`[`MAX_POLYGON_SIDES`](crate::MAX_POLYGON_SIDES). For plotting.
     pub fn outline(&self, disc_segments: usize) -> Vec<Point> {
         match &self.kind {
-            Kind::Disc(b) => {
-                let n = disc_segments.max(3);
-                let step = core::f64::consts::TAU / n as f64;
-                (0..n)
-                    .map(|i| {
-                        let a = step * i as f64;
-                        Point::new(b.radius * libm::cos(a), b.radius * libm::sin(a))
-                    })
-                    .collect()
-            }
+            Kind::Disc(b) => disc_outline(b.radius, disc_segments),
             Kind::Polygon { vertices, .. } => vertices.clone(),
         }
     }

@@ -1,5 +1,7 @@
 //! The bit-packed binary occupancy grid.
 
+use ddmr_kinematics::validate::{Expected, ParamError};
+
 use crate::Point;
 use crate::distance::DistanceField;
 use crate::error::{GridError, finite, non_negative, positive};
@@ -47,6 +49,33 @@ pub struct OccupancyGrid {
     bits: Vec<u64>,
 }
 
+/// Whether the map's far edge along one axis, `origin + cells x
+/// resolution`, is finite; the error names the value that makes it
+/// overflow: the resolution when `cells x resolution` does, else the origin.
+#[allow(clippy::cast_precision_loss)] // cell counts are at most MAX_CELLS
+fn extent_is_finite(axis: &'static str, cells: usize, resolution: f64, origin: f64) -> Result<(), ParamError> {
+    let extent = cells as f64 * resolution;
+    if !extent.is_finite() {
+        return Err(ParamError::new(
+            "resolution",
+            resolution,
+            Expected::AtMost {
+                max: f64::MAX / cells as f64,
+            },
+            "the map's cells x resolution overflows: pass the cell size in metres per cell, e.g. 0.05",
+        ));
+    }
+    if !(origin + extent).is_finite() {
+        return Err(ParamError::new(
+            if axis == "x" { "origin x" } else { "origin y" },
+            origin,
+            Expected::AtMost { max: f64::MAX - extent },
+            "the map's far edge, origin + cells x resolution, overflows: pass the origin in metres",
+        ));
+    }
+    Ok(())
+}
+
 impl OccupancyGrid {
     /// An all-free grid.
     ///
@@ -76,8 +105,8 @@ impl OccupancyGrid {
         finite("origin y", origin.y)?;
         let inv_resolution = 1.0 / resolution;
         finite("1 / resolution", inv_resolution)?;
-        finite("map extent x", origin.x + width as f64 * resolution)?;
-        finite("map extent y", origin.y + height as f64 * resolution)?;
+        extent_is_finite("x", width, resolution, origin.x)?;
+        extent_is_finite("y", height, resolution, origin.y)?;
         Ok(Self {
             width,
             height,

@@ -15,8 +15,43 @@ mod hull;
 mod serde_impl;
 
 /// The most sides [`ObstacleShape::regular_polygon`] accepts (more are
-/// indistinguishable from a disc at any map resolution).
+/// indistinguishable from a disc at any map resolution), and the most
+/// vertices a disc's outline has.
 pub const MAX_POLYGON_SIDES: usize = 4096;
+
+/// A disc of `radius` as `segments` vertices (clamped to
+/// `3..=MAX_POLYGON_SIDES`), counter-clockwise from angle 0: the outline of
+/// a disc obstacle and of a disc footprint.
+pub(crate) fn disc_outline(radius: f64, segments: usize) -> Vec<Point> {
+    let n = segments.clamp(3, MAX_POLYGON_SIDES);
+    // n <= 4096 converts exactly.
+    #[allow(clippy::cast_precision_loss)]
+    let step = core::f64::consts::TAU / n as f64;
+    (0..n)
+        .map(|i| {
+            #[allow(clippy::cast_precision_loss)]
+            let a = step * i as f64;
+            Point::new(radius * libm::cos(a), radius * libm::sin(a))
+        })
+        .collect()
+}
+
+/// `value` if it is at most [`MAX_POLYGON_EXTENT`] (a disc's radius, a
+/// rectangle's side): the scale beyond which parry's queries lose precision.
+pub(crate) fn at_most_extent(name: &'static str, value: f64, hint: &'static str) -> Result<f64, ParamError> {
+    if value <= MAX_POLYGON_EXTENT {
+        Ok(value)
+    } else {
+        Err(ParamError::new(
+            name,
+            value,
+            Expected::AtMost {
+                max: MAX_POLYGON_EXTENT,
+            },
+            hint,
+        ))
+    }
+}
 
 /// The smallest extent (largest vertex distance from the reference point),
 /// in metres, of a polygon [`ObstacleShape::convex_polygon`] accepts.
@@ -73,9 +108,15 @@ impl ObstacleShape {
     /// A disc of the given radius centred on the reference point.
     ///
     /// # Errors
-    /// [`GridError::Param`] for a bad radius.
+    /// [`GridError::Param`] for a radius that is not positive and finite,
+    /// or above [`MAX_POLYGON_EXTENT`].
     pub fn disc(radius: f64) -> Result<Self, GridError> {
         positive("radius", radius, "a disc obstacle needs a positive radius in metres")?;
+        at_most_extent(
+            "radius",
+            radius,
+            "a disc obstacle's radius is in metres at a physical scale",
+        )?;
         Ok(Self {
             kind: Kind::Disc(Ball::new(radius)),
             bounding_radius: radius,
@@ -86,7 +127,8 @@ impl ObstacleShape {
     /// metres centred on the reference point.
     ///
     /// # Errors
-    /// [`GridError::Param`] for a bad side.
+    /// [`GridError::Param`] for a side that is not positive and finite, or
+    /// above [`MAX_POLYGON_EXTENT`].
     pub fn rectangle(width: f64, height: f64) -> Result<Self, GridError> {
         positive("width", width, "a rectangle obstacle needs a positive width in metres")?;
         positive(
@@ -94,7 +136,20 @@ impl ObstacleShape {
             height,
             "a rectangle obstacle needs a positive height in metres",
         )?;
+        at_most_extent(
+            "width",
+            width,
+            "a rectangle obstacle's width is in metres at a physical scale",
+        )?;
+        at_most_extent(
+            "height",
+            height,
+            "a rectangle obstacle's height is in metres at a physical scale",
+        )?;
         let half = Vector::new(0.5 * width, 0.5 * height);
+        // The half-diagonal's square cannot overflow below the extent cap
+        // (2 x (5e99)^2 is far below f64::MAX), so `length` is exact enough
+        // and finite here.
         Ok(Self {
             kind: Kind::Rectangle(Cuboid::new(half)),
             bounding_radius: half.length(),
@@ -225,20 +280,11 @@ impl ObstacleShape {
     }
 
     /// The shape's outline vertices in its own frame (counter-clockwise); a
-    /// disc is approximated by `disc_segments` vertices (at least 3). For
-    /// plotting.
+    /// disc is approximated by `disc_segments` vertices, clamped to
+    /// `3..=`[`MAX_POLYGON_SIDES`]. For plotting.
     pub fn outline(&self, disc_segments: usize) -> Vec<Point> {
         match &self.kind {
-            Kind::Disc(b) => {
-                let n = disc_segments.max(3);
-                let step = core::f64::consts::TAU / n as f64;
-                (0..n)
-                    .map(|i| {
-                        let a = step * i as f64;
-                        Point::new(b.radius * libm::cos(a), b.radius * libm::sin(a))
-                    })
-                    .collect()
-            }
+            Kind::Disc(b) => disc_outline(b.radius, disc_segments),
             Kind::Rectangle(c) => {
                 let h = c.half_extents;
                 vec![

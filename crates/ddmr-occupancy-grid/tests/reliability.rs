@@ -210,3 +210,58 @@ fn a_nominal_speed_that_overflows_arrival_times_is_rejected() {
     }
     assert_eq!(req.clone().with_nominal_speed(1e-6).validate(), Ok(()));
 }
+
+// ---- outlines and extents of discs and rectangles ----
+
+#[test]
+fn disc_outlines_are_capped_and_stay_on_the_circle() {
+    use ddmr_occupancy_grid::{Footprint, MAX_POLYGON_SIDES};
+    let shape = ObstacleShape::disc(2.0).unwrap().outline(usize::MAX);
+    let robot = Footprint::disc(2.0).unwrap().outline(1 << 40);
+    for outline in [shape, robot] {
+        assert_eq!(outline.len(), MAX_POLYGON_SIDES);
+        for p in &outline {
+            assert!((p.coords.norm() - 2.0).abs() < 1e-12, "{p:?}");
+        }
+    }
+    assert_eq!(ObstacleShape::disc(1.0).unwrap().outline(0).len(), 3);
+}
+
+#[test]
+fn disc_and_rectangle_extents_are_capped_with_a_named_error() {
+    use ddmr_occupancy_grid::MAX_POLYGON_EXTENT;
+    let named = |r: Result<ObstacleShape, GridError>, name: &str| match r {
+        Err(GridError::Param(p)) => assert_eq!(p.name, name, "{p}"),
+        other => panic!("expected a Param error naming {name}, got {other:?}"),
+    };
+    named(ObstacleShape::rectangle(2e154, 2e154), "width");
+    named(ObstacleShape::rectangle(1.0, f64::MAX), "height");
+    named(ObstacleShape::disc(f64::MAX), "radius");
+    // At the cap the half-diagonal is finite and exact to rounding.
+    let r = ObstacleShape::rectangle(MAX_POLYGON_EXTENT, MAX_POLYGON_EXTENT)
+        .unwrap()
+        .bounding_radius();
+    let expected = 0.5 * MAX_POLYGON_EXTENT * std::f64::consts::SQRT_2;
+    assert!(r.is_finite() && ((r - expected) / expected).abs() < 1e-15, "{r}");
+    assert_eq!(
+        ObstacleShape::disc(MAX_POLYGON_EXTENT).unwrap().bounding_radius(),
+        MAX_POLYGON_EXTENT
+    );
+}
+
+#[test]
+fn an_overflowing_map_extent_names_the_resolution_or_the_origin() {
+    match OccupancyGrid::new(10, 10, f64::MAX, Point::origin()) {
+        Err(GridError::Param(p)) => {
+            assert_eq!(p.name, "resolution", "{p}");
+            assert_eq!(p.value, f64::MAX);
+            assert!(!p.to_string().contains("pass a finite value"), "{p}");
+        }
+        other => panic!("expected the resolution named, got {other:?}"),
+    }
+    match OccupancyGrid::new(10, 10, 1e300, Point::new(0.0, f64::MAX)) {
+        Err(GridError::Param(p)) => assert_eq!(p.name, "origin y", "{p}"),
+        other => panic!("expected the origin named, got {other:?}"),
+    }
+    assert!(OccupancyGrid::new(10, 10, 1e300, Point::origin()).is_ok());
+}
