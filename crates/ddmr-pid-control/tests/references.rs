@@ -142,3 +142,21 @@ fn path_reference_from_planner_style_poses() {
     assert!(p.sample(1.0).v > 0.0);
     assert!(p.sample(p.travel_time() - 0.1).v < 0.0);
 }
+
+#[test]
+fn a_speed_or_acceleration_whose_travel_time_overflows_is_named() {
+    use ddmr_kinematics::{Path, Point};
+    use ddmr_pid_control::ControlError;
+    let path = Path::from_points(&[Point::new(0.0, 0.0), Point::new(1.0, 0.0)], 0.0, 1.0).expect("a valid path");
+    match PathReference::new(&path, 5e-324) {
+        Err(ControlError::Param(p)) => assert_eq!(p.name, "speed", "{p}"),
+        other => panic!("expected an error naming speed, got {other:?}"),
+    }
+    let reference = PathReference::new(&path, 0.2).expect("a valid speed");
+    assert!((reference.travel_time() - 5.0).abs() < 1e-12);
+    // The smallest acceleration still gives a finite (if huge) travel time.
+    let crawling = reference.clone().with_acceleration(5e-324).expect("finite timing");
+    assert!(crawling.travel_time().is_finite() && crawling.end_time().is_finite());
+    let ramped = reference.with_acceleration(0.5).expect("a valid acceleration");
+    assert!(ramped.travel_time().is_finite() && ramped.travel_time() > 5.0);
+}

@@ -1,5 +1,6 @@
 //! A reference along a polyline path at a speed profile.
 
+use ddmr_kinematics::validate::{Expected, ParamError};
 use ddmr_kinematics::{Path, Pose2, normalize_angle};
 
 use super::{Reference, ReferenceSample};
@@ -170,6 +171,7 @@ impl PathReference {
             .collect();
         let merged = Path::new(kept, kept_directions, kept_times)?;
         let profile = Profile::new(merged.length(), speed, None);
+        finite_timing(&profile, merged.start_time(), "speed", speed)?;
         Ok(Self {
             start_time: merged.start_time(),
             path: merged,
@@ -200,8 +202,10 @@ impl PathReference {
             acceleration,
             "pass the largest acceleration in m/s², e.g. 0.5",
         )?;
+        let profile = Profile::new(self.profile.length, self.speed, Some(acceleration));
+        finite_timing(&profile, self.start_time, "acceleration", acceleration)?;
         self.acceleration = Some(acceleration);
-        self.profile = Profile::new(self.profile.length, self.speed, self.acceleration);
+        self.profile = profile;
         Ok(self)
     }
 
@@ -230,6 +234,23 @@ impl PathReference {
     pub fn end_time(&self) -> f64 {
         self.start_time + self.profile.total_time
     }
+}
+
+/// Whether `profile`'s travel time, and the end time from `start_time`,
+/// are finite; the error names the parameter (`speed` or `acceleration`)
+/// too small for the path's length.
+fn finite_timing(profile: &Profile, start_time: f64, name: &'static str, value: f64) -> Result<(), ControlError> {
+    if profile.total_time.is_finite() && (start_time + profile.total_time).is_finite() {
+        return Ok(());
+    }
+    Err(ControlError::Param(ParamError::new(
+        name,
+        value,
+        Expected::AtLeast {
+            min: profile.length / f64::MAX,
+        },
+        "the path's travel time overflows: pass the speed in m/s (e.g. 0.2) and the acceleration in m/s² (e.g. 0.5)",
+    )))
 }
 
 impl Reference for PathReference {
