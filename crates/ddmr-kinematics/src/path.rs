@@ -383,12 +383,20 @@ impl Path {
             .collect();
         let total: f64 = parts.iter().sum::<f64>() + 1.0;
         if total.is_nan() || total > max {
+            // Each segment takes at most `d / spacing + 1` parts, so any
+            // spacing of at least `length / (max - poses)` fits: the
+            // smallest one named is one that works, above the one refused.
+            #[allow(clippy::cast_precision_loss)] // pose counts are far below 2^53
+            let room = max - self.poses.len() as f64;
+            let min = if room > 0.0 {
+                self.length() / room
+            } else {
+                f64::INFINITY
+            };
             return Err(ParamError::new(
                 "spacing",
                 spacing,
-                validate::Expected::AtLeast {
-                    min: self.length() / max,
-                },
+                validate::Expected::AtLeast { min },
                 "the resampled path would have more than 1e8 poses; use a larger spacing",
             )
             .into());

@@ -110,3 +110,21 @@ fn normalize_huge_and_boundary_angles() {
     let p = Pose2::new(0.0, 0.0, -PI);
     assert_eq!(p.theta, PI);
 }
+
+proptest! {
+    /// A refused resampling spacing names a spacing above it that fits:
+    /// `length / (1e8 - poses)`, where at most 1e8 resampled poses result
+    /// (each segment takes at most `d / spacing + 1` parts).
+    #[test]
+    fn a_refused_spacing_names_one_that_fits(length in 1e-3f64..1e3, spacing_exp in -12i32..-7) {
+        use ddmr_kinematics::{KinematicsError, Path, Point, validate::Expected};
+        let path = Path::from_points(&[Point::new(0.0, 0.0), Point::new(length, 0.0), Point::new(length, length)], 0.0, 1.0).unwrap();
+        let spacing = 10f64.powi(spacing_exp) * length;
+        if let Err(KinematicsError::Param(p)) = path.resample(spacing) {
+            let Expected::AtLeast { min } = p.expected else { panic!("{p}") };
+            prop_assert!(min > spacing, "{p}");
+            let parts: f64 = [length, length].iter().map(|d| (d / min).ceil()).sum::<f64>() + 1.0;
+            prop_assert!(parts <= 1e8, "{p}: {parts} poses");
+        }
+    }
+}
