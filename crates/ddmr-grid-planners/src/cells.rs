@@ -71,7 +71,7 @@ impl Default for GridSearchConfig {
 impl GridSearchConfig {
     /// The cost penalty `p` (default 0: costs ignored): a connection of
     /// length `L` costs `L + p / 252 * (its cost integrated along it)`
-    /// ([`Costmap::cost_along`](ddmr::occupancy_grid::Costmap::cost_along) on
+    /// ([`Costmap::cost_along`](ddmr_occupancy_grid::Costmap::cost_along) on
     /// [`World::costmap`]), which is `L (1 + p c / 252)` through cells of
     /// one cost `c`: Nav2 Smac's traversal cost with its `cost_penalty`
     /// (nav2_smac_planner, `NodeHybrid::getTraversalCost`: the travel
@@ -323,7 +323,7 @@ impl<'a, 'w> CellSpace<'a, 'w> {
     ///
     /// The connection is cut into equal pieces of at most [`MOVING_PIECE`],
     /// timed by linear interpolation; a piece that no obstacle's swept
-    /// bounding circle can reach ([`MovingObstacle::may_collide_along`](ddmr::occupancy_grid::MovingObstacle::may_collide_along))
+    /// bounding circle can reach ([`MovingObstacle::may_collide_along`](ddmr_occupancy_grid::MovingObstacle::may_collide_along))
     /// is clear, any other is checked with [`World::segment_is_free_at`].
     /// So a long sight line far from every obstacle costs a few bounding
     /// tests rather than a state every validation distance.

@@ -33,7 +33,7 @@ use ddmr_search::{BestFirstSearch, Node, SearchProblem, Successors};
 ///
 /// **Costs.** With a cost penalty ([`GridSearchConfig::with_cost_penalty`])
 /// a step costs its length plus the penalty times the cost along it, in
-/// the world's cost layer ([`World::costmap`](ddmr::occupancy_grid::World::costmap)): half
+/// the world's cost layer ([`World::costmap`](ddmr_occupancy_grid::World::costmap)): half
 /// a step in each of its two cells. The octile distance stays a lower
 /// bound, so the path is a cheapest one on that graph: it keeps off walls
 /// where a detour is cheaper than the inflation it would cross. Path
@@ -48,12 +48,12 @@ use ddmr_search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// grid being finite).
 ///
 /// **Moving obstacles.** Each step is checked with
-/// [`World::segment_is_free_at`](ddmr::occupancy_grid::World::segment_is_free_at) at the
+/// [`World::segment_is_free_at`](ddmr_occupancy_grid::World::segment_is_free_at) at the
 /// arrival times its path length implies (`start_time + length /
 /// nominal_speed`), so the path avoids where the obstacles will be, and its
 /// times are those it was checked at. A cell is expanded once, at its
 /// earliest arrival: the search never waits, so an obstacle crossing the
-/// only corridor can make it report [`StopReason::Exhausted`](ddmr::occupancy_grid::StopReason::Exhausted) although
+/// only corridor can make it report [`StopReason::Exhausted`](ddmr_occupancy_grid::StopReason::Exhausted) although
 /// waiting would have worked.
 ///
 /// ```

@@ -33,7 +33,7 @@
 //!
 //! ## Related crates
 //!
-//! The world, the [`Planner`](ddmr::occupancy_grid::Planner) trait and the
+//! The world, the [`Planner`](ddmr_occupancy_grid::Planner) trait and the
 //! registry types are [`ddmr_occupancy_grid`]'s; the sampling planners and
 //! Hybrid A* are in [`ddmr-sampling-planners`](https://docs.rs/ddmr-sampling-planners)
 //! and [`ddmr-hybrid-astar`](https://docs.rs/ddmr-hybrid-astar); the facade

@@ -34,8 +34,8 @@ use ddmr_search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// **Costs.** With a cost penalty ([`GridSearchConfig::with_cost_penalty`])
 /// every connection, the line-of-sight ones included, costs its length
 /// plus the penalty times the cost integrated along it over the cells it
-/// crosses ([`Costmap::cost_along`](ddmr::occupancy_grid::Costmap::cost_along) on
-/// [`World::costmap`](ddmr::occupancy_grid::World::costmap)), so a shortcut through an
+/// crosses ([`Costmap::cost_along`](ddmr_occupancy_grid::Costmap::cost_along) on
+/// [`World::costmap`](ddmr_occupancy_grid::World::costmap)), so a shortcut through an
 /// inflated zone pays for every cell of it. The triangle inequality then
 /// no longer makes the parent's connection the cheaper one: both are
 /// priced and the cheaper one that is free is taken. Path lengths and
