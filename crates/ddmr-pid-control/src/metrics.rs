@@ -1,6 +1,8 @@
 //! Performance metrics: integral criteria (ISE, eq. 23/24; IAE; ITAE), mean
 //! and RMS tracking errors, and step-response characteristics.
 
+use ddmr_kinematics::validate::{Expected, ParamError};
+
 use crate::ControlError;
 use crate::error::{finite, positive};
 
@@ -179,7 +181,10 @@ pub const SETTLING_BAND: f64 = 0.02;
 /// # Errors
 /// [`ControlError::LengthMismatch`], [`ControlError::TooShort`] (fewer than
 /// two samples), [`ControlError::Param`] (a time, value, `initial` or
-/// `target`), [`ControlError::NotIncreasing`], [`ControlError::ZeroStep`].
+/// `target` that is not finite, a step `target - initial` that overflows,
+/// or a value whose normalised response `(y - initial) / (target -
+/// initial)` does), [`ControlError::NotIncreasing`],
+/// [`ControlError::ZeroStep`].
 pub fn step_metrics(times: &[f64], values: &[f64], initial: f64, target: f64) -> Result<StepMetrics, ControlError> {
     if times.len() != values.len() {
         return Err(ControlError::LengthMismatch {
@@ -209,7 +214,25 @@ pub fn step_metrics(times: &[f64], values: &[f64], initial: f64, target: f64) ->
         }
     }
     let span = target - initial;
+    if !span.is_finite() {
+        return Err(ControlError::Param(ParamError::new(
+            "target",
+            target,
+            Expected::AtMost {
+                max: initial + f64::MAX,
+            },
+            "the step target - initial overflows: give initial and target on a physical scale",
+        )));
+    }
     let norm = |y: f64| (y - initial) / span;
+    if let Some(&y) = values.iter().find(|&&y| !norm(y).is_finite()) {
+        return Err(ControlError::Param(ParamError::new(
+            "values",
+            y,
+            Expected::Finite,
+            "a value's distance from initial, relative to the step, overflows: give the response on the step's scale",
+        )));
+    }
     let t0 = times[0];
     let crossing = |level: f64| -> Option<f64> {
         let k = values.iter().position(|&y| norm(y) >= level)?;

@@ -122,3 +122,21 @@ fn matches_python_control_step_info() {
     }
     assert_eq!(rows, 40);
 }
+
+#[test]
+fn an_overflowing_step_or_response_is_a_named_error_not_nan() {
+    use ddmr_pid_control::{ControlError, step_metrics};
+    let t = [0.0, 1.0, 2.0];
+    let name = |r: Result<_, ControlError>| match r {
+        Err(ControlError::Param(p)) => p.name,
+        other => panic!("expected a parameter error, got {other:?}"),
+    };
+    assert_eq!(name(step_metrics(&t, &[0.0, 1.0, 1.0], -f64::MAX, f64::MAX)), "target");
+    assert_eq!(
+        name(step_metrics(&t, &[-1e308, -0.6e308, 1e308], -1e308, -0.5e308)),
+        "values"
+    );
+    // Huge but representable steps still give finite metrics.
+    let m = step_metrics(&t, &[0.0, 1e308, 1e308], 0.0, 1e308).expect("valid");
+    assert!(m.settling_time.is_some_and(f64::is_finite) && m.rise_time.is_some_and(f64::is_finite));
+}
