@@ -139,9 +139,28 @@ impl Segment {
     }
 
     /// The pose reached from `from` after driving `s` metres of this segment
-    /// (`s` is clamped into `[0, length]`).
-    #[must_use]
-    pub fn advance(&self, from: Pose2, s: f64, turning_radius: f64) -> Pose2 {
+    /// (`s` is clamped into `[0, length]`, so `-inf` is the start and
+    /// `+inf` the end) on arcs of `turning_radius` metres.
+    ///
+    /// # Errors
+    /// [`HybridAStarError::Param`](crate::HybridAStarError::Param) naming
+    /// `s` when it is NaN, or `turning_radius` when it is not finite and
+    /// positive.
+    pub fn advance(&self, from: Pose2, s: f64, turning_radius: f64) -> Result<Pose2, crate::HybridAStarError> {
+        if s.is_nan() {
+            ddmr_kinematics::validate::finite("s", s)?;
+        }
+        ddmr_kinematics::validate::positive(
+            "turning_radius",
+            turning_radius,
+            "the turning radius is a positive number of metres",
+        )?;
+        Ok(self.advance_unchecked(from, s, turning_radius))
+    }
+
+    /// [`Segment::advance`] with a radius the caller has checked (a
+    /// curve's own, validated when it was built) and `s` not NaN.
+    pub(crate) fn advance_unchecked(&self, from: Pose2, s: f64, turning_radius: f64) -> Pose2 {
         let d = self.direction.sign() * s.clamp(0.0, self.length);
         advance_signed(from, self.kind, d, turning_radius)
     }
@@ -317,7 +336,7 @@ mod tests {
     fn left_quarter_circle() {
         // A quarter of a circle of radius 2.
         let seg = Segment::new(SegmentKind::Left, Direction::Forward, PI).expect("valid length");
-        let p = seg.advance(Pose2::default(), seg.length, 2.0);
+        let p = seg.advance(Pose2::default(), seg.length, 2.0).unwrap();
         assert_abs_diff_eq!(p.x, 2.0, epsilon = 1e-12);
         assert_abs_diff_eq!(p.y, 2.0, epsilon = 1e-12);
         assert_abs_diff_eq!(p.theta, PI / 2.0, epsilon = 1e-12);
@@ -328,7 +347,7 @@ mod tests {
         // Backing up on a right arc of radius 1 for a quarter turn from the origin
         // ends behind the robot, to its right, heading turned counter-clockwise.
         let seg = Segment::new(SegmentKind::Right, Direction::Reverse, PI / 2.0).expect("valid length");
-        let p = seg.advance(Pose2::default(), seg.length, 1.0);
+        let p = seg.advance(Pose2::default(), seg.length, 1.0).unwrap();
         assert_abs_diff_eq!(p.x, -1.0, epsilon = 1e-12);
         assert_abs_diff_eq!(p.y, -1.0, epsilon = 1e-12);
         assert_abs_diff_eq!(p.theta, PI / 2.0, epsilon = 1e-12);
@@ -338,7 +357,7 @@ mod tests {
     #[test]
     fn straight_in_reverse() {
         let seg = Segment::new(SegmentKind::Straight, Direction::Reverse, 3.0).expect("valid length");
-        let p = seg.advance(Pose2::new(1.0, 1.0, PI / 2.0), 2.0, 1.0);
+        let p = seg.advance(Pose2::new(1.0, 1.0, PI / 2.0), 2.0, 1.0).unwrap();
         assert_abs_diff_eq!(p.x, 1.0, epsilon = 1e-12);
         assert_abs_diff_eq!(p.y, -1.0, epsilon = 1e-12);
     }

@@ -186,7 +186,22 @@ fn segment_lengths_are_checked() {
         (seg.kind(), seg.direction(), seg.length()),
         (SegmentKind::Right, Direction::Reverse, 2.0)
     );
-    for s in [f64::NAN, -1.0, 1.0, f64::INFINITY] {
-        let _ = seg.advance(Pose2::default(), s, 1.0);
+    let name = |r: Result<Pose2, HybridAStarError>| match r {
+        Err(HybridAStarError::Param(p)) => p.name,
+        other => panic!("expected a parameter error, got {other:?}"),
+    };
+    assert_eq!(name(seg.advance(Pose2::default(), f64::NAN, 1.0)), "s");
+    for radius in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert_eq!(name(seg.advance(Pose2::default(), 1.0, radius)), "turning_radius");
     }
+    // s is clamped: before the start is the start, past the end the end.
+    let start = Pose2::new(1.0, 2.0, 0.3);
+    assert_eq!(seg.advance(start, -1.0, 1.0).unwrap(), start);
+    let end = seg.advance(start, 2.0, 1.0).unwrap();
+    assert_eq!(seg.advance(start, f64::INFINITY, 1.0).unwrap(), end);
+    // Two metres right in reverse on a unit circle: the heading turns by +2 rad.
+    assert!(
+        (ddmr_kinematics::normalize_angle(end.theta - start.theta) - 2.0).abs() < 1e-12,
+        "{end:?}"
+    );
 }

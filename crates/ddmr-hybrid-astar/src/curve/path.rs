@@ -154,9 +154,9 @@ impl Chain {
         let mut left = s;
         for seg in self.segments() {
             if left <= seg.length {
-                return seg.advance(pose, left, self.radius);
+                return seg.advance_unchecked(pose, left, self.radius);
             }
-            pose = seg.advance(pose, seg.length, self.radius);
+            pose = seg.advance_unchecked(pose, seg.length, self.radius);
             left -= seg.length;
         }
         self.goal
@@ -239,6 +239,6 @@ impl Chain {
     pub fn integrated_end(&self) -> Pose2 {
         self.segments()
             .iter()
-            .fold(self.start, |p, seg| seg.advance(p, seg.length, self.radius))
+            .fold(self.start, |p, seg| seg.advance_unchecked(p, seg.length, self.radius))
     }
 }
