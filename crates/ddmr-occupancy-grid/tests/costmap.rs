@@ -146,3 +146,55 @@ fn cost_layers_are_saved_and_loaded_from_disk() {
     assert!(matches!(costs.save(&dir, "../x"), Err(MapError::ImageName { .. })));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The cost along a segment by fine sampling: midpoints of `n` equal
+/// pieces, each weighted by its length (cells off the map are lethal).
+fn sampled_cost(costs: &Costmap, a: Point, b: Point, n: u32) -> f64 {
+    let len = (b - a).norm();
+    (0..n)
+        .map(|i| {
+            let t = (f64::from(i) + 0.5) / f64::from(n);
+            f64::from(costs.cost_at(a + (b - a) * t)) * len / f64::from(n)
+        })
+        .sum()
+}
+
+#[test]
+fn far_off_map_segments_end_at_once_and_count_their_outside_as_lethal() {
+    let costs = Costmap::from_costs(3, 1, 1.0, Point::origin(), vec![0, 100, 10]).unwrap();
+    let lethal = 254.0;
+    // 2e15 m of which 3 m on the map (costing 0 + 100 + 10).
+    let c = costs.cost_along(Point::new(-1e15, 0.5), Point::new(1e15, 0.5));
+    let expected = lethal * (2e15 - 3.0) + 110.0;
+    assert!(((c - expected) / expected).abs() < 1e-12, "{c} vs {expected}");
+    for far in [1e19, 1e300] {
+        let c = costs.cost_along(Point::new(-far, 0.5), Point::new(far, 0.5));
+        assert!(c.is_finite() && c > 0.0, "{c}");
+    }
+    let (a, b) = (Point::new(1e300, 0.5), Point::new(1e300 + 1e285, 0.5));
+    let c = costs.cost_along(a, b);
+    let expected = lethal * (b.x - a.x);
+    assert!((c - expected).abs() <= 1e-12 * expected, "{c} vs {expected}");
+    assert_eq!(
+        costs.cost_along(Point::new(-f64::MAX, 0.5), Point::new(f64::MAX, 0.5)),
+        f64::INFINITY
+    );
+}
+
+proptest! {
+    /// Segments with ends off the map agree with fine sampling.
+    #[test]
+    fn clipped_segments_match_fine_sampling(
+        ax in -3.0f64..7.0, ay in -3.0f64..6.0, bx in -3.0f64..7.0, by in -3.0f64..6.0,
+        seed in 0u64..1000,
+    ) {
+        let costs_vec: Vec<u8> = (0..12u64).map(|i| ((seed * 31 + i * 17) % 253) as u8).collect();
+        let costs = Costmap::from_costs(4, 3, 1.0, Point::origin(), costs_vec).unwrap();
+        let (a, b) = (Point::new(ax, ay), Point::new(bx, by));
+        let exact = costs.cost_along(a, b);
+        let sampled = sampled_cost(&costs, a, b, 20_000);
+        // Each sample misplaces at most a cell boundary's worth per crossing.
+        let tolerance = 254.0 * (b - a).norm() * 40.0 / 20_000.0 + 1e-9;
+        prop_assert!((exact - sampled).abs() <= tolerance, "{exact} vs {sampled}");
+    }
+}

@@ -15,7 +15,10 @@ impl Costmap {
     /// An exact cell traversal (Amanatides and Woo, "A Fast Voxel
     /// Traversal Algorithm for Ray Tracing", Eurographics 1987): one step
     /// per cell boundary crossed, at most the cells between the two ends
-    /// plus two.
+    /// plus two. A segment with an end off the map is first clipped to the
+    /// map (Liang and Barsky), and its parts outside count as lethal by
+    /// their length, so the steps never exceed the map's cells across,
+    /// however far away the ends are.
     ///
     /// ```
     /// use ddmr_occupancy_grid::{Costmap, Point};
@@ -38,6 +41,60 @@ impl Costmap {
         if len == 0.0 {
             return 0.0;
         }
+        #[allow(clippy::cast_precision_loss)] // at most MAX_CELLS cells a side
+        let (w, h) = (self.width as f64, self.height as f64);
+        let on_map = |x: f64, y: f64| (0.0..=w).contains(&x) && (0.0..=h).contains(&y);
+        if !(on_map(ax, ay) && on_map(bx, by)) {
+            return self.cost_along_clipped([ax, ay, bx, by], len, w, h);
+        }
+        self.traverse([ax, ay, bx, by]) * len
+    }
+
+    /// [`Costmap::cost_along`] for a segment (in cell units) with an end
+    /// off the map: the part inside the map traversed, the rest lethal.
+    fn cost_along_clipped(&self, [ax, ay, bx, by]: [f64; 4], len: f64, w: f64, h: f64) -> f64 {
+        let outside = f64::from(LETHAL_OBSTACLE);
+        let (dx, dy) = (bx - ax, by - ay);
+        // The caller's length squares the sides and overflows above about
+        // 1e154 m; hypot does not.
+        let len = if len.is_finite() {
+            len
+        } else {
+            libm::hypot(dx, dy) / self.inv_resolution
+        };
+        if !(dx.is_finite() && dy.is_finite() && len.is_finite()) {
+            // Ends so far apart that the map's part is negligible.
+            return outside * len;
+        }
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for (p, q) in [(-dx, ax), (dx, w - ax), (-dy, ay), (dy, h - ay)] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return outside * len;
+                }
+            } else if p < 0.0 {
+                t0 = t0.max(q / p);
+            } else {
+                t1 = t1.min(q / p);
+            }
+        }
+        if t0 >= t1 {
+            return outside * len;
+        }
+        // On the map's edge up to rounding: clamped onto it.
+        let inside = [
+            (ax + t0 * dx).clamp(0.0, w),
+            (ay + t0 * dy).clamp(0.0, h),
+            (ax + t1 * dx).clamp(0.0, w),
+            (ay + t1 * dy).clamp(0.0, h),
+        ];
+        self.traverse(inside) * ((t1 - t0) * len) + outside * ((1.0 - (t1 - t0)) * len)
+    }
+
+    /// The cells' costs along the segment `[ax, ay, bx, by]` (cell units,
+    /// both ends on the map or on its edge), weighted by the fraction of
+    /// the segment in each cell.
+    fn traverse(&self, [ax, ay, bx, by]: [f64; 4]) -> f64 {
         let (dx, dy) = (bx - ax, by - ay);
         let (mut ix, mut iy) = (floor(ax), floor(ay));
         let (end_x, end_y) = (floor(bx), floor(by));
@@ -72,7 +129,7 @@ impl Costmap {
             }
             t = t_next;
         }
-        sum * len
+        sum
     }
 
     /// The cost of cell `(ix, iy)`, [`LETHAL_OBSTACLE`] outside the map.
