@@ -60,24 +60,29 @@ impl ObstacleHeuristic {
         #[allow(clippy::cast_precision_loss)]
         let cell = inflated.resolution() * factor as f64;
         let origin = inflated.origin();
-        let mut dist = vec![f64::INFINITY; cw * ch];
-        let mut queue_bytes = 0;
         let gx = ((goal.x - origin.x) / cell).floor();
         let gy = ((goal.y - origin.y) / cell).floor();
         #[allow(clippy::cast_precision_loss)]
         let inside = gx >= 0.0 && gy >= 0.0 && gx < cw as f64 && gy < ch as f64;
-        if inside {
+        let (mut dist, queue_bytes) = if inside {
             // In range, so the casts are exact floors.
             #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
             let start = gy as usize * cw + gx as usize;
-            if free[start] {
-                let field = CostToGo::compute(&free, cw, ch, start, deadline).ok()?;
-                queue_bytes = field.peak_bytes();
-                dist = field.into_distances();
+            // A blocked goal cell gives a field infinite everywhere.
+            let field = CostToGo::compute(&free, cw, ch, start, deadline).ok()?;
+            let bytes = field.peak_bytes();
+            (field.into_distances(), bytes)
+        } else {
+            (vec![f64::INFINITY; cw * ch], 0)
+        };
+        // Cells to metres, a chunk at a time between looks at the clock.
+        for chunk in dist.chunks_mut(1 << 16) {
+            if expired(deadline) {
+                return None;
             }
-        }
-        for d in &mut dist {
-            *d *= cell;
+            for d in chunk {
+                *d *= cell;
+            }
         }
         Some(Self {
             width: cw,

@@ -44,6 +44,33 @@ fn heuristic_construction_honours_the_time_limit() {
     );
 }
 
+/// A 2048 x 2048 map at 1 m (full-resolution heuristic grid) with the goal
+/// walled off: the heuristic's grids alone take tens of milliseconds to
+/// fill, and are filled a chunk at a time between looks at the clock.
+#[test]
+fn heuristic_grids_are_filled_within_the_time_limit() {
+    let mut g = OccupancyGrid::new(2048, 2048, 1.0, Point::origin()).expect("valid grid");
+    for (a, b) in [
+        ((1400.0, 1400.0), (1600.0, 1405.0)),
+        ((1400.0, 1595.0), (1600.0, 1600.0)),
+        ((1400.0, 1400.0), (1405.0, 1600.0)),
+        ((1595.0, 1400.0), (1600.0, 1600.0)),
+    ] {
+        g.fill_rect(Point::new(a.0, a.1), Point::new(b.0, b.1), true).expect("in the map");
+    }
+    let world = World::new(g, 0.3).expect("valid radius");
+    for ms in [5, 20, 40] {
+        let limit = Duration::from_millis(ms);
+        let request = PlanRequest::new(&world, Pose2::new(10.0, 10.0, 0.0), Pose2::new(1500.0, 1500.0, 0.0))
+            .with_max_wall_time(limit);
+        let t = Instant::now();
+        let result = HybridAStar::new(HybridAStarConfig::default()).plan(&request);
+        let elapsed = t.elapsed();
+        assert!(elapsed < limit + SLACK, "limit {limit:?}, took {elapsed:?}");
+        assert!(matches!(result, Err(PlanError::NoPathFound { .. })), "{result:?}");
+    }
+}
+
 /// A 60 m x 20 m map with five staggered walls: a path whose smoothing
 /// took about 1.5 s in a debug build, after a search of about 0.1 s.
 fn slalom() -> World {

@@ -24,6 +24,25 @@ use std::time::Instant;
 /// Settled cells between two looks at the clock.
 const CLOCK_INTERVAL: usize = 1024;
 
+/// Cells filled, marked or copied between two looks at the clock: the
+/// grids of a large map take tens of milliseconds to touch (their pages
+/// are first faulted in here), so they are filled in chunks.
+const FILL_CHUNK: usize = 1 << 16;
+
+/// `n` copies of `value`, written a chunk at a time with a look at the
+/// clock before each; `None` when `deadline` passes first.
+fn filled<T: Copy>(n: usize, value: T, deadline: Option<Instant>) -> Option<Vec<T>> {
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        if expired(deadline) {
+            return None;
+        }
+        let k = FILL_CHUNK.min(n - out.len());
+        out.extend(std::iter::repeat_n(value, k));
+    }
+    Some(out)
+}
+
 /// Whether `deadline` has passed.
 fn expired(deadline: Option<Instant>) -> bool {
     deadline.is_some_and(|d| Instant::now() >= d)
@@ -127,7 +146,7 @@ impl CostToGo {
                 cells: free.len(),
             });
         }
-        let mut dist = vec![f64::INFINITY; free.len()];
+        let mut dist = filled(free.len(), f64::INFINITY, deadline).ok_or(CostToGoError::Deadline)?;
         let queue_bytes = if free[start] {
             dijkstra(free, width, height, start, &mut dist, deadline).ok_or(CostToGoError::Deadline)?
         } else {
@@ -267,11 +286,14 @@ fn dijkstra(
     const RING: usize = 4;
     let pw = w + 2 * PAD;
     let padded = |i: usize| (i / w + PAD) * pw + i % w + PAD;
-    let mut flags = vec![0u8; pw * (h + 2 * PAD)];
+    let mut flags = filled(pw * (h + 2 * PAD), 0u8, deadline)?;
     for (i, _) in free.iter().enumerate().filter(|&(_, &f)| f) {
+        if i.is_multiple_of(FILL_CHUNK) && expired(deadline) {
+            return None;
+        }
         flags[padded(i)] = FREE;
     }
-    let mut pdist = vec![f64::INFINITY; flags.len()];
+    let mut pdist = filled(flags.len(), f64::INFINITY, deadline)?;
     // Grid sizes are far below isize::MAX.
     #[allow(clippy::cast_possible_wrap)]
     let row = pw as isize;
@@ -342,7 +364,11 @@ fn dijkstra(
         ring[slot] = cells;
         bucket += 1;
     }
+    let rows_per_look = (FILL_CHUNK / w).max(1);
     for (y, out) in dist.chunks_exact_mut(w).enumerate() {
+        if y.is_multiple_of(rows_per_look) && expired(deadline) {
+            return None;
+        }
         let from = (y + PAD) * pw + PAD;
         out.copy_from_slice(&pdist[from..from + w]);
     }
