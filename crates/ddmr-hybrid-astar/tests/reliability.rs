@@ -56,7 +56,8 @@ fn heuristic_grids_are_filled_within_the_time_limit() {
         ((1400.0, 1400.0), (1405.0, 1600.0)),
         ((1595.0, 1400.0), (1600.0, 1600.0)),
     ] {
-        g.fill_rect(Point::new(a.0, a.1), Point::new(b.0, b.1), true).expect("in the map");
+        g.fill_rect(Point::new(a.0, a.1), Point::new(b.0, b.1), true)
+            .expect("in the map");
     }
     let world = World::new(g, 0.3).expect("valid radius");
     for ms in [5, 20, 40] {

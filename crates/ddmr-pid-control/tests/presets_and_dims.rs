@@ -77,6 +77,30 @@ fn the_objective_dimension_is_the_gain_count() {
     assert_eq!(Objective::evaluate(&pid, &gains[..5]), DIVERGED_COST);
 }
 
+/// A batch whose rows are not a cost's gain count gets, row by row, what
+/// `evaluate` gives each row (it was read as rows of the gain count).
+#[cfg(feature = "metaheuristics")]
+#[test]
+fn a_batch_of_another_dimension_gets_what_evaluate_gives_each_row() {
+    use ddmr_metaheuristics::{Batch, Objective};
+    let config = SimConfig::default().with_duration(1.0).expect("valid");
+    let pid = TrackingCost::new(robot(), &Circle::paper(), &config).expect("valid");
+    let kan = KanayamaCost::new(robot(), &Circle::paper(), &config).expect("valid");
+    let rows = [2.0, 0.5, 0.0, 6.0, 0.0, 0.1];
+    for dim in [1, 2, 3, 6] {
+        for (name, cost, gains) in [("PID", &pid as &dyn Objective, 6), ("Kanayama", &kan, 3)] {
+            let mut out = vec![0.0; rows.len() / dim];
+            cost.evaluate_batch(Batch::new(&rows, dim).expect("a valid batch"), &mut out);
+            for (row, value) in rows.chunks(dim).zip(&out) {
+                assert_eq!(value.to_bits(), cost.evaluate(row).to_bits(), "{name}, rows of {dim}");
+                if dim != gains {
+                    assert_eq!(*value, DIVERGED_COST, "{name}, rows of {dim}");
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn the_paper_presets_are_the_hbpo_rows_and_valid() {
     assert_eq!(

@@ -8,9 +8,8 @@ use ddmr_metaheuristics::{Batch, Objective};
 
 use super::{KanayamaCost, TrackingCost};
 
-/// Rows per parallel task: one full SIMD pass of the kernel. (It was 8,
-/// from when a pass was 8 lanes wide; with 16-lane passes every task was
-/// padded to twice its rows, so a parallel batch of 30 ran 64 lanes.)
+/// Rows per parallel task: one full SIMD pass of the kernel, so no task
+/// pads its rows to a pass.
 #[cfg(feature = "parallel")]
 const ROWS_PER_TASK: usize = super::batch::PASS;
 
@@ -18,7 +17,23 @@ const ROWS_PER_TASK: usize = super::batch::PASS;
 /// tasks of [`ROWS_PER_TASK`] rows on rayon's pool when the batch asks for
 /// parallel evaluation and the `parallel` feature is on. A row's value does
 /// not depend on its task, so both give the same bits.
-fn run_batch(batch: Batch<'_>, out: &mut [f64], run: &(dyn Fn(&[f64], &mut [f64]) + Sync)) {
+///
+/// A batch whose rows are not `gains` long gets, row by row, what
+/// `evaluate` gives such a point (`evaluate`'s diverged cost), as the
+/// trait's rule asks, instead of being read as rows of `gains`.
+fn run_batch(
+    batch: Batch<'_>,
+    out: &mut [f64],
+    gains: usize,
+    evaluate: &dyn Fn(&[f64]) -> f64,
+    run: &(dyn Fn(&[f64], &mut [f64]) + Sync),
+) {
+    if batch.dim() != gains {
+        for (row, o) in batch.positions().chunks(batch.dim().max(1)).zip(out.iter_mut()) {
+            *o = evaluate(row);
+        }
+        return;
+    }
     #[cfg(feature = "parallel")]
     if batch.parallel() {
         use rayon::prelude::*;
@@ -65,7 +80,11 @@ where
     }
 
     fn evaluate_batch(&self, batch: Batch<'_>, out: &mut [f64]) {
-        run_batch(batch, out, &|g, o| TrackingCost::evaluate_batch(self, g, o));
+        let evaluate = |x: &[f64]| TrackingCost::evaluate(self, x);
+        let gains = TrackingCost::gain_count(self);
+        run_batch(batch, out, gains, &evaluate, &|g, o| {
+            TrackingCost::evaluate_batch(self, g, o)
+        });
     }
 }
 
@@ -83,6 +102,10 @@ where
     }
 
     fn evaluate_batch(&self, batch: Batch<'_>, out: &mut [f64]) {
-        run_batch(batch, out, &|g, o| KanayamaCost::evaluate_batch(self, g, o));
+        let evaluate = |x: &[f64]| KanayamaCost::evaluate(self, x);
+        let gains = KanayamaCost::gain_count(self);
+        run_batch(batch, out, gains, &evaluate, &|g, o| {
+            KanayamaCost::evaluate_batch(self, g, o)
+        });
     }
 }
