@@ -53,9 +53,7 @@ fn poses(world: &World, seed: u64, keep: impl Fn(FootprintCheck) -> bool) -> Vec
 }
 
 fn pose_checks(c: &mut Criterion) {
-    let world = World::new(cluttered_grid(), 0.0)
-        .expect("valid world")
-        .with_footprint(robot());
+    let world = World::from_footprint(cluttered_grid(), robot());
     let decided = poses(&world, 1, FootprintCheck::by_clearance);
     let exact = poses(&world, 2, |k| !k.by_clearance() && k != FootprintCheck::OutsideMap);
     let mixed = poses(&world, 3, |_| true);

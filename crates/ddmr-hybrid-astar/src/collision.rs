@@ -341,9 +341,7 @@ mod tests {
         let mut g = OccupancyGrid::new(400, 100, 0.05, Point::origin()).expect("valid grid");
         g.fill_rect(Point::new(0.0, 0.0), Point::new(20.0, 1.0), true)
             .expect("in the map");
-        World::new(g, 0.0)
-            .expect("valid radius")
-            .with_footprint(Footprint::rectangle(1.0, 0.4).expect("valid footprint"))
+        World::from_footprint(g, Footprint::rectangle(1.0, 0.4).expect("valid footprint"))
     }
 
     #[test]
@@ -418,10 +416,7 @@ mod tests {
         )
         .expect("valid");
         let fp = Footprint::rectangle(1.0, 0.4).expect("valid");
-        let w = World::new(g.clone(), 0.0)
-            .expect("valid")
-            .with_footprint(fp)
-            .with_obstacle(o.clone());
+        let w = World::from_footprint(g.clone(), fp).with_obstacle(o.clone());
         let run = straight(Pose2::new(2.0, 10.0, 0.0), 14.0, 0.1);
         assert!(Checker::new(&w, 1.0).runs_free(&[run], 0.0));
         let disc = World::new(g.clone(), w.robot_radius())
@@ -444,9 +439,7 @@ mod tests {
         let mut g = OccupancyGrid::new(400, 200, 0.05, Point::origin()).expect("valid grid");
         g.fill_rect(Point::new(9.0, 2.5), Point::new(11.0, 7.5), true)
             .expect("in the map");
-        let w = World::new(g, 0.0)
-            .expect("valid radius")
-            .with_footprint(Footprint::rectangle(1.0, 0.5).expect("valid footprint"));
+        let w = World::from_footprint(g, Footprint::rectangle(1.0, 0.5).expect("valid footprint"));
         let request = PlanRequest::new(&w, Pose2::new(3.0, 5.0, 0.0), Pose2::new(17.0, 5.0, 0.0))
             .with_goal_tolerance(0.3)
             .with_goal_heading_tolerance(Some(0.2))

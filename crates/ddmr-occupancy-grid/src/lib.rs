@@ -19,9 +19,10 @@
 //!   [`World::segment_is_free_at`] and [`World::snapshot`];
 //! - [`Footprint`]: a disc or an oriented convex polygon (a rectangular
 //!   robot) that a [`World`] can carry instead of its disc
-//!   ([`World::with_footprint`]), checked by [`World::is_pose_free_at`]
-//!   through the distance field where it decides and by an exact polygon
-//!   test in between, and exactly against moving obstacles;
+//!   ([`World::from_footprint`], [`World::with_footprint`]), checked by
+//!   [`World::is_pose_free_at`] through the distance field where it
+//!   decides and by an exact polygon test in between, and exactly against
+//!   moving obstacles;
 //! - [`Costmap`]: a cost layer with the semantics of Nav2's inflation layer
 //!   ([`LETHAL_OBSTACLE`], [`INSCRIBED_INFLATED_OBSTACLE`], an exponential
 //!   decay by the [`InflationConfig`]'s cost scaling factor, a policy for

@@ -6,13 +6,14 @@ use ddmr_kinematics::{Path, Pose2};
 use std::sync::{Arc, OnceLock};
 
 use crate::Point;
-use crate::cost::{Costmap, InflationConfig, same_geometry};
+use crate::cost::Costmap;
 use crate::distance::DistanceField;
-use crate::error::{GridError, PlanError, non_negative};
+use crate::error::PlanError;
 use crate::footprint::{Footprint, FootprintCheck};
 use crate::grid::OccupancyGrid;
 use crate::motion::MovingObstacle;
 
+mod build;
 mod shared;
 use shared::StaticMap;
 
@@ -37,7 +38,8 @@ use shared::StaticMap;
 /// ## Footprints
 ///
 /// A world can carry a [`Footprint`] instead of a disc
-/// ([`World::with_footprint`]), e.g. a rectangular robot. The
+/// ([`World::from_footprint`], or [`World::with_footprint`] on a world
+/// built before), e.g. a rectangular robot. The
 /// heading-free queries above then check the footprint swept through every
 /// heading, its circumscribed disc: [`World::robot_radius`] is the
 /// circumscribed radius, and the inflated grid is inflated by it, so every
@@ -90,148 +92,6 @@ pub struct World {
 }
 
 impl World {
-    /// A world with no moving obstacles.
-    ///
-    /// # Errors
-    /// [`GridError::Param`] for a bad radius.
-    pub fn new(grid: OccupancyGrid, robot_radius: f64) -> Result<Self, GridError> {
-        non_negative(
-            "robot_radius",
-            robot_radius,
-            "the robot radius is in metres; use 0 for a point robot",
-        )?;
-        let map = Arc::new(StaticMap::new(grid));
-        let inflated = map.inflated(robot_radius);
-        Ok(Self {
-            map,
-            inflated,
-            robot_radius,
-            footprint: Footprint::disc_unchecked(robot_radius),
-            obstacles: Vec::new(),
-            costmap: None,
-            derived_costs: OnceLock::new(),
-        })
-    }
-
-    /// The same world with one more moving obstacle.
-    #[must_use]
-    pub fn with_obstacle(mut self, obstacle: MovingObstacle) -> Self {
-        self.obstacles.push(obstacle);
-        self
-    }
-
-    /// The same world with more moving obstacles.
-    #[must_use]
-    pub fn with_obstacles(mut self, obstacles: impl IntoIterator<Item = MovingObstacle>) -> Self {
-        self.obstacles.extend(obstacles);
-        self
-    }
-
-    /// Adds a moving obstacle.
-    pub fn add_obstacle(&mut self, obstacle: MovingObstacle) {
-        self.obstacles.push(obstacle);
-    }
-
-    /// The same world for a disc robot of another radius (recomputes the
-    /// inflated grid; a footprint set before is replaced by the disc).
-    ///
-    /// # Errors
-    /// As [`World::new`].
-    pub fn with_robot_radius(mut self, robot_radius: f64) -> Result<Self, GridError> {
-        non_negative(
-            "robot_radius",
-            robot_radius,
-            "the robot radius is in metres; use 0 for a point robot",
-        )?;
-        self.robot_radius = robot_radius;
-        self.footprint = Footprint::disc_unchecked(robot_radius);
-        self.inflated = self.map.inflated(robot_radius);
-        self.derived_costs = OnceLock::new();
-        Ok(self)
-    }
-
-    /// The same world for the robot grown by `padding` metres on every
-    /// side, a safety margin: a disc robot's radius grows by `padding`
-    /// (`with_robot_radius(robot_radius + padding)`), a footprint becomes
-    /// [`Footprint::padded`]`(padding)` (Nav2's `footprint_padding`). The
-    /// obstacles and the cost layer set, if any, are kept.
-    ///
-    /// # Errors
-    /// [`GridError::Param`] naming `padding` unless it is finite and not
-    /// negative; [`Footprint::padded`]'s errors.
-    pub fn with_padding(self, padding: f64) -> Result<Self, GridError> {
-        non_negative("padding", padding, "the padding is in metres, zero or positive")?;
-        if self.footprint.is_disc() {
-            let radius = self.robot_radius + padding;
-            self.with_robot_radius(radius)
-        } else {
-            let footprint = self.footprint.padded(padding)?;
-            Ok(self.with_footprint(footprint))
-        }
-    }
-
-    /// The same world without its moving obstacles (the map, robot,
-    /// footprint and cost layer kept).
-    #[must_use]
-    pub fn without_obstacles(mut self) -> Self {
-        self.obstacles.clear();
-        self
-    }
-
-    /// The same world for a robot of the given footprint: the robot radius
-    /// becomes its circumscribed radius and the inflated grid is recomputed
-    /// for it (see the type's section on footprints).
-    /// `with_footprint(Footprint::disc(r)?)` is `with_robot_radius(r)`.
-    #[must_use]
-    pub fn with_footprint(mut self, footprint: Footprint) -> Self {
-        self.robot_radius = footprint.circumscribed_radius();
-        self.inflated = self.map.inflated(self.robot_radius);
-        self.footprint = footprint;
-        self.derived_costs = OnceLock::new();
-        self
-    }
-
-    /// The same world with the cost layer `costmap`, which the cost-aware
-    /// planners read instead of the derived default (see the type's section
-    /// on costs). It is kept when the robot radius or footprint changes.
-    ///
-    /// # Errors
-    /// [`GridError::GeometryMismatch`] when `costmap` differs from the grid
-    /// in size, resolution or origin.
-    pub fn with_costmap(mut self, costmap: Costmap) -> Result<Self, GridError> {
-        same_geometry(
-            &self.map.grid,
-            (costmap.width(), costmap.height()),
-            costmap.resolution(),
-            costmap.origin(),
-        )?;
-        self.costmap = Some(costmap);
-        Ok(self)
-    }
-
-    /// The same world with the cost layer of its own distance field under
-    /// `config` ([`Costmap::from_distance_field`]), set as by
-    /// [`World::with_costmap`].
-    #[must_use]
-    pub fn with_inflation(mut self, config: &InflationConfig) -> Self {
-        self.costmap = Some(Costmap::from_distance_field(&self.map.field, config));
-        self
-    }
-
-    /// The inflation the default cost layer is derived with: Nav2's
-    /// defaults ([`InflationConfig::default`]: inflation radius 0.55 m,
-    /// cost scaling factor 10 per metre) with the footprint's inscribed
-    /// radius, the inflation radius raised to it if smaller.
-    pub fn default_inflation(&self) -> InflationConfig {
-        let inscribed = self.footprint.inscribed_radius();
-        let base = InflationConfig::default();
-        // Both radii are finite and non-negative, in order: neither setter can fail.
-        let raised = base
-            .with_inflation_radius(base.inflation_radius().max(inscribed))
-            .unwrap_or(base);
-        raised.with_inscribed_radius(inscribed).unwrap_or(raised)
-    }
-
     /// The cost layer the cost-aware planners read: the one set by
     /// [`World::with_costmap`] or [`World::with_inflation`], else the
     /// layer of [`World::default_inflation`], computed on the first call

@@ -109,7 +109,7 @@ proptest! {
         grid in small_grid(), spec in spec(), uv in fraction_pair(-0.1, 1.1), theta in -4.0f64..4.0,
     ) {
         let fp = spec.build(grid.resolution());
-        let world = World::new(grid.clone(), 0.0).unwrap().with_footprint(fp.clone());
+        let world = World::from_footprint(grid.clone(), fp.clone());
         let pose = Pose2::new(at(&grid, uv).x, at(&grid, uv).y, theta);
         let want = brute_free(&grid, &fp, pose);
         let check = world.check_pose_static(pose);
@@ -121,6 +121,30 @@ proptest! {
             }
         }
         prop_assert_eq!(world.is_pose_free_static(pose), want == Some(true));
+    }
+
+    /// `World::from_footprint` builds the world the two-step pattern
+    /// `World::new(grid, r)?.with_footprint(fp)` builds, whatever `r`: the
+    /// radius is the circumscribed one and the inflated grid is the
+    /// distance field thresholded by it.
+    #[test]
+    fn from_footprint_is_new_then_with_footprint(
+        grid in small_grid(), spec in spec(), radius in 0.0f64..2.0,
+    ) {
+        let fp = spec.build(grid.resolution());
+        let direct = World::from_footprint(grid.clone(), fp.clone());
+        let two_step = World::new(grid.clone(), radius).unwrap().with_footprint(fp.clone());
+        prop_assert_eq!(direct.robot_radius(), fp.circumscribed_radius());
+        prop_assert_eq!(direct.robot_radius(), two_step.robot_radius());
+        prop_assert_eq!(direct.footprint(), &fp);
+        prop_assert_eq!(direct.inflated_grid(), &grid.distance_field().threshold(fp.circumscribed_radius()));
+        prop_assert_eq!(direct.inflated_grid(), two_step.inflated_grid());
+        prop_assert!(direct.obstacles().is_empty() && !direct.has_costmap());
+        let disc = World::from_footprint(grid.clone(), Footprint::disc(radius).unwrap());
+        let new = World::new(grid, radius).unwrap();
+        prop_assert_eq!(disc.robot_radius(), radius);
+        prop_assert_eq!(disc.footprint(), new.footprint());
+        prop_assert_eq!(disc.inflated_grid(), new.inflated_grid());
     }
 
     /// Against a moving obstacle, the footprint check equals a
@@ -209,7 +233,7 @@ fn every_branch_of_the_check_is_reached_and_agrees() {
         let res = [0.05, 0.1, 0.25][map % 3];
         let grid = OccupancyGrid::from_fn(40, 30, res, Point::new(-1.0, 2.0), |_, _| rng.random_bool(0.006)).unwrap();
         let fp = Footprint::rectangle(14.0 * res, 6.0 * res).unwrap();
-        let world = World::new(grid.clone(), 0.0).unwrap().with_footprint(fp.clone());
+        let world = World::from_footprint(grid.clone(), fp.clone());
         for _ in 0..400 {
             let p = Point::new(
                 -1.0 + rng.random_range(0.0..40.0) * res,

@@ -149,7 +149,7 @@ fn a_long_robot_passes_a_corridor_lengthwise() {
     grid.fill_rect(Point::new(4.25, 3.35), Point::new(5.75, 6.0), true)
         .expect("in the map");
     let footprint = Footprint::rectangle(1.0, 0.4).expect("valid rectangle");
-    let world = World::new(grid, 0.0).expect("valid").with_footprint(footprint);
+    let world = World::from_footprint(grid, footprint);
     // The disc robot of the circumscribed radius cannot enter the corridor.
     assert!(!world.is_free_static(Point::new(5.0, 3.0)));
     // The rectangle fits lengthwise, not crosswise.

@@ -150,9 +150,7 @@ mod tests {
             .expect("in the map");
         grid.fill_rect(Point::new(4.25, 3.35), Point::new(5.75, 6.0), true)
             .expect("in the map");
-        World::new(grid, 0.0)
-            .expect("valid")
-            .with_footprint(Footprint::rectangle(1.0, 0.4).expect("valid"))
+        World::from_footprint(grid, Footprint::rectangle(1.0, 0.4).expect("valid"))
     }
 
     #[test]

@@ -133,9 +133,7 @@ fn the_independent_static_rule_agrees_with_the_world() {
 fn a_polygon_footprint_is_checked_pose_by_pose() {
     let mut g = OccupancyGrid::new(100, 100, 0.1, Point::origin()).unwrap();
     g.fill_rect(Point::new(5.0, 0.0), Point::new(10.0, 10.0), true).unwrap();
-    let w = World::new(g, 0.0)
-        .unwrap()
-        .with_footprint(crate::Footprint::rectangle(1.0, 0.4).unwrap());
+    let w = World::from_footprint(g, crate::Footprint::rectangle(1.0, 0.4).unwrap());
     let check = PathCheck::default().with_footprint_spacing(0.05);
     let along = [Point::new(4.65, 2.0), Point::new(4.65, 8.0)];
     let req = PlanRequest::new(&w, Pose2::new(4.65, 2.0, 0.0), Pose2::new(4.65, 8.0, 0.0));
