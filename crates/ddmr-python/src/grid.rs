@@ -1,6 +1,6 @@
 //! `Grid`, `Shape`, `MovingObstacle` and `World`.
 
-use ddmr_occupancy_grid::{OccupancyGrid, Point, Pose2, RosMapOptions, World};
+use ddmr_occupancy_grid::{InflationConfig, OccupancyGrid, Point, Pose2, RosMapOptions, World};
 use numpy::ndarray::{Array2, ArrayView2};
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -311,11 +311,9 @@ impl PyWorld {
         }
         let grid = grid.inner.clone();
         let footprint = footprint.map(|f| f.inner.clone());
-        let world = py.detach(|| {
-            World::new(grid, robot_radius).map(|w| match footprint {
-                Some(f) => w.with_footprint(f),
-                None => w,
-            })
+        let world = py.detach(|| match footprint {
+            Some(f) => Ok(World::from_footprint(grid, f)),
+            None => World::new(grid, robot_radius),
         })?;
         Ok(Self {
             inner: world.with_obstacles(obstacles.iter().map(|o| o.inner.clone())),
@@ -337,6 +335,32 @@ impl PyWorld {
     fn with_costmap(&self, costmap: &PyCostmap) -> Result<Self> {
         Ok(Self {
             inner: self.inner.clone().with_costmap(costmap.inner.clone())?,
+        })
+    }
+
+    /// The same world with the cost layer of its own distance field under
+    /// Nav2's inflation (what :meth:`with_costmap` sets, without a
+    /// :class:`Costmap` built separately). Each parameter left ``None`` is
+    /// the world's default: the robot footprint's inscribed radius, an
+    /// inflation radius of 0.55 m (or the inscribed radius, if larger) and
+    /// a cost scaling factor of 10 per metre.
+    #[pyo3(signature = (*, inscribed_radius = None, inflation_radius = None, cost_scaling_factor = None))]
+    fn with_inflation(
+        &self,
+        py: Python<'_>,
+        inscribed_radius: Option<f64>,
+        inflation_radius: Option<f64>,
+        cost_scaling_factor: Option<f64>,
+    ) -> Result<Self> {
+        let default = self.inner.default_inflation();
+        let config = InflationConfig::new(
+            inscribed_radius.unwrap_or(default.inscribed_radius()),
+            inflation_radius.unwrap_or(default.inflation_radius()),
+            cost_scaling_factor.unwrap_or(default.cost_scaling_factor()),
+        )?;
+        let world = self.inner.clone();
+        Ok(Self {
+            inner: py.detach(|| world.with_inflation(&config)),
         })
     }
 
@@ -477,6 +501,26 @@ impl PyWorld {
     fn path_is_free(&self, path: &Bound<'_, PyAny>, validation_distance: f64) -> Result<bool> {
         let path = PyPath::extract_path(path)?;
         Ok(self.inner.path_is_free(&path, validation_distance))
+    }
+
+    /// Whether the robot's footprint can follow ``path`` (a :class:`Path` or
+    /// :class:`Plan`) pose by pose: the footprint driven along every
+    /// segment at the segment's heading, and turned in place at every
+    /// interior pose from the previous pose's heading to its own, free at
+    /// the arrival times, checked every ``validation_distance`` metres
+    /// (measured at the footprint's farthest point, on turns). The poses
+    /// must head along their segments, as planners of positions return
+    /// them. For a disc robot the answer is that of :meth:`path_is_free`.
+    #[pyo3(signature = (path, validation_distance = 0.01))]
+    fn path_footprint_is_free(
+        &self,
+        py: Python<'_>,
+        path: &Bound<'_, PyAny>,
+        validation_distance: f64,
+    ) -> Result<bool> {
+        let path = PyPath::extract_path(path)?;
+        let world = &self.inner;
+        Ok(py.detach(|| world.path_footprint_is_free(&path, validation_distance)))
     }
 
     /// The smallest clearance over the path's poses at their arrival times.

@@ -265,3 +265,48 @@ def test_costmap_of_a_world_and_bad_cost_penalties():
         ddmr.Planner.hybrid_astar(cost_penalty=math.nan)
     with pytest.raises(ddmr.InvalidInput):
         world.with_costmap(ddmr.Costmap(ddmr.Grid(10, 10, 0.1)))
+
+
+def test_with_inflation_sets_the_cost_layer_of_the_world_distance_field():
+    cells = np.zeros((40, 50), dtype=bool)
+    cells[10:14, 20:35] = True
+    grid = ddmr.Grid.from_array(cells, 0.1)
+    world = ddmr.World(grid, footprint=ddmr.Footprint.rectangle(0.8, 0.3))
+    custom = world.with_inflation(inscribed_radius=0.1, inflation_radius=0.4, cost_scaling_factor=3.0)
+    want = ddmr.Costmap(grid, inscribed_radius=0.1, inflation_radius=0.4, cost_scaling_factor=3.0)
+    np.testing.assert_array_equal(custom.costmap.to_array(), want.to_array())
+    # Nothing given: the footprint's inscribed radius (half the 0.3 m width)
+    # and Nav2's 0.55 m and 10 per metre, the layer the world derives itself.
+    default = world.with_inflation()
+    nav2 = ddmr.Costmap(grid, inscribed_radius=0.15, inflation_radius=0.55, cost_scaling_factor=10.0)
+    np.testing.assert_array_equal(default.costmap.to_array(), nav2.to_array())
+    np.testing.assert_array_equal(world.costmap.to_array(), nav2.to_array())
+    # 1.3 m above the top row of the block: free; 0.1 m above it: the formula.
+    assert custom.costmap.to_array()[26, 25] == 0
+    near = ddmr.inflation_cost(0.1, inscribed_radius=0.1, inflation_radius=0.4, cost_scaling_factor=3.0)
+    assert custom.costmap.to_array()[14, 25] == near
+    with pytest.raises(ddmr.InvalidInput, match="inflation"):
+        world.with_inflation(inflation_radius=0.1)  # below the 0.15 m inscribed radius
+    with pytest.raises(ddmr.InvalidInput, match="cost_scaling_factor"):
+        world.with_inflation(cost_scaling_factor=0.0)
+
+
+def test_path_footprint_is_free_turns_a_long_robot_only_where_it_fits():
+    cells = np.ones((30, 60), dtype=bool)
+    cells[13:17, 1:59] = False  # a 0.4 m corridor along x, y from 1.3 to 1.7
+    world = ddmr.World(ddmr.Grid.from_array(cells, 0.1), footprint=ddmr.Footprint.rectangle(0.8, 0.3))
+    straight = ddmr.Path.from_points([[1.0, 1.5], [5.0, 1.5]])
+    assert world.path_footprint_is_free(straight, 0.05)
+    # The circumscribed disc (radius 0.43 m) is wider than the corridor.
+    assert not world.path_is_free(straight, 0.05)
+    # The same check, state by state: n = 4 m / 0.05 m states at heading 0.
+    assert all(world.is_pose_free(1.0 + 4.0 * i / 80, 1.5, 0.0, 0.0) for i in range(81))
+    # Turning across the corridor at x = 3 m: the 0.8 m length does not fit.
+    turn = ddmr.Path.from_points([[1.0, 1.5], [3.0, 1.5], [3.0, 1.6]])
+    assert not world.path_footprint_is_free(turn, 0.05)
+    # A one-pose path is the pose check.
+    single = ddmr.Path(np.array([[3.0, 1.5, math.pi / 2]]))
+    assert world.path_footprint_is_free(single) == world.is_pose_free(3.0, 1.5, math.pi / 2) == False  # noqa: E712
+    # For a disc robot both checks agree.
+    disc = world.with_footprint(ddmr.Footprint.disc(0.15))
+    assert disc.path_footprint_is_free(straight, 0.05) == disc.path_is_free(straight, 0.05) == True  # noqa: E712

@@ -72,3 +72,13 @@ def test_the_package_exports_and_documents_everything():
 def test_the_python_wrappers_take_the_documented_keywords(name):
     params = inspect.signature(getattr(ddmr, name)).parameters
     assert list(params)[:3] == ["world", "start", "goal"]
+
+
+def test_no_typing_name_is_a_public_attribute_of_the_package():
+    import typing
+
+    public = {n for n in dir(ddmr) if not n.startswith("_")}
+    typing_names = {n for n in dir(typing) if not n.startswith("_")}
+    assert public.isdisjoint(typing_names), sorted(public & typing_names)
+    # What remains public is what the package exports, and its pose alias.
+    assert public <= set(ddmr.__all__) | {"PoseLike"}, sorted(public - set(ddmr.__all__))

@@ -17,7 +17,7 @@ Rust API with that seed. Errors are :class:`DdmrError` subclasses carrying
 the Rust message; bad input raises :class:`InvalidInput`, a ``ValueError``.
 """
 
-from typing import Any, Optional, Sequence, Union
+import typing as _t
 
 from ._ddmr import (
     FREE_SPACE,
@@ -66,7 +66,7 @@ from ._ddmr import (
     summary,
 )
 
-PoseLike = Union[Sequence[float], Any]
+PoseLike = _t.Union[_t.Sequence[float], _t.Any]
 
 _REQUEST_KEYS = frozenset(
     {
@@ -93,9 +93,9 @@ def plan(
     planner: str = "BiRrt",
     *,
     seed: int = 0,
-    validation_distance: Optional[float] = None,
-    max_connection_distance: Optional[float] = None,
-    **request: Any,
+    validation_distance: _t.Optional[float] = None,
+    max_connection_distance: _t.Optional[float] = None,
+    **request: _t.Any,
 ) -> Plan:
     """Plans with a registered planner (see :func:`planners`) built with
     its defaults and seeded with ``seed``; ``request`` takes the keyword
@@ -111,28 +111,28 @@ def plan(
     return p.plan(world, start, goal, **request)
 
 
-def rrt(world: World, start: PoseLike, goal: PoseLike, *, seed: int = 0, **kwargs: Any) -> Plan:
+def rrt(world: World, start: PoseLike, goal: PoseLike, *, seed: int = 0, **kwargs: _t.Any) -> Plan:
     """RRT (MATLAB ``plannerRRT``). Keyword arguments: those of
     :meth:`Planner.rrt` (configuration) and of :meth:`Planner.plan` (request)."""
     config, request = _split(kwargs)
     return Planner.rrt(seed=seed, **config).plan(world, start, goal, **request)
 
 
-def birrt(world: World, start: PoseLike, goal: PoseLike, *, seed: int = 0, **kwargs: Any) -> Plan:
+def birrt(world: World, start: PoseLike, goal: PoseLike, *, seed: int = 0, **kwargs: _t.Any) -> Plan:
     """BiRRT / RRT-Connect (MATLAB ``plannerBiRRT``). Keyword arguments:
     those of :meth:`Planner.birrt` and of :meth:`Planner.plan`."""
     config, request = _split(kwargs)
     return Planner.birrt(seed=seed, **config).plan(world, start, goal, **request)
 
 
-def rrt_star(world: World, start: PoseLike, goal: PoseLike, *, seed: int = 0, **kwargs: Any) -> Plan:
+def rrt_star(world: World, start: PoseLike, goal: PoseLike, *, seed: int = 0, **kwargs: _t.Any) -> Plan:
     """RRT* (choose-parent and rewiring). Keyword arguments: those of
     :meth:`Planner.rrt_star` and of :meth:`Planner.plan`."""
     config, request = _split(kwargs)
     return Planner.rrt_star(seed=seed, **config).plan(world, start, goal, **request)
 
 
-def hybrid_astar(world: World, start: PoseLike, goal: PoseLike, **kwargs: Any) -> Plan:
+def hybrid_astar(world: World, start: PoseLike, goal: PoseLike, **kwargs: _t.Any) -> Plan:
     """Hybrid A* (deterministic). Keyword arguments: those of
     :meth:`Planner.hybrid_astar` and of :meth:`Planner.plan`."""
     config, request = _split(kwargs)
