@@ -1,7 +1,11 @@
 //! The paper's closed loop in continuous time, as a Simulink model would
 //! run it: the unicycle (eq. 4) under the two PIDs of eq. 15 and 17 with
 //! the plant's wheel limit, integrated by the adaptive
-//! [`Dopri5`](crate::ode::Dopri5) solver (ode45).
+//! [`Dopri5`](crate::ode::Dopri5) solver (ode45) ([`simulate_continuous`]);
+//! and any memoryless [`ControlLaw`], such as [`Kanayama`](crate::Kanayama)'s,
+//! under the same wheel limit, solver and metrics
+//! ([`simulate_continuous_law`]: its states are the pose and the metrics'
+//! integrals).
 //!
 //! The states are the pose, both PIDs' integrals, their derivative
 //! filters' states and the integrals of the squared errors (so the ISE is
@@ -45,15 +49,19 @@
 
 use ddmr_kinematics::{DiffDrive, Pose2, validate};
 
-use crate::ode::{Dopri5, OdeOptions, OdeReport};
-use crate::{ControlError, Reference, SimConfig, TrackingController, TrackingMetrics};
+use crate::controller::DEFAULT_STANDOFF;
+use crate::ode::{Dopri5, OdeOptions, OdeReport, OdeSystem};
+use crate::{ControlError, ControlLaw, Reference, SimConfig, TrackingController, TrackingMetrics};
 
 mod ideal;
+mod law;
+mod quadrature;
 mod system;
 #[cfg(test)]
 mod tests;
 
-use system::{LoopSystem, STATES, index};
+use law::LawSystem;
+use system::LoopSystem;
 
 /// Simulink's default derivative filter coefficient `N` (1/s).
 pub const DEFAULT_FILTER_COEFFICIENT: f64 = 100.0;
@@ -186,7 +194,7 @@ pub struct SolverStats {
     pub switches: usize,
 }
 
-/// The result of [`simulate_continuous`].
+/// The result of [`simulate_continuous`] and [`simulate_continuous_law`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContinuousRun {
     /// The run's metrics, as time integrals over the span (`samples` is the
@@ -224,9 +232,110 @@ pub fn simulate_continuous<R: Reference + ?Sized>(
     let (t0, t_end) = sim.time_span(reference)?;
     let system = LoopSystem::new(plant, controller, reference, config, t0);
     let y0 = system.initial_state(sim.initial_pose(), t0);
+    run_loop(&system, y0, t0, t_end, sim, config)
+}
+
+/// Runs a memoryless control law in continuous time: the unicycle (eq. 4)
+/// under `u = law(pose, reference(t))`, evaluated at every stage of the
+/// adaptive [`Dopri5`] solver (ode45), with the wheel limit of `plant`
+/// ([`DiffDrive::saturate_twist`], its switches located as in
+/// [`simulate_continuous`]). The span, initial pose and divergence
+/// distance come from `sim`, the solver's tolerances from `config` (its
+/// derivative and heading-error options are the paper's PIDs' and are not
+/// used).
+///
+/// The metrics are time integrals of the paper's error signals
+/// ([`paper_errors`](crate::paper_errors), `e_d` with the stand-off
+/// [`simulate`](crate::simulate) records: [`SimConfig::standoff`], else
+/// [`Controller::error_standoff`](crate::Controller::error_standoff), else
+/// [`DEFAULT_STANDOFF`]), the ISE under the solver's error control. As the
+/// discrete step `dt` of [`simulate`](crate::simulate) goes to zero, its
+/// run tends to this one.
+///
+/// ```
+/// use ddmr_pid_control::{Circle, ContinuousConfig, Kanayama, KanayamaGains, SimConfig, simulate_continuous_law};
+/// use ddmr_kinematics::{DiffDrive, Pose2};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let robot = DiffDrive::default().with_max_wheel_speed(40.0)?;
+/// let kanayama = Kanayama::new(KanayamaGains::default())?;
+/// let sim = SimConfig::default().with_initial_pose(Pose2::new(1.5, 0.0, 1.0))?;
+/// let run = simulate_continuous_law(&robot, &kanayama, &Circle::paper(), &sim, &ContinuousConfig::default())?;
+/// assert!(!run.diverged);
+/// // One lap: back on the reference, at (2, 0).
+/// assert!(run.final_pose.distance(&Pose2::new(2.0, 0.0, 0.0)) < 0.01);
+/// # Ok(()) }
+/// ```
+///
+/// # Errors
+/// Those of [`SimConfig::span`]; [`ControlError::StepSizeUnderflow`] or
+/// [`ControlError::TooManyOdeSteps`] from the solver.
+pub fn simulate_continuous_law<C, R>(
+    plant: &DiffDrive,
+    law: &C,
+    reference: &R,
+    sim: &SimConfig,
+    config: &ContinuousConfig,
+) -> Result<ContinuousRun, ControlError>
+where
+    C: ControlLaw + ?Sized,
+    R: Reference + ?Sized,
+{
+    let (t0, t_end) = sim.time_span(reference)?;
+    let standoff = sim
+        .standoff()
+        .or_else(|| law.error_standoff())
+        .unwrap_or(DEFAULT_STANDOFF);
+    let system = LawSystem::new(plant, law, reference, standoff, t0);
+    let y0 = LawSystem::<C, R>::initial_state(sim.initial_pose());
+    run_loop(&system, y0, t0, t_end, sim, config)
+}
+
+/// A closed loop in continuous time, its first three states the pose.
+trait ClosedLoop<const N: usize>: OdeSystem<N> {
+    /// The distance to the reference point at `(t, y)`.
+    fn distance(&self, t: f64, y: &[f64; N]) -> f64;
+    /// The run's metrics from the state `y` at time `t`.
+    fn metrics(&self, y: &[f64; N], t0: f64, t: f64, samples: usize) -> TrackingMetrics;
+    /// Where an algebraic loop first had no solution, if it did.
+    fn loop_failure(&self) -> Option<(f64, f64)> {
+        None
+    }
+}
+
+impl<R: Reference + ?Sized> ClosedLoop<{ system::STATES }> for LoopSystem<'_, R> {
+    fn distance(&self, t: f64, y: &[f64; system::STATES]) -> f64 {
+        LoopSystem::distance(self, t, y)
+    }
+    fn metrics(&self, y: &[f64; system::STATES], t0: f64, t: f64, samples: usize) -> TrackingMetrics {
+        LoopSystem::metrics(self, y, t0, t, samples)
+    }
+    fn loop_failure(&self) -> Option<(f64, f64)> {
+        LoopSystem::loop_failure(self)
+    }
+}
+
+impl<C: ControlLaw + ?Sized, R: Reference + ?Sized> ClosedLoop<{ law::LAW_STATES }> for LawSystem<'_, C, R> {
+    fn distance(&self, t: f64, y: &[f64; law::LAW_STATES]) -> f64 {
+        LawSystem::distance(self, t, y)
+    }
+    fn metrics(&self, y: &[f64; law::LAW_STATES], t0: f64, t: f64, samples: usize) -> TrackingMetrics {
+        LawSystem::metrics(self, y, t0, t, samples)
+    }
+}
+
+/// Integrates `system` from `y0` at `t0` to `t_end`, stopping where the
+/// run leaves `sim`'s divergence distance or a state turns non-finite.
+fn run_loop<const N: usize, S: ClosedLoop<N>>(
+    system: &S,
+    y0: [f64; N],
+    t0: f64,
+    t_end: f64,
+    sim: &SimConfig,
+    config: &ContinuousConfig,
+) -> Result<ContinuousRun, ControlError> {
     let divergence = sim.divergence_distance();
     let mut diverged = false;
-    let result = Dopri5::new(config.ode).integrate(&system, t0, y0, t_end, |d| {
+    let result = Dopri5::new(config.ode).integrate(system, t0, y0, t_end, |d| {
         let y = d.end_state();
         let far = system.distance(d.t_end(), y);
         if far.is_nan() || far > divergence || !y.iter().all(|v| v.is_finite()) {
@@ -237,14 +346,14 @@ pub fn simulate_continuous<R: Reference + ?Sized>(
     });
     // The ideal loop may lack a solution at a state only a rejected trial
     // step visited; it is an error only if the run could not go on.
-    let report: OdeReport<STATES> = match (result, system.loop_failure()) {
+    let report: OdeReport<N> = match (result, system.loop_failure()) {
         (Ok(r), _) => r,
         (Err(_), Some((t, factor))) => return Err(ControlError::AlgebraicLoop { t, factor }),
         (Err(e), None) => return Err(e),
     };
     Ok(ContinuousRun {
         metrics: system.metrics(&report.y, t0, report.t, report.accepted + 1),
-        final_pose: Pose2::new(report.y[index::X], report.y[index::Y], report.y[index::THETA]),
+        final_pose: Pose2::new(report.y[0], report.y[1], report.y[2]),
         diverged,
         stats: SolverStats {
             accepted: report.accepted,

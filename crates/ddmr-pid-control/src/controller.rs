@@ -50,6 +50,38 @@ pub trait Controller {
     }
 }
 
+/// A memoryless controller: its command is a function of the pose and the
+/// reference's state alone, `u = f(pose, reference)`, with no internal
+/// state and no dependence on the step `dt`. Such a law is as well defined
+/// in continuous time as in discrete time, and
+/// [`simulate_continuous_law`](crate::simulate_continuous_law) runs it
+/// there, evaluated at every stage of the solver.
+///
+/// Implementations must make [`Controller::command`]`(pose, reference,
+/// dt)` return `law(pose, reference)` for every `dt` (so that
+/// [`simulate`](crate::simulate) and the continuous loop run the same law),
+/// return finite twists for finite inputs, and leave
+/// [`Controller::reset`] doing nothing. [`Kanayama`] is one; the paper's
+/// [`TrackingController`] is not (its PIDs integrate and differentiate:
+/// [`simulate_continuous`](crate::simulate_continuous) integrates their
+/// states as part of the loop).
+pub trait ControlLaw: Controller {
+    /// The twist for a robot at `pose` tracking `reference`.
+    fn law(&self, pose: &Pose2, reference: &ReferenceSample) -> Twist;
+}
+
+impl<C: ControlLaw + ?Sized> ControlLaw for &mut C {
+    fn law(&self, pose: &Pose2, reference: &ReferenceSample) -> Twist {
+        (**self).law(pose, reference)
+    }
+}
+
+impl<C: ControlLaw + ?Sized> ControlLaw for Box<C> {
+    fn law(&self, pose: &Pose2, reference: &ReferenceSample) -> Twist {
+        (**self).law(pose, reference)
+    }
+}
+
 impl<C: Controller + ?Sized> Controller for &mut C {
     fn command(&mut self, pose: &Pose2, reference: &ReferenceSample, dt: f64) -> Twist {
         (**self).command(pose, reference, dt)

@@ -14,6 +14,9 @@
 //! - controllers behind the [`Controller`] trait: the paper's two-loop
 //!   [`TrackingController`] (eq. 14 to 17, [`paper_errors`]) and
 //!   [`Kanayama`]'s feedforward tracker (1990);
+//! - [`simulate_continuous`], the paper's loop in continuous time (ode45),
+//!   and [`simulate_continuous_law`], any memoryless [`ControlLaw`] (such
+//!   as [`Kanayama`]) there;
 //! - [`simulate`], a closed loop generic over
 //!   [`Plant`](ddmr_kinematics::Plant) that records a [`Trace`], and the
 //!   allocation-free optimiser objectives [`TrackingCost`] (the ISE of
@@ -73,11 +76,11 @@ mod sim;
 
 pub use continuous::{
     ContinuousConfig, ContinuousRun, DEFAULT_FILTER_COEFFICIENT, Derivative, HeadingError, SolverStats,
-    simulate_continuous,
+    simulate_continuous, simulate_continuous_law,
 };
 pub use controller::{
-    COMMAND_CAP, Controller, DEFAULT_STANDOFF, Kanayama, KanayamaGains, LINE_OF_SIGHT_MIN_DISTANCE, TrackingController,
-    TrackingGains, TrackingOutput, paper_errors,
+    COMMAND_CAP, ControlLaw, Controller, DEFAULT_STANDOFF, Kanayama, KanayamaGains, LINE_OF_SIGHT_MIN_DISTANCE,
+    TrackingController, TrackingGains, TrackingOutput, paper_errors,
 };
 pub use error::ControlError;
 pub use metrics::{ErrorSample, SETTLING_BAND, StepMetrics, TrackingMetrics, iae, ise, itae, step_metrics};

@@ -5,6 +5,7 @@ use core::cell::Cell;
 use ddmr_kinematics::{DiffDrive, Pose2, Twist};
 
 use super::ideal::{self, Loop, Rates};
+use super::quadrature::{self, QUADRATURES, Signals};
 use super::{ContinuousConfig, Derivative, HeadingError};
 use crate::controller::{COMMAND_CAP, LINE_OF_SIGHT_MIN_DISTANCE};
 // The crate's own atan2, sin and cos (correctly rounded operations only):
@@ -22,30 +23,14 @@ pub(super) mod index {
     pub const INT_H: usize = 4;
     pub const FILTER_D: usize = 5;
     pub const FILTER_H: usize = 6;
-    /// `∫ e_d²`.
-    pub const SQ_D: usize = 7;
-    /// `∫ e_theta²`.
-    pub const SQ_H: usize = 8;
+    /// The first of the integrals behind the metrics (module `quadrature`).
+    pub const QUAD: usize = 7;
     /// The states under error control: the model's own, up to the ISE.
-    pub const CONTROLLED: usize = 9;
-    /// `∫ |e_d|`.
-    pub const ABS_D: usize = 9;
-    /// `∫ |e_theta|`.
-    pub const ABS_H: usize = 10;
-    /// `∫ (t - t0) (|e_d| + |e_theta|)`.
-    pub const TIME_ABS: usize = 11;
-    /// `∫ |p - p_r|`.
-    pub const DIST: usize = 12;
-    /// `∫ |p - p_r|²`.
-    pub const DIST_SQ: usize = 13;
-    /// `∫ |wrap(theta_r - theta)|`.
-    pub const HEAD_ABS: usize = 14;
-    /// `∫ wrap(theta_r - theta)²`.
-    pub const HEAD_SQ: usize = 15;
+    pub const CONTROLLED: usize = QUAD + super::quadrature::CONTROLLED;
 }
 
 /// The number of states.
-pub(super) const STATES: usize = 16;
+pub(super) const STATES: usize = index::QUAD + QUADRATURES;
 
 /// The loop's parameters and the reference.
 pub(super) struct LoopSystem<'a, R: ?Sized> {
@@ -336,27 +321,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
 
     /// The run's metrics from the final state.
     pub(super) fn metrics(&self, y: &[f64; STATES], t0: f64, t: f64, samples: usize) -> TrackingMetrics {
-        let span = t - t0;
-        // Every integrand here is non-negative, but one of Dormand-Prince's
-        // weights is negative (b5 = -2187/6784), so an integral outside the
-        // error control whose integrand spikes within a step can end below
-        // zero, which made an RMS error NaN (a circle cell of the declared
-        // grid). Such a value is zero to the solver's accuracy.
-        let y = |i: usize| y[i].max(0.0);
-        let mean = |i: usize| if span > 0.0 { y(i) / span } else { 0.0 };
-        TrackingMetrics {
-            ise_distance: y(index::SQ_D),
-            ise_heading: y(index::SQ_H),
-            ise: y(index::SQ_D) + y(index::SQ_H),
-            iae: y(index::ABS_D) + y(index::ABS_H),
-            itae: y(index::TIME_ABS),
-            mean_position_error: mean(index::DIST),
-            rms_position_error: mean(index::DIST_SQ).sqrt(),
-            mean_abs_heading_error: mean(index::HEAD_ABS),
-            rms_heading_error: mean(index::HEAD_SQ).sqrt(),
-            duration: span,
-            samples,
-        }
+        quadrature::metrics(&y[index::QUAD..], t0, t, samples)
     }
 }
 
@@ -377,15 +342,13 @@ impl<R: Reference + ?Sized> OdeSystem<STATES> for LoopSystem<'_, R> {
             d[index::FILTER_D] = n * (e.e_d - y[index::FILTER_D]);
             d[index::FILTER_H] = n * (e.e_theta - y[index::FILTER_H]);
         }
-        d[index::SQ_D] = e.e_d * e.e_d;
-        d[index::SQ_H] = e.e_theta * e.e_theta;
-        d[index::ABS_D] = e.e_d.abs();
-        d[index::ABS_H] = e.e_theta.abs();
-        d[index::TIME_ABS] = (t - self.t0) * (e.e_d.abs() + e.e_theta.abs());
-        d[index::DIST] = e.rho;
-        d[index::DIST_SQ] = e.rho * e.rho;
-        d[index::HEAD_ABS] = e.heading.abs();
-        d[index::HEAD_SQ] = e.heading * e.heading;
+        let signals = Signals {
+            e_d: e.e_d,
+            e_theta: e.e_theta,
+            rho: e.rho,
+            heading: e.heading,
+        };
+        d[index::QUAD..].copy_from_slice(&quadrature::rates(&signals, t - self.t0));
         d
     }
 

@@ -1,3 +1,4 @@
+use super::system::index;
 use super::*;
 use crate::ode::OdeOptions;
 use crate::{Circle, Pid, PidGains, ReferenceSample, TrackingGains, simulate};
@@ -207,15 +208,9 @@ fn integrals_a_step_left_below_zero_give_zero_errors_not_nan() {
     let r = Fixed(1.0);
     let system = LoopSystem::new(&plant, &c, &r, &ContinuousConfig::default(), 0.0);
     let mut y = system.initial_state(Pose2::new(0.0, 0.0, 0.0), 0.0);
-    for i in [
-        index::SQ_D,
-        index::SQ_H,
-        index::DIST,
-        index::DIST_SQ,
-        index::HEAD_ABS,
-        index::HEAD_SQ,
-    ] {
-        y[i] = -1e-12;
+    // The integrals of e_d², e_theta², |p - p_r|, |p - p_r|², |heading|, heading².
+    for k in [0, 1, 5, 6, 7, 8] {
+        y[index::QUAD + k] = -1e-12;
     }
     let m = system.metrics(&y, 0.0, 10.0, 2);
     for v in [
@@ -227,7 +222,7 @@ fn integrals_a_step_left_below_zero_give_zero_errors_not_nan() {
     ] {
         assert_eq!(v, 0.0);
     }
-    y[index::HEAD_SQ] = 0.4;
+    y[index::QUAD + 8] = 0.4;
     let m = system.metrics(&y, 0.0, 10.0, 2);
     assert!((m.rms_heading_error - 0.2).abs() < 1e-15, "{}", m.rms_heading_error);
 }

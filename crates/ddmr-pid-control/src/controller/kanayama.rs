@@ -2,7 +2,7 @@
 
 use ddmr_kinematics::{DiffDrive, Pose2, Twist};
 
-use super::{Controller, cap};
+use super::{ControlLaw, Controller, cap};
 use crate::error::non_negative;
 use crate::{ControlError, ReferenceSample};
 
@@ -125,6 +125,13 @@ impl Kanayama {
 impl Controller for Kanayama {
     #[inline]
     fn command(&mut self, pose: &Pose2, reference: &ReferenceSample, _dt: f64) -> Twist {
+        self.law(pose, reference)
+    }
+}
+
+impl ControlLaw for Kanayama {
+    #[inline]
+    fn law(&self, pose: &Pose2, reference: &ReferenceSample) -> Twist {
         let e = pose.relative(&reference.pose);
         let KanayamaGains { kx, ky, ktheta } = self.gains;
         let (s, c) = libm::sincos(e.theta);
