@@ -5,19 +5,16 @@ use std::time::Duration;
 use ddmr_kinematics::{Pose2, Twist};
 use ddmr_occupancy_grid::{Plan, PlanError, Point};
 
-/// Writes a value as its `Display` message (a planning error in a
-/// serialised [`Outcome::NoPath`]).
 #[cfg(feature = "serde")]
-fn serialize_display<T: std::fmt::Display, S: serde::Serializer>(value: &T, serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.collect_str(value)
-}
+mod serde_impl;
 
 /// How a run ended.
 ///
-/// With the `serde` feature it serialises (only): the planning error of
-/// [`Outcome::NoPath`] is written as its message.
+/// With the `serde` feature the planning error of [`Outcome::NoPath`] is
+/// written as its message, and read back as [`PlanError::Recorded`] with
+/// that message (a typed error cannot be rebuilt from its text).
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Outcome {
     /// The robot came within the goal's tolerance of the goal's current
@@ -48,7 +45,13 @@ pub enum Outcome {
         /// Simulated time, seconds.
         t: f64,
         /// The planner's error.
-        #[cfg_attr(feature = "serde", serde(serialize_with = "serialize_display"))]
+        #[cfg_attr(
+            feature = "serde",
+            serde(
+                serialize_with = "serde_impl::serialize_display",
+                deserialize_with = "serde_impl::recorded"
+            )
+        )]
         error: PlanError,
     },
 }
@@ -109,8 +112,15 @@ pub enum ReplanReason {
 }
 
 /// One simulation sample: the state after a step.
+///
+/// With the `serde` feature a sample is written as one array, `[t, x, y,
+/// theta, v, omega, clearance]` (the bulk of a record is its samples).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(into = "serde_impl::SampleRow", from = "serde_impl::SampleRow")
+)]
 pub struct TrajectorySample {
     /// Simulated time, seconds.
     pub t: f64,
@@ -139,7 +149,9 @@ pub struct PlanRecord {
     pub aim: Point,
     /// The planner's result.
     pub plan: Plan,
-    /// Wall-clock time of the planner call(s) that produced it.
+    /// Wall-clock time of the planner call(s) that produced it (written
+    /// as seconds with the `serde` feature).
+    #[cfg_attr(feature = "serde", serde(with = "ddmr_occupancy_grid::serde_secs"))]
     pub wall_time: Duration,
     /// Whether it was planned with the true robot radius because the start
     /// or the aim lay within the safety margin of an obstacle.
@@ -147,15 +159,18 @@ pub struct PlanRecord {
 }
 
 /// Wall-clock time spent in the planner over a run (every call counts,
-/// failed ones included).
+/// failed ones included). With the `serde` feature the durations are
+/// written as seconds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PlanningTime {
     /// Number of planner calls.
     pub calls: usize,
     /// Sum over the calls.
+    #[cfg_attr(feature = "serde", serde(with = "ddmr_occupancy_grid::serde_secs"))]
     pub total: Duration,
     /// Longest call.
+    #[cfg_attr(feature = "serde", serde(with = "ddmr_occupancy_grid::serde_secs"))]
     pub max: Duration,
 }
 
@@ -178,8 +193,12 @@ impl PlanningTime {
 }
 
 /// Everything a run produced.
+///
+/// With the `serde` feature it serialises and reads back (a `NoPath`
+/// outcome's error as [`PlanError::Recorded`], see [`Outcome`]): samples
+/// as arrays ([`TrajectorySample`]), durations as seconds.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub struct NavigationRecord {
     /// How the run ended.
@@ -196,7 +215,10 @@ pub struct NavigationRecord {
     pub planning_time: PlanningTime,
     /// Length of the robot's trajectory (sum of the steps' chords), metres.
     pub traveled_length: f64,
-    /// Smallest [`TrajectorySample::clearance`] over the trajectory, metres.
+    /// Smallest [`TrajectorySample::clearance`] over the trajectory, metres
+    /// (infinite in an empty map; JSON writes that as `null`, read back as
+    /// infinity, as a sample's clearance is).
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "serde_impl::clearance"))]
     pub min_clearance: f64,
     /// The robot radius the collisions were checked with, metres.
     pub robot_radius: f64,

@@ -1,8 +1,10 @@
-//! With the `serde` feature: the navigator's configuration and plan
-//! records survive JSON, a configuration a setter would reject is rejected
-//! with the setter's message, and outcomes serialise with their error
-//! message.
+//! With the `serde` feature: the navigator's configuration, plan records
+//! and whole navigation records survive JSON, a configuration a setter
+//! would reject is rejected with the setter's message, and outcomes
+//! serialise with their error message and read it back.
 #![cfg(feature = "serde")]
+
+mod strategies;
 
 use std::time::Duration;
 
@@ -100,4 +102,83 @@ fn outcomes_serialise_with_the_error_message() {
     assert_eq!(json["NoPath"]["error"], serde_json::Value::String(error.to_string()));
     let json = serde_json::to_value(Outcome::Reached { t: 9.5 }).unwrap();
     assert_eq!(json, serde_json::json!({"Reached": {"t": 9.5}}));
+    // Read back, the error is its message.
+    let text = serde_json::to_string(&Outcome::NoPath {
+        t: 1.0,
+        error: error.clone(),
+    })
+    .unwrap();
+    let back: Outcome = serde_json::from_str(&text).unwrap();
+    let recorded = PlanError::Recorded {
+        message: error.to_string(),
+    };
+    assert_eq!(
+        back,
+        Outcome::NoPath {
+            t: 1.0,
+            error: recorded
+        }
+    );
+    assert_eq!(serde_json::to_string(&back).unwrap(), text);
+}
+
+#[test]
+fn samples_are_arrays_and_durations_seconds() {
+    let sample = TrajectorySample {
+        t: 0.5,
+        pose: Pose2::new(1.0, 2.0, 0.25),
+        twist: Twist::new(0.4, -0.2),
+        clearance: f64::INFINITY,
+    };
+    assert_eq!(
+        serde_json::to_string(&sample).unwrap(),
+        "[0.5,1.0,2.0,0.25,0.4,-0.2,null]"
+    );
+    // An infinite clearance (an empty map) is written as null and read back.
+    round_trip(&sample);
+    let mut time = PlanningTime::default();
+    time.add(Duration::from_micros(1500));
+    time.add(Duration::from_micros(250));
+    assert_eq!(
+        serde_json::to_value(time).unwrap(),
+        serde_json::json!({"calls": 2, "total": 0.00175, "max": 0.0015})
+    );
+    let err = serde_json::from_str::<PlanningTime>(r#"{"calls":1,"total":-0.5,"max":0.0}"#).unwrap_err();
+    assert!(err.to_string().contains("-0.5"), "{err}");
+}
+
+/// A whole run of the paper's world 1 (the first goal, BiRRT) survives
+/// JSON: every sample, plan, path, statistic and duration reads back equal.
+#[test]
+fn a_paper_world_record_round_trips() -> Result<(), Box<dyn std::error::Error>> {
+    use ddmr_navigation::{NavigationRecord, Navigator};
+    use ddmr_occupancy_grid::{PaperWorldConfig, paper_world_1};
+    use ddmr_sampling_planners::{BiRrt, BiRrtConfig};
+
+    let scenario = paper_world_1(&PaperWorldConfig::default())?;
+    let planner = BiRrt::with_seed(BiRrtConfig::default().with_validation_distance(1.0)?, 3);
+    let config = NavConfig::default().with_dt(0.05)?.with_time_limit(300.0)?;
+    let mut nav = Navigator::new(scenario.world.clone(), strategies::robot(), planner)?.with_config(config)?;
+    let goal = &scenario.goals[0];
+    let heading = strategies::heading(scenario.start, goal.position_at(0.0));
+    let record = nav.run(Pose2::new(scenario.start.x, scenario.start.y, heading), goal)?;
+    assert!(
+        record.outcome.is_reached() && record.trajectory.len() > 100,
+        "{:?}",
+        record.outcome
+    );
+    assert!(record.plans.iter().all(|p| !p.plan.stats.tree_edges.is_empty()));
+    let json = serde_json::to_string(&record)?;
+    let back: NavigationRecord = serde_json::from_str(&json)?;
+    assert_eq!(back, record);
+    assert_eq!(serde_json::to_string(&back)?, json);
+    // In an empty map every clearance is infinite, written as null.
+    let planner = BiRrt::with_seed(BiRrtConfig::default(), 1);
+    let mut nav =
+        Navigator::new(strategies::empty_world(10.0, 6.0), strategies::robot(), planner)?.with_config(config)?;
+    let record = nav.run(Pose2::new(1.0, 3.0, 0.0), &strategies::fixed_goal(8.0, 3.0))?;
+    assert!(record.outcome.is_reached() && record.min_clearance == f64::INFINITY);
+    let back: NavigationRecord = serde_json::from_str(&serde_json::to_string(&record)?)?;
+    assert_eq!(back, record);
+    Ok(())
 }

@@ -170,6 +170,14 @@ pub enum PlanError {
     /// another kinematic quantity rejected by ddmr-kinematics.
     #[error(transparent)]
     Kinematics(#[from] ddmr_kinematics::KinematicsError),
+    /// A planning error known by its message alone: what a serialised
+    /// error (written as its message, e.g. in a navigation record's
+    /// outcome) reads back as. Its message is the original's.
+    #[error("{message}")]
+    Recorded {
+        /// The original error's message.
+        message: String,
+    },
     /// The planner stopped without reaching the goal.
     #[error(
         "no path found: {reason} after {} iterations ({} nodes, {:?}); raise the limits, enlarge the goal tolerance, or check that the goal is reachable",

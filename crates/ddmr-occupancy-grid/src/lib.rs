@@ -85,6 +85,8 @@ mod paper;
 mod planner;
 #[cfg(feature = "serde")]
 mod serde_raw;
+#[cfg(feature = "serde")]
+pub mod serde_secs;
 mod shape;
 #[cfg(feature = "testing")]
 pub mod testing;
