@@ -198,3 +198,21 @@ proptest! {
         prop_assert!((exact - sampled).abs() <= tolerance, "{exact} vs {sampled}");
     }
 }
+
+/// A cost layer's lethal cells are obstacles even where the occupancy grid
+/// has them free, for every planner; its unknown cells stay free.
+#[test]
+fn lethal_cells_of_a_given_cost_layer_are_obstacles() {
+    let grid = OccupancyGrid::new(10, 10, 1.0, Point::origin()).unwrap();
+    let mut costs = vec![0u8; 100];
+    costs[5 * 10 + 5] = LETHAL_OBSTACLE;
+    costs[2 * 10 + 7] = NO_INFORMATION;
+    let layer = Costmap::from_costs(10, 10, 1.0, Point::origin(), costs).unwrap();
+    let world = World::new(grid, 0.2).unwrap().with_costmap(layer.clone()).unwrap();
+    assert!(world.grid().is_occupied_cell(5, 5));
+    assert!(!world.is_free_at(Point::new(5.5, 5.5), 0.0));
+    assert!(!world.is_free_at(Point::new(5.1, 5.9), 0.0), "anywhere in the cell");
+    assert!(world.is_free_at(Point::new(7.5, 2.5), 0.0), "unknown cells stay free");
+    assert_eq!(world.costmap(), &layer);
+    assert!(!world.segment_is_free_at(Point::new(0.5, 5.5), 0.0, Point::new(9.5, 5.5), 9.0, 0.05));
+}

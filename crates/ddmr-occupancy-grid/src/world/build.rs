@@ -4,7 +4,7 @@ use std::sync::{Arc, OnceLock};
 
 use super::World;
 use super::shared::StaticMap;
-use crate::cost::{Costmap, InflationConfig, same_geometry};
+use crate::cost::{Costmap, InflationConfig, LETHAL_OBSTACLE, same_geometry};
 use crate::error::{GridError, non_negative};
 use crate::footprint::Footprint;
 use crate::grid::OccupancyGrid;
@@ -147,6 +147,14 @@ impl World {
     /// planners read instead of the derived default (see the type's section
     /// on costs). It is kept when the robot radius or footprint changes.
     ///
+    /// A cell the layer calls lethal ([`LETHAL_OBSTACLE`]) is an obstacle,
+    /// as in Nav2, where the costmap is the collision map: one the
+    /// occupancy grid has free becomes occupied in the world's static map
+    /// (its distance field and inflations are recomputed), so every planner
+    /// keeps out of it, cost-aware or not. Unknown cells
+    /// ([`NO_INFORMATION`](crate::NO_INFORMATION)) stay as the grid has
+    /// them (Nav2's global planners allow unknown space by default).
+    ///
     /// # Errors
     /// [`GridError::GeometryMismatch`] when `costmap` differs from the grid
     /// in size, resolution or origin.
@@ -157,6 +165,25 @@ impl World {
             costmap.resolution(),
             costmap.origin(),
         )?;
+        let grid = &self.map.grid;
+        let width = grid.width();
+        let newly_lethal: Vec<(usize, usize)> = costmap
+            .as_slice()
+            .iter()
+            .enumerate()
+            .filter(|&(i, &c)| c == LETHAL_OBSTACLE && !grid.is_occupied_cell(i % width, i / width))
+            .map(|(i, _)| (i % width, i / width))
+            .collect();
+        if !newly_lethal.is_empty() {
+            let mut grid = grid.clone();
+            for (x, y) in newly_lethal {
+                // Inside the grid: the geometries match.
+                grid.set_cell(x, y, true)?;
+            }
+            self.map = Arc::new(StaticMap::new(grid));
+            self.inflated = self.map.inflated(self.robot_radius);
+            self.derived_costs = OnceLock::new();
+        }
         self.costmap = Some(costmap);
         Ok(self)
     }
