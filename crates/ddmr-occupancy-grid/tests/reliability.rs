@@ -265,3 +265,31 @@ fn an_overflowing_map_extent_names_the_resolution_or_the_origin() {
     }
     assert!(OccupancyGrid::new(10, 10, 1e300, Point::origin()).is_ok());
 }
+
+/// A huge disc footprint turning in place: one pose check, not 3e10
+/// sampled headings; the answer is the pose check's.
+#[test]
+fn a_huge_disc_turns_with_one_check() {
+    use ddmr_occupancy_grid::Footprint;
+    let grid = OccupancyGrid::new(10, 10, 1.0, Point::origin()).unwrap();
+    let world = World::new(grid.clone(), 0.0)
+        .unwrap()
+        .with_footprint(Footprint::disc(1e8).unwrap());
+    let p = Point::new(5.0, 5.0);
+    let t = std::time::Instant::now();
+    let free = world.turn_is_free_at(p, 0.0, std::f64::consts::PI, 0.0, 0.01);
+    assert!(t.elapsed() < std::time::Duration::from_secs(5), "{:?}", t.elapsed());
+    assert_eq!(free, world.is_pose_free_at(Pose2::new(5.0, 5.0, 0.0), 0.0));
+    // A small disc on a map with an obstacle: the same answer as the pose check too.
+    let mut blocked = grid;
+    blocked.set_cell(5, 5, true).unwrap();
+    let small = World::new(blocked, 0.3).unwrap();
+    for q in [Point::new(5.5, 5.5), Point::new(2.0, 2.0)] {
+        assert_eq!(
+            small.turn_is_free_at(q, -1.0, 2.0, 0.0, 0.01),
+            small.is_free_at(q, 0.0),
+            "{q:?}"
+        );
+    }
+    assert!(!small.turn_is_free_at(Point::new(2.0, 2.0), f64::NAN, 2.0, 0.0, 0.01));
+}

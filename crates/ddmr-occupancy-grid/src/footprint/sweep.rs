@@ -100,8 +100,15 @@ impl World {
     /// [`World::turn_headings`] must pass [`World::is_pose_free_at`]. Always the
     /// answer of [`World::is_free_at`] for a disc footprint.
     pub fn turn_is_free_at(&self, p: Point, from: f64, to: f64, t: f64, validation_distance: f64) -> bool {
-        self.turn_headings(from, to, validation_distance)
-            .is_some_and(|mut headings| headings.all(|h| self.is_pose_free_at(Pose2::new(p.x, p.y, h), t)))
+        let Some(mut headings) = self.turn_headings(from, to, validation_distance) else {
+            return false;
+        };
+        if self.footprint().is_disc() {
+            // A disc is the same at every heading: one check, however many
+            // headings a huge disc's turn would sample.
+            return self.is_pose_free_at(Pose2::new(p.x, p.y, from), t);
+        }
+        headings.all(|h| self.is_pose_free_at(Pose2::new(p.x, p.y, h), t))
     }
 
     /// Whether the footprint can follow `path` pose by pose: every segment
