@@ -171,7 +171,7 @@ pub(super) fn plan_on_cells(
 ) -> Result<Plan, PlanError> {
     let started = Instant::now();
     request.validate()?;
-    let space = CellSpace::new(request, config)?;
+    let space = CellSpace::new(request, config, started)?;
     if space.start_cell != space.goal_cell {
         return search(&space, started);
     }
@@ -230,8 +230,23 @@ impl<'a, 'w> CellSpace<'a, 'w> {
 
     /// The cell space of a validated request (start and goal inside the
     /// map and statically free).
-    pub(super) fn new(request: &'a PlanRequest<'w>, config: &GridSearchConfig) -> Result<Self, PlanError> {
+    /// A derived cost layer is made within the request's wall-time limit
+    /// from `started` ([`World::costmap_within`]), or the plan stops there.
+    pub(super) fn new(
+        request: &'a PlanRequest<'w>,
+        config: &GridSearchConfig,
+        started: Instant,
+    ) -> Result<Self, PlanError> {
         let world = request.world;
+        let costs = if config.cost_penalty > 0.0 {
+            let deadline = request.limits.max_wall_time.and_then(|d| started.checked_add(d));
+            let Some(layer) = world.costmap_within(deadline) else {
+                return Err(no_path(&Stop::<()>::TimeLimit, request, 0, 0, started));
+            };
+            Some((layer, config.cost_penalty / f64::from(COST_SCALE)))
+        } else {
+            None
+        };
         let inflated = world.inflated_grid();
         let (width, height) = (inflated.width(), inflated.height());
         // Cell counts are at most `MAX_CELLS`, so coordinates fit an i32.
@@ -251,7 +266,7 @@ impl<'a, 'w> CellSpace<'a, 'w> {
             origin: inflated.origin(),
             validation_distance: config.validation_distance,
             moving: !world.obstacles().is_empty(),
-            costs: (config.cost_penalty > 0.0).then(|| (world.costmap(), config.cost_penalty / f64::from(COST_SCALE))),
+            costs,
             start_cell: cell(request.start_point(), true)?,
             goal_cell: cell(request.goal_point(), false)?,
         })

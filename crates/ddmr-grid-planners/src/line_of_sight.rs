@@ -151,7 +151,7 @@ mod tests {
         grid.set_cell(2, 2, true).unwrap();
         let world = World::new(grid, 0.0).unwrap();
         let request = PlanRequest::new(&world, Pose2::new(0.5, 0.5, 0.0), Pose2::new(4.5, 4.5, 0.0));
-        let space = CellSpace::new(&request, &GridSearchConfig::default()).unwrap();
+        let space = CellSpace::new(&request, &GridSearchConfig::default(), std::time::Instant::now()).unwrap();
         let (a, b) = (Point::new(2.5, 1.5), Point::new(1.5, 2.5));
         assert!(!world.is_free_static(Point::new(2.0, 2.0)));
         assert!(!space.cells_free(a, b) && !space.cells_free(b, a));
@@ -185,7 +185,7 @@ mod tests {
             let (w, h) = (world.grid().width(), world.grid().height());
             let (s, g) = (point(), point());
             let request = PlanRequest::new(&world, Pose2::new(s.x, s.y, 0.0), Pose2::new(g.x, g.y, 0.0));
-            let space = CellSpace::new(&request, &GridSearchConfig::default()).unwrap();
+            let space = CellSpace::new(&request, &GridSearchConfig::default(), std::time::Instant::now()).unwrap();
             for k in 0..400 {
                 // Half between random points, half between random cell
                 // centres (rows, columns and diagonals through corners).

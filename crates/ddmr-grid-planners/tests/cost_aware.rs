@@ -302,3 +302,35 @@ proptest! {
         prop_assert!((exact - sum).abs() <= 254.0 * len * crossings / f64::from(n) + 1e-9, "{exact} vs {sum}");
     }
 }
+
+/// The derived cost layer of a large map is made within the plan's
+/// wall-time limit: a limit that passes first stops the plan there, keeps
+/// nothing half-made, and a later call derives the whole layer.
+#[test]
+fn the_derived_cost_layer_is_made_within_the_time_limit() {
+    use std::time::{Duration, Instant};
+    let world = World::new(OccupancyGrid::new(1024, 1024, 0.05, Point::origin()).unwrap(), 0.2).unwrap();
+    assert!(
+        world.costmap_within(Some(Instant::now())).is_none(),
+        "a passed deadline derives nothing"
+    );
+    let request = PlanRequest::new(&world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(50.0, 50.0, 0.0))
+        .with_max_wall_time(Duration::from_nanos(1));
+    for mut planner in [
+        Box::new(GridAStar::new(costly())) as Box<dyn Planner>,
+        Box::new(ThetaStar::new(costly())),
+    ] {
+        match planner.plan(&request) {
+            Err(PlanError::NoPathFound { reason, .. }) => {
+                assert_eq!(reason, ddmr_occupancy_grid::StopReason::TimeLimit);
+            }
+            other => panic!("expected the time limit, got {other:?}"),
+        }
+    }
+    let layer = world.costmap_within(None).expect("no deadline").clone();
+    assert_eq!(&layer, world.costmap());
+    assert_eq!(
+        &layer,
+        &Costmap::from_distance_field(world.distance_field(), &world.default_inflation())
+    );
+}

@@ -323,6 +323,30 @@ impl Costmap {
         Self::with_geometry(field.width(), field.height(), field.resolution(), field.origin(), costs)
     }
 
+    /// [`Costmap::from_distance_field`] a chunk of cells at a time between
+    /// looks at the clock; `None` when `deadline` passes first.
+    pub(crate) fn from_distance_field_within(
+        field: &DistanceField,
+        config: &InflationConfig,
+        deadline: Option<std::time::Instant>,
+    ) -> Option<Self> {
+        let cells = field.as_slice();
+        let mut costs = Vec::with_capacity(cells.len());
+        for chunk in cells.chunks(1 << 16) {
+            if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+                return None;
+            }
+            costs.extend(chunk.iter().map(|&d| config.cost(d)));
+        }
+        Some(Self::with_geometry(
+            field.width(),
+            field.height(),
+            field.resolution(),
+            field.origin(),
+            costs,
+        ))
+    }
+
     /// The cost layer of `grid` whose cells set in `unknown` are unknown,
     /// treated by `config`'s [`UnknownCells`] policy (an unknown cell that
     /// is also occupied in `grid` counts as occupied).

@@ -105,6 +105,21 @@ impl World {
         }
     }
 
+    /// [`World::costmap`], derived (when it must be) a chunk of cells at a
+    /// time between looks at the clock, for a planner's wall-time limit:
+    /// `None` when `deadline` passes first, and nothing is kept then. A
+    /// layer set or derived before is returned at once.
+    pub fn costmap_within(&self, deadline: Option<std::time::Instant>) -> Option<&Costmap> {
+        if let Some(c) = &self.costmap {
+            return Some(c);
+        }
+        if let Some(c) = self.derived_costs.get() {
+            return Some(c);
+        }
+        let derived = Costmap::from_distance_field_within(&self.map.field, &self.default_inflation(), deadline)?;
+        Some(self.derived_costs.get_or_init(|| derived))
+    }
+
     /// Whether a cost layer was set ([`World::with_costmap`],
     /// [`World::with_inflation`]) rather than derived.
     pub fn has_costmap(&self) -> bool {

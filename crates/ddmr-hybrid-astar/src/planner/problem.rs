@@ -125,6 +125,16 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             stats.wall_time = started.elapsed();
             return Err(PlanError::no_path(StopReason::TimeLimit, stats));
         };
+        let costs = if config.cost_penalty > 0.0 {
+            let Some(layer) = world.costmap_within(deadline) else {
+                let mut stats = PlanStats::new();
+                stats.wall_time = started.elapsed();
+                return Err(PlanError::no_path(StopReason::TimeLimit, stats));
+            };
+            Some((layer, config.cost_penalty / COST_SCALE))
+        } else {
+            None
+        };
         let curve_slack = match request.goal_heading_tolerance {
             Some(h) => goal_region_slack(config, request.goal, request.goal_tolerance, h),
             None => 0.0,
@@ -137,7 +147,7 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             request,
             checker: Checker::new(world, request.nominal_speed),
             obstacle_h,
-            costs: (config.cost_penalty > 0.0).then(|| (world.costmap(), config.cost_penalty / COST_SCALE)),
+            costs,
             prims: primitives(config),
             length,
             spacing,
