@@ -10,6 +10,7 @@
 //!
 //! | module | crate | what it holds |
 //! |---|---|---|
+//! | [`params`] | `ddmr-params` | parameter validation ([`ParamError`](crate::params::ParamError), [`validate`](crate::params::validate)) and [`settings!`](crate::params::settings), which declares a configuration once |
 //! | [`kinematics`] | `ddmr-kinematics` | poses, [`Path`](crate::kinematics::Path), [`DiffDrive`](crate::kinematics::DiffDrive), the [`Plant`](crate::kinematics::Plant) trait, parameter validation |
 //! | [`occupancy_grid`] | `ddmr-occupancy-grid` | occupancy grids, moving obstacles, [`World`](crate::occupancy_grid::World), costs, footprints, map files, the [`Planner`](crate::occupancy_grid::Planner) trait |
 //! | [`search`] | `ddmr-search` | the generic best-first (A*) search core the grid planners and Hybrid A* run on |
@@ -84,6 +85,8 @@ pub use ddmr_metaheuristics as metaheuristics;
 pub use ddmr_navigation as navigation;
 #[doc(inline)]
 pub use ddmr_occupancy_grid as occupancy_grid;
+#[doc(inline)]
+pub use ddmr_params as params;
 #[doc(inline)]
 pub use ddmr_pid_control as pid_control;
 #[doc(inline)]

@@ -63,8 +63,12 @@ mod plant;
 mod pose;
 #[cfg(feature = "serde")]
 mod serde_raw;
-pub mod validate;
+/// Parameter validation shared by every ddmr crate: [`ddmr_params::validate`],
+/// re-exported under its old path.
+#[doc(inline)]
+pub use ddmr_params::validate;
 
+pub use ddmr_params::ParamError;
 pub use direction::Direction;
 pub use drive::{DiffDrive, Twist, WheelSpeeds, WheelVelocities};
 pub use error::KinematicsError;
@@ -73,7 +77,6 @@ pub use path::{MAX_RESAMPLED_POSES, Path};
 pub use path_csv::{PATH_CSV_HEADER, PathCsvError};
 pub use plant::{MAX_ROLLOUT_STEPS, Plant};
 pub use pose::{Pose2, angle_diff, normalize_angle};
-pub use validate::ParamError;
 
 /// A position in the plane, metres (world coordinates).
 pub type Point = nalgebra::Point2<f64>;

@@ -4,11 +4,11 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::OptimizeError;
 use crate::RunOptions;
-use crate::checks::check_param;
 use crate::draws::{index, uniform_in, unit};
 use crate::driver::Step;
 use crate::options::option_builders;
 use crate::run::Run;
+use ddmr_params::validate::{at_most, in_range, positive};
 
 const NAME: &str = "CSA";
 
@@ -69,18 +69,27 @@ impl Csa {
     /// Awareness probability `AP`: the chance that a followed crow notices and the follower flies at random.
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] unless in `[0, 1]`.
+    /// [`OptimizeError::Param`] unless in `[0, 1]`.
     pub fn with_awareness_probability(mut self, ap: f64) -> Result<Self, OptimizeError> {
-        self.awareness_probability = check_param(NAME, "awareness_probability", ap, 0.0, 1.0, false, "in [0, 1]")?;
+        self.awareness_probability = in_range(
+            "awareness_probability",
+            ap,
+            0.0,
+            1.0,
+            "CSA's awareness probability AP is a probability",
+        )?;
         Ok(self)
     }
 
     /// Flight length `fl`.
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] unless finite and in `(0, 100]`.
+    /// [`OptimizeError::Param`] unless finite and in `(0, 100]`.
     pub fn with_flight_length(mut self, fl: f64) -> Result<Self, OptimizeError> {
-        self.flight_length = check_param(NAME, "flight_length", fl, 0.0, 100.0, true, "finite and in (0, 100]")?;
+        self.flight_length = {
+            const HINT: &str = "CSA's flight length fl lies in (0, 100]";
+            at_most("flight_length", positive("flight_length", fl, HINT)?, 100.0, HINT)?
+        };
         Ok(self)
     }
 

@@ -86,18 +86,11 @@ pub enum OptimizeError {
         /// The population that was requested.
         population: usize,
     },
-    /// An algorithm parameter is outside its valid range.
-    #[error("{algorithm} parameter {name} = {value} is invalid; it must be {expected}")]
-    InvalidParameter {
-        /// The algorithm's short name.
-        algorithm: &'static str,
-        /// The parameter's name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// The valid range, in words.
-        expected: &'static str,
-    },
+    /// An algorithm parameter was rejected by its `with_*` setter: its
+    /// name, the value, what was expected
+    /// ([`Expected`](ddmr_params::Expected)) and how to fix it.
+    #[error(transparent)]
+    Param(#[from] ddmr_params::ParamError),
     /// A [`Batch`](crate::Batch) whose values are not whole rows of its dimension.
     #[error(
         "a batch of {values} value(s) cannot be split into points of {dim} coordinate(s); \

@@ -6,13 +6,13 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use crate::RunOptions;
-use crate::checks::check_param;
 use crate::draws::{distinct_pair, unit};
 use crate::driver::Step;
 use crate::options::option_builders;
 use crate::run::Run;
 use crate::sampling::{Normal, Power};
 use crate::{Budget, OptimizeError};
+use ddmr_params::validate::{at_most, in_range, positive};
 
 const NAME: &str = "FPA";
 
@@ -76,28 +76,43 @@ impl Fpa {
     /// Probability `p` of a global (Levy) step.
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] unless in `[0, 1]`.
+    /// [`OptimizeError::Param`] unless in `[0, 1]`.
     pub fn with_switch_probability(mut self, p: f64) -> Result<Self, OptimizeError> {
-        self.switch_probability = check_param(NAME, "switch_probability", p, 0.0, 1.0, false, "in [0, 1]")?;
+        self.switch_probability = in_range(
+            "switch_probability",
+            p,
+            0.0,
+            1.0,
+            "FPA's switch probability p is a probability",
+        )?;
         Ok(self)
     }
 
     /// Scale `gamma` of the global step.
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] unless finite and in `(0, 100]`.
+    /// [`OptimizeError::Param`] unless finite and in `(0, 100]`.
     pub fn with_step_scale(mut self, gamma: f64) -> Result<Self, OptimizeError> {
-        self.step_scale = check_param(NAME, "step_scale", gamma, 0.0, 100.0, true, "finite and in (0, 100]")?;
+        self.step_scale = {
+            const HINT: &str = "FPA's step scale gamma lies in (0, 100]";
+            at_most("step_scale", positive("step_scale", gamma, HINT)?, 100.0, HINT)?
+        };
         Ok(self)
     }
 
     /// Index `lambda` of the Levy distribution.
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] unless in `[0.3, 1.99]`, the range
+    /// [`OptimizeError::Param`] unless in `[0.3, 1.99]`, the range
     /// in which Mantegna's method is accurate.
     pub fn with_levy_index(mut self, lambda: f64) -> Result<Self, OptimizeError> {
-        self.levy_index = check_param(NAME, "levy_index", lambda, 0.3, 1.99, false, "in [0.3, 1.99]")?;
+        self.levy_index = in_range(
+            "levy_index",
+            lambda,
+            0.3,
+            1.99,
+            "FPA's Levy index lambda lies in [0.3, 1.99], where Mantegna's method is accurate",
+        )?;
         Ok(self)
     }
 }

@@ -4,12 +4,12 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::RunOptions;
 use crate::bwoa::BwoaState;
-use crate::checks::check_param;
 use crate::driver::Step;
 use crate::options::option_builders;
 use crate::pso::PsoState;
 use crate::run::Run;
 use crate::{Budget, Bwoa, OptimizeError, Pso};
+use ddmr_params::validate::in_range;
 
 const NAME: &str = "HBPO";
 
@@ -89,9 +89,15 @@ impl Hbpo {
     /// Fraction of the iterations given to BWOA (the rest go to PSO).
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] unless in `[0, 1]`.
+    /// [`OptimizeError::Param`] unless in `[0, 1]`.
     pub fn with_bwoa_share(mut self, share: f64) -> Result<Self, OptimizeError> {
-        self.bwoa_share = check_param(NAME, "bwoa_share", share, 0.0, 1.0, false, "in [0, 1]")?;
+        self.bwoa_share = in_range(
+            "bwoa_share",
+            share,
+            0.0,
+            1.0,
+            "HBPO's BWOA share is a fraction of the iterations",
+        )?;
         Ok(self)
     }
 

@@ -3,12 +3,12 @@
 use rand_chacha::ChaCha8Rng;
 
 use crate::RunOptions;
-use crate::checks::check_param;
 use crate::draws::unit;
 use crate::driver::Step;
 use crate::options::option_builders;
 use crate::run::Run;
 use crate::{BoundaryHandling, Bounds, OptimizeError};
+use ddmr_params::validate::{at_most, in_range, positive};
 
 const NAME: &str = "PSO";
 
@@ -98,60 +98,58 @@ impl Pso {
     /// Inertia weight `w`.
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] unless finite and in `[0, 1.5]`.
+    /// [`OptimizeError::Param`] unless finite and in `[0, 1.5]`.
     pub fn with_inertia(mut self, w: f64) -> Result<Self, OptimizeError> {
-        self.inertia = check_param(NAME, "inertia", w, 0.0, 1.5, false, "finite and in [0, 1.5]")?;
+        self.inertia = in_range("inertia", w, 0.0, 1.5, "PSO's inertia weight w lies in [0, 1.5]")?;
         Ok(self)
     }
 
     /// Cognitive (personal-best) coefficient `c1`.
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] unless finite and in `[0, 10]`.
+    /// [`OptimizeError::Param`] unless finite and in `[0, 10]`.
     pub fn with_cognitive(mut self, c1: f64) -> Result<Self, OptimizeError> {
-        self.cognitive = check_param(NAME, "c1", c1, 0.0, 10.0, false, "finite and in [0, 10]")?;
+        self.cognitive = in_range("c1", c1, 0.0, 10.0, "PSO's cognitive coefficient c1 lies in [0, 10]")?;
         Ok(self)
     }
 
     /// Social (global-best) coefficient `c2`.
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] unless finite and in `[0, 10]`.
+    /// [`OptimizeError::Param`] unless finite and in `[0, 10]`.
     pub fn with_social(mut self, c2: f64) -> Result<Self, OptimizeError> {
-        self.social = check_param(NAME, "c2", c2, 0.0, 10.0, false, "finite and in [0, 10]")?;
+        self.social = in_range("c2", c2, 0.0, 10.0, "PSO's social coefficient c2 lies in [0, 10]")?;
         Ok(self)
     }
 
     /// Clamps each velocity component to `±fraction (hi - lo)` of its dimension.
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] unless finite and in `(0, 10]`.
+    /// [`OptimizeError::Param`] unless finite and in `(0, 10]`.
     pub fn with_velocity_clamp(mut self, fraction: f64) -> Result<Self, OptimizeError> {
-        self.velocity_clamp = Some(check_param(
-            NAME,
-            "velocity_clamp",
-            fraction,
-            0.0,
-            10.0,
-            true,
-            "finite and in (0, 10] (a fraction of each dimension's width)",
-        )?);
+        self.velocity_clamp = Some({
+            const HINT: &str = "PSO's velocity clamp is a fraction of each dimension's width in (0, 10]";
+            at_most(
+                "velocity_clamp",
+                positive("velocity_clamp", fraction, HINT)?,
+                10.0,
+                HINT,
+            )?
+        });
         Ok(self)
     }
 
     /// Initial velocities uniform in `±fraction (hi - lo)` (default 0.1; 0 starts at rest).
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] unless finite and in `[0, 10]`.
+    /// [`OptimizeError::Param`] unless finite and in `[0, 10]`.
     pub fn with_initial_velocity(mut self, fraction: f64) -> Result<Self, OptimizeError> {
-        self.initial_velocity = check_param(
-            NAME,
+        self.initial_velocity = in_range(
             "initial_velocity",
             fraction,
             0.0,
             10.0,
-            false,
-            "finite and in [0, 10] (a fraction of each dimension's width)",
+            "PSO's initial velocity is a fraction of each dimension's width in [0, 10]",
         )?;
         Ok(self)
     }

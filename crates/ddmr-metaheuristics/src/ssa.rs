@@ -53,17 +53,14 @@ impl Ssa {
     /// which a larger value is cut at run time).
     ///
     /// # Errors
-    /// [`OptimizeError::InvalidParameter`] for zero.
+    /// [`OptimizeError::Param`] for zero.
     pub fn with_leaders(mut self, leaders: usize) -> Result<Self, OptimizeError> {
-        if leaders == 0 {
-            return Err(OptimizeError::InvalidParameter {
-                algorithm: NAME,
-                name: "leaders",
-                value: 0.0,
-                expected: "at least 1",
-            });
-        }
-        self.leaders = Some(leaders);
+        self.leaders = Some(ddmr_params::validate::count_at_least(
+            "leaders",
+            leaders,
+            1,
+            "SSA needs at least one leader salp",
+        )?);
         Ok(self)
     }
 }

@@ -137,10 +137,7 @@ fn invalid_parameters_are_rejected_with_their_names() {
     ];
     for (r, name) in checks {
         let e = r.unwrap_err();
-        assert!(
-            matches!(e, OptimizeError::InvalidParameter { name: n, .. } if n == name),
-            "{e}"
-        );
+        assert!(matches!(&e, OptimizeError::Param(p) if p.name == name), "{e}");
         assert!(e.to_string().contains(name), "{e}");
     }
     // Valid edge values are accepted.

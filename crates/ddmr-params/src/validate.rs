@@ -1,4 +1,4 @@
-//! Parameter validation shared by every ddmr crate.
+//! Parameter checks shared by every ddmr crate.
 //!
 //! Each check returns the value on success and a [`ParamError`] that names
 //! the parameter, the rejected value, what was expected and how to fix it.
@@ -7,13 +7,13 @@
 //! written once for the whole workspace.
 //!
 //! ```
-//! use ddmr_kinematics::validate::{self, Expected};
+//! use ddmr_params::validate::{self, Expected};
 //! assert_eq!(validate::positive("speed", 2.0, "pass metres per second")?, 2.0);
 //! let err = validate::positive("speed", -1.0, "pass metres per second").unwrap_err();
 //! assert_eq!(err.name, "speed");
 //! assert_eq!(err.expected, Expected::Positive);
 //! assert_eq!(err.to_string(), "speed must be greater than zero, got -1; pass metres per second");
-//! # Ok::<(), ddmr_kinematics::ParamError>(())
+//! # Ok::<(), ddmr_params::ParamError>(())
 //! ```
 
 use std::fmt;
@@ -159,6 +159,36 @@ pub fn at_least(name: &'static str, value: f64, min: f64, hint: &'static str) ->
     }
 }
 
+/// `value` if it is finite and at most `max`.
+///
+/// # Errors
+/// [`Expected::Finite`] for NaN and infinities, [`Expected::AtMost`] above
+/// `max`.
+pub fn at_most(name: &'static str, value: f64, max: f64, hint: &'static str) -> Result<f64, ParamError> {
+    finite(name, value)?;
+    if value <= max {
+        Ok(value)
+    } else {
+        Err(ParamError::new(name, value, Expected::AtMost { max }, hint))
+    }
+}
+
+/// `value` if it is `None`, or `Some` of a value `check` accepts (an
+/// optional setting: `None` picks a default when it is used).
+///
+/// ```
+/// use ddmr_params::validate::{optional, positive};
+/// assert_eq!(optional(None, |v| positive("length", v, "in metres")), Ok(None));
+/// assert_eq!(optional(Some(2.0), |v| positive("length", v, "in metres")), Ok(Some(2.0)));
+/// assert!(optional(Some(0.0), |v| positive("length", v, "in metres")).is_err());
+/// ```
+///
+/// # Errors
+/// The error of `check` for `Some` of a rejected value.
+pub fn optional<T>(value: Option<T>, check: impl FnOnce(T) -> Result<T, ParamError>) -> Result<Option<T>, ParamError> {
+    value.map(check).transpose()
+}
+
 /// A count of at least `min` (for sizes, iterations and populations).
 ///
 /// # Errors
@@ -222,6 +252,12 @@ mod tests {
         assert_eq!(e.to_string(), "p must be in [0, 1], got 1.5; a probability");
         assert_eq!(at_least("k", 2.0, 2.0, "h"), Ok(2.0));
         assert!(at_least("k", 1.999, 2.0, "h").is_err());
+        assert_eq!(at_most("m", 0.5, 0.5, "h"), Ok(0.5));
+        assert_eq!(
+            at_most("m", 0.6, 0.5, "h").unwrap_err().expected,
+            Expected::AtMost { max: 0.5 }
+        );
+        assert_eq!(at_most("m", f64::NAN, 0.5, "h").unwrap_err().expected, Expected::Finite);
         assert_eq!(count_at_least("n", 1, 1, "h"), Ok(1));
         let e = count_at_least("n", 0, 1, "the paper uses 30").unwrap_err();
         assert_eq!(e.to_string(), "n must be at least 1, got 0; the paper uses 30");

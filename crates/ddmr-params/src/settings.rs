@@ -1,0 +1,288 @@
+//! [`settings!`](crate::settings): a configuration declared once.
+
+/// Declares a configuration once: the struct with private fields,
+/// `Default`, one documented getter and one documented `with_*` setter per
+/// setting, `SETTINGS` (the setting names in declaration order) and, behind
+/// the **calling** crate's `serde` feature, `Serialize` and a `Deserialize`
+/// that reads an unvalidated mirror and replays every setter on `Default`.
+///
+/// Each setting is `name: Type = default => { getter; setter; }`, with the
+/// setter's documentation as doc comments before it:
+///
+/// - `get "doc";` a getter `fn name(&self) -> Type` (by value, for `Copy`
+///   types); `get ref "doc";` returns `&Type`; leave it out to write the
+///   getter by hand beside the macro (for a getter that returns a tuple of
+///   settings or an `Option<&T>`).
+/// - `set with_name(arg) = check;` a fallible setter: `check` is an
+///   expression over `arg` returning `Result<Type, E>` with `E` convertible
+///   into the configuration's error (a [`ParamError`](crate::ParamError)
+///   from [`validate`](crate::validate), wrapped as `Param(#[from]
+///   ParamError)`), so the setter returns `Result<Self, Error>`.
+/// - `set with_name(arg);` an infallible setter returning `Self`
+///   (`#[must_use]`).
+/// - `replay try with_both(name, other);` (or `replay with_both(..);`
+///   when infallible): a setter written by hand beside the macro that sets
+///   several settings at once; the mirror calls it with those fields at
+///   this point. The other settings it sets are declared `by with_both;`.
+///
+/// A field attribute `#[serde(...)]` (after the doc comments) is passed to
+/// the struct field under the calling crate's `serde` feature (e.g.
+/// `skip_serializing_if`); the serialised form is the struct's fields in
+/// declaration order, so declaring an existing configuration with the same
+/// fields in the same order keeps its serialised form byte for byte.
+///
+/// The header names the error of the fallible setters (`type Error = ..;`)
+/// and the mirror struct (`type Mirror = ..;`, a private `Deserialize`
+/// struct with `#[serde(default, deny_unknown_fields)]`: missing fields take
+/// the `Default` values, unknown ones are rejected). The calling crate needs
+/// `serde` (with `derive`) as an optional dependency behind a `serde`
+/// feature.
+///
+/// ```
+/// # #![allow(unexpected_cfgs)]
+/// use ddmr_params::{ParamError, validate};
+///
+/// ddmr_params::settings! {
+///     /// Settings of a follower.
+///     #[derive(Debug, Clone, PartialEq)]
+///     pub struct FollowerConfig {
+///         type Error = ParamError;
+///         type Mirror = FollowerConfigRaw;
+///
+///         /// Cruise speed, m/s (default 0.5).
+///         ///
+///         /// # Errors
+///         /// [`ParamError`] unless finite and positive.
+///         speed: f64 = 0.5 => {
+///             get "The cruise speed, m/s.";
+///             set with_speed(speed) = validate::positive("speed", speed, "pass metres per second");
+///         }
+///         /// Look-ahead distance, metres; `None` (the default) uses the speed times 1 s.
+///         ///
+///         /// # Errors
+///         /// [`ParamError`] for `Some` of a value that is not finite and positive.
+///         lookahead: Option<f64> = None => {
+///             get "The look-ahead distance if set.";
+///             set with_lookahead(d) = validate::optional(d, |d| validate::positive("lookahead", d, "in metres"));
+///         }
+///         /// Whether to stop at the goal (default true).
+///         stop_at_goal: bool = true => {
+///             get "Whether it stops at the goal.";
+///             set with_stop_at_goal(on);
+///         }
+///     }
+/// }
+///
+/// let c = FollowerConfig::default().with_speed(1.0)?.with_stop_at_goal(false);
+/// assert_eq!((c.speed(), c.lookahead(), c.stop_at_goal()), (1.0, None, false));
+/// assert_eq!(FollowerConfig::default().with_speed(0.0).unwrap_err().name, "speed");
+/// assert_eq!(FollowerConfig::SETTINGS, ["speed", "lookahead", "stop_at_goal"]);
+/// # Ok::<(), ParamError>(())
+/// ```
+#[macro_export]
+macro_rules! settings {
+    // ---- the getter of one setting ----
+    (@getter $field:ident, $ty:ty, [get ref $gdoc:literal; $($rest:tt)*]) => {
+        #[doc = $gdoc]
+        pub fn $field(&self) -> &$ty {
+            &self.$field
+        }
+    };
+    (@getter $field:ident, $ty:ty, [get $gdoc:literal; $($rest:tt)*]) => {
+        #[doc = $gdoc]
+        pub fn $field(&self) -> $ty {
+            self.$field
+        }
+    };
+    (@getter $field:ident, $ty:ty, [$($rest:tt)*]) => {};
+
+    // ---- the setter of one setting ----
+    (@setter $err:ty, $field:ident, $ty:ty, [$(#[$sattr:meta])*], [get $(ref)? $gdoc:literal; $($rest:tt)*]) => {
+        $crate::settings!(@setter $err, $field, $ty, [$(#[$sattr])*], [$($rest)*]);
+    };
+    (@setter $err:ty, $field:ident, $ty:ty, [$(#[$sattr:meta])*], [set $setter:ident($arg:ident) = $check:expr; $($rest:tt)*]) => {
+        $(#[$sattr])*
+        pub fn $setter(mut self, $arg: $ty) -> ::core::result::Result<Self, $err> {
+            self.$field = $check?;
+            ::core::result::Result::Ok(self)
+        }
+    };
+    (@setter $err:ty, $field:ident, $ty:ty, [$(#[$sattr:meta])*], [set $setter:ident($arg:ident); $($rest:tt)*]) => {
+        $(#[$sattr])*
+        #[must_use]
+        pub fn $setter(mut self, $arg: $ty) -> Self {
+            self.$field = $arg;
+            self
+        }
+    };
+    (@setter $err:ty, $field:ident, $ty:ty, [$(#[$sattr:meta])*], [$($rest:tt)*]) => {};
+
+    // ---- the mirror's replay of one setting ----
+    (@replay $c:ident, $r:ident, $field:ident, [get $(ref)? $gdoc:literal; $($rest:tt)*]) => {
+        $crate::settings!(@replay $c, $r, $field, [$($rest)*]);
+    };
+    (@replay $c:ident, $r:ident, $field:ident, [set $setter:ident($arg:ident) = $check:expr; $($rest:tt)*]) => {
+        let $c = $c.$setter($r.$field)?;
+    };
+    (@replay $c:ident, $r:ident, $field:ident, [set $setter:ident($arg:ident); $($rest:tt)*]) => {
+        let $c = $c.$setter($r.$field);
+    };
+    (@replay $c:ident, $r:ident, $field:ident, [replay try $setter:ident($($f:ident),+ $(,)?); $($rest:tt)*]) => {
+        let $c = $c.$setter($($r.$f),+)?;
+    };
+    (@replay $c:ident, $r:ident, $field:ident, [replay $setter:ident($($f:ident),+ $(,)?); $($rest:tt)*]) => {
+        let $c = $c.$setter($($r.$f),+);
+    };
+    (@replay $c:ident, $r:ident, $field:ident, [by $setter:ident; $($rest:tt)*]) => {};
+
+    // ---- the configuration ----
+    (
+        $(#[$meta:meta])*
+        $vis:vis struct $name:ident {
+            type Error = $err:ty;
+            type Mirror = $raw:ident;
+            $(
+                $(#[doc = $doc:literal])*
+                $(#[serde($($fserde:tt)*)])?
+                $field:ident : $ty:ty = $default:expr => { $($spec:tt)* }
+            )*
+        }
+    ) => {
+        $(#[$meta])*
+        #[cfg_attr(feature = "serde", derive(::serde::Serialize))]
+        $vis struct $name {
+            $(
+                $(#[cfg_attr(feature = "serde", serde($($fserde)*))])?
+                pub(crate) $field: $ty,
+            )*
+        }
+
+        impl ::core::default::Default for $name {
+            fn default() -> Self {
+                Self {
+                    $($field: $default,)*
+                }
+            }
+        }
+
+        impl $name {
+            /// The names of the settings, in declaration order: each is a
+            /// getter (or part of one), the parameter name in a setter's
+            /// error and a serialised field.
+            pub const SETTINGS: &'static [&'static str] = &[$(::core::stringify!($field)),*];
+
+            $(
+                $crate::settings!(@getter $field, $ty, [$($spec)*]);
+                $crate::settings!(@setter $err, $field, $ty, [$(#[doc = $doc])*], [$($spec)*]);
+            )*
+        }
+
+        /// The unvalidated serialised fields, replayed through the setters.
+        #[cfg(feature = "serde")]
+        #[derive(::serde::Deserialize)]
+        #[serde(default, deny_unknown_fields)]
+        struct $raw {
+            $($field: $ty,)*
+        }
+
+        #[cfg(feature = "serde")]
+        impl ::core::default::Default for $raw {
+            fn default() -> Self {
+                let d = <$name as ::core::default::Default>::default();
+                Self {
+                    $($field: d.$field,)*
+                }
+            }
+        }
+
+        #[cfg(feature = "serde")]
+        impl $raw {
+            /// `Default` with every setter applied to the read values, in declaration order.
+            fn replay(self) -> ::core::result::Result<$name, $err> {
+                let raw = self;
+                let config = <$name as ::core::default::Default>::default();
+                $($crate::settings!(@replay config, raw, $field, [$($spec)*]);)*
+                ::core::result::Result::Ok(config)
+            }
+        }
+
+        #[cfg(feature = "serde")]
+        impl<'de> ::serde::Deserialize<'de> for $name {
+            fn deserialize<D: ::serde::Deserializer<'de>>(deserializer: D) -> ::core::result::Result<Self, D::Error> {
+                let raw = <$raw as ::serde::Deserialize<'de>>::deserialize(deserializer)?;
+                raw.replay().map_err(::serde::de::Error::custom)
+            }
+        }
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Expected, ParamError, validate};
+
+    crate::settings! {
+        /// A test configuration.
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct Demo {
+            type Error = ParamError;
+            type Mirror = DemoRaw;
+
+            /// Speed.
+            ///
+            /// # Errors
+            /// Unless positive.
+            speed: f64 = 0.5 => {
+                get "Speed.";
+                set with_speed(v) = validate::positive("speed", v, "m/s");
+            }
+            /// Name.
+            label: String = String::from("a") => {
+                get ref "The label.";
+                set with_label(s);
+            }
+            /// Both bounds.
+            low: f64 = 0.0 => {
+                replay try with_bounds(low, high);
+            }
+            /// See `with_bounds`.
+            high: f64 = 1.0 => {
+                by with_bounds;
+            }
+        }
+    }
+
+    impl Demo {
+        fn with_bounds(mut self, low: f64, high: f64) -> Result<Self, ParamError> {
+            self.low = validate::finite("low", low)?;
+            self.high = validate::at_least("high", high, low, "above low")?;
+            Ok(self)
+        }
+    }
+
+    #[test]
+    fn generates_default_getters_setters_and_names() {
+        let d = Demo::default();
+        assert_eq!((d.speed(), d.label().as_str(), d.low, d.high), (0.5, "a", 0.0, 1.0));
+        let e = Demo::default().with_speed(-1.0).unwrap_err();
+        assert_eq!((e.name, e.expected), ("speed", Expected::Positive));
+        assert_eq!(Demo::default().with_label("b".into()).label(), "b");
+        assert!(Demo::default().with_bounds(1.0, 0.5).is_err());
+        assert_eq!(Demo::SETTINGS, ["speed", "label", "low", "high"]);
+    }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn the_mirror_replays_every_setter() {
+        let json = serde_json::to_string(&Demo::default()).expect("serialises");
+        assert_eq!(json, r#"{"speed":0.5,"label":"a","low":0.0,"high":1.0}"#);
+        let back: Demo = serde_json::from_str(&json).expect("reads");
+        assert_eq!(back, Demo::default());
+        let partial: Demo = serde_json::from_str(r#"{"high":3.0}"#).expect("defaults fill in");
+        assert_eq!(partial.high, 3.0);
+        for (bad, name) in [(r#"{"speed":-1}"#, "speed"), (r#"{"low":2,"high":1}"#, "high")] {
+            let e = serde_json::from_str::<Demo>(bad).unwrap_err().to_string();
+            assert!(e.starts_with(name), "{e}");
+        }
+        assert!(serde_json::from_str::<Demo>(r#"{"sped":1}"#).is_err());
+    }
+}
