@@ -20,7 +20,7 @@
 use std::hash::{BuildHasher, Hasher};
 use std::time::Instant;
 
-use ddmr_kinematics::{Path, validate};
+use ddmr_kinematics::Path;
 
 use ddmr_occupancy_grid::OccupancyGrid;
 use ddmr_occupancy_grid::PlanError;
@@ -30,104 +30,7 @@ use ddmr_occupancy_grid::{Costmap, INSCRIBED_INFLATED_OBSTACLE};
 use ddmr_occupancy_grid::{PlanLimits, Point};
 use ddmr_search::{Limits, NodeId, SearchOutcome, Stop};
 
-/// Configuration of [`GridAStar`](crate::GridAStar) and
-/// [`ThetaStar`](crate::ThetaStar): the spacing of the checks against
-/// moving obstacles, the cost penalty and whether to record the search
-/// tree. Both search at the map's resolution, so the static checks need no
-/// spacing.
-///
-/// ```
-/// use ddmr::grid_planners::GridSearchConfig;
-/// # fn main() -> Result<(), ddmr::occupancy_grid::PlanError> {
-/// let config = GridSearchConfig::default()
-///     .with_validation_distance(0.05)?
-///     .with_cost_penalty(2.0)?
-///     .with_record_tree(true);
-/// assert_eq!(config.validation_distance(), 0.05);
-/// assert_eq!(config.cost_penalty(), 2.0);
-/// assert!(GridSearchConfig::default().with_validation_distance(0.0).is_err());
-/// assert!(GridSearchConfig::default().with_cost_penalty(-1.0).is_err());
-/// # Ok(()) }
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GridSearchConfig {
-    validation_distance: f64,
-    cost_penalty: f64,
-    record_tree: bool,
-}
-
-impl Default for GridSearchConfig {
-    /// 0.01 m between checks against moving obstacles (the paper's world
-    /// 1), no cost penalty, no tree recorded.
-    fn default() -> Self {
-        Self {
-            validation_distance: 0.01,
-            cost_penalty: 0.0,
-            record_tree: false,
-        }
-    }
-}
-
-impl GridSearchConfig {
-    /// The cost penalty `p` (default 0: costs ignored): a connection of
-    /// length `L` costs `L + p / 252 * (its cost integrated along it)`
-    /// ([`Costmap::cost_along`](ddmr::occupancy_grid::Costmap::cost_along) on
-    /// [`World::costmap`]), which is `L (1 + p c / 252)` through cells of
-    /// one cost `c`: Nav2 Smac's traversal cost with its `cost_penalty`
-    /// (nav2_smac_planner, `NodeHybrid::getTraversalCost`: the travel
-    /// distance times `travel_distance_reward + cost_penalty * cost /
-    /// 252`, the reward being 1 by default). Nav2 suggests 1.7 to 6 for its
-    /// Hybrid-A* (default 2). Path lengths, and so the arrival times,
-    /// stay geometric.
-    ///
-    /// # Errors
-    /// [`PlanError::Param`] unless finite and non-negative.
-    pub fn with_cost_penalty(mut self, penalty: f64) -> Result<Self, PlanError> {
-        self.cost_penalty = validate::non_negative(
-            "cost_penalty",
-            penalty,
-            "pass 0 to ignore costs, or a weight such as Nav2's default 2.0",
-        )?;
-        Ok(self)
-    }
-
-    /// The cost penalty.
-    pub fn cost_penalty(&self) -> f64 {
-        self.cost_penalty
-    }
-
-    /// Spacing of the checks against moving obstacles along a connection,
-    /// metres.
-    ///
-    /// # Errors
-    /// [`PlanError::Param`] unless positive and finite.
-    pub fn with_validation_distance(mut self, metres: f64) -> Result<Self, PlanError> {
-        self.validation_distance = validate::positive(
-            "validation_distance",
-            metres,
-            "pass the spacing in metres of the checks against moving obstacles",
-        )?;
-        Ok(self)
-    }
-
-    /// Whether [`PlanStats::tree_edges`] lists every edge of the search
-    /// tree (default off: a search on a large map creates many nodes).
-    #[must_use]
-    pub fn with_record_tree(mut self, on: bool) -> Self {
-        self.record_tree = on;
-        self
-    }
-
-    /// Spacing of the checks against moving obstacles, metres.
-    pub fn validation_distance(&self) -> f64 {
-        self.validation_distance
-    }
-
-    /// Whether the search tree is recorded.
-    pub fn record_tree(&self) -> bool {
-        self.record_tree
-    }
-}
+pub(crate) use crate::config::GridSearchConfig;
 
 /// How much the heuristics are inflated to break ties: among the many
 /// equally long paths of a grid (or the almost equally long any-angle

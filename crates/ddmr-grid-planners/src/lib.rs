@@ -45,12 +45,13 @@
 pub struct ReadmeDoctests;
 
 mod cells;
+mod config;
 mod grid_astar;
 mod line_of_sight;
 mod registry;
 mod theta_star;
 
-pub use cells::GridSearchConfig;
+pub use config::GridSearchConfig;
 pub use grid_astar::GridAStar;
 pub use registry::{GRID_ASTAR, PLANNERS, THETA_STAR};
 pub use theta_star::ThetaStar;

@@ -1,13 +1,11 @@
 //! Settings of the Hybrid A* planner and its smoother, validated by their builders.
 
-use ddmr_kinematics::ParamError;
-use ddmr_kinematics::validate::{self, non_negative, positive};
+use ddmr_params::ParamError;
+use ddmr_params::validate::{self, non_negative, optional, positive};
 
 use crate::HybridAStarError;
 
 mod getters;
-#[cfg(feature = "serde")]
-mod serde_raw;
 mod smoother;
 
 pub use smoother::SmootherConfig;
@@ -45,91 +43,301 @@ fn count_in_range(
     Ok(value)
 }
 
-/// Settings of [`HybridAStar`](crate::HybridAStar).
-///
-/// The defaults follow MATLAB's `plannerHybridAStar` (forward cost 1,
-/// reverse cost 3, no direction-switching cost, an analytic expansion
-/// every 5 expansions) and Nav2's Smac Hybrid-A* planner (72 heading bins,
-/// three curvatures per gear, primitives that end on whole heading bins, a
-/// Reeds-Shepp / Dubins distance heuristic maxed with an obstacle-aware 2-D
-/// one), with a turning radius of 2 m. Where they differ or are silent:
-/// primitives turn by 30 degrees at full lock (a sixth of a circle), and a
-/// state bin is as large as the primitives always leave; both were chosen
-/// on random cluttered maps for the trade-off between speed, success and
-/// path length (see `docs/paper-reproduction.md`, which lists every choice).
-///
-/// ```
-/// use ddmr_hybrid_astar::HybridAStarConfig;
-/// # fn main() -> Result<(), ddmr_hybrid_astar::HybridAStarError> {
-/// let config = HybridAStarConfig::default()
-///     .with_turning_radius(1.0)?
-///     .with_heading_bins(36)?
-///     .with_reverse_cost(2.0)?;
-/// assert_eq!(config.heading_bins(), 36);
-/// assert!(HybridAStarConfig::default().with_turning_radius(0.0).is_err());
-/// # Ok(()) }
-/// ```
-///
-/// With the `serde` feature it serialises as a flat record of its fields;
-/// deserialising starts from `Default` (fields may be left out) and runs
-/// every `with_*` check.
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(
-    feature = "serde",
-    serde(try_from = "crate::config::serde_raw::HybridAStarConfigRaw")
-)]
-pub struct HybridAStarConfig {
-    pub(crate) turning_radius: f64,
-    pub(crate) heading_bins: usize,
-    pub(crate) primitive_length: Option<f64>,
-    pub(crate) curvatures: usize,
-    pub(crate) position_bin_size: Option<f64>,
-    pub(crate) motion_model: MotionModel,
-    pub(crate) forward_cost: f64,
-    pub(crate) reverse_cost: f64,
-    pub(crate) direction_switch_cost: f64,
-    pub(crate) steering_penalty: f64,
-    pub(crate) steering_change_penalty: f64,
-    pub(crate) clearance_cost: f64,
-    pub(crate) clearance_distance: f64,
-    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_zero"))]
-    pub(crate) cost_penalty: f64,
-    pub(crate) heuristic_weight: f64,
-    pub(crate) heuristic_downsample: Option<usize>,
-    pub(crate) analytic_expansion_interval: usize,
-    pub(crate) analytic_expansion_radius: Option<f64>,
-    pub(crate) analytic_expansion_max_length: Option<f64>,
-    pub(crate) path_spacing: Option<f64>,
-    pub(crate) record_tree: bool,
-    pub(crate) smoother: Option<SmootherConfig>,
-}
+ddmr_params::settings! {
+    /// Settings of [`HybridAStar`](crate::HybridAStar).
+    ///
+    /// The defaults follow MATLAB's `plannerHybridAStar` (forward cost 1,
+    /// reverse cost 3, no direction-switching cost, an analytic expansion
+    /// every 5 expansions) and Nav2's Smac Hybrid-A* planner (72 heading bins,
+    /// three curvatures per gear, primitives that end on whole heading bins, a
+    /// Reeds-Shepp / Dubins distance heuristic maxed with an obstacle-aware 2-D
+    /// one), with a turning radius of 2 m. Where they differ or are silent:
+    /// primitives turn by 30 degrees at full lock (a sixth of a circle), and a
+    /// state bin is as large as the primitives always leave; both were chosen
+    /// on random cluttered maps for the trade-off between speed, success and
+    /// path length (see `docs/paper-reproduction.md`, which lists every choice).
+    ///
+    /// ```
+    /// use ddmr_hybrid_astar::HybridAStarConfig;
+    /// # fn main() -> Result<(), ddmr_hybrid_astar::HybridAStarError> {
+    /// let config = HybridAStarConfig::default()
+    ///     .with_turning_radius(1.0)?
+    ///     .with_heading_bins(36)?
+    ///     .with_reverse_cost(2.0)?;
+    /// assert_eq!(config.heading_bins(), 36);
+    /// assert!(HybridAStarConfig::default().with_turning_radius(0.0).is_err());
+    /// # Ok(()) }
+    /// ```
+    ///
+    /// Declared with [`ddmr_params::settings!`]: one getter per setting (the
+    /// clearance cost's weight and distance share [`clearance_cost`](Self::clearance_cost),
+    /// [`smoother`](Self::smoother) lends its value), listed in
+    /// [`SETTINGS`](Self::SETTINGS). With the `serde` feature it serialises as a
+    /// flat record of its fields (`cost_penalty` only when it is not zero);
+    /// deserialising starts from `Default` (fields may be left out) and runs
+    /// every `with_*` setter.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct HybridAStarConfig {
+        type Error = HybridAStarError;
+        type Mirror = HybridAStarConfigRaw;
 
-impl Default for HybridAStarConfig {
-    fn default() -> Self {
-        Self {
-            turning_radius: 2.0,
-            heading_bins: 72,
-            primitive_length: None,
-            curvatures: 3,
-            position_bin_size: None,
-            motion_model: MotionModel::ReedsShepp,
-            forward_cost: 1.0,
-            reverse_cost: 3.0,
-            direction_switch_cost: 0.0,
-            steering_penalty: 0.05,
-            steering_change_penalty: 0.0,
-            clearance_cost: 0.0,
-            clearance_distance: 1.0,
-            cost_penalty: 0.0,
-            heuristic_weight: 1.0,
-            heuristic_downsample: None,
-            analytic_expansion_interval: 5,
-            analytic_expansion_radius: None,
-            analytic_expansion_max_length: None,
-            path_spacing: None,
-            record_tree: false,
-            smoother: None,
+        /// Minimum turning radius `R` in metres (default 2). The primitives' curvatures lie in `[-1/R, 1/R]`.
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for a value that is not finite and positive.
+        turning_radius: f64 = 2.0 => {
+            get "The minimum turning radius, metres.";
+            set with_turning_radius(radius) = positive(
+                "turning_radius",
+                radius,
+                "the minimum turning radius is in metres, e.g. 2.0",
+            );
+        }
+        /// Number of heading bins per full turn (default 72, i.e. 5 degrees).
+        /// With fewer than 4 a bin is wider than a quarter turn, so the default
+        /// primitive length (whole heading bins, at most a quarter circle) does
+        /// not exist: planning then fails with a parameter error naming
+        /// `heading_bins` unless [`with_primitive_length`](Self::with_primitive_length) sets one.
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] outside `1..=65536`.
+        heading_bins: usize = 72 => {
+            get "Heading bins per turn.";
+            set with_heading_bins(bins) = count_in_range(
+                "heading_bins",
+                bins,
+                1,
+                1 << 16,
+                "use between 1 and 65536 heading bins; 72 (5 degrees) is usual",
+            );
+        }
+        /// Arc length of every motion primitive in metres; `None` (the default)
+        /// picks the arc that turns by 30 degrees at full lock (`pi R / 6`),
+        /// rounded to a whole number of heading bins, and lengthened by whole
+        /// bins if needed until its chord spans a cell diagonal.
+        ///
+        /// The length is checked against the map when planning: a primitive
+        /// whose sharpest arc cannot leave a cell is rejected with
+        /// `PlanError::InvalidParameter`, as is one longer than a quarter circle
+        /// of the turning radius (MATLAB's bound).
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive length.
+        primitive_length: Option<f64> = None => {
+            get "The primitive length if set (`None`: chosen from the map when planning).";
+            set with_primitive_length(length) = optional(length, |l| {
+                positive("primitive_length", l, "the primitive arc length is in metres, e.g. 0.5")
+            });
+        }
+        /// Number of curvatures per gear, evenly spaced in `[-1/R, 1/R]`
+        /// (default 3: full left, straight, full right, as Nav2; MATLAB uses 5).
+        /// An odd count includes driving straight; 1 is straight only.
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] outside `1..=63`.
+        curvatures: usize = 3 => {
+            get "Curvatures per gear.";
+            set with_curvatures(curvatures) = count_in_range(
+                "curvatures",
+                curvatures,
+                1,
+                63,
+                "use between 1 and 63 curvatures per gear; an odd number includes straight",
+            );
+        }
+        /// Side of the square position bins, metres; `None` (the default) uses
+        /// the largest bin that every primitive leaves (the sharpest primitive's
+        /// chord over `sqrt(2)`), and at least one map cell. Each (position bin,
+        /// heading bin) keeps one state, so larger bins prune more. A set size
+        /// larger than that is rejected when planning, as is one smaller than
+        /// 1/256 of a map cell (finer bins would overflow the 64-bit bin index).
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive size.
+        position_bin_size: Option<f64> = None => {
+            get "The position bin side if set (`None`: chosen from the primitives).";
+            set with_position_bin_size(size) = optional(size, |b| positive("position_bin_size", b, "the bin side is in metres, e.g. 0.5"));
+        }
+        /// Forward and reverse, or forward only (default [`MotionModel::ReedsShepp`]).
+        motion_model: MotionModel = MotionModel::ReedsShepp => {
+            get "The motion model.";
+            set with_motion_model(model);
+        }
+        /// Cost per metre driven forward (default 1, MATLAB's `ForwardCost`).
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for a value that is not finite and positive.
+        forward_cost: f64 = 1.0 => {
+            get "Cost per metre forward.";
+            set with_forward_cost(cost) = positive(
+                "forward_cost",
+                cost,
+                "the cost per metre forward must be positive, e.g. 1",
+            );
+        }
+        /// Cost per metre driven in reverse (default 3, MATLAB's `ReverseCost`).
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for a value that is not finite and positive.
+        reverse_cost: f64 = 3.0 => {
+            get "Cost per metre in reverse.";
+            set with_reverse_cost(cost) = positive(
+                "reverse_cost",
+                cost,
+                "the cost per metre in reverse must be positive, e.g. 3",
+            );
+        }
+        /// Cost added at every change between forward and reverse (default 0,
+        /// MATLAB's `DirectionSwitchingCost`), in cost units (metres at forward cost 1).
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for a non-finite or negative cost.
+        direction_switch_cost: f64 = 0.0 => {
+            get "Cost per change of gear.";
+            set with_direction_switch_cost(cost) = non_negative("direction_switch_cost", cost, "use a cost of zero or more");
+        }
+        /// Relative extra cost of turning: a primitive of curvature `k` costs
+        /// `(1 + penalty |k| R)` times its straight cost (default 0.05; Nav2's
+        /// `non_straight_penalty` of 1.2 corresponds to 0.2).
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for a non-finite or negative penalty.
+        steering_penalty: f64 = 0.05 => {
+            get "Relative extra cost of full-lock steering.";
+            set with_steering_penalty(penalty) = non_negative("steering_penalty", penalty, "use a penalty of zero or more");
+        }
+        /// Relative extra cost of a primitive whose curvature differs from its
+        /// parent's: its cost is multiplied by `(1 + penalty)` (default 0, as
+        /// Nav2's `change_penalty`).
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for a non-finite or negative penalty.
+        steering_change_penalty: f64 = 0.0 => {
+            get "Relative extra cost of changing the curvature.";
+            set with_steering_change_penalty(penalty) = non_negative("steering_change_penalty", penalty, "use a penalty of zero or more");
+        }
+        /// Set with [`with_clearance_cost`](Self::with_clearance_cost) (below the macro).
+        clearance_cost: f64 = 0.0 => {
+            replay try with_clearance_cost(clearance_cost, clearance_distance);
+        }
+        /// Set with [`with_clearance_cost`](Self::with_clearance_cost).
+        clearance_distance: f64 = 1.0 => {
+            by with_clearance_cost;
+        }
+        /// Nav2 Smac's `cost_penalty` `p` (default 0: costs ignored): a
+        /// primitive of length `L` whose end pose's cell costs `c` in the
+        /// world's cost layer ([`World::costmap`](ddmr_occupancy_grid::World::costmap))
+        /// costs `L (1 + p c / 252)` times its other factors (reverse cost,
+        /// steering penalties). This is nav2_smac_planner's
+        /// `NodeHybrid::getTraversalCost`, which multiplies the primitive's
+        /// travel cost by `travel_distance_reward + cost_penalty *
+        /// normalized_cost` with `normalized_cost = child cost / 252` (the
+        /// reward 1 by default) before its turn and reverse penalties; Nav2
+        /// suggests 1.7 to 6 (default 2). The heuristic stays a lower bound, as
+        /// the factor is at least 1. The analytic expansion's curve is not
+        /// charged, as in Nav2; as with Nav2's `analytic_expansion_max_cost`
+        /// (its default 200) a shot that passes a cell costlier than 200 and
+        /// then a cheaper one is refused (costly cells are allowed only on the
+        /// final approach).
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] (naming `cost_penalty`) for a value that
+        /// is not finite and non-negative.
+        #[serde(skip_serializing_if = "is_zero")]
+        cost_penalty: f64 = 0.0 => {
+            get "Nav2 Smac's cost penalty (0: off).";
+            set with_cost_penalty(penalty) = non_negative(
+                "cost_penalty",
+                penalty,
+                "pass 0 to ignore costs, or a weight such as Nav2's default 2.0",
+            );
+        }
+        /// Multiplier on the heuristic (default 1: admissible). Values above 1
+        /// trade optimality for speed (weighted A*).
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for a non-finite or negative weight.
+        heuristic_weight: f64 = 1.0 => {
+            get "The heuristic's multiplier.";
+            set with_heuristic_weight(weight) = non_negative(
+                "heuristic_weight",
+                weight,
+                "use 1 for an admissible search, more for speed",
+            );
+        }
+        /// Cells of the map per cell of the 2-D heuristic grid along each axis;
+        /// `None` (the default) picks the largest factor whose coarse cell is at
+        /// most a quarter of the turning radius.
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for `Some` outside `1..=64`.
+        heuristic_downsample: Option<usize> = None => {
+            get "The 2-D heuristic grid's downsampling factor if set.";
+            set with_heuristic_downsample(factor) = optional(factor, |f| {
+                count_in_range(
+                    "heuristic_downsample",
+                    f,
+                    1,
+                    64,
+                    "use a factor between 1 (full resolution) and 64",
+                )
+            });
+        }
+        /// Try the analytic Reeds-Shepp / Dubins shot to the goal every `n`
+        /// expansions (default 5, MATLAB's `AnalyticExpansionInterval`); 0 never tries it.
+        analytic_expansion_interval: usize = 5 => {
+            get "Expansions between analytic shots (0: never).";
+            set with_analytic_expansion_interval(n);
+        }
+        /// Within this straight-line distance of the goal (metres) the shot is
+        /// tried at every expansion; `None` (the default) uses five turning radii.
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for `Some` of a non-finite or negative distance.
+        analytic_expansion_radius: Option<f64> = None => {
+            get "The distance to the goal within which the shot is tried at every expansion, if set (`None`: five turning radii).";
+            set with_analytic_expansion_radius(radius) = optional(radius, |r| {
+                non_negative(
+                    "analytic_expansion_radius",
+                    r,
+                    "use a distance of zero or more, in metres",
+                )
+            });
+        }
+        /// Longest analytic shot accepted, metres (default `None`: any length, as
+        /// MATLAB; Nav2 limits it to keep shots out of costly areas).
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive length.
+        analytic_expansion_max_length: Option<f64> = None => {
+            get "The longest analytic shot accepted, if limited.";
+            set with_analytic_expansion_max_length(length) = optional(length, |l| {
+                positive("analytic_expansion_max_length", l, "use a length in metres, e.g. 10")
+            });
+        }
+        /// Spacing of the returned poses along the path, metres; `None` (the
+        /// default) uses the map's cell size. Collision checks use the same poses.
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive spacing.
+        path_spacing: Option<f64> = None => {
+            get "The spacing of the returned poses if set (`None`: the map's cell size).";
+            set with_path_spacing(spacing) = optional(spacing, |s| {
+                positive(
+                    "path_spacing",
+                    s,
+                    "the spacing between path poses is in metres, e.g. 0.1",
+                )
+            });
+        }
+        /// Whether to return the search tree's edges in `PlanStats::tree_edges` (default false).
+        record_tree: bool = false => {
+            get "Whether the search tree's edges are returned in `PlanStats::tree_edges`.";
+            set with_tree_recording(record);
+        }
+        /// Smooth the found path (default `None`: return the search's path as is).
+        smoother: Option<SmootherConfig> = None => {
+            set with_smoother(smoother);
         }
     }
 }
@@ -138,158 +346,6 @@ impl HybridAStarConfig {
     /// The defaults (same as `Default`).
     pub fn new() -> Self {
         Self::default()
-    }
-
-    /// Minimum turning radius `R` in metres (default 2). The primitives' curvatures lie in `[-1/R, 1/R]`.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for a value that is not finite and positive.
-    pub fn with_turning_radius(mut self, radius: f64) -> Result<Self, HybridAStarError> {
-        self.turning_radius = positive(
-            "turning_radius",
-            radius,
-            "the minimum turning radius is in metres, e.g. 2.0",
-        )?;
-        Ok(self)
-    }
-
-    /// Number of heading bins per full turn (default 72, i.e. 5 degrees).
-    /// With fewer than 4 a bin is wider than a quarter turn, so the default
-    /// primitive length (whole heading bins, at most a quarter circle) does
-    /// not exist: planning then fails with a parameter error naming
-    /// `heading_bins` unless [`with_primitive_length`](Self::with_primitive_length) sets one.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] outside `1..=65536`.
-    pub fn with_heading_bins(mut self, bins: usize) -> Result<Self, HybridAStarError> {
-        self.heading_bins = count_in_range(
-            "heading_bins",
-            bins,
-            1,
-            1 << 16,
-            "use between 1 and 65536 heading bins; 72 (5 degrees) is usual",
-        )?;
-        Ok(self)
-    }
-
-    /// Arc length of every motion primitive in metres; `None` (the default)
-    /// picks the arc that turns by 30 degrees at full lock (`pi R / 6`),
-    /// rounded to a whole number of heading bins, and lengthened by whole
-    /// bins if needed until its chord spans a cell diagonal.
-    ///
-    /// The length is checked against the map when planning: a primitive
-    /// whose sharpest arc cannot leave a cell is rejected with
-    /// `PlanError::InvalidParameter`, as is one longer than a quarter circle
-    /// of the turning radius (MATLAB's bound).
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive length.
-    pub fn with_primitive_length(mut self, length: Option<f64>) -> Result<Self, HybridAStarError> {
-        if let Some(l) = length {
-            positive("primitive_length", l, "the primitive arc length is in metres, e.g. 0.5")?;
-        }
-        self.primitive_length = length;
-        Ok(self)
-    }
-
-    /// Number of curvatures per gear, evenly spaced in `[-1/R, 1/R]`
-    /// (default 3: full left, straight, full right, as Nav2; MATLAB uses 5).
-    /// An odd count includes driving straight; 1 is straight only.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] outside `1..=63`.
-    pub fn with_curvatures(mut self, curvatures: usize) -> Result<Self, HybridAStarError> {
-        self.curvatures = count_in_range(
-            "curvatures",
-            curvatures,
-            1,
-            63,
-            "use between 1 and 63 curvatures per gear; an odd number includes straight",
-        )?;
-        Ok(self)
-    }
-
-    /// Side of the square position bins, metres; `None` (the default) uses
-    /// the largest bin that every primitive leaves (the sharpest primitive's
-    /// chord over `sqrt(2)`), and at least one map cell. Each (position bin,
-    /// heading bin) keeps one state, so larger bins prune more. A set size
-    /// larger than that is rejected when planning, as is one smaller than
-    /// 1/256 of a map cell (finer bins would overflow the 64-bit bin index).
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive size.
-    pub fn with_position_bin_size(mut self, size: Option<f64>) -> Result<Self, HybridAStarError> {
-        if let Some(b) = size {
-            positive("position_bin_size", b, "the bin side is in metres, e.g. 0.5")?;
-        }
-        self.position_bin_size = size;
-        Ok(self)
-    }
-
-    /// Forward and reverse, or forward only (default [`MotionModel::ReedsShepp`]).
-    #[must_use]
-    pub fn with_motion_model(mut self, model: MotionModel) -> Self {
-        self.motion_model = model;
-        self
-    }
-
-    /// Cost per metre driven forward (default 1, MATLAB's `ForwardCost`).
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for a value that is not finite and positive.
-    pub fn with_forward_cost(mut self, cost: f64) -> Result<Self, HybridAStarError> {
-        self.forward_cost = positive(
-            "forward_cost",
-            cost,
-            "the cost per metre forward must be positive, e.g. 1",
-        )?;
-        Ok(self)
-    }
-
-    /// Cost per metre driven in reverse (default 3, MATLAB's `ReverseCost`).
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for a value that is not finite and positive.
-    pub fn with_reverse_cost(mut self, cost: f64) -> Result<Self, HybridAStarError> {
-        self.reverse_cost = positive(
-            "reverse_cost",
-            cost,
-            "the cost per metre in reverse must be positive, e.g. 3",
-        )?;
-        Ok(self)
-    }
-
-    /// Cost added at every change between forward and reverse (default 0,
-    /// MATLAB's `DirectionSwitchingCost`), in cost units (metres at forward cost 1).
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for a non-finite or negative cost.
-    pub fn with_direction_switch_cost(mut self, cost: f64) -> Result<Self, HybridAStarError> {
-        self.direction_switch_cost = non_negative("direction_switch_cost", cost, "use a cost of zero or more")?;
-        Ok(self)
-    }
-
-    /// Relative extra cost of turning: a primitive of curvature `k` costs
-    /// `(1 + penalty |k| R)` times its straight cost (default 0.05; Nav2's
-    /// `non_straight_penalty` of 1.2 corresponds to 0.2).
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for a non-finite or negative penalty.
-    pub fn with_steering_penalty(mut self, penalty: f64) -> Result<Self, HybridAStarError> {
-        self.steering_penalty = non_negative("steering_penalty", penalty, "use a penalty of zero or more")?;
-        Ok(self)
-    }
-
-    /// Relative extra cost of a primitive whose curvature differs from its
-    /// parent's: its cost is multiplied by `(1 + penalty)` (default 0, as
-    /// Nav2's `change_penalty`).
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for a non-finite or negative penalty.
-    pub fn with_steering_change_penalty(mut self, penalty: f64) -> Result<Self, HybridAStarError> {
-        self.steering_change_penalty =
-            non_negative("steering_change_penalty", penalty, "use a penalty of zero or more")?;
-        Ok(self)
     }
 
     /// Optional cost of driving close to static obstacles: a primitive ending
@@ -308,136 +364,5 @@ impl HybridAStarConfig {
             "the distance below which the clearance cost applies is in metres, e.g. 1.0",
         )?;
         Ok(self)
-    }
-
-    /// Nav2 Smac's `cost_penalty` `p` (default 0: costs ignored): a
-    /// primitive of length `L` whose end pose's cell costs `c` in the
-    /// world's cost layer ([`World::costmap`](ddmr_occupancy_grid::World::costmap))
-    /// costs `L (1 + p c / 252)` times its other factors (reverse cost,
-    /// steering penalties). This is nav2_smac_planner's
-    /// `NodeHybrid::getTraversalCost`, which multiplies the primitive's
-    /// travel cost by `travel_distance_reward + cost_penalty *
-    /// normalized_cost` with `normalized_cost = child cost / 252` (the
-    /// reward 1 by default) before its turn and reverse penalties; Nav2
-    /// suggests 1.7 to 6 (default 2). The heuristic stays a lower bound, as
-    /// the factor is at least 1. The analytic expansion's curve is not
-    /// charged, as in Nav2; as with Nav2's `analytic_expansion_max_cost`
-    /// (its default 200) a shot that passes a cell costlier than 200 and
-    /// then a cheaper one is refused (costly cells are allowed only on the
-    /// final approach).
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] (naming `cost_penalty`) for a value that
-    /// is not finite and non-negative.
-    pub fn with_cost_penalty(mut self, penalty: f64) -> Result<Self, HybridAStarError> {
-        self.cost_penalty = non_negative(
-            "cost_penalty",
-            penalty,
-            "pass 0 to ignore costs, or a weight such as Nav2's default 2.0",
-        )?;
-        Ok(self)
-    }
-
-    /// Multiplier on the heuristic (default 1: admissible). Values above 1
-    /// trade optimality for speed (weighted A*).
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for a non-finite or negative weight.
-    pub fn with_heuristic_weight(mut self, weight: f64) -> Result<Self, HybridAStarError> {
-        self.heuristic_weight = non_negative(
-            "heuristic_weight",
-            weight,
-            "use 1 for an admissible search, more for speed",
-        )?;
-        Ok(self)
-    }
-
-    /// Cells of the map per cell of the 2-D heuristic grid along each axis;
-    /// `None` (the default) picks the largest factor whose coarse cell is at
-    /// most a quarter of the turning radius.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for `Some` outside `1..=64`.
-    pub fn with_heuristic_downsample(mut self, factor: Option<usize>) -> Result<Self, HybridAStarError> {
-        if let Some(f) = factor {
-            count_in_range(
-                "heuristic_downsample",
-                f,
-                1,
-                64,
-                "use a factor between 1 (full resolution) and 64",
-            )?;
-        }
-        self.heuristic_downsample = factor;
-        Ok(self)
-    }
-
-    /// Try the analytic Reeds-Shepp / Dubins shot to the goal every `n`
-    /// expansions (default 5, MATLAB's `AnalyticExpansionInterval`); 0 never tries it.
-    #[must_use]
-    pub fn with_analytic_expansion_interval(mut self, n: usize) -> Self {
-        self.analytic_expansion_interval = n;
-        self
-    }
-
-    /// Within this straight-line distance of the goal (metres) the shot is
-    /// tried at every expansion; `None` (the default) uses five turning radii.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for `Some` of a non-finite or negative distance.
-    pub fn with_analytic_expansion_radius(mut self, radius: Option<f64>) -> Result<Self, HybridAStarError> {
-        if let Some(r) = radius {
-            non_negative(
-                "analytic_expansion_radius",
-                r,
-                "use a distance of zero or more, in metres",
-            )?;
-        }
-        self.analytic_expansion_radius = radius;
-        Ok(self)
-    }
-
-    /// Longest analytic shot accepted, metres (default `None`: any length, as
-    /// MATLAB; Nav2 limits it to keep shots out of costly areas).
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive length.
-    pub fn with_analytic_expansion_max_length(mut self, length: Option<f64>) -> Result<Self, HybridAStarError> {
-        if let Some(l) = length {
-            positive("analytic_expansion_max_length", l, "use a length in metres, e.g. 10")?;
-        }
-        self.analytic_expansion_max_length = length;
-        Ok(self)
-    }
-
-    /// Spacing of the returned poses along the path, metres; `None` (the
-    /// default) uses the map's cell size. Collision checks use the same poses.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for `Some` of a non-finite or non-positive spacing.
-    pub fn with_path_spacing(mut self, spacing: Option<f64>) -> Result<Self, HybridAStarError> {
-        if let Some(s) = spacing {
-            positive(
-                "path_spacing",
-                s,
-                "the spacing between path poses is in metres, e.g. 0.1",
-            )?;
-        }
-        self.path_spacing = spacing;
-        Ok(self)
-    }
-
-    /// Whether to return the search tree's edges in `PlanStats::tree_edges` (default false).
-    #[must_use]
-    pub fn with_tree_recording(mut self, record: bool) -> Self {
-        self.record_tree = record;
-        self
-    }
-
-    /// Smooth the found path (default `None`: return the search's path as is).
-    #[must_use]
-    pub fn with_smoother(mut self, smoother: Option<SmootherConfig>) -> Self {
-        self.smoother = smoother;
-        self
     }
 }

@@ -15,12 +15,16 @@
 //! - [`settings!`]: declares a configuration once, generating its private
 //!   fields, `Default`, a getter and a `with_*` setter per setting, the list
 //!   of setting names and the serde mirror that replays the setters.
+//! - `testing` (feature `testing`): `check_settings`, the test that fails
+//!   when a setting lacks a serialised field, a replayed setter or a case.
 //!
 //! `ddmr-kinematics` re-exports [`validate`] and [`ParamError`] under the
 //! paths it always had (`ddmr_kinematics::validate::positive`,
 //! `ddmr_kinematics::ParamError`).
 
 mod settings;
+#[cfg(feature = "testing")]
+pub mod testing;
 pub mod validate;
 
 pub use validate::{Expected, ParamError};

@@ -1,59 +1,91 @@
 //! [`SmootherConfig`]: the settings of the path smoother.
 
-use ddmr_kinematics::ParamError;
-use ddmr_kinematics::validate::{Expected, non_negative, positive};
+use ddmr_params::validate::{at_most, non_negative, positive};
 
 use super::count_in_range;
 use crate::HybridAStarError;
 
-/// Settings of the path smoother: gradient descent on the objective of
-/// Dolgov, Thrun, Montemerlo and Diebel, "Path Planning for Autonomous
-/// Vehicles in Unknown Semi-structured Environments" (IJRR 29(5), 2010),
-/// eq. 1 without its Voronoi term:
-///
-/// `w_obs sum (d_max - |x_i - o_i|)^2 [if closer than d_max]
-///  + w_curv sum (kappa_i - kappa_max)^2 [if sharper than kappa_max]
-///  + w_smooth sum |dx_{i+1} - dx_i|^2`.
-///
-/// Endpoints and cusps (with two vertices either side) stay fixed. Vertices
-/// move one at a time; a move that would make a chord collide, turn a pose
-/// pair by more than an arc of radius `R` would, or point a chord against its
-/// gear is halved a few times and otherwise dropped, and with moving
-/// obstacles every sweep is re-checked at the new arrival times. The result
-/// is therefore always at least as valid as its input.
-///
-/// ```
-/// use ddmr_hybrid_astar::SmootherConfig;
-/// # fn main() -> Result<(), ddmr_hybrid_astar::HybridAStarError> {
-/// let s = SmootherConfig::default().with_iterations(50)?.with_weights(0.2, 2.0, 1.0)?;
-/// assert_eq!(s.iterations(), 50);
-/// # Ok(()) }
-/// ```
-///
-/// With the `serde` feature it serialises as a flat record of its fields;
-/// deserialising starts from `Default` (fields may be left out) and runs
-/// every `with_*` check.
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(try_from = "crate::config::serde_raw::SmootherConfigRaw"))]
-pub struct SmootherConfig {
-    pub(crate) iterations: usize,
-    pub(crate) step: f64,
-    pub(crate) w_obstacle: f64,
-    pub(crate) w_curvature: f64,
-    pub(crate) w_smooth: f64,
-    pub(crate) obstacle_distance: f64,
-}
+ddmr_params::settings! {
+    /// Settings of the path smoother: gradient descent on the objective of
+    /// Dolgov, Thrun, Montemerlo and Diebel, "Path Planning for Autonomous
+    /// Vehicles in Unknown Semi-structured Environments" (IJRR 29(5), 2010),
+    /// eq. 1 without its Voronoi term:
+    ///
+    /// `w_obs sum (d_max - |x_i - o_i|)^2 [if closer than d_max]
+    ///  + w_curv sum (kappa_i - kappa_max)^2 [if sharper than kappa_max]
+    ///  + w_smooth sum |dx_{i+1} - dx_i|^2`.
+    ///
+    /// Endpoints and cusps (with two vertices either side) stay fixed. Vertices
+    /// move one at a time; a move that would make a chord collide, turn a pose
+    /// pair by more than an arc of radius `R` would, or point a chord against its
+    /// gear is halved a few times and otherwise dropped, and with moving
+    /// obstacles every sweep is re-checked at the new arrival times. The result
+    /// is therefore always at least as valid as its input.
+    ///
+    /// ```
+    /// use ddmr_hybrid_astar::SmootherConfig;
+    /// # fn main() -> Result<(), ddmr_hybrid_astar::HybridAStarError> {
+    /// let s = SmootherConfig::default().with_iterations(50)?.with_weights(0.2, 2.0, 1.0)?;
+    /// assert_eq!(s.iterations(), 50);
+    /// # Ok(()) }
+    /// ```
+    ///
+    /// Declared with [`ddmr_params::settings!`] ([`SETTINGS`](Self::SETTINGS)
+    /// lists the settings; the three weights share
+    /// [`weights`](Self::weights) and [`with_weights`](Self::with_weights)). With
+    /// the `serde` feature it serialises as a flat record of its fields;
+    /// deserialising starts from `Default` (fields may be left out) and runs
+    /// every `with_*` setter.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct SmootherConfig {
+        type Error = HybridAStarError;
+        type Mirror = SmootherConfigRaw;
 
-impl Default for SmootherConfig {
-    fn default() -> Self {
-        Self {
-            iterations: 100,
-            step: 0.1,
-            w_obstacle: 0.2,
-            w_curvature: 2.0,
-            w_smooth: 1.0,
-            obstacle_distance: 1.0,
+        /// Number of gradient steps.
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for zero or more than a million.
+        iterations: usize = 100 => {
+            get "Number of gradient steps.";
+            set with_iterations(n) =
+                count_in_range("iterations", n, 1, 1_000_000, "use between 1 and 1,000,000 iterations");
+        }
+        /// Gradient step size: the fraction of the (scaled) gradient a vertex moves by per sweep.
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for a value that is not finite and
+        /// positive, or above 0.5.
+        step: f64 = 0.1 => {
+            get "Step size.";
+            set with_step(step) = positive("step", step, "the gradient step must be positive, e.g. 0.1").and_then(|s| {
+                at_most(
+                    "step",
+                    s,
+                    0.5,
+                    "a step above 0.5 makes the smoothness term unstable; use 0.5 or less",
+                )
+            });
+        }
+        /// Set with [`with_weights`](Self::with_weights) (below the macro).
+        w_obstacle: f64 = 0.2 => {
+            replay try with_weights(w_obstacle, w_curvature, w_smooth);
+        }
+        /// Set with [`with_weights`](Self::with_weights).
+        w_curvature: f64 = 2.0 => {
+            by with_weights;
+        }
+        /// Set with [`with_weights`](Self::with_weights).
+        w_smooth: f64 = 1.0 => {
+            by with_weights;
+        }
+        /// Distance from obstacles (beyond the robot radius) within which the obstacle term acts, metres.
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] for a value that is not finite and positive.
+        obstacle_distance: f64 = 1.0 => {
+            get "Obstacle influence distance, metres.";
+            set with_obstacle_distance(distance) =
+                positive("obstacle_distance", distance, "use a distance in metres, e.g. 1.0");
         }
     }
 }
@@ -63,34 +95,6 @@ impl SmootherConfig {
     /// obstacle 0.2, curvature 2, smoothness 1, obstacle influence 1 m.
     pub fn new() -> Self {
         Self::default()
-    }
-
-    /// Number of gradient steps.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for zero or more than a million.
-    pub fn with_iterations(mut self, n: usize) -> Result<Self, HybridAStarError> {
-        self.iterations = count_in_range("iterations", n, 1, 1_000_000, "use between 1 and 1,000,000 iterations")?;
-        Ok(self)
-    }
-
-    /// Gradient step size: the fraction of the (scaled) gradient a vertex moves by per sweep.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for a value that is not finite and
-    /// positive, or above 0.5.
-    pub fn with_step(mut self, step: f64) -> Result<Self, HybridAStarError> {
-        self.step = positive("step", step, "the gradient step must be positive, e.g. 0.1")?;
-        if self.step > 0.5 {
-            return Err(ParamError::new(
-                "step",
-                step,
-                Expected::AtMost { max: 0.5 },
-                "a step above 0.5 makes the smoothness term unstable; use 0.5 or less",
-            )
-            .into());
-        }
-        Ok(self)
     }
 
     /// The three weights: obstacle, curvature, smoothness.
@@ -104,32 +108,8 @@ impl SmootherConfig {
         Ok(self)
     }
 
-    /// Distance from obstacles (beyond the robot radius) within which the obstacle term acts, metres.
-    ///
-    /// # Errors
-    /// [`HybridAStarError::Param`] for a value that is not finite and positive.
-    pub fn with_obstacle_distance(mut self, distance: f64) -> Result<Self, HybridAStarError> {
-        self.obstacle_distance = positive("obstacle_distance", distance, "use a distance in metres, e.g. 1.0")?;
-        Ok(self)
-    }
-
-    /// Number of gradient steps.
-    pub fn iterations(&self) -> usize {
-        self.iterations
-    }
-
-    /// Step size.
-    pub fn step(&self) -> f64 {
-        self.step
-    }
-
     /// Obstacle, curvature and smoothness weights.
     pub fn weights(&self) -> (f64, f64, f64) {
         (self.w_obstacle, self.w_curvature, self.w_smooth)
-    }
-
-    /// Obstacle influence distance, metres.
-    pub fn obstacle_distance(&self) -> f64 {
-        self.obstacle_distance
     }
 }
