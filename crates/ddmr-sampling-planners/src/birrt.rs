@@ -160,7 +160,7 @@ fn join(s: &Query<'_, '_>, trees: &Trees, s_id: NodeId, g_id: NodeId) -> Option<
 
 impl Planner for BiRrt {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
-        let s = Query::new(request, &self.config.common)?;
+        let s = Query::new(request, &self.config.common())?;
         let cap = s.max_nodes.min(4096);
         let mut trees = Trees {
             start: Tree::new(s.start, cap),

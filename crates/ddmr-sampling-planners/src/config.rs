@@ -13,7 +13,7 @@
 //! [`PlanRequest`](ddmr_occupancy_grid::PlanRequest), with
 //! [`DEFAULT_MAX_ITERATIONS`] when the request sets none.
 
-use ddmr_kinematics::validate;
+use ddmr_params::validate;
 
 use crate::ConfigError;
 
@@ -22,7 +22,7 @@ use crate::ConfigError;
 /// `MaxIterations` default.
 pub const DEFAULT_MAX_ITERATIONS: usize = 10_000;
 
-/// Fields shared by the three planners.
+/// The shared settings of the three planners, as the query reads them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Common {
     pub(crate) max_connection_distance: f64,
@@ -31,91 +31,85 @@ pub(crate) struct Common {
     pub(crate) shortcut: bool,
 }
 
-impl Default for Common {
-    fn default() -> Self {
-        Self {
-            max_connection_distance: 1.0,
-            validation_distance: 0.01,
-            max_nodes: 10_000,
-            shortcut: false,
+/// `ddmr_params::settings!` with the four settings every planner shares
+/// declared first (so they lead the serialised record, as they always
+/// have), and `common()`, which hands them to the query.
+macro_rules! sampling_config {
+    (
+        $(#[$meta:meta])*
+        pub struct $name:ident {
+            type Mirror = $raw:ident;
+            $($own:tt)*
         }
-    }
-}
+    ) => {
+        ddmr_params::settings! {
+            $(#[$meta])*
+            pub struct $name {
+                type Error = ConfigError;
+                type Mirror = $raw;
 
-/// The shared `with_*` setters and getters.
-macro_rules! common_methods {
-    () => {
-        /// Longest edge the tree may grow, in metres (MATLAB's
-        /// `MaxConnectionDistance`, OMPL's `range`); default 1 m as in the
-        /// paper.
-        ///
-        /// # Errors
-        /// [`ConfigError::Param`] unless positive and finite.
-        pub fn with_max_connection_distance(mut self, metres: f64) -> Result<Self, ConfigError> {
-            self.common.max_connection_distance = validate::positive(
-                "max_connection_distance",
-                metres,
-                "it is the longest edge the tree may grow (the paper uses 1 m)",
-            )?;
-            Ok(self)
-        }
-
-        /// Spacing of the collision checks along an edge, in metres
-        /// (MATLAB's `ValidationDistance`); default 0.01 m as in the paper's
-        /// world 1.
-        ///
-        /// # Errors
-        /// [`ConfigError::Param`] unless positive and finite.
-        pub fn with_validation_distance(mut self, metres: f64) -> Result<Self, ConfigError> {
-            self.common.validation_distance = validate::positive(
-                "validation_distance",
-                metres,
-                "it is the spacing of collision checks along an edge (the paper uses 0.01 m or 1 m)",
-            )?;
-            Ok(self)
-        }
-
-        /// Most nodes per tree, root included; default 10 000 (MATLAB's
-        /// `MaxNumTreeNodes`). Growth stops when a tree is full.
-        ///
-        /// # Errors
-        /// [`ConfigError::Param`] for zero.
-        pub fn with_max_nodes(mut self, nodes: usize) -> Result<Self, ConfigError> {
-            self.common.max_nodes = validate::count_at_least(
-                "max_nodes",
-                nodes,
-                1,
-                "MATLAB's default MaxNumTreeNodes is 10000; it bounds each tree's size",
-            )?;
-            Ok(self)
-        }
-
-        /// Whether to shortcut the path greedily in space-time after
-        /// planning (default off, as the paper's planners).
-        #[must_use]
-        pub fn with_shortcut(mut self, on: bool) -> Self {
-            self.common.shortcut = on;
-            self
-        }
-
-        /// Longest edge the tree may grow, metres.
-        pub fn max_connection_distance(&self) -> f64 {
-            self.common.max_connection_distance
+                /// Longest edge the tree may grow, in metres (MATLAB's
+                /// `MaxConnectionDistance`, OMPL's `range`); default 1 m as in the
+                /// paper.
+                ///
+                /// # Errors
+                /// [`ConfigError::Param`] unless positive and finite.
+                max_connection_distance: f64 = 1.0 => {
+                    get "Longest edge the tree may grow, metres.";
+                    set with_max_connection_distance(metres) = validate::positive(
+                        "max_connection_distance",
+                        metres,
+                        "it is the longest edge the tree may grow (the paper uses 1 m)",
+                    );
+                }
+                /// Spacing of the collision checks along an edge, in metres
+                /// (MATLAB's `ValidationDistance`); default 0.01 m as in the paper's
+                /// world 1.
+                ///
+                /// # Errors
+                /// [`ConfigError::Param`] unless positive and finite.
+                validation_distance: f64 = 0.01 => {
+                    get "Spacing of the collision checks along an edge, metres.";
+                    set with_validation_distance(metres) = validate::positive(
+                        "validation_distance",
+                        metres,
+                        "it is the spacing of collision checks along an edge (the paper uses 0.01 m or 1 m)",
+                    );
+                }
+                /// Most nodes per tree, root included; default 10 000 (MATLAB's
+                /// `MaxNumTreeNodes`). Growth stops when a tree is full.
+                ///
+                /// # Errors
+                /// [`ConfigError::Param`] for zero.
+                max_nodes: usize = 10_000 => {
+                    get "Most nodes per tree.";
+                    set with_max_nodes(nodes) = validate::count_at_least(
+                        "max_nodes",
+                        nodes,
+                        1,
+                        "MATLAB's default MaxNumTreeNodes is 10000; it bounds each tree's size",
+                    );
+                }
+                /// Whether to shortcut the path greedily in space-time after
+                /// planning (default off, as the paper's planners).
+                shortcut: bool = false => {
+                    get "Whether the path is shortcut after planning.";
+                    set with_shortcut(on);
+                }
+                $($own)*
+            }
         }
 
-        /// Spacing of the collision checks along an edge, metres.
-        pub fn validation_distance(&self) -> f64 {
-            self.common.validation_distance
-        }
-
-        /// Most nodes per tree.
-        pub fn max_nodes(&self) -> usize {
-            self.common.max_nodes
-        }
-
-        /// Whether the path is shortcut after planning.
-        pub fn shortcut(&self) -> bool {
-            self.common.shortcut
+        impl $name {
+            /// The shared settings, for the query.
+            pub(crate) fn common(&self) -> Common {
+                Common {
+                    max_connection_distance: self.max_connection_distance,
+                    validation_distance: self.validation_distance,
+                    max_nodes: self.max_nodes,
+                    shortcut: self.shortcut,
+                }
+            }
         }
     };
 }
@@ -130,237 +124,141 @@ fn probability(field: &'static str, value: f64) -> Result<f64, ConfigError> {
     )?)
 }
 
-/// Configuration of [`Rrt`](crate::Rrt).
-///
-/// ```
-/// use ddmr_sampling_planners::{ConfigError, RrtConfig};
-/// let config = RrtConfig::default().with_max_connection_distance(1.0)?.with_goal_bias(0.1)?;
-/// assert_eq!(config.goal_bias(), 0.1);
-/// assert!(matches!(
-///     RrtConfig::default().with_goal_bias(1.5),
-///     Err(ConfigError::Param(e)) if e.name == "goal_bias"
-/// ));
-/// # Ok::<(), ConfigError>(())
-/// ```
-///
-/// With the `serde` feature it (de)serialises as a flat record of its
-/// fields (missing ones take the default) through the `with_*` checks.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(
-        try_from = "crate::config_serde::RrtConfigRaw",
-        into = "crate::config_serde::RrtConfigRaw"
-    )
-)]
-pub struct RrtConfig {
-    pub(crate) common: Common,
-    pub(crate) goal_bias: f64,
-}
+sampling_config! {
+    /// Configuration of [`Rrt`](crate::Rrt).
+    ///
+    /// ```
+    /// use ddmr_sampling_planners::{ConfigError, RrtConfig};
+    /// let config = RrtConfig::default().with_max_connection_distance(1.0)?.with_goal_bias(0.1)?;
+    /// assert_eq!(config.goal_bias(), 0.1);
+    /// assert!(matches!(
+    ///     RrtConfig::default().with_goal_bias(1.5),
+    ///     Err(ConfigError::Param(e)) if e.name == "goal_bias"
+    /// ));
+    /// # Ok::<(), ConfigError>(())
+    /// ```
+    ///
+    /// Declared with [`ddmr_params::settings!`] (the four shared settings
+    /// first, [`SETTINGS`](Self::SETTINGS) lists them all). With the `serde`
+    /// feature it (de)serialises as a flat record of its fields (missing ones
+    /// take the default) through the `with_*` setters.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct RrtConfig {
+        type Mirror = RrtConfigRaw;
 
-impl Default for RrtConfig {
-    fn default() -> Self {
-        Self {
-            common: Common::default(),
-            goal_bias: 0.05,
+        /// Probability of sampling the goal instead of a uniform point; default
+        /// 0.05 (MATLAB's `GoalBias`, OMPL's `goal_bias`).
+        ///
+        /// # Errors
+        /// [`ConfigError::Param`] outside [0, 1].
+        goal_bias: f64 = 0.05 => {
+            get "Probability of sampling the goal.";
+            set with_goal_bias(probability_of_goal) = probability("goal_bias", probability_of_goal);
         }
     }
 }
 
-impl RrtConfig {
-    common_methods!();
-
-    /// Probability of sampling the goal instead of a uniform point; default
-    /// 0.05 (MATLAB's `GoalBias`, OMPL's `goal_bias`).
+sampling_config! {
+    /// Configuration of [`BiRrt`](crate::BiRrt).
     ///
-    /// # Errors
-    /// [`ConfigError::Param`] outside [0, 1].
-    pub fn with_goal_bias(mut self, probability_of_goal: f64) -> Result<Self, ConfigError> {
-        self.goal_bias = probability("goal_bias", probability_of_goal)?;
-        Ok(self)
-    }
+    /// ```
+    /// use ddmr_sampling_planners::{BiRrtConfig, ConfigError};
+    /// let config = BiRrtConfig::default().with_validation_distance(1.0)?.with_connect_heuristic(false);
+    /// assert!(!config.connect_heuristic());
+    /// assert!(matches!(
+    ///     BiRrtConfig::default().with_max_connection_distance(-1.0),
+    ///     Err(ConfigError::Param(e)) if e.name == "max_connection_distance"
+    /// ));
+    /// # Ok::<(), ConfigError>(())
+    /// ```
+    ///
+    /// Declared with [`ddmr_params::settings!`] (the four shared settings
+    /// first, [`SETTINGS`](Self::SETTINGS) lists them all). With the `serde`
+    /// feature it (de)serialises as a flat record of its fields (missing ones
+    /// take the default) through the `with_*` setters.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct BiRrtConfig {
+        type Mirror = BiRrtConfigRaw;
 
-    /// Probability of sampling the goal.
-    pub fn goal_bias(&self) -> f64 {
-        self.goal_bias
-    }
-}
-
-/// Configuration of [`BiRrt`](crate::BiRrt).
-///
-/// ```
-/// use ddmr_sampling_planners::{BiRrtConfig, ConfigError};
-/// let config = BiRrtConfig::default().with_validation_distance(1.0)?.with_connect_heuristic(false);
-/// assert!(!config.connect_heuristic());
-/// assert!(matches!(
-///     BiRrtConfig::default().with_max_connection_distance(-1.0),
-///     Err(ConfigError::Param(e)) if e.name == "max_connection_distance"
-/// ));
-/// # Ok::<(), ConfigError>(())
-/// ```
-///
-/// With the `serde` feature it (de)serialises as a flat record of its
-/// fields (missing ones take the default) through the `with_*` checks.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(
-        try_from = "crate::config_serde::BiRrtConfigRaw",
-        into = "crate::config_serde::BiRrtConfigRaw"
-    )
-)]
-pub struct BiRrtConfig {
-    pub(crate) common: Common,
-    pub(crate) connect_heuristic: bool,
-}
-
-impl Default for BiRrtConfig {
-    fn default() -> Self {
-        Self {
-            common: Common::default(),
-            connect_heuristic: true,
+        /// Whether a new node greedily extends the other tree until blocked
+        /// (RRT-Connect's connect step; MATLAB's `EnableConnectHeuristic`);
+        /// default on.
+        connect_heuristic: bool = true => {
+            get "Whether the greedy connect heuristic is on.";
+            set with_connect_heuristic(on);
         }
     }
 }
 
-impl BiRrtConfig {
-    common_methods!();
+sampling_config! {
+    /// Configuration of [`RrtStar`](crate::RrtStar) and
+    /// [`InformedRrtStar`](crate::InformedRrtStar).
+    ///
+    /// ```
+    /// use ddmr_sampling_planners::{ConfigError, RrtStarConfig};
+    /// let config = RrtStarConfig::default().with_stop_at_first_solution(true);
+    /// assert!(config.stop_at_first_solution());
+    /// assert!(matches!(
+    ///     RrtStarConfig::default().with_rewire_factor(0.0),
+    ///     Err(ConfigError::Param(e)) if e.name == "rewire_factor"
+    /// ));
+    /// # Ok::<(), ConfigError>(())
+    /// ```
+    ///
+    /// Declared with [`ddmr_params::settings!`] (the four shared settings
+    /// first, [`SETTINGS`](Self::SETTINGS) lists them all). With the `serde`
+    /// feature it (de)serialises as a flat record of its fields (missing ones
+    /// take the default) through the `with_*` setters.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct RrtStarConfig {
+        type Mirror = RrtStarConfigRaw;
 
-    /// Whether a new node greedily extends the other tree until blocked
-    /// (RRT-Connect's connect step; MATLAB's `EnableConnectHeuristic`);
-    /// default on.
-    #[must_use]
-    pub fn with_connect_heuristic(mut self, on: bool) -> Self {
-        self.connect_heuristic = on;
-        self
-    }
-
-    /// Whether the greedy connect heuristic is on.
-    pub fn connect_heuristic(&self) -> bool {
-        self.connect_heuristic
-    }
-}
-
-/// Configuration of [`RrtStar`](crate::RrtStar) and
-/// [`InformedRrtStar`](crate::InformedRrtStar).
-///
-/// ```
-/// use ddmr_sampling_planners::{ConfigError, RrtStarConfig};
-/// let config = RrtStarConfig::default().with_stop_at_first_solution(true);
-/// assert!(config.stop_at_first_solution());
-/// assert!(matches!(
-///     RrtStarConfig::default().with_rewire_factor(0.0),
-///     Err(ConfigError::Param(e)) if e.name == "rewire_factor"
-/// ));
-/// # Ok::<(), ConfigError>(())
-/// ```
-///
-/// With the `serde` feature it (de)serialises as a flat record of its
-/// fields (missing ones take the default) through the `with_*` checks.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(
-        try_from = "crate::config_serde::RrtStarConfigRaw",
-        into = "crate::config_serde::RrtStarConfigRaw"
-    )
-)]
-pub struct RrtStarConfig {
-    pub(crate) common: Common,
-    pub(crate) goal_bias: f64,
-    pub(crate) rewire_factor: f64,
-    pub(crate) stop_at_first_solution: bool,
-    pub(crate) k_nearest: bool,
-}
-
-impl Default for RrtStarConfig {
-    fn default() -> Self {
-        Self {
-            common: Common::default(),
-            goal_bias: 0.05,
-            rewire_factor: 1.1,
-            stop_at_first_solution: false,
-            k_nearest: false,
+        /// Probability of sampling the goal; default 0.05.
+        ///
+        /// # Errors
+        /// [`ConfigError::Param`] outside [0, 1].
+        goal_bias: f64 = 0.05 => {
+            get "Probability of sampling the goal.";
+            set with_goal_bias(probability_of_goal) = probability("goal_bias", probability_of_goal);
         }
-    }
-}
-
-impl RrtStarConfig {
-    common_methods!();
-
-    /// Probability of sampling the goal; default 0.05.
-    ///
-    /// # Errors
-    /// [`ConfigError::Param`] outside [0, 1].
-    pub fn with_goal_bias(mut self, probability_of_goal: f64) -> Result<Self, ConfigError> {
-        self.goal_bias = probability("goal_bias", probability_of_goal)?;
-        Ok(self)
-    }
-
-    /// Scale of the rewiring radius (or, with
-    /// [`k_nearest`](Self::with_k_nearest), of the neighbour count) over its
-    /// theoretical minimum; default 1.1 (OMPL's `rewire_factor`).
-    ///
-    /// # Errors
-    /// [`ConfigError::Param`] unless positive and finite.
-    pub fn with_rewire_factor(mut self, factor: f64) -> Result<Self, ConfigError> {
-        self.rewire_factor = validate::positive(
-            "rewire_factor",
-            factor,
-            "it scales the rewiring radius; 1.1 is OMPL's default and values of 1 or more keep optimality",
-        )?;
-        Ok(self)
-    }
-
-    /// Whether to return the first solution instead of refining it until
-    /// the iteration limit (default: refine).
-    #[must_use]
-    pub fn with_stop_at_first_solution(mut self, on: bool) -> Self {
-        self.stop_at_first_solution = on;
-        self
-    }
-
-    /// Whether the neighbourhood of a new node is its `k(n) = ceil(k_rrt
-    /// ln n)` nearest nodes, `k_rrt = rewire_factor e (1 + 1/d)` with `d = 2`
-    /// (Karaman and Frazzoli's k-nearest RRT*), instead of the nodes within
-    /// the shrinking radius (default: the radius). The k nearest are taken
-    /// at any distance, so their edges may be longer than
-    /// [`max_connection_distance`](Self::max_connection_distance), which
-    /// still bounds how far the tree extends towards a sample.
-    #[must_use]
-    pub fn with_k_nearest(mut self, on: bool) -> Self {
-        self.k_nearest = on;
-        self
-    }
-
-    /// Probability of sampling the goal.
-    pub fn goal_bias(&self) -> f64 {
-        self.goal_bias
-    }
-
-    /// Whether neighbourhoods are the k nearest nodes rather than a radius.
-    pub fn k_nearest(&self) -> bool {
-        self.k_nearest
-    }
-
-    /// Scale of the rewiring radius.
-    pub fn rewire_factor(&self) -> f64 {
-        self.rewire_factor
-    }
-
-    /// Whether the first solution is returned.
-    pub fn stop_at_first_solution(&self) -> bool {
-        self.stop_at_first_solution
+        /// Scale of the rewiring radius (or, with
+        /// [`k_nearest`](Self::with_k_nearest), of the neighbour count) over its
+        /// theoretical minimum; default 1.1 (OMPL's `rewire_factor`).
+        ///
+        /// # Errors
+        /// [`ConfigError::Param`] unless positive and finite.
+        rewire_factor: f64 = 1.1 => {
+            get "Scale of the rewiring radius.";
+            set with_rewire_factor(factor) = validate::positive(
+                "rewire_factor",
+                factor,
+                "it scales the rewiring radius; 1.1 is OMPL's default and values of 1 or more keep optimality",
+            );
+        }
+        /// Whether to return the first solution instead of refining it until
+        /// the iteration limit (default: refine).
+        stop_at_first_solution: bool = false => {
+            get "Whether the first solution is returned.";
+            set with_stop_at_first_solution(on);
+        }
+        /// Whether the neighbourhood of a new node is its `k(n) = ceil(k_rrt
+        /// ln n)` nearest nodes, `k_rrt = rewire_factor e (1 + 1/d)` with `d = 2`
+        /// (Karaman and Frazzoli's k-nearest RRT*), instead of the nodes within
+        /// the shrinking radius (default: the radius). The k nearest are taken
+        /// at any distance, so their edges may be longer than
+        /// [`max_connection_distance`](Self::max_connection_distance), which
+        /// still bounds how far the tree extends towards a sample.
+        k_nearest: bool = false => {
+            get "Whether neighbourhoods are the k nearest nodes rather than a radius.";
+            set with_k_nearest(on);
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ddmr_kinematics::validate::{Expected, ParamError};
+    use ddmr_params::{Expected, ParamError};
 
     #[test]
     fn defaults_match_the_paper_and_matlab() {

@@ -126,8 +126,6 @@ macro_rules! seeded_planner {
 
 mod birrt;
 mod config;
-#[cfg(feature = "serde")]
-mod config_serde;
 mod error;
 mod informed;
 mod query;

@@ -58,7 +58,7 @@ seeded_planner!(Rrt, RrtConfig);
 
 impl Planner for Rrt {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
-        let s = Query::new(request, &self.config.common)?;
+        let s = Query::new(request, &self.config.common())?;
         let mut tree = Tree::new(s.start, s.max_nodes.min(4096));
         if s.goal_reached(s.start) {
             return s.finish(&[s.start], &[0.0], s.stats(0, &tree, None));

@@ -260,7 +260,7 @@ pub(crate) fn plan_star(
     rng: &mut ChaCha8Rng,
     sampler: &mut impl Sampler,
 ) -> Result<Plan, PlanError> {
-    let s = Query::new(request, &config.common)?;
+    let s = Query::new(request, &config.common())?;
     let mut tree = Tree::rewired(s.start, s.max_nodes.min(4096), s.rectangle());
     if s.goal_reached(s.start) {
         return s.finish(&[s.start], &[0.0], s.stats(0, &tree, None));

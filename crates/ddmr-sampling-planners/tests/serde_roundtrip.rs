@@ -69,3 +69,42 @@ fn invalid_configs_are_rejected_with_the_setter_message() {
         .to_string();
     assert!(err.contains("unknown field"), "{err}");
 }
+
+/// The four settings every planner shares, as `check_settings` cases.
+fn common_cases() -> Vec<ddmr_params::testing::SettingCase> {
+    use serde_json::json;
+    vec![
+        (
+            "max_connection_distance",
+            json!(2.0),
+            Some((json!(0.0), "max_connection_distance")),
+        ),
+        (
+            "validation_distance",
+            json!(0.5),
+            Some((json!(-1.0), "validation_distance")),
+        ),
+        ("max_nodes", json!(5), Some((json!(0), "max_nodes"))),
+        ("shortcut", json!(true), None),
+    ]
+}
+
+#[test]
+fn every_setting_has_a_field_and_a_replayed_setter() {
+    use ddmr_params::testing::check_settings;
+    use serde_json::json;
+    let mut cases = common_cases();
+    cases.push(("goal_bias", json!(0.5), Some((json!(1.5), "goal_bias"))));
+    check_settings(RrtConfig::SETTINGS, &RrtConfig::default(), &cases);
+    let mut cases = common_cases();
+    cases.push(("connect_heuristic", json!(false), None));
+    check_settings(BiRrtConfig::SETTINGS, &BiRrtConfig::default(), &cases);
+    let mut cases = common_cases();
+    cases.extend([
+        ("goal_bias", json!(0.5), Some((json!(-0.5), "goal_bias"))),
+        ("rewire_factor", json!(2.0), Some((json!(0.0), "rewire_factor"))),
+        ("stop_at_first_solution", json!(true), None),
+        ("k_nearest", json!(true), None),
+    ]);
+    check_settings(RrtStarConfig::SETTINGS, &RrtStarConfig::default(), &cases);
+}
