@@ -101,3 +101,44 @@ fn outcomes_serialise_with_the_error_message() {
     let json = serde_json::to_value(Outcome::Reached { t: 9.5 }).unwrap();
     assert_eq!(json, serde_json::json!({"Reached": {"t": 9.5}}));
 }
+
+#[test]
+fn every_nav_setting_has_a_field_and_a_replayed_setter() {
+    use ddmr_params::testing::{SettingCase, check_settings};
+    use serde_json::json;
+    let cases: Vec<SettingCase> = vec![
+        ("dt", json!(0.02), Some((json!(0.0), "dt"))),
+        ("nominal_speed", json!(2.0), Some((json!(-1.0), "nominal_speed"))),
+        ("time_limit", json!(60.0), Some((json!(0.0), "time_limit"))),
+        ("start_time", json!(1.0), Some((json!(-1.0), "start_time"))),
+        ("replanning", json!(false), None),
+        ("replan_period", json!(null), Some((json!(0.0), "replan_period"))),
+        ("horizon", json!(2.0), Some((json!(0.0), "horizon"))),
+        ("monitor_period", json!(0.2), Some((json!(0.0), "monitor_period"))),
+        (
+            "min_replan_interval",
+            json!(1.0),
+            Some((json!(-1.0), "min_replan_interval")),
+        ),
+        (
+            "goal_moved_tolerance",
+            json!(0.5),
+            Some((json!(0.0), "goal_moved_tolerance")),
+        ),
+        ("safety_margin", json!(0.1), Some((json!(-0.1), "safety_margin"))),
+        ("check_spacing", json!(0.2), Some((json!(0.0), "check_spacing"))),
+        ("intercept_iterations", json!(2), None),
+        (
+            "planning_tolerance_fraction",
+            json!(1.0),
+            Some((json!(1.5), "planning_tolerance_fraction")),
+        ),
+        ("prediction", json!("Static"), None),
+        (
+            "plan_limits",
+            json!({"max_iterations": 10, "max_wall_time": null}),
+            None,
+        ),
+    ];
+    check_settings(NavConfig::SETTINGS, &NavConfig::default(), &cases);
+}
