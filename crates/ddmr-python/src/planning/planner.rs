@@ -253,7 +253,9 @@ impl PyPlanner {
             with_cost_penalty(cost_penalty),
         );
         if clearance_cost.is_some() || clearance_distance.is_some() {
-            c = c.with_clearance_cost(clearance_cost.unwrap_or(0.0), clearance_distance.unwrap_or(1.0))?;
+            // The one not given keeps the Rust default (read, not copied).
+            let (weight, distance) = c.clearance_cost();
+            c = c.with_clearance_cost(clearance_cost.unwrap_or(weight), clearance_distance.unwrap_or(distance))?;
         }
         match motion_model {
             None | Some("reeds_shepp") => {}
