@@ -10,7 +10,8 @@
 /// setter's documentation as doc comments before it:
 ///
 /// - `get "doc";` a getter `fn name(&self) -> Type` (by value, for `Copy`
-///   types); `get ref "doc";` returns `&Type`; leave it out to write the
+///   types); `get other_name "doc";` names it differently from the field
+///   (the serialised key); `get ref "doc";` returns `&Type`; leave it out to write the
 ///   getter by hand beside the macro (for a getter that returns a tuple of
 ///   settings or an `Option<&T>`).
 /// - `set with_name(arg) = check;` a fallible setter: `check` is an
@@ -20,6 +21,10 @@
 ///   ParamError)`), so the setter returns `Result<Self, Error>`.
 /// - `set with_name(arg);` an infallible setter returning `Self`
 ///   (`#[must_use]`).
+/// - `set some with_name(arg: T) = check;` (or `set some with_name(arg:
+///   T);`) for an optional setting of type `Option<T>` that is off by
+///   default: the setter takes a `T` and stores `Some`, and the mirror calls
+///   it only for a value that is present.
 /// - `replay try with_both(name, other);` (or `replay with_both(..);`
 ///   when infallible): a setter written by hand beside the macro that sets
 ///   several settings at once; the mirror calls it with those fields at
@@ -94,11 +99,35 @@ macro_rules! settings {
             self.$field
         }
     };
+    (@getter $field:ident, $ty:ty, [get $getter:ident $gdoc:literal; $($rest:tt)*]) => {
+        #[doc = $gdoc]
+        pub fn $getter(&self) -> $ty {
+            self.$field
+        }
+    };
     (@getter $field:ident, $ty:ty, [$($rest:tt)*]) => {};
 
     // ---- the setter of one setting ----
     (@setter $err:ty, $field:ident, $ty:ty, [$(#[$sattr:meta])*], [get $(ref)? $gdoc:literal; $($rest:tt)*]) => {
         $crate::settings!(@setter $err, $field, $ty, [$(#[$sattr])*], [$($rest)*]);
+    };
+    (@setter $err:ty, $field:ident, $ty:ty, [$(#[$sattr:meta])*], [get $getter:ident $gdoc:literal; $($rest:tt)*]) => {
+        $crate::settings!(@setter $err, $field, $ty, [$(#[$sattr])*], [$($rest)*]);
+    };
+    (@setter $err:ty, $field:ident, $ty:ty, [$(#[$sattr:meta])*], [set some $setter:ident($arg:ident: $inner:ty) = $check:expr; $($rest:tt)*]) => {
+        $(#[$sattr])*
+        pub fn $setter(mut self, $arg: $inner) -> ::core::result::Result<Self, $err> {
+            self.$field = ::core::option::Option::Some($check?);
+            ::core::result::Result::Ok(self)
+        }
+    };
+    (@setter $err:ty, $field:ident, $ty:ty, [$(#[$sattr:meta])*], [set some $setter:ident($arg:ident: $inner:ty); $($rest:tt)*]) => {
+        $(#[$sattr])*
+        #[must_use]
+        pub fn $setter(mut self, $arg: $inner) -> Self {
+            self.$field = ::core::option::Option::Some($arg);
+            self
+        }
     };
     (@setter $err:ty, $field:ident, $ty:ty, [$(#[$sattr:meta])*], [set $setter:ident($arg:ident) = $check:expr; $($rest:tt)*]) => {
         $(#[$sattr])*
@@ -120,6 +149,21 @@ macro_rules! settings {
     // ---- the mirror's replay of one setting ----
     (@replay $c:ident, $r:ident, $field:ident, [get $(ref)? $gdoc:literal; $($rest:tt)*]) => {
         $crate::settings!(@replay $c, $r, $field, [$($rest)*]);
+    };
+    (@replay $c:ident, $r:ident, $field:ident, [get $getter:ident $gdoc:literal; $($rest:tt)*]) => {
+        $crate::settings!(@replay $c, $r, $field, [$($rest)*]);
+    };
+    (@replay $c:ident, $r:ident, $field:ident, [set some $setter:ident($arg:ident: $inner:ty) = $check:expr; $($rest:tt)*]) => {
+        let $c = match $r.$field {
+            ::core::option::Option::Some(value) => $c.$setter(value)?,
+            ::core::option::Option::None => $c,
+        };
+    };
+    (@replay $c:ident, $r:ident, $field:ident, [set some $setter:ident($arg:ident: $inner:ty); $($rest:tt)*]) => {
+        let $c = match $r.$field {
+            ::core::option::Option::Some(value) => $c.$setter(value),
+            ::core::option::Option::None => $c,
+        };
     };
     (@replay $c:ident, $r:ident, $field:ident, [set $setter:ident($arg:ident) = $check:expr; $($rest:tt)*]) => {
         let $c = $c.$setter($r.$field)?;
@@ -248,6 +292,14 @@ mod tests {
             high: f64 = 1.0 => {
                 by with_bounds;
             }
+            /// A limit, off by default.
+            ///
+            /// # Errors
+            /// Unless positive.
+            cap: Option<f64> = None => {
+                get limit "The limit, if set.";
+                set some with_limit(v: f64) = validate::positive("cap", v, "a positive limit");
+            }
         }
     }
 
@@ -267,19 +319,27 @@ mod tests {
         assert_eq!((e.name, e.expected), ("speed", Expected::Positive));
         assert_eq!(Demo::default().with_label("b".into()).label(), "b");
         assert!(Demo::default().with_bounds(1.0, 0.5).is_err());
-        assert_eq!(Demo::SETTINGS, ["speed", "label", "low", "high"]);
+        assert_eq!(Demo::default().with_limit(2.0).map(|d| d.limit()), Ok(Some(2.0)));
+        assert_eq!(Demo::default().with_limit(0.0).unwrap_err().name, "cap");
+        assert_eq!(Demo::SETTINGS, ["speed", "label", "low", "high", "cap"]);
     }
 
     #[cfg(feature = "serde")]
     #[test]
     fn the_mirror_replays_every_setter() {
         let json = serde_json::to_string(&Demo::default()).expect("serialises");
-        assert_eq!(json, r#"{"speed":0.5,"label":"a","low":0.0,"high":1.0}"#);
+        assert_eq!(json, r#"{"speed":0.5,"label":"a","low":0.0,"high":1.0,"cap":null}"#);
         let back: Demo = serde_json::from_str(&json).expect("reads");
         assert_eq!(back, Demo::default());
         let partial: Demo = serde_json::from_str(r#"{"high":3.0}"#).expect("defaults fill in");
         assert_eq!(partial.high, 3.0);
-        for (bad, name) in [(r#"{"speed":-1}"#, "speed"), (r#"{"low":2,"high":1}"#, "high")] {
+        let capped: Demo = serde_json::from_str(r#"{"cap":2.0}"#).expect("reads");
+        assert_eq!(capped.limit(), Some(2.0));
+        for (bad, name) in [
+            (r#"{"speed":-1}"#, "speed"),
+            (r#"{"low":2,"high":1}"#, "high"),
+            (r#"{"cap":0}"#, "cap"),
+        ] {
             let e = serde_json::from_str::<Demo>(bad).unwrap_err().to_string();
             assert!(e.starts_with(name), "{e}");
         }

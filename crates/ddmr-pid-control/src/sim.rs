@@ -13,8 +13,6 @@ mod cost;
 mod limits;
 #[cfg(feature = "metaheuristics")]
 mod objective;
-#[cfg(feature = "serde")]
-mod serde_raw;
 
 pub use cost::{DIVERGED_COST, KanayamaCost, TrackingCost};
 pub use limits::{MAX_TRACE_SAMPLES, STEP_RESOLUTION, check_time_interval, max_resolved_time};
@@ -26,61 +24,120 @@ pub const DEFAULT_DT: f64 = 0.01;
 /// diverged, metres.
 pub const DEFAULT_DIVERGENCE_DISTANCE: f64 = 1000.0;
 
-/// How a closed-loop run is set up: time step, time span, initial pose,
-/// and divergence distance; optionally an override of the stand-off used
-/// for the recorded error signals and of the wheel model used to report
-/// wheel speeds.
-///
-/// Defaults: `dt = 0.01` s, the reference's own start time and duration
-/// ([`Reference::start_time`], [`Reference::duration`]), the robot at the
-/// origin facing +x, divergence beyond 1 km. The stand-off and the wheel
-/// model are not set by default: [`simulate`] takes them from the
-/// controller ([`Controller::error_standoff`]) and the plant
-/// ([`Plant::wheel_model`]) it is given, so a simulation records what the
-/// controller regulates and the wheels the plant has; only a controller
-/// or plant that states none falls back to [`DEFAULT_STANDOFF`] and the
-/// paper's robot (`DiffDrive::default()`).
-///
-/// ```
-/// use ddmr_pid_control::{Circle, SimConfig, TrackingController, TrackingGains, simulate};
-/// use ddmr_kinematics::DiffDrive;
-/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
-/// let robot = DiffDrive::default().with_max_wheel_speed(20.0)?;
-/// let gains = TrackingGains::from([3.0, 0.5, 0.1, 8.0, 0.1, 0.2]);
-/// let mut pid = TrackingController::new(gains)?.with_standoff(0.1)?;
-/// let trace = simulate(&robot, &mut pid, &Circle::paper(), &SimConfig::default().with_duration(1.0)?)?;
-/// let s = &trace.samples()[0];
-/// // e_d is recorded with the controller's 0.1 m stand-off ...
-/// assert!((s.e_d - (s.pose.distance(&s.reference.pose) - 0.1)).abs() < 1e-12);
-/// // ... and the wheel speeds within the plant's 20 rad/s limit.
-/// assert!(trace.samples().iter().all(|s| s.wheels.max_abs() <= 20.0 + 1e-9));
-/// # Ok(()) }
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(try_from = "serde_raw::SimConfigRaw"))]
-pub struct SimConfig {
-    dt: f64,
-    duration: Option<f64>,
-    start_time: Option<f64>,
-    initial: Pose2,
-    standoff: Option<f64>,
-    wheel_model: Option<DiffDrive>,
-    divergence_distance: f64,
-}
+ddmr_params::settings! {
+    /// How a closed-loop run is set up: time step, time span, initial pose,
+    /// and divergence distance; optionally an override of the stand-off used
+    /// for the recorded error signals and of the wheel model used to report
+    /// wheel speeds.
+    ///
+    /// Defaults: `dt = 0.01` s, the reference's own start time and duration
+    /// ([`Reference::start_time`], [`Reference::duration`]), the robot at the
+    /// origin facing +x, divergence beyond 1 km. The stand-off and the wheel
+    /// model are not set by default: [`simulate`] takes them from the
+    /// controller ([`Controller::error_standoff`]) and the plant
+    /// ([`Plant::wheel_model`]) it is given, so a simulation records what the
+    /// controller regulates and the wheels the plant has; only a controller
+    /// or plant that states none falls back to [`DEFAULT_STANDOFF`] and the
+    /// paper's robot (`DiffDrive::default()`).
+    ///
+    /// ```
+    /// use ddmr_pid_control::{Circle, SimConfig, TrackingController, TrackingGains, simulate};
+    /// use ddmr_kinematics::DiffDrive;
+    /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+    /// let robot = DiffDrive::default().with_max_wheel_speed(20.0)?;
+    /// let gains = TrackingGains::from([3.0, 0.5, 0.1, 8.0, 0.1, 0.2]);
+    /// let mut pid = TrackingController::new(gains)?.with_standoff(0.1)?;
+    /// let trace = simulate(&robot, &mut pid, &Circle::paper(), &SimConfig::default().with_duration(1.0)?)?;
+    /// let s = &trace.samples()[0];
+    /// // e_d is recorded with the controller's 0.1 m stand-off ...
+    /// assert!((s.e_d - (s.pose.distance(&s.reference.pose) - 0.1)).abs() < 1e-12);
+    /// // ... and the wheel speeds within the plant's 20 rad/s limit.
+    /// assert!(trace.samples().iter().all(|s| s.wheels.max_abs() <= 20.0 + 1e-9));
+    /// # Ok(()) }
+    /// ```
+    ///
+    /// Declared with [`ddmr_params::settings!`] ([`SETTINGS`](Self::SETTINGS)
+    /// lists the settings). With the `serde` feature it serialises as a flat
+    /// record of its fields; deserialising starts from `Default` (fields may be
+    /// left out) and runs every `with_*` setter (an unset optional setting is
+    /// left unset).
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct SimConfig {
+        type Error = ControlError;
+        type Mirror = SimConfigRaw;
 
-impl Default for SimConfig {
-    fn default() -> Self {
-        Self {
-            dt: DEFAULT_DT,
-            duration: None,
-            start_time: None,
-            initial: Pose2::default(),
-            standoff: None,
-            wheel_model: None,
-            divergence_distance: DEFAULT_DIVERGENCE_DISTANCE,
+        /// Sets the fixed time step, seconds.
+        ///
+        /// # Errors
+        /// [`ControlError::Param`] naming `dt`.
+        dt: f64 = DEFAULT_DT => {
+            get "The time step, seconds.";
+            set with_dt(dt) = positive("dt", dt, "pass the simulation step in seconds, e.g. 0.01");
+        }
+        /// Sets the simulated duration, seconds (instead of the reference's own).
+        ///
+        /// # Errors
+        /// [`ControlError::Param`] naming `duration`.
+        duration: Option<f64> = None => {
+            get "The simulated duration if set, seconds (`None`: the reference's own).";
+            set some with_duration(duration: f64) = positive("duration", duration, "pass the run's length in seconds");
+        }
+        /// Sets the time of the first sample (instead of the reference's start).
+        ///
+        /// # Errors
+        /// [`ControlError::Param`] naming `start_time`.
+        start_time: Option<f64> = None => {
+            get "The time of the first sample if set, seconds (`None`: the reference's start).";
+            set some with_start_time(start_time: f64) = finite("start_time", start_time);
+        }
+        /// Sets the robot's initial pose.
+        ///
+        /// # Errors
+        /// [`ControlError::Param`] naming `initial pose`.
+        initial: Pose2 = Pose2::default() => {
+            get initial_pose "The initial pose.";
+            set with_initial_pose(pose) = finite_pose(pose);
+        }
+        /// Overrides the stand-off `d_o` of the recorded `e_d` (eq. 14), which
+        /// otherwise is the controller's ([`Controller::error_standoff`]). For
+        /// a tuning cost ([`TrackingCost::new`]) it sets the default template's
+        /// stand-off.
+        ///
+        /// # Errors
+        /// [`ControlError::Param`] naming `standoff`.
+        standoff: Option<f64> = None => {
+            get "The stand-off override `d_o`, metres (`None`: the controller's).";
+            set some with_standoff(standoff: f64) = non_negative("standoff", standoff, "pass d_o in metres, e.g. 0.05");
+        }
+        /// Overrides the drive used to turn commanded twists into the recorded
+        /// wheel speeds (saturated by its wheel limit, if any), which otherwise
+        /// is the plant's ([`Plant::wheel_model`]).
+        wheel_model: Option<DiffDrive> = None => {
+            set some with_wheel_model(drive: DiffDrive);
+        }
+        /// Sets the distance from the reference (metres) beyond which the run
+        /// stops as diverged.
+        ///
+        /// # Errors
+        /// [`ControlError::Param`] naming
+        /// `divergence_distance`.
+        divergence_distance: f64 = DEFAULT_DIVERGENCE_DISTANCE => {
+            get "The distance from the reference beyond which a run counts as diverged, metres.";
+            set with_divergence_distance(distance) = positive(
+                "divergence_distance",
+                distance,
+                "pass a distance in metres well beyond any normal tracking error",
+            );
         }
     }
+}
+
+/// `pose` if its coordinates are finite, each named in the error.
+fn finite_pose(pose: Pose2) -> Result<Pose2, ControlError> {
+    finite("initial pose x", pose.x)?;
+    finite("initial pose y", pose.y)?;
+    finite("initial pose theta", pose.theta)?;
+    Ok(Pose2::new(pose.x, pose.y, pose.theta))
 }
 
 impl SimConfig {
@@ -88,99 +145,6 @@ impl SimConfig {
     #[must_use]
     pub fn new() -> Self {
         Self::default()
-    }
-
-    /// Sets the fixed time step, seconds.
-    ///
-    /// # Errors
-    /// [`ControlError::Param`] naming `dt`.
-    pub fn with_dt(mut self, dt: f64) -> Result<Self, ControlError> {
-        self.dt = positive("dt", dt, "pass the simulation step in seconds, e.g. 0.01")?;
-        Ok(self)
-    }
-
-    /// Sets the simulated duration, seconds (instead of the reference's own).
-    ///
-    /// # Errors
-    /// [`ControlError::Param`] naming `duration`.
-    pub fn with_duration(mut self, duration: f64) -> Result<Self, ControlError> {
-        self.duration = Some(positive("duration", duration, "pass the run's length in seconds")?);
-        Ok(self)
-    }
-
-    /// Sets the time of the first sample (instead of the reference's start).
-    ///
-    /// # Errors
-    /// [`ControlError::Param`] naming `start_time`.
-    pub fn with_start_time(mut self, start_time: f64) -> Result<Self, ControlError> {
-        self.start_time = Some(finite("start_time", start_time)?);
-        Ok(self)
-    }
-
-    /// Sets the robot's initial pose.
-    ///
-    /// # Errors
-    /// [`ControlError::Param`] naming `initial pose`.
-    pub fn with_initial_pose(mut self, pose: Pose2) -> Result<Self, ControlError> {
-        finite("initial pose x", pose.x)?;
-        finite("initial pose y", pose.y)?;
-        finite("initial pose theta", pose.theta)?;
-        self.initial = Pose2::new(pose.x, pose.y, pose.theta);
-        Ok(self)
-    }
-
-    /// Overrides the stand-off `d_o` of the recorded `e_d` (eq. 14), which
-    /// otherwise is the controller's ([`Controller::error_standoff`]). For
-    /// a tuning cost ([`TrackingCost::new`]) it sets the default template's
-    /// stand-off.
-    ///
-    /// # Errors
-    /// [`ControlError::Param`] naming `standoff`.
-    pub fn with_standoff(mut self, standoff: f64) -> Result<Self, ControlError> {
-        self.standoff = Some(non_negative("standoff", standoff, "pass d_o in metres, e.g. 0.05")?);
-        Ok(self)
-    }
-
-    /// Overrides the drive used to turn commanded twists into the recorded
-    /// wheel speeds (saturated by its wheel limit, if any), which otherwise
-    /// is the plant's ([`Plant::wheel_model`]).
-    #[must_use]
-    pub fn with_wheel_model(mut self, drive: DiffDrive) -> Self {
-        self.wheel_model = Some(drive);
-        self
-    }
-
-    /// Sets the distance from the reference (metres) beyond which the run
-    /// stops as diverged.
-    ///
-    /// # Errors
-    /// [`ControlError::Param`] naming
-    /// `divergence_distance`.
-    pub fn with_divergence_distance(mut self, distance: f64) -> Result<Self, ControlError> {
-        self.divergence_distance = positive(
-            "divergence_distance",
-            distance,
-            "pass a distance in metres well beyond any normal tracking error",
-        )?;
-        Ok(self)
-    }
-
-    /// The time step, seconds.
-    #[must_use]
-    pub fn dt(&self) -> f64 {
-        self.dt
-    }
-
-    /// The initial pose.
-    #[must_use]
-    pub fn initial_pose(&self) -> Pose2 {
-        self.initial
-    }
-
-    /// The stand-off override `d_o`, metres (`None`: the controller's).
-    #[must_use]
-    pub fn standoff(&self) -> Option<f64> {
-        self.standoff
     }
 
     /// The wheel-model override (`None`: the plant's).
@@ -230,13 +194,6 @@ impl SimConfig {
             None => reference.duration().ok_or(ControlError::NoDuration)?,
         };
         Ok((t0, t0 + duration))
-    }
-
-    /// The distance from the reference beyond which a run counts as
-    /// diverged, metres.
-    #[must_use]
-    pub fn divergence_distance(&self) -> f64 {
-        self.divergence_distance
     }
 
     /// [`SimConfig::span`] and the number of samples, `n + 1`, of a run

@@ -69,3 +69,30 @@ fn invalid_sim_configs_are_rejected_with_the_setter_message() {
         assert!(err.contains(&expected), "{json}: {err:?} should contain {expected:?}");
     }
 }
+
+#[test]
+fn every_sim_setting_has_a_field_and_a_replayed_setter() -> Result<(), Box<dyn std::error::Error>> {
+    use ddmr_params::testing::{SettingCase, check_settings};
+    use serde_json::json;
+    let cases: Vec<SettingCase> = vec![
+        ("dt", json!(0.02), Some((json!(0.0), "dt"))),
+        ("duration", json!(3.0), Some((json!(-1.0), "duration"))),
+        ("start_time", json!(1.0), None),
+        ("initial", json!({"x": 1.0, "y": 0.0, "theta": 0.0}), None),
+        ("standoff", json!(0.1), Some((json!(-0.1), "standoff"))),
+        ("wheel_model", json!({"wheel_radius": 0.05, "track_width": 0.3}), None),
+        (
+            "divergence_distance",
+            json!(5.0),
+            Some((json!(0.0), "divergence_distance")),
+        ),
+    ];
+    check_settings(SimConfig::SETTINGS, &SimConfig::default(), &cases);
+    let c: SimConfig = serde_json::from_value(json!({"duration": 3.0, "start_time": 1.0}))?;
+    assert_eq!((c.duration(), c.start_time()), (Some(3.0), Some(1.0)));
+    assert_eq!(
+        (c.dt(), c.initial_pose(), c.standoff(), c.wheel_model()),
+        (0.01, Pose2::default(), None, None)
+    );
+    Ok(())
+}
