@@ -345,4 +345,47 @@ mod tests {
         }
         assert!(serde_json::from_str::<Demo>(r#"{"sped":1}"#).is_err());
     }
+
+    #[cfg(feature = "testing")]
+    fn demo_cases() -> Vec<crate::testing::SettingCase> {
+        use serde_json::json;
+        vec![
+            ("speed", json!(1.0), Some((json!(0.0), "speed"))),
+            ("label", json!("b"), None),
+            ("low", json!(0.5), Some((json!(2.0), "high"))),
+            ("high", json!(2.0), Some((json!(-1.0), "high"))),
+            ("cap", json!(1.0), Some((json!(0.0), "cap"))),
+        ]
+    }
+
+    #[cfg(feature = "testing")]
+    #[test]
+    fn check_settings_passes_on_a_complete_table() {
+        crate::testing::check_settings(Demo::SETTINGS, &Demo::default(), &demo_cases());
+    }
+
+    #[cfg(feature = "testing")]
+    #[test]
+    #[should_panic(expected = "every setting needs a case")]
+    fn check_settings_fails_when_a_setting_has_no_case() {
+        let mut cases = demo_cases();
+        cases.pop();
+        crate::testing::check_settings(Demo::SETTINGS, &Demo::default(), &cases);
+    }
+
+    #[cfg(feature = "testing")]
+    #[test]
+    #[should_panic(expected = "speed = 1.0 is not replayed")]
+    fn check_settings_fails_when_a_value_is_not_replayed() {
+        // A mirror that dropped `speed` would read `{"speed": 1.0}` as the
+        // default; a default that already has speed 1 looks the same.
+        #[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+        struct SpeedOne(Demo);
+        impl Default for SpeedOne {
+            fn default() -> Self {
+                Self(Demo::default().with_speed(1.0).expect("valid"))
+            }
+        }
+        crate::testing::check_settings(Demo::SETTINGS, &SpeedOne::default(), &demo_cases());
+    }
 }
