@@ -89,6 +89,7 @@ def test_every_configurable_planner_with_keyword_arguments():
         ddmr.rrt_star(world, start, goal, seed=1, rewire_factor=1.5, max_iterations=3000, validation_distance=0.02),
         ddmr.hybrid_astar(world, start, goal, turning_radius=1.0, heading_bins=36, reverse_cost=2.0),
         ddmr.hybrid_astar(world, start, goal, turning_radius=1.0, motion_model="dubins", smoother=True),
+        ddmr.rrt_star(world, start, goal, seed=1, k_nearest=True, max_iterations=3000, validation_distance=0.02),
     ]
     for plan in plans:
         assert_collision_free(cells, plan.poses, RADIUS, RESOLUTION, 0.02)

@@ -376,6 +376,7 @@ class Planner:
         goal_bias: Optional[float] = None,
         rewire_factor: Optional[float] = None,
         stop_at_first_solution: Optional[bool] = None,
+        k_nearest: Optional[bool] = None,
     ) -> Planner: ...
     @staticmethod
     def hybrid_astar(

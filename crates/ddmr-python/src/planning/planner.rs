@@ -145,9 +145,11 @@ impl PyPlanner {
         Ok(Self::boxed(BiRrt::with_seed(c, seed), "BiRrt"))
     }
 
-    /// Karaman and Frazzoli's RRT* (choose-parent and rewiring).
+    /// Karaman and Frazzoli's RRT* (choose-parent and rewiring);
+    /// ``k_nearest=True`` rewires the k nearest nodes instead of those
+    /// within the shrinking radius.
     #[staticmethod]
-    #[pyo3(signature = (*, seed = 0, max_connection_distance = None, validation_distance = None, max_nodes = None, shortcut = None, goal_bias = None, rewire_factor = None, stop_at_first_solution = None))]
+    #[pyo3(signature = (*, seed = 0, max_connection_distance = None, validation_distance = None, max_nodes = None, shortcut = None, goal_bias = None, rewire_factor = None, stop_at_first_solution = None, k_nearest = None))]
     #[allow(clippy::too_many_arguments)]
     fn rrt_star(
         seed: u64,
@@ -158,6 +160,7 @@ impl PyPlanner {
         goal_bias: Option<f64>,
         rewire_factor: Option<f64>,
         stop_at_first_solution: Option<bool>,
+        k_nearest: Option<bool>,
     ) -> Result<Self> {
         let mut c = RrtStarConfig::default();
         set_opt!(
@@ -173,6 +176,9 @@ impl PyPlanner {
         }
         if let Some(on) = stop_at_first_solution {
             c = c.with_stop_at_first_solution(on);
+        }
+        if let Some(on) = k_nearest {
+            c = c.with_k_nearest(on);
         }
         Ok(Self::boxed(RrtStar::with_seed(c, seed), "RrtStar"))
     }
