@@ -115,11 +115,12 @@ pub struct ReadmeDoctests;
 /// cost or optimizer that should be reproducible everywhere uses them too.
 pub use libm;
 
-/// The random number generator every randomised part of ddmr takes, and
-/// the trait that seeds it (`ChaCha8Rng::seed_from_u64(seed)`), from the
-/// versions of `rand_chacha` and `rand` the workspace uses.
+/// The random number generator every randomised part of ddmr takes, the
+/// trait that seeds it (`ChaCha8Rng::seed_from_u64(seed)`) and the one that
+/// draws from it (`rng.random_range(a..b)`, for a user-written optimizer),
+/// from the versions of `rand_chacha` and `rand` the workspace uses.
 pub mod rng {
-    pub use rand::SeedableRng;
+    pub use rand::{RngExt, SeedableRng};
     pub use rand_chacha::ChaCha8Rng;
 }
 

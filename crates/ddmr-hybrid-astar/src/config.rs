@@ -58,8 +58,8 @@ ddmr_params::settings! {
     /// path length (see `docs/paper-reproduction.md`, which lists every choice).
     ///
     /// ```
-    /// use ddmr_hybrid_astar::HybridAStarConfig;
-    /// # fn main() -> Result<(), ddmr_hybrid_astar::HybridAStarError> {
+    /// use ddmr::hybrid_astar::HybridAStarConfig;
+    /// # fn main() -> Result<(), ddmr::hybrid_astar::HybridAStarError> {
     /// let config = HybridAStarConfig::default()
     ///     .with_turning_radius(1.0)?
     ///     .with_heading_bins(36)?

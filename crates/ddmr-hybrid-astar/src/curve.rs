@@ -67,12 +67,12 @@ impl SegmentKind {
 /// private so that every segment keeps it).
 ///
 /// ```
-/// use ddmr_hybrid_astar::{Direction, Segment, SegmentKind};
+/// use ddmr::hybrid_astar::{Direction, Segment, SegmentKind};
 /// let seg = Segment::new(SegmentKind::Left, Direction::Reverse, 1.5)?;
 /// assert_eq!(seg.signed_length(), -1.5);
 /// assert!(Segment::new(SegmentKind::Left, Direction::Forward, f64::NAN).is_err());
 /// assert!(Segment::new(SegmentKind::Left, Direction::Forward, -1.0).is_err());
-/// # Ok::<(), ddmr_hybrid_astar::HybridAStarError>(())
+/// # Ok::<(), ddmr::hybrid_astar::HybridAStarError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {

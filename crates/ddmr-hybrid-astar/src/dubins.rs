@@ -10,9 +10,9 @@
 //! tried. The API has the same shape as [`reeds_shepp`](crate::reeds_shepp).
 //!
 //! ```
-//! use ddmr_kinematics::{Direction, Pose2};
-//! use ddmr_hybrid_astar::dubins;
-//! # fn main() -> Result<(), ddmr_hybrid_astar::HybridAStarError> {
+//! use ddmr::kinematics::{Direction, Pose2};
+//! use ddmr::hybrid_astar::dubins;
+//! # fn main() -> Result<(), ddmr::hybrid_astar::HybridAStarError> {
 //! // Turning round to face back: a forward-only car needs a loop.
 //! let start = Pose2::new(0.0, 0.0, 0.0);
 //! let goal = Pose2::new(0.0, 0.0, std::f64::consts::PI);

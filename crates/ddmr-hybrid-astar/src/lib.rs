@@ -18,9 +18,9 @@
 //! say where it drives in reverse.
 //!
 //! ```
-//! use ddmr_kinematics::Pose2;
-//! use ddmr_hybrid_astar::{dubins, reeds_shepp};
-//! # fn main() -> Result<(), ddmr_hybrid_astar::HybridAStarError> {
+//! use ddmr::kinematics::Pose2;
+//! use ddmr::hybrid_astar::{dubins, reeds_shepp};
+//! # fn main() -> Result<(), ddmr::hybrid_astar::HybridAStarError> {
 //! let start = Pose2::new(0.0, 0.0, 0.0);
 //! let goal = Pose2::new(-2.0, 3.0, 1.0);
 //! let rs = reeds_shepp::shortest_path(start, goal, 1.0).expect("valid input");

@@ -42,8 +42,8 @@ use problem::{Problem, ROOT, Search, State};
 /// The Hybrid A* planner.
 ///
 /// ```
-/// use ddmr_hybrid_astar::{HybridAStar, HybridAStarConfig};
-/// use ddmr_occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
+/// use ddmr::hybrid_astar::{HybridAStar, HybridAStarConfig};
+/// use ddmr::occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// // A 20 m x 10 m map with a wall in the middle and a gap at the top.
 /// let mut grid = OccupancyGrid::new(200, 100, 0.1, Point::origin())?;

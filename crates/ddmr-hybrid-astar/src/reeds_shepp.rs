@@ -27,9 +27,9 @@
 //! Hybrid A* heuristic calls it once per node).
 //!
 //! ```
-//! use ddmr_kinematics::Pose2;
-//! use ddmr_hybrid_astar::reeds_shepp;
-//! # fn main() -> Result<(), ddmr_hybrid_astar::HybridAStarError> {
+//! use ddmr::kinematics::Pose2;
+//! use ddmr::hybrid_astar::reeds_shepp;
+//! # fn main() -> Result<(), ddmr::hybrid_astar::HybridAStarError> {
 //! // Parallel parking: one metre to the left, same heading, radius 1 m.
 //! let start = Pose2::new(0.0, 0.0, 0.0);
 //! let goal = Pose2::new(0.0, 1.0, 0.0);

@@ -6,7 +6,7 @@ use std::fmt;
 /// The direction a segment is driven in.
 ///
 /// ```
-/// use ddmr_kinematics::Direction;
+/// use ddmr::kinematics::Direction;
 /// assert_eq!(Direction::Reverse.sign(), -1.0);
 /// assert_eq!(Direction::Forward.flipped(), Direction::Reverse);
 /// assert_eq!(Direction::default(), Direction::Forward);

@@ -71,8 +71,8 @@ pub struct WheelVelocities {
 /// so a positive `omega` (counter-clockwise) means the right wheel is faster.
 ///
 /// ```
-/// use ddmr_kinematics::{DiffDrive, Twist, WheelSpeeds};
-/// # fn main() -> Result<(), ddmr_kinematics::KinematicsError> {
+/// use ddmr::kinematics::{DiffDrive, Twist, WheelSpeeds};
+/// # fn main() -> Result<(), ddmr::kinematics::KinematicsError> {
 /// let robot = DiffDrive::new(0.033, 0.105)?.with_max_wheel_speed(30.0)?;
 /// let wheels = robot.to_wheels(Twist::new(0.2, 1.0));
 /// let back = robot.to_twist(wheels);

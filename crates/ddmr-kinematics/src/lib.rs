@@ -23,8 +23,8 @@
 //!   deserialised.
 //!
 //! ```
-//! use ddmr_kinematics::{DiffDrive, Plant, Pose2, Twist};
-//! # fn main() -> Result<(), ddmr_kinematics::KinematicsError> {
+//! use ddmr::kinematics::{DiffDrive, Plant, Pose2, Twist};
+//! # fn main() -> Result<(), ddmr::kinematics::KinematicsError> {
 //! // The paper's robot, wheels limited to 30 rad/s.
 //! let robot = DiffDrive::default().with_max_wheel_speed(30.0)?;
 //! // Drive a circle of radius 1 m at 0.5 m/s for one period.

@@ -19,8 +19,8 @@ pub const MAX_RESAMPLED_POSES: usize = 100_000_000;
 /// `directions().len() == len() - 1`; `times().len() == len()`.
 ///
 /// ```
-/// use ddmr_kinematics::{Direction, Path, Point};
-/// # fn main() -> Result<(), ddmr_kinematics::KinematicsError> {
+/// use ddmr::kinematics::{Direction, Path, Point};
+/// # fn main() -> Result<(), ddmr::kinematics::KinematicsError> {
 /// // An L-shaped path timed at 0.5 m/s from t = 2 s.
 /// let pts = [Point::new(0.0, 0.0), Point::new(4.0, 0.0), Point::new(4.0, 3.0)];
 /// let path = Path::from_points(&pts, 2.0, 0.5)?;

@@ -84,7 +84,7 @@ impl Path {
     /// an equal path.
     ///
     /// ```
-    /// use ddmr_kinematics::{Path, Point};
+    /// use ddmr::kinematics::{Path, Point};
     /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
     /// let path = Path::from_points(&[Point::new(0.0, 0.0), Point::new(2.0, 0.0)], 0.0, 0.5)?;
     /// let csv = path.to_csv();

@@ -12,7 +12,7 @@ use crate::validate::{Expected, ParamError};
 /// closed-loop simulations and optimiser runs reproducible.
 ///
 /// ```
-/// use ddmr_kinematics::{DiffDrive, Plant, Pose2, Twist};
+/// use ddmr::kinematics::{DiffDrive, Plant, Pose2, Twist};
 /// let robot = DiffDrive::default();
 /// let next = robot.step(&Pose2::default(), &Twist::new(1.0, 0.0), 0.5);
 /// assert!((next.x - 0.5).abs() < 1e-12);
@@ -70,8 +70,8 @@ pub trait Plant {
     /// itself.
     ///
     /// ```
-    /// use ddmr_kinematics::{DiffDrive, Plant};
-    /// # fn main() -> Result<(), ddmr_kinematics::KinematicsError> {
+    /// use ddmr::kinematics::{DiffDrive, Plant};
+    /// # fn main() -> Result<(), ddmr::kinematics::KinematicsError> {
     /// let robot = DiffDrive::default().with_max_wheel_speed(20.0)?;
     /// assert_eq!(robot.wheel_model(), Some(&robot));
     /// # Ok(()) }

@@ -11,7 +11,7 @@ use crate::{KinematicsError, Point, validate};
 /// (NaN or infinity) has no meaningful wrapped value and returns NaN.
 ///
 /// ```
-/// use ddmr_kinematics::normalize_angle;
+/// use ddmr::kinematics::normalize_angle;
 /// use core::f64::consts::PI;
 /// assert_eq!(normalize_angle(-PI), PI);
 /// assert!((normalize_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);

@@ -16,8 +16,8 @@ use crate::{Objective, OptimizeError};
 /// simulator) overrides [`Objective::evaluate_batch`].
 ///
 /// ```
-/// use ddmr_metaheuristics::Batch;
-/// # fn main() -> Result<(), ddmr_metaheuristics::OptimizeError> {
+/// use ddmr::metaheuristics::Batch;
+/// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
 /// let positions = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
 /// let batch = Batch::new(&positions, 2)?;
 /// assert_eq!(batch.len(), 3);
@@ -118,8 +118,8 @@ impl<'a> Batch<'a> {
 /// entries of `out` are set to `+inf`.
 ///
 /// ```
-/// use ddmr_metaheuristics::{Batch, evaluate_each};
-/// # fn main() -> Result<(), ddmr_metaheuristics::OptimizeError> {
+/// use ddmr::metaheuristics::{Batch, evaluate_each};
+/// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
 /// let f = |x: &[f64]| x[0] * x[1];
 /// let mut out = [0.0; 2];
 /// evaluate_each(&f, Batch::new(&[2.0, 3.0, 4.0, 5.0], 2)?, &mut out);

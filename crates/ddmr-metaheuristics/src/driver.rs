@@ -64,9 +64,9 @@ use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeErr
 /// history:
 ///
 /// ```
-/// use ddmr_metaheuristics::{Bounds, Budget, Optimizer, Progress, Run, Step, StopReason};
-/// use rand::{RngExt, SeedableRng};
-/// use rand_chacha::ChaCha8Rng;
+/// use ddmr::metaheuristics::{Bounds, Budget, Optimizer, Progress, Run, Step, StopReason};
+/// use ddmr::rng::{RngExt, SeedableRng};
+/// use ddmr::rng::ChaCha8Rng;
 ///
 /// /// (1+1)-ES: one parent, one Gaussian mutant per iteration.
 /// struct OnePlusOne;
@@ -99,7 +99,7 @@ use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeErr
 ///             // the standard library's `ln` and `cos` differ in the last
 ///             // bit between CPUs).
 ///             let (u1, u2) = (1.0 - rng.random::<f64>(), rng.random::<f64>());
-///             *m = p + s.sigma * (-2.0 * libm::log(u1)).sqrt() * libm::cos(std::f64::consts::TAU * u2);
+///             *m = p + s.sigma * (-2.0 * ddmr::libm::log(u1)).sqrt() * ddmr::libm::cos(std::f64::consts::TAU * u2);
 ///         }
 ///         run.repair(&mut s.mutant, rng);
 ///         let mut value = [0.0];
@@ -109,12 +109,12 @@ use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeErr
 ///             s.value = value[0];
 ///             s.sigma *= 1.5;
 ///         } else {
-///             s.sigma *= libm::pow(1.5, -0.25);
+///             s.sigma *= ddmr::libm::pow(1.5, -0.25);
 ///         }
 ///     }
 /// }
 ///
-/// # fn main() -> Result<(), ddmr_metaheuristics::OptimizeError> {
+/// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
 /// let sphere = |x: &[f64]| x.iter().map(|v| (v - 1.0) * (v - 1.0)).sum::<f64>();
 /// let bounds = Bounds::uniform(3, -5.0, 5.0)?;
 /// let budget = Budget::new(10, 400)?.with_target(1e-10)?;

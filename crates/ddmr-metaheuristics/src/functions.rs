@@ -66,8 +66,8 @@ pub const SCHWEFEL_ARGMIN: f64 = 420.968_746_359_982;
 /// One of the benchmark functions, with its standard bounds and known optimum.
 ///
 /// ```
-/// use ddmr_metaheuristics::TestFunction;
-/// # fn main() -> Result<(), ddmr_metaheuristics::OptimizeError> {
+/// use ddmr::metaheuristics::TestFunction;
+/// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
 /// let f = TestFunction::Schwefel226;
 /// let (x, value) = f.optimum(2);
 /// assert!((f.evaluate(&x) - value).abs() < 1e-9);

@@ -62,15 +62,15 @@
 //! over many seeds.
 //!
 //! ```
-//! use ddmr_metaheuristics::{Bounds, Budget, Optimizer, TestFunction, by_name, mann_whitney_u, registry};
-//! use rand::SeedableRng;
-//! use rand_chacha::ChaCha8Rng;
+//! use ddmr::metaheuristics::{Bounds, Budget, Optimizer, TestFunction, by_name, mann_whitney_u, registry};
+//! use ddmr::rng::SeedableRng;
+//! use ddmr::rng::ChaCha8Rng;
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let f = TestFunction::Sphere;
 //! let bounds = f.bounds(4)?;
 //! let budget = Budget::new(30, 100)?;
 //! let objective = |x: &[f64]| f.evaluate(x);
-//! let finals = |optimizer: &dyn Optimizer| -> Result<Vec<f64>, ddmr_metaheuristics::OptimizeError> {
+//! let finals = |optimizer: &dyn Optimizer| -> Result<Vec<f64>, ddmr::metaheuristics::OptimizeError> {
 //!     (0..5)
 //!         .map(|seed| optimizer.minimize(&objective, &bounds, &budget, &mut ChaCha8Rng::seed_from_u64(seed)))
 //!         .map(|r| r.map(|r| r.best_value))

@@ -46,9 +46,9 @@ fn key(x: &[f64]) -> Key {
 ///
 /// ```
 /// use core::sync::atomic::{AtomicUsize, Ordering};
-/// use ddmr_metaheuristics::{Batch, Memo, Objective};
+/// use ddmr::metaheuristics::{Batch, Memo, Objective};
 ///
-/// # fn main() -> Result<(), ddmr_metaheuristics::OptimizeError> {
+/// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
 /// let calls = AtomicUsize::new(0);
 /// let sphere = |x: &[f64]| {
 ///     calls.fetch_add(1, Ordering::Relaxed);

@@ -21,10 +21,10 @@ use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeErr
 /// - a full run costs `budget.full_evaluations()` objective calls.
 ///
 /// ```
-/// use ddmr_metaheuristics::{Bounds, Budget, Optimizer, Pso};
-/// use rand::SeedableRng;
-/// use rand_chacha::ChaCha8Rng;
-/// # fn main() -> Result<(), ddmr_metaheuristics::OptimizeError> {
+/// use ddmr::metaheuristics::{Bounds, Budget, Optimizer, Pso};
+/// use ddmr::rng::SeedableRng;
+/// use ddmr::rng::ChaCha8Rng;
+/// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
 /// let sphere = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
 /// let bounds = Bounds::uniform(3, -5.0, 5.0)?;
 /// let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -34,7 +34,7 @@ use crate::{Bounds, Budget, Objective, Observer, OptimizationResult, OptimizeErr
 ///     &bounds,
 ///     &Budget::new(20, 50)?,
 ///     &mut rng,
-///     &mut |p: &ddmr_metaheuristics::Progress<'_>| best_per_iteration.push(p.best_value),
+///     &mut |p: &ddmr::metaheuristics::Progress<'_>| best_per_iteration.push(p.best_value),
 /// )?;
 /// assert_eq!(best_per_iteration.len(), 51); // the initial population and 50 iterations
 /// assert!(result.best_value < 1e-3);

@@ -16,7 +16,7 @@ use crate::BoundaryHandling;
 /// slot and no random number is drawn during evaluation.
 ///
 /// ```
-/// use ddmr_metaheuristics::{BoundaryHandling, RunOptions};
+/// use ddmr::metaheuristics::{BoundaryHandling, RunOptions};
 /// let options = RunOptions::new().with_boundary(BoundaryHandling::Reflect).with_parallel(true);
 /// assert_eq!(options.boundary(), BoundaryHandling::Reflect);
 /// assert!(options.parallel());

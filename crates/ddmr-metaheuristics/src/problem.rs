@@ -19,7 +19,7 @@ use crate::{Batch, OptimizeError};
 /// of running on a cost that is `+inf` everywhere.
 ///
 /// ```
-/// use ddmr_metaheuristics::Objective;
+/// use ddmr::metaheuristics::Objective;
 /// let f = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
 /// assert_eq!(f.evaluate(&[1.0, 2.0]), 5.0);
 /// assert_eq!(f.dim(), None); // a closure takes any dimension
@@ -50,7 +50,7 @@ pub trait Objective: Sync {
     /// stop being reproducible.
     ///
     /// ```
-    /// use ddmr_metaheuristics::{Batch, Objective};
+    /// use ddmr::metaheuristics::{Batch, Objective};
     /// struct Sphere;
     /// impl Objective for Sphere {
     ///     fn evaluate(&self, x: &[f64]) -> f64 {
@@ -63,7 +63,7 @@ pub trait Objective: Sync {
     ///         }
     ///     }
     /// }
-    /// # fn main() -> Result<(), ddmr_metaheuristics::OptimizeError> {
+    /// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
     /// let mut out = [0.0; 2];
     /// Sphere.evaluate_batch(Batch::new(&[1.0, 2.0, 3.0, 4.0], 2)?, &mut out);
     /// assert_eq!(out, [5.0, 25.0]);
@@ -78,9 +78,9 @@ pub trait Objective: Sync {
 /// [`Objective::dim`] is `Some(dim)`.
 ///
 /// ```
-/// use ddmr_metaheuristics::{Bounds, Budget, Objective, OptimizeError, Optimizer, Pso, WithDim};
-/// use rand::SeedableRng;
-/// use rand_chacha::ChaCha8Rng;
+/// use ddmr::metaheuristics::{Bounds, Budget, Objective, OptimizeError, Optimizer, Pso, WithDim};
+/// use ddmr::rng::SeedableRng;
+/// use ddmr::rng::ChaCha8Rng;
 /// # fn main() -> Result<(), OptimizeError> {
 /// let f = WithDim::new(2, |x: &[f64]| x[0] * x[0] + x[1] * x[1]);
 /// assert_eq!(f.dim(), Some(2));
@@ -135,8 +135,8 @@ where
 /// a finite upper bound.
 ///
 /// ```
-/// use ddmr_metaheuristics::Bounds;
-/// # fn main() -> Result<(), ddmr_metaheuristics::OptimizeError> {
+/// use ddmr::metaheuristics::Bounds;
+/// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
 /// let b = Bounds::new(vec![0.0, -1.0], vec![100.0, 1.0])?;
 /// assert_eq!(b.dim(), 2);
 /// assert!(b.contains(&[50.0, 0.0]));
@@ -262,8 +262,8 @@ pub enum BoundaryHandling {
 /// used up, or the best value not improving for `stall_limit` iterations.
 ///
 /// ```
-/// use ddmr_metaheuristics::Budget;
-/// # fn main() -> Result<(), ddmr_metaheuristics::OptimizeError> {
+/// use ddmr::metaheuristics::Budget;
+/// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
 /// let b = Budget::new(30, 100)?.with_target(1e-8)?.with_stall_limit(20)?;
 /// assert_eq!(b.full_evaluations(), 3030);
 /// assert_eq!(Budget::PAPER.full_evaluations(), 3030);

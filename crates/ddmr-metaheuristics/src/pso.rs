@@ -53,12 +53,12 @@ const NAME: &str = "PSO";
 ///   positions only, and there is nothing to carry over.
 ///
 /// ```
-/// use ddmr_metaheuristics::{Bounds, Budget, Optimizer, Pso, TestFunction};
-/// use rand::SeedableRng;
-/// # fn main() -> Result<(), ddmr_metaheuristics::OptimizeError> {
+/// use ddmr::metaheuristics::{Bounds, Budget, Optimizer, Pso, TestFunction};
+/// use ddmr::rng::SeedableRng;
+/// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
 /// let f = TestFunction::Sphere;
 /// let result = Pso::default().minimize(&|x: &[f64]| f.evaluate(x), &f.bounds(5)?, &Budget::new(30, 200)?,
-///     &mut rand_chacha::ChaCha8Rng::seed_from_u64(7))?;
+///     &mut ddmr::rng::ChaCha8Rng::seed_from_u64(7))?;
 /// assert!(result.best_value < 1e-6);
 /// # Ok(()) }
 /// ```

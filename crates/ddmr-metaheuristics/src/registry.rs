@@ -12,12 +12,12 @@ pub type BoxedOptimizer = Box<dyn Optimizer + Send + Sync>;
 /// (the paper's) parameters, with the default or given [`RunOptions`].
 ///
 /// ```
-/// use ddmr_metaheuristics::RunOptions;
-/// let hbpo = ddmr_metaheuristics::by_name("HBPO").expect("registered");
+/// use ddmr::metaheuristics::RunOptions;
+/// let hbpo = ddmr::metaheuristics::by_name("HBPO").expect("registered");
 /// assert_eq!(hbpo.name, "HBPO");
 /// assert_eq!(hbpo.optimizer().name(), "HBPO");
 /// assert_eq!(hbpo.optimizer_with(RunOptions::new().with_parallel(true)).name(), "HBPO");
-/// assert!(ddmr_metaheuristics::by_name("GA").is_none());
+/// assert!(ddmr::metaheuristics::by_name("GA").is_none());
 /// ```
 #[derive(Debug, Clone, Copy)]
 #[non_exhaustive]
@@ -82,7 +82,7 @@ const REGISTRY: &[OptimizerEntry] = &[
 /// PSO, FPA, CSA, SSA, BWOA, HBPO). Names are unique.
 ///
 /// ```
-/// let names: Vec<&str> = ddmr_metaheuristics::registry().iter().map(|e| e.name).collect();
+/// let names: Vec<&str> = ddmr::metaheuristics::registry().iter().map(|e| e.name).collect();
 /// assert_eq!(names, ["PSO", "FPA", "CSA", "SSA", "BWOA", "HBPO"]);
 /// ```
 #[must_use]

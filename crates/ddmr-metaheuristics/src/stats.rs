@@ -8,8 +8,8 @@ use crate::StatsError;
 /// type of the workspace (the experiments' tables use it too).
 ///
 /// ```
-/// use ddmr_metaheuristics::Summary;
-/// # fn main() -> Result<(), ddmr_metaheuristics::StatsError> {
+/// use ddmr::metaheuristics::Summary;
+/// # fn main() -> Result<(), ddmr::metaheuristics::StatsError> {
 /// let s = Summary::of(&[3.0, 1.0, 2.0, 10.0])?;
 /// assert_eq!((s.median, s.best, s.worst), (2.5, 1.0, 10.0));
 /// assert_eq!((s.q1, s.q3), (1.75, 4.75));
@@ -94,9 +94,9 @@ impl Summary {
 /// ```
 /// // numpy.quantile([1, 2, 3, 4, 10], [0.25, 0.9]) = [2, 7.6]
 /// let x = [10.0, 1.0, 3.0, 2.0, 4.0];
-/// assert_eq!(ddmr_metaheuristics::quantile(&x, 0.25), Some(2.0));
-/// assert!((ddmr_metaheuristics::quantile(&x, 0.9).unwrap() - 7.6).abs() < 1e-12);
-/// assert_eq!(ddmr_metaheuristics::quantile(&[f64::NAN], 0.5), None);
+/// assert_eq!(ddmr::metaheuristics::quantile(&x, 0.25), Some(2.0));
+/// assert!((ddmr::metaheuristics::quantile(&x, 0.9).unwrap() - 7.6).abs() < 1e-12);
+/// assert_eq!(ddmr::metaheuristics::quantile(&[f64::NAN], 0.5), None);
 /// ```
 pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
     let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
@@ -182,8 +182,8 @@ pub struct MannWhitney {
 /// [`MannWhitneyMethod::Auto`].
 ///
 /// ```
-/// use ddmr_metaheuristics::mann_whitney_u;
-/// # fn main() -> Result<(), ddmr_metaheuristics::StatsError> {
+/// use ddmr::metaheuristics::mann_whitney_u;
+/// # fn main() -> Result<(), ddmr::metaheuristics::StatsError> {
 /// // Two well-separated samples of 5: the exact two-sided p-value is 2 / C(10, 5).
 /// let t = mann_whitney_u(&[1.0, 2.0, 3.0, 4.0, 5.0], &[6.0, 7.0, 8.0, 9.0, 10.0])?;
 /// assert_eq!(t.u, 0.0);

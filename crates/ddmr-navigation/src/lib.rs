@@ -29,9 +29,9 @@
 //! straight-line planner below checks its line in space-time):
 //!
 //! ```
-//! use ddmr_kinematics::{DiffDrive, Pose2};
-//! use ddmr_navigation::Navigator;
-//! use ddmr_occupancy_grid::{
+//! use ddmr::kinematics::{DiffDrive, Pose2};
+//! use ddmr::navigation::Navigator;
+//! use ddmr::occupancy_grid::{
 //!     Goal, MovingObstacle, ObstacleShape, OccupancyGrid, Path, Plan, PlanError, PlanRequest, PlanStats, Planner,
 //!     Point, StopReason, World,
 //! };

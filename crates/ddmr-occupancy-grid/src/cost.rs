@@ -80,8 +80,8 @@ pub enum UnknownCells {
 /// `inflation_radius >= inscribed_radius`, the factor finite and `> 0`.
 ///
 /// ```
-/// use ddmr_occupancy_grid::{InflationConfig, INSCRIBED_INFLATED_OBSTACLE, LETHAL_OBSTACLE};
-/// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+/// use ddmr::occupancy_grid::{InflationConfig, INSCRIBED_INFLATED_OBSTACLE, LETHAL_OBSTACLE};
+/// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
 /// let config = InflationConfig::new(0.3, 1.0, 5.0)?;
 /// assert_eq!(config.cost(0.0), LETHAL_OBSTACLE);
 /// assert_eq!(config.cost(0.25), INSCRIBED_INFLATED_OBSTACLE);
@@ -283,8 +283,8 @@ fn check_order(inscribed_radius: f64, inflation_radius: f64) -> Result<(), GridE
 /// lower-left corner `origin`, row-major `iy * width + ix`.
 ///
 /// ```
-/// use ddmr_occupancy_grid::{Costmap, InflationConfig, OccupancyGrid, Point, LETHAL_OBSTACLE};
-/// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+/// use ddmr::occupancy_grid::{Costmap, InflationConfig, OccupancyGrid, Point, LETHAL_OBSTACLE};
+/// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
 /// let mut grid = OccupancyGrid::new(40, 40, 0.05, Point::origin())?;
 /// grid.set_cell(20, 20, true)?;
 /// let costs = Costmap::new(&grid, &InflationConfig::default());

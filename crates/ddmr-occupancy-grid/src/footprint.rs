@@ -69,11 +69,11 @@ enum Kind {
 /// and deserialising runs the matching constructor.
 ///
 /// ```
-/// use ddmr_occupancy_grid::{Footprint, Point};
-/// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+/// use ddmr::occupancy_grid::{Footprint, Point};
+/// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
 /// let robot = Footprint::rectangle(0.8, 0.5)?; // 0.8 m long (along the heading), 0.5 m wide
 /// assert_eq!(robot.inscribed_radius(), 0.25);
-/// assert!((robot.circumscribed_radius() - libm::hypot(0.4f64, 0.25)).abs() < 1e-12);
+/// assert!((robot.circumscribed_radius() - ddmr::libm::hypot(0.4f64, 0.25)).abs() < 1e-12);
 /// // Nav2 footprints are point lists; either orientation is accepted.
 /// let same = Footprint::polygon(&[
 ///     Point::new(0.4, 0.25), Point::new(0.4, -0.25), Point::new(-0.4, -0.25), Point::new(-0.4, 0.25),
@@ -288,8 +288,8 @@ impl Footprint {
     /// footprint itself.
     ///
     /// ```
-    /// use ddmr_occupancy_grid::{Footprint, Point};
-    /// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+    /// use ddmr::occupancy_grid::{Footprint, Point};
+    /// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
     /// let grown = Footprint::rectangle(1.0, 0.4)?.padded(0.1)?;
     /// assert!(grown.contains_local(Point::new(0.59, 0.29)));
     /// assert!(!grown.contains_local(Point::new(0.61, 0.0)));

@@ -38,8 +38,8 @@ impl World {
     /// distance, at most every cell of the map once.
     ///
     /// ```
-    /// use ddmr_occupancy_grid::{OccupancyGrid, Point, World};
-    /// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+    /// use ddmr::occupancy_grid::{OccupancyGrid, Point, World};
+    /// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
     /// let mut grid = OccupancyGrid::new(10, 10, 1.0, Point::origin())?;
     /// for iy in 0..10 {
     ///     grid.set_cell(4, iy, true)?; // a wall at x in [4, 5)
@@ -91,10 +91,10 @@ impl World {
     /// gives the same point.
     ///
     /// ```
-    /// use ddmr_occupancy_grid::{OccupancyGrid, Point, World};
-    /// use rand::SeedableRng;
-    /// use rand_chacha::ChaCha8Rng;
-    /// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+    /// use ddmr::occupancy_grid::{OccupancyGrid, Point, World};
+    /// use ddmr::rng::SeedableRng;
+    /// use ddmr::rng::ChaCha8Rng;
+    /// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
     /// let world = World::new(OccupancyGrid::new(20, 20, 0.5, Point::origin())?, 0.3)?;
     /// let a = world.sample_free(&mut ChaCha8Rng::seed_from_u64(7), 0.0);
     /// let b = world.sample_free(&mut ChaCha8Rng::seed_from_u64(7), 0.0);

@@ -36,8 +36,8 @@
 //! - the paper's two worlds, [`paper_world_1`] and [`paper_world_2`].
 //!
 //! ```
-//! use ddmr_occupancy_grid::{MovingObstacle, ObstacleShape, OccupancyGrid, Point, World};
-//! # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+//! use ddmr::occupancy_grid::{MovingObstacle, ObstacleShape, OccupancyGrid, Point, World};
+//! # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
 //! // A 10 m x 10 m map at 0.1 m with a wall, and a disc moving across it.
 //! let mut grid = OccupancyGrid::new(100, 100, 0.1, Point::origin())?;
 //! grid.fill_rect(Point::new(4.0, 0.0), Point::new(4.5, 6.0), true)?;

@@ -11,7 +11,7 @@
 //! use std::time::Duration;
 //! #[derive(serde::Serialize, serde::Deserialize, PartialEq, Debug)]
 //! struct Timed {
-//!     #[serde(with = "ddmr_occupancy_grid::serde_secs")]
+//!     #[serde(with = "ddmr::occupancy_grid::serde_secs")]
 //!     wall_time: Duration,
 //! }
 //! let t = Timed { wall_time: Duration::from_micros(12_500) };

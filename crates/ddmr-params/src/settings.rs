@@ -45,9 +45,9 @@
 ///
 /// ```
 /// # #![allow(unexpected_cfgs)]
-/// use ddmr_params::{ParamError, validate};
+/// use ddmr::params::{ParamError, validate};
 ///
-/// ddmr_params::settings! {
+/// ddmr::params::settings! {
 ///     /// Settings of a follower.
 ///     #[derive(Debug, Clone, PartialEq)]
 ///     pub struct FollowerConfig {

@@ -7,13 +7,13 @@
 //! written once for the whole workspace.
 //!
 //! ```
-//! use ddmr_params::validate::{self, Expected};
+//! use ddmr::params::validate::{self, Expected};
 //! assert_eq!(validate::positive("speed", 2.0, "pass metres per second")?, 2.0);
 //! let err = validate::positive("speed", -1.0, "pass metres per second").unwrap_err();
 //! assert_eq!(err.name, "speed");
 //! assert_eq!(err.expected, Expected::Positive);
 //! assert_eq!(err.to_string(), "speed must be greater than zero, got -1; pass metres per second");
-//! # Ok::<(), ddmr_params::ParamError>(())
+//! # Ok::<(), ddmr::params::ParamError>(())
 //! ```
 
 use std::fmt;
@@ -177,7 +177,7 @@ pub fn at_most(name: &'static str, value: f64, max: f64, hint: &'static str) -> 
 /// optional setting: `None` picks a default when it is used).
 ///
 /// ```
-/// use ddmr_params::validate::{optional, positive};
+/// use ddmr::params::validate::{optional, positive};
 /// assert_eq!(optional(None, |v| positive("length", v, "in metres")), Ok(None));
 /// assert_eq!(optional(Some(2.0), |v| positive("length", v, "in metres")), Ok(Some(2.0)));
 /// assert!(optional(Some(0.0), |v| positive("length", v, "in metres")).is_err());

@@ -36,8 +36,8 @@
 //! jump, when the reference point passes directly behind the robot).
 //!
 //! ```
-//! use ddmr_pid_control::{Circle, ContinuousConfig, SimConfig, TrackingController, TrackingGains, simulate_continuous};
-//! use ddmr_kinematics::DiffDrive;
+//! use ddmr::pid_control::{Circle, ContinuousConfig, SimConfig, TrackingController, TrackingGains, simulate_continuous};
+//! use ddmr::kinematics::DiffDrive;
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let robot = DiffDrive::default().with_max_wheel_speed(40.0)?;
 //! let pid = TrackingController::new(TrackingGains::from([3.0, 0.5, 0.1, 8.0, 0.1, 0.2]))?;
@@ -253,8 +253,8 @@ pub fn simulate_continuous<R: Reference + ?Sized>(
 /// run tends to this one.
 ///
 /// ```
-/// use ddmr_pid_control::{Circle, ContinuousConfig, Kanayama, KanayamaGains, SimConfig, simulate_continuous_law};
-/// use ddmr_kinematics::{DiffDrive, Pose2};
+/// use ddmr::pid_control::{Circle, ContinuousConfig, Kanayama, KanayamaGains, SimConfig, simulate_continuous_law};
+/// use ddmr::kinematics::{DiffDrive, Pose2};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let robot = DiffDrive::default().with_max_wheel_speed(40.0)?;
 /// let kanayama = Kanayama::new(KanayamaGains::default())?;

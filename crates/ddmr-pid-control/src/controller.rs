@@ -158,7 +158,7 @@ fn cap(x: f64) -> f64 {
 /// track (see `docs/paper-reproduction.md` and the `paper_gains` example).
 ///
 /// ```
-/// use ddmr_pid_control::TrackingGains;
+/// use ddmr::pid_control::TrackingGains;
 /// let g = TrackingGains::paper_hbpo_circle();
 /// assert_eq!(g.to_array(), [17.1237, 58.1017, 71.6045, 28.426, 0.0, 82.329]);
 /// assert_eq!(TrackingGains::from([0.0; 6]), TrackingGains::ZERO);
@@ -281,9 +281,9 @@ pub struct TrackingOutput {
 /// `v` and `omega` are capped at ±[`COMMAND_CAP`] and never NaN.
 ///
 /// ```
-/// use ddmr_pid_control::{Circle, Controller, Reference, TrackingController, TrackingGains};
-/// use ddmr_kinematics::{DiffDrive, Plant, Pose2};
-/// # fn main() -> Result<(), ddmr_pid_control::ControlError> {
+/// use ddmr::pid_control::{Circle, Controller, Reference, TrackingController, TrackingGains};
+/// use ddmr::kinematics::{DiffDrive, Plant, Pose2};
+/// # fn main() -> Result<(), ddmr::pid_control::ControlError> {
 /// let robot = DiffDrive::default();
 /// let mut ctrl = TrackingController::new(TrackingGains::new([2.0, 0.5, 0.0], [6.0, 0.0, 0.1]))?;
 /// let circle = Circle::paper();

@@ -28,8 +28,8 @@
 //! Tracking the paper's circle with the paper's controller:
 //!
 //! ```
-//! use ddmr_kinematics::{DiffDrive, Pose2};
-//! use ddmr_pid_control::{Circle, SimConfig, TrackingController, TrackingGains, simulate};
+//! use ddmr::kinematics::{DiffDrive, Pose2};
+//! use ddmr::pid_control::{Circle, SimConfig, TrackingController, TrackingGains, simulate};
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! // The paper's robot (r = 0.033 m, D = 0.105 m), wheels limited to 40 rad/s.
 //! let robot = DiffDrive::default().with_max_wheel_speed(40.0)?;

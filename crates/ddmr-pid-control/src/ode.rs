@@ -37,7 +37,7 @@
 //! so that its default tolerances mean what they mean in MATLAB.
 //!
 //! ```
-//! use ddmr_pid_control::ode::{Dopri5, Mode, OdeOptions, OdeSystem};
+//! use ddmr::pid_control::ode::{Dopri5, Mode, OdeOptions, OdeSystem};
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! struct Decay;
 //! impl OdeSystem<1> for Decay {
@@ -47,7 +47,7 @@
 //! }
 //! let options = OdeOptions::tight();
 //! let end = Dopri5::new(options).integrate(&Decay, 0.0, [1.0], 2.0, |_| true)?;
-//! assert!((end.y[0] - libm::exp(-2.0f64)).abs() < 1e-9);
+//! assert!((end.y[0] - ddmr::libm::exp(-2.0f64)).abs() < 1e-9);
 //! # Ok(()) }
 //! ```
 

@@ -113,8 +113,8 @@ pub enum DerivativeOn {
 /// ±`f64::MAX`, and NaN never leaves the controller.
 ///
 /// ```
-/// use ddmr_pid_control::{AntiWindup, Pid, PidGains};
-/// # fn main() -> Result<(), ddmr_pid_control::ControlError> {
+/// use ddmr::pid_control::{AntiWindup, Pid, PidGains};
+/// # fn main() -> Result<(), ddmr::pid_control::ControlError> {
 /// let mut pid = Pid::new(PidGains::new(2.0, 1.0, 0.0))?
 ///     .with_output_limits(-1.0, 1.0)?
 ///     .with_anti_windup(AntiWindup::Clamping)?;

@@ -41,8 +41,8 @@ ddmr_params::settings! {
     /// paper's robot (`DiffDrive::default()`).
     ///
     /// ```
-    /// use ddmr_pid_control::{Circle, SimConfig, TrackingController, TrackingGains, simulate};
-    /// use ddmr_kinematics::DiffDrive;
+    /// use ddmr::pid_control::{Circle, SimConfig, TrackingController, TrackingGains, simulate};
+    /// use ddmr::kinematics::DiffDrive;
     /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
     /// let robot = DiffDrive::default().with_max_wheel_speed(20.0)?;
     /// let gains = TrackingGains::from([3.0, 0.5, 0.1, 8.0, 0.1, 0.2]);

@@ -28,8 +28,8 @@ use crate::tree::{NodeId, Tree, dist, heading};
 /// the search goes on.
 ///
 /// ```
-/// use ddmr_occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
-/// use ddmr_sampling_planners::{BiRrt, BiRrtConfig};
+/// use ddmr::occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
+/// use ddmr::sampling_planners::{BiRrt, BiRrtConfig};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let mut grid = OccupancyGrid::new(200, 200, 0.1, Point::origin())?;
 /// grid.fill_rect(Point::new(9.5, 0.0), Point::new(10.5, 15.0), true)?;

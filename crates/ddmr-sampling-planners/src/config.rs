@@ -128,7 +128,7 @@ sampling_config! {
     /// Configuration of [`Rrt`](crate::Rrt).
     ///
     /// ```
-    /// use ddmr_sampling_planners::{ConfigError, RrtConfig};
+    /// use ddmr::sampling_planners::{ConfigError, RrtConfig};
     /// let config = RrtConfig::default().with_max_connection_distance(1.0)?.with_goal_bias(0.1)?;
     /// assert_eq!(config.goal_bias(), 0.1);
     /// assert!(matches!(
@@ -162,7 +162,7 @@ sampling_config! {
     /// Configuration of [`BiRrt`](crate::BiRrt).
     ///
     /// ```
-    /// use ddmr_sampling_planners::{BiRrtConfig, ConfigError};
+    /// use ddmr::sampling_planners::{BiRrtConfig, ConfigError};
     /// let config = BiRrtConfig::default().with_validation_distance(1.0)?.with_connect_heuristic(false);
     /// assert!(!config.connect_heuristic());
     /// assert!(matches!(
@@ -195,7 +195,7 @@ sampling_config! {
     /// [`InformedRrtStar`](crate::InformedRrtStar).
     ///
     /// ```
-    /// use ddmr_sampling_planners::{ConfigError, RrtStarConfig};
+    /// use ddmr::sampling_planners::{ConfigError, RrtStarConfig};
     /// let config = RrtStarConfig::default().with_stop_at_first_solution(true);
     /// assert!(config.stop_at_first_solution());
     /// assert!(matches!(

@@ -48,8 +48,8 @@ use ellipse::{Ellipse, InformedSet};
 /// bounded.
 ///
 /// ```
-/// use ddmr_occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
-/// use ddmr_sampling_planners::{InformedRrtStar, RrtStar, RrtStarConfig};
+/// use ddmr::occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
+/// use ddmr::sampling_planners::{InformedRrtStar, RrtStar, RrtStarConfig};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let mut grid = OccupancyGrid::new(200, 200, 0.1, Point::origin())?;
 /// grid.fill_rect(Point::new(8.0, 6.0), Point::new(12.0, 14.0), true)?;

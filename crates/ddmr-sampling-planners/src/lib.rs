@@ -57,8 +57,8 @@
 //! disc is the same at every heading).
 //!
 //! ```
-//! use ddmr_occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
-//! use ddmr_sampling_planners::{BiRrt, BiRrtConfig, RrtStar, RrtStarConfig};
+//! use ddmr::occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
+//! use ddmr::sampling_planners::{BiRrt, BiRrtConfig, RrtStar, RrtStarConfig};
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! // A 10 m x 10 m map at 0.1 m with a box in the middle, a 0.2 m robot.
 //! let mut grid = OccupancyGrid::new(100, 100, 0.1, Point::origin())?;

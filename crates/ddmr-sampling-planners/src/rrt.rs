@@ -31,8 +31,8 @@ use crate::tree::Tree;
 /// validated at.
 ///
 /// ```
-/// use ddmr_occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
-/// use ddmr_sampling_planners::{Rrt, RrtConfig};
+/// use ddmr::occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
+/// use ddmr::sampling_planners::{Rrt, RrtConfig};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// // A 20 m x 20 m map with a wall across the middle, open at the top.
 /// let mut grid = OccupancyGrid::new(200, 200, 0.1, Point::origin())?;

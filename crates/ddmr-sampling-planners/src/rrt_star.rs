@@ -40,8 +40,8 @@ use crate::tree::{NodeId, Tree, dist, heading};
 /// therefore always the times its edges were validated at.
 ///
 /// ```
-/// use ddmr_occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
-/// use ddmr_sampling_planners::{Rrt, RrtConfig, RrtStar, RrtStarConfig};
+/// use ddmr::occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
+/// use ddmr::sampling_planners::{Rrt, RrtConfig, RrtStar, RrtStarConfig};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let grid = OccupancyGrid::new(100, 100, 0.1, Point::origin())?;
 /// let world = World::new(grid, 0.2)?;

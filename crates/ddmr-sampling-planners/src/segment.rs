@@ -76,9 +76,9 @@ impl ObstacleBound {
 /// [`World::segment_is_free_at`] on random worlds.
 ///
 /// ```
-/// use ddmr_occupancy_grid::{OccupancyGrid, Point, World};
-/// use ddmr_sampling_planners::SegmentValidator;
-/// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+/// use ddmr::occupancy_grid::{OccupancyGrid, Point, World};
+/// use ddmr::sampling_planners::SegmentValidator;
+/// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
 /// let mut grid = OccupancyGrid::new(100, 100, 0.1, Point::origin())?;
 /// grid.fill_rect(Point::new(4.0, 0.0), Point::new(4.5, 6.0), true)?;
 /// let world = World::new(grid, 0.2)?;

@@ -9,8 +9,8 @@
 //! move jumps a wall.
 //!
 //! ```
-//! use ddmr_search::{CostToGo, KNIGHT};
-//! # fn main() -> Result<(), ddmr_search::CostToGoError> {
+//! use ddmr::search::{CostToGo, KNIGHT};
+//! # fn main() -> Result<(), ddmr::search::CostToGoError> {
 //! // A 5 x 3 open grid, from cell (0, 0).
 //! let field = CostToGo::compute(&[true; 15], 5, 3, 0, None)?;
 //! assert_eq!(field.distance(2, 1), Some(KNIGHT));

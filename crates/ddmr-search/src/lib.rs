@@ -31,7 +31,7 @@
 //! A 4-connected grid A* with the Manhattan heuristic:
 //!
 //! ```
-//! use ddmr_search::{BestFirstSearch, Limits, Node, SearchProblem, Stop, Successors};
+//! use ddmr::search::{BestFirstSearch, Limits, Node, SearchProblem, Stop, Successors};
 //!
 //! struct Grid {
 //!     rows: Vec<&'static [u8]>,

@@ -23,8 +23,8 @@ ddmr_params::settings! {
     /// is therefore always at least as valid as its input.
     ///
     /// ```
-    /// use ddmr_hybrid_astar::SmootherConfig;
-    /// # fn main() -> Result<(), ddmr_hybrid_astar::HybridAStarError> {
+    /// use ddmr::hybrid_astar::SmootherConfig;
+    /// # fn main() -> Result<(), ddmr::hybrid_astar::HybridAStarError> {
     /// let s = SmootherConfig::default().with_iterations(50)?.with_weights(0.2, 2.0, 1.0)?;
     /// assert_eq!(s.iterations(), 50);
     /// # Ok(()) }

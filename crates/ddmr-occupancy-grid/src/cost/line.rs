@@ -21,8 +21,8 @@ impl Costmap {
     /// however far away the ends are.
     ///
     /// ```
-    /// use ddmr_occupancy_grid::{Costmap, Point};
-    /// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+    /// use ddmr::occupancy_grid::{Costmap, Point};
+    /// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
     /// // Three cells of 1 m in a row costing 0, 100 and 10.
     /// let costs = Costmap::from_costs(3, 1, 1.0, Point::origin(), vec![0, 100, 10])?;
     /// // From x = 0.5 to 2.5: half a metre at 0, a metre at 100, half a metre at 10.

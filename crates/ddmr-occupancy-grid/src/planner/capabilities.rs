@@ -9,7 +9,7 @@
 /// Start from [`Capabilities::NONE`] and add what holds:
 ///
 /// ```
-/// use ddmr_occupancy_grid::Capabilities;
+/// use ddmr::occupancy_grid::Capabilities;
 /// const RRT_LIKE: Capabilities = Capabilities::NONE.randomised().time_aware().footprint_aware();
 /// assert!(RRT_LIKE.is_randomised() && !RRT_LIKE.is_complete());
 /// assert_eq!(RRT_LIKE.names(), ["randomised", "time-aware", "footprint-aware"]);

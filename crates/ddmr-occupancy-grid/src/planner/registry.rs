@@ -3,8 +3,8 @@
 //! them by id instead of matching on a closed enum.
 //!
 //! ```
-//! use ddmr_occupancy_grid::{PlannerEntry, PlannerSettings, STRAIGHT_LINE, find_planner};
-//! # fn main() -> Result<(), ddmr_occupancy_grid::PlanError> {
+//! use ddmr::occupancy_grid::{PlannerEntry, PlannerSettings, STRAIGHT_LINE, find_planner};
+//! # fn main() -> Result<(), ddmr::occupancy_grid::PlanError> {
 //! let registry: &[&[PlannerEntry]] = &[&[STRAIGHT_LINE]];
 //! let entry = find_planner(registry, "StraightLine").expect("registered");
 //! let settings = PlannerSettings::default().with_validation_distance(0.05)?;

@@ -8,7 +8,7 @@
 //! non-decreasing): the type system cannot reject them, so a consumer must.
 //!
 //! ```
-//! use ddmr_occupancy_grid::testing::{huge_jump_path, open_query, single_pose_path, zero_length_segment_path};
+//! use ddmr::occupancy_grid::testing::{huge_jump_path, open_query, single_pose_path, zero_length_segment_path};
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let q = open_query()?;
 //! let request = q.request();
@@ -28,7 +28,7 @@ use crate::{Plan, PlanError, PlanRequest, PlanStats, Planner, Point, StopReason}
 /// [`PlanError::Kinematics`] for a non-finite start (validate the request first).
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{open_query, single_pose_path};
+/// use ddmr::occupancy_grid::testing::{open_query, single_pose_path};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let q = open_query()?;
 /// let request = q.request();
@@ -47,7 +47,7 @@ pub fn single_pose_path(request: &PlanRequest<'_>) -> Result<Path, PlanError> {
 /// As [`single_pose_path`].
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{open_query, zero_length_segment_path};
+/// use ddmr::occupancy_grid::testing::{open_query, zero_length_segment_path};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let q = open_query()?;
 /// let request = q.request();
@@ -72,7 +72,7 @@ pub fn zero_length_segment_path(request: &PlanRequest<'_>) -> Result<Path, PlanE
 /// As [`single_pose_path`]; [`PlanError::Kinematics`] if `jump` makes the length overflow.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{open_query, huge_jump_path};
+/// use ddmr::occupancy_grid::testing::{open_query, huge_jump_path};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let q = open_query()?;
 /// let request = q.request();
@@ -97,7 +97,7 @@ pub fn huge_jump_path(request: &PlanRequest<'_>, jump: f64) -> Result<Path, Plan
 /// As [`single_pose_path`].
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{open_query, goal_ignoring_path};
+/// use ddmr::occupancy_grid::testing::{open_query, goal_ignoring_path};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let q = open_query()?;
 /// let request = q.request();
@@ -133,7 +133,7 @@ pub fn goal_ignoring_path(request: &PlanRequest<'_>) -> Result<Path, PlanError> 
 /// As [`single_pose_path`].
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{open_query, unchecked_straight_path};
+/// use ddmr::occupancy_grid::testing::{open_query, unchecked_straight_path};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let q = open_query()?;
 /// let request = q.request();
@@ -149,8 +149,8 @@ pub fn unchecked_straight_path(request: &PlanRequest<'_>) -> Result<Path, PlanEr
 /// How a [`MisbehavingPlanner`] misbehaves.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{Misbehaviour, MisbehavingPlanner, open_query};
-/// use ddmr_occupancy_grid::Planner;
+/// use ddmr::occupancy_grid::testing::{Misbehaviour, MisbehavingPlanner, open_query};
+/// use ddmr::occupancy_grid::Planner;
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let q = open_query()?;
 /// for m in Misbehaviour::ALL {
@@ -204,8 +204,8 @@ impl Misbehaviour {
 /// then misbehaves as its [`Misbehaviour`] says. Deterministic.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{Misbehaviour, MisbehavingPlanner, open_query};
-/// use ddmr_occupancy_grid::Planner;
+/// use ddmr::occupancy_grid::testing::{Misbehaviour, MisbehavingPlanner, open_query};
+/// use ddmr::occupancy_grid::Planner;
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let q = open_query()?;
 /// let request = q.request();

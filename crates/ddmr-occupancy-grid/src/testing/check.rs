@@ -18,7 +18,7 @@ use crate::{PlanRequest, Point};
 /// How strictly [`check_path`] judges a path.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::PathCheck;
+/// use ddmr::occupancy_grid::testing::PathCheck;
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// // For a planner validating states every 0.5 m and ignoring moving obstacles.
 /// let check = PathCheck::default().with_penetration_tolerance(0.25).with_moving_obstacles(false);
@@ -263,8 +263,8 @@ impl fmt::Display for PathViolation {
 /// tolerance.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{PathCheck, PathViolation, check_path};
-/// use ddmr_occupancy_grid::{OccupancyGrid, Path, PlanRequest, Point, Pose2, World};
+/// use ddmr::occupancy_grid::testing::{PathCheck, PathViolation, check_path};
+/// use ddmr::occupancy_grid::{OccupancyGrid, Path, PlanRequest, Point, Pose2, World};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let mut grid = OccupancyGrid::new(100, 100, 0.1, Point::origin())?;
 /// grid.fill_rect(Point::new(4.0, 0.0), Point::new(5.0, 10.0), true)?;

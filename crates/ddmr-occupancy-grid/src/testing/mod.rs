@@ -40,8 +40,8 @@
 //! builders return results that are valid [`Path`](crate::Path)s and still wrong.
 //!
 //! ```
-//! use ddmr_occupancy_grid::testing::{ConformanceOptions, conformance};
-//! use ddmr_occupancy_grid::StraightLine;
+//! use ddmr::occupancy_grid::testing::{ConformanceOptions, conformance};
+//! use ddmr::occupancy_grid::StraightLine;
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! // StraightLine is deterministic and incomplete; the factory ignores the seed.
 //! let options = ConformanceOptions::default().with_random_worlds(4);
@@ -74,8 +74,8 @@ use crate::{PlanError, PlanLimits, Planner};
 /// The names of the suite's scenarios, in the order they run.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{ConformanceOptions, SCENARIOS, run_conformance};
-/// use ddmr_occupancy_grid::StraightLine;
+/// use ddmr::occupancy_grid::testing::{ConformanceOptions, SCENARIOS, run_conformance};
+/// use ddmr::occupancy_grid::StraightLine;
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let report = run_conformance(|_| StraightLine::new(0.05).expect("valid"), &ConformanceOptions::default());
 /// let names: Vec<_> = report.scenarios.iter().map(|s| s.scenario).collect();
@@ -97,8 +97,8 @@ pub const SCENARIOS: [&str; 8] = [
 ///
 /// ```
 /// use std::time::Duration;
-/// use ddmr_occupancy_grid::testing::ConformanceOptions;
-/// use ddmr_occupancy_grid::PlanLimits;
+/// use ddmr::occupancy_grid::testing::ConformanceOptions;
+/// use ddmr::occupancy_grid::PlanLimits;
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// // An A*-like planner: complete, deterministic, static obstacles only.
 /// let options = ConformanceOptions::default()
@@ -286,7 +286,7 @@ pub struct ScenarioSummary {
 /// [`Failure`]. Its `Display` is a table followed by one line per failure.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{ConformanceOptions, Misbehaviour, MisbehavingPlanner, run_conformance};
+/// use ddmr::occupancy_grid::testing::{ConformanceOptions, Misbehaviour, MisbehavingPlanner, run_conformance};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let options = ConformanceOptions::default().with_random_worlds(2);
 /// let report = run_conformance(|_| MisbehavingPlanner::new(Misbehaviour::IgnoresIterationLimit), &options);
@@ -371,7 +371,7 @@ impl std::error::Error for ConformanceError {}
 /// messages report; a randomised planner should seed its generator from it.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{ConformanceOptions, Misbehaviour, MisbehavingPlanner, run_conformance};
+/// use ddmr::occupancy_grid::testing::{ConformanceOptions, Misbehaviour, MisbehavingPlanner, run_conformance};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let options = ConformanceOptions::default().with_random_worlds(2);
 /// let report = run_conformance(|_| MisbehavingPlanner::new(Misbehaviour::NoPathFound), &options);
@@ -389,11 +389,11 @@ pub fn run_conformance<P: Planner, F: FnMut(u64) -> P>(factory: F, options: &Con
 /// [`ConformanceError`] with the report when any check failed.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::{ConformanceOptions, conformance};
-/// use ddmr_occupancy_grid::StraightLine;
+/// use ddmr::occupancy_grid::testing::{ConformanceOptions, conformance};
+/// use ddmr::occupancy_grid::StraightLine;
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let options = ConformanceOptions::default().with_random_worlds(4);
-/// let report = conformance(|_| Box::new(StraightLine::new(0.02).expect("valid")) as Box<dyn ddmr_occupancy_grid::Planner>, &options)?;
+/// let report = conformance(|_| Box::new(StraightLine::new(0.02).expect("valid")) as Box<dyn ddmr::occupancy_grid::Planner>, &options)?;
 /// assert_eq!(report.planner, "straight-line");
 /// # Ok(()) }
 /// ```

@@ -17,8 +17,8 @@ use crate::{
 /// request parameters to plan in it.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::random_query;
-/// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+/// use ddmr::occupancy_grid::testing::random_query;
+/// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
 /// let q = random_query(7)?;
 /// let request = q.request();
 /// assert!(request.validate().is_ok()); // start and goal are valid by construction
@@ -90,8 +90,8 @@ fn random_shape(rng: &mut ChaCha8Rng) -> Result<ObstacleShape, GridError> {
 /// free in others; the suite does not assume either.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::random_query;
-/// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+/// use ddmr::occupancy_grid::testing::random_query;
+/// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
 /// let q = random_query(3)?;
 /// assert!(!q.world.obstacles().is_empty());
 /// assert!((q.goal.position() - q.start.position()).norm() >= 4.0);
@@ -157,8 +157,8 @@ pub fn random_query(seed: u64) -> Result<Query, GridError> {
 /// the name solves it.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::open_query;
-/// use ddmr_occupancy_grid::{Planner, StraightLine};
+/// use ddmr::occupancy_grid::testing::open_query;
+/// use ddmr::occupancy_grid::{Planner, StraightLine};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let q = open_query()?;
 /// assert!(StraightLine::new(0.05)?.plan(&q.request()).is_ok());
@@ -186,8 +186,8 @@ pub fn open_query() -> Result<Query, GridError> {
 /// not by a straight line. A complete planner must solve it.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::detour_query;
-/// use ddmr_occupancy_grid::{PlanError, Planner, StraightLine};
+/// use ddmr::occupancy_grid::testing::detour_query;
+/// use ddmr::occupancy_grid::{PlanError, Planner, StraightLine};
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let q = detour_query()?;
 /// let result = StraightLine::new(0.05)?.plan(&q.request());
@@ -219,8 +219,8 @@ pub fn detour_query() -> Result<Query, GridError> {
 /// trivial, so a larger `size` is a harder query for exhaustive planners.
 ///
 /// ```
-/// use ddmr_occupancy_grid::testing::walled_goal_query;
-/// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+/// use ddmr::occupancy_grid::testing::walled_goal_query;
+/// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
 /// let q = walled_goal_query(10.0)?;
 /// assert!(q.world.is_free_static(q.goal.position())); // free, yet enclosed
 /// assert!(walled_goal_query(4.0).is_err());

@@ -34,9 +34,9 @@ impl World {
     /// `World::new(grid, r)?.with_footprint(footprint)` is the same world.
     ///
     /// ```
-    /// use ddmr_occupancy_grid::{Footprint, OccupancyGrid, Point, World};
-    /// use ddmr_kinematics::Pose2;
-    /// # fn main() -> Result<(), ddmr_occupancy_grid::GridError> {
+    /// use ddmr::occupancy_grid::{Footprint, OccupancyGrid, Point, World};
+    /// use ddmr::kinematics::Pose2;
+    /// # fn main() -> Result<(), ddmr::occupancy_grid::GridError> {
     /// // A 10 m x 6 m map with a wall along y = 3 m from x = 0 to 4 m.
     /// let mut grid = OccupancyGrid::new(200, 120, 0.05, Point::origin())?;
     /// grid.fill_rect(Point::new(0.0, 3.0), Point::new(4.0, 3.1), true)?;

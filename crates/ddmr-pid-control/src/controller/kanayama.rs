@@ -65,9 +65,9 @@ impl From<KanayamaGains> for [f64; 3] {
 /// the reference pose itself, with no stand-off.
 ///
 /// ```
-/// use ddmr_pid_control::{Circle, Controller, Kanayama, KanayamaGains, Reference};
-/// use ddmr_kinematics::{DiffDrive, Plant, Pose2};
-/// # fn main() -> Result<(), ddmr_pid_control::ControlError> {
+/// use ddmr::pid_control::{Circle, Controller, Kanayama, KanayamaGains, Reference};
+/// use ddmr::kinematics::{DiffDrive, Plant, Pose2};
+/// # fn main() -> Result<(), ddmr::pid_control::ControlError> {
 /// let robot = DiffDrive::default();
 /// let mut ctrl = Kanayama::new(KanayamaGains::default())?;
 /// let circle = Circle::paper();

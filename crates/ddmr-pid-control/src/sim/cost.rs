@@ -103,8 +103,8 @@ impl SampledReference {
 /// for any other number.
 ///
 /// ```
-/// use ddmr_pid_control::{Circle, SimConfig, TrackingCost};
-/// use ddmr_kinematics::DiffDrive;
+/// use ddmr::pid_control::{Circle, SimConfig, TrackingCost};
+/// use ddmr::kinematics::DiffDrive;
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let robot = DiffDrive::default().with_max_wheel_speed(40.0)?;
 /// let cost = TrackingCost::new(robot, &Circle::paper(), &SimConfig::default())?;
@@ -223,8 +223,8 @@ impl<P: Plant<State = Pose2, Input = Twist> + 'static> TrackingCost<P> {
     /// shorter than `out.len() * dim`) cost [`DIVERGED_COST`].
     ///
     /// ```
-    /// use ddmr_pid_control::{Circle, SimConfig, TrackingCost};
-    /// use ddmr_kinematics::DiffDrive;
+    /// use ddmr::pid_control::{Circle, SimConfig, TrackingCost};
+    /// use ddmr::kinematics::DiffDrive;
     /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
     /// let robot = DiffDrive::default().with_max_wheel_speed(40.0)?;
     /// let cost = TrackingCost::new(robot, &Circle::paper(), &SimConfig::default())?;

@@ -51,11 +51,11 @@ fn run_batch(
 /// The paper's ISE as an optimizer's objective: six gains, batched.
 ///
 /// ```
-/// use ddmr_kinematics::DiffDrive;
-/// use ddmr_metaheuristics::{Bounds, Budget, Optimizer, Pso};
-/// use ddmr_pid_control::{Circle, SimConfig, TrackingCost};
-/// use rand::SeedableRng;
-/// use rand_chacha::ChaCha8Rng;
+/// use ddmr::kinematics::DiffDrive;
+/// use ddmr::metaheuristics::{Bounds, Budget, Optimizer, Pso};
+/// use ddmr::pid_control::{Circle, SimConfig, TrackingCost};
+/// use ddmr::rng::SeedableRng;
+/// use ddmr::rng::ChaCha8Rng;
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let robot = DiffDrive::default().with_max_wheel_speed(40.0)?;
 /// let config = SimConfig::default().with_duration(5.0)?;
