@@ -77,7 +77,7 @@ mod cost;
 mod distance;
 mod error;
 mod footprint;
-mod free;
+mod free_positions;
 mod grid;
 mod mapfile;
 mod motion;
@@ -98,7 +98,7 @@ pub use cost::{
 pub use distance::{DistanceField, TOUCH_TOLERANCE};
 pub use error::{GridError, PlanError};
 pub use footprint::{Footprint, FootprintCheck, MAX_FOOTPRINT_VERTICES};
-pub use free::SAMPLE_FREE_ATTEMPTS;
+pub use free_positions::SAMPLE_FREE_ATTEMPTS;
 pub use grid::{MAX_CELLS, OccupancyGrid};
 pub use mapfile::{MapError, MapMode, PgmImage, RosMapOptions, RosMapYaml};
 pub use motion::{Goal, LinearMotion, MotionPolicy, MovingObstacle};
