@@ -245,12 +245,30 @@ impl DiffDrive {
     /// both wheels are scaled by the same factor, so the commanded curvature
     /// (and the ratio of the wheel speeds) is kept and only the speed drops.
     /// Without a limit, or within it, the input is returned unchanged.
+    ///
+    /// An infinite wheel speed saturates to `±limit` and a finite one beside
+    /// it to 0 (the limit of the scaling as that wheel grows without bound);
+    /// a NaN wheel speed stays NaN.
     #[must_use]
     pub fn saturate(&self, wheels: WheelSpeeds) -> WheelSpeeds {
         match self.max_wheel_speed {
             Some(limit) => {
                 let m = wheels.max_abs();
-                if m > limit {
+                if m == f64::INFINITY {
+                    let clip = |w: f64| {
+                        if w.is_infinite() {
+                            limit.copysign(w)
+                        } else if w.is_nan() {
+                            w
+                        } else {
+                            0.0
+                        }
+                    };
+                    WheelSpeeds {
+                        right: clip(wheels.right),
+                        left: clip(wheels.left),
+                    }
+                } else if m > limit {
                     let k = limit / m;
                     WheelSpeeds {
                         right: wheels.right * k,
@@ -385,6 +403,26 @@ mod tests {
         // within the limit: untouched
         let w = WheelSpeeds::new(9.0, 1.0);
         assert_eq!(d.saturate(w), w);
+    }
+
+    #[test]
+    fn infinite_wheel_speeds_saturate_to_the_limit() {
+        let d = DiffDrive::default().with_max_wheel_speed(10.0).unwrap();
+        let s = d.saturate(WheelSpeeds::new(f64::INFINITY, -3.0));
+        assert_eq!((s.right, s.left), (10.0, 0.0));
+        let s = d.saturate(WheelSpeeds::new(f64::NEG_INFINITY, f64::INFINITY));
+        assert_eq!((s.right, s.left), (-10.0, 10.0));
+        let s = d.saturate(WheelSpeeds::new(f64::NAN, f64::INFINITY));
+        assert!(s.right.is_nan());
+        assert_eq!(s.left, 10.0);
+        // A subnormal wheel radius makes any nonzero command an infinite
+        // wheel speed; the applied twist stays finite and within the limit.
+        let tiny = DiffDrive::new(5e-324, 0.1).unwrap().with_max_wheel_speed(10.0).unwrap();
+        let t = tiny.saturate_twist(Twist::new(1.0, 2.0));
+        assert!(t.v.is_finite() && t.omega.is_finite(), "{t:?}");
+        assert!(tiny.to_wheels(Twist::new(1.0, 2.0)).max_abs().is_infinite());
+        let p = tiny.step(&Pose2::default(), &Twist::new(1.0, 2.0), 0.1);
+        assert!(p.x.is_finite() && p.y.is_finite() && p.theta.is_finite(), "{p:?}");
     }
 
     #[test]
