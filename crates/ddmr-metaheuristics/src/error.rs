@@ -161,6 +161,20 @@ pub enum StatsError {
         /// Index of the first NaN.
         index: usize,
     },
+    /// A sample to summarise holds both `+inf` and `-inf`: its mean and
+    /// median are undefined (`inf - inf`).
+    #[error(
+        "sample {sample} holds +inf at index {positive} and -inf at index {negative}, so its mean and median \
+         are undefined; leave failed runs out (Summary::of_finite) or give them all the same sign"
+    )]
+    MixedInfinities {
+        /// Which sample.
+        sample: &'static str,
+        /// Index of the first `+inf`.
+        positive: usize,
+        /// Index of the first `-inf`.
+        negative: usize,
+    },
     /// The exact Mann-Whitney distribution was requested for samples beyond
     /// its size limit, `n_a x n_b <= ` [`crate::MANN_WHITNEY_EXACT_MAX`].
     #[error(

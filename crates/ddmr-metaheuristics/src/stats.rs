@@ -26,7 +26,7 @@ pub struct Summary {
     /// Arithmetic mean.
     pub mean: f64,
     /// Sample standard deviation (divisor `n - 1`; 0 for a single value,
-    /// `+inf` when a value is infinite).
+    /// `+inf` when a value is infinite or the deviation exceeds `f64::MAX`).
     pub sd: f64,
     /// Median (mean of the two middle values for an even count).
     pub median: f64,
@@ -42,27 +42,46 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// Summarises `values` (infinite values, e.g. failed runs, are allowed).
+    /// Summarises `values` (infinite values, e.g. failed runs, are allowed
+    /// if they all have the same sign).
+    ///
+    /// Finite values never overflow the statistics: when the plain sum (or
+    /// sum of squares) is not finite, the mean (or standard deviation) is
+    /// computed from the values scaled down, so `[f64::MAX, f64::MAX]` has
+    /// mean `f64::MAX` and standard deviation 0. Samples whose plain sums
+    /// are finite get the plain computation's bits.
     ///
     /// # Errors
-    /// [`StatsError::EmptySample`] or [`StatsError::NanValue`].
+    /// [`StatsError::EmptySample`], [`StatsError::NanValue`], or
+    /// [`StatsError::MixedInfinities`] for a sample with both `+inf` and
+    /// `-inf` (its mean and median would be NaN).
     pub fn of(values: &[f64]) -> Result<Self, StatsError> {
         check_sample("sample", values)?;
+        let positive = values.iter().position(|&v| v == f64::INFINITY);
+        let negative = values.iter().position(|&v| v == f64::NEG_INFINITY);
+        if let (Some(positive), Some(negative)) = (positive, negative) {
+            return Err(StatsError::MixedInfinities {
+                sample: "sample",
+                positive,
+                negative,
+            });
+        }
         let n = values.len();
         let mut sorted = values.to_vec();
         sorted.sort_by(f64::total_cmp);
-        let mean = values.iter().sum::<f64>() / n as f64;
-        let sd = if values.iter().any(|v| v.is_infinite()) {
+        let any_infinite = positive.is_some() || negative.is_some();
+        let mean = mean_of(values, any_infinite);
+        let sd = if any_infinite {
             f64::INFINITY
         } else if n > 1 {
-            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+            sd_of(values, mean)
         } else {
             0.0
         };
         let median = if n % 2 == 1 {
             sorted[n / 2]
         } else {
-            0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
+            midpoint(sorted[n / 2 - 1], sorted[n / 2])
         };
         Ok(Self {
             n,
@@ -107,6 +126,51 @@ pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
     Some(quantile_sorted(&v, q))
 }
 
+/// The mean of a non-empty sample without NaN; when the plain sum of
+/// finite values overflows, the sum of the values each divided by `n`,
+/// kept within the sample's range (its rounding could step past `f64::MAX`).
+#[allow(clippy::cast_precision_loss)] // sample sizes far below 2^53
+fn mean_of(values: &[f64], any_infinite: bool) -> f64 {
+    let n = values.len() as f64;
+    let plain = values.iter().sum::<f64>() / n;
+    if plain.is_finite() || any_infinite {
+        return plain;
+    }
+    let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+        (lo.min(v), hi.max(v))
+    });
+    values.iter().map(|v| v / n).sum::<f64>().clamp(lo, hi)
+}
+
+/// The sample standard deviation of at least two finite values around
+/// their finite `mean`; computed on the values divided by the largest
+/// magnitude when the plain sum of squares overflows.
+#[allow(clippy::cast_precision_loss)] // sample sizes far below 2^53
+fn sd_of(values: &[f64], mean: f64) -> f64 {
+    let dof = (values.len() - 1) as f64;
+    let plain = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / dof).sqrt();
+    if plain.is_finite() {
+        return plain;
+    }
+    let scale = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let scaled: Vec<f64> = values.iter().map(|v| v / scale).collect();
+    let scaled_mean = mean_of(&scaled, false);
+    let scaled_sd = (scaled.iter().map(|u| (u - scaled_mean).powi(2)).sum::<f64>() / dof).sqrt();
+    // Infinite only when the deviation itself exceeds `f64::MAX`.
+    scaled_sd * scale
+}
+
+/// The midpoint of `a <= b`, which overflows only if one of them is
+/// infinite (two infinities of opposite sign give NaN).
+fn midpoint(a: f64, b: f64) -> f64 {
+    let plain = 0.5 * (a + b);
+    if plain.is_finite() || a.is_infinite() || b.is_infinite() {
+        plain
+    } else {
+        0.5 * a + 0.5 * b
+    }
+}
+
 /// Type-7 quantile of a sorted, non-empty slice.
 fn quantile_sorted(v: &[f64], q: f64) -> f64 {
     #[allow(clippy::cast_precision_loss)] // sample sizes far below 2^53
@@ -120,7 +184,24 @@ fn quantile_sorted(v: &[f64], q: f64) -> f64 {
         // Exact at an order statistic, also for infinite values.
         return v[lo];
     }
-    v[lo] + frac * (v[hi] - v[lo])
+    if v[lo].is_infinite() || v[hi].is_infinite() {
+        // Between two equal infinities, a finite value and an infinite one,
+        // or -inf and +inf (NaN: the interpolation is undefined there).
+        return if v[lo] == f64::NEG_INFINITY && v[hi] == f64::INFINITY {
+            f64::NAN
+        } else if v[lo].is_infinite() {
+            v[lo]
+        } else {
+            v[hi]
+        };
+    }
+    let plain = v[lo] + frac * (v[hi] - v[lo]);
+    if plain.is_finite() {
+        plain
+    } else {
+        // The difference of two finite values overflowed.
+        (1.0 - frac) * v[lo] + frac * v[hi]
+    }
 }
 
 fn check_sample(sample: &'static str, values: &[f64]) -> Result<(), StatsError> {

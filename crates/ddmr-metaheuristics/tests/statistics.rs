@@ -106,3 +106,80 @@ fn mann_whitney_extremes() {
     let t = mann_whitney_u(&[f64::INFINITY, f64::INFINITY], &[1.0, 2.0]).expect("valid");
     assert_eq!(t.u, 4.0);
 }
+
+#[test]
+fn summary_of_huge_finite_values_is_finite() {
+    let s = Summary::of(&[f64::MAX, f64::MAX]).expect("valid");
+    assert_eq!((s.mean, s.sd, s.median), (f64::MAX, 0.0, f64::MAX));
+    assert_eq!((s.q1, s.q3), (f64::MAX, f64::MAX));
+    // Mean 0; deviations of ±MAX: the true sd, MAX * sqrt(2), exceeds f64.
+    let s = Summary::of(&[-f64::MAX, f64::MAX]).expect("valid");
+    assert_eq!((s.mean, s.median), (0.0, 0.0));
+    assert_eq!(s.sd, f64::INFINITY);
+    assert_relative_eq!(s.q1, -0.5 * f64::MAX, max_relative = 1e-15);
+    assert_relative_eq!(s.q3, 0.5 * f64::MAX, max_relative = 1e-15);
+    // Three values near the top: sd = 1e307 exactly in real arithmetic.
+    let s = Summary::of(&[1.6e308, 1.7e308, 1.5e308]).expect("valid");
+    assert_relative_eq!(s.mean, 1.6e308, max_relative = 1e-15);
+    assert_relative_eq!(s.sd, 1e307, max_relative = 1e-14);
+    // Deviations whose squares overflow: [-1e200, 1e200] has sd 2e200 / sqrt(2).
+    let s = Summary::of(&[-1e200, 1e200]).expect("valid");
+    assert_relative_eq!(s.sd, 2e200 / 2f64.sqrt(), max_relative = 1e-15);
+}
+
+#[test]
+fn summary_of_infinities() {
+    let e = Summary::of(&[1.0, f64::INFINITY, f64::NEG_INFINITY]).unwrap_err();
+    assert_eq!(
+        e,
+        ddmr_metaheuristics::StatsError::MixedInfinities {
+            sample: "sample",
+            positive: 1,
+            negative: 2
+        }
+    );
+    assert!(e.to_string().contains("Summary::of_finite"), "{e}");
+    // One sign only: the quartiles interpolate to the infinity, never NaN.
+    let s = Summary::of(&[1.0, f64::INFINITY, f64::INFINITY, f64::INFINITY]).expect("valid");
+    assert_eq!((s.q1, s.median, s.q3), (f64::INFINITY, f64::INFINITY, f64::INFINITY));
+    let s = Summary::of(&[f64::NEG_INFINITY, 1.0]).expect("valid");
+    assert_eq!(
+        (s.q1, s.median, s.q3, s.mean),
+        (
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY
+        )
+    );
+}
+
+/// Any finite value, from subnormal to `f64::MAX`, of either sign.
+fn any_finite() -> impl proptest::strategy::Strategy<Value = f64> {
+    use proptest::prelude::*;
+    prop_oneof![
+        -1e3..1e3,
+        proptest::num::f64::NORMAL | proptest::num::f64::SUBNORMAL | proptest::num::f64::ZERO,
+        Just(f64::MAX),
+        Just(-f64::MAX),
+    ]
+}
+
+proptest::proptest! {
+    #[test]
+    fn summary_of_finite_values_stays_in_their_range(values in proptest::collection::vec(any_finite(), 1..12)) {
+        let s = Summary::of(&values).expect("finite values");
+        for (name, x) in [("mean", s.mean), ("median", s.median), ("q1", s.q1), ("q3", s.q3)] {
+            proptest::prop_assert!(x.is_finite(), "{name} = {x} of {values:?}");
+            // The plain mean may round an ulp or so past the range.
+            let slack = if name == "mean" { 1e-12 * s.best.abs().max(s.worst.abs()) } else { 0.0 };
+            proptest::prop_assert!(s.best - slack <= x && x <= s.worst + slack, "{name} = {x} outside [{}, {}]", s.best, s.worst);
+        }
+        proptest::prop_assert!(s.sd >= 0.0, "sd = {} of {values:?}", s.sd);
+        // The sd is at most the range (it is finite whenever the range is).
+        let range = s.worst - s.best;
+        if range.is_finite() {
+            proptest::prop_assert!(s.sd.is_finite() && s.sd <= range * (1.0 + 1e-12), "sd {} range {range}", s.sd);
+        }
+    }
+}
