@@ -324,13 +324,22 @@ fn check_config(drive: &DiffDrive, config: &NavConfig) -> Result<(), NavError> {
 /// replanning on) the time between the predicted-collision check's states
 /// (`check_spacing / nominal_speed`) up to the horizon past the run's end:
 /// pid-control's [`check_time_interval`].
+///
+/// The run lasts the time limit's whole steps (their count capped at
+/// `usize::MAX`); an error naming `time_limit` carries the limit as given.
 fn check_clock(config: &NavConfig) -> Result<(), NavError> {
     let t0 = config.start_time;
     let run = config.steps() as f64 * config.dt;
-    check_time_interval("start_time", t0, "time_limit", run, config.dt)?;
+    let given = |mut e: ParamError| {
+        if e.name == "time_limit" {
+            e.value = config.time_limit;
+        }
+        e
+    };
+    check_time_interval("start_time", t0, "time_limit", run, config.dt).map_err(given)?;
     if config.replanning {
         let dt = config.check_spacing / config.nominal_speed;
-        check_time_interval("start_time", t0, "time_limit", run, dt)?;
+        check_time_interval("start_time", t0, "time_limit", run, dt).map_err(given)?;
         check_time_interval("start_time", t0 + run, "horizon", config.horizon, dt)?;
     }
     Ok(())

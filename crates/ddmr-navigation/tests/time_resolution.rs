@@ -118,3 +118,27 @@ proptest! {
         }
     }
 }
+
+/// A time limit too long for the clock is refused with the value given (the
+/// message showed the run length of `usize::MAX` steps, 1.8e17 s at 0.01 s).
+#[test]
+fn a_huge_time_limit_is_reported_as_given() {
+    let world = empty_world(20.0, 10.0);
+    for limit in [1e300, 1e20, 2e15] {
+        let config = NavConfig::default()
+            .with_time_limit(limit)
+            .expect("positive and finite");
+        let r = Navigator::new(world.clone(), robot(), DetourPlanner::straight()).and_then(|n| n.with_config(config));
+        match r {
+            Err(NavError::Param(e)) => {
+                assert_eq!(e.name, "time_limit", "{e}");
+                assert_eq!(e.value, limit, "{e}");
+                assert!(
+                    e.to_string().contains(&format!("{limit:e}")) || e.to_string().contains(&format!("{limit}")),
+                    "{e}"
+                );
+            }
+            other => panic!("a time limit of {limit:e} s: {:?}", other.map(|_| ())),
+        }
+    }
+}
