@@ -44,9 +44,13 @@ const NAME: &str = "PSO";
 ///   Rahmat-Samii 2004, pyswarms' strategy "zero") still left 9 of 20 stuck:
 ///   once the personal and global bests sit on the bound too, a particle at
 ///   rest there gets no pull back. The damped reversal leaves none. With
-///   [`BoundaryHandling::Reflect`] and [`BoundaryHandling::Reinitialize`] the
-///   velocity is left as it is (the repaired coordinate is not on the bound,
-///   so nothing stalls there: 0 of 20 with reflection). In every mode a
+///   [`BoundaryHandling::Reinitialize`] a velocity component whose
+///   coordinate left the box is set to zero as the coordinate is drawn
+///   anew: kept, it carried the particle out again from wherever it
+///   landed, and with the optimum at 90 in [-100, 100]^6 no run of 20
+///   converged (30 x 200; all 20 do now). With [`BoundaryHandling::Reflect`]
+///   the velocity is left as it is (the repaired coordinate is not on the
+///   bound, so nothing stalls there: 0 of 20 with reflection). In every mode a
 ///   non-finite velocity component (overflow near the float range) is set
 ///   to zero, so the particle can move again. The other optimizers of this
 ///   crate (FPA, CSA, SSA, BWOA) keep no velocity: their repair acts on
@@ -216,7 +220,7 @@ impl Step for Pso {
             }
         }
         s.gbest.copy_from_slice(run.best_position());
-        let confine = run.options().boundary() == BoundaryHandling::Clamp;
+        let boundary = run.options().boundary();
         let (lower, upper) = (run.bounds().lower(), run.bounds().upper());
         for i in 0..n {
             let row = i * d..(i + 1) * d;
@@ -233,12 +237,17 @@ impl Step for Pso {
                 }
                 x[j] += vj;
                 // SPSO 2011 confinement: a clamped coordinate's velocity
-                // component is reversed and halved (see the type's docs).
+                // component is reversed and halved, a reinitialised one's
+                // set to zero (see the type's docs).
                 let outside = !(lower[j] <= x[j] && x[j] <= upper[j]);
                 v[j] = if !vj.is_finite() {
                     0.0
-                } else if confine && outside {
-                    -0.5 * vj
+                } else if outside {
+                    match boundary {
+                        BoundaryHandling::Clamp => -0.5 * vj,
+                        BoundaryHandling::Reinitialize => 0.0,
+                        BoundaryHandling::Reflect => vj,
+                    }
                 } else {
                     vj
                 };
