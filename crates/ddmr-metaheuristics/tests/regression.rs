@@ -21,6 +21,11 @@
 //! re-recorded (fpa, hbpo_share03, hbpo_reflect_par, hbpo_target,
 //! pso_clamp_v, csa_reject, bwoa_nongreedy); the other fifteen still give
 //! their old values.
+//!
+//! A third, on 2026-12-24: PSO with `BoundaryHandling::Reinitialize` sets a
+//! reinitialised coordinate's velocity component to zero (see [`Pso`]). The
+//! one case with a reinitialising PSO phase, hbpo_reinit, was re-recorded;
+//! every other case gives its values of before.
 
 use ddmr_metaheuristics::{
     BoundaryHandling, Budget, Bwoa, Csa, Fpa, Hbpo, OptimizationResult, Optimizer, Pso, Ssa, StopReason, TestFunction,
@@ -282,7 +287,9 @@ const RECORDED: &[(&str, f64, usize, u64)] = &[
     ("hbpo", 3.9601476987786843e0, 372, 0x40d8c80e83ade050),
     ("hbpo_ackley", 6.185718604001522e-12, 420, 0x054c992b696ad67e),
     ("hbpo_share03", 6.1762183598796945e0, 189, 0x4d312b434e08c890),
-    ("hbpo_reinit", -1.1359361930944144e3, 208, 0x244afba04f374cf1),
+    // Re-recorded 2026-12-24 for the zeroed velocity of a reinitialised
+    // coordinate; before: ("hbpo_reinit", -1.1359361930944144e3, 208, 0x244afba04f374cf1).
+    ("hbpo_reinit", -1.1376195220269758e3, 208, 0xa5034d57be9b3175),
     ("hbpo_reflect_par", 1.2532616077245984e-2, 208, 0x959481b93fdb82f4),
     ("hbpo_maxeval", 3.141957094499048e-7, 137, 0x4f38ca5209306792),
     ("hbpo_maxeval_in_bwoa", 2.9093133881328725e0, 95, 0xa4ff6aa1efcaeb1c),
