@@ -4,9 +4,19 @@
 /// progress bars and live convergence plots (the library itself prints nothing).
 ///
 /// Every `FnMut(&Progress<'_>)` is an observer, and `()` is the observer that does nothing.
+///
+/// An observer may also end the run: [`Observer::stop_requested`], asked
+/// right after each [`Observer::observe`], ends it with
+/// [`StopReason::Stopped`](crate::StopReason::Stopped) (e.g. on Ctrl-C).
 pub trait Observer {
     /// Receives the state after one iteration.
     fn observe(&mut self, progress: &Progress<'_>);
+
+    /// Whether the run should stop after the iteration just observed
+    /// (default: never).
+    fn stop_requested(&self) -> bool {
+        false
+    }
 }
 
 impl<F: FnMut(&Progress<'_>)> Observer for F {

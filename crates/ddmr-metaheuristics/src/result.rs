@@ -28,6 +28,8 @@ pub enum StopReason {
     Target,
     /// The best value did not improve for the stall limit.
     Stall,
+    /// The observer asked the run to stop ([`Observer::stop_requested`](crate::Observer::stop_requested)).
+    Stopped,
 }
 
 /// What a run found and what it cost.

@@ -325,7 +325,7 @@ impl<'a> Run<'a> {
 
     /// Records the iteration just completed, calls the observer and decides
     /// whether the run stops (in this order: target, all iterations done,
-    /// evaluation limit, stall).
+    /// evaluation limit, stall, the observer's request).
     pub(crate) fn end_iteration(&mut self, phase: &'static str) -> Option<StopReason> {
         self.history.push(HistoryPoint {
             iteration: self.iteration,
@@ -357,6 +357,8 @@ impl<'a> Run<'a> {
             Some(StopReason::MaxEvaluations)
         } else if self.budget.stall_limit().is_some_and(|s| self.since_improvement >= s) {
             Some(StopReason::Stall)
+        } else if self.observer.stop_requested() {
+            Some(StopReason::Stopped)
         } else {
             None
         }

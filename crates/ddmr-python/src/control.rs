@@ -257,7 +257,8 @@ impl PyReference {
         py: Python<'py>,
         times: PyArrayLike1<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let samples: Vec<ReferenceSample> = times.as_array().iter().map(|&t| self.inner.sample(t)).collect();
+        let times = crate::convert::vec1(&times, "times")?;
+        let samples: Vec<ReferenceSample> = times.iter().map(|&t| self.inner.sample(t)).collect();
         let d = PyDict::new(py);
         let col = |f: fn(&ReferenceSample) -> f64| vec_array(py, samples.iter().map(f).collect());
         d.set_item("x", col(|s| s.pose.x))?;

@@ -51,7 +51,32 @@ pub(crate) fn describe(obj: &Bound<'_, PyAny>) -> String {
     }
 }
 
-/// Rows of an `N x k` array-like of floats (lists are converted).
+/// The most elements an array argument copied into Rust may have (2^28,
+/// the grid's `MAX_CELLS`: 2 GiB of floats); a larger one, such as a huge
+/// broadcast view that takes no memory, is refused before it is copied.
+pub(crate) const MAX_ARRAY_ELEMENTS: usize = 1 << 28;
+
+/// Refuses an array of `shape` with more than [`MAX_ARRAY_ELEMENTS`] elements.
+pub(crate) fn check_elements(name: &str, shape: &[usize]) -> Result<()> {
+    let elements = shape.iter().try_fold(1_usize, |n, &d| n.checked_mul(d));
+    if elements.is_none_or(|n| n > MAX_ARRAY_ELEMENTS) {
+        return Err(invalid(format!(
+            "{name} has shape {shape:?}, more than the {MAX_ARRAY_ELEMENTS} elements an array argument may have; \
+             pass a smaller array"
+        )));
+    }
+    Ok(())
+}
+
+/// The numbers of a 1-D array argument, at most [`MAX_ARRAY_ELEMENTS`].
+pub(crate) fn vec1(a: &numpy::PyArrayLike1<'_, f64, numpy::AllowTypeChange>, name: &str) -> Result<Vec<f64>> {
+    let view = a.as_array();
+    check_elements(name, view.shape())?;
+    Ok(view.to_vec())
+}
+
+/// Rows of an `N x k` array-like of floats (lists are converted), at most
+/// [`MAX_ARRAY_ELEMENTS`] numbers.
 pub(crate) fn rows(obj: &Bound<'_, PyAny>, k: usize, name: &str) -> Result<Vec<Vec<f64>>> {
     let array: PyArrayLike2<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
         invalid(format!(
@@ -66,6 +91,7 @@ pub(crate) fn rows(obj: &Bound<'_, PyAny>, k: usize, name: &str) -> Result<Vec<V
             view.shape()
         )));
     }
+    check_elements(name, view.shape())?;
     Ok(view.rows().into_iter().map(|r| r.to_vec()).collect())
 }
 

@@ -252,6 +252,18 @@ impl PyCostmap {
         })?;
         let view: ArrayView2<'_, u8> = array.as_array();
         let (h, w) = (array.shape()[0], array.shape()[1]);
+        // The size cap before the copy: a huge shape that takes no memory
+        // (a broadcast or strided view) is refused without copying it.
+        if w.checked_mul(h)
+            .is_none_or(|cells| cells > ddmr_occupancy_grid::MAX_CELLS)
+        {
+            return Err(ddmr_occupancy_grid::GridError::TooLarge {
+                width: w,
+                height: h,
+                max: ddmr_occupancy_grid::MAX_CELLS,
+            }
+            .into());
+        }
         let mut bytes = Vec::new();
         bytes
             .try_reserve_exact(w.saturating_mul(h))

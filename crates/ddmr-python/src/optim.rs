@@ -2,6 +2,7 @@
 //! or a native cost, and the statistics for comparing them.
 
 use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
 use ddmr_metaheuristics::{
     Batch, Bounds, Budget, MannWhitneyMethod, Memo, Objective, Observer, OptimizationResult, Optimizer, Progress,
@@ -204,12 +205,68 @@ impl Observer for PyObserver<'_> {
     }
 }
 
+/// How often a run looks for a pending signal (Ctrl-C), at most.
+const SIGNAL_CHECK_PERIOD: Duration = Duration::from_millis(20);
+
+/// Wraps the run's observer: after each iteration, at most every
+/// [`SIGNAL_CHECK_PERIOD`], takes the GIL briefly for
+/// `Python::check_signals`; a signal's exception (KeyboardInterrupt for
+/// Ctrl-C) is kept in `error` and ends the run, as does an exception the
+/// objective raised (`objective_failed`), so `minimize` raises it at once
+/// instead of when the budget is used up.
+struct Interruptible<'a> {
+    inner: &'a mut (dyn Observer + Send),
+    error: &'a Mutex<Option<PyErr>>,
+    objective_failed: Option<&'a (dyn Fn() -> bool + Sync)>,
+    last_check: Instant,
+    interrupted: bool,
+}
+
+impl<'a> Interruptible<'a> {
+    fn new(
+        inner: &'a mut (dyn Observer + Send),
+        error: &'a Mutex<Option<PyErr>>,
+        objective_failed: Option<&'a (dyn Fn() -> bool + Sync)>,
+    ) -> Self {
+        Self {
+            inner,
+            error,
+            objective_failed,
+            last_check: Instant::now(),
+            interrupted: false,
+        }
+    }
+}
+
+impl Observer for Interruptible<'_> {
+    fn observe(&mut self, p: &Progress<'_>) {
+        self.inner.observe(p);
+        if self.last_check.elapsed() < SIGNAL_CHECK_PERIOD {
+            return;
+        }
+        self.last_check = Instant::now();
+        if let Err(e) = Python::attach(|py| py.check_signals()) {
+            self.interrupted = true;
+            if let Ok(mut slot) = self.error.lock()
+                && slot.is_none()
+            {
+                *slot = Some(e);
+            }
+        }
+    }
+
+    fn stop_requested(&self) -> bool {
+        self.interrupted || self.inner.stop_requested() || self.objective_failed.is_some_and(|failed| failed())
+    }
+}
+
 fn stop_name(s: StopReason) -> &'static str {
     match s {
         StopReason::Iterations => "iterations",
         StopReason::MaxEvaluations => "max_evaluations",
         StopReason::Target => "target",
         StopReason::Stall => "stall",
+        StopReason::Stopped => "stopped",
         _ => "other",
     }
 }
@@ -338,8 +395,8 @@ impl PyTestFunction {
     }
 
     /// The function's value at ``x``.
-    fn __call__(&self, x: PyArrayLike1<'_, f64, AllowTypeChange>) -> f64 {
-        self.f.evaluate(&x.as_array().to_vec())
+    fn __call__(&self, x: PyArrayLike1<'_, f64, AllowTypeChange>) -> Result<f64> {
+        Ok(self.f.evaluate(&crate::convert::vec1(&x, "x")?))
     }
 
     /// The standard box, one ``(low, high)`` pair per dimension.
@@ -391,6 +448,11 @@ impl PyTestFunction {
 /// (a dict: ``algorithm``, ``phase``, ``iteration``, ``iterations``,
 /// ``evaluations``, ``best_value``, ``best_position``) runs after the
 /// initial population and after each iteration.
+///
+/// Ctrl-C (or any signal whose handler raises) ends the run after the
+/// iteration under way and raises the handler's exception
+/// (``KeyboardInterrupt``), for native costs too; so does an exception
+/// raised by the objective.
 ///
 /// ``memo=True`` answers points evaluated before (a candidate clamped onto
 /// the same corner of the bounds again) from memory instead of calling the
@@ -460,6 +522,8 @@ pub(crate) fn minimize(
         let rng = &mut rng;
         let bounds = &bounds;
         let budget = &budget;
+        let mut observer = Interruptible::new(observer, &callback_error, None);
+        let observer = &mut observer;
         py.detach(move || {
             if memo {
                 opt.minimize_observed(&Memo::new(Borrowed(native)), bounds, budget, rng, observer)
@@ -490,10 +554,18 @@ pub(crate) fn minimize(
             error: Mutex::new(None),
         };
         let opt = build(optimizer, false)?;
+        let failed = || wrapped.failed();
+        let mut observer = Interruptible::new(observer, &callback_error, Some(&failed));
         let result = if memo {
-            opt.minimize_observed(&Memo::new(Borrowed(&wrapped)), &bounds, &budget, &mut rng, observer)
+            opt.minimize_observed(
+                &Memo::new(Borrowed(&wrapped)),
+                &bounds,
+                &budget,
+                &mut rng,
+                &mut observer,
+            )
         } else {
-            opt.minimize_observed(&wrapped, &bounds, &budget, &mut rng, observer)
+            opt.minimize_observed(&wrapped, &bounds, &budget, &mut rng, &mut observer)
         };
         if let Some(e) = wrapped.error.into_inner().ok().flatten() {
             return Err(Error::Py(e));
@@ -531,7 +603,11 @@ pub(crate) fn mann_whitney_u(
             )));
         }
     };
-    let t = ddmr_metaheuristics::mann_whitney_u_with(&a.as_array().to_vec(), &b.as_array().to_vec(), method)?;
+    let t = ddmr_metaheuristics::mann_whitney_u_with(
+        &crate::convert::vec1(&a, "a")?,
+        &crate::convert::vec1(&b, "b")?,
+        method,
+    )?;
     let used = if t.method == MannWhitneyMethod::Exact {
         "exact"
     } else {
@@ -547,7 +623,7 @@ pub(crate) fn summary<'py>(
     py: Python<'py>,
     values: PyArrayLike1<'py, f64, AllowTypeChange>,
 ) -> Result<Bound<'py, PyDict>> {
-    let s = Summary::of(&values.as_array().to_vec())?;
+    let s = Summary::of(&crate::convert::vec1(&values, "values")?)?;
     let d = PyDict::new(py);
     d.set_item("n", s.n)?;
     d.set_item("mean", s.mean)?;

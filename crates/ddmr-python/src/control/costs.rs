@@ -18,6 +18,7 @@ fn batch_rows(gains: &Bound<'_, PyAny>, dim: usize) -> Result<(Vec<f64>, usize)>
             view.shape()
         )));
     }
+    crate::convert::check_elements("gains", view.shape())?;
     Ok((view.iter().copied().collect(), view.nrows()))
 }
 
@@ -28,7 +29,7 @@ fn one_row(gains: &Bound<'_, PyAny>) -> Result<Vec<f64>> {
             describe(gains)
         ))
     })?;
-    Ok(a.as_array().to_vec())
+    crate::convert::vec1(&a, "gains")
 }
 
 /// The paper's tuning objective: the ISE of eq. 24 (``∫e_d² dt + ∫e_theta² dt``)
@@ -190,19 +191,19 @@ impl PyKanayamaCost {
 /// Integral of squared ``values`` sampled every ``dt`` seconds (trapezoidal).
 #[pyfunction]
 pub(crate) fn ise(values: PyArrayLike1<'_, f64, AllowTypeChange>, dt: f64) -> Result<f64> {
-    Ok(ddmr_pid_control::ise(&values.as_array().to_vec(), dt)?)
+    Ok(ddmr_pid_control::ise(&crate::convert::vec1(&values, "values")?, dt)?)
 }
 
 /// Integral of absolute ``values`` (trapezoidal).
 #[pyfunction]
 pub(crate) fn iae(values: PyArrayLike1<'_, f64, AllowTypeChange>, dt: f64) -> Result<f64> {
-    Ok(ddmr_pid_control::iae(&values.as_array().to_vec(), dt)?)
+    Ok(ddmr_pid_control::iae(&crate::convert::vec1(&values, "values")?, dt)?)
 }
 
 /// Integral of time times absolute ``values`` (trapezoidal, t from 0).
 #[pyfunction]
 pub(crate) fn itae(values: PyArrayLike1<'_, f64, AllowTypeChange>, dt: f64) -> Result<f64> {
-    Ok(ddmr_pid_control::itae(&values.as_array().to_vec(), dt)?)
+    Ok(ddmr_pid_control::itae(&crate::convert::vec1(&values, "values")?, dt)?)
 }
 
 /// Step-response characteristics of ``values`` at ``times`` from ``initial``
@@ -217,8 +218,12 @@ pub(crate) fn step_metrics<'py>(
     initial: f64,
     target: f64,
 ) -> Result<Bound<'py, PyDict>> {
-    let m: StepMetrics =
-        ddmr_pid_control::step_metrics(&times.as_array().to_vec(), &values.as_array().to_vec(), initial, target)?;
+    let m: StepMetrics = ddmr_pid_control::step_metrics(
+        &crate::convert::vec1(&times, "times")?,
+        &crate::convert::vec1(&values, "values")?,
+        initial,
+        target,
+    )?;
     let d = PyDict::new(py);
     d.set_item("rise_time", m.rise_time)?;
     d.set_item("overshoot_percent", m.overshoot_percent)?;
