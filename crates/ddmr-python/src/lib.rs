@@ -24,6 +24,7 @@ mod grid;
 mod obstacles;
 mod optim;
 mod planning;
+mod stats;
 
 /// The extension module.
 #[pymodule]
@@ -65,7 +66,7 @@ fn _ddmr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<optim::PyTestFunction>()?;
     m.add_function(wrap_pyfunction!(optim::optimizers, m)?)?;
     m.add_function(wrap_pyfunction!(optim::minimize, m)?)?;
-    m.add_function(wrap_pyfunction!(optim::mann_whitney_u, m)?)?;
-    m.add_function(wrap_pyfunction!(optim::summary, m)?)?;
+    m.add_function(wrap_pyfunction!(stats::mann_whitney_u, m)?)?;
+    m.add_function(wrap_pyfunction!(stats::summary, m)?)?;
     Ok(())
 }

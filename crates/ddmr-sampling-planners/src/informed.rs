@@ -130,12 +130,7 @@ impl Planner for InformedRrtStar {
     }
 
     fn capabilities(&self) -> Capabilities {
-        let c = Capabilities::NONE.randomised().time_aware().footprint_aware();
-        if self.config.stop_at_first_solution {
-            c
-        } else {
-            c.anytime()
-        }
+        self.config.capabilities()
     }
 
     fn name(&self) -> &str {

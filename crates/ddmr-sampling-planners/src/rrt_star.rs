@@ -411,6 +411,17 @@ pub(crate) fn plan_star(
     }
 }
 
+impl RrtStarConfig {
+    /// What a planner of the RRT* family with this configuration declares
+    /// ([`RrtStar`], [`InformedRrtStar`](crate::InformedRrtStar)):
+    /// randomised, time-aware and footprint-aware, and anytime unless it
+    /// stops at its first solution.
+    pub(crate) fn capabilities(&self) -> Capabilities {
+        let c = Capabilities::NONE.randomised().time_aware().footprint_aware();
+        if self.stop_at_first_solution { c } else { c.anytime() }
+    }
+}
+
 impl Planner for RrtStar {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
         let mut sampler = Uniform {
@@ -420,12 +431,7 @@ impl Planner for RrtStar {
     }
 
     fn capabilities(&self) -> Capabilities {
-        let c = Capabilities::NONE.randomised().time_aware().footprint_aware();
-        if self.config.stop_at_first_solution {
-            c
-        } else {
-            c.anytime()
-        }
+        self.config.capabilities()
     }
 
     fn name(&self) -> &str {
