@@ -30,11 +30,17 @@ pub(crate) struct PyPlanner {
     id: String,
 }
 
-/// `$config.$method(v)?` for each `Some(v)`.
+/// `$config.$method(v)?` for each `Some(v)`; after `infallible:`,
+/// `$config.$method(v)` (the setters that cannot fail).
 macro_rules! set_opt {
     ($config:ident, $($method:ident($value:expr)),* $(,)?) => {
         $(if let Some(v) = $value {
             $config = $config.$method(v)?;
+        })*
+    };
+    ($config:ident, infallible: $($method:ident($value:expr)),* $(,)?) => {
+        $(if let Some(v) = $value {
+            $config = $config.$method(v);
         })*
     };
 }
@@ -112,9 +118,7 @@ impl PyPlanner {
             with_max_nodes(max_nodes),
             with_goal_bias(goal_bias),
         );
-        if let Some(on) = shortcut {
-            c = c.with_shortcut(on);
-        }
+        set_opt!(c, infallible: with_shortcut(shortcut));
         Ok(Self::boxed(Rrt::with_seed(c, seed), "Rrt"))
     }
 
@@ -136,12 +140,7 @@ impl PyPlanner {
             with_validation_distance(validation_distance),
             with_max_nodes(max_nodes),
         );
-        if let Some(on) = shortcut {
-            c = c.with_shortcut(on);
-        }
-        if let Some(on) = connect_heuristic {
-            c = c.with_connect_heuristic(on);
-        }
+        set_opt!(c, infallible: with_shortcut(shortcut), with_connect_heuristic(connect_heuristic));
         Ok(Self::boxed(BiRrt::with_seed(c, seed), "BiRrt"))
     }
 
@@ -171,15 +170,13 @@ impl PyPlanner {
             with_goal_bias(goal_bias),
             with_rewire_factor(rewire_factor),
         );
-        if let Some(on) = shortcut {
-            c = c.with_shortcut(on);
-        }
-        if let Some(on) = stop_at_first_solution {
-            c = c.with_stop_at_first_solution(on);
-        }
-        if let Some(on) = k_nearest {
-            c = c.with_k_nearest(on);
-        }
+        set_opt!(
+            c,
+            infallible:
+            with_shortcut(shortcut),
+            with_stop_at_first_solution(stop_at_first_solution),
+            with_k_nearest(k_nearest),
+        );
         Ok(Self::boxed(RrtStar::with_seed(c, seed), "RrtStar"))
     }
 
@@ -275,12 +272,12 @@ impl PyPlanner {
         if motion_model == Some("reeds_shepp") {
             c = c.with_motion_model(MotionModel::ReedsShepp);
         }
-        if let Some(n) = analytic_expansion_interval {
-            c = c.with_analytic_expansion_interval(n);
-        }
-        if let Some(on) = record_tree {
-            c = c.with_tree_recording(on);
-        }
+        set_opt!(
+            c,
+            infallible:
+            with_analytic_expansion_interval(analytic_expansion_interval),
+            with_tree_recording(record_tree),
+        );
         if let Some(on) = smoother {
             c = c.with_smoother(on.then(SmootherConfig::default));
         }
