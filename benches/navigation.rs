@@ -28,7 +28,7 @@ const SEEDS: u64 = 10;
 
 fn scenario() -> (PaperScenario, Goal, Pose2) {
     let s = paper_world_1(&PaperWorldConfig::default()).expect("the paper's world builds");
-    let goal = s.goals[0];
+    let goal = s.goals[0].clone();
     let g = goal.position_at(0.0);
     assert_eq!((g.x, g.y), (95.0, 90.0));
     let start = Pose2::new(s.start.x, s.start.y, libm::atan2(g.y - s.start.y, g.x - s.start.x));

@@ -263,12 +263,26 @@ pub struct WorldRecord {
     pub goals: Vec<(MotionRecord, f64)>,
 }
 
-fn motion_record(m: &ddmr_occupancy_grid::LinearMotion) -> MotionRecord {
-    MotionRecord {
-        start: [m.start().x, m.start().y],
-        target: [m.target().x, m.target().y],
-        speed: m.speed(),
-        policy: format!("{:?}", m.policy()),
+fn motion_record(m: &ddmr_occupancy_grid::Motion) -> MotionRecord {
+    match (m.as_linear(), m.as_track()) {
+        (Some(m), _) => MotionRecord {
+            start: [m.start().x, m.start().y],
+            target: [m.target().x, m.target().y],
+            speed: m.speed(),
+            policy: format!("{:?}", m.policy()),
+        },
+        // A keyframe track (none of the paper's worlds has one): its first
+        // and last keyframes and its speed bound.
+        (None, track) => {
+            let keys = track.map_or(&[][..], |t| t.keyframes());
+            let at = |k: Option<&ddmr_occupancy_grid::Keyframe>| k.map_or([0.0, 0.0], |k| [k.x, k.y]);
+            MotionRecord {
+                start: at(keys.first()),
+                target: at(keys.last()),
+                speed: m.max_speed(),
+                policy: track.map_or_else(String::new, |t| format!("Track{:?}", t.end())),
+            }
+        }
     }
 }
 

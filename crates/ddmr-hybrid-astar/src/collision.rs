@@ -56,7 +56,7 @@ impl<'a> Checker<'a> {
     /// A checker for `world`, with arrival times at `nominal_speed` m/s.
     pub fn new(world: &'a World, nominal_speed: f64) -> Self {
         let (lo, hi) = world.bounds();
-        let fastest = world.obstacles().iter().map(|o| o.motion().speed()).fold(0.0, f64::max);
+        let fastest = world.obstacles().iter().map(|o| o.speed_bound()).fold(0.0, f64::max);
         Self {
             world,
             field: world.distance_field(),

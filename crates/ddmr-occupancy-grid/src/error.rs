@@ -93,6 +93,17 @@ pub enum GridError {
         /// Which part of the geometry differs: `"size"`, `"resolution"` or `"origin"`.
         what: &'static str,
     },
+    /// A keyframe track that cannot be interpolated (see
+    /// [`Track::new`](crate::Track::new)).
+    #[error("keyframe {index} of the track: {reason} (got {value})")]
+    InvalidTrack {
+        /// Index of the offending keyframe (0 for a whole-track problem).
+        index: usize,
+        /// The offending value (a time, a coordinate, a count or a duration).
+        value: f64,
+        /// What is wrong and how to fix it.
+        reason: &'static str,
+    },
 }
 
 /// Why a planning request was rejected or a planner gave up.

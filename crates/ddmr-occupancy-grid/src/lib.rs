@@ -11,9 +11,11 @@
 //!   and an exact Amanatides-Woo cell traversal;
 //! - [`DistanceField`]: the exact Euclidean distance transform
 //!   (Felzenszwalb-Huttenlocher), for inflation and clearance;
-//! - [`ObstacleShape`], [`LinearMotion`], [`MovingObstacle`] and [`Goal`]:
-//!   parry2d-f64 shapes that move along straight lines with a
-//!   [`MotionPolicy`], queried exactly;
+//! - [`ObstacleShape`], [`Motion`], [`MovingObstacle`] and [`Goal`]:
+//!   parry2d-f64 shapes whose reference point follows a [`LinearMotion`]
+//!   (straight line with a [`MotionPolicy`]) or a keyframe [`Track`]
+//!   (linear or Catmull-Rom, stopping, jumping or closed loops), queried
+//!   exactly, optionally growing with time ([`MovingObstacle::with_growth`]);
 //! - [`World`]: static grid + moving obstacles + robot radius, with the
 //!   space-time queries [`World::is_free_at`], [`World::clearance_at`],
 //!   [`World::segment_is_free_at`] and [`World::snapshot`];
@@ -101,7 +103,10 @@ pub use footprint::{Footprint, FootprintCheck, MAX_FOOTPRINT_VERTICES};
 pub use free_positions::SAMPLE_FREE_ATTEMPTS;
 pub use grid::{MAX_CELLS, OccupancyGrid};
 pub use mapfile::{MapError, MapMode, PgmImage, RosMapOptions, RosMapYaml};
-pub use motion::{Goal, LinearMotion, MotionPolicy, MovingObstacle};
+pub use motion::{
+    Goal, Interpolation, Keyframe, LinearMotion, MAX_KEYFRAMES, MAX_TRACK_COORDINATE, MAX_TRACK_TIME, Motion,
+    MotionPolicy, MovingObstacle, Track, TrackEnd,
+};
 pub use paper::{
     PAPER_MAP_SIZE, PaperScenario, PaperWorldConfig, WORLD1_GOALS, WORLD1_OBSTACLES, WORLD1_START, WORLD2_GOAL_TARGET,
     WORLD2_GOALS, WORLD2_OBSTACLES, WORLD2_START, paper_world_1, paper_world_2,

@@ -3,8 +3,8 @@
 //! so serialised data cannot build a value the constructors would reject.
 
 use crate::{
-    Costmap, Footprint, Goal, GridError, LinearMotion, MotionPolicy, MovingObstacle, ObstacleShape, OccupancyGrid,
-    PlanError, PlannerSettings, Point, World,
+    Costmap, Footprint, GridError, LinearMotion, MotionPolicy, MovingObstacle, OccupancyGrid, PlanError,
+    PlannerSettings, Point, World,
 };
 
 /// The fields of a [`PlannerSettings`].
@@ -41,41 +41,6 @@ impl TryFrom<LinearMotionRaw> for LinearMotion {
 
     fn try_from(raw: LinearMotionRaw) -> Result<Self, Self::Error> {
         Ok(LinearMotion::new(raw.start, raw.target, raw.speed)?.with_policy(raw.policy))
-    }
-}
-
-/// The fields of a [`MovingObstacle`] (its rotation and bounding radius
-/// are recomputed).
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct MovingObstacleRaw {
-    shape: ObstacleShape,
-    motion: LinearMotion,
-    #[serde(default)]
-    angle: f64,
-}
-
-impl TryFrom<MovingObstacleRaw> for MovingObstacle {
-    type Error = GridError;
-
-    fn try_from(raw: MovingObstacleRaw) -> Result<Self, Self::Error> {
-        MovingObstacle::with_motion(raw.shape, raw.motion).with_orientation(raw.angle)
-    }
-}
-
-/// The fields of a [`Goal`].
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct GoalRaw {
-    motion: LinearMotion,
-    tolerance: f64,
-}
-
-impl TryFrom<GoalRaw> for Goal {
-    type Error = GridError;
-
-    fn try_from(raw: GoalRaw) -> Result<Self, Self::Error> {
-        Goal::with_motion(raw.motion, raw.tolerance)
     }
 }
 

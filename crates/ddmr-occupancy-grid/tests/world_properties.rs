@@ -174,7 +174,7 @@ fn paper_worlds_have_the_papers_layout() {
     // Obstacle 1 moves (40, 30) -> (10, 10), 36.06 m, at 0.5 m/s.
     let o = &w1.world.obstacles()[0];
     let arrive = (Point::new(10.0, 10.0) - Point::new(40.0, 30.0)).norm() / 0.5;
-    assert!((o.motion().arrival_time() - arrive).abs() < 1e-9);
+    assert!((o.motion().as_linear().unwrap().arrival_time() - arrive).abs() < 1e-9);
     let w2 = paper_world_2(&cfg).unwrap();
     assert_eq!(w2.start, Point::new(20.0, 20.0));
     let g = &w2.goals[4];

@@ -163,25 +163,28 @@ impl PyMovingObstacle {
     /// Start of the motion, ``(x, y)``.
     #[getter]
     fn start(&self) -> (f64, f64) {
-        point_tuple(self.inner.motion().start())
+        point_tuple(self.inner.motion().position_at(0.0))
     }
 
     /// Target of the motion, ``(x, y)``.
     #[getter]
     fn target(&self) -> (f64, f64) {
-        point_tuple(self.inner.motion().target())
+        point_tuple(motion_target(self.inner.motion()))
     }
 
     /// Speed, m/s.
     #[getter]
     fn speed(&self) -> f64 {
-        self.inner.motion().speed()
+        self.inner.motion().max_speed()
     }
 
     /// ``"stop"``, ``"ping_pong"`` or ``"loop"``.
     #[getter]
     fn policy(&self) -> &'static str {
-        policy_name(self.inner.motion().policy())
+        self.inner
+            .motion()
+            .as_linear()
+            .map_or("track", |m| policy_name(m.policy()))
     }
 
     /// Rotation about the reference point, radians.
@@ -192,15 +195,28 @@ impl PyMovingObstacle {
 
     fn __repr__(&self) -> String {
         let m = self.inner.motion();
+        let (start, target) = (m.position_at(0.0), motion_target(m));
         format!(
             "MovingObstacle({}, start=({}, {}), target=({}, {}), speed={}, policy={:?})",
             self.inner.shape().kind_name(),
-            m.start().x,
-            m.start().y,
-            m.target().x,
-            m.target().y,
-            m.speed(),
-            policy_name(m.policy())
+            start.x,
+            start.y,
+            target.x,
+            target.y,
+            m.max_speed(),
+            m.as_linear().map_or("track", |m| policy_name(m.policy()))
         )
+    }
+}
+
+/// A linear motion's target, or a track's last keyframe.
+fn motion_target(m: &ddmr_occupancy_grid::Motion) -> Point {
+    match (m.as_linear(), m.as_track()) {
+        (Some(l), _) => l.target(),
+        (None, Some(t)) => t
+            .keyframes()
+            .last()
+            .map_or(m.position_at(0.0), |k| Point::new(k.x, k.y)),
+        (None, None) => m.position_at(0.0),
     }
 }

@@ -8,20 +8,25 @@ use ddmr_occupancy_grid::{DistanceField, Footprint, MotionPolicy, Point, Pose2, 
 /// Per-obstacle data hoisted out of the edge loop.
 #[derive(Debug, Clone, Copy)]
 struct ObstacleBound {
+    /// How fast the obstacle's surface can approach a point, m/s (its
+    /// motion's speed bound plus its growth rate).
     speed: f64,
     /// Bounding radius of the shape plus the robot radius.
     reach: f64,
-    /// `Some((start, target, length))` for a looping motion, whose position
-    /// jumps at multiples of `length / speed`.
+    /// `Some((start, target, length))` for a looping linear motion, whose
+    /// position jumps at multiples of `length / speed`.
     looping: Option<(Point, Point, f64)>,
-    /// The motion's start and target: its reference point is on this
-    /// segment at every time (and "anywhere on it" at undefined times).
-    track: (Point, Point),
+    /// Whether the motion is a track that may jump (a lap restart).
+    track_jumps: bool,
+    /// A linear motion's start and target: its reference point is on this
+    /// segment at every time (and "anywhere on it" at undefined times);
+    /// `None` for a track, whose region is its box.
+    track: Option<(Point, Point)>,
     /// The track's bounding box grown by `reach` and the margin: a segment
     /// whose box misses it stays farther than that from the whole track.
+    /// Unbounded for a growing obstacle.
     track_box: (Point, Point),
 }
-
 impl ObstacleBound {
     /// Whether the bounding box of the segment `[a, b]` misses
     /// [`ObstacleBound::track_box`]: then, boxes apart in x or y, every
@@ -125,18 +130,27 @@ impl<'w> SegmentValidator<'w> {
             .iter()
             .map(|o| {
                 let m = o.motion();
+                let linear = m.as_linear();
+                let grows = o.growth().0 > 0.0;
                 ObstacleBound {
-                    speed: m.speed(),
+                    speed: o.speed_bound(),
                     reach: o.shape().bounding_radius() + radius,
-                    looping: (m.policy() == MotionPolicy::Loop && m.length() > 0.0 && m.speed() > 0.0)
-                        .then(|| (m.start(), m.target(), m.length())),
-                    track: (m.start(), m.target()),
-                    track_box: {
-                        let grow = o.shape().bounding_radius() + radius + margin;
-                        let (s0, s1) = (m.start(), m.target());
+                    looping: linear
+                        .filter(|m| m.policy() == MotionPolicy::Loop && m.length() > 0.0 && m.speed() > 0.0)
+                        .map(|m| (m.start(), m.target(), m.length())),
+                    track_jumps: linear.is_none() && m.jumps_between(f64::NEG_INFINITY, f64::INFINITY),
+                    track: linear.map(|m| (m.start(), m.target())),
+                    track_box: if grows {
                         (
-                            Point::new(s0.x.min(s1.x) - grow, s0.y.min(s1.y) - grow),
-                            Point::new(s0.x.max(s1.x) + grow, s0.y.max(s1.y) + grow),
+                            Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+                            Point::new(f64::INFINITY, f64::INFINITY),
+                        )
+                    } else {
+                        let grow = o.shape().bounding_radius() + radius + margin;
+                        let (s0, s1) = m.bounds();
+                        (
+                            Point::new(s0.x - grow, s0.y - grow),
+                            Point::new(s1.x + grow, s1.y + grow),
                         )
                     },
                 }
@@ -216,10 +230,10 @@ impl<'w> SegmentValidator<'w> {
     pub fn is_free_moving_always(&self, a: Point, b: Point, validation_distance: f64) -> bool {
         self.discretise(a, b, validation_distance).is_some()
             && self.obstacles.iter().all(|o| {
-                o.box_misses_track(a, b) || {
-                    let (s0, s1) = o.track;
-                    segment_distance(a, b, s0, s1) > o.reach + self.margin
-                }
+                o.box_misses_track(a, b)
+                    || o.track.is_some_and(|(s0, s1)| {
+                        o.track_box.0.x.is_finite() && segment_distance(a, b, s0, s1) > o.reach + self.margin
+                    })
             })
     }
 
@@ -351,7 +365,8 @@ impl<'w> SegmentValidator<'w> {
         let (t_lo, t_hi) = if dt >= 0.0 { (t_a, t_a + dt) } else { (t_a + dt, t_a) };
         let jumps = bound
             .looping
-            .is_some_and(|(_, _, len)| crosses_restart(t_lo, t_hi, bound.speed, len));
+            .is_some_and(|(_, _, len)| crosses_restart(t_lo, t_hi, bound.speed, len))
+            || (bound.track_jumps && obstacle.motion().jumps_between(t_lo, t_hi));
 
         // Whole-edge rejection: the reference point stays within
         // `speed * |dt| / 2` of its mid-window position (or on its motion
@@ -360,9 +375,9 @@ impl<'w> SegmentValidator<'w> {
             if segment_distance(a, b, s0, s1) > bound.reach + self.margin {
                 return true;
             }
-        } else {
+        } else if !jumps {
             let mid = obstacle.position_at(0.5 * (t_lo + t_hi));
-            let sweep = 0.5 * bound.speed * (t_hi - t_lo);
+            let sweep = 0.5 * bound.speed * (t_hi - t_lo) + obstacle.growth_at(t_hi);
             if point_segment_distance(mid, a, b) > bound.reach + sweep + self.margin {
                 return true;
             }

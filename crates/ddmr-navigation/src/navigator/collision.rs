@@ -1,7 +1,7 @@
 //! Predicting a collision along the remaining path.
 
 use ddmr_kinematics::validate::{Expected, ParamError};
-use ddmr_occupancy_grid::{MotionPolicy, MovingObstacle, Point};
+use ddmr_occupancy_grid::{MovingObstacle, Point};
 use ddmr_pid_control::{STEP_RESOLUTION, check_time_interval, max_resolved_time};
 
 use super::check_count;
@@ -180,16 +180,6 @@ fn stretch_box(path: &TrackedPath, from: f64, to: f64) -> (Point, Point) {
 
 /// A circle that contains the obstacle at every time in `[now, now + horizon]`.
 fn reach_circle(o: &MovingObstacle, now: f64, horizon: f64) -> (Point, f64) {
-    let m = o.motion();
-    let bound = o.shape().bounding_radius();
-    match m.policy() {
-        // Continuous at the motion's speed.
-        MotionPolicy::StopAtTarget | MotionPolicy::PingPong => (o.position_at(now), m.speed() * horizon + bound),
-        // Jumps back to the start: anywhere on the segment.
-        _ => (midpoint(m.start(), m.target()), 0.5 * m.length() + bound),
-    }
-}
-
-fn midpoint(a: Point, b: Point) -> Point {
-    Point::new(0.5 * (a.x + b.x), 0.5 * (a.y + b.y))
+    let (centre, reach) = o.motion().reach_circle(now, horizon);
+    (centre, reach + o.shape().bounding_radius() + o.growth_at(now + horizon))
 }

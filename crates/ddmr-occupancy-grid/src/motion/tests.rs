@@ -1,4 +1,5 @@
 use super::*;
+use crate::{GridError, ObstacleShape};
 use approx::assert_abs_diff_eq;
 use ddmr_kinematics::validate::{Expected, ParamError};
 
