@@ -20,6 +20,7 @@
 //! | [`metaheuristics`] | `ddmr-metaheuristics` | the [`Optimizer`](crate::metaheuristics::Optimizer) trait, PSO, HBPO and others, statistics |
 //! | [`pid_control`] | `ddmr-pid-control` | [`Pid`](crate::pid_control::Pid), the paper's [`TrackingController`](crate::pid_control::TrackingController), references, simulation |
 //! | [`planners`] | `ddmr-planners` | every planner above behind one registry ([`planners()`](crate::planners::planners), [`find`](crate::planners::find)) |
+//! | [`scenarios`] | `ddmr-scenarios` | the JSON world format ([`Scenario`](crate::scenarios::Scenario)) and the DynaBARN-style generator ([`DynaBarn`](crate::scenarios::DynaBarn)) |
 //! | [`navigation`] | `ddmr-navigation` | the [`Navigator`](crate::navigation::Navigator): plan, follow, replan, intercept |
 //!
 //! Each module re-exports its crate as it is (not inlined), so its pages
@@ -100,6 +101,8 @@ pub use ddmr_pid_control as pid_control;
 pub use ddmr_planners as planners;
 #[doc(no_inline)]
 pub use ddmr_sampling_planners as sampling_planners;
+#[doc(no_inline)]
+pub use ddmr_scenarios as scenarios;
 #[doc(no_inline)]
 pub use ddmr_search as search;
 
