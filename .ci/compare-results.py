@@ -13,7 +13,8 @@ A refactor must not change results:
     python3 .ci/compare-results.py /tmp/before/results.json /tmp/after/results.json
 """
 import json, sys
-WALL = {"wall_time_s", "first_planning_time_s", "planning_time_total_s", "planning_time_max_s"}
+WALL = {"wall_time_s", "first_planning_time_s", "planning_time_total_s", "planning_time_max_s",
+        "wall_s", "plan_mean_ms", "plan_max_ms"}
 NEW_FIELDS = {"setup_grid"}
 def strip(o):
     if isinstance(o, dict):

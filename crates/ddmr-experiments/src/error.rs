@@ -22,6 +22,9 @@ pub enum ExperimentError {
     /// A set-up names a planner that no registry has.
     #[error("no registered planner has the id {0:?}; see ddmr_experiments::planning::all_planner_ids")]
     UnknownPlanner(String),
+    /// A scenario file could not be read or a world not generated.
+    #[error("scenario: {0}")]
+    Scenario(#[from] ddmr_scenarios::ScenarioError),
     /// The navigator rejected its set-up.
     #[error("navigation: {0}")]
     Navigation(#[from] ddmr_navigation::NavError),

@@ -19,6 +19,7 @@ pub struct ReadmeDoctests;
 
 pub mod cli;
 pub mod continuous_tuning;
+pub mod dynamic;
 mod error;
 pub mod figure;
 pub mod json_float;

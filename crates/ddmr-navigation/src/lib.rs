@@ -87,6 +87,7 @@ mod follower;
 mod navigator;
 mod predict;
 mod record;
+mod registry;
 mod tracked;
 
 pub use config::{NavConfig, Prediction};
@@ -95,4 +96,5 @@ pub use follower::{Follower, PurePursuit, ReferenceFollower};
 pub use navigator::{Event, MAX_CHECKS, MAX_STEPS, Navigator, Observer, PATH_END_GRACE, predicted_collision};
 pub use predict::{MAX_INTERCEPT_ITERATIONS, intercept, predicted_goal, predicted_obstacles};
 pub use record::{NavigationRecord, Outcome, PlanRecord, PlanningTime, ReplanReason, TrajectorySample};
+pub use registry::{BuildFollower, FOLLOWERS, FollowerEntry, PID, PURE_PURSUIT, find_follower};
 pub use tracked::TrackedPath;

@@ -1,0 +1,63 @@
+//! The followers as registry entries ([`FOLLOWERS`]): one line makes a
+//! follower appear in the experiments, the examples and Python.
+
+use ddmr_kinematics::DiffDrive;
+
+use crate::error::NavError;
+use crate::follower::{Follower, PurePursuit, ReferenceFollower};
+
+/// Builds a follower for a robot.
+pub type BuildFollower = fn(&DiffDrive) -> Result<Box<dyn Follower + Send>, NavError>;
+
+/// A follower as the experiments and bindings see it: a stable id, a label
+/// for tables, and how to build it for a drive.
+#[derive(Debug, Clone, Copy)]
+pub struct FollowerEntry {
+    /// Stable identifier (used on command lines and in results).
+    pub id: &'static str,
+    /// Label for tables and figures.
+    pub label: &'static str,
+    /// Builds the follower with its defaults for `drive`.
+    pub build: BuildFollower,
+}
+
+/// The paper's PID tracker chasing the plan's timed reference
+/// ([`ReferenceFollower::paper`]).
+pub const PID: FollowerEntry = FollowerEntry {
+    id: "pid",
+    label: "PID tracker",
+    build: |drive| Ok(Box::new(ReferenceFollower::paper(*drive)?)),
+};
+
+/// Pure pursuit with its default look-ahead ([`PurePursuit::DEFAULT_LOOKAHEAD`]).
+pub const PURE_PURSUIT: FollowerEntry = FollowerEntry {
+    id: "pure_pursuit",
+    label: "pure pursuit",
+    build: |drive| Ok(Box::new(PurePursuit::new(PurePursuit::DEFAULT_LOOKAHEAD, *drive)?)),
+};
+
+/// Every follower of this crate.
+pub const FOLLOWERS: &[FollowerEntry] = &[PID, PURE_PURSUIT];
+
+/// The follower registered as `id` (case-sensitive), if any.
+pub fn find_follower(id: &str) -> Option<&'static FollowerEntry> {
+    FOLLOWERS.iter().find(|e| e.id == id)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ids_are_unique_and_every_entry_builds_its_follower() {
+        let drive = DiffDrive::default();
+        for (i, e) in FOLLOWERS.iter().enumerate() {
+            assert!(FOLLOWERS[..i].iter().all(|o| o.id != e.id), "{}", e.id);
+            let f = (e.build)(&drive).unwrap();
+            assert_eq!(find_follower(e.id).map(|x| x.id), Some(e.id));
+            // The built follower names itself as its kind does.
+            assert!(!f.name().is_empty());
+        }
+        assert!(find_follower("nope").is_none());
+    }
+}
