@@ -174,6 +174,16 @@ impl From<MapError> for Error {
     }
 }
 
+impl From<ddmr_scenarios::ScenarioError> for Error {
+    fn from(e: ddmr_scenarios::ScenarioError) -> Self {
+        match e {
+            ddmr_scenarios::ScenarioError::Io { .. } => Self::MapIo(e.to_string()),
+            ddmr_scenarios::ScenarioError::Map(m) => m.into(),
+            _ => invalid(e),
+        }
+    }
+}
+
 /// Errors that are always bad input.
 macro_rules! invalid_input {
     ($($t:ty),* $(,)?) => {$(

@@ -24,7 +24,9 @@ mod grid;
 mod obstacles;
 mod optim;
 mod planning;
+mod scenario;
 mod stats;
+mod tracks;
 
 /// The extension module.
 #[pymodule]
@@ -36,6 +38,8 @@ fn _ddmr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<obstacles::PyShape>()?;
     m.add_class::<obstacles::PyMovingObstacle>()?;
     m.add_class::<grid::PyWorld>()?;
+    m.add_class::<tracks::PyTrack>()?;
+    m.add_class::<scenario::PyScenario>()?;
     costmap::register(m)?;
 
     m.add_class::<planning::PyPath>()?;

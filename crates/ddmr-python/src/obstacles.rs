@@ -137,6 +137,32 @@ impl PyMovingObstacle {
         })
     }
 
+    /// An obstacle of ``shape`` whose reference point follows ``track`` (a
+    /// :class:`Track`), rotated by ``orientation`` radians.
+    #[staticmethod]
+    #[pyo3(signature = (shape, track, *, orientation = 0.0))]
+    fn on_track(shape: &PyShape, track: &crate::tracks::PyTrack, orientation: f64) -> Result<Self> {
+        Ok(Self {
+            inner: MovingObstacle::with_motion(shape.inner.clone(), track.inner.clone())
+                .with_orientation(orientation)?,
+        })
+    }
+
+    /// The :class:`Track` the obstacle follows, or ``None`` for a straight-line motion.
+    #[getter]
+    fn track(&self) -> Option<crate::tracks::PyTrack> {
+        self.inner
+            .motion()
+            .as_track()
+            .map(|t| crate::tracks::PyTrack { inner: t.clone() })
+    }
+
+    /// Velocity ``(vx, vy)`` of the reference point at time ``t``, m/s.
+    fn velocity_at(&self, t: f64) -> (f64, f64) {
+        let v = self.inner.motion().velocity_at(t);
+        (v.x, v.y)
+    }
+
     /// The obstacle's reference point at time ``t`` (seconds).
     fn position_at(&self, t: f64) -> (f64, f64) {
         point_tuple(self.inner.position_at(t))
@@ -172,13 +198,13 @@ impl PyMovingObstacle {
         point_tuple(motion_target(self.inner.motion()))
     }
 
-    /// Speed, m/s.
+    /// Speed, m/s (on a track, an upper bound of its speed).
     #[getter]
     fn speed(&self) -> f64 {
         self.inner.motion().max_speed()
     }
 
-    /// ``"stop"``, ``"ping_pong"`` or ``"loop"``.
+    /// ``"stop"``, ``"ping_pong"`` or ``"loop"`` (``"track"`` on a track).
     #[getter]
     fn policy(&self) -> &'static str {
         self.inner
