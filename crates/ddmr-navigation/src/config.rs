@@ -15,7 +15,8 @@ use crate::error::{NavError, non_negative, positive};
 #[non_exhaustive]
 pub enum Prediction {
     /// The true motions are known (the paper's setting: every obstacle's
-    /// start, target and speed are given). Default.
+    /// start, target and speed are given). Default. An oracle: the upper
+    /// bound of what [`Prediction::Observed`] can achieve.
     #[default]
     Exact,
     /// Every obstacle and the goal keep their current velocity forever
@@ -24,6 +25,16 @@ pub enum Prediction {
     /// Obstacles and goal stay where they are now (a planner on a frozen
     /// snapshot of the world).
     Static,
+    /// The navigator sees the obstacles and the goal only through noisy
+    /// position measurements at the sensing rate, within the sensing range
+    /// ([`NavConfig::sensing_period`], [`NavConfig::sensing_range`],
+    /// [`NavConfig::sensing_noise`]), estimates each one's position and
+    /// velocity with a constant-velocity Kalman filter, and predicts it
+    /// moving on at the estimated velocity with a radius that grows with the
+    /// look-ahead time ([`Tracker`](crate::Tracker) documents the filter and
+    /// the growth rule). The realistic setting; [`Prediction::Exact`] is its
+    /// upper bound.
+    Observed,
 }
 
 ddmr_params::settings! {
@@ -250,6 +261,211 @@ ddmr_params::settings! {
             get "The prediction model.";
             set with_prediction(prediction);
         }
+        /// Period of the observations under [`Prediction::Observed`], seconds
+        /// (default 0.1 s, a 10 Hz sensor; rounded to a whole number of steps,
+        /// at least one). The first observation is at the start time.
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a period that is not positive and finite.
+        sensing_period: f64 = NavConfig::DEFAULT_SENSING_PERIOD => {
+            get "The sensing period, seconds.";
+            set with_sensing_period(period) = positive(
+                "sensing_period",
+                period,
+                "the sensing period must be greater than zero (seconds), e.g. 0.1",
+            );
+        }
+        /// Sensing range in metres, measured from the robot's centre to the
+        /// obstacle's surface (its exact distance, `MovingObstacle::distance_at`),
+        /// under [`Prediction::Observed`]; `None` (default) sees every
+        /// obstacle. The goal is always seen (a beacon).
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a range that is not positive and finite.
+        sensing_range: Option<f64> = None => {
+            get "The sensing range, metres (`None`: unlimited).";
+            set with_sensing_range(range) = optional(range, |v| {
+                validate::positive(
+                    "sensing_range",
+                    v,
+                    "the sensing range must be greater than zero (metres), or None for an unlimited range",
+                )
+            });
+        }
+        /// Standard deviation of the Gaussian noise added to each coordinate
+        /// of an observed position, metres (default 0: exact positions). The
+        /// noise is drawn from a ChaCha8 generator seeded with
+        /// [`NavConfig::sensing_seed`] at the start of every run.
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a negative or non-finite value, or one above
+        /// [`NavConfig::MAX_SENSING_NOISE`].
+        sensing_noise: f64 = 0.0 => {
+            get "The position noise's standard deviation, metres.";
+            set with_sensing_noise(std) = non_negative(
+                "sensing_noise",
+                std,
+                "the sensing noise is a standard deviation in metres, zero or positive",
+            )
+            .and_then(|v| {
+                validate::at_most(
+                    "sensing_noise",
+                    v,
+                    NavConfig::MAX_SENSING_NOISE,
+                    "a position noise above 1 km carries no information; lower it",
+                )
+                .map_err(NavError::from)
+            });
+        }
+        /// Seed of the sensing noise's generator (default 0): the same seed
+        /// gives the same record, bit for bit.
+        sensing_seed: u64 = 0 => {
+            get "The seed of the sensing noise.";
+            set with_sensing_seed(seed);
+        }
+        /// Spectral density `q` of the white-acceleration process noise of the
+        /// tracking filter, m²/s³ (default 1: accelerations of about 1 m/s²
+        /// over a second are unsurprising).
+        ///
+        /// # Errors
+        /// [`NavError::Param`] unless positive, finite and at most
+        /// [`NavConfig::MAX_PROCESS_NOISE`].
+        process_noise: f64 = NavConfig::DEFAULT_PROCESS_NOISE => {
+            get "The filter's process noise density, m²/s³.";
+            set with_process_noise(q) = positive(
+                "process_noise",
+                q,
+                "the process noise density must be greater than zero (m²/s³), e.g. 1",
+            )
+            .and_then(|v| {
+                validate::at_most(
+                    "process_noise",
+                    v,
+                    NavConfig::MAX_PROCESS_NOISE,
+                    "a process noise density above 1e6 m²/s³ makes every estimate meaningless; lower it",
+                )
+                .map_err(NavError::from)
+            });
+        }
+        /// A track not observed for longer than this is dropped (its obstacle
+        /// is no longer predicted) until it is seen again, seconds (default 1 s).
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a timeout that is not positive and finite.
+        track_timeout: f64 = NavConfig::DEFAULT_TRACK_TIMEOUT => {
+            get "The track timeout, seconds.";
+            set with_track_timeout(timeout) = positive(
+                "track_timeout",
+                timeout,
+                "the track timeout must be greater than zero (seconds), e.g. 1",
+            );
+        }
+        /// Number of standard deviations of the estimate's position and velocity
+        /// by which a predicted obstacle is widened (default 2; see
+        /// [`Tracker`](crate::Tracker)).
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a negative or non-finite value, or one above 100.
+        growth_sigmas: f64 = NavConfig::DEFAULT_GROWTH_SIGMAS => {
+            get "The widening, in standard deviations.";
+            set with_growth_sigmas(k) = validate::in_range(
+                "growth_sigmas",
+                k,
+                0.0,
+                100.0,
+                "the widening is a number of standard deviations in [0, 100], e.g. 2",
+            );
+        }
+        /// Least growth rate of an observed obstacle's predicted radius, m/s
+        /// (default 0.05 m/s), for the accelerations the filter's model leaves out.
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a negative or non-finite value, or one above 100 m/s.
+        growth_floor: f64 = NavConfig::DEFAULT_GROWTH_FLOOR => {
+            get "The least growth rate of a predicted radius, m/s.";
+            set with_growth_floor(rate) = validate::in_range(
+                "growth_floor",
+                rate,
+                0.0,
+                100.0,
+                "the growth floor is a rate in m/s in [0, 100], e.g. 0.05",
+            );
+        }
+        /// Switches the safety layer on or off (default on). Every step it
+        /// checks the commanded twist against the current prediction of the
+        /// obstacles and brakes when it would lead into one within the
+        /// stopping distance ([`crate::Navigator`] describes it). Off, every
+        /// result is bit-identical to a navigator without the layer.
+        safety_layer: bool = true => {
+            get "Whether the safety layer is on.";
+            set with_safety_layer(on);
+        }
+        /// The safety layer's reaction time, seconds (default 0.1 s): the
+        /// commanded twist is assumed to act this long before braking starts.
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a negative or non-finite time, or one above 60 s.
+        safety_reaction_time: f64 = NavConfig::DEFAULT_SAFETY_REACTION_TIME => {
+            get "The safety layer's reaction time, seconds.";
+            set with_safety_reaction_time(time) = validate::in_range(
+                "safety_reaction_time",
+                time,
+                0.0,
+                60.0,
+                "the reaction time is in seconds, in [0, 60], e.g. 0.1",
+            );
+        }
+        /// Clearance the safety layer keeps, metres, added to the true robot
+        /// radius (default 0.05 m).
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a negative or non-finite margin.
+        safety_stop_margin: f64 = NavConfig::DEFAULT_SAFETY_STOP_MARGIN => {
+            get "The safety layer's margin, metres.";
+            set with_safety_stop_margin(margin) = non_negative(
+                "safety_stop_margin",
+                margin,
+                "the safety layer's margin must be zero or positive (metres), e.g. 0.05",
+            );
+        }
+        /// What the safety layer assumes about the obstacles' motion; `None`
+        /// (default) uses [`NavConfig::prediction`]. (E.g. a planner on a
+        /// frozen snapshot, [`Prediction::Static`], guarded by a layer that
+        /// uses the observed velocities, [`Prediction::Observed`].)
+        safety_prediction: Option<Prediction> = None => {
+            get "The safety layer's prediction model (`None`: the planning one).";
+            set with_safety_prediction(prediction);
+        }
+        /// Largest change of the linear speed, m/s² (`None`, the default: no
+        /// limit). The commanded twist moves from the last applied one by at
+        /// most this times the step.
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a limit that is not positive and finite.
+        max_linear_accel: Option<f64> = None => {
+            get "The linear acceleration limit, m/s².";
+            set with_max_linear_accel(limit) = optional(limit, |v| {
+                validate::positive(
+                    "max_linear_accel",
+                    v,
+                    "the linear acceleration limit must be greater than zero (m/s²), or None for none",
+                )
+            });
+        }
+        /// Largest change of the angular speed, rad/s² (`None`, the default: no limit).
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a limit that is not positive and finite.
+        max_angular_accel: Option<f64> = None => {
+            get "The angular acceleration limit, rad/s².";
+            set with_max_angular_accel(limit) = optional(limit, |v| {
+                validate::positive(
+                    "max_angular_accel",
+                    v,
+                    "the angular acceleration limit must be greater than zero (rad/s²), or None for none",
+                )
+            });
+        }
         /// Limits passed to the planner on every call (default: the planner's
         /// own). A wall-time limit makes runs depend on the machine's speed.
         plan_limits: PlanLimits = PlanLimits::default() => {
@@ -284,6 +500,25 @@ impl NavConfig {
     /// Default planner goal tolerance, as a fraction of the goal's tolerance.
     pub const DEFAULT_PLANNING_TOLERANCE_FRACTION: f64 = 0.5;
 
+    /// Default sensing period, seconds (a 10 Hz sensor).
+    pub const DEFAULT_SENSING_PERIOD: f64 = 0.1;
+    /// Largest sensing noise, metres.
+    pub const MAX_SENSING_NOISE: f64 = 1e3;
+    /// Default spectral density of the filter's white-acceleration noise, m²/s³.
+    pub const DEFAULT_PROCESS_NOISE: f64 = 1.0;
+    /// Largest process noise density, m²/s³.
+    pub const MAX_PROCESS_NOISE: f64 = 1e6;
+    /// Default track timeout, seconds.
+    pub const DEFAULT_TRACK_TIMEOUT: f64 = 1.0;
+    /// Default widening of a predicted obstacle, in standard deviations.
+    pub const DEFAULT_GROWTH_SIGMAS: f64 = 2.0;
+    /// Default least growth rate of a predicted radius, m/s.
+    pub const DEFAULT_GROWTH_FLOOR: f64 = 0.05;
+    /// Default reaction time of the safety layer, seconds.
+    pub const DEFAULT_SAFETY_REACTION_TIME: f64 = 0.1;
+    /// Default clearance the safety layer keeps beyond the robot radius, metres.
+    pub const DEFAULT_SAFETY_STOP_MARGIN: f64 = 0.05;
+
     /// The defaults.
     pub fn new() -> Self {
         Self::default()
@@ -296,6 +531,22 @@ impl NavConfig {
         if n >= 1.0 { n.min(usize::MAX as f64) as usize } else { 1 }
     }
 
+    /// The prediction model of the safety layer.
+    pub(crate) fn safety_model(&self) -> Prediction {
+        self.safety_prediction.unwrap_or(self.prediction)
+    }
+
+    /// Whether a run keeps a [`Tracker`](crate::Tracker).
+    pub(crate) fn observes(&self) -> bool {
+        self.prediction == Prediction::Observed || (self.safety_layer && self.safety_model() == Prediction::Observed)
+    }
+
+    /// The sensing period in whole steps (at least one).
+    pub(crate) fn sensing_steps(&self) -> usize {
+        let n = (self.sensing_period / self.dt).round();
+        if n >= 1.0 { n.min(usize::MAX as f64) as usize } else { 1 }
+    }
+
     /// The monitoring period in whole steps (at least one).
     pub(crate) fn monitor_steps(&self) -> usize {
         let n = (self.monitor_period / self.dt).round();
@@ -304,116 +555,4 @@ impl NavConfig {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use ddmr_params::{Expected, ParamError};
-
-    #[test]
-    fn builders_validate_and_name_the_field() {
-        let c = NavConfig::default();
-        assert!(matches!(
-            c.with_dt(0.0),
-            Err(NavError::Param(ParamError { name: "dt", .. }))
-        ));
-        assert!(matches!(
-            c.with_dt(f64::NAN),
-            Err(NavError::Param(ParamError {
-                name: "dt",
-                expected: Expected::Finite,
-                ..
-            }))
-        ));
-        assert!(matches!(
-            c.with_nominal_speed(-1.0),
-            Err(NavError::Param(ParamError {
-                name: "nominal_speed",
-                ..
-            }))
-        ));
-        assert!(matches!(
-            c.with_time_limit(f64::INFINITY),
-            Err(NavError::Param(ParamError {
-                name: "time_limit",
-                expected: Expected::Finite,
-                ..
-            }))
-        ));
-        assert!(matches!(
-            c.with_start_time(-1.0),
-            Err(NavError::Param(ParamError { name: "start_time", .. }))
-        ));
-        assert!(matches!(
-            c.with_replan_period(Some(0.0)),
-            Err(NavError::Param(ParamError {
-                name: "replan_period",
-                ..
-            }))
-        ));
-        assert_eq!(c.with_replan_period(None).unwrap().replan_period(), None);
-        assert!(matches!(
-            c.with_horizon(-2.0),
-            Err(NavError::Param(ParamError { name: "horizon", .. }))
-        ));
-        assert!(matches!(
-            c.with_monitor_period(0.0),
-            Err(NavError::Param(ParamError {
-                name: "monitor_period",
-                ..
-            }))
-        ));
-        assert!(matches!(
-            c.with_min_replan_interval(f64::NAN),
-            Err(NavError::Param(ParamError {
-                name: "min_replan_interval",
-                expected: Expected::Finite,
-                ..
-            }))
-        ));
-        assert!(matches!(
-            c.with_goal_moved_tolerance(Some(0.0)),
-            Err(NavError::Param(ParamError {
-                name: "goal_moved_tolerance",
-                ..
-            }))
-        ));
-        assert!(matches!(
-            c.with_safety_margin(-0.1),
-            Err(NavError::Param(ParamError {
-                name: "safety_margin",
-                ..
-            }))
-        ));
-        assert!(matches!(
-            c.with_check_spacing(0.0),
-            Err(NavError::Param(ParamError {
-                name: "check_spacing",
-                ..
-            }))
-        ));
-        for bad in [0.0, 1.5, -0.5] {
-            assert!(matches!(
-                c.with_planning_tolerance_fraction(bad),
-                Err(NavError::Param(ParamError {
-                    name: "planning_tolerance_fraction",
-                    ..
-                }))
-            ));
-        }
-        assert!(c.with_planning_tolerance_fraction(1.0).is_ok());
-    }
-
-    #[test]
-    fn step_counts() {
-        let c = NavConfig::default()
-            .with_dt(0.01)
-            .unwrap()
-            .with_time_limit(1.0)
-            .unwrap();
-        assert_eq!(c.steps(), 100);
-        assert_eq!(c.monitor_steps(), 10);
-        let c = c.with_monitor_period(0.001).unwrap();
-        assert_eq!(c.monitor_steps(), 1);
-        let c = c.with_time_limit(0.001).unwrap();
-        assert_eq!(c.steps(), 1);
-    }
-}
+mod tests;

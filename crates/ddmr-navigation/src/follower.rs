@@ -66,9 +66,10 @@ impl<F: Follower + ?Sized> Follower for Box<F> {
 /// make the distance loop brake at every replan. The controller is reset at
 /// the start of a run.
 ///
-/// At the end of the plan: once the reference has stopped at the last pose
-/// and the robot is within the stop distance of it, the follower stops the
-/// robot and resets the controller. (Without this, the paper's controller
+/// At the end of the plan, and while a plan that waits
+/// ([`TrackedPath::is_waiting`]) holds its reference at a point: once the
+/// reference has stopped there and the robot is within the stop distance of
+/// it, the follower stops the robot and resets the controller. (Without this, the paper's controller
 /// with an integral term orbits a stationary point: the integrator holds a
 /// cruise speed while the heading loop keeps turning towards the point.)
 #[derive(Debug, Clone, PartialEq)]
@@ -183,6 +184,14 @@ impl<C: Controller> ReferenceFollower<C> {
 impl<C: Controller> Follower for ReferenceFollower<C> {
     fn command(&mut self, path: &TrackedPath, pose: &Pose2, t: f64, dt: f64) -> Twist {
         let t = t + self.shift;
+        if path.is_waiting(t) {
+            let held = path.sample(t).pose;
+            if libm::hypot(held.x - pose.x, held.y - pose.y) < self.stop_distance {
+                self.controller.reset();
+                self.last_reference = None;
+                return Twist::new(0.0, 0.0);
+            }
+        }
         if t >= path.end_time() {
             let end = path.end();
             if libm::hypot(end.x - pose.x, end.y - pose.y) < self.stop_distance {
@@ -221,7 +230,8 @@ impl<C: Controller> Follower for ReferenceFollower<C> {
 ///
 /// It follows the geometry only and ignores the plan's timing, so it does
 /// not keep the schedule the planner checked against moving obstacles
-/// (the navigator's predicted-collision trigger covers that). On a reverse
+/// (the navigator's predicted-collision trigger covers that), except that
+/// it stops while the plan's time says wait ([`TrackedPath::is_waiting`]). On a reverse
 /// segment it pursues with the robot's back. When the look-ahead point is
 /// behind the driving direction it turns on the spot. It slows down
 /// linearly over the last look-ahead distance and stops within 1 cm of the
@@ -299,7 +309,10 @@ impl PurePursuit {
 }
 
 impl Follower for PurePursuit {
-    fn command(&mut self, path: &TrackedPath, pose: &Pose2, _t: f64, dt: f64) -> Twist {
+    fn command(&mut self, path: &TrackedPath, pose: &Pose2, t: f64, dt: f64) -> Twist {
+        if path.is_waiting(t) {
+            return Twist::new(0.0, 0.0);
+        }
         let here = ddmr_occupancy_grid::Point::new(pose.x, pose.y);
         let speed = self.speed.unwrap_or(path.speed());
         // Progress only moves forward, by at most what a fast robot could cover.

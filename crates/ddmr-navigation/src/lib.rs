@@ -85,6 +85,7 @@ mod config;
 mod error;
 mod follower;
 mod navigator;
+mod observe;
 mod predict;
 mod record;
 mod tracked;
@@ -92,7 +93,12 @@ mod tracked;
 pub use config::{NavConfig, Prediction};
 pub use error::NavError;
 pub use follower::{Follower, PurePursuit, ReferenceFollower};
-pub use navigator::{Event, MAX_CHECKS, MAX_STEPS, Navigator, Observer, PATH_END_GRACE, predicted_collision};
+pub use navigator::{
+    Event, MAX_CHECKS, MAX_SAFETY_SAMPLES, MAX_STEPS, Navigator, Observer, PATH_END_GRACE, predicted_collision,
+};
+pub use observe::{INITIAL_VELOCITY_STD, MIN_MEASUREMENT_STD, Track, Tracker};
 pub use predict::{MAX_INTERCEPT_ITERATIONS, intercept, predicted_goal, predicted_obstacles};
-pub use record::{NavigationRecord, Outcome, PlanRecord, PlanningTime, ReplanReason, TrajectorySample};
-pub use tracked::TrackedPath;
+pub use record::{
+    NavigationRecord, Outcome, PlanRecord, PlanningTime, ReplanReason, SafetyEvent, SafetyReason, TrajectorySample,
+};
+pub use tracked::{TIMING_TOLERANCE, TrackedPath};

@@ -5,16 +5,24 @@ use ddmr_kinematics::{DiffDrive, Pose2};
 use ddmr_occupancy_grid::{PlanError, Planner, Point, World};
 use ddmr_pid_control::check_time_interval;
 
-use crate::config::NavConfig;
+use std::borrow::Cow;
+
+use ddmr_occupancy_grid::{Goal, MovingObstacle};
+
+use crate::config::{NavConfig, Prediction};
 use crate::error::NavError;
 use crate::follower::{Follower, ReferenceFollower};
-use crate::record::{Outcome, PlanRecord, PlanningTime, ReplanReason, TrajectorySample};
+use crate::observe::Tracker;
+use crate::predict::{predicted_goal, predicted_obstacles};
+use crate::record::{Outcome, PlanRecord, PlanningTime, ReplanReason, SafetyEvent, TrajectorySample};
 
 mod collision;
 mod replan;
 mod run;
+mod safety;
 
 pub use collision::{MAX_CHECKS, predicted_collision};
+pub use safety::MAX_SAFETY_SAMPLES;
 
 /// Seconds after the reference reached the end of its plan, with the goal
 /// not reached, before the navigator replans ([`ReplanReason::PathEnded`]).
@@ -42,6 +50,8 @@ pub enum Event<'a> {
         /// The planner's error.
         error: &'a PlanError,
     },
+    /// The safety layer started braking (the event's `until` is still `None`).
+    Safety(&'a SafetyEvent),
     /// One simulation step ended (also sent once for the start state).
     Step(&'a TrajectorySample),
     /// The run ended.
@@ -257,6 +267,12 @@ struct RunState {
     detour: f64,
     /// Robot radius the current plan was made with.
     plan_radius: f64,
+    /// The observations' estimates (under `Prediction::Observed`).
+    tracker: Option<Tracker>,
+    /// The safety layer's interventions.
+    safety: Vec<SafetyEvent>,
+    /// Whether the safety layer is braking.
+    braking: bool,
 }
 
 impl RunState {
@@ -270,6 +286,9 @@ impl RunState {
             min_clearance: f64::INFINITY,
             detour: 1.0,
             plan_radius,
+            tracker: None,
+            safety: Vec::new(),
+            braking: false,
         }
     }
 
@@ -280,6 +299,25 @@ impl RunState {
         self.min_clearance = self.min_clearance.min(sample.clearance);
         observer.on_event(&Event::Step(&sample));
         self.trajectory.push(sample);
+    }
+}
+
+impl<P, F> Navigator<P, F> {
+    /// The obstacles as `model` predicts them from time `now` (the run's
+    /// estimates under [`Prediction::Observed`]).
+    fn predictions(&self, tracker: Option<&Tracker>, model: Prediction, now: f64) -> Cow<'_, [MovingObstacle]> {
+        match (model, tracker) {
+            (Prediction::Observed, Some(tracker)) => Cow::Owned(tracker.predicted_obstacles(&self.world, now)),
+            _ => predicted_obstacles(&self.world, model, now),
+        }
+    }
+
+    /// Where the planning prediction expects `goal` at time `t`, seen from `now`.
+    fn goal_at(&self, tracker: Option<&Tracker>, goal: &Goal, now: f64, t: f64) -> Point {
+        match (self.config.prediction, tracker) {
+            (Prediction::Observed, Some(tracker)) => tracker.predicted_goal(goal, now, t),
+            (model, _) => predicted_goal(goal, model, now, t),
+        }
     }
 }
 

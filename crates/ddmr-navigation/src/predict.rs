@@ -18,7 +18,10 @@ const EXTRAPOLATION_SPAN: f64 = 1e5;
 /// ([`Prediction::Exact`]), or copies moving on at their current velocity
 /// or frozen at their current position. Valid for query times `>= now`.
 /// (An obstacle whose state at `now` is not finite, which a validated
-/// motion cannot produce, is kept as it is.)
+/// motion cannot produce, is kept as it is.) [`Prediction::Observed`]
+/// depends on a run's observations ([`Tracker::predicted_obstacles`](crate::Tracker::predicted_obstacles));
+/// given it, this function predicts as [`Prediction::ConstantVelocity`]
+/// does, the limit of noiseless, continuous observation.
 pub fn predicted_obstacles(world: &World, prediction: Prediction, now: f64) -> Cow<'_, [MovingObstacle]> {
     if prediction == Prediction::Exact {
         return Cow::Borrowed(world.obstacles());
@@ -42,7 +45,7 @@ pub fn predicted_obstacles(world: &World, prediction: Prediction, now: f64) -> C
 }
 
 /// A motion that is at `p` at time `now` and moves with `velocity` from then on.
-fn extrapolate(p: Point, (vx, vy): (f64, f64), now: f64) -> Result<LinearMotion, GridError> {
+pub(crate) fn extrapolate(p: Point, (vx, vy): (f64, f64), now: f64) -> Result<LinearMotion, GridError> {
     let speed = libm::hypot(vx, vy);
     if speed > 0.0 && speed.is_finite() {
         // LinearMotion starts at t = 0: start it where it would have been then.
@@ -54,12 +57,14 @@ fn extrapolate(p: Point, (vx, vy): (f64, f64), now: f64) -> Result<LinearMotion,
     }
 }
 
-/// Where `prediction` expects the goal at time `t`, seen from time `now`.
+/// Where `prediction` expects the goal at time `t`, seen from time `now`
+/// ([`Prediction::Observed`] as [`Prediction::ConstantVelocity`]: the run's
+/// own estimate is [`Tracker::predicted_goal`](crate::Tracker::predicted_goal)).
 pub fn predicted_goal(goal: &Goal, prediction: Prediction, now: f64, t: f64) -> Point {
     match prediction {
         Prediction::Exact => goal.position_at(t),
         Prediction::Static => goal.position_at(now),
-        Prediction::ConstantVelocity => {
+        Prediction::ConstantVelocity | Prediction::Observed => {
             let p = goal.position_at(now);
             let v = goal.motion().velocity_at(now);
             let dt = (t - now).max(0.0);
@@ -87,10 +92,24 @@ pub fn intercept(
     effective_speed: f64,
     iterations: usize,
 ) -> Point {
-    let current = goal.position_at(now);
+    let predict = |t: f64| predicted_goal(goal, prediction, now, t);
+    intercept_with(world, &predict, from, now, effective_speed, iterations)
+}
+
+/// [`intercept`] for the goal predicted by `predict` (time to position; its
+/// value at `now` is the goal's current position).
+pub(crate) fn intercept_with(
+    world: &World,
+    predict: &dyn Fn(f64) -> Point,
+    from: Point,
+    now: f64,
+    effective_speed: f64,
+    iterations: usize,
+) -> Point {
+    let current = predict(now);
     let mut arrival = now;
     for _ in 0..iterations.min(MAX_INTERCEPT_ITERATIONS) {
-        let g = predicted_goal(goal, prediction, now, arrival);
+        let g = predict(arrival);
         let next = now + (g - from).norm() / effective_speed;
         if !next.is_finite() {
             break;
@@ -101,7 +120,7 @@ pub fn intercept(
             break;
         }
     }
-    let aim = predicted_goal(goal, prediction, now, arrival);
+    let aim = predict(arrival);
     // Pull back along the segment to the current position until valid.
     const STEPS: u32 = 8;
     for k in 0..STEPS {

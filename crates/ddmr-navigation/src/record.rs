@@ -34,6 +34,12 @@ pub enum Outcome {
         /// Distance from the robot's centre to the nearest obstacle, metres
         /// (at most the robot radius).
         clearance: f64,
+        /// Whether the robot was moving when hit ("robot moving": the twist
+        /// applied during the last step was not zero) or stood still ("hit
+        /// while stopped": an obstacle drove into it). Read as `true` from a
+        /// record written without it.
+        #[cfg_attr(feature = "serde", serde(default = "serde_impl::yes"))]
+        moving: bool,
     },
     /// The time limit was reached at time `t` without reaching the goal.
     TimedOut {
@@ -74,6 +80,16 @@ impl Outcome {
         matches!(self, Self::Collided { .. })
     }
 
+    /// For a collision, `"robot moving"` or `"hit while stopped"`
+    /// (see [`Outcome::Collided`]); `None` otherwise.
+    pub fn collision_kind(&self) -> Option<&'static str> {
+        match self {
+            Self::Collided { moving: true, .. } => Some("robot moving"),
+            Self::Collided { moving: false, .. } => Some("hit while stopped"),
+            _ => None,
+        }
+    }
+
     /// A short name: `"reached"`, `"collided"`, `"timed out"` or `"no path"`.
     pub fn name(&self) -> &'static str {
         match self {
@@ -109,6 +125,39 @@ pub enum ReplanReason {
     /// The reference reached the plan's end [`crate::PATH_END_GRACE`]
     /// seconds ago and the goal is still not reached.
     PathEnded,
+}
+
+/// Why the safety layer acted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum SafetyReason {
+    /// Driving on with the commanded twist for the reaction time and then
+    /// braking was predicted to bring the robot (its true radius plus the
+    /// layer's margin) into contact with moving obstacle `obstacle` (its
+    /// index in the prediction) at time `at`.
+    PredictedHit {
+        /// Predicted time of contact, seconds.
+        at: f64,
+        /// Index of the obstacle in the predicted obstacles.
+        obstacle: usize,
+    },
+}
+
+/// One intervention of the safety layer: from `t` it replaced the
+/// follower's command by braking, until `until`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct SafetyEvent {
+    /// Simulated time at which it started braking, seconds.
+    pub t: f64,
+    /// Why.
+    pub reason: SafetyReason,
+    /// The robot's linear speed when it started braking, m/s.
+    pub speed: f64,
+    /// Simulated time at which it handed control back to the follower,
+    /// seconds (`None` when the run ended first).
+    pub until: Option<f64>,
 }
 
 /// One simulation sample: the state after a step.
@@ -211,6 +260,10 @@ pub struct NavigationRecord {
     pub plans: Vec<PlanRecord>,
     /// Number of planner calls that failed.
     pub failed_plans: usize,
+    /// Every intervention of the safety layer, in order (empty when it is
+    /// off or never acted; read as empty from a record written without it).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub safety_events: Vec<SafetyEvent>,
     /// Planning wall time over all calls.
     pub planning_time: PlanningTime,
     /// Length of the robot's trajectory (sum of the steps' chords), metres.
@@ -284,8 +337,11 @@ mod tests {
             x: 0.0,
             y: 0.0,
             clearance: 0.1,
+            moving: false,
         };
         assert!(c.is_collided() && !c.is_reached());
         assert_eq!(c.name(), "collided");
+        assert_eq!(c.collision_kind(), Some("hit while stopped"));
+        assert_eq!(Outcome::Reached { t: 1.0 }.collision_kind(), None);
     }
 }

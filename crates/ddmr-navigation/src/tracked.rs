@@ -21,12 +21,39 @@ use crate::error::{NavError, positive};
 /// A path with a single pose (or with all poses at one position) has no
 /// reference: [`TrackedPath::sample`] then holds that pose with zero
 /// velocity.
+///
+/// **Plans that wait.** A planner may time its path otherwise (e.g. a
+/// safe-interval planner waits: two poses at one position with increasing
+/// times, or turns in place: one position, two headings). When a pose's
+/// time differs from `start_time + arc length / speed` by more than
+/// [`TIMING_TOLERANCE`] the path is *timed* ([`TrackedPath::is_timed`]):
+/// the reference, the arc-time conversions and the predicted-collision
+/// check follow the plan's own times, piecewise linearly between poses. A
+/// segment between two poses at one position is a wait (or a turn in
+/// place, its heading interpolated): the reference holds the position with
+/// zero speed ([`TrackedPath::is_waiting`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackedPath {
     path: Path,
     reference: Option<PathReference>,
     speed: f64,
     start_time: f64,
+    timed: bool,
+}
+
+/// Largest difference, seconds per second of time (at least one second),
+/// between a pose's time and its arc-length time at the nominal speed for a
+/// path to count as uniformly timed (rounding of the planners' timing stays
+/// far below it; a wait of one simulation step far above).
+pub const TIMING_TOLERANCE: f64 = 1e-6;
+
+/// Whether `path`'s times are its arc lengths at `speed` from its start.
+fn uniformly_timed(path: &Path, speed: f64) -> bool {
+    let t0 = path.start_time();
+    path.times()
+        .iter()
+        .zip(path.arc_lengths())
+        .all(|(&t, &s)| (t - (t0 + s / speed)).abs() <= TIMING_TOLERANCE * t.abs().max(1.0))
 }
 
 impl TrackedPath {
@@ -43,7 +70,8 @@ impl TrackedPath {
             "the speed along the path must be greater than zero (m/s)",
         )?;
         let start_time = path.start_time();
-        let reference = if path.length() > 0.0 {
+        let timed = !uniformly_timed(&path, speed);
+        let reference = if path.length() > 0.0 && !timed {
             Some(PathReference::new(&path, speed)?)
         } else {
             None
@@ -53,7 +81,114 @@ impl TrackedPath {
             reference,
             speed,
             start_time,
+            timed,
         })
+    }
+
+    /// Whether the path follows its own times rather than the nominal
+    /// speed (see [`TrackedPath`]).
+    pub fn is_timed(&self) -> bool {
+        self.timed
+    }
+
+    /// The segment `i` and fraction `u` in `[0, 1]` of the plan at time `t`
+    /// (timed paths; `None` before the first or after the last time).
+    fn timed_segment(&self, t: f64) -> Option<(usize, f64)> {
+        let times = self.path.times();
+        let n = times.len();
+        if n < 2 || !(t > times[0]) || t >= times[n - 1] {
+            return None;
+        }
+        // The last i with times[i] <= t (t < times[n - 1], so i < n - 1).
+        let i = times.partition_point(|&x| x <= t) - 1;
+        let span = times[i + 1] - times[i];
+        let u = if span > 0.0 {
+            ((t - times[i]) / span).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        Some((i, u))
+    }
+
+    /// Whether the plan waits (or turns in place) at time `t`: `t` lies in a
+    /// segment between two poses at one position. Never for an untimed path.
+    pub fn is_waiting(&self, t: f64) -> bool {
+        if !self.timed {
+            return false;
+        }
+        let arcs = self.path.arc_lengths();
+        self.timed_segment(t).is_some_and(|(i, _)| arcs[i + 1] == arcs[i])
+    }
+
+    /// The timed reference at `t`.
+    fn timed_sample(&self, t: f64) -> ReferenceSample {
+        let poses = self.path.poses();
+        let Some((i, u)) = self.timed_segment(t) else {
+            let pose = if t > self.start_time {
+                self.path.last()
+            } else {
+                self.path.first()
+            };
+            return ReferenceSample {
+                pose,
+                ..ReferenceSample::default()
+            };
+        };
+        let (a, b) = (poses[i], poses[i + 1]);
+        let times = self.path.times();
+        let span = times[i + 1] - times[i];
+        let len = a.distance(&b);
+        if len == 0.0 {
+            let turn = ddmr_kinematics::normalize_angle(b.theta - a.theta);
+            return ReferenceSample {
+                pose: Pose2::new(a.x, a.y, a.theta + u * turn),
+                omega: if span > 0.0 { turn / span } else { 0.0 },
+                ..ReferenceSample::default()
+            };
+        }
+        let sign = match self.path.directions()[i] {
+            Direction::Forward => 1.0,
+            Direction::Reverse => -1.0,
+        };
+        let mut heading = libm::atan2(b.y - a.y, b.x - a.x);
+        if sign < 0.0 {
+            heading = ddmr_kinematics::normalize_angle(heading + core::f64::consts::PI);
+        }
+        ReferenceSample {
+            pose: Pose2::new(a.x + u * (b.x - a.x), a.y + u * (b.y - a.y), heading),
+            v: if span > 0.0 { sign * len / span } else { 0.0 },
+            ..ReferenceSample::default()
+        }
+    }
+
+    /// The position of the plan at time `t` (the first before its start,
+    /// the last after its end).
+    pub fn point_at_time(&self, t: f64) -> Point {
+        self.point_at(self.arc_at_time(t))
+    }
+
+    /// The time at which the robot, at arc length `progress` at time `t`,
+    /// is expected at the path's end: the remaining length at the speed,
+    /// and for a timed path not before the plan's end.
+    pub fn arrival_time(&self, progress: f64, t: f64) -> f64 {
+        let own = t + (self.length() - progress) / self.speed;
+        if self.timed { own.max(self.end_time()) } else { own }
+    }
+
+    /// The last time at which the plan is at arc length `s` (the end of a
+    /// wait there; [`TrackedPath::time_at_arc`] for an untimed path).
+    pub fn leave_time_at_arc(&self, s: f64) -> f64 {
+        if !self.timed {
+            return self.time_at_arc(s);
+        }
+        let arcs = self.path.arc_lengths();
+        let s = s.clamp(0.0, self.length());
+        // The last pose at or before s: at s it ends the waits there.
+        let j = arcs.partition_point(|&a| a <= s).saturating_sub(1);
+        if arcs[j] == s {
+            return self.path.times()[j];
+        }
+        self.time_at_arc(s)
     }
 
     /// A path that holds `pose` from time `t` on.
@@ -86,8 +221,12 @@ impl TrackedPath {
         self.start_time
     }
 
-    /// Time at which the reference reaches the last pose, seconds.
+    /// Time at which the reference reaches the last pose, seconds (the
+    /// last pose's time for a timed path).
     pub fn end_time(&self) -> f64 {
+        if self.timed {
+            return self.path.end_time();
+        }
         self.start_time + self.length() / self.speed
     }
 
@@ -109,6 +248,9 @@ impl TrackedPath {
     /// The reference state at time `t` (the first pose before the start,
     /// the last after the end, with zero velocity).
     pub fn sample(&self, t: f64) -> ReferenceSample {
+        if self.timed {
+            return self.timed_sample(t);
+        }
         match &self.reference {
             Some(r) => r.sample(t),
             None => ReferenceSample {
@@ -120,12 +262,39 @@ impl TrackedPath {
 
     /// Arc length the reference has covered at time `t`, in `[0, length]`.
     pub fn arc_at_time(&self, t: f64) -> f64 {
+        if self.timed {
+            let arcs = self.path.arc_lengths();
+            return match self.timed_segment(t) {
+                Some((i, u)) => arcs[i] + u * (arcs[i + 1] - arcs[i]),
+                None if t > self.start_time => self.length(),
+                None => 0.0,
+            };
+        }
         let s = (t - self.start_time) * self.speed;
         if s > 0.0 { s.min(self.length()) } else { 0.0 }
     }
 
-    /// Time at which the reference passes arc length `s`.
+    /// Time at which the reference passes arc length `s` (for a timed path
+    /// the first time it is there).
     pub fn time_at_arc(&self, s: f64) -> f64 {
+        if self.timed {
+            let arcs = self.path.arc_lengths();
+            let times = self.path.times();
+            let s = s.clamp(0.0, self.length());
+            // The first pose at or beyond s.
+            let j = arcs.partition_point(|&a| a < s);
+            if j == 0 {
+                return times[0];
+            }
+            let j = j.min(arcs.len() - 1);
+            let (a0, a1) = (arcs[j - 1], arcs[j]);
+            let u = if a1 > a0 {
+                ((s - a0) / (a1 - a0)).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            return times[j - 1] + u * (times[j] - times[j - 1]);
+        }
         self.start_time + s.clamp(0.0, self.length()) / self.speed
     }
 

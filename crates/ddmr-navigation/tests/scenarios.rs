@@ -27,11 +27,30 @@ fn cv_config(replanning: bool) -> NavConfig {
 /// Predicting constant velocity, the first plan expects it to have crossed
 /// the line long before the robot gets there.
 fn parking_obstacle_nav(replanning: bool) -> Navigator<DetourPlanner> {
+    parking_obstacle_nav_with(cv_config(replanning).with_safety_layer(false))
+}
+
+fn parking_obstacle_nav_with(config: NavConfig) -> Navigator<DetourPlanner> {
     let world = empty_world(20.0, 10.0).with_obstacle(disc(1.0, (10.0, 9.0), (10.0, 5.0), 1.0));
     Navigator::new(world, robot(), DetourPlanner::new())
         .unwrap()
-        .with_config(cv_config(replanning))
+        .with_config(config)
         .unwrap()
+}
+
+/// Without replanning the safety layer stops the robot short of the parked
+/// disc (contact at x = 8.8, the layer's disc 0.05 m wider) instead.
+#[test]
+fn the_safety_layer_stops_short_of_an_obstacle_parked_on_the_path() {
+    let start = Pose2::new(2.0, 5.0, 0.0);
+    let rec = parking_obstacle_nav_with(cv_config(false))
+        .run(start, &fixed_goal(18.0, 5.0))
+        .unwrap();
+    assert!(matches!(rec.outcome, Outcome::TimedOut { .. }), "{:?}", rec.outcome);
+    assert!(!rec.safety_events.is_empty());
+    let x = rec.trajectory.last().unwrap().pose.x;
+    assert!((8.6..8.8).contains(&x), "stopped at x = {x}");
+    assert!(rec.min_gap() > 0.0);
 }
 
 #[test]
@@ -212,7 +231,7 @@ fn collision_with_a_moving_obstacle_is_reported() {
         .with_config(config)
         .unwrap();
     let record = nav.run(Pose2::new(2.0, 5.0, 0.0), &fixed_goal(18.0, 5.0)).unwrap();
-    let Outcome::Collided { t, x, y, clearance } = record.outcome else {
+    let Outcome::Collided { t, x, y, clearance, .. } = record.outcome else {
         panic!("{:?}", record.outcome);
     };
     // Independent check of the contact: the disc's centre is at (10, 0.625 t).

@@ -98,6 +98,9 @@ fn collision_within(
     horizon: f64,
     spacing: f64,
 ) -> Option<f64> {
+    if path.is_timed() {
+        return timed_collision_within(path, from, now, radius, obstacles, horizon, spacing);
+    }
     let speed = path.speed();
     let until = now + horizon;
     let len = path.length();
@@ -152,6 +155,59 @@ fn collision_within(
     let dt = spacing / speed;
     while t <= until {
         if hits(end, t) {
+            return Some(t);
+        }
+        let next = t + dt;
+        if next <= t {
+            // Unreachable: predicted_collision checked that t + dt advances.
+            break;
+        }
+        t = next;
+    }
+    None
+}
+
+/// [`collision_within`] for a path that follows its own times (waits
+/// included): the states are the plan's positions at times `spacing /
+/// speed` apart from `now` to the horizon, each checked at its time on the
+/// plan's schedule and on that schedule delayed by the robot's lag (how
+/// long after the plan left arc length `from` the robot is there).
+fn timed_collision_within(
+    path: &TrackedPath,
+    from: f64,
+    now: f64,
+    radius: f64,
+    obstacles: &[MovingObstacle],
+    horizon: f64,
+    spacing: f64,
+) -> Option<f64> {
+    let until = now + horizon;
+    let from = from.clamp(0.0, path.length());
+    let reach = path.arc_at_time(until).max(from);
+    let (lo, hi) = stretch_box(path, from, reach);
+    let near: Vec<&MovingObstacle> = obstacles
+        .iter()
+        .filter(|o| {
+            let (c, r) = reach_circle(o, now, horizon);
+            let dx = (lo.x - c.x).max(c.x - hi.x).max(0.0);
+            let dy = (lo.y - c.y).max(c.y - hi.y).max(0.0);
+            libm::hypot(dx, dy) <= r + radius
+        })
+        .collect();
+    if near.is_empty() {
+        return None;
+    }
+    let hits = |p: Point, t: f64| near.iter().any(|o| o.collides_with_disc(p, radius, t));
+    let lag = (now - path.leave_time_at_arc(from)).max(0.0);
+    let dt = spacing / path.speed();
+    let mut t = now;
+    while t <= until {
+        // On the plan's schedule, but never behind the robot.
+        let planned = path.arc_at_time(t).max(from);
+        if hits(path.point_at(planned), t) {
+            return Some(t);
+        }
+        if lag > 0.0 && hits(path.point_at(path.arc_at_time(t - lag).max(from)), t) {
             return Some(t);
         }
         let next = t + dt;

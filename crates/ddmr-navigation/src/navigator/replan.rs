@@ -11,7 +11,8 @@ use super::{
 };
 use crate::config::Prediction;
 use crate::follower::Follower;
-use crate::predict::{intercept, predicted_goal, predicted_obstacles};
+use crate::observe::Tracker;
+use crate::predict::intercept_with;
 use crate::record::{PlanRecord, ReplanReason};
 use crate::tracked::TrackedPath;
 
@@ -25,6 +26,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         goal: &Goal,
         last_plan: f64,
         plan_radius: f64,
+        tracker: Option<&Tracker>,
     ) -> Option<ReplanReason> {
         let cfg = &self.config;
         let since = t - last_plan;
@@ -38,7 +40,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         {
             return Some(ReplanReason::Period);
         }
-        let obstacles = predicted_obstacles(&self.world, cfg.prediction, t);
+        let obstacles = self.predictions(tracker, cfg.prediction, t);
         let radius = (plan_radius - 0.5 * cfg.safety_margin).max(self.world.robot_radius());
         // The arguments were validated with the configuration.
         let hit = predicted_collision(active, progress, t, radius, &obstacles, cfg.horizon, cfg.check_spacing);
@@ -46,8 +48,8 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
             return Some(ReplanReason::PredictedCollision { at });
         }
         let tolerance = cfg.goal_moved_tolerance.unwrap_or(goal.tolerance());
-        let arrival = t + (active.length() - progress) / active.speed();
-        let distance = (predicted_goal(goal, cfg.prediction, t, arrival) - active.end()).norm();
+        let arrival = active.arrival_time(progress, t);
+        let distance = (self.goal_at(tracker, goal, t, arrival) - active.end()).norm();
         if distance > tolerance {
             return Some(ReplanReason::GoalMoved { distance });
         }
@@ -79,19 +81,20 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         let here = point(&pose);
         let tolerance = goal.tolerance() * cfg.planning_tolerance_fraction;
         let mut aims: Vec<Point> = Vec::with_capacity(4);
+        let tracker = run.tracker.as_ref();
+        let predict = |at: f64| self.goal_at(tracker, goal, t, at);
         for factor in AIM_DETOURS {
             let effective = speed / (run.detour * factor);
-            aims.push(intercept(
+            aims.push(intercept_with(
                 &self.world,
-                goal,
-                cfg.prediction,
+                &predict,
                 here,
                 t,
                 effective,
                 cfg.intercept_iterations,
             ));
         }
-        aims.push(intercept(&self.world, goal, cfg.prediction, here, t, speed, 0));
+        aims.push(intercept_with(&self.world, &predict, here, t, speed, 0));
         let mut kept: Vec<Point> = Vec::with_capacity(aims.len());
         for a in aims {
             if kept.iter().all(|k| (k - a).norm() > tolerance) {
@@ -100,7 +103,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         }
         let predicted: Option<Vec<MovingObstacle>> = match cfg.prediction {
             Prediction::Exact => None,
-            p => Some(predicted_obstacles(&self.world, p, t).into_owned()),
+            p => Some(self.predictions(tracker, p, t).into_owned()),
         };
         // The predicted worlds, built on first use.
         let mut predicted_worlds: [Option<World>; 2] = [None, None];

@@ -3,11 +3,13 @@
 use ddmr_kinematics::{Plant, Pose2, Twist, validate};
 use ddmr_occupancy_grid::{Goal, Planner};
 
-use super::{Event, Navigator, Observer, RunState, StaticWorlds, finite_or_zero, point};
+use super::{Event, Navigator, Observer, RunState, StaticWorlds, finite_or_zero, point, safety};
 use crate::config::Prediction;
 use crate::error::NavError;
 use crate::follower::Follower;
-use crate::record::{NavigationRecord, Outcome, ReplanReason, TrajectorySample};
+use crate::observe::Tracker;
+use crate::record::{NavigationRecord, Outcome, ReplanReason, SafetyEvent, TrajectorySample};
+use crate::tracked::TrackedPath;
 
 impl<P: Planner, F: Follower> Navigator<P, F> {
     /// Drives from `start` to `goal`; see [`Navigator`] for the loop.
@@ -60,8 +62,16 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         if goal.is_reached(here, t0) {
             return Ok(self.finish(run, Outcome::Reached { t: t0 }, observer));
         }
+        if cfg.observes() {
+            let mut tracker = Tracker::new(&cfg);
+            tracker.observe(&self.world, goal, here, t0);
+            run.tracker = Some(tracker);
+        }
         let mut active = match self.plan(ReplanReason::Initial, start, t0, goal, &mut run, observer) {
             Ok(path) => path,
+            // From one observation the estimates are at their widest: hold
+            // the start and replan as they narrow (the path-ended trigger).
+            Err(_) if cfg.prediction == Prediction::Observed && cfg.replanning => TrackedPath::hold(start, t0)?,
             Err(error) => return Ok(self.finish(run, Outcome::NoPath { t: t0, error }, observer)),
         };
         self.follower.new_path(&active, &start, t0);
@@ -71,13 +81,31 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         let mut pose = start;
         let mut progress: f64 = 0.0;
         let mut last_plan = t0;
+        let sensing = cfg.sensing_steps();
+        let accel_limited = cfg.max_linear_accel.is_some() || cfg.max_angular_accel.is_some();
+        let mut last_twist = Twist::new(0.0, 0.0);
         for k in 0..steps {
             let t = t0 + k as f64 * dt;
+            if k > 0
+                && k % sensing == 0
+                && let Some(tracker) = run.tracker.as_mut()
+            {
+                tracker.observe(&self.world, goal, point(&pose), t);
+            }
             if cfg.replanning && k > 0 && k % monitor == 0 {
                 let here = point(&pose);
                 let reach = progress.max(active.arc_at_time(t)) + 1.0 + 2.0 * cfg.nominal_speed * cfg.monitor_period;
                 progress = active.project(here, progress, reach).max(progress);
-                if let Some(reason) = self.trigger(&active, progress, t, goal, last_plan, run.plan_radius) {
+                let hit = self.trigger(
+                    &active,
+                    progress,
+                    t,
+                    goal,
+                    last_plan,
+                    run.plan_radius,
+                    run.tracker.as_ref(),
+                );
+                if let Some(reason) = hit {
                     last_plan = t;
                     if let Ok(path) = self.plan(reason, pose, t, goal, &mut run, observer) {
                         active = path;
@@ -87,9 +115,17 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                 }
             }
             let command = self.follower.command(&active, &pose, t, dt);
-            let twist = self
-                .drive
-                .saturate_twist(Twist::new(finite_or_zero(command.v), finite_or_zero(command.omega)));
+            let wanted = Twist::new(finite_or_zero(command.v), finite_or_zero(command.omega));
+            let wanted = if accel_limited {
+                safety::limit_accel(&cfg, last_twist, wanted, dt)
+            } else {
+                wanted
+            };
+            let mut twist = self.drive.saturate_twist(wanted);
+            if cfg.safety_layer {
+                twist = self.guard(&mut run, pose, twist, last_twist, t, observer);
+            }
+            last_twist = twist;
             pose = self.drive.step(&pose, &twist, dt);
             let t1 = t0 + (k + 1) as f64 * dt;
             let here = point(&pose);
@@ -109,6 +145,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                     x: here.x,
                     y: here.y,
                     clearance,
+                    moving: twist.v != 0.0 || twist.omega != 0.0,
                 };
                 return Ok(self.finish(run, outcome, observer));
             }
@@ -118,6 +155,52 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         }
         let t_end = t0 + steps as f64 * dt;
         Ok(self.finish(run, Outcome::TimedOut { t: t_end }, observer))
+    }
+
+    /// The safety layer at time `t`: the twist to apply instead of
+    /// `twist` (braking from `last`, the twist of the previous step) when
+    /// the braking check fails, else `twist`.
+    fn guard<O: Observer + ?Sized>(
+        &self,
+        run: &mut RunState,
+        pose: Pose2,
+        twist: Twist,
+        last: Twist,
+        t: f64,
+        observer: &mut O,
+    ) -> Twist {
+        let cfg = &self.config;
+        let obstacles = self.predictions(run.tracker.as_ref(), cfg.safety_model(), t);
+        let radius = self.world.robot_radius() + cfg.safety_stop_margin;
+        match safety::check(cfg, &self.drive, pose, twist, t, &obstacles, radius) {
+            Some(reason) => {
+                let brake = self.drive.saturate_twist(safety::brake(cfg, last, cfg.dt));
+                if brake == twist {
+                    return twist;
+                }
+                if !run.braking {
+                    run.braking = true;
+                    let event = SafetyEvent {
+                        t,
+                        reason,
+                        speed: last.v,
+                        until: None,
+                    };
+                    observer.on_event(&Event::Safety(&event));
+                    run.safety.push(event);
+                }
+                brake
+            }
+            None => {
+                if run.braking {
+                    run.braking = false;
+                    if let Some(last) = run.safety.last_mut() {
+                        last.until = Some(t);
+                    }
+                }
+                twist
+            }
+        }
     }
 
     fn check_start(&self, start: Pose2, goal: &Goal, t0: f64) -> Result<(), NavError> {
@@ -137,6 +220,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
             trajectory: run.trajectory,
             plans: run.plans,
             failed_plans: run.failed,
+            safety_events: run.safety,
             planning_time: run.timing,
             traveled_length: run.traveled,
             min_clearance: run.min_clearance,

@@ -15,6 +15,12 @@ pub(super) fn serialize_display<T: std::fmt::Display, S: Serializer>(
     serializer.collect_str(value)
 }
 
+/// `true`: the default of a collision's `moving` flag in a record written
+/// without it.
+pub(super) fn yes() -> bool {
+    true
+}
+
 /// Reads a planning error written as its message.
 pub(super) fn recorded<'de, D: Deserializer<'de>>(deserializer: D) -> Result<PlanError, D::Error> {
     Ok(PlanError::Recorded {

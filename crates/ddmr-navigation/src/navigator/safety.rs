@@ -1,0 +1,101 @@
+//! The safety layer: between replans, brake when the commanded twist would
+//! run into a predicted obstacle within the stopping distance.
+//!
+//! The method is a braking check (as in Nav2's collision monitor's
+//! "approach" mode, and the braking-inevitable-collision states of Fraichard
+//! and Asama): the robot's own motion is simulated forward with the twist it
+//! is about to apply, held for the reaction time, then braked within the
+//! acceleration limits down to rest, and each simulated state is checked
+//! against the predicted obstacles at its time. It is chosen over velocity
+//! obstacles because it uses the same predicted obstacles (any shape, any
+//! motion, growing radii) and the same collision test as the rest of the
+//! navigator, needs no linearisation of the robot's arcs, and only acts
+//! when stopping is what keeps the robot clear: it never steers, so it
+//! cannot lead the robot into the static map. What it cannot prevent is an
+//! obstacle that drives into a robot at rest; such a collision is recorded
+//! as "hit while stopped".
+
+use ddmr_kinematics::{DiffDrive, Plant, Pose2, Twist};
+use ddmr_occupancy_grid::MovingObstacle;
+
+use crate::config::NavConfig;
+use crate::record::SafetyReason;
+
+/// Most states one safety check simulates; longer braking is simulated
+/// with a coarser step.
+pub const MAX_SAFETY_SAMPLES: f64 = 1e5;
+
+/// `value` moved toward `target` by at most `limit * dt` (no limit: `target`).
+fn toward(value: f64, target: f64, limit: Option<f64>, dt: f64) -> f64 {
+    match limit {
+        Some(a) => {
+            let step = a * dt;
+            if target > value {
+                target.min(value + step)
+            } else {
+                target.max(value - step)
+            }
+        }
+        None => target,
+    }
+}
+
+/// The command `wanted` within the acceleration limits from the last
+/// applied twist `last`, over one step `dt`.
+pub(super) fn limit_accel(config: &NavConfig, last: Twist, wanted: Twist, dt: f64) -> Twist {
+    Twist::new(
+        toward(last.v, wanted.v, config.max_linear_accel, dt),
+        toward(last.omega, wanted.omega, config.max_angular_accel, dt),
+    )
+}
+
+/// One braking step from `twist`: toward rest within the acceleration limits.
+pub(super) fn brake(config: &NavConfig, twist: Twist, dt: f64) -> Twist {
+    limit_accel(config, twist, Twist::new(0.0, 0.0), dt)
+}
+
+/// Whether `command` applied from `pose` at time `t` for the reaction
+/// time (at least one step `dt`), then braked to rest, keeps a disc of
+/// `radius` clear of `obstacles`: the first predicted contact if not.
+pub(super) fn check(
+    config: &NavConfig,
+    drive: &DiffDrive,
+    pose: Pose2,
+    command: Twist,
+    t: f64,
+    obstacles: &[MovingObstacle],
+    radius: f64,
+) -> Option<SafetyReason> {
+    let dt = config.dt;
+    if obstacles.is_empty() {
+        return None;
+    }
+    let hold = config.safety_reaction_time.max(dt);
+    let stop = |limit: Option<f64>, x: f64| limit.map_or(0.0, |a| x.abs() / a);
+    let braking = stop(config.max_linear_accel, command.v).max(stop(config.max_angular_accel, command.omega));
+    let total = hold + braking;
+    let h = if total / dt > MAX_SAFETY_SAMPLES {
+        total / MAX_SAFETY_SAMPLES
+    } else {
+        dt
+    };
+    let samples = (total / h).ceil().min(MAX_SAFETY_SAMPLES) as usize;
+    let mut pose = pose;
+    let mut twist = command;
+    for j in 1..=samples {
+        let elapsed = j as f64 * h;
+        if elapsed > hold + 0.5 * h {
+            twist = drive.saturate_twist(brake(config, twist, h));
+        }
+        pose = drive.step(&pose, &twist, h);
+        let at = t + elapsed;
+        let p = pose.position();
+        if let Some(obstacle) = obstacles.iter().position(|o| o.collides_with_disc(p, radius, at)) {
+            return Some(SafetyReason::PredictedHit { at, obstacle });
+        }
+        if elapsed > hold && twist.v == 0.0 && twist.omega == 0.0 {
+            break;
+        }
+    }
+    None
+}

@@ -1,0 +1,87 @@
+//! The tracker: sensing range, timeout, determinism and predictions.
+
+use super::*;
+use ddmr_occupancy_grid::{ObstacleShape, OccupancyGrid};
+
+fn world() -> World {
+    let g = OccupancyGrid::new(100, 100, 1.0, Point::origin()).unwrap();
+    // One disc moving +x at 1 m/s from (10, 10), one far away at rest.
+    let near = MovingObstacle::new(
+        ObstacleShape::disc(1.0).unwrap(),
+        Point::new(10.0, 10.0),
+        Point::new(90.0, 10.0),
+        1.0,
+    )
+    .unwrap();
+    let far = MovingObstacle::fixed(ObstacleShape::disc(1.0).unwrap(), Point::new(80.0, 80.0)).unwrap();
+    World::new(g, 0.5).unwrap().with_obstacle(near).with_obstacle(far)
+}
+
+fn goal() -> Goal {
+    Goal::moving(Point::new(50.0, 50.0), Point::new(50.0, 90.0), 0.5, 0.5).unwrap()
+}
+
+#[test]
+fn out_of_range_obstacles_are_not_predicted_and_tracks_time_out() {
+    let w = world();
+    // 20 m from the robot at (5, 10) to the far disc's surface is ~ 99 m.
+    let cfg = NavConfig::default().with_sensing_range(Some(20.0)).unwrap();
+    let mut tracker = Tracker::new(&cfg);
+    let robot = Point::new(5.0, 10.0);
+    tracker.observe(&w, &goal(), robot, 0.0);
+    assert!(tracker.tracks()[0].is_some());
+    assert!(tracker.tracks()[1].is_none());
+    let predicted = tracker.predicted_obstacles(&w, 0.0);
+    assert_eq!(predicted.len(), 1);
+    assert!((predicted[0].position_at(0.0) - Point::new(10.0, 10.0)).norm() < 1e-12);
+    // Out of range from t = 15 (the disc at x = 25 is 19 m away, at 26 m
+    // it leaves): still predicted within the timeout, then dropped.
+    let mut t = 0.0;
+    for k in 1..=300 {
+        t = f64::from(k) * 0.1;
+        tracker.observe(&w, &goal(), robot, t);
+    }
+    assert!(tracker.tracks()[0].is_none(), "{:?}", tracker.tracks()[0]);
+    assert!(tracker.predicted_obstacles(&w, t).is_empty());
+    // The goal is always seen.
+    assert!(tracker.goal_track().is_some());
+}
+
+#[test]
+fn the_estimate_predicts_the_obstacle_and_the_goal() {
+    let w = world();
+    let mut tracker = Tracker::new(&NavConfig::default());
+    for k in 0..=50 {
+        let t = f64::from(k) * 0.1;
+        tracker.observe(&w, &goal(), Point::new(5.0, 5.0), t);
+    }
+    let p = tracker.predicted_obstacles(&w, 5.0);
+    assert_eq!(p.len(), 2);
+    // At 1 m/s along +x: at (15, 10) now, (20, 10) 5 s later.
+    assert!(
+        (p[0].position_at(10.0) - Point::new(20.0, 10.0)).norm() < 1e-2,
+        "{:?}",
+        p[0].position_at(10.0)
+    );
+    assert!((p[1].position_at(10.0) - Point::new(80.0, 80.0)).norm() < 1e-2);
+    let g = tracker.predicted_goal(&goal(), 5.0, 9.0);
+    assert!((g - Point::new(50.0, 54.5)).norm() < 1e-2, "{g:?}");
+}
+
+#[test]
+fn the_same_seed_gives_the_same_estimates() {
+    let w = world();
+    let run = |seed: u64| {
+        let cfg = NavConfig::default()
+            .with_sensing_noise(0.2)
+            .unwrap()
+            .with_sensing_seed(seed);
+        let mut tracker = Tracker::new(&cfg);
+        for k in 0..20 {
+            tracker.observe(&w, &goal(), Point::new(5.0, 5.0), f64::from(k) * 0.1);
+        }
+        tracker.tracks()[0].unwrap()
+    };
+    assert_eq!(run(7), run(7));
+    assert_ne!(run(7), run(8));
+}
