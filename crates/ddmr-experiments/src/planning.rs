@@ -202,6 +202,10 @@ pub struct PlanningRun {
     pub replans: usize,
     /// Planning calls that failed.
     pub failed_plans: usize,
+    /// Interventions of the navigator's safety layer (braking); left out of
+    /// the JSON when zero.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub safety_stops: usize,
     /// Smallest gap between the robot's disc and any obstacle over the run, m.
     #[serde(with = "crate::json_float")]
     pub min_gap: f64,
@@ -359,6 +363,7 @@ fn to_run(
         planning_time_max_s: rec.planning_time.max.as_secs_f64(),
         replans: rec.replans(),
         failed_plans: rec.failed_plans,
+        safety_stops: rec.safety_events.len(),
         min_gap: rec.min_gap(),
         wall_time_s: wall,
         trajectory,
@@ -478,4 +483,9 @@ pub mod paper {
         [[51.9940, 8.677745], [46.9980, 7.898787], [41.1695, 6.901318]],
         [[76.9115, 12.08432], [70.9027, 11.95306], [66.8080, 10.62486]],
     ];
+}
+
+/// Whether a count is zero (serde's `skip_serializing_if`).
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }

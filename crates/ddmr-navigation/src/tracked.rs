@@ -24,14 +24,17 @@ use crate::error::{NavError, positive};
 ///
 /// **Plans that wait.** A planner may time its path otherwise (e.g. a
 /// safe-interval planner waits: two poses at one position with increasing
-/// times, or turns in place: one position, two headings). When a pose's
-/// time differs from `start_time + arc length / speed` by more than
-/// [`TIMING_TOLERANCE`] the path is *timed* ([`TrackedPath::is_timed`]):
-/// the reference, the arc-time conversions and the predicted-collision
-/// check follow the plan's own times, piecewise linearly between poses. A
-/// segment between two poses at one position is a wait (or a turn in
-/// place, its heading interpolated): the reference holds the position with
-/// zero speed ([`TrackedPath::is_waiting`]).
+/// times, or turns in place: one position, two headings). A path is *timed*
+/// ([`TrackedPath::is_timed`]) when one of its segments takes time without
+/// moving (a wait or a turn in place), moves in no time, or moves at a
+/// speed that differs from the nominal one by more than
+/// [`TIMING_TOLERANCE`] (relative): then the reference, the arc-time
+/// conversions and the predicted-collision check follow the plan's own
+/// times, piecewise linearly between poses, and during a wait (or a turn in
+/// place, its heading interpolated) the reference holds the position with
+/// zero speed ([`TrackedPath::is_waiting`]). Otherwise (the planners'
+/// timing by arc length at the nominal speed, along their curves or their
+/// chords) the reference moves at the nominal speed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackedPath {
     path: Path,
@@ -41,19 +44,23 @@ pub struct TrackedPath {
     timed: bool,
 }
 
-/// Largest difference, seconds per second of time (at least one second),
-/// between a pose's time and its arc-length time at the nominal speed for a
-/// path to count as uniformly timed (rounding of the planners' timing stays
-/// far below it; a wait of one simulation step far above).
-pub const TIMING_TOLERANCE: f64 = 1e-6;
+/// Largest relative difference between a segment's speed (its length over
+/// its duration) and the nominal speed for a path to count as timed at the
+/// nominal speed: 10 %, far above the difference between a curve's arc
+/// length and its chords that curve-sampling planners time by, far below a
+/// deliberate change of pace.
+pub const TIMING_TOLERANCE: f64 = 0.1;
 
-/// Whether `path`'s times are its arc lengths at `speed` from its start.
+/// Whether `path` moves at `speed` on every segment (no wait, no jump).
 fn uniformly_timed(path: &Path, speed: f64) -> bool {
-    let t0 = path.start_time();
-    path.times()
-        .iter()
-        .zip(path.arc_lengths())
-        .all(|(&t, &s)| (t - (t0 + s / speed)).abs() <= TIMING_TOLERANCE * t.abs().max(1.0))
+    let (times, arcs) = (path.times(), path.arc_lengths());
+    (1..times.len()).all(|i| {
+        let (dt, ds) = (times[i] - times[i - 1], arcs[i] - arcs[i - 1]);
+        if ds == 0.0 || dt == 0.0 {
+            return ds == dt;
+        }
+        (ds / dt - speed).abs() <= TIMING_TOLERANCE * speed
+    })
 }
 
 impl TrackedPath {

@@ -183,6 +183,80 @@ fn a_paper_world_record_round_trips() -> Result<(), Box<dyn std::error::Error>> 
     Ok(())
 }
 
+/// The sensing, safety and acceleration settings, the safety layer's
+/// events and the collision's moving flag survive JSON; a record written
+/// without the newer fields reads back with their defaults.
+#[test]
+fn sensing_and_safety_fields_round_trip() -> Result<(), Box<dyn std::error::Error>> {
+    use ddmr_navigation::{NavigationRecord, Navigator, SafetyEvent, SafetyReason};
+    let config = NavConfig::default()
+        .with_prediction(Prediction::Observed)
+        .with_sensing_period(0.2)?
+        .with_sensing_range(Some(8.0))?
+        .with_sensing_noise(0.03)?
+        .with_sensing_seed(u64::MAX)
+        .with_process_noise(0.5)?
+        .with_track_timeout(2.0)?
+        .with_growth_sigmas(3.0)?
+        .with_growth_floor(0.1)?
+        .with_safety_layer(false)
+        .with_safety_reaction_time(0.3)?
+        .with_safety_stop_margin(0.07)?
+        .with_safety_prediction(Some(Prediction::ConstantVelocity))
+        .with_max_linear_accel(Some(1.5))?
+        .with_max_angular_accel(Some(4.0))?;
+    round_trip(&config);
+    let event = SafetyEvent {
+        t: 1.5,
+        reason: SafetyReason::PredictedHit { at: 1.6, obstacle: 2 },
+        speed: 0.9,
+        until: Some(2.0),
+    };
+    round_trip(&event);
+    round_trip(&SafetyEvent { until: None, ..event });
+    let hit = Outcome::Collided {
+        t: 3.0,
+        x: 1.0,
+        y: 2.0,
+        clearance: 0.1,
+        moving: false,
+    };
+    round_trip(&hit);
+    let old: Outcome = serde_json::from_str(r#"{"Collided":{"t":3.0,"x":1.0,"y":2.0,"clearance":0.1}}"#)?;
+    assert_eq!(
+        old,
+        Outcome::Collided {
+            t: 3.0,
+            x: 1.0,
+            y: 2.0,
+            clearance: 0.1,
+            moving: true,
+        }
+    );
+    // A whole record with safety events and a hit while stopped.
+    let world = strategies::empty_world(40.0, 10.0).with_obstacle(strategies::disc(0.5, (30.0, 5.0), (0.0, 5.0), 1.0));
+    let config = NavConfig::default()
+        .with_prediction(Prediction::Static)
+        .with_replanning(false)
+        .with_safety_prediction(Some(Prediction::Observed))
+        .with_time_limit(40.0)?;
+    let mut nav =
+        Navigator::new(world, strategies::robot(), strategies::DetourPlanner::straight())?.with_config(config)?;
+    let record = nav.run(Pose2::new(2.0, 5.0, 0.0), &strategies::fixed_goal(18.0, 5.0))?;
+    assert!(!record.safety_events.is_empty());
+    assert_eq!(record.outcome.collision_kind(), Some("hit while stopped"));
+    let json = serde_json::to_string(&record)?;
+    let back: NavigationRecord = serde_json::from_str(&json)?;
+    assert_eq!(back, record);
+    // Without the newer fields: no safety events, a moving collision.
+    let mut value: serde_json::Value = serde_json::from_str(&json)?;
+    value.as_object_mut().unwrap().remove("safety_events");
+    value["outcome"]["Collided"].as_object_mut().unwrap().remove("moving");
+    let old: NavigationRecord = serde_json::from_value(value)?;
+    assert!(old.safety_events.is_empty() && old.outcome.collision_kind() == Some("robot moving"));
+    Ok(())
+}
+
 #[test]
 fn every_nav_setting_has_a_field_and_a_replayed_setter() {
     use ddmr_params::testing::{SettingCase, check_settings};
@@ -215,6 +289,28 @@ fn every_nav_setting_has_a_field_and_a_replayed_setter() {
             Some((json!(1.5), "planning_tolerance_fraction")),
         ),
         ("prediction", json!("Static"), None),
+        ("sensing_period", json!(0.2), Some((json!(0.0), "sensing_period"))),
+        ("sensing_range", json!(12.0), Some((json!(-1.0), "sensing_range"))),
+        ("sensing_noise", json!(0.1), Some((json!(-0.1), "sensing_noise"))),
+        ("sensing_seed", json!(42), None),
+        ("process_noise", json!(0.5), Some((json!(0.0), "process_noise"))),
+        ("track_timeout", json!(2.0), Some((json!(0.0), "track_timeout"))),
+        ("growth_sigmas", json!(3.0), Some((json!(-1.0), "growth_sigmas"))),
+        ("growth_floor", json!(0.1), Some((json!(-1.0), "growth_floor"))),
+        ("safety_layer", json!(false), None),
+        (
+            "safety_reaction_time",
+            json!(0.2),
+            Some((json!(-1.0), "safety_reaction_time")),
+        ),
+        (
+            "safety_stop_margin",
+            json!(0.1),
+            Some((json!(-1.0), "safety_stop_margin")),
+        ),
+        ("safety_prediction", json!("Observed"), None),
+        ("max_linear_accel", json!(1.5), Some((json!(0.0), "max_linear_accel"))),
+        ("max_angular_accel", json!(3.0), Some((json!(0.0), "max_angular_accel"))),
         (
             "plan_limits",
             json!({"max_iterations": 10, "max_wall_time": null}),
