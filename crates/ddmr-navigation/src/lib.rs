@@ -16,8 +16,21 @@
 //!   will be on arrival ([`intercept`]); a collision ends the run as
 //!   [`Outcome::Collided`];
 //! - [`NavConfig`] with [`Prediction`]: what the navigator assumes about
-//!   the obstacles' and goal's future motion (exact, constant velocity, or
-//!   frozen);
+//!   the obstacles' and goal's future motion (exact, constant velocity,
+//!   frozen, or observed: noisy, range-limited position measurements at a
+//!   sensing rate, filtered by a constant-velocity Kalman filter per
+//!   obstacle, [`Tracker`], and predicted with radii that grow with the
+//!   look-ahead time);
+//! - a safety layer (on by default): between replans, every step, the
+//!   commanded twist is checked by a braking simulation against the
+//!   current prediction, and the robot brakes (within optional acceleration
+//!   limits) when it would be hit within its stopping distance; the record
+//!   lists its interventions ([`SafetyEvent`]) and a collision says whether
+//!   the robot was moving or was hit while stopped;
+//! - plans that wait (e.g. a safe-interval planner's): a path whose times
+//!   are not its arc lengths at the nominal speed is followed on its own
+//!   times ([`TrackedPath::is_timed`]), the robot standing still during a
+//!   wait;
 //! - followers: [`ReferenceFollower`] (default: pid-control's
 //!   `TrackingController` chasing the plan's time-parameterised
 //!   [`TrackedPath`] reference) and [`PurePursuit`];

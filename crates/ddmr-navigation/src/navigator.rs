@@ -92,8 +92,10 @@ struct StaticWorlds {
 ///
 /// 1. the first plan starts at the robot's pose and the start time; if it
 ///    fails the run ends as [`Outcome::NoPath`];
-/// 2. every step the follower's twist, limited by the drive's wheels, moves
-///    the robot by its kinematics ([`Plant::step`](ddmr_kinematics::Plant::step)); the obstacles and the
+/// 2. every step the follower's twist, limited by the acceleration limits
+///    ([`NavConfig::max_linear_accel`], [`NavConfig::max_angular_accel`];
+///    none by default) and by the drive's wheels, and checked by the
+///    safety layer (below), moves the robot by its kinematics ([`Plant::step`](ddmr_kinematics::Plant::step)); the obstacles and the
 ///    goal are where their motions put them at the new time;
 /// 3. after every step the robot disc is checked against the static map and
 ///    every moving obstacle with the true radius ([`World::is_free_at`]);
@@ -112,6 +114,26 @@ struct StaticWorlds {
 ///    tolerance from the plan's end, or (d) the plan ended
 ///    [`PATH_END_GRACE`] seconds ago without reaching the goal. A failed
 ///    replan keeps the current plan.
+///
+/// Under [`Prediction::Observed`](crate::Prediction::Observed) the
+/// navigator observes the obstacles and the goal every sensing period from
+/// the start time on ([`Tracker`](crate::Tracker)) and plans, monitors and
+/// aims with the estimates; a first plan that fails (from one observation
+/// the estimates are at their widest) holds the robot at its start until a
+/// replan succeeds.
+///
+/// **The safety layer** ([`NavConfig::safety_layer`], on by default) runs
+/// every step: it simulates the twist about to be applied, held for the
+/// reaction time (at least one step) and then braked to rest within the
+/// acceleration limits (at once without them), against the obstacles as
+/// the safety prediction sees them now ([`NavConfig::safety_prediction`]),
+/// with the true robot radius plus [`NavConfig::safety_stop_margin`]. If a
+/// simulated state touches an obstacle, the robot brakes instead (from the
+/// last applied twist, within the limits), until the check passes again;
+/// each such intervention is a [`SafetyEvent`](crate::SafetyEvent) in the
+/// record. It never steers, and an obstacle that drives into the stopped
+/// robot is recorded as a collision "hit while stopped". Off, or when it
+/// never acts, the run is the same as without it, bit for bit.
 ///
 /// Planning takes no simulated time (its wall time is recorded). Plans are
 /// made for a robot of radius `robot radius + safety margin`; when the

@@ -28,7 +28,7 @@ use crate::error::{NavError, positive};
 /// ([`TrackedPath::is_timed`]) when one of its segments takes time without
 /// moving (a wait or a turn in place), moves in no time, or moves at a
 /// speed that differs from the nominal one by more than
-/// [`TIMING_TOLERANCE`] (relative): then the reference, the arc-time
+/// [`TIMING_TOLERANCE`] (relative; beyond the clock's rounding): then the reference, the arc-time
 /// conversions and the predicted-collision check follow the plan's own
 /// times, piecewise linearly between poses, and during a wait (or a turn in
 /// place, its heading interpolated) the reference holds the position with
@@ -51,15 +51,16 @@ pub struct TrackedPath {
 /// deliberate change of pace.
 pub const TIMING_TOLERANCE: f64 = 0.1;
 
-/// Whether `path` moves at `speed` on every segment (no wait, no jump).
+/// Whether `path` moves at `speed` on every segment (no wait, no jump):
+/// each segment's duration times the speed is its length within
+/// [`TIMING_TOLERANCE`] of it, plus a rounding allowance of a nanosecond
+/// per second of clock (at least one nanosecond).
 fn uniformly_timed(path: &Path, speed: f64) -> bool {
     let (times, arcs) = (path.times(), path.arc_lengths());
     (1..times.len()).all(|i| {
         let (dt, ds) = (times[i] - times[i - 1], arcs[i] - arcs[i - 1]);
-        if ds == 0.0 || dt == 0.0 {
-            return ds == dt;
-        }
-        (ds / dt - speed).abs() <= TIMING_TOLERANCE * speed
+        let rounding = 1e-9 * times[i].abs().max(1.0) * speed;
+        (dt * speed - ds).abs() <= TIMING_TOLERANCE * ds + rounding
     })
 }
 
