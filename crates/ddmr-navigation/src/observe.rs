@@ -158,7 +158,7 @@ impl Tracker {
         let motion = extrapolate(at.position(), (v.x, v.y), now)?;
         let predicted = MovingObstacle::with_motion(o.shape().clone(), motion).with_orientation(o.orientation())?;
         let rate = self.sigmas * libm::sqrt(vv) + self.floor;
-        if !(rate > 1e-12) {
+        if rate.is_nan() || rate <= 1e-12 {
             return Ok(predicted);
         }
         // Dilated by k σp at `now`: the growth started k σp / rate earlier.

@@ -104,7 +104,7 @@ impl TrackedPath {
     fn timed_segment(&self, t: f64) -> Option<(usize, f64)> {
         let times = self.path.times();
         let n = times.len();
-        if n < 2 || !(t > times[0]) || t >= times[n - 1] {
+        if n < 2 || t.is_nan() || t <= times[0] || t >= times[n - 1] {
             return None;
         }
         // The last i with times[i] <= t (t < times[n - 1], so i < n - 1).

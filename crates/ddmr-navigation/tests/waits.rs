@@ -65,7 +65,7 @@ fn the_predicted_collision_check_uses_the_plans_times() {
     // A disc (radius 0.3) resting 0.6 m north of the wait point, checked
     // with a robot radius of 0.35: in contact only near the wait point.
     let resting = disc(0.3, (7.0, 5.6), (7.0, 5.6), 1.0);
-    let hit = predicted_collision(&p, 0.0, 0.0, 0.35, &[resting.clone()], 20.0, 0.1).unwrap();
+    let hit = predicted_collision(&p, 0.0, 0.0, 0.35, std::slice::from_ref(&resting), 20.0, 0.1).unwrap();
     // Contact within 0.65 m of (7, 5.6): from x = 6.75 (t = 4.75), the
     // first checked time (0.1 s apart) after that is 4.8.
     let at = hit.expect("the wait is next to the disc");

@@ -11,7 +11,6 @@ use super::{
 };
 use crate::config::Prediction;
 use crate::follower::Follower;
-use crate::observe::Tracker;
 use crate::predict::intercept_with;
 use crate::record::{PlanRecord, ReplanReason};
 use crate::tracked::TrackedPath;
@@ -25,9 +24,9 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         t: f64,
         goal: &Goal,
         last_plan: f64,
-        plan_radius: f64,
-        tracker: Option<&Tracker>,
+        run: &RunState,
     ) -> Option<ReplanReason> {
+        let (plan_radius, tracker) = (run.plan_radius, run.tracker.as_ref());
         let cfg = &self.config;
         let since = t - last_plan;
         // The slack absorbs the rounding of t = t0 + k dt.

@@ -96,15 +96,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                 let here = point(&pose);
                 let reach = progress.max(active.arc_at_time(t)) + 1.0 + 2.0 * cfg.nominal_speed * cfg.monitor_period;
                 progress = active.project(here, progress, reach).max(progress);
-                let hit = self.trigger(
-                    &active,
-                    progress,
-                    t,
-                    goal,
-                    last_plan,
-                    run.plan_radius,
-                    run.tracker.as_ref(),
-                );
+                let hit = self.trigger(&active, progress, t, goal, last_plan, &run);
                 if let Some(reason) = hit {
                     last_plan = t;
                     if let Ok(path) = self.plan(reason, pose, t, goal, &mut run, observer) {

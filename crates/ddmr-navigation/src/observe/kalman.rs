@@ -82,7 +82,7 @@ impl Track {
     #[must_use]
     pub fn predicted(&self, t: f64, q: f64) -> Self {
         let dt = t - self.t;
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             return *self;
         }
         let [pp, pv, vv] = self.cov;
