@@ -16,8 +16,21 @@
 //!   will be on arrival ([`intercept`]); a collision ends the run as
 //!   [`Outcome::Collided`];
 //! - [`NavConfig`] with [`Prediction`]: what the navigator assumes about
-//!   the obstacles' and goal's future motion (exact, constant velocity, or
-//!   frozen);
+//!   the obstacles' and goal's future motion (exact, constant velocity,
+//!   frozen, or observed: noisy, range-limited position measurements at a
+//!   sensing rate, filtered by a constant-velocity Kalman filter per
+//!   obstacle, [`Tracker`], and predicted with radii that grow with the
+//!   look-ahead time);
+//! - a safety layer (on by default): between replans, every step, the
+//!   commanded twist is checked by a braking simulation against the
+//!   current prediction, and the robot brakes (within optional acceleration
+//!   limits) when it would be hit within its stopping distance; the record
+//!   lists its interventions ([`SafetyEvent`]) and a collision says whether
+//!   the robot was moving or was hit while stopped;
+//! - plans that wait (e.g. a safe-interval planner's): a path whose times
+//!   are not its arc lengths at the nominal speed is followed on its own
+//!   times ([`TrackedPath::is_timed`]), the robot standing still during a
+//!   wait;
 //! - followers: [`ReferenceFollower`] (default: pid-control's
 //!   `TrackingController` chasing the plan's time-parameterised
 //!   [`TrackedPath`] reference) and [`PurePursuit`];
@@ -85,6 +98,7 @@ mod config;
 mod error;
 mod follower;
 mod navigator;
+mod observe;
 mod predict;
 mod record;
 mod registry;
@@ -93,8 +107,13 @@ mod tracked;
 pub use config::{NavConfig, Prediction};
 pub use error::NavError;
 pub use follower::{Follower, PurePursuit, ReferenceFollower};
-pub use navigator::{Event, MAX_CHECKS, MAX_STEPS, Navigator, Observer, PATH_END_GRACE, predicted_collision};
+pub use navigator::{
+    Event, MAX_CHECKS, MAX_SAFETY_SAMPLES, MAX_STEPS, Navigator, Observer, PATH_END_GRACE, predicted_collision,
+};
+pub use observe::{Estimate, INITIAL_VELOCITY_STD, MIN_MEASUREMENT_STD, Tracker};
 pub use predict::{MAX_INTERCEPT_ITERATIONS, intercept, predicted_goal, predicted_obstacles};
-pub use record::{NavigationRecord, Outcome, PlanRecord, PlanningTime, ReplanReason, TrajectorySample};
+pub use record::{
+    NavigationRecord, Outcome, PlanRecord, PlanningTime, ReplanReason, SafetyEvent, SafetyReason, TrajectorySample,
+};
 pub use registry::{BuildFollower, FOLLOWERS, FollowerEntry, PID, PURE_PURSUIT, find_follower};
-pub use tracked::TrackedPath;
+pub use tracked::{TIMING_TOLERANCE, TrackedPath};

@@ -5,16 +5,24 @@ use ddmr_kinematics::{DiffDrive, Pose2};
 use ddmr_occupancy_grid::{PlanError, Planner, Point, World};
 use ddmr_pid_control::check_time_interval;
 
-use crate::config::NavConfig;
+use std::borrow::Cow;
+
+use ddmr_occupancy_grid::{Goal, MovingObstacle};
+
+use crate::config::{NavConfig, Prediction};
 use crate::error::NavError;
 use crate::follower::{Follower, ReferenceFollower};
-use crate::record::{Outcome, PlanRecord, PlanningTime, ReplanReason, TrajectorySample};
+use crate::observe::Tracker;
+use crate::predict::{predicted_goal, predicted_obstacles};
+use crate::record::{Outcome, PlanRecord, PlanningTime, ReplanReason, SafetyEvent, TrajectorySample};
 
 mod collision;
 mod replan;
 mod run;
+mod safety;
 
 pub use collision::{MAX_CHECKS, predicted_collision};
+pub use safety::MAX_SAFETY_SAMPLES;
 
 /// Seconds after the reference reached the end of its plan, with the goal
 /// not reached, before the navigator replans ([`ReplanReason::PathEnded`]).
@@ -42,6 +50,8 @@ pub enum Event<'a> {
         /// The planner's error.
         error: &'a PlanError,
     },
+    /// The safety layer started braking (the event's `until` is still `None`).
+    Safety(&'a SafetyEvent),
     /// One simulation step ended (also sent once for the start state).
     Step(&'a TrajectorySample),
     /// The run ended.
@@ -82,8 +92,10 @@ struct StaticWorlds {
 ///
 /// 1. the first plan starts at the robot's pose and the start time; if it
 ///    fails the run ends as [`Outcome::NoPath`];
-/// 2. every step the follower's twist, limited by the drive's wheels, moves
-///    the robot by its kinematics ([`Plant::step`](ddmr_kinematics::Plant::step)); the obstacles and the
+/// 2. every step the follower's twist, limited by the acceleration limits
+///    ([`NavConfig::max_linear_accel`], [`NavConfig::max_angular_accel`];
+///    none by default) and by the drive's wheels, and checked by the
+///    safety layer (below), moves the robot by its kinematics ([`Plant::step`](ddmr_kinematics::Plant::step)); the obstacles and the
 ///    goal are where their motions put them at the new time;
 /// 3. after every step the robot disc is checked against the static map and
 ///    every moving obstacle with the true radius ([`World::is_free_at`]);
@@ -102,6 +114,26 @@ struct StaticWorlds {
 ///    tolerance from the plan's end, or (d) the plan ended
 ///    [`PATH_END_GRACE`] seconds ago without reaching the goal. A failed
 ///    replan keeps the current plan.
+///
+/// Under [`Prediction::Observed`](crate::Prediction::Observed) the
+/// navigator observes the obstacles and the goal every sensing period from
+/// the start time on ([`Tracker`](crate::Tracker)) and plans, monitors and
+/// aims with the estimates; a first plan that fails (from one observation
+/// the estimates are at their widest) holds the robot at its start until a
+/// replan succeeds.
+///
+/// **The safety layer** ([`NavConfig::safety_layer`], on by default) runs
+/// every step: it simulates the twist about to be applied, held for the
+/// reaction time (at least one step) and then braked to rest within the
+/// acceleration limits (at once without them), against the obstacles as
+/// the safety prediction sees them now ([`NavConfig::safety_prediction`]),
+/// with the true robot radius plus [`NavConfig::safety_stop_margin`]. If a
+/// simulated state touches an obstacle, the robot brakes instead (from the
+/// last applied twist, within the limits), until the check passes again;
+/// each such intervention is a [`SafetyEvent`](crate::SafetyEvent) in the
+/// record. It never steers, and an obstacle that drives into the stopped
+/// robot is recorded as a collision "hit while stopped". Off, or when it
+/// never acts, the run is the same as without it, bit for bit.
 ///
 /// Planning takes no simulated time (its wall time is recorded). Plans are
 /// made for a robot of radius `robot radius + safety margin`; when the
@@ -257,6 +289,12 @@ struct RunState {
     detour: f64,
     /// Robot radius the current plan was made with.
     plan_radius: f64,
+    /// The observations' estimates (under `Prediction::Observed`).
+    tracker: Option<Tracker>,
+    /// The safety layer's interventions.
+    safety: Vec<SafetyEvent>,
+    /// Whether the safety layer is braking.
+    braking: bool,
 }
 
 impl RunState {
@@ -270,6 +308,9 @@ impl RunState {
             min_clearance: f64::INFINITY,
             detour: 1.0,
             plan_radius,
+            tracker: None,
+            safety: Vec::new(),
+            braking: false,
         }
     }
 
@@ -280,6 +321,25 @@ impl RunState {
         self.min_clearance = self.min_clearance.min(sample.clearance);
         observer.on_event(&Event::Step(&sample));
         self.trajectory.push(sample);
+    }
+}
+
+impl<P, F> Navigator<P, F> {
+    /// The obstacles as `model` predicts them from time `now` (the run's
+    /// estimates under [`Prediction::Observed`]).
+    fn predictions(&self, tracker: Option<&Tracker>, model: Prediction, now: f64) -> Cow<'_, [MovingObstacle]> {
+        match (model, tracker) {
+            (Prediction::Observed, Some(tracker)) => Cow::Owned(tracker.predicted_obstacles(&self.world, now)),
+            _ => predicted_obstacles(&self.world, model, now),
+        }
+    }
+
+    /// Where the planning prediction expects `goal` at time `t`, seen from `now`.
+    fn goal_at(&self, tracker: Option<&Tracker>, goal: &Goal, now: f64, t: f64) -> Point {
+        match (self.config.prediction, tracker) {
+            (Prediction::Observed, Some(tracker)) => tracker.predicted_goal(goal, now, t),
+            (model, _) => predicted_goal(goal, model, now, t),
+        }
     }
 }
 

@@ -288,7 +288,7 @@ fn arena_grid(a: &Arena) -> Result<OccupancyGrid, ScenarioError> {
             "the arena's width and height are in metres, greater than zero",
         )?;
         let n = (side / res).ceil();
-        if !(n <= MAX_ARENA_CELLS_PER_SIDE) {
+        if n.is_nan() || n > MAX_ARENA_CELLS_PER_SIDE {
             return Err(ParamError::new(
                 "arena.size",
                 side,
