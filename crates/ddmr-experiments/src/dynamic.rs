@@ -55,8 +55,27 @@ pub const FROZEN: PredictionSetup = PredictionSetup {
     apply: |c| Ok(c.with_prediction(Prediction::Static)),
 };
 
+/// Positions seen every 0.1 s without noise or range limit, velocities
+/// estimated by the navigator's Kalman filter.
+pub const OBSERVED: PredictionSetup = PredictionSetup {
+    id: "observed",
+    label: "observed",
+    apply: |c| c.with_prediction(Prediction::Observed).with_sensing_period(0.1),
+};
+
+/// As [`OBSERVED`] with Gaussian position noise of 0.1 m per axis (seeded).
+pub const OBSERVED_NOISY: PredictionSetup = PredictionSetup {
+    id: "observed_noisy",
+    label: "observed, 0.1 m noise",
+    apply: |c| {
+        c.with_prediction(Prediction::Observed)
+            .with_sensing_period(0.1)?
+            .with_sensing_noise(0.1)
+    },
+};
+
 /// Every prediction set-up, in table order.
-pub const PREDICTIONS: &[PredictionSetup] = &[ORACLE, CONSTANT_VELOCITY, FROZEN];
+pub const PREDICTIONS: &[PredictionSetup] = &[ORACLE, OBSERVED, OBSERVED_NOISY, CONSTANT_VELOCITY, FROZEN];
 
 /// The prediction set-up registered as `id`.
 pub fn find_prediction(id: &str) -> Option<&'static PredictionSetup> {
@@ -88,6 +107,10 @@ pub struct DynamicSetup {
     pub rrt_star_iterations: usize,
     /// Validation distance of the sampling planners, m.
     pub validation_distance: f64,
+    /// Linear acceleration limit, m/s² (Nav2's DWB default `acc_lim_x`, 2.5).
+    pub max_linear_accel: f64,
+    /// Angular acceleration limit, rad/s² (Nav2's DWB default `acc_lim_theta`, 3.2).
+    pub max_angular_accel: f64,
 }
 
 impl DynamicSetup {
@@ -106,13 +129,24 @@ impl DynamicSetup {
             replan_period: 1.0,
             rrt_star_iterations: 2000,
             validation_distance: 0.05,
+            max_linear_accel: 2.5,
+            max_angular_accel: 3.2,
         }
     }
 
-    /// The CI set-up: two worlds per difficulty, the same grid of pairs.
+    /// The CI set-up: one world per difficulty, Hybrid A* and k-nearest
+    /// RRT* (plus SIPP when registered) behind both followers, the oracle
+    /// and the observed prediction.
     pub fn quick() -> Self {
+        let planners = ["HybridAStar", "RrtStarKNearest", "Sipp"]
+            .into_iter()
+            .filter(|id| ddmr_planners::find(id).is_some())
+            .map(str::to_owned)
+            .collect();
         Self {
-            worlds_per_difficulty: 2,
+            worlds_per_difficulty: 1,
+            planners,
+            predictions: vec![ORACLE.id.to_owned(), OBSERVED.id.to_owned()],
             ..Self::full()
         }
     }
@@ -126,7 +160,9 @@ impl DynamicSetup {
             .with_time_limit(time_limit)?
             .with_nominal_speed(self.nominal_speed)?
             .with_replan_period(Some(self.replan_period))?
-            .with_min_replan_interval(0.2)?)
+            .with_min_replan_interval(0.2)?
+            .with_max_linear_accel(Some(self.max_linear_accel))?
+            .with_max_angular_accel(Some(self.max_angular_accel))?)
     }
 
     /// The planners' settings.
@@ -225,6 +261,10 @@ pub struct DynamicRun {
     pub prediction: String,
     /// `"reached"`, `"collided"`, `"timed out"` or `"no path"`.
     pub outcome: String,
+    /// For a collision, `"robot moving"` or `"hit while stopped"`.
+    pub collision: Option<String>,
+    /// Times the safety layer braked.
+    pub safety_stops: usize,
     /// Simulated time the run ended, s.
     pub t_end: f64,
     /// Time to the goal, s (reached runs).
@@ -269,6 +309,8 @@ fn to_run(
         follower: follower.to_owned(),
         prediction: prediction.to_owned(),
         outcome: outcome.to_owned(),
+        collision: rec.outcome.collision_kind().map(str::to_owned),
+        safety_stops: rec.safety_events.len(),
         t_end: rec.outcome.time(),
         time_to_goal: rec.time_to_goal(),
         replans: rec.replans(),

@@ -400,6 +400,30 @@ ddmr_params::settings! {
             get "Whether the safety layer is on.";
             set with_safety_layer(on);
         }
+        /// How far ahead the safety layer looks when it evades, seconds
+        /// (default 3 s; `None`: it only brakes). When braking along the
+        /// commanded course would not keep the robot clear, the layer tries a
+        /// fan of twists within the drive's and the acceleration limits,
+        /// simulates each this long against the prediction and the static
+        /// map, and applies the one that stays clear longest (among those
+        /// clear equally long, the widest gap less a penalty for straying
+        /// from the command).
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a horizon that is not positive and finite
+        /// or above 60 s.
+        safety_evasion_horizon: Option<f64> = Some(NavConfig::DEFAULT_SAFETY_EVASION_HORIZON) => {
+            get "The safety layer's evasion horizon, seconds (`None`: brake only).";
+            set with_safety_evasion_horizon(horizon) = optional(horizon, |v| {
+                validate::in_range(
+                    "safety_evasion_horizon",
+                    v,
+                    f64::MIN_POSITIVE,
+                    60.0,
+                    "the evasion horizon is in seconds, in (0, 60], e.g. 2; or None to brake only",
+                )
+            });
+        }
         /// The safety layer's reaction time, seconds (default 0.1 s): the
         /// commanded twist is assumed to act this long before braking starts.
         ///
@@ -491,6 +515,8 @@ impl NavConfig {
     pub const DEFAULT_MONITOR_PERIOD: f64 = 0.1;
     /// Default shortest time between two plans, seconds.
     pub const DEFAULT_MIN_REPLAN_INTERVAL: f64 = 0.5;
+    /// Default horizon of the safety layer's evasion, seconds.
+    pub const DEFAULT_SAFETY_EVASION_HORIZON: f64 = 3.0;
     /// Default safety margin added to the robot radius when planning, metres.
     pub const DEFAULT_SAFETY_MARGIN: f64 = 0.3;
     /// Default spacing of the states checked along the remaining path, metres.

@@ -17,6 +17,7 @@ use crate::predict::{predicted_goal, predicted_obstacles};
 use crate::record::{Outcome, PlanRecord, PlanningTime, ReplanReason, SafetyEvent, TrajectorySample};
 
 mod collision;
+mod evasion;
 mod replan;
 mod run;
 mod safety;

@@ -142,6 +142,12 @@ pub enum SafetyReason {
         /// Index of the obstacle in the predicted obstacles.
         obstacle: usize,
     },
+    /// The same course was predicted to bring the robot (its true radius)
+    /// into the static map, or off it, at time `at`.
+    StaticMap {
+        /// Predicted time of contact, seconds.
+        at: f64,
+    },
 }
 
 /// One intervention of the safety layer: from `t` it replaced the

@@ -102,9 +102,10 @@ fn reversing_obstacle_is_avoided_only_with_replanning() {
     };
     let start = Pose2::new(2.0, 5.0, 0.0);
     let goal = fixed_goal(18.0, 5.0);
+    // Without replanning (and without the safety layer, which would evade).
     let mut off = Navigator::new(world(), robot(), DetourPlanner::new())
         .unwrap()
-        .with_config(cv_config(false))
+        .with_config(cv_config(false).with_safety_layer(false))
         .unwrap();
     let off = off.run(start, &goal).unwrap();
     assert!(off.outcome.is_collided(), "{:?}", off.outcome);
@@ -201,7 +202,11 @@ fn collision_with_a_wall_is_reported() {
     grid.fill_rect(Point::new(10.0, 0.0), Point::new(10.5, 10.0), true)
         .unwrap();
     let world = ddmr_occupancy_grid::World::new(grid, 0.2).unwrap();
-    let mut nav = Navigator::new(world.clone(), robot(), BlindPlanner).unwrap();
+    // The safety layer, which would stop short of the wall, off.
+    let mut nav = Navigator::new(world.clone(), robot(), BlindPlanner)
+        .unwrap()
+        .with_config(NavConfig::default().with_safety_layer(false))
+        .unwrap();
     let record = nav.run(Pose2::new(2.0, 5.0, 0.0), &fixed_goal(18.0, 5.0)).unwrap();
     match record.outcome {
         Outcome::Collided { x, clearance, .. } => {
@@ -219,14 +224,25 @@ fn collision_with_a_wall_is_reported() {
     );
     assert!(!world.is_free_at(Point::new(last.pose.x, last.pose.y), last.t));
     assert!(record.min_gap() <= 0.0);
+    // With the layer the blind robot stops short of the wall instead.
+    let mut nav = Navigator::new(world.clone(), robot(), BlindPlanner).unwrap();
+    let record = nav.run(Pose2::new(2.0, 5.0, 0.0), &fixed_goal(18.0, 5.0)).unwrap();
+    assert!(!record.outcome.is_collided(), "{:?}", record.outcome);
+    assert!(
+        record
+            .safety_events
+            .iter()
+            .any(|e| matches!(e.reason, ddmr_navigation::SafetyReason::StaticMap { .. }))
+    );
 }
 
 #[test]
 fn collision_with_a_moving_obstacle_is_reported() {
     // The blind planner drives straight into a disc that crosses the line.
     let world = empty_world(20.0, 10.0).with_obstacle(disc(1.0, (10.0, 0.0), (10.0, 10.0), 0.625));
-    let config = NavConfig::default().with_replanning(false);
-    let mut nav = Navigator::new(world, robot(), BlindPlanner)
+    // The safety layer off: it would evade the disc.
+    let config = NavConfig::default().with_replanning(false).with_safety_layer(false);
+    let mut nav = Navigator::new(world.clone(), robot(), BlindPlanner)
         .unwrap()
         .with_config(config)
         .unwrap();
@@ -238,6 +254,16 @@ fn collision_with_a_moving_obstacle_is_reported() {
     let d = libm::hypot(x - 10.0, y - 0.625 * t);
     assert!(d - 1.0 <= 0.2 + 1e-9, "distance to the disc {d}");
     assert_abs_diff_eq!(clearance, d - 1.0, epsilon = 1e-9);
+    // With the layer (braking and evasion), the same blind run is clear.
+    let config = NavConfig::default().with_replanning(false);
+    let mut nav = Navigator::new(world, robot(), BlindPlanner)
+        .unwrap()
+        .with_config(config)
+        .unwrap();
+    let record = nav.run(Pose2::new(2.0, 5.0, 0.0), &fixed_goal(18.0, 5.0)).unwrap();
+    assert!(!record.outcome.is_collided(), "{:?}", record.outcome);
+    assert!(!record.safety_events.is_empty());
+    assert!(record.min_gap() > 0.0);
 }
 
 #[test]

@@ -53,14 +53,24 @@ fn head_on_without_the_safety_layer_the_robot_collides_moving() {
 }
 
 #[test]
-fn head_on_the_safety_layer_stops_and_is_hit_while_stopped() {
+fn head_on_the_safety_layer_brakes_and_evades() {
     for observed in [true, false] {
         let model = if observed {
             Prediction::Observed
         } else {
             Prediction::ConstantVelocity
         };
+        // Evading, the robot leaves the disc's line and is never hit.
         let config = static_planning().with_safety_prediction(Some(model));
+        let rec = head_on(config).run(START, &fixed_goal(18.0, 5.0)).unwrap();
+        assert!(!rec.outcome.is_collided(), "{model:?}: {:?}", rec.outcome);
+        assert!(!rec.safety_events.is_empty(), "{model:?}");
+        assert!(rec.min_gap() > 0.0, "{model:?}: {}", rec.min_gap());
+        // Braking only, it stops, and the disc drives into it.
+        let config = static_planning()
+            .with_safety_prediction(Some(model))
+            .with_safety_evasion_horizon(None)
+            .unwrap();
         let mut events = 0;
         let rec = head_on(config)
             .run_observed(START, &fixed_goal(18.0, 5.0), &mut |e: &Event<'_>| {
@@ -104,9 +114,30 @@ fn head_on_the_safety_layer_stops_and_is_hit_while_stopped() {
 }
 
 #[test]
+fn evasion_keeps_the_acceleration_limits() {
+    let config = static_planning()
+        .with_safety_prediction(Some(Prediction::Observed))
+        .with_max_linear_accel(Some(2.0))
+        .unwrap()
+        .with_max_angular_accel(Some(20.0))
+        .unwrap();
+    let rec = head_on(config).run(START, &fixed_goal(18.0, 5.0)).unwrap();
+    assert!(!rec.safety_events.is_empty());
+    for w in rec.trajectory.windows(2) {
+        let dv = (w[1].twist.v - w[0].twist.v).abs();
+        assert!(dv <= 2.0 * 0.01 + 1e-9, "{:?} -> {:?}", w[0], w[1]);
+        let dw = (w[1].twist.omega - w[0].twist.omega).abs();
+        assert!(dw <= 20.0 * 0.01 + 1e-9, "{:?} -> {:?}", w[0], w[1]);
+    }
+    assert!(!rec.outcome.is_collided(), "{:?}", rec.outcome);
+}
+
+#[test]
 fn with_acceleration_limits_the_robot_brakes_earlier_within_them() {
     let config = static_planning()
         .with_safety_prediction(Some(Prediction::Observed))
+        .with_safety_evasion_horizon(None)
+        .unwrap()
         .with_max_linear_accel(Some(2.0))
         .unwrap()
         .with_max_angular_accel(Some(20.0))

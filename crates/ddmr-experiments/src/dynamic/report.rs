@@ -237,6 +237,8 @@ mod tests {
             follower: "pid".into(),
             prediction: "oracle".into(),
             outcome: outcome.into(),
+            collision: None,
+            safety_stops: 0,
             t_end: t,
             time_to_goal: (outcome == "reached").then_some(t),
             replans: 0,

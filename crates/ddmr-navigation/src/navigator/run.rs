@@ -3,7 +3,7 @@
 use ddmr_kinematics::{Plant, Pose2, Twist, validate};
 use ddmr_occupancy_grid::{Goal, Planner};
 
-use super::{Event, Navigator, Observer, RunState, StaticWorlds, finite_or_zero, point, safety};
+use super::{Event, Navigator, Observer, RunState, StaticWorlds, evasion, finite_or_zero, point, safety};
 use crate::config::Prediction;
 use crate::error::NavError;
 use crate::follower::Follower;
@@ -164,10 +164,25 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         let cfg = &self.config;
         let obstacles = self.predictions(run.tracker.as_ref(), cfg.safety_model(), t);
         let radius = self.world.robot_radius() + cfg.safety_stop_margin;
-        match safety::check(cfg, &self.drive, pose, twist, t, &obstacles, radius) {
+        match safety::check(cfg, &self.drive, &self.world, pose, twist, t, &obstacles, radius) {
             Some(reason) => {
                 let brake = self.drive.saturate_twist(safety::brake(cfg, last, cfg.dt));
-                if brake == twist {
+                let evasion = cfg.safety_evasion_horizon.and_then(|horizon| {
+                    evasion::evade(
+                        cfg,
+                        &self.drive,
+                        &self.world,
+                        pose,
+                        last,
+                        twist,
+                        t,
+                        &obstacles,
+                        radius,
+                        horizon,
+                    )
+                });
+                let applied = evasion.map_or(brake, |e| e.twist);
+                if applied == twist {
                     return twist;
                 }
                 if !run.braking {
@@ -181,7 +196,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                     observer.on_event(&Event::Safety(&event));
                     run.safety.push(event);
                 }
-                brake
+                applied
             }
             None => {
                 if run.braking {

@@ -16,7 +16,7 @@
 //! as "hit while stopped".
 
 use ddmr_kinematics::{DiffDrive, Plant, Pose2, Twist};
-use ddmr_occupancy_grid::MovingObstacle;
+use ddmr_occupancy_grid::{MovingObstacle, World};
 
 use crate::config::NavConfig;
 use crate::record::SafetyReason;
@@ -55,11 +55,15 @@ pub(super) fn brake(config: &NavConfig, twist: Twist, dt: f64) -> Twist {
 }
 
 /// Whether `command` applied from `pose` at time `t` for the reaction
-/// time (at least one step `dt`), then braked to rest, keeps a disc of
-/// `radius` clear of `obstacles`: the first predicted contact if not.
+/// time (at least one step `dt`), then braked to rest (and, with evasion
+/// on, kept at rest until the evasion horizon), keeps a disc of `radius`
+/// clear of `obstacles` (and, with evasion on, the true robot clear of the
+/// static map): the first predicted contact if not.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn check(
     config: &NavConfig,
     drive: &DiffDrive,
+    world: &World,
     pose: Pose2,
     command: Twist,
     t: f64,
@@ -67,13 +71,20 @@ pub(super) fn check(
     radius: f64,
 ) -> Option<SafetyReason> {
     let dt = config.dt;
-    if obstacles.is_empty() {
+    // Without evasion the layer only brakes for moving obstacles; with it,
+    // the static map counts too, as the evasion may have left the plan.
+    let evading = config.safety_evasion_horizon.is_some();
+    if obstacles.is_empty() && !evading {
         return None;
     }
     let hold = config.safety_reaction_time.max(dt);
     let stop = |limit: Option<f64>, x: f64| limit.map_or(0.0, |a| x.abs() / a);
     let braking = stop(config.max_linear_accel, command.v).max(stop(config.max_angular_accel, command.omega));
-    let total = hold + braking;
+    // With evasion on, the course (command, braking, then rest) is checked
+    // over the evasion horizon at least, so an obstacle heading for the
+    // robot at rest is seen while there is still time to get out of its way.
+    let window = config.safety_evasion_horizon.unwrap_or(0.0);
+    let total = (hold + braking).max(window);
     let h = if total / dt > MAX_SAFETY_SAMPLES {
         total / MAX_SAFETY_SAMPLES
     } else {
@@ -93,7 +104,10 @@ pub(super) fn check(
         if let Some(obstacle) = obstacles.iter().position(|o| o.collides_with_disc(p, radius, at)) {
             return Some(SafetyReason::PredictedHit { at, obstacle });
         }
-        if elapsed > hold && twist.v == 0.0 && twist.omega == 0.0 {
+        if evading && !world.is_free_static(p) {
+            return Some(SafetyReason::StaticMap { at });
+        }
+        if elapsed > hold && elapsed >= window && twist.v == 0.0 && twist.omega == 0.0 {
             break;
         }
     }
