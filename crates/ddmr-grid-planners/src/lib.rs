@@ -49,9 +49,11 @@ mod config;
 mod grid_astar;
 mod line_of_sight;
 mod registry;
+mod sipp;
 mod theta_star;
 
 pub use config::GridSearchConfig;
 pub use grid_astar::GridAStar;
-pub use registry::{GRID_ASTAR, PLANNERS, THETA_STAR};
+pub use registry::{GRID_ASTAR, PLANNERS, SIPP, THETA_STAR};
+pub use sipp::{Sipp, SippConfig};
 pub use theta_star::ThetaStar;

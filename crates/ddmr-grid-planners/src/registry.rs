@@ -2,7 +2,7 @@
 
 use ddmr_occupancy_grid::PlannerEntry;
 
-use crate::{GridAStar, GridSearchConfig, ThetaStar};
+use crate::{GridAStar, GridSearchConfig, Sipp, SippConfig, ThetaStar};
 
 /// [`GridAStar`]'s entry: the settings' validation distance spaces its
 /// checks against moving obstacles; the connection distance is not used.
@@ -19,8 +19,12 @@ pub const THETA_STAR: PlannerEntry = PlannerEntry::new("ThetaStar", "Theta*", |s
     )))
 });
 
-/// This crate's planners: [`GRID_ASTAR`] and [`THETA_STAR`].
-pub const PLANNERS: &[PlannerEntry] = &[GRID_ASTAR, THETA_STAR];
+/// [`Sipp`]'s entry, with the default [`SippConfig`] (the settings'
+/// distances are not used: SIPP's checks are its safe intervals).
+pub const SIPP: PlannerEntry = PlannerEntry::new("SIPP", "SIPP", |_, _| Ok(Box::new(Sipp::new(SippConfig::default()))));
+
+/// This crate's planners: [`GRID_ASTAR`], [`THETA_STAR`] and [`SIPP`].
+pub const PLANNERS: &[PlannerEntry] = &[GRID_ASTAR, THETA_STAR, SIPP];
 
 #[cfg(test)]
 mod tests {
@@ -37,5 +41,8 @@ mod tests {
             let p = (e.build)(&PlannerSettings::default(), 0).unwrap();
             assert_eq!(p.name(), label);
         }
+        let e = find_planner(reg, "SIPP").unwrap();
+        assert_eq!(e.capabilities().names(), ["complete", "time-aware"]);
+        assert_eq!((e.build)(&PlannerSettings::default(), 0).unwrap().name(), "SIPP");
     }
 }

@@ -1,10 +1,16 @@
 //! The grid searches registered in [`GRID_PLANNERS`] pass the workspace's
 //! planner conformance suite as complete, deterministic planners that avoid
-//! moving obstacles.
+//! moving obstacles. SIPP's paths wait and turn in place, so their times
+//! are not those of arc length at the nominal speed: its dense check
+//! leaves that timing rule out. Its states are cells times headings times
+//! safe intervals, and the turns it times make the detour world take about
+//! 20 000 expansions, so it gets ten times the iterations and time.
 
 use ddmr_grid_planners::PLANNERS as GRID_PLANNERS;
-use ddmr_occupancy_grid::PlannerSettings;
-use ddmr_occupancy_grid::testing::{ConformanceOptions, conformance};
+use std::time::Duration;
+
+use ddmr_occupancy_grid::testing::{ConformanceOptions, PathCheck, conformance};
+use ddmr_occupancy_grid::{PlanLimits, PlannerSettings};
 
 #[test]
 fn every_grid_planner_conforms() {
@@ -12,9 +18,19 @@ fn every_grid_planner_conforms() {
         .with_validation_distance(0.02)
         .expect("valid settings");
     for entry in GRID_PLANNERS {
+        let mut options = ConformanceOptions::default().with_min_solved(8);
+        if entry.id == "SIPP" {
+            options = options
+                .with_path_check(PathCheck::default().with_arc_length_timing(false))
+                .with_limits(
+                    PlanLimits::new()
+                        .with_max_iterations(200_000)
+                        .with_max_wall_time(Duration::from_secs(20)),
+                );
+        }
         let report = conformance(
             |seed| (entry.build)(&settings, seed).expect("the registry builds"),
-            &ConformanceOptions::default().with_min_solved(8),
+            &options,
         )
         .unwrap_or_else(|e| panic!("{}: {e:?}", entry.id));
         assert_eq!(report.planner, entry.label);

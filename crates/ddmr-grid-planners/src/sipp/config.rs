@@ -1,0 +1,85 @@
+//! [`SippConfig`]: the settings of [`Sipp`](crate::Sipp).
+
+use ddmr_occupancy_grid::PlanError;
+use ddmr_params::validate;
+
+ddmr_params::settings! {
+    /// Configuration of [`Sipp`](crate::Sipp): how far ahead and how finely
+    /// the moving obstacles are predicted, how fast the robot turns in
+    /// place, and whether to record the search tree. The defaults: a 60 s
+    /// horizon sampled every 0.05 s, turns at 1 rad/s (a quarter turn in
+    /// about 1.6 s, gentle for a differential drive), no tree recorded.
+    ///
+    /// ```
+    /// use ddmr::grid_planners::SippConfig;
+    /// # fn main() -> Result<(), ddmr::occupancy_grid::PlanError> {
+    /// let config = SippConfig::default()
+    ///     .with_horizon(30.0)?
+    ///     .with_time_step(0.1)?
+    ///     .with_max_turn_rate(2.0)?;
+    /// assert_eq!(config.horizon(), 30.0);
+    /// assert!(SippConfig::default().with_horizon(0.0).is_err());
+    /// assert!(SippConfig::default().with_max_turn_rate(f64::NAN).is_err());
+    /// # Ok(()) }
+    /// ```
+    ///
+    /// Declared with [`ddmr_params::settings!`] ([`SETTINGS`](Self::SETTINGS)
+    /// lists the settings). With the `serde` feature it serialises as a flat
+    /// record of its fields; deserialising starts from `Default` (fields may
+    /// be left out) and runs every `with_*` setter.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct SippConfig {
+        type Error = PlanError;
+        type Mirror = SippConfigRaw;
+
+        /// How far past the request's start time the moving obstacles are
+        /// predicted, seconds (default 60). Each cell's state at the end of
+        /// the horizon is taken to last forever: a cell safe then stays
+        /// safe, one unsafe then stays unsafe.
+        ///
+        /// # Errors
+        /// [`PlanError::Param`] unless positive and finite.
+        horizon: f64 = 60.0 => {
+            get "The prediction horizon, seconds.";
+            set with_horizon(seconds) = validate::positive(
+                "horizon",
+                seconds,
+                "pass how many seconds ahead to predict the moving obstacles, e.g. 60",
+            );
+        }
+        /// The sampling step of the obstacle predictions, seconds (default
+        /// 0.05). Between two samples an obstacle is bounded by its speed,
+        /// so a cell's unsafe spans are conservative by about one step. The
+        /// horizon over the step is at most 2^20 samples.
+        ///
+        /// # Errors
+        /// [`PlanError::Param`] unless positive and finite.
+        time_step: f64 = 0.05 => {
+            get "The sampling step of the predictions, seconds.";
+            set with_time_step(seconds) = validate::positive(
+                "time_step",
+                seconds,
+                "pass the sampling step of the obstacle predictions in seconds, e.g. 0.05",
+            );
+        }
+        /// The in-place turn rate, rad/s (default 1): a turn between two
+        /// neighbouring heading bins (45 degrees) takes `pi / 4 / rate`.
+        ///
+        /// # Errors
+        /// [`PlanError::Param`] unless positive and finite.
+        max_turn_rate: f64 = 1.0 => {
+            get "The in-place turn rate, rad/s.";
+            set with_max_turn_rate(rate) = validate::positive(
+                "max_turn_rate",
+                rate,
+                "pass the robot's in-place turn rate in rad/s, e.g. 1.0",
+            );
+        }
+        /// Whether [`PlanStats::tree_edges`](ddmr_occupancy_grid::PlanStats::tree_edges)
+        /// lists the moves of the search tree (default off).
+        record_tree: bool = false => {
+            get "Whether the search tree is recorded.";
+            set with_record_tree(on);
+        }
+    }
+}

@@ -1,0 +1,394 @@
+//! The safe intervals of a cell: the moving obstacles' predictions over the
+//! horizon ([`Timeline`]) and the cell's unsafe spans under them.
+//!
+//! Each obstacle is sampled at `t_j = t0 + j dt`, `j = 0..=n`. Between two
+//! samples its reference point moves at most `v dt` (`v` its speed bound,
+//! [`speed_bound`]), so over the step `[t_j, t_j+1]` it stays within `v dt
+//! / 2` of the midpoint of its two sampled positions, and its shape within
+//! that plus its bounding radius: a circle per step. The circles of the
+//! steps are the leaves of a binary tree of enclosing circles, so a cell
+//! finds the few steps at which an obstacle comes near it by descending
+//! from the root (the obstacle's reach over the whole horizon, the broad
+//! phase).
+//!
+//! A step whose circle comes within the cell's reach (robot radius plus
+//! half the cell's diagonal, so the robot anywhere in the cell is covered)
+//! is refined with the exact distances `d_j`, `d_j+1` at its two ends
+//! ([`MovingObstacle::distance_at`]): the obstacle cannot be nearer at `t`
+//! than `d_j - v (t - t_j)` nor than `d_j+1 - v (t_j+1 - t)`, so the span
+//! where both bounds are within the reach is unsafe, and the rest of the
+//! step is safe.
+//!
+//! A [`MotionPolicy::Loop`](ddmr_occupancy_grid::MotionPolicy::Loop) jumps
+//! back to where it was at `t = 0` at every restart
+//! ([`LinearMotion::restarts_between`](ddmr_occupancy_grid::LinearMotion::restarts_between)).
+//! In a step with a restart every position is within `v dt` of one of the
+//! two samples or of that jump point, so such a step's circle encloses all
+//! three, and it is refined as wholly unsafe or wholly safe by the smallest
+//! of the three distances less `v dt`.
+
+use std::collections::HashMap;
+use std::time::Instant;
+
+use ddmr_occupancy_grid::{MovingObstacle, Point, World};
+
+use crate::cells::CellHash;
+
+/// The most samples per obstacle (the horizon over the time step).
+pub(super) const MAX_SAMPLES: usize = 1 << 20;
+
+/// The most tree circles over all obstacles (about 1.5 GB at the cap).
+const MAX_CIRCLES: usize = 1 << 26;
+
+/// Cells computed between two looks at the clock.
+const CLOCK_CELLS: usize = 16;
+
+/// An upper bound on the speed of `o`'s reference point, m/s: the one
+/// place the planner reads how fast an obstacle moves.
+fn speed_bound(o: &MovingObstacle) -> f64 {
+    o.motion().speed()
+}
+
+/// Where a looping `o` jumps to at each restart: where it was at `t = 0`
+/// (the start of its track).
+fn restart_point(o: &MovingObstacle) -> Point {
+    o.position_at(0.0)
+}
+
+/// The distance from `p` to looping `o` when it is at its restart point.
+fn restart_distance(o: &MovingObstacle, p: Point) -> f64 {
+    o.distance_at(p, 0.0)
+}
+
+/// A disc: centre and radius (a negative radius is the empty disc).
+#[derive(Debug, Clone, Copy)]
+struct Circle {
+    x: f64,
+    y: f64,
+    r: f64,
+}
+
+impl Circle {
+    const EMPTY: Self = Self {
+        x: 0.0,
+        y: 0.0,
+        r: f64::NEG_INFINITY,
+    };
+
+    /// Whether the disc comes within `reach` of `p` (NaN: it may).
+    #[inline]
+    fn near(&self, p: Point, reach: f64) -> bool {
+        let (dx, dy) = (p.x - self.x, p.y - self.y);
+        let lim = self.r + reach;
+        lim >= 0.0 && !(dx * dx + dy * dy > lim * lim)
+    }
+
+    /// The smallest disc enclosing two discs.
+    fn enclose(a: Self, b: Self) -> Self {
+        if a.r < 0.0 {
+            return b;
+        }
+        if b.r < 0.0 {
+            return a;
+        }
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        let d = libm::hypot(dx, dy);
+        if d + b.r <= a.r {
+            return a;
+        }
+        if d + a.r <= b.r {
+            return b;
+        }
+        let r = 0.5 * (d + a.r + b.r);
+        // d > 0 here: one disc would contain the other otherwise.
+        let u = (r - a.r) / d;
+        Self {
+            x: a.x + dx * u,
+            y: a.y + dy * u,
+            r,
+        }
+    }
+
+    /// A disc holding the points `ps`, grown by `pad`.
+    fn around(ps: &[Point], pad: f64) -> Self {
+        let (mut lo, mut hi) = (ps[0], ps[0]);
+        for p in ps {
+            lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
+            hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
+        }
+        let c = Point::new(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
+        let r = ps.iter().map(|p| (p - c).norm()).fold(0.0, f64::max);
+        Self {
+            x: c.x,
+            y: c.y,
+            r: r + pad,
+        }
+    }
+}
+
+/// One obstacle's prediction: its speed bound, the steps with a restart
+/// and the tree of step circles (implicit: node `i` has children `2i`,
+/// `2i + 1`; the leaves start at `size`).
+struct Track {
+    obstacle: usize,
+    v: f64,
+    /// The bounding radius, and whether the shape is that disc.
+    radius: f64,
+    disc: bool,
+    /// The reference point at each sample.
+    positions: Vec<Point>,
+    size: usize,
+    restarts: Vec<bool>,
+    tree: Vec<Circle>,
+}
+
+/// The obstacles' predictions over `[t0, t0 + n dt]`.
+pub(super) struct Timeline<'w> {
+    world: &'w World,
+    t0: f64,
+    dt: f64,
+    n: usize,
+    tracks: Vec<Track>,
+}
+
+impl<'w> Timeline<'w> {
+    /// The predictions of `world`'s obstacles from `t0`, `n` steps of `dt`;
+    /// `None` when the deadline passes (checked per obstacle) or the trees
+    /// would exceed [`MAX_CIRCLES`] (the caller checked `n`).
+    pub(super) fn new(world: &'w World, t0: f64, dt: f64, n: usize, deadline: Option<Instant>) -> Option<Self> {
+        let size = n.checked_next_power_of_two()?;
+        let circles = size.checked_mul(2)?.checked_mul(world.obstacles().len())?;
+        if circles > MAX_CIRCLES {
+            return None;
+        }
+        let mut tracks = Vec::with_capacity(world.obstacles().len());
+        for (index, o) in world.obstacles().iter().enumerate() {
+            if deadline.is_some_and(|d| Instant::now() >= d) {
+                return None;
+            }
+            let v = speed_bound(o);
+            let v = if v.is_finite() && v >= 0.0 { v } else { f64::INFINITY };
+            let big = o.shape().bounding_radius();
+            let positions: Vec<Point> = (0..=n).map(|j| o.position_at(t0 + j as f64 * dt)).collect();
+            let jump = restart_point(o);
+            let mut tree = vec![Circle::EMPTY; 2 * size];
+            let mut restarts = vec![false; n];
+            for j in 0..n {
+                let (a, b) = (positions[j], positions[j + 1]);
+                let (ta, tb) = (t0 + j as f64 * dt, t0 + (j + 1) as f64 * dt);
+                restarts[j] = o.motion().restarts_between(ta, tb);
+                tree[size + j] = if restarts[j] {
+                    Circle::around(&[a, b, jump], v * dt + big)
+                } else {
+                    Circle::around(&[a, b], 0.5 * v * dt + big)
+                };
+            }
+            for i in (1..size).rev() {
+                tree[i] = Circle::enclose(tree[2 * i], tree[2 * i + 1]);
+            }
+            tracks.push(Track {
+                obstacle: index,
+                v,
+                radius: big,
+                disc: o.shape().kind_name() == "disc",
+                positions,
+                size,
+                restarts,
+                tree,
+            });
+        }
+        Some(Self {
+            world,
+            t0,
+            dt,
+            n,
+            tracks,
+        })
+    }
+
+    /// The time of sample `j`.
+    #[inline]
+    fn time(&self, j: usize) -> f64 {
+        self.t0 + j as f64 * self.dt
+    }
+
+    /// Pushes the spans `(lo, hi)` in which some obstacle may come within
+    /// `reach` of `p` (`hi` infinite for a span reaching the horizon's end),
+    /// each obstacle's in time order with touching spans merged.
+    fn unsafe_spans(&self, p: Point, reach: f64, stack: &mut Vec<usize>, out: &mut Vec<(f64, f64)>) {
+        for track in &self.tracks {
+            if !track.tree[1].near(p, reach) {
+                continue;
+            }
+            let o = &self.world.obstacles()[track.obstacle];
+            // The distance at sample `j`: from the bounding circle (exact for
+            // a disc), and for another shape exactly where that is near.
+            let distance = |j: usize| {
+                let d = (p - track.positions[j]).norm() - track.radius;
+                if track.disc || d > reach + track.v * self.dt {
+                    d
+                } else {
+                    d.max(o.distance_at(p, self.time(j)))
+                }
+            };
+            let mut merged: Option<(f64, f64)> = None;
+            stack.clear();
+            stack.push(1);
+            while let Some(i) = stack.pop() {
+                if !track.tree[i].near(p, reach) {
+                    continue;
+                }
+                if i < track.size {
+                    stack.push(2 * i + 1);
+                    stack.push(2 * i);
+                    continue;
+                }
+                let j = i - track.size;
+                let Some((lo, hi)) = self.step_span(track, o, p, reach, j, distance(j), distance(j + 1)) else {
+                    continue;
+                };
+                merged = match merged {
+                    Some((a, b)) if lo <= b => Some((a, b.max(hi))),
+                    Some(done) => {
+                        out.push(done);
+                        Some((lo, hi))
+                    }
+                    None => Some((lo, hi)),
+                };
+            }
+            out.extend(merged);
+        }
+    }
+
+    /// The unsafe span of step `j` of `track` for the point `p`, from the
+    /// distances `da`, `db` at its two ends.
+    #[allow(clippy::too_many_arguments)]
+    fn step_span(
+        &self,
+        track: &Track,
+        o: &MovingObstacle,
+        p: Point,
+        reach: f64,
+        j: usize,
+        da: f64,
+        db: f64,
+    ) -> Option<(f64, f64)> {
+        let (ta, tb) = (self.time(j), self.time(j + 1));
+        let v = track.v;
+        let (lo, hi) = if track.restarts[j] {
+            let low = da.min(db).min(restart_distance(o, p));
+            if low - v * self.dt > reach {
+                return None;
+            }
+            (ta, tb)
+        } else if v > 0.0 && v.is_finite() {
+            // Where both speed cones are within the reach.
+            let lo = ta + ((da - reach) / v).max(0.0);
+            let hi = tb - ((db - reach) / v).max(0.0);
+            if lo.is_nan() || hi.is_nan() {
+                (ta, tb)
+            } else if lo <= hi {
+                (lo, hi)
+            } else {
+                return None;
+            }
+        } else if v.is_infinite() || !(da > reach) || !(db > reach) {
+            (ta, tb)
+        } else {
+            return None;
+        };
+        Some((lo, if j + 1 == self.n { f64::INFINITY } else { hi }))
+    }
+}
+
+/// A safe interval: the cell is safe for every time in `[start, end]`
+/// (`end` infinite for the last one when the cell is safe at the horizon).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Interval {
+    pub(super) start: f64,
+    pub(super) end: f64,
+}
+
+/// The safe intervals of the cells met so far, computed on first use.
+pub(super) struct IntervalCache<'t, 'w> {
+    timeline: &'t Timeline<'w>,
+    reach: f64,
+    cells: HashMap<u32, (u32, u32), CellHash>,
+    arena: Vec<Interval>,
+    spans: Vec<(f64, f64)>,
+    stack: Vec<usize>,
+    computed: usize,
+    deadline: Option<Instant>,
+    /// Whether the deadline passed or the arena filled during a computation.
+    pub(super) stopped: bool,
+}
+
+impl<'t, 'w> IntervalCache<'t, 'w> {
+    /// An empty cache for cells of the given `reach` (robot radius plus
+    /// half the cell diagonal).
+    pub(super) fn new(timeline: &'t Timeline<'w>, reach: f64, deadline: Option<Instant>) -> Self {
+        Self {
+            timeline,
+            reach,
+            cells: HashMap::with_capacity_and_hasher(1024, CellHash),
+            arena: Vec::with_capacity(4096),
+            spans: Vec::new(),
+            stack: Vec::new(),
+            computed: 0,
+            deadline,
+            stopped: false,
+        }
+    }
+
+    /// The safe intervals of the cell `key` centred at `centre`, in time
+    /// order; empty when the cell is never safe, or when the computation
+    /// stopped (then [`stopped`](Self::stopped) is set).
+    pub(super) fn of(&mut self, key: u32, centre: Point) -> &[Interval] {
+        if let Some(&(at, len)) = self.cells.get(&key) {
+            return &self.arena[at as usize..(at + len) as usize];
+        }
+        if self.stopped {
+            return &[];
+        }
+        self.computed += 1;
+        if self.computed % CLOCK_CELLS == 0 && self.deadline.is_some_and(|d| Instant::now() >= d) {
+            self.stopped = true;
+            return &[];
+        }
+        self.spans.clear();
+        self.timeline
+            .unsafe_spans(centre, self.reach, &mut self.stack, &mut self.spans);
+        self.spans
+            .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let start = self.arena.len();
+        // `from`: where the next safe interval may begin.
+        let mut from = self.timeline.t0;
+        for &(lo, hi) in &self.spans {
+            if lo > from {
+                self.arena.push(Interval { start: from, end: lo });
+            }
+            from = from.max(hi);
+            if from == f64::INFINITY {
+                break;
+            }
+        }
+        if from < f64::INFINITY {
+            self.arena.push(Interval {
+                start: from,
+                end: f64::INFINITY,
+            });
+        }
+        let len = self.arena.len() - start;
+        match (u32::try_from(start), u32::try_from(len)) {
+            (Ok(at), Ok(n)) if at.checked_add(n).is_some() => {
+                self.cells.insert(key, (at, n));
+                &self.arena[start..]
+            }
+            _ => {
+                self.arena.truncate(start);
+                self.stopped = true;
+                &[]
+            }
+        }
+    }
+}

@@ -1,0 +1,308 @@
+//! [`Sipp`]: Safe Interval Path Planning on the cells of the inflated grid.
+
+mod config;
+mod intervals;
+mod path;
+mod search;
+
+use std::f64::consts::SQRT_2;
+use std::time::Instant;
+
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanError, PlanRequest, PlanStats, Planner};
+use ddmr_params::validate::{Expected, ParamError};
+use ddmr_search::{BestFirstSearch, CostToGo, Stop};
+
+pub use config::SippConfig;
+
+use crate::cells::{CellHash, CellSpace, GridSearchConfig, no_path};
+use intervals::{IntervalCache, MAX_SAMPLES, Timeline};
+use path::{Timed, finish};
+use search::{FREE_HEADING, Problem, State};
+
+/// What SIPP promises: complete on its cells and time steps, moving
+/// obstacles avoided over the horizon; it plans the footprint's
+/// circumscribed disc and ignores costs.
+const SIPP: Capabilities = Capabilities::NONE.complete().time_aware();
+
+/// The most search nodes (about 1 GB of them).
+const MAX_NODES: usize = 1 << 24;
+
+/// Safe Interval Path Planning (Phillips and Likhachev, "SIPP: Safe
+/// Interval Path Planning for Dynamic Environments", ICRA 2011): A* over
+/// `(cell, heading bin, safe interval)` with the earliest arrival time as
+/// the cost, so the robot waits for a moving obstacle to pass where the
+/// time-aware [`GridAStar`](crate::GridAStar) can only go round.
+///
+/// **Cells and motions.** The cells are those of the world's inflated grid
+/// (free when the robot disc centred anywhere in the cell clears the static
+/// map), 8-connected without cutting corners as grid A*'s. The robot drives
+/// forward between cell centres at the request's
+/// [`nominal_speed`](PlanRequest::nominal_speed), only along its heading,
+/// which is one of 8 bins (multiples of 45 degrees); it turns in place
+/// between neighbouring bins at [`SippConfig::max_turn_rate`], and it
+/// waits. It first turns to face the centre of its start cell and drives
+/// there (its heading after that is free: the first turn goes from it to
+/// any bin). Footprints are planned as their circumscribed disc.
+///
+/// **Safe intervals.** A cell is unsafe at `t` when a moving obstacle may
+/// come within the robot radius plus half the cell's diagonal of the
+/// centre, so the robot anywhere in the cell is clear. The unsafe spans
+/// are computed on a cell's first visit (and kept), over the
+/// [`horizon`](SippConfig::horizon) from the request's start time,
+/// conservatively: the obstacles are sampled every
+/// [`time_step`](SippConfig::time_step) and bounded between samples by
+/// their speed, jumps of looping obstacles included. The state of a cell
+/// at the horizon's end is taken to last: a cell safe then has a last
+/// interval without end, one unsafe then is unsafe forever. Beyond the
+/// horizon the obstacles are not checked.
+///
+/// **Moves.** A move from cell `a` to its neighbour `b` keeps the robot in
+/// `a` for its first half and in `b` for its second, so it is free when
+/// `a`'s interval lasts until the midpoint and one of `b`'s holds the
+/// second half: the robot departs at the earliest time that allows it,
+/// waiting in `a` (safe throughout, that is what the interval says). A
+/// move is checked continuously in time by the intervals themselves.
+///
+/// **Goal.** A goal state is a cell whose centre is within the goal
+/// tolerance of the goal (or the goal's own cell), statically connected
+/// to the goal, in its last interval: the robot stops at the goal, so the
+/// cell must stay safe, which with a finite horizon means safe from the
+/// arrival until the horizon's end (the classic SIPP test, an interval
+/// that is safe forever, with the horizon in place of forever). From the
+/// goal's own cell the path drives on to the goal itself, and with a goal
+/// heading tolerance it ends with a turn to the goal heading; both come
+/// after the arrival time that is minimised.
+///
+/// **Optimality.** The heuristic is the larger of the straight-line
+/// distance to the goal region and the static 16-connected cost-to-go
+/// ([`CostToGo`], less its largest value on the goal cells), over the
+/// speed: consistent, so the first goal state expanded is the earliest
+/// arrival on these cells, headings and moves, under the conservative
+/// intervals (up to grid A*'s `1e-7` tie-breaking weight). Each
+/// `(cell, heading, interval)` keeps its earliest arrival, and waiting
+/// makes later arrivals in the same interval no better, so the search is
+/// complete and optimal for its discretisation.
+///
+/// **Path.** The path's poses carry their times: a wait is two poses at
+/// the same place with increasing times, a turn two poses at the same
+/// place with different headings; moves are timed at the nominal speed.
+/// So times do not follow `start_time + arc length / nominal_speed`, they
+/// are later where the robot waits or turns. [`PlanStats::iterations`]
+/// counts expansions (the request's iteration limit bounds them),
+/// [`PlanStats::nodes`] the search nodes; the wall-time limit is a
+/// deadline checked in every phase.
+///
+/// ```
+/// use ddmr::grid_planners::{Sipp, SippConfig};
+/// use ddmr::occupancy_grid::{OccupancyGrid, PlanRequest, Planner, Point, Pose2, World};
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let mut grid = OccupancyGrid::new(100, 100, 0.1, Point::origin())?;
+/// grid.fill_rect(Point::new(4.0, 0.0), Point::new(5.0, 8.0), true)?;
+/// let world = World::new(grid, 0.2)?;
+/// let request = PlanRequest::new(&world, Pose2::new(1.0, 1.0, 0.0), Pose2::new(9.0, 1.0, 0.0));
+/// let plan = Sipp::new(SippConfig::default()).plan(&request)?;
+/// assert!(plan.path.length() > 2.0 * 6.5); // round the wall's top at y = 8
+/// # Ok(()) }
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sipp {
+    config: SippConfig,
+}
+
+impl Sipp {
+    /// A SIPP planner with `config`.
+    pub fn new(config: SippConfig) -> Self {
+        Self { config }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &SippConfig {
+        &self.config
+    }
+}
+
+impl Planner for Sipp {
+    fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanError> {
+        let started = Instant::now();
+        request.validate()?;
+        let steps = self.steps()?;
+        let space = CellSpace::new(request, &GridSearchConfig::default(), started)?;
+        self.search(&space, steps, started)
+    }
+
+    fn capabilities(&self) -> Capabilities {
+        SIPP
+    }
+
+    fn name(&self) -> &str {
+        "SIPP"
+    }
+}
+
+/// The error for a search stopped by `stop` before or while searching.
+fn stopped(request: &PlanRequest<'_>, stop: &Stop<()>, expansions: usize, nodes: usize, started: Instant) -> PlanError {
+    no_path(stop, request, expansions, nodes, started)
+}
+
+impl Sipp {
+    /// The number of prediction steps over the horizon.
+    fn steps(&self) -> Result<usize, PlanError> {
+        let (horizon, dt) = (self.config.horizon(), self.config.time_step());
+        let n = (horizon / dt).ceil();
+        #[allow(clippy::cast_precision_loss)]
+        let max = MAX_SAMPLES as f64;
+        if !(n <= max) {
+            return Err(ParamError::new(
+                "time_step",
+                dt,
+                Expected::AtLeast { min: horizon / max },
+                "the horizon over the time step exceeds 2^20 samples: pass a coarser time_step or a shorter horizon",
+            )
+            .into());
+        }
+        // 1 <= n <= 2^20, so the cast is exact.
+        Ok((n as usize).max(1))
+    }
+
+    /// The search on `space` with `steps` prediction steps.
+    fn search(&self, space: &CellSpace<'_, '_>, steps: usize, started: Instant) -> Result<Plan, PlanError> {
+        let request = space.request;
+        let world = request.world;
+        let deadline = request.limits.max_wall_time.and_then(|d| started.checked_add(d));
+        let time_out = || stopped(request, &Stop::TimeLimit, 0, 0, started);
+        // The static cost-to-go from the goal's cell, in cells.
+        let (w, h) = (space.width, space.height);
+        let free: Vec<bool> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|(x, y)| !space.inflated.is_occupied_cell(x, y))
+            .collect();
+        let goal_key = space.key(space.goal_cell) as usize;
+        let ctg = match CostToGo::compute(&free, w, h, goal_key, deadline) {
+            Ok(field) => field.into_distances(),
+            Err(ddmr_search::CostToGoError::Deadline) => return Err(time_out()),
+            // The map's size and the goal's cell are valid.
+            Err(_) => return Err(stopped(request, &Stop::Exhausted, 0, 0, started)),
+        };
+        drop(free);
+        if !ctg[space.key(space.start_cell) as usize].is_finite() {
+            return Err(stopped(request, &Stop::Exhausted, 1, 1, started));
+        }
+        let goal = request.goal_point();
+        let tolerance = request.goal_tolerance;
+        let goal_ctg = goal_region_ctg(space, &ctg, tolerance);
+        let (t0, dt) = (request.start_time, self.config.time_step());
+        let Some(timeline) = Timeline::new(world, t0, dt, steps, deadline) else {
+            return Err(if deadline.is_some_and(|d| Instant::now() >= d) {
+                time_out()
+            } else {
+                stopped(request, &Stop::NodeLimit, 0, 0, started)
+            });
+        };
+        let reach = world.robot_radius() + 0.5 * SQRT_2 * space.resolution();
+        let mut cache = IntervalCache::new(&timeline, reach, deadline);
+        // The start stub: turn to face the start cell's centre, drive there.
+        let (rate, speed) = (self.config.max_turn_rate(), request.nominal_speed);
+        let start = request.start;
+        let mut timed = Timed::new(start, t0, 64);
+        let centre = space.centre(space.start_cell);
+        timed.drive_to(centre, speed, rate);
+        let (after_stub, root_t) = timed.end();
+        let intervals = cache.of(space.key(space.start_cell), centre);
+        let Some((index, first)) = intervals
+            .iter()
+            .enumerate()
+            .find(|(_, iv)| iv.start <= t0 && t0 <= iv.end)
+        else {
+            return Err(space.blocked(started));
+        };
+        if root_t > first.end {
+            return Err(space.blocked(started));
+        }
+        let root = State {
+            cell: space.start_cell,
+            heading: FREE_HEADING,
+            // Below 2^20 + 1 intervals per cell.
+            interval: index as u32,
+            end: first.end,
+            t: root_t,
+            depart: root_t,
+        };
+        let mut problem = Problem {
+            space,
+            cache,
+            ctg: &ctg,
+            goal_ctg,
+            goal,
+            tolerance,
+            speed,
+            turn_rate: rate,
+            start_heading: after_stub.theta,
+        };
+        let mut search = BestFirstSearch::with_capacity_and_hasher(4096, CellHash);
+        let limits = space.limits(started).with_max_nodes(MAX_NODES);
+        let limits = if request.limits.max_iterations.is_none() {
+            limits
+        } else {
+            limits.with_time_check_interval(16)
+        };
+        let outcome = search.run(&mut problem, root, &limits);
+        let nodes = search.nodes().len();
+        if problem.cache.stopped {
+            let stop = if deadline.is_some_and(|d| Instant::now() >= d) {
+                Stop::TimeLimit
+            } else {
+                Stop::NodeLimit
+            };
+            return Err(stopped(request, &stop, outcome.expansions, nodes, started));
+        }
+        let node = space.reached(&outcome, nodes, started)?;
+        let chain = search.path(node);
+        timed.follow(space, &chain);
+        finish(&mut timed, request, rate);
+        let path = timed.into_path()?;
+        let mut stats = PlanStats::new();
+        stats.iterations = outcome.expansions;
+        stats.nodes = nodes;
+        if self.config.record_tree() {
+            let all = search.nodes();
+            stats.tree_edges = all
+                .iter()
+                .filter_map(|n| {
+                    let p = all[n.parent()?.index()].state();
+                    let c = n.state().cell;
+                    (p.cell != c).then(|| (space.centre(p.cell), space.centre(c)))
+                })
+                .collect();
+        }
+        stats.wall_time = started.elapsed();
+        Ok(Plan::new(path, stats))
+    }
+}
+
+/// The largest static cost-to-go (in cells, finite) of the cells whose
+/// centres are within `tolerance` of the goal, and of the goal's own cell
+/// (0): a goal cell is at most that far from the goal's cell.
+fn goal_region_ctg(space: &CellSpace<'_, '_>, ctg: &[f64], tolerance: f64) -> f64 {
+    let goal = space.request.goal_point();
+    let res = space.resolution();
+    let span = |v: f64, o: f64, n: usize| {
+        let lo = ((v - tolerance - o) / res).floor().max(0.0);
+        let hi = ((v + tolerance - o) / res).ceil().max(0.0);
+        // Clamped to the map, so the casts are exact.
+        (lo.min(n as f64) as usize, (hi as usize).min(n.saturating_sub(1)))
+    };
+    let (x0, x1) = span(goal.x, space.origin.x, space.width);
+    let (y0, y1) = span(goal.y, space.origin.y, space.height);
+    let mut most = 0.0f64;
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            // Inside the map: below MAX_CELLS, so an i32 each.
+            let c = (x as i32, y as i32);
+            let d = ctg[space.key(c) as usize];
+            if d.is_finite() && (space.centre(c) - goal).norm() <= tolerance {
+                most = most.max(d);
+            }
+        }
+    }
+    most
+}
