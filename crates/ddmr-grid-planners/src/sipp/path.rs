@@ -30,9 +30,14 @@ impl Timed {
         (self.poses[self.poses.len() - 1], self.times[self.times.len() - 1])
     }
 
-    /// Appends `pose` at `t` (never before the last time).
+    /// Appends `pose` at `t` (never before the last time); nothing when
+    /// the last pose is the same at the same time.
     fn push(&mut self, pose: Pose2, t: f64) {
-        let t = t.max(self.end().1);
+        let (last, at) = self.end();
+        let t = t.max(at);
+        if last == pose && t == at {
+            return;
+        }
         self.poses.push(pose);
         self.times.push(t);
     }

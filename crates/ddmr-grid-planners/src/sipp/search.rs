@@ -156,7 +156,8 @@ impl SearchProblem for Problem<'_, '_, '_, '_> {
         let key = self.space.key(next);
         let intervals = self.cache.of(key, centre);
         for (j, iv) in intervals.iter().enumerate().take(MAX_INTERVALS) {
-            let mid = (s.t + half).max(iv.start);
+            let now = s.t + half;
+            let mid = now.max(iv.start);
             if mid > s.end {
                 break;
             }
@@ -172,7 +173,8 @@ impl SearchProblem for Problem<'_, '_, '_, '_> {
                     interval: j as u32,
                     end: iv.end,
                     t: arrive,
-                    depart: mid - half,
+                    // Exactly the arrival in this cell when it does not wait.
+                    depart: if mid == now { s.t } else { mid - half },
                 },
                 arrive - s.t,
             );
