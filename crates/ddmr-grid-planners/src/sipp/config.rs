@@ -8,7 +8,8 @@ ddmr_params::settings! {
     /// the moving obstacles are predicted, how fast the robot turns in
     /// place, and whether to record the search tree. The defaults: a 60 s
     /// horizon sampled every 0.05 s, turns at 1 rad/s (a quarter turn in
-    /// about 1.6 s, gentle for a differential drive), no tree recorded.
+    /// about 1.6 s, gentle for a differential drive), at most a million
+    /// expansions unless the request says otherwise, no tree recorded.
     ///
     /// ```
     /// use ddmr::grid_planners::SippConfig;
@@ -73,6 +74,23 @@ ddmr_params::settings! {
                 "max_turn_rate",
                 rate,
                 "pass the robot's in-place turn rate in rad/s, e.g. 1.0",
+            );
+        }
+        /// The expansion limit when the request sets no iteration limit
+        /// (default 1,000,000: a few seconds; a request's
+        /// [`max_iterations`](ddmr_occupancy_grid::PlanLimits::max_iterations)
+        /// replaces it). The states are cells times headings times safe
+        /// intervals, so exhausting a large map takes many expansions.
+        ///
+        /// # Errors
+        /// [`PlanError::Param`] for 0.
+        max_expansions: usize = 1_000_000 => {
+            get "The expansion limit when the request sets none.";
+            set with_max_expansions(n) = validate::count_at_least(
+                "max_expansions",
+                n,
+                1,
+                "pass at least one expansion, e.g. 1000000",
             );
         }
         /// Whether [`PlanStats::tree_edges`](ddmr_occupancy_grid::PlanStats::tree_edges)

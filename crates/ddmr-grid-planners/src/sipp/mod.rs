@@ -14,7 +14,7 @@ use ddmr_search::{BestFirstSearch, CostToGo, Stop};
 
 pub use config::SippConfig;
 
-use crate::cells::{CellHash, CellSpace, GridSearchConfig, no_path};
+use crate::cells::{CellHash, CellSpace, Coords, GridSearchConfig, no_path};
 use intervals::{IntervalCache, MAX_SAMPLES, Timeline};
 use path::{Timed, finish};
 use search::{FREE_HEADING, Problem, State};
@@ -200,6 +200,20 @@ impl Sipp {
         };
         let reach = world.robot_radius() + 0.5 * SQRT_2 * space.resolution();
         let mut cache = IntervalCache::new(&timeline, reach, deadline);
+        // No goal cell safe at the horizon's end: no goal state at all.
+        let mut open_goal = false;
+        for_goal_cells(space, &ctg, tolerance, |c| {
+            if !open_goal {
+                let intervals = cache.of(space.key(c), space.centre(c));
+                open_goal = intervals.last().is_some_and(|iv| iv.end == f64::INFINITY);
+            }
+        });
+        if cache.stopped {
+            return Err(time_out());
+        }
+        if !open_goal {
+            return Err(stopped(request, &Stop::Exhausted, 1, 1, started));
+        }
         // The start stub: turn to face the start cell's centre, drive there.
         let (rate, speed) = (self.config.max_turn_rate(), request.nominal_speed);
         let start = request.start;
@@ -239,7 +253,10 @@ impl Sipp {
             start_heading: after_stub.theta,
         };
         let mut search = BestFirstSearch::with_capacity_and_hasher(4096, CellHash);
-        let limits = space.limits(started).with_max_nodes(MAX_NODES);
+        let mut limits = space.limits(started).with_max_nodes(MAX_NODES);
+        if request.limits.max_iterations.is_none() {
+            limits = limits.with_max_expansions(self.config.max_expansions());
+        }
         let limits = if request.limits.max_iterations.is_none() {
             limits
         } else {
@@ -279,10 +296,19 @@ impl Sipp {
     }
 }
 
-/// The largest static cost-to-go (in cells, finite) of the cells whose
-/// centres are within `tolerance` of the goal, and of the goal's own cell
-/// (0): a goal cell is at most that far from the goal's cell.
+/// The largest static cost-to-go (in cells, finite) of the goal cells
+/// ([`for_goal_cells`]): a goal cell is at most that far from the goal's
+/// cell.
 fn goal_region_ctg(space: &CellSpace<'_, '_>, ctg: &[f64], tolerance: f64) -> f64 {
+    let mut most = 0.0f64;
+    for_goal_cells(space, ctg, tolerance, |c| most = most.max(ctg[space.key(c) as usize]));
+    most
+}
+
+/// Calls `f` on every goal cell: the goal's own, and every cell whose
+/// centre is within `tolerance` of the goal and whose static cost-to-go
+/// is finite (statically connected to the goal).
+fn for_goal_cells(space: &CellSpace<'_, '_>, ctg: &[f64], tolerance: f64, mut f: impl FnMut(Coords)) {
     let goal = space.request.goal_point();
     let res = space.resolution();
     let span = |v: f64, o: f64, n: usize| {
@@ -293,16 +319,17 @@ fn goal_region_ctg(space: &CellSpace<'_, '_>, ctg: &[f64], tolerance: f64) -> f6
     };
     let (x0, x1) = span(goal.x, space.origin.x, space.width);
     let (y0, y1) = span(goal.y, space.origin.y, space.height);
-    let mut most = 0.0f64;
+    f(space.goal_cell);
     for y in y0..=y1 {
         for x in x0..=x1 {
             // Inside the map: below MAX_CELLS, so an i32 each.
             let c = (x as i32, y as i32);
-            let d = ctg[space.key(c) as usize];
-            if d.is_finite() && (space.centre(c) - goal).norm() <= tolerance {
-                most = most.max(d);
+            if c != space.goal_cell
+                && ctg[space.key(c) as usize].is_finite()
+                && (space.centre(c) - goal).norm() <= tolerance
+            {
+                f(c);
             }
         }
     }
-    most
 }
