@@ -1,17 +1,23 @@
-//! Grid planners for ddmr's worlds: A* and Theta* on the cells of the
-//! world's inflated occupancy grid.
+//! Grid planners for ddmr's worlds: A*, Theta* and SIPP on the cells of
+//! the world's inflated occupancy grid.
 //!
 //! - [`GridAStar`]: A* on the 8-connected cells (no corner cutting), with
 //!   the octile heuristic; shortest on that graph.
 //! - [`ThetaStar`]: any-angle Theta* (Nash et al. 2007): a successor takes
 //!   its grandparent as parent whenever the straight connection is free.
+//! - [`Sipp`]: Safe Interval Path Planning (Phillips and Likhachev 2011)
+//!   over `(cell, heading bin, safe interval)`: the earliest arrival among
+//!   plans that drive, turn in place and wait, so it waits for a moving
+//!   obstacle to pass where the other two go round or fail.
 //!
-//! Both run on the best-first core of [`ddmr_search`], check every
+//! Grid A* and Theta* run on the best-first core of [`ddmr_search`], check every
 //! connection against the world's moving obstacles at the arrival times
 //! the path implies, and, with a cost penalty
 //! ([`GridSearchConfig::with_cost_penalty`]), charge the world's cost layer
-//! as Nav2's Smac planners do. They plan the robot's circumscribed disc.
-//! [`PLANNERS`] registers both for the experiments, the examples and the
+//! as Nav2's Smac planners do. SIPP runs on the same core with arrival
+//! time as the cost and checks moving obstacles through the safe intervals
+//! of its cells. All three plan the robot's circumscribed disc.
+//! [`PLANNERS`] registers them for the experiments, the examples and the
 //! Python package.
 //!
 //! ```

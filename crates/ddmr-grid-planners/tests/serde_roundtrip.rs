@@ -1,9 +1,9 @@
-//! With the `serde` feature: `GridSearchConfig` survives JSON, missing
+//! With the `serde` feature: `GridSearchConfig` and `SippConfig` survive JSON, missing
 //! fields take the defaults, and every setting is serialised and replayed
 //! through its `with_*` setter.
 #![cfg(feature = "serde")]
 
-use ddmr::grid_planners::GridSearchConfig;
+use ddmr::grid_planners::{GridSearchConfig, SippConfig};
 use ddmr_params::testing::{SettingCase, check_settings};
 use serde_json::json;
 
@@ -37,4 +37,29 @@ fn every_setting_has_a_field_and_a_replayed_setter() {
         ("record_tree", json!(true), None),
     ];
     check_settings(GridSearchConfig::SETTINGS, &GridSearchConfig::default(), &cases);
+}
+
+#[test]
+fn the_sipp_config_round_trips_and_replays_every_setting() -> Result<(), Box<dyn std::error::Error>> {
+    let config = SippConfig::default()
+        .with_horizon(30.0)?
+        .with_time_step(0.1)?
+        .with_max_turn_rate(2.0)?
+        .with_max_expansions(1000)?
+        .with_record_tree(true);
+    let json = serde_json::to_string(&config)?;
+    assert_eq!(
+        json,
+        r#"{"horizon":30.0,"time_step":0.1,"max_turn_rate":2.0,"max_expansions":1000,"record_tree":true}"#
+    );
+    assert_eq!(serde_json::from_str::<SippConfig>(&json)?, config);
+    let cases: Vec<SettingCase> = vec![
+        ("horizon", json!(10.0), Some((json!(0.0), "horizon"))),
+        ("time_step", json!(0.2), Some((json!(-1.0), "time_step"))),
+        ("max_turn_rate", json!(0.5), Some((json!(0.0), "max_turn_rate"))),
+        ("max_expansions", json!(10), Some((json!(0), "max_expansions"))),
+        ("record_tree", json!(true), None),
+    ];
+    check_settings(SippConfig::SETTINGS, &SippConfig::default(), &cases);
+    Ok(())
 }
