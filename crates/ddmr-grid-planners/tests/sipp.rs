@@ -194,7 +194,10 @@ fn brute_force(
 
 /// A 3 m x 3 m world at 0.25 m cells with a block and two discs on
 /// straight tracks.
-fn small_world(block: (f64, f64), tracks: [((f64, f64), (f64, f64), f64); 2]) -> World {
+/// A straight track: from, to and speed.
+type Track = ((f64, f64), (f64, f64), f64);
+
+fn small_world(block: (f64, f64), tracks: [Track; 2]) -> World {
     let mut grid = OccupancyGrid::new(12, 12, 0.25, Point::origin()).expect("valid grid");
     grid.fill_rect(
         Point::new(block.0, block.1),

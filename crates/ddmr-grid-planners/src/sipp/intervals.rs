@@ -27,6 +27,7 @@
 //! three, and it is refined as wholly unsafe or wholly safe by the smallest
 //! of the three distances less `v dt`.
 
+use std::cmp::Ordering;
 use std::collections::HashMap;
 use std::time::Instant;
 
@@ -55,6 +56,11 @@ fn restart_point(o: &MovingObstacle) -> Point {
     o.position_at(0.0)
 }
 
+/// Whether a distance is beyond the reach (NaN is not).
+fn clear(distance: f64, reach: f64) -> bool {
+    distance.partial_cmp(&reach) == Some(Ordering::Greater)
+}
+
 /// The distance from `p` to looping `o` when it is at its restart point.
 fn restart_distance(o: &MovingObstacle, p: Point) -> f64 {
     o.distance_at(p, 0.0)
@@ -80,7 +86,7 @@ impl Circle {
     fn near(&self, p: Point, reach: f64) -> bool {
         let (dx, dy) = (p.x - self.x, p.y - self.y);
         let lim = self.r + reach;
-        lim >= 0.0 && !(dx * dx + dy * dy > lim * lim)
+        lim >= 0.0 && (dx * dx + dy * dy).partial_cmp(&(lim * lim)) != Some(Ordering::Greater)
     }
 
     /// The smallest disc enclosing two discs.
@@ -277,7 +283,7 @@ impl<'w> Timeline<'w> {
         let v = track.v;
         let (lo, hi) = if track.restarts[j] {
             let low = da.min(db).min(restart_distance(o, p));
-            if low - v * self.dt > reach {
+            if clear(low - v * self.dt, reach) {
                 return None;
             }
             (ta, tb)
@@ -292,7 +298,7 @@ impl<'w> Timeline<'w> {
             } else {
                 return None;
             }
-        } else if v.is_infinite() || !(da > reach) || !(db > reach) {
+        } else if v.is_infinite() || !clear(da, reach) || !clear(db, reach) {
             (ta, tb)
         } else {
             return None;
@@ -351,7 +357,7 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
             return &[];
         }
         self.computed += 1;
-        if self.computed % CLOCK_CELLS == 0 && self.deadline.is_some_and(|d| Instant::now() >= d) {
+        if self.computed.is_multiple_of(CLOCK_CELLS) && self.deadline.is_some_and(|d| Instant::now() >= d) {
             self.stopped = true;
             return &[];
         }

@@ -151,7 +151,7 @@ impl Sipp {
         let n = (horizon / dt).ceil();
         #[allow(clippy::cast_precision_loss)]
         let max = MAX_SAMPLES as f64;
-        if !(n <= max) {
+        if n.is_nan() || n > max {
             return Err(ParamError::new(
                 "time_step",
                 dt,

@@ -92,7 +92,7 @@ impl Timed {
         let mut keep_p: Vec<Pose2> = Vec::with_capacity(poses.len());
         let mut keep_t: Vec<f64> = Vec::with_capacity(times.len());
         for i in 0..poses.len() {
-            let interior = i > 0 && i + 1 < poses.len() && keep_p.len() >= 1 && {
+            let interior = i > 0 && i + 1 < poses.len() && !keep_p.is_empty() && {
                 let (a, b, c) = (keep_p[keep_p.len() - 1], poses[i], poses[i + 1]);
                 let (u, v) = (b.position() - a.position(), c.position() - b.position());
                 a.theta == b.theta
