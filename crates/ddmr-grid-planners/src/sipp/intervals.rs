@@ -218,12 +218,40 @@ impl<'w> Timeline<'w> {
         self.t0 + j as f64 * self.dt
     }
 
+    /// Pushes the steps `(track, j)` whose circles come within `reach` of
+    /// `p`, track by track, each in time order.
+    fn candidates(&self, p: Point, reach: f64, stack: &mut Vec<usize>, out: &mut Vec<(u32, u32)>) {
+        for (k, track) in self.tracks.iter().enumerate() {
+            if !track.tree[1].near(p, reach) {
+                continue;
+            }
+            stack.clear();
+            stack.push(1);
+            while let Some(i) = stack.pop() {
+                if !track.tree[i].near(p, reach) {
+                    continue;
+                }
+                if i < track.size {
+                    stack.push(2 * i + 1);
+                    stack.push(2 * i);
+                } else {
+                    // Fewer than 2^20 steps and 2^32 obstacles: exact casts.
+                    out.push((k as u32, (i - track.size) as u32));
+                }
+            }
+        }
+    }
+
     /// Pushes the spans `(lo, hi)` in which some obstacle may come within
     /// `reach` of `p` (`hi` infinite for a span reaching the horizon's end),
-    /// each obstacle's in time order with touching spans merged.
-    fn unsafe_spans(&self, p: Point, reach: f64, stack: &mut Vec<usize>, out: &mut Vec<(f64, f64)>) {
-        for track in &self.tracks {
-            if !track.tree[1].near(p, reach) {
+    /// from the `steps` that may (those of [`candidates`](Self::candidates)
+    /// for a disc holding `p` and its reach), each obstacle's in time order
+    /// with touching spans merged.
+    fn unsafe_spans(&self, p: Point, reach: f64, steps: &[(u32, u32)], out: &mut Vec<(f64, f64)>) {
+        let mut merged: Option<(u32, f64, f64)> = None;
+        for &(k, j) in steps {
+            let (track, j) = (&self.tracks[k as usize], j as usize);
+            if !track.tree[track.size + j].near(p, reach) {
                 continue;
             }
             let o = &self.world.obstacles()[track.obstacle];
@@ -237,33 +265,19 @@ impl<'w> Timeline<'w> {
                     d.max(o.distance_at(p, self.time(j)))
                 }
             };
-            let mut merged: Option<(f64, f64)> = None;
-            stack.clear();
-            stack.push(1);
-            while let Some(i) = stack.pop() {
-                if !track.tree[i].near(p, reach) {
-                    continue;
+            let Some((lo, hi)) = self.step_span(track, o, p, reach, j, distance(j), distance(j + 1)) else {
+                continue;
+            };
+            merged = match merged {
+                Some((m, a, b)) if m == k && lo <= b => Some((k, a, b.max(hi))),
+                Some((_, a, b)) => {
+                    out.push((a, b));
+                    Some((k, lo, hi))
                 }
-                if i < track.size {
-                    stack.push(2 * i + 1);
-                    stack.push(2 * i);
-                    continue;
-                }
-                let j = i - track.size;
-                let Some((lo, hi)) = self.step_span(track, o, p, reach, j, distance(j), distance(j + 1)) else {
-                    continue;
-                };
-                merged = match merged {
-                    Some((a, b)) if lo <= b => Some((a, b.max(hi))),
-                    Some(done) => {
-                        out.push(done);
-                        Some((lo, hi))
-                    }
-                    None => Some((lo, hi)),
-                };
-            }
-            out.extend(merged);
+                None => Some((k, lo, hi)),
+            };
         }
+        out.extend(merged.map(|(_, a, b)| (a, b)));
     }
 
     /// The unsafe span of step `j` of `track` for the point `p`, from the
@@ -315,12 +329,24 @@ pub(super) struct Interval {
     pub(super) end: f64,
 }
 
-/// The safe intervals of the cells met so far, computed on first use.
+/// The side of a block of cells, in cells: the steps near a block are
+/// found once for all its cells.
+const BLOCK: i32 = 4;
+
+/// The safe intervals of the cells met so far, computed on first use. The
+/// tree descent is shared by the cells of a block: it finds the steps whose
+/// circles come near a disc holding the block's cells and their reach, and
+/// each cell then refines only those.
 pub(super) struct IntervalCache<'t, 'w> {
     timeline: &'t Timeline<'w>,
     reach: f64,
+    /// The grid's origin and cell side, for the blocks' centres.
+    origin: Point,
+    resolution: f64,
     cells: HashMap<u32, (u32, u32), CellHash>,
     arena: Vec<Interval>,
+    blocks: HashMap<u64, (u32, u32), CellHash>,
+    steps: Vec<(u32, u32)>,
     spans: Vec<(f64, f64)>,
     stack: Vec<usize>,
     computed: usize,
@@ -330,14 +356,25 @@ pub(super) struct IntervalCache<'t, 'w> {
 }
 
 impl<'t, 'w> IntervalCache<'t, 'w> {
-    /// An empty cache for cells of the given `reach` (robot radius plus
-    /// half the cell diagonal).
-    pub(super) fn new(timeline: &'t Timeline<'w>, reach: f64, deadline: Option<Instant>) -> Self {
+    /// An empty cache for the cells of a grid at `origin` with cells of
+    /// side `resolution`, of the given `reach` (robot radius plus half the
+    /// cell diagonal).
+    pub(super) fn new(
+        timeline: &'t Timeline<'w>,
+        reach: f64,
+        origin: Point,
+        resolution: f64,
+        deadline: Option<Instant>,
+    ) -> Self {
         Self {
             timeline,
             reach,
+            origin,
+            resolution,
             cells: HashMap::with_capacity_and_hasher(1024, CellHash),
             arena: Vec::with_capacity(4096),
+            blocks: HashMap::with_capacity_and_hasher(256, CellHash),
+            steps: Vec::with_capacity(4096),
             spans: Vec::new(),
             stack: Vec::new(),
             computed: 0,
@@ -346,10 +383,43 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
         }
     }
 
-    /// The safe intervals of the cell `key` centred at `centre`, in time
-    /// order; empty when the cell is never safe, or when the computation
-    /// stopped (then [`stopped`](Self::stopped) is set).
-    pub(super) fn of(&mut self, key: u32, centre: Point) -> &[Interval] {
+    /// The steps near the block of cell `(ix, iy)` (inside the grid), as a
+    /// range of `steps`; `None` when the arena is full.
+    fn block_steps(&mut self, (ix, iy): (i32, i32)) -> Option<(usize, usize)> {
+        let (bx, by) = (ix.div_euclid(BLOCK), iy.div_euclid(BLOCK));
+        // Non-negative coordinates: the casts keep them.
+        let id = u64::from(bx as u32) | (u64::from(by as u32) << 32);
+        if let Some(&(at, len)) = self.blocks.get(&id) {
+            return Some((at as usize, (at + len) as usize));
+        }
+        let half = f64::from(BLOCK) / 2.0;
+        let centre = Point::new(
+            self.origin.x + (f64::from(bx * BLOCK) + half) * self.resolution,
+            self.origin.y + (f64::from(by * BLOCK) + half) * self.resolution,
+        );
+        // Every cell centre of the block is within this of its centre.
+        let margin = half * std::f64::consts::SQRT_2 * self.resolution;
+        let start = self.steps.len();
+        self.timeline
+            .candidates(centre, self.reach + margin, &mut self.stack, &mut self.steps);
+        let len = self.steps.len() - start;
+        match (u32::try_from(start), u32::try_from(len)) {
+            (Ok(at), Ok(n)) if at.checked_add(n).is_some() => {
+                self.blocks.insert(id, (at, n));
+                Some((start, start + len))
+            }
+            _ => {
+                self.steps.truncate(start);
+                None
+            }
+        }
+    }
+
+    /// The safe intervals of the cell `cell` (inside the grid) whose key is
+    /// `key` and centre `centre`, in time order; empty when the cell is
+    /// never safe, or when the computation stopped (then
+    /// [`stopped`](Self::stopped) is set).
+    pub(super) fn of(&mut self, cell: (i32, i32), key: u32, centre: Point) -> &[Interval] {
         if let Some(&(at, len)) = self.cells.get(&key) {
             return &self.arena[at as usize..(at + len) as usize];
         }
@@ -361,9 +431,13 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
             self.stopped = true;
             return &[];
         }
+        let Some((from, to)) = self.block_steps(cell) else {
+            self.stopped = true;
+            return &[];
+        };
         self.spans.clear();
         self.timeline
-            .unsafe_spans(centre, self.reach, &mut self.stack, &mut self.spans);
+            .unsafe_spans(centre, self.reach, &self.steps[from..to], &mut self.spans);
         self.spans
             .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
         let start = self.arena.len();

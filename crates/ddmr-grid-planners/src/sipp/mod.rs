@@ -199,12 +199,12 @@ impl Sipp {
             });
         };
         let reach = world.robot_radius() + 0.5 * SQRT_2 * space.resolution();
-        let mut cache = IntervalCache::new(&timeline, reach, deadline);
+        let mut cache = IntervalCache::new(&timeline, reach, space.origin, space.resolution(), deadline);
         // No goal cell safe at the horizon's end: no goal state at all.
         let mut open_goal = false;
         for_goal_cells(space, &ctg, tolerance, |c| {
             if !open_goal {
-                let intervals = cache.of(space.key(c), space.centre(c));
+                let intervals = cache.of(c, space.key(c), space.centre(c));
                 open_goal = intervals.last().is_some_and(|iv| iv.end == f64::INFINITY);
             }
         });
@@ -221,7 +221,7 @@ impl Sipp {
         let centre = space.centre(space.start_cell);
         timed.drive_to(centre, speed, rate);
         let (after_stub, root_t) = timed.end();
-        let intervals = cache.of(space.key(space.start_cell), centre);
+        let intervals = cache.of(space.start_cell, space.key(space.start_cell), centre);
         let Some((index, first)) = intervals
             .iter()
             .enumerate()

@@ -154,7 +154,7 @@ impl SearchProblem for Problem<'_, '_, '_, '_> {
         let half = 0.5 * self.move_length(d) / self.speed;
         let centre = self.space.centre(next);
         let key = self.space.key(next);
-        let intervals = self.cache.of(key, centre);
+        let intervals = self.cache.of(next, key, centre);
         for (j, iv) in intervals.iter().enumerate().take(MAX_INTERVALS) {
             let now = s.t + half;
             let mid = now.max(iv.start);
