@@ -196,6 +196,7 @@ macro_rules! invalid_input {
 }
 
 invalid_input!(
+    ddmr_navigation::NavError,
     GridError,
     ddmr_kinematics::KinematicsError,
     ddmr_kinematics::ParamError,

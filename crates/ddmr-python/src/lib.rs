@@ -21,6 +21,7 @@ mod costmap;
 mod curves;
 pub(crate) mod errors;
 mod grid;
+mod navigation;
 mod obstacles;
 mod optim;
 mod planning;
@@ -40,6 +41,8 @@ fn _ddmr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid::PyWorld>()?;
     m.add_class::<tracks::PyTrack>()?;
     m.add_class::<scenario::PyScenario>()?;
+    m.add_class::<navigation::PyNavigationRecord>()?;
+    m.add_function(wrap_pyfunction!(navigation::navigate, m)?)?;
     costmap::register(m)?;
 
     m.add_class::<planning::PyPath>()?;

@@ -86,3 +86,39 @@ def test_scenario_files_are_read_with_clear_errors(tmp_path):
         ddmr.Scenario.from_json(json.dumps(doc))
     with pytest.raises(ddmr.MapIoError):
         ddmr.Scenario.load(tmp_path / "missing.json")
+
+
+def test_navigation_runs_are_reproducible_and_records_hold_the_trajectory():
+    s = ddmr.Scenario.dynabarn("easy", 0)
+    a = ddmr.navigate(s, ddmr.Planner("HybridAStar"), prediction="oracle", config={"nominal_speed": 1.5})
+    b = ddmr.navigate(s, ddmr.Planner("HybridAStar"), prediction="oracle", config={"nominal_speed": 1.5})
+    assert a.outcome == b.outcome and np.array_equal(a.trajectory, b.trajectory)
+    traj = a.trajectory
+    assert traj.shape[1] == 7 and traj[0, 0] == 0.0
+    assert traj[0, 1:4] == pytest.approx(s.start)
+    # Times step by the default 0.01 s; the run ends at the record's end time.
+    assert np.allclose(np.diff(traj[:, 0]), 0.01)
+    assert traj[-1, 0] == pytest.approx(a.t_end)
+    if a.outcome == "reached":
+        end = traj[-1, 1:3]
+        assert np.hypot(*(end - np.array(s.goal_at(a.t_end)))) <= s.goal_tolerance + 1e-9
+        assert a.time_to_goal == pytest.approx(a.t_end)
+    # Speeds within the 60 rad/s wheel limit of the paper's 0.033 m wheels.
+    assert np.all(np.abs(traj[:, 4]) <= 60 * 0.033 + 1e-9)
+    assert json.loads(a.to_json())["outcome"]
+    assert a.plans >= 1
+
+
+def test_navigation_rejects_bad_arguments():
+    s = ddmr.Scenario.dynabarn("easy", 0)
+    p = ddmr.Planner("HybridAStar")
+    with pytest.raises(ddmr.InvalidInput, match="follower"):
+        ddmr.navigate(s, p, follower="joystick")
+    with pytest.raises(ddmr.InvalidInput, match="prediction"):
+        ddmr.navigate(s, p, prediction="psychic")
+    with pytest.raises(ddmr.InvalidInput, match="sensing_period"):
+        ddmr.navigate(s, p, config={"sensing_period": -1.0})
+    with pytest.raises(ddmr.InvalidInput, match="unknown field"):
+        ddmr.navigate(s, p, config={"nominal_sped": 1.0})
+    with pytest.raises(ddmr.InvalidInput):
+        ddmr.navigate(s, p, wheel_limit=math.nan)

@@ -26,7 +26,7 @@ use crate::grid::PyWorld;
 /// as a keyword argument (``None`` keeps the Rust default).
 #[pyclass(name = "Planner", module = "ddmr")]
 pub(crate) struct PyPlanner {
-    inner: Box<dyn Planner + Send + Sync>,
+    pub(crate) inner: Box<dyn Planner + Send + Sync>,
     id: String,
 }
 
