@@ -108,11 +108,21 @@ impl<'a> Checker<'a> {
     /// Distance from the robot disc at `p` to the nearest moving obstacle at `t`.
     #[inline]
     fn dynamic_gap(&self, p: Point, t: f64) -> f64 {
-        self.world
-            .obstacles()
-            .iter()
-            .map(|o| o.distance_at(p, t) - self.radius)
-            .fold(f64::INFINITY, f64::min)
+        // The exact distance of an obstacle whose bounding circle (grown as
+        // the obstacle grows) is no nearer than the best gap so far cannot
+        // lower the minimum, so only the others are measured: the same
+        // minimum, with far fewer exact queries.
+        let mut best = f64::INFINITY;
+        for o in self.world.obstacles() {
+            if o.motion().is_defined_at(t) {
+                let lower = (p - o.position_at(t)).norm() - o.bounding_radius() - o.growth_at(t) - self.radius;
+                if lower >= best {
+                    continue;
+                }
+            }
+            best = best.min(o.distance_at(p, t) - self.radius);
+        }
+        best
     }
 
     /// The clearance margin (distance-field value minus the robot radius) at `p`.

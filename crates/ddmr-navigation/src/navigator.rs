@@ -296,6 +296,8 @@ struct RunState {
     safety: Vec<SafetyEvent>,
     /// Whether the safety layer is braking.
     braking: bool,
+    /// The evasive manoeuvre in force and the time it is re-evaluated.
+    evasion: Option<(evasion::Plan, f64)>,
 }
 
 impl RunState {
@@ -312,6 +314,7 @@ impl RunState {
             tracker: None,
             safety: Vec::new(),
             braking: false,
+            evasion: None,
         }
     }
 

@@ -39,12 +39,36 @@ const STEP: f64 = 0.05;
 /// the nominal speed, and this turn rate (rad/s).
 const UNLIMITED: (f64, f64) = (2.0, 4.0);
 
-/// The twist the safety layer applies to evade, and how long its rollout
-/// stays clear (the horizon when clear throughout).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// How long the safety layer keeps an evasive manoeuvre before it searches
+/// again (while the braking check keeps failing), seconds.
+pub(super) const REVISE: f64 = 0.05;
+
+/// The twist the safety layer applies to evade, how long its rollout stays
+/// clear (the horizon when clear throughout), and the manoeuvre to keep
+/// following until the next search.
+#[derive(Debug, Clone, Copy)]
 pub(super) struct Evasion {
     pub(super) twist: Twist,
     pub(super) clear_for: f64,
+    pub(super) plan: Plan,
+}
+
+/// A chosen manoeuvre with the heading it started from and the top speeds.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Plan {
+    m: Manoeuvre,
+    theta0: f64,
+    limits: (f64, f64),
+}
+
+impl Plan {
+    /// The next twist of the manoeuvre from `pose` after `last`, within the
+    /// wheel and acceleration limits.
+    pub(super) fn step(&self, config: &NavConfig, drive: &DiffDrive, pose: &Pose2, last: Twist) -> Twist {
+        let (v_max, w_max) = self.limits;
+        let target = drive.saturate_twist(wanted(self.m, self.theta0, pose.theta, v_max, w_max));
+        feasible_step(config, drive, last, target, config.dt)
+    }
 }
 
 /// One step from the applied twist `from` toward `to` within the
@@ -212,7 +236,12 @@ pub(super) fn evade(
             Some((b, b_score)) => clear_for > b.clear_for || (clear_for == b.clear_for && score > *b_score),
         };
         if better {
-            best = Some((Evasion { twist, clear_for }, score));
+            let plan = Plan {
+                m,
+                theta0: pose.theta,
+                limits,
+            };
+            best = Some((Evasion { twist, clear_for, plan }, score));
         }
     }
     best.map(|(e, _)| e).filter(|e| e.clear_for > braking)

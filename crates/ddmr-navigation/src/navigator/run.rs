@@ -167,21 +167,30 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         match safety::check(cfg, &self.drive, &self.world, pose, twist, t, &obstacles, radius) {
             Some(reason) => {
                 let brake = self.drive.saturate_twist(safety::brake(cfg, last, cfg.dt));
-                let evasion = cfg.safety_evasion_horizon.and_then(|horizon| {
-                    evasion::evade(
-                        cfg,
-                        &self.drive,
-                        &self.world,
-                        pose,
-                        last,
-                        twist,
-                        t,
-                        &obstacles,
-                        radius,
-                        horizon,
-                    )
+                // Keep the manoeuvre in force for a while, then search again.
+                let kept = run
+                    .evasion
+                    .filter(|&(_, until)| t < until)
+                    .map(|(plan, _)| plan.step(cfg, &self.drive, &pose, last));
+                let evasion = kept.or_else(|| {
+                    let found = cfg.safety_evasion_horizon.and_then(|horizon| {
+                        evasion::evade(
+                            cfg,
+                            &self.drive,
+                            &self.world,
+                            pose,
+                            last,
+                            twist,
+                            t,
+                            &obstacles,
+                            radius,
+                            horizon,
+                        )
+                    });
+                    run.evasion = found.map(|e| (e.plan, t + evasion::REVISE - 1e-9));
+                    found.map(|e| e.twist)
                 });
-                let applied = evasion.map_or(brake, |e| e.twist);
+                let applied = evasion.unwrap_or(brake);
                 if applied == twist {
                     return twist;
                 }
@@ -199,6 +208,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                 applied
             }
             None => {
+                run.evasion = None;
                 if run.braking {
                     run.braking = false;
                     if let Some(last) = run.safety.last_mut() {

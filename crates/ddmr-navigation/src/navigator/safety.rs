@@ -25,6 +25,9 @@ use crate::record::SafetyReason;
 /// with a coarser step.
 pub const MAX_SAFETY_SAMPLES: f64 = 1e5;
 
+/// The coarsest sampling of the course when evasion is on, seconds.
+const CHECK_STEP: f64 = 0.02;
+
 /// `value` moved toward `target` by at most `limit * dt` (no limit: `target`).
 fn toward(value: f64, target: f64, limit: Option<f64>, dt: f64) -> f64 {
     match limit {
@@ -78,6 +81,8 @@ pub(super) fn check(
         return None;
     }
     let hold = config.safety_reaction_time.max(dt);
+    // Only obstacles that can come within reach of the course: it stays
+    // within |v| (hold + braking time) of the start.
     let stop = |limit: Option<f64>, x: f64| limit.map_or(0.0, |a| x.abs() / a);
     let braking = stop(config.max_linear_accel, command.v).max(stop(config.max_angular_accel, command.omega));
     // With evasion on, the course (command, braking, then rest) is checked
@@ -90,7 +95,25 @@ pub(super) fn check(
     } else {
         dt
     };
+    // With evasion the course is sampled at least every CHECK_STEP, each
+    // sample's disc grown by what robot and obstacle can cover in half a
+    // step, so nothing passes between two samples unseen.
+    let h = if evading { h.max(CHECK_STEP) } else { h };
     let samples = (total / h).ceil().min(MAX_SAFETY_SAMPLES) as usize;
+    let here = pose.position();
+    let course = command.v.abs() * total + radius;
+    let near: Vec<(usize, &MovingObstacle)> = obstacles
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| {
+            let (c, r) = o.motion().reach_circle(t, total);
+            let r = r + o.bounding_radius() + o.growth_at(t + total);
+            (c - here).norm().partial_cmp(&(r + course)) != Some(core::cmp::Ordering::Greater)
+        })
+        .collect();
+    if near.is_empty() && !evading {
+        return None;
+    }
     let mut pose = pose;
     let mut twist = command;
     for j in 1..=samples {
@@ -101,7 +124,14 @@ pub(super) fn check(
         pose = drive.step(&pose, &twist, h);
         let at = t + elapsed;
         let p = pose.position();
-        if let Some(obstacle) = obstacles.iter().position(|o| o.collides_with_disc(p, radius, at)) {
+        let grown = |o: &MovingObstacle| {
+            if evading {
+                radius + 0.5 * h * (command.v.abs() + o.speed_bound())
+            } else {
+                radius
+            }
+        };
+        if let Some(&(obstacle, _)) = near.iter().find(|(_, o)| o.collides_with_disc(p, grown(o), at)) {
             return Some(SafetyReason::PredictedHit { at, obstacle });
         }
         if evading && !world.is_free_static(p) {
