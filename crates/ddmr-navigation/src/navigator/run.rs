@@ -77,6 +77,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         self.follower.new_path(&active, &start, t0);
 
         let steps = cfg.steps();
+        let safety_every = ((0.5 * cfg.safety_reaction_time / dt).floor() as usize).max(1);
         let monitor = cfg.monitor_steps();
         let mut pose = start;
         let mut progress: f64 = 0.0;
@@ -114,7 +115,9 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                 wanted
             };
             let mut twist = self.drive.saturate_twist(wanted);
-            if cfg.safety_layer {
+            // The layer looks every half reaction time (every step while it
+            // acts), so a hazard is seen within the reaction time it assumes.
+            if cfg.safety_layer && (run.braking || k % safety_every == 0) {
                 twist = self.guard(&mut run, pose, twist, last_twist, t, observer);
             }
             last_twist = twist;

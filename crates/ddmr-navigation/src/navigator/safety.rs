@@ -16,7 +16,7 @@
 //! as "hit while stopped".
 
 use ddmr_kinematics::{DiffDrive, Plant, Pose2, Twist};
-use ddmr_occupancy_grid::{MovingObstacle, World};
+use ddmr_occupancy_grid::{MovingObstacle, Point, World};
 
 use crate::config::NavConfig;
 use crate::record::SafetyReason;
@@ -24,6 +24,9 @@ use crate::record::SafetyReason;
 /// Most states one safety check simulates; longer braking is simulated
 /// with a coarser step.
 pub const MAX_SAFETY_SAMPLES: f64 = 1e5;
+
+/// Most steps of the distance-following check of a robot at rest.
+const MAX_REST_STEPS: f64 = 1e4;
 
 /// The coarsest sampling of the course when evasion is on, seconds.
 const CHECK_STEP: f64 = 0.02;
@@ -137,9 +140,43 @@ pub(super) fn check(
         if evading && !world.is_free_static(p) {
             return Some(SafetyReason::StaticMap { at });
         }
-        if elapsed > hold && elapsed >= window && twist.v == 0.0 && twist.omega == 0.0 {
-            break;
+        if elapsed > hold && twist.v == 0.0 && twist.omega == 0.0 {
+            // At rest until the window's end: each obstacle is followed in
+            // time by its distance, which shrinks no faster than its speed
+            // bound, so every skipped instant is provably clear.
+            return at_rest(&near, p, radius, at, t + window);
         }
     }
     None
+}
+
+/// The first predicted contact of a robot disc of `radius` at rest at `p`
+/// from time `from` until `until` with one of `near`.
+fn at_rest(near: &[(usize, &MovingObstacle)], p: Point, radius: f64, from: f64, until: f64) -> Option<SafetyReason> {
+    // The smallest time step; at most MAX_REST_STEPS steps per obstacle.
+    let floor = ((until - from) / MAX_REST_STEPS).max(1e-3);
+    let mut first: Option<(f64, usize)> = None;
+    for &(index, o) in near {
+        let v = o.speed_bound();
+        let mut at = from;
+        while at <= until {
+            let gap = o.distance_at(p, at) - radius;
+            if gap.is_nan() || gap <= 0.0 {
+                if first.is_none_or(|(t, _)| at < t) {
+                    first = Some((at, index));
+                }
+                break;
+            }
+            let step = if v > 0.0 { (gap / v).max(floor) } else { f64::INFINITY };
+            let next = at + step;
+            if o.motion().jumps_between(at, next.min(until)) {
+                at += floor;
+            } else if v == 0.0 {
+                break;
+            } else {
+                at = next;
+            }
+        }
+    }
+    first.map(|(at, obstacle)| SafetyReason::PredictedHit { at, obstacle })
 }
