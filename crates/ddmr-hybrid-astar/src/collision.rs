@@ -27,6 +27,10 @@ use ddmr_occupancy_grid::{DistanceField, Footprint, OccupancyGrid, Point, World}
 
 use crate::curve::Run;
 
+mod wait;
+
+pub(crate) use wait::Verdict;
+
 /// Checks runs of samples against one world for one request's timing.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Checker<'a> {

@@ -29,6 +29,30 @@ fn is_zero(x: &f64) -> bool {
     *x == 0.0
 }
 
+/// The default [`HybridAStarConfig::max_wait`], seconds.
+pub(crate) const DEFAULT_MAX_WAIT: f64 = 10.0;
+
+/// Whether `max_wait` is the default (serde skips it then).
+#[cfg(feature = "serde")]
+#[allow(clippy::trivially_copy_pass_by_ref)]
+fn is_default_max_wait(x: &f64) -> bool {
+    *x == DEFAULT_MAX_WAIT
+}
+
+/// A checked wait step: finite in `0..=3600`, with 0 meaning no waiting.
+fn wait_step_setting(step: Option<f64>) -> Result<Option<f64>, ParamError> {
+    let step = optional(step, |s| {
+        validate::in_range(
+            "wait_step",
+            s,
+            0.0,
+            3600.0,
+            "the wait primitive's duration is in seconds, e.g. 0.5; None or 0 disables waiting",
+        )
+    })?;
+    Ok(step.filter(|&s| s > 0.0))
+}
+
 /// `value` if it lies in `low..=high` (a count checked with [`validate::in_range`]).
 fn count_in_range(
     name: &'static str,
@@ -334,6 +358,38 @@ ddmr_params::settings! {
         record_tree: bool = false => {
             get "Whether the search tree's edges are returned in `PlanStats::tree_edges`.";
             set with_tree_recording(record);
+        }
+        /// Duration of the wait primitive, seconds (default `None`: the
+        /// planner never waits, and plans exactly as without this setting).
+        /// With a step, a state whose way on is blocked by a moving obstacle
+        /// also has a successor that stays at its pose for this long (see
+        /// [`HybridAStar`](crate::HybridAStar)); 0 is the same as `None`.
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] (naming `wait_step`) for `Some` of a
+        /// value that is not finite or lies outside `0..=3600`.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        wait_step: Option<f64> = None => {
+            get "The wait primitive's duration if waiting is on (`None`: never waits).";
+            set with_wait_step(step) = wait_step_setting(step);
+        }
+        /// Most total waiting along one plan, seconds (default 10). With a
+        /// [`wait_step`](Self::wait_step), at most `floor(max_wait / wait_step)`
+        /// waits (at most 65535) are chained; 0 disables waiting.
+        ///
+        /// # Errors
+        /// [`HybridAStarError::Param`] (naming `max_wait`) for a value that
+        /// is not finite or lies outside `0..=86400`.
+        #[serde(skip_serializing_if = "is_default_max_wait")]
+        max_wait: f64 = DEFAULT_MAX_WAIT => {
+            get "The most total waiting along one plan, seconds.";
+            set with_max_wait(seconds) = validate::in_range(
+                "max_wait",
+                seconds,
+                0.0,
+                86_400.0,
+                "the total waiting cap is in seconds, e.g. 10; 0 disables waiting",
+            );
         }
         /// Smooth the found path (default `None`: return the search's path as is).
         smoother: Option<SmootherConfig> = None => {

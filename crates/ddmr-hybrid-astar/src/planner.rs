@@ -28,6 +28,7 @@ mod primitives;
 mod problem;
 mod reach;
 mod reconstruct;
+mod wait;
 
 use std::hash::BuildHasherDefault;
 
@@ -124,7 +125,11 @@ impl Planner for HybridAStar {
     }
 
     fn name(&self) -> &str {
-        "Hybrid A*"
+        if self.config.wait_step.is_some() && self.config.max_wait > 0.0 {
+            "Hybrid A* (waits)"
+        } else {
+            "Hybrid A*"
+        }
     }
 }
 
@@ -142,6 +147,7 @@ fn plan(config: &HybridAStarConfig, request: &PlanRequest<'_>, memory: &mut Opti
             pose: start,
             s: 0.0,
             prim: ROOT,
+            waits: 0,
         };
         let limits = problem.limits();
         let outcome = search.run(&mut problem, root, &limits);

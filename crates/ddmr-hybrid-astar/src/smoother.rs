@@ -57,13 +57,81 @@ struct Smoother<'a, 'c, 'w> {
     spacing: f64,
     pts: Vec<Point>,
     times: Vec<f64>,
+    /// The time of the first pose: the arrival times are by arc length from it.
+    start_time: f64,
     deadline: Option<Instant>,
 }
 
 /// Smooths `path` (see [`SmootherConfig`]); returns it unchanged when no
 /// move can be made safely or when `deadline` passes before smoothing ends.
+///
+/// `waits` lists the path's wait segments (pose `i` to `i + 1` at one
+/// position, ascending). The pieces between them are smoothed one by one,
+/// each timed by arc length from its first pose's time; a piece's ends stay
+/// put (as every path's do), so the waits keep their poses, and the time
+/// each wait ends. A smoothed piece may reach its wait earlier or later: it
+/// is kept only if it arrives no later than the wait ends and the longer or
+/// shorter wait that results is free ([`Checker::wait_free`]); otherwise
+/// that piece stays as the search found it.
 pub(crate) fn smooth(
     path: &Path,
+    waits: &[usize],
+    config: &SmootherConfig,
+    checker: &Checker<'_>,
+    turning_radius: f64,
+    request: &PlanRequest<'_>,
+    deadline: Option<Instant>,
+) -> Path {
+    if waits.is_empty() {
+        return smooth_piece(path, request.start_time, config, checker, turning_radius, request, deadline);
+    }
+    let n = path.poses().len();
+    let (poses, dirs, times) = (path.poses(), path.directions(), path.times());
+    let mut out_poses = Vec::with_capacity(n);
+    let mut out_dirs = Vec::with_capacity(n.saturating_sub(1));
+    let mut out_times = Vec::with_capacity(n);
+    // Pose index where the current piece starts.
+    let mut a = 0;
+    let mut w = 0;
+    while a < n {
+        // The piece runs to the next wait segment's first pose, or the end.
+        let b = waits.get(w).copied().unwrap_or(n - 1).min(n - 1);
+        let original = Path::new(poses[a..=b].to_vec(), dirs[a..b].to_vec(), times[a..=b].to_vec());
+        let piece = original.as_ref().ok().map(|orig| {
+            let smoothed = smooth_piece(orig, times[a], config, checker, turning_radius, request, deadline);
+            let end = smoothed.end_time();
+            let keeps_wait = b + 1 >= n || (end <= times[b + 1] && checker.wait_free(poses[b], end, times[b + 1]));
+            if keeps_wait { smoothed } else { orig.clone() }
+        });
+        let Some(piece) = piece else {
+            return path.clone();
+        };
+        out_poses.extend_from_slice(piece.poses());
+        out_dirs.extend_from_slice(piece.directions());
+        out_times.extend_from_slice(piece.times());
+        // The waits after the piece: their poses and times as found.
+        let mut c = b;
+        while waits.get(w) == Some(&c) {
+            out_dirs.push(dirs[c]);
+            c += 1;
+            w += 1;
+            if c + 1 < n && waits.get(w) == Some(&c) {
+                out_poses.push(poses[c]);
+                out_times.push(times[c]);
+            }
+        }
+        if c == b {
+            break;
+        }
+        a = c;
+    }
+    Path::new(out_poses, out_dirs, out_times).unwrap_or_else(|_| path.clone())
+}
+
+/// Smooths one piece of a path without waits, timed from `start_time`.
+fn smooth_piece(
+    path: &Path,
+    start_time: f64,
     config: &SmootherConfig,
     checker: &Checker<'_>,
     turning_radius: f64,
@@ -93,6 +161,7 @@ pub(crate) fn smooth(
         spacing,
         times: path.times().to_vec(),
         pts,
+        start_time,
         deadline,
     };
     if !s.globally_valid(&s.poses(&s.pts)) {
@@ -115,7 +184,7 @@ pub(crate) fn smooth(
             s.pts = before;
             break;
         }
-        if let Some(p) = timed(&poses, path.directions(), request) {
+        if let Some(p) = timed(&poses, path.directions(), start_time, request) {
             s.times = p.times().to_vec();
         }
         if moved < 1e-4 * spacing {
@@ -128,7 +197,7 @@ pub(crate) fn smooth(
     let poses = s.poses(&s.pts);
     // A last check of everything at once; it cannot fail unless the local
     // checks missed something, and then the search's path is returned.
-    match timed(&poses, path.directions(), request) {
+    match timed(&poses, path.directions(), start_time, request) {
         Some(p) if s.globally_valid(&poses) => p,
         _ => path.clone(),
     }
@@ -181,14 +250,8 @@ fn turn_excess(a: Point, b: Point, c: Point, r: f64) -> f64 {
     turn - 0.5 * (arc_turn(lu, r) + arc_turn(lv, r))
 }
 
-fn timed(poses: &[Pose2], directions: &[Direction], request: &PlanRequest<'_>) -> Option<Path> {
-    Path::timed(
-        poses.to_vec(),
-        directions.to_vec(),
-        request.start_time,
-        request.nominal_speed,
-    )
-    .ok()
+fn timed(poses: &[Pose2], directions: &[Direction], start_time: f64, request: &PlanRequest<'_>) -> Option<Path> {
+    Path::timed(poses.to_vec(), directions.to_vec(), start_time, request.nominal_speed).ok()
 }
 
 impl Smoother<'_, '_, '_> {
@@ -350,7 +413,7 @@ impl Smoother<'_, '_, '_> {
             runs.push(chord_run(a, b, s0));
             s0 += (b - a).norm();
         }
-        self.checker.runs_free(&runs, self.request.start_time)
+        self.checker.runs_free(&runs, self.start_time)
     }
 }
 

@@ -1,5 +1,7 @@
 //! Hybrid A* passes the workspace's planner conformance suite
-//! (occupancy-grid's `testing` feature) as a deterministic planner.
+//! (occupancy-grid's `testing` feature) as a deterministic planner. With
+//! waits its times are arc length over the speed plus the waits, so the
+//! arc-length timing check is off for that entry.
 
 use ddmr_hybrid_astar::PLANNERS;
 use ddmr_occupancy_grid::PlannerSettings;
@@ -12,6 +14,7 @@ fn every_registered_planner_conforms() {
         .and_then(|s| s.with_max_connection_distance(1.0))
         .expect("valid settings");
     for entry in PLANNERS {
+        let waits = entry.id == "HybridAStarWait";
         let report = conformance(
             |seed| (entry.build)(&settings, seed).expect("the registry builds"),
             // Poses sampled from arcs are timed by the arcs' length, which
@@ -19,9 +22,13 @@ fn every_registered_planner_conforms() {
             // for the default 0.1 m pieces at R = 2 m; 1e-3 allows R >= 0.65 m.
             &ConformanceOptions::default()
                 .with_min_solved(8)
-                .with_path_check(PathCheck::default().with_curve_timing_slack(1e-3)),
+                .with_path_check(
+                    PathCheck::default()
+                        .with_curve_timing_slack(1e-3)
+                        .with_arc_length_timing(!waits),
+                ),
         )
         .unwrap_or_else(|e| panic!("{}: {e:?}", entry.id));
-        assert_eq!(report.planner, "Hybrid A*");
+        assert_eq!(report.planner, if waits { "Hybrid A* (waits)" } else { "Hybrid A*" });
     }
 }

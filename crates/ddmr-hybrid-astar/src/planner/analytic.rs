@@ -7,6 +7,7 @@ use core::f64::consts::{PI, TAU};
 use ddmr_kinematics::{Pose2, angle_diff, normalize_angle};
 
 use super::problem::{Problem, State};
+use crate::collision::Verdict;
 use crate::config::{HybridAStarConfig, MotionModel};
 use crate::curve::{Chain, Run};
 use crate::{dubins, reeds_shepp};
@@ -45,8 +46,10 @@ impl MotionModel {
 }
 
 impl Problem<'_, '_, '_> {
-    /// The analytic curve from `node` to the goal, if it is collision-free.
-    pub(super) fn analytic_shot(&self, node: &State) -> Option<Shot> {
+    /// The analytic curve from `node` to the goal, if it is collision-free,
+    /// and whether (with waiting on) a candidate was clear of the static map
+    /// but hit a moving obstacle.
+    pub(super) fn analytic_shot(&self, node: &State) -> (Option<Shot>, bool) {
         let goal = self.request.goal;
         let mut targets = [goal, goal];
         let mut n = 1;
@@ -67,7 +70,8 @@ impl Problem<'_, '_, '_> {
             })
             .collect();
         candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let t0 = self.time_at(node.s);
+        let t0 = self.state_time(node);
+        let mut blocked = false;
         for (len, chain, target) in candidates {
             if self.config.analytic_expansion_max_length.is_some_and(|m| len > m) {
                 continue;
@@ -78,11 +82,19 @@ impl Problem<'_, '_, '_> {
             if self.too_costly(&runs[..count]) {
                 continue;
             }
-            if self.checker.runs_free(&runs[..count], t0) {
-                return Some(Shot { runs, count, target });
+            if self.waits.is_none() {
+                if self.checker.runs_free(&runs[..count], t0) {
+                    return (Some(Shot { runs, count, target }), false);
+                }
+                continue;
+            }
+            match self.checker.verdict(&runs[..count], t0) {
+                Verdict::Free => return (Some(Shot { runs, count, target }), blocked),
+                Verdict::Static => {}
+                Verdict::Moving => blocked = true,
             }
         }
-        None
+        (None, blocked)
     }
 }
 

@@ -133,7 +133,8 @@ fn too_small_bin(bin: f64, resolution: f64) -> PlanError {
 
 /// Position bins per row of a `width` x `height` cell map of `resolution`
 /// metres per cell with bins of side `bin`, checking that every bin index
-/// (`(row * bins_across + column) * heading_bins + heading`) fits in a `u64`.
+/// (`(row * bins_across + column) * heading_bins + heading`), times the
+/// `layers` of waits, fits in a `u64`.
 ///
 /// # Errors
 /// `PlanError::Param` naming `position_bin_size` when it does not.
@@ -143,6 +144,7 @@ pub(super) fn bins_across(
     width: usize,
     height: usize,
     resolution: f64,
+    layers: u64,
 ) -> Result<u64, PlanError> {
     // Bins per axis, plus one for a pose on the far edge.
     #[allow(clippy::cast_precision_loss)]
@@ -158,7 +160,19 @@ pub(super) fn bins_across(
         .and_then(|(a, d)| a.checked_mul(d))
         .and_then(|k| k.checked_mul(u64::try_from(config.heading_bins).ok()?));
     match (across, keys) {
-        (Some(a), Some(_)) => Ok(a),
+        (Some(a), Some(k)) if k.checked_mul(layers).is_some() => Ok(a),
+        (Some(_), Some(k)) => {
+            // The most waits whose layers still fit, as a total wait.
+            #[allow(clippy::cast_precision_loss)]
+            let max = ((u64::MAX / k).saturating_sub(1)) as f64 * config.wait_step.unwrap_or(0.0);
+            Err(ParamError::new(
+                "max_wait",
+                config.max_wait,
+                Expected::AtMost { max },
+                "the (position, heading, waits) bin index would overflow; lower max_wait, raise wait_step or use coarser bins",
+            )
+            .into())
+        }
         _ => Err(too_small_bin(bin, resolution)),
     }
 }

@@ -14,7 +14,8 @@ use ddmr_search::{BestFirstSearch, Limits, Node, SearchProblem, Successors};
 use super::analytic::{Shot, goal_region_slack};
 use super::primitives::{MAX_STEPS_PER_PRIMITIVE, Primitive, bins_across, position_bin, primitive_length, primitives};
 use super::reach::reach_bound;
-use crate::collision::Checker;
+use super::wait::Waits;
+use crate::collision::{Checker, Verdict};
 use crate::config::{HybridAStarConfig, MotionModel};
 use crate::curve::{Run, Segment, normalised_goal};
 use crate::heuristic::ObstacleHeuristic;
@@ -57,8 +58,11 @@ pub(super) struct State {
     pub(super) pose: Pose2,
     /// Arc length from the start, metres.
     pub(super) s: f64,
-    /// Index into the primitives ([`ROOT`] for the start).
+    /// Index into the primitives ([`ROOT`] for the start): the last one
+    /// driven (a wait keeps its parent's).
     pub(super) prim: u8,
+    /// Waits on the way from the start (0 when waiting is off).
+    pub(super) waits: u16,
 }
 
 /// Hybrid A* as a [`SearchProblem`]: states in (position bin, heading bin)
@@ -87,6 +91,10 @@ pub(super) struct Problem<'c, 'r, 'w> {
     pub(super) origin: Point,
     pub(super) bins_per_turn: usize,
     pub(super) inv_bin: f64,
+    /// The wait primitive, when waiting is on.
+    pub(super) waits: Option<Waits>,
+    /// Whether the last analytic shot was clear of the static map but hit a moving obstacle.
+    pub(super) shot_blocked: bool,
     pub(super) started: Instant,
     /// `started` plus the request's wall-time limit, if any (and representable).
     pub(super) deadline: Option<Instant>,
@@ -101,7 +109,9 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
         let res = grid.resolution();
         let length = primitive_length(config, res)?;
         let bin_size = position_bin(config, length, res)?;
-        let bins_across = bins_across(config, bin_size, grid.width(), grid.height(), res)?;
+        let waits = Waits::new(config, request)?;
+        let layers = waits.map_or(1, |w| w.layers);
+        let bins_across = bins_across(config, bin_size, grid.width(), grid.height(), res, layers)?;
         let spacing = config.path_spacing.unwrap_or(res);
         if length / spacing > MAX_STEPS_PER_PRIMITIVE {
             return Err(ParamError::new(
@@ -159,6 +169,8 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
             origin: grid.origin(),
             bins_per_turn: config.heading_bins,
             inv_bin,
+            waits,
+            shot_blocked: false,
             started,
             deadline,
         })
@@ -207,6 +219,30 @@ impl<'c, 'r, 'w> Problem<'c, 'r, 'w> {
         self.request.start_time + s / self.request.nominal_speed
     }
 
+    /// The time at arc length `s` after `waits` waits.
+    #[inline]
+    pub(super) fn time_after(&self, s: f64, waits: u16) -> f64 {
+        match self.waits {
+            Some(w) if waits > 0 => self.time_at(s) + f64::from(waits) * w.step,
+            _ => self.time_at(s),
+        }
+    }
+
+    /// The time of a state.
+    #[inline]
+    pub(super) fn state_time(&self, state: &State) -> f64 {
+        self.time_after(state.s, state.waits)
+    }
+
+    /// The bin key of a pose reached after `waits` waits (its layer, see `wait`).
+    #[inline]
+    pub(super) fn key_of(&self, p: &Pose2, waits: u16) -> u64 {
+        match self.waits {
+            Some(w) => self.bin(p) * w.layers + u64::from(waits),
+            None => self.bin(p),
+        }
+    }
+
     /// The search limits: the request's, with
     /// [`DEFAULT_MAX_EXPANSIONS`](crate::DEFAULT_MAX_EXPANSIONS) when it sets none.
     pub(super) fn limits(&self) -> Limits {
@@ -243,7 +279,7 @@ impl SearchProblem for Problem<'_, '_, '_> {
     type Finish = Shot;
 
     fn key(&self, state: &State) -> u64 {
-        self.bin(&state.pose)
+        self.key_of(&state.pose, state.waits)
     }
 
     fn heuristic(&self, state: &State) -> f64 {
@@ -263,7 +299,8 @@ impl SearchProblem for Problem<'_, '_, '_> {
     fn expand(&mut self, node: &Node<State>, out: &mut Successors<'_, Self>) {
         let from = node.state();
         let parent_prim = (from.prim != ROOT).then(|| self.prims[usize::from(from.prim)]);
-        let t0 = self.time_at(from.s);
+        let t0 = self.state_time(from);
+        let mut blocked = self.shot_blocked;
         for (pi, prim) in self.prims.iter().enumerate() {
             let run = self.run_of(from.pose, prim);
             let end = run.end();
@@ -289,8 +326,22 @@ impl SearchProblem for Problem<'_, '_, '_> {
                 let d = self.config.clearance_distance;
                 cost += self.length * self.config.clearance_cost * (1.0 - margin / d).max(0.0);
             }
-            if !out.improves(&self.bin(&end), cost) || !self.checker.runs_free(&[run], t0) {
+            if !out.improves(&self.key_of(&end, from.waits), cost) {
                 continue;
+            }
+            if self.waits.is_none() {
+                if !self.checker.runs_free(&[run], t0) {
+                    continue;
+                }
+            } else {
+                match self.checker.verdict(&[run], t0) {
+                    Verdict::Free => {}
+                    Verdict::Static => continue,
+                    Verdict::Moving => {
+                        blocked = true;
+                        continue;
+                    }
+                }
             }
             // At most 63 curvatures x 2 gears, so the index fits in u8.
             #[allow(clippy::cast_possible_truncation)]
@@ -300,9 +351,21 @@ impl SearchProblem for Problem<'_, '_, '_> {
                     pose: end,
                     s: from.s + self.length,
                     prim,
+                    waits: from.waits,
                 },
                 cost,
             );
+        }
+        if let Some(w) = self.waits
+            && blocked
+            && from.waits < w.max
+        {
+            let waits = from.waits + 1;
+            if out.improves(&self.key_of(&from.pose, waits), w.cost)
+                && self.checker.wait_free(from.pose, t0, self.time_after(from.s, waits))
+            {
+                out.push(State { waits, ..*from }, w.cost);
+            }
         }
     }
 
@@ -313,8 +376,11 @@ impl SearchProblem for Problem<'_, '_, '_> {
         }
         let state = node.state();
         let near = state.pose.distance(&self.request.goal) <= self.analytic_radius;
+        self.shot_blocked = false;
         if near || expansions.saturating_sub(1).is_multiple_of(interval) {
-            self.analytic_shot(state)
+            let (shot, blocked) = self.analytic_shot(state);
+            self.shot_blocked = blocked;
+            shot
         } else {
             None
         }
