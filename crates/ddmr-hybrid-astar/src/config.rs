@@ -97,7 +97,8 @@ ddmr_params::settings! {
     /// clearance cost's weight and distance share [`clearance_cost`](Self::clearance_cost),
     /// [`smoother`](Self::smoother) lends its value), listed in
     /// [`SETTINGS`](Self::SETTINGS). With the `serde` feature it serialises as a
-    /// flat record of its fields (`cost_penalty` only when it is not zero);
+    /// flat record of its fields (`cost_penalty` only when it is not zero,
+    /// `wait_step` only when set, `max_wait` only when not the default);
     /// deserialising starts from `Default` (fields may be left out) and runs
     /// every `with_*` setter.
     #[derive(Debug, Clone, PartialEq)]

@@ -22,6 +22,24 @@
 //! when a state is first popped from the queue (a state whose full
 //! heuristic raises its priority goes back into the queue), since most
 //! generated states are never expanded.
+//!
+//! With moving obstacles each state is checked at its time: its arc length
+//! over the request's nominal speed after the start time. The planner then
+//! cannot wait, and an obstacle crossing its way forces a detour, unless the
+//! wait primitive is on ([`HybridAStarConfig::with_wait_step`]): a state
+//! whose way on is blocked by a moving obstacle also gets a successor that
+//! stays at its pose for one wait step, kept if the robot there is clear of
+//! every moving obstacle for the whole step. A state's time is then its arc
+//! length over the speed plus its waits, its bin key carries the number of
+//! waits (so a later arrival is not pruned for an earlier one whose way is
+//! blocked), a wait costs what driving forward for as long costs (`g` is
+//! the arrival time in metres at the nominal speed, for plain forward
+//! driving), and the returned path has each wait as two poses at one
+//! position with increasing times, which the smoother keeps (module
+//! `wait` has the rules and why). A wait primitive rather than safe
+//! intervals: it keeps the search, its bins, heuristic and analytic
+//! expansion as they are, and with waiting off (the default) nothing
+//! changes, bit for bit.
 
 mod analytic;
 mod primitives;

@@ -72,7 +72,11 @@ fn invalid_configs_are_rejected_with_the_setter_message() {
 #[test]
 fn every_setting_has_a_field_a_replayed_setter_and_a_getter() {
     use serde_json::json;
-    let full = HybridAStarConfig::default().with_cost_penalty(1.0).expect("valid");
+    let full = HybridAStarConfig::default()
+        .with_cost_penalty(1.0)
+        .and_then(|c| c.with_wait_step(Some(0.5)))
+        .and_then(|c| c.with_max_wait(5.0))
+        .expect("valid");
     let cases: Vec<Case> = vec![
         ("turning_radius", json!(3.0), Some((json!(-1.0), "turning_radius"))),
         ("heading_bins", json!(36), Some((json!(0), "heading_bins"))),
@@ -119,6 +123,8 @@ fn every_setting_has_a_field_a_replayed_setter_and_a_getter() {
         ),
         ("path_spacing", json!(0.1), Some((json!(0.0), "path_spacing"))),
         ("record_tree", json!(true), None),
+        ("wait_step", json!(0.25), Some((json!(-1.0), "wait_step"))),
+        ("max_wait", json!(4.0), Some((json!(-1.0), "max_wait"))),
         ("smoother", json!({}), Some((json!({"step": 0.9}), "step"))),
     ];
     check_settings(HybridAStarConfig::SETTINGS, &full, &cases);
@@ -129,7 +135,8 @@ fn every_setting_has_a_field_a_replayed_setter_and_a_getter() {
         "direction_switch_cost": 1.0, "steering_penalty": 0.1, "steering_change_penalty": 0.2,
         "clearance_cost": 0.5, "clearance_distance": 2.0, "cost_penalty": 1.5, "heuristic_weight": 2.0,
         "heuristic_downsample": 2, "analytic_expansion_interval": 3, "analytic_expansion_radius": 1.0,
-        "analytic_expansion_max_length": 5.0, "path_spacing": 0.1, "record_tree": true, "smoother": {}
+        "analytic_expansion_max_length": 5.0, "path_spacing": 0.1, "record_tree": true, "smoother": {},
+        "wait_step": 0.25, "max_wait": 4.0
     }))
     .expect("valid");
     assert_eq!(
@@ -164,6 +171,7 @@ fn every_setting_has_a_field_a_replayed_setter_and_a_getter() {
         (c.path_spacing(), c.record_tree(), c.smoother()),
         (Some(0.1), true, Some(&SmootherConfig::default()))
     );
+    assert_eq!((c.wait_step(), c.max_wait()), (Some(0.25), 4.0));
 
     let cases: Vec<Case> = vec![
         ("iterations", json!(5), Some((json!(0), "iterations"))),

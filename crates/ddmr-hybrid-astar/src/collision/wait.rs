@@ -69,7 +69,7 @@ impl Checker<'_> {
         let mut t = t0;
         loop {
             let gap = o.distance_at(p, t) - self.radius;
-            if gap <= 0.0 && !self.footprint.is_some_and(|fp| !o.collides_with_footprint(fp, pose, t)) {
+            if gap <= 0.0 && self.footprint.is_none_or(|fp| o.collides_with_footprint(fp, pose, t)) {
                 return false;
             }
             if t >= t1 {

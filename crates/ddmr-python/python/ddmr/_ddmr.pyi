@@ -465,6 +465,8 @@ class Planner:
         record_tree: Optional[bool] = None,
         smoother: Optional[bool] = None,
         cost_penalty: Optional[float] = None,
+        wait_step: Optional[float] = None,
+        max_wait: Optional[float] = None,
     ) -> Planner: ...
     @staticmethod
     def grid_astar(*, cost_penalty: Optional[float] = None) -> Planner: ...

@@ -201,7 +201,9 @@ impl PyPlanner {
 
     /// Hybrid A* (deterministic; ``motion_model`` ``"reeds_shepp"`` or
     /// ``"dubins"``; ``smoother=True`` turns on the guarded smoother with
-    /// its defaults; ``cost_penalty`` as Nav2 Smac's, default 0).
+    /// its defaults; ``cost_penalty`` as Nav2 Smac's, default 0;
+    /// ``wait_step`` in seconds turns on waiting, up to ``max_wait`` s in all,
+    /// default 10).
     #[staticmethod]
     #[pyo3(signature = (*, turning_radius = None, heading_bins = None, primitive_length = None, curvatures = None,
         position_bin_size = None, motion_model = None, forward_cost = None, reverse_cost = None,
@@ -209,7 +211,7 @@ impl PyPlanner {
         clearance_cost = None, clearance_distance = None, heuristic_weight = None, heuristic_downsample = None,
         analytic_expansion_interval = None, analytic_expansion_radius = None,
         analytic_expansion_max_length = None, path_spacing = None, record_tree = None, smoother = None,
-        cost_penalty = None))]
+        cost_penalty = None, wait_step = None, max_wait = None))]
     #[allow(clippy::too_many_arguments)]
     fn hybrid_astar(
         turning_radius: Option<f64>,
@@ -234,6 +236,8 @@ impl PyPlanner {
         record_tree: Option<bool>,
         smoother: Option<bool>,
         cost_penalty: Option<f64>,
+        wait_step: Option<f64>,
+        max_wait: Option<f64>,
     ) -> Result<Self> {
         let mut c = HybridAStarConfig::default();
         set_opt!(
@@ -254,6 +258,8 @@ impl PyPlanner {
             with_analytic_expansion_max_length(analytic_expansion_max_length.map(Some)),
             with_path_spacing(path_spacing.map(Some)),
             with_cost_penalty(cost_penalty),
+            with_wait_step(wait_step.map(Some)),
+            with_max_wait(max_wait),
         );
         if clearance_cost.is_some() || clearance_distance.is_some() {
             // The one not given keeps the Rust default (read, not copied).
