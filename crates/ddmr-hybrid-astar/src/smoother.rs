@@ -83,7 +83,15 @@ pub(crate) fn smooth(
     deadline: Option<Instant>,
 ) -> Path {
     if waits.is_empty() {
-        return smooth_piece(path, request.start_time, config, checker, turning_radius, request, deadline);
+        return smooth_piece(
+            path,
+            request.start_time,
+            config,
+            checker,
+            turning_radius,
+            request,
+            deadline,
+        );
     }
     let n = path.poses().len();
     let (poses, dirs, times) = (path.poses(), path.directions(), path.times());

@@ -20,13 +20,11 @@ fn every_registered_planner_conforms() {
             // Poses sampled from arcs are timed by the arcs' length, which
             // exceeds a chord by theta^2 / 24 for a piece turning theta: 1e-4
             // for the default 0.1 m pieces at R = 2 m; 1e-3 allows R >= 0.65 m.
-            &ConformanceOptions::default()
-                .with_min_solved(8)
-                .with_path_check(
-                    PathCheck::default()
-                        .with_curve_timing_slack(1e-3)
-                        .with_arc_length_timing(!waits),
-                ),
+            &ConformanceOptions::default().with_min_solved(8).with_path_check(
+                PathCheck::default()
+                    .with_curve_timing_slack(1e-3)
+                    .with_arc_length_timing(!waits),
+            ),
         )
         .unwrap_or_else(|e| panic!("{}: {e:?}", entry.id));
         assert_eq!(report.planner, if waits { "Hybrid A* (waits)" } else { "Hybrid A*" });
