@@ -6,7 +6,7 @@ use crate::{HybridAStar, HybridAStarConfig};
 
 /// Hybrid A* with its documented defaults (MATLAB's `plannerHybridAStar`
 /// and Nav2 Smac's costs, Reeds-Shepp motion), and the same with the wait
-/// primitive on ([`WAIT_STEP`] s waits, at most [`MAX_WAIT`] s in all). It
+/// primitive on (`HybridAStarWait`: 0.5 s waits, at most 10 s in all). It
 /// checks the world's footprint (a disc, or an oriented polygon at each
 /// pose's heading) and samples its primitives at the map resolution, so it
 /// ignores the settings' validation and connection distances.
