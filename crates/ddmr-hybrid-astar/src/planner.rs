@@ -22,12 +22,31 @@
 //! when a state is first popped from the queue (a state whose full
 //! heuristic raises its priority goes back into the queue), since most
 //! generated states are never expanded.
+//!
+//! With moving obstacles each state is checked at its time: its arc length
+//! over the request's nominal speed after the start time. The planner then
+//! cannot wait, and an obstacle crossing its way forces a detour, unless the
+//! wait primitive is on ([`HybridAStarConfig::with_wait_step`]): a state
+//! whose way on is blocked by a moving obstacle also gets a successor that
+//! stays at its pose for one wait step, kept if the robot there is clear of
+//! every moving obstacle for the whole step. A state's time is then its arc
+//! length over the speed plus its waits, its bin key carries the number of
+//! waits (so a later arrival is not pruned for an earlier one whose way is
+//! blocked), a wait costs what driving forward for as long costs (`g` is
+//! the arrival time in metres at the nominal speed, for plain forward
+//! driving), and the returned path has each wait as two poses at one
+//! position with increasing times, which the smoother keeps (module
+//! `wait` has the rules and why). A wait primitive rather than safe
+//! intervals: it keeps the search, its bins, heuristic and analytic
+//! expansion as they are, and with waiting off (the default) nothing
+//! changes, bit for bit.
 
 mod analytic;
 mod primitives;
 mod problem;
 mod reach;
 mod reconstruct;
+mod wait;
 
 use std::hash::BuildHasherDefault;
 
@@ -124,7 +143,11 @@ impl Planner for HybridAStar {
     }
 
     fn name(&self) -> &str {
-        "Hybrid A*"
+        if self.config.wait_step.is_some() && self.config.max_wait > 0.0 {
+            "Hybrid A* (waits)"
+        } else {
+            "Hybrid A*"
+        }
     }
 }
 
@@ -142,6 +165,7 @@ fn plan(config: &HybridAStarConfig, request: &PlanRequest<'_>, memory: &mut Opti
             pose: start,
             s: 0.0,
             prim: ROOT,
+            waits: 0,
         };
         let limits = problem.limits();
         let outcome = search.run(&mut problem, root, &limits);
