@@ -6,7 +6,8 @@
 //! radius 0.5 m on straight tracks inside it, half ping-pong and half
 //! looping, at 0.5-1.9 m/s (seeded with ChaCha8), none starting within 2 m
 //! of the robot's start or goal. The robot crosses the arena from (9, 0) to
-//! (-9, 0), default [`SippConfig`] (60 s horizon sampled every 0.05 s).
+//! (-9, 0), default [`SippConfig`] (30 s horizon sampled every 0.1 s, 0.2 m lattice
+//! cells).
 //!
 //! Before criterion runs, a summary prints the median of 21 plans and the
 //! plan's arrival time, expansions and nodes, which is what

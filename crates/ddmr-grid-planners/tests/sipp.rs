@@ -66,7 +66,12 @@ fn sipp_waits_for_a_disc_crossing_the_corridor() {
     let world = corridor();
     let request =
         PlanRequest::new(&world, Pose2::new(1.05, 1.55, 0.0), Pose2::new(9.05, 1.55, 0.0)).with_goal_tolerance(0.01);
-    let plan = Sipp::new(SippConfig::default()).plan(&request).expect("waiting works");
+    // The map's own cells and a fine prediction step, for the closed form.
+    let config = SippConfig::default()
+        .with_cell_size(0.1)
+        .and_then(|c| c.with_time_step(0.05))
+        .expect("valid");
+    let plan = Sipp::new(config).plan(&request).expect("waiting works");
     // Closed form: the robot (radius 0.2) must stay D = 0.5 m from the
     // disc's centre, which passes the row at t_c = 4 s at v_o = 0.5 m/s. At
     // u metres before the crossing the robot may be once the disc is
@@ -110,17 +115,19 @@ const DT: f64 = 0.01;
 
 /// The earliest arrival at `goal_cell` (then safe until the horizon) by a
 /// sweep over `(cell, heading bin, time step)` with waits, turns and moves
-/// on SIPP's cells, timed at whole steps (each rounded up), a cell being
+/// on a lattice of `k x k` map cells (free when all of them are free in
+/// the inflated grid), timed at whole steps (each rounded up), a cell being
 /// unsafe at a step when an obstacle is within `reach` of its centre.
 fn brute_force(
     world: &World,
+    k: usize,
     start: (usize, usize),
     goal_cell: (usize, usize),
     reach: f64,
     steps: usize,
 ) -> Option<f64> {
     let grid = world.inflated_grid();
-    let (w, h, res) = (grid.width(), grid.height(), grid.resolution());
+    let (w, h, res) = (grid.width() / k, grid.height() / k, k as f64 * grid.resolution());
     let centre = |x: usize, y: usize| {
         Point::new(
             grid.origin().x + (x as f64 + 0.5) * res,
@@ -128,7 +135,11 @@ fn brute_force(
         )
     };
     let free = |x: i64, y: i64| {
-        x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h && !grid.is_occupied_cell(x as usize, y as usize)
+        x >= 0
+            && y >= 0
+            && (x as usize) < w
+            && (y as usize) < h
+            && (0..k * k).all(|i| !grid.is_occupied_cell(x as usize * k + i % k, y as usize * k + i / k))
     };
     let cells = w * h;
     let mut safe = vec![true; cells * (steps + 1)];
@@ -148,7 +159,8 @@ fn brute_force(
     let mut reached = vec![false; cells * 8 * (steps + 1)];
     let at = |c: usize, hd: usize, k: usize| (k * cells + c) * 8 + hd;
     let s = start.1 * w + start.0;
-    if !ok(s, 0) {
+    let statically = |(x, y): (usize, usize)| free(x as i64, y as i64);
+    if !statically(start) || !statically(goal_cell) || !ok(s, 0) {
         return None;
     }
     reached[at(s, 0, 0)] = true;
@@ -197,8 +209,10 @@ fn brute_force(
 /// A straight track: from, to and speed.
 type Track = ((f64, f64), (f64, f64), f64);
 
-fn small_world(block: (f64, f64), tracks: [Track; 2]) -> World {
-    let mut grid = OccupancyGrid::new(12, 12, 0.25, Point::origin()).expect("valid grid");
+/// `fine` map cells per 0.25 m.
+fn small_world(block: (f64, f64), tracks: [Track; 2], fine: usize) -> World {
+    let n = 12 * fine;
+    let mut grid = OccupancyGrid::new(n, n, 0.25 / fine as f64, Point::origin()).expect("valid grid");
     grid.fill_rect(
         Point::new(block.0, block.1),
         Point::new(block.0 + 0.5, block.1 + 0.75),
@@ -224,28 +238,34 @@ fn point() -> impl Strategy<Value = (f64, f64)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(8))]
+    #![proptest_config(ProptestConfig::with_cases(16))]
 
     /// SIPP is never later than the brute force, whose cells are unsafe
     /// from a reach grown by how far an obstacle moves in SIPP's time step
     /// and the brute force's (so every brute-force schedule is one SIPP
-    /// allows), and its path is collision-free under a dense check.
+    /// allows), and its path is collision-free under a dense check: on the
+    /// map's own 0.25 m cells, and on 0.25 m lattice cells of 2 x 2 map
+    /// cells.
     #[test]
     fn sipp_is_no_later_than_a_time_expanded_brute_force(
         block in (1.0..1.5f64, 0.25..2.0f64),
         a in point(), b in point(), c in point(), d in point(),
         va in 0.2..0.8f64, vb in 0.2..0.8f64,
+        fine in 1usize..=2,
     ) {
-        let world = small_world(block, [(a, b, va), (c, d, vb)]);
+        let world = small_world(block, [(a, b, va), (c, d, vb)], fine);
         let (start, goal) = (Pose2::new(0.375, 0.375, 0.0), Pose2::new(2.625, 2.625, 0.0));
         prop_assume!(world.is_free_at(start.position(), 0.0));
         let horizon = 8.0;
-        let config = SippConfig::default().with_horizon(horizon).expect("valid");
+        let config = SippConfig::default()
+            .with_horizon(horizon)
+            .and_then(|c| c.with_cell_size(0.25))
+            .expect("valid");
         let request = PlanRequest::new(&world, start, goal).with_goal_tolerance(0.01);
         let reach = world.robot_radius() + 0.5 * SQRT_2 * 0.25;
         let grown = reach + 0.8 * (config.time_step() + DT) + 1e-6;
         let steps = (horizon / DT).round() as usize;
-        let brute = brute_force(&world, (1, 1), (10, 10), grown, steps);
+        let brute = brute_force(&world, fine, (1, 1), (10, 10), grown, steps);
         match Sipp::new(config).plan(&request) {
             Ok(plan) => {
                 let arrival = plan.path.end_time();

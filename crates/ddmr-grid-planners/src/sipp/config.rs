@@ -6,8 +6,9 @@ use ddmr_params::validate;
 ddmr_params::settings! {
     /// Configuration of [`Sipp`](crate::Sipp): how far ahead and how finely
     /// the moving obstacles are predicted, how fast the robot turns in
-    /// place, and whether to record the search tree. The defaults: a 60 s
-    /// horizon sampled every 0.05 s, turns at 1 rad/s (a quarter turn in
+    /// place, on what lattice, and whether to record the search tree. The
+    /// defaults: a 30 s horizon sampled every 0.1 s, lattice cells of
+    /// 0.2 m, turns at 1 rad/s (a quarter turn in
     /// about 1.6 s, gentle for a differential drive), at most a million
     /// expansions unless the request says otherwise, no tree recorded.
     ///
@@ -34,33 +35,58 @@ ddmr_params::settings! {
         type Mirror = SippConfigRaw;
 
         /// How far past the request's start time the moving obstacles are
-        /// predicted, seconds (default 60). Each cell's state at the end of
+        /// predicted, seconds (default 30). Each cell's state at the end of
         /// the horizon is taken to last forever: a cell safe then stays
-        /// safe, one unsafe then stays unsafe.
+        /// safe, one unsafe then stays unsafe; beyond it the obstacles are
+        /// not checked. The default covers a crossing of a 20 m room with
+        /// waits, and a navigator replans long before it ends; the cost of
+        /// the safe intervals grows with it.
         ///
         /// # Errors
         /// [`PlanError::Param`] unless positive and finite.
-        horizon: f64 = 60.0 => {
+        horizon: f64 = 30.0 => {
             get "The prediction horizon, seconds.";
             set with_horizon(seconds) = validate::positive(
                 "horizon",
                 seconds,
-                "pass how many seconds ahead to predict the moving obstacles, e.g. 60",
+                "pass how many seconds ahead to predict the moving obstacles, e.g. 30",
             );
         }
         /// The sampling step of the obstacle predictions, seconds (default
-        /// 0.05). Between two samples an obstacle is bounded by its speed,
-        /// so a cell's unsafe spans are conservative by about one step. The
+        /// 0.1). Between two samples an obstacle is bounded by its speed,
+        /// so a cell's unsafe spans are conservative by about one step
+        /// (in the bench arena 0.1 s arrives 0.01 s later than 0.05 s, at
+        /// half the cost). The
         /// horizon over the step is at most 2^20 samples.
         ///
         /// # Errors
         /// [`PlanError::Param`] unless positive and finite.
-        time_step: f64 = 0.05 => {
+        time_step: f64 = 0.1 => {
             get "The sampling step of the predictions, seconds.";
             set with_time_step(seconds) = validate::positive(
                 "time_step",
                 seconds,
-                "pass the sampling step of the obstacle predictions in seconds, e.g. 0.05",
+                "pass the sampling step of the obstacle predictions in seconds, e.g. 0.1",
+            );
+        }
+        /// The side of the lattice cells SIPP searches, metres (default
+        /// 0.2): rounded down to a whole number `k` of the map's cells, at
+        /// least one. A lattice cell is free when all its map cells are
+        /// free in the inflated grid, so an axis-aligned passage of the
+        /// inflated grid is passable when it is at least `2 k - 1` cells
+        /// wide; the planner halves `k` (down to the map's cells) until the
+        /// start's and the goal's lattice cells are free and statically
+        /// connected. A coarser lattice plans faster and more
+        /// conservatively (the safe intervals cover the whole cell).
+        ///
+        /// # Errors
+        /// [`PlanError::Param`] unless positive and finite.
+        cell_size: f64 = 0.2 => {
+            get "The side of the lattice cells, metres.";
+            set with_cell_size(metres) = validate::positive(
+                "cell_size",
+                metres,
+                "pass the side of SIPP's lattice cells in metres, e.g. 0.2",
             );
         }
         /// The in-place turn rate, rad/s (default 1): a turn between two

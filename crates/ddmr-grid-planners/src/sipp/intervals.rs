@@ -142,6 +142,15 @@ impl Circle {
     }
 }
 
+/// A step near a block of cells: its circle (copied, so a cell scans its
+/// block's steps in order in memory), its track and its index.
+#[derive(Debug, Clone, Copy)]
+struct Step {
+    circle: Circle,
+    track: u32,
+    j: u32,
+}
+
 /// One obstacle's prediction: its speed bound, the steps with a restart
 /// and the tree of step circles (implicit: node `i` has children `2i`,
 /// `2i + 1`; the leaves start at `size`).
@@ -230,9 +239,9 @@ impl<'w> Timeline<'w> {
         self.t0 + j as f64 * self.dt
     }
 
-    /// Pushes the steps `(track, j)` whose circles come within `reach` of
-    /// `p`, track by track, each in time order.
-    fn candidates(&self, p: Point, reach: f64, stack: &mut Vec<usize>, out: &mut Vec<(u32, u32)>) {
+    /// Pushes the steps `(track, j)` from step `first` on whose circles come
+    /// within `reach` of `p`, track by track, each in time order.
+    fn candidates(&self, p: Point, reach: f64, first: usize, stack: &mut Vec<usize>, out: &mut Vec<Step>) {
         for (k, track) in self.tracks.iter().enumerate() {
             if !track.tree[1].near(p, reach) {
                 continue;
@@ -240,7 +249,11 @@ impl<'w> Timeline<'w> {
             stack.clear();
             stack.push(1);
             while let Some(i) = stack.pop() {
-                if !track.tree[i].near(p, reach) {
+                // Node `i` at depth `d` covers `size >> d` leaves.
+                let depth = i.ilog2();
+                let span = track.size >> depth;
+                let last = (i - (1 << depth)) * span + span - 1;
+                if last < first || !track.tree[i].near(p, reach) {
                     continue;
                 }
                 if i < track.size {
@@ -248,10 +261,24 @@ impl<'w> Timeline<'w> {
                     stack.push(2 * i);
                 } else {
                     // Fewer than 2^20 steps and 2^32 obstacles: exact casts.
-                    out.push((k as u32, (i - track.size) as u32));
+                    out.push(Step {
+                        circle: track.tree[i],
+                        track: k as u32,
+                        j: (i - track.size) as u32,
+                    });
                 }
             }
         }
+    }
+
+    /// The first step that ends at or after `t` (less one, so rounding
+    /// never drops a step that does).
+    fn first_step(&self, t: f64) -> usize {
+        let j = ((t - self.t0) / self.dt).floor() - 1.0;
+        // NaN and negatives go to 0, large values to the step count.
+        #[allow(clippy::cast_precision_loss)]
+        let n = self.n as f64;
+        if j >= 0.0 { j.min(n) as usize } else { 0 }
     }
 
     /// Pushes the spans `(lo, hi)` in which some obstacle may come within
@@ -259,25 +286,36 @@ impl<'w> Timeline<'w> {
     /// from the `steps` that may (those of [`candidates`](Self::candidates)
     /// for a disc holding `p` and its reach), each obstacle's in time order
     /// with touching spans merged.
-    fn unsafe_spans(&self, p: Point, reach: f64, steps: &[(u32, u32)], out: &mut Vec<(f64, f64)>) {
+    fn unsafe_spans(&self, p: Point, reach: f64, first: usize, steps: &[Step], out: &mut Vec<(f64, f64)>) {
         let mut merged: Option<(u32, f64, f64)> = None;
-        for &(k, j) in steps {
-            let (track, j) = (&self.tracks[k as usize], j as usize);
-            if !track.tree[track.size + j].near(p, reach) {
+        for step in steps {
+            let (k, j) = (step.track, step.j as usize);
+            if j < first || !step.circle.near(p, reach) {
                 continue;
             }
-            let o = &self.world.obstacles()[track.obstacle];
-            // The distance at sample `j`: from the bounding circle (exact for
-            // a disc), and for another shape exactly where that is near.
-            let distance = |j: usize| {
-                let d = (p - track.positions[j]).norm() - track.radius - o.growth_at(self.time(j));
-                if track.disc || d > reach + track.v * self.dt {
-                    d
-                } else {
-                    d.max(o.distance_at(p, self.time(j)))
-                }
+            let track = &self.tracks[k as usize];
+            // A disc whose surface stays within the reach over the whole
+            // step (it is within `v dt / 2` of the middle of its samples):
+            // the step is unsafe, as its refinement would find.
+            let deep = track.disc && !track.restarts[j] && {
+                // The circle of a step without a restart is centred there.
+                let mid = Point::new(step.circle.x, step.circle.y);
+                let o = &self.world.obstacles()[track.obstacle];
+                (p - mid).norm() + 0.5 * track.v * self.dt - track.radius - o.growth_at(self.time(j)) <= reach
             };
-            let Some((lo, hi)) = self.step_span(track, o, p, reach, j, distance(j), distance(j + 1)) else {
+            let span = if deep {
+                Some((
+                    self.time(j),
+                    if j + 1 == self.n {
+                        f64::INFINITY
+                    } else {
+                        self.time(j + 1)
+                    },
+                ))
+            } else {
+                self.refined(track, p, reach, j)
+            };
+            let Some((lo, hi)) = span else {
                 continue;
             };
             merged = match merged {
@@ -290,6 +328,23 @@ impl<'w> Timeline<'w> {
             };
         }
         out.extend(merged.map(|(_, a, b)| (a, b)));
+    }
+
+    /// The unsafe span of step `j` of `track` for `p` from the exact
+    /// distances at its two samples.
+    fn refined(&self, track: &Track, p: Point, reach: f64, j: usize) -> Option<(f64, f64)> {
+        let o = &self.world.obstacles()[track.obstacle];
+        // The distance at sample `j`: from the bounding circle (exact for
+        // a disc), and for another shape exactly where that is near.
+        let distance = |j: usize| {
+            let d = (p - track.positions[j]).norm() - track.radius - o.growth_at(self.time(j));
+            if track.disc || d > reach + track.v * self.dt {
+                d
+            } else {
+                d.max(o.distance_at(p, self.time(j)))
+            }
+        };
+        self.step_span(track, o, p, reach, j, distance(j), distance(j + 1))
     }
 
     /// The unsafe span of step `j` of `track` for the point `p`, from the
@@ -341,6 +396,9 @@ pub(super) struct Interval {
     pub(super) end: f64,
 }
 
+/// The interval count of a cell not computed yet.
+const UNKNOWN: u32 = u32::MAX;
+
 /// The side of a block of cells, in cells: the steps near a block are
 /// found once for all its cells.
 const BLOCK: i32 = 4;
@@ -352,13 +410,19 @@ const BLOCK: i32 = 4;
 pub(super) struct IntervalCache<'t, 'w> {
     timeline: &'t Timeline<'w>,
     reach: f64,
-    /// The grid's origin and cell side, for the blocks' centres.
+    /// The lattice's origin and cell side, for the blocks' centres.
     origin: Point,
     resolution: f64,
-    cells: HashMap<u32, (u32, u32), CellHash>,
+    /// Where the robot starts and how fast it goes: no state reaches a
+    /// point before it could drive there straight.
+    from: Point,
+    speed: f64,
+    /// Per lattice cell (by key): where its intervals are in the arena and
+    /// how many, [`UNKNOWN`] before they are computed.
+    cells: Vec<(u32, u32)>,
     arena: Vec<Interval>,
     blocks: HashMap<u64, (u32, u32), CellHash>,
-    steps: Vec<(u32, u32)>,
+    steps: Vec<Step>,
     spans: Vec<(f64, f64)>,
     stack: Vec<usize>,
     computed: usize,
@@ -368,14 +432,16 @@ pub(super) struct IntervalCache<'t, 'w> {
 }
 
 impl<'t, 'w> IntervalCache<'t, 'w> {
-    /// An empty cache for the cells of a grid at `origin` with cells of
+    /// An empty cache for the cells of a lattice at `origin` with cells of
     /// side `resolution`, of the given `reach` (robot radius plus half the
-    /// cell diagonal).
+    /// cell diagonal), for a robot starting at the centre `from` of its
+    /// start cell at the timeline's start, at `speed` (positive).
     pub(super) fn new(
         timeline: &'t Timeline<'w>,
         reach: f64,
-        origin: Point,
-        resolution: f64,
+        (origin, resolution): (Point, f64),
+        (from, speed): (Point, f64),
+        cells: usize,
         deadline: Option<Instant>,
     ) -> Self {
         Self {
@@ -383,7 +449,9 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
             reach,
             origin,
             resolution,
-            cells: HashMap::with_capacity_and_hasher(1024, CellHash),
+            from,
+            speed,
+            cells: vec![(0, UNKNOWN); cells],
             arena: Vec::with_capacity(4096),
             blocks: HashMap::with_capacity_and_hasher(256, CellHash),
             steps: Vec::with_capacity(4096),
@@ -393,6 +461,17 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
             deadline,
             stopped: false,
         }
+    }
+
+    /// A time before which the search needs no state within `margin` of
+    /// `p`: a move is timed from the robot's arrival in a cell, so the
+    /// robot is in a cell no earlier than it could drive from the start
+    /// cell's centre to within half a cell diagonal of that cell's centre.
+    /// Unsafe spans that end before it are left out: they change no
+    /// decision of the search.
+    fn earliest(&self, p: Point, margin: f64) -> f64 {
+        let slack = margin + 0.5 * std::f64::consts::SQRT_2 * self.resolution;
+        self.timeline.t0 + ((p - self.from).norm() - slack).max(0.0) / self.speed
     }
 
     /// The steps near the block of cell `(ix, iy)` (inside the grid), as a
@@ -412,8 +491,9 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
         // Every cell centre of the block is within this of its centre.
         let margin = half * std::f64::consts::SQRT_2 * self.resolution;
         let start = self.steps.len();
+        let first = self.timeline.first_step(self.earliest(centre, margin));
         self.timeline
-            .candidates(centre, self.reach + margin, &mut self.stack, &mut self.steps);
+            .candidates(centre, self.reach + margin, first, &mut self.stack, &mut self.steps);
         let len = self.steps.len() - start;
         match (u32::try_from(start), u32::try_from(len)) {
             (Ok(at), Ok(n)) if at.checked_add(n).is_some() => {
@@ -427,29 +507,34 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
         }
     }
 
-    /// The safe intervals of the cell `cell` (inside the grid) whose key is
-    /// `key` and centre `centre`, in time order; empty when the cell is
-    /// never safe, or when the computation stopped (then
+    /// The safe intervals of the cell `cell` (inside the lattice) whose key
+    /// is `key` and centre `centre`, in time order, and the index of the
+    /// first in the arena (every interval computed has its own); empty
+    /// when the cell is never safe, or when the computation stopped (then
     /// [`stopped`](Self::stopped) is set).
-    pub(super) fn of(&mut self, cell: (i32, i32), key: u32, centre: Point) -> &[Interval] {
-        if let Some(&(at, len)) = self.cells.get(&key) {
-            return &self.arena[at as usize..(at + len) as usize];
+    pub(super) fn of(&mut self, cell: (i32, i32), key: u32, centre: Point) -> (&[Interval], usize) {
+        let Some(&(at, len)) = self.cells.get(key as usize) else {
+            return (&[], 0);
+        };
+        if len != UNKNOWN {
+            return (&self.arena[at as usize..(at + len) as usize], at as usize);
         }
         if self.stopped {
-            return &[];
+            return (&[], 0);
         }
         self.computed += 1;
         if self.computed.is_multiple_of(CLOCK_CELLS) && self.deadline.is_some_and(|d| Instant::now() >= d) {
             self.stopped = true;
-            return &[];
+            return (&[], 0);
         }
         let Some((from, to)) = self.block_steps(cell) else {
             self.stopped = true;
-            return &[];
+            return (&[], 0);
         };
         self.spans.clear();
+        let first = self.timeline.first_step(self.earliest(centre, 0.0));
         self.timeline
-            .unsafe_spans(centre, self.reach, &self.steps[from..to], &mut self.spans);
+            .unsafe_spans(centre, self.reach, first, &self.steps[from..to], &mut self.spans);
         self.spans
             .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
         let start = self.arena.len();
@@ -472,14 +557,14 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
         }
         let len = self.arena.len() - start;
         match (u32::try_from(start), u32::try_from(len)) {
-            (Ok(at), Ok(n)) if at.checked_add(n).is_some() => {
-                self.cells.insert(key, (at, n));
-                &self.arena[start..]
+            (Ok(at), Ok(n)) if n != UNKNOWN && at.checked_add(n).is_some() => {
+                self.cells[key as usize] = (at, n);
+                (&self.arena[start..], start)
             }
             _ => {
                 self.arena.truncate(start);
                 self.stopped = true;
-                &[]
+                (&[], 0)
             }
         }
     }

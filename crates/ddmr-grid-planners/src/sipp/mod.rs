@@ -2,13 +2,14 @@
 
 mod config;
 mod intervals;
+mod lattice;
 mod path;
 mod search;
 
 use std::f64::consts::SQRT_2;
 use std::time::Instant;
 
-use ddmr_occupancy_grid::{Capabilities, Plan, PlanError, PlanRequest, PlanStats, Planner};
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanError, PlanRequest, PlanStats, Planner, Point};
 use ddmr_params::validate::{Expected, ParamError};
 use ddmr_search::{BestFirstSearch, CostToGo, Stop};
 
@@ -16,6 +17,7 @@ pub use config::SippConfig;
 
 use crate::cells::{CellHash, CellSpace, Coords, GridSearchConfig, no_path};
 use intervals::{IntervalCache, MAX_SAMPLES, Timeline};
+use lattice::Lattice;
 use path::{Timed, finish};
 use search::{FREE_HEADING, Problem, State};
 
@@ -170,26 +172,18 @@ impl Sipp {
         let world = request.world;
         let deadline = request.limits.max_wall_time.and_then(|d| started.checked_add(d));
         let time_out = || stopped(request, &Stop::TimeLimit, 0, 0, started);
-        // The static cost-to-go from the goal's cell, in cells.
-        let (w, h) = (space.width, space.height);
-        let free: Vec<bool> = (0..h)
-            .flat_map(|y| (0..w).map(move |x| (x, y)))
-            .map(|(x, y)| !space.inflated.is_occupied_cell(x, y))
-            .collect();
-        let goal_key = space.key(space.goal_cell) as usize;
-        let ctg = match CostToGo::compute(&free, w, h, goal_key, deadline) {
-            Ok(field) => field.into_distances(),
-            Err(ddmr_search::CostToGoError::Deadline) => return Err(time_out()),
-            // The map's size and the goal's cell are valid.
-            Err(_) => return Err(stopped(request, &Stop::Exhausted, 0, 0, started)),
+        let Some((lattice, ctg)) = choose_lattice(space, self.config.cell_size(), deadline) else {
+            return Err(if deadline.is_some_and(|d| Instant::now() >= d) {
+                time_out()
+            } else {
+                stopped(request, &Stop::Exhausted, 1, 1, started)
+            });
         };
-        drop(free);
-        if !ctg[space.key(space.start_cell) as usize].is_finite() {
-            return Err(stopped(request, &Stop::Exhausted, 1, 1, started));
-        }
+        let (start_cell, goal_cell) = lattice.ends;
+        let lattice = &lattice.lattice;
         let goal = request.goal_point();
         let tolerance = request.goal_tolerance;
-        let goal_ctg = goal_region_ctg(space, &ctg, tolerance);
+        let goal_ctg = goal_region_ctg(lattice, goal_cell, goal, &ctg, tolerance);
         let (t0, dt) = (request.start_time, self.config.time_step());
         let Some(timeline) = Timeline::new(world, t0, dt, steps, deadline) else {
             return Err(if deadline.is_some_and(|d| Instant::now() >= d) {
@@ -198,13 +192,22 @@ impl Sipp {
                 stopped(request, &Stop::NodeLimit, 0, 0, started)
             });
         };
-        let reach = world.robot_radius() + 0.5 * SQRT_2 * space.resolution();
-        let mut cache = IntervalCache::new(&timeline, reach, space.origin, space.resolution(), deadline);
+        let reach = world.robot_radius() + 0.5 * SQRT_2 * lattice.side;
+        let (rate, speed) = (self.config.max_turn_rate(), request.nominal_speed);
+        let from = lattice.centre(start_cell);
+        let mut cache = IntervalCache::new(
+            &timeline,
+            reach,
+            (lattice.origin, lattice.side),
+            (from, speed),
+            lattice.free.len(),
+            deadline,
+        );
         // No goal cell safe at the horizon's end: no goal state at all.
         let mut open_goal = false;
-        for_goal_cells(space, &ctg, tolerance, |c| {
+        for_goal_cells(lattice, goal_cell, goal, &ctg, tolerance, |c| {
             if !open_goal {
-                let intervals = cache.of(c, space.key(c), space.centre(c));
+                let (intervals, _) = cache.of(c, lattice.key(c), lattice.centre(c));
                 open_goal = intervals.last().is_some_and(|iv| iv.end == f64::INFINITY);
             }
         });
@@ -215,13 +218,12 @@ impl Sipp {
             return Err(stopped(request, &Stop::Exhausted, 1, 1, started));
         }
         // The start stub: turn to face the start cell's centre, drive there.
-        let (rate, speed) = (self.config.max_turn_rate(), request.nominal_speed);
         let start = request.start;
         let mut timed = Timed::new(start, t0, 64);
-        let centre = space.centre(space.start_cell);
+        let centre = lattice.centre(start_cell);
         timed.drive_to(centre, speed, rate);
         let (after_stub, root_t) = timed.end();
-        let intervals = cache.of(space.start_cell, space.key(space.start_cell), centre);
+        let (intervals, _) = cache.of(start_cell, lattice.key(start_cell), centre);
         let Some((index, first)) = intervals
             .iter()
             .enumerate()
@@ -233,16 +235,18 @@ impl Sipp {
             return Err(space.blocked(started));
         }
         let root = State {
-            cell: space.start_cell,
+            cell: start_cell,
             heading: FREE_HEADING,
             // Below 2^20 + 1 intervals per cell.
             interval: index as u32,
             end: first.end,
             t: root_t,
+            turned: root_t,
             depart: root_t,
         };
         let mut problem = Problem {
-            space,
+            lattice,
+            goal_cell,
             cache,
             ctg: &ctg,
             goal_ctg,
@@ -251,6 +255,7 @@ impl Sipp {
             speed,
             turn_rate: rate,
             start_heading: after_stub.theta,
+            best: Vec::new(),
         };
         let mut search = BestFirstSearch::with_capacity_and_hasher(4096, CellHash);
         let mut limits = space.limits(started).with_max_nodes(MAX_NODES);
@@ -274,7 +279,7 @@ impl Sipp {
         }
         let node = space.reached(&outcome, nodes, started)?;
         let chain = search.path(node);
-        timed.follow(space, &chain);
+        timed.follow(lattice, &chain);
         finish(&mut timed, request, rate);
         let path = timed.into_path()?;
         let mut stats = PlanStats::new();
@@ -287,7 +292,7 @@ impl Sipp {
                 .filter_map(|n| {
                     let p = all[n.parent()?.index()].state();
                     let c = n.state().cell;
-                    (p.cell != c).then(|| (space.centre(p.cell), space.centre(c)))
+                    (p.cell != c).then(|| (lattice.centre(p.cell), lattice.centre(c)))
                 })
                 .collect();
         }
@@ -296,37 +301,95 @@ impl Sipp {
     }
 }
 
+/// A lattice with its start and goal cells and the static cost-to-go
+/// from the goal's cell, in lattice cells.
+struct Chosen {
+    lattice: Lattice,
+    ends: (Coords, Coords),
+}
+
+/// The coarsest lattice of at most `cell_size` (halving its number of
+/// grid cells per side down to one) whose start and goal cells are free
+/// and statically connected, with the cost-to-go from the goal's cell;
+/// `None` when the deadline passes or even the grid's cells do not
+/// connect them.
+fn choose_lattice(space: &CellSpace<'_, '_>, cell_size: f64, deadline: Option<Instant>) -> Option<(Chosen, Vec<f64>)> {
+    let request = space.request;
+    let cells = (cell_size / space.resolution() * (1.0 + 1e-9)).floor();
+    // At least one, at most the map's larger side: the cast is exact.
+    let most = space.width.max(space.height) as f64;
+    let mut k = cells.clamp(1.0, most) as usize;
+    loop {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            return None;
+        }
+        let found = Lattice::new(space.inflated, k).and_then(|lattice| {
+            let start = lattice.cell_of(request.start_point())?;
+            let goal = lattice.cell_of(request.goal_point())?;
+            if !lattice.is_free(start) || !lattice.is_free(goal) {
+                return None;
+            }
+            let key = lattice.key(goal) as usize;
+            let ctg = CostToGo::compute(&lattice.free, lattice.width, lattice.height, key, deadline)
+                .ok()?
+                .into_distances();
+            ctg[lattice.key(start) as usize].is_finite().then_some((
+                Chosen {
+                    lattice,
+                    ends: (start, goal),
+                },
+                ctg,
+            ))
+        });
+        if found.is_some() || k == 1 {
+            return found;
+        }
+        k /= 2;
+    }
+}
+
 /// The largest static cost-to-go (in cells, finite) of the goal cells
 /// ([`for_goal_cells`]): a goal cell is at most that far from the goal's
 /// cell.
-fn goal_region_ctg(space: &CellSpace<'_, '_>, ctg: &[f64], tolerance: f64) -> f64 {
+fn goal_region_ctg(lattice: &Lattice, goal_cell: Coords, goal: Point, ctg: &[f64], tolerance: f64) -> f64 {
     let mut most = 0.0f64;
-    for_goal_cells(space, ctg, tolerance, |c| most = most.max(ctg[space.key(c) as usize]));
+    for_goal_cells(lattice, goal_cell, goal, ctg, tolerance, |c| {
+        most = most.max(ctg[lattice.key(c) as usize]);
+    });
     most
 }
 
 /// Calls `f` on every goal cell: the goal's own, and every cell whose
 /// centre is within `tolerance` of the goal and whose static cost-to-go
 /// is finite (statically connected to the goal).
-fn for_goal_cells(space: &CellSpace<'_, '_>, ctg: &[f64], tolerance: f64, mut f: impl FnMut(Coords)) {
-    let goal = space.request.goal_point();
-    let res = space.resolution();
+fn for_goal_cells(
+    lattice: &Lattice,
+    goal_cell: Coords,
+    goal: Point,
+    ctg: &[f64],
+    tolerance: f64,
+    mut f: impl FnMut(Coords),
+) {
+    let side = lattice.side;
     let span = |v: f64, o: f64, n: usize| {
-        let lo = ((v - tolerance - o) / res).floor().max(0.0);
-        let hi = ((v + tolerance - o) / res).ceil().max(0.0);
-        // Clamped to the map, so the casts are exact.
-        (lo.min(n as f64) as usize, (hi as usize).min(n.saturating_sub(1)))
+        let lo = ((v - tolerance - o) / side).floor().max(0.0);
+        let hi = ((v + tolerance - o) / side).ceil().max(0.0);
+        // Clamped to the lattice, so the casts are exact.
+        (
+            lo.min(n as f64) as usize,
+            (hi.min(n as f64) as usize).min(n.saturating_sub(1)),
+        )
     };
-    let (x0, x1) = span(goal.x, space.origin.x, space.width);
-    let (y0, y1) = span(goal.y, space.origin.y, space.height);
-    f(space.goal_cell);
+    let (x0, x1) = span(goal.x, lattice.origin.x, lattice.width);
+    let (y0, y1) = span(goal.y, lattice.origin.y, lattice.height);
+    f(goal_cell);
     for y in y0..=y1 {
         for x in x0..=x1 {
-            // Inside the map: below MAX_CELLS, so an i32 each.
+            // Inside the lattice: below the map's cell count, an i32 each.
             let c = (x as i32, y as i32);
-            if c != space.goal_cell
-                && ctg[space.key(c) as usize].is_finite()
-                && (space.centre(c) - goal).norm() <= tolerance
+            if c != goal_cell
+                && ctg[lattice.key(c) as usize].is_finite()
+                && (lattice.centre(c) - goal).norm() <= tolerance
             {
                 f(c);
             }

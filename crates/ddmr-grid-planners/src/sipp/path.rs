@@ -5,8 +5,8 @@ use ddmr_kinematics::{Direction, Path, Pose2, angle_diff};
 use ddmr_occupancy_grid::{PlanError, PlanRequest, Point};
 use ddmr_search::Node;
 
-use super::search::{FREE_HEADING, State, bin_angle};
-use crate::cells::CellSpace;
+use super::lattice::Lattice;
+use super::search::{State, bin_angle};
 
 /// The poses and times of a path under construction.
 pub(super) struct Timed {
@@ -65,22 +65,16 @@ impl Timed {
         self.push(Pose2::new(to.x, to.y, p.theta), t + len / speed);
     }
 
-    /// Appends the chain of search states after the start state.
-    pub(super) fn follow(&mut self, space: &CellSpace<'_, '_>, chain: &[&Node<State>]) {
+    /// Appends the chain of search states after the start state: for each,
+    /// the turn in the previous cell, the wait there and the move.
+    pub(super) fn follow(&mut self, lattice: &Lattice, chain: &[&Node<State>]) {
         for w in chain.windows(2) {
             let (from, to) = (w[0].state(), w[1].state());
             let theta = bin_angle(to.heading);
-            let c = space.centre(to.cell);
-            if to.cell == from.cell {
-                self.push(Pose2::new(c.x, c.y, theta), to.t);
-            } else {
-                if to.depart > from.t {
-                    let a = space.centre(from.cell);
-                    self.push(Pose2::new(a.x, a.y, theta), to.depart);
-                }
-                self.push(Pose2::new(c.x, c.y, theta), to.t);
-            }
-            debug_assert!(from.heading != FREE_HEADING || to.cell == from.cell);
+            let (a, c) = (lattice.centre(from.cell), lattice.centre(to.cell));
+            self.push(Pose2::new(a.x, a.y, theta), to.turned);
+            self.push(Pose2::new(a.x, a.y, theta), to.depart);
+            self.push(Pose2::new(c.x, c.y, theta), to.t);
         }
     }
 

@@ -1,6 +1,7 @@
 //! The SIPP search problem: states `(cell, heading bin, safe interval)` at
-//! their earliest arrival time, expanded by in-place turns and by moves
-//! that wait in their cell's interval as long as they need.
+//! their earliest arrival time, expanded by moves in the 8 directions, each
+//! an in-place turn to its heading, a wait in the cell's interval as long
+//! as it needs, and a drive to the neighbour.
 
 use std::f64::consts::{FRAC_PI_4, PI, SQRT_2};
 
@@ -9,7 +10,8 @@ use ddmr_occupancy_grid::Point;
 use ddmr_search::{Node, SearchProblem, Successors};
 
 use super::intervals::IntervalCache;
-use crate::cells::{CellSpace, Coords, TIE_BREAK};
+use super::lattice::Lattice;
+use crate::cells::{Coords, TIE_BREAK};
 
 /// The heading bins: bin `k` heads `k pi / 4`, along [`DIRS`]`[k]`.
 pub(super) const BINS: u8 = 8;
@@ -27,9 +29,10 @@ pub(super) fn bin_angle(k: u8) -> f64 {
     if a > PI { a - 2.0 * PI } else { a }
 }
 
-/// A search state: a cell in one of its safe intervals with a heading,
-/// reached at `t`, having left the previous cell at `depart` (after a
-/// wait there when `depart` is later than the previous state's time).
+/// A search state: a cell in one of its safe intervals with the heading it
+/// was entered with, reached at `t`; in the previous cell the robot turned
+/// to that heading until `turned` and left at `depart` (after a wait when
+/// `depart` is later than `turned`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct State {
     pub(super) cell: Coords,
@@ -38,6 +41,7 @@ pub(super) struct State {
     /// The end of the safe interval (infinite for the last one).
     pub(super) end: f64,
     pub(super) t: f64,
+    pub(super) turned: f64,
     pub(super) depart: f64,
 }
 
@@ -46,8 +50,9 @@ const MAX_INTERVALS: usize = 1 << 28;
 
 /// The search: the cells, the lazily computed intervals, the static
 /// cost-to-go (in cells) and the goal.
-pub(super) struct Problem<'s, 'a, 'w, 't> {
-    pub(super) space: &'s CellSpace<'a, 'w>,
+pub(super) struct Problem<'s, 'w, 't> {
+    pub(super) lattice: &'s Lattice,
+    pub(super) goal_cell: Coords,
     pub(super) cache: IntervalCache<'t, 'w>,
     /// The static cost-to-go from the goal's cell, in cells.
     pub(super) ctg: &'s [f64],
@@ -59,35 +64,38 @@ pub(super) struct Problem<'s, 'a, 'w, 't> {
     pub(super) turn_rate: f64,
     /// The heading of the start state ([`FREE_HEADING`]).
     pub(super) start_heading: f64,
+    /// The earliest arrival per heading found so far in each safe interval
+    /// (by its index in the interval cache).
+    pub(super) best: Vec<[f64; BINS as usize]>,
 }
 
-impl Problem<'_, '_, '_, '_> {
+impl Problem<'_, '_, '_> {
     /// Whether `cell` is a goal cell: the goal's own, or one whose centre
     /// is within the tolerance of the goal, statically connected to it.
     pub(super) fn is_goal_cell(&self, cell: Coords) -> bool {
-        let key = self.space.key(cell) as usize;
-        cell == self.space.goal_cell
-            || ((self.space.centre(cell) - self.goal).norm() <= self.tolerance && self.ctg[key].is_finite())
+        let key = self.lattice.key(cell) as usize;
+        cell == self.goal_cell
+            || ((self.lattice.centre(cell) - self.goal).norm() <= self.tolerance && self.ctg[key].is_finite())
     }
 
     /// The larger of the straight-line and the static cost-to-go lower
     /// bounds on the distance to a goal cell from `cell`, metres.
     fn distance_bound(&self, cell: Coords) -> f64 {
-        let ctg = self.ctg[self.space.key(cell) as usize];
+        let ctg = self.ctg[self.lattice.key(cell) as usize];
         if !ctg.is_finite() {
             return f64::INFINITY;
         }
-        let straight = ((self.space.centre(cell) - self.goal).norm() - self.tolerance).max(0.0);
-        let around = (ctg - self.goal_ctg).max(0.0) * self.space.resolution();
+        let straight = ((self.lattice.centre(cell) - self.goal).norm() - self.tolerance).max(0.0);
+        let around = (ctg - self.goal_ctg).max(0.0) * self.lattice.side;
         straight.max(around)
     }
 
     /// The length of a move along `d`, metres.
     fn move_length(&self, d: (i32, i32)) -> f64 {
         if d.0 != 0 && d.1 != 0 {
-            SQRT_2 * self.space.resolution()
+            SQRT_2 * self.lattice.side
         } else {
-            self.space.resolution()
+            self.lattice.side
         }
     }
 
@@ -97,7 +105,7 @@ impl Problem<'_, '_, '_, '_> {
     }
 }
 
-impl SearchProblem for Problem<'_, '_, '_, '_> {
+impl SearchProblem for Problem<'_, '_, '_> {
     type State = State;
     type Key = u64;
     type Finish = ();
@@ -105,7 +113,7 @@ impl SearchProblem for Problem<'_, '_, '_, '_> {
     /// The cell in the low bits (the hasher multiplies, so the low bits of
     /// a key pick its bucket), then the heading, then the interval.
     fn key(&self, s: &State) -> u64 {
-        u64::from(self.space.key(s.cell)) | (u64::from(s.heading) << 32) | (u64::from(s.interval) << 36)
+        u64::from(self.lattice.key(s.cell)) | (u64::from(s.heading) << 32) | (u64::from(s.interval) << 36)
     }
 
     /// The larger of the straight-line and the static cost-to-go lower
@@ -120,64 +128,78 @@ impl SearchProblem for Problem<'_, '_, '_, '_> {
 
     fn expand(&mut self, node: &Node<State>, out: &mut Successors<'_, Self>) {
         let s = *node.state();
-        // Turns in place, within the interval.
-        let mut turn = |to: u8, dt: f64| {
-            let t = s.t + dt;
-            if t <= s.end {
-                out.push(
-                    State {
-                        heading: to,
-                        t,
-                        depart: s.t,
-                        ..s
-                    },
-                    dt,
-                );
-            }
-        };
-        if s.heading == FREE_HEADING {
-            for k in 0..BINS {
-                turn(k, self.turn_time(self.start_heading, bin_angle(k)));
-            }
-            return;
-        }
         let quarter = FRAC_PI_4 / self.turn_rate;
-        turn((s.heading + 1) % BINS, quarter);
-        turn((s.heading + BINS - 1) % BINS, quarter);
-        // The move ahead: the robot is in this cell for its first half and
-        // in the next for its second, so this interval must last until the
-        // midpoint and one of the next cell's from the midpoint to arrival.
-        let d = DIRS[usize::from(s.heading)];
-        let Some(next) = self.space.step(s.cell, d) else {
-            return;
-        };
-        let half = 0.5 * self.move_length(d) / self.speed;
-        let centre = self.space.centre(next);
-        let key = self.space.key(next);
-        let intervals = self.cache.of(next, key, centre);
-        for (j, iv) in intervals.iter().enumerate().take(MAX_INTERVALS) {
-            let now = s.t + half;
-            let mid = now.max(iv.start);
-            if mid > s.end {
-                break;
-            }
-            let arrive = mid + half;
-            if arrive > iv.end {
+        for k in 0..BINS {
+            // Turn in place to bin `k` (the shorter way), then drive ahead:
+            // the robot is in this cell for the first half of the move and
+            // in the next for its second, so this interval must last until
+            // the midpoint and one of the next cell's from the midpoint to
+            // arrival. It waits in this cell, after the turn, as long as the
+            // next cell needs.
+            let d = DIRS[usize::from(k)];
+            let Some(next) = self.lattice.step(s.cell, d) else {
+                continue;
+            };
+            let turn = if s.heading == FREE_HEADING {
+                self.turn_time(self.start_heading, bin_angle(k))
+            } else {
+                let bins = (k + BINS - s.heading) % BINS;
+                f64::from(bins.min(BINS - bins)) * quarter
+            };
+            let turned = s.t + turn;
+            let half = 0.5 * self.move_length(d) / self.speed;
+            let now = turned + half;
+            if now > s.end {
                 continue;
             }
-            out.push(
-                State {
-                    cell: next,
-                    heading: s.heading,
-                    // At most MAX_INTERVALS, so the cast is exact.
-                    interval: j as u32,
-                    end: iv.end,
-                    t: arrive,
-                    // Exactly the arrival in this cell when it does not wait.
-                    depart: if mid == now { s.t } else { mid - half },
-                },
-                arrive - s.t,
-            );
+            let centre = self.lattice.centre(next);
+            let key = self.lattice.key(next);
+            let (intervals, base) = self.cache.of(next, key, centre);
+            let need = base + intervals.len();
+            if self.best.len() < need {
+                self.best.resize(need, [f64::INFINITY; BINS as usize]);
+            }
+            for (j, iv) in intervals.iter().enumerate().take(MAX_INTERVALS) {
+                let mid = now.max(iv.start);
+                if mid > s.end {
+                    break;
+                }
+                let arrive = mid + half;
+                if arrive > iv.end || dominated(&mut self.best[base + j], quarter, k, arrive) {
+                    continue;
+                }
+                out.push(
+                    State {
+                        cell: next,
+                        heading: k,
+                        // At most MAX_INTERVALS, so the cast is exact.
+                        interval: j as u32,
+                        end: iv.end,
+                        t: arrive,
+                        turned,
+                        // Exactly the end of the turn when it does not wait.
+                        depart: if mid == now { turned } else { mid - half },
+                    },
+                    arrive - s.t,
+                );
+            }
         }
     }
+}
+
+/// Whether arriving in a safe interval with heading `k` at `t` is no better
+/// than an arrival found before in it with some heading `h` at `best[h]`,
+/// from which turning to `k` by `best[h] + turn(h, k) <= t` does as well
+/// (and turning on to any other heading no later, turns obeying the
+/// triangle inequality); records the arrival otherwise. Such states are
+/// pruned: every successor of theirs is one of the other's, no later.
+fn dominated(best: &mut [f64; BINS as usize], quarter: f64, k: u8, t: f64) -> bool {
+    for (h, &at) in (0u8..).zip(best.iter()) {
+        let bins = (k + BINS - h) % BINS;
+        if at + f64::from(bins.min(BINS - bins)) * quarter <= t {
+            return true;
+        }
+    }
+    best[usize::from(k)] = t;
+    false
 }
