@@ -17,7 +17,14 @@
 //! ([`MovingObstacle::distance_at`]): the obstacle cannot be nearer at `t`
 //! than `d_j - v (t - t_j)` nor than `d_j+1 - v (t_j+1 - t)`, so the span
 //! where both bounds are within the reach is unsafe, and the rest of the
-//! step is safe.
+//! step is safe. A disc that stays within the reach over a whole step
+//! (its centre within `v dt / 2` of the middle of the two samples) makes
+//! the step unsafe without refinement: the same span the refinement finds.
+//! Steps that end before the earliest time the robot can be in the cell
+//! (straight from the start cell's centre at the nominal speed, less half
+//! a cell diagonal) are skipped, in the tree descent and per cell; and the
+//! steps near a block are copied with their circles, so each cell scans
+//! them in order in memory.
 //!
 //! A [`MotionPolicy::Loop`](ddmr_occupancy_grid::MotionPolicy::Loop) line
 //! and a [`TrackEnd::Jump`](ddmr_occupancy_grid::TrackEnd::Jump) track jump

@@ -1,4 +1,4 @@
-//! [`Sipp`]: Safe Interval Path Planning on the cells of the inflated grid.
+//! [`Sipp`]: Safe Interval Path Planning on a lattice over the inflated grid.
 
 mod config;
 mod intervals;
@@ -21,7 +21,7 @@ use lattice::Lattice;
 use path::{Timed, finish};
 use search::{FREE_HEADING, Problem, State};
 
-/// What SIPP promises: complete on its cells and time steps, moving
+/// What SIPP promises: complete on its lattice and time steps, moving
 /// obstacles avoided over the horizon; it plans the footprint's
 /// circumscribed disc and ignores costs.
 const SIPP: Capabilities = Capabilities::NONE.complete().time_aware();
@@ -35,28 +35,51 @@ const MAX_NODES: usize = 1 << 24;
 /// the cost, so the robot waits for a moving obstacle to pass where the
 /// time-aware [`GridAStar`](crate::GridAStar) can only go round.
 ///
-/// **Cells and motions.** The cells are those of the world's inflated grid
-/// (free when the robot disc centred anywhere in the cell clears the static
-/// map), 8-connected without cutting corners as grid A*'s. The robot drives
-/// forward between cell centres at the request's
-/// [`nominal_speed`](PlanRequest::nominal_speed), only along its heading,
-/// which is one of 8 bins (multiples of 45 degrees); it turns in place
-/// between neighbouring bins at [`SippConfig::max_turn_rate`], and it
-/// waits. It first turns to face the centre of its start cell and drives
-/// there (its heading after that is free: the first turn goes from it to
-/// any bin). Footprints are planned as their circumscribed disc.
+/// **Lattice.** SIPP searches its own lattice, not the map's cells: square
+/// cells of `k x k` cells of the world's inflated grid, `k` the
+/// [`cell_size`](SippConfig::cell_size) (default 0.2 m) over the map's
+/// resolution, rounded down, at least 1. A lattice cell is free when every
+/// grid cell under it is free in the inflated grid (the robot disc centred
+/// anywhere in it clears the static map), so the static check is
+/// conservative; 8-connected without cutting corners, a move between two
+/// centres stays in free lattice cells. An axis-aligned passage of the
+/// inflated grid `2 k - 1` cells wide always holds a row of free lattice
+/// cells; narrower ones may not, so when the start's or the goal's lattice
+/// cell is not free, or the two are not statically connected, `k` is
+/// halved until they are (at `k = 1` the lattice is the inflated grid).
+/// Why: a state space a `k^2` smaller (16 times at 0.05 m maps) for safe
+/// intervals a little more conservative (the reach below grows with the
+/// cell).
 ///
-/// **Safe intervals.** A cell is unsafe at `t` when a moving obstacle may
-/// come within the robot radius plus half the cell's diagonal of the
-/// centre, so the robot anywhere in the cell is clear. The unsafe spans
-/// are computed on a cell's first visit (and kept), over the
-/// [`horizon`](SippConfig::horizon) from the request's start time,
-/// conservatively: the obstacles are sampled every
+/// **Motions.** The robot drives forward between cell centres at the
+/// request's [`nominal_speed`](PlanRequest::nominal_speed), only along its
+/// heading, which is one of 8 bins (multiples of 45 degrees); it turns in
+/// place at [`SippConfig::max_turn_rate`], and it waits. A move turns in
+/// place to its direction (the shorter way), waits as long as the next
+/// cell needs, then drives; the heading is kept in the state, as a
+/// differential drive's turns take time, but turns are not states of their
+/// own. An arrival in an interval with heading `h` at `t` is dropped when
+/// an arrival in the same interval with another heading `h'` at `t'` has
+/// `t' + turn(h', h) <= t` (its every successor is one of the other's, no
+/// later), which halves the search without changing its optimum. The
+/// robot first turns to face the centre of its start lattice cell and
+/// drives there (its heading after that is free: the first move turns from
+/// it). Footprints are planned as their circumscribed disc.
+///
+/// **Safe intervals.** A lattice cell is unsafe at `t` when a moving
+/// obstacle may come within the robot radius plus half the cell's diagonal
+/// of the centre, so the robot anywhere in the cell is clear. The unsafe
+/// spans are computed on a cell's first visit (and kept), over the
+/// [`horizon`](SippConfig::horizon) from the request's start time
+/// (default 30 s: a navigator replans long before; beyond it the obstacles
+/// are not checked), conservatively: the obstacles are sampled every
 /// [`time_step`](SippConfig::time_step) and bounded between samples by
 /// their speed, jumps of looping obstacles included. The state of a cell
 /// at the horizon's end is taken to last: a cell safe then has a last
-/// interval without end, one unsafe then is unsafe forever. Beyond the
-/// horizon the obstacles are not checked.
+/// interval without end, one unsafe then is unsafe forever. The spans
+/// that end before the robot could reach the cell at all (driving
+/// straight from its start cell at the nominal speed) are skipped: they
+/// change no decision of the search.
 ///
 /// **Moves.** A move from cell `a` to its neighbour `b` keeps the robot in
 /// `a` for its first half and in `b` for its second, so it is free when
@@ -65,22 +88,23 @@ const MAX_NODES: usize = 1 << 24;
 /// waiting in `a` (safe throughout, that is what the interval says). A
 /// move is checked continuously in time by the intervals themselves.
 ///
-/// **Goal.** A goal state is a cell whose centre is within the goal
-/// tolerance of the goal (or the goal's own cell), statically connected
-/// to the goal, in its last interval: the robot stops at the goal, so the
-/// cell must stay safe, which with a finite horizon means safe from the
-/// arrival until the horizon's end (the classic SIPP test, an interval
-/// that is safe forever, with the horizon in place of forever). From the
-/// goal's own cell the path drives on to the goal itself, and with a goal
-/// heading tolerance it ends with a turn to the goal heading; both come
-/// after the arrival time that is minimised.
+/// **Goal.** A goal state is a lattice cell whose centre is within the
+/// goal tolerance of the goal (or the goal's own cell), statically
+/// connected to the goal, in its last interval: the robot stops at the
+/// goal, so the cell must stay safe, which with a finite horizon means
+/// safe from the arrival until the horizon's end (the classic SIPP test,
+/// an interval that is safe forever, with the horizon in place of
+/// forever). From the goal's own cell the path drives on to the goal
+/// itself, and with a goal heading tolerance it ends with a turn to the
+/// goal heading; both come after the arrival time that is minimised.
 ///
 /// **Optimality.** The heuristic is the larger of the straight-line
-/// distance to the goal region and the static 16-connected cost-to-go
-/// ([`CostToGo`], less its largest value on the goal cells), over the
-/// speed: consistent, so the first goal state expanded is the earliest
-/// arrival on these cells, headings and moves, under the conservative
-/// intervals (up to grid A*'s `1e-7` tie-breaking weight). Each
+/// distance to the goal region and the static 16-connected cost-to-go on
+/// the lattice ([`CostToGo`], less its largest value on the goal cells),
+/// over the speed: consistent, so the first goal state expanded is the
+/// earliest arrival on this lattice, headings and moves, under the
+/// conservative intervals (up to grid A*'s `1e-7` tie-breaking weight,
+/// which prefers the larger arrival time among equal estimates). Each
 /// `(cell, heading, interval)` keeps its earliest arrival, and waiting
 /// makes later arrivals in the same interval no better, so the search is
 /// complete and optimal for its discretisation.
