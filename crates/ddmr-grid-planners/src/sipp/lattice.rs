@@ -65,7 +65,7 @@ impl Lattice {
         #[allow(clippy::cast_precision_loss)]
         let inside = x >= 0.0 && y >= 0.0 && x < self.width as f64 && y < self.height as f64;
         // Inside the lattice, below the map's cell count: an i32 each.
-        inside.then(|| (x as i32, y as i32))
+        inside.then_some((x as i32, y as i32))
     }
 
     /// The key (row-major index) of a cell inside the lattice.
