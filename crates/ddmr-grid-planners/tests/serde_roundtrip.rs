@@ -42,20 +42,22 @@ fn every_setting_has_a_field_and_a_replayed_setter() {
 #[test]
 fn the_sipp_config_round_trips_and_replays_every_setting() -> Result<(), Box<dyn std::error::Error>> {
     let config = SippConfig::default()
-        .with_horizon(30.0)?
-        .with_time_step(0.1)?
+        .with_horizon(20.0)?
+        .with_time_step(0.05)?
+        .with_cell_size(0.3)?
         .with_max_turn_rate(2.0)?
         .with_max_expansions(1000)?
         .with_record_tree(true);
     let json = serde_json::to_string(&config)?;
     assert_eq!(
         json,
-        r#"{"horizon":30.0,"time_step":0.1,"max_turn_rate":2.0,"max_expansions":1000,"record_tree":true}"#
+        r#"{"horizon":20.0,"time_step":0.05,"cell_size":0.3,"max_turn_rate":2.0,"max_expansions":1000,"record_tree":true}"#
     );
     assert_eq!(serde_json::from_str::<SippConfig>(&json)?, config);
     let cases: Vec<SettingCase> = vec![
         ("horizon", json!(10.0), Some((json!(0.0), "horizon"))),
         ("time_step", json!(0.2), Some((json!(-1.0), "time_step"))),
+        ("cell_size", json!(0.4), Some((json!(0.0), "cell_size"))),
         ("max_turn_rate", json!(0.5), Some((json!(0.0), "max_turn_rate"))),
         ("max_expansions", json!(10), Some((json!(0), "max_expansions"))),
         ("record_tree", json!(true), None),
