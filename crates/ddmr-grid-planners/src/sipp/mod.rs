@@ -1,14 +1,15 @@
-//! [`Sipp`]: Safe Interval Path Planning on the cells of the inflated grid.
+//! [`Sipp`]: Safe Interval Path Planning on a lattice over the inflated grid.
 
 mod config;
 mod intervals;
+mod lattice;
 mod path;
 mod search;
 
 use std::f64::consts::SQRT_2;
 use std::time::Instant;
 
-use ddmr_occupancy_grid::{Capabilities, Plan, PlanError, PlanRequest, PlanStats, Planner};
+use ddmr_occupancy_grid::{Capabilities, Plan, PlanError, PlanRequest, PlanStats, Planner, Point};
 use ddmr_params::validate::{Expected, ParamError};
 use ddmr_search::{BestFirstSearch, CostToGo, Stop};
 
@@ -16,10 +17,11 @@ pub use config::SippConfig;
 
 use crate::cells::{CellHash, CellSpace, Coords, GridSearchConfig, no_path};
 use intervals::{IntervalCache, MAX_SAMPLES, Timeline};
+use lattice::Lattice;
 use path::{Timed, finish};
 use search::{FREE_HEADING, Problem, State};
 
-/// What SIPP promises: complete on its cells and time steps, moving
+/// What SIPP promises: complete on its lattice and time steps, moving
 /// obstacles avoided over the horizon; it plans the footprint's
 /// circumscribed disc and ignores costs.
 const SIPP: Capabilities = Capabilities::NONE.complete().time_aware();
@@ -33,28 +35,51 @@ const MAX_NODES: usize = 1 << 24;
 /// the cost, so the robot waits for a moving obstacle to pass where the
 /// time-aware [`GridAStar`](crate::GridAStar) can only go round.
 ///
-/// **Cells and motions.** The cells are those of the world's inflated grid
-/// (free when the robot disc centred anywhere in the cell clears the static
-/// map), 8-connected without cutting corners as grid A*'s. The robot drives
-/// forward between cell centres at the request's
-/// [`nominal_speed`](PlanRequest::nominal_speed), only along its heading,
-/// which is one of 8 bins (multiples of 45 degrees); it turns in place
-/// between neighbouring bins at [`SippConfig::max_turn_rate`], and it
-/// waits. It first turns to face the centre of its start cell and drives
-/// there (its heading after that is free: the first turn goes from it to
-/// any bin). Footprints are planned as their circumscribed disc.
+/// **Lattice.** SIPP searches its own lattice, not the map's cells: square
+/// cells of `k x k` cells of the world's inflated grid, `k` the
+/// [`cell_size`](SippConfig::cell_size) (default 0.2 m) over the map's
+/// resolution, rounded down, at least 1. A lattice cell is free when every
+/// grid cell under it is free in the inflated grid (the robot disc centred
+/// anywhere in it clears the static map), so the static check is
+/// conservative; 8-connected without cutting corners, a move between two
+/// centres stays in free lattice cells. An axis-aligned passage of the
+/// inflated grid `2 k - 1` cells wide always holds a row of free lattice
+/// cells; narrower ones may not, so when the start's or the goal's lattice
+/// cell is not free, or the two are not statically connected, `k` is
+/// halved until they are (at `k = 1` the lattice is the inflated grid).
+/// Why: a state space a `k^2` smaller (16 times at 0.05 m maps) for safe
+/// intervals a little more conservative (the reach below grows with the
+/// cell).
 ///
-/// **Safe intervals.** A cell is unsafe at `t` when a moving obstacle may
-/// come within the robot radius plus half the cell's diagonal of the
-/// centre, so the robot anywhere in the cell is clear. The unsafe spans
-/// are computed on a cell's first visit (and kept), over the
-/// [`horizon`](SippConfig::horizon) from the request's start time,
-/// conservatively: the obstacles are sampled every
+/// **Motions.** The robot drives forward between cell centres at the
+/// request's [`nominal_speed`](PlanRequest::nominal_speed), only along its
+/// heading, which is one of 8 bins (multiples of 45 degrees); it turns in
+/// place at [`SippConfig::max_turn_rate`], and it waits. A move turns in
+/// place to its direction (the shorter way), waits as long as the next
+/// cell needs, then drives; the heading is kept in the state, as a
+/// differential drive's turns take time, but turns are not states of their
+/// own. An arrival in an interval with heading `h` at `t` is dropped when
+/// an arrival in the same interval with another heading `h'` at `t'` has
+/// `t' + turn(h', h) <= t` (its every successor is one of the other's, no
+/// later), which halves the search without changing its optimum. The
+/// robot first turns to face the centre of its start lattice cell and
+/// drives there (its heading after that is free: the first move turns from
+/// it). Footprints are planned as their circumscribed disc.
+///
+/// **Safe intervals.** A lattice cell is unsafe at `t` when a moving
+/// obstacle may come within the robot radius plus half the cell's diagonal
+/// of the centre, so the robot anywhere in the cell is clear. The unsafe
+/// spans are computed on a cell's first visit (and kept), over the
+/// [`horizon`](SippConfig::horizon) from the request's start time
+/// (default 30 s: a navigator replans long before; beyond it the obstacles
+/// are not checked), conservatively: the obstacles are sampled every
 /// [`time_step`](SippConfig::time_step) and bounded between samples by
 /// their speed, jumps of looping obstacles included. The state of a cell
 /// at the horizon's end is taken to last: a cell safe then has a last
-/// interval without end, one unsafe then is unsafe forever. Beyond the
-/// horizon the obstacles are not checked.
+/// interval without end, one unsafe then is unsafe forever. The spans
+/// that end before the robot could reach the cell at all (driving
+/// straight from its start cell at the nominal speed) are skipped: they
+/// change no decision of the search.
 ///
 /// **Moves.** A move from cell `a` to its neighbour `b` keeps the robot in
 /// `a` for its first half and in `b` for its second, so it is free when
@@ -63,22 +88,23 @@ const MAX_NODES: usize = 1 << 24;
 /// waiting in `a` (safe throughout, that is what the interval says). A
 /// move is checked continuously in time by the intervals themselves.
 ///
-/// **Goal.** A goal state is a cell whose centre is within the goal
-/// tolerance of the goal (or the goal's own cell), statically connected
-/// to the goal, in its last interval: the robot stops at the goal, so the
-/// cell must stay safe, which with a finite horizon means safe from the
-/// arrival until the horizon's end (the classic SIPP test, an interval
-/// that is safe forever, with the horizon in place of forever). From the
-/// goal's own cell the path drives on to the goal itself, and with a goal
-/// heading tolerance it ends with a turn to the goal heading; both come
-/// after the arrival time that is minimised.
+/// **Goal.** A goal state is a lattice cell whose centre is within the
+/// goal tolerance of the goal (or the goal's own cell), statically
+/// connected to the goal, in its last interval: the robot stops at the
+/// goal, so the cell must stay safe, which with a finite horizon means
+/// safe from the arrival until the horizon's end (the classic SIPP test,
+/// an interval that is safe forever, with the horizon in place of
+/// forever). From the goal's own cell the path drives on to the goal
+/// itself, and with a goal heading tolerance it ends with a turn to the
+/// goal heading; both come after the arrival time that is minimised.
 ///
 /// **Optimality.** The heuristic is the larger of the straight-line
-/// distance to the goal region and the static 16-connected cost-to-go
-/// ([`CostToGo`], less its largest value on the goal cells), over the
-/// speed: consistent, so the first goal state expanded is the earliest
-/// arrival on these cells, headings and moves, under the conservative
-/// intervals (up to grid A*'s `1e-7` tie-breaking weight). Each
+/// distance to the goal region and the static 16-connected cost-to-go on
+/// the lattice ([`CostToGo`], less its largest value on the goal cells),
+/// over the speed: consistent, so the first goal state expanded is the
+/// earliest arrival on this lattice, headings and moves, under the
+/// conservative intervals (up to grid A*'s `1e-7` tie-breaking weight,
+/// which prefers the larger arrival time among equal estimates). Each
 /// `(cell, heading, interval)` keeps its earliest arrival, and waiting
 /// makes later arrivals in the same interval no better, so the search is
 /// complete and optimal for its discretisation.
@@ -170,26 +196,18 @@ impl Sipp {
         let world = request.world;
         let deadline = request.limits.max_wall_time.and_then(|d| started.checked_add(d));
         let time_out = || stopped(request, &Stop::TimeLimit, 0, 0, started);
-        // The static cost-to-go from the goal's cell, in cells.
-        let (w, h) = (space.width, space.height);
-        let free: Vec<bool> = (0..h)
-            .flat_map(|y| (0..w).map(move |x| (x, y)))
-            .map(|(x, y)| !space.inflated.is_occupied_cell(x, y))
-            .collect();
-        let goal_key = space.key(space.goal_cell) as usize;
-        let ctg = match CostToGo::compute(&free, w, h, goal_key, deadline) {
-            Ok(field) => field.into_distances(),
-            Err(ddmr_search::CostToGoError::Deadline) => return Err(time_out()),
-            // The map's size and the goal's cell are valid.
-            Err(_) => return Err(stopped(request, &Stop::Exhausted, 0, 0, started)),
+        let Some((lattice, ctg)) = choose_lattice(space, self.config.cell_size(), deadline) else {
+            return Err(if deadline.is_some_and(|d| Instant::now() >= d) {
+                time_out()
+            } else {
+                stopped(request, &Stop::Exhausted, 1, 1, started)
+            });
         };
-        drop(free);
-        if !ctg[space.key(space.start_cell) as usize].is_finite() {
-            return Err(stopped(request, &Stop::Exhausted, 1, 1, started));
-        }
+        let (start_cell, goal_cell) = lattice.ends;
+        let lattice = &lattice.lattice;
         let goal = request.goal_point();
         let tolerance = request.goal_tolerance;
-        let goal_ctg = goal_region_ctg(space, &ctg, tolerance);
+        let goal_ctg = goal_region_ctg(lattice, goal_cell, goal, &ctg, tolerance);
         let (t0, dt) = (request.start_time, self.config.time_step());
         let Some(timeline) = Timeline::new(world, t0, dt, steps, deadline) else {
             return Err(if deadline.is_some_and(|d| Instant::now() >= d) {
@@ -198,13 +216,22 @@ impl Sipp {
                 stopped(request, &Stop::NodeLimit, 0, 0, started)
             });
         };
-        let reach = world.robot_radius() + 0.5 * SQRT_2 * space.resolution();
-        let mut cache = IntervalCache::new(&timeline, reach, space.origin, space.resolution(), deadline);
+        let reach = world.robot_radius() + 0.5 * SQRT_2 * lattice.side;
+        let (rate, speed) = (self.config.max_turn_rate(), request.nominal_speed);
+        let from = lattice.centre(start_cell);
+        let mut cache = IntervalCache::new(
+            &timeline,
+            reach,
+            (lattice.origin, lattice.side),
+            (from, speed),
+            lattice.free.len(),
+            deadline,
+        );
         // No goal cell safe at the horizon's end: no goal state at all.
         let mut open_goal = false;
-        for_goal_cells(space, &ctg, tolerance, |c| {
+        for_goal_cells(lattice, goal_cell, goal, &ctg, tolerance, |c| {
             if !open_goal {
-                let intervals = cache.of(c, space.key(c), space.centre(c));
+                let (intervals, _) = cache.of(c, lattice.key(c), lattice.centre(c));
                 open_goal = intervals.last().is_some_and(|iv| iv.end == f64::INFINITY);
             }
         });
@@ -215,13 +242,12 @@ impl Sipp {
             return Err(stopped(request, &Stop::Exhausted, 1, 1, started));
         }
         // The start stub: turn to face the start cell's centre, drive there.
-        let (rate, speed) = (self.config.max_turn_rate(), request.nominal_speed);
         let start = request.start;
         let mut timed = Timed::new(start, t0, 64);
-        let centre = space.centre(space.start_cell);
+        let centre = lattice.centre(start_cell);
         timed.drive_to(centre, speed, rate);
         let (after_stub, root_t) = timed.end();
-        let intervals = cache.of(space.start_cell, space.key(space.start_cell), centre);
+        let (intervals, _) = cache.of(start_cell, lattice.key(start_cell), centre);
         let Some((index, first)) = intervals
             .iter()
             .enumerate()
@@ -233,16 +259,18 @@ impl Sipp {
             return Err(space.blocked(started));
         }
         let root = State {
-            cell: space.start_cell,
+            cell: start_cell,
             heading: FREE_HEADING,
             // Below 2^20 + 1 intervals per cell.
             interval: index as u32,
             end: first.end,
             t: root_t,
+            turned: root_t,
             depart: root_t,
         };
         let mut problem = Problem {
-            space,
+            lattice,
+            goal_cell,
             cache,
             ctg: &ctg,
             goal_ctg,
@@ -251,6 +279,7 @@ impl Sipp {
             speed,
             turn_rate: rate,
             start_heading: after_stub.theta,
+            best: Vec::new(),
         };
         let mut search = BestFirstSearch::with_capacity_and_hasher(4096, CellHash);
         let mut limits = space.limits(started).with_max_nodes(MAX_NODES);
@@ -274,7 +303,7 @@ impl Sipp {
         }
         let node = space.reached(&outcome, nodes, started)?;
         let chain = search.path(node);
-        timed.follow(space, &chain);
+        timed.follow(lattice, &chain);
         finish(&mut timed, request, rate);
         let path = timed.into_path()?;
         let mut stats = PlanStats::new();
@@ -287,7 +316,7 @@ impl Sipp {
                 .filter_map(|n| {
                     let p = all[n.parent()?.index()].state();
                     let c = n.state().cell;
-                    (p.cell != c).then(|| (space.centre(p.cell), space.centre(c)))
+                    (p.cell != c).then(|| (lattice.centre(p.cell), lattice.centre(c)))
                 })
                 .collect();
         }
@@ -296,37 +325,95 @@ impl Sipp {
     }
 }
 
+/// A lattice with its start and goal cells and the static cost-to-go
+/// from the goal's cell, in lattice cells.
+struct Chosen {
+    lattice: Lattice,
+    ends: (Coords, Coords),
+}
+
+/// The coarsest lattice of at most `cell_size` (halving its number of
+/// grid cells per side down to one) whose start and goal cells are free
+/// and statically connected, with the cost-to-go from the goal's cell;
+/// `None` when the deadline passes or even the grid's cells do not
+/// connect them.
+fn choose_lattice(space: &CellSpace<'_, '_>, cell_size: f64, deadline: Option<Instant>) -> Option<(Chosen, Vec<f64>)> {
+    let request = space.request;
+    let cells = (cell_size / space.resolution() * (1.0 + 1e-9)).floor();
+    // At least one, at most the map's larger side: the cast is exact.
+    let most = space.width.max(space.height) as f64;
+    let mut k = cells.clamp(1.0, most) as usize;
+    loop {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            return None;
+        }
+        let found = Lattice::new(space.inflated, k).and_then(|lattice| {
+            let start = lattice.cell_of(request.start_point())?;
+            let goal = lattice.cell_of(request.goal_point())?;
+            if !lattice.is_free(start) || !lattice.is_free(goal) {
+                return None;
+            }
+            let key = lattice.key(goal) as usize;
+            let ctg = CostToGo::compute(&lattice.free, lattice.width, lattice.height, key, deadline)
+                .ok()?
+                .into_distances();
+            ctg[lattice.key(start) as usize].is_finite().then_some((
+                Chosen {
+                    lattice,
+                    ends: (start, goal),
+                },
+                ctg,
+            ))
+        });
+        if found.is_some() || k == 1 {
+            return found;
+        }
+        k /= 2;
+    }
+}
+
 /// The largest static cost-to-go (in cells, finite) of the goal cells
 /// ([`for_goal_cells`]): a goal cell is at most that far from the goal's
 /// cell.
-fn goal_region_ctg(space: &CellSpace<'_, '_>, ctg: &[f64], tolerance: f64) -> f64 {
+fn goal_region_ctg(lattice: &Lattice, goal_cell: Coords, goal: Point, ctg: &[f64], tolerance: f64) -> f64 {
     let mut most = 0.0f64;
-    for_goal_cells(space, ctg, tolerance, |c| most = most.max(ctg[space.key(c) as usize]));
+    for_goal_cells(lattice, goal_cell, goal, ctg, tolerance, |c| {
+        most = most.max(ctg[lattice.key(c) as usize]);
+    });
     most
 }
 
 /// Calls `f` on every goal cell: the goal's own, and every cell whose
 /// centre is within `tolerance` of the goal and whose static cost-to-go
 /// is finite (statically connected to the goal).
-fn for_goal_cells(space: &CellSpace<'_, '_>, ctg: &[f64], tolerance: f64, mut f: impl FnMut(Coords)) {
-    let goal = space.request.goal_point();
-    let res = space.resolution();
+fn for_goal_cells(
+    lattice: &Lattice,
+    goal_cell: Coords,
+    goal: Point,
+    ctg: &[f64],
+    tolerance: f64,
+    mut f: impl FnMut(Coords),
+) {
+    let side = lattice.side;
     let span = |v: f64, o: f64, n: usize| {
-        let lo = ((v - tolerance - o) / res).floor().max(0.0);
-        let hi = ((v + tolerance - o) / res).ceil().max(0.0);
-        // Clamped to the map, so the casts are exact.
-        (lo.min(n as f64) as usize, (hi as usize).min(n.saturating_sub(1)))
+        let lo = ((v - tolerance - o) / side).floor().max(0.0);
+        let hi = ((v + tolerance - o) / side).ceil().max(0.0);
+        // Clamped to the lattice, so the casts are exact.
+        (
+            lo.min(n as f64) as usize,
+            (hi.min(n as f64) as usize).min(n.saturating_sub(1)),
+        )
     };
-    let (x0, x1) = span(goal.x, space.origin.x, space.width);
-    let (y0, y1) = span(goal.y, space.origin.y, space.height);
-    f(space.goal_cell);
+    let (x0, x1) = span(goal.x, lattice.origin.x, lattice.width);
+    let (y0, y1) = span(goal.y, lattice.origin.y, lattice.height);
+    f(goal_cell);
     for y in y0..=y1 {
         for x in x0..=x1 {
-            // Inside the map: below MAX_CELLS, so an i32 each.
+            // Inside the lattice: below the map's cell count, an i32 each.
             let c = (x as i32, y as i32);
-            if c != space.goal_cell
-                && ctg[space.key(c) as usize].is_finite()
-                && (space.centre(c) - goal).norm() <= tolerance
+            if c != goal_cell
+                && ctg[lattice.key(c) as usize].is_finite()
+                && (lattice.centre(c) - goal).norm() <= tolerance
             {
                 f(c);
             }
