@@ -135,6 +135,10 @@ impl<C: Controller> ReferenceFollower<C> {
     /// Longest time shift of a new reference, seconds.
     pub const MAX_SHIFT: f64 = 1.0;
 
+    /// Gain of the pull toward a held pose's heading while the plan waits
+    /// or turns in place, 1/s.
+    pub const TURN_GAIN: f64 = 2.0;
+
     /// Default stop distance at the end of the plan, metres (twice the
     /// default stand-off `d_o`).
     pub const DEFAULT_STOP_DISTANCE: f64 = 0.1;
@@ -185,11 +189,15 @@ impl<C: Controller> Follower for ReferenceFollower<C> {
     fn command(&mut self, path: &TrackedPath, pose: &Pose2, t: f64, dt: f64) -> Twist {
         let t = t + self.shift;
         if path.is_waiting(t) {
-            let held = path.sample(t).pose;
+            let r = path.sample(t);
+            let held = r.pose;
             if libm::hypot(held.x - pose.x, held.y - pose.y) < self.stop_distance {
+                // At the held point: turn in place with the plan (its turn
+                // rate, plus a pull toward its heading), or stand still.
                 self.controller.reset();
                 self.last_reference = None;
-                return Twist::new(0.0, 0.0);
+                let error = ddmr_kinematics::angle_diff(held.theta, pose.theta);
+                return Twist::new(0.0, r.omega + Self::TURN_GAIN * error);
             }
         }
         if t >= path.end_time() {
@@ -206,7 +214,9 @@ impl<C: Controller> Follower for ReferenceFollower<C> {
     }
 
     fn new_path(&mut self, path: &TrackedPath, pose: &Pose2, _t: f64) {
+        // A plan on its own times (waits, turns in place) is kept on them.
         self.shift = match self.last_reference {
+            Some(_) if path.is_timed() => 0.0,
             Some((x, y)) => (libm::hypot(x - pose.x, y - pose.y) / path.speed()).min(Self::MAX_SHIFT),
             None => 0.0,
         };

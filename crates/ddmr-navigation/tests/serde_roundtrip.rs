@@ -239,6 +239,7 @@ fn sensing_and_safety_fields_round_trip() -> Result<(), Box<dyn std::error::Erro
         .with_prediction(Prediction::Static)
         .with_replanning(false)
         .with_safety_prediction(Some(Prediction::Observed))
+        .with_safety_evasion_horizon(None)?
         .with_time_limit(40.0)?;
     let mut nav =
         Navigator::new(world, strategies::robot(), strategies::DetourPlanner::straight())?.with_config(config)?;
@@ -298,6 +299,11 @@ fn every_nav_setting_has_a_field_and_a_replayed_setter() {
         ("growth_sigmas", json!(3.0), Some((json!(-1.0), "growth_sigmas"))),
         ("growth_floor", json!(0.1), Some((json!(-1.0), "growth_floor"))),
         ("safety_layer", json!(false), None),
+        (
+            "safety_evasion_horizon",
+            json!(1.5),
+            Some((json!(-1.0), "safety_evasion_horizon")),
+        ),
         (
             "safety_reaction_time",
             json!(0.2),
