@@ -138,7 +138,7 @@ impl DynamicSetup {
     /// RRT* (plus SIPP when registered) behind both followers, the oracle
     /// and the observed prediction.
     pub fn quick() -> Self {
-        let planners = ["HybridAStar", "RrtStarKNearest", "Sipp"]
+        let planners = ["HybridAStar", "RrtStarKNearest", "SIPP"]
             .into_iter()
             .filter(|id| ddmr_planners::find(id).is_some())
             .map(str::to_owned)
