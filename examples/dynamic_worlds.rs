@@ -4,7 +4,8 @@
 //!
 //! `cargo run --release --example dynamic_worlds -- [--quick] [--worlds N]
 //! [--seed S] [--out DIR] [--planners ID,ID] [--followers ID,ID]
-//! [--predictions ID,ID] [--write-worlds DIR] [FILE.json ...]`
+//! [--predictions ID,ID] [--replan-improvement S|none] [--write-worlds DIR]
+//! [FILE.json ...]`
 //!
 //! Writes `results.json` (the declared set-up and every run) and
 //! `REPORT.md` (the best pair per prediction against the targets, then a
@@ -54,6 +55,7 @@ fn parse() -> Result<Options, String> {
     let mut predictions = None;
     let mut files = Vec::new();
     let mut write_worlds = None;
+    let mut replan_improvement = None;
     let err = |e: lexopt::Error| e.to_string();
     while let Some(arg) = parser.next().map_err(err)? {
         match arg {
@@ -76,10 +78,21 @@ fn parse() -> Result<Options, String> {
             Long("planners") => planners = Some(split(&parser.value().map_err(err)?)),
             Long("followers") => followers = Some(split(&parser.value().map_err(err)?)),
             Long("predictions") => predictions = Some(split(&parser.value().map_err(err)?)),
+            Long("replan-improvement") => {
+                let v = parser.value().map_err(err)?.to_string_lossy().into_owned();
+                replan_improvement = Some(if v == "none" {
+                    None
+                } else {
+                    Some(
+                        v.parse::<f64>()
+                            .map_err(|_| format!("--replan-improvement takes seconds or `none`, got `{v}`"))?,
+                    )
+                });
+            }
             Long("write-worlds") => write_worlds = Some(PathBuf::from(parser.value().map_err(err)?)),
             Value(v) => files.push(PathBuf::from(v)),
             Long("help") | Short('h') => {
-                return Err("usage: dynamic_worlds [--quick] [--worlds N] [--seed S] [--out DIR] [--planners ID,ID] [--followers ID,ID] [--predictions ID,ID] [--write-worlds DIR] [FILE.json ...]".into());
+                return Err("usage: dynamic_worlds [--quick] [--worlds N] [--seed S] [--out DIR] [--planners ID,ID] [--followers ID,ID] [--predictions ID,ID] [--replan-improvement S|none] [--write-worlds DIR] [FILE.json ...]".into());
             }
             other => return Err(other.unexpected().to_string()),
         }
@@ -103,6 +116,9 @@ fn parse() -> Result<Options, String> {
     }
     if let Some(p) = predictions {
         setup.predictions = p;
+    }
+    if let Some(r) = replan_improvement {
+        setup.replan_improvement = r;
     }
     setup.files = files;
     Ok(Options {

@@ -103,6 +103,10 @@ pub struct DynamicSetup {
     pub nominal_speed: f64,
     /// Replanning period, s.
     pub replan_period: f64,
+    /// How much sooner a periodic replan must arrive to replace a plan that
+    /// is still valid, s (`NavConfig::replan_improvement`; `None`: always).
+    #[serde(default)]
+    pub replan_improvement: Option<f64>,
     /// Iteration budget of RRT* and its variants per plan.
     pub rrt_star_iterations: usize,
     /// Validation distance of the sampling planners, m.
@@ -127,6 +131,7 @@ impl DynamicSetup {
             wheel_limit: 60.0,
             nominal_speed: 1.5,
             replan_period: 1.0,
+            replan_improvement: Some(1.0),
             rrt_star_iterations: 2000,
             validation_distance: 0.05,
             max_linear_accel: 2.5,
@@ -160,6 +165,7 @@ impl DynamicSetup {
             .with_time_limit(time_limit)?
             .with_nominal_speed(self.nominal_speed)?
             .with_replan_period(Some(self.replan_period))?
+            .with_replan_improvement(self.replan_improvement)?
             .with_min_replan_interval(0.2)?
             .with_max_linear_accel(Some(self.max_linear_accel))?
             .with_max_angular_accel(Some(self.max_angular_accel))?)

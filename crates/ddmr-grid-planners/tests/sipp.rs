@@ -1,6 +1,8 @@
 //! SIPP: a closed-form wait in a corridor, earliest arrival against a
 //! brute-force time-expanded search, an independent dense collision check
-//! of its timed paths, and typed errors for bad inputs.
+//! of its timed paths, typed errors for bad inputs, a start between
+//! lattice centres (a replan mid-move), and how long the goal must stay
+//! safe after the arrival.
 
 use std::f64::consts::{FRAC_PI_4, SQRT_2};
 
@@ -51,14 +53,20 @@ fn waits(path: &Path) -> bool {
 /// y = 1.55 at t = 4 s: when a robot of radius 0.2 m driving along that row
 /// at 1 m/s from x = 1.05 would be there.
 fn corridor() -> World {
+    let disc = ObstacleShape::disc(0.3).expect("valid radius");
+    let crossing = MovingObstacle::new(disc, Point::new(5.05, -0.45), Point::new(5.05, 20.0), 0.5).expect("valid");
+    walls().with_obstacle(crossing)
+}
+
+/// The corridor's walls alone: free for the robot's centre at y in
+/// [1.2, 1.8] (walls below y = 1 and above y = 2, robot radius 0.2).
+fn walls() -> World {
     let mut grid = OccupancyGrid::new(100, 31, 0.1, Point::origin()).expect("valid grid");
     grid.fill_rect(Point::new(0.0, 0.0), Point::new(10.0, 1.0), true)
         .expect("inside the map");
     grid.fill_rect(Point::new(0.0, 2.0), Point::new(10.0, 3.1), true)
         .expect("inside the map");
-    let disc = ObstacleShape::disc(0.3).expect("valid radius");
-    let crossing = MovingObstacle::new(disc, Point::new(5.05, -0.45), Point::new(5.05, 20.0), 0.5).expect("valid");
-    World::new(grid, 0.2).expect("valid radius").with_obstacle(crossing)
+    World::new(grid, 0.2).expect("valid radius")
 }
 
 #[test]
@@ -266,16 +274,28 @@ proptest! {
         let grown = reach + 0.8 * (config.time_step() + DT) + 1e-6;
         let steps = (horizon / DT).round() as usize;
         let brute = brute_force(&world, fine, (1, 1), (10, 10), grown, steps);
-        match Sipp::new(config).plan(&request) {
-            Ok(plan) => {
-                let arrival = plan.path.end_time();
-                if let Some(t) = brute {
-                    prop_assert!(arrival <= t + 1e-9, "SIPP {arrival} later than brute force {t}");
+        // The classic goal test (safe until the horizon, as the brute
+        // force's), and the default one (safe for a while after the
+        // arrival), which arrives no later.
+        let classic = config.with_goal_hold(None).expect("valid");
+        let mut arrivals = Vec::new();
+        for config in [classic, config] {
+            match Sipp::new(config).plan(&request) {
+                Ok(plan) => {
+                    let arrival = plan.path.end_time();
+                    if let Some(t) = brute {
+                        prop_assert!(arrival <= t + 1e-9, "SIPP {arrival} later than brute force {t}");
+                    }
+                    prop_assert!(densely_free(&world, &plan.path, 0.002).is_ok(), "{:?}", densely_free(&world, &plan.path, 0.002));
+                    arrivals.push(arrival);
                 }
-                prop_assert!(densely_free(&world, &plan.path, 0.002).is_ok(), "{:?}", densely_free(&world, &plan.path, 0.002));
+                Err(e) => {
+                    prop_assert!(brute.is_none(), "SIPP failed ({e}) where brute force arrives at {brute:?}");
+                    arrivals.push(f64::INFINITY);
+                }
             }
-            Err(e) => prop_assert!(brute.is_none(), "SIPP failed ({e}) where brute force arrives at {brute:?}"),
         }
+        prop_assert!(arrivals[1] <= arrivals[0] + 1e-9, "{arrivals:?}");
     }
 }
 
@@ -364,4 +384,84 @@ fn plans_are_deterministic() {
     let b = Sipp::new(SippConfig::default()).plan(&request).expect("a plan");
     assert_eq!(a.path, b.path);
     assert_eq!(a.stats.iterations, b.stats.iterations);
+}
+
+#[test]
+fn a_start_between_centres_drives_on_to_the_next_centre() {
+    let world = walls();
+    // In the lattice cell [1.0, 1.2] x [1.4, 1.6] (centre (1.1, 1.5)),
+    // ahead of its centre, heading along the corridor.
+    let start = Pose2::new(1.15, 1.55, 0.0);
+    let goal = Pose2::new(9.1, 1.5, 0.0);
+    let request = PlanRequest::new(&world, start, goal).with_goal_tolerance(0.01);
+    let plan = Sipp::new(SippConfig::default())
+        .plan(&request)
+        .expect("a free corridor");
+    let poses = plan.path.poses();
+    // Never behind the start: no drive back to the start cell's centre.
+    assert!(poses.iter().all(|p| p.x >= start.x - 1e-9), "{poses:?}");
+    // Closed form of the straight schedule: turn to face (1.3, 1.5), drive
+    // there, turn back to the corridor's axis, drive 7.8 m to the goal
+    // cell's centre (the goal), all at 1 m/s and 1 rad/s. SIPP arrives no
+    // later (it is optimal on its lattice, this schedule is one of it) and
+    // no earlier than the straight-line distance allows.
+    let first = libm::atan2(-0.05, 0.15);
+    let straight = first.abs() + libm::hypot(0.15, 0.05) + first.abs() + 7.8;
+    let arrival = plan.path.end_time();
+    let bound = (goal.position() - start.position()).norm();
+    assert!(
+        arrival <= straight + 1e-9,
+        "arrival {arrival} after the schedule's {straight}"
+    );
+    assert!(
+        arrival >= bound - 1e-9,
+        "arrival {arrival} before the distance allows ({bound})"
+    );
+    // The old stub (turn 135 degrees to the centre behind, drive there,
+    // turn back) alone takes 2 * 3 pi / 4 s: the start is now that much
+    // sooner at least, less the schedule's two small turns.
+    let stub = 2.0 * 0.75 * std::f64::consts::PI + libm::hypot(0.05, 0.05) + 0.2 + 7.8;
+    assert!(arrival + 4.0 < stub, "arrival {arrival}, with the stub {stub}");
+}
+
+/// The corridor with a disc of radius 0.3 m that drives along it from
+/// x = 11 (beyond the map's end) at 0.2 m/s and stops on the goal
+/// (7.1, 1.5) at t = 19.5 s.
+fn parked_on_the_goal() -> World {
+    let disc = ObstacleShape::disc(0.3).expect("valid radius");
+    let o = MovingObstacle::new(disc, Point::new(11.0, 1.5), Point::new(7.1, 1.5), 0.2).expect("valid");
+    walls().with_obstacle(o)
+}
+
+#[test]
+fn the_goal_needs_to_stay_safe_only_for_the_hold_after_the_arrival() {
+    let world = parked_on_the_goal();
+    let (start, goal) = (Pose2::new(1.1, 1.5, 0.0), Pose2::new(7.1, 1.5, 0.0));
+    let request = PlanRequest::new(&world, start, goal).with_goal_tolerance(0.01);
+    // The disc reaches within 0.2 + 0.3 + half a cell diagonal of the goal
+    // cell's centre at 11 - 7.1 - 0.64 = 3.26 m travelled, t = 16.3 s:
+    // after a 6 s drive and a 3 s hold. Classic SIPP (safe until the
+    // horizon and after) finds no path, since the disc parks there for ever.
+    let hold = SippConfig::default().with_horizon(30.0).expect("valid");
+    let classic = hold.with_goal_hold(None).expect("valid");
+    let e = Sipp::new(classic).plan(&request).unwrap_err();
+    assert!(matches!(e, PlanError::NoPathFound { .. }), "{e}");
+    let plan = match Sipp::new(hold).plan(&request) {
+        Ok(plan) => plan,
+        Err(e) => panic!("safe for 3 s after the arrival: {e}"),
+    };
+    let arrival = plan.path.end_time();
+    assert!((arrival - 6.0).abs() < 1e-9, "a straight 6 m drive: {arrival}");
+    // And the goal stays clear for the robot for the hold and beyond.
+    for k in 0..=60 {
+        let t = arrival + 0.05 * f64::from(k);
+        assert!(world.is_free_at(goal.position(), t), "goal taken at {t}");
+    }
+    // A hold longer than the goal stays safe leaves no path either.
+    let long = SippConfig::default().with_goal_hold(Some(20.0)).expect("valid");
+    assert!(Sipp::new(long).plan(&request).is_err());
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = SippConfig::default().with_goal_hold(Some(bad)).unwrap_err();
+        assert!(e.to_string().contains("goal_hold"), "{e}");
+    }
 }

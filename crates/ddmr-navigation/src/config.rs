@@ -6,36 +6,9 @@ use ddmr_params::validate::{self, optional};
 
 use crate::error::{NavError, non_negative, positive};
 
-/// What the navigator believes about the future motion of the moving
-/// obstacles and of the goal, when it plans and when it checks the
-/// remaining path. The simulated world itself always moves by its true
-/// motions, and collisions are always checked against the truth.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[non_exhaustive]
-pub enum Prediction {
-    /// The true motions are known (the paper's setting: every obstacle's
-    /// start, target and speed are given). Default. An oracle: the upper
-    /// bound of what [`Prediction::Observed`] can achieve.
-    #[default]
-    Exact,
-    /// Every obstacle and the goal keep their current velocity forever
-    /// (what a robot that measures positions and velocities can assume).
-    ConstantVelocity,
-    /// Obstacles and goal stay where they are now (a planner on a frozen
-    /// snapshot of the world).
-    Static,
-    /// The navigator sees the obstacles and the goal only through noisy
-    /// position measurements at the sensing rate, within the sensing range
-    /// ([`NavConfig::sensing_period`], [`NavConfig::sensing_range`],
-    /// [`NavConfig::sensing_noise`]), estimates each one's position and
-    /// velocity with a constant-velocity Kalman filter, and predicts it
-    /// moving on at the estimated velocity with a radius that grows with the
-    /// look-ahead time ([`Tracker`](crate::Tracker) documents the filter and
-    /// the growth rule). The realistic setting; [`Prediction::Exact`] is its
-    /// upper bound.
-    Observed,
-}
+mod prediction;
+
+pub use prediction::Prediction;
 
 ddmr_params::settings! {
     /// The navigator's settings. `Default` gives the values documented on each
@@ -175,6 +148,30 @@ ddmr_params::settings! {
                 interval,
                 "the minimum replanning interval must be zero or positive (seconds)",
             );
+        }
+        /// How much sooner a periodic replan must arrive to replace a plan
+        /// that is still valid, seconds; `None` (default) always replaces
+        /// it. Valid: no predicted collision on the rest of the plan, its
+        /// end still at the (predicted) goal, not past its end. A new plan
+        /// replaces a valid one only when it arrives at least this much
+        /// earlier than the robot would on the current one
+        /// ([`TrackedPath::arrival_time`](crate::TrackedPath::arrival_time)),
+        /// so that two plans of about the same arrival (sampling planners'
+        /// random ones, a lattice planner's equal-cost ties) do not swap
+        /// at every period. A plan that is kept is not recorded.
+        ///
+        /// # Errors
+        /// [`NavError::Param`] for a
+        /// negative or non-finite gain.
+        replan_improvement: Option<f64> = None => {
+            get "How much sooner a periodic replan must arrive to replace a valid plan, seconds.";
+            set with_replan_improvement(seconds) = optional(seconds, |v| {
+                validate::non_negative(
+                    "replan_improvement",
+                    v,
+                    "the replan improvement must be zero or positive (seconds), e.g. 1, or None to always replace",
+                )
+            });
         }
         /// Distance in metres between the (predicted) goal and the end of the
         /// current plan beyond which the navigator replans; `None` (default)

@@ -1,7 +1,7 @@
 //! Path followers: the [`Follower`] trait, the default time-parameterised
 //! PID tracker and a pure-pursuit follower.
 
-use core::f64::consts::PI;
+use core::f64::consts::{FRAC_PI_2, PI};
 
 use ddmr_kinematics::{DiffDrive, Pose2, Twist};
 use ddmr_occupancy_grid::Direction;
@@ -72,6 +72,12 @@ impl<F: Follower + ?Sized> Follower for Box<F> {
 /// it, the follower stops the robot and resets the controller. (Without this, the paper's controller
 /// with an integral term orbits a stationary point: the integrator holds a
 /// cruise speed while the heading loop keeps turning towards the point.)
+/// On a plan on its own times ([`TrackedPath::is_timed`]: straight drives,
+/// turns in place and waits), a reference more than 90 degrees off the
+/// robot's heading and beyond the stop distance (a corner overshot, or the
+/// plan after an evasion) makes the follower turn toward it on the spot
+/// (at [`ReferenceFollower::TURN_GAIN`] times the heading error) instead of
+/// driving on along an arc that the plan never checked.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReferenceFollower<C = TrackingController> {
     controller: C,
@@ -210,6 +216,18 @@ impl<C: Controller> Follower for ReferenceFollower<C> {
         }
         let r = path.sample(t + self.lead_time);
         self.last_reference = Some((r.pose.x, r.pose.y));
+        if path.is_timed() {
+            // A plan of turns in place and straight drives: with the
+            // reference behind the robot (past a corner it overshot, or
+            // after an evasion), turn toward it on the spot rather than
+            // drive on in an arc that the plan never checked.
+            let (dx, dy) = (r.pose.x - pose.x, r.pose.y - pose.y);
+            let error = ddmr_kinematics::angle_diff(libm::atan2(dy, dx), pose.theta);
+            if error.abs() > FRAC_PI_2 && libm::hypot(dx, dy) >= self.stop_distance {
+                self.controller.reset();
+                return Twist::new(0.0, Self::TURN_GAIN * error);
+            }
+        }
         self.controller.command(pose, &r, dt)
     }
 

@@ -124,3 +124,27 @@ fn pure_pursuit_stops_while_the_plan_waits() {
     assert!((x - 7.0).abs() < 0.3, "{x}");
     assert!(rec.time_to_goal().unwrap() > 11.0);
 }
+
+/// On a plan on its own times, a reference behind the robot (here 1 m
+/// behind, straight back) makes the follower turn on the spot toward it,
+/// at `TURN_GAIN` times the heading error; on a uniformly timed plan the
+/// paper's tracker drives as it always has.
+#[test]
+fn the_reference_follower_turns_on_the_spot_toward_a_reference_behind_on_a_timed_plan() {
+    let mut follower = ddmr_navigation::ReferenceFollower::paper(robot()).unwrap();
+    let timed = TrackedPath::new(waiting_path(0.0), 1.0).unwrap();
+    let pose = Pose2::new(3.0, 5.0, 0.0);
+    let twist = follower.command(&timed, &pose, 0.0, 0.01);
+    assert_eq!(twist.v, 0.0);
+    let expected =
+        ddmr_navigation::ReferenceFollower::<ddmr_pid_control::TrackingController>::TURN_GAIN * std::f64::consts::PI;
+    assert!((twist.omega.abs() - expected).abs() < 1e-9, "{twist:?}");
+    // The reference at (2, 5) seen from (3, 6) lies at 225 degrees; facing
+    // 0.1 rad short of it, the tracker drives.
+    let ahead = Pose2::new(3.0, 6.0, 1.25 * std::f64::consts::PI - 0.1);
+    assert!(follower.command(&timed, &ahead, 0.0, 0.01).v != 0.0);
+    let uniform = Path::from_points(&[Point::new(2.0, 5.0), Point::new(12.0, 5.0)], 0.0, 1.0).unwrap();
+    let uniform = TrackedPath::new(uniform, 1.0).unwrap();
+    let mut follower = ddmr_navigation::ReferenceFollower::paper(robot()).unwrap();
+    assert!(follower.command(&uniform, &pose, 0.0, 0.01).v != 0.0);
+}

@@ -119,6 +119,29 @@ ddmr_params::settings! {
                 "pass at least one expansion, e.g. 1000000",
             );
         }
+        /// How long the robot must be able to stay at the goal after it
+        /// arrives, seconds (default 3, the navigator's default safety
+        /// horizon): a goal state is a goal cell reached in a safe interval
+        /// that lasts this long after the arrival and the finish (the drive
+        /// on to the goal point and the turn to the goal heading), or until
+        /// the horizon's end when that comes sooner. `None` is the classic
+        /// SIPP test: an interval safe until the horizon's end and after
+        /// it, so the robot may stay at the goal forever; an obstacle that
+        /// happens to cross the goal at the horizon's end then leaves no
+        /// path at all.
+        ///
+        /// # Errors
+        /// [`PlanError::Param`] unless positive and finite (or `None`).
+        goal_hold: Option<f64> = Some(3.0) => {
+            get "How long the goal must stay safe after the arrival, seconds.";
+            set with_goal_hold(seconds) = validate::optional(seconds, |v| {
+                validate::positive(
+                    "goal_hold",
+                    v,
+                    "pass how many seconds the robot must be able to stay at the goal, e.g. 3, or None for ever",
+                )
+            });
+        }
         /// Whether [`PlanStats::tree_edges`](ddmr_occupancy_grid::PlanStats::tree_edges)
         /// lists the moves of the search tree (default off).
         record_tree: bool = false => {

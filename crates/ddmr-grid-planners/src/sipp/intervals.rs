@@ -184,6 +184,12 @@ pub(super) struct Timeline<'w> {
 }
 
 impl<'w> Timeline<'w> {
+    /// The end of the predictions, `t0 + n dt`.
+    #[allow(clippy::cast_precision_loss)]
+    pub(super) fn end(&self) -> f64 {
+        self.t0 + self.n as f64 * self.dt
+    }
+
     /// The predictions of `world`'s obstacles from `t0`, `n` steps of `dt`;
     /// `None` when the deadline passes (checked per obstacle) or the trees
     /// would exceed [`MAX_CIRCLES`] (the caller checked `n`).

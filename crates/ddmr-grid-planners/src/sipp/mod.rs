@@ -5,6 +5,7 @@ mod intervals;
 mod lattice;
 mod path;
 mod search;
+mod start;
 
 use std::f64::consts::SQRT_2;
 use std::time::Instant;
@@ -62,9 +63,14 @@ const MAX_NODES: usize = 1 << 24;
 /// an arrival in the same interval with another heading `h'` at `t'` has
 /// `t' + turn(h', h) <= t` (its every successor is one of the other's, no
 /// later), which halves the search without changing its optimum. The
-/// robot first turns to face the centre of its start lattice cell and
-/// drives there (its heading after that is free: the first move turns from
-/// it). Footprints are planned as their circumscribed disc.
+/// robot starts wherever it is in its start cell (a replan mid-move starts
+/// between centres): its first move turns to face a neighbour's centre and
+/// drives there straight (free when the start cell's interval lasts until
+/// the robot leaves the cell, the neighbour's from its entry, and, for a
+/// diagonal drive that crosses a cell beside the step, that cell's over
+/// the crossing), or drives to the centre of the start cell first, from
+/// which the moves are as from every other cell. Footprints are planned as
+/// their circumscribed disc.
 ///
 /// **Safe intervals.** A lattice cell is unsafe at `t` when a moving
 /// obstacle may come within the robot radius plus half the cell's diagonal
@@ -90,11 +96,13 @@ const MAX_NODES: usize = 1 << 24;
 ///
 /// **Goal.** A goal state is a lattice cell whose centre is within the
 /// goal tolerance of the goal (or the goal's own cell), statically
-/// connected to the goal, in its last interval: the robot stops at the
-/// goal, so the cell must stay safe, which with a finite horizon means
-/// safe from the arrival until the horizon's end (the classic SIPP test,
-/// an interval that is safe forever, with the horizon in place of
-/// forever). From the goal's own cell the path drives on to the goal
+/// connected to the goal, in an interval that stays safe for
+/// [`goal_hold`](SippConfig::goal_hold) seconds (default 3) after the
+/// arrival and the finish, or until the horizon's end when that comes
+/// sooner: a navigator ends its run at the goal, and replans long before
+/// the hold ends. With `goal_hold = None` it is the classic SIPP test: the
+/// robot stops at the goal for ever, so the cell must be in its last
+/// interval, safe from the arrival until the horizon's end and after it. From the goal's own cell the path drives on to the goal
 /// itself, and with a goal heading tolerance it ends with a turn to the
 /// goal heading; both come after the arrival time that is minimised.
 ///
@@ -218,7 +226,7 @@ impl Sipp {
         };
         let reach = world.robot_radius() + 0.5 * SQRT_2 * lattice.side;
         let (rate, speed) = (self.config.max_turn_rate(), request.nominal_speed);
-        let from = lattice.centre(start_cell);
+        let from = request.start_point();
         let mut cache = IntervalCache::new(
             &timeline,
             reach,
@@ -238,16 +246,14 @@ impl Sipp {
         if cache.stopped {
             return Err(time_out());
         }
-        if !open_goal {
+        if !open_goal && self.config.goal_hold().is_none() {
             return Err(stopped(request, &Stop::Exhausted, 1, 1, started));
         }
-        // The start stub: turn to face the start cell's centre, drive there.
+        // The start state: the robot at its start pose, in its cell's
+        // interval at the start time.
         let start = request.start;
         let mut timed = Timed::new(start, t0, 64);
-        let centre = lattice.centre(start_cell);
-        timed.drive_to(centre, speed, rate);
-        let (after_stub, root_t) = timed.end();
-        let (intervals, _) = cache.of(start_cell, lattice.key(start_cell), centre);
+        let (intervals, _) = cache.of(start_cell, lattice.key(start_cell), lattice.centre(start_cell));
         let Some((index, first)) = intervals
             .iter()
             .enumerate()
@@ -255,18 +261,16 @@ impl Sipp {
         else {
             return Err(space.blocked(started));
         };
-        if root_t > first.end {
-            return Err(space.blocked(started));
-        }
         let root = State {
             cell: start_cell,
             heading: FREE_HEADING,
             // Below 2^20 + 1 intervals per cell.
             interval: index as u32,
             end: first.end,
-            t: root_t,
-            turned: root_t,
-            depart: root_t,
+            t: t0,
+            turned: t0,
+            depart: t0,
+            theta: start.theta,
         };
         let mut problem = Problem {
             lattice,
@@ -278,7 +282,14 @@ impl Sipp {
             tolerance,
             speed,
             turn_rate: rate,
-            start_heading: after_stub.theta,
+            start: request.start_point(),
+            goal_hold: self.config.goal_hold(),
+            horizon_end: timeline.end(),
+            final_turn: if request.goal_heading_tolerance.is_some() {
+                std::f64::consts::PI / rate
+            } else {
+                0.0
+            },
             best: Vec::new(),
         };
         let mut search = BestFirstSearch::with_capacity_and_hasher(4096, CellHash);
@@ -303,7 +314,7 @@ impl Sipp {
         }
         let node = space.reached(&outcome, nodes, started)?;
         let chain = search.path(node);
-        timed.follow(lattice, &chain);
+        timed.follow(lattice, request.start_point(), &chain);
         finish(&mut timed, request, rate);
         let path = timed.into_path()?;
         let mut stats = PlanStats::new();

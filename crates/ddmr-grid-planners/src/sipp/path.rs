@@ -6,7 +6,7 @@ use ddmr_occupancy_grid::{PlanError, PlanRequest, Point};
 use ddmr_search::Node;
 
 use super::lattice::Lattice;
-use super::search::{State, bin_angle};
+use super::search::{FREE_HEADING, State};
 
 /// The poses and times of a path under construction.
 pub(super) struct Timed {
@@ -66,12 +66,19 @@ impl Timed {
     }
 
     /// Appends the chain of search states after the start state: for each,
-    /// the turn in the previous cell, the wait there and the move.
-    pub(super) fn follow(&mut self, lattice: &Lattice, chain: &[&Node<State>]) {
+    /// the turn in the previous cell (at the start point `start` for the
+    /// start state, at the cell's centre for every other), the wait there
+    /// and the move to the centre of the state's cell.
+    pub(super) fn follow(&mut self, lattice: &Lattice, start: Point, chain: &[&Node<State>]) {
         for w in chain.windows(2) {
             let (from, to) = (w[0].state(), w[1].state());
-            let theta = bin_angle(to.heading);
-            let (a, c) = (lattice.centre(from.cell), lattice.centre(to.cell));
+            let theta = to.theta;
+            let a = if from.heading == FREE_HEADING {
+                start
+            } else {
+                lattice.centre(from.cell)
+            };
+            let c = lattice.centre(to.cell);
             self.push(Pose2::new(a.x, a.y, theta), to.turned);
             self.push(Pose2::new(a.x, a.y, theta), to.depart);
             self.push(Pose2::new(c.x, c.y, theta), to.t);

@@ -16,9 +16,14 @@ use crate::cells::{Coords, TIE_BREAK};
 /// The heading bins: bin `k` heads `k pi / 4`, along [`DIRS`]`[k]`.
 pub(super) const BINS: u8 = 8;
 
-/// The heading "bin" of the start state: the heading the robot has after
-/// its start stub, any angle; it turns from it to a bin.
+/// The heading "bin" of the start state: the robot at its start pose,
+/// anywhere in its start cell, with any heading.
 pub(super) const FREE_HEADING: u8 = BINS;
+
+/// The heading "bin" of the stub state: the robot at the centre of its
+/// start cell after driving there straight from the start, with the
+/// heading of that drive.
+pub(super) const STUB_HEADING: u8 = BINS + 1;
 
 /// The cell offset a move in each heading bin goes to.
 pub(super) const DIRS: [(i32, i32); 8] = [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)];
@@ -32,7 +37,10 @@ pub(super) fn bin_angle(k: u8) -> f64 {
 /// A search state: a cell in one of its safe intervals with the heading it
 /// was entered with, reached at `t`; in the previous cell the robot turned
 /// to that heading until `turned` and left at `depart` (after a wait when
-/// `depart` is later than `turned`).
+/// `depart` is later than `turned`). `theta` is the heading on arrival:
+/// the bin's angle, but for the moves straight from the start pose (the
+/// drive from an off-centre start to a neighbour's centre is not along a
+/// bin) and for the start and stub states.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct State {
     pub(super) cell: Coords,
@@ -43,6 +51,7 @@ pub(super) struct State {
     pub(super) t: f64,
     pub(super) turned: f64,
     pub(super) depart: f64,
+    pub(super) theta: f64,
 }
 
 /// The intervals of a cell, at most this many (the key keeps 28 bits).
@@ -62,8 +71,17 @@ pub(super) struct Problem<'s, 'w, 't> {
     pub(super) tolerance: f64,
     pub(super) speed: f64,
     pub(super) turn_rate: f64,
-    /// The heading of the start state ([`FREE_HEADING`]).
-    pub(super) start_heading: f64,
+    /// Where the robot starts (in the start cell, not always its centre).
+    pub(super) start: Point,
+    /// How long a goal cell must stay safe after the arrival and the
+    /// finish ([`SippConfig::goal_hold`](super::SippConfig::goal_hold)),
+    /// `None` for ever.
+    pub(super) goal_hold: Option<f64>,
+    /// The end of the prediction horizon.
+    pub(super) horizon_end: f64,
+    /// The longest turn to the goal heading at the end (zero without a
+    /// goal heading tolerance).
+    pub(super) final_turn: f64,
     /// The earliest arrival per heading found so far in each safe interval
     /// (by its index in the interval cache).
     pub(super) best: Vec<[f64; BINS as usize]>,
@@ -90,8 +108,21 @@ impl Problem<'_, '_, '_> {
         straight.max(around)
     }
 
+    /// How long the finish after state `s` takes at most: the turn to face
+    /// the goal and the drive there when the cell's centre is outside the
+    /// tolerance, then the turn to the goal heading.
+    fn finish_time(&self, s: &State) -> f64 {
+        let d = self.goal - self.lattice.centre(s.cell);
+        let drive = if d.norm() > self.tolerance {
+            self.turn_time(s.theta, libm::atan2(d.y, d.x)) + d.norm() / self.speed
+        } else {
+            0.0
+        };
+        drive + self.final_turn
+    }
+
     /// The length of a move along `d`, metres.
-    fn move_length(&self, d: (i32, i32)) -> f64 {
+    pub(super) fn move_length(&self, d: (i32, i32)) -> f64 {
         if d.0 != 0 && d.1 != 0 {
             SQRT_2 * self.lattice.side
         } else {
@@ -100,8 +131,19 @@ impl Problem<'_, '_, '_> {
     }
 
     /// The time to turn from `from` to `to` radians in place.
-    fn turn_time(&self, from: f64, to: f64) -> f64 {
+    pub(super) fn turn_time(&self, from: f64, to: f64) -> f64 {
         angle_diff(to, from).abs() / self.turn_rate
+    }
+
+    /// The time to turn from the arrival heading of `s` to bin `k`: whole
+    /// eighths of a turn from a bin, the exact angle from any other heading.
+    fn turn_from(&self, s: &State, k: u8) -> f64 {
+        if s.heading < BINS && s.theta == bin_angle(s.heading) {
+            let bins = (k + BINS - s.heading) % BINS;
+            f64::from(bins.min(BINS - bins)) * (FRAC_PI_4 / self.turn_rate)
+        } else {
+            self.turn_time(s.theta, bin_angle(k))
+        }
     }
 }
 
@@ -123,11 +165,19 @@ impl SearchProblem for Problem<'_, '_, '_> {
     }
 
     fn is_goal(&self, s: &State) -> bool {
-        s.end == f64::INFINITY && self.is_goal_cell(s.cell)
+        let holds = match self.goal_hold {
+            None => s.end == f64::INFINITY,
+            Some(hold) => s.end == f64::INFINITY || s.end >= (s.t + self.finish_time(s) + hold).min(self.horizon_end),
+        };
+        holds && self.is_goal_cell(s.cell)
     }
 
     fn expand(&mut self, node: &Node<State>, out: &mut Successors<'_, Self>) {
         let s = *node.state();
+        if s.heading == FREE_HEADING {
+            self.expand_start(&s, out);
+            return;
+        }
         let quarter = FRAC_PI_4 / self.turn_rate;
         for k in 0..BINS {
             // Turn in place to bin `k` (the shorter way), then drive ahead:
@@ -140,13 +190,7 @@ impl SearchProblem for Problem<'_, '_, '_> {
             let Some(next) = self.lattice.step(s.cell, d) else {
                 continue;
             };
-            let turn = if s.heading == FREE_HEADING {
-                self.turn_time(self.start_heading, bin_angle(k))
-            } else {
-                let bins = (k + BINS - s.heading) % BINS;
-                f64::from(bins.min(BINS - bins)) * quarter
-            };
-            let turned = s.t + turn;
+            let turned = s.t + self.turn_from(&s, k);
             let half = 0.5 * self.move_length(d) / self.speed;
             let now = turned + half;
             if now > s.end {
@@ -179,6 +223,7 @@ impl SearchProblem for Problem<'_, '_, '_> {
                         turned,
                         // Exactly the end of the turn when it does not wait.
                         depart: if mid == now { turned } else { mid - half },
+                        theta: bin_angle(k),
                     },
                     arrive - s.t,
                 );

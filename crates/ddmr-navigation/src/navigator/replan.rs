@@ -26,7 +26,6 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         last_plan: f64,
         run: &RunState,
     ) -> Option<ReplanReason> {
-        let (plan_radius, tracker) = (run.plan_radius, run.tracker.as_ref());
         let cfg = &self.config;
         let since = t - last_plan;
         // The slack absorbs the rounding of t = t0 + k dt.
@@ -34,11 +33,29 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         if since + SLACK < cfg.min_replan_interval {
             return None;
         }
-        if let Some(period) = cfg.replan_period
-            && since + SLACK >= period
-        {
+        let period = cfg.replan_period.is_some_and(|period| since + SLACK >= period);
+        if period && cfg.replan_improvement.is_none() {
             return Some(ReplanReason::Period);
         }
+        // A plan that must improve on the current one: only when the
+        // current one is still valid (else the reason it is not).
+        self.invalid(active, progress, t, goal, run)
+            .or(period.then_some(ReplanReason::Period))
+    }
+
+    /// Why the plan `active` no longer holds at `t`, if it does not: a
+    /// predicted collision, a goal that moved away from its end, or its end
+    /// passed.
+    fn invalid(
+        &self,
+        active: &TrackedPath,
+        progress: f64,
+        t: f64,
+        goal: &Goal,
+        run: &RunState,
+    ) -> Option<ReplanReason> {
+        let (plan_radius, tracker) = (run.plan_radius, run.tracker.as_ref());
+        let cfg = &self.config;
         let obstacles = self.predictions(tracker, cfg.prediction, t);
         let radius = (plan_radius - 0.5 * cfg.safety_margin).max(self.world.robot_radius());
         // The arguments were validated with the configuration.
@@ -58,7 +75,9 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         None
     }
 
-    /// Plans from `pose` at time `t`, records the result and returns the path to follow.
+    /// Plans from `pose` at time `t`, records the result and returns the path to follow;
+    /// `None` when `replace_before` is given and the new plan would not
+    /// arrive before it (the current plan is kept, nothing is recorded).
     ///
     /// Aims, in order until one succeeds: the interception point with the
     /// last plan's detour factor, with that factor times 1.5 and 2.25
@@ -66,15 +85,17 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
     /// the planning tolerance skipped; a fixed goal has one aim). Each aim
     /// is planned with the safety margin, and again with the true radius
     /// when the planner finds the start or the aim in collision.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn plan<O: Observer + ?Sized>(
         &mut self,
         reason: ReplanReason,
         pose: Pose2,
         t: f64,
         goal: &Goal,
+        replace_before: Option<f64>,
         run: &mut RunState,
         observer: &mut O,
-    ) -> Result<TrackedPath, PlanError> {
+    ) -> Result<Option<TrackedPath>, PlanError> {
         let cfg = self.config;
         let speed = cfg.nominal_speed;
         let here = point(&pose);
@@ -140,6 +161,9 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                 wall += elapsed;
                 match result {
                     Ok(plan) => match TrackedPath::new(plan.path.clone(), speed) {
+                        Ok(path) if replace_before.is_some_and(|limit| path.arrival_time(0.0, t) >= limit) => {
+                            return Ok(None);
+                        }
                         Ok(path) => {
                             let straight = (path.end() - path.start()).norm();
                             if straight > 1e-6 {
@@ -157,7 +181,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                             };
                             observer.on_event(&Event::Planned(&record));
                             run.plans.push(record);
-                            return Ok(path);
+                            return Ok(Some(path));
                         }
                         Err(_) => {
                             error = Some(

@@ -67,8 +67,10 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
             tracker.observe(&self.world, goal, here, t0);
             run.tracker = Some(tracker);
         }
-        let mut active = match self.plan(ReplanReason::Initial, start, t0, goal, &mut run, observer) {
-            Ok(path) => path,
+        let mut active = match self.plan(ReplanReason::Initial, start, t0, goal, None, &mut run, observer) {
+            Ok(Some(path)) => path,
+            // Without a plan to keep, every plan is taken.
+            Ok(None) => TrackedPath::hold(start, t0)?,
             // From one observation the estimates are at their widest: hold
             // the start and replan as they narrow (the path-ended trigger).
             Err(_) if cfg.prediction == Prediction::Observed && cfg.replanning => TrackedPath::hold(start, t0)?,
@@ -77,7 +79,6 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         self.follower.new_path(&active, &start, t0);
 
         let steps = cfg.steps();
-        let safety_every = ((0.5 * cfg.safety_reaction_time / dt).floor() as usize).max(1);
         let monitor = cfg.monitor_steps();
         let mut pose = start;
         let mut progress: f64 = 0.0;
@@ -100,7 +101,12 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                 let hit = self.trigger(&active, progress, t, goal, last_plan, &run);
                 if let Some(reason) = hit {
                     last_plan = t;
-                    if let Ok(path) = self.plan(reason, pose, t, goal, &mut run, observer) {
+                    // A periodic replan of a valid plan must improve on it.
+                    let replace_before = match (reason, cfg.replan_improvement) {
+                        (ReplanReason::Period, Some(gain)) => Some(active.arrival_time(progress, t) - gain),
+                        _ => None,
+                    };
+                    if let Ok(Some(path)) = self.plan(reason, pose, t, goal, replace_before, &mut run, observer) {
                         active = path;
                         progress = 0.0;
                         self.follower.new_path(&active, &pose, t);
@@ -115,9 +121,11 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                 wanted
             };
             let mut twist = self.drive.saturate_twist(wanted);
-            // The layer looks every half reaction time (every step while it
-            // acts), so a hazard is seen within the reaction time it assumes.
-            if cfg.safety_layer && (run.braking || k % safety_every == 0) {
+            // The layer checks every twist applied: the follower's command
+            // may change from one step to the next (it turns less as it
+            // faces its reference, it accelerates again after the layer let
+            // go), and a check only vouches for the command it was given.
+            if cfg.safety_layer {
                 twist = self.guard(&mut run, pose, twist, last_twist, t, observer);
             }
             last_twist = twist;
