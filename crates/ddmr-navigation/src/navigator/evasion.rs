@@ -21,7 +21,7 @@
 use ddmr_kinematics::{DiffDrive, Plant, Pose2, Twist};
 use ddmr_occupancy_grid::{MovingObstacle, World};
 
-use super::safety::limit_accel;
+use super::safety::{self, limit_accel};
 use crate::config::NavConfig;
 
 /// Fractions of the top linear speed the candidates aim at (reverse included).
@@ -198,16 +198,10 @@ pub(super) fn evade(
     let spin = drive.saturate_twist(Twist::new(0.0, 1e6)).omega;
     let w_max = if spin < 1e6 { spin } else { UNLIMITED.1 };
     // Only obstacles that can come within reach of the robot in the horizon.
-    let here = pose.position();
     let reach = v_max * horizon + radius;
     let near: Vec<&MovingObstacle> = obstacles
         .iter()
-        .filter(|o| {
-            let (c, r) = o.motion().reach_circle(t, horizon);
-            let r = r + o.bounding_radius() + o.growth_at(t + horizon);
-            // A NaN distance keeps the obstacle (conservative).
-            (c - here).norm().partial_cmp(&(r + reach)) != Some(core::cmp::Ordering::Greater)
-        })
+        .filter(|o| safety::may_reach(o, t, horizon, pose.position(), reach))
         .collect();
     let limits = (v_max, w_max);
     let run = |m: Manoeuvre| rollout(config, drive, world, pose, last, m, limits, t, &near, radius, horizon);

@@ -103,16 +103,11 @@ pub(super) fn check(
     // step, so nothing passes between two samples unseen.
     let h = if evading { h.max(CHECK_STEP) } else { h };
     let samples = (total / h).ceil().min(MAX_SAFETY_SAMPLES) as usize;
-    let here = pose.position();
     let course = command.v.abs() * total + radius;
     let near: Vec<(usize, &MovingObstacle)> = obstacles
         .iter()
         .enumerate()
-        .filter(|(_, o)| {
-            let (c, r) = o.motion().reach_circle(t, total);
-            let r = r + o.bounding_radius() + o.growth_at(t + total);
-            (c - here).norm().partial_cmp(&(r + course)) != Some(core::cmp::Ordering::Greater)
-        })
+        .filter(|(_, o)| may_reach(o, t, total, pose.position(), course))
         .collect();
     if near.is_empty() && !evading {
         return None;
@@ -148,6 +143,15 @@ pub(super) fn check(
         }
     }
     None
+}
+
+/// Whether obstacle `o` may come within `reach` of `here` between `t` and
+/// `t + horizon` (its motion's reach circle, grown by its shape and its
+/// growth at the end); a NaN distance keeps it (conservative).
+pub(super) fn may_reach(o: &MovingObstacle, t: f64, horizon: f64, here: Point, reach: f64) -> bool {
+    let (c, r) = o.motion().reach_circle(t, horizon);
+    let r = r + o.bounding_radius() + o.growth_at(t + horizon);
+    (c - here).norm().partial_cmp(&(r + reach)) != Some(core::cmp::Ordering::Greater)
 }
 
 /// The first predicted contact of a robot disc of `radius` at rest at `p`
