@@ -7,11 +7,12 @@
 //! ([`simulate_continuous_law`]: its states are the pose and the metrics'
 //! integrals).
 //!
-//! The states are the pose, both PIDs' integrals, their derivative
-//! filters' states and the integrals of the squared errors (so the ISE is
-//! exact to the solver's tolerance, as an Integrator block on `e²` would
-//! make it); the integrals behind the mean and RMS errors are carried
-//! along outside the error control.
+//! The states are the pose, both PIDs' integrals and their derivative
+//! filters' states. The metrics' integrals (ISE, mean and RMS errors) are
+//! not states: they are taken over every accepted step by a quadrature
+//! with positive weights on the step's dense output, so they follow the
+//! solution as closely as the solver's tolerance makes it, cannot go
+//! negative, and each RMS error is at least the mean of the same error.
 //!
 //! The derivative is Simulink's parallel PID block's: `kd N (e - x_f)`
 //! with `x_f' = N (e - x_f)` ([`Derivative::Filtered`], N = 100 by
@@ -61,6 +62,7 @@ mod system;
 mod tests;
 
 use law::LawSystem;
+use quadrature::{Quadrature, Signals};
 use system::LoopSystem;
 
 /// Simulink's default derivative filter coefficient `N` (1/s).
@@ -230,7 +232,7 @@ pub fn simulate_continuous<R: Reference + ?Sized>(
     config: &ContinuousConfig,
 ) -> Result<ContinuousRun, ControlError> {
     let (t0, t_end) = sim.time_span(reference)?;
-    let system = LoopSystem::new(plant, controller, reference, config, t0);
+    let system = LoopSystem::new(plant, controller, reference, config);
     let y0 = system.initial_state(sim.initial_pose(), t0);
     run_loop(&system, y0, t0, t_end, sim, config)
 }
@@ -285,17 +287,15 @@ where
         .standoff()
         .or_else(|| law.error_standoff())
         .unwrap_or(DEFAULT_STANDOFF);
-    let system = LawSystem::new(plant, law, reference, standoff, t0);
+    let system = LawSystem::new(plant, law, reference, standoff);
     let y0 = LawSystem::<C, R>::initial_state(sim.initial_pose());
     run_loop(&system, y0, t0, t_end, sim, config)
 }
 
 /// A closed loop in continuous time, its first three states the pose.
 trait ClosedLoop<const N: usize>: OdeSystem<N> {
-    /// The distance to the reference point at `(t, y)`.
-    fn distance(&self, t: f64, y: &[f64; N]) -> f64;
-    /// The run's metrics from the state `y` at time `t`.
-    fn metrics(&self, y: &[f64; N], t0: f64, t: f64, samples: usize) -> TrackingMetrics;
+    /// The error signals the metrics integrate, at `(t, y)`.
+    fn signals(&self, t: f64, y: &[f64; N]) -> Signals;
     /// Where an algebraic loop first had no solution, if it did.
     fn loop_failure(&self) -> Option<(f64, f64)> {
         None
@@ -303,11 +303,8 @@ trait ClosedLoop<const N: usize>: OdeSystem<N> {
 }
 
 impl<R: Reference + ?Sized> ClosedLoop<{ system::STATES }> for LoopSystem<'_, R> {
-    fn distance(&self, t: f64, y: &[f64; system::STATES]) -> f64 {
-        LoopSystem::distance(self, t, y)
-    }
-    fn metrics(&self, y: &[f64; system::STATES], t0: f64, t: f64, samples: usize) -> TrackingMetrics {
-        LoopSystem::metrics(self, y, t0, t, samples)
+    fn signals(&self, t: f64, y: &[f64; system::STATES]) -> Signals {
+        LoopSystem::signals(self, t, y)
     }
     fn loop_failure(&self) -> Option<(f64, f64)> {
         LoopSystem::loop_failure(self)
@@ -315,16 +312,15 @@ impl<R: Reference + ?Sized> ClosedLoop<{ system::STATES }> for LoopSystem<'_, R>
 }
 
 impl<C: ControlLaw + ?Sized, R: Reference + ?Sized> ClosedLoop<{ law::LAW_STATES }> for LawSystem<'_, C, R> {
-    fn distance(&self, t: f64, y: &[f64; law::LAW_STATES]) -> f64 {
-        LawSystem::distance(self, t, y)
-    }
-    fn metrics(&self, y: &[f64; law::LAW_STATES], t0: f64, t: f64, samples: usize) -> TrackingMetrics {
-        LawSystem::metrics(self, y, t0, t, samples)
+    fn signals(&self, t: f64, y: &[f64; law::LAW_STATES]) -> Signals {
+        LawSystem::signals(self, t, y)
     }
 }
 
 /// Integrates `system` from `y0` at `t0` to `t_end`, stopping where the
-/// run leaves `sim`'s divergence distance or a state turns non-finite.
+/// run leaves `sim`'s divergence distance or a state turns non-finite; the
+/// metrics integrate the error signals over every accepted step (module
+/// `quadrature`), up to the last step with finite states.
 fn run_loop<const N: usize, S: ClosedLoop<N>>(
     system: &S,
     y0: [f64; N],
@@ -335,10 +331,21 @@ fn run_loop<const N: usize, S: ClosedLoop<N>>(
 ) -> Result<ContinuousRun, ControlError> {
     let divergence = sim.divergence_distance();
     let mut diverged = false;
+    let mut integrals = Quadrature::new(t0, &system.signals(t0, &y0));
     let result = Dopri5::new(config.ode).integrate(system, t0, y0, t_end, |d| {
+        let (t_start, t1) = (d.t_start(), d.t_end());
         let y = d.end_state();
-        let far = system.distance(d.t_end(), y);
-        if far.is_nan() || far > divergence || !y.iter().all(|v| v.is_finite()) {
+        // The end first: the signals there come from the solver's last
+        // right-hand side.
+        let end = system.signals(t1, y);
+        let t_mid = 0.5 * (t_start + t1);
+        let mid = system.signals(t_mid, &d.at(t_mid));
+        if !(all_finite(y) && end.is_finite() && mid.is_finite()) {
+            diverged = true;
+            return false;
+        }
+        integrals.add_step(t1, &mid, &end);
+        if end.rho > divergence {
             diverged = true;
             return false;
         }
@@ -352,7 +359,7 @@ fn run_loop<const N: usize, S: ClosedLoop<N>>(
         (Err(e), None) => return Err(e),
     };
     Ok(ContinuousRun {
-        metrics: system.metrics(&report.y, t0, report.t, report.accepted + 1),
+        metrics: integrals.metrics(report.accepted + 1),
         final_pose: Pose2::new(report.y[0], report.y[1], report.y[2]),
         diverged,
         stats: SolverStats {
@@ -362,4 +369,8 @@ fn run_loop<const N: usize, S: ClosedLoop<N>>(
             switches: report.switches,
         },
     })
+}
+
+fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
+    y.iter().all(|v| v.is_finite())
 }

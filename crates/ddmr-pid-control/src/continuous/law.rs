@@ -1,29 +1,25 @@
 //! A memoryless control law's closed loop as an [`OdeSystem`]: the pose
-//! and the metrics' integrals are the only states.
+//! is the only state.
 
 use ddmr_kinematics::{DiffDrive, Pose2};
 
-use super::quadrature::{self, QUADRATURES, Signals};
+use super::quadrature::Signals;
 use crate::ControlLaw;
 use crate::controller::LINE_OF_SIGHT_MIN_DISTANCE;
 // The crate's own atan2, sin and cos, as the paper's loop uses them.
 use crate::lanes::{atan2, sin_cos, wrap_angle};
 use crate::ode::{Mode, OdeSystem};
-use crate::{Reference, ReferenceSample, TrackingMetrics};
+use crate::{Reference, ReferenceSample};
 
 /// Where each quantity sits in the state vector.
 pub(super) mod index {
     pub const X: usize = 0;
     pub const Y: usize = 1;
     pub const THETA: usize = 2;
-    /// The first of the integrals behind the metrics (module `quadrature`).
-    pub const QUAD: usize = 3;
-    /// The states under error control: the pose and the ISE.
-    pub const CONTROLLED: usize = QUAD + super::quadrature::CONTROLLED;
 }
 
 /// The number of states.
-pub(super) const LAW_STATES: usize = index::QUAD + QUADRATURES;
+pub(super) const LAW_STATES: usize = 3;
 
 /// The law, the plant whose wheel limit applies and the reference.
 pub(super) struct LawSystem<'a, C: ?Sized, R: ?Sized> {
@@ -32,21 +28,19 @@ pub(super) struct LawSystem<'a, C: ?Sized, R: ?Sized> {
     plant: DiffDrive,
     /// The stand-off of the recorded distance error `e_d`.
     standoff: f64,
-    t0: f64,
 }
 
 impl<'a, C: ControlLaw + ?Sized, R: Reference + ?Sized> LawSystem<'a, C, R> {
-    pub(super) fn new(plant: &DiffDrive, law: &'a C, reference: &'a R, standoff: f64, t0: f64) -> Self {
+    pub(super) fn new(plant: &DiffDrive, law: &'a C, reference: &'a R, standoff: f64) -> Self {
         Self {
             law,
             reference,
             plant: *plant,
             standoff,
-            t0,
         }
     }
 
-    /// The state at the start: the pose, zero integrals.
+    /// The state at the start: the pose.
     pub(super) fn initial_state(pose: Pose2) -> [f64; LAW_STATES] {
         let mut y = [0.0; LAW_STATES];
         y[index::X] = pose.x;
@@ -61,7 +55,7 @@ impl<'a, C: ControlLaw + ?Sized, R: Reference + ?Sized> LawSystem<'a, C, R> {
 
     /// The paper's error signals at `(t, y)`, as
     /// [`paper_errors`](crate::paper_errors) forms them.
-    fn signals(&self, r: &ReferenceSample, y: &[f64; LAW_STATES]) -> Signals {
+    fn signals_from(&self, r: &ReferenceSample, y: &[f64; LAW_STATES]) -> Signals {
         let (dx, dy) = (r.pose.x - y[index::X], r.pose.y - y[index::Y]);
         let rho = (dx * dx + dy * dy).sqrt();
         let bearing = if rho > LINE_OF_SIGHT_MIN_DISTANCE {
@@ -77,14 +71,9 @@ impl<'a, C: ControlLaw + ?Sized, R: Reference + ?Sized> LawSystem<'a, C, R> {
         }
     }
 
-    /// The distance to the reference point at `(t, y)`.
-    pub(super) fn distance(&self, t: f64, y: &[f64; LAW_STATES]) -> f64 {
-        self.signals(&self.reference.sample(t), y).rho
-    }
-
-    /// The run's metrics from the final state.
-    pub(super) fn metrics(&self, y: &[f64; LAW_STATES], t0: f64, t: f64, samples: usize) -> TrackingMetrics {
-        quadrature::metrics(&y[index::QUAD..], t0, t, samples)
+    /// The error signals at `(t, y)`.
+    pub(super) fn signals(&self, t: f64, y: &[f64; LAW_STATES]) -> Signals {
+        self.signals_from(&self.reference.sample(t), y)
     }
 }
 
@@ -99,7 +88,6 @@ impl<C: ControlLaw + ?Sized, R: Reference + ?Sized> OdeSystem<LAW_STATES> for La
         d[index::X] = tw.v * c;
         d[index::Y] = tw.v * s;
         d[index::THETA] = tw.omega;
-        d[index::QUAD..].copy_from_slice(&quadrature::rates(&self.signals(&r, y), t - self.t0));
         d
     }
 
@@ -107,13 +95,5 @@ impl<C: ControlLaw + ?Sized, R: Reference + ?Sized> OdeSystem<LAW_STATES> for La
         let limit = self.plant.max_wheel_speed()?;
         let command = self.law.law(&Self::pose(y), &self.reference.sample(t));
         Some(limit - self.plant.to_wheels(command).max_abs())
-    }
-
-    fn rhs_states(&self) -> usize {
-        index::QUAD
-    }
-
-    fn controlled_states(&self) -> usize {
-        index::CONTROLLED
     }
 }

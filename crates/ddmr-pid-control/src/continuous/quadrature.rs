@@ -1,18 +1,28 @@
-//! The integrals behind a continuous run's metrics, carried as the last
-//! states of every closed loop: `∫ e_d²`, `∫ e_theta²` (under the error
-//! control, so the ISE is exact to the solver's tolerance), then `∫ |e_d|`,
-//! `∫ |e_theta|`, `∫ (t - t0) (|e_d| + |e_theta|)`, `∫ |p - p_r|`,
-//! `∫ |p - p_r|²`, `∫ |wrap(theta_r - theta)|` and `∫ wrap(theta_r - theta)²`.
+//! The integrals behind a continuous run's metrics: `∫ e_d²`, `∫ e_theta²`,
+//! `∫ |e_d|`, `∫ |e_theta|`, `∫ (t - t0) (|e_d| + |e_theta|)`,
+//! `∫ |p - p_r|`, `∫ |p - p_r|²`, `∫ |wrap(theta_r - theta)|` and
+//! `∫ wrap(theta_r - theta)²`, each taken over every accepted step by
+//! Simpson's rule on the step's dense output (the integrands at the step's
+//! two ends and its midpoint).
+//!
+//! The integrals are not states of the solver: a Runge-Kutta quadrature
+//! carries the stages' values, which are only low-order approximations of
+//! the solution and are combined with one negative weight in
+//! Dormand-Prince's formula, so an integral whose increments lie far below
+//! the absolute tolerance can drift, and end below zero. Simpson's weights
+//! are positive and its nodes are points of the accurate interpolant, so
+//! every integral of a non-negative integrand is non-negative and each RMS
+//! error is at least the mean of the same error (Cauchy-Schwarz holds for
+//! any positive weights); the rule's error, `h^5` per step, is of the
+//! interpolant's own order.
 
 use crate::TrackingMetrics;
 
 /// The number of integrals.
-pub(super) const QUADRATURES: usize = 9;
-
-/// How many of the integrals, from the first, enter the error control.
-pub(super) const CONTROLLED: usize = 2;
+const QUADRATURES: usize = 9;
 
 /// The error signals at a state that the integrals accumulate.
+#[derive(Debug, Clone, Copy)]
 pub(super) struct Signals {
     /// The distance error `e_d`.
     pub(super) e_d: f64,
@@ -24,9 +34,16 @@ pub(super) struct Signals {
     pub(super) heading: f64,
 }
 
+impl Signals {
+    /// Whether every signal is finite.
+    pub(super) fn is_finite(&self) -> bool {
+        self.e_d.is_finite() && self.e_theta.is_finite() && self.rho.is_finite() && self.heading.is_finite()
+    }
+}
+
 /// The integrands at time `since_start` seconds after the span's start.
 #[inline]
-pub(super) fn rates(s: &Signals, since_start: f64) -> [f64; QUADRATURES] {
+fn rates(s: &Signals, since_start: f64) -> [f64; QUADRATURES] {
     [
         s.e_d * s.e_d,
         s.e_theta * s.e_theta,
@@ -40,28 +57,57 @@ pub(super) fn rates(s: &Signals, since_start: f64) -> [f64; QUADRATURES] {
     ]
 }
 
-/// The metrics of a run from its integrals `q` at time `t` (the span
-/// starting at `t0`) after `samples - 1` accepted steps.
-pub(super) fn metrics(q: &[f64], t0: f64, t: f64, samples: usize) -> TrackingMetrics {
-    let span = t - t0;
-    // Every integrand here is non-negative, but one of Dormand-Prince's
-    // weights is negative (b5 = -2187/6784), so an integral outside the
-    // error control whose integrand spikes within a step can end below
-    // zero, which would make an RMS error NaN. Such a value is zero to the
-    // solver's accuracy.
-    let y = |i: usize| q.get(i).copied().unwrap_or(0.0).max(0.0);
-    let mean = |i: usize| if span > 0.0 { y(i) / span } else { 0.0 };
-    TrackingMetrics {
-        ise_distance: y(0),
-        ise_heading: y(1),
-        ise: y(0) + y(1),
-        iae: y(2) + y(3),
-        itae: y(4),
-        mean_position_error: mean(5),
-        rms_position_error: mean(6).sqrt(),
-        mean_abs_heading_error: mean(7),
-        rms_heading_error: mean(8).sqrt(),
-        duration: span,
-        samples,
+/// The integrals from the span's start up to the last step added.
+pub(super) struct Quadrature {
+    t0: f64,
+    /// The time of the last node and the integrands there.
+    t: f64,
+    at_t: [f64; QUADRATURES],
+    sums: [f64; QUADRATURES],
+}
+
+impl Quadrature {
+    /// Empty integrals at the span's start `t0`, where the signals are `start`.
+    pub(super) fn new(t0: f64, start: &Signals) -> Self {
+        Self {
+            t0,
+            t: t0,
+            at_t: rates(start, 0.0),
+            sums: [0.0; QUADRATURES],
+        }
+    }
+
+    /// Adds the step from the last node to `t_end`, with the signals at its
+    /// midpoint and at its end.
+    pub(super) fn add_step(&mut self, t_end: f64, mid: &Signals, end: &Signals) {
+        let h = t_end - self.t;
+        let g_mid = rates(mid, 0.5 * (self.t + t_end) - self.t0);
+        let g_end = rates(end, t_end - self.t0);
+        let w = h / 6.0;
+        for i in 0..QUADRATURES {
+            self.sums[i] += w * (self.at_t[i] + 4.0 * g_mid[i] + g_end[i]);
+        }
+        self.t = t_end;
+        self.at_t = g_end;
+    }
+
+    /// The run's metrics after `samples - 1` accepted steps.
+    pub(super) fn metrics(&self, samples: usize) -> TrackingMetrics {
+        let span = self.t - self.t0;
+        let q = &self.sums;
+        let mean = |i: usize| if span > 0.0 { q[i] / span } else { 0.0 };
+        TrackingMetrics {
+            ise_distance: q[0],
+            ise_heading: q[1],
+            ise: q[0] + q[1],
+            iae: q[2] + q[3],
+            itae: q[4],
+            mean_position_error: mean(5),
+            rms_position_error: mean(6).sqrt(),
+            mean_abs_heading_error: mean(7),
+            rms_heading_error: mean(8).sqrt(),
+            duration: span,
+            samples,
+        }
     }
 }

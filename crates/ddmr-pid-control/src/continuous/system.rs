@@ -5,14 +5,14 @@ use core::cell::Cell;
 use ddmr_kinematics::{DiffDrive, Pose2, Twist};
 
 use super::ideal::{self, Loop, Rates};
-use super::quadrature::{self, QUADRATURES, Signals};
+use super::quadrature::Signals;
 use super::{ContinuousConfig, Derivative, HeadingError};
 use crate::controller::{COMMAND_CAP, LINE_OF_SIGHT_MIN_DISTANCE};
 // The crate's own atan2, sin and cos (correctly rounded operations only):
 // the same bits on every x86-64 CPU, where libm picks FMA code on some.
 use crate::lanes::{atan2, sin_cos, wrap_angle as normalize_angle};
 use crate::ode::{Mode, OdeSystem};
-use crate::{Reference, ReferenceSample, TrackingController, TrackingGains, TrackingMetrics};
+use crate::{Reference, ReferenceSample, TrackingController, TrackingGains};
 
 /// Where each quantity sits in the state vector.
 pub(super) mod index {
@@ -23,14 +23,10 @@ pub(super) mod index {
     pub const INT_H: usize = 4;
     pub const FILTER_D: usize = 5;
     pub const FILTER_H: usize = 6;
-    /// The first of the integrals behind the metrics (module `quadrature`).
-    pub const QUAD: usize = 7;
-    /// The states under error control: the model's own, up to the ISE.
-    pub const CONTROLLED: usize = QUAD + super::quadrature::CONTROLLED;
 }
 
 /// The number of states.
-pub(super) const STATES: usize = index::QUAD + QUADRATURES;
+pub(super) const STATES: usize = index::FILTER_H + 1;
 
 /// The loop's parameters and the reference.
 pub(super) struct LoopSystem<'a, R: ?Sized> {
@@ -40,12 +36,11 @@ pub(super) struct LoopSystem<'a, R: ?Sized> {
     standoff: f64,
     derivative: Derivative,
     heading: HeadingError,
-    t0: f64,
     /// The first time and factor where the ideal loop had no solution.
     failure: Cell<Option<(f64, f64)>>,
     /// The last right-hand side's point and what it found there: the
-    /// solver asks for the switching function (and the run for the
-    /// distance) at the point of its last stage, so they are not computed
+    /// solver asks for the switching function (and the run for the error
+    /// signals) at the point of its last stage, so they are not computed
     /// twice.
     last: Cell<Evaluated>,
     /// The last reference sample and its time's bits: a Dormand-Prince
@@ -53,27 +48,27 @@ pub(super) struct LoopSystem<'a, R: ?Sized> {
     sample: Cell<(u64, ReferenceSample)>,
 }
 
-/// A point (the time and the states the command depends on) and its wheel
-/// margin and distance to the reference; a NaN time matches no point (the
-/// solver's times are finite).
+/// A point (the time and the states) and its wheel margin and error
+/// signals; a NaN time matches no point (the solver's times are finite).
 #[derive(Clone, Copy)]
 struct Evaluated {
     t: f64,
-    key: [f64; KEYED],
+    key: [f64; STATES],
     margin: Option<f64>,
-    rho: f64,
+    signals: Signals,
 }
-
-/// The states the command (and so the whole right-hand side) depends on:
-/// pose, integrals, filter states; the rest are quadratures.
-const KEYED: usize = index::FILTER_H + 1;
 
 impl Evaluated {
     const NONE: Self = Self {
         t: f64::NAN,
-        key: [0.0; KEYED],
+        key: [0.0; STATES],
         margin: None,
-        rho: f64::NAN,
+        signals: Signals {
+            e_d: f64::NAN,
+            e_theta: f64::NAN,
+            rho: f64::NAN,
+            heading: f64::NAN,
+        },
     };
 
     fn matches(&self, t: f64, y: &[f64; STATES]) -> bool {
@@ -95,6 +90,19 @@ struct Errors {
     rates: Rates,
 }
 
+impl Errors {
+    /// The signals the metrics integrate.
+    #[inline]
+    fn signals(&self) -> Signals {
+        Signals {
+            e_d: self.e_d,
+            e_theta: self.e_theta,
+            rho: self.rho,
+            heading: self.heading,
+        }
+    }
+}
+
 #[inline]
 fn cap(x: f64) -> f64 {
     if x.is_nan() {
@@ -110,7 +118,6 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         controller: &TrackingController,
         reference: &'a R,
         config: &ContinuousConfig,
-        t0: f64,
     ) -> Self {
         Self {
             reference,
@@ -119,7 +126,6 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
             standoff: controller.standoff(),
             derivative: config.derivative,
             heading: config.heading,
-            t0,
             failure: Cell::new(None),
             last: Cell::new(Evaluated::NONE),
             // NaN's bits: no finite time matches.
@@ -150,21 +156,24 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         self.failure.get()
     }
 
-    /// The distance to the reference point at `(t, y)`.
-    pub(super) fn distance(&self, t: f64, y: &[f64; STATES]) -> f64 {
+    /// The error signals at `(t, y)`.
+    pub(super) fn signals(&self, t: f64, y: &[f64; STATES]) -> Signals {
         let last = self.last.get();
         if last.matches(t, y) {
-            last.rho
+            last.signals
         } else {
-            self.errors(t, y).rho
+            self.errors(t, y).signals()
         }
     }
 
     #[inline]
-    fn remember(&self, t: f64, y: &[f64; STATES], margin: Option<f64>, rho: f64) {
-        let mut key = [0.0; KEYED];
-        key.copy_from_slice(&y[..KEYED]);
-        self.last.set(Evaluated { t, key, margin, rho });
+    fn remember(&self, t: f64, y: &[f64; STATES], margin: Option<f64>, e: &Errors) {
+        self.last.set(Evaluated {
+            t,
+            key: *y,
+            margin,
+            signals: e.signals(),
+        });
     }
 
     /// The reference at `t`, sampled once per distinct time.
@@ -290,7 +299,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
     fn applied(&self, t: f64, e: &Errors, y: &[f64; STATES]) -> Option<Twist> {
         let command = self.command(t, e, y)?;
         let margin = self.margin(command);
-        self.remember(t, y, margin, e.rho);
+        self.remember(t, y, margin, e);
         if !margin.is_some_and(|m| m < 0.0) {
             return Some(command);
         }
@@ -318,11 +327,6 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
             }
         }
     }
-
-    /// The run's metrics from the final state.
-    pub(super) fn metrics(&self, y: &[f64; STATES], t0: f64, t: f64, samples: usize) -> TrackingMetrics {
-        quadrature::metrics(&y[index::QUAD..], t0, t, samples)
-    }
 }
 
 impl<R: Reference + ?Sized> OdeSystem<STATES> for LoopSystem<'_, R> {
@@ -342,13 +346,6 @@ impl<R: Reference + ?Sized> OdeSystem<STATES> for LoopSystem<'_, R> {
             d[index::FILTER_D] = n * (e.e_d - y[index::FILTER_D]);
             d[index::FILTER_H] = n * (e.e_theta - y[index::FILTER_H]);
         }
-        let signals = Signals {
-            e_d: e.e_d,
-            e_theta: e.e_theta,
-            rho: e.rho,
-            heading: e.heading,
-        };
-        d[index::QUAD..].copy_from_slice(&quadrature::rates(&signals, t - self.t0));
         d
     }
 
@@ -359,13 +356,5 @@ impl<R: Reference + ?Sized> OdeSystem<STATES> for LoopSystem<'_, R> {
         }
         let e = self.errors(t, y);
         self.margin(self.command(t, &e, y)?)
-    }
-
-    fn rhs_states(&self) -> usize {
-        KEYED
-    }
-
-    fn controlled_states(&self) -> usize {
-        index::CONTROLLED
     }
 }

@@ -1,7 +1,7 @@
-use super::system::index;
+use super::system::{LoopSystem, STATES};
 use super::*;
-use crate::ode::OdeOptions;
-use crate::{Circle, Pid, PidGains, ReferenceSample, TrackingGains, simulate};
+use crate::ode::{Dopri5, OdeOptions};
+use crate::{Circle, Pid, PidGains, ReferenceSample, TrackingGains, TrackingMetrics, simulate};
 use ddmr_kinematics::WheelSpeeds;
 
 /// A point at rest at `(x, 0)`: with the robot at the origin facing it,
@@ -201,28 +201,134 @@ fn configuration_errors_are_typed() {
     assert!(matches!(e, ControlError::AlgebraicLoop { t, .. } if t == 0.0), "{e}");
 }
 
-#[test]
-fn integrals_a_step_left_below_zero_give_zero_errors_not_nan() {
-    let plant = DiffDrive::default();
-    let c = pid([1.0, 0.0, 0.0]);
-    let r = Fixed(1.0);
-    let system = LoopSystem::new(&plant, &c, &r, &ContinuousConfig::default(), 0.0);
-    let mut y = system.initial_state(Pose2::new(0.0, 0.0, 0.0), 0.0);
-    // The integrals of e_d², e_theta², |p - p_r|, |p - p_r|², |heading|, heading².
-    for k in [0, 1, 5, 6, 7, 8] {
-        y[index::QUAD + k] = -1e-12;
-    }
-    let m = system.metrics(&y, 0.0, 10.0, 2);
-    for v in [
+/// Every reported metric of a run, in one array.
+fn reported(m: &TrackingMetrics) -> [f64; 9] {
+    [
+        m.ise_distance,
+        m.ise_heading,
         m.ise,
-        m.rms_position_error,
-        m.rms_heading_error,
+        m.iae,
+        m.itae,
         m.mean_position_error,
+        m.rms_position_error,
         m.mean_abs_heading_error,
-    ] {
-        assert_eq!(v, 0.0);
+        m.rms_heading_error,
+    ]
+}
+
+/// The paper's circle gains, wheels limited to 40 rad/s, started on the
+/// reference: the heading error `e_theta` is about 3e-3 rad, the ISE's
+/// increments (about 5e-9 per step) far below the absolute tolerance 1e-6.
+fn on_the_reference() -> (DiffDrive, TrackingController, Circle, SimConfig) {
+    let plant = DiffDrive::default().with_max_wheel_speed(40.0).unwrap();
+    let c = TrackingController::new(TrackingGains::paper_hbpo_circle()).unwrap();
+    let circle = Circle::paper();
+    let sim = SimConfig::default().with_initial_pose(circle.sample(0.0).pose).unwrap();
+    (plant, c, circle, sim)
+}
+
+#[test]
+fn integrals_are_those_of_the_computed_solution_under_default_tolerances() {
+    // Independent quadratures of the same run: the solver driven here,
+    // every step's dense output sampled at 32 midpoints (within 1 %), and
+    // the trapezoidal rule on the accepted states alone (within 3 %). The
+    // integral once clamped to 0 here is positive.
+    let (plant, c, circle, sim) = on_the_reference();
+    let config = ContinuousConfig::default();
+    let run = simulate_continuous(&plant, &c, &circle, &sim, &config).unwrap();
+    let system = LoopSystem::new(&plant, &c, &circle, &config);
+    let y0 = system.initial_state(sim.initial_pose(), 0.0);
+    let square = |e: f64| [e * e];
+    let heading = |t: f64, y: &[f64; STATES]| square(system.signals(t, y).e_theta)[0];
+    let (mut fine, mut trapezoid) = (0.0, 0.0);
+    let mut previous = heading(0.0, &y0);
+    let t_end = circle.duration().unwrap();
+    Dopri5::new(*config.ode())
+        .integrate(&system, 0.0, y0, t_end, |d| {
+            let h = d.t_end() - d.t_start();
+            for k in 0..32 {
+                let t = d.t_start() + (f64::from(k) + 0.5) / 32.0 * h;
+                fine += h / 32.0 * heading(t, &d.at(t));
+            }
+            let end = heading(d.t_end(), d.end_state());
+            trapezoid += 0.5 * h * (previous + end);
+            previous = end;
+            true
+        })
+        .unwrap();
+    let ise_heading = run.metrics.ise_heading;
+    assert!(ise_heading > 0.0);
+    assert!((ise_heading - fine).abs() < 1e-2 * fine, "{ise_heading:e} vs {fine:e}");
+    // The accepted states jitter from step to step at the tolerance's level
+    // (the steps sit at the stability limit of the filtered derivative), so
+    // the rule on the states alone is the coarsest of the three.
+    assert!(
+        (ise_heading - trapezoid).abs() < 3e-2 * trapezoid,
+        "{ise_heading:e} vs {trapezoid:e}"
+    );
+}
+
+#[test]
+fn default_tolerances_resolve_the_distance_and_heading_but_not_e_theta() {
+    // Under ode45's defaults the solver resolves the position to about 1e-3
+    // of its size and the heading to 1e-3 of its (unwrapped, growing) value:
+    // the errors of the distance and of the reported heading
+    // wrap(theta_r - theta), about 0.05, come out within 1 % of the tight
+    // run, but e_theta (about 3e-3 rad, at the tolerance's level) does not:
+    // that run is tolerance-limited. From RelTol 1e-4 on, every metric is
+    // within 1 % of the tight run.
+    let (plant, c, circle, sim) = on_the_reference();
+    let exact = simulate_continuous(&plant, &c, &circle, &sim, &tight()).unwrap();
+    let loose = simulate_continuous(&plant, &c, &circle, &sim, &ContinuousConfig::default()).unwrap();
+    let closer = ContinuousConfig::default().with_ode(OdeOptions::ode45().with_tolerances(1e-4, 1e-7).unwrap());
+    let closer = simulate_continuous(&plant, &c, &circle, &sim, &closer).unwrap();
+    let within = |a: f64, b: f64| (a - b).abs() <= 1e-2 * b;
+    let (l, e) = (reported(&loose.metrics), reported(&exact.metrics));
+    for k in [0, 5, 6, 7, 8] {
+        assert!(within(l[k], e[k]), "metric {k}: ode45 {:e}, tight {:e}", l[k], e[k]);
     }
-    y[index::QUAD + 8] = 0.4;
-    let m = system.metrics(&y, 0.0, 10.0, 2);
-    assert!((m.rms_heading_error - 0.2).abs() < 1e-15, "{}", m.rms_heading_error);
+    // ISE of e_theta, IAE, ITAE: off by more than 10 %.
+    for k in [1, 3, 4] {
+        assert!(
+            !within(l[k], e[k]) && (l[k] - e[k]).abs() > 0.1 * e[k],
+            "metric {k}: {:e} vs {:e}",
+            l[k],
+            e[k]
+        );
+    }
+    for (k, (a, b)) in reported(&closer.metrics).iter().zip(e).enumerate() {
+        assert!(b > 0.0 && within(*a, b), "metric {k}: RelTol 1e-4 {a:e}, tight {b:e}");
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+    #[test]
+    fn rms_errors_are_never_below_the_mean_ones(
+        kp1 in 0.1f64..10.0, ki1 in 0.0f64..2.0, kd1 in 0.0f64..1.0,
+        kp2 in 0.1f64..20.0, ki2 in 0.0f64..2.0, kd2 in 0.0f64..1.0,
+        x in -1.0f64..3.0, y in -1.0f64..1.0, theta in -3.0f64..3.0,
+        rel_tol in 1e-6f64..0.1, limit in proptest::option::of(5.0f64..60.0),
+    ) {
+        let plant = match limit {
+            Some(l) => DiffDrive::default().with_max_wheel_speed(l).unwrap(),
+            None => DiffDrive::default(),
+        };
+        let c = TrackingController::new(TrackingGains::new([kp1, ki1, kd1], [kp2, ki2, kd2])).unwrap();
+        let sim = SimConfig::default()
+            .with_duration(10.0).unwrap()
+            .with_initial_pose(Pose2::new(x, y, theta)).unwrap();
+        let config = ContinuousConfig::default().with_ode(OdeOptions::ode45().with_tolerances(rel_tol, 1e-6).unwrap());
+        if let Ok(run) = simulate_continuous(&plant, &c, &Circle::paper(), &sim, &config) {
+            let m = run.metrics;
+            for v in reported(&m) {
+                proptest::prop_assert!(v >= 0.0, "{m:?}");
+            }
+            // Equal in exact arithmetic for a constant error; allow rounding.
+            let slack = 1.0 - 1e-12;
+            proptest::prop_assert!(m.rms_position_error >= slack * m.mean_position_error, "{m:?}");
+            proptest::prop_assert!(m.rms_heading_error >= slack * m.mean_abs_heading_error, "{m:?}");
+            proptest::prop_assert!(m.ise >= m.ise_distance && m.ise >= m.ise_heading);
+        }
+    }
 }
