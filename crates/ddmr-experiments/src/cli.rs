@@ -113,7 +113,7 @@ Options:
   --shard K/N      run only the K-th of N slices of the runs and write just results.json (default: 1/1, everything)
   --merge FILE...  merge the results.json of all N shards into one results.json, REPORT.md and figures in DIR (default: none)
   --continuous     tune the PIDs in continuous time (ode45, filtered derivative) instead of the discrete loop; slow, use with --quick and few --seeds (default: off)
-  --full-grid      run all 384 cells of the declared set-up grid for the paper's gains (2 to 10 min on 2 cores) instead of its 24-cell quick subset (default: off)
+  --full-grid      run all 384 cells of the declared set-up grid for the paper's gains (2 to 10 min on 2 cores) instead of its 36-cell quick subset (default: off)
   -h, --help       print this help and exit (default: off)";
 
     /// Parses the options (without the program name). `--out=DIR` and

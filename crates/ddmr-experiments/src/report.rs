@@ -59,9 +59,16 @@ pub fn render(results: &Results) -> Result<String, ExperimentError> {
     let _ = writeln!(
         out,
         "Written by the code from the numbers above. \"HA* shorter/smoother\" is supported when Hybrid A*'s median \
-         first-plan length (summed heading change) is lower than RRT's and BiRRT's on average over the goals. \"HBPO tunes better\" is supported when HBPO's final cost is \
-         lower than every other optimizer's with p < 0.05 (Mann-Whitney U); \"HBPO converges faster\" when its median \
-         best-so-far cost is the lowest at 10%, 25% and 50% of the budget.\n"
+         first-plan length (summed heading change) is lower than RRT's and BiRRT's on average over the goals. \
+         \"HBPO tunes better\" compares HBPO's final costs with each other optimizer's by the {:.0} % confidence \
+         interval of the Hodges-Lehmann shift (HBPO minus the other), against the margin of practical equivalence \
+         declared in docs/paper-reproduction.md before the runs: ±{:e} of HBPO's median cost. HBPO is better \
+         (worse) when the whole interval lies below (above) the margin, equivalent when it lies within it, and the \
+         comparison is inconclusive otherwise; the claim is supported when HBPO is better than every other \
+         optimizer. \"HBPO converges faster\" when its median best-so-far cost is the lowest at 10%, 25% and 50% of \
+         the budget.\n",
+        100.0 * tracking_report::EQUIVALENCE_CONFIDENCE,
+        tracking_report::EQUIVALENCE_MARGIN
     );
     out.push_str(&verdicts);
     Ok(out)

@@ -47,6 +47,11 @@ pub use axes::{
 /// the ISE and on each error the table reports.
 pub const REPRODUCTION_TOLERANCE: f64 = 0.10;
 
+/// The relative difference beyond which a cell under ode45's defaults is
+/// "tolerance-limited": some reported metric differs by more than this from
+/// the same set-up under the tight solver (its converged value).
+pub const TOLERANCE_LIMIT: f64 = 0.05;
+
 /// The step cap of a continuous cell's solver, in attempted steps
 /// (accepted plus rejected), instead of the solver's default 10 million: a
 /// compute budget, the "step cap reported as such" the declaration
@@ -63,13 +68,13 @@ pub enum Subset {
     Full,
     /// The cells `--quick` runs, the entries marked `quick`
     /// ([`SolverEntry::quick`], [`HorizonEntry::quick`],
-    /// [`WheelEntry::quick`], [`HeadingEntry::quick`]): the discrete loop
-    /// and ode45's defaults, both derivatives, one period, both starts, the
-    /// 40 rad/s wheel limit, the wrapped heading error (8 cells per
-    /// reference). Declared in docs/paper-reproduction.md; it keeps CI's
-    /// quick reproduction within seconds (the tight solver, the long
-    /// horizons, the unlimited wheels and the unwrapped heading error hold
-    /// the sweep's slowest cells).
+    /// [`WheelEntry::quick`], [`HeadingEntry::quick`]): the discrete loop,
+    /// ode45's defaults and the tight solver (each ode45 cell's convergence
+    /// check), both derivatives, one period, both starts, the 40 rad/s
+    /// wheel limit, the wrapped heading error (12 cells per reference).
+    /// Declared in docs/paper-reproduction.md; it keeps CI's quick
+    /// reproduction within seconds (the long horizons, the unlimited wheels
+    /// and the unwrapped heading error hold the sweep's slowest cells).
     Quick,
 }
 

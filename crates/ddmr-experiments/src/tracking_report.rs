@@ -11,9 +11,11 @@ use crate::table::{Table, fmt_sig};
 use crate::tracking::{ControllerKind, TrackingRun, TrackingSetup, Trajectory, metrics_of, paper, trace_of};
 
 mod consistency;
+mod cost_verdict;
 mod figures;
 
 pub use consistency::paper_consistency;
+pub use cost_verdict::{EQUIVALENCE_CONFIDENCE, EQUIVALENCE_MARGIN};
 pub use figures::{convergence_figure, response_figures};
 
 fn runs_of<'a>(
@@ -299,65 +301,16 @@ pub(crate) fn capitalise(s: &str) -> String {
         .unwrap_or_default()
 }
 
-/// One verdict line on the paper's claims about trajectory `t`: does HBPO
-/// reach the lowest cost, significantly, and does it converge fastest?
+/// The verdict lines on the paper's claims about trajectory `t`: does HBPO
+/// reach a lower cost than every other optimizer, by more than the declared
+/// margin of practical equivalence ([`EQUIVALENCE_MARGIN`]), and does it
+/// converge fastest?
 pub fn trajectory_verdict(runs: &[TrackingRun], t: Trajectory) -> String {
-    let mut out = String::new();
     let hypothesis = paper::HYPOTHESIS;
     let algorithms = algorithms(runs);
-    let medians: Vec<(&str, f64)> = algorithms
-        .iter()
-        .map(|a| {
-            let v: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, a).map(|r| r.cost).collect();
-            (*a, median(&v))
-        })
-        .collect();
-    let Some(&(_, hbpo)) = medians.iter().find(|m| m.0 == hypothesis) else {
-        return out;
+    let Some(mut out) = cost_verdict::tunes_better_line(runs, t) else {
+        return String::new();
     };
-    if !hbpo.is_finite() {
-        return out;
-    }
-    let best = medians
-        .iter()
-        .filter(|m| m.1.is_finite())
-        .min_by(|a, b| a.1.total_cmp(&b.1));
-    let hb: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, hypothesis)
-        .map(|r| r.cost)
-        .collect();
-    let mut better_sig = Vec::new();
-    let mut worse_sig = Vec::new();
-    let mut no_diff = Vec::new();
-    for (a, m) in medians.iter().filter(|m| m.0 != hypothesis) {
-        let other: Vec<f64> = runs_of(runs, t, ControllerKind::Pid, a).map(|r| r.cost).collect();
-        match mann_whitney_u(&hb, &other) {
-            Ok(test) if test.p_value < 0.05 && hbpo < *m => better_sig.push(*a),
-            Ok(test) if test.p_value < 0.05 => worse_sig.push(*a),
-            _ => no_diff.push(*a),
-        }
-    }
-    let hbpo_lowest = best.is_some_and(|b| b.0 == hypothesis);
-    let verdict = if worse_sig.is_empty() && no_diff.is_empty() {
-        "supported"
-    } else if !worse_sig.is_empty() {
-        "not supported by our data (another optimizer is significantly better)"
-    } else if hbpo_lowest || !better_sig.is_empty() {
-        "partly supported (not significantly better than every other optimizer)"
-    } else {
-        "not supported by our data"
-    };
-    let _ = writeln!(
-        out,
-        "- **{}: \"HBPO tunes the PIDs better\" — {verdict}.** Median cost HBPO {}; lowest median: {} ({}). \
-         HBPO significantly lower (p < 0.05) than: {}; significantly higher than: {}; no significant difference from: {}.",
-        capitalise(t.slug()),
-        fmt_sig(hbpo, 6),
-        best.map_or("—", |b| b.0),
-        best.map_or("—".to_string(), |b| fmt_sig(b.1, 6)),
-        list(&better_sig),
-        list(&worse_sig),
-        list(&no_diff)
-    );
     // Convergence speed: the median best-so-far cost of each optimizer at
     // 10%, 25% and 50% of the budget; HBPO "converges faster" where its
     // median is the lowest at every checkpoint.

@@ -73,12 +73,12 @@ fn three_shards_merge_to_the_whole_run() {
     assert_eq!((whole.tracking.len(), whole.planning.len()), (24, 3));
     assert_eq!(whole.shard, None);
     // Each shard ran a third of the jobs, and records which shard it is.
-    // The sweep's quick subset for the circle: 8 cells, 3, 3 and 2 per shard.
-    assert_eq!(whole.setup_sweep.as_ref().map(|g| g.cells.len()), Some(8));
+    // The sweep's quick subset for the circle: 12 cells, 4 per shard.
+    assert_eq!(whole.setup_sweep.as_ref().map(|g| g.cells.len()), Some(12));
     for (k, s) in shards.iter().enumerate() {
         assert_eq!(s.shard, Some(Shard::new(k + 1, 3).unwrap()));
         let cells = s.setup_sweep.as_ref().map_or(0, |g| g.cells.len());
-        assert_eq!(cells, if k < 2 { 3 } else { 2 }, "shard {}", k + 1);
+        assert_eq!(cells, 4, "shard {}", k + 1);
         assert_eq!(s.tracking.len(), 8, "shard {}", k + 1);
         assert_eq!(s.planning.len(), 1, "shard {}", k + 1);
     }

@@ -198,4 +198,37 @@ pub enum StatsError {
         /// Number of values that share a rank with another.
         ties: usize,
     },
+    /// A sample for the Hodges-Lehmann shift holds an infinite value (the
+    /// difference of two infinities is undefined).
+    #[error(
+        "sample {sample} holds an infinite value at index {index}; leave failed runs out before estimating a shift"
+    )]
+    InfiniteValue {
+        /// Which sample.
+        sample: &'static str,
+        /// Index of the first infinite value.
+        index: usize,
+    },
+    /// A confidence level outside `(0, 1)`.
+    #[error("confidence {confidence} is not in (0, 1); pass e.g. 0.90 or 0.95")]
+    Confidence {
+        /// The level given.
+        confidence: f64,
+    },
+    /// A margin of equivalence that is negative or not finite.
+    #[error("margin {margin} is not a finite non-negative number; pass the largest difference that does not matter")]
+    Margin {
+        /// The margin given.
+        margin: f64,
+    },
+    /// More pairwise differences than [`crate::SHIFT_PAIRS_MAX`].
+    #[error("the Hodges-Lehmann shift forms n_a x n_b differences, at most {cap} (SHIFT_PAIRS_MAX), got {na} x {nb}")]
+    TooManyPairs {
+        /// Size of sample a.
+        na: usize,
+        /// Size of sample b.
+        nb: usize,
+        /// The limit, [`crate::SHIFT_PAIRS_MAX`].
+        cap: usize,
+    },
 }

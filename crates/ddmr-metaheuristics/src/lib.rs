@@ -148,5 +148,6 @@ pub use result::{HistoryPoint, OptimizationResult, StopReason};
 pub use run::Run;
 pub use ssa::Ssa;
 pub use stats::{
-    MANN_WHITNEY_EXACT_MAX, MannWhitney, MannWhitneyMethod, Summary, mann_whitney_u, mann_whitney_u_with, quantile,
+    MANN_WHITNEY_EXACT_MAX, MannWhitney, MannWhitneyMethod, SHIFT_PAIRS_MAX, ShiftDecision, ShiftInterval, Summary,
+    hodges_lehmann_shift, mann_whitney_u, mann_whitney_u_with, quantile,
 };

@@ -1,5 +1,7 @@
 //! Statistics for comparing optimizers over many seeds: a five-number
-//! [`Summary`] and the two-sided Mann-Whitney U (Wilcoxon rank-sum) test.
+//! [`Summary`], the two-sided Mann-Whitney U (Wilcoxon rank-sum) test, and
+//! the Hodges-Lehmann shift with its confidence interval, decided against
+//! a margin of practical equivalence ([`hodges_lehmann_shift`]).
 
 use crate::StatsError;
 
@@ -403,6 +405,10 @@ where
     }
     c
 }
+
+mod shift;
+
+pub use shift::{SHIFT_PAIRS_MAX, ShiftDecision, ShiftInterval, hodges_lehmann_shift};
 
 #[cfg(test)]
 mod erfc_reference;

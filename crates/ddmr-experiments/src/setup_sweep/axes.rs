@@ -53,7 +53,7 @@ pub static SOLVERS: [SolverEntry; 3] = [
         id: "tight",
         label: "continuous tight (1e-10)",
         integration: Integration::Continuous { ode: tight },
-        quick: false,
+        quick: true,
     },
 ];
 

@@ -16,11 +16,11 @@ fn the_sweep_has_every_declared_combination_once() {
     assert_eq!(all.len(), 96 + 144 + 144);
     let unique: HashSet<CellSetup> = all.iter().map(Cell::setup).collect();
     assert_eq!(unique.len(), all.len());
-    // The quick subset: discrete and ode45, one period, 40 rad/s, wrapped: 2 x 2 x 1 x 2 x 1 x 1.
+    // The quick subset: discrete, ode45 and tight, one period, 40 rad/s,
+    // wrapped: 3 x 2 x 1 x 2 x 1 x 1.
     let quick = cells(&SweepScope::quick(Trajectory::ALL.to_vec()));
-    assert_eq!(quick.len(), 3 * 8);
-    assert!(quick.iter().all(|c| c.solver.id != "tight"
-        && c.horizon.id == "one-period"
+    assert_eq!(quick.len(), 3 * 12);
+    assert!(quick.iter().all(|c| c.horizon.id == "one-period"
         && c.wheels.limit == Some(40.0)
         && c.heading.heading == HeadingError::Wrapped));
     // Every cell's label names its entries.
