@@ -163,3 +163,49 @@ fn continuous_cells_agree_with_the_ideal_derivatives_closed_form_on_the_referenc
     assert!((m.mean_position_error - 0.05).abs() < 0.01, "{m:?}");
     assert!(m.ise < 0.05, "{m:?}");
 }
+
+#[test]
+fn ode45_cells_are_judged_by_their_tight_twins() {
+    use super::report::{Convergence, converged_deviation, convergence, reproducing, tolerance_limited, verdict_line};
+    let t = Trajectory::Circle;
+    let with_solver = |solver: &str, scale: f64| {
+        let mut run = run_with(t, scale, false);
+        run.setup.solver = solver.to_owned();
+        run
+    };
+    // ode45 30 % above the paper, its tight twin 4 % above: the ode45 cell
+    // is tolerance-limited and reproduces by its converged values.
+    let sweep = SweepResults {
+        scope: SweepScope::full(vec![t]),
+        cells: vec![with_solver("ode45", 1.3), with_solver("tight", 1.04)],
+    };
+    let ode45 = &sweep.cells[0];
+    match convergence(&sweep, ode45) {
+        Convergence::Limited(gap, tight) => {
+            assert!((gap - (1.3 / 1.04 - 1.0)).abs() < 1e-12, "{gap}");
+            assert_eq!(CellOutcome::Ran(tight), sweep.cells[1].outcome);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!((deviation(ode45).unwrap() - 0.3).abs() < 1e-12);
+    assert!((converged_deviation(&sweep, ode45).unwrap() - 0.04).abs() < 1e-12);
+    assert_eq!(reproducing(&sweep, t).len(), 2);
+    assert_eq!(tolerance_limited(&sweep, t).len(), 1);
+    assert!(verdict_line(&sweep, t).contains("1 of 1 cells under ode45's defaults are tolerance-limited"));
+    // Within 5 %: converged; the tight cell itself and a discrete cell are
+    // not checked; without a finished twin, the cell's own values count.
+    let close = SweepResults {
+        scope: SweepScope::full(vec![t]),
+        cells: vec![with_solver("ode45", 1.06), with_solver("tight", 1.04)],
+    };
+    assert!(matches!(convergence(&close, &close.cells[0]), Convergence::Converged(g) if g < 0.05));
+    assert_eq!(convergence(&close, &close.cells[1]), Convergence::NotApplicable);
+    let mut failed = with_solver("tight", 1.0);
+    failed.outcome = CellOutcome::Failed("step cap".into());
+    let unchecked = SweepResults {
+        scope: SweepScope::full(vec![t]),
+        cells: vec![with_solver("ode45", 1.3), failed],
+    };
+    assert!(matches!(convergence(&unchecked, &unchecked.cells[0]), Convergence::Unchecked(_)));
+    assert!((converged_deviation(&unchecked, &unchecked.cells[0]).unwrap() - 0.3).abs() < 1e-12);
+}
