@@ -163,7 +163,7 @@ pub fn converged_reproduces(sweep: &SweepResults, run: &CellRun) -> bool {
 
 /// The cells that reproduce `t`'s table by their converged values, in the
 /// sweep's order.
-pub fn reproducing<'a>(sweep: &'a SweepResults, t: Trajectory) -> Vec<&'a CellRun> {
+pub fn reproducing(sweep: &SweepResults, t: Trajectory) -> Vec<&CellRun> {
     sweep
         .cells
         .iter()
@@ -172,7 +172,7 @@ pub fn reproducing<'a>(sweep: &'a SweepResults, t: Trajectory) -> Vec<&'a CellRu
 }
 
 /// The tolerance-limited cells of `t`, in the sweep's order.
-pub fn tolerance_limited<'a>(sweep: &'a SweepResults, t: Trajectory) -> Vec<&'a CellRun> {
+pub fn tolerance_limited(sweep: &SweepResults, t: Trajectory) -> Vec<&CellRun> {
     sweep
         .cells
         .iter()
@@ -198,7 +198,7 @@ pub fn label(setup: &CellSetup) -> String {
 
 /// The cells of `t`, closest to the paper by their converged values first
 /// (cells without metrics last, in the sweep's order).
-fn sorted<'a>(sweep: &'a SweepResults, t: Trajectory) -> Vec<&'a CellRun> {
+fn sorted(sweep: &SweepResults, t: Trajectory) -> Vec<&CellRun> {
     let mut cells: Vec<&CellRun> = sweep.cells.iter().filter(|c| c.setup.trajectory == t).collect();
     cells.sort_by(|a, b| {
         let key = |c: &CellRun| converged_deviation(sweep, c).unwrap_or(f64::NAN);

@@ -206,6 +206,9 @@ fn ode45_cells_are_judged_by_their_tight_twins() {
         scope: SweepScope::full(vec![t]),
         cells: vec![with_solver("ode45", 1.3), failed],
     };
-    assert!(matches!(convergence(&unchecked, &unchecked.cells[0]), Convergence::Unchecked(_)));
+    assert!(matches!(
+        convergence(&unchecked, &unchecked.cells[0]),
+        Convergence::Unchecked(_)
+    ));
     assert!((converged_deviation(&unchecked, &unchecked.cells[0]).unwrap() - 0.3).abs() < 1e-12);
 }

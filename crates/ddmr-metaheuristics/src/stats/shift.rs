@@ -256,7 +256,7 @@ mod tests {
 
     #[test]
     fn a_pure_shift_is_recovered_and_covered() {
-        let b: Vec<f64> = (0..12).map(|i| libm::sin(i as f64 * 1.7) * 3.0).collect();
+        let b: Vec<f64> = (0..12).map(|i| libm::sin(f64::from(i) * 1.7) * 3.0).collect();
         let a: Vec<f64> = b.iter().map(|v| v + 0.25).collect();
         let s = hodges_lehmann_shift(&a, &b, 0.9).expect("finite samples");
         assert!((s.estimate - 0.25).abs() < 1e-12, "{s:?}");

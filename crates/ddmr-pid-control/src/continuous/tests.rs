@@ -332,14 +332,3 @@ proptest::proptest! {
         }
     }
 }
-
-#[test]
-fn scratch_bench_steps() {
-    let robot = DiffDrive::default().with_max_wheel_speed(40.0).unwrap();
-    let pid = TrackingController::new(TrackingGains::from([2.0, 0.1, 0.05, 5.0, 0.05, 0.05])).unwrap();
-    let r = simulate_continuous(&robot, &pid, &Circle::paper(), &SimConfig::default(), &ContinuousConfig::default()).unwrap();
-    eprintln!("{:?} ise {}", r.stats, r.metrics.ise);
-    let t = std::time::Instant::now();
-    for _ in 0..20 { let _ = simulate_continuous(&robot, &pid, &Circle::paper(), &SimConfig::default(), &ContinuousConfig::default()).unwrap(); }
-    eprintln!("{:?} per run", t.elapsed() / 20);
-}
