@@ -250,9 +250,9 @@ pub fn simulate_continuous<R: Reference + ?Sized>(
 /// ([`paper_errors`](crate::paper_errors), `e_d` with the stand-off
 /// [`simulate`](crate::simulate) records: [`SimConfig::standoff`], else
 /// [`Controller::error_standoff`](crate::Controller::error_standoff), else
-/// [`DEFAULT_STANDOFF`]), integrated on the dense output as in [`simulate_continuous`]. As the
-/// discrete step `dt` of [`simulate`](crate::simulate) goes to zero, its
-/// run tends to this one.
+/// [`DEFAULT_STANDOFF`]), integrated on the dense output as in
+/// [`simulate_continuous`]. As the discrete step `dt` of
+/// [`simulate`](crate::simulate) goes to zero, its run tends to this one.
 ///
 /// ```
 /// use ddmr::pid_control::{Circle, ContinuousConfig, Kanayama, KanayamaGains, SimConfig, simulate_continuous_law};

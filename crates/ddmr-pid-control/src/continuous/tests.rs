@@ -231,8 +231,8 @@ fn on_the_reference() -> (DiffDrive, TrackingController, Circle, SimConfig) {
 fn integrals_are_those_of_the_computed_solution_under_default_tolerances() {
     // Independent quadratures of the same run: the solver driven here,
     // every step's dense output sampled at 32 midpoints (within 1 %), and
-    // the trapezoidal rule on the accepted states alone (within 3 %). The
-    // integral once clamped to 0 here is positive.
+    // the trapezoidal rule on the accepted states alone (within 3 %). As a
+    // state of the solver this integral drifts below zero here.
     let (plant, c, circle, sim) = on_the_reference();
     let config = ContinuousConfig::default();
     let run = simulate_continuous(&plant, &c, &circle, &sim, &config).unwrap();
