@@ -223,10 +223,28 @@ impl<'a, 'w> CellSpace<'a, 'w> {
         }
     }
 
+    /// Whether every step costs its length and nothing moves: a static map
+    /// without a cost penalty, where grid A* may prune symmetric paths
+    /// (jump-point search).
+    #[inline]
+    pub(super) fn uniform_static(&self) -> bool {
+        !self.moving && self.costs.is_none()
+    }
+
     /// Whether the search charges costs (a positive cost penalty).
     #[inline]
     pub(super) fn cost_aware(&self) -> bool {
         self.costs.is_some()
+    }
+
+    /// The octile distance from cell `c` to the goal cell, metres, inflated
+    /// by [`TIE_BREAK`]: grid A*'s (consistent) heuristic.
+    #[inline]
+    pub(super) fn octile_to_goal(&self, (ix, iy): Coords) -> f64 {
+        let goal = self.goal_cell;
+        let (dx, dy) = ((ix - goal.0).unsigned_abs(), (iy - goal.1).unsigned_abs());
+        let (lo, hi) = (f64::from(dx.min(dy)), f64::from(dx.max(dy)));
+        (hi + (std::f64::consts::SQRT_2 - 1.0) * lo) * self.resolution * TIE_BREAK
     }
 
     /// Cell side, metres.

@@ -4,9 +4,10 @@ use std::f64::consts::SQRT_2;
 use std::time::Instant;
 
 use crate::cells::{
-    Cell, CellHash, CellSpace, Coords, GRID_SEARCH, GridSearchConfig, NEIGHBOURS, TIE_BREAK, merge_straight_runs,
-    plan_on_cells,
+    Cell, CellHash, CellSpace, Coords, GRID_SEARCH, GridSearchConfig, NEIGHBOURS, merge_straight_runs, plan_on_cells,
 };
+use crate::free_bits::FreeBits;
+use crate::jump_points::{Jump, JumpPoints, run_cells};
 use ddmr_occupancy_grid::PlanError;
 use ddmr_occupancy_grid::Point;
 use ddmr_occupancy_grid::{Capabilities, Plan, PlanRequest, PlanStats, Planner, StopReason};
@@ -30,6 +31,18 @@ use ddmr_search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// obstacles the cut path is checked again at those earlier times; should
 /// it fail, the graph's path (checked at its own times during the search)
 /// is returned instead.
+///
+/// **Jump points.** On a static map without a cost penalty the search is a
+/// jump-point search (Harabor and Grastien, AAAI 2011, in its variant
+/// without corner cutting): of the many equally short orders of the same
+/// moves it keeps one, sliding along straight and diagonal runs and queueing
+/// only the cells where a run must turn (the ends of walls beside it and the
+/// goal), so it finds a path of the same (shortest) length as the plain
+/// search after a small fraction of the expansions; the path is then filled
+/// in cell by cell. With moving obstacles or a cost penalty each cell is
+/// expanded on its own, as below. Among equally promising cells the one
+/// nearer the goal goes first (the heuristic's tie-breaking factor, then
+/// the core's larger `g`).
 ///
 /// **Costs.** With a cost penalty ([`GridSearchConfig::with_cost_penalty`])
 /// a step costs its length plus the penalty times the cost along it, in
@@ -122,11 +135,8 @@ impl SearchProblem for Problem<'_, '_, '_> {
     }
 
     #[inline]
-    fn heuristic(&self, &Step { cell: (ix, iy), .. }: &Step) -> f64 {
-        let goal = self.space.goal_cell;
-        let (dx, dy) = ((ix - goal.0).unsigned_abs(), (iy - goal.1).unsigned_abs());
-        let (lo, hi) = (f64::from(dx.min(dy)), f64::from(dx.max(dy)));
-        (hi + (SQRT_2 - 1.0) * lo) * self.space.resolution() * TIE_BREAK
+    fn heuristic(&self, s: &Step) -> f64 {
+        self.space.octile_to_goal(s.cell)
     }
 
     /// The goal cell ends the search in [`analytic_expansion`](Self::analytic_expansion),
@@ -197,37 +207,25 @@ impl GridAStar {
         if !space.clear_of_moving(start, 0.0, start_centre, problem.start_stub) {
             return Err(space.blocked(started));
         }
-        let mut search = BestFirstSearch::with_capacity_and_hasher(1024, CellHash);
-        let root = Step {
-            cell: space.start_cell,
-            s: 0.0,
+        let (cells, expansions, nodes, tree) = if space.uniform_static() {
+            jump_point_chain(space, started, self.config.record_tree())?
+        } else {
+            self.cell_chain(&mut problem, started)?
         };
-        let outcome = search.run(&mut problem, root, &space.limits(started));
-        let node = space.reached(&outcome, search.nodes().len(), started)?;
-        let chain = search.path(node);
-        let mut points = Vec::with_capacity(chain.len() + 2);
-        let mut arcs = Vec::with_capacity(chain.len() + 2);
+        let mut points = Vec::with_capacity(cells.len() + 2);
+        let mut arcs = Vec::with_capacity(cells.len() + 2);
         points.push(start);
         arcs.push(0.0);
-        for n in &chain {
-            points.push(space.centre(n.state().cell));
-            arcs.push(problem.arc(n.state().s));
+        for &(cell, s) in &cells {
+            points.push(space.centre(cell));
+            arcs.push(problem.arc(s));
         }
         let end = arcs[arcs.len() - 1] + problem.goal_stub;
         points.push(goal);
         arcs.push(end);
-        stats.iterations = outcome.expansions;
-        stats.nodes = search.nodes().len();
-        if self.config.record_tree() {
-            let nodes = search.nodes();
-            stats.tree_edges = nodes
-                .iter()
-                .filter_map(|n| {
-                    let p = nodes[n.parent()?.index()].state();
-                    Some((space.centre(p.cell), space.centre(n.state().cell)))
-                })
-                .collect();
-        }
+        stats.iterations = expansions;
+        stats.nodes = nodes;
+        stats.tree_edges = tree;
         if let Some((mut cut, mut cut_arcs)) = cut_stubs(space, &points, &arcs) {
             merge_straight_runs(&mut cut, &mut cut_arcs);
             match space.plan(&cut, &cut_arcs, stats.clone(), started) {
@@ -241,6 +239,76 @@ impl GridAStar {
         merge_straight_runs(&mut points, &mut arcs);
         space.plan(&points, &arcs, stats, started)
     }
+}
+
+impl GridAStar {
+    /// A* on every cell (moving obstacles or costs): the cells from the
+    /// start cell to the goal cell with their path lengths from the start
+    /// cell's centre, the expansions, the nodes and the tree if recorded.
+    fn cell_chain(&self, problem: &mut Problem<'_, '_, '_>, started: Instant) -> Result<Chain, PlanError> {
+        let space = problem.space;
+        let mut search = BestFirstSearch::with_capacity_and_hasher(1024, CellHash);
+        let root = Step {
+            cell: space.start_cell,
+            s: 0.0,
+        };
+        let outcome = search.run(problem, root, &space.limits(started));
+        let node = space.reached(&outcome, search.nodes().len(), started)?;
+        let cells = search
+            .path(node)
+            .iter()
+            .map(|n| (n.state().cell, n.state().s))
+            .collect();
+        let nodes = search.nodes();
+        let tree = tree_edges(space, nodes, self.config.record_tree(), |s| s.cell);
+        Ok((cells, outcome.expansions, nodes.len(), tree))
+    }
+}
+
+/// The cells of a search's path with their path lengths from the start
+/// cell's centre, its expansions, its nodes and its recorded tree.
+type Chain = (Vec<(Coords, f64)>, usize, usize, Vec<(Point, Point)>);
+
+/// [`JumpPoints`] on a static map without costs: its chain of jump points
+/// filled in cell by cell (the same shape as A*'s chain, so the stubs are
+/// cut alike), with the tree of jump points if recorded.
+fn jump_point_chain(space: &CellSpace<'_, '_>, started: Instant, record_tree: bool) -> Result<Chain, PlanError> {
+    let mut problem = JumpPoints {
+        space,
+        bits: FreeBits::new(space.inflated),
+    };
+    let mut search = BestFirstSearch::with_capacity_and_hasher(256, CellHash);
+    let outcome = search.run(&mut problem, Jump::start(space.start_cell), &space.limits(started));
+    let node = space.reached(&outcome, search.nodes().len(), started)?;
+    let jumps = search.path(node);
+    let mut cells = vec![(space.start_cell, 0.0)];
+    for pair in jumps.windows(2) {
+        let (a, b) = (pair[0].state(), pair[1].state());
+        run_cells(a.cell, a.s, b.cell, space.resolution(), &mut cells);
+    }
+    let nodes = search.nodes();
+    let tree = tree_edges(space, nodes, record_tree, |j| j.cell);
+    Ok((cells, outcome.expansions, nodes.len(), tree))
+}
+
+/// Every edge of a search tree between cell centres when `record` is set
+/// (else none).
+fn tree_edges<S>(
+    space: &CellSpace<'_, '_>,
+    nodes: &[Node<S>],
+    record: bool,
+    cell: fn(&S) -> Coords,
+) -> Vec<(Point, Point)> {
+    if !record {
+        return Vec::new();
+    }
+    nodes
+        .iter()
+        .filter_map(|n| {
+            let p = nodes[n.parent()?.index()].state();
+            Some((space.centre(cell(p)), space.centre(cell(n.state()))))
+        })
+        .collect()
 }
 
 /// The path `points` (start, the cell centres, goal; path lengths `arcs`)

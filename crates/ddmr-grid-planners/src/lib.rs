@@ -52,7 +52,9 @@ pub struct ReadmeDoctests;
 
 mod cells;
 mod config;
+mod free_bits;
 mod grid_astar;
+mod jump_points;
 mod line_of_sight;
 mod registry;
 mod sipp;

@@ -8,18 +8,24 @@ use crate::cells::{
 use ddmr_occupancy_grid::PlanError;
 use ddmr_occupancy_grid::Point;
 use ddmr_occupancy_grid::{Capabilities, Plan, PlanRequest, PlanStats, Planner};
-use ddmr_search::{BestFirstSearch, Node, SearchProblem, Successors};
+use ddmr_search::{BestFirstSearch, Expanded, Node, NodeId, Revision, SearchProblem, Successors};
 
 /// Theta* (Nash, Daniel, Koenig and Felner, "Theta*: Any-Angle Path
-/// Planning on Grids", AAAI 2007) on the world's inflated cells, on the
-/// shared best-first core ([`ddmr_search`]).
+/// Planning on Grids", AAAI 2007) on the world's inflated cells, in its lazy
+/// form (Lazy Theta*: Nash, Koenig and Tovey, "Lazy Theta*: Any-Angle Path
+/// Planning and Path Length Analysis in 3D", AAAI 2010), on the shared
+/// best-first core ([`ddmr_search`]).
 ///
 /// It expands the 8-connected cells like [`GridAStar`](crate::GridAStar),
-/// but a successor `n` of `s` takes `s`'s own parent as its parent, at
-/// cost `g(parent) + |parent - n|`, whenever the straight connection from
-/// that parent to `n` is free (the paper's "path 2"); otherwise `s`. Paths
-/// therefore bend only where an obstacle makes them, at any angle, and are
-/// never longer than the grid path. The vertices are the exact start and
+/// but a successor `n` of `s` is queued with `s`'s own parent as its
+/// parent, at cost `g(parent) + |parent - n|` (the paper's "path 2"),
+/// without a sight check. The straight connection from that parent to `n`
+/// is checked only when `n` comes out of the queue: one sight line per
+/// expanded cell rather than one per successor. Should it be blocked, `n`
+/// takes the expanded neighbour that reaches it cheapest as its parent
+/// (the step between neighbouring cells is free) and, its cost having
+/// risen, goes back into the queue. Paths therefore bend only where an
+/// obstacle makes them, at any angle. The vertices are the exact start and
 /// goal and cell centres; the heuristic is the straight distance to the
 /// goal. Connections are checked by the exact cell traversal of the
 /// inflated grid (every cell touched must be free). Theta* is not always
@@ -38,13 +44,16 @@ use ddmr_search::{BestFirstSearch, Node, SearchProblem, Successors};
 /// [`World::costmap`](ddmr_occupancy_grid::World::costmap)), so a shortcut through an
 /// inflated zone pays for every cell of it. The triangle inequality then
 /// no longer makes the parent's connection the cheaper one: both are
-/// priced and the cheaper one that is free is taken. Path lengths and
-/// times stay geometric; with no penalty (the default) costs are not read.
+/// priced when a successor is made; the parent's, when it is the cheaper,
+/// is queued and checked when popped, else the step from `s` is checked at
+/// once. Path lengths and times stay geometric; with no penalty (the
+/// default) costs are not read.
 ///
 /// (On the search core: a successor via `s`'s parent can be cheaper than
 /// `s` itself, so its step cost from `s` is negative; the core files it
 /// like any other, and only its optimality argument, which Theta* does not
-/// claim, needs non-negative steps.)
+/// claim, needs non-negative steps. The check when popped is the core's
+/// [`SearchProblem::revise`](ddmr_search::SearchProblem::revise).)
 ///
 /// ```
 /// use ddmr::grid_planners::{GridAStar, GridSearchConfig, ThetaStar};
@@ -83,7 +92,9 @@ impl ThetaStar {
 /// A cell reached through its any-angle parent (the start is its own
 /// parent), with the parent's search cost and path length and its own
 /// path length (the search's `g` is the cost, which equals the path
-/// length without a penalty).
+/// length without a penalty). `checked` tells whether the connection from
+/// the parent is known to be free; an unchecked one is checked when the
+/// node comes out of the queue ([`SearchProblem::revise`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct State {
     cell: Coords,
@@ -91,6 +102,7 @@ struct State {
     parent_g: f64,
     parent_s: f64,
     s: f64,
+    checked: bool,
 }
 
 struct Problem<'s, 'a, 'w> {
@@ -120,6 +132,17 @@ impl Problem<'_, '_, '_> {
     fn connects(&self, a: Point, s_a: f64, b: Point, s_b: f64) -> bool {
         self.space.line_of_sight(b, a) && self.space.clear_of_moving(a, s_a, b, s_b)
     }
+
+    /// The successor in cell `n` (reached at path length `s`) of the node
+    /// `st` through `st`'s own parent, unchecked.
+    fn via_parent(st: &State, n: Coords, s: f64) -> State {
+        State {
+            cell: n,
+            s,
+            checked: false,
+            ..*st
+        }
+    }
 }
 
 impl SearchProblem for Problem<'_, '_, '_> {
@@ -140,50 +163,67 @@ impl SearchProblem for Problem<'_, '_, '_> {
         s.cell == self.space.goal_cell
     }
 
+    /// Lazy Theta*'s check: a node queued through its parent's parent
+    /// keeps that parent when the sight line is free; otherwise it takes
+    /// the cheapest expanded neighbour as its parent (the straight step
+    /// between neighbouring cells is free on the static map), or is
+    /// dropped when moving obstacles block every such step.
+    fn revise(&mut self, node: &Node<State>, expanded: &Expanded<'_, Self>) -> Revision<State> {
+        let st = *node.state();
+        if st.checked {
+            return Revision::Keep;
+        }
+        let here = self.vertex(st.cell);
+        if self.connects(self.vertex(st.parent), st.parent_s, here, st.s) {
+            return Revision::Keep;
+        }
+        let mut best: Option<(State, f64, NodeId)> = None;
+        for d in NEIGHBOURS {
+            let Some(m) = self.space.step(st.cell, d) else { continue };
+            let Some((id, n)) = expanded.get(&self.space.key(m)) else {
+                continue;
+            };
+            let from = self.vertex(m);
+            let len = (here - from).norm();
+            let g = n.g() + self.space.traversal(from, here, len);
+            if best.is_some_and(|(_, b, _)| b <= g) {
+                continue;
+            }
+            let s_from = n.state().s;
+            if self.space.clear_of_moving(from, s_from, here, s_from + len) {
+                let state = State {
+                    cell: st.cell,
+                    parent: m,
+                    parent_g: n.g(),
+                    parent_s: s_from,
+                    s: s_from + len,
+                    checked: true,
+                };
+                best = Some((state, g, id));
+            }
+        }
+        match best {
+            Some((state, g, parent)) => Revision::Replace { state, g, parent },
+            None => Revision::Drop,
+        }
+    }
+
     fn expand(&mut self, node: &Node<State>, out: &mut Successors<'_, Self>) {
         if self.space.cost_aware() {
             self.expand_with_costs(node, out);
             return;
         }
         let (s, g) = (*node.state(), node.g());
-        let here = self.vertex(s.cell);
         let parent = self.vertex(s.parent);
         for d in NEIGHBOURS {
             let Some(n) = self.space.step(s.cell, d) else { continue };
-            let to = self.vertex(n);
-            // Path 2, through the parent: never costlier than path 1 (the
-            // triangle inequality), so if it cannot improve neither can path 1.
-            let via_parent = s.parent_g + (to - parent).norm() - g;
-            let key = self.space.key(n);
-            if !out.improves(&key, via_parent) {
-                continue;
-            }
-            if s.parent != s.cell && self.connects(parent, s.parent_g, to, g + via_parent) {
-                out.push(
-                    State {
-                        cell: n,
-                        parent: s.parent,
-                        parent_g: s.parent_g,
-                        parent_s: s.parent_s,
-                        s: g + via_parent,
-                    },
-                    via_parent,
-                );
-                continue;
-            }
-            // Path 1, from `s` itself.
-            let step = (to - here).norm();
-            if out.improves(&key, step) && self.connects(here, g, to, g + step) {
-                out.push(
-                    State {
-                        cell: n,
-                        parent: s.cell,
-                        parent_g: g,
-                        parent_s: g,
-                        s: g + step,
-                    },
-                    step,
-                );
+            // Through the parent, checked when popped: never costlier than
+            // the step from `s` (the triangle inequality), which the check
+            // falls back on.
+            let len = (self.vertex(n) - parent).norm();
+            let via_parent = s.parent_g + len - g;
+            if out.improves(&self.space.key(n), via_parent) {
+                out.push(Self::via_parent(&s, n, s.parent_s + len), via_parent);
             }
         }
     }
@@ -191,7 +231,8 @@ impl SearchProblem for Problem<'_, '_, '_> {
 
 impl Problem<'_, '_, '_> {
     /// [`SearchProblem::expand`] with a cost penalty: both connections
-    /// priced with their costs, the cheaper free one kept.
+    /// priced with their costs; the parent's, when the cheaper, is queued
+    /// unchecked, else the step from the node itself, checked now.
     fn expand_with_costs(&self, node: &Node<State>, out: &mut Successors<'_, Self>) {
         let (st, g) = (*node.state(), node.g());
         let here = self.vertex(st.cell);
@@ -201,38 +242,30 @@ impl Problem<'_, '_, '_> {
             let to = self.vertex(n);
             let key = self.space.key(n);
             let step = (to - here).norm();
-            let own = State {
-                cell: n,
-                parent: st.cell,
-                parent_g: g,
-                parent_s: st.s,
-                s: st.s + step,
-            };
-            let path1 = (own, self.space.traversal(here, to, step), here);
-            let mut options = [Some(path1), None];
+            let own_cost = self.space.traversal(here, to, step);
             let len = (to - parent).norm();
             // A connection costs at least its length: the parent's cannot
             // improve if its length alone does not, and then its costs
             // along the sight line need not be traced.
             if st.parent != st.cell && out.improves(&key, st.parent_g + len - g) {
-                let via = State {
-                    cell: n,
-                    parent: st.parent,
-                    parent_g: st.parent_g,
-                    parent_s: st.parent_s,
-                    s: st.parent_s + len,
-                };
                 let cost = st.parent_g + self.space.traversal(parent, to, len) - g;
-                options[1] = Some((via, cost, parent));
-                if cost <= path1.1 {
-                    options.swap(0, 1);
+                if cost <= own_cost {
+                    if out.improves(&key, cost) {
+                        out.push(Self::via_parent(&st, n, st.parent_s + len), cost);
+                    }
+                    continue;
                 }
             }
-            for (state, cost, from) in options.into_iter().flatten() {
-                if out.improves(&key, cost) && self.connects(from, state.parent_s, to, state.s) {
-                    out.push(state, cost);
-                    break;
-                }
+            if out.improves(&key, own_cost) && self.connects(here, st.s, to, st.s + step) {
+                let own = State {
+                    cell: n,
+                    parent: st.cell,
+                    parent_g: g,
+                    parent_s: st.s,
+                    s: st.s + step,
+                    checked: true,
+                };
+                out.push(own, own_cost);
             }
         }
     }
@@ -265,6 +298,7 @@ impl ThetaStar {
             parent_g: 0.0,
             parent_s: 0.0,
             s: 0.0,
+            checked: true,
         };
         let mut search = BestFirstSearch::with_capacity_and_hasher(1024, CellHash);
         let outcome = search.run(&mut problem, root, &space.limits(started));

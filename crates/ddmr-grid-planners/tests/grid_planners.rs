@@ -116,7 +116,7 @@ fn config() -> GridSearchConfig {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(96))]
+    #![proptest_config(ProptestConfig::with_cases(1024))]
 
     /// On the static map grid A* finds the shortest 8-connected path: the
     /// graph's length exactly when start and goal are cell centres, and
@@ -156,6 +156,40 @@ proptest! {
                 prop_assert!(every_segment_free(&world, &plan.path));
                 prop_assert_eq!(plan.path.first().position(), s);
                 prop_assert_eq!(plan.path.last().position(), g);
+            }
+            (None, Err(PlanError::NoPathFound { reason: StopReason::Exhausted, .. })) => {}
+            (want, got) => prop_assert!(false, "Dijkstra {want:?}, A* {:?}", got.map(|p| p.path.length())),
+        }
+    }
+
+    /// The same on maps of random rectangles (walls whose ends make grid
+    /// A*'s jump points), between cell centres: the length is the graph's.
+    #[test]
+    fn grid_astar_length_equals_dijkstra_among_rectangles(
+        w in 8usize..48,
+        h in 8usize..48,
+        rects in prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, 0.0f64..0.5, 0.0f64..0.5), 0..14),
+        radius_cells in prop_oneof![Just(0.0), Just(1.0)],
+        a in (0.0f64..1.0, 0.0f64..1.0),
+        b in (0.0f64..1.0, 0.0f64..1.0),
+    ) {
+        let mut grid = OccupancyGrid::new(w, h, 0.1, Point::origin()).expect("a valid grid");
+        let (mw, mh) = (w as f64 * 0.1, h as f64 * 0.1);
+        for (x, y, rw, rh) in rects {
+            let lo = Point::new(x * mw, y * mh);
+            grid.fill_rect(lo, Point::new(lo.x + rw * mw * 0.5, lo.y + rh * mh), true).expect("inside");
+        }
+        let world = World::new(grid, radius_cells * 0.1).expect("a valid radius");
+        let Some((s, g)) = free_pair(&world, a, b) else { return Ok(()) };
+        let inflated = world.inflated_grid();
+        let snap = |p: Point| inflated.world_to_cell(p).and_then(|(i, j)| inflated.cell_center(i, j));
+        let (s, g) = (snap(s).expect("inside"), snap(g).expect("inside"));
+        let request = PlanRequest::new(&world, Pose2::new(s.x, s.y, 0.0), Pose2::new(g.x, g.y, 0.0));
+        match (dijkstra_length(&world, s, g), GridAStar::new(config()).plan(&request)) {
+            (Some((len, _)), Ok(plan)) => {
+                let got = plan.path.length();
+                prop_assert!((got - len).abs() <= 1e-9 * len.max(1.0), "A* {got} vs Dijkstra {len}");
+                prop_assert!(every_segment_free(&world, &plan.path));
             }
             (None, Err(PlanError::NoPathFound { reason: StopReason::Exhausted, .. })) => {}
             (want, got) => prop_assert!(false, "Dijkstra {want:?}, A* {:?}", got.map(|p| p.path.length())),
@@ -228,15 +262,17 @@ fn limits_and_statistics() {
         Box::new(ThetaStar::new(config())),
     ] {
         let full = p.plan(&request).unwrap();
-        assert!(full.stats.iterations > 10);
+        // Grid A*'s jump points: the start, the wall's top corners, the goal.
+        assert!(full.stats.iterations >= 3);
         assert!(full.stats.nodes >= full.stats.iterations);
         assert!(full.stats.tree_edges.is_empty());
-        match p.plan(&request.clone().with_max_iterations(10)) {
+        let limit = full.stats.iterations - 1;
+        match p.plan(&request.clone().with_max_iterations(limit)) {
             Err(PlanError::NoPathFound {
-                reason: StopReason::IterationLimit { limit: 10 },
+                reason: StopReason::IterationLimit { limit: l },
                 stats,
-            }) => {
-                assert_eq!(stats.iterations, 10);
+            }) if l == limit => {
+                assert_eq!(stats.iterations, limit);
             }
             other => panic!("{}: {other:?}", p.name()),
         }

@@ -15,6 +15,11 @@
 //! - The heuristic may be refined lazily ([`SearchProblem::refined_heuristic`]):
 //!   when a node is first popped its refined heuristic is computed and, if
 //!   it raises `f`, the node goes back into the queue.
+//! - A popped node may be revised before it is expanded
+//!   ([`SearchProblem::revise`]): its state, cost and parent replaced, or
+//!   the node dropped, as Lazy Theta* checks a sight line only when the node
+//!   it leads to comes out of the queue. A revised node whose `f` rose goes
+//!   back into the queue.
 //! - After the goal test, an optional analytic expansion
 //!   ([`SearchProblem::analytic_expansion`]) may finish the search with a
 //!   path of its own from the expanded node to the goal.
@@ -78,13 +83,13 @@ use std::cmp::Ordering;
 use std::collections::hash_map::RandomState;
 use std::collections::{BinaryHeap, HashMap};
 use std::hash::{BuildHasher, Hash};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// Expansions between two wall-clock reads, by default.
 pub const DEFAULT_TIME_CHECK_INTERVAL: usize = 64;
 
 /// The parent of the start node.
-const NO_PARENT: u32 = u32::MAX;
+pub(crate) const NO_PARENT: u32 = u32::MAX;
 
 /// A refined `f` re-queues its node only when larger than the queued one by
 /// more than this relative amount (rounding noise does not).
@@ -108,6 +113,7 @@ pub struct Node<S> {
     g: f64,
     parent: u32,
     refined: bool,
+    revised: bool,
     closed: bool,
 }
 
@@ -163,6 +169,21 @@ pub trait SearchProblem {
         None
     }
 
+    /// Called once for each node when it is first popped, before its goal
+    /// test: keep it ([`Revision::Keep`], the default), replace its state,
+    /// cost and parent ([`Revision::Replace`]; the state must keep its key),
+    /// or drop it ([`Revision::Drop`]: its key is free to be reached again).
+    /// `expanded` finds the expanded node filed under a key. A replaced node
+    /// whose `f` (its new cost plus the heuristic it was queued with) rose
+    /// goes back into the queue; else it is expanded at once.
+    ///
+    /// Lazy Theta* checks here the sight line to the parent it assumed when
+    /// it queued the node, and otherwise takes the best expanded neighbour.
+    fn revise(&mut self, node: &Node<Self::State>, expanded: &Expanded<'_, Self>) -> Revision<Self::State> {
+        let _ = (node, expanded);
+        Revision::Keep
+    }
+
     /// Whether `state` is a goal; tested when the state is expanded.
     fn is_goal(&self, state: &Self::State) -> bool;
 
@@ -176,6 +197,41 @@ pub trait SearchProblem {
     fn analytic_expansion(&mut self, node: &Node<Self::State>, expansions: usize) -> Option<Self::Finish> {
         let _ = (node, expansions);
         None
+    }
+}
+
+/// What [`SearchProblem::revise`] makes of a popped node.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Revision<S> {
+    /// Expand it as it is.
+    Keep,
+    /// Replace its state (same key), its cost from the start and its parent
+    /// (an expanded node, so the tree stays a tree).
+    Replace {
+        /// The new state.
+        state: S,
+        /// The new cost from the start.
+        g: f64,
+        /// The new parent.
+        parent: NodeId,
+    },
+    /// Drop it without expanding it.
+    Drop,
+}
+
+/// The expanded node filed under a key, if any.
+type ExpandedOf<'a, K, S> = dyn Fn(&K) -> Option<(NodeId, &'a Node<S>)> + 'a;
+
+/// Where [`SearchProblem::revise`] looks up the expanded nodes.
+pub struct Expanded<'a, P: SearchProblem + ?Sized> {
+    find: &'a ExpandedOf<'a, P::Key, P::State>,
+}
+
+impl<'a, P: SearchProblem + ?Sized> Expanded<'a, P> {
+    /// The expanded node filed under `key` and its id, if that key was
+    /// expanded.
+    pub fn get(&self, key: &P::Key) -> Option<(NodeId, &'a Node<P::State>)> {
+        (self.find)(key)
     }
 }
 
@@ -215,108 +271,12 @@ impl<P: SearchProblem + ?Sized> Successors<'_, P> {
     }
 }
 
-/// Bounds on a search. The default has none but the node arena's size.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Limits {
-    max_expansions: Option<usize>,
-    max_nodes: usize,
-    deadline: Option<Instant>,
-    time_check_interval: usize,
-}
-
-impl Default for Limits {
-    fn default() -> Self {
-        Self {
-            max_expansions: None,
-            max_nodes: NO_PARENT as usize,
-            deadline: None,
-            time_check_interval: DEFAULT_TIME_CHECK_INTERVAL,
-        }
-    }
-}
-
-impl Limits {
-    /// No limits (same as `Default`).
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// Stop with [`Stop::IterationLimit`] before expansion `n + 1`.
-    #[must_use]
-    pub fn with_max_expansions(mut self, n: usize) -> Self {
-        self.max_expansions = Some(n);
-        self
-    }
-
-    /// Stop with [`Stop::NodeLimit`] rather than create more than `n`
-    /// nodes (at most `u32::MAX - 1`, the default).
-    #[must_use]
-    pub fn with_max_nodes(mut self, n: usize) -> Self {
-        self.max_nodes = n.min(NO_PARENT as usize);
-        self
-    }
-
-    /// Stop with [`Stop::TimeLimit`] once `deadline` has passed.
-    #[must_use]
-    pub fn with_deadline(mut self, deadline: Instant) -> Self {
-        self.deadline = Some(deadline);
-        self
-    }
-
-    /// A deadline `duration` from now (none if that is beyond the clock's range).
-    #[must_use]
-    pub fn with_max_wall_time(mut self, duration: Duration) -> Self {
-        self.deadline = Instant::now().checked_add(duration);
-        self
-    }
-
-    /// The expansion limit, if any.
-    pub fn max_expansions(&self) -> Option<usize> {
-        self.max_expansions
-    }
-
-    /// The node limit.
-    pub fn max_nodes(&self) -> usize {
-        self.max_nodes
-    }
-
-    /// Read the clock before every `n`-th expansion (default
-    /// [`DEFAULT_TIME_CHECK_INTERVAL`]; 0 counts as 1), starting with the first.
-    #[must_use]
-    pub fn with_time_check_interval(mut self, n: usize) -> Self {
-        self.time_check_interval = n.max(1);
-        self
-    }
-}
-
-/// Why a search stopped.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Stop<F> {
-    /// `node` was a goal (`finish: None`) or its analytic expansion reached
-    /// the goal (`finish: Some`).
-    Goal {
-        /// The last node of the search tree on the path.
-        node: NodeId,
-        /// The analytic expansion's path from `node`, if it ended the search.
-        finish: Option<F>,
-    },
-    /// Every reachable key was expanded without reaching a goal.
-    Exhausted,
-    /// The expansion limit was reached.
-    IterationLimit,
-    /// The deadline passed.
-    TimeLimit,
-    /// The node limit was reached.
-    NodeLimit,
-}
-
-/// How a search ended.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct SearchOutcome<F> {
-    /// Why it stopped.
-    pub stop: Stop<F>,
-    /// Nodes expanded (goal tests done).
-    pub expansions: usize,
+/// What the loop does with a node after [`SearchProblem::revise`].
+enum Revised {
+    Expand,
+    /// Back into the queue, its `f` raised by this much.
+    Requeue(f64),
+    Dropped,
 }
 
 /// An open-list entry: smallest `f` first, then the largest `g`, then the
@@ -406,6 +366,22 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
             if node.closed || self.best.get(&problem.key(&node.state)) != Some(&entry.idx) {
                 continue;
             }
+            if !node.revised {
+                match self.revise(problem, i) {
+                    Revised::Expand => {}
+                    Revised::Requeue(rise) => {
+                        let g = self.nodes[i].g;
+                        self.open.push(Entry {
+                            f: entry.f + rise,
+                            g,
+                            idx: entry.idx,
+                        });
+                        continue;
+                    }
+                    Revised::Dropped => continue,
+                }
+            }
+            let node = &self.nodes[i];
             if !node.refined {
                 let refined = problem.refined_heuristic(&node.state);
                 let g = node.g;
@@ -459,6 +435,39 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
         Stop::Exhausted
     }
 
+    /// Runs [`SearchProblem::revise`] on node `i` (queued at `f = g + h`)
+    /// and applies its answer.
+    fn revise(&mut self, problem: &mut P, i: usize) -> Revised {
+        let (nodes, best) = (&self.nodes, &self.best);
+        let find = |k: &P::Key| {
+            let &e = best.get(k)?;
+            let n = &nodes[e as usize];
+            n.closed.then_some((NodeId(e), n))
+        };
+        let revision = problem.revise(&nodes[i], &Expanded { find: &find });
+        self.nodes[i].revised = true;
+        match revision {
+            Revision::Keep => Revised::Expand,
+            Revision::Drop => {
+                let key = problem.key(&self.nodes[i].state);
+                self.best.remove(&key);
+                Revised::Dropped
+            }
+            Revision::Replace { state, g, parent } => {
+                let node = &mut self.nodes[i];
+                let rise = g - node.g;
+                node.state = state;
+                node.g = g;
+                node.parent = parent.0;
+                if rise > REQUEUE_TOLERANCE * g.abs().max(1.0) {
+                    Revised::Requeue(rise)
+                } else {
+                    Revised::Expand
+                }
+            }
+        }
+    }
+
     /// Files the successors of node `parent` in push order; true when the
     /// node limit stopped it.
     fn file(
@@ -499,6 +508,7 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
             g,
             parent,
             refined: false,
+            revised: false,
             closed: false,
         });
         self.open.push(Entry { f, g, idx });
@@ -512,7 +522,8 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
     }
 
     /// Every node of the last run, in creation order (the start first; a
-    /// parent always comes before its children).
+    /// parent comes before its children unless [`SearchProblem::revise`]
+    /// gave a child a parent created after it).
     pub fn nodes(&self) -> &[Node<P::State>] {
         &self.nodes
     }
@@ -522,10 +533,11 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
     pub fn path(&self, id: NodeId) -> Vec<&Node<P::State>> {
         let mut out = Vec::new();
         let mut i = id.0;
-        // Parents have smaller indices, so this ends.
+        // A parent was expanded before its child, so the chain has no
+        // cycle; the bound makes the walk end whatever the arena holds.
         while let Some(node) = self.nodes.get(i as usize) {
             out.push(node);
-            if node.parent >= i {
+            if node.parent == NO_PARENT || out.len() > self.nodes.len() {
                 break;
             }
             i = node.parent;
@@ -548,8 +560,10 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
 }
 
 mod cost_to_go;
+mod limits;
 
 pub use cost_to_go::{CostToGo, CostToGoError, DIAG, KNIGHT};
+pub use limits::{Limits, SearchOutcome, Stop};
 
 #[cfg(test)]
 mod tests;

@@ -2,6 +2,7 @@
 //! random grids, tie-breaking, limits.
 
 use super::*;
+use std::time::Duration;
 
 /// A seeded xorshift in [0, 1).
 struct Rng(u64);
@@ -447,4 +448,71 @@ fn a_cheaper_state_replaces_an_open_one_and_expanded_keys_stay_closed() {
     assert_eq!(states, vec![0, 2, 1, 3]);
     assert!(search.path(NodeId(99)).is_empty() && search.node(NodeId(99)).is_none());
     assert!(search.memory_bytes() > 0);
+}
+
+/// A small graph whose edge 2 -> 3 turns out blocked when node 3 is popped
+/// (as Lazy Theta* finds a sight line blocked): the revision takes the
+/// expanded node 1 as 3's parent instead, its cost rises from 1.5 to 2 and
+/// it is queued again, then reached through 1.
+struct Lazy {
+    revised: Vec<u32>,
+}
+
+impl SearchProblem for Lazy {
+    type State = u32;
+    type Key = u32;
+    type Finish = std::convert::Infallible;
+    fn key(&self, s: &u32) -> u32 {
+        *s
+    }
+    fn heuristic(&self, _: &u32) -> f64 {
+        0.0
+    }
+    fn is_goal(&self, s: &u32) -> bool {
+        *s == 3
+    }
+    fn expand(&mut self, node: &Node<u32>, out: &mut Successors<'_, Self>) {
+        let edges: &[(u32, f64)] = match node.state() {
+            0 => &[(1, 1.0), (2, 1.0)],
+            1 => &[(3, 1.0)],
+            2 => &[(3, 0.5)],
+            _ => &[],
+        };
+        for &(to, cost) in edges {
+            out.push(to, cost);
+        }
+    }
+    fn revise(&mut self, node: &Node<u32>, expanded: &Expanded<'_, Self>) -> Revision<u32> {
+        self.revised.push(*node.state());
+        let Some(parent) = node.parent() else {
+            return Revision::Keep;
+        };
+        if *node.state() != 3 {
+            return Revision::Keep;
+        }
+        let (id, one) = expanded.get(&1).expect("node 1 was expanded");
+        assert!(one.is_closed() && parent != id);
+        assert!(expanded.get(&3).is_none(), "node 3 is not expanded yet");
+        Revision::Replace {
+            state: 3,
+            g: one.g() + 1.0,
+            parent: id,
+        }
+    }
+}
+
+#[test]
+fn a_revised_node_takes_its_new_parent_and_cost() {
+    let mut problem = Lazy { revised: Vec::new() };
+    let mut search = BestFirstSearch::new();
+    let outcome = search.run(&mut problem, 0, &Limits::new());
+    let Stop::Goal { node, .. } = outcome.stop else {
+        panic!("reachable: {outcome:?}")
+    };
+    assert_eq!(search.node(node).map(Node::g), Some(2.0));
+    let path: Vec<u32> = search.path(node).iter().map(|n| *n.state()).collect();
+    assert_eq!(path, [0, 1, 3]);
+    // Each node is revised once, node 3 although it was popped twice.
+    assert_eq!(problem.revised, [0, 1, 2, 3]);
+    assert_eq!(outcome.expansions, 4);
 }
