@@ -75,6 +75,7 @@ pub(super) fn plan_on_cells(
     let started = Instant::now();
     request.validate()?;
     let space = CellSpace::new(request, config, started)?;
+    space.check_disc_ends()?;
     if space.start_cell != space.goal_cell {
         return search(&space, started);
     }
@@ -173,6 +174,37 @@ impl<'a, 'w> CellSpace<'a, 'w> {
             start_cell: cell(request.start_point(), true)?,
             goal_cell: cell(request.goal_point(), false)?,
         })
+    }
+
+    /// Whether the start and goal cells are free in the inflated grid: the
+    /// request's validation checks them so under the default footprint rule,
+    /// but under [`FootprintRule::CellSquares`](ddmr_occupancy_grid::FootprintRule::CellSquares)
+    /// it checks the footprint itself, which may fit where the circumscribed
+    /// disc these searches plan does not.
+    ///
+    /// # Errors
+    /// [`PlanError::StartInCollision`] or [`PlanError::GoalInCollision`].
+    fn check_disc_ends(&self) -> Result<(), PlanError> {
+        let world = self.world;
+        let (s, g) = (self.request.start_point(), self.request.goal_point());
+        if !self.is_free(self.start_cell) {
+            return Err(PlanError::StartInCollision {
+                x: s.x,
+                y: s.y,
+                t: self.request.start_time,
+                clearance: world.clearance_at(s, self.request.start_time),
+                robot_radius: world.robot_radius(),
+            });
+        }
+        if !self.is_free(self.goal_cell) {
+            return Err(PlanError::GoalInCollision {
+                x: g.x,
+                y: g.y,
+                clearance: world.distance_field().clearance(g),
+                robot_radius: world.robot_radius(),
+            });
+        }
+        Ok(())
     }
 
     /// The search key of the cell at column `ix`, row `iy` (inside the map).

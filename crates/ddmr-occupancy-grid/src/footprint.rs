@@ -14,6 +14,7 @@ use crate::shape::{MAX_POLYGON_EXTENT, MIN_POLYGON_EXTENT, disc_outline};
 mod scan;
 #[cfg(feature = "serde")]
 mod serde_impl;
+mod squares;
 mod sweep;
 #[cfg(test)]
 mod tests;
@@ -417,10 +418,9 @@ impl Footprint {
         position: Point,
         theta: f64,
     ) -> FootprintCheck {
-        let Some((ix, iy)) = grid.world_to_cell(position) else {
+        let Some((ix, iy, clearance)) = cell_clearance(grid, field, position) else {
             return FootprintCheck::OutsideMap;
         };
-        let clearance = field.as_slice()[iy * grid.width() + ix];
         if !DistanceField::touches(clearance, self.circumscribed) {
             return FootprintCheck::FreeByClearance;
         }
@@ -446,6 +446,99 @@ impl Footprint {
             iy,
             theta,
         ))
+    }
+}
+
+/// The rule that decides whether a footprint pose is clear of the static
+/// map ([`World::with_footprint_rule`](crate::World::with_footprint_rule)).
+///
+/// - [`CellCentres`](Self::CellCentres), the default: at cell level, as the
+///   disc robot's inflated grid is (see [`Footprint`]): the footprint placed
+///   at the centre of its cell may not contain an occupied cell's centre.
+///   A polygon can then overlap an occupied cell's square by up to about
+///   half a cell's diagonal.
+/// - [`CellSquares`](Self::CellSquares): exact: the footprint at the true
+///   pose may not overlap (or touch) the square of any occupied cell, the
+///   rule of Nav2's footprint check (which counts every cell the outline
+///   crosses) or stricter (it also counts cells wholly inside).
+///
+/// The default stays the cell-level rule because the heading-free queries
+/// ([`World::is_free_static`](crate::World::is_free_static), the inflated
+/// grid every disc planner searches) are at cell level, and a disc robot
+/// planned on them must be judged by the same rule; the exact rule is for
+/// polygon footprints checked by footprint-aware planners.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum FootprintRule {
+    /// Occupied cell centres inside the footprint at its cell's centre.
+    #[default]
+    CellCentres,
+    /// Occupied cell squares overlapping the footprint at its true pose.
+    CellSquares,
+}
+
+/// The cell containing `position` and its distance-field clearance
+/// (`None` outside the map).
+fn cell_clearance(grid: &OccupancyGrid, field: &DistanceField, position: Point) -> Option<(usize, usize, f64)> {
+    let (ix, iy) = grid.world_to_cell(position)?;
+    Some((ix, iy, field.as_slice()[iy * grid.width() + ix]))
+}
+
+impl FootprintRule {
+    /// Whether this is the default, [`FootprintRule::CellCentres`].
+    pub fn is_cell_centres(&self) -> bool {
+        *self == Self::CellCentres
+    }
+}
+
+impl Footprint {
+    /// [`FootprintRule::CellSquares`]'s check of the footprint at `position`
+    /// rotated by `theta` against the static `grid` and its `field`: the
+    /// distance field decides when the nearest occupied centre is beyond the
+    /// circumscribed radius plus a cell's diagonal (free) or within the
+    /// inscribed radius less half a diagonal (collides), the exact overlap
+    /// test otherwise.
+    pub(crate) fn check_static_squares(
+        &self,
+        grid: &OccupancyGrid,
+        field: &DistanceField,
+        position: Point,
+        theta: f64,
+    ) -> FootprintCheck {
+        let Some((_, _, clearance)) = cell_clearance(grid, field, position) else {
+            return FootprintCheck::OutsideMap;
+        };
+        let diagonal = grid.resolution() * std::f64::consts::SQRT_2;
+        let margin = 1e-9 * (1.0 + self.circumscribed + diagonal);
+        if clearance > self.circumscribed + diagonal + margin {
+            return FootprintCheck::FreeByClearance;
+        }
+        if self.min_offset >= 0.0 && clearance + 0.5 * diagonal + margin < self.min_offset {
+            return FootprintCheck::CollidesByClearance;
+        }
+        if self.overlaps_squares(grid, position, theta) {
+            FootprintCheck::CollidesExact
+        } else {
+            FootprintCheck::FreeExact
+        }
+    }
+
+    /// Whether the footprint at `position` rotated by `theta` overlaps (or
+    /// touches) an occupied cell's square, without shortcuts.
+    pub(crate) fn overlaps_squares(&self, grid: &OccupancyGrid, position: Point, theta: f64) -> bool {
+        match &self.kind {
+            Kind::Disc(b) => squares::overlaps_occupied(
+                grid,
+                &squares::Placed::Disc {
+                    centre: position,
+                    radius: b.radius,
+                },
+            ),
+            Kind::Polygon { .. } => {
+                let placed = self.outline_at(position, theta, 0);
+                squares::overlaps_occupied(grid, &squares::Placed::Polygon(&placed))
+            }
+        }
     }
 }
 

@@ -99,7 +99,7 @@ pub use cost::{
 };
 pub use distance::{DistanceField, TOUCH_TOLERANCE};
 pub use error::{GridError, PlanError};
-pub use footprint::{Footprint, FootprintCheck, MAX_FOOTPRINT_VERTICES};
+pub use footprint::{Footprint, FootprintCheck, FootprintRule, MAX_FOOTPRINT_VERTICES};
 pub use free_positions::SAMPLE_FREE_ATTEMPTS;
 pub use grid::{MAX_CELLS, OccupancyGrid};
 pub use mapfile::{MapError, MapMode, PgmImage, RosMapOptions, RosMapYaml};

@@ -74,6 +74,8 @@ pub(crate) struct WorldRaw {
     #[serde(default)]
     footprint: Option<Footprint>,
     #[serde(default)]
+    footprint_rule: crate::FootprintRule,
+    #[serde(default)]
     obstacles: Vec<MovingObstacle>,
     #[serde(default)]
     costmap: Option<Costmap>,
@@ -88,7 +90,9 @@ impl TryFrom<WorldRaw> for World {
             Some(footprint) => world.with_footprint(footprint),
             None => world,
         };
-        let world = world.with_obstacles(raw.obstacles);
+        let world = world
+            .with_footprint_rule(raw.footprint_rule)
+            .with_obstacles(raw.obstacles);
         match raw.costmap {
             Some(costmap) => world.with_costmap(costmap),
             None => Ok(world),

@@ -9,7 +9,7 @@ use crate::Point;
 use crate::cost::Costmap;
 use crate::distance::DistanceField;
 use crate::error::PlanError;
-use crate::footprint::{Footprint, FootprintCheck};
+use crate::footprint::{Footprint, FootprintCheck, FootprintRule};
 use crate::grid::OccupancyGrid;
 use crate::motion::MovingObstacle;
 
@@ -82,6 +82,8 @@ pub struct World {
     robot_radius: f64,
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Footprint::is_disc"))]
     footprint: Footprint,
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "FootprintRule::is_cell_centres"))]
+    footprint_rule: FootprintRule,
     obstacles: Vec<MovingObstacle>,
     /// The cost layer set explicitly, if any.
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
@@ -197,8 +199,13 @@ impl World {
     /// polygon test. See [`Footprint`] for the cell-level rule.
     #[inline]
     pub fn check_pose_static(&self, pose: Pose2) -> FootprintCheck {
-        self.footprint
-            .check_static(&self.map.grid, &self.map.field, pose.position(), pose.theta)
+        let (grid, field) = (&self.map.grid, &self.map.field);
+        match self.footprint_rule {
+            FootprintRule::CellCentres => self.footprint.check_static(grid, field, pose.position(), pose.theta),
+            FootprintRule::CellSquares => self
+                .footprint
+                .check_static_squares(grid, field, pose.position(), pose.theta),
+        }
     }
 
     /// Whether the footprint at `pose` is clear of the static map
@@ -212,9 +219,17 @@ impl World {
     /// [`World::is_pose_free_static`] by the exact test alone, without the
     /// distance-field shortcuts; the same answer, for tests and benchmarks.
     pub fn is_pose_free_static_exact(&self, pose: Pose2) -> bool {
-        self.footprint
-            .hits_static_exact(&self.map.grid, pose.position(), pose.theta)
-            .is_some_and(|hit| !hit)
+        let grid = &self.map.grid;
+        match self.footprint_rule {
+            FootprintRule::CellCentres => self
+                .footprint
+                .hits_static_exact(grid, pose.position(), pose.theta)
+                .is_some_and(|hit| !hit),
+            FootprintRule::CellSquares => {
+                grid.world_to_cell(pose.position()).is_some()
+                    && !self.footprint.overlaps_squares(grid, pose.position(), pose.theta)
+            }
+        }
     }
 
     /// Whether the footprint at `pose` is clear of the static map and of
@@ -239,7 +254,7 @@ impl World {
     /// As [`World::check_start`].
     pub fn check_start_pose(&self, pose: Pose2, t: f64) -> Result<(), PlanError> {
         let p = pose.position();
-        if !self.contains(p) || self.footprint.is_disc() {
+        if !self.contains(p) || (self.footprint.is_disc() && self.footprint_rule == FootprintRule::CellCentres) {
             return self.check_start(p, t);
         }
         if !self.is_pose_free_at(pose, t) {

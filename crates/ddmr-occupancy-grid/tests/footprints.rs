@@ -258,3 +258,43 @@ fn every_branch_of_the_check_is_reached_and_agrees() {
         assert!(seen.get(&branch).copied().unwrap_or(0) >= 100, "{branch:?}: {seen:?}");
     }
 }
+
+/// A 0.8 m x 0.3 m rectangle in a corridor 0.5 m wide (cells of 0.05 m):
+/// its circumscribed disc (radius 0.427 m) does not fit, the rectangle along
+/// the corridor does. The default rule validates start and goal with the
+/// disc; the exact rule with the footprint, at the start's heading and at
+/// some heading at the goal.
+#[test]
+fn the_exact_rule_lets_a_rectangle_start_where_only_it_fits() {
+    use ddmr_occupancy_grid::{FootprintRule, PlanError, PlanRequest};
+    let mut grid = OccupancyGrid::new(120, 40, 0.05, Point::origin()).unwrap();
+    grid.fill_rect(Point::new(0.0, 0.0), Point::new(6.0, 0.75), true)
+        .unwrap();
+    grid.fill_rect(Point::new(0.0, 1.25), Point::new(6.0, 2.0), true)
+        .unwrap();
+    let rect = Footprint::rectangle(0.8, 0.3).unwrap();
+    let exact = World::from_footprint(grid.clone(), rect.clone()).with_footprint_rule(FootprintRule::CellSquares);
+    let centres = World::from_footprint(grid, rect);
+    let along = Pose2::new(1.5, 1.0, 0.0);
+    let across = Pose2::new(1.5, 1.0, std::f64::consts::FRAC_PI_2);
+    let goal_across = Pose2::new(4.5, 1.0, std::f64::consts::FRAC_PI_2);
+    assert!(exact.is_pose_free_static(along) && !exact.is_pose_free_static(across));
+    assert!(!centres.is_free_static(along.position()));
+    assert!(matches!(
+        PlanRequest::new(&centres, along, goal_across).validate(),
+        Err(PlanError::StartInCollision { .. })
+    ));
+    // The goal's own heading does not fit, heading 0 does.
+    PlanRequest::new(&exact, along, goal_across).validate().unwrap();
+    assert!(matches!(
+        PlanRequest::new(&exact, across, goal_across).validate(),
+        Err(PlanError::StartInCollision { .. })
+    ));
+    // With a heading tolerance of 10 degrees about the goal's heading, it does not.
+    assert!(matches!(
+        PlanRequest::new(&exact, along, goal_across)
+            .with_goal_heading_tolerance(Some(10f64.to_radians()))
+            .validate(),
+        Err(PlanError::GoalInCollision { .. })
+    ));
+}

@@ -6,6 +6,7 @@ use ddmr_kinematics::{Pose2, angle_diff, validate};
 
 use crate::Point;
 use crate::error::PlanError;
+use crate::footprint::FootprintRule;
 use crate::world::World;
 
 /// When a planner must give up.
@@ -160,12 +161,33 @@ impl<'a> PlanRequest<'a> {
         }
     }
 
+    /// Whether the footprint fits the static map at the goal at some
+    /// heading: the goal's own first, then every degree (within the goal's
+    /// heading tolerance, when one is set).
+    fn goal_fits_at_some_heading(&self) -> bool {
+        let goal = self.goal;
+        let tolerance = self.goal_heading_tolerance.unwrap_or(std::f64::consts::PI);
+        (0..=360u32).any(|k| {
+            // 0, +1, -1, +2, -2, ... degrees from the goal's heading.
+            let step = f64::from(k.div_ceil(2)).to_radians();
+            let d = if k % 2 == 1 { step } else { -step };
+            d.abs() <= tolerance
+                && self
+                    .world
+                    .is_pose_free_static(Pose2::new(goal.x, goal.y, goal.theta + d))
+        })
+    }
+
     /// Checks the request: every number finite, tolerances and speed in
     /// range (the speed large enough that arrival times over the map's
     /// diagonal are finite), start and goal inside the map, the robot at the start free of
     /// static and moving obstacles at `start_time`, and at the goal free of
     /// the static map (moving obstacles are not checked at the goal, whose
-    /// arrival time is unknown before planning).
+    /// arrival time is unknown before planning). Under the default
+    /// [`FootprintRule::CellCentres`] start and goal are checked with the
+    /// footprint's circumscribed disc; under [`FootprintRule::CellSquares`]
+    /// the footprint itself is, at the start pose and at the goal at some
+    /// heading (the goal's, else every degree within its heading tolerance).
     ///
     /// # Errors
     /// [`PlanError::Param`] naming the field,
@@ -220,6 +242,19 @@ impl<'a> PlanRequest<'a> {
             )?;
         }
         let (s, g) = (self.start_point(), self.goal_point());
+        if self.world.footprint_rule() == FootprintRule::CellSquares {
+            self.world.check_start_pose(self.start, self.start_time)?;
+            self.world.check_goal_inside(g)?;
+            if !self.goal_fits_at_some_heading() {
+                return Err(PlanError::GoalInCollision {
+                    x: g.x,
+                    y: g.y,
+                    clearance: self.world.distance_field().clearance(g),
+                    robot_radius: self.world.robot_radius(),
+                });
+            }
+            return Ok(());
+        }
         self.world.check_start(s, self.start_time)?;
         self.world.check_goal_inside(g)?;
         if !self.world.is_free_static(g) {

@@ -6,7 +6,7 @@ use super::World;
 use super::shared::StaticMap;
 use crate::cost::{Costmap, InflationConfig, LETHAL_OBSTACLE, same_geometry};
 use crate::error::{GridError, non_negative};
-use crate::footprint::Footprint;
+use crate::footprint::{Footprint, FootprintRule};
 use crate::grid::OccupancyGrid;
 use crate::motion::MovingObstacle;
 
@@ -62,6 +62,7 @@ impl World {
             obstacles: Vec::new(),
             costmap: None,
             derived_costs: OnceLock::new(),
+            footprint_rule: FootprintRule::default(),
         }
     }
 
@@ -141,6 +142,23 @@ impl World {
         self.footprint = footprint;
         self.derived_costs = OnceLock::new();
         self
+    }
+
+    /// The same world judging footprint poses by `rule` (see
+    /// [`FootprintRule`]; the default is [`FootprintRule::CellCentres`]):
+    /// [`World::check_pose_static`], [`World::is_pose_free_static`],
+    /// [`World::is_pose_free_at`] and [`PlanRequest::validate`](crate::PlanRequest::validate)'s
+    /// start and goal checks follow it. The heading-free queries (the
+    /// inflated grid) do not change.
+    #[must_use]
+    pub fn with_footprint_rule(mut self, rule: FootprintRule) -> Self {
+        self.footprint_rule = rule;
+        self
+    }
+
+    /// The rule footprint poses are judged by.
+    pub fn footprint_rule(&self) -> FootprintRule {
+        self.footprint_rule
     }
 
     /// The same world with the cost layer `costmap`, which the cost-aware
