@@ -6,7 +6,8 @@
 //! with the cost penalty, Theta* median 50 ms.
 //!
 //! Pairs: from seed 7 on each map, free positions at least a quarter of the
-//! map's diagonal apart, kept when grid A* connects them (`PAIRS` per map).
+//! map's diagonal apart (of the free area's, on a map mostly unknown), kept
+//! when grid A* connects them (`PAIRS` per map).
 //! Before criterion runs, a summary prints per map and planner the median,
 //! 90th percentile and worst over the pairs of the per-pair median of three
 //! plans, with the median expansions; `DDMR_GRID_PAIRS_CSV=FILE` also writes
@@ -92,13 +93,33 @@ fn request(world: &World, (s, g): (Point, Point)) -> PlanRequest<'_> {
 fn pairs(world: &World) -> Vec<(Point, Point)> {
     let mut rng = ChaCha8Rng::seed_from_u64(SEED);
     let (lo, hi) = world.bounds();
-    let separation = (hi - lo).norm() / 4.0;
     let mut free = || {
         (0..10_000).find_map(|_| {
             let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
             world.is_free_static(p).then_some(p)
         })
     };
+    // A quarter of the map's diagonal, or of the free area's (the box of
+    // 200 free draws) when that is less than half the map's: a SLAM map
+    // is mostly unknown space round a small known area.
+    // (Drawn from a generator of their own, so the pairs' draws stay those
+    // of the seed.)
+    let mut other = ChaCha8Rng::seed_from_u64(SEED + 1);
+    let sample: Vec<Point> = (0..200_000)
+        .map(|_| Point::new(other.random_range(lo.x..hi.x), other.random_range(lo.y..hi.y)))
+        .filter(|&p| world.is_free_static(p))
+        .take(200)
+        .collect();
+    let (mut a, mut b) = (hi, lo);
+    for p in &sample {
+        (a.x, a.y, b.x, b.y) = (a.x.min(p.x), a.y.min(p.y), b.x.max(p.x), b.y.max(p.y));
+    }
+    let (map_diagonal, free_diagonal) = ((hi - lo).norm(), (b - a).norm());
+    let separation = if free_diagonal < map_diagonal / 2.0 {
+        free_diagonal
+    } else {
+        map_diagonal
+    } / 4.0;
     let mut out = Vec::new();
     for _ in 0..PAIRS * 50 {
         if out.len() == PAIRS {

@@ -2,9 +2,12 @@
 //! the world's inflated occupancy grid.
 //!
 //! - [`GridAStar`]: A* on the 8-connected cells (no corner cutting), with
-//!   the octile heuristic; shortest on that graph.
-//! - [`ThetaStar`]: any-angle Theta* (Nash et al. 2007): a successor takes
-//!   its grandparent as parent whenever the straight connection is free.
+//!   the octile heuristic; shortest on that graph. On a static map without
+//!   a cost penalty it is a jump-point search (Harabor and Grastien 2011),
+//!   which queues only the cells where a run must turn.
+//! - [`ThetaStar`]: any-angle Theta* (Nash et al. 2007) in its lazy form
+//!   (Nash, Koenig and Tovey 2010): a successor takes its grandparent as
+//!   parent, the straight connection checked when the successor is popped.
 //! - [`Sipp`]: Safe Interval Path Planning (Phillips and Likhachev 2011)
 //!   over `(cell, heading bin, safe interval)`: the earliest arrival among
 //!   plans that drive, turn in place and wait, so it waits for a moving
