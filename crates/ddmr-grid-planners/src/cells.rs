@@ -75,6 +75,7 @@ pub(super) fn plan_on_cells(
     let started = Instant::now();
     request.validate()?;
     let space = CellSpace::new(request, config, started)?;
+    space.check_disc_ends()?;
     if space.start_cell != space.goal_cell {
         return search(&space, started);
     }
@@ -175,6 +176,37 @@ impl<'a, 'w> CellSpace<'a, 'w> {
         })
     }
 
+    /// Whether the start and goal cells are free in the inflated grid: the
+    /// request's validation checks them so under the default footprint rule,
+    /// but under [`FootprintRule::CellSquares`](ddmr_occupancy_grid::FootprintRule::CellSquares)
+    /// it checks the footprint itself, which may fit where the circumscribed
+    /// disc these searches plan does not.
+    ///
+    /// # Errors
+    /// [`PlanError::StartInCollision`] or [`PlanError::GoalInCollision`].
+    fn check_disc_ends(&self) -> Result<(), PlanError> {
+        let world = self.world;
+        let (s, g) = (self.request.start_point(), self.request.goal_point());
+        if !self.is_free(self.start_cell) {
+            return Err(PlanError::StartInCollision {
+                x: s.x,
+                y: s.y,
+                t: self.request.start_time,
+                clearance: world.clearance_at(s, self.request.start_time),
+                robot_radius: world.robot_radius(),
+            });
+        }
+        if !self.is_free(self.goal_cell) {
+            return Err(PlanError::GoalInCollision {
+                x: g.x,
+                y: g.y,
+                clearance: world.distance_field().clearance(g),
+                robot_radius: world.robot_radius(),
+            });
+        }
+        Ok(())
+    }
+
     /// The search key of the cell at column `ix`, row `iy` (inside the map).
     #[inline]
     pub(super) fn key(&self, (ix, iy): Coords) -> Cell {
@@ -223,10 +255,28 @@ impl<'a, 'w> CellSpace<'a, 'w> {
         }
     }
 
+    /// Whether every step costs its length and nothing moves: a static map
+    /// without a cost penalty, where grid A* may prune symmetric paths
+    /// (jump-point search).
+    #[inline]
+    pub(super) fn uniform_static(&self) -> bool {
+        !self.moving && self.costs.is_none()
+    }
+
     /// Whether the search charges costs (a positive cost penalty).
     #[inline]
     pub(super) fn cost_aware(&self) -> bool {
         self.costs.is_some()
+    }
+
+    /// The octile distance from cell `c` to the goal cell, metres, inflated
+    /// by [`TIE_BREAK`]: grid A*'s (consistent) heuristic.
+    #[inline]
+    pub(super) fn octile_to_goal(&self, (ix, iy): Coords) -> f64 {
+        let goal = self.goal_cell;
+        let (dx, dy) = ((ix - goal.0).unsigned_abs(), (iy - goal.1).unsigned_abs());
+        let (lo, hi) = (f64::from(dx.min(dy)), f64::from(dx.max(dy)));
+        (hi + (std::f64::consts::SQRT_2 - 1.0) * lo) * self.resolution * TIE_BREAK
     }
 
     /// Cell side, metres.
