@@ -22,6 +22,7 @@
 //! | [`planners`] | `ddmr-planners` | every planner above behind one registry ([`planners()`](crate::planners::planners), [`find`](crate::planners::find)) |
 //! | [`scenarios`] | `ddmr-scenarios` | the JSON world format ([`Scenario`](crate::scenarios::Scenario)) and the DynaBARN-style generator ([`DynaBarn`](crate::scenarios::DynaBarn)) |
 //! | [`navigation`] | `ddmr-navigation` | the [`Navigator`](crate::navigation::Navigator): plan, follow, replan, intercept |
+//! | [`recording`] | `ddmr-recording` | a run as an MCAP file in Foxglove's schemas and as an animated HTML page ([`Recording`](crate::recording::Recording)) |
 //!
 //! Each module re-exports its crate as it is (not inlined), so its pages
 //! are the crate's own, where signatures read in the workspace's
@@ -99,6 +100,8 @@ pub use ddmr_params as params;
 pub use ddmr_pid_control as pid_control;
 #[doc(no_inline)]
 pub use ddmr_planners as planners;
+#[doc(no_inline)]
+pub use ddmr_recording as recording;
 #[doc(no_inline)]
 pub use ddmr_sampling_planners as sampling_planners;
 #[doc(no_inline)]

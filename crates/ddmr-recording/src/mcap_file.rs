@@ -1,0 +1,341 @@
+//! The MCAP writer: Foxglove's schemas in JSON, stamped in the run's clock.
+
+use std::collections::BTreeMap;
+use std::io::Cursor;
+use std::path::Path;
+
+use mcap::{Compression, WriteOptions, Writer};
+use serde_json::{Value, json};
+
+use ddmr_navigation::{ReplanReason, SafetyReason};
+use ddmr_occupancy_grid::Point;
+
+use crate::foxglove::{self as fx, nanos};
+use crate::recording::{Frame, obstacle_outline, write_atomically};
+use crate::{Recording, RecordingError};
+
+/// Every channel of a recording: topic, schema name, and what it holds.
+pub const CHANNELS: [(&str, &str, &str); 10] = [
+    (
+        "/map",
+        "foxglove.Grid",
+        "the static map (0 free, 100 occupied), once at the start",
+    ),
+    (
+        "/costmap",
+        "foxglove.Grid",
+        "the cost layer the cost-aware planners read (0..=254), once",
+    ),
+    (
+        "/footprint",
+        "foxglove.SceneUpdate",
+        "the robot's footprint in base_link (frame-locked), once",
+    ),
+    ("/tf", "foxglove.FrameTransform", "map -> base_link, every frame"),
+    (
+        "/obstacles",
+        "foxglove.SceneUpdate",
+        "the moving obstacles' outlines, every frame",
+    ),
+    (
+        "/predicted_obstacles",
+        "foxglove.SceneUpdate",
+        "where the plan in force predicted them, every frame",
+    ),
+    ("/plan", "foxglove.PosesInFrame", "each plan's path, when it is made"),
+    (
+        "/trajectory",
+        "foxglove.PosesInFrame",
+        "the driven path so far (every 0.5 s and the current pose), every second and at the end",
+    ),
+    (
+        "/scalars",
+        "ddmr.Scalars",
+        "speeds, clearance, gap, plan index, braking, every frame",
+    ),
+    (
+        "/events",
+        "ddmr.Event",
+        "replans (with their reasons), safety stops and the outcome",
+    ),
+];
+
+/// The topic of the planner trees, written with [`Recording::with_trees`].
+pub const TREE_TOPIC: &str = "/planner_tree";
+
+/// Seconds between two poses of `/trajectory`'s path.
+const TRAJECTORY_SPACING: f64 = 0.5;
+
+/// A short name of a replan reason, and its details.
+pub(crate) fn replan_reason(r: ReplanReason) -> (&'static str, Value) {
+    match r {
+        ReplanReason::Initial => ("initial", json!({})),
+        ReplanReason::Period => ("period", json!({})),
+        ReplanReason::PredictedCollision { at } => ("predicted collision", json!({ "at": at })),
+        ReplanReason::GoalMoved { distance } => ("goal moved", json!({ "distance": distance })),
+        ReplanReason::PathEnded => ("path ended", json!({})),
+        _ => ("other", json!({})),
+    }
+}
+
+/// A short name of a safety reason, and its details.
+pub(crate) fn safety_reason(r: SafetyReason) -> (&'static str, Value) {
+    match r {
+        SafetyReason::PredictedHit { at, obstacle } => ("predicted hit", json!({ "at": at, "obstacle": obstacle })),
+        SafetyReason::StaticMap { at } => ("static map", json!({ "at": at })),
+        _ => ("other", json!({})),
+    }
+}
+
+struct Out {
+    writer: Writer<Cursor<Vec<u8>>>,
+    channels: BTreeMap<&'static str, u16>,
+    sequence: u32,
+}
+
+impl Out {
+    fn put(&mut self, topic: &str, t: f64, message: &Value) -> Result<(), RecordingError> {
+        let id = self.channels[topic];
+        let data = serde_json::to_vec(message).map_err(|e| RecordingError::Mcap(e.to_string()))?;
+        self.sequence = self.sequence.wrapping_add(1);
+        let header = mcap::records::MessageHeader {
+            channel_id: id,
+            sequence: self.sequence,
+            log_time: nanos(t),
+            publish_time: nanos(t),
+        };
+        self.writer
+            .write_to_known_channel(&header, &data)
+            .map_err(|e| mcap_error(&e))?;
+        Ok(())
+    }
+}
+
+fn mcap_error(e: &mcap::McapError) -> RecordingError {
+    RecordingError::Mcap(e.to_string())
+}
+
+impl Recording<'_> {
+    /// The recording as an MCAP file in memory: the channels of
+    /// [`CHANNELS`] (and [`TREE_TOPIC`] with trees), JSON-encoded with
+    /// JSON Schemas named after Foxglove's types, LZ4-compressed chunks,
+    /// every message stamped (log and publish time) with its simulated
+    /// time in nanoseconds.
+    ///
+    /// # Errors
+    /// [`RecordingError::TooLarge`] past [`crate::MAX_FRAMES`] or
+    /// [`crate::MAX_TREE_EDGES`]; [`RecordingError::Mcap`] if the writer fails.
+    pub fn mcap_bytes(&self) -> Result<Vec<u8>, RecordingError> {
+        let frames = self.frames()?;
+        self.tree_edges()?;
+        let options = WriteOptions::new()
+            .compression(Some(Compression::Lz4))
+            .profile("")
+            .library(concat!("ddmr-recording ", env!("CARGO_PKG_VERSION")));
+        let mut writer = options.create(Cursor::new(Vec::new())).map_err(|e| mcap_error(&e))?;
+        let mut channels = BTreeMap::new();
+        let mut schemas = BTreeMap::new();
+        let topics = CHANNELS
+            .iter()
+            .map(|&(t, s, _)| (t, s))
+            .chain(self.trees.then_some((TREE_TOPIC, "foxglove.SceneUpdate")));
+        for (topic, schema) in topics {
+            let sid = match schemas.get(schema) {
+                Some(&id) => id,
+                None => {
+                    let id = writer
+                        .add_schema(schema, "jsonschema", &fx::schema(schema))
+                        .map_err(|e| mcap_error(&e))?;
+                    schemas.insert(schema, id);
+                    id
+                }
+            };
+            let cid = writer
+                .add_channel(sid, topic, "json", &BTreeMap::new())
+                .map_err(|e| mcap_error(&e))?;
+            channels.insert(topic, cid);
+        }
+        let mut out = Out {
+            writer,
+            channels,
+            sequence: 0,
+        };
+        self.write_static(&mut out, frames[0].t)?;
+        self.write_frames(&mut out, &frames)?;
+        self.write_events(&mut out)?;
+        out.writer.finish().map_err(|e| mcap_error(&e))?;
+        Ok(out.writer.into_inner().into_inner())
+    }
+
+    /// Writes [`Recording::mcap_bytes`] to `path` (through a temporary
+    /// file renamed into place: on failure nothing is left at `path`).
+    ///
+    /// # Errors
+    /// As [`Recording::mcap_bytes`], and [`RecordingError::Io`].
+    pub fn write_mcap(&self, path: impl AsRef<Path>) -> Result<(), RecordingError> {
+        write_atomically(path.as_ref(), &self.mcap_bytes()?)
+    }
+
+    fn write_static(&self, out: &mut Out, t0: f64) -> Result<(), RecordingError> {
+        let grid = self.world.grid();
+        let (w, h) = (grid.width(), grid.height());
+        let mut occupancy = Vec::with_capacity(w * h);
+        for iy in 0..h {
+            occupancy.extend((0..w).map(|ix| if grid.is_occupied_cell(ix, iy) { 100u8 } else { 0 }));
+        }
+        let res = grid.resolution();
+        out.put(
+            "/map",
+            t0,
+            &fx::grid(t0, grid.origin(), res, w, "occupancy", &occupancy),
+        )?;
+        drop(occupancy);
+        let costs = self.world.costmap();
+        let (cw, ch) = (costs.width(), costs.height());
+        let mut cells = Vec::with_capacity(cw * ch);
+        for iy in 0..ch {
+            cells.extend((0..cw).map(|ix| costs.cell_cost(ix, iy).unwrap_or(255)));
+        }
+        let cost = fx::grid(t0, costs.origin(), costs.resolution(), cw, "cost", &cells);
+        out.put("/costmap", t0, &cost)?;
+        let outline = self.world.footprint().outline(crate::recording::DISC_SEGMENTS);
+        let footprint = fx::entity(
+            t0,
+            "base_link",
+            "footprint",
+            true,
+            &[fx::line(1, &outline, 0.05, &fx::color(0.9, 0.0, 0.5, 1.0))],
+        );
+        out.put("/footprint", t0, &fx::scene_update(&[footprint]))
+    }
+
+    fn write_frames(&self, out: &mut Out, frames: &[Frame]) -> Result<(), RecordingError> {
+        let rec = self.record;
+        let predictions = self.predictions();
+        let every_second = (self.rate_hz.round() as usize).max(1);
+        let mut next_plan = 0usize;
+        for (k, f) in frames.iter().enumerate() {
+            let s = &rec.trajectory[f.sample];
+            while next_plan < rec.plans.len() && rec.plans[next_plan].t <= f.t + 1e-9 {
+                self.write_plan(out, next_plan)?;
+                next_plan += 1;
+            }
+            out.put(
+                "/tf",
+                f.t,
+                &fx::frame_transform(f.t, "map", "base_link", s.pose.x, s.pose.y, s.pose.theta),
+            )?;
+            let obstacles: Vec<Value> = self
+                .world
+                .obstacles()
+                .iter()
+                .enumerate()
+                .map(|(i, o)| obstacle_entity(f.t, &format!("obstacle/{i}"), &obstacle_outline(o, f.t), false))
+                .collect();
+            out.put("/obstacles", f.t, &fx::scene_update(&obstacles))?;
+            let predicted: Vec<Value> = f.plan.map_or_else(Vec::new, |p| {
+                predictions[p]
+                    .iter()
+                    .enumerate()
+                    .map(|(i, o)| obstacle_entity(f.t, &format!("predicted/{i}"), &obstacle_outline(o, f.t), true))
+                    .collect()
+            });
+            out.put("/predicted_obstacles", f.t, &fx::scene_update(&predicted))?;
+            let braking = rec
+                .safety_events
+                .iter()
+                .any(|e| e.t <= f.t + 1e-9 && e.until.is_none_or(|u| f.t < u));
+            let scalars = json!({
+                "t": f.t, "v": s.twist.v, "omega": s.twist.omega,
+                "clearance": finite_or_null(s.clearance), "gap": finite_or_null(s.clearance - rec.robot_radius),
+                "plan": f.plan, "braking": braking,
+            });
+            out.put("/scalars", f.t, &scalars)?;
+            if k % every_second == 0 || k + 1 == frames.len() {
+                out.put("/trajectory", f.t, &self.trajectory_so_far(f))?;
+            }
+        }
+        Ok(())
+    }
+
+    fn write_plan(&self, out: &mut Out, i: usize) -> Result<(), RecordingError> {
+        let p = &self.record.plans[i];
+        let path = fx::poses_in_frame(p.t, p.plan.path.poses().iter().map(|q| (q.x, q.y, q.theta)));
+        out.put("/plan", p.t, &path)?;
+        if self.trees {
+            let points: Vec<Point> = p.plan.stats.tree_edges.iter().flat_map(|&(a, b)| [a, b]).collect();
+            let tree = fx::entity(
+                p.t,
+                "map",
+                "tree",
+                false,
+                &[fx::line(2, &points, 0.02, &fx::color(0.5, 0.5, 0.5, 0.6))],
+            );
+            out.put(TREE_TOPIC, p.t, &fx::scene_update(&[tree]))?;
+        }
+        Ok(())
+    }
+
+    fn trajectory_so_far(&self, f: &Frame) -> Value {
+        let samples = &self.record.trajectory[..=f.sample];
+        let mut next = samples[0].t;
+        let mut poses = Vec::new();
+        for s in samples {
+            if s.t + 1e-9 >= next {
+                poses.push((s.pose.x, s.pose.y, s.pose.theta));
+                next = s.t + TRAJECTORY_SPACING;
+            }
+        }
+        let last = samples[samples.len() - 1].pose;
+        if poses.last() != Some(&(last.x, last.y, last.theta)) {
+            poses.push((last.x, last.y, last.theta));
+        }
+        fx::poses_in_frame(f.t, poses.into_iter())
+    }
+
+    fn write_events(&self, out: &mut Out) -> Result<(), RecordingError> {
+        let rec = self.record;
+        // Events go out in time order, after the frames of their instants.
+        let mut events: Vec<(f64, Value)> = Vec::new();
+        for (i, p) in rec.plans.iter().enumerate() {
+            let (reason, detail) = replan_reason(p.reason);
+            let kind = if i == 0 { "plan" } else { "replan" };
+            events.push((
+                p.t,
+                json!({ "t": p.t, "kind": kind, "reason": reason, "detail": detail }),
+            ));
+        }
+        for e in &rec.safety_events {
+            let (reason, mut detail) = safety_reason(e.reason);
+            detail["speed"] = json!(e.speed);
+            detail["until"] = json!(e.until);
+            events.push((
+                e.t,
+                json!({ "t": e.t, "kind": "safety", "reason": reason, "detail": detail }),
+            ));
+        }
+        let end = self.time_range().1;
+        events.push((
+            end,
+            json!({ "t": end, "kind": "outcome", "reason": rec.outcome.name(), "detail": {} }),
+        ));
+        events.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (t, e) in events {
+            out.put("/events", t.max(0.0), &e)?;
+        }
+        Ok(())
+    }
+}
+
+fn obstacle_entity(t: f64, id: &str, outline: &[Point], predicted: bool) -> Value {
+    let rgba = if predicted {
+        fx::color(1.0, 0.6, 0.0, 0.8)
+    } else {
+        fx::color(0.2, 0.2, 0.2, 1.0)
+    };
+    fx::entity(t, "map", id, false, &[fx::line(1, outline, 0.08, &rgba)])
+}
+
+fn finite_or_null(x: f64) -> Value {
+    if x.is_finite() { json!(x) } else { Value::Null }
+}
