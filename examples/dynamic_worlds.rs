@@ -4,12 +4,14 @@
 //!
 //! `cargo run --release --example dynamic_worlds -- [--quick] [--worlds N]
 //! [--seed S] [--out DIR] [--planners ID,ID] [--followers ID,ID]
-//! [--predictions ID,ID] [--write-worlds DIR] [FILE.json ...]`
+//! [--predictions ID,ID] [--write-worlds DIR] [--html] [--mcap] [FILE.json ...]`
 //!
 //! Writes `results.json` (the declared set-up and every run) and
 //! `REPORT.md` (the best pair per prediction against the targets, then a
 //! table per difficulty) to the output directory (default
 //! `target/dynamic_worlds`). `--quick` (CI): two worlds per difficulty.
+//! `--html` and `--mcap` write every run's animated HTML page and MCAP
+//! recording (Foxglove's schemas) to `OUT/runs/`.
 //! `--write-worlds DIR` also writes every generated world as a scenario
 //! file (the format of `ddmr::scenarios`), to rerun or edit. With files and
 //! `--worlds 0`, only the files run. Planner ids are the registry's
@@ -23,7 +25,9 @@ use std::time::Instant;
 
 use ddmr::rng::{ChaCha8Rng, SeedableRng};
 use ddmr::scenarios::DynaBarn;
-use ddmr_experiments::dynamic::{DynamicResults, DynamicSetup, report, run_dynamic, world_seed, worlds};
+use ddmr_experiments::dynamic::{
+    DynamicResults, DynamicSetup, Recordings, report, run_dynamic_recorded, world_seed, worlds,
+};
 use ddmr_experiments::progress::Progress;
 use ddmr_experiments::tracking::RunObserver;
 
@@ -31,6 +35,8 @@ struct Options {
     setup: DynamicSetup,
     out: PathBuf,
     write_worlds: Option<PathBuf>,
+    html: bool,
+    mcap: bool,
 }
 
 fn split(value: &std::ffi::OsStr) -> Vec<String> {
@@ -54,10 +60,13 @@ fn parse() -> Result<Options, String> {
     let mut predictions = None;
     let mut files = Vec::new();
     let mut write_worlds = None;
+    let (mut html, mut mcap) = (false, false);
     let err = |e: lexopt::Error| e.to_string();
     while let Some(arg) = parser.next().map_err(err)? {
         match arg {
             Long("quick") => quick = true,
+            Long("html") => html = true,
+            Long("mcap") => mcap = true,
             Long("worlds") => {
                 let v = parser.value().map_err(err)?.to_string_lossy().into_owned();
                 worlds_n = Some(
@@ -79,7 +88,7 @@ fn parse() -> Result<Options, String> {
             Long("write-worlds") => write_worlds = Some(PathBuf::from(parser.value().map_err(err)?)),
             Value(v) => files.push(PathBuf::from(v)),
             Long("help") | Short('h') => {
-                return Err("usage: dynamic_worlds [--quick] [--worlds N] [--seed S] [--out DIR] [--planners ID,ID] [--followers ID,ID] [--predictions ID,ID] [--write-worlds DIR] [FILE.json ...]".into());
+                return Err("usage: dynamic_worlds [--quick] [--worlds N] [--seed S] [--out DIR] [--planners ID,ID] [--followers ID,ID] [--predictions ID,ID] [--write-worlds DIR] [--html] [--mcap] [FILE.json ...]".into());
             }
             other => return Err(other.unexpected().to_string()),
         }
@@ -109,6 +118,8 @@ fn parse() -> Result<Options, String> {
         setup,
         out,
         write_worlds,
+        html,
+        mcap,
     })
 }
 
@@ -151,7 +162,12 @@ fn run() -> Result<(), String> {
         }
     }
     let progress = Observe(Progress::new("dynamic worlds", "runs"));
-    let runs = run_dynamic(&o.setup, &worlds, &progress).map_err(|e| e.to_string())?;
+    let recordings = Recordings {
+        dir: o.out.join("runs"),
+        html: o.html,
+        mcap: o.mcap,
+    };
+    let runs = run_dynamic_recorded(&o.setup, &worlds, &progress, Some(&recordings)).map_err(|e| e.to_string())?;
     progress.0.finish(runs.len());
     let results = DynamicResults { setup: o.setup, runs };
     let json = serde_json::to_string(&results).map_err(|e| e.to_string())?;

@@ -21,7 +21,10 @@ use ddmr_scenarios::{Difficulty, DynaBarn, Scenario};
 use crate::ExperimentError;
 use crate::tracking::RunObserver;
 
+mod recordings;
 pub mod report;
+
+pub use recordings::Recordings;
 
 /// What the navigator assumes about the obstacles' future, by name.
 #[derive(Debug, Clone, Copy)]
@@ -335,6 +338,20 @@ pub fn run_dynamic(
     worlds: &[DynamicWorld],
     observer: &dyn RunObserver,
 ) -> Result<Vec<DynamicRun>, ExperimentError> {
+    run_dynamic_recorded(setup, worlds, observer, None)
+}
+
+/// [`run_dynamic`], writing the [`Recordings`] of every run as it ends
+/// (the runs are the same with and without).
+///
+/// # Errors
+/// As [`run_dynamic`], and the recordings' errors.
+pub fn run_dynamic_recorded(
+    setup: &DynamicSetup,
+    worlds: &[DynamicWorld],
+    observer: &dyn RunObserver,
+    recordings: Option<&Recordings>,
+) -> Result<Vec<DynamicRun>, ExperimentError> {
     let mut jobs = Vec::new();
     for (wi, _) in worlds.iter().enumerate() {
         for p in &setup.planners {
@@ -369,11 +386,15 @@ pub fn run_dynamic(
                     .nav_config(s.time_limit())?
                     .with_plan_limits(setup.limits(entry.id)),
             )?;
+            let predicted = config.prediction();
             let mut nav = Navigator::new(s.world().clone(), robot, planner)?
                 .with_follower((follower.build)(&robot)?)
                 .with_config(config)?;
             let clock = Instant::now();
             let rec = nav.run(s.start(), s.goal())?;
+            if let Some(r) = recordings {
+                r.write(w, [entry.id, follower.id, prediction.id], predicted, &rec)?;
+            }
             let run = to_run(
                 w,
                 entry.id,

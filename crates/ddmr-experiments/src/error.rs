@@ -61,6 +61,9 @@ pub enum ExperimentError {
         /// What the JSON parser said.
         source: serde_json::Error,
     },
+    /// A run's recording could not be made or written.
+    #[error("recording: {0}")]
+    Recording(#[from] ddmr_recording::RecordingError),
     /// Shard results that do not merge into one run.
     #[error(transparent)]
     Merge(#[from] crate::shard::MergeError),

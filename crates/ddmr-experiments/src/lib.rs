@@ -17,6 +17,7 @@
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
+pub mod animated_runs;
 pub mod cli;
 pub mod continuous_tuning;
 pub mod dynamic;

@@ -8,7 +8,7 @@ use std::time::Instant;
 use ddmr_kinematics::{DiffDrive, Pose2};
 use ddmr_navigation::{NavConfig, NavigationRecord, Navigator};
 use ddmr_occupancy_grid::{
-    Goal, MovingObstacle, PaperScenario, PaperWorldConfig, Plan, PlanLimits, PlannerEntry, PlannerSettings,
+    Goal, MovingObstacle, PaperScenario, PaperWorldConfig, Plan, PlanLimits, Planner, PlannerEntry, PlannerSettings,
     paper_world_1, paper_world_2,
 };
 use rayon::prelude::*;
@@ -453,27 +453,64 @@ pub fn run_planning_shard(
 ) -> Result<Vec<PlanningRun>, ExperimentError> {
     let jobs = planning_jobs(setup, shard)?;
     let scenarios = [PlanningSetup::scenario(1)?, PlanningSetup::scenario(2)?];
-    let robot = DiffDrive::default().with_max_wheel_speed(setup.wheel_limit)?;
-    let config = NavConfig::default().with_time_limit(setup.time_limit)?;
     let total = jobs.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
     jobs.par_iter()
         .map(|&(w, g, entry, seed)| {
             let s = &scenarios[usize::from(w == 2)];
             let goal = &s.goals[g];
-            let planner = (entry.build)(&setup.settings(entry.id, w)?, seed)?;
-            let config = config.with_plan_limits(setup.limits(entry.id));
-            let mut nav = Navigator::new(s.world.clone(), robot, planner)?.with_config(config)?;
-            let g0 = goal.position_at(0.0);
-            let heading = libm::atan2(g0.y - s.start.y, g0.x - s.start.x);
+            let (mut nav, start) = navigator(setup, s, w, g, entry, seed)?;
             let clock = Instant::now();
-            let rec = nav.run(Pose2::new(s.start.x, s.start.y, heading), goal)?;
+            let rec = nav.run(start, goal)?;
             let run = to_run(w, g, goal, entry.id, seed, &rec, clock.elapsed().as_secs_f64());
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             observer.finished(d, total);
             Ok(run)
         })
         .collect()
+}
+
+/// The navigator of one planning job, world `w` of `scenario` toward goal
+/// `g` with planner `entry` seeded `seed`, and the robot's start pose (at
+/// rest, facing the goal's initial position).
+///
+/// # Errors
+/// [`ExperimentError`] if the planner or the navigator cannot be set up.
+pub fn navigator(
+    setup: &PlanningSetup,
+    scenario: &PaperScenario,
+    w: u8,
+    g: usize,
+    entry: &PlannerEntry,
+    seed: u64,
+) -> Result<(Navigator<Box<dyn Planner + Send>>, Pose2), ExperimentError> {
+    let robot = DiffDrive::default().with_max_wheel_speed(setup.wheel_limit)?;
+    let config = NavConfig::default()
+        .with_time_limit(setup.time_limit)?
+        .with_plan_limits(setup.limits(entry.id));
+    let planner = (entry.build)(&setup.settings(entry.id, w)?, seed)?;
+    let nav = Navigator::new(scenario.world.clone(), robot, planner)?.with_config(config)?;
+    let g0 = scenario.goals[g].position_at(0.0);
+    let heading = libm::atan2(g0.y - scenario.start.y, g0.x - scenario.start.x);
+    Ok((nav, Pose2::new(scenario.start.x, scenario.start.y, heading)))
+}
+
+/// Runs one planning job again (see [`navigator`]), for the animated
+/// views: the same record as the run in the results, apart from wall times
+/// (no planner here has a wall-time limit in this set-up).
+///
+/// # Errors
+/// As [`navigator`], and the navigator's errors.
+pub fn rerun(
+    setup: &PlanningSetup,
+    scenario: &PaperScenario,
+    w: u8,
+    g: usize,
+    entry: &PlannerEntry,
+    seed: u64,
+) -> Result<NavigationRecord, ExperimentError> {
+    let (mut nav, start) = navigator(setup, scenario, w, g, entry, seed)?;
+    Ok(nav.run(start, &scenario.goals[g])?)
 }
 
 /// The paper's Tables I and II: (path length m, computation time s) per goal

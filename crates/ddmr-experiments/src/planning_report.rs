@@ -29,7 +29,7 @@ fn paper_row(w: u8, g: usize, p: &str) -> Option<[f64; 2]> {
 
 /// The planners with runs, in [`all_planner_ids`] order, then any others
 /// the runs name (a results file from a newer registry).
-fn planners_in(runs: &[PlanningRun]) -> Vec<String> {
+pub(crate) fn planners_in(runs: &[PlanningRun]) -> Vec<String> {
     let mut ids: Vec<String> = all_planner_ids()
         .into_iter()
         .filter(|p| runs.iter().any(|r| r.planner == *p))
@@ -224,7 +224,7 @@ pub fn verdict(runs: &[PlanningRun]) -> String {
 pub fn world_figures(runs: &[PlanningRun], world: &WorldRecord) -> Result<Vec<Figure>, ExperimentError> {
     let w = world.world;
     let mut out = Vec::new();
-    let example_goal = if w == 1 { 0 } else { 4 }; // (95, 90) and (75, 80), as the paper's figures
+    let example_goal = example_goal(w);
     for p in planners_in(runs) {
         let Some(run) = runs
             .iter()
@@ -329,6 +329,12 @@ pub fn world_figures(runs: &[PlanningRun], world: &WorldRecord) -> Result<Vec<Fi
         out.push(Figure::new(format!("world{w}_{name}.svg"), fig.to_svg()?));
     }
     Ok(out)
+}
+
+/// The goal index of world `w`'s path figure (the paper's Figs. 3 and 5
+/// show (95, 90) in world 1 and (75, 80) in world 2).
+pub(crate) fn example_goal(w: u8) -> usize {
+    if w == 1 { 0 } else { 4 }
 }
 
 /// Position of a recorded motion at time `t` (stop at target; other

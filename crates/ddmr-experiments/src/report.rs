@@ -5,7 +5,7 @@ use std::path::Path;
 
 use crate::results::{Results, write_file};
 use crate::tracking::Trajectory;
-use crate::{ExperimentError, Figure, planning_report, setup_sweep, tracking_report};
+use crate::{ExperimentError, Figure, animated_runs, planning_report, setup_sweep, tracking_report};
 
 /// The whole REPORT.md for `results`: a deterministic function of the
 /// results (wall times included as recorded), so a test can recompute it
@@ -88,7 +88,8 @@ pub fn figures(results: &Results) -> Result<Vec<Figure>, ExperimentError> {
     Ok(out)
 }
 
-/// Writes REPORT.md, results.json and every SVG into `dir`.
+/// Writes REPORT.md, results.json, every SVG and the animated runs'
+/// HTML pages ([`animated_runs`]) into `dir`.
 ///
 /// # Errors
 /// [`ExperimentError::Io`] for a file that cannot be written, or the errors of [`render`] and [`figures`].
@@ -104,6 +105,9 @@ pub fn write_all(dir: &Path, results: &Results) -> Result<Vec<String>, Experimen
         let _ = writeln!(report, "![{0}]({0})", f.file);
         written.push(f.file.clone());
     }
+    let views = animated_runs::write_animated_runs(dir, results)?;
+    report.push_str(&animated_runs::section(&views));
+    written.extend(views.into_iter().map(|v| v.file));
     write_file(dir, "REPORT.md", &report)?;
     written.push("REPORT.md".to_string());
     Ok(written)

@@ -11,7 +11,7 @@
 //! | `DdmrError` | `Exception` | base of every ddmr error |
 //! | `InvalidInput` | `DdmrError`, `ValueError` | a parameter out of its domain, a request the planner rejects, a malformed array |
 //! | `MapFileError` | `InvalidInput` | a malformed ROS map (PGM or YAML) |
-//! | `MapIoError` | `DdmrError`, `OSError` | a map file that cannot be read or written |
+//! | `MapIoError` | `DdmrError`, `OSError` | a map, scenario or recording file that cannot be read or written |
 //! | `NoPathFound` | `DdmrError`, `RuntimeError` | a planner that stopped without a path (attributes `reason`, `iterations`, `nodes`, `wall_time`) |
 
 use std::fmt::Display;
@@ -77,7 +77,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         py,
         "MapIoError",
         &[&ddmr, &os_error],
-        "A map file that cannot be read or written. An OSError.",
+        "A map, scenario or recording file that cannot be read or written. An OSError.",
     )?;
     let no_path = make_class(
         py,
@@ -185,6 +185,15 @@ impl From<ddmr_scenarios::ScenarioError> for Error {
 }
 
 /// Errors that are always bad input.
+impl From<ddmr_recording::RecordingError> for Error {
+    fn from(e: ddmr_recording::RecordingError) -> Self {
+        match e {
+            ddmr_recording::RecordingError::Io { .. } => Self::MapIo(e.to_string()),
+            _ => invalid(e),
+        }
+    }
+}
+
 macro_rules! invalid_input {
     ($($t:ty),* $(,)?) => {$(
         impl From<$t> for Error {

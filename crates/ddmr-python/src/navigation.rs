@@ -2,6 +2,8 @@
 
 use ddmr_kinematics::DiffDrive;
 use ddmr_navigation::{NavConfig, NavigationRecord, Navigator, Prediction, SafetyReason, find_follower};
+use ddmr_occupancy_grid::{Goal, World};
+use ddmr_recording::Recording;
 use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -27,6 +29,19 @@ fn prediction(name: &str) -> Result<Prediction> {
 #[pyclass(name = "NavigationRecord", module = "ddmr", frozen)]
 pub(crate) struct PyNavigationRecord {
     inner: NavigationRecord,
+    /// The world, goal and prediction of the run, for the recordings.
+    world: World,
+    goal: Goal,
+    prediction: Prediction,
+}
+
+impl PyNavigationRecord {
+    fn recording(&self, trees: bool) -> Result<Recording<'_>> {
+        Ok(Recording::new(&self.world, &self.inner)?
+            .with_goal(&self.goal)
+            .with_prediction(self.prediction)
+            .with_trees(trees))
+    }
 }
 
 #[pymethods]
@@ -142,6 +157,29 @@ impl PyNavigationRecord {
         serde_json::to_string(&self.inner).map_err(|e| invalid(format!("cannot write the record: {e}")))
     }
 
+    /// Writes the run as an MCAP file (Foxglove's schemas, JSON encoding,
+    /// stamped in the run's clock; ``trees=True`` adds the planner trees),
+    /// through a temporary file renamed into place. Raises
+    /// :class:`InvalidInput` for a record without samples and
+    /// :class:`MapIoError` (an ``OSError``) for a path that cannot be written.
+    #[pyo3(signature = (path, *, trees = false))]
+    fn to_mcap(&self, py: Python<'_>, path: std::path::PathBuf, trees: bool) -> Result<()> {
+        let rec = self.recording(trees)?;
+        py.detach(|| rec.write_mcap(&path))?;
+        Ok(())
+    }
+
+    /// Writes the run as one self-contained animated HTML page (no
+    /// network: play/pause, speed, time slider, timeline of replans and
+    /// safety stops), through a temporary file renamed into place; errors
+    /// as :meth:`to_mcap`.
+    #[pyo3(signature = (path, *, trees = false))]
+    fn to_html(&self, py: Python<'_>, path: std::path::PathBuf, trees: bool) -> Result<()> {
+        let rec = self.recording(trees)?;
+        py.detach(|| rec.write_html(&path))?;
+        Ok(())
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "NavigationRecord(outcome={:?}, t_end={}, plans={}, safety_events={})",
@@ -191,9 +229,11 @@ pub(crate) fn navigate(
         let text: String = py.import("json")?.call_method1("dumps", (dict,))?.extract()?;
         cfg = serde_json::from_str(&text).map_err(|e| invalid(format!("config: {e}")))?;
     }
-    let cfg = cfg.with_prediction(self::prediction(prediction)?);
+    let predicted = self::prediction(prediction)?;
+    let cfg = cfg.with_prediction(predicted);
     let world = s.world().clone();
     let (start, goal) = (s.start(), s.goal().clone());
+    let (world_kept, goal_kept) = (world.clone(), goal.clone());
     let built = (entry.build)(&drive)?;
     let planner = &mut *planner.inner;
     let record = py.detach(move || -> Result<NavigationRecord> {
@@ -202,5 +242,10 @@ pub(crate) fn navigate(
             .with_config(cfg)?;
         Ok(nav.run(start, &goal)?)
     })?;
-    Ok(PyNavigationRecord { inner: record })
+    Ok(PyNavigationRecord {
+        inner: record,
+        world: world_kept,
+        goal: goal_kept,
+        prediction: predicted,
+    })
 }

@@ -220,6 +220,10 @@ class NavigationRecord:
     @property
     def min_gap(self) -> float: ...
     def to_json(self) -> str: ...
+    def to_mcap(self, path: Union[str, PathLike[str]], *, trees: bool = False) -> None:
+        """Writes the run as MCAP (Foxglove's schemas, JSON), through a temporary file."""
+    def to_html(self, path: Union[str, PathLike[str]], *, trees: bool = False) -> None:
+        """Writes the run as one self-contained animated HTML page, through a temporary file."""
 
 def navigate(
     scenario: Scenario,
