@@ -12,7 +12,7 @@ use ddmr_recording::Recording;
 use rayon::prelude::*;
 
 use crate::ExperimentError;
-use crate::planning::{PlanningRun, PlanningSetup, planner_entry, planner_label, rerun};
+use crate::planning::{PlanningRun, PlanningSetup, navigator, planner_entry, planner_label};
 use crate::planning_report::{example_goal, planners_in};
 use crate::results::Results;
 
@@ -68,8 +68,9 @@ pub fn write_animated_runs(dir: &Path, results: &Results) -> Result<Vec<Animated
             let entry = planner_entry(p).ok_or_else(|| ExperimentError::UnknownPlanner(p.clone()))?;
             let s = &scenarios[usize::from(*w == 2)];
             let g = example_goal(*w);
-            let rec = rerun(setup, s, *w, g, entry, 0)?;
             let goal = &s.goals[g];
+            let (mut nav, start) = navigator(setup, s, *w, g, entry, 0)?;
+            let rec = nav.run(start, goal)?;
             let g0 = goal.position_at(0.0);
             let title = format!("World {w}, goal ({}, {}): {} (seed 0)", g0.x, g0.y, planner_label(p));
             let file = format!("world{w}_run_{}.html", entry.slug());

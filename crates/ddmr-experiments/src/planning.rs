@@ -495,24 +495,6 @@ pub fn navigator(
     Ok((nav, Pose2::new(scenario.start.x, scenario.start.y, heading)))
 }
 
-/// Runs one planning job again (see [`navigator`]), for the animated
-/// views: the same record as the run in the results, apart from wall times
-/// (no planner here has a wall-time limit in this set-up).
-///
-/// # Errors
-/// As [`navigator`], and the navigator's errors.
-pub fn rerun(
-    setup: &PlanningSetup,
-    scenario: &PaperScenario,
-    w: u8,
-    g: usize,
-    entry: &PlannerEntry,
-    seed: u64,
-) -> Result<NavigationRecord, ExperimentError> {
-    let (mut nav, start) = navigator(setup, scenario, w, g, entry, seed)?;
-    Ok(nav.run(start, &scenario.goals[g])?)
-}
-
 /// The paper's Tables I and II: (path length m, computation time s) per goal
 /// and algorithm (RRT, BiRRT, HA*).
 pub mod paper {

@@ -222,7 +222,8 @@ def test_the_page_in_headless_chromium(run, tmp_path):
     text = page.read_text()
     data = json.loads(re.search(r'<script type="application/json" id="ddmr-data">(.*?)</script>', text, re.S).group(1))
     url = page.as_uri()
-    dom = chromium_run(binary, url + "#bench", "--dump-dom", "--virtual-time-budget=5000")
+    # #bench draws every frame once (any error on the way ends up in the status).
+    dom = chromium_run(binary, url + "#bench", "--dump-dom")
     assert dom.returncode == 0, dom.stderr[-2000:]
     status = re.search(r'<pre id="status">(.*?)</pre>', dom.stdout, re.S).group(1)
     assert status.startswith("ready: "), status
@@ -234,7 +235,7 @@ def test_the_page_in_headless_chromium(run, tmp_path):
     traj = rec.trajectory
     start, end = to_px(traj[0, 1], traj[0, 2]), to_px(traj[-1, 1], traj[-1, 2])
     goal = to_px(*s.goal_at(traj[-1, 0]))
-    assert np.hypot(end[0] - goal[0], end[1] - goal[1]) <= s.goal_tolerance() * scale + 1
+    assert np.hypot(end[0] - goal[0], end[1] - goal[1]) <= s.goal_tolerance * scale + 1
     assert np.hypot(end[0] - start[0], end[1] - start[1]) > 40, "start and goal far apart on screen"
     shots = {}
     for name, frag in (("first", "#t=0"), ("last", "#t=end")):
@@ -247,7 +248,8 @@ def test_the_page_in_headless_chromium(run, tmp_path):
         shots[name] = read_png(out.read_bytes())[:height, :width]
     near_start, total = robot_pixels(shots["first"], *start)
     assert near_start >= 20 and near_start >= 0.9 * total, (near_start, total)
-    assert robot_pixels(shots["first"], *goal)[0] == 0
-    near_goal, total = robot_pixels(shots["last"], *goal)
+    # The run ends with the robot within the goal's tolerance: it is drawn there.
+    assert robot_pixels(shots["first"], *end)[0] == 0
+    near_goal, total = robot_pixels(shots["last"], *end)
     assert near_goal >= 20 and near_goal >= 0.9 * total, (near_goal, total)
     assert robot_pixels(shots["last"], *start)[0] == 0
