@@ -48,6 +48,18 @@ fn run() -> (World, Goal, NavigationRecord) {
     (world, goal, record)
 }
 
+/// CPU seconds this thread has used (Linux's /proc; 0 elsewhere): under a
+/// loaded machine wall times overstate the cost, CPU time does not.
+fn thread_cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/thread-self/stat") else {
+        return 0.0;
+    };
+    // Fields after the command's closing parenthesis; utime and stime are the 12th and 13th.
+    let rest = stat.rsplit(')').next().unwrap_or("");
+    let f: Vec<f64> = rest.split_whitespace().map(|x| x.parse().unwrap_or(0.0)).collect();
+    f.get(11).zip(f.get(12)).map_or(0.0, |(u, s)| (u + s) / 100.0)
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -58,8 +70,10 @@ fn summary() {
     let rec = Recording::new(&world, &record).expect("a recording").with_goal(&goal);
     let mcap = rec.mcap_bytes().expect("an MCAP");
     let html = rec.html().expect("a page");
+    // (median wall ms, mean CPU ms) of 11 writes.
     let time = |f: &dyn Fn()| {
-        median(
+        let cpu = thread_cpu_seconds();
+        let wall = median(
             (0..11)
                 .map(|_| {
                     let c = Instant::now();
@@ -67,12 +81,14 @@ fn summary() {
                     c.elapsed().as_secs_f64() * 1e3
                 })
                 .collect(),
-        )
+        );
+        (wall, (thread_cpu_seconds() - cpu) * 1e3 / 11.0)
     };
-    let mcap_ms = time(&|| drop(black_box(rec.mcap_bytes())));
-    let html_ms = time(&|| drop(black_box(rec.html())));
+    let (mcap_ms, mcap_cpu) = time(&|| drop(black_box(rec.mcap_bytes())));
+    let (html_ms, html_cpu) = time(&|| drop(black_box(rec.html())));
     println!(
-        "recording of a 100 s run at 20 Hz: MCAP {:.2} MB in {mcap_ms:.1} ms (median of 11), HTML {:.2} MB in {html_ms:.1} ms",
+        "recording of a 100 s run at 20 Hz: MCAP {:.2} MB in {mcap_ms:.1} ms wall (median of 11; {mcap_cpu:.1} ms of CPU), \
+         HTML {:.2} MB in {html_ms:.1} ms wall ({html_cpu:.1} ms of CPU)",
         mcap.len() as f64 / 1e6,
         html.len() as f64 / 1e6
     );

@@ -2,14 +2,25 @@
 //! JSON Schemas (each names the type, Foxglove's key for its panels, and
 //! lists the fields this crate writes).
 
+use serde::Serialize;
 use serde_json::{Value, json};
 
 use ddmr_occupancy_grid::Point;
 
+/// `foxglove.Time`.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub(crate) struct Time {
+    sec: u64,
+    nsec: u64,
+}
+
 /// `foxglove.Time` of `t` seconds (`t >= 0`, checked by the caller).
-pub(crate) fn time(t: f64) -> Value {
+pub(crate) fn time(t: f64) -> Time {
     let ns = nanos(t);
-    json!({ "sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000 })
+    Time {
+        sec: ns / 1_000_000_000,
+        nsec: ns % 1_000_000_000,
+    }
 }
 
 /// `t` seconds as whole nanoseconds (rounded; `t >= 0`).
@@ -17,72 +28,220 @@ pub(crate) fn nanos(t: f64) -> u64 {
     (t * 1e9).round() as u64
 }
 
+/// `foxglove.Vector3` (and `foxglove.Point3`).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub(crate) struct Vector3 {
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+/// `foxglove.Quaternion`.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub(crate) struct Quaternion {
+    x: f64,
+    y: f64,
+    z: f64,
+    w: f64,
+}
+
+/// `foxglove.Pose`.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub(crate) struct Pose {
+    position: Vector3,
+    orientation: Quaternion,
+}
+
 /// `foxglove.Pose` in the plane: at `(x, y)`, turned by `theta` about z.
-pub(crate) fn pose(x: f64, y: f64, theta: f64) -> Value {
+pub(crate) fn pose(x: f64, y: f64, theta: f64) -> Pose {
     let (s, c) = libm::sincos(theta / 2.0);
-    json!({
-        "position": { "x": x, "y": y, "z": 0.0 },
-        "orientation": { "x": 0.0, "y": 0.0, "z": s, "w": c },
-    })
+    Pose {
+        position: Vector3 { x, y, z: 0.0 },
+        orientation: Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: s,
+            w: c,
+        },
+    }
+}
+
+/// `foxglove.Color`, components in [0, 1].
+#[derive(Debug, Clone, Copy, Serialize)]
+pub(crate) struct Color {
+    r: f64,
+    g: f64,
+    b: f64,
+    a: f64,
 }
 
 /// `foxglove.Color` from components in [0, 1].
-pub(crate) fn color(r: f64, g: f64, b: f64, a: f64) -> Value {
-    json!({ "r": r, "g": g, "b": b, "a": a })
+pub(crate) fn color(r: f64, g: f64, b: f64, a: f64) -> Color {
+    Color { r, g, b, a }
+}
+
+/// An empty JSON array (the fields this crate leaves empty).
+type Empty = [(); 0];
+
+/// `foxglove.LinePrimitive`.
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct Line {
+    #[serde(rename = "type")]
+    kind: u8,
+    pose: Pose,
+    thickness: f64,
+    scale_invariant: bool,
+    points: Vec<Vector3>,
+    color: Color,
+    colors: Empty,
+    indices: Empty,
 }
 
 /// A `foxglove.LinePrimitive` through `points` (type 0 line strip, 1 line
 /// loop, 2 line list) in its entity's frame.
-pub(crate) fn line(kind: u8, points: &[Point], thickness: f64, rgba: &Value) -> Value {
-    let pts: Vec<Value> = points.iter().map(|p| json!({ "x": p.x, "y": p.y, "z": 0.0 })).collect();
-    json!({
-        "type": kind,
-        "pose": pose(0.0, 0.0, 0.0),
-        "thickness": thickness,
-        "scale_invariant": false,
-        "points": pts,
-        "color": rgba,
-        "colors": [],
-        "indices": [],
-    })
+pub(crate) fn line(kind: u8, points: &[Point], thickness: f64, color: Color) -> Line {
+    Line {
+        kind,
+        pose: pose(0.0, 0.0, 0.0),
+        thickness,
+        scale_invariant: false,
+        points: points.iter().map(|p| Vector3 { x: p.x, y: p.y, z: 0.0 }).collect(),
+        color,
+        colors: [],
+        indices: [],
+    }
 }
 
-/// A `foxglove.SceneEntity` made of `lines` only.
-pub(crate) fn entity(t: f64, frame_id: &str, id: &str, frame_locked: bool, lines: &[Value]) -> Value {
-    json!({
-        "timestamp": time(t),
-        "frame_id": frame_id,
-        "id": id,
-        "lifetime": { "sec": 0, "nsec": 0 },
-        "frame_locked": frame_locked,
-        "metadata": [],
-        "arrows": [], "cubes": [], "spheres": [], "cylinders": [],
-        "lines": lines,
-        "triangles": [], "texts": [], "models": [],
-    })
+/// `foxglove.CylinderPrimitive`.
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct Cylinder {
+    pose: Pose,
+    size: Vector3,
+    bottom_scale: f64,
+    top_scale: f64,
+    color: Color,
+}
+
+/// A flat upright cylinder (a disc 0.1 m tall) of `diameter` at `(x, y)`.
+pub(crate) fn disc(x: f64, y: f64, diameter: f64, color: Color) -> Cylinder {
+    Cylinder {
+        pose: pose(x, y, 0.0),
+        size: Vector3 {
+            x: diameter,
+            y: diameter,
+            z: 0.1,
+        },
+        bottom_scale: 1.0,
+        top_scale: 1.0,
+        color,
+    }
+}
+
+/// `foxglove.SceneEntity`, made of lines and cylinders.
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct Entity<'a> {
+    timestamp: Time,
+    frame_id: &'a str,
+    id: &'a str,
+    lifetime: Time,
+    frame_locked: bool,
+    metadata: Empty,
+    arrows: Empty,
+    cubes: Empty,
+    spheres: Empty,
+    cylinders: Vec<Cylinder>,
+    lines: Vec<Line>,
+    triangles: Empty,
+    texts: Empty,
+    models: Empty,
+}
+
+/// A `foxglove.SceneEntity` of `lines` and `cylinders` (lifetime 0: until replaced).
+pub(crate) fn entity<'a>(
+    t: f64,
+    frame_id: &'a str,
+    id: &'a str,
+    frame_locked: bool,
+    lines: Vec<Line>,
+    cylinders: Vec<Cylinder>,
+) -> Entity<'a> {
+    Entity {
+        timestamp: time(t),
+        frame_id,
+        id,
+        lifetime: time(0.0),
+        frame_locked,
+        metadata: [],
+        arrows: [],
+        cubes: [],
+        spheres: [],
+        cylinders,
+        lines,
+        triangles: [],
+        texts: [],
+        models: [],
+    }
+}
+
+/// `foxglove.SceneUpdate`.
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct SceneUpdate<'a> {
+    deletions: Empty,
+    entities: Vec<Entity<'a>>,
 }
 
 /// A `foxglove.SceneUpdate` replacing the entities of the same ids.
-pub(crate) fn scene_update(entities: &[Value]) -> Value {
-    json!({ "deletions": [], "entities": entities })
+pub(crate) fn scene_update(entities: Vec<Entity<'_>>) -> SceneUpdate<'_> {
+    SceneUpdate {
+        deletions: [],
+        entities,
+    }
+}
+
+/// `foxglove.PosesInFrame`.
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct PosesInFrame {
+    timestamp: Time,
+    frame_id: &'static str,
+    poses: Vec<Pose>,
 }
 
 /// A `foxglove.PosesInFrame` of `(x, y, theta)` poses in frame `map`.
-pub(crate) fn poses_in_frame(t: f64, poses: impl Iterator<Item = (f64, f64, f64)>) -> Value {
-    let poses: Vec<Value> = poses.map(|(x, y, th)| pose(x, y, th)).collect();
-    json!({ "timestamp": time(t), "frame_id": "map", "poses": poses })
+pub(crate) fn poses_in_frame(t: f64, poses: impl Iterator<Item = (f64, f64, f64)>) -> PosesInFrame {
+    PosesInFrame {
+        timestamp: time(t),
+        frame_id: "map",
+        poses: poses.map(|(x, y, th)| pose(x, y, th)).collect(),
+    }
+}
+
+/// `foxglove.FrameTransform`.
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct FrameTransform {
+    timestamp: Time,
+    parent_frame_id: &'static str,
+    child_frame_id: &'static str,
+    translation: Vector3,
+    rotation: Quaternion,
 }
 
 /// A `foxglove.FrameTransform` of `child` in `parent`.
-pub(crate) fn frame_transform(t: f64, parent: &str, child: &str, x: f64, y: f64, theta: f64) -> Value {
+pub(crate) fn frame_transform(
+    t: f64,
+    parent: &'static str,
+    child: &'static str,
+    x: f64,
+    y: f64,
+    theta: f64,
+) -> FrameTransform {
     let p = pose(x, y, theta);
-    json!({
-        "timestamp": time(t),
-        "parent_frame_id": parent,
-        "child_frame_id": child,
-        "translation": p["position"],
-        "rotation": p["orientation"],
-    })
+    FrameTransform {
+        timestamp: time(t),
+        parent_frame_id: parent,
+        child_frame_id: child,
+        translation: p.position,
+        rotation: p.orientation,
+    }
 }
 
 /// A one-field `foxglove.Grid` of bytes (`field`, type 1: UINT8), row by
@@ -252,14 +411,17 @@ mod tests {
 
     #[test]
     fn times_split_into_seconds_and_nanoseconds() {
-        assert_eq!(time(12.25), json!({ "sec": 12, "nsec": 250_000_000 }));
+        assert_eq!(
+            serde_json::to_value(time(12.25)).unwrap(),
+            json!({ "sec": 12, "nsec": 250_000_000 })
+        );
         assert_eq!(nanos(0.0), 0);
         assert_eq!(nanos(1.0e-9), 1);
     }
 
     #[test]
     fn a_pose_turns_by_half_angles() {
-        let p = pose(1.0, 2.0, std::f64::consts::PI);
+        let p = serde_json::to_value(pose(1.0, 2.0, std::f64::consts::PI)).unwrap();
         assert!((p["orientation"]["z"].as_f64().unwrap() - 1.0).abs() < 1e-15);
         assert!(p["orientation"]["w"].as_f64().unwrap().abs() < 1e-15);
     }

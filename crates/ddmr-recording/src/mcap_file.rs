@@ -8,7 +8,7 @@ use mcap::{Compression, WriteOptions, Writer};
 use serde_json::{Value, json};
 
 use ddmr_navigation::{ReplanReason, SafetyReason};
-use ddmr_occupancy_grid::Point;
+use ddmr_occupancy_grid::{MovingObstacle, Point};
 
 use crate::foxglove::{self as fx, nanos};
 use crate::recording::{Frame, obstacle_outline, write_atomically};
@@ -91,12 +91,15 @@ struct Out {
     writer: Writer<Cursor<Vec<u8>>>,
     channels: BTreeMap<&'static str, u16>,
     sequence: u32,
+    buffer: Vec<u8>,
 }
 
 impl Out {
-    fn put(&mut self, topic: &str, t: f64, message: &Value) -> Result<(), RecordingError> {
+    fn put(&mut self, topic: &str, t: f64, message: &impl serde::Serialize) -> Result<(), RecordingError> {
         let id = self.channels[topic];
-        let data = serde_json::to_vec(message).map_err(|e| RecordingError::Mcap(e.to_string()))?;
+        self.buffer.clear();
+        serde_json::to_writer(&mut self.buffer, message).map_err(|e| RecordingError::Mcap(e.to_string()))?;
+        let data = &self.buffer;
         self.sequence = self.sequence.wrapping_add(1);
         let header = mcap::records::MessageHeader {
             channel_id: id,
@@ -105,7 +108,7 @@ impl Out {
             publish_time: nanos(t),
         };
         self.writer
-            .write_to_known_channel(&header, &data)
+            .write_to_known_channel(&header, data)
             .map_err(|e| mcap_error(&e))?;
         Ok(())
     }
@@ -159,6 +162,7 @@ impl Recording<'_> {
             writer,
             channels,
             sequence: 0,
+            buffer: Vec::new(),
         };
         self.write_static(&mut out, frames[0].t)?;
         self.write_frames(&mut out, &frames)?;
@@ -204,9 +208,10 @@ impl Recording<'_> {
             "base_link",
             "footprint",
             true,
-            &[fx::line(1, &outline, 0.05, &fx::color(0.9, 0.0, 0.5, 1.0))],
+            vec![fx::line(1, &outline, 0.05, fx::color(0.9, 0.0, 0.5, 1.0))],
+            Vec::new(),
         );
-        out.put("/footprint", t0, &fx::scene_update(&[footprint]))
+        out.put("/footprint", t0, &fx::scene_update(vec![footprint]))
     }
 
     fn write_frames(&self, out: &mut Out, frames: &[Frame]) -> Result<(), RecordingError> {
@@ -225,31 +230,42 @@ impl Recording<'_> {
                 f.t,
                 &fx::frame_transform(f.t, "map", "base_link", s.pose.x, s.pose.y, s.pose.theta),
             )?;
-            let obstacles: Vec<Value> = self
+            let ids: Vec<String> = (0..self.world.obstacles().len())
+                .map(|i| format!("obstacle/{i}"))
+                .collect();
+            let obstacles = self
                 .world
                 .obstacles()
                 .iter()
                 .enumerate()
-                .map(|(i, o)| obstacle_entity(f.t, &format!("obstacle/{i}"), &obstacle_outline(o, f.t), false))
+                .map(|(i, o)| obstacle_entity(f.t, &ids[i], o, false))
                 .collect();
-            out.put("/obstacles", f.t, &fx::scene_update(&obstacles))?;
-            let predicted: Vec<Value> = f.plan.map_or_else(Vec::new, |p| {
+            out.put("/obstacles", f.t, &fx::scene_update(obstacles))?;
+            let pids: Vec<String> = (0..self.world.obstacles().len())
+                .map(|i| format!("predicted/{i}"))
+                .collect();
+            let predicted = f.plan.map_or_else(Vec::new, |p| {
                 predictions[p]
                     .iter()
                     .enumerate()
-                    .map(|(i, o)| obstacle_entity(f.t, &format!("predicted/{i}"), &obstacle_outline(o, f.t), true))
+                    .map(|(i, o)| obstacle_entity(f.t, pids.get(i).map_or("predicted", String::as_str), o, true))
                     .collect()
             });
-            out.put("/predicted_obstacles", f.t, &fx::scene_update(&predicted))?;
+            out.put("/predicted_obstacles", f.t, &fx::scene_update(predicted))?;
             let braking = rec
                 .safety_events
                 .iter()
                 .any(|e| e.t <= f.t + 1e-9 && e.until.is_none_or(|u| f.t < u));
-            let scalars = json!({
-                "t": f.t, "v": s.twist.v, "omega": s.twist.omega,
-                "clearance": finite_or_null(s.clearance), "gap": finite_or_null(s.clearance - rec.robot_radius),
-                "plan": f.plan, "braking": braking,
-            });
+            let finite = |x: f64| x.is_finite().then_some(x);
+            let scalars = Scalars {
+                t: f.t,
+                v: s.twist.v,
+                omega: s.twist.omega,
+                clearance: finite(s.clearance),
+                gap: finite(s.clearance - rec.robot_radius),
+                plan: f.plan,
+                braking,
+            };
             out.put("/scalars", f.t, &scalars)?;
             if k % every_second == 0 || k + 1 == frames.len() {
                 out.put("/trajectory", f.t, &self.trajectory_so_far(f))?;
@@ -269,14 +285,15 @@ impl Recording<'_> {
                 "map",
                 "tree",
                 false,
-                &[fx::line(2, &points, 0.02, &fx::color(0.5, 0.5, 0.5, 0.6))],
+                vec![fx::line(2, &points, 0.02, fx::color(0.5, 0.5, 0.5, 0.6))],
+                Vec::new(),
             );
-            out.put(TREE_TOPIC, p.t, &fx::scene_update(&[tree]))?;
+            out.put(TREE_TOPIC, p.t, &fx::scene_update(vec![tree]))?;
         }
         Ok(())
     }
 
-    fn trajectory_so_far(&self, f: &Frame) -> Value {
+    fn trajectory_so_far(&self, f: &Frame) -> fx::PosesInFrame {
         let samples = &self.record.trajectory[..=f.sample];
         let mut next = samples[0].t;
         let mut poses = Vec::new();
@@ -327,15 +344,38 @@ impl Recording<'_> {
     }
 }
 
-fn obstacle_entity(t: f64, id: &str, outline: &[Point], predicted: bool) -> Value {
+/// An obstacle at time `t`: a disc as a flat `foxglove.CylinderPrimitive`
+/// (its diameter grown by its growth), any other shape as its outline.
+fn obstacle_entity<'a>(t: f64, id: &'a str, o: &MovingObstacle, predicted: bool) -> fx::Entity<'a> {
     let rgba = if predicted {
         fx::color(1.0, 0.6, 0.0, 0.8)
     } else {
         fx::color(0.2, 0.2, 0.2, 1.0)
     };
-    fx::entity(t, "map", id, false, &[fx::line(1, outline, 0.08, &rgba)])
+    if o.shape().kind_name() != "disc" {
+        return fx::entity(
+            t,
+            "map",
+            id,
+            false,
+            vec![fx::line(1, &obstacle_outline(o, t), 0.08, rgba)],
+            Vec::new(),
+        );
+    }
+    let p = o.position_at(t);
+    let grow = o.growth_at(t);
+    let d = 2.0 * (o.bounding_radius() + if grow.is_finite() { grow } else { 0.0 });
+    fx::entity(t, "map", id, false, Vec::new(), vec![fx::disc(p.x, p.y, d, rgba)])
 }
 
-fn finite_or_null(x: f64) -> Value {
-    if x.is_finite() { json!(x) } else { Value::Null }
+/// One frame's message on `/scalars` (`null` for an infinite clearance).
+#[derive(serde::Serialize)]
+struct Scalars {
+    t: f64,
+    v: f64,
+    omega: f64,
+    clearance: Option<f64>,
+    gap: Option<f64>,
+    plan: Option<usize>,
+    braking: bool,
 }

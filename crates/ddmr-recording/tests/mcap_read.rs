@@ -149,31 +149,31 @@ fn decoded_values_match_the_world_and_the_record() {
             (theta - s.pose.theta + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
         assert!(d.abs() < 1e-9, "{theta} vs {}", s.pose.theta);
     }
-    // The disc: its outline's centroid is where its motion (straight down
-    // from (10, 9) at 0.25 m/s) puts it; every vertex 1 m from there.
+    // The disc, a flat cylinder 2 m across where its motion (straight down
+    // from (10, 9) at 0.25 m/s) puts it.
     for (t, m) in &r.topics["/obstacles"].2 {
         let tsec = *t as f64 * 1e-9;
         let y_expected = (9.0 - 0.25 * tsec).max(0.0);
-        let pts = m["entities"][0]["lines"][0]["points"].as_array().unwrap();
-        assert_eq!(m["entities"][0]["lines"][0]["type"], 1);
-        for p in pts {
-            let (x, y) = (p["x"].as_f64().unwrap(), p["y"].as_f64().unwrap());
-            assert!(
-                (libm::hypot(x - 10.0, y - y_expected) - 1.0).abs() < 1e-6,
-                "t = {tsec}: ({x}, {y})"
-            );
-        }
+        let c = &m["entities"][0]["cylinders"][0];
+        assert_eq!(m["entities"][0]["id"], "obstacle/0");
+        assert!((c["pose"]["position"]["x"].as_f64().unwrap() - 10.0).abs() < 1e-9);
+        assert!(
+            (c["pose"]["position"]["y"].as_f64().unwrap() - y_expected).abs() < 1e-9,
+            "t = {tsec}"
+        );
+        assert_eq!(c["size"]["x"], 2.0);
+        assert_eq!(c["size"]["y"], 2.0);
     }
     // Constant-velocity prediction of a constant-velocity disc: the
-    // predicted outline is the true one while the disc moves.
+    // predicted disc is the true one while the disc moves.
     for ((_, a), (_, b)) in r.topics["/obstacles"]
         .2
         .iter()
         .zip(&r.topics["/predicted_obstacles"].2)
         .take(50)
     {
-        let pa = &a["entities"][0]["lines"][0]["points"][0];
-        let pb = &b["entities"][0]["lines"][0]["points"][0];
+        let pa = &a["entities"][0]["cylinders"][0]["pose"]["position"];
+        let pb = &b["entities"][0]["cylinders"][0]["pose"]["position"];
         assert!((pa["y"].as_f64().unwrap() - pb["y"].as_f64().unwrap()).abs() < 1e-9);
     }
     // The map decodes to the grid, row 0 at the origin.
