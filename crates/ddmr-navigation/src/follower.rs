@@ -4,16 +4,46 @@
 use core::f64::consts::PI;
 
 use ddmr_kinematics::{DiffDrive, Pose2, Twist};
-use ddmr_occupancy_grid::Direction;
+use ddmr_occupancy_grid::{Direction, MovingObstacle, Point, World};
 use ddmr_pid_control::{AntiWindup, Controller, TrackingController, TrackingGains};
 
 use crate::error::{NavError, non_negative, positive};
 use crate::tracked::TrackedPath;
 
+/// What the navigator knows at one step, for a follower that looks beyond
+/// the plan ([`Follower::command_with`]).
+#[derive(Debug, Clone, Copy)]
+pub struct FollowContext<'a> {
+    /// The plan being followed.
+    pub path: &'a TrackedPath,
+    /// The robot's pose.
+    pub pose: &'a Pose2,
+    /// The twist applied during the previous step (zero at the start).
+    pub twist: Twist,
+    /// Simulated time, seconds.
+    pub t: f64,
+    /// The simulation step, seconds.
+    pub dt: f64,
+    /// The static map with the true robot radius and no moving obstacle:
+    /// its distance field ([`World::distance_field`]) and cost layer
+    /// ([`World::costmap`]).
+    pub map: &'a World,
+    /// The moving obstacles as the navigator predicts them from `t` (its
+    /// planning prediction, [`NavConfig::prediction`](crate::NavConfig::prediction)), to be queried at
+    /// times `>= t`; empty unless the follower asks for them
+    /// ([`Follower::sees_obstacles`]).
+    pub obstacles: &'a [MovingObstacle],
+    /// Where the navigator predicts the goal now.
+    pub goal: Point,
+}
+
 /// Turns the current plan and the robot's pose into a body twist, once per
 /// simulation step.
 ///
-/// One required method. The navigator calls [`Follower::reset`] at the
+/// One required method, [`Follower::command`]; the navigator calls
+/// [`Follower::command_with`], which by default calls it with the
+/// context's plan, pose and times, so a follower that only needs those
+/// implements `command` alone. The navigator calls [`Follower::reset`] at the
 /// start of every run and [`Follower::new_path`] after every successful
 /// plan (the default implementations do nothing). The navigator applies
 /// the drive's wheel limit to the returned twist and replaces non-finite
@@ -21,6 +51,20 @@ use crate::tracked::TrackedPath;
 pub trait Follower {
     /// The twist to apply from time `t` for `dt` seconds.
     fn command(&mut self, path: &TrackedPath, pose: &Pose2, t: f64, dt: f64) -> Twist;
+
+    /// The twist to apply from `ctx.t` for `ctx.dt` seconds, seeing what
+    /// the navigator knows (the map, the predicted obstacles, the goal).
+    /// By default [`Follower::command`] of the context's plan, pose and times.
+    fn command_with(&mut self, ctx: &FollowContext<'_>) -> Twist {
+        self.command(ctx.path, ctx.pose, ctx.t, ctx.dt)
+    }
+
+    /// Whether [`Follower::command_with`] reads the predicted moving
+    /// obstacles (default false: the navigator then passes none and skips
+    /// predicting them every step).
+    fn sees_obstacles(&self) -> bool {
+        false
+    }
 
     /// A new plan replaces the current one at time `t`.
     fn new_path(&mut self, path: &TrackedPath, pose: &Pose2, t: f64) {
@@ -39,6 +83,12 @@ pub trait Follower {
 impl<F: Follower + ?Sized> Follower for Box<F> {
     fn command(&mut self, path: &TrackedPath, pose: &Pose2, t: f64, dt: f64) -> Twist {
         (**self).command(path, pose, t, dt)
+    }
+    fn command_with(&mut self, ctx: &FollowContext<'_>) -> Twist {
+        (**self).command_with(ctx)
+    }
+    fn sees_obstacles(&self) -> bool {
+        (**self).sees_obstacles()
     }
     fn new_path(&mut self, path: &TrackedPath, pose: &Pose2, t: f64) {
         (**self).new_path(path, pose, t);

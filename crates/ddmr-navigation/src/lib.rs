@@ -97,6 +97,7 @@ pub struct ReadmeDoctests;
 mod config;
 mod error;
 mod follower;
+mod mppi;
 mod navigator;
 mod observe;
 mod predict;
@@ -106,7 +107,12 @@ mod tracked;
 
 pub use config::{NavConfig, Prediction};
 pub use error::NavError;
-pub use follower::{Follower, PurePursuit, ReferenceFollower};
+pub use follower::{FollowContext, Follower, PurePursuit, ReferenceFollower};
+pub use mppi::{
+    ConstraintCritic, CostCritic, Critic, CriticData, GoalAngleCritic, GoalCritic, MAX_MPPI_STATES, MAX_TIME_STEPS,
+    MAX_WINDOW_POINTS, MovingObstaclesCritic, Mppi, MppiConfig, ObstaclesCritic, PathAlignCritic, PathAngleCritic,
+    PathFollowCritic, PreferForwardCritic, TwirlingCritic, WINDOW_SPACING, default_critics,
+};
 pub use navigator::{
     Event, MAX_CHECKS, MAX_SAFETY_SAMPLES, MAX_STEPS, Navigator, Observer, PATH_END_GRACE, predicted_collision,
 };
@@ -115,5 +121,7 @@ pub use predict::{MAX_INTERCEPT_ITERATIONS, intercept, predicted_goal, predicted
 pub use record::{
     NavigationRecord, Outcome, PlanRecord, PlanningTime, ReplanReason, SafetyEvent, SafetyReason, TrajectorySample,
 };
-pub use registry::{BuildFollower, FOLLOWERS, FollowerEntry, PID, PURE_PURSUIT, find_follower};
+pub use registry::{
+    BuildFollower, FOLLOWERS, FollowerEntry, MPPI, MPPI_SPEED_FRACTION, PID, PURE_PURSUIT, find_follower, mppi_config,
+};
 pub use tracked::{TIMING_TOLERANCE, TrackedPath};

@@ -5,6 +5,7 @@ use ddmr_kinematics::DiffDrive;
 
 use crate::error::NavError;
 use crate::follower::{Follower, PurePursuit, ReferenceFollower};
+use crate::mppi::{Mppi, MppiConfig};
 
 /// Builds a follower for a robot.
 pub type BuildFollower = fn(&DiffDrive) -> Result<Box<dyn Follower + Send>, NavError>;
@@ -36,8 +37,34 @@ pub const PURE_PURSUIT: FollowerEntry = FollowerEntry {
     build: |drive| Ok(Box::new(PurePursuit::new(PurePursuit::DEFAULT_LOOKAHEAD, *drive)?)),
 };
 
+/// MPPI ([`Mppi`]) with Nav2's defaults ([`MppiConfig::default`]: 1000
+/// rollouts of 56 steps of 0.05 s, every 0.05 s) except its top speed:
+/// [`MPPI_SPEED_FRACTION`] of the drive's (wheel radius times wheel-speed
+/// limit; Nav2's 0.5 m/s without a limit), so it drives as fast as the
+/// navigator's plans assume.
+pub const MPPI: FollowerEntry = FollowerEntry {
+    id: "mppi",
+    label: "MPPI",
+    build: |drive| Ok(Box::new(Mppi::new(mppi_config(drive)?, *drive)?)),
+};
+
+/// Share of the drive's top speed the registered MPPI may drive at.
+pub const MPPI_SPEED_FRACTION: f64 = 0.9;
+
+/// The configuration of the registered MPPI for `drive` (see [`MPPI`]).
+///
+/// # Errors
+/// [`NavError::Param`] for a drive whose top speed is not positive and finite.
+pub fn mppi_config(drive: &DiffDrive) -> Result<MppiConfig, NavError> {
+    let config = MppiConfig::default();
+    match drive.max_wheel_speed() {
+        Some(limit) => config.with_vx_max(MPPI_SPEED_FRACTION * limit * drive.wheel_radius()),
+        None => Ok(config),
+    }
+}
+
 /// Every follower of this crate.
-pub const FOLLOWERS: &[FollowerEntry] = &[PID, PURE_PURSUIT];
+pub const FOLLOWERS: &[FollowerEntry] = &[PID, PURE_PURSUIT, MPPI];
 
 /// The follower registered as `id` (case-sensitive), if any.
 pub fn find_follower(id: &str) -> Option<&'static FollowerEntry> {

@@ -23,7 +23,10 @@
 //!   eq. 24 from six gains) and [`KanayamaCost`];
 //! - metrics: [`ise`], [`iae`], [`itae`], [`TrackingMetrics`] (mean and RMS
 //!   errors) and [`step_metrics`] (rise time, overshoot, settling time,
-//!   steady-state error).
+//!   steady-state error);
+//! - [`rollout::RolloutStates`]: open-loop rollouts of a drive under
+//!   batches of control sequences on the same lane kernel (the model of a
+//!   sampling-based predictive controller).
 //!
 //! Tracking the paper's circle with the paper's controller:
 //!
@@ -72,6 +75,7 @@ mod metrics;
 pub mod ode;
 mod pid;
 mod reference;
+pub mod rollout;
 mod sim;
 
 pub use continuous::{

@@ -8,7 +8,7 @@ use crate::error::{finite, non_negative, positive};
 use crate::metrics::{ErrorSample, TrackingMetrics};
 use crate::{ControlError, Controller, Reference, ReferenceSample};
 
-mod batch;
+pub(crate) mod batch;
 mod cost;
 mod limits;
 #[cfg(feature = "metaheuristics")]

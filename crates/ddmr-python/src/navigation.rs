@@ -155,7 +155,7 @@ impl PyNavigationRecord {
 
 /// Drives the paper's robot (wheels limited to ``wheel_limit`` rad/s)
 /// through ``scenario`` with ``planner`` and the follower ``follower``
-/// (``"pid"`` or ``"pure_pursuit"``), predicting the obstacles as
+/// (``"pid"``, ``"pure_pursuit"`` or ``"mppi"``), predicting the obstacles as
 /// ``prediction`` says (``"oracle"``, ``"observed"``,
 /// ``"constant_velocity"``, ``"static"``). ``config`` is a dict of the Rust
 /// ``NavConfig`` settings by name (e.g. ``{"nominal_speed": 1.5,

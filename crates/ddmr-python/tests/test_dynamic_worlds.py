@@ -109,6 +109,19 @@ def test_navigation_runs_are_reproducible_and_records_hold_the_trajectory():
     assert a.plans >= 1
 
 
+def test_mppi_follows_as_a_registered_follower_and_is_reproducible():
+    s = ddmr.Scenario.dynabarn("easy", 0)
+    runs = [
+        ddmr.navigate(s, ddmr.Planner("HybridAStar"), follower="mppi", prediction="oracle", config={"nominal_speed": 1.5})
+        for _ in range(2)
+    ]
+    a, b = runs
+    assert a.outcome == b.outcome and np.array_equal(a.trajectory, b.trajectory)
+    assert json.loads(a.to_json())["follower"] == "mppi"
+    # Speeds within the wheel limit.
+    assert np.all(np.abs(a.trajectory[:, 4]) <= 60 * 0.033 + 1e-9)
+
+
 def test_navigation_rejects_bad_arguments():
     s = ddmr.Scenario.dynabarn("easy", 0)
     p = ddmr.Planner("HybridAStar")

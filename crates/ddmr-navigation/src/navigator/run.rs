@@ -6,7 +6,7 @@ use ddmr_occupancy_grid::{Goal, Planner};
 use super::{Event, Navigator, Observer, RunState, StaticWorlds, evasion, finite_or_zero, point, safety};
 use crate::config::Prediction;
 use crate::error::NavError;
-use crate::follower::Follower;
+use crate::follower::{FollowContext, Follower};
 use crate::observe::Tracker;
 use crate::record::{NavigationRecord, Outcome, ReplanReason, SafetyEvent, TrajectorySample};
 use crate::tracked::TrackedPath;
@@ -39,7 +39,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
         let t0 = cfg.start_time;
         let dt = cfg.dt;
         self.check_start(start, goal, t0)?;
-        if cfg.prediction != Prediction::Exact && self.static_worlds.is_none() {
+        if (cfg.prediction != Prediction::Exact || self.follower.sees_obstacles()) && self.static_worlds.is_none() {
             // The map, robot (footprint included) and cost layer without
             // the true obstacles: the predicted ones are added per plan.
             let exact = self.world.clone().without_obstacles();
@@ -107,7 +107,26 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
                     }
                 }
             }
-            let command = self.follower.command(&active, &pose, t, dt);
+            // What the follower sees: the static map, the goal and (when it
+            // asks) the moving obstacles as the planning prediction has them.
+            let obstacles = if self.follower.sees_obstacles() {
+                self.predictions(run.tracker.as_ref(), cfg.prediction, t).into_owned()
+            } else {
+                Vec::new()
+            };
+            let seen_goal = self.goal_at(run.tracker.as_ref(), goal, t, t);
+            let map = self.static_worlds.as_ref().map_or(&self.world, |s| &s.exact);
+            let context = FollowContext {
+                path: &active,
+                pose: &pose,
+                twist: last_twist,
+                t,
+                dt,
+                map,
+                obstacles: &obstacles,
+                goal: seen_goal,
+            };
+            let command = self.follower.command_with(&context);
             let wanted = Twist::new(finite_or_zero(command.v), finite_or_zero(command.omega));
             let wanted = if accel_limited {
                 safety::limit_accel(&cfg, last_twist, wanted, dt)

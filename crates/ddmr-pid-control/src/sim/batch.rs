@@ -38,7 +38,7 @@ use plant::{PoseLanes, plant_step};
 mod controllers;
 mod dispatch;
 mod pid;
-mod plant;
+pub(crate) mod plant;
 #[cfg(test)]
 mod tests;
 

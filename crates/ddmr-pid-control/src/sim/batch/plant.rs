@@ -14,12 +14,12 @@ use crate::lanes::{Lanes, sin_cos, sinc_sin_cos, wrap_angle};
 /// scalar plant keeps it ([`LaneController::ANGLE`](super::controllers::LaneController::ANGLE)); for the others
 /// `theta` stays the start's and is never read.
 #[derive(Clone, Copy)]
-pub(super) struct PoseLanes<L> {
-    pub(super) x: L,
-    pub(super) y: L,
-    pub(super) c: L,
-    pub(super) s: L,
-    pub(super) theta: L,
+pub(crate) struct PoseLanes<L> {
+    pub(crate) x: L,
+    pub(crate) y: L,
+    pub(crate) c: L,
+    pub(crate) s: L,
+    pub(crate) theta: L,
 }
 
 impl<L: Lanes> PoseLanes<L> {
@@ -27,7 +27,7 @@ impl<L: Lanes> PoseLanes<L> {
     /// lanes' own `sin_cos`, the same bits on every CPU).
     #[cfg_attr(not(debug_assertions), inline(always))]
     #[cfg_attr(debug_assertions, inline)]
-    pub(super) fn new(x: f64, y: f64, theta: f64) -> Self {
+    pub(crate) fn new(x: f64, y: f64, theta: f64) -> Self {
         let (s, c) = sin_cos(theta);
         Self {
             x: L::splat(x),
@@ -43,7 +43,7 @@ impl<L: Lanes> PoseLanes<L> {
     /// ulp per step, and this leaves it within an ulp or two of 1.
     #[cfg_attr(not(debug_assertions), inline(always))]
     #[cfg_attr(debug_assertions, inline)]
-    pub(super) fn renormalised(self) -> Self {
+    pub(crate) fn renormalised(self) -> Self {
         let k = L::splat(1.5) - L::splat(0.5) * (self.c * self.c + self.s * self.s);
         Self {
             c: self.c * k,
@@ -58,7 +58,7 @@ impl<L: Lanes> PoseLanes<L> {
 /// multiplication by its inverse).
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
-pub(super) fn wheel_speeds<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
+pub(crate) fn wheel_speeds<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
     let inv_r = L::splat(1.0 / drive.wheel_radius());
     let half = L::splat(0.5) * omega * L::splat(drive.track_width());
     ((v + half) * inv_r, (v - half) * inv_r)
@@ -69,7 +69,7 @@ pub(super) fn wheel_speeds<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L
 /// twist within the limit passes unchanged.
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
-pub(super) fn saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
+pub(crate) fn saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
     let Some(limit) = drive.max_wheel_speed() else {
         return (v, omega);
     };
@@ -97,7 +97,7 @@ pub(super) fn saturate<L: Lanes>(drive: &DiffDrive, v: L, omega: L) -> (L, L) {
 /// plant updates it (`wrap(theta + phi)`).
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[cfg_attr(debug_assertions, inline)]
-pub(super) fn plant_step<L: Lanes>(
+pub(crate) fn plant_step<L: Lanes>(
     drive: &DiffDrive,
     p: &PoseLanes<L>,
     v: L,

@@ -1,0 +1,101 @@
+//! Critics of the twists alone: wheel-limit constraint, prefer forward,
+//! twirling.
+
+use super::{Critic, CriticData};
+
+/// Nav2's constraint critic for a differential drive: `weight` times the
+/// sum over steps of how far the sampled twist's faster wheel exceeds the
+/// drive's wheel-speed limit (rad/s), times the step (the rollout applies
+/// the saturated twist; this steers the sampling back within the limit).
+/// Nothing without a wheel limit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConstraintCritic {
+    weight: f64,
+}
+
+impl ConstraintCritic {
+    /// The critic with `weight`.
+    pub fn new(weight: f64) -> Self {
+        Self { weight }
+    }
+}
+
+impl Critic for ConstraintCritic {
+    fn score(&self, d: &CriticData<'_>, costs: &mut [f64]) {
+        let Some((limit, r, track)) = d.wheels else {
+            return;
+        };
+        let batch = d.batch();
+        let (inv_r, half) = (1.0 / r, 0.5 * track);
+        let k = self.weight * d.model_dt;
+        for (j, (&v, &w)) in d.v.iter().zip(d.omega).enumerate() {
+            let right = (v + half * w) * inv_r;
+            let left = (v - half * w) * inv_r;
+            let over = right.abs().max(left.abs()) - limit;
+            if over > 0.0 {
+                costs[j % batch] += k * over;
+            }
+        }
+    }
+    fn name(&self) -> &str {
+        "constraint"
+    }
+}
+
+/// Nav2's prefer-forward critic: `weight` times the sum over steps of the
+/// reverse speed (`max(-v, 0)`, m/s) times the step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreferForwardCritic {
+    weight: f64,
+}
+
+impl PreferForwardCritic {
+    /// The critic with `weight`.
+    pub fn new(weight: f64) -> Self {
+        Self { weight }
+    }
+}
+
+impl Critic for PreferForwardCritic {
+    fn score(&self, d: &CriticData<'_>, costs: &mut [f64]) {
+        let batch = d.batch();
+        let k = self.weight * d.model_dt;
+        for (j, &v) in d.v.iter().enumerate() {
+            if v < 0.0 {
+                costs[j % batch] -= k * v;
+            }
+        }
+    }
+    fn name(&self) -> &str {
+        "prefer_forward"
+    }
+}
+
+/// Nav2's twirling critic: `weight` times the mean absolute turn rate over
+/// the steps (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TwirlingCritic {
+    weight: f64,
+}
+
+impl TwirlingCritic {
+    /// The critic with `weight`.
+    pub fn new(weight: f64) -> Self {
+        Self { weight }
+    }
+}
+
+impl Critic for TwirlingCritic {
+    fn score(&self, d: &CriticData<'_>, costs: &mut [f64]) {
+        let batch = d.batch();
+        let k = self.weight / d.steps() as f64;
+        for row in d.omega.chunks_exact(batch) {
+            for (c, &w) in costs.iter_mut().zip(row) {
+                *c += k * w.abs();
+            }
+        }
+    }
+    fn name(&self) -> &str {
+        "twirling"
+    }
+}

@@ -1,0 +1,124 @@
+//! The information-theoretic update: the control-cost term, softmax
+//! weights at a temperature, and the weighted mean of the sampled twists.
+
+/// Adds the control-cost term of Williams et al. (2017) as Nav2 writes it,
+/// `gamma / std² x sum_k u_k (sampled_k - u_k)` per control, to every
+/// rollout's cost (a zero standard deviation adds nothing for its
+/// control). Arrays step-major as the samples.
+pub(crate) fn add_control_cost(
+    costs: &mut [f64],
+    gamma: f64,
+    (sv, sw): (f64, f64),
+    (uv, uw): (&[f64], &[f64]),
+    (v, w): (&[f64], &[f64]),
+) {
+    let batch = costs.len();
+    for (std, u, sampled) in [(sv, uv, v), (sw, uw, w)] {
+        if std <= 0.0 || gamma == 0.0 {
+            continue;
+        }
+        let k = gamma / (std * std);
+        for (row, &uk) in sampled.chunks_exact(batch).zip(u) {
+            for (c, &s) in costs.iter_mut().zip(row) {
+                *c += k * uk * (s - uk);
+            }
+        }
+    }
+}
+
+/// Softmax weights of `costs` at `temperature` into `weights`:
+/// `exp(-(c - min) / temperature)`, normalised to sum 1. Non-finite costs
+/// get weight 0; if every cost is non-finite the weights are uniform.
+pub(crate) fn softmax(costs: &[f64], temperature: f64, weights: &mut [f64]) {
+    let min = costs
+        .iter()
+        .copied()
+        .filter(|c| c.is_finite())
+        .fold(f64::INFINITY, f64::min);
+    if !min.is_finite() {
+        weights.fill(1.0 / costs.len() as f64);
+        return;
+    }
+    let mut sum = 0.0;
+    for (w, &c) in weights.iter_mut().zip(costs) {
+        *w = if c.is_finite() {
+            libm::exp(-(c - min) / temperature)
+        } else {
+            0.0
+        };
+        sum += *w;
+    }
+    // The cheapest rollout has weight exp(0) = 1, so sum >= 1.
+    for w in weights.iter_mut() {
+        *w /= sum;
+    }
+}
+
+/// The weighted mean of the sampled sequences, `out[k] = sum_i w_i x[k * batch + i]`.
+pub(crate) fn weighted_mean(weights: &[f64], samples: &[f64], out: &mut [f64]) {
+    let batch = weights.len();
+    for (o, row) in out.iter_mut().zip(samples.chunks_exact(batch)) {
+        *o = row.iter().zip(weights).fold(0.0, |acc, (x, w)| acc + w * x);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn temperature_to_zero_picks_the_cheapest_and_to_infinity_averages() {
+        let costs = [3.0, 1.0, 2.0, 1.5];
+        // Two steps of four rollouts, step-major.
+        let samples = [10.0, 20.0, 30.0, 40.0, 1.0, 2.0, 3.0, 4.0];
+        let mut w = [0.0; 4];
+        let mut out = [0.0; 2];
+        softmax(&costs, 1e-6, &mut w);
+        assert_eq!(w, [0.0, 1.0, 0.0, 0.0]);
+        weighted_mean(&w, &samples, &mut out);
+        assert_eq!(out, [20.0, 2.0]);
+        softmax(&costs, 1e12, &mut w);
+        for x in w {
+            assert!((x - 0.25).abs() < 1e-11);
+        }
+        weighted_mean(&w, &samples, &mut out);
+        assert!((out[0] - 25.0).abs() < 1e-9 && (out[1] - 2.5).abs() < 1e-9);
+        // Temperature 1: exp(-(c - 1)) normalised.
+        softmax(&costs, 1.0, &mut w);
+        let e: Vec<f64> = costs.iter().map(|c| (-(c - 1.0_f64)).exp()).collect();
+        let s: f64 = e.iter().sum();
+        for (x, y) in w.iter().zip(&e) {
+            assert!((x - y / s).abs() < 1e-15);
+        }
+        // Non-finite costs weigh nothing; all non-finite: uniform.
+        softmax(&[f64::NAN, 5.0, f64::INFINITY, 7.0], 1e-6, &mut w);
+        assert_eq!(w, [0.0, 1.0, 0.0, 0.0]);
+        softmax(&[f64::NAN; 4], 1.0, &mut w);
+        assert_eq!(w, [0.25; 4]);
+    }
+
+    #[test]
+    fn control_cost_is_gamma_over_variance_times_u_dot_noise() {
+        // One step, two rollouts: u = (1, 0.5); samples (1.2, 0.1) and (0.9, 0.7).
+        let mut costs = [0.0, 0.0];
+        add_control_cost(
+            &mut costs,
+            0.015,
+            (0.2, 0.4),
+            (&[1.0], &[0.5]),
+            (&[1.2, 0.9], &[0.1, 0.7]),
+        );
+        let a = 0.015 / 0.04 * 1.0 * 0.2 + 0.015 / 0.16 * 0.5 * -0.4;
+        let b = 0.015 / 0.04 * 1.0 * -0.1 + 0.015 / 0.16 * 0.5 * 0.2;
+        assert!((costs[0] - a).abs() < 1e-15 && (costs[1] - b).abs() < 1e-15);
+        let mut zero = [0.0, 0.0];
+        add_control_cost(
+            &mut zero,
+            0.015,
+            (0.0, 0.0),
+            (&[1.0], &[0.5]),
+            (&[1.2, 0.9], &[0.1, 0.7]),
+        );
+        assert_eq!(zero, [0.0, 0.0]);
+    }
+}
