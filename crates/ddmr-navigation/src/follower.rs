@@ -66,6 +66,15 @@ pub trait Follower {
         false
     }
 
+    /// Whether the call of [`Follower::command_with`] at time `t` reads the
+    /// predicted moving obstacles (default [`Follower::sees_obstacles`]); a
+    /// follower that reads them only now and then saves the navigator the
+    /// prediction in between.
+    fn needs_obstacles_at(&self, t: f64) -> bool {
+        let _ = t;
+        self.sees_obstacles()
+    }
+
     /// A new plan replaces the current one at time `t`.
     fn new_path(&mut self, path: &TrackedPath, pose: &Pose2, t: f64) {
         let _ = (path, pose, t);
@@ -89,6 +98,9 @@ impl<F: Follower + ?Sized> Follower for Box<F> {
     }
     fn sees_obstacles(&self) -> bool {
         (**self).sees_obstacles()
+    }
+    fn needs_obstacles_at(&self, t: f64) -> bool {
+        (**self).needs_obstacles_at(t)
     }
     fn new_path(&mut self, path: &TrackedPath, pose: &Pose2, t: f64) {
         (**self).new_path(path, pose, t);

@@ -228,6 +228,16 @@ ddmr_params::settings! {
             get "The moving-obstacle margin, metres.";
             set with_moving_obstacle_margin(d) = non_negative("moving_obstacle_margin", d, "a distance must be zero or positive (metres), e.g. 0.5");
         }
+        /// Whether the moving-obstacle critic keeps the prediction's growth
+        /// (the dilation that widens with look-ahead time under the observed
+        /// prediction; default false: MPPI re-optimises every control period
+        /// from fresh estimates, and a dilation grown over its 2.8 s horizon
+        /// covers most of a crowded arena, so the obstacles are checked at
+        /// their predicted positions with their own shapes).
+        moving_obstacle_growth: bool = false => {
+            get "Whether the prediction's growth is kept.";
+            set with_moving_obstacle_growth(on);
+        }
         /// Path-follow critic weight (default 5, Nav2's).
         ///
         /// # Errors

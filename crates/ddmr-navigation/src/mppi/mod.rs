@@ -8,7 +8,7 @@
 //! own time) and moves its sequence to their softmax-weighted mean.
 
 use ddmr_kinematics::{DiffDrive, Pose2, Twist};
-use ddmr_occupancy_grid::Point;
+use ddmr_occupancy_grid::{MovingObstacle, Point};
 use ddmr_pid_control::rollout::RolloutStates;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -80,6 +80,9 @@ pub struct Mppi {
     weights: Vec<f64>,
     window: Vec<Point>,
     arcs: Vec<f64>,
+    /// The predicted obstacles of the last optimisation, growth removed
+    /// unless [`MppiConfig::moving_obstacle_growth`].
+    obstacles: Vec<MovingObstacle>,
     /// Time of the last optimisation.
     last_cycle: Option<f64>,
     progress: f64,
@@ -139,6 +142,7 @@ impl Mppi {
             weights: vec![0.0; batch],
             window: Vec::with_capacity(MAX_WINDOW_POINTS),
             arcs: Vec::with_capacity(MAX_WINDOW_POINTS),
+            obstacles: Vec::new(),
             last_cycle: None,
             progress: 0.0,
             cycles: 0,
@@ -224,6 +228,17 @@ impl Mppi {
         let std = (cfg.vx_std(), cfg.wz_std());
         let start = (ctx.twist.v, ctx.twist.omega);
         let goal_heading = path.path().poses().last().map_or(ctx.pose.theta, |p| p.theta);
+        self.obstacles.clear();
+        if cfg.moving_obstacle_growth() {
+            self.obstacles.extend_from_slice(ctx.obstacles);
+        } else {
+            self.obstacles.extend(
+                ctx.obstacles
+                    .iter()
+                    .map(|o| o.clone().with_growth(0.0, 0.0).unwrap_or_else(|_| o.clone())),
+            );
+        }
+        let obstacles = core::mem::take(&mut self.obstacles);
         let wheels = self
             .drive
             .max_wheel_speed()
@@ -247,6 +262,7 @@ impl Mppi {
                 .simulate(&self.drive, ctx.pose, cfg.model_dt(), &self.v, &self.w)
                 .is_err()
             {
+                self.obstacles = obstacles;
                 return;
             }
             self.costs.fill(0.0);
@@ -262,7 +278,7 @@ impl Mppi {
                 path_window: &self.window,
                 window_arcs: &self.arcs,
                 map: map.then_some(ctx.map),
-                obstacles: ctx.obstacles,
+                obstacles: &obstacles,
                 goal: ctx.goal,
                 goal_heading,
                 robot_radius: ctx.map.robot_radius(),
@@ -282,6 +298,7 @@ impl Mppi {
             weighting::weighted_mean(&self.weights, &self.v, &mut self.uv);
             weighting::weighted_mean(&self.weights, &self.w, &mut self.uw);
         }
+        self.obstacles = obstacles;
         if cfg.smoothing() {
             smoothing::savitzky_golay(&mut self.uv, &self.history.0);
             smoothing::savitzky_golay(&mut self.uw, &self.history.1);
@@ -295,6 +312,13 @@ impl Mppi {
         self.cycles += 1;
     }
 
+    /// Whether an optimisation is due at `t`: none yet, a control period
+    /// since the last, or a clock that went back.
+    fn due(&self, t: f64) -> bool {
+        self.last_cycle
+            .is_none_or(|last| t - last >= self.config.control_period() - 1e-9 || t < last)
+    }
+
     /// The command at `ctx.t`, optimising first when a control period has
     /// passed; `map` says whether `ctx.map` is a real map.
     fn step(&mut self, ctx: &FollowContext<'_>, map: bool) -> Twist {
@@ -305,9 +329,7 @@ impl Mppi {
             return Twist::new(0.0, 0.0);
         }
         let cfg = self.config;
-        let due = self
-            .last_cycle
-            .is_none_or(|last| ctx.t - last >= cfg.control_period() - 1e-9);
+        let due = self.due(ctx.t);
         if due {
             if let Some(last) = self.last_cycle {
                 let shift = ((ctx.t - last) / cfg.model_dt()).round();
@@ -360,6 +382,11 @@ impl Follower for Mppi {
 
     fn sees_obstacles(&self) -> bool {
         true
+    }
+
+    /// Only when an optimisation is due (between them the sequence plays on).
+    fn needs_obstacles_at(&self, t: f64) -> bool {
+        self.due(t)
     }
 
     fn new_path(&mut self, _path: &TrackedPath, _pose: &Pose2, _t: f64) {

@@ -109,7 +109,7 @@ impl<P: Planner, F: Follower> Navigator<P, F> {
             }
             // What the follower sees: the static map, the goal and (when it
             // asks) the moving obstacles as the planning prediction has them.
-            let obstacles = if self.follower.sees_obstacles() {
+            let obstacles = if self.follower.needs_obstacles_at(t) {
                 self.predictions(run.tracker.as_ref(), cfg.prediction, t).into_owned()
             } else {
                 Vec::new()
