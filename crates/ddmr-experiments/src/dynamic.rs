@@ -115,7 +115,7 @@ pub struct DynamicSetup {
 
 impl DynamicSetup {
     /// The full set-up: 20 worlds per difficulty, every registered planner
-    /// that plans in space-time, both followers, every prediction.
+    /// that plans in space-time, every registered follower, every prediction.
     pub fn full() -> Self {
         Self {
             worlds_per_difficulty: 20,
@@ -135,8 +135,10 @@ impl DynamicSetup {
     }
 
     /// The CI set-up: one world per difficulty, Hybrid A* and k-nearest
-    /// RRT* (plus SIPP when registered) behind both followers, the oracle
-    /// and the observed prediction.
+    /// RRT* (plus SIPP when registered) behind the PID and pure-pursuit
+    /// followers (MPPI, [`ddmr_navigation::MPPI`], runs in the full set-up
+    /// only: a thousand rollouts every 0.05 s would multiply the CI step's
+    /// time), the oracle and the observed prediction.
     pub fn quick() -> Self {
         let planners = ["HybridAStar", "RrtStarKNearest", "SIPP"]
             .into_iter()
@@ -146,6 +148,9 @@ impl DynamicSetup {
         Self {
             worlds_per_difficulty: 1,
             planners,
+            followers: [ddmr_navigation::PID.id, ddmr_navigation::PURE_PURSUIT.id]
+                .map(str::to_owned)
+                .to_vec(),
             predictions: vec![ORACLE.id.to_owned(), OBSERVED.id.to_owned()],
             ..Self::full()
         }

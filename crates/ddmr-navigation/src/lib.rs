@@ -33,7 +33,11 @@
 //!   wait;
 //! - followers: [`ReferenceFollower`] (default: pid-control's
 //!   `TrackingController` chasing the plan's time-parameterised
-//!   [`TrackedPath`] reference) and [`PurePursuit`];
+//!   [`TrackedPath`] reference), [`PurePursuit`] and [`Mppi`], a
+//!   model-predictive controller after Nav2's MPPI whose [`Critic`]s see the
+//!   predicted moving obstacles at each rollout state's own time (through
+//!   [`Follower::command_with`] and its [`FollowContext`]); the registry
+//!   [`FOLLOWERS`] names them for the experiments and Python;
 //! - [`NavigationRecord`]: outcome, trajectory, every plan, traveled and
 //!   planned lengths, time to the goal, replans, planning wall time and
 //!   minimum clearance; [`Observer`] receives the [`Event`]s of a run.

@@ -232,8 +232,8 @@ mod tests {
                 pose = drive.step(&pose, &drive.saturate_twist(Twist::new(v[at], w[at])), dt);
                 assert!((states.x[at] - pose.x).abs() < 1e-12, "{i} {k}");
                 assert!((states.y[at] - pose.y).abs() < 1e-12, "{i} {k}");
-                assert!((states.cos[at] - pose.theta.cos()).abs() < 1e-12);
-                assert!((states.sin[at] - pose.theta.sin()).abs() < 1e-12);
+                assert!((states.cos[at] - libm::cos(pose.theta)).abs() < 1e-12);
+                assert!((states.sin[at] - libm::sin(pose.theta)).abs() < 1e-12);
                 assert_eq!(states.x[at].to_bits(), alone.x[k].to_bits());
                 assert_eq!(states.sin[at].to_bits(), alone.sin[k].to_bits());
             }

@@ -54,7 +54,7 @@ impl Normal {
 
     /// The draw for the uniform `bits` (32 bits).
     #[inline]
-    pub(crate) fn from_bits(&self, bits: u32) -> f64 {
+    pub(crate) fn draw(&self, bits: u32) -> f64 {
         // Position in quantile units: u * TABLE - 0.5 with u in [0, 1).
         let pos = (f64::from(bits) + 0.5) * (TABLE as f64 / 4_294_967_296.0) - 0.5;
         let pos = pos.clamp(0.0, (TABLE - 1) as f64);
@@ -68,11 +68,11 @@ impl Normal {
         let mut pairs = out.chunks_exact_mut(2);
         for pair in &mut pairs {
             let bits = rng.next_u64();
-            pair[0] = self.from_bits(bits as u32);
-            pair[1] = self.from_bits((bits >> 32) as u32);
+            pair[0] = self.draw(bits as u32);
+            pair[1] = self.draw((bits >> 32) as u32);
         }
         for last in pairs.into_remainder() {
-            *last = self.from_bits(rng.next_u64() as u32);
+            *last = self.draw(rng.next_u64() as u32);
         }
     }
 }
@@ -174,9 +174,9 @@ mod tests {
         let inside = out.iter().filter(|x| x.abs() < 1.0).count() as f64 / out.len() as f64;
         assert!((inside - 0.6827).abs() < 0.005, "{inside}");
         // The table's median and symmetry.
-        assert!(n.from_bits(1 << 31).abs() < 1e-3);
-        assert!((n.from_bits(0) + n.from_bits(u32::MAX)).abs() < 1e-12);
-        assert!(n.from_bits(0) < -3.3 && n.from_bits(0) > -3.7);
+        assert!(n.draw(1 << 31).abs() < 1e-3);
+        assert!((n.draw(0) + n.draw(u32::MAX)).abs() < 1e-12);
+        assert!(n.draw(0) < -3.3 && n.draw(0) > -3.7);
     }
 
     #[test]

@@ -85,7 +85,7 @@ mod tests {
         assert!((out[0] - 25.0).abs() < 1e-9 && (out[1] - 2.5).abs() < 1e-9);
         // Temperature 1: exp(-(c - 1)) normalised.
         softmax(&costs, 1.0, &mut w);
-        let e: Vec<f64> = costs.iter().map(|c| (-(c - 1.0_f64)).exp()).collect();
+        let e: Vec<f64> = costs.iter().map(|c| libm::exp(-(c - 1.0_f64))).collect();
         let s: f64 = e.iter().sum();
         for (x, y) in w.iter().zip(&e) {
             assert!((x - y / s).abs() < 1e-15);

@@ -28,12 +28,14 @@ impl Critic for ConstraintCritic {
         let batch = d.batch();
         let (inv_r, half) = (1.0 / r, 0.5 * track);
         let k = self.weight * d.model_dt;
-        for (j, (&v, &w)) in d.v.iter().zip(d.omega).enumerate() {
-            let right = (v + half * w) * inv_r;
-            let left = (v - half * w) * inv_r;
-            let over = right.abs().max(left.abs()) - limit;
-            if over > 0.0 {
-                costs[j % batch] += k * over;
+        for (vs, ws) in d.v.chunks_exact(batch).zip(d.omega.chunks_exact(batch)) {
+            for ((c, &v), &w) in costs.iter_mut().zip(vs).zip(ws) {
+                let right = (v + half * w) * inv_r;
+                let left = (v - half * w) * inv_r;
+                let over = right.abs().max(left.abs()) - limit;
+                if over > 0.0 {
+                    *c += k * over;
+                }
             }
         }
     }
@@ -60,9 +62,11 @@ impl Critic for PreferForwardCritic {
     fn score(&self, d: &CriticData<'_>, costs: &mut [f64]) {
         let batch = d.batch();
         let k = self.weight * d.model_dt;
-        for (j, &v) in d.v.iter().enumerate() {
-            if v < 0.0 {
-                costs[j % batch] -= k * v;
+        for row in d.v.chunks_exact(batch) {
+            for (c, &v) in costs.iter_mut().zip(row) {
+                if v < 0.0 {
+                    *c -= k * v;
+                }
             }
         }
     }
