@@ -39,7 +39,7 @@ mod tests {
     fn polynomials_up_to_degree_three_pass_unchanged() {
         let f = |k: f64| 0.3 - 0.02 * k + 0.004 * k * k - 0.0001 * k * k * k;
         let history = [f(-4.0), f(-3.0), f(-2.0), f(-1.0)];
-        let mut seq: Vec<f64> = (0..20).map(|k| f(k as f64)).collect();
+        let mut seq: Vec<f64> = (0..20).map(|k| f(f64::from(k))).collect();
         let original = seq.clone();
         savitzky_golay(&mut seq, &history);
         // Away from the end (padded with a constant) the fit is exact.

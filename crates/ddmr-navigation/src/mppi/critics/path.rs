@@ -72,7 +72,7 @@ impl Critic for PathFollowCritic {
 
 /// Segments the path-align critic searches ahead of a rollout's first
 /// measured state (from the window's start).
-pub const SEARCH_FIRST: usize = 8;
+const SEARCH_FIRST: usize = 8;
 /// Segments searched behind and ahead of the previous measured state's
 /// nearest one.
 const SEARCH_BACK: usize = 2;
@@ -82,7 +82,7 @@ const SEARCH_AHEAD: usize = 4;
 /// `stride`-th state to the stretch of path ahead of the robot
 /// ([`CriticData::path_window`], its points joined by segments; each
 /// state's nearest segment is searched among the few around the previous
-/// measured state's, [`SEARCH_FIRST`] from the window's start for the
+/// measured state's, the first eight from the window's start for the
 /// first, since a rollout moves along the window a few segments between
 /// measured states). Off within `threshold` of the goal.
 #[derive(Debug, Clone, Copy, PartialEq)]
