@@ -47,11 +47,12 @@ fn the_sipp_config_round_trips_and_replays_every_setting() -> Result<(), Box<dyn
         .with_cell_size(0.3)?
         .with_max_turn_rate(2.0)?
         .with_max_expansions(1000)?
+        .with_goal_hold(None)?
         .with_record_tree(true);
     let json = serde_json::to_string(&config)?;
     assert_eq!(
         json,
-        r#"{"horizon":20.0,"time_step":0.05,"cell_size":0.3,"max_turn_rate":2.0,"max_expansions":1000,"record_tree":true}"#
+        r#"{"horizon":20.0,"time_step":0.05,"cell_size":0.3,"max_turn_rate":2.0,"max_expansions":1000,"goal_hold":null,"record_tree":true}"#
     );
     assert_eq!(serde_json::from_str::<SippConfig>(&json)?, config);
     let cases: Vec<SettingCase> = vec![
@@ -60,6 +61,7 @@ fn the_sipp_config_round_trips_and_replays_every_setting() -> Result<(), Box<dyn
         ("cell_size", json!(0.4), Some((json!(0.0), "cell_size"))),
         ("max_turn_rate", json!(0.5), Some((json!(0.0), "max_turn_rate"))),
         ("max_expansions", json!(10), Some((json!(0), "max_expansions"))),
+        ("goal_hold", json!(5.0), Some((json!(0.0), "goal_hold"))),
         ("record_tree", json!(true), None),
     ];
     check_settings(SippConfig::SETTINGS, &SippConfig::default(), &cases);

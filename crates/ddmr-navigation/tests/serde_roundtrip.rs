@@ -277,6 +277,11 @@ fn every_nav_setting_has_a_field_and_a_replayed_setter() {
             Some((json!(-1.0), "min_replan_interval")),
         ),
         (
+            "replan_improvement",
+            json!(1.0),
+            Some((json!(-1.0), "replan_improvement")),
+        ),
+        (
             "goal_moved_tolerance",
             json!(0.5),
             Some((json!(0.0), "goal_moved_tolerance")),
