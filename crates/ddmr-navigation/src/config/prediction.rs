@@ -22,8 +22,8 @@ pub enum Prediction {
     Static,
     /// The navigator sees the obstacles and the goal only through noisy
     /// position measurements at the sensing rate, within the sensing range
-    /// ([`NavConfig::sensing_period`], [`NavConfig::sensing_range`],
-    /// [`NavConfig::sensing_noise`]), estimates each one's position and
+    /// ([`NavConfig::sensing_period`](crate::NavConfig::sensing_period), [`NavConfig::sensing_range`](crate::NavConfig::sensing_range),
+    /// [`NavConfig::sensing_noise`](crate::NavConfig::sensing_noise)), estimates each one's position and
     /// velocity with a constant-velocity Kalman filter, and predicts it
     /// moving on at the estimated velocity with a radius that grows with the
     /// look-ahead time ([`Tracker`](crate::Tracker) documents the filter and
