@@ -121,7 +121,7 @@ fn run_chunk<L: Lanes>(
     }
 }
 
-/// [`run_tracking`] on `W` lanes ([`PASS`] or [`TAIL_PASS`]), compiled
+/// [`run_tracking`] on `W` lanes ([`PASS`]), compiled
 /// for the best instruction set the CPU has (AVX-512, AVX2, or the x86-64
 /// baseline; detected once at run time). Every version runs the same
 /// correctly rounded operations (Rust never fuses a multiply and an add by
@@ -157,13 +157,10 @@ fn kanayama_pass<const W: usize>(
 /// bits.
 pub(in crate::sim) const PASS: usize = 16;
 
-/// Rows of a last pass that has at most this many rows left: eight lanes
-/// cost about half of a sixteen-lane pass (measured on AVX2: 102.8 against
-/// 101.5 us per row), so a short tail is not padded to sixteen.
-pub(super) const TAIL_PASS: usize = 8;
-
-/// One pass of `width` lanes (1, [`TAIL_PASS`] or [`PASS`]) over
-/// `width` rows (padded already).
+/// One pass of `width` lanes (1 or [`PASS`]) over `width` rows (padded
+/// already). A short last pass of 2 to 15 rows is padded to [`PASS`]
+/// lanes: a narrower multiversioned kernel would halve such a tail's time
+/// but double the crate's optimised build, which the kernels dominate.
 fn pass(
     reference: &SampledReference,
     plant: &DiffDrive,
@@ -174,26 +171,19 @@ fn pass(
 ) -> bool {
     match (law, width) {
         (_, 1) => run_chunk::<f64>(reference, plant, law, rows, out),
-        (Law::Tracking(t), TAIL_PASS) => tracking_pass::<TAIL_PASS>(reference, plant, t, rows, out),
         (Law::Tracking(t), _) => tracking_pass::<PASS>(reference, plant, t, rows, out),
-        (Law::Kanayama(k), TAIL_PASS) => kanayama_pass::<TAIL_PASS>(reference, plant, k, rows, out),
         (Law::Kanayama(k), _) => kanayama_pass::<PASS>(reference, plant, k, rows, out),
     }
 }
 
 /// The lane width for a pass with `left` rows still to run: one lane for
-/// one row, [`TAIL_PASS`] lanes for a short tail, [`PASS`] otherwise.
+/// one row, [`PASS`] otherwise.
 fn pass_width(left: usize) -> usize {
-    match left {
-        0 | 1 => 1,
-        n if n <= TAIL_PASS => TAIL_PASS,
-        _ => PASS,
-    }
+    if left <= 1 { 1 } else { PASS }
 }
 
 /// The costs of the rows of `gains` (row-major, `law.dim()` per row) into
-/// `out`, [`PASS`] rows per pass (a tail of at most [`TAIL_PASS`] rows in
-/// a narrower pass); `false` (with `out` untouched) if the plant's
+/// `out`, [`PASS`] rows per pass; `false` (with `out` untouched) if the plant's
 /// integrator has no lane form. Invalid rows cost [`DIVERGED_COST`]; a
 /// short last pass is padded with copies of a valid row.
 pub(in crate::sim) fn costs(
