@@ -38,10 +38,12 @@ pub const PURE_PURSUIT: FollowerEntry = FollowerEntry {
 };
 
 /// MPPI ([`Mppi`]) with Nav2's defaults ([`MppiConfig::default`]: 1000
-/// rollouts of 56 steps of 0.05 s, every 0.05 s) except its top speed:
-/// [`MPPI_SPEED_FRACTION`] of the drive's (wheel radius times wheel-speed
-/// limit; Nav2's 0.5 m/s without a limit), so it drives as fast as the
-/// navigator's plans assume.
+/// rollouts of 56 steps of 0.05 s, every 0.05 s) except its top speed and
+/// speed noise: [`MPPI_SPEED_FRACTION`] of the drive's top speed (wheel
+/// radius times wheel-speed limit; Nav2's 0.5 m/s without a limit), so it
+/// drives as fast as the navigator's plans assume, and the speed noise
+/// scaled by the same factor (Nav2's 0.2 m/s is 0.4 of its 0.5 m/s), so
+/// the samples explore the same share of the speed range.
 pub const MPPI: FollowerEntry = FollowerEntry {
     id: "mppi",
     label: "MPPI",
@@ -55,10 +57,28 @@ pub const MPPI_SPEED_FRACTION: f64 = 0.9;
 ///
 /// # Errors
 /// [`NavError::Param`] for a drive whose top speed is not positive and finite.
+///
+/// ```
+/// use ddmr::kinematics::DiffDrive;
+/// use ddmr::navigation::{MppiConfig, mppi_config};
+///
+/// let drive = DiffDrive::default().with_max_wheel_speed(60.0)?;
+/// let config = mppi_config(&drive)?;
+/// let nav2 = MppiConfig::default();
+/// // The speed noise keeps Nav2's share of the top speed.
+/// let share = |c: &MppiConfig| c.vx_std() / c.vx_max();
+/// assert!((share(&config) - share(&nav2)).abs() < 1e-12);
+/// assert!(config.vx_max() > nav2.vx_max());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn mppi_config(drive: &DiffDrive) -> Result<MppiConfig, NavError> {
     let config = MppiConfig::default();
     match drive.max_wheel_speed() {
-        Some(limit) => config.with_vx_max(MPPI_SPEED_FRACTION * limit * drive.wheel_radius()),
+        Some(limit) => {
+            let vx_max = MPPI_SPEED_FRACTION * limit * drive.wheel_radius();
+            let scale = vx_max / config.vx_max();
+            config.with_vx_max(vx_max)?.with_vx_std(config.vx_std() * scale)
+        }
         None => Ok(config),
     }
 }

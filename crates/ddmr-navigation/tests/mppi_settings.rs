@@ -37,7 +37,7 @@ fn every_mppi_setting_has_a_field_and_a_replayed_setter() {
         weight("cost_weight"),
         weight("moving_obstacle_weight"),
         distance("moving_obstacle_margin", 0.4),
-        ("moving_obstacle_growth", json!(true), None),
+        ("moving_obstacle_growth", json!(false), None),
         weight("path_follow_weight"),
         distance("offset_from_furthest", 0.5),
         weight("path_align_weight"),

@@ -230,11 +230,10 @@ ddmr_params::settings! {
         }
         /// Whether the moving-obstacle critic keeps the prediction's growth
         /// (the dilation that widens with look-ahead time under the observed
-        /// prediction; default false: MPPI re-optimises every control period
-        /// from fresh estimates, and a dilation grown over its 2.8 s horizon
-        /// covers most of a crowded arena, so the obstacles are checked at
-        /// their predicted positions with their own shapes).
-        moving_obstacle_growth: bool = false => {
+        /// prediction, and stops `NavConfig::growth_horizon` after the
+        /// prediction's time; default true). Off, the obstacles are checked
+        /// at their predicted positions with their own shapes.
+        moving_obstacle_growth: bool = true => {
             get "Whether the prediction's growth is kept.";
             set with_moving_obstacle_growth(on);
         }

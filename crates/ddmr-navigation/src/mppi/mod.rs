@@ -83,7 +83,7 @@ pub struct Mppi {
     /// The states' map cells ([`CriticData::map_cells`]).
     cells: Vec<u32>,
     /// The predicted obstacles of the last optimisation, growth removed
-    /// unless [`MppiConfig::moving_obstacle_growth`].
+    /// unless [`MppiConfig::moving_obstacle_growth`] (the default keeps it).
     obstacles: Vec<MovingObstacle>,
     /// Time of the last optimisation.
     last_cycle: Option<f64>,
