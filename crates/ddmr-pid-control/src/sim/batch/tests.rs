@@ -242,8 +242,9 @@ fn a_rows_cost_does_not_depend_on_its_lane_or_the_batch_size() {
             }
         }
     }
-    // Kanayama's kernel too: sizes 2 to 8 (and 18, 19 after a full pass)
-    // run in the narrower tail pass, 9 to 17 in a sixteen-lane one.
+    // Kanayama's kernel too: sizes 2 to 15 (and 18, 19 after a full pass)
+    // run in a padded sixteen-lane pass, 16 in a full one, 17 in a full
+    // one and a single lane.
     let kanayama = KanayamaCost::new(robot(), &Circle::paper(), &config(3.0)).expect("valid");
     let rows = random_rows(42, 19, 3, 30.0);
     let single: Vec<u64> = rows.chunks_exact(3).map(|g| kanayama.evaluate(g).to_bits()).collect();
