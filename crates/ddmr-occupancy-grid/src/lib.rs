@@ -105,7 +105,7 @@ pub use grid::{MAX_CELLS, OccupancyGrid};
 pub use mapfile::{MapError, MapMode, PgmImage, RosMapOptions, RosMapYaml};
 pub use motion::{
     Goal, Interpolation, Keyframe, LinearMotion, MAX_KEYFRAMES, MAX_TRACK_COORDINATE, MAX_TRACK_TIME, Motion,
-    MotionPolicy, MovingObstacle, Track, TrackEnd,
+    MotionPolicy, MovingObstacle, ObstacleAt, Track, TrackEnd,
 };
 pub use paper::{
     PAPER_MAP_SIZE, PaperScenario, PaperWorldConfig, WORLD1_GOALS, WORLD1_OBSTACLES, WORLD1_START, WORLD2_GOAL_TARGET,

@@ -16,7 +16,7 @@ mod track;
 
 pub use goal::Goal;
 pub use linear::{LinearMotion, MotionPolicy};
-pub use obstacle::MovingObstacle;
+pub use obstacle::{MovingObstacle, ObstacleAt};
 pub use track::{Interpolation, Keyframe, MAX_KEYFRAMES, MAX_TRACK_COORDINATE, MAX_TRACK_TIME, Track, TrackEnd};
 
 /// How an obstacle's reference point or a goal moves: a [`LinearMotion`]

@@ -339,6 +339,34 @@ proptest! {
             }
         }
     }
+
+    /// The obstacle frozen at a time answers as the obstacle at that time,
+    /// bit for bit, at defined and undefined times, for a disc and a box.
+    #[test]
+    fn obstacle_at_a_time_answers_as_the_obstacle(
+        track in arb_track(),
+        boxed in any::<bool>(),
+        offset in (-2.0f64..2.0, -2.0f64..2.0),
+        radius in 0.0f64..1.0,
+        t in prop_oneof![4 => -5.0f64..40.0, 1 => Just(f64::INFINITY), 1 => Just(f64::NAN), 1 => Just(f64::NEG_INFINITY)],
+        growth in prop_oneof![Just(0.0), 0.0f64..0.5],
+    ) {
+        let shape = if boxed {
+            ObstacleShape::rectangle(1.2, 0.6).unwrap()
+        } else {
+            ObstacleShape::disc(0.5).unwrap()
+        };
+        let o = MovingObstacle::with_motion(shape, track).with_orientation(0.4).unwrap().with_growth(growth, 1.0).unwrap();
+        let at = o.at(t);
+        // Near the obstacle, so that both answers occur.
+        let c = o.position_at(if t.is_finite() { t } else { 0.0 });
+        let p = Point::new(c.x + offset.0, c.y + offset.1);
+        prop_assert_eq!(at.collides_with_disc(p, radius), o.collides_with_disc(p, radius, t));
+        prop_assert_eq!(at.position().x.to_bits(), o.position_at(t).x.to_bits());
+        prop_assert_eq!(at.position().y.to_bits(), o.position_at(t).y.to_bits());
+        prop_assert_eq!(at.growth().to_bits(), o.growth_at(t).to_bits());
+        prop_assert_eq!(at.time().to_bits(), t.to_bits());
+    }
 }
 
 #[cfg(feature = "serde")]

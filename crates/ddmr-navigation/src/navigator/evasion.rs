@@ -19,7 +19,7 @@
 //! in which the layer would not have acted.
 
 use ddmr_kinematics::{DiffDrive, Plant, Pose2, Twist};
-use ddmr_occupancy_grid::{MovingObstacle, World};
+use ddmr_occupancy_grid::{MovingObstacle, ObstacleAt, World};
 
 use super::safety::{self, limit_accel};
 use crate::config::NavConfig;
@@ -132,46 +132,103 @@ fn wanted(m: Manoeuvre, theta0: f64, theta: f64, v_max: f64, w_max: f64) -> Twis
     }
 }
 
-/// How long the rollout of manoeuvre `m` from `pose` with the last applied
-/// twist `last` stays clear, up to `horizon`; its smallest gap to the
-/// predicted obstacles until then (a lower bound from their bounding
-/// circles); and its first twist.
+/// The outcome of one candidate's rollout: its first twist, how long it
+/// stays clear (up to the horizon), and its smallest gap to the predicted
+/// obstacles until then (a lower bound from their bounding circles; 0 when
+/// it collides).
+#[derive(Debug, Clone, Copy)]
+struct Outcome {
+    first: Twist,
+    clear_for: f64,
+    gap: f64,
+}
+
+/// A candidate's state during the rollouts.
+struct Rolling {
+    pose: Pose2,
+    twist: Twist,
+    gap: f64,
+    done: Option<f64>,
+}
+
+/// The rollouts of the manoeuvres `ms` from `pose` with the last applied
+/// twist `last`, up to `horizon` (see [`Outcome`]). The candidates advance
+/// in lockstep over the same time steps, so each obstacle's position and
+/// dilation at a step are evaluated once for all of them.
 #[allow(clippy::too_many_arguments)]
-fn rollout(
+fn rollouts(
     config: &NavConfig,
     drive: &DiffDrive,
     world: &World,
     pose: Pose2,
     last: Twist,
-    m: Manoeuvre,
+    ms: &[Manoeuvre],
     (v_max, w_max): (f64, f64),
     t: f64,
     obstacles: &[&MovingObstacle],
     radius: f64,
     horizon: f64,
-) -> (Twist, f64, f64) {
-    let dt = config.dt;
+) -> Vec<Outcome> {
     let theta0 = pose.theta;
-    let target = |theta: f64| drive.saturate_twist(wanted(m, theta0, theta, v_max, w_max));
-    let first = feasible_step(config, drive, last, target(theta0), dt);
+    let target = |m: Manoeuvre, theta: f64| drive.saturate_twist(wanted(m, theta0, theta, v_max, w_max));
+    let firsts: Vec<Twist> = ms
+        .iter()
+        .map(|&m| feasible_step(config, drive, last, target(m, theta0), config.dt))
+        .collect();
     let steps = (horizon / STEP).ceil().clamp(1.0, 1200.0) as usize;
-    let mut pose = pose;
-    let mut twist = last;
-    let mut gap = f64::INFINITY;
+    let mut states: Vec<Rolling> = ms
+        .iter()
+        .map(|_| Rolling {
+            pose,
+            twist: last,
+            gap: f64::INFINITY,
+            done: None,
+        })
+        .collect();
+    let mut frame: Vec<ObstacleAt<'_>> = Vec::with_capacity(obstacles.len());
+    let mut rolling = ms.len();
     for j in 1..=steps {
-        twist = feasible_step(config, drive, twist, target(pose.theta), STEP);
-        pose = drive.step(&pose, &twist, STEP);
-        let elapsed = j as f64 * STEP;
-        let (p, at) = (pose.position(), t + elapsed);
-        if !world.is_free_static(p) || obstacles.iter().any(|o| o.collides_with_disc(p, radius, at)) {
-            return (first, elapsed - STEP, 0.0);
+        if rolling == 0 {
+            break;
         }
-        for o in obstacles {
-            let d = (p - o.position_at(at)).norm() - o.bounding_radius() - o.growth_at(at) - radius;
-            gap = gap.min(d);
+        let elapsed = j as f64 * STEP;
+        let at = t + elapsed;
+        frame.clear();
+        frame.extend(obstacles.iter().map(|o| o.at(at)));
+        for (s, &m) in states.iter_mut().zip(ms) {
+            if s.done.is_some() {
+                continue;
+            }
+            s.twist = feasible_step(config, drive, s.twist, target(m, s.pose.theta), STEP);
+            s.pose = drive.step(&s.pose, &s.twist, STEP);
+            let p = s.pose.position();
+            if !world.is_free_static(p) || frame.iter().any(|o| o.collides_with_disc(p, radius)) {
+                s.done = Some(elapsed - STEP);
+                rolling -= 1;
+                continue;
+            }
+            for (o, f) in obstacles.iter().zip(&frame) {
+                let d = (p - f.position()).norm() - o.bounding_radius() - f.growth() - radius;
+                s.gap = s.gap.min(d);
+            }
         }
     }
-    (first, horizon, gap)
+    states
+        .iter()
+        .zip(firsts)
+        .map(|(s, first)| match s.done {
+            Some(clear_for) => Outcome {
+                first,
+                clear_for,
+                gap: 0.0,
+            },
+            None => Outcome {
+                first,
+                clear_for: horizon,
+                gap: s.gap,
+            },
+        })
+        .collect()
 }
 
 /// The best evasive twist from `pose` at time `t`, or `None` when no
@@ -204,8 +261,6 @@ pub(super) fn evade(
         .filter(|o| safety::may_reach(o, t, horizon, pose.position(), reach))
         .collect();
     let limits = (v_max, w_max);
-    let run = |m: Manoeuvre| rollout(config, drive, world, pose, last, m, limits, t, &near, radius, horizon);
-    let (_, braking, _) = run(Manoeuvre::Hold(Twist::new(0.0, 0.0)));
     let holds = SPEEDS.iter().flat_map(|&v| {
         TURNS
             .iter()
@@ -216,18 +271,24 @@ pub(super) fn evade(
             .into_iter()
             .map(move |speed| Manoeuvre::Heading { offset, speed })
     });
+    // Braking first, then the candidates.
+    let ms: Vec<Manoeuvre> = core::iter::once(Manoeuvre::Hold(Twist::new(0.0, 0.0)))
+        .chain(holds)
+        .chain(turns)
+        .collect();
+    let outcomes = rollouts(config, drive, world, pose, last, &ms, limits, t, &near, radius, horizon);
+    let braking = outcomes[0].clear_for;
     // The candidate clear longest; among those clear equally long, the
     // widest gap (counted up to GAP_CAP) less a penalty for straying from
     // the follower's command.
     let mut best: Option<(Evasion, f64)> = None;
-    for m in holds.chain(turns) {
-        let (twist, clear_for, gap) = run(m);
+    for (&m, o) in ms.iter().zip(&outcomes).skip(1) {
         let asked = wanted(m, pose.theta, pose.theta, v_max, w_max);
         let off = (asked.v - command.v).abs() / v_max + (asked.omega - command.omega).abs() / w_max;
-        let score = gap.min(GAP_CAP) - OFF_WEIGHT * off;
+        let score = o.gap.min(GAP_CAP) - OFF_WEIGHT * off;
         let better = match &best {
             None => true,
-            Some((b, b_score)) => clear_for > b.clear_for || (clear_for == b.clear_for && score > *b_score),
+            Some((b, b_score)) => o.clear_for > b.clear_for || (o.clear_for == b.clear_for && score > *b_score),
         };
         if better {
             let plan = Plan {
@@ -235,7 +296,14 @@ pub(super) fn evade(
                 theta0: pose.theta,
                 limits,
             };
-            best = Some((Evasion { twist, clear_for, plan }, score));
+            best = Some((
+                Evasion {
+                    twist: o.first,
+                    clear_for: o.clear_for,
+                    plan,
+                },
+                score,
+            ));
         }
     }
     best.map(|(e, _)| e).filter(|e| e.clear_for > braking)

@@ -241,14 +241,34 @@ impl MovingObstacle {
         if !self.motion.is_defined_at(t) {
             return self.track_gap(p, t) <= radius;
         }
-        let c = self.position_at(t);
-        let radius = radius + self.growth_at(t);
+        self.disc_hit(self.position_at(t), self.growth_at(t), p, radius)
+    }
+
+    /// Whether a disc of `radius` at `p` touches the shape at reference
+    /// point `c` dilated by `growth`: bounding-circle rejection, then the
+    /// exact distance.
+    #[inline]
+    fn disc_hit(&self, c: Point, growth: f64, p: Point, radius: f64) -> bool {
+        let radius = radius + growth;
         let reach = self.bounding_radius + radius;
         let (dx, dy) = (p.x - c.x, p.y - c.y);
         if dx * dx + dy * dy > reach * reach {
             return false;
         }
         self.shape.distance_with_pose(&pose(c, self.rotation), p) <= radius
+    }
+
+    /// The obstacle at time `t`, for many queries at that one time (a
+    /// batch of rollouts that share their time steps): its position and
+    /// dilation are evaluated once.
+    pub fn at(&self, t: f64) -> ObstacleAt<'_> {
+        ObstacleAt {
+            obstacle: self,
+            t,
+            defined: self.motion.is_defined_at(t),
+            position: self.position_at(t),
+            growth: self.growth_at(t),
+        }
     }
 
     /// [`MovingObstacle::distance_at`] and
@@ -355,5 +375,42 @@ impl MovingObstacle {
         } else {
             (Point::new(lo.x - g, lo.y - g), Point::new(hi.x + g, hi.y + g))
         }
+    }
+}
+
+/// A [`MovingObstacle`] at one time ([`MovingObstacle::at`]): its queries
+/// give the same values, bit for bit, as the obstacle's own at that time.
+#[derive(Debug, Clone, Copy)]
+pub struct ObstacleAt<'a> {
+    obstacle: &'a MovingObstacle,
+    t: f64,
+    defined: bool,
+    position: Point,
+    growth: f64,
+}
+
+impl ObstacleAt<'_> {
+    /// The time.
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// [`MovingObstacle::position_at`] at this time.
+    pub fn position(&self) -> Point {
+        self.position
+    }
+
+    /// [`MovingObstacle::growth_at`] at this time.
+    pub fn growth(&self) -> f64 {
+        self.growth
+    }
+
+    /// [`MovingObstacle::collides_with_disc`] at this time.
+    #[inline]
+    pub fn collides_with_disc(&self, p: Point, radius: f64) -> bool {
+        if !self.defined {
+            return self.obstacle.track_gap(p, self.t) <= radius;
+        }
+        self.obstacle.disc_hit(self.position, self.growth, p, radius)
     }
 }
