@@ -8,7 +8,14 @@
 //! integrals).
 //!
 //! The states are the pose, both PIDs' integrals and their derivative
-//! filters' states. The metrics' integrals (ISE, mean and RMS errors) are
+//! filters' states. The solver's error control is ode45's, except that the
+//! pose's error is held to the absolute tolerance
+//! ([`OdeSystem::is_absolute`](crate::ode::OdeSystem::is_absolute)): a
+//! heading grows by 2 pi a lap and a position is a distance from an
+//! arbitrary origin, so RelTol of their size is no precision (at ode45's
+//! RelTol 1e-3 the heading of a robot circling for 1,000 s was held to
+//! 0.5 rad, far above the heading errors the metrics integrate). The
+//! metrics' integrals (ISE, mean and RMS errors) are
 //! not states: they are taken over every accepted step by a quadrature
 //! with positive weights on the step's dense output, so they follow the
 //! solution as closely as the solver's tolerance makes it, cannot go

@@ -13,7 +13,8 @@
 //! Error control and step-size rules follow `ode45` as described by
 //! Shampine and Reichelt ("The MATLAB ODE Suite", SIAM J. Sci. Comput. 18,
 //! 1997): a step is accepted when, in every component,
-//! `|err_i| <= max(rel_tol * max(|y_i|, |y_new_i|), abs_tol)`; the first
+//! `|err_i| <= max(rel_tol * max(|y_i|, |y_new_i|), abs_tol)` (`abs_tol`
+//! alone for a component that [`OdeSystem::is_absolute`]); the first
 //! step comes from the initial slope; the step grows at most 5x and
 //! shrinks at least to 0.1x; the smallest step is 16 ulps of `t`.
 //!
@@ -99,6 +100,16 @@ pub trait OdeSystem<const N: usize> {
     /// derivative depends on.
     fn rhs_states(&self) -> usize {
         N
+    }
+
+    /// Whether component `i`'s error is held to `abs_tol` alone, not to
+    /// `rel_tol` of its size: for coordinates whose size is not a scale of
+    /// the precision they need, such as a position (its distance from an
+    /// arbitrary origin) or a heading that winds (the same state at
+    /// `theta` and `theta + 2 pi k`). Default: no component (ode45's rule
+    /// for every one).
+    fn is_absolute(&self, _i: usize) -> bool {
+        false
     }
 
     /// How many leading components enter the error control (default all

@@ -91,6 +91,11 @@ impl<C: ControlLaw + ?Sized, R: Reference + ?Sized> OdeSystem<LAW_STATES> for La
         d
     }
 
+    /// The pose, as in the PID loop's system: its size is no precision.
+    fn is_absolute(&self, i: usize) -> bool {
+        i <= index::THETA
+    }
+
     fn switching(&self, t: f64, y: &[f64; LAW_STATES]) -> Option<f64> {
         let limit = self.plant.max_wheel_speed()?;
         let command = self.law.law(&Self::pose(y), &self.reference.sample(t));

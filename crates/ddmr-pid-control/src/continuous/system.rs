@@ -349,6 +349,17 @@ impl<R: Reference + ?Sized> OdeSystem<STATES> for LoopSystem<'_, R> {
         d
     }
 
+    /// The pose (x, y, heading): its size says where the robot is and how
+    /// often it has turned, not how precisely it must be known, so its
+    /// error is held to the absolute tolerance. Under ode45's relative
+    /// rule the heading's tolerance grows with every turn of a closed
+    /// reference (1e-3 of 8 rad after one period of the circle, of 500 rad
+    /// after 1,000 s), and the position's with the distance from the
+    /// origin, both far past the errors the metrics integrate.
+    fn is_absolute(&self, i: usize) -> bool {
+        i <= index::THETA
+    }
+
     fn switching(&self, t: f64, y: &[f64; STATES]) -> Option<f64> {
         let last = self.last.get();
         if last.matches(t, y) {

@@ -269,35 +269,30 @@ fn integrals_are_those_of_the_computed_solution_under_default_tolerances() {
 }
 
 #[test]
-fn default_tolerances_resolve_the_distance_and_heading_but_not_e_theta() {
-    // Under ode45's defaults the solver resolves the position to about 1e-3
-    // of its size and the heading to 1e-3 of its (unwrapped, growing) value:
-    // the errors of the distance and of the reported heading
-    // wrap(theta_r - theta), about 0.05, come out within 1 % of the tight
-    // run, but e_theta (about 3e-3 rad, at the tolerance's level) does not:
-    // that run is tolerance-limited. From RelTol 1e-4 on, every metric is
-    // within 1 % of the tight run.
+fn default_tolerances_give_every_metric_of_the_tight_run() {
+    // The pose's error is held to the absolute tolerance (under ode45's
+    // relative rule the heading's tolerance grew with every turn, to 8e-3
+    // rad after one period, above e_theta's 3e-3 rad, and the ISE of
+    // e_theta came out 75 % low). Over one period and over 150 s (about
+    // 2.4 turns), every reported metric under ode45's defaults is within
+    // 1 % of the tight run, and each RMS error at least the mean.
     let (plant, c, circle, sim) = on_the_reference();
-    let exact = simulate_continuous(&plant, &c, &circle, &sim, &tight()).unwrap();
-    let loose = simulate_continuous(&plant, &c, &circle, &sim, &ContinuousConfig::default()).unwrap();
-    let closer = ContinuousConfig::default().with_ode(OdeOptions::ode45().with_tolerances(1e-4, 1e-7).unwrap());
-    let closer = simulate_continuous(&plant, &c, &circle, &sim, &closer).unwrap();
-    let within = |a: f64, b: f64| (a - b).abs() <= 1e-2 * b;
-    let (l, e) = (reported(&loose.metrics), reported(&exact.metrics));
-    for k in [0, 5, 6, 7, 8] {
-        assert!(within(l[k], e[k]), "metric {k}: ode45 {:e}, tight {:e}", l[k], e[k]);
-    }
-    // ISE of e_theta, IAE, ITAE: off by more than 10 %.
-    for k in [1, 3, 4] {
-        assert!(
-            !within(l[k], e[k]) && (l[k] - e[k]).abs() > 0.1 * e[k],
-            "metric {k}: {:e} vs {:e}",
-            l[k],
-            e[k]
-        );
-    }
-    for (k, (a, b)) in reported(&closer.metrics).iter().zip(e).enumerate() {
-        assert!(b > 0.0 && within(*a, b), "metric {k}: RelTol 1e-4 {a:e}, tight {b:e}");
+    for duration in [circle.duration().unwrap(), 150.0] {
+        let sim = sim.with_duration(duration).unwrap();
+        let exact = simulate_continuous(&plant, &c, &circle, &sim, &tight()).unwrap();
+        let loose = simulate_continuous(&plant, &c, &circle, &sim, &ContinuousConfig::default()).unwrap();
+        let (l, e) = (reported(&loose.metrics), reported(&exact.metrics));
+        for k in 0..l.len() {
+            assert!(
+                e[k] > 0.0 && (l[k] - e[k]).abs() <= 1e-2 * e[k],
+                "{duration} s, metric {k}: ode45 {:e}, tight {:e}",
+                l[k],
+                e[k]
+            );
+        }
+        let m = loose.metrics;
+        assert!(m.rms_position_error >= m.mean_position_error);
+        assert!(m.rms_heading_error >= m.mean_abs_heading_error);
     }
 }
 

@@ -240,7 +240,11 @@ impl Dopri5 {
         let mut err: f64 = 0.0;
         for i in 0..sys.controlled_states().min(N) {
             let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            let scale = y[i].abs().max(y5[i].abs()).max(threshold);
+            let scale = if sys.is_absolute(i) {
+                threshold
+            } else {
+                y[i].abs().max(y5[i].abs()).max(threshold)
+            };
             err = err.max((e / scale).abs());
         }
         if !(err.is_finite() && all_finite(y5) && all_finite(k7)) {
@@ -300,7 +304,7 @@ impl Dopri5 {
         };
         let mut h = match o.initial_step {
             Some(h0) => h0.min(h_max),
-            None => initial_step(o, &y, &f, h_max),
+            None => initial_step(sys, o, &y, &f, h_max),
         };
         let mut g = sys.switching(t, &y);
         let mut chatter = 0usize;
@@ -468,11 +472,22 @@ impl Dopri5 {
 }
 
 /// ode45's first step: from the initial slope, at most `h_max`.
-fn initial_step<const N: usize>(o: &OdeOptions, y: &[f64; N], f: &[f64; N], h_max: f64) -> f64 {
+fn initial_step<const N: usize, S: OdeSystem<N> + ?Sized>(
+    sys: &S,
+    o: &OdeOptions,
+    y: &[f64; N],
+    f: &[f64; N],
+    h_max: f64,
+) -> f64 {
     let threshold = o.abs_tol / o.rel_tol;
     let mut rh: f64 = 0.0;
     for i in 0..N {
-        rh = rh.max((f[i] / y[i].abs().max(threshold)).abs());
+        let scale = if sys.is_absolute(i) {
+            threshold
+        } else {
+            y[i].abs().max(threshold)
+        };
+        rh = rh.max((f[i] / scale).abs());
     }
     let rh = rh / (0.8 * fifth_root(o.rel_tol));
     if h_max * rh > 1.0 { 1.0 / rh } else { h_max }

@@ -189,3 +189,44 @@ fn ulp_is_the_spacing_of_doubles() {
     assert!(ulp(0.0) > 0.0);
     assert_eq!(1.0 + ulp(1.0), f64::from_bits(1.0f64.to_bits() + 1));
 }
+
+/// `theta' = 2 + sin(theta)`: a phase that winds, one turn every
+/// `2 pi / sqrt(3)` s exactly (the integral of `1 / (2 + sin)` over a turn).
+struct Winding {
+    angle: bool,
+}
+impl OdeSystem<1> for Winding {
+    fn rhs(&self, _t: f64, y: &[f64; 1], _m: Mode) -> [f64; 1] {
+        [2.0 + libm::sin(y[0])]
+    }
+    fn is_absolute(&self, _i: usize) -> bool {
+        self.angle
+    }
+}
+
+#[test]
+fn an_angle_is_held_to_the_absolute_tolerance_however_far_it_winds() {
+    // After 50 turns the phase is exactly 100 pi. Under ode45's relative
+    // rule its tolerance grows to 1e-3 of 314 rad a step; held as an
+    // angle, it stays 1e-6 a step.
+    let turns = 50.0;
+    let t_end = turns * core::f64::consts::TAU / libm::sqrt(3.0f64);
+    let exact = turns * core::f64::consts::TAU;
+    let error = |angle: bool| {
+        let r = solve(&Winding { angle }, OdeOptions::ode45(), [0.0], t_end).unwrap();
+        ((r.y[0] - exact).abs(), r.accepted)
+    };
+    let (relative, relative_steps) = error(false);
+    let (absolute, absolute_steps) = error(true);
+    // Held as an angle: within the local tolerance summed over the steps
+    // (6.7e-5 after 798 steps); under the relative rule, 35 rad off after 86.
+    let bound = 1e-6 * absolute_steps as f64;
+    assert!(
+        absolute < bound,
+        "as an angle: {absolute:e} after {absolute_steps} steps"
+    );
+    assert!(
+        relative > 1.0,
+        "relative rule: {relative:e} after {relative_steps} steps"
+    );
+}
