@@ -1,4 +1,4 @@
-//! The adversarial `f64` strategy the crates' `tests/adversarial_inputs.rs`
+//! The adversarial `f64` strategy the crates' `tests/suite/adversarial_inputs.rs`
 //! share (included by path, `#[path = ...] mod adversarial_floats;`): NaN,
 //! both infinities, both zeros, the smallest subnormals and normals, the
 //! largest finite values, values whose square overflows or underflows, an

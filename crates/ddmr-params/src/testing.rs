@@ -1,6 +1,6 @@
 //! The check that every setting of a configuration declared with
 //! [`settings!`](crate::settings) is serialised, replayed and tested
-//! (feature `testing`, for the crates' `tests/serde_roundtrip.rs`).
+//! (feature `testing`, for the crates' `tests/suite/serde_roundtrip.rs`).
 
 use serde::Serialize;
 use serde::de::DeserializeOwned;

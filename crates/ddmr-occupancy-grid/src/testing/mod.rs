@@ -6,7 +6,7 @@
 //! `occupancy-grid = { workspace = true, features = ["testing"] }` to its
 //! `[dev-dependencies]`. Under `cargo test --workspace` that dev-dependency
 //! unifies the feature into the one build of occupancy-grid, so this
-//! crate's own `tests/conformance.rs` runs too; alone, run
+//! crate's own `tests/suite/conformance.rs` runs too; alone, run
 //! `cargo test -p ddmr-occupancy-grid --features testing`.
 //!
 //! The scenarios (see [`SCENARIOS`]):
