@@ -326,6 +326,17 @@ ddmr_params::settings! {
             get "How far ahead a predicted radius keeps growing, seconds (`None`: without end).";
             set with_growth_horizon valid optional validate::positive("the growth horizon must be greater than zero (seconds), e.g. 1, or None for growth without end");
         }
+        /// Whether an observed obstacle is predicted on an arc at its
+        /// estimated turn rate (on, the default) or on a straight line at
+        /// its estimated velocity (off). The turn rate is estimated from
+        /// the change of the filtered velocity's direction between
+        /// observations ([`Tracker`](crate::Tracker)); how the default was
+        /// chosen (on worlds apart from the benchmark's) is in
+        /// docs/dynamic-worlds.md.
+        turn_prediction: bool = true => {
+            get "Whether observed obstacles are predicted on arcs at their estimated turn rates.";
+            set with_turn_prediction(on);
+        }
         /// Switches the safety layer on or off (default on). Every step it
         /// checks the commanded twist against the current prediction of the
         /// obstacles and brakes when it would lead into one within the

@@ -120,7 +120,9 @@ pub use mppi::{
 pub use navigator::{
     Event, MAX_CHECKS, MAX_SAFETY_SAMPLES, MAX_STEPS, Navigator, Observer, PATH_END_GRACE, predicted_collision,
 };
-pub use observe::{Estimate, INITIAL_VELOCITY_STD, MIN_MEASUREMENT_STD, Tracker};
+pub use observe::{
+    Estimate, INITIAL_VELOCITY_STD, MAX_TURN_RATE, MIN_MEASUREMENT_STD, MIN_TURN_SPEED, Tracker, TurnRate,
+};
 pub use predict::{MAX_INTERCEPT_ITERATIONS, intercept, predicted_goal, predicted_obstacles};
 pub use record::{
     NavigationRecord, Outcome, PlanRecord, PlanningTime, ReplanReason, SafetyEvent, SafetyReason, TrajectorySample,

@@ -2,7 +2,7 @@
 //! sensing rate, one Kalman filter per obstacle and one for the goal, and
 //! the predictions made from the estimates.
 
-use ddmr_occupancy_grid::{Goal, GridError, MovingObstacle, Point, World};
+use ddmr_occupancy_grid::{Goal, GridError, Motion, MovingObstacle, Point, World};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -10,8 +10,10 @@ use crate::config::NavConfig;
 use crate::predict::extrapolate;
 
 mod kalman;
+mod turn;
 
 pub use kalman::{Estimate, INITIAL_VELOCITY_STD, MIN_MEASUREMENT_STD};
+pub use turn::{MAX_TURN_RATE, MIN_TURN_SPEED, TurnRate};
 
 /// What a robot with a position sensor knows about the moving obstacles and
 /// the goal under [`Prediction::Observed`](crate::Prediction::Observed).
@@ -46,7 +48,13 @@ pub use kalman::{Estimate, INITIAL_VELOCITY_STD, MIN_MEASUREMENT_STD};
 ///   is [`NavConfig::growth_floor`] (m/s): uncertainty widens the
 ///   obstacle, and the more the longer the look-ahead, up to
 ///   `t = now + h` for a [`NavConfig::growth_horizon`] `h`, after which the
-///   radius stays as it is then. The goal is predicted
+///   radius stays as it is then. With [`NavConfig::turn_prediction`] the
+///   obstacle moves on a circular arc instead, at the estimated speed and
+///   its [`TurnRate`] (the angle between successive filtered velocities
+///   over the time between them, clamped to ±[`MAX_TURN_RATE`] and
+///   smoothed, from speeds of at least [`MIN_TURN_SPEED`]), for up to 3 s
+///   or half a turn, then straight on along the arc's last tangent; the
+///   growth is the same. The goal is predicted
 ///   at its estimate moving at the estimated velocity.
 #[derive(Debug, Clone)]
 pub struct Tracker {
@@ -57,8 +65,10 @@ pub struct Tracker {
     sigmas: f64,
     floor: f64,
     horizon: Option<f64>,
+    turns_on: bool,
     rng: ChaCha8Rng,
     tracks: Vec<Option<Estimate>>,
+    turns: Vec<Option<TurnRate>>,
     goal: Option<Estimate>,
 }
 
@@ -73,8 +83,10 @@ impl Tracker {
             sigmas: config.growth_sigmas(),
             floor: config.growth_floor(),
             horizon: config.growth_horizon(),
+            turns_on: config.turn_prediction(),
             rng: ChaCha8Rng::seed_from_u64(config.sensing_seed()),
             tracks: Vec::new(),
+            turns: Vec::new(),
             goal: None,
         }
     }
@@ -107,17 +119,29 @@ impl Tracker {
     pub fn observe(&mut self, world: &World, goal: &Goal, robot: Point, t: f64) {
         let obstacles = world.obstacles();
         self.tracks.resize(obstacles.len(), None);
+        self.turns.resize(obstacles.len(), None);
         let (q, r) = (self.q, self.r());
         for (i, o) in obstacles.iter().enumerate() {
             let seen = self.range.is_none_or(|range| o.distance_at(robot, t) <= range);
             if seen {
                 let z = self.measure(o.position_at(t));
-                match &mut self.tracks[i] {
-                    Some(track) => track.update(z, t, q, r),
-                    slot => *slot = Some(Estimate::new(z, t, r)),
+                match (&mut self.tracks[i], &mut self.turns[i]) {
+                    (Some(track), turn) => {
+                        track.update(z, t, q, r);
+                        match turn {
+                            Some(turn) => turn.update(track.velocity(), t),
+                            slot => *slot = Some(TurnRate::new(track.velocity(), t)),
+                        }
+                    }
+                    (slot, turn) => {
+                        let track = Estimate::new(z, t, r);
+                        *turn = Some(TurnRate::new(track.velocity(), t));
+                        *slot = Some(track);
+                    }
                 }
             } else if self.tracks[i].is_some_and(|track| t - track.last_seen() > self.timeout) {
                 self.tracks[i] = None;
+                self.turns[i] = None;
             }
         }
         let z = self.measure(goal.position_at(t));
@@ -130,6 +154,11 @@ impl Tracker {
     /// The obstacles' tracks by index (`None`: never seen, or dropped).
     pub fn tracks(&self) -> &[Option<Estimate>] {
         &self.tracks
+    }
+
+    /// The obstacles' turn rates by index, beside [`Tracker::tracks`].
+    pub fn turn_rates(&self) -> &[Option<TurnRate>] {
+        &self.turns
     }
 
     /// The goal's track (`None` before the first observation).
@@ -145,21 +174,36 @@ impl Tracker {
             .obstacles()
             .iter()
             .zip(&self.tracks)
-            .filter_map(|(o, track)| {
+            .zip(&self.turns)
+            .filter_map(|((o, track), turn)| {
                 let track = track.as_ref()?;
                 if now - track.last_seen() > self.timeout {
                     return None;
                 }
-                self.predict_one(o, track, now).ok()
+                let rate = if self.turns_on {
+                    turn.map_or(0.0, |t| t.rate())
+                } else {
+                    0.0
+                };
+                self.predict_one(o, track, rate, now).ok()
             })
             .collect()
     }
 
-    fn predict_one(&self, o: &MovingObstacle, track: &Estimate, now: f64) -> Result<MovingObstacle, GridError> {
+    fn predict_one(
+        &self,
+        o: &MovingObstacle,
+        track: &Estimate,
+        turn_rate: f64,
+        now: f64,
+    ) -> Result<MovingObstacle, GridError> {
         let at = track.predicted(now, self.q);
         let [[pp, _], [_, vv]] = at.covariance();
         let v = at.velocity();
-        let motion = extrapolate(at.position(), (v.x, v.y), now)?;
+        let motion: Motion = match turn::arc(at.position(), v, turn_rate, now) {
+            Some(track) => track?.into(),
+            None => extrapolate(at.position(), (v.x, v.y), now)?.into(),
+        };
         let predicted = MovingObstacle::with_motion(o.shape().clone(), motion).with_orientation(o.orientation())?;
         let rate = self.sigmas * libm::sqrt(vv) + self.floor;
         if rate.is_nan() || rate <= 1e-12 {

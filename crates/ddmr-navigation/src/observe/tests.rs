@@ -117,3 +117,40 @@ fn predicted_radii_stop_growing_at_the_horizon() {
     assert!(close(o.growth_at(now + 10.0), at_now + 10.0 * rate));
     assert_eq!(o.growth_at(f64::INFINITY), f64::INFINITY);
 }
+
+#[test]
+fn an_obstacle_on_a_circle_is_predicted_on_its_arc() {
+    use ddmr_occupancy_grid::{Interpolation, Keyframe, Track, TrackEnd};
+    // A disc circling (50, 50) at radius 3 m, 0.5 rad/s (1.5 m/s), keyframes
+    // every 1/64 of a lap.
+    let (r, w) = (3.0, 0.5);
+    let at = |t: f64| Point::new(50.0 + r * libm::cos(w * t), 50.0 + r * libm::sin(w * t));
+    let lap = core::f64::consts::TAU / w;
+    let keys = (0..=64)
+        .map(|k| {
+            let t = lap * f64::from(k) / 64.0;
+            let p = at(t);
+            Keyframe::new(t, p.x, p.y)
+        })
+        .collect();
+    let track = Track::new(keys, Interpolation::Linear, TrackEnd::Closed).unwrap();
+    let g = OccupancyGrid::new(100, 100, 1.0, Point::origin()).unwrap();
+    let w_ = World::new(g, 0.5)
+        .unwrap()
+        .with_obstacle(MovingObstacle::with_motion(ObstacleShape::disc(0.5).unwrap(), track));
+    let error_after = |turns: bool, ahead: f64| {
+        let cfg = NavConfig::default().with_turn_prediction(turns);
+        let mut tracker = Tracker::new(&cfg);
+        for k in 0..=40 {
+            tracker.observe(&w_, &goal(), Point::new(5.0, 5.0), f64::from(k) * 0.1);
+        }
+        let predicted = tracker.predicted_obstacles(&w_, 4.0);
+        (predicted[0].position_at(4.0 + ahead) - at(4.0 + ahead)).norm()
+    };
+    // One second ahead a straight line is off by about v w t^2 / 2 = 0.375 m
+    // (0.363 m); the arc by the constant-velocity filter's lag (0.100 m).
+    let (straight, arced) = (error_after(false, 1.0), error_after(true, 1.0));
+    assert!(straight > 0.3, "straight: {straight}");
+    assert!(arced < 0.3 * straight, "arc: {arced}, straight: {straight}");
+    assert!(error_after(true, 0.0) < 0.1);
+}

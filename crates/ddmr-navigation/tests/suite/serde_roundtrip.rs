@@ -200,6 +200,7 @@ fn sensing_and_safety_fields_round_trip() -> Result<(), Box<dyn std::error::Erro
         .with_growth_sigmas(3.0)?
         .with_growth_floor(0.1)?
         .with_growth_horizon(Some(1.5))?
+        .with_turn_prediction(false)
         .with_safety_layer(false)
         .with_safety_reaction_time(0.3)?
         .with_safety_stop_margin(0.07)?
@@ -305,6 +306,7 @@ fn every_nav_setting_has_a_field_and_a_replayed_setter() {
         ("growth_sigmas", json!(3.0), Some((json!(-1.0), "growth_sigmas"))),
         ("growth_floor", json!(0.1), Some((json!(-1.0), "growth_floor"))),
         ("growth_horizon", json!(2.0), Some((json!(0.0), "growth_horizon"))),
+        ("turn_prediction", json!(false), None),
         ("safety_layer", json!(false), None),
         (
             "safety_evasion_horizon",
