@@ -200,9 +200,12 @@ impl Tracker {
         let at = track.predicted(now, self.q);
         let [[pp, _], [_, vv]] = at.covariance();
         let v = at.velocity();
+        // A straight line where the arc cannot be drawn (no turn, too slow,
+        // or times beyond a track's range), so that no seen obstacle goes
+        // unpredicted.
         let motion: Motion = match turn::arc(at.position(), v, turn_rate, now) {
-            Some(track) => track?.into(),
-            None => extrapolate(at.position(), (v.x, v.y), now)?.into(),
+            Some(Ok(track)) => track.into(),
+            _ => extrapolate(at.position(), (v.x, v.y), now)?.into(),
         };
         let predicted = MovingObstacle::with_motion(o.shape().clone(), motion).with_orientation(o.orientation())?;
         let rate = self.sigmas * libm::sqrt(vv) + self.floor;

@@ -154,3 +154,29 @@ fn an_obstacle_on_a_circle_is_predicted_on_its_arc() {
     assert!(arced < 0.3 * straight, "arc: {arced}, straight: {straight}");
     assert!(error_after(true, 0.0) < 0.1);
 }
+
+#[test]
+fn a_turning_obstacle_is_predicted_even_where_no_arc_can_be_drawn() {
+    // Seen near the end of a track's time range: the arc's continuation
+    // would end past MAX_TRACK_TIME, so the prediction falls back to the
+    // straight line rather than dropping the obstacle.
+    let t0 = ddmr_occupancy_grid::MAX_TRACK_TIME - 50.0;
+    let (r, w) = (3.0, 0.5);
+    let at = |t: f64| Point::new(50.0 + r * libm::cos(w * (t - t0)), 50.0 + r * libm::sin(w * (t - t0)));
+    let mut tracker = Tracker::new(&NavConfig::default());
+    let world_at = |t: f64| {
+        let g = OccupancyGrid::new(100, 100, 1.0, Point::origin()).unwrap();
+        World::new(g, 0.5)
+            .unwrap()
+            .with_obstacle(MovingObstacle::fixed(ObstacleShape::disc(0.5).unwrap(), at(t)).unwrap())
+    };
+    let mut now = t0;
+    for k in 0..=40 {
+        now = t0 + f64::from(k) * 0.1;
+        tracker.observe(&world_at(now), &goal(), Point::new(5.0, 5.0), now);
+    }
+    assert!(tracker.turn_rates()[0].is_some_and(|turn| (turn.rate() - w).abs() < 0.2));
+    let predicted = tracker.predicted_obstacles(&world_at(now), now);
+    assert_eq!(predicted.len(), 1);
+    assert!((predicted[0].position_at(now) - at(now)).norm() < 0.2);
+}

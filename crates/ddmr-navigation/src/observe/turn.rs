@@ -71,7 +71,8 @@ impl TurnRate {
 /// `rate`: keyframes along the circular arc every `ARC_STEP` for up to
 /// `ARC_SPAN` seconds or `ARC_MAX_TURN` radians, then straight on along the
 /// last tangent; `None` for a turn rate too small to bend the line (or a
-/// speed too low to have a direction), which the caller predicts straight.
+/// speed too low to have a direction), which the caller predicts straight,
+/// and an error for times or coordinates beyond a track's range.
 pub fn arc(p: Point, v: Point, rate: f64, now: f64) -> Option<Result<Track, GridError>> {
     let speed = v.coords.norm();
     if !(rate.abs() >= MIN_ARC_RATE && speed >= MIN_TURN_SPEED && rate.is_finite() && speed.is_finite()) {
