@@ -125,17 +125,17 @@ impl Tracker {
             let seen = self.range.is_none_or(|range| o.distance_at(robot, t) <= range);
             if seen {
                 let z = self.measure(o.position_at(t));
-                match (&mut self.tracks[i], &mut self.turns[i]) {
-                    (Some(track), turn) => {
+                // A track and its turn rate start, and are dropped, together.
+                match &mut self.tracks[i] {
+                    Some(track) => {
                         track.update(z, t, q, r);
-                        match turn {
-                            Some(turn) => turn.update(track.velocity(), t),
-                            slot => *slot = Some(TurnRate::new(track.velocity(), t)),
+                        if let Some(turn) = &mut self.turns[i] {
+                            turn.update(track.velocity(), t);
                         }
                     }
-                    (slot, turn) => {
+                    slot => {
                         let track = Estimate::new(z, t, r);
-                        *turn = Some(TurnRate::new(track.velocity(), t));
+                        self.turns[i] = Some(TurnRate::new(track.velocity(), t));
                         *slot = Some(track);
                     }
                 }

@@ -143,8 +143,10 @@ struct Outcome {
     gap: f64,
 }
 
-/// A candidate's state during the rollouts.
+/// A candidate's state during the rollouts: its first twist, where it is,
+/// its smallest gap so far, and when it stopped being clear.
 struct Rolling {
+    first: Twist,
     pose: Pose2,
     twist: Twist,
     gap: f64,
@@ -171,14 +173,11 @@ fn rollouts(
 ) -> Vec<Outcome> {
     let theta0 = pose.theta;
     let target = |m: Manoeuvre, theta: f64| drive.saturate_twist(wanted(m, theta0, theta, v_max, w_max));
-    let firsts: Vec<Twist> = ms
-        .iter()
-        .map(|&m| feasible_step(config, drive, last, target(m, theta0), config.dt))
-        .collect();
     let steps = (horizon / STEP).ceil().clamp(1.0, 1200.0) as usize;
     let mut states: Vec<Rolling> = ms
         .iter()
-        .map(|_| Rolling {
+        .map(|&m| Rolling {
+            first: feasible_step(config, drive, last, target(m, theta0), config.dt),
             pose,
             twist: last,
             gap: f64::INFINITY,
@@ -215,18 +214,10 @@ fn rollouts(
     }
     states
         .iter()
-        .zip(firsts)
-        .map(|(s, first)| match s.done {
-            Some(clear_for) => Outcome {
-                first,
-                clear_for,
-                gap: 0.0,
-            },
-            None => Outcome {
-                first,
-                clear_for: horizon,
-                gap: s.gap,
-            },
+        .map(|s| Outcome {
+            first: s.first,
+            clear_for: s.done.unwrap_or(horizon),
+            gap: if s.done.is_some() { 0.0 } else { s.gap },
         })
         .collect()
 }
