@@ -115,7 +115,7 @@ pub use follower::{FollowContext, Follower, PurePursuit, ReferenceFollower};
 pub use mppi::{
     ConstraintCritic, CostCritic, Critic, CriticData, GoalAngleCritic, GoalCritic, MAX_MPPI_STATES, MAX_TIME_STEPS,
     MAX_WINDOW_POINTS, MovingObstaclesCritic, Mppi, MppiConfig, ObstaclesCritic, PathAlignCritic, PathAngleCritic,
-    PathFollowCritic, PreferForwardCritic, TwirlingCritic, WINDOW_SPACING, default_critics,
+    PathFollowCritic, PreferForwardCritic, TwirlingCritic, WAIT_SLACK, WINDOW_SPACING, default_critics,
 };
 pub use navigator::{
     Event, MAX_CHECKS, MAX_SAFETY_SAMPLES, MAX_STEPS, Navigator, Observer, PATH_END_GRACE, predicted_collision,

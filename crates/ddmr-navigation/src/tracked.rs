@@ -306,6 +306,23 @@ impl TrackedPath {
         self.start_time + s.clamp(0.0, self.length()) / self.speed
     }
 
+    /// The arc length of the first wait of a timed plan that lies no more
+    /// than `slack` metres of arc behind `progress` and that the plan has
+    /// not finished by time `t` (a segment between two equal poses whose
+    /// end time is after `t`); `None` for an untimed path or when no such
+    /// wait is left. A follower that does not track the plan's times stays
+    /// short of that arc until the wait ends, where the plan meant to let
+    /// a moving obstacle pass.
+    pub fn next_wait_arc(&self, progress: f64, t: f64, slack: f64) -> Option<f64> {
+        if !self.timed {
+            return None;
+        }
+        let (poses, times, arcs) = (self.path.poses(), self.path.times(), self.path.arc_lengths());
+        (0..poses.len().saturating_sub(1))
+            .find(|&i| poses[i] == poses[i + 1] && times[i + 1] > t && arcs[i] + slack >= progress)
+            .map(|i| arcs[i])
+    }
+
     /// Index of the segment containing arc length `s` (clamped to the path;
     /// 0 for a one-pose path): [`Path::segment_at`].
     pub fn segment_at(&self, s: f64) -> usize {
@@ -339,6 +356,27 @@ mod tests {
     fn l_path() -> TrackedPath {
         let pts = [Point::new(0.0, 0.0), Point::new(4.0, 0.0), Point::new(4.0, 3.0)];
         TrackedPath::new(Path::from_points(&pts, 2.0, 0.5).unwrap(), 0.5).unwrap()
+    }
+
+    /// The waits of a timed plan, from where and when they are asked for.
+    #[test]
+    fn the_next_wait_is_the_first_unfinished_one_ahead() {
+        let at = |x: f64| Pose2::new(x, 0.0, 0.0);
+        let poses = vec![at(0.0), at(1.0), at(1.0), at(3.0), at(3.0), at(4.0)];
+        let dirs = vec![Direction::Forward; 5];
+        let times = vec![0.0, 1.0, 2.0, 4.0, 7.0, 8.0];
+        let path = TrackedPath::new(Path::new(poses, dirs, times).unwrap(), 1.0).unwrap();
+        assert!(path.is_timed());
+        // Ahead, not begun; begun, not ended; 0.1 m past it within the slack.
+        assert_eq!(path.next_wait_arc(0.0, 0.0, 0.2), Some(1.0));
+        assert_eq!(path.next_wait_arc(1.0, 1.5, 0.2), Some(1.0));
+        assert_eq!(path.next_wait_arc(1.1, 1.5, 0.2), Some(1.0));
+        // Past it beyond the slack, or after it ended: the next one.
+        assert_eq!(path.next_wait_arc(1.3, 1.5, 0.2), Some(3.0));
+        assert_eq!(path.next_wait_arc(1.0, 2.0, 0.2), Some(3.0));
+        // After the last one ended: none; never for an untimed path.
+        assert_eq!(path.next_wait_arc(3.0, 7.0, 0.2), None);
+        assert_eq!(l_path().next_wait_arc(0.0, 0.0, 0.2), None);
     }
 
     #[test]

@@ -31,6 +31,11 @@ pub use critics::{
 use sampling::{Bounds, Normal};
 use smoothing::HALF;
 
+/// How far behind the robot's progress along a timed plan a wait still
+/// holds it, metres: a robot that reaches a wait a little past it (its
+/// projection onto the path overshoots a corner) still stops there.
+pub const WAIT_SLACK: f64 = 0.2;
+
 /// The MPPI follower. Each optimisation (every
 /// [`MppiConfig::control_period`] of simulated time; in between it plays
 /// its sequence at the current time):
@@ -58,7 +63,11 @@ use smoothing::HALF;
 /// Everything runs on one thread in a fixed order: the same seed, inputs
 /// and configuration give the same commands, bit for bit, on any x86-64
 /// CPU. While the plan waits ([`TrackedPath::is_waiting`]) it stops, as
-/// the pure-pursuit follower does.
+/// the pure-pursuit follower does; before a wait of a timed plan begins,
+/// the path window and the path critics' aim end at the wait
+/// ([`TrackedPath::next_wait_arc`], up to [`WAIT_SLACK`] behind the
+/// robot's progress), so the robot drives no further than where the plan
+/// waits until the wait ends.
 pub struct Mppi {
     config: MppiConfig,
     drive: DiffDrive,
@@ -225,6 +234,10 @@ impl Mppi {
         let reach = self.progress + 2.0 * cfg.vx_max() * cfg.control_period() + 1.0;
         self.progress = path.project(here, self.progress, reach).max(self.progress);
         let span = cfg.vx_max().max(-cfg.vx_min()) * cfg.time_steps() as f64 * cfg.model_dt();
+        // A timed plan's next unfinished wait ends the window and the aim.
+        let wait = path.next_wait_arc(self.progress, ctx.t, WAIT_SLACK);
+        let span = wait.map_or(span, |s| span.min((s - self.progress).max(0.0)));
+        let aim_limit = wait.unwrap_or(path.length());
         CriticData::fill_window(path, self.progress, span, &mut self.window, &mut self.arcs);
         let std = (cfg.vx_std(), cfg.wz_std());
         let start = (ctx.twist.v, ctx.twist.omega);
@@ -277,6 +290,7 @@ impl Mppi {
                 progress: self.progress,
                 path_window: &self.window,
                 window_arcs: &self.arcs,
+                aim_limit,
                 furthest: CriticData::furthest_nearest(&self.states, &self.window),
                 map_cells: &self.cells,
                 map: map.then_some(ctx.map),
@@ -324,7 +338,9 @@ impl Mppi {
     /// The command at `ctx.t`, optimising first when a control period has
     /// passed; `map` says whether `ctx.map` is a real map.
     fn step(&mut self, ctx: &FollowContext<'_>, map: bool) -> Twist {
-        if ctx.path.is_waiting(ctx.t) {
+        // A wait holds the robot once it is there (a robot behind the
+        // plan's times drives on to it first: the window ends there).
+        if ctx.path.is_waiting(ctx.t) && self.progress + WAIT_SLACK >= ctx.path.arc_at_time(ctx.t) {
             self.uv.fill(0.0);
             self.uw.fill(0.0);
             self.last_cycle = None;

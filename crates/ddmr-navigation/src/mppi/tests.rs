@@ -295,3 +295,43 @@ fn waits_and_shifts() {
     assert_eq!(m.uv[n - 1], (n - 1) as f64);
     assert_eq!(m.history.0, [0.0, 0.0, 1.0, 2.0]);
 }
+
+/// A timed plan: 0.25 m/s from (1, 5) to (3, 5) in 8 s, a wait there
+/// until 12 s, then on to (5, 5) by 20 s.
+fn waiting_plan() -> TrackedPath {
+    let at = |x: f64| Pose2::new(x, 5.0, 0.0);
+    let poses = vec![at(1.0), at(3.0), at(3.0), at(5.0)];
+    let dirs = vec![ddmr_kinematics::Direction::Forward; 3];
+    TrackedPath::new(Path::new(poses, dirs, vec![0.0, 8.0, 12.0, 20.0]).unwrap(), 0.25).unwrap()
+}
+
+/// MPPI, faster than a timed plan, reaches the place of the plan's wait
+/// before the wait begins and stays there until it ends (without the
+/// wait's limit on its aim it drives on past it until the wait begins),
+/// then goes on.
+#[test]
+fn drives_no_further_than_a_wait_before_it_ends() {
+    let path = waiting_plan();
+    assert_eq!(path.next_wait_arc(0.0, 0.0, WAIT_SLACK), Some(2.0));
+    let map = empty_world();
+    for seed in 0..3 {
+        let mut m = Mppi::new(small().with_seed(seed), drive()).unwrap();
+        let mut pose = Pose2::new(1.0, 5.0, 0.0);
+        let mut twist = Twist::new(0.0, 0.0);
+        let mut furthest: f64 = 0.0;
+        for k in 0..1600 {
+            let t = f64::from(k) * 0.01;
+            twist = drive().saturate_twist(m.command_with(&ctx(&path, &pose, &map, t, twist)));
+            pose = drive().step(&pose, &twist, 0.01);
+            if t < 12.0 {
+                furthest = furthest.max(pose.x);
+            }
+            if (8.0..12.0).contains(&t) {
+                assert!((pose.x - 3.0).abs() < WAIT_SLACK, "{seed}: at {t} s {pose:?}");
+            }
+        }
+        assert!(furthest < 3.0 + WAIT_SLACK, "{seed}: {furthest}");
+        // After the wait it goes on.
+        assert!(pose.x > 3.8, "{seed}: {pose:?}");
+    }
+}

@@ -62,6 +62,7 @@ fn data<'a>(
         progress: 0.0,
         path_window: &line.window,
         window_arcs: &[0.0],
+        aim_limit: line.path.length(),
         furthest: 0,
         map_cells,
         map,

@@ -60,6 +60,11 @@ pub struct CriticData<'a> {
     pub path_window: &'a [Point],
     /// The arc length of each point of `path_window`, metres.
     pub window_arcs: &'a [f64],
+    /// The largest arc length the path critics aim at, metres: the plan's
+    /// length, or for a timed plan the next wait it has not finished
+    /// ([`TrackedPath::next_wait_arc`]), so the robot does not drive past
+    /// where the plan waits before the wait ends.
+    pub aim_limit: f64,
     /// The index in `path_window` of the furthest point that a rollout's
     /// last state is nearest to ([`CriticData::furthest_nearest`]), where
     /// the path critics aim.

@@ -8,12 +8,12 @@ use super::{Critic, CriticData};
 
 /// The point the path critics aim at: `offset` metres of arc beyond the
 /// furthest point of the path window that a rollout's last state is
-/// nearest to ([`CriticData::furthest`]; the path's end at most), as Nav2's
+/// nearest to ([`CriticData::furthest`]; [`CriticData::aim_limit`] at most), as Nav2's
 /// path critics aim `offset_from_furthest` points beyond the furthest
 /// point reached.
 pub(super) fn aim(d: &CriticData<'_>, offset: f64) -> Point {
     let arc = d.window_arcs.get(d.furthest).copied().unwrap_or(d.progress);
-    d.path.point_at((arc + offset).min(d.path.length()))
+    d.path.point_at((arc + offset).min(d.aim_limit))
 }
 
 /// Rollouts [`furthest_nearest`] takes at a time.

@@ -73,6 +73,7 @@ impl Case {
             progress: 0.0,
             path_window: &self.window,
             window_arcs: &self.arcs,
+            aim_limit: self.path.length(),
             furthest: CriticData::furthest_nearest(&self.states, &self.window),
             map_cells: &[],
             map: Some(&self.map),
