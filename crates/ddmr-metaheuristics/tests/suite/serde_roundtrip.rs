@@ -45,6 +45,23 @@ fn problem_types_round_trip() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 #[test]
+fn a_budget_serialises_as_its_fields_in_order() -> Result<(), Box<dyn std::error::Error>> {
+    assert_eq!(
+        serde_json::to_string(&Budget::PAPER)?,
+        r#"{"population":30,"iterations":100,"max_evaluations":null,"target":null,"stall_limit":null}"#
+    );
+    let full = Budget::new(20, 50)?
+        .with_max_evaluations(400)?
+        .with_target(-0.25)?
+        .with_stall_limit(7)?;
+    assert_eq!(
+        serde_json::to_string(&full)?,
+        r#"{"population":20,"iterations":50,"max_evaluations":400,"target":-0.25,"stall_limit":7}"#
+    );
+    Ok(())
+}
+
+#[test]
 fn results_and_statistics_round_trip() -> Result<(), Box<dyn std::error::Error>> {
     let result = OptimizationResult {
         best_position: vec![0.125, -3.0],
