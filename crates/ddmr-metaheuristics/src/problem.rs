@@ -253,36 +253,73 @@ pub enum BoundaryHandling {
     Reinitialize,
 }
 
-/// How long a run may go on: population size, iterations and optional early stops.
-///
-/// A full run evaluates the initial population and then `population` points
-/// per iteration: `population * (iterations + 1)` evaluations in all, for
-/// every optimizer in this crate (HBPO included). It stops earlier at the
-/// first of: the best value reaching the target, the evaluation limit being
-/// used up, or the best value not improving for `stall_limit` iterations.
-///
-/// ```
-/// use ddmr::metaheuristics::Budget;
-/// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
-/// let b = Budget::new(30, 100)?.with_target(1e-8)?.with_stall_limit(20)?;
-/// assert_eq!(b.full_evaluations(), 3030);
-/// assert_eq!(Budget::PAPER.full_evaluations(), 3030);
-/// assert!(Budget::new(0, 100).is_err());
-/// # Ok(()) }
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(try_from = "crate::serde_raw::BudgetRaw"))]
-pub struct Budget {
-    population: usize,
-    iterations: usize,
-    max_evaluations: Option<usize>,
-    target: Option<f64>,
-    stall_limit: Option<usize>,
+ddmr_params::settings! {
+    /// How long a run may go on: population size, iterations and optional early stops.
+    ///
+    /// A full run evaluates the initial population and then `population` points
+    /// per iteration: `population * (iterations + 1)` evaluations in all, for
+    /// every optimizer in this crate (HBPO included). It stops earlier at the
+    /// first of: the best value reaching the target, the evaluation limit being
+    /// used up, or the best value not improving for `stall_limit` iterations.
+    ///
+    /// Declared with [`ddmr_params::settings!`] ([`SETTINGS`](Self::SETTINGS)
+    /// lists the settings); `Default` is [`Budget::PAPER`]. With the `serde`
+    /// feature it serialises as its five fields in this order and
+    /// deserialises through [`Budget::new`] and the setters (a missing field
+    /// takes the paper's value, so `{}` is [`Budget::PAPER`]).
+    ///
+    /// ```
+    /// use ddmr::metaheuristics::Budget;
+    /// # fn main() -> Result<(), ddmr::metaheuristics::OptimizeError> {
+    /// let b = Budget::new(30, 100)?.with_target(1e-8)?.with_stall_limit(20)?;
+    /// assert_eq!(b.full_evaluations(), 3030);
+    /// assert_eq!(Budget::PAPER.full_evaluations(), 3030);
+    /// assert_eq!(Budget::default(), Budget::PAPER);
+    /// assert!(Budget::new(0, 100).is_err());
+    /// # Ok(()) }
+    /// ```
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Budget {
+        type Error = OptimizeError;
+        type Mirror = BudgetRaw;
+
+        population: usize = Budget::PAPER.population => {
+            get "Number of search agents.";
+            replay try sized(population, iterations, max_evaluations);
+        }
+        iterations: usize = Budget::PAPER.iterations => {
+            get "Number of iterations after the initial population.";
+            by sized;
+        }
+        max_evaluations: Option<usize> = Budget::PAPER.max_evaluations => {
+            get "The evaluation limit, if any.";
+            by sized;
+        }
+        /// Stops as soon as the best value is at or below `target`.
+        ///
+        /// # Errors
+        /// [`OptimizeError::NanTarget`]. Infinite targets are accepted (`-inf`
+        /// never stops the run).
+        target: Option<f64> = Budget::PAPER.target => {
+            get "The target value, if any.";
+            set some with_target(target: f64) = not_nan_target(target);
+        }
+        /// Stops when the best value has not strictly improved for `iterations` consecutive iterations.
+        ///
+        /// # Errors
+        /// [`OptimizeError::ZeroStallLimit`].
+        stall_limit: Option<usize> = Budget::PAPER.stall_limit => {
+            get "The stall limit in iterations, if any.";
+            set some with_stall_limit(iterations: usize) = nonzero_stall_limit(iterations);
+        }
+    }
 }
 
 impl Budget {
-    /// The paper's budget (section V.D, after its ref. \[40\]): 30 search agents, 100 iterations.
+    /// The paper's budget (section V.D, after its ref. \[40\]): 30 search
+    /// agents, 100 iterations, no early stop; also `Budget::default()`.
+    /// (A `const` is written out: `settings!` writes `Default`, which is not
+    /// `const`.)
     pub const PAPER: Self = Self {
         population: 30,
         iterations: 100,
@@ -310,20 +347,7 @@ impl Budget {
     /// or [`OptimizeError::PopulationTooLarge`] when `population` exceeds
     /// [`Budget::MAX_POPULATION_VALUES`] (in one dimension already).
     pub fn new(population: usize, iterations: usize) -> Result<Self, OptimizeError> {
-        if population == 0 {
-            return Err(OptimizeError::ZeroPopulation);
-        }
-        check_population_size(population, 1)?;
-        if iterations == 0 {
-            return Err(OptimizeError::ZeroIterations);
-        }
-        Ok(Self {
-            population,
-            iterations,
-            max_evaluations: None,
-            target: None,
-            stall_limit: None,
-        })
+        Self::PAPER.sized(population, iterations, None)
     }
 
     /// Stops once `max_evaluations` objective calls have been made. The last
@@ -334,69 +358,32 @@ impl Budget {
     /// [`OptimizeError::MaxEvaluationsBelowPopulation`] when the limit cannot
     /// pay for the initial population.
     pub fn with_max_evaluations(mut self, max_evaluations: usize) -> Result<Self, OptimizeError> {
-        if max_evaluations < self.population {
-            return Err(OptimizeError::MaxEvaluationsBelowPopulation {
-                max_evaluations,
-                population: self.population,
-            });
-        }
-        self.max_evaluations = Some(max_evaluations);
+        self.max_evaluations = Some(at_least_population(max_evaluations, self.population)?);
         Ok(self)
     }
 
-    /// Stops as soon as the best value is at or below `target`.
-    ///
-    /// # Errors
-    /// [`OptimizeError::NanTarget`]. Infinite targets are accepted (`-inf`
-    /// never stops the run).
-    pub fn with_target(mut self, target: f64) -> Result<Self, OptimizeError> {
-        if target.is_nan() {
-            return Err(OptimizeError::NanTarget);
+    /// The population, the iterations and the evaluation limit, checked in
+    /// that order (the limit against the population); the stop rules are kept.
+    fn sized(
+        mut self,
+        population: usize,
+        iterations: usize,
+        max_evaluations: Option<usize>,
+    ) -> Result<Self, OptimizeError> {
+        if population == 0 {
+            return Err(OptimizeError::ZeroPopulation);
         }
-        self.target = Some(target);
-        Ok(self)
-    }
-
-    /// Stops when the best value has not strictly improved for `iterations` consecutive iterations.
-    ///
-    /// # Errors
-    /// [`OptimizeError::ZeroStallLimit`].
-    pub fn with_stall_limit(mut self, iterations: usize) -> Result<Self, OptimizeError> {
+        check_population_size(population, 1)?;
         if iterations == 0 {
-            return Err(OptimizeError::ZeroStallLimit);
+            return Err(OptimizeError::ZeroIterations);
         }
-        self.stall_limit = Some(iterations);
-        Ok(self)
-    }
-
-    /// Number of search agents.
-    #[must_use]
-    pub fn population(&self) -> usize {
-        self.population
-    }
-
-    /// Number of iterations after the initial population.
-    #[must_use]
-    pub fn iterations(&self) -> usize {
-        self.iterations
-    }
-
-    /// The evaluation limit, if any.
-    #[must_use]
-    pub fn max_evaluations(&self) -> Option<usize> {
-        self.max_evaluations
-    }
-
-    /// The target value, if any.
-    #[must_use]
-    pub fn target(&self) -> Option<f64> {
-        self.target
-    }
-
-    /// The stall limit in iterations, if any.
-    #[must_use]
-    pub fn stall_limit(&self) -> Option<usize> {
-        self.stall_limit
+        self.population = population;
+        self.iterations = iterations;
+        self.max_evaluations = None;
+        match max_evaluations {
+            Some(limit) => self.with_max_evaluations(limit),
+            None => Ok(self),
+        }
     }
 
     /// Evaluations of a run that is not stopped early:
@@ -409,6 +396,36 @@ impl Budget {
     pub fn full_evaluations(&self) -> usize {
         let full = self.population.saturating_mul(self.iterations.saturating_add(1));
         self.max_evaluations.map_or(full, |m| m.min(full))
+    }
+}
+
+/// `max_evaluations` if it pays for the initial `population`.
+fn at_least_population(max_evaluations: usize, population: usize) -> Result<usize, OptimizeError> {
+    if max_evaluations < population {
+        Err(OptimizeError::MaxEvaluationsBelowPopulation {
+            max_evaluations,
+            population,
+        })
+    } else {
+        Ok(max_evaluations)
+    }
+}
+
+/// `target` unless it is NaN.
+fn not_nan_target(target: f64) -> Result<f64, OptimizeError> {
+    if target.is_nan() {
+        Err(OptimizeError::NanTarget)
+    } else {
+        Ok(target)
+    }
+}
+
+/// `iterations` unless it is zero.
+fn nonzero_stall_limit(iterations: usize) -> Result<usize, OptimizeError> {
+    if iterations == 0 {
+        Err(OptimizeError::ZeroStallLimit)
+    } else {
+        Ok(iterations)
     }
 }
 

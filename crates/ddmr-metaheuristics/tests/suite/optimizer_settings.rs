@@ -1,11 +1,12 @@
 //! With the `serde` feature: every setting of the optimizers' parameter
-//! structs is a serialised field replayed through its validating setter,
-//! an invalid value is rejected with the setter's error naming it, and a
-//! configured optimizer survives JSON.
+//! structs and of `Budget` is a serialised field replayed through its
+//! validating setter, an invalid value is rejected with the setter's error
+//! naming it, and a configured optimizer survives JSON.
 #![cfg(feature = "serde")]
 
-use ddmr_metaheuristics::{BoundaryHandling, Bwoa, Csa, Fpa, Hbpo, Pso, Ssa};
+use ddmr_metaheuristics::{BoundaryHandling, Budget, Bwoa, Csa, Fpa, Hbpo, OptimizeError, Pso, Ssa};
 use ddmr_params::testing::{SettingCase, check_settings};
+use proptest::prelude::*;
 use serde_json::json;
 
 /// The `options` case every optimizer shares.
@@ -82,5 +83,120 @@ fn a_configured_optimizer_survives_json() -> Result<(), Box<dyn std::error::Erro
         serde_json::to_string(&Pso::default())?,
         r#"{"inertia":0.4,"cognitive":2.0,"social":2.0,"velocity_clamp":null,"initial_velocity":0.1,"options":{"boundary":"Clamp","parallel":false}}"#
     );
+    Ok(())
+}
+
+#[test]
+fn every_budget_setting_has_a_field_and_a_replayed_setter() {
+    // Budget's setters reject with their own `OptimizeError` variants (not
+    // a `ParamError` naming the setting), checked below by their messages.
+    let cases: Vec<SettingCase> = vec![
+        ("population", json!(20), None),
+        ("iterations", json!(50), None),
+        ("max_evaluations", json!(400), None),
+        ("target", json!(-0.25), None),
+        ("stall_limit", json!(7), None),
+    ];
+    check_settings(Budget::SETTINGS, &Budget::default(), &cases);
+    assert_eq!(Budget::default(), Budget::PAPER);
+    let cap = Budget::MAX_POPULATION_VALUES;
+    for (bad, expected) in [
+        (json!({"population": 0}), OptimizeError::ZeroPopulation),
+        (
+            json!({"population": cap + 1}),
+            OptimizeError::PopulationTooLarge {
+                population: cap + 1,
+                dimension: 1,
+                cap,
+            },
+        ),
+        (json!({"iterations": 0}), OptimizeError::ZeroIterations),
+        (
+            json!({"max_evaluations": 29}),
+            OptimizeError::MaxEvaluationsBelowPopulation {
+                max_evaluations: 29,
+                population: 30,
+            },
+        ),
+        (
+            json!({"population": 10, "max_evaluations": 9}),
+            OptimizeError::MaxEvaluationsBelowPopulation {
+                max_evaluations: 9,
+                population: 10,
+            },
+        ),
+        (json!({"stall_limit": 0}), OptimizeError::ZeroStallLimit),
+    ] {
+        let err = serde_json::from_value::<Budget>(bad.clone()).expect_err("rejected");
+        assert_eq!(err.to_string(), expected.to_string(), "{bad}");
+    }
+    // JSON has no NaN, so the NaN target is checked on the setter alone.
+    assert_eq!(Budget::default().with_target(f64::NAN), Err(OptimizeError::NanTarget));
+}
+
+/// `Budget::new` and the setters in the order the serde mirror replays
+/// them, each optional rule set only when present.
+fn built(
+    population: usize,
+    iterations: usize,
+    max_evaluations: Option<usize>,
+    target: Option<f64>,
+    stall_limit: Option<usize>,
+) -> Result<Budget, OptimizeError> {
+    let mut budget = Budget::new(population, iterations)?;
+    if let Some(n) = max_evaluations {
+        budget = budget.with_max_evaluations(n)?;
+    }
+    if let Some(t) = target {
+        budget = budget.with_target(t)?;
+    }
+    if let Some(n) = stall_limit {
+        budget = budget.with_stall_limit(n)?;
+    }
+    Ok(budget)
+}
+
+proptest! {
+    /// A budget read from JSON is the one `Budget::new` and the setters
+    /// build from the same fields, or fails with the same message; a valid
+    /// one serialises back to the same fields.
+    #[test]
+    fn a_budget_reads_as_new_and_the_setters_build_it(
+        population in 0usize..40,
+        iterations in 0usize..4,
+        max_evaluations in proptest::option::of(0usize..60),
+        target in proptest::option::of(-10.0f64..10.0),
+        stall_limit in proptest::option::of(0usize..4),
+    ) {
+        let json = json!({
+            "population": population,
+            "iterations": iterations,
+            "max_evaluations": max_evaluations,
+            "target": target,
+            "stall_limit": stall_limit,
+        });
+        let read = serde_json::from_value::<Budget>(json.clone()).map_err(|e| e.to_string());
+        let expected = built(population, iterations, max_evaluations, target, stall_limit);
+        prop_assert_eq!(&read, &expected.clone().map_err(|e| e.to_string()));
+        if let Ok(budget) = expected {
+            prop_assert_eq!(serde_json::to_value(budget).expect("serialises"), json);
+            prop_assert_eq!(
+                (budget.population(), budget.iterations(), budget.max_evaluations(), budget.target(), budget.stall_limit()),
+                (population, iterations, max_evaluations, target, stall_limit)
+            );
+        }
+    }
+}
+
+#[test]
+fn a_budget_missing_fields_takes_the_papers_values() -> Result<(), serde_json::Error> {
+    assert_eq!(serde_json::from_value::<Budget>(json!({}))?, Budget::PAPER);
+    let read: Budget = serde_json::from_value(json!({"iterations": 5, "target": 1.0}))?;
+    assert_eq!(
+        (read.population(), read.iterations(), read.target()),
+        (30, 5, Some(1.0))
+    );
+    let unknown = serde_json::from_value::<Budget>(json!({"populaton": 3}));
+    assert!(unknown.is_err());
     Ok(())
 }
