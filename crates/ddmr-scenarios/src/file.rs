@@ -3,7 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use ddmr_kinematics::Pose2;
-use ddmr_occupancy_grid::{Goal, LinearMotion, MovingObstacle, OccupancyGrid, Point, RosMapOptions, Track, World};
+use ddmr_occupancy_grid::{
+    Goal, LinearMotion, MAX_CELLS, MovingObstacle, OccupancyGrid, Point, RosMapOptions, Track, World,
+};
 use ddmr_params::validate::{self, Expected, ParamError};
 use serde::{Deserialize, Serialize};
 
@@ -15,6 +17,12 @@ pub const MAX_ARENA_CELLS_PER_SIDE: f64 = 1e5;
 
 /// The longest time limit a scenario accepts, seconds (a day).
 pub const MAX_TIME_LIMIT: f64 = 86_400.0;
+
+/// The most map cells the walls together may cover, each wall's cells
+/// counted (overlaps counted again): filling them is the work a file's
+/// `walls` ask for, bounded before any is done. The largest grid's
+/// cell count ([`MAX_CELLS`]).
+pub const MAX_WALL_CELLS: usize = MAX_CELLS;
 
 /// The largest scenario file [`Scenario::load`] reads, bytes.
 pub const MAX_FILE_BYTES: u64 = 64 << 20;
@@ -193,7 +201,8 @@ impl ScenarioFile {
     /// are given, or the goal has not exactly one of `at`, `motion` and
     /// `track`, or the start or the goal lies outside the map;
     /// [`ScenarioError::Param`] for a non-finite, non-positive or too large
-    /// arena size, resolution, robot radius, start or time limit;
+    /// arena size, resolution, robot radius, start or time limit, and for
+    /// walls that together cover more than [`MAX_WALL_CELLS`] cells;
     /// [`ScenarioError::Grid`] for a grid too large, a wall or a goal the
     /// grid rejects; [`ScenarioError::Map`] for a map file that cannot be read.
     pub fn build(&self, base: Option<&Path>) -> Result<Scenario, ScenarioError> {
@@ -210,8 +219,25 @@ impl ScenarioFile {
                 });
             }
         };
+        let mut walls = Vec::with_capacity(self.walls.len());
+        let mut cells = 0usize;
         for w in &self.walls {
             let (lo, hi) = (point("walls.min", w.min)?, point("walls.max", w.max)?);
+            cells = cells.saturating_add(grid.rect_cells(lo, hi)?);
+            if cells > MAX_WALL_CELLS {
+                return Err(ParamError::new(
+                    "walls",
+                    cells as f64,
+                    Expected::AtMost {
+                        max: MAX_WALL_CELLS as f64,
+                    },
+                    "the walls together cover more than 2^28 map cells (overlaps counted again): merge overlapping walls or clip them to the map",
+                )
+                .into());
+            }
+            walls.push((lo, hi));
+        }
+        for (lo, hi) in walls {
             grid.fill_rect(lo, hi, true)?;
         }
         let world = World::new(grid, self.robot_radius)?.with_obstacles(self.obstacles.iter().cloned());

@@ -97,5 +97,6 @@ mod file;
 pub use dynabarn::{Difficulty, DynaBarn};
 pub use error::ScenarioError;
 pub use file::{
-    Arena, GoalSpec, MAX_ARENA_CELLS_PER_SIDE, MAX_FILE_BYTES, MAX_TIME_LIMIT, Scenario, ScenarioFile, Wall,
+    Arena, GoalSpec, MAX_ARENA_CELLS_PER_SIDE, MAX_FILE_BYTES, MAX_TIME_LIMIT, MAX_WALL_CELLS, Scenario, ScenarioFile,
+    Wall,
 };

@@ -180,3 +180,89 @@ proptest! {
         }
     }
 }
+
+/// `GOOD` with its arena replaced and `walls` added.
+fn with_walls(arena: &str, walls: &str) -> String {
+    GOOD.replacen(
+        "{\"origin\": [0, 0], \"size\": [10, 10], \"resolution\": 0.1}",
+        &format!("{arena}, \"walls\": [{walls}]"),
+        1,
+    )
+}
+
+/// Files that ask for much work or memory from few bytes: deep nesting,
+/// long arrays, huge numbers, many walls over a large arena. Each is
+/// read or refused with a typed error, quickly.
+#[test]
+fn heavy_files_are_refused_or_read_quickly() {
+    use std::time::{Duration, Instant};
+    let deep = format!("{}1{}", "[".repeat(100_000), "]".repeat(100_000));
+    let keys: String = (0..(1 << 20) + 1).map(|k| format!("[{k}, 5, 5],")).collect();
+    let many_keys = GOOD.replacen(
+        "[[0, 5, 5], [2, 6, 5], [4, 5, 5]], \"end\": \"closed\"",
+        &format!("[{}]", keys.trim_end_matches(',')),
+        1,
+    );
+    let obstacle = "{\"shape\": {\"Disc\": {\"radius\": 0.5}}, \"motion\": {\"start\": [1e300, 1e300], \"target\": [-1e300, -1e300], \"speed\": 1e300}}";
+    let far = GOOD.replacen("\"obstacles\": [", &format!("\"obstacles\": [{obstacle}, "), 1);
+    let big = "{\"origin\": [0, 0], \"size\": [16384, 16384], \"resolution\": 1}";
+    let wall = "{\"min\": [-1e300, -1e300], \"max\": [1e300, 1e300]}";
+    let walls = vec![wall; 10_000].join(",");
+    let start_free = "{\"min\": [0, 0], \"max\": [0, 0]}";
+    let cases = [
+        (
+            "deep nesting in a field",
+            GOOD.replacen("\"time_limit\": 60", &format!("\"time_limit\": {deep}"), 1),
+        ),
+        (
+            "deep nesting in an unknown field",
+            GOOD.replacen("\"time_limit\": 60", &format!("\"time_limit\": 60, \"x\": {deep}"), 1),
+        ),
+        ("more keyframes than a track takes", many_keys),
+        ("an obstacle far away at a huge speed", far),
+        (
+            "a number beyond f64",
+            GOOD.replacen("\"time_limit\": 60", "\"time_limit\": 1e400", 1),
+        ),
+        ("the largest arena", with_walls(big, start_free)),
+        ("ten thousand walls over every cell", with_walls(big, &walls)),
+    ];
+    for (name, json) in cases {
+        let clock = Instant::now();
+        let result = Scenario::from_json(&json, None);
+        let took = clock.elapsed();
+        assert!(took < Duration::from_secs(10), "{name}: {took:?}");
+        if name.starts_with("ten thousand walls") {
+            let e = result.map(|_| ()).unwrap_err();
+            assert!(matches!(e, ScenarioError::Param(ref p) if p.name == "walls"), "{e}");
+        }
+    }
+}
+
+/// Walls within the cap are all drawn, whatever their count and overlap;
+/// one cell past it is refused by name before any is drawn.
+#[test]
+fn the_walls_cap_counts_every_wall() {
+    use ddmr_scenarios::MAX_WALL_CELLS;
+    // A 16,384 x 16,384 arena at 1 m: exactly MAX_WALL_CELLS cells.
+    let big = "{\"origin\": [0, 0], \"size\": [16384, 16384], \"resolution\": 1}";
+    assert_eq!(16_384 * 16_384, MAX_WALL_CELLS);
+    let whole = "{\"min\": [-1, -1], \"max\": [20000, 20000]}";
+    let one = "{\"min\": [100.5, 100.5], \"max\": [100.5, 100.5]}";
+    let e = Scenario::from_json(&with_walls(big, &format!("{whole}, {one}")), None)
+        .map(|_| ())
+        .unwrap_err();
+    assert!(e.to_string().contains("walls"), "{e}");
+    // Overlapping small walls are each drawn.
+    let small = "{\"origin\": [0, 0], \"size\": [10, 10], \"resolution\": 0.1}";
+    let walls = "{\"min\": [3, 3], \"max\": [4, 4]}, {\"min\": [3.5, 3.5], \"max\": [5, 5]}";
+    let s = Scenario::from_json(&with_walls(small, walls), None).unwrap();
+    for (x, y, occupied) in [
+        (3.05, 3.05, true),
+        (4.95, 4.95, true),
+        (3.05, 4.95, false),
+        (2.0, 2.0, false),
+    ] {
+        assert_eq!(!s.world().grid().is_free(Point::new(x, y)), occupied, "({x}, {y})");
+    }
+}

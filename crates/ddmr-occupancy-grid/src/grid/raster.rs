@@ -23,6 +23,27 @@ impl OccupancyGrid {
         Some((xr, yr))
     }
 
+    /// How many cells [`OccupancyGrid::fill_rect`] with corners `a` and `b`
+    /// sets (the cells whose centres lie in the rectangle, clipped to the
+    /// map), without setting them: a caller that fills many rectangles can
+    /// bound the work first.
+    ///
+    /// # Errors
+    /// [`GridError::Param`] for a NaN/infinite coordinate.
+    pub fn rect_cells(&self, a: Point, b: Point) -> Result<usize, GridError> {
+        for (name, v) in [
+            ("corner a x", a.x),
+            ("corner a y", a.y),
+            ("corner b x", b.x),
+            ("corner b y", b.y),
+        ] {
+            finite(name, v)?;
+        }
+        Ok(self
+            .box_cells(a, b)
+            .map_or(0, |((x0, x1), (y0, y1))| (x1 - x0 + 1) * (y1 - y0 + 1)))
+    }
+
     /// Sets every cell whose centre lies in the axis-aligned rectangle with
     /// opposite corners `a` and `b` (edges included) to `occupied`. Parts
     /// outside the map are ignored. Returns the number of cells set.
