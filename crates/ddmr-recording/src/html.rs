@@ -109,11 +109,12 @@ impl Recording<'_> {
     /// `#play` starts playing.
     ///
     /// # Errors
-    /// [`RecordingError::TooLarge`] past [`crate::MAX_FRAMES`] or
-    /// [`crate::MAX_TREE_EDGES`].
+    /// [`RecordingError::TooLarge`] past [`crate::MAX_FRAMES`],
+    /// [`crate::MAX_TREE_EDGES`] or [`crate::MAX_OBSTACLE_FRAMES`].
     pub fn html(&self) -> Result<String, RecordingError> {
         let frames = self.frames()?;
         self.tree_edges()?;
+        self.obstacle_frames(frames.len())?;
         let rec = self.record;
         let world = self.world;
         let (lo, hi) = world.bounds();

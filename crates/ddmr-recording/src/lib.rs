@@ -63,5 +63,5 @@ mod recording;
 pub use error::RecordingError;
 pub use foxglove::{LENGTH_STEPS, QUATERNION_STEPS};
 pub use html::{CANVAS_PX, MAX_DRAWN_CELLS};
-pub use mcap_file::{CHANNELS, TREE_TOPIC};
-pub use recording::{DEFAULT_RATE_HZ, MAX_FRAMES, MAX_TREE_EDGES, Recording};
+pub use mcap_file::{CHANNELS, MAX_TRAJECTORY_POSES, TREE_TOPIC};
+pub use recording::{DEFAULT_RATE_HZ, MAX_FRAMES, MAX_OBSTACLE_FRAMES, MAX_TREE_EDGES, Recording};

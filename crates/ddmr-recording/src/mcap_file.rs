@@ -66,6 +66,13 @@ pub const TREE_TOPIC: &str = "/planner_tree";
 /// Seconds between two poses of `/trajectory`'s path.
 const TRAJECTORY_SPACING: f64 = 0.5;
 
+/// Most poses the `/trajectory` messages hold together. Each message is
+/// the trajectory so far, so their total grows with the square of the
+/// run's length; a message goes out every simulated second (and at the
+/// last frame) until the total would pass this cap, and every 2, 4, 8 ...
+/// seconds for runs long enough that it would (beyond about 1,000 s).
+pub const MAX_TRAJECTORY_POSES: usize = 1 << 20;
+
 /// A short name of a replan reason, and its details.
 pub(crate) fn replan_reason(r: ReplanReason) -> (&'static str, Value) {
     match r {
@@ -126,11 +133,12 @@ impl Recording<'_> {
     /// time in nanoseconds.
     ///
     /// # Errors
-    /// [`RecordingError::TooLarge`] past [`crate::MAX_FRAMES`] or
-    /// [`crate::MAX_TREE_EDGES`]; [`RecordingError::Mcap`] if the writer fails.
+    /// [`RecordingError::TooLarge`] past [`crate::MAX_FRAMES`],
+    /// [`crate::MAX_TREE_EDGES`] or [`crate::MAX_OBSTACLE_FRAMES`]; [`RecordingError::Mcap`] if the writer fails.
     pub fn mcap_bytes(&self) -> Result<Vec<u8>, RecordingError> {
         let frames = self.frames()?;
         self.tree_edges()?;
+        self.obstacle_frames(frames.len())?;
         let options = WriteOptions::new()
             .compression(Some(Compression::Lz4))
             .profile("")
@@ -217,7 +225,9 @@ impl Recording<'_> {
     fn write_frames(&self, out: &mut Out, frames: &[Frame]) -> Result<(), RecordingError> {
         let rec = self.record;
         let predictions = self.predictions();
-        let every_second = (self.rate_hz.round() as usize).max(1);
+        let picks = trajectory_picks(&rec.trajectory);
+        let period = trajectory_period(frames, &picks, (self.rate_hz.round() as usize).max(1));
+        let mut so_far = TrajectorySoFar::default();
         let mut next_plan = 0usize;
         for (k, f) in frames.iter().enumerate() {
             let s = &rec.trajectory[f.sample];
@@ -267,8 +277,8 @@ impl Recording<'_> {
                 braking,
             };
             out.put("/scalars", f.t, &scalars)?;
-            if k % every_second == 0 || k + 1 == frames.len() {
-                out.put("/trajectory", f.t, &self.trajectory_so_far(f))?;
+            if k % period == 0 || k + 1 == frames.len() {
+                out.put("/trajectory", f.t, &so_far.at(&rec.trajectory, &picks, f))?;
             }
         }
         Ok(())
@@ -291,23 +301,6 @@ impl Recording<'_> {
             out.put(TREE_TOPIC, p.t, &fx::scene_update(vec![tree]))?;
         }
         Ok(())
-    }
-
-    fn trajectory_so_far(&self, f: &Frame) -> fx::PosesInFrame {
-        let samples = &self.record.trajectory[..=f.sample];
-        let mut next = samples[0].t;
-        let mut poses = Vec::new();
-        for s in samples {
-            if s.t + 1e-9 >= next {
-                poses.push((s.pose.x, s.pose.y, s.pose.theta));
-                next = s.t + TRAJECTORY_SPACING;
-            }
-        }
-        let last = samples[samples.len() - 1].pose;
-        if poses.last() != Some(&(last.x, last.y, last.theta)) {
-            poses.push((last.x, last.y, last.theta));
-        }
-        fx::poses_in_frame(f.t, poses.into_iter())
     }
 
     fn write_events(&self, out: &mut Out) -> Result<(), RecordingError> {
@@ -378,4 +371,160 @@ struct Scalars {
     gap: Option<f64>,
     plan: Option<usize>,
     braking: bool,
+}
+
+/// The indices of the trajectory samples `/trajectory`'s paths are made
+/// of: the first, then each first sample at least [`TRAJECTORY_SPACING`]
+/// after the last one picked. Each sample's pick depends on the samples
+/// before it only, so the picks of the trajectory up to a sample are these
+/// up to it.
+fn trajectory_picks(samples: &[ddmr_navigation::TrajectorySample]) -> Vec<usize> {
+    let mut picks = Vec::new();
+    let Some(first) = samples.first() else {
+        return picks;
+    };
+    let mut next = first.t;
+    for (i, s) in samples.iter().enumerate() {
+        if s.t + 1e-9 >= next {
+            picks.push(i);
+            next = s.t + TRAJECTORY_SPACING;
+        }
+    }
+    picks
+}
+
+/// Frames between two `/trajectory` messages: `every` (a simulated
+/// second), doubled until the messages (each the picks up to its frame's
+/// sample, and that sample) hold at most [`MAX_TRAJECTORY_POSES`] poses
+/// together, or only the first and the last frame send one.
+fn trajectory_period(frames: &[Frame], picks: &[usize], every: usize) -> usize {
+    let poses = |period: usize| {
+        let mut total = 0usize;
+        let mut upto = 0usize;
+        for (k, f) in frames.iter().enumerate() {
+            if k % period == 0 || k + 1 == frames.len() {
+                while upto < picks.len() && picks[upto] <= f.sample {
+                    upto += 1;
+                }
+                total = total.saturating_add(upto + 1);
+            }
+        }
+        total
+    };
+    let mut period = every;
+    while period < frames.len() && poses(period) > MAX_TRAJECTORY_POSES {
+        period = period.saturating_mul(2);
+    }
+    period
+}
+
+/// The `/trajectory` path grown frame by frame: the picked poses so far.
+#[derive(Default)]
+struct TrajectorySoFar {
+    poses: Vec<(f64, f64, f64)>,
+    upto: usize,
+}
+
+impl TrajectorySoFar {
+    /// The path at frame `f` (frames in time order): the picks up to its
+    /// sample, and that sample's pose when it is not the last pick.
+    fn at(&mut self, samples: &[ddmr_navigation::TrajectorySample], picks: &[usize], f: &Frame) -> fx::PosesInFrame {
+        while self.upto < picks.len() && picks[self.upto] <= f.sample {
+            let p = samples[picks[self.upto]].pose;
+            self.poses.push((p.x, p.y, p.theta));
+            self.upto += 1;
+        }
+        let last = samples[f.sample].pose;
+        let last = (last.x, last.y, last.theta);
+        let tail = (self.poses.last() != Some(&last)).then_some(last);
+        fx::poses_in_frame(f.t, self.poses.iter().copied().chain(tail))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ddmr_kinematics::{Pose2, Twist};
+    use ddmr_navigation::TrajectorySample;
+    use proptest::prelude::*;
+
+    /// The path at frame `f` straight from its definition: every sample up
+    /// to `f`'s picked greedily, then `f`'s own pose if it is not the last.
+    fn reference(samples: &[TrajectorySample], f: &Frame) -> Vec<(f64, f64, f64)> {
+        let samples = &samples[..=f.sample];
+        let mut next = samples[0].t;
+        let mut poses = Vec::new();
+        for s in samples {
+            if s.t + 1e-9 >= next {
+                poses.push((s.pose.x, s.pose.y, s.pose.theta));
+                next = s.t + TRAJECTORY_SPACING;
+            }
+        }
+        let last = samples[samples.len() - 1].pose;
+        if poses.last() != Some(&(last.x, last.y, last.theta)) {
+            poses.push((last.x, last.y, last.theta));
+        }
+        poses
+    }
+
+    proptest! {
+        /// The incremental path equals the reference at every frame, for
+        /// uneven sample times (repeats included) and any frame times.
+        #[test]
+        fn the_path_so_far_is_the_reference(
+            gaps in prop::collection::vec(prop_oneof![Just(0.0), 0.0f64..1.2], 1..80),
+            every in 1usize..5,
+        ) {
+            let mut t = 0.0;
+            let samples: Vec<TrajectorySample> = gaps
+                .iter()
+                .enumerate()
+                .map(|(i, g)| {
+                    t += g;
+                    let x = i as f64 * 0.1;
+                    TrajectorySample { t, pose: Pose2::new(x, -x, 0.0), twist: Twist::new(0.0, 0.0), clearance: 1.0 }
+                })
+                .collect();
+            let picks = trajectory_picks(&samples);
+            let frames: Vec<Frame> = (0..samples.len())
+                .step_by(every)
+                .chain(std::iter::once(samples.len() - 1))
+                .map(|i| Frame { t: samples[i].t, sample: i, plan: None })
+                .collect();
+            let mut so_far = TrajectorySoFar::default();
+            for f in &frames {
+                let got = so_far.at(&samples, &picks, f);
+                let want = fx::poses_in_frame(f.t, reference(&samples, f).into_iter());
+                prop_assert_eq!(serde_json::to_string(&got).unwrap(), serde_json::to_string(&want).unwrap());
+            }
+        }
+    }
+
+    #[test]
+    fn short_runs_send_the_path_every_second_and_long_ones_less_often() {
+        let run = |seconds: usize| {
+            let samples: Vec<TrajectorySample> = (0..=seconds * 10)
+                .map(|k| TrajectorySample {
+                    t: k as f64 * 0.1,
+                    pose: Pose2::new(k as f64, 0.0, 0.0),
+                    twist: Twist::new(0.0, 0.0),
+                    clearance: 1.0,
+                })
+                .collect();
+            let frames: Vec<Frame> = (0..=seconds * 20)
+                .map(|k| Frame {
+                    t: k as f64 * 0.05,
+                    sample: k / 2,
+                    plan: None,
+                })
+                .collect();
+            let picks = trajectory_picks(&samples);
+            trajectory_period(&frames, &picks, 20)
+        };
+        assert_eq!(run(600), 20);
+        assert_eq!(run(1000), 20);
+        // 5,000 s: about 2.5e7 poses every second; every 32 s is under the cap.
+        let p = run(5000);
+        assert!(p > 20 && p <= 20 * 32, "{p}");
+    }
 }

@@ -18,6 +18,13 @@ pub const MAX_FRAMES: usize = 200_000;
 /// Most planner-tree edges a recording holds over all plans.
 pub const MAX_TREE_EDGES: usize = 2_000_000;
 
+/// Most obstacle frames a recording holds: each frame draws every moving
+/// obstacle (and where the plan in force predicted it), and each plan
+/// keeps its own prediction of every obstacle, so `(frames + plans) x
+/// obstacles` is capped (a 10 000 s run at 20 Hz with 10 obstacles, or a
+/// 100 s one with 1 000).
+pub const MAX_OBSTACLE_FRAMES: usize = 2_000_000;
+
 /// Segments of a disc's outline.
 pub(crate) const DISC_SEGMENTS: usize = 24;
 
@@ -199,6 +206,23 @@ impl<'a> Recording<'a> {
             });
         }
         Ok(frames)
+    }
+
+    /// Checks `(frames + plans) x obstacles` against [`MAX_OBSTACLE_FRAMES`]
+    /// (checked arithmetic), before anything is drawn.
+    pub(crate) fn obstacle_frames(&self, frames: usize) -> Result<usize, RecordingError> {
+        let n = frames
+            .checked_add(self.record.plans.len())
+            .and_then(|f| f.checked_mul(self.world.obstacles().len()))
+            .unwrap_or(usize::MAX);
+        if n > MAX_OBSTACLE_FRAMES {
+            return Err(RecordingError::TooLarge {
+                what: "obstacle frames ((frames + plans) x moving obstacles)",
+                count: n,
+                cap: MAX_OBSTACLE_FRAMES,
+            });
+        }
+        Ok(n)
     }
 
     /// Per plan, the obstacles as the prediction saw them when it was made.

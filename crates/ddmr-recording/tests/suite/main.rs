@@ -7,3 +7,4 @@ mod errors;
 mod frames;
 mod html;
 mod mcap_read;
+mod sizes;
