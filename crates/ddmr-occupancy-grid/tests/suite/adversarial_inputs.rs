@@ -4,7 +4,10 @@
 //! quantities are finite, and the queries on it return without panicking.
 
 use ddmr_kinematics::Pose2;
-use ddmr_occupancy_grid::{Costmap, Footprint, InflationConfig, OccupancyGrid, Point, World};
+use ddmr_occupancy_grid::{
+    Costmap, Footprint, InflationConfig, Interpolation, Keyframe, LinearMotion, Motion, MotionPolicy, MovingObstacle,
+    ObstacleShape, OccupancyGrid, Point, Track, TrackEnd, World,
+};
 use proptest::prelude::*;
 
 #[path = "../../../../tests/support/adversarial_floats.rs"]
@@ -115,5 +118,136 @@ proptest! {
         let _ = world.is_pose_free_static(pose);
         let _ = world.is_pose_free_at(pose, t);
         let _ = world.is_free_at(Point::new(x, y), t);
+    }
+}
+
+/// Keyframe lists from adversarial numbers: any length 0 to 5, times sorted
+/// or not, duplicates, and times spaced by a subnormal.
+fn keyframes() -> impl Strategy<Value = Vec<Keyframe>> {
+    let key = || (nasty(), nasty(), nasty()).prop_map(|(t, x, y)| Keyframe::new(t, x, y));
+    prop_oneof![
+        prop::collection::vec(key(), 0..5),
+        prop::collection::vec(key(), 0..5).prop_map(|mut v| {
+            v.sort_by(|a, b| a.t.total_cmp(&b.t));
+            v
+        }),
+        (nasty(), nasty(), nasty(), 1usize..4).prop_map(|(t, x, y, n)| {
+            (0..n)
+                .map(|k| Keyframe::new(t + k as f64 * 5e-324, x + k as f64, y))
+                .collect()
+        }),
+        (nasty(), nasty(), 0usize..4)
+            .prop_map(|(x, y, n)| { (0..n).map(|k| Keyframe::new(k as f64 * 1e-300, x, y)).collect() }),
+    ]
+}
+
+fn shape() -> impl Strategy<Value = Result<ObstacleShape, ddmr_occupancy_grid::GridError>> {
+    prop_oneof![
+        nasty().prop_map(ObstacleShape::disc),
+        (nasty(), nasty()).prop_map(|(w, h)| ObstacleShape::rectangle(w, h)),
+    ]
+}
+
+fn end() -> impl Strategy<Value = TrackEnd> {
+    prop_oneof![Just(TrackEnd::Stop), Just(TrackEnd::Jump), Just(TrackEnd::Closed)]
+}
+
+fn interpolation() -> impl Strategy<Value = Interpolation> {
+    prop_oneof![Just(Interpolation::Linear), Just(Interpolation::CatmullRom)]
+}
+
+/// Every query of a motion at any time and place: no panic; finite where
+/// the inputs are.
+fn query_motion(m: &Motion, t: f64, u: f64, p: Point) -> Result<(), TestCaseError> {
+    let q = m.position_at(t);
+    prop_assert!(q.x.is_finite() && q.y.is_finite(), "position {q:?} at {t}");
+    let v = m.velocity_at(t);
+    prop_assert!(v.x.is_finite() && v.y.is_finite(), "velocity {v:?} at {t}");
+    let _ = m.is_defined_at(t);
+    let s = m.speed_bound(t, u);
+    prop_assert!(
+        s >= 0.0 && s <= m.max_speed(),
+        "speed bound {s} over [{t}, {u}], max {}",
+        m.max_speed()
+    );
+    let _ = m.jumps_between(t, u);
+    let d = m.track_distance(p);
+    prop_assert!(!(d < 0.0), "track distance {d}");
+    let _ = m.reach_circle(t, u);
+    let _ = m.bounds();
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    #[test]
+    fn tracks_are_refused_or_answer_anywhere(
+        keys in keyframes(), interpolation in interpolation(), end in end(), offset in nasty(),
+        t in nasty(), u in nasty(), p in nasty_point(),
+    ) {
+        let Ok(track) = Track::new(keys, interpolation, end) else { return Ok(()) };
+        prop_assert!(track.max_speed().is_finite(), "max speed {}", track.max_speed());
+        let track = track.clone().with_time_offset(offset).unwrap_or(track);
+        let (lo, hi) = track.bounds();
+        prop_assert!(lo.x <= hi.x && lo.y <= hi.y, "bounds {lo:?} {hi:?}");
+        let _ = track.lap_time();
+        query_motion(&Motion::from(track), t, u, p)?;
+    }
+
+    #[test]
+    fn moving_obstacles_are_refused_or_answer_anywhere(
+        shape in shape(), keys in keyframes(), end in end(), a in nasty_point(), b in nasty_point(),
+        speed in nasty(), angle in nasty(), rate in nasty(), since in nasty(), until in nasty(),
+        t in nasty(), u in nasty(), p in nasty_point(), radius in nasty(), theta in nasty(),
+    ) {
+        let Ok(shape) = shape else { return Ok(()) };
+        let motion: Motion = match Track::new(keys, Interpolation::CatmullRom, end) {
+            Ok(track) => track.into(),
+            Err(_) => match LinearMotion::new(a, b, speed) {
+                Ok(m) => m.with_policy(MotionPolicy::PingPong).into(),
+                Err(_) => return Ok(()),
+            },
+        };
+        query_motion(&motion, t, u, p)?;
+        let mut o = MovingObstacle::with_motion(shape, motion);
+        if let Ok(r) = o.clone().with_orientation(angle) { o = r }
+        if let Ok(r) = o.clone().with_growth(rate, since) { o = r }
+        if let Ok(r) = o.clone().with_growth_until(until) { o = r }
+        let g = o.growth_at(t);
+        prop_assert!(g >= 0.0, "growth {g} at {t}");
+        let d = o.distance_at(p, t);
+        prop_assert!(!(d < 0.0), "distance {d}");
+        let hit = o.collides_with_disc(p, radius, t);
+        prop_assert_eq!(o.at(t).collides_with_disc(p, radius), hit, "ObstacleAt differs");
+        let (d2, hit2) = o.distance_and_disc_hit(p, radius, t);
+        prop_assert!(d2.to_bits() == d.to_bits() && hit2 == hit, "({d2}, {hit2}) vs ({d}, {hit})");
+        let _ = o.contains_at(p, t);
+        let _ = o.may_collide_along(p, t, Point::new(p.y, p.x), u, radius);
+        let _ = o.aabb_at(t);
+        let _ = o.speed_bound();
+        if let Ok(fp) = Footprint::rectangle(0.5, 0.3) {
+            let _ = o.collides_with_footprint(&fp, Pose2::new(p.x, p.y, theta), t);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// `rect_cells` counts what `fill_rect` sets, for any corners (far
+    /// outside the map included), and refuses what it refuses.
+    #[test]
+    fn rect_cells_counts_what_fill_rect_sets(a in nasty_point(), b in nasty_point()) {
+        let mut grid = OccupancyGrid::new(8, 6, 0.5, Point::new(-1.0, -1.0)).expect("valid grid");
+        match (grid.rect_cells(a, b), grid.clone().fill_rect(a, b, true)) {
+            (Ok(n), Ok(m)) => {
+                prop_assert_eq!(n, m);
+                grid.fill_rect(a, b, true).expect("valid corners");
+                prop_assert_eq!(grid.count_occupied(), n);
+            }
+            (Err(_), Err(_)) => {}
+            (n, m) => prop_assert!(false, "rect_cells {n:?}, fill_rect {m:?}"),
+        }
     }
 }
