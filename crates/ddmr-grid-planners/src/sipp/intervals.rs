@@ -56,6 +56,10 @@ const MAX_CIRCLES: usize = 1 << 26;
 /// Cells computed between two looks at the clock.
 const CLOCK_CELLS: usize = 16;
 
+/// Samples (and tree circles) of one obstacle's prediction computed
+/// between two looks at the clock.
+const CLOCK_SAMPLES: usize = 4096;
+
 /// An upper bound on how fast `o`'s surface approaches a point, m/s (its
 /// motion's speed bound plus its growth rate): the one place the planner
 /// reads how fast an obstacle moves.
@@ -235,7 +239,8 @@ impl<'w> Timeline<'w> {
     }
 
     /// The predictions of `world`'s obstacles from `t0`, `n` steps of `dt`;
-    /// `None` when the deadline passes (checked per obstacle) or the trees
+    /// `None` when the deadline passes (checked every [`CLOCK_SAMPLES`]
+    /// samples and tree circles of each obstacle) or the trees
     /// would exceed [`MAX_CIRCLES`] (the caller checked `n`).
     pub(super) fn new(world: &'w World, t0: f64, dt: f64, n: usize, deadline: Option<Instant>) -> Option<Self> {
         let size = n.checked_next_power_of_two()?;
@@ -251,17 +256,28 @@ impl<'w> Timeline<'w> {
             let v = speed_bound(o);
             let v = if v.is_finite() && v >= 0.0 { v } else { f64::INFINITY };
             let big = o.shape().bounding_radius();
-            let positions: Vec<Point> = (0..=n).map(|j| o.position_at(t0 + j as f64 * dt)).collect();
-            let samples: Vec<Sample> = (0..=n)
-                .map(|j| Sample {
-                    p: positions[j],
-                    growth: o.growth_at(t0 + j as f64 * dt),
-                })
-                .collect();
+            let late = |j: usize| j % CLOCK_SAMPLES == 0 && deadline.is_some_and(|d| Instant::now() >= d);
+            let mut positions: Vec<Point> = Vec::with_capacity(n + 1);
+            let mut samples: Vec<Sample> = Vec::with_capacity(n + 1);
+            for j in 0..=n {
+                if late(j) {
+                    return None;
+                }
+                let t = t0 + j as f64 * dt;
+                let p = o.position_at(t);
+                positions.push(p);
+                samples.push(Sample {
+                    p,
+                    growth: o.growth_at(t),
+                });
+            }
             let jump = restart_point(o);
             let mut tree = vec![Circle::EMPTY; 2 * size];
             let mut restarts = vec![false; n];
             for j in 0..n {
+                if late(j) {
+                    return None;
+                }
                 let (a, b) = (positions[j], positions[j + 1]);
                 let (ta, tb) = (t0 + j as f64 * dt, t0 + (j + 1) as f64 * dt);
                 restarts[j] = o.motion().jumps_between(ta, tb);
@@ -274,6 +290,9 @@ impl<'w> Timeline<'w> {
                 };
             }
             for i in (1..size).rev() {
+                if late(i) {
+                    return None;
+                }
                 tree[i] = Circle::enclose(tree[2 * i], tree[2 * i + 1]);
             }
             tracks.push(Track {

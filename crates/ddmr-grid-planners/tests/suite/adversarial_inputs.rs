@@ -176,4 +176,43 @@ mod sipp {
             }
         }
     }
+
+    /// The costliest settings SIPP accepts (2^20 samples per obstacle, the
+    /// finest lattice, no goal hold), at large start times: the wall-time
+    /// limit is honoured (10 ms or 10 % over it, plus slack for a loaded
+    /// machine).
+    #[test]
+    fn the_wall_time_limit_holds_at_the_costliest_settings() {
+        let cases = [(1e5, 0.1), (1_048_576.0, 1.0), (30.0, 30.0 / 1_048_576.0)];
+        for (horizon, step) in cases {
+            for (t0, ms) in [(0.0, 50), (1e6, 50), (1e12, 50), (0.0, 400)] {
+                let world = world(0b0000_1111);
+                let config = SippConfig::default()
+                    .with_horizon(horizon)
+                    .and_then(|c| c.with_time_step(step))
+                    .and_then(|c| c.with_cell_size(1e-3))
+                    .and_then(|c| c.with_goal_hold(None))
+                    .expect("valid settings");
+                let limit = Duration::from_millis(ms);
+                let request = PlanRequest::new(&world, Pose2::new(0.5, 7.5, 0.0), Pose2::new(9.5, 0.5, 0.0))
+                    .with_start_time(t0)
+                    .with_max_wall_time(limit);
+                let clock = Instant::now();
+                let result = Sipp::new(config).plan(&request);
+                let took = clock.elapsed();
+                eprintln!(
+                    "horizon {horizon}, step {step}, t0 {t0}: {:?} in {took:?}",
+                    result.as_ref().map(|p| p.path.poses().len()).map_err(|e| e
+                        .to_string()
+                        .chars()
+                        .take(50)
+                        .collect::<String>())
+                );
+                assert!(
+                    took <= limit + Duration::from_millis(100),
+                    "horizon {horizon}, step {step}, t0 {t0}: {took:?} for {limit:?}"
+                );
+            }
+        }
+    }
 }
