@@ -105,6 +105,7 @@ mod sipp {
                 .unwrap()
                 .with_growth_until(1e300)
                 .unwrap(),
+            line((1.3, 7.5), (1.3, 7.5), 0.0),
         ]
     }
 
@@ -186,7 +187,7 @@ mod sipp {
         let cases = [(1e5, 0.1), (1_048_576.0, 1.0), (30.0, 30.0 / 1_048_576.0)];
         for (horizon, step) in cases {
             for (t0, ms) in [(0.0, 50), (1e6, 50), (1e12, 50), (0.0, 400)] {
-                let world = world(0b0000_1111);
+                let world = world(if ms > 100 { 0b0100_1111 } else { 0b0000_1111 });
                 let config = SippConfig::default()
                     .with_horizon(horizon)
                     .and_then(|c| c.with_time_step(step))
