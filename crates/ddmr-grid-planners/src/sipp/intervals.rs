@@ -256,7 +256,7 @@ impl<'w> Timeline<'w> {
             let v = speed_bound(o);
             let v = if v.is_finite() && v >= 0.0 { v } else { f64::INFINITY };
             let big = o.shape().bounding_radius();
-            let late = |j: usize| j % CLOCK_SAMPLES == 0 && deadline.is_some_and(|d| Instant::now() >= d);
+            let late = |j: usize| j.is_multiple_of(CLOCK_SAMPLES) && deadline.is_some_and(|d| Instant::now() >= d);
             let mut positions: Vec<Point> = Vec::with_capacity(n + 1);
             let mut samples: Vec<Sample> = Vec::with_capacity(n + 1);
             for j in 0..=n {

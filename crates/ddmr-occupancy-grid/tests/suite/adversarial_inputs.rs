@@ -172,7 +172,7 @@ fn query_motion(m: &Motion, t: f64, u: f64, p: Point) -> Result<(), TestCaseErro
     );
     let _ = m.jumps_between(t, u);
     let d = m.track_distance(p);
-    prop_assert!(!(d < 0.0), "track distance {d}");
+    prop_assert!(d.is_nan() || d >= 0.0, "track distance {d}");
     let _ = m.reach_circle(t, u);
     let _ = m.bounds();
     Ok(())
@@ -217,7 +217,7 @@ proptest! {
         let g = o.growth_at(t);
         prop_assert!(g >= 0.0, "growth {g} at {t}");
         let d = o.distance_at(p, t);
-        prop_assert!(!(d < 0.0), "distance {d}");
+        prop_assert!(d.is_nan() || d >= 0.0, "distance {d}");
         let hit = o.collides_with_disc(p, radius, t);
         prop_assert_eq!(o.at(t).collides_with_disc(p, radius), hit, "ObstacleAt differs");
         let (d2, hit2) = o.distance_and_disc_hit(p, radius, t);
