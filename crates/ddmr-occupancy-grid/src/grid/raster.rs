@@ -31,14 +31,7 @@ impl OccupancyGrid {
     /// # Errors
     /// [`GridError::Param`] for a NaN/infinite coordinate.
     pub fn rect_cells(&self, a: Point, b: Point) -> Result<usize, GridError> {
-        for (name, v) in [
-            ("corner a x", a.x),
-            ("corner a y", a.y),
-            ("corner b x", b.x),
-            ("corner b y", b.y),
-        ] {
-            finite(name, v)?;
-        }
+        check_corners(a, b)?;
         Ok(self
             .box_cells(a, b)
             .map_or(0, |((x0, x1), (y0, y1))| (x1 - x0 + 1) * (y1 - y0 + 1)))
@@ -51,14 +44,7 @@ impl OccupancyGrid {
     /// # Errors
     /// [`GridError::Param`] for a NaN/infinite coordinate.
     pub fn fill_rect(&mut self, a: Point, b: Point, occupied: bool) -> Result<usize, GridError> {
-        for (name, v) in [
-            ("corner a x", a.x),
-            ("corner a y", a.y),
-            ("corner b x", b.x),
-            ("corner b y", b.y),
-        ] {
-            finite(name, v)?;
-        }
+        check_corners(a, b)?;
         let Some(((x0, x1), (y0, y1))) = self.box_cells(a, b) else {
             return Ok(0);
         };
@@ -146,4 +132,17 @@ impl OccupancyGrid {
         }
         Ok(n)
     }
+}
+
+/// Checks a rectangle's corners: every coordinate finite, named.
+fn check_corners(a: Point, b: Point) -> Result<(), GridError> {
+    for (name, v) in [
+        ("corner a x", a.x),
+        ("corner a y", a.y),
+        ("corner b x", b.x),
+        ("corner b y", b.y),
+    ] {
+        finite(name, v)?;
+    }
+    Ok(())
 }
