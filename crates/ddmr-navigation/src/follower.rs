@@ -5,7 +5,7 @@ use core::f64::consts::{FRAC_PI_2, PI};
 
 use ddmr_kinematics::{DiffDrive, Pose2, Twist};
 use ddmr_occupancy_grid::{Direction, MovingObstacle, Point, World};
-use ddmr_pid_control::{AntiWindup, Controller, TrackingController, TrackingGains};
+use ddmr_pid_control::{AntiWindup, Controller, ReferenceSample, TrackingController, TrackingGains};
 
 use crate::error::{NavError, non_negative, positive};
 use crate::tracked::TrackedPath;
@@ -140,6 +140,18 @@ impl<F: Follower + ?Sized> Follower for Box<F> {
 /// plan after an evasion) makes the follower turn toward it on the spot
 /// (at [`ReferenceFollower::TURN_GAIN`] times the heading error) instead of
 /// driving on along an arc that the plan never checked.
+///
+/// On a reverse segment of the plan (a Reeds-Shepp cusp of Hybrid A*, the
+/// reference's signed speed below zero) the robot chases the reference with
+/// its back: the controller sees the robot and the reference turned by
+/// half a turn and the reference's speed negated, and its linear command
+/// is negated back (the turn rate is the same in both frames). The back
+/// leads only while the reference is behind the robot, so at a cusp the
+/// robot drives on, front first, until the reference has come back past
+/// it; after a reverse segment the back leads until the reference is in
+/// front again. The controller is reset whenever the leading end changes
+/// (the heading error jumps there). A plan with no reverse segment is
+/// followed front first throughout, as before.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReferenceFollower<C = TrackingController> {
     controller: C,
@@ -149,6 +161,8 @@ pub struct ReferenceFollower<C = TrackingController> {
     shift: f64,
     /// The last reference position commanded.
     last_reference: Option<(f64, f64)>,
+    /// Whether the back leads (the last command reversed).
+    reversing: bool,
 }
 
 impl ReferenceFollower<TrackingController> {
@@ -197,6 +211,7 @@ impl<C: Controller> ReferenceFollower<C> {
             stop_distance: Self::DEFAULT_STOP_DISTANCE,
             shift: 0.0,
             last_reference: None,
+            reversing: false,
         }
     }
 
@@ -278,10 +293,30 @@ impl<C: Controller> Follower for ReferenceFollower<C> {
         }
         let r = path.sample(t + self.lead_time);
         self.last_reference = Some((r.pose.x, r.pose.y));
+        let reverse = self.leads_with_back(pose, &r);
+        if reverse != self.reversing {
+            self.controller.reset();
+            self.reversing = reverse;
+        }
+        // The frame the controller sees: the robot's leading end forward.
+        let (pose, r) = if reverse {
+            (
+                flipped(pose),
+                ReferenceSample {
+                    pose: flipped(&r.pose),
+                    v: -r.v,
+                    accel: -r.accel,
+                    ..r
+                },
+            )
+        } else {
+            (*pose, r)
+        };
+        let sign = if reverse { -1.0 } else { 1.0 };
         if path.is_timed() {
             // A plan of turns in place and straight drives: with the
-            // reference behind the robot (past a corner it overshot, or
-            // after an evasion), turn toward it on the spot rather than
+            // reference behind the leading end (past a corner it overshot,
+            // or after an evasion), turn toward it on the spot rather than
             // drive on in an arc that the plan never checked.
             let (dx, dy) = (r.pose.x - pose.x, r.pose.y - pose.y);
             let error = ddmr_kinematics::angle_diff(libm::atan2(dy, dx), pose.theta);
@@ -290,7 +325,8 @@ impl<C: Controller> Follower for ReferenceFollower<C> {
                 return Twist::new(0.0, Self::TURN_GAIN * error);
             }
         }
-        self.controller.command(pose, &r, dt)
+        let command = self.controller.command(&pose, &r, dt);
+        Twist::new(sign * command.v, command.omega)
     }
 
     fn new_path(&mut self, path: &TrackedPath, pose: &Pose2, _t: f64) {
@@ -306,11 +342,29 @@ impl<C: Controller> Follower for ReferenceFollower<C> {
         self.controller.reset();
         self.shift = 0.0;
         self.last_reference = None;
+        self.reversing = false;
     }
 
     fn name(&self) -> &str {
         "pid-reference"
     }
+}
+
+impl<C: Controller> ReferenceFollower<C> {
+    /// Whether the robot at `pose` chases the reference `r` with its back:
+    /// while `r` moves in reverse, or after a reverse segment until it is
+    /// in front again (at rest, a robot that was reversing goes on doing
+    /// so), and only while `r` lies behind the robot.
+    fn leads_with_back(&self, pose: &Pose2, r: &ReferenceSample) -> bool {
+        let (s, c) = libm::sincos(pose.theta);
+        let ahead = c * (r.pose.x - pose.x) + s * (r.pose.y - pose.y);
+        (r.v < 0.0 || self.reversing) && ahead < 0.0
+    }
+}
+
+/// `pose` turned by half a turn: the frame in which the back leads.
+fn flipped(pose: &Pose2) -> Pose2 {
+    Pose2::new(pose.x, pose.y, ddmr_kinematics::normalize_angle(pose.theta + PI))
 }
 
 /// Pure pursuit (Coulter, "Implementation of the Pure Pursuit Path
@@ -492,6 +546,49 @@ mod tests {
         let mut pp = PurePursuit::new(0.5, DiffDrive::default()).unwrap();
         let tw = pp.command(&path, &Pose2::new(2.0, 0.0, 0.0), 0.0, 0.01);
         assert!(tw.v < 0.0 && tw.omega.abs() < 1e-12, "{tw:?}");
+    }
+
+    /// A plan with two cusps along a line, the robot facing -x throughout
+    /// (back 1 m in reverse, 2 m forward, 1 m in reverse): the PID follower
+    /// drives each leg with the end the plan leads with, so it never turns
+    /// round (a follower that chases with its front turns half a turn at
+    /// the start and at each cusp), reaches both cusps and stops at the end.
+    #[test]
+    fn reference_follower_reverses_on_reverse_segments() {
+        let drive = DiffDrive::default().with_max_wheel_speed(40.0).unwrap();
+        let poses = [
+            (0.0, Direction::Reverse),
+            (1.0, Direction::Forward),
+            (-1.0, Direction::Reverse),
+            (0.0, Direction::Forward),
+        ]
+        .map(|(x, d)| (Pose2::new(x, 0.0, PI), d));
+        let path = Path::timed(
+            poses.iter().map(|p| p.0).collect(),
+            poses[..3].iter().map(|p| p.1).collect(),
+            0.0,
+            0.5,
+        )
+        .unwrap();
+        let path = TrackedPath::new(path, 0.5).unwrap();
+        assert!(!path.is_timed());
+        let mut f = ReferenceFollower::paper(drive).unwrap();
+        f.reset();
+        let mut pose = Pose2::new(0.0, 0.0, PI);
+        f.new_path(&path, &pose, 0.0);
+        let dt = 0.01;
+        let (mut turn, mut lo, mut hi) = (0.0_f64, 0.0_f64, 0.0_f64);
+        for k in 0..1500 {
+            let tw = f.command(&path, &pose, f64::from(k) * dt, dt);
+            pose = drive.step(&pose, &tw, dt);
+            turn = turn.max(ddmr_kinematics::angle_diff(pose.theta, PI).abs());
+            (lo, hi) = (lo.min(pose.x), hi.max(pose.x));
+        }
+        assert!(turn < 0.2, "turned {turn} rad off -x");
+        assert!(hi > 0.85 && lo < -0.85, "reached x in [{lo}, {hi}]");
+        assert!(libm::hypot(pose.x, pose.y) < 0.1, "ended at {pose:?}");
+        let tw = f.command(&path, &pose, 15.0, dt);
+        assert_eq!((tw.v, tw.omega), (0.0, 0.0));
     }
 
     #[test]

@@ -347,8 +347,11 @@ impl<P, F> Navigator<P, F> {
     }
 }
 
-/// Most simulation steps a run may take (`time_limit / dt`).
-pub const MAX_STEPS: f64 = 1e8;
+/// Most simulation steps a run may take (`time_limit / dt`): the record
+/// keeps a trajectory sample per step (64 bytes each), so a run at the cap
+/// holds 640 MB of them (a day and more of simulated time at the default
+/// 0.01 s step).
+pub const MAX_STEPS: f64 = 1e7;
 
 fn check_config(drive: &DiffDrive, config: &NavConfig) -> Result<(), NavError> {
     check_count(
@@ -365,7 +368,7 @@ fn check_config(drive: &DiffDrive, config: &NavConfig) -> Result<(), NavError> {
             Expected::AtMost {
                 max: MAX_STEPS * config.dt,
             },
-            "time_limit / dt exceeds 1e8 steps (the trajectory records every step); raise dt or lower the time limit",
+            "time_limit / dt exceeds 1e7 steps (the trajectory records every step); raise dt or lower the time limit",
         )
         .into());
     }

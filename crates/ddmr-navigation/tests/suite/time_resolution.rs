@@ -142,3 +142,24 @@ fn a_huge_time_limit_is_reported_as_given() {
         }
     }
 }
+
+/// The step cap: a time limit of `MAX_STEPS` steps is accepted (the record
+/// grows as the run goes, nothing is reserved up front), one a tenth above
+/// it is refused naming the time limit and the largest accepted.
+#[test]
+fn time_limits_beyond_the_step_cap_are_refused() {
+    let world = empty_world(20.0, 10.0);
+    let dt = NavConfig::default().dt();
+    let navigator = |limit: f64| {
+        let config = NavConfig::default().with_time_limit(limit).expect("positive and finite");
+        Navigator::new(world.clone(), robot(), DetourPlanner::straight()).and_then(|n| n.with_config(config))
+    };
+    assert!(navigator(ddmr_navigation::MAX_STEPS * dt).is_ok());
+    match navigator(1.1 * ddmr_navigation::MAX_STEPS * dt) {
+        Err(NavError::Param(e)) => {
+            assert_eq!(e.name, "time_limit", "{e}");
+            assert!(e.to_string().contains("1e7 steps"), "{e}");
+        }
+        other => panic!("{:?}", other.map(|_| ())),
+    }
+}
