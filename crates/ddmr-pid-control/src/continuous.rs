@@ -295,6 +295,9 @@ where
 trait ClosedLoop<const N: usize>: OdeSystem<N> {
     /// The error signals the metrics integrate, at `(t, y)`.
     fn signals(&self, t: f64, y: &[f64; N]) -> Signals;
+    /// The same signals from the pose `[x, y, theta]` alone (they depend on
+    /// nothing else), at a point where no right-hand side was evaluated.
+    fn pose_signals(&self, t: f64, pose: &[f64; 3]) -> Signals;
     /// Where an algebraic loop first had no solution, if it did.
     fn loop_failure(&self) -> Option<(f64, f64)> {
         None
@@ -305,6 +308,9 @@ impl<R: Reference + ?Sized> ClosedLoop<{ system::STATES }> for LoopSystem<'_, R>
     fn signals(&self, t: f64, y: &[f64; system::STATES]) -> Signals {
         LoopSystem::signals(self, t, y)
     }
+    fn pose_signals(&self, t: f64, pose: &[f64; 3]) -> Signals {
+        LoopSystem::pose_signals(self, t, pose)
+    }
     fn loop_failure(&self) -> Option<(f64, f64)> {
         LoopSystem::loop_failure(self)
     }
@@ -313,6 +319,9 @@ impl<R: Reference + ?Sized> ClosedLoop<{ system::STATES }> for LoopSystem<'_, R>
 impl<C: ControlLaw + ?Sized, R: Reference + ?Sized> ClosedLoop<{ law::LAW_STATES }> for LawSystem<'_, C, R> {
     fn signals(&self, t: f64, y: &[f64; law::LAW_STATES]) -> Signals {
         LawSystem::signals(self, t, y)
+    }
+    fn pose_signals(&self, t: f64, pose: &[f64; 3]) -> Signals {
+        LawSystem::pose_signals(self, t, pose)
     }
 }
 
@@ -338,7 +347,11 @@ fn run_loop<const N: usize, S: ClosedLoop<N>>(
         // right-hand side.
         let end = system.signals(t1, y);
         let t_mid = 0.5 * (t_start + t1);
-        let mid = system.signals(t_mid, &d.at(t_mid));
+        // The midpoint: a point of the interpolant, not of the solver, whose
+        // signals need only its pose.
+        // The midpoint: a point of the interpolant, not of the solver, whose
+        // signals need only its pose.
+        let mid = system.pose_signals(t_mid, &d.head_at::<3>(t_mid));
         if !(all_finite(y) && end.is_finite() && mid.is_finite()) {
             diverged = true;
             return false;

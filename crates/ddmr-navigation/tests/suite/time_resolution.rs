@@ -151,7 +151,9 @@ fn time_limits_beyond_the_step_cap_are_refused() {
     let world = empty_world(20.0, 10.0);
     let dt = NavConfig::default().dt();
     let navigator = |limit: f64| {
-        let config = NavConfig::default().with_time_limit(limit).expect("positive and finite");
+        let config = NavConfig::default()
+            .with_time_limit(limit)
+            .expect("positive and finite");
         Navigator::new(world.clone(), robot(), DetourPlanner::straight()).and_then(|n| n.with_config(config))
     };
     assert!(navigator(ddmr_navigation::MAX_STEPS * dt).is_ok());

@@ -75,6 +75,11 @@ impl<'a, C: ControlLaw + ?Sized, R: Reference + ?Sized> LawSystem<'a, C, R> {
     pub(super) fn signals(&self, t: f64, y: &[f64; LAW_STATES]) -> Signals {
         self.signals_from(&self.reference.sample(t), y)
     }
+
+    /// The signals at the pose `[x, y, theta]`: the law's states are the pose.
+    pub(super) fn pose_signals(&self, t: f64, pose: &[f64; LAW_STATES]) -> Signals {
+        self.signals(t, pose)
+    }
 }
 
 impl<C: ControlLaw + ?Sized, R: Reference + ?Sized> OdeSystem<LAW_STATES> for LawSystem<'_, C, R> {

@@ -188,10 +188,12 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         r
     }
 
+    /// The error signals of the robot at `pose` (`[x, y, theta]`) against
+    /// the reference sample `r`, with the offset to the reference point,
+    /// the bearing and whether the line of sight has a direction.
     #[inline]
-    fn errors(&self, t: f64, y: &[f64; STATES]) -> Errors {
-        let r = self.reference_at(t);
-        let (x, yy, theta) = (y[index::X], y[index::Y], y[index::THETA]);
+    fn pose_errors(&self, r: &ReferenceSample, pose: [f64; 3]) -> (Signals, (f64, f64), f64, bool) {
+        let [x, yy, theta] = pose;
         let dx = r.pose.x - x;
         let dy = r.pose.y - yy;
         let rho = (dx * dx + dy * dy).sqrt();
@@ -201,6 +203,27 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
             HeadingError::Wrapped => normalize_angle(bearing - theta),
             HeadingError::Unwrapped => bearing - theta,
         };
+        let signals = Signals {
+            e_d: rho - self.standoff,
+            e_theta,
+            rho,
+            heading: normalize_angle(r.pose.theta - theta),
+        };
+        (signals, (dx, dy), bearing, line_of_sight)
+    }
+
+    /// The error signals at the pose `[x, y, theta]` at `t`: those of
+    /// [`signals`](Self::signals) at any state with that pose.
+    pub(super) fn pose_signals(&self, t: f64, pose: &[f64; 3]) -> Signals {
+        self.pose_errors(&self.reference_at(t), *pose).0
+    }
+
+    #[inline]
+    fn errors(&self, t: f64, y: &[f64; STATES]) -> Errors {
+        let r = self.reference_at(t);
+        let theta = y[index::THETA];
+        let (signals, (dx, dy), bearing, line_of_sight) = self.pose_errors(&r, [y[index::X], y[index::Y], theta]);
+        let rho = signals.rho;
         let rates = if self.derivative != Derivative::Ideal {
             Rates::default()
         } else if line_of_sight {
@@ -224,10 +247,10 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
             }
         };
         Errors {
-            e_d: rho - self.standoff,
-            e_theta,
+            e_d: signals.e_d,
+            e_theta: signals.e_theta,
             rho,
-            heading: normalize_angle(r.pose.theta - theta),
+            heading: signals.heading,
             rates,
         }
     }

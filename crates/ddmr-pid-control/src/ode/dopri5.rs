@@ -117,17 +117,32 @@ impl<const N: usize> Dense<N> {
     }
 
     fn at_fraction(&self, s: f64) -> [f64; N] {
+        self.head_at_fraction(s)
+    }
+
+    /// The first `K` components of the interpolated state at `t` (`K` at
+    /// most `N`; beyond `N` they are zero), each the same value as
+    /// [`Dense::at`]'s: for a caller that reads only the leading states
+    /// (a closed loop's pose), without interpolating the others.
+    #[must_use]
+    pub fn head_at<const K: usize>(&self, t: f64) -> [f64; K] {
+        self.head_at_fraction((t - self.t0) / self.h)
+    }
+
+    fn head_at_fraction<const K: usize>(&self, s: f64) -> [f64; K] {
         let s1 = 1.0 - s;
         let (y, y5, h) = (&self.y0, &self.y5, self.h);
         let [k1, _, k3, k4, k5, k6, k7] = &self.k;
-        core::array::from_fn(|i| {
+        let mut out = [0.0; K];
+        for (i, o) in out.iter_mut().enumerate().take(N) {
             // Hairer's coefficients r1..r5 of the continuous extension.
             let r2 = y5[i] - y[i];
             let r3 = h * k1[i] - r2;
             let r4 = r2 - h * k7[i] - r3;
             let r5 = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-            y[i] + s * (r2 + s1 * (r3 + s * (r4 + s1 * r5)))
-        })
+            *o = y[i] + s * (r2 + s1 * (r3 + s * (r4 + s1 * r5)));
+        }
+        out
     }
 }
 
