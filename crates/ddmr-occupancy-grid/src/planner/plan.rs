@@ -56,7 +56,7 @@ pub struct PlanStats {
     /// Nodes in the goal tree of a bidirectional planner (0 otherwise).
     pub nodes_goal_tree: usize,
     /// Wall-clock planning time (with the `serde` feature, written as
-    /// seconds, [`crate::serde_secs`]).
+    /// seconds by the crate's `serde_secs` module).
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_secs"))]
     pub wall_time: Duration,
     /// The search tree's edges, for plotting (may be left empty).
