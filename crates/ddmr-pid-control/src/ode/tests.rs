@@ -230,3 +230,30 @@ fn an_angle_is_held_to_the_absolute_tolerance_however_far_it_winds() {
         "relative rule: {relative:e} after {relative_steps} steps"
     );
 }
+
+/// The leading components of the dense output are the whole output's,
+/// bit for bit, at the nodes and between them, and zero beyond the state.
+#[test]
+fn the_dense_outputs_head_is_its_leading_components() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let a = nalgebra::Matrix3::from_fn(|_, _| rng.random_range(-1.5..1.5));
+    let mut checked = 0;
+    Dopri5::new(OdeOptions::ode45())
+        .integrate(&Linear3(a), 0.0, [1.0, -0.5, 0.25], 3.0, |d| {
+            for u in [0.0, 0.13, 0.5, 0.77, 1.0] {
+                let t = d.t_start() + u * (d.t_end() - d.t_start());
+                let (whole, two, five) = (d.at(t), d.head_at::<2>(t), d.head_at::<5>(t));
+                assert_eq!(two.map(f64::to_bits), [whole[0].to_bits(), whole[1].to_bits()]);
+                assert_eq!(
+                    five[..3].iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                    whole.map(f64::to_bits)
+                );
+                assert_eq!(five[3..], [0.0, 0.0]);
+                checked += 1;
+            }
+            true
+        })
+        .unwrap();
+    assert!(checked >= 10, "{checked} points");
+}
