@@ -82,6 +82,17 @@ pub trait OdeSystem<const N: usize> {
     /// The derivative `f(t, y)` on branch `mode`.
     fn rhs(&self, t: f64, y: &[f64; N], mode: Mode) -> [f64; N];
 
+    /// The right-hand side at a point the solver goes on from: the end of
+    /// an accepted step or a trial step (its last stage, first same as
+    /// last), the start, and each point where the mode changes; the solver
+    /// asks for [`switching`](Self::switching) there next. The same values
+    /// as [`rhs`](Self::rhs) (the default calls it); a system may keep what
+    /// it finds there for that question, and skip the keeping at the inner
+    /// stages.
+    fn rhs_kept(&self, t: f64, y: &[f64; N], mode: Mode) -> [f64; N] {
+        self.rhs(t, y, mode)
+    }
+
     /// The branch that applies at `(t, y)`. Default: one branch.
     fn mode(&self, _t: f64, _y: &[f64; N]) -> Mode {
         Mode::default()

@@ -79,6 +79,7 @@ impl Quadrature {
 
     /// Adds the step from the last node to `t_end`, with the signals at its
     /// midpoint and at its end.
+    #[inline]
     pub(super) fn add_step(&mut self, t_end: f64, mid: &Signals, end: &Signals) {
         let h = t_end - self.t;
         let g_mid = rates(mid, 0.5 * (self.t + t_end) - self.t0);

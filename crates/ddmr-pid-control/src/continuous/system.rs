@@ -191,7 +191,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
     /// The error signals of the robot at `pose` (`[x, y, theta]`) against
     /// the reference sample `r`, with the offset to the reference point,
     /// the bearing and whether the line of sight has a direction.
-    #[inline]
+    #[inline(always)]
     fn pose_errors(&self, r: &ReferenceSample, pose: [f64; 3]) -> (Signals, (f64, f64), f64, bool) {
         let [x, yy, theta] = pose;
         let dx = r.pose.x - x;
@@ -218,7 +218,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         self.pose_errors(&self.reference_at(t), *pose).0
     }
 
-    #[inline]
+    #[inline(always)]
     fn errors(&self, t: f64, y: &[f64; STATES]) -> Errors {
         let r = self.reference_at(t);
         let theta = y[index::THETA];
@@ -280,7 +280,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
 
     /// The command before the wheel limit (filtered derivative), or the
     /// unsaturated solution of the algebraic loop (ideal derivative).
-    #[inline]
+    #[inline(always)]
     fn command(&self, t: f64, e: &Errors, y: &[f64; STATES]) -> Option<Twist> {
         let (p1, p2) = self.pi_terms(e, y);
         let g = &self.gains;
@@ -307,7 +307,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
 
     /// How far the command's fastest wheel is below the limit (negative
     /// when saturated); `None` without a limit.
-    #[inline]
+    #[inline(always)]
     fn margin(&self, command: Twist) -> Option<f64> {
         let limit = self.plant.max_wheel_speed()?;
         Some(limit - self.plant.to_wheels(command).max_abs())
@@ -318,11 +318,13 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
     /// state that slides along the limit stays a smooth problem for the
     /// error control, while the switches are still located to end steps at
     /// the kink.
-    #[inline]
-    fn applied(&self, t: f64, e: &Errors, y: &[f64; STATES]) -> Option<Twist> {
+    #[inline(always)]
+    fn applied(&self, t: f64, e: &Errors, y: &[f64; STATES], keep: bool) -> Option<Twist> {
         let command = self.command(t, e, y)?;
         let margin = self.margin(command);
-        self.remember(t, y, margin, e);
+        if keep {
+            self.remember(t, y, margin, e);
+        }
         if !margin.is_some_and(|m| m < 0.0) {
             return Some(command);
         }
@@ -352,10 +354,13 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
     }
 }
 
-impl<R: Reference + ?Sized> OdeSystem<STATES> for LoopSystem<'_, R> {
-    fn rhs(&self, t: f64, y: &[f64; STATES], _mode: Mode) -> [f64; STATES] {
+impl<R: Reference + ?Sized> LoopSystem<'_, R> {
+    /// The right-hand side at `(t, y)`; `keep` remembers the point's wheel
+    /// margin and error signals (see [`remember`](Self::remember)).
+    #[inline(always)]
+    fn derivatives(&self, t: f64, y: &[f64; STATES], keep: bool) -> [f64; STATES] {
         let e = self.errors(t, y);
-        let Some(tw) = self.applied(t, &e, y) else {
+        let Some(tw) = self.applied(t, &e, y, keep) else {
             return [f64::NAN; STATES];
         };
         let (s, c) = sin_cos(y[index::THETA]);
@@ -370,6 +375,20 @@ impl<R: Reference + ?Sized> OdeSystem<STATES> for LoopSystem<'_, R> {
             d[index::FILTER_H] = n * (e.e_theta - y[index::FILTER_H]);
         }
         d
+    }
+}
+
+impl<R: Reference + ?Sized> OdeSystem<STATES> for LoopSystem<'_, R> {
+    #[inline(always)]
+    fn rhs(&self, t: f64, y: &[f64; STATES], _mode: Mode) -> [f64; STATES] {
+        self.derivatives(t, y, false)
+    }
+
+    /// The same, kept for the solver's next question at this point
+    /// ([`switching`](OdeSystem::switching)) and the metrics' ([`signals`](LoopSystem::signals)).
+    #[inline(always)]
+    fn rhs_kept(&self, t: f64, y: &[f64; STATES], _mode: Mode) -> [f64; STATES] {
+        self.derivatives(t, y, true)
     }
 
     /// The pose (x, y, heading): its size says where the robot is and how

@@ -246,7 +246,7 @@ impl Dopri5 {
         for i in 0..N {
             d.y5[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
         }
-        d.k[6] = sys.rhs(t + h, &d.y5, m);
+        d.k[6] = sys.rhs_kept(t + h, &d.y5, m);
         d.y1 = d.y5;
         let (y5, [_, _, k3, k4, k5, k6, k7]) = (&d.y5, &d.k);
         // ode45's norm: the largest error relative to max(|y|, |y_new|,
@@ -307,7 +307,7 @@ impl Dopri5 {
         let mut t = t0;
         let mut y = y0;
         let mut mode = sys.mode(t, &y);
-        let mut f = sys.rhs(t, &y, mode);
+        let mut f = sys.rhs_kept(t, &y, mode);
         let mut report = OdeReport {
             t,
             y,
@@ -390,7 +390,7 @@ impl Dopri5 {
                     let dense = &mut buffers[cur];
                     dense.t1 = end;
                     dense.y1 = dense.at(end);
-                    f_new = sys.rhs(end, &dense.y1, mode);
+                    f_new = sys.rhs_kept(end, &dense.y1, mode);
                     report.evaluations += 1;
                 }
                 g_new = Some(g_past);
@@ -413,7 +413,7 @@ impl Dopri5 {
                 && m != mode
             {
                 mode = m;
-                f_new = sys.rhs(t, &y, mode);
+                f_new = sys.rhs_kept(t, &y, mode);
                 report.evaluations += 1;
             }
             f = f_new;

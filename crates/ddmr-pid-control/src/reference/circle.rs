@@ -85,6 +85,7 @@ impl Circle {
 }
 
 impl Reference for Circle {
+    #[inline]
     fn sample(&self, t: f64) -> ReferenceSample {
         let a = self.rate * t;
         let (s, c) = libm::sincos(a);
