@@ -190,6 +190,7 @@ fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
 /// draws, then the turn rates'), each twist bounded from the previous one
 /// (from `start` at step 0).
 #[allow(clippy::too_many_arguments)]
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
 pub(crate) fn sample(
     bounds: &Bounds,
     start: (f64, f64),
