@@ -229,6 +229,9 @@ pub(super) struct Timeline<'w> {
     dt: f64,
     n: usize,
     tracks: Vec<Track>,
+    /// The planner's wall-time limit, looked at every [`CLOCK_SAMPLES`]
+    /// steps of a cell's descent and scan as well.
+    deadline: Option<Instant>,
 }
 
 impl<'w> Timeline<'w> {
@@ -272,7 +275,19 @@ impl<'w> Timeline<'w> {
                 });
             }
             let jump = restart_point(o);
-            let mut tree = vec![Circle::EMPTY; 2 * size];
+            // Filled a chunk at a time between looks at the clock: at the
+            // largest horizon a tree is 48 MB, tens of milliseconds to write.
+            let mut tree = Vec::new();
+            if tree.try_reserve_exact(2 * size).is_err() {
+                return None;
+            }
+            while tree.len() < 2 * size {
+                if deadline.is_some_and(|d| Instant::now() >= d) {
+                    return None;
+                }
+                let chunk = (2 * size - tree.len()).min(16 * CLOCK_SAMPLES);
+                tree.extend(std::iter::repeat_n(Circle::EMPTY, chunk));
+            }
             let mut restarts = vec![false; n];
             for j in 0..n {
                 if late(j) {
@@ -315,7 +330,13 @@ impl<'w> Timeline<'w> {
             dt,
             n,
             tracks,
+            deadline,
         })
+    }
+
+    /// Whether the wall-time limit has passed.
+    fn late(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
     /// The time of sample `j`.
@@ -328,8 +349,9 @@ impl<'w> Timeline<'w> {
     /// within `reach` of `p` (and those of all their ancestors in the
     /// tree), track by track, each in time order, but for those that come
     /// within `cell_reach` of no point (a radius plus `cell_reach` below
-    /// zero or NaN).
-    fn candidates(&self, p: Point, (reach, cell_reach): (f64, f64), first: usize, out: &mut Vec<Step>) {
+    /// zero or NaN); `false` when the wall-time limit passed (looked at
+    /// every [`CLOCK_SAMPLES`] steps pushed), with `out` partly filled.
+    fn candidates(&self, p: Point, (reach, cell_reach): (f64, f64), first: usize, out: &mut Vec<Step>) -> bool {
         for (k, track) in self.tracks.iter().enumerate() {
             if !track.tree[1].near(p, reach) {
                 continue;
@@ -360,6 +382,9 @@ impl<'w> Timeline<'w> {
                     if lim.is_nan() || lim < 0.0 {
                         continue;
                     }
+                    if out.len() % CLOCK_SAMPLES == CLOCK_SAMPLES - 1 && self.late() {
+                        return false;
+                    }
                     let restart = track.restarts[j];
                     let whole = track.disc && !restart;
                     out.push(Step {
@@ -372,6 +397,7 @@ impl<'w> Timeline<'w> {
                 }
             }
         }
+        true
     }
 
     /// The first step that ends at or after `t` (less one, so rounding
@@ -388,13 +414,18 @@ impl<'w> Timeline<'w> {
     /// `reach` of `p` (`hi` infinite for a span reaching the horizon's end),
     /// from the `steps` that may (those of [`candidates`](Self::candidates)
     /// for a disc holding `p` and its reach, with `reach` their cells'
-    /// reach), each obstacle's in time order with touching spans merged.
-    fn unsafe_spans(&self, p: Point, reach: f64, first: usize, steps: &[Step], out: &mut Vec<(f64, f64)>) {
+    /// reach), each obstacle's in time order with touching spans merged;
+    /// `false` when the wall-time limit passed (looked at every
+    /// [`CLOCK_SAMPLES`] steps), with `out` partly filled.
+    fn unsafe_spans(&self, p: Point, reach: f64, first: usize, steps: &[Step], out: &mut Vec<(f64, f64)>) -> bool {
         let mut merged: Option<(u32, f64, f64)> = None;
         // The distance at the end of the last refined step: the start of
         // the next step of the same track.
         let mut carried: Option<(u32, usize, f64)> = None;
-        for &step in steps {
+        for (i, &step) in steps.iter().enumerate() {
+            if i % CLOCK_SAMPLES == CLOCK_SAMPLES - 1 && self.late() {
+                return false;
+            }
             let j = step.j as usize;
             if j < first || !step.near(p) {
                 continue;
@@ -440,6 +471,7 @@ impl<'w> Timeline<'w> {
             };
         }
         out.extend(merged.map(|(_, a, b)| (a, b)));
+        true
     }
 
     /// The distance from `p` to `track`'s obstacle at sample `j`: from the

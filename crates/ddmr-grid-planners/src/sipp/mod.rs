@@ -259,6 +259,9 @@ impl Sipp {
             .enumerate()
             .find(|(_, iv)| iv.start <= t0 && t0 <= iv.end)
         else {
+            if cache.stopped {
+                return Err(time_out());
+            }
             return Err(space.blocked(started));
         };
         let root = State {

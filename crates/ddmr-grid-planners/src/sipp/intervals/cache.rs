@@ -95,7 +95,7 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
     }
 
     /// The steps near the block of cell `(ix, iy)` (inside the grid), as a
-    /// range of `steps`; `None` when the arena is full.
+    /// range of `steps`; `None` when the arena is full or the wall-time limit passed.
     fn block_steps(&mut self, (ix, iy): (i32, i32)) -> Option<(usize, usize)> {
         let (bx, by) = (ix.div_euclid(BLOCK), iy.div_euclid(BLOCK));
         // Non-negative coordinates: the casts keep them.
@@ -115,8 +115,13 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
         let margin = (half - 0.4) * std::f64::consts::SQRT_2 * self.resolution;
         let start = self.steps.len();
         let first = self.timeline.first_step(self.earliest(centre, margin));
-        self.timeline
-            .candidates(centre, (self.reach + margin, self.reach), first, &mut self.steps);
+        if !self
+            .timeline
+            .candidates(centre, (self.reach + margin, self.reach), first, &mut self.steps)
+        {
+            self.steps.truncate(start);
+            return None;
+        }
         let len = self.steps.len() - start;
         match (u32::try_from(start), u32::try_from(len)) {
             (Ok(at), Ok(n)) if at.checked_add(n).is_some() => {
@@ -156,8 +161,13 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
         };
         self.spans.clear();
         let first = self.timeline.first_step(self.earliest(centre, 0.0));
-        self.timeline
-            .unsafe_spans(centre, self.reach, first, &self.steps[from..to], &mut self.spans);
+        if !self
+            .timeline
+            .unsafe_spans(centre, self.reach, first, &self.steps[from..to], &mut self.spans)
+        {
+            self.stopped = true;
+            return (&[], 0);
+        }
         self.spans
             .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
         let start = self.arena.len();
@@ -271,8 +281,8 @@ mod tests {
                 let (lo, hi) = cache.block_steps((x, y)).expect("room for the steps");
                 let first = timeline.first_step(cache.earliest(centre, 0.0));
                 let (mut mine, mut every) = (Vec::new(), Vec::new());
-                timeline.unsafe_spans(centre, reach, first, &cache.steps[lo..hi], &mut mine);
-                timeline.unsafe_spans(centre, reach, first, &all, &mut every);
+                assert!(timeline.unsafe_spans(centre, reach, first, &cache.steps[lo..hi], &mut mine));
+                assert!(timeline.unsafe_spans(centre, reach, first, &all, &mut every));
                 assert_eq!(mine, every, "cell ({x}, {y})");
                 near += cache.steps[lo..hi].iter().filter(|s| s.near(centre)).count();
                 spans += every.len();
