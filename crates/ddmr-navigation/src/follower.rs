@@ -364,7 +364,7 @@ impl<C: Controller> ReferenceFollower<C> {
 
 /// `pose` turned by half a turn: the frame in which the back leads.
 fn flipped(pose: &Pose2) -> Pose2 {
-    Pose2::new(pose.x, pose.y, ddmr_kinematics::normalize_angle(pose.theta + PI))
+    Pose2::new(pose.x, pose.y, pose.theta + PI)
 }
 
 /// Pure pursuit (Coulter, "Implementation of the Pure Pursuit Path

@@ -76,31 +76,14 @@ impl Evaluated {
     }
 }
 
-/// The error signals at a state.
+/// The error signals at a state, with the rates the ideal derivative needs.
 struct Errors {
-    e_d: f64,
-    e_theta: f64,
-    /// The distance to the reference point.
-    rho: f64,
-    /// `wrap(theta_r - theta)`, the reported heading error.
-    heading: f64,
+    /// The signals the metrics integrate.
+    signals: Signals,
     /// Distance and bearing rates from the reference's motion alone, and
     /// the factors of the robot's own motion in them (ideal derivative
     /// only).
     rates: Rates,
-}
-
-impl Errors {
-    /// The signals the metrics integrate.
-    #[inline]
-    fn signals(&self) -> Signals {
-        Signals {
-            e_d: self.e_d,
-            e_theta: self.e_theta,
-            rho: self.rho,
-            heading: self.heading,
-        }
-    }
 }
 
 #[inline]
@@ -145,8 +128,8 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         } = self.derivative
         {
             let e = self.errors(t0, &y);
-            y[index::FILTER_D] = e.e_d;
-            y[index::FILTER_H] = e.e_theta;
+            y[index::FILTER_D] = e.signals.e_d;
+            y[index::FILTER_H] = e.signals.e_theta;
         }
         y
     }
@@ -162,7 +145,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         if last.matches(t, y) {
             last.signals
         } else {
-            self.errors(t, y).signals()
+            self.errors(t, y).signals
         }
     }
 
@@ -172,7 +155,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
             t,
             key: *y,
             margin,
-            signals: e.signals(),
+            signals: e.signals,
         });
     }
 
@@ -246,13 +229,7 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
                 phi_per_v: 0.0,
             }
         };
-        Errors {
-            e_d: signals.e_d,
-            e_theta: signals.e_theta,
-            rho,
-            heading: signals.heading,
-            rates,
-        }
+        Errors { signals, rates }
     }
 
     /// The proportional-plus-integral parts of both loops.
@@ -260,8 +237,8 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
     fn pi_terms(&self, e: &Errors, y: &[f64; STATES]) -> (f64, f64) {
         let g = &self.gains;
         (
-            g.linear[0] * e.e_d + g.linear[1] * y[index::INT_D],
-            g.angular[0] * e.e_theta + g.angular[1] * y[index::INT_H],
+            g.linear[0] * e.signals.e_d + g.linear[1] * y[index::INT_D],
+            g.angular[0] * e.signals.e_theta + g.angular[1] * y[index::INT_H],
         )
     }
 
@@ -286,8 +263,8 @@ impl<'a, R: Reference + ?Sized> LoopSystem<'a, R> {
         let g = &self.gains;
         match self.derivative {
             Derivative::Filtered { n, .. } => Some(Twist::new(
-                cap(p1 + g.linear[2] * n * (e.e_d - y[index::FILTER_D])),
-                cap(p2 + g.angular[2] * n * (e.e_theta - y[index::FILTER_H])),
+                cap(p1 + g.linear[2] * n * (e.signals.e_d - y[index::FILTER_D])),
+                cap(p2 + g.angular[2] * n * (e.signals.e_theta - y[index::FILTER_H])),
             )),
             Derivative::Ideal => match self.ideal_loop((p1, p2), e.rates).unsaturated() {
                 Ok(tw) => Some(Twist::new(cap(tw.v), cap(tw.omega))),
@@ -368,11 +345,11 @@ impl<R: Reference + ?Sized> LoopSystem<'_, R> {
         d[index::X] = tw.v * c;
         d[index::Y] = tw.v * s;
         d[index::THETA] = tw.omega;
-        d[index::INT_D] = e.e_d;
-        d[index::INT_H] = e.e_theta;
+        d[index::INT_D] = e.signals.e_d;
+        d[index::INT_H] = e.signals.e_theta;
         if let Derivative::Filtered { n, .. } = self.derivative {
-            d[index::FILTER_D] = n * (e.e_d - y[index::FILTER_D]);
-            d[index::FILTER_H] = n * (e.e_theta - y[index::FILTER_H]);
+            d[index::FILTER_D] = n * (e.signals.e_d - y[index::FILTER_D]);
+            d[index::FILTER_H] = n * (e.signals.e_theta - y[index::FILTER_H]);
         }
         d
     }
