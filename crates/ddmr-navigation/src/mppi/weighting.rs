@@ -54,10 +54,35 @@ pub(crate) fn softmax(costs: &[f64], temperature: f64, weights: &mut [f64]) {
     }
 }
 
-/// The weighted mean of the sampled sequences, `out[k] = sum_i w_i x[k * batch + i]`.
+/// Steps [`weighted_mean`] sums side by side.
+const ROWS: usize = 8;
+
+/// The weighted mean of the sampled sequences, `out[k] = sum_i w_i x[k * batch + i]`,
+/// each sum in the order of `i` from 0 ([`ROWS`] steps at a time, so the
+/// additions of different steps overlap; every sum is the same as alone).
 pub(crate) fn weighted_mean(weights: &[f64], samples: &[f64], out: &mut [f64]) {
     let batch = weights.len();
-    for (o, row) in out.iter_mut().zip(samples.chunks_exact(batch)) {
+    if batch == 0 {
+        return;
+    }
+    let steps = out.len().min(samples.len() / batch);
+    let (out, samples) = (&mut out[..steps], &samples[..steps * batch]);
+    let mut outs = out.chunks_exact_mut(ROWS);
+    let mut rows = samples.chunks_exact(ROWS * batch);
+    for (o, rows) in (&mut outs).zip(&mut rows) {
+        let mut acc = [0.0; ROWS];
+        for (i, &w) in weights.iter().enumerate() {
+            for (l, a) in acc.iter_mut().enumerate() {
+                *a += w * rows[l * batch + i];
+            }
+        }
+        o.copy_from_slice(&acc);
+    }
+    for (o, row) in outs
+        .into_remainder()
+        .iter_mut()
+        .zip(rows.remainder().chunks_exact(batch))
+    {
         *o = row.iter().zip(weights).fold(0.0, |acc, (x, w)| acc + w * x);
     }
 }
@@ -95,6 +120,31 @@ mod tests {
         assert_eq!(w, [0.0, 1.0, 0.0, 0.0]);
         softmax(&[f64::NAN; 4], 1.0, &mut w);
         assert_eq!(w, [0.25; 4]);
+    }
+
+    #[test]
+    fn weighted_means_side_by_side_are_the_plain_sums() {
+        // Uneven values whose sums round differently in another order.
+        let value = |j: usize| ((j * 7919) % 1009) as f64 / 7.0 - 60.0 + 1e-9 * j as f64;
+        for (batch, steps) in [(1, 1), (3, 8), (5, 17), (13, 7), (64, 56), (1000, 3)] {
+            let samples: Vec<f64> = (0..batch * steps).map(value).collect();
+            let weights: Vec<f64> = (0..batch).map(|i| value(i + 11) / 900.0).collect();
+            let mut out = vec![0.0; steps];
+            weighted_mean(&weights, &samples, &mut out);
+            for (k, o) in out.iter().enumerate() {
+                let mut sum = 0.0;
+                for i in 0..batch {
+                    sum += weights[i] * samples[k * batch + i];
+                }
+                assert_eq!(o.to_bits(), sum.to_bits(), "{batch} x {steps}, step {k}");
+            }
+        }
+        // Fewer samples than steps: the steps without samples are left.
+        let mut out = [7.0; 3];
+        weighted_mean(&[0.5, 0.5], &[2.0, 4.0], &mut out);
+        assert_eq!(out, [3.0, 7.0, 7.0]);
+        weighted_mean(&[], &[], &mut out);
+        assert_eq!(out, [3.0, 7.0, 7.0]);
     }
 
     #[test]

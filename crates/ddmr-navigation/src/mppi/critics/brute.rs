@@ -191,3 +191,128 @@ fn shared_map_cells_give_the_map_critics_own_lookups() {
     CriticData::fill_map_cells(&states, None, &mut cells);
     assert!(cells.is_empty());
 }
+
+/// The path-align score by a plain scan per rollout and measured state:
+/// the nearest segment among `near - back ..= near + ahead` (the first of
+/// equally near ones), its parameter clamped by branches.
+fn scan_align(s: &RolloutStates, window: &[Point], stride: usize, weight: f64) -> Vec<f64> {
+    let batch = s.batch();
+    let measured: Vec<usize> = (stride - 1..s.steps()).step_by(stride).collect();
+    let k = weight / measured.len() as f64;
+    let last = window.len() - 2;
+    let distance2 = |j: usize, x: f64, y: f64| {
+        let (a, b) = (window[j], window[j + 1]);
+        let (ex, ey) = (b.x - a.x, b.y - a.y);
+        let len2 = ex * ex + ey * ey;
+        let (px, py) = (x - a.x, y - a.y);
+        let dot = px * ex + py * ey;
+        let u = if len2 > 0.0 && dot > 0.0 {
+            if dot >= len2 { 1.0 } else { dot / len2 }
+        } else {
+            0.0
+        };
+        let (dx, dy) = (px - u * ex, py - u * ey);
+        dx * dx + dy * dy
+    };
+    let mut costs = vec![0.0; batch];
+    for (i, cost) in costs.iter_mut().enumerate() {
+        let mut near = 0_usize;
+        for (n, &step) in measured.iter().enumerate() {
+            let (back, ahead) = if n == 0 { (0, 8) } else { (2, 4) };
+            let (x, y) = (s.x()[step * batch + i], s.y()[step * batch + i]);
+            let mut best = (f64::INFINITY, near);
+            for j in near.saturating_sub(back)..=(near + ahead).min(last) {
+                let d2 = distance2(j, x, y);
+                if d2 < best.0 {
+                    best = (d2, j);
+                }
+            }
+            near = best.1;
+            *cost += k * best.0.sqrt();
+        }
+    }
+    costs
+}
+
+#[test]
+fn path_align_lanes_match_a_scan_per_rollout() {
+    let path = line();
+    for (batch, steps, points, stride) in [(61, 25, 40, 4), (8, 12, 2, 1), (3, 30, 64, 3), (100, 56, 17, 4)] {
+        let states = spread(batch, steps);
+        // A wiggly window with repeated points (segments of zero length)
+        // that the rollouts' fan crosses.
+        let window: Vec<Point> = (0..points)
+            .map(|j| {
+                let t = f64::from((j / 2 * 2) as u32) * 0.15;
+                Point::new(t - 0.5, 0.6 * libm::sin(2.0 * t))
+            })
+            .collect();
+        let arcs = vec![0.0; window.len()];
+        let mut d = data(&states, &path, 0.0, 0.1, &[], None, &[]);
+        d.path_window = &window;
+        d.window_arcs = &arcs;
+        let mut costs = vec![0.0; batch];
+        PathAlignCritic::new(10.0, stride, 0.01).score(&d, &mut costs);
+        let scan = scan_align(&states, &window, stride, 10.0);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&costs), bits(&scan), "{batch} x {steps}, {points} points");
+        assert!(scan.iter().any(|&c| c > 0.0));
+    }
+}
+
+#[test]
+fn map_cells_in_lanes_are_the_scalar_cells() {
+    // Points on and near every edge of a 7 x 5 map at (0.3, -0.2) with
+    // 0.1 m cells, and points that are not numbers or far away.
+    let (w, h, res, (ox, oy)) = (7_usize, 5_usize, 0.1, (0.3, -0.2));
+    let mut coords = vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, 1e300, -1e300];
+    for k in -3..90 {
+        let v = f64::from(k) * 0.01;
+        coords.extend([v, v + 1e-12, v - 1e-12, ox + v, oy + v]);
+    }
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    for &x in &coords {
+        for &y in &coords {
+            xs.push(x);
+            ys.push(y);
+        }
+    }
+    let mut cells = vec![0; xs.len()];
+    obstacles::map_cells(&xs, &ys, (ox, oy), 1.0 / res, (w, h), &mut cells);
+    let (mut inside, mut outside) = (0, 0);
+    for ((&x, &y), &c) in xs.iter().zip(&ys).zip(&cells) {
+        let fx = (x - ox) * (1.0 / res);
+        let fy = (y - oy) * (1.0 / res);
+        let expected = if fx >= 0.0 && fy >= 0.0 && fx < w as f64 && fy < h as f64 {
+            inside += 1;
+            (fy as usize * w + fx as usize) as u32
+        } else {
+            outside += 1;
+            u32::MAX
+        };
+        assert_eq!(c, expected, "({x}, {y})");
+    }
+    assert!(inside > 1000 && outside > 1000, "{inside} {outside}");
+    // The largest index of a map just under u32::MAX cells.
+    let (w, h) = (65_535_usize, 65_535_usize);
+    obstacles::map_cells(&[65_534.5], &[65_534.5], (0.0, 0.0), 1.0, (w, h), &mut cells[..1]);
+    assert_eq!(cells[0] as usize, 65_534 * w + 65_534);
+}
+
+#[test]
+fn extent_in_lanes_is_the_least_and_greatest_number() {
+    let value = |j: usize| ((j * 7919) % 1009) as f64 / 3.0 - 150.0;
+    for n in [0, 1, 7, 8, 9, 31, 1000] {
+        let mut v: Vec<f64> = (0..n).map(value).collect();
+        for (k, special) in [f64::NAN, f64::INFINITY, f64::NAN].into_iter().enumerate() {
+            if n > 3 * k + 2 {
+                v[3 * k + 2] = special;
+            }
+        }
+        let fold = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        assert_eq!(obstacles::extent(&v), fold, "{n}");
+    }
+    assert_eq!(obstacles::extent(&[f64::NAN; 9]), (f64::INFINITY, f64::NEG_INFINITY));
+}

@@ -25,22 +25,41 @@ impl Critic for ConstraintCritic {
         let Some((limit, r, track)) = d.wheels else {
             return;
         };
-        let batch = d.batch();
         let (inv_r, half) = (1.0 / r, 0.5 * track);
-        let k = self.weight * d.model_dt;
-        for (vs, ws) in d.v.chunks_exact(batch).zip(d.omega.chunks_exact(batch)) {
-            for ((c, &v), &w) in costs.iter_mut().zip(vs).zip(ws) {
-                let right = (v + half * w) * inv_r;
-                let left = (v - half * w) * inv_r;
-                // Adding k x 0 leaves a (non-negative) cost's bits as they
-                // are; without a branch the loop runs over the rollouts side by side.
-                let over = right.abs().max(left.abs()) - limit;
-                *c += k * if over > 0.0 { over } else { 0.0 };
-            }
-        }
+        wheel_excess(
+            d.batch(),
+            (d.v, d.omega),
+            (inv_r, half, limit),
+            self.weight * d.model_dt,
+            costs,
+        );
     }
     fn name(&self) -> &str {
         "constraint"
+    }
+}
+
+/// Adds `k` times each twist's wheel-speed excess over `limit` to its
+/// rollout's cost, step by step (the constraint critic's loop, compiled
+/// for the CPU's widest lanes: no operation is fused, so every version
+/// gives the same bits).
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
+fn wheel_excess(
+    batch: usize,
+    (v, omega): (&[f64], &[f64]),
+    (inv_r, half, limit): (f64, f64, f64),
+    k: f64,
+    costs: &mut [f64],
+) {
+    for (vs, ws) in v.chunks_exact(batch).zip(omega.chunks_exact(batch)) {
+        for ((c, &v), &w) in costs.iter_mut().zip(vs).zip(ws) {
+            let right = (v + half * w) * inv_r;
+            let left = (v - half * w) * inv_r;
+            // Adding k x 0 leaves a (non-negative) cost's bits as they
+            // are; without a branch the loop runs over the rollouts side by side.
+            let over = right.abs().max(left.abs()) - limit;
+            *c += k * if over > 0.0 { over } else { 0.0 };
+        }
     }
 }
 

@@ -23,17 +23,42 @@ pub(crate) fn fill_map_cells(states: &RolloutStates, map: Option<&World>, cells:
         return;
     }
     let (o, inv) = (field.origin(), 1.0 / field.resolution());
+    cells.resize(states.x().len(), 0);
+    map_cells(states.x(), states.y(), (o.x, o.y), inv, (w, h), cells);
+}
+
+/// [`fill_map_cells`]'s arithmetic over the states, without branches so
+/// that it runs in vector lanes: the cell `(fx, fy)` of a state is
+/// `(x - ox) / resolution`, `(y - oy) / resolution` truncated, inside when
+/// `0 <= fx < w` and `0 <= fy < h` (NaN is outside). The row-major index is
+/// formed in `f64`, exact below `2^53` (here below `w x h < u32::MAX`), and
+/// read from the low bits of its sum with `2^52` (an integer below `2^52`
+/// plus `2^52` is exact and has the integer as its low mantissa bits), so
+/// every index is the integer `fy as usize * w + fx as usize`, without a
+/// conversion instruction the lanes lack.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
+pub(super) fn map_cells(
+    xs: &[f64],
+    ys: &[f64],
+    (ox, oy): (f64, f64),
+    inv: f64,
+    (w, h): (usize, usize),
+    cells: &mut [u32],
+) {
+    #[allow(clippy::cast_precision_loss)]
     let (wf, hf) = (w as f64, h as f64);
-    cells.extend(states.x().iter().zip(states.y()).map(|(&x, &y)| {
-        let fx = (x - o.x) * inv;
-        let fy = (y - o.y) * inv;
-        if fx >= 0.0 && fy >= 0.0 && fx < wf && fy < hf {
-            // Below w x h < u32::MAX.
-            (fy as usize * w + fx as usize) as u32
-        } else {
-            u32::MAX
-        }
-    }));
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    for ((c, &x), &y) in cells.iter_mut().zip(xs).zip(ys) {
+        let fx = (x - ox) * inv;
+        let fy = (y - oy) * inv;
+        let inside = fx >= 0.0 && fy >= 0.0 && fx < wf && fy < hf;
+        let index = if inside { fy.trunc() * wf + fx.trunc() } else { 0.0 };
+        // An integer in [0, 2^32 - 1): its sum with 2^52 holds it in the
+        // low 32 bits.
+        #[allow(clippy::cast_possible_truncation)]
+        let index = (index + TWO_52).to_bits() as u32;
+        *c = if inside { index } else { u32::MAX };
+    }
 }
 
 /// Nav2's obstacles critic on the distance field: a rollout whose state
@@ -205,12 +230,8 @@ impl Critic for MovingObstaclesCritic {
             let row = step * batch..(step + 1) * batch;
             let (xs, ys) = (&xs[row.clone()], &ys[row]);
             // The box of this step's states: obstacles out of reach of it are skipped.
-            let (lo_x, hi_x) = xs
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-            let (lo_y, hi_y) = ys
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| (a.min(y), b.max(y)));
+            let (lo_x, hi_x) = extent(xs);
+            let (lo_y, hi_y) = extent(ys);
             near.clear();
             for o in d.obstacles {
                 let c = o.position_at(t);
@@ -253,6 +274,34 @@ impl Critic for MovingObstaclesCritic {
     fn name(&self) -> &str {
         "moving_obstacles"
     }
+}
+
+/// Values [`extent`] compares side by side.
+const EXTENT_LANES: usize = 8;
+
+/// The least and the greatest of the values that are numbers (infinite
+/// and negative infinite when there are none), in lanes: the extremes do
+/// not depend on the order of comparison (but for the sign of a zero,
+/// which compares equal).
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
+pub(super) fn extent(values: &[f64]) -> (f64, f64) {
+    let (mut lo, mut hi) = ([f64::INFINITY; EXTENT_LANES], [f64::NEG_INFINITY; EXTENT_LANES]);
+    let mut chunks = values.chunks_exact(EXTENT_LANES);
+    for chunk in &mut chunks {
+        for ((l, h), &v) in lo.iter_mut().zip(hi.iter_mut()).zip(chunk) {
+            // A NaN compares false and leaves both.
+            *l = if v < *l { v } else { *l };
+            *h = if v > *h { v } else { *h };
+        }
+    }
+    let (mut a, mut b) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &v in chunks.remainder().iter().chain(&lo) {
+        a = if v < a { v } else { a };
+    }
+    for &v in chunks.remainder().iter().chain(&hi) {
+        b = if v > b { v } else { b };
+    }
+    (a, b)
 }
 
 /// An obstacle within reach of a step's states: where the prediction puts

@@ -121,43 +121,108 @@ impl PathAlignCritic {
 }
 
 /// A segment of the path window: its start, its direction (end minus
-/// start) and that vector's squared length.
+/// start), and the divisor of the projection's parameter (the direction's
+/// squared length where it is positive, infinity otherwise).
 #[derive(Clone, Copy)]
 struct Segment {
     ax: f64,
     ay: f64,
     ex: f64,
     ey: f64,
-    len2: f64,
+    div: f64,
 }
 
 impl Segment {
     fn new(a: Point, b: Point) -> Self {
         let (ex, ey) = (b.x - a.x, b.y - a.y);
+        let len2 = ex * ex + ey * ey;
         Self {
             ax: a.x,
             ay: a.y,
             ex,
             ey,
-            len2: ex * ex + ey * ey,
+            div: if len2 > 0.0 { len2 } else { f64::INFINITY },
         }
     }
 
-    /// Squared distance from `(x, y)` to the segment.
-    #[inline]
+    /// Squared distance from `(x, y)` to the segment, without branches:
+    /// the projection's parameter `dot / len2` clamped to `[0, 1]`, 0
+    /// where `dot` is not positive (which holds for a segment of zero
+    /// length, whose `dot` is 0, or NaN for an infinite point).
+    #[inline(always)]
     fn distance2(&self, x: f64, y: f64) -> f64 {
         let (px, py) = (x - self.ax, y - self.ay);
         let dot = px * self.ex + py * self.ey;
-        // The projection's parameter clamped to [0, 1]; the division only
-        // where it is not clamped (where it is, the quotient clamps to the
-        // same end: rounding keeps the quotient's order to 0 and 1).
-        let u = if self.len2 > 0.0 && dot > 0.0 {
-            if dot >= self.len2 { 1.0 } else { dot / self.len2 }
-        } else {
-            0.0
-        };
+        let q = (dot / self.div).min(1.0);
+        let u = if dot > 0.0 { q } else { 0.0 };
         let (dx, dy) = (px - u * self.ex, py - u * self.ey);
         dx * dx + dy * dy
+    }
+}
+
+/// Rollouts [`align_row`] searches side by side.
+const LANES: usize = 8;
+
+/// For one measured step, each rollout's nearest segment among
+/// `near - back ..= near + ahead` (clipped to the window; the first of
+/// equally near ones) into `near`, and its squared distance into `d2`.
+/// The rollouts go [`LANES`] at a time: every segment between the lanes'
+/// lowest and highest candidates is measured in all lanes, and a lane
+/// keeps it only within its own candidates, in increasing order with a
+/// strict comparison, so each lane finds what its own scan would.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
+fn align_row(
+    segments: &[Segment],
+    (back, ahead): (usize, usize),
+    (xs, ys): (&[f64], &[f64]),
+    near: &mut [usize],
+    d2: &mut [f64],
+) {
+    let last = segments.len() - 1;
+    for (((xs, ys), near), d2) in xs
+        .chunks(LANES)
+        .zip(ys.chunks(LANES))
+        .zip(near.chunks_mut(LANES))
+        .zip(d2.chunks_mut(LANES))
+    {
+        let m = xs.len();
+        let (mut x, mut y) = ([0.0; LANES], [0.0; LANES]);
+        // Segment indices as f64 (exact below 2^53), so the lanes compare
+        // and select them as they do the distances.
+        let (mut from, mut to) = ([0.0; LANES], [0.0; LANES]);
+        let (mut lo, mut hi) = (usize::MAX, 0);
+        for l in 0..LANES {
+            // Lanes past the batch's end repeat the chunk's first rollout.
+            let i = if l < m { l } else { 0 };
+            x[l] = xs[i];
+            y[l] = ys[i];
+            let (a, b) = (near[i].saturating_sub(back), (near[i] + ahead).min(last));
+            (lo, hi) = (lo.min(a), hi.max(b));
+            #[allow(clippy::cast_precision_loss)]
+            {
+                (from[l], to[l]) = (a as f64, b as f64);
+            }
+        }
+        let mut best = [f64::INFINITY; LANES];
+        let mut at = from;
+        for (s, j) in segments[lo..=hi].iter().zip(lo..) {
+            #[allow(clippy::cast_precision_loss)]
+            let jf = j as f64;
+            for l in 0..LANES {
+                let d = s.distance2(x[l], y[l]);
+                let keep = (jf >= from[l]) & (jf <= to[l]) & (d < best[l]);
+                best[l] = if keep { d } else { best[l] };
+                at[l] = if keep { jf } else { at[l] };
+            }
+        }
+        for ((n, &a), (o, &b)) in near.iter_mut().zip(&at).zip(d2.iter_mut().zip(&best)) {
+            // An index of the window, exact in f64.
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            {
+                *n = a as usize;
+            }
+            *o = b;
+        }
     }
 }
 
@@ -190,32 +255,18 @@ impl Critic for PathAlignCritic {
         // between two measured states a rollout moves at most a few
         // segments along the window.
         let segments: Vec<Segment> = window.windows(2).map(|s| Segment::new(s[0], s[1])).collect();
-        let last = segments.len() - 1;
         let mut near = vec![0usize; batch];
+        let mut d2 = vec![0.0; batch];
         for (n, &step) in measured.iter().enumerate() {
-            let (back, ahead) = if n == 0 {
+            let search = if n == 0 {
                 (0, SEARCH_FIRST)
             } else {
                 (SEARCH_BACK, SEARCH_AHEAD)
             };
             let row = step * batch..(step + 1) * batch;
-            for (((c, n), &x), &y) in costs
-                .iter_mut()
-                .zip(near.iter_mut())
-                .zip(&xs[row.clone()])
-                .zip(&ys[row])
-            {
-                let from = n.saturating_sub(back);
-                let to = (*n + ahead).min(last);
-                let mut best = (f64::INFINITY, *n);
-                for (j, s) in segments[from..=to].iter().enumerate() {
-                    let d2 = s.distance2(x, y);
-                    if d2 < best.0 {
-                        best = (d2, from + j);
-                    }
-                }
-                *n = best.1;
-                *c += k * best.0.sqrt();
+            align_row(&segments, search, (&xs[row.clone()], &ys[row]), &mut near, &mut d2);
+            for (c, &d) in costs.iter_mut().zip(&d2) {
+                *c += k * d.sqrt();
             }
         }
     }
