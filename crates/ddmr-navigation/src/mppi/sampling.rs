@@ -99,31 +99,57 @@ impl Normal {
     }
 
     /// The draw for the uniform `bits` (the low 16 bits).
-    #[inline]
+    #[cfg(test)]
     pub(crate) fn draw(&self, bits: u64) -> f64 {
-        let b = (bits & 0xFFFF) as u32;
-        let [q, dq] = self.q[(b >> (16 - CELL_BITS)) as usize];
-        // The sub-position's midpoint, exact in f64.
-        let frac = (f64::from(b & (SUB - 1)) + 0.5) * (1.0 / f64::from(SUB));
-        q + dq * frac
+        draw(self.q, bits)
     }
 
     /// Fills `out` with draws, four from each 64-bit output (the unused
-    /// rest of the last output dropped).
+    /// rest of the last output dropped): the outputs of a chunk first,
+    /// then their draws ([`draws`], in vector lanes).
     pub(crate) fn fill(&mut self, out: &mut [f64]) {
-        let mut quads = out.chunks_exact_mut(4);
-        for quad in &mut quads {
-            let bits = self.next_u64();
-            for (k, o) in quad.iter_mut().enumerate() {
-                *o = self.draw(bits >> (16 * k));
+        let mut words = [0u64; WORDS];
+        for chunk in out.chunks_mut(4 * WORDS) {
+            let n = chunk.len().div_ceil(4);
+            for w in &mut words[..n] {
+                *w = self.next_u64();
             }
+            draws(self.q, &words[..n], chunk);
         }
-        let rest = quads.into_remainder();
-        if !rest.is_empty() {
-            let bits = self.next_u64();
-            for (k, o) in rest.iter_mut().enumerate() {
-                *o = self.draw(bits >> (16 * k));
-            }
+    }
+}
+
+/// The draw for the uniform `bits` (the low 16 bits): the table's
+/// quantile at the cell of the top [`CELL_BITS`] bits, plus its difference
+/// to the next times the sub-position's midpoint (exact in f64).
+#[inline(always)]
+fn draw(q: &[[f64; 2]; TABLE], bits: u64) -> f64 {
+    let b = (bits & 0xFFFF) as u32;
+    let [q, dq] = q[(b >> (16 - CELL_BITS)) as usize];
+    let frac = (f64::from(b & (SUB - 1)) + 0.5) * (1.0 / f64::from(SUB));
+    q + dq * frac
+}
+
+/// 64-bit outputs [`Normal::fill`] draws from at a time.
+const WORDS: usize = 64;
+
+/// The draws of `words` into `out`, four from each word (its 16-bit
+/// pieces from the lowest), [`Normal::draw`]'s arithmetic; `out` may end
+/// within the last word.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
+fn draws(q: &[[f64; 2]; TABLE], words: &[u64], out: &mut [f64]) {
+    let draw = |bits: u64| draw(q, bits);
+    let full = out.len() / 4;
+    let mut quads = out.chunks_exact_mut(4);
+    for (quad, &bits) in (&mut quads).zip(words) {
+        for (k, o) in quad.iter_mut().enumerate() {
+            *o = draw(bits >> (16 * k));
+        }
+    }
+    let rest = quads.into_remainder();
+    if let Some(&bits) = words.get(full) {
+        for (k, o) in rest.iter_mut().enumerate() {
+            *o = draw(bits >> (16 * k));
         }
     }
 }
@@ -262,6 +288,28 @@ mod tests {
         c.fill(&mut z);
         assert_eq!(x, y);
         assert_ne!(x, z);
+    }
+
+    #[test]
+    fn fill_in_chunks_is_the_stream_draw_by_draw() {
+        for n in [0, 1, 3, 4, 5, 255, 256, 257, 1001, 2 * 2000] {
+            let (mut chunked, mut single) = (Normal::new(11), Normal::new(11));
+            let mut out = vec![0.0; n];
+            chunked.fill(&mut out);
+            let mut expected = Vec::with_capacity(n);
+            while expected.len() < n {
+                let bits = single.next_u64();
+                for k in 0..4 {
+                    if expected.len() < n {
+                        expected.push(single.draw(bits >> (16 * k)));
+                    }
+                }
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&out), bits(&expected), "{n}");
+            // Both streams are at the same place after.
+            assert_eq!(chunked.next_u64(), single.next_u64(), "{n}");
+        }
     }
 
     /// SplitMix64's published first outputs for the state 1234567.

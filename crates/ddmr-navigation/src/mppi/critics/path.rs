@@ -161,7 +161,7 @@ impl Segment {
 }
 
 /// Rollouts [`align_row`] searches side by side.
-const LANES: usize = 8;
+const LANES: usize = 4;
 
 /// For one measured step, each rollout's nearest segment among
 /// `near - back ..= near + ahead` (clipped to the window; the first of
