@@ -175,10 +175,13 @@ fn align_row(
     segments: &[Segment],
     (back, ahead): (usize, usize),
     (xs, ys): (&[f64], &[f64]),
-    near: &mut [usize],
+    near: &mut [f64],
     d2: &mut [f64],
 ) {
-    let last = segments.len() - 1;
+    // Segment indices as f64 (exact below 2^53), so the lanes compare and
+    // select them as they do the distances.
+    #[allow(clippy::cast_precision_loss)]
+    let (back, ahead, last) = (back as f64, ahead as f64, (segments.len() - 1) as f64);
     for (((xs, ys), near), d2) in xs
         .chunks(LANES)
         .zip(ys.chunks(LANES))
@@ -186,23 +189,21 @@ fn align_row(
         .zip(d2.chunks_mut(LANES))
     {
         let m = xs.len();
-        let (mut x, mut y) = ([0.0; LANES], [0.0; LANES]);
-        // Segment indices as f64 (exact below 2^53), so the lanes compare
-        // and select them as they do the distances.
-        let (mut from, mut to) = ([0.0; LANES], [0.0; LANES]);
-        let (mut lo, mut hi) = (usize::MAX, 0);
+        let (mut x, mut y, mut from, mut to) = ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
         for l in 0..LANES {
             // Lanes past the batch's end repeat the chunk's first rollout.
             let i = if l < m { l } else { 0 };
             x[l] = xs[i];
             y[l] = ys[i];
-            let (a, b) = (near[i].saturating_sub(back), (near[i] + ahead).min(last));
-            (lo, hi) = (lo.min(a), hi.max(b));
-            #[allow(clippy::cast_precision_loss)]
-            {
-                (from[l], to[l]) = (a as f64, b as f64);
-            }
+            let (a, b) = (near[i] - back, near[i] + ahead);
+            from[l] = if a > 0.0 { a } else { 0.0 };
+            to[l] = if b < last { b } else { last };
         }
+        let lo = from.iter().fold(f64::INFINITY, |m, &a| if a < m { a } else { m });
+        let hi = to.iter().fold(0.0, |m, &b| if b > m { b } else { m });
+        // Indices of the window, exact in f64.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let (lo, hi) = (lo as usize, hi as usize);
         let mut best = [f64::INFINITY; LANES];
         let mut at = from;
         for (s, j) in segments[lo..=hi].iter().zip(lo..) {
@@ -215,14 +216,8 @@ fn align_row(
                 at[l] = if keep { jf } else { at[l] };
             }
         }
-        for ((n, &a), (o, &b)) in near.iter_mut().zip(&at).zip(d2.iter_mut().zip(&best)) {
-            // An index of the window, exact in f64.
-            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-            {
-                *n = a as usize;
-            }
-            *o = b;
-        }
+        near.copy_from_slice(&at[..m]);
+        d2.copy_from_slice(&best[..m]);
     }
 }
 
@@ -255,7 +250,7 @@ impl Critic for PathAlignCritic {
         // between two measured states a rollout moves at most a few
         // segments along the window.
         let segments: Vec<Segment> = window.windows(2).map(|s| Segment::new(s[0], s[1])).collect();
-        let mut near = vec![0usize; batch];
+        let mut near = vec![0.0; batch];
         let mut d2 = vec![0.0; batch];
         for (n, &step) in measured.iter().enumerate() {
             let search = if n == 0 {
