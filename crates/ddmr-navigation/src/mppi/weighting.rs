@@ -4,7 +4,9 @@
 /// Adds the control-cost term of Williams et al. (2017) as Nav2 writes it,
 /// `gamma / std² x sum_k u_k (sampled_k - u_k)` per control, to every
 /// rollout's cost (a zero standard deviation adds nothing for its
-/// control). Arrays step-major as the samples.
+/// control). Arrays step-major as the samples. Compiled for the CPU's
+/// widest lanes (the same bits in every version: nothing is fused).
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
 pub(crate) fn add_control_cost(
     costs: &mut [f64],
     gamma: f64,

@@ -79,16 +79,22 @@ impl PreferForwardCritic {
 
 impl Critic for PreferForwardCritic {
     fn score(&self, d: &CriticData<'_>, costs: &mut [f64]) {
-        let batch = d.batch();
-        let k = self.weight * d.model_dt;
-        for row in d.v.chunks_exact(batch) {
-            for (c, &v) in costs.iter_mut().zip(row) {
-                *c += k * if v < 0.0 { -v } else { 0.0 };
-            }
-        }
+        reverse_speed(d.batch(), d.v, self.weight * d.model_dt, costs);
     }
     fn name(&self) -> &str {
         "prefer_forward"
+    }
+}
+
+/// Adds `k` times each step's reverse speed to its rollout's cost (the
+/// prefer-forward critic's loop, compiled for the CPU's widest lanes; the
+/// same bits in every version).
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
+fn reverse_speed(batch: usize, v: &[f64], k: f64, costs: &mut [f64]) {
+    for row in v.chunks_exact(batch) {
+        for (c, &v) in costs.iter_mut().zip(row) {
+            *c += k * if v < 0.0 { -v } else { 0.0 };
+        }
     }
 }
 

@@ -153,7 +153,10 @@ impl Segment {
     fn distance2(&self, x: f64, y: f64) -> f64 {
         let (px, py) = (x - self.ax, y - self.ay);
         let dot = px * self.ex + py * self.ey;
-        let q = (dot / self.div).min(1.0);
+        // `q.min(1.0)` for every `q` (1 is neither NaN nor zero), as a
+        // comparison and a selection.
+        let q = dot / self.div;
+        let q = if q < 1.0 { q } else { 1.0 };
         let u = if dot > 0.0 { q } else { 0.0 };
         let (dx, dy) = (px - u * self.ex, py - u * self.ey);
         dx * dx + dy * dy
