@@ -59,6 +59,39 @@ pub(crate) fn softmax(costs: &[f64], temperature: f64, weights: &mut [f64]) {
 /// Steps [`weighted_mean`] sums side by side.
 const ROWS: usize = 8;
 
+/// Rollouts [`row_sums`] reads of each step at a time.
+const SPAN: usize = 4;
+
+/// The sums `sum_i w_i x[l * batch + i]` of [`ROWS`] steps side by side,
+/// each in the order of `i`: [`SPAN`] rollouts of every step are read at
+/// once and their terms added one rollout after the other.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
+fn row_sums(weights: &[f64], rows: &[f64]) -> [f64; ROWS] {
+    let batch = weights.len();
+    let mut acc = [0.0; ROWS];
+    let whole = batch - batch % SPAN;
+    for i in (0..whole).step_by(SPAN) {
+        let mut block = [[0.0; ROWS]; SPAN];
+        for (l, row) in rows.chunks_exact(batch).enumerate() {
+            for (q, b) in block.iter_mut().enumerate() {
+                b[l] = row[i + q];
+            }
+        }
+        for (q, b) in block.iter().enumerate() {
+            let w = weights[i + q];
+            for (a, &x) in acc.iter_mut().zip(b) {
+                *a += w * x;
+            }
+        }
+    }
+    for (i, &w) in weights.iter().enumerate().skip(whole) {
+        for (l, a) in acc.iter_mut().enumerate() {
+            *a += w * rows[l * batch + i];
+        }
+    }
+    acc
+}
+
 /// The weighted mean of the sampled sequences, `out[k] = sum_i w_i x[k * batch + i]`,
 /// each sum in the order of `i` from 0 ([`ROWS`] steps at a time, so the
 /// additions of different steps overlap; every sum is the same as alone).
@@ -72,13 +105,7 @@ pub(crate) fn weighted_mean(weights: &[f64], samples: &[f64], out: &mut [f64]) {
     let mut outs = out.chunks_exact_mut(ROWS);
     let mut rows = samples.chunks_exact(ROWS * batch);
     for (o, rows) in (&mut outs).zip(&mut rows) {
-        let mut acc = [0.0; ROWS];
-        for (i, &w) in weights.iter().enumerate() {
-            for (l, a) in acc.iter_mut().enumerate() {
-                *a += w * rows[l * batch + i];
-            }
-        }
-        o.copy_from_slice(&acc);
+        o.copy_from_slice(&row_sums(weights, rows));
     }
     for (o, row) in outs
         .into_remainder()
