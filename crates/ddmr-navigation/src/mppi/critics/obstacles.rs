@@ -13,16 +13,18 @@ use super::{Critic, CriticData};
 /// lookup per state. Left empty without a map or for a map of more than
 /// `u32::MAX - 1` cells.
 pub(crate) fn fill_map_cells(states: &RolloutStates, map: Option<&World>, cells: &mut Vec<u32>) {
-    cells.clear();
     let Some(map) = map else {
+        cells.clear();
         return;
     };
     let field = map.distance_field();
     let (w, h) = (field.width(), field.height());
     if w.checked_mul(h).is_none_or(|n| n >= u32::MAX as usize) {
+        cells.clear();
         return;
     }
     let (o, inv) = (field.origin(), 1.0 / field.resolution());
+    // Every entry is written below: the previous cycle's are not cleared.
     cells.resize(states.x().len(), 0);
     map_cells(states.x(), states.y(), (o.x, o.y), inv, (w, h), cells);
 }
