@@ -4,7 +4,7 @@
 
 use super::*;
 use ddmr_kinematics::DiffDrive;
-use ddmr_occupancy_grid::{ObstacleShape, OccupancyGrid};
+use ddmr_occupancy_grid::{DistanceField, ObstacleShape, OccupancyGrid};
 
 /// `batch` rollouts of `steps` steps of 0.1 s from (0, 0) under varied
 /// twists (a fixed integer sequence: no generator).
@@ -187,6 +187,34 @@ fn shared_map_cells_give_the_map_critics_own_lookups() {
     let o = score(&[], &obstacles);
     let hits = o.iter().filter(|&&b| f64::from_bits(b) >= 1e3).count();
     assert!(hits > 0 && hits < o.len(), "{hits}");
+    // The distance-field critic against its terms state by state, for
+    // margins from none to beyond every state's clearance.
+    for margin in [0.0, 0.05, 0.3, 5.0] {
+        let critic = ObstaclesCritic::new(20.0, margin, 1e3);
+        let field = map.distance_field();
+        let (batch, r, k) = (states.batch(), 0.1, 20.0 * 0.1);
+        let mut brute = vec![0.0; batch];
+        for (i, c) in brute.iter_mut().enumerate() {
+            for step in 0..states.steps() {
+                let at = step * batch + i;
+                let clearance = field.clearance(Point::new(states.x()[at], states.y()[at]));
+                if DistanceField::touches(clearance, r) {
+                    *c += 1e3;
+                    break;
+                }
+                let gap = clearance - r;
+                if gap < margin {
+                    *c += k * (margin - gap) / margin;
+                }
+            }
+        }
+        let b: Vec<u64> = brute.iter().map(|c| c.to_bits()).collect();
+        assert_eq!(score(&cells, &critic), b, "{margin}");
+        assert_eq!(score(&[], &critic), b, "{margin}");
+        if margin > 0.0 {
+            assert!(brute.iter().any(|&c| c > 0.0 && c < 1e3), "{margin}");
+        }
+    }
     // Without a map no cells.
     CriticData::fill_map_cells(&states, None, &mut cells);
     assert!(cells.is_empty());

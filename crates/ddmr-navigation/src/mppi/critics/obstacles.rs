@@ -1,7 +1,7 @@
 //! Obstacle critics: the static map's distance field and cost layer, and
 //! the predicted moving obstacles at each state's time.
 
-use ddmr_occupancy_grid::{DistanceField, INSCRIBED_INFLATED_OBSTACLE, LETHAL_OBSTACLE, Point, World};
+use ddmr_occupancy_grid::{DistanceField, INSCRIBED_INFLATED_OBSTACLE, LETHAL_OBSTACLE, Point, TOUCH_TOLERANCE, World};
 use ddmr_pid_control::rollout::RolloutStates;
 
 use super::{Critic, CriticData};
@@ -100,6 +100,11 @@ impl Critic for ObstaclesCritic {
         // the field's cache lines serve several states in a row.
         let values = field.as_slice();
         let cells = (d.map_cells.len() == xs.len()).then_some(d.map_cells);
+        // Beyond `far` a state neither touches nor comes within the margin
+        // (with slack far above the rounding of `clearance - r`): one
+        // comparison for the many states far from the map's obstacles.
+        let reach = (r + r * TOUCH_TOLERANCE).max(r + self.margin);
+        let far = reach + reach.abs() * 1e-9 + f64::MIN_POSITIVE;
         for (i, c) in costs.iter_mut().enumerate() {
             for step in 0..d.steps() {
                 let at = step * batch + i;
@@ -108,6 +113,9 @@ impl Critic for ObstaclesCritic {
                     Some(cells) => values.get(cells[at] as usize).copied().unwrap_or(0.0),
                     None => field.clearance(Point::new(xs[at], ys[at])),
                 };
+                if clearance > far {
+                    continue;
+                }
                 if DistanceField::touches(clearance, r) {
                     *c += self.collision_cost;
                     break;
