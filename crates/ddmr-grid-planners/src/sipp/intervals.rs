@@ -39,6 +39,9 @@
 //! of the three distances less `v dt`.
 
 mod cache;
+mod lanes;
+#[cfg(test)]
+mod testing;
 
 use std::cmp::Ordering;
 use std::time::Instant;
@@ -52,9 +55,6 @@ pub(super) const MAX_SAMPLES: usize = 1 << 20;
 
 /// The most tree circles over all obstacles (about 1.5 GB at the cap).
 const MAX_CIRCLES: usize = 1 << 26;
-
-/// Cells computed between two looks at the clock.
-const CLOCK_CELLS: usize = 16;
 
 /// Samples (and tree circles) of one obstacle's prediction computed
 /// between two looks at the clock.
@@ -165,8 +165,9 @@ struct Step {
 impl Step {
     /// Whether the step's circle comes within the cells' reach of `p`
     /// ([`Circle::near`] with that reach, whose radius plus reach is not
-    /// negative; NaN: it may).
-    #[inline]
+    /// negative; NaN: it may). The cells of a block test it side by side
+    /// in [`Timeline::block_spans`].
+    #[cfg(test)]
     fn near(self, p: Point) -> bool {
         let (dx, dy) = (p.x - self.x, p.y - self.y);
         (dx * dx + dy * dy).partial_cmp(&self.lim2) != Some(Ordering::Greater)
@@ -416,7 +417,10 @@ impl<'w> Timeline<'w> {
     /// for a disc holding `p` and its reach, with `reach` their cells'
     /// reach), each obstacle's in time order with touching spans merged;
     /// `false` when the wall-time limit passed (looked at every
-    /// [`CLOCK_SAMPLES`] steps), with `out` partly filled.
+    /// [`CLOCK_SAMPLES`] steps), with `out` partly filled. One cell at a
+    /// time: the reference of [`block_spans`](Self::block_spans), which
+    /// finds the same spans for the cells of a block side by side.
+    #[cfg(test)]
     fn unsafe_spans(&self, p: Point, reach: f64, first: usize, steps: &[Step], out: &mut Vec<(f64, f64)>) -> bool {
         let mut merged: Option<(u32, f64, f64)> = None;
         // The distance at the end of the last refined step: the start of
@@ -431,33 +435,14 @@ impl<'w> Timeline<'w> {
                 continue;
             }
             let k = step.track();
-            let track = &self.tracks[k as usize];
-            // A disc whose surface stays within the reach over the whole
-            // step (it is within `v dt / 2` of the middle of its samples):
-            // the step is unsafe, as its refinement would find.
-            let deep = step.whole() && {
-                // The circle of a step without a restart is centred there.
-                let mid = Point::new(step.x, step.y);
-                (p - mid).norm() + track.half_step - track.radius - track.samples[j].growth <= reach
+            let da = match carried {
+                Some((m, i, d)) if m == k && i == j => Some(d),
+                _ => None,
             };
-            let span = if deep {
-                Some((
-                    self.time(j),
-                    if j + 1 == self.n {
-                        f64::INFINITY
-                    } else {
-                        self.time(j + 1)
-                    },
-                ))
-            } else {
-                let da = match carried {
-                    Some((m, i, d)) if m == k && i == j => d,
-                    _ => self.distance(track, p, reach, j),
-                };
-                let db = self.distance(track, p, reach, j + 1);
+            let (span, db) = self.step_span_at(step, p, reach, da);
+            if let Some(db) = db {
                 carried = Some((k, j + 1, db));
-                self.step_span(track, p, reach, (j, step.restart()), da, db)
-            };
+            }
             let Some((lo, hi)) = span else {
                 continue;
             };
@@ -472,6 +457,33 @@ impl<'w> Timeline<'w> {
         }
         out.extend(merged.map(|(_, a, b)| (a, b)));
         true
+    }
+
+    /// The unsafe span of `step` for the point `p` it is near, `reach` the
+    /// cell's reach, and the distance at the step's end when it was
+    /// computed; `da` is the distance at its start when known. A disc's step
+    /// without a restart whose surface stays within the reach over the whole
+    /// step (it is within `v dt / 2` of the middle of its samples) is unsafe
+    /// whole, as its refinement would find; every other step is refined.
+    fn step_span_at(&self, step: Step, p: Point, reach: f64, da: Option<f64>) -> (Option<(f64, f64)>, Option<f64>) {
+        let j = step.j as usize;
+        let track = &self.tracks[step.track() as usize];
+        let deep = step.whole() && {
+            // The circle of a step without a restart is centred there.
+            let mid = Point::new(step.x, step.y);
+            (p - mid).norm() + track.half_step - track.radius - track.samples[j].growth <= reach
+        };
+        if deep {
+            let end = if j + 1 == self.n {
+                f64::INFINITY
+            } else {
+                self.time(j + 1)
+            };
+            return (Some((self.time(j), end)), None);
+        }
+        let da = da.unwrap_or_else(|| self.distance(track, p, reach, j));
+        let db = self.distance(track, p, reach, j + 1);
+        (self.step_span(track, p, reach, (j, step.restart()), da, db), Some(db))
     }
 
     /// The distance from `p` to `track`'s obstacle at sample `j`: from the

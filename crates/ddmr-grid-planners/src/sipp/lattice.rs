@@ -34,6 +34,16 @@ fn any_set(words: &[u64], from: usize, len: usize) -> bool {
     false
 }
 
+/// The centre of the cell `(x, y)` of a lattice at `origin` with cells of
+/// side `side`.
+#[inline]
+pub(super) fn centre(origin: Point, side: f64, (x, y): Coords) -> Point {
+    Point::new(
+        origin.x + (f64::from(x) + 0.5) * side,
+        origin.y + (f64::from(y) + 0.5) * side,
+    )
+}
+
 /// The lattice cells' static state, and their geometry.
 pub(super) struct Lattice {
     pub(super) width: usize,
@@ -118,11 +128,8 @@ impl Lattice {
 
     /// The centre of the lattice cell `(x, y)`.
     #[inline]
-    pub(super) fn centre(&self, (x, y): Coords) -> Point {
-        Point::new(
-            self.origin.x + (f64::from(x) + 0.5) * self.side,
-            self.origin.y + (f64::from(y) + 0.5) * self.side,
-        )
+    pub(super) fn centre(&self, c: Coords) -> Point {
+        centre(self.origin, self.side, c)
     }
 }
 

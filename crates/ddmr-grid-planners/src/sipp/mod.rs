@@ -232,14 +232,14 @@ impl Sipp {
             reach,
             (lattice.origin, lattice.side),
             (from, speed),
-            lattice.free.len(),
+            (lattice.width, lattice.height),
             deadline,
         );
         // No goal cell safe at the horizon's end: no goal state at all.
         let mut open_goal = false;
         for_goal_cells(lattice, goal_cell, goal, &ctg, tolerance, |c| {
             if !open_goal {
-                let (intervals, _) = cache.of(c, lattice.key(c), lattice.centre(c));
+                let (intervals, _) = cache.of(c, lattice.key(c));
                 open_goal = intervals.last().is_some_and(|iv| iv.end == f64::INFINITY);
             }
         });
@@ -253,7 +253,7 @@ impl Sipp {
         // interval at the start time.
         let start = request.start;
         let mut timed = Timed::new(start, t0, 64);
-        let (intervals, _) = cache.of(start_cell, lattice.key(start_cell), lattice.centre(start_cell));
+        let (intervals, _) = cache.of(start_cell, lattice.key(start_cell));
         let Some((index, first)) = intervals
             .iter()
             .enumerate()

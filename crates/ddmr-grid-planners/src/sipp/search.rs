@@ -255,9 +255,8 @@ impl SearchProblem for Problem<'_, '_, '_> {
             if now > s.end {
                 continue;
             }
-            let centre = self.lattice.centre(next);
             let key = self.lattice.key(next);
-            let (intervals, base) = self.cache.of(next, key, centre);
+            let (intervals, base) = self.cache.of(next, key);
             for (j, iv) in intervals.iter().enumerate().take(MAX_INTERVALS) {
                 let mid = now.max(iv.start);
                 if mid > s.end {

@@ -70,7 +70,7 @@ impl Problem<'_, '_, '_> {
             let (leave, enter, beside) = crossings(p, c, d, a_centre, side);
             let (leave, enter) = (leave * travel, enter * travel);
             let beside: Option<Coords> = beside.map(|(dx, dy)| (s.cell.0 + dx, s.cell.1 + dy));
-            let (intervals, base) = self.cache.of(next, self.lattice.key(next), c);
+            let (intervals, base) = self.cache.of(next, self.lattice.key(next));
             next_intervals.clear();
             next_intervals.extend_from_slice(intervals);
             for (j, iv) in next_intervals.iter().enumerate() {
@@ -83,7 +83,7 @@ impl Problem<'_, '_, '_> {
                     continue;
                 }
                 if let Some(b) = beside {
-                    let (side_intervals, _) = self.cache.of(b, self.lattice.key(b), self.lattice.centre(b));
+                    let (side_intervals, _) = self.cache.of(b, self.lattice.key(b));
                     let (from, to) = (depart + leave, depart + enter);
                     if !side_intervals.iter().any(|x| x.start <= from && to <= x.end) {
                         continue;
