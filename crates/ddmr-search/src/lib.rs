@@ -291,6 +291,7 @@ struct Entry {
 impl Eq for Entry {}
 
 impl Ord for Entry {
+    #[inline]
     fn cmp(&self, other: &Self) -> Ordering {
         // BinaryHeap is a max-heap: the greatest entry is popped first.
         other
@@ -302,6 +303,7 @@ impl Ord for Entry {
 }
 
 impl PartialOrd for Entry {
+    #[inline]
     fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
         Some(self.cmp(other))
     }

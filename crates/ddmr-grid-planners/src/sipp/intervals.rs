@@ -5,11 +5,11 @@
 //! samples its reference point moves at most `v dt` (`v` its speed bound,
 //! [`speed_bound`]), so over the step `[t_j, t_j+1]` it stays within `v dt
 //! / 2` of the midpoint of its two sampled positions, and its shape within
-//! that plus its bounding radius: a circle per step. The circles of the
-//! steps are the leaves of a binary tree of enclosing circles, so a cell
-//! finds the few steps at which an obstacle comes near it by descending
-//! from the root (the obstacle's reach over the whole horizon, the broad
-//! phase).
+//! that plus its bounding radius: a circle per step. A circle holds each
+//! group of 8 consecutive steps' circles, and one all of them (the
+//! obstacle's reach over the whole horizon, the broad phase), so a block of
+//! cells finds the few steps at which an obstacle comes near it by testing
+//! the steps of the groups near it only.
 //!
 //! A step whose circle comes within the cell's reach (robot radius plus
 //! half the cell's diagonal, so the robot anywhere in the cell is covered)
@@ -22,9 +22,9 @@
 //! the step unsafe without refinement: the same span the refinement finds.
 //! Steps that end before the earliest time the robot can be in the cell
 //! (straight from the start cell's centre at the nominal speed, less half
-//! a cell diagonal) are skipped, in the tree descent and per cell; and the
-//! steps near a block are copied with their circles, so each cell scans
-//! them in order in memory.
+//! a cell diagonal) are skipped, in the block's scan and per cell; and the
+//! steps near a block are copied with their circles, and its cells test
+//! them side by side ([`Timeline::block_spans`]).
 //!
 //! A [`MotionPolicy::Loop`](ddmr_occupancy_grid::MotionPolicy::Loop) line
 //! and a [`TrackEnd::Jump`](ddmr_occupancy_grid::TrackEnd::Jump) track jump
@@ -53,10 +53,12 @@ pub(super) use cache::{Interval, IntervalCache};
 /// The most samples per obstacle (the horizon over the time step).
 pub(super) const MAX_SAMPLES: usize = 1 << 20;
 
-/// The most tree circles over all obstacles (about 1.5 GB at the cap).
+/// The most circles over all obstacles, counted as a binary tree over each
+/// obstacle's steps would hold (twice the steps rounded up to a power of
+/// two): the limit on the predictions' size.
 const MAX_CIRCLES: usize = 1 << 26;
 
-/// Samples (and tree circles) of one obstacle's prediction computed
+/// Samples (and step circles) of one obstacle's prediction computed
 /// between two looks at the clock.
 const CLOCK_SAMPLES: usize = 4096;
 
@@ -104,29 +106,32 @@ impl Circle {
         lim >= 0.0 && (dx * dx + dy * dy).partial_cmp(&(lim * lim)) != Some(Ordering::Greater)
     }
 
-    /// The smallest disc enclosing two discs.
-    fn enclose(a: Self, b: Self) -> Self {
-        if a.r < 0.0 {
-            return b;
+    /// A disc holding the discs of centres `(xs[i], ys[i])` and radii
+    /// `rs[i]` (empty without one), a millionth of a millimetre more: the
+    /// broad phase of a track, so it may be a little larger than needed, but
+    /// not smaller. An infinite or NaN radius or centre makes it infinite.
+    fn holding(xs: &[f64], ys: &[f64], rs: &[f64]) -> Self {
+        if xs.is_empty() {
+            return Self::EMPTY;
         }
-        if b.r < 0.0 {
-            return a;
+        let (mut lo, mut hi) = (Point::new(xs[0], ys[0]), Point::new(xs[0], ys[0]));
+        for (&x, &y) in xs.iter().zip(ys) {
+            lo = Point::new(lo.x.min(x), lo.y.min(y));
+            hi = Point::new(hi.x.max(x), hi.y.max(y));
         }
-        let (dx, dy) = (b.x - a.x, b.y - a.y);
-        let d = libm::hypot(dx, dy);
-        if d + b.r <= a.r {
-            return a;
+        let c = Point::new(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
+        let mut r = 0.0f64;
+        for ((&x, &y), &q) in xs.iter().zip(ys).zip(rs) {
+            let d = (Point::new(x, y) - c).norm() + q;
+            r = if d.is_nan() { f64::INFINITY } else { r.max(d) };
         }
-        if d + a.r <= b.r {
-            return b;
+        if !(c.x.is_finite() && c.y.is_finite()) {
+            r = f64::INFINITY;
         }
-        let r = 0.5 * (d + a.r + b.r);
-        // d > 0 here: one disc would contain the other otherwise.
-        let u = (r - a.r) / d;
         Self {
-            x: a.x + dx * u,
-            y: a.y + dy * u,
-            r,
+            x: if c.x.is_finite() { c.x } else { 0.0 },
+            y: if c.y.is_finite() { c.y } else { 0.0 },
+            r: r * (1.0 + 1e-12) + 1e-9,
         }
     }
 
@@ -200,9 +205,9 @@ struct Sample {
     growth: f64,
 }
 
-/// One obstacle's prediction: its speed bound, the steps with a restart
-/// and the tree of step circles (implicit: node `i` has children `2i`,
-/// `2i + 1`; the leaves start at `size`).
+/// One obstacle's prediction: its speed bound, the steps with a restart,
+/// the steps' circles (side by side: centres and radii) and a circle
+/// holding them all.
 struct Track {
     obstacle: usize,
     v: f64,
@@ -218,10 +223,20 @@ struct Track {
     /// restart.
     jump: Point,
     jump_radius: f64,
-    size: usize,
     restarts: Vec<bool>,
-    tree: Vec<Circle>,
+    /// The circle of step `j`: centre `(xs[j], ys[j])`, radius `rs[j]`.
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    rs: Vec<f64>,
+    /// A circle holding every step's, and one per group of [`GROUP`]
+    /// steps (`j / GROUP`) holding the group's.
+    reach: Circle,
+    groups: Vec<Circle>,
 }
+
+/// The steps of a group: a track's steps are scanned a group at a time,
+/// each group's steps only when its circle is near.
+const GROUP: usize = 8;
 
 /// The obstacles' predictions over `[t0, t0 + n dt]`.
 pub(super) struct Timeline<'w> {
@@ -231,7 +246,7 @@ pub(super) struct Timeline<'w> {
     n: usize,
     tracks: Vec<Track>,
     /// The planner's wall-time limit, looked at every [`CLOCK_SAMPLES`]
-    /// steps of a cell's descent and scan as well.
+    /// steps of a block's scans as well.
     deadline: Option<Instant>,
 }
 
@@ -244,7 +259,7 @@ impl<'w> Timeline<'w> {
 
     /// The predictions of `world`'s obstacles from `t0`, `n` steps of `dt`;
     /// `None` when the deadline passes (checked every [`CLOCK_SAMPLES`]
-    /// samples and tree circles of each obstacle) or the trees
+    /// samples and step circles of each obstacle) or the circles
     /// would exceed [`MAX_CIRCLES`] (the caller checked `n`).
     pub(super) fn new(world: &'w World, t0: f64, dt: f64, n: usize, deadline: Option<Instant>) -> Option<Self> {
         let size = n.checked_next_power_of_two()?;
@@ -276,18 +291,10 @@ impl<'w> Timeline<'w> {
                 });
             }
             let jump = restart_point(o);
-            // Filled a chunk at a time between looks at the clock: at the
-            // largest horizon a tree is 48 MB, tens of milliseconds to write.
-            let mut tree = Vec::new();
-            if tree.try_reserve_exact(2 * size).is_err() {
+            let (mut xs, mut ys, mut rs) = (Vec::new(), Vec::new(), Vec::new());
+            if xs.try_reserve_exact(n).is_err() || ys.try_reserve_exact(n).is_err() || rs.try_reserve_exact(n).is_err()
+            {
                 return None;
-            }
-            while tree.len() < 2 * size {
-                if deadline.is_some_and(|d| Instant::now() >= d) {
-                    return None;
-                }
-                let chunk = (2 * size - tree.len()).min(16 * CLOCK_SAMPLES);
-                tree.extend(std::iter::repeat_n(Circle::EMPTY, chunk));
             }
             let mut restarts = vec![false; n];
             for j in 0..n {
@@ -299,18 +306,22 @@ impl<'w> Timeline<'w> {
                 restarts[j] = o.motion().jumps_between(ta, tb);
                 // A growing obstacle is at its largest at the step's end.
                 let big = big + o.growth_at(tb);
-                tree[size + j] = if restarts[j] {
+                let c = if restarts[j] {
                     Circle::around(&[a, b, jump], v * dt + big)
                 } else {
                     Circle::around(&[a, b], 0.5 * v * dt + big)
                 };
+                xs.push(c.x);
+                ys.push(c.y);
+                rs.push(c.r);
             }
-            for i in (1..size).rev() {
-                if late(i) {
-                    return None;
-                }
-                tree[i] = Circle::enclose(tree[2 * i], tree[2 * i + 1]);
-            }
+            let reach = Circle::holding(&xs, &ys, &rs);
+            let groups = (0..n.div_ceil(GROUP))
+                .map(|g| {
+                    let at = g * GROUP..((g + 1) * GROUP).min(n);
+                    Circle::holding(&xs[at.clone()], &ys[at.clone()], &rs[at])
+                })
+                .collect();
             tracks.push(Track {
                 obstacle: index,
                 v,
@@ -320,9 +331,12 @@ impl<'w> Timeline<'w> {
                 samples,
                 jump,
                 jump_radius: o.bounding_radius(),
-                size,
                 restarts,
-                tree,
+                xs,
+                ys,
+                rs,
+                reach,
+                groups,
             });
         }
         Some(Self {
@@ -347,38 +361,37 @@ impl<'w> Timeline<'w> {
     }
 
     /// Pushes the steps `(track, j)` from step `first` on whose circles come
-    /// within `reach` of `p` (and those of all their ancestors in the
-    /// tree), track by track, each in time order, but for those that come
-    /// within `cell_reach` of no point (a radius plus `cell_reach` below
-    /// zero or NaN); `false` when the wall-time limit passed (looked at
-    /// every [`CLOCK_SAMPLES`] steps pushed), with `out` partly filled.
+    /// within `reach` of `p`, track by track, each in time order, but for
+    /// those that come within `cell_reach` of no point (a radius plus
+    /// `cell_reach` below zero or NaN); `false` when the wall-time limit
+    /// passed (looked at every [`CLOCK_SAMPLES`] groups scanned or steps
+    /// pushed), with `out` partly filled. The tracks whose circle holding
+    /// all their steps' is beyond the reach are skipped, and so are the
+    /// groups of steps whose circle is.
     fn candidates(&self, p: Point, (reach, cell_reach): (f64, f64), first: usize, out: &mut Vec<Step>) -> bool {
+        let mut scanned = 0usize;
         for (k, track) in self.tracks.iter().enumerate() {
-            if !track.tree[1].near(p, reach) {
+            if !track.reach.near(p, reach) {
                 continue;
             }
-            // Depth first, left child first: the nodes to visit with the
-            // last leaf each covers and half the number of leaves it covers
-            // (zero for a leaf). At most one entry per level and one more
-            // (at most 21 levels: fewer than 2^20 steps).
-            let mut stack = [(0usize, 0usize, 0usize); 64];
-            stack[0] = (1, track.size - 1, track.size / 2);
-            let mut top = 1;
-            while top > 0 {
-                top -= 1;
-                let (i, last, half) = stack[top];
-                if last < first || !track.tree[i].near(p, reach) {
+            let n = track.xs.len();
+            for (g, group) in track.groups.iter().enumerate().skip(first / GROUP) {
+                scanned += 1;
+                if scanned.is_multiple_of(CLOCK_SAMPLES) && self.late() {
+                    return false;
+                }
+                if !group.near(p, reach) {
                     continue;
                 }
-                if i < track.size {
-                    stack[top] = (2 * i + 1, last, half / 2);
-                    stack[top + 1] = (2 * i, last - half, half / 2);
-                    top += 2;
-                } else {
-                    // Fewer than 2^20 steps and 2^25 obstacles (the circle
-                    // cap): exact casts.
-                    let j = i - track.size;
-                    let circle = track.tree[i];
+                for j in (g * GROUP).max(first)..((g + 1) * GROUP).min(n) {
+                    let circle = Circle {
+                        x: track.xs[j],
+                        y: track.ys[j],
+                        r: track.rs[j],
+                    };
+                    if !circle.near(p, reach) {
+                        continue;
+                    }
                     let lim = circle.r + cell_reach;
                     if lim.is_nan() || lim < 0.0 {
                         continue;
@@ -388,6 +401,8 @@ impl<'w> Timeline<'w> {
                     }
                     let restart = track.restarts[j];
                     let whole = track.disc && !restart;
+                    // Fewer than 2^20 steps and 2^25 obstacles (the circle
+                    // cap): exact casts.
                     out.push(Step {
                         x: circle.x,
                         y: circle.y,

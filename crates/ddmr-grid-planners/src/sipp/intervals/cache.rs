@@ -28,7 +28,7 @@ const UNKNOWN: u32 = u32::MAX;
 const BLOCK: i32 = 4;
 
 /// The safe intervals of the cells met so far, computed on first use a
-/// block at a time. The tree descent is shared by the cells of a block: it
+/// block at a time. The scan of the steps is shared by the cells of a block: it
 /// finds the steps whose circles come near a disc holding the block's
 /// cells and their reach, and the cells then refine only those, side by
 /// side ([`Timeline::block_spans`]).

@@ -5,7 +5,7 @@ use ddmr_occupancy_grid::{
     Interpolation, Keyframe, MotionPolicy, MovingObstacle, ObstacleShape, OccupancyGrid, Point, Track, TrackEnd, World,
 };
 
-use super::{Circle, Step, Timeline};
+use super::{Step, Timeline};
 
 /// A 6 m x 6 m map at 0.1 m with a ping-pong and a looping disc, a
 /// turned rectangle, a growing disc and a pentagon on a jumping
@@ -52,7 +52,7 @@ pub(super) fn all_steps(timeline: &Timeline<'_>, reach: f64) -> Vec<Step> {
     let mut all = Vec::new();
     for (k, track) in timeline.tracks.iter().enumerate() {
         for j in 0..timeline.n {
-            let Circle { x, y, r } = track.tree[track.size + j];
+            let (x, y, r) = (track.xs[j], track.ys[j], track.rs[j]);
             let whole = track.disc && !track.restarts[j];
             all.push(Step {
                 x,
