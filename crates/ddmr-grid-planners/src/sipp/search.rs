@@ -196,11 +196,11 @@ impl Problem<'_, '_, '_> {
     }
 
     /// The time to turn from the arrival heading of `s` to bin `k`: whole
-    /// eighths of a turn from a bin, the exact angle from any other heading.
-    fn turn_from(&self, s: &State, k: u8) -> f64 {
-        if s.heading < BINS && s.theta == bin_angle(s.heading) {
-            let bins = (k + BINS - s.heading) % BINS;
-            f64::from(bins.min(BINS - bins)) * (FRAC_PI_4 / self.turn_rate)
+    /// eighths of a turn from a bin (`on_bin`: `s` heads along its bin;
+    /// [`turns`](Self::turns)), the exact angle from any other heading.
+    fn turn_from(&self, s: &State, on_bin: bool, k: u8) -> f64 {
+        if on_bin {
+            self.turns[usize::from(k)][usize::from(s.heading)]
         } else {
             self.turn_time(s.theta, bin_angle(k))
         }
@@ -225,11 +225,13 @@ impl SearchProblem for Problem<'_, '_, '_> {
     }
 
     fn is_goal(&self, s: &State) -> bool {
-        let holds = match self.goal_hold {
-            None => s.end == f64::INFINITY,
-            Some(hold) => s.end == f64::INFINITY || s.end >= (s.t + self.finish_time(s) + hold).min(self.horizon_end),
-        };
-        holds && self.is_goal_cell(s.cell)
+        self.is_goal_cell(s.cell)
+            && match self.goal_hold {
+                None => s.end == f64::INFINITY,
+                Some(hold) => {
+                    s.end == f64::INFINITY || s.end >= (s.t + self.finish_time(s) + hold).min(self.horizon_end)
+                }
+            }
     }
 
     fn expand(&mut self, node: &Node<State>, out: &mut Successors<'_, Self>) {
@@ -238,6 +240,13 @@ impl SearchProblem for Problem<'_, '_, '_> {
             self.expand_start(&s, out);
             return;
         }
+        let on_bin = s.heading < BINS && s.theta == bin_angle(s.heading);
+        // Half a move along an axis and along a diagonal, in time (the odd
+        // bins are the diagonals).
+        let halves = [
+            0.5 * self.move_length(DIRS[0]) / self.speed,
+            0.5 * self.move_length(DIRS[1]) / self.speed,
+        ];
         for k in 0..BINS {
             // Turn in place to bin `k` (the shorter way), then drive ahead:
             // the robot is in this cell for the first half of the move and
@@ -249,8 +258,8 @@ impl SearchProblem for Problem<'_, '_, '_> {
             let Some(next) = self.lattice.step(s.cell, d) else {
                 continue;
             };
-            let turned = s.t + self.turn_from(&s, k);
-            let half = 0.5 * self.move_length(d) / self.speed;
+            let turned = s.t + self.turn_from(&s, on_bin, k);
+            let half = halves[usize::from(k % 2)];
             let now = turned + half;
             if now > s.end {
                 continue;
