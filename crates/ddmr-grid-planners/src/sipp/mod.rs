@@ -296,7 +296,10 @@ impl Sipp {
             best: Arrivals::default(),
             turns: turn_table(std::f64::consts::FRAC_PI_4 / rate),
         };
-        let mut search = BestFirstSearch::with_capacity_and_hasher(4096, CellHash);
+        // Room for about two nodes per lattice cell (the bench's crossing
+        // makes 1.06 per cell), so the containers seldom grow.
+        let capacity = lattice.free.len().saturating_mul(2).clamp(4096, 1 << 16);
+        let mut search = BestFirstSearch::with_capacity_and_hasher(capacity, CellHash);
         let mut limits = space.limits(started).with_max_nodes(MAX_NODES);
         if request.limits.max_iterations.is_none() {
             limits = limits.with_max_expansions(self.config.max_expansions());

@@ -103,7 +103,9 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
             from,
             speed,
             cells: vec![(0, UNKNOWN); size.0.saturating_mul(size.1)],
-            arena: Vec::with_capacity(4096),
+            // About four intervals per lattice cell (the bench's crossing
+            // computes 3,600 cells of 10,000 with about 9 each).
+            arena: Vec::with_capacity(size.0.saturating_mul(size.1).saturating_mul(4).clamp(4096, 1 << 18)),
             steps: Vec::with_capacity(1024),
             spans: std::array::from_fn(|_| Vec::with_capacity(64)),
             deadline,
