@@ -15,7 +15,14 @@ use crate::cells::Coords;
 
 /// Whether any of the `len` bits from bit `from` is set in `words` (bit
 /// `i % 64` of word `i / 64`; bits past the end count as set).
+#[inline]
 fn any_set(words: &[u64], from: usize, len: usize) -> bool {
+    let bit = from & 63;
+    if len < 64 - bit {
+        // Within one word (`len` below 64 bits).
+        let mask = ((1u64 << len) - 1) << bit;
+        return len > 0 && words.get(from >> 6).is_none_or(|w| w & mask != 0);
+    }
     let end = from.saturating_add(len);
     let mut i = from;
     while i < end {
