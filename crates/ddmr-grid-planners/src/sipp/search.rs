@@ -247,6 +247,13 @@ impl SearchProblem for Problem<'_, '_, '_> {
             0.5 * self.move_length(DIRS[0]) / self.speed,
             0.5 * self.move_length(DIRS[1]) / self.speed,
         ];
+        // The neighbours in each direction that are free ([`DIRS`]: the
+        // even bins are the axes, the diagonal `k` has the axes `k - 1`
+        // and `k + 1` beside it, as [`Lattice::step`] tests them).
+        let mut free = [false; BINS as usize];
+        for (free, (dx, dy)) in free.iter_mut().zip(DIRS) {
+            *free = self.lattice.is_free((s.cell.0 + dx, s.cell.1 + dy));
+        }
         for k in 0..BINS {
             // Turn in place to bin `k` (the shorter way), then drive ahead:
             // the robot is in this cell for the first half of the move and
@@ -254,10 +261,11 @@ impl SearchProblem for Problem<'_, '_, '_> {
             // the midpoint and one of the next cell's from the midpoint to
             // arrival. It waits in this cell, after the turn, as long as the
             // next cell needs.
-            let d = DIRS[usize::from(k)];
-            let Some(next) = self.lattice.step(s.cell, d) else {
+            let (i, d) = (usize::from(k), DIRS[usize::from(k)]);
+            if !(free[i] && (k % 2 == 0 || (free[(i + 7) % 8] && free[(i + 1) % 8]))) {
                 continue;
-            };
+            }
+            let next = (s.cell.0 + d.0, s.cell.1 + d.1);
             let turned = s.t + self.turn_from(&s, on_bin, k);
             let half = halves[usize::from(k % 2)];
             let now = turned + half;
@@ -306,13 +314,14 @@ pub(super) fn turn_table(eighth: f64) -> [[f64; BINS as usize]; BINS as usize] {
 /// heading no later, turns obeying the triangle inequality); records the arrival otherwise. Such states are
 /// pruned: every successor of theirs is one of the other's, no later.
 fn dominated(best: &mut [f64; BINS as usize], turn: &[f64; BINS as usize], k: u8, t: f64) -> bool {
+    let mut any = false;
     for (&at, &turn) in best.iter().zip(turn) {
-        if at + turn <= t {
-            return true;
-        }
+        any |= at + turn <= t;
     }
-    best[usize::from(k)] = t;
-    false
+    if !any {
+        best[usize::from(k)] = t;
+    }
+    any
 }
 
 #[cfg(test)]
