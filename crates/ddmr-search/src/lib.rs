@@ -79,7 +79,6 @@
 //! assert_eq!(cells.len(), 7);
 //! ```
 
-use std::cmp::Ordering;
 use std::collections::hash_map::RandomState;
 use std::collections::{BinaryHeap, HashMap};
 use std::hash::{BuildHasher, Hash};
@@ -279,36 +278,6 @@ enum Revised {
     Dropped,
 }
 
-/// An open-list entry: smallest `f` first, then the largest `g`, then the
-/// oldest node.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Entry {
-    f: f64,
-    g: f64,
-    idx: u32,
-}
-
-impl Eq for Entry {}
-
-impl Ord for Entry {
-    #[inline]
-    fn cmp(&self, other: &Self) -> Ordering {
-        // BinaryHeap is a max-heap: the greatest entry is popped first.
-        other
-            .f
-            .total_cmp(&self.f)
-            .then_with(|| self.g.total_cmp(&other.g))
-            .then_with(|| other.idx.cmp(&self.idx))
-    }
-}
-
-impl PartialOrd for Entry {
-    #[inline]
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
 /// The search's containers: node arena, best node per key, open list. Reuse
 /// one value for several searches to keep the allocations.
 #[derive(Debug, Clone)]
@@ -373,11 +342,7 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
                     Revised::Expand => {}
                     Revised::Requeue(rise) => {
                         let g = self.nodes[i].g;
-                        self.open.push(Entry {
-                            f: entry.f + rise,
-                            g,
-                            idx: entry.idx,
-                        });
+                        self.open.push(Entry::new(entry.f() + rise, g, entry.idx));
                         continue;
                     }
                     Revised::Dropped => continue,
@@ -390,8 +355,8 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
                 self.nodes[i].refined = true;
                 if let Some(h) = refined {
                     let f = g + h;
-                    if f > entry.f + REQUEUE_TOLERANCE * f.abs().max(1.0) {
-                        self.open.push(Entry { f, g, idx: entry.idx });
+                    if f > entry.f() + REQUEUE_TOLERANCE * f.abs().max(1.0) {
+                        self.open.push(Entry::new(f, g, entry.idx));
                         continue;
                     }
                 }
@@ -513,7 +478,7 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
             revised: false,
             closed: false,
         });
-        self.open.push(Entry { f, g, idx });
+        self.open.push(Entry::new(f, g, idx));
         self.best.insert(key, idx);
     }
 
@@ -563,6 +528,9 @@ impl<P: SearchProblem, H: BuildHasher> BestFirstSearch<P, H> {
 
 mod cost_to_go;
 mod limits;
+mod open;
+
+use open::Entry;
 
 pub use cost_to_go::{CostToGo, CostToGoError, DIAG, KNIGHT};
 pub use limits::{Limits, SearchOutcome, Stop};
