@@ -6,10 +6,10 @@
 //! [`speed_bound`]), so over the step `[t_j, t_j+1]` it stays within `v dt
 //! / 2` of the midpoint of its two sampled positions, and its shape within
 //! that plus its bounding radius: a circle per step. A circle holds each
-//! group of 8 consecutive steps' circles, and one all of them (the
-//! obstacle's reach over the whole horizon, the broad phase), so a block of
-//! cells finds the few steps at which an obstacle comes near it by testing
-//! the steps of the groups near it only.
+//! group of 8 consecutive steps' circles, one each 8 groups', and one all
+//! of them (the obstacle's reach over the whole horizon, the broad phase),
+//! so a block of cells finds the few steps at which an obstacle comes near
+//! it by testing the steps of the groups near it only.
 //!
 //! A step whose circle comes within the cell's reach (robot radius plus
 //! half the cell's diagonal, so the robot anywhere in the cell is covered)
@@ -232,6 +232,9 @@ struct Track {
     /// steps (`j / GROUP`) holding the group's.
     reach: Circle,
     groups: Vec<Circle>,
+    /// A circle per [`GROUP`] groups (`j / GROUP / GROUP`) holding their
+    /// steps' circles.
+    supers: Vec<Circle>,
 }
 
 /// The steps of a group: a track's steps are scanned a group at a time,
@@ -322,6 +325,12 @@ impl<'w> Timeline<'w> {
                     Circle::holding(&xs[at.clone()], &ys[at.clone()], &rs[at])
                 })
                 .collect();
+            let supers = (0..n.div_ceil(GROUP * GROUP))
+                .map(|g| {
+                    let at = g * GROUP * GROUP..((g + 1) * GROUP * GROUP).min(n);
+                    Circle::holding(&xs[at.clone()], &ys[at.clone()], &rs[at])
+                })
+                .collect();
             tracks.push(Track {
                 obstacle: index,
                 v,
@@ -337,6 +346,7 @@ impl<'w> Timeline<'w> {
                 rs,
                 reach,
                 groups,
+                supers,
             });
         }
         Some(Self {
@@ -364,10 +374,10 @@ impl<'w> Timeline<'w> {
     /// within `reach` of `p`, track by track, each in time order, but for
     /// those that come within `cell_reach` of no point (a radius plus
     /// `cell_reach` below zero or NaN); `false` when the wall-time limit
-    /// passed (looked at every [`CLOCK_SAMPLES`] groups scanned or steps
-    /// pushed), with `out` partly filled. The tracks whose circle holding
-    /// all their steps' is beyond the reach are skipped, and so are the
-    /// groups of steps whose circle is.
+    /// passed (looked at every [`CLOCK_SAMPLES`] groups of groups scanned or
+    /// steps pushed), with `out` partly filled. The tracks whose circle
+    /// holding all their steps' is beyond the reach are skipped, and so are
+    /// the groups of groups and the groups of steps whose circle is.
     fn candidates(&self, p: Point, (reach, cell_reach): (f64, f64), first: usize, out: &mut Vec<Step>) -> bool {
         let mut scanned = 0usize;
         for (k, track) in self.tracks.iter().enumerate() {
@@ -375,41 +385,47 @@ impl<'w> Timeline<'w> {
                 continue;
             }
             let n = track.xs.len();
-            for (g, group) in track.groups.iter().enumerate().skip(first / GROUP) {
+            for (u, near) in track.supers.iter().enumerate().skip(first / GROUP / GROUP) {
                 scanned += 1;
                 if scanned.is_multiple_of(CLOCK_SAMPLES) && self.late() {
                     return false;
                 }
-                if !group.near(p, reach) {
+                if !near.near(p, reach) {
                     continue;
                 }
-                for j in (g * GROUP).max(first)..((g + 1) * GROUP).min(n) {
-                    let circle = Circle {
-                        x: track.xs[j],
-                        y: track.ys[j],
-                        r: track.rs[j],
-                    };
-                    if !circle.near(p, reach) {
+                let groups = (u * GROUP).max(first / GROUP)..((u + 1) * GROUP).min(track.groups.len());
+                for g in groups {
+                    if !track.groups[g].near(p, reach) {
                         continue;
                     }
-                    let lim = circle.r + cell_reach;
-                    if lim.is_nan() || lim < 0.0 {
-                        continue;
+                    for j in (g * GROUP).max(first)..((g + 1) * GROUP).min(n) {
+                        let circle = Circle {
+                            x: track.xs[j],
+                            y: track.ys[j],
+                            r: track.rs[j],
+                        };
+                        if !circle.near(p, reach) {
+                            continue;
+                        }
+                        let lim = circle.r + cell_reach;
+                        if lim.is_nan() || lim < 0.0 {
+                            continue;
+                        }
+                        if out.len() % CLOCK_SAMPLES == CLOCK_SAMPLES - 1 && self.late() {
+                            return false;
+                        }
+                        let restart = track.restarts[j];
+                        let whole = track.disc && !restart;
+                        // Fewer than 2^20 steps and 2^25 obstacles (the circle
+                        // cap): exact casts.
+                        out.push(Step {
+                            x: circle.x,
+                            y: circle.y,
+                            lim2: lim * lim,
+                            meta: ((k as u32) << 2) | (u32::from(restart) << 1) | u32::from(whole),
+                            j: j as u32,
+                        });
                     }
-                    if out.len() % CLOCK_SAMPLES == CLOCK_SAMPLES - 1 && self.late() {
-                        return false;
-                    }
-                    let restart = track.restarts[j];
-                    let whole = track.disc && !restart;
-                    // Fewer than 2^20 steps and 2^25 obstacles (the circle
-                    // cap): exact casts.
-                    out.push(Step {
-                        x: circle.x,
-                        y: circle.y,
-                        lim2: lim * lim,
-                        meta: ((k as u32) << 2) | (u32::from(restart) << 1) | u32::from(whole),
-                        j: j as u32,
-                    });
                 }
             }
         }
