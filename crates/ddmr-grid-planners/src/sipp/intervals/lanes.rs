@@ -47,6 +47,8 @@ impl Runs {
     /// its run when it starts before the run ends; otherwise pushes the run
     /// and starts a new one.
     #[inline(always)]
+    // Negated comparisons: a NaN bound merges as the reference's does.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     fn merge(
         &mut self,
         some: &[bool; LANES],
@@ -101,6 +103,9 @@ impl Timeline<'_> {
 /// [`Timeline::block_spans`], compiled for the best instruction set the
 /// CPU has.
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx", "x86_64+avx2+avx"))]
+// The lanes are indexed side by side so the loops vectorise; negated
+// comparisons give NaN the reference's answer.
+#[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 fn block_spans(
     timeline: &Timeline<'_>,
     lanes: &Lanes,
@@ -146,12 +151,11 @@ fn block_spans(
         if !(t.disc && (restart || (t.v > 0.0 && t.v.is_finite()))) {
             for l in 0..LANES {
                 some[l] = false;
-                if near[l] {
-                    if let (Some((a, b)), _) =
+                if near[l]
+                    && let (Some((a, b)), _) =
                         timeline.step_span_at(step, Point::new(lanes.x[l], lanes.y[l]), reach, None)
-                    {
-                        (lo[l], hi[l], some[l]) = (a, b, true);
-                    }
+                {
+                    (lo[l], hi[l], some[l]) = (a, b, true);
                 }
             }
             carried_at = None;
@@ -291,9 +295,13 @@ mod tests {
         }
     }
 
+    /// A disc's straight track: from, to, speed, looping (else ping-pong),
+    /// growing.
+    type Line = ((f64, f64), (f64, f64), f64, bool, bool);
+
     /// A world of up to four discs on straight tracks, ping-pong or
     /// looping, some growing.
-    fn discs(tracks: &[((f64, f64), (f64, f64), f64, bool, bool)]) -> World {
+    fn discs(tracks: &[Line]) -> World {
         let grid = OccupancyGrid::new(40, 40, 0.1, Point::origin()).expect("valid grid");
         let mut world = World::new(grid, 0.2).expect("valid radius");
         for &(a, b, v, looping, growing) in tracks {
@@ -331,7 +339,7 @@ mod tests {
             reach in 0.0..0.8f64,
             points in prop::collection::vec((-0.5..4.5f64, -0.5..4.5f64, 0u32..100), LANES),
         ) {
-            let tracks: Vec<_> = tracks.into_iter().filter(|t| (t.0.0 - t.1.0).hypot(t.0.1 - t.1.1) > 1e-3).collect();
+            let tracks: Vec<_> = tracks.into_iter().filter(|t| libm::hypot(t.0.0 - t.1.0, t.0.1 - t.1.1) > 1e-3).collect();
             let world = discs(&tracks);
             let timeline = Timeline::new(&world, t0, dt, n, None).expect("a timeline");
             let steps = all_steps(&timeline, reach);
