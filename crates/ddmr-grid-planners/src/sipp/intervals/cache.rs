@@ -207,13 +207,18 @@ impl<'t, 'w> IntervalCache<'t, 'w> {
     /// (every interval computed has its own); empty when the cell is never
     /// safe, or when the computation stopped (then
     /// [`stopped`](Self::stopped) is set).
+    #[inline]
     pub(in crate::sipp) fn of(&mut self, cell: Coords, key: u32) -> (&[Interval], usize) {
-        let Some(&(at, len)) = self.cells.get(key as usize) else {
-            return (&[], 0);
-        };
-        if len != UNKNOWN {
-            return (&self.arena[at as usize..(at + len) as usize], at as usize);
+        match self.cells.get(key as usize) {
+            Some(&(at, len)) if len != UNKNOWN => (&self.arena[at as usize..(at + len) as usize], at as usize),
+            Some(_) => self.compute(cell, key),
+            None => (&[], 0),
         }
+    }
+
+    /// [`of`](Self::of) for a cell not computed yet.
+    #[inline(never)]
+    fn compute(&mut self, cell: Coords, key: u32) -> (&[Interval], usize) {
         if self.stopped {
             return (&[], 0);
         }
