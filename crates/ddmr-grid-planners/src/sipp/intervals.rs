@@ -5,11 +5,11 @@
 //! samples its reference point moves at most `v dt` (`v` its speed bound,
 //! [`speed_bound`]), so over the step `[t_j, t_j+1]` it stays within `v dt
 //! / 2` of the midpoint of its two sampled positions, and its shape within
-//! that plus its bounding radius: a circle per step. The circles of the
-//! steps are the leaves of a binary tree of enclosing circles, so a cell
-//! finds the few steps at which an obstacle comes near it by descending
-//! from the root (the obstacle's reach over the whole horizon, the broad
-//! phase).
+//! that plus its bounding radius: a circle per step. A circle holds each
+//! group of 8 consecutive steps' circles, one each 8 groups', and one all
+//! of them (the obstacle's reach over the whole horizon, the broad phase),
+//! so a block of cells finds the few steps at which an obstacle comes near
+//! it by testing the steps of the groups near it only.
 //!
 //! A step whose circle comes within the cell's reach (robot radius plus
 //! half the cell's diagonal, so the robot anywhere in the cell is covered)
@@ -22,9 +22,9 @@
 //! the step unsafe without refinement: the same span the refinement finds.
 //! Steps that end before the earliest time the robot can be in the cell
 //! (straight from the start cell's centre at the nominal speed, less half
-//! a cell diagonal) are skipped, in the tree descent and per cell; and the
-//! steps near a block are copied with their circles, so each cell scans
-//! them in order in memory.
+//! a cell diagonal) are skipped, in the block's scan and per cell; and the
+//! steps near a block are copied with their circles, and its cells test
+//! them side by side ([`Timeline::block_spans`]).
 //!
 //! A [`MotionPolicy::Loop`](ddmr_occupancy_grid::MotionPolicy::Loop) line
 //! and a [`TrackEnd::Jump`](ddmr_occupancy_grid::TrackEnd::Jump) track jump
@@ -39,6 +39,9 @@
 //! of the three distances less `v dt`.
 
 mod cache;
+mod lanes;
+#[cfg(test)]
+mod testing;
 
 use std::cmp::Ordering;
 use std::time::Instant;
@@ -50,13 +53,12 @@ pub(super) use cache::{Interval, IntervalCache};
 /// The most samples per obstacle (the horizon over the time step).
 pub(super) const MAX_SAMPLES: usize = 1 << 20;
 
-/// The most tree circles over all obstacles (about 1.5 GB at the cap).
+/// The most circles over all obstacles, counted as a binary tree over each
+/// obstacle's steps would hold (twice the steps rounded up to a power of
+/// two): the limit on the predictions' size.
 const MAX_CIRCLES: usize = 1 << 26;
 
-/// Cells computed between two looks at the clock.
-const CLOCK_CELLS: usize = 16;
-
-/// Samples (and tree circles) of one obstacle's prediction computed
+/// Samples (and step circles) of one obstacle's prediction computed
 /// between two looks at the clock.
 const CLOCK_SAMPLES: usize = 4096;
 
@@ -104,29 +106,32 @@ impl Circle {
         lim >= 0.0 && (dx * dx + dy * dy).partial_cmp(&(lim * lim)) != Some(Ordering::Greater)
     }
 
-    /// The smallest disc enclosing two discs.
-    fn enclose(a: Self, b: Self) -> Self {
-        if a.r < 0.0 {
-            return b;
+    /// A disc holding the discs of centres `(xs[i], ys[i])` and radii
+    /// `rs[i]` (empty without one), a millionth of a millimetre more: the
+    /// broad phase of a track, so it may be a little larger than needed, but
+    /// not smaller. An infinite or NaN radius or centre makes it infinite.
+    fn holding(xs: &[f64], ys: &[f64], rs: &[f64]) -> Self {
+        if xs.is_empty() {
+            return Self::EMPTY;
         }
-        if b.r < 0.0 {
-            return a;
+        let (mut lo, mut hi) = (Point::new(xs[0], ys[0]), Point::new(xs[0], ys[0]));
+        for (&x, &y) in xs.iter().zip(ys) {
+            lo = Point::new(lo.x.min(x), lo.y.min(y));
+            hi = Point::new(hi.x.max(x), hi.y.max(y));
         }
-        let (dx, dy) = (b.x - a.x, b.y - a.y);
-        let d = libm::hypot(dx, dy);
-        if d + b.r <= a.r {
-            return a;
+        let c = Point::new(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
+        let mut r = 0.0f64;
+        for ((&x, &y), &q) in xs.iter().zip(ys).zip(rs) {
+            let d = (Point::new(x, y) - c).norm() + q;
+            r = if d.is_nan() { f64::INFINITY } else { r.max(d) };
         }
-        if d + a.r <= b.r {
-            return b;
+        if !(c.x.is_finite() && c.y.is_finite()) {
+            r = f64::INFINITY;
         }
-        let r = 0.5 * (d + a.r + b.r);
-        // d > 0 here: one disc would contain the other otherwise.
-        let u = (r - a.r) / d;
         Self {
-            x: a.x + dx * u,
-            y: a.y + dy * u,
-            r,
+            x: if c.x.is_finite() { c.x } else { 0.0 },
+            y: if c.y.is_finite() { c.y } else { 0.0 },
+            r: r * (1.0 + 1e-12) + 1e-9,
         }
     }
 
@@ -165,8 +170,9 @@ struct Step {
 impl Step {
     /// Whether the step's circle comes within the cells' reach of `p`
     /// ([`Circle::near`] with that reach, whose radius plus reach is not
-    /// negative; NaN: it may).
-    #[inline]
+    /// negative; NaN: it may). The cells of a block test it side by side
+    /// in [`Timeline::block_spans`].
+    #[cfg(test)]
     fn near(self, p: Point) -> bool {
         let (dx, dy) = (p.x - self.x, p.y - self.y);
         (dx * dx + dy * dy).partial_cmp(&self.lim2) != Some(Ordering::Greater)
@@ -199,9 +205,9 @@ struct Sample {
     growth: f64,
 }
 
-/// One obstacle's prediction: its speed bound, the steps with a restart
-/// and the tree of step circles (implicit: node `i` has children `2i`,
-/// `2i + 1`; the leaves start at `size`).
+/// One obstacle's prediction: its speed bound, the steps with a restart,
+/// the steps' circles (side by side: centres and radii) and a circle
+/// holding them all.
 struct Track {
     obstacle: usize,
     v: f64,
@@ -217,10 +223,23 @@ struct Track {
     /// restart.
     jump: Point,
     jump_radius: f64,
-    size: usize,
     restarts: Vec<bool>,
-    tree: Vec<Circle>,
+    /// The circle of step `j`: centre `(xs[j], ys[j])`, radius `rs[j]`.
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    rs: Vec<f64>,
+    /// A circle holding every step's, and one per group of [`GROUP`]
+    /// steps (`j / GROUP`) holding the group's.
+    reach: Circle,
+    groups: Vec<Circle>,
+    /// A circle per [`GROUP`] groups (`j / GROUP / GROUP`) holding their
+    /// steps' circles.
+    supers: Vec<Circle>,
 }
+
+/// The steps of a group: a track's steps are scanned a group at a time,
+/// each group's steps only when its circle is near.
+const GROUP: usize = 8;
 
 /// The obstacles' predictions over `[t0, t0 + n dt]`.
 pub(super) struct Timeline<'w> {
@@ -230,7 +249,7 @@ pub(super) struct Timeline<'w> {
     n: usize,
     tracks: Vec<Track>,
     /// The planner's wall-time limit, looked at every [`CLOCK_SAMPLES`]
-    /// steps of a cell's descent and scan as well.
+    /// steps of a block's scans as well.
     deadline: Option<Instant>,
 }
 
@@ -243,7 +262,7 @@ impl<'w> Timeline<'w> {
 
     /// The predictions of `world`'s obstacles from `t0`, `n` steps of `dt`;
     /// `None` when the deadline passes (checked every [`CLOCK_SAMPLES`]
-    /// samples and tree circles of each obstacle) or the trees
+    /// samples and step circles of each obstacle) or the circles
     /// would exceed [`MAX_CIRCLES`] (the caller checked `n`).
     pub(super) fn new(world: &'w World, t0: f64, dt: f64, n: usize, deadline: Option<Instant>) -> Option<Self> {
         let size = n.checked_next_power_of_two()?;
@@ -275,18 +294,10 @@ impl<'w> Timeline<'w> {
                 });
             }
             let jump = restart_point(o);
-            // Filled a chunk at a time between looks at the clock: at the
-            // largest horizon a tree is 48 MB, tens of milliseconds to write.
-            let mut tree = Vec::new();
-            if tree.try_reserve_exact(2 * size).is_err() {
+            let (mut xs, mut ys, mut rs) = (Vec::new(), Vec::new(), Vec::new());
+            if xs.try_reserve_exact(n).is_err() || ys.try_reserve_exact(n).is_err() || rs.try_reserve_exact(n).is_err()
+            {
                 return None;
-            }
-            while tree.len() < 2 * size {
-                if deadline.is_some_and(|d| Instant::now() >= d) {
-                    return None;
-                }
-                let chunk = (2 * size - tree.len()).min(16 * CLOCK_SAMPLES);
-                tree.extend(std::iter::repeat_n(Circle::EMPTY, chunk));
             }
             let mut restarts = vec![false; n];
             for j in 0..n {
@@ -298,18 +309,28 @@ impl<'w> Timeline<'w> {
                 restarts[j] = o.motion().jumps_between(ta, tb);
                 // A growing obstacle is at its largest at the step's end.
                 let big = big + o.growth_at(tb);
-                tree[size + j] = if restarts[j] {
+                let c = if restarts[j] {
                     Circle::around(&[a, b, jump], v * dt + big)
                 } else {
                     Circle::around(&[a, b], 0.5 * v * dt + big)
                 };
+                xs.push(c.x);
+                ys.push(c.y);
+                rs.push(c.r);
             }
-            for i in (1..size).rev() {
-                if late(i) {
-                    return None;
-                }
-                tree[i] = Circle::enclose(tree[2 * i], tree[2 * i + 1]);
-            }
+            let reach = Circle::holding(&xs, &ys, &rs);
+            let groups = (0..n.div_ceil(GROUP))
+                .map(|g| {
+                    let at = g * GROUP..((g + 1) * GROUP).min(n);
+                    Circle::holding(&xs[at.clone()], &ys[at.clone()], &rs[at])
+                })
+                .collect();
+            let supers = (0..n.div_ceil(GROUP * GROUP))
+                .map(|g| {
+                    let at = g * GROUP * GROUP..((g + 1) * GROUP * GROUP).min(n);
+                    Circle::holding(&xs[at.clone()], &ys[at.clone()], &rs[at])
+                })
+                .collect();
             tracks.push(Track {
                 obstacle: index,
                 v,
@@ -319,9 +340,13 @@ impl<'w> Timeline<'w> {
                 samples,
                 jump,
                 jump_radius: o.bounding_radius(),
-                size,
                 restarts,
-                tree,
+                xs,
+                ys,
+                rs,
+                reach,
+                groups,
+                supers,
             });
         }
         Some(Self {
@@ -346,54 +371,61 @@ impl<'w> Timeline<'w> {
     }
 
     /// Pushes the steps `(track, j)` from step `first` on whose circles come
-    /// within `reach` of `p` (and those of all their ancestors in the
-    /// tree), track by track, each in time order, but for those that come
-    /// within `cell_reach` of no point (a radius plus `cell_reach` below
-    /// zero or NaN); `false` when the wall-time limit passed (looked at
-    /// every [`CLOCK_SAMPLES`] steps pushed), with `out` partly filled.
+    /// within `reach` of `p`, track by track, each in time order, but for
+    /// those that come within `cell_reach` of no point (a radius plus
+    /// `cell_reach` below zero or NaN); `false` when the wall-time limit
+    /// passed (looked at every [`CLOCK_SAMPLES`] groups of groups scanned or
+    /// steps pushed), with `out` partly filled. The tracks whose circle
+    /// holding all their steps' is beyond the reach are skipped, and so are
+    /// the groups of groups and the groups of steps whose circle is.
     fn candidates(&self, p: Point, (reach, cell_reach): (f64, f64), first: usize, out: &mut Vec<Step>) -> bool {
+        let mut scanned = 0usize;
         for (k, track) in self.tracks.iter().enumerate() {
-            if !track.tree[1].near(p, reach) {
+            if !track.reach.near(p, reach) {
                 continue;
             }
-            // Depth first, left child first: the nodes to visit with the
-            // last leaf each covers and half the number of leaves it covers
-            // (zero for a leaf). At most one entry per level and one more
-            // (at most 21 levels: fewer than 2^20 steps).
-            let mut stack = [(0usize, 0usize, 0usize); 64];
-            stack[0] = (1, track.size - 1, track.size / 2);
-            let mut top = 1;
-            while top > 0 {
-                top -= 1;
-                let (i, last, half) = stack[top];
-                if last < first || !track.tree[i].near(p, reach) {
+            let n = track.xs.len();
+            for (u, near) in track.supers.iter().enumerate().skip(first / GROUP / GROUP) {
+                scanned += 1;
+                if scanned.is_multiple_of(CLOCK_SAMPLES) && self.late() {
+                    return false;
+                }
+                if !near.near(p, reach) {
                     continue;
                 }
-                if i < track.size {
-                    stack[top] = (2 * i + 1, last, half / 2);
-                    stack[top + 1] = (2 * i, last - half, half / 2);
-                    top += 2;
-                } else {
-                    // Fewer than 2^20 steps and 2^25 obstacles (the circle
-                    // cap): exact casts.
-                    let j = i - track.size;
-                    let circle = track.tree[i];
-                    let lim = circle.r + cell_reach;
-                    if lim.is_nan() || lim < 0.0 {
+                let groups = (u * GROUP).max(first / GROUP)..((u + 1) * GROUP).min(track.groups.len());
+                for g in groups {
+                    if !track.groups[g].near(p, reach) {
                         continue;
                     }
-                    if out.len() % CLOCK_SAMPLES == CLOCK_SAMPLES - 1 && self.late() {
-                        return false;
+                    for j in (g * GROUP).max(first)..((g + 1) * GROUP).min(n) {
+                        let circle = Circle {
+                            x: track.xs[j],
+                            y: track.ys[j],
+                            r: track.rs[j],
+                        };
+                        if !circle.near(p, reach) {
+                            continue;
+                        }
+                        let lim = circle.r + cell_reach;
+                        if lim.is_nan() || lim < 0.0 {
+                            continue;
+                        }
+                        if out.len() % CLOCK_SAMPLES == CLOCK_SAMPLES - 1 && self.late() {
+                            return false;
+                        }
+                        let restart = track.restarts[j];
+                        let whole = track.disc && !restart;
+                        // Fewer than 2^20 steps and 2^25 obstacles (the circle
+                        // cap): exact casts.
+                        out.push(Step {
+                            x: circle.x,
+                            y: circle.y,
+                            lim2: lim * lim,
+                            meta: ((k as u32) << 2) | (u32::from(restart) << 1) | u32::from(whole),
+                            j: j as u32,
+                        });
                     }
-                    let restart = track.restarts[j];
-                    let whole = track.disc && !restart;
-                    out.push(Step {
-                        x: circle.x,
-                        y: circle.y,
-                        lim2: lim * lim,
-                        meta: ((k as u32) << 2) | (u32::from(restart) << 1) | u32::from(whole),
-                        j: j as u32,
-                    });
                 }
             }
         }
@@ -416,7 +448,10 @@ impl<'w> Timeline<'w> {
     /// for a disc holding `p` and its reach, with `reach` their cells'
     /// reach), each obstacle's in time order with touching spans merged;
     /// `false` when the wall-time limit passed (looked at every
-    /// [`CLOCK_SAMPLES`] steps), with `out` partly filled.
+    /// [`CLOCK_SAMPLES`] steps), with `out` partly filled. One cell at a
+    /// time: the reference of [`block_spans`](Self::block_spans), which
+    /// finds the same spans for the cells of a block side by side.
+    #[cfg(test)]
     fn unsafe_spans(&self, p: Point, reach: f64, first: usize, steps: &[Step], out: &mut Vec<(f64, f64)>) -> bool {
         let mut merged: Option<(u32, f64, f64)> = None;
         // The distance at the end of the last refined step: the start of
@@ -431,33 +466,14 @@ impl<'w> Timeline<'w> {
                 continue;
             }
             let k = step.track();
-            let track = &self.tracks[k as usize];
-            // A disc whose surface stays within the reach over the whole
-            // step (it is within `v dt / 2` of the middle of its samples):
-            // the step is unsafe, as its refinement would find.
-            let deep = step.whole() && {
-                // The circle of a step without a restart is centred there.
-                let mid = Point::new(step.x, step.y);
-                (p - mid).norm() + track.half_step - track.radius - track.samples[j].growth <= reach
+            let da = match carried {
+                Some((m, i, d)) if m == k && i == j => Some(d),
+                _ => None,
             };
-            let span = if deep {
-                Some((
-                    self.time(j),
-                    if j + 1 == self.n {
-                        f64::INFINITY
-                    } else {
-                        self.time(j + 1)
-                    },
-                ))
-            } else {
-                let da = match carried {
-                    Some((m, i, d)) if m == k && i == j => d,
-                    _ => self.distance(track, p, reach, j),
-                };
-                let db = self.distance(track, p, reach, j + 1);
+            let (span, db) = self.step_span_at(step, p, reach, da);
+            if let Some(db) = db {
                 carried = Some((k, j + 1, db));
-                self.step_span(track, p, reach, (j, step.restart()), da, db)
-            };
+            }
             let Some((lo, hi)) = span else {
                 continue;
             };
@@ -472,6 +488,33 @@ impl<'w> Timeline<'w> {
         }
         out.extend(merged.map(|(_, a, b)| (a, b)));
         true
+    }
+
+    /// The unsafe span of `step` for the point `p` it is near, `reach` the
+    /// cell's reach, and the distance at the step's end when it was
+    /// computed; `da` is the distance at its start when known. A disc's step
+    /// without a restart whose surface stays within the reach over the whole
+    /// step (it is within `v dt / 2` of the middle of its samples) is unsafe
+    /// whole, as its refinement would find; every other step is refined.
+    fn step_span_at(&self, step: Step, p: Point, reach: f64, da: Option<f64>) -> (Option<(f64, f64)>, Option<f64>) {
+        let j = step.j as usize;
+        let track = &self.tracks[step.track() as usize];
+        let deep = step.whole() && {
+            // The circle of a step without a restart is centred there.
+            let mid = Point::new(step.x, step.y);
+            (p - mid).norm() + track.half_step - track.radius - track.samples[j].growth <= reach
+        };
+        if deep {
+            let end = if j + 1 == self.n {
+                f64::INFINITY
+            } else {
+                self.time(j + 1)
+            };
+            return (Some((self.time(j), end)), None);
+        }
+        let da = da.unwrap_or_else(|| self.distance(track, p, reach, j));
+        let db = self.distance(track, p, reach, j + 1);
+        (self.step_span(track, p, reach, (j, step.restart()), da, db), Some(db))
     }
 
     /// The distance from `p` to `track`'s obstacle at sample `j`: from the

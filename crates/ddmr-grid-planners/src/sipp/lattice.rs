@@ -15,7 +15,14 @@ use crate::cells::Coords;
 
 /// Whether any of the `len` bits from bit `from` is set in `words` (bit
 /// `i % 64` of word `i / 64`; bits past the end count as set).
+#[inline]
 fn any_set(words: &[u64], from: usize, len: usize) -> bool {
+    let bit = from & 63;
+    if len < 64 - bit {
+        // Within one word (`len` below 64 bits).
+        let mask = ((1u64 << len) - 1) << bit;
+        return len > 0 && words.get(from >> 6).is_none_or(|w| w & mask != 0);
+    }
     let end = from.saturating_add(len);
     let mut i = from;
     while i < end {
@@ -32,6 +39,16 @@ fn any_set(words: &[u64], from: usize, len: usize) -> bool {
         }
     }
     false
+}
+
+/// The centre of the cell `(x, y)` of a lattice at `origin` with cells of
+/// side `side`.
+#[inline]
+pub(super) fn centre(origin: Point, side: f64, (x, y): Coords) -> Point {
+    Point::new(
+        origin.x + (f64::from(x) + 0.5) * side,
+        origin.y + (f64::from(y) + 0.5) * side,
+    )
 }
 
 /// The lattice cells' static state, and their geometry.
@@ -118,11 +135,8 @@ impl Lattice {
 
     /// The centre of the lattice cell `(x, y)`.
     #[inline]
-    pub(super) fn centre(&self, (x, y): Coords) -> Point {
-        Point::new(
-            self.origin.x + (f64::from(x) + 0.5) * self.side,
-            self.origin.y + (f64::from(y) + 0.5) * self.side,
-        )
+    pub(super) fn centre(&self, c: Coords) -> Point {
+        centre(self.origin, self.side, c)
     }
 }
 

@@ -232,14 +232,14 @@ impl Sipp {
             reach,
             (lattice.origin, lattice.side),
             (from, speed),
-            lattice.free.len(),
+            (lattice.width, lattice.height),
             deadline,
         );
         // No goal cell safe at the horizon's end: no goal state at all.
         let mut open_goal = false;
         for_goal_cells(lattice, goal_cell, goal, &ctg, tolerance, |c| {
             if !open_goal {
-                let (intervals, _) = cache.of(c, lattice.key(c), lattice.centre(c));
+                let (intervals, _) = cache.of(c, lattice.key(c));
                 open_goal = intervals.last().is_some_and(|iv| iv.end == f64::INFINITY);
             }
         });
@@ -253,7 +253,7 @@ impl Sipp {
         // interval at the start time.
         let start = request.start;
         let mut timed = Timed::new(start, t0, 64);
-        let (intervals, _) = cache.of(start_cell, lattice.key(start_cell), lattice.centre(start_cell));
+        let (intervals, _) = cache.of(start_cell, lattice.key(start_cell));
         let Some((index, first)) = intervals
             .iter()
             .enumerate()
@@ -296,7 +296,10 @@ impl Sipp {
             best: Arrivals::default(),
             turns: turn_table(std::f64::consts::FRAC_PI_4 / rate),
         };
-        let mut search = BestFirstSearch::with_capacity_and_hasher(4096, CellHash);
+        // Room for about two nodes per lattice cell (the bench's crossing
+        // makes 1.06 per cell), so the containers seldom grow.
+        let capacity = lattice.free.len().saturating_mul(2).clamp(4096, 1 << 16);
+        let mut search = BestFirstSearch::with_capacity_and_hasher(capacity, CellHash);
         let mut limits = space.limits(started).with_max_nodes(MAX_NODES);
         if request.limits.max_iterations.is_none() {
             limits = limits.with_max_expansions(self.config.max_expansions());

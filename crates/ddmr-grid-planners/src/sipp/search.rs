@@ -196,11 +196,11 @@ impl Problem<'_, '_, '_> {
     }
 
     /// The time to turn from the arrival heading of `s` to bin `k`: whole
-    /// eighths of a turn from a bin, the exact angle from any other heading.
-    fn turn_from(&self, s: &State, k: u8) -> f64 {
-        if s.heading < BINS && s.theta == bin_angle(s.heading) {
-            let bins = (k + BINS - s.heading) % BINS;
-            f64::from(bins.min(BINS - bins)) * (FRAC_PI_4 / self.turn_rate)
+    /// eighths of a turn from a bin (`on_bin`: `s` heads along its bin;
+    /// [`turns`](Self::turns)), the exact angle from any other heading.
+    fn turn_from(&self, s: &State, on_bin: bool, k: u8) -> f64 {
+        if on_bin {
+            self.turns[usize::from(k)][usize::from(s.heading)]
         } else {
             self.turn_time(s.theta, bin_angle(k))
         }
@@ -225,11 +225,13 @@ impl SearchProblem for Problem<'_, '_, '_> {
     }
 
     fn is_goal(&self, s: &State) -> bool {
-        let holds = match self.goal_hold {
-            None => s.end == f64::INFINITY,
-            Some(hold) => s.end == f64::INFINITY || s.end >= (s.t + self.finish_time(s) + hold).min(self.horizon_end),
-        };
-        holds && self.is_goal_cell(s.cell)
+        self.is_goal_cell(s.cell)
+            && match self.goal_hold {
+                None => s.end == f64::INFINITY,
+                Some(hold) => {
+                    s.end == f64::INFINITY || s.end >= (s.t + self.finish_time(s) + hold).min(self.horizon_end)
+                }
+            }
     }
 
     fn expand(&mut self, node: &Node<State>, out: &mut Successors<'_, Self>) {
@@ -238,6 +240,20 @@ impl SearchProblem for Problem<'_, '_, '_> {
             self.expand_start(&s, out);
             return;
         }
+        let on_bin = s.heading < BINS && s.theta == bin_angle(s.heading);
+        // Half a move along an axis and along a diagonal, in time (the odd
+        // bins are the diagonals).
+        let halves = [
+            0.5 * self.move_length(DIRS[0]) / self.speed,
+            0.5 * self.move_length(DIRS[1]) / self.speed,
+        ];
+        // The neighbours in each direction that are free ([`DIRS`]: the
+        // even bins are the axes, the diagonal `k` has the axes `k - 1`
+        // and `k + 1` beside it, as [`Lattice::step`] tests them).
+        let mut free = [false; BINS as usize];
+        for (free, (dx, dy)) in free.iter_mut().zip(DIRS) {
+            *free = self.lattice.is_free((s.cell.0 + dx, s.cell.1 + dy));
+        }
         for k in 0..BINS {
             // Turn in place to bin `k` (the shorter way), then drive ahead:
             // the robot is in this cell for the first half of the move and
@@ -245,19 +261,19 @@ impl SearchProblem for Problem<'_, '_, '_> {
             // the midpoint and one of the next cell's from the midpoint to
             // arrival. It waits in this cell, after the turn, as long as the
             // next cell needs.
-            let d = DIRS[usize::from(k)];
-            let Some(next) = self.lattice.step(s.cell, d) else {
+            let (i, d) = (usize::from(k), DIRS[usize::from(k)]);
+            if !(free[i] && (k % 2 == 0 || (free[(i + 7) % 8] && free[(i + 1) % 8]))) {
                 continue;
-            };
-            let turned = s.t + self.turn_from(&s, k);
-            let half = 0.5 * self.move_length(d) / self.speed;
+            }
+            let next = (s.cell.0 + d.0, s.cell.1 + d.1);
+            let turned = s.t + self.turn_from(&s, on_bin, k);
+            let half = halves[usize::from(k % 2)];
             let now = turned + half;
             if now > s.end {
                 continue;
             }
-            let centre = self.lattice.centre(next);
             let key = self.lattice.key(next);
-            let (intervals, base) = self.cache.of(next, key, centre);
+            let (intervals, base) = self.cache.of(next, key);
             for (j, iv) in intervals.iter().enumerate().take(MAX_INTERVALS) {
                 let mid = now.max(iv.start);
                 if mid > s.end {
@@ -298,13 +314,14 @@ pub(super) fn turn_table(eighth: f64) -> [[f64; BINS as usize]; BINS as usize] {
 /// heading no later, turns obeying the triangle inequality); records the arrival otherwise. Such states are
 /// pruned: every successor of theirs is one of the other's, no later.
 fn dominated(best: &mut [f64; BINS as usize], turn: &[f64; BINS as usize], k: u8, t: f64) -> bool {
+    let mut any = false;
     for (&at, &turn) in best.iter().zip(turn) {
-        if at + turn <= t {
-            return true;
-        }
+        any |= at + turn <= t;
     }
-    best[usize::from(k)] = t;
-    false
+    if !any {
+        best[usize::from(k)] = t;
+    }
+    any
 }
 
 #[cfg(test)]
