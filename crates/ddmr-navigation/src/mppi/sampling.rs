@@ -134,22 +134,21 @@ fn draw(q: &[[f64; 2]; TABLE], bits: u64) -> f64 {
 const WORDS: usize = 64;
 
 /// The draws of `words` into `out`, four from each word (its 16-bit
-/// pieces from the lowest), [`Normal::draw`]'s arithmetic; `out` may end
-/// within the last word.
+/// pieces from the lowest, each through [`draw`]); `out` may end within
+/// the last word.
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512dq+avx512vl+avx2+avx+fma", "x86_64+avx2+avx+fma"))]
 fn draws(q: &[[f64; 2]; TABLE], words: &[u64], out: &mut [f64]) {
-    let draw = |bits: u64| draw(q, bits);
     let full = out.len() / 4;
     let mut quads = out.chunks_exact_mut(4);
     for (quad, &bits) in (&mut quads).zip(words) {
         for (k, o) in quad.iter_mut().enumerate() {
-            *o = draw(bits >> (16 * k));
+            *o = draw(q, bits >> (16 * k));
         }
     }
     let rest = quads.into_remainder();
     if let Some(&bits) = words.get(full) {
         for (k, o) in rest.iter_mut().enumerate() {
-            *o = draw(bits >> (16 * k));
+            *o = draw(q, bits >> (16 * k));
         }
     }
 }

@@ -193,11 +193,15 @@ fn align_row(
     {
         let m = xs.len();
         let (mut x, mut y, mut from, mut to) = ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        // A lane that finds no segment nearer than infinity keeps its
+        // previous one.
+        let mut at = [0.0; LANES];
         for l in 0..LANES {
             // Lanes past the batch's end repeat the chunk's first rollout.
             let i = if l < m { l } else { 0 };
             x[l] = xs[i];
             y[l] = ys[i];
+            at[l] = near[i];
             let (a, b) = (near[i] - back, near[i] + ahead);
             from[l] = if a > 0.0 { a } else { 0.0 };
             to[l] = if b < last { b } else { last };
@@ -208,7 +212,6 @@ fn align_row(
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let (lo, hi) = (lo as usize, hi as usize);
         let mut best = [f64::INFINITY; LANES];
-        let mut at = from;
         for (s, j) in segments[lo..=hi].iter().zip(lo..) {
             #[allow(clippy::cast_precision_loss)]
             let jf = j as f64;
